@@ -1,0 +1,36 @@
+# Sourced by scripts/run and scripts/test: installs what is missing (Debian 12 packages) and
+# builds Surfcast in build/ (Release, Ninja). Safe to run again: it only does what is needed.
+set -euo pipefail
+
+SURFCAST_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+SURFCAST_BUILD=${SURFCAST_BUILD:-$SURFCAST_ROOT/build}
+
+# Build tools and the libraries of the core and CPU renderer.
+SURFCAST_PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libglm-dev libcli11-dev libtomlplusplus-dev libopenimageio-dev libgtest-dev
+)
+
+surfcast_install_packages() {
+  local missing=()
+  for p in "${SURFCAST_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "surfcast: installing ${missing[*]}" >&2
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+surfcast_build() {
+  if [ ! -f "$SURFCAST_BUILD/build.ninja" ]; then
+    cmake -S "$SURFCAST_ROOT" -B "$SURFCAST_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  fi
+  # Two cores on the reference machine: ninja's default job count fits.
+  ninja -C "$SURFCAST_BUILD" >&2
+}
+
+surfcast_install_packages
+surfcast_build

@@ -1,0 +1,139 @@
+#include "app/commands.h"
+#include "app/exit_codes.h"
+#include "app/gallery.h"
+#include "app/scene_options.h"
+#include "core/frustum.h"
+#include "core/frustum_form.h"
+#include "render/cpu/cpu_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+namespace sc::app {
+namespace {
+
+// A compact formula of exact degree d: x^d + y^d + z^d + xyz - 1 (a sphere for d = 2).
+std::string compactFormula(int d) {
+  if (d == 2) return "x^2+y^2+z^2-1";
+  const std::string e = std::to_string(d);
+  return "x^" + e + "+y^" + e + "+z^" + e + "+x*y*z-1";
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+std::vector<int> parseList(const std::string& s) {
+  std::vector<int> out;
+  std::size_t pos = 0;
+  while (pos < s.size()) {
+    std::size_t end = s.find(',', pos);
+    if (end == std::string::npos) end = s.size();
+    const std::string part = s.substr(pos, end - pos);
+    const std::size_t dash = part.find('-');
+    try {
+      if (dash == std::string::npos) {
+        out.push_back(std::stoi(part));
+      } else {
+        for (int v = std::stoi(part.substr(0, dash)); v <= std::stoi(part.substr(dash + 1)); ++v) out.push_back(v);
+      }
+    } catch (const std::exception&) {
+      throw UserError{kExitBadInput, "list '" + s + "': expected numbers and ranges such as 2-40 or 256,512"};
+    }
+    pos = end + 1;
+  }
+  return out;
+}
+
+class BenchCommand : public Command {
+public:
+  explicit BenchCommand(CLI::App& parent) {
+    m_sub = parent.add_subcommand("bench", "Print timings of the CPU stage (F, G) and the CPU renderer");
+    m_sub->add_option("--stage", m_stage, "What to measure: cpu")->check(CLI::IsMember({"cpu"}))->capture_default_str();
+    m_sub->add_option("--degrees", m_degrees, "Degrees of the compact test formula, e.g. 2-40")->capture_default_str();
+    m_sub->add_option("--sizes", m_sizes, "Image sizes for the CPU renderer, e.g. 256,512 (empty: none)")->capture_default_str();
+    m_sub->add_option("--surfaces", m_surfaces, "Gallery surfaces to time as well")->delimiter(',');
+    m_sub->add_option("--repeat", m_repeat, "Repetitions of the CPU stage (median)")->check(CLI::Range(1, 100000))->capture_default_str();
+    m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
+  }
+
+  int run() override {
+    m_sizeList = parseList(m_sizes);
+    for (int s : m_sizeList)
+      if (s < 1 || s > 4096) throw UserError{kExitBadInput, "--sizes: each size must be 1..4096"};
+    std::printf("# surfcast bench --stage cpu: %u hardware threads; times in ms; F = %s, CPU stage median of %d\n",
+                std::max(1u, std::thread::hardware_concurrency()), "formula at (d+1)^3 nodes", m_repeat);
+    header("degree");
+    for (int d : parseList(m_degrees)) {
+      if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--degrees: each degree must be 1..40"};
+      Scene s;
+      s.name = "compact-" + std::to_string(d);
+      s.formula = compactFormula(d);
+      s.clip.radius = 1.5;
+      measure(std::to_string(d), s);
+    }
+    if (!m_surfaces.empty()) {
+      std::printf("\n");
+      header("surface");
+      for (const std::string& name : m_surfaces) measure(name, loadGallerySurface(name));
+    }
+    return kExitOk;
+  }
+
+private:
+  void header(const char* first) const {
+    std::printf("%-22s %4s %6s %6s %9s %9s %9s", first, "deg", "nodes", "tape", "F", "G", "F+G");
+    for (int s : m_sizeList) std::printf("  render%-4d", s);
+    std::printf("\n");
+  }
+
+  void measure(const std::string& label, const Scene& scene) const {
+    const CompiledScene c = compileScene(scene);
+    const int d = c.bound.degree;
+    const Camera cam = scene.effectiveCamera();
+    const FrustumMap map(cam, scene.clip, 1.0);
+    FrustumForm form;
+    std::vector<double> f, g, fg;
+    for (int r = 0; r < m_repeat; ++r) {
+      form.compute(c.tape, map, d);
+      f.push_back(form.timing().sampleSeconds);
+      g.push_back(form.timing().coefficientSeconds);
+      fg.push_back(form.timing().sampleSeconds + form.timing().coefficientSeconds);
+    }
+    std::printf("%-22s %4d %6d %6zu %9.4f %9.4f %9.4f", label.c_str(), d, (d + 1) * (d + 1) * (d + 1), c.tape.size(),
+                1e3 * median(f), 1e3 * median(g), 1e3 * median(fg));
+    CpuRenderer renderer;
+    for (int size : m_sizeList) {
+      RenderRequest req;
+      req.formula = &c.tape;
+      req.degree = d;
+      req.camera = cam;
+      req.clip = scene.clip;
+      req.shading = scene.shading;
+      req.width = req.height = size;
+      req.threads = m_threads;
+      const auto t0 = std::chrono::steady_clock::now();
+      renderer.render(req);
+      std::printf("  %10.1f", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+
+  std::string m_stage = "cpu";
+  std::string m_degrees = "2-40";
+  std::string m_sizes = "256,512";
+  std::vector<std::string> m_surfaces{"barth-sextic", "endrass-octic", "sarti-dodecic"};
+  std::vector<int> m_sizeList;
+  int m_repeat = 50;
+  int m_threads = 0;
+};
+
+} // namespace
+
+std::unique_ptr<Command> makeBenchCommand(CLI::App& parent) { return std::make_unique<BenchCommand>(parent); }
+
+} // namespace sc::app

@@ -1,0 +1,22 @@
+// Process exit codes of the surfcast command (documented in README.md).
+#pragma once
+
+#include <string>
+
+namespace sc::app {
+
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitDifferent = 1,  // reserved for image comparisons: images differ
+  kExitBadInput = 2,   // bad usage, formula, scene, parameter, size
+  kExitIo = 3,         // a file could not be read or written
+  kExitNoRenderer = 4, // no renderer can run (no GL context, renderer not available)
+};
+
+// An error for the user: one line (what, where, what to do) and an exit code.
+struct UserError {
+  int code;
+  std::string message;
+};
+
+} // namespace sc::app

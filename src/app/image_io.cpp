@@ -1,0 +1,85 @@
+#include "app/image_io.h"
+
+#include "app/exit_codes.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <unistd.h>
+
+namespace sc::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+bool isFloatFormat(const std::string& ext) { return ext == ".exr" || ext == ".hdr"; }
+
+} // namespace
+
+void checkWritable(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
+    throw UserError{kExitIo, "output " + path + ": unknown image format '" + ext + "': use .png or .exr"};
+  const fs::path dir = fs::path(path).parent_path();
+  if (!dir.empty() && !fs::is_directory(dir))
+    throw UserError{kExitIo, "output folder " + dir.string() + " does not exist: create it or choose another -o"};
+  if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0)
+    throw UserError{kExitIo, "output folder " + (dir.empty() ? std::string(".") : dir.string()) + " is not writable"};
+}
+
+void writeImage(const std::string& path, const Image& image, const Metadata& metadata) {
+  checkWritable(path);
+  const fs::path target(path);
+  // Same folder (so rename is atomic), hidden name, same extension (OIIO picks the format by it).
+  const fs::path temp = target.parent_path() /
+                        ("." + target.stem().string() + ".tmp" + std::to_string(getpid()) + target.extension().string());
+  const std::string ext = lowerExtension(path);
+  auto out = OIIO::ImageOutput::create(temp.string());
+  if (!out) throw UserError{kExitIo, "output " + path + ": no image writer for '" + ext + "'"};
+  OIIO::ImageSpec spec(image.width, image.height, image.channels,
+                       isFloatFormat(ext) ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  if (image.channels == 4) spec.alpha_channel = 3;
+  spec.attribute("Software", "Surfcast");
+  for (const auto& [key, value] : metadata) spec.attribute(key, value);
+  const bool ok = out->open(temp.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) && out->close();
+  if (!ok) {
+    const std::string why = out->geterror();
+    std::error_code ec;
+    fs::remove(temp, ec);
+    throw UserError{kExitIo, "cannot write " + path + ": " + (why.empty() ? "write failed" : why)};
+  }
+  std::error_code ec;
+  fs::rename(temp, target, ec);
+  if (ec) {
+    fs::remove(temp, ec);
+    throw UserError{kExitIo, "cannot write " + path + ": rename failed (" + ec.message() + ")"};
+  }
+}
+
+Image readImage(const std::string& path, Metadata* metadata) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw UserError{kExitIo, "cannot read image " + path + ": " + OIIO::geterror()};
+  const OIIO::ImageSpec& spec = in->spec();
+  Image img(spec.width, spec.height, 4);
+  std::vector<float> raw(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, raw.data()))
+    throw UserError{kExitIo, "cannot read image " + path + ": " + in->geterror()};
+  for (std::size_t i = 0; i < static_cast<std::size_t>(spec.width) * spec.height; ++i)
+    for (int c = 0; c < 4; ++c) {
+      const int src = c < spec.nchannels ? c : (c == 3 ? -1 : spec.nchannels - 1);
+      img.pixels[4 * i + static_cast<std::size_t>(c)] = src < 0 ? 1.0f : raw[i * static_cast<std::size_t>(spec.nchannels) + static_cast<std::size_t>(src)];
+    }
+  if (metadata)
+    for (const auto& p : spec.extra_attribs) metadata->emplace_back(p.name().string(), p.get_string());
+  in->close();
+  return img;
+}
+
+} // namespace sc::app

@@ -1,0 +1,25 @@
+// Image files through OpenImageIO: PNG (8-bit) and EXR (float), with string metadata.
+#pragma once
+
+#include "core/image.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sc::app {
+
+using Metadata = std::vector<std::pair<std::string, std::string>>;
+
+// Throws UserError (exit 3) when the folder is missing or the format unknown, before any
+// rendering work is spent.
+void checkWritable(const std::string& path);
+
+// Writes to a temporary file beside path and renames it over path, so a failed or
+// interrupted write never leaves a truncated image. Throws UserError (exit 3).
+void writeImage(const std::string& path, const Image& image, const Metadata& metadata);
+
+// Reads an image as float RGBA (for tests and comparisons). Throws UserError (exit 3).
+Image readImage(const std::string& path, Metadata* metadata = nullptr);
+
+} // namespace sc::app

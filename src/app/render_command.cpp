@@ -1,0 +1,90 @@
+#include "app/commands.h"
+#include "app/exit_codes.h"
+#include "app/image_io.h"
+#include "app/scene_options.h"
+#include "core/frustum.h"
+#include "render/cpu/cpu_renderer.h"
+
+#include <cstdio>
+#include <iostream>
+
+namespace sc::app {
+namespace {
+
+class RenderCommand : public Command {
+public:
+  explicit RenderCommand(CLI::App& parent) {
+    m_sub = parent.add_subcommand("render", "Render a surface to an image file (headless)");
+    m_scene.addTo(*m_sub);
+    m_sub->add_option("-o,--output", m_output, "Output image (.png or .exr); default NAME.png");
+    m_sub->add_option("--renderer", m_renderer, "Renderer: cpu or gpu")->check(CLI::IsMember({"cpu", "gpu"}))->capture_default_str();
+    m_sub->add_option("--aa", m_aa, "Anti-aliasing: N x N samples per pixel (1..8)")->check(CLI::Range(1, 8))->capture_default_str();
+    m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
+    m_sub->add_flag("-v,--verbose", m_verbose, "Print the degree and timings");
+  }
+
+  int run() override {
+    const Scene scene = m_scene.resolve();
+    int width = 0, height = 0;
+    m_scene.imageSize(width, height);
+    const std::string output = m_output.empty() ? scene.name + ".png" : m_output;
+    checkWritable(output);
+    const CompiledScene compiled = compileScene(scene);
+    if (m_renderer == "gpu")
+      throw UserError{kExitNoRenderer, "the GPU renderer is not available in this build yet: use --renderer cpu"};
+
+    RenderRequest req;
+    req.formula = &compiled.tape;
+    req.degree = compiled.bound.degree;
+    req.camera = *scene.camera;
+    req.clip = scene.clip;
+    req.shading = scene.shading;
+    req.width = width;
+    req.height = height;
+    req.supersampling = m_aa;
+    req.threads = m_threads;
+    CpuRenderer renderer;
+    RenderResult result;
+    try {
+      result = renderer.render(req);
+    } catch (const CameraError& e) {
+      throw UserError{kExitBadInput, std::string("camera: ") + e.what()};
+    } catch (const std::invalid_argument& e) {
+      throw UserError{kExitBadInput, e.what()};
+    }
+    writeImage(output, result.color, metadata(scene, compiled));
+    if (m_verbose)
+      std::fprintf(stderr, "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, rays %.1f ms, %lld hits (cpu renderer)\n",
+                   scene.name.c_str(), compiled.bound.degree, width, height, 1e3 * result.stats.sampleSeconds,
+                   1e3 * result.stats.coefficientSeconds, 1e3 * result.stats.raySeconds, result.stats.hits);
+    std::cout << output << "\n";
+    return kExitOk;
+  }
+
+private:
+  Metadata metadata(const Scene& scene, const CompiledScene& compiled) const {
+    return {
+        {"ImageDescription", scene.title.empty() ? scene.formula : scene.title + ": " + scene.formula},
+        {"surfcast:name", scene.name},
+        {"surfcast:formula", scene.formula},
+        {"surfcast:parameters", describeParameters(scene)},
+        {"surfcast:degree", std::to_string(compiled.bound.degree)},
+        {"surfcast:camera", describeCamera(*scene.camera)},
+        {"surfcast:clip", describeClip(scene.clip)},
+        {"surfcast:renderer", m_renderer},
+    };
+  }
+
+  SceneOptions m_scene;
+  std::string m_output;
+  std::string m_renderer = "cpu";
+  int m_aa = 1;
+  int m_threads = 0;
+  bool m_verbose = false;
+};
+
+} // namespace
+
+std::unique_ptr<Command> makeRenderCommand(CLI::App& parent) { return std::make_unique<RenderCommand>(parent); }
+
+} // namespace sc::app

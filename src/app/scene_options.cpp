@@ -1,0 +1,189 @@
+#include "app/scene_options.h"
+
+#include "app/exit_codes.h"
+#include "app/gallery.h"
+#include "core/expr/parser.h"
+#include "render/cpu/cpu_renderer.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace sc::app {
+namespace {
+
+constexpr double kDefaultFormulaRadius = 2.0; // clip sphere for a typed --formula
+
+bool parseNumber(std::string_view s, double& out) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(out);
+}
+
+glm::dvec3 parseVector(const std::string& text, const char* option) {
+  glm::dvec3 v;
+  std::stringstream ss(text);
+  std::string part;
+  int n = 0;
+  while (std::getline(ss, part, ',')) {
+    if (n == 3 || !parseNumber(part, v[n]))
+      throw UserError{kExitBadInput, std::string(option) + " '" + text + "': expected three numbers X,Y,Z"};
+    ++n;
+  }
+  if (n != 3) throw UserError{kExitBadInput, std::string(option) + " '" + text + "': expected three numbers X,Y,Z"};
+  return v;
+}
+
+Scene baseScene(const SceneOptions& o) {
+  const int sources = !o.target.empty() + !o.formula.empty() + !o.sceneFile.empty();
+  if (sources > 1) throw UserError{kExitBadInput, "give one of a gallery name, --formula or --scene, not several"};
+  const std::string file = !o.sceneFile.empty() ? o.sceneFile
+                           : (o.target.size() > 5 && o.target.ends_with(".toml")) ? o.target : std::string();
+  if (!file.empty()) {
+    try {
+      return loadScene(file);
+    } catch (const SceneError& e) {
+      throw UserError{kExitBadInput, e.what()};
+    } catch (const std::ios_base::failure& e) {
+      throw UserError{kExitIo, std::string(e.what()) + ": check the path"};
+    }
+  }
+  if (!o.formula.empty()) {
+    Scene s;
+    s.name = "formula";
+    s.formula = o.formula;
+    s.clip.radius = kDefaultFormulaRadius;
+    s.clip.halfExtent = glm::dvec3(kDefaultFormulaRadius);
+    return s;
+  }
+  try {
+    return loadGallerySurface(o.target.empty() ? kDefaultSurface : o.target);
+  } catch (const SceneError& e) {
+    throw UserError{kExitBadInput, e.what()};
+  }
+}
+
+void applyClip(const std::string& spec, Scene& s) {
+  if (spec.empty()) return;
+  const std::size_t colon = spec.find(':');
+  const std::string shape = spec.substr(0, colon);
+  double r = s.clip.boundingRadius();
+  if (colon != std::string::npos && (!parseNumber(spec.substr(colon + 1), r) || !(r > 0.0)))
+    throw UserError{kExitBadInput, "--clip '" + spec + "': the radius must be a positive number (e.g. sphere:2.5)"};
+  if (shape == "sphere") s.clip.shape = ClipShape::Sphere;
+  else if (shape == "box") s.clip.shape = ClipShape::Box;
+  else if (shape == "none") s.clip.shape = ClipShape::None;
+  else throw UserError{kExitBadInput, "--clip '" + spec + "': use sphere:R, box:R or none"};
+  s.clip.radius = r;
+  s.clip.halfExtent = glm::dvec3(r);
+}
+
+} // namespace
+
+void SceneOptions::addTo(CLI::App& cmd) {
+  cmd.add_option("surface", target, "Gallery surface name (surfcast list) or scene file (.toml)");
+  cmd.add_option("--formula", formula, "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"");
+  cmd.add_option("--scene", sceneFile, "Scene file (.toml)");
+  cmd.add_option("--param", params, "Parameter value NAME=VALUE (repeatable)");
+  cmd.add_option("--size", size, "Image size WxH")->capture_default_str();
+  cmd.add_option("--eye", eye, "Camera position X,Y,Z");
+  cmd.add_option("--target", lookAt, "Point looked at X,Y,Z");
+  cmd.add_option("--up", up, "Camera up vector X,Y,Z");
+  cmd.add_option("--fov", fov, "Perspective camera, vertical field of view in degrees");
+  cmd.add_option("--ortho", ortho, "Orthographic camera with this view height");
+  cmd.add_option("--clip", clip, "Clip volume: sphere:R, box:R or none");
+}
+
+Scene SceneOptions::resolve() const {
+  Scene s = baseScene(*this);
+  for (const std::string& p : params) {
+    const std::size_t eq = p.find('=');
+    double v = 0.0;
+    if (eq == std::string::npos || eq == 0 || !parseNumber(p.substr(eq + 1), v))
+      throw UserError{kExitBadInput, "--param '" + p + "': expected NAME=VALUE with a finite number, e.g. a=0.5"};
+    s.setParameter(p.substr(0, eq), v);
+  }
+  const bool hadCamera = s.camera.has_value();
+  applyClip(clip, s);
+  if (fov && ortho) throw UserError{kExitBadInput, "--fov and --ortho exclude each other: choose one projection"};
+  if (fov && !(*fov > 0.0 && *fov < 180.0)) throw UserError{kExitBadInput, "--fov must be between 0 and 180 degrees"};
+  if (ortho && !(*ortho > 0.0)) throw UserError{kExitBadInput, "--ortho needs a positive view height"};
+  Camera cam = s.effectiveCamera();
+  if (!hadCamera || !clip.empty()) {
+    // No explicit camera: frame the (possibly new) clip volume in the chosen projection.
+    cam = defaultCamera(s.clip, ortho ? Projection::Orthographic : cam.projection, fov.value_or(cam.fovYDegrees));
+    if (hadCamera) cam.up = s.camera->up;
+  }
+  if (fov) {
+    cam.projection = Projection::Perspective;
+    cam.fovYDegrees = *fov;
+  }
+  if (ortho) {
+    cam.projection = Projection::Orthographic;
+    cam.orthoHeight = *ortho;
+  }
+  if (!eye.empty()) cam.eye = parseVector(eye, "--eye");
+  if (!lookAt.empty()) cam.target = parseVector(lookAt, "--target");
+  if (!up.empty()) cam.up = parseVector(up, "--up");
+  s.camera = cam;
+  return s;
+}
+
+void SceneOptions::imageSize(int& width, int& height) const {
+  const std::size_t x = size.find_first_of("xX");
+  double w = 0, h = 0;
+  if (x == std::string::npos || !parseNumber(size.substr(0, x), w) || !parseNumber(size.substr(x + 1), h) ||
+      w != std::floor(w) || h != std::floor(h))
+    throw UserError{kExitBadInput, "--size '" + size + "': expected WIDTHxHEIGHT in pixels, e.g. 512x512"};
+  if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide || w * h > static_cast<double>(kMaxImagePixels))
+    throw UserError{kExitBadInput, "--size '" + size + "': each side must be 1.." + std::to_string(kMaxImageSide) +
+                                       " and at most " + std::to_string(kMaxImagePixels) + " pixels in all"};
+  width = static_cast<int>(w);
+  height = static_cast<int>(h);
+}
+
+CompiledScene compileScene(const Scene& scene) {
+  CompiledScene c;
+  try {
+    c.bound = expr::compileFormula(scene.formula, scene.parameterValues());
+  } catch (const expr::FormulaError& e) {
+    throw UserError{kExitBadInput, e.describe(scene.formula)};
+  }
+  c.tape = expr::Tape(c.bound.folded);
+  return c;
+}
+
+namespace {
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+std::string vec(const glm::dvec3& v) { return num(v.x) + "," + num(v.y) + "," + num(v.z); }
+} // namespace
+
+std::string describeParameters(const Scene& scene) {
+  std::string out;
+  for (const ParameterRange& p : scene.parameters) out += (out.empty() ? "" : ";") + p.name + "=" + num(p.value);
+  return out;
+}
+
+std::string describeCamera(const Camera& c) {
+  std::string out = c.projection == Projection::Perspective ? "perspective;fov=" + num(c.fovYDegrees)
+                                                            : "orthographic;height=" + num(c.orthoHeight);
+  return out + ";eye=" + vec(c.eye) + ";target=" + vec(c.target) + ";up=" + vec(c.up);
+}
+
+std::string describeClip(const ClipVolume& clip) {
+  switch (clip.shape) {
+  case ClipShape::Sphere: return "sphere;center=" + vec(clip.center) + ";radius=" + num(clip.radius);
+  case ClipShape::Box: return "box;center=" + vec(clip.center) + ";half_extent=" + vec(clip.halfExtent);
+  case ClipShape::None: return "none;bounding_radius=" + num(clip.radius);
+  }
+  return "";
+}
+
+} // namespace sc::app

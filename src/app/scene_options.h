@@ -1,0 +1,47 @@
+// Command-line options that choose and adjust a scene, shared by the commands that render.
+#pragma once
+
+#include "core/expr/polynomial.h"
+#include "core/expr/tape.h"
+#include "core/scene.h"
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sc::app {
+
+struct SceneOptions {
+  std::string target;   // gallery name or scene file path (positional)
+  std::string formula;  // --formula
+  std::string sceneFile;
+  std::vector<std::string> params; // NAME=VALUE
+  std::string size = "512x512";
+  std::string eye, lookAt, up; // X,Y,Z
+  std::optional<double> fov, ortho;
+  std::string clip;     // sphere:R | box:R | none
+
+  void addTo(CLI::App& cmd);
+  // The scene with every option applied. Throws UserError.
+  Scene resolve() const;
+  // Parses --size (checked against the renderer's limits). Throws UserError.
+  void imageSize(int& width, int& height) const;
+};
+
+struct CompiledScene {
+  expr::BoundFormula bound;
+  expr::Tape tape;
+};
+
+// Parses, binds and compiles the scene's formula. Throws UserError with the formula error
+// and a caret under its column.
+CompiledScene compileScene(const Scene& scene);
+
+// name=value;... and similar strings recorded in image metadata to reproduce a render.
+std::string describeParameters(const Scene& scene);
+std::string describeCamera(const Camera& camera);
+std::string describeClip(const ClipVolume& clip);
+
+} // namespace sc::app

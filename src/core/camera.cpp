@@ -1,0 +1,33 @@
+#include "core/camera.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace sc {
+
+double ClipVolume::boundingRadius() const {
+  return shape == ClipShape::Box ? glm::length(halfExtent) : radius;
+}
+
+glm::dvec3 defaultViewDirection() { return glm::normalize(glm::dvec3(0.45, 0.35, 1.0)); }
+
+Camera defaultCamera(const ClipVolume& clip, Projection projection, double fovYDegrees) {
+  constexpr double kMargin = 1.04; // the sphere's outline stays just inside the image
+  const double r = clip.boundingRadius();
+  Camera cam;
+  cam.projection = projection;
+  cam.target = clip.center;
+  cam.up = {0.0, 1.0, 0.0};
+  cam.fovYDegrees = fovYDegrees;
+  const double halfAngle = 0.5 * fovYDegrees * std::numbers::pi / 180.0;
+  // A sphere of radius r seen from distance D subtends half-angle asin(r/D).
+  const double distance = projection == Projection::Perspective ? kMargin * r / std::sin(halfAngle) : 3.0 * r;
+  cam.eye = clip.center + distance * defaultViewDirection();
+  cam.orthoHeight = 2.0 * kMargin * r;
+  return cam;
+}
+
+} // namespace sc

@@ -1,0 +1,154 @@
+#include "core/expr/tape.h"
+
+#include <bit>
+#include <limits>
+#include <map>
+#include <tuple>
+
+namespace sc::expr {
+namespace {
+
+// Single-assignment form first: one entry per distinct value, operands by entry index.
+struct Ssa {
+  Op op;
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;
+  double value = 0.0;
+};
+
+class SsaBuilder {
+public:
+  std::uint32_t get(Op op, std::uint32_t a = 0, std::uint32_t b = 0, double value = 0.0) {
+    // Commutative operations share regardless of operand order.
+    if ((op == Op::Add || op == Op::Mul) && a > b) std::swap(a, b);
+    const auto key = std::make_tuple(op, a, b, std::bit_cast<std::uint64_t>(value));
+    const auto it = m_index.find(key);
+    if (it != m_index.end()) return it->second;
+    m_code.push_back({op, a, b, value});
+    const auto i = static_cast<std::uint32_t>(m_code.size() - 1);
+    m_index.emplace(key, i);
+    return i;
+  }
+
+  // base^n by square-and-multiply: ceil(log2 n) squarings plus one product per set bit.
+  std::uint32_t power(std::uint32_t base, unsigned n) {
+    if (n == 0) return get(Op::Const, 0, 0, 1.0);
+    std::uint32_t result = std::numeric_limits<std::uint32_t>::max();
+    while (true) {
+      if (n & 1u) result = result == std::numeric_limits<std::uint32_t>::max() ? base : get(Op::Mul, result, base);
+      n >>= 1;
+      if (n == 0) return result;
+      base = get(Op::Mul, base, base);
+    }
+  }
+
+  std::vector<Ssa> m_code;
+
+private:
+  std::map<std::tuple<Op, std::uint32_t, std::uint32_t, std::uint64_t>, std::uint32_t> m_index;
+};
+
+bool hasOperands(Op op) { return op == Op::Neg || op == Op::Add || op == Op::Sub || op == Op::Mul || op == Op::Div; }
+bool isBinary(Op op) { return op != Op::Neg && hasOperands(op); }
+
+} // namespace
+
+Tape::Tape(const Tree& t) {
+  SsaBuilder ssa;
+  std::vector<std::uint32_t> at(t.nodes.size());
+  for (std::size_t i = 0; i < t.nodes.size(); ++i) {
+    const Node& n = t.nodes[i];
+    const std::uint32_t a = n.lhs >= 0 ? at[static_cast<std::size_t>(n.lhs)] : 0;
+    const std::uint32_t b = n.rhs >= 0 ? at[static_cast<std::size_t>(n.rhs)] : 0;
+    switch (n.kind) {
+    case NodeKind::Number: at[i] = ssa.get(Op::Const, 0, 0, n.value); break;
+    case NodeKind::Variable: at[i] = ssa.get(n.variable == 0 ? Op::X : n.variable == 1 ? Op::Y : Op::Z); break;
+    case NodeKind::Negate: at[i] = ssa.get(Op::Neg, a); break;
+    case NodeKind::Add: at[i] = ssa.get(Op::Add, a, b); break;
+    case NodeKind::Sub: at[i] = ssa.get(Op::Sub, a, b); break;
+    case NodeKind::Mul: at[i] = ssa.get(Op::Mul, a, b); break;
+    case NodeKind::Div: at[i] = ssa.get(Op::Div, a, b); break;
+    case NodeKind::Pow:
+      at[i] = ssa.power(a, static_cast<unsigned>(t.nodes[static_cast<std::size_t>(n.rhs)].value));
+      break;
+    default: at[i] = ssa.get(Op::Const, 0, 0, 0.0); break; // not in a folded tree
+    }
+  }
+  const std::uint32_t root = at[static_cast<std::size_t>(t.root)];
+
+  // Keep only what the root needs (CSE and power chains can leave unused entries), then
+  // allocate slots: a slot is free again after the last instruction that reads it.
+  const std::size_t n = static_cast<std::size_t>(root) + 1;
+  std::vector<bool> live(n, false);
+  live[root] = true;
+  for (std::size_t i = n; i-- > 0;)
+    if (live[i] && hasOperands(ssa.m_code[i].op)) {
+      live[ssa.m_code[i].a] = true;
+      if (isBinary(ssa.m_code[i].op)) live[ssa.m_code[i].b] = true;
+    }
+  std::vector<std::size_t> lastUse(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (live[i] && hasOperands(ssa.m_code[i].op)) {
+      lastUse[ssa.m_code[i].a] = i;
+      if (isBinary(ssa.m_code[i].op)) lastUse[ssa.m_code[i].b] = i;
+    }
+  lastUse[root] = std::numeric_limits<std::size_t>::max();
+
+  std::vector<std::uint32_t> slotOf(n, 0);
+  std::vector<std::uint32_t> freeSlots;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!live[i]) continue;
+    const Ssa& s = ssa.m_code[i];
+    Instruction ins{s.op, 0, 0, 0, s.value};
+    if (hasOperands(s.op)) {
+      ins.a = slotOf[s.a];
+      ins.b = isBinary(s.op) ? slotOf[s.b] : ins.a;
+      // Operands dying here free their slots first: the batch loop is elementwise, so
+      // writing the result over an operand is safe.
+      if (lastUse[s.a] == i) freeSlots.push_back(ins.a);
+      if (isBinary(s.op) && s.b != s.a && lastUse[s.b] == i) freeSlots.push_back(ins.b);
+    }
+    if (freeSlots.empty()) {
+      ins.out = static_cast<std::uint32_t>(m_slots++);
+    } else {
+      ins.out = freeSlots.back();
+      freeSlots.pop_back();
+    }
+    slotOf[i] = ins.out;
+    m_code.push_back(ins);
+  }
+  m_result = slotOf[root];
+}
+
+double Tape::evaluate(double x, double y, double z) const {
+  double out;
+  evaluateBatch(&x, &y, &z, &out, 1);
+  return out;
+}
+
+void Tape::evaluateBatch(const double* x, const double* y, const double* z, double* out, std::size_t count) const {
+  std::vector<double> regs(m_slots * kBlock);
+  for (std::size_t start = 0; start < count; start += kBlock) {
+    const std::size_t len = std::min(kBlock, count - start);
+    for (const Instruction& ins : m_code) {
+      double* r = regs.data() + ins.out * kBlock;
+      const double* a = regs.data() + ins.a * kBlock;
+      const double* b = regs.data() + ins.b * kBlock;
+      switch (ins.op) {
+      case Op::Const: for (std::size_t k = 0; k < len; ++k) r[k] = ins.value; break;
+      case Op::X: for (std::size_t k = 0; k < len; ++k) r[k] = x[start + k]; break;
+      case Op::Y: for (std::size_t k = 0; k < len; ++k) r[k] = y[start + k]; break;
+      case Op::Z: for (std::size_t k = 0; k < len; ++k) r[k] = z[start + k]; break;
+      case Op::Neg: for (std::size_t k = 0; k < len; ++k) r[k] = -a[k]; break;
+      case Op::Add: for (std::size_t k = 0; k < len; ++k) r[k] = a[k] + b[k]; break;
+      case Op::Sub: for (std::size_t k = 0; k < len; ++k) r[k] = a[k] - b[k]; break;
+      case Op::Mul: for (std::size_t k = 0; k < len; ++k) r[k] = a[k] * b[k]; break;
+      case Op::Div: for (std::size_t k = 0; k < len; ++k) r[k] = a[k] / b[k]; break;
+      }
+    }
+    const double* res = regs.data() + m_result * kBlock;
+    for (std::size_t k = 0; k < len; ++k) out[start + k] = res[k];
+  }
+}
+
+} // namespace sc::expr

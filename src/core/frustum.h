@@ -1,0 +1,67 @@
+// The frustum map L: the unit cube (u, v, w) onto the view frustum.
+//
+//   Pn(u,v) = E + n F + (2u-1) wn R + (1-2v) hn U          near rectangle
+//   Pf(u,v) = E + f F + (2u-1) wf R + (1-2v) hf U          far rectangle
+//   L(u,v,w) = (1-w) Pn(u,v) + w Pf(u,v)
+// E eye, (R, U, F) the camera frame (right, up, forward), n < f the near and far distances.
+// v runs downward so that v_q = (q + 0.5) / H for pixel row q counted from the top.
+// Perspective: wf/wn = hf/hn = f/n (every ray passes through E). Orthographic: wf = wn, hf = hn.
+// L is affine in each of u, v, w separately, so g = f∘L has degree <= d in each (ALGORITHM.md §2).
+// n and f are fitted tightly around the clip volume, so w in [0,1] spans only depths where
+// surface can be visible.
+#pragma once
+
+#include "core/camera.h"
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include <stdexcept>
+
+namespace sc {
+
+struct Interval {
+  double lo = 0.0;
+  double hi = -1.0;
+  bool empty() const { return !(lo <= hi); }
+};
+
+class CameraError : public std::invalid_argument {
+public:
+  using std::invalid_argument::invalid_argument;
+};
+
+class FrustumMap {
+public:
+  // aspect = width / height of the image. Throws CameraError for a degenerate camera (eye on
+  // the target, up parallel to the view direction, field of view outside (0, 180)).
+  FrustumMap(const Camera& camera, const ClipVolume& clip, double aspect);
+
+  glm::dvec3 worldFromFrustum(double u, double v, double w) const;
+  // Columns: ∂L/∂u, ∂L/∂v, ∂L/∂w at (u, v, w).
+  glm::dmat3 jacobian(double u, double v, double w) const;
+
+  glm::dvec3 nearPoint(double u, double v) const;
+  glm::dvec3 farPoint(double u, double v) const;
+
+  // The part of the ray (u, v, w in [0,1]) inside the clip volume, as an interval of w.
+  Interval clipInterval(double u, double v) const;
+
+  double nearDistance() const { return m_near; }
+  double farDistance() const { return m_far; }
+  const glm::dvec3& eye() const { return m_eye; }
+  const glm::dvec3& right() const { return m_right; }
+  const glm::dvec3& up() const { return m_up; }
+  const glm::dvec3& forward() const { return m_forward; }
+  const ClipVolume& clip() const { return m_clip; }
+  bool perspective() const { return m_perspective; }
+
+private:
+  glm::dvec3 m_eye, m_right, m_up, m_forward;
+  double m_near = 0, m_far = 1;
+  double m_nearHalfW = 1, m_nearHalfH = 1, m_farHalfW = 1, m_farHalfH = 1;
+  bool m_perspective = true;
+  ClipVolume m_clip;
+};
+
+} // namespace sc

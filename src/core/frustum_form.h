@@ -1,0 +1,70 @@
+// The frustum form g = f∘L as tensor Bernstein coefficients G (ALGORITHM.md §3).
+//
+//   F_pqr = f(L(x_p, x_q, x_r))                  at d+1 Chebyshev nodes x_p per axis
+//   Ω_pi  = B^d_i(x_p)                           collocation matrix, inverted once per degree
+//   G     = F ×1 Ω^-1 ×2 Ω^-1 ×3 Ω^-1            three mode products, 3 (d+1)^4 multiply-adds
+// Exact up to rounding for any f of degree <= d, whatever way f is written.
+//
+// And the pre-evaluated bases of the pixel rays (§4): M_pi = B^d_i(u_p), N_qj = B^d_j(v_q),
+// with their derivatives M', N' for normals; per resolution and degree only.
+#pragma once
+
+#include "core/expr/tape.h"
+#include "core/frustum.h"
+
+#include <vector>
+
+namespace sc {
+
+struct Collocation {
+  int degree = 0;
+  std::vector<double> inverse; // (d+1) x (d+1), row-major: inverse[i (d+1) + p]
+  double condition = 0.0;      // ||Ω||_inf ||Ω^-1||_inf
+};
+
+// Cached per degree (thread-safe); computed in long double by Gauss-Jordan with pivoting.
+const Collocation& collocation(int degree);
+
+struct FrustumFormTiming {
+  double sampleSeconds = 0.0;       // F at the (d+1)^3 nodes
+  double coefficientSeconds = 0.0;  // G from F
+};
+
+class FrustumForm {
+public:
+  // Samples f (the compiled formula) through L and computes G for degree d.
+  void compute(const expr::Tape& formula, const FrustumMap& map, int degree);
+
+  int degree() const { return m_degree; }
+  int size() const { return m_degree + 1; }
+  // g_ijk at index (i (d+1) + j) (d+1) + k: i along u, j along v, k along w.
+  const std::vector<double>& coefficients() const { return m_g; }
+  double coefficient(int i, int j, int k) const { return m_g[static_cast<std::size_t>((i * size() + j) * size() + k)]; }
+  // The largest |F| sampled: the scale for relative errors and zero tests.
+  double sampleScale() const { return m_sampleScale; }
+  const FrustumFormTiming& timing() const { return m_timing; }
+
+  // g(u, v, w) = Σ g_ijk B_i(u) B_j(v) B_k(w), directly (for tests).
+  double evaluate(double u, double v, double w) const;
+
+private:
+  int m_degree = 0;
+  double m_sampleScale = 0.0;
+  std::vector<double> m_g;
+  std::vector<double> m_samples, m_scratch, m_x, m_y, m_z;
+  FrustumFormTiming m_timing;
+};
+
+// M (or N): count x (d+1) values B^d_i((p + 0.5) / count) and derivatives, row-major.
+struct PixelBasis {
+  int count = 0;
+  int degree = 0;
+  std::vector<double> value;
+  std::vector<double> derivative;
+  const double* row(int p) const { return value.data() + static_cast<std::size_t>(p) * (degree + 1); }
+  const double* derivativeRow(int p) const { return derivative.data() + static_cast<std::size_t>(p) * (degree + 1); }
+};
+
+PixelBasis makePixelBasis(int count, int degree);
+
+} // namespace sc

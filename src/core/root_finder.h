@@ -1,0 +1,162 @@
+// The first root of a Bernstein polynomial in an interval (ALGORITHM.md §5).
+//
+// Mørken & Reimers (Math. Comp. 76, 2007): the first zero of the control polygon (k/d, c_k)
+// converges quadratically to the first zero of the polynomial when the polynomial is
+// subdivided there. Here:
+//   1. restrict r to the clip interval [a, b] (two de Casteljau splits);
+//   2. if all c_k have one strict sign there is no root (convex hull): done, or back to a
+//      postponed right part;
+//   3. if exactly one sign change and c_0, c_d differ in sign, the root is isolated: finish with
+//      safeguarded Newton (bisection fallback), O(d) per step;
+//   4. else split at t* = the control polygon's first zero; continue in the left part if it may
+//      hold a root (its coefficients are not all of c_0's strict sign), postponing the right part.
+// Postponed parts are kept on a small stack, so a left part whose sign changes turn out to be
+// spurious never hides a root to its right. Even-multiplicity roots (tangent rays, singular
+// curves) have no sign change at the root; the polygon still dips through zero until the
+// subintervals are narrower than the tolerance, so they are found as long as the polygon does.
+// Templated on the real type: this is the CPU twin of the GLSL root finder (GPU issue).
+#pragma once
+
+#include "core/bernstein.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace sc {
+
+template <class Real> struct RootFinderOptions {
+  Real tolerance = Real(1e-12);       // width in w at which a root counts as found
+  Real zeroRelative = Real(64) * std::numeric_limits<Real>::epsilon(); // |c| below this × scale is zero
+  int maxSteps = 200;                 // subdivision steps, all branches together
+};
+
+template <class Real> struct RootResult {
+  bool found = false;
+  Real w = Real(0);
+  int steps = 0;
+};
+
+namespace detail {
+
+template <class Real> int sign(Real v, Real zero) { return v > zero ? 1 : (v < -zero ? -1 : 0); }
+
+template <class Real> int signChanges(const Real* c, int d, Real zero) {
+  int changes = 0;
+  int last = sign(c[0], zero);
+  for (int k = 1; k <= d; ++k) {
+    const int s = sign(c[k], zero);
+    if (s == 0) continue;
+    if (last != 0 && s != last) ++changes;
+    last = s;
+  }
+  return changes;
+}
+
+// Position in [0,1] of the first zero of the control polygon, or -1 when it has none.
+template <class Real> Real firstPolygonZero(const Real* c, int d, Real zero) {
+  const int s0 = sign(c[0], zero);
+  if (s0 == 0) return Real(0);
+  for (int k = 0; k < d; ++k) {
+    const int s1 = sign(c[k + 1], zero);
+    if (s1 == 0) return static_cast<Real>(k + 1) / static_cast<Real>(d);
+    if (s1 != s0) return (static_cast<Real>(k) + c[k] / (c[k] - c[k + 1])) / static_cast<Real>(d);
+  }
+  return Real(-1);
+}
+
+// Newton's method bracketed in [0,1] where c_0 and c_d differ in sign (one root inside).
+template <class Real> Real newtonBisection(const Real* c, int d, Real t, Real tol) {
+  Real lo = 0, hi = 1;
+  const bool increasing = c[d] > c[0];
+  for (int it = 0; it < 100 && hi - lo > tol; ++it) {
+    const Real f = evaluateBernstein(c, d, t);
+    if (f == Real(0)) return t;
+    if ((f > Real(0)) == increasing) hi = t; else lo = t;
+    const Real df = evaluateBernsteinDerivative(c, d, t);
+    Real next = df != Real(0) ? t - f / df : Real(-1);
+    if (!(next > lo && next < hi)) next = Real(0.5) * (lo + hi);
+    if (std::fabs(next - t) < tol) return next;
+    t = next;
+  }
+  return Real(0.5) * (lo + hi);
+}
+
+} // namespace detail
+
+// First root of r(w) = Σ c_k B^d_k(w) in [a, b] within [0, 1].
+template <class Real>
+RootResult<Real> firstRoot(const Real* coefficients, int d, Real a, Real b, const RootFinderOptions<Real>& opt = {}) {
+  RootResult<Real> result;
+  if (!(a < b)) return result;
+  struct Part {
+    std::array<Real, kMaxBernsteinDegree + 1> c;
+    Real lo, hi;
+  };
+  constexpr int kStack = 24;
+  std::array<Part, kStack> stack;
+  int top = 0;
+
+  Part cur;
+  for (int k = 0; k <= d; ++k) cur.c[static_cast<std::size_t>(k)] = coefficients[k];
+  Real scale = 0;
+  for (int k = 0; k <= d; ++k) scale = std::max(scale, std::fabs(cur.c[static_cast<std::size_t>(k)]));
+  if (scale == Real(0)) return result; // r vanishes on the whole ray: no isolated hit
+  restrictBernstein(cur.c.data(), d, a, b);
+  cur.lo = a;
+  cur.hi = b;
+  const Real zero = opt.zeroRelative * scale;
+
+  for (; result.steps < opt.maxSteps; ++result.steps) {
+    const Real* c = cur.c.data();
+    const Real t = detail::firstPolygonZero(c, d, zero);
+    if (t < Real(0)) {
+      // One strict sign: no root here. Resume the nearest postponed part, if any.
+      if (top == 0) return result;
+      cur = stack[static_cast<std::size_t>(--top)];
+      continue;
+    }
+    const Real width = cur.hi - cur.lo;
+    if (t == Real(0) || width <= opt.tolerance) {
+      result.found = true;
+      result.w = cur.lo + t * width;
+      return result;
+    }
+    if (detail::signChanges(c, d, zero) == 1 && detail::sign(c[0], zero) * detail::sign(c[d], zero) < 0) {
+      result.found = true;
+      result.w = cur.lo + detail::newtonBisection(c, d, t, opt.tolerance / width) * width;
+      return result;
+    }
+    // Split at the polygon's first zero, kept away from the ends so each step shrinks.
+    const Real split = std::clamp(t, Real(1) / Real(64), Real(63) / Real(64));
+    Part right;
+    deCasteljauSplit(c, d, split, cur.c.data(), right.c.data());
+    const Real mid = cur.lo + split * width;
+    right.lo = mid;
+    right.hi = cur.hi;
+    cur.hi = mid;
+    const int s0 = detail::sign(cur.c[0], zero);
+    bool leftMayHoldRoot = false;
+    for (int k = 1; k <= d; ++k)
+      if (detail::sign(cur.c[static_cast<std::size_t>(k)], zero) != s0) { leftMayHoldRoot = true; break; }
+    if (!leftMayHoldRoot) {
+      cur = right;
+    } else if (top < kStack) {
+      stack[static_cast<std::size_t>(top++)] = right;
+    } else {
+      // Stack full (pathological clusters): keep the left, drop the farthest postponed part.
+      for (int i = 1; i < kStack; ++i) stack[static_cast<std::size_t>(i - 1)] = stack[static_cast<std::size_t>(i)];
+      stack[static_cast<std::size_t>(kStack - 1)] = right;
+    }
+  }
+  // Out of steps (a cluster of near-roots): the polygon still reaches zero here, so report it.
+  const Real t = detail::firstPolygonZero(cur.c.data(), d, zero);
+  if (t >= Real(0)) {
+    result.found = true;
+    result.w = cur.lo + t * (cur.hi - cur.lo);
+  }
+  return result;
+}
+
+} // namespace sc

@@ -1,0 +1,211 @@
+#include "core/scene.h"
+
+#include <toml++/toml.h>
+
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string_view>
+
+namespace sc {
+
+expr::ParameterMap Scene::parameterValues() const {
+  expr::ParameterMap m;
+  for (const ParameterRange& p : parameters) m[p.name] = p.value;
+  return m;
+}
+
+void Scene::setParameter(const std::string& parameter, double value) {
+  for (ParameterRange& p : parameters)
+    if (p.name == parameter) {
+      p.value = value;
+      return;
+    }
+  parameters.push_back({parameter, value, std::min(0.0, value), std::max(1.0, value)});
+}
+
+namespace {
+
+class Reader {
+public:
+  explicit Reader(std::string file) : m_file(std::move(file)) {}
+
+  int line(const toml::node& n) const { return static_cast<int>(n.source().begin.line); }
+  [[noreturn]] void fail(const toml::node& n, const std::string& what) const { throw SceneError(m_file, line(n), what); }
+
+  void allowOnly(const toml::table& t, std::initializer_list<std::string_view> keys, const std::string& where) const {
+    for (auto&& [key, node] : t) {
+      bool known = false;
+      for (std::string_view k : keys) known = known || key.str() == k;
+      if (known) continue;
+      std::string list;
+      for (std::string_view k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
+      fail(node, "unknown key '" + std::string(key.str()) + "' in " + where + " (allowed: " + list + ")");
+    }
+  }
+
+  const toml::table& table(const toml::node& n, const std::string& what) const {
+    if (!n.is_table()) fail(n, what + " must be a table");
+    return *n.as_table();
+  }
+
+  std::string string(const toml::node& n, const std::string& what) const {
+    if (!n.is_string()) fail(n, what + " must be a string");
+    return n.as_string()->get();
+  }
+
+  double number(const toml::node& n, const std::string& what) const {
+    if (!n.is_number()) fail(n, what + " must be a number");
+    const double v = n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+    if (!std::isfinite(v)) fail(n, what + " must be finite");
+    return v;
+  }
+
+  glm::dvec3 vec3(const toml::node& n, const std::string& what) const {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 3) fail(n, what + " must be an array of 3 numbers, e.g. [0, 0, 1]");
+    return {number(*a->get(0), what), number(*a->get(1), what), number(*a->get(2), what)};
+  }
+
+  glm::dvec4 color4(const toml::node& n, const std::string& what) const {
+    const toml::array* a = n.as_array();
+    if (!a || (a->size() != 3 && a->size() != 4)) fail(n, what + " must be [r, g, b] or [r, g, b, a] in 0..1");
+    glm::dvec4 c(1.0);
+    for (std::size_t i = 0; i < a->size(); ++i) c[static_cast<int>(i)] = number(*a->get(i), what);
+    return c;
+  }
+
+private:
+  std::string m_file;
+};
+
+void readParameters(const Reader& r, const toml::table& t, Scene& s) {
+  for (auto&& [key, node] : t) {
+    ParameterRange p;
+    p.name = std::string(key.str());
+    if (node.is_number()) {
+      p.value = r.number(node, "parameter " + p.name);
+      p.min = std::min(0.0, p.value);
+      p.max = std::max(1.0, 2.0 * p.value);
+    } else {
+      const toml::table& pt = r.table(node, "parameter " + p.name);
+      r.allowOnly(pt, {"value", "min", "max"}, "parameter " + p.name);
+      if (!pt.contains("value")) r.fail(node, "parameter " + p.name + " needs a value");
+      p.value = r.number(*pt.get("value"), "value");
+      p.min = pt.contains("min") ? r.number(*pt.get("min"), "min") : std::min(0.0, p.value);
+      p.max = pt.contains("max") ? r.number(*pt.get("max"), "max") : std::max(1.0, 2.0 * p.value);
+      if (!(p.min <= p.value && p.value <= p.max)) r.fail(node, "parameter " + p.name + ": need min <= value <= max");
+    }
+    s.parameters.push_back(p);
+  }
+}
+
+void readClip(const Reader& r, const toml::table& t, Scene& s) {
+  r.allowOnly(t, {"shape", "radius", "center", "half_extent"}, "[clip]");
+  if (const toml::node* n = t.get("shape")) {
+    const std::string shape = r.string(*n, "clip shape");
+    if (shape == "sphere") s.clip.shape = ClipShape::Sphere;
+    else if (shape == "box") s.clip.shape = ClipShape::Box;
+    else if (shape == "none") s.clip.shape = ClipShape::None;
+    else r.fail(*n, "clip shape must be \"sphere\", \"box\" or \"none\"");
+  }
+  if (const toml::node* n = t.get("radius")) {
+    s.clip.radius = r.number(*n, "clip radius");
+    if (!(s.clip.radius > 0.0)) r.fail(*n, "clip radius must be positive");
+    s.clip.halfExtent = glm::dvec3(s.clip.radius);
+  }
+  if (const toml::node* n = t.get("center")) s.clip.center = r.vec3(*n, "clip center");
+  if (const toml::node* n = t.get("half_extent")) s.clip.halfExtent = r.vec3(*n, "clip half_extent");
+}
+
+void readCamera(const Reader& r, const toml::table& t, Scene& s) {
+  r.allowOnly(t, {"projection", "fov", "ortho_height", "eye", "target", "up"}, "[camera]");
+  Projection projection = Projection::Perspective;
+  if (const toml::node* n = t.get("projection")) {
+    const std::string p = r.string(*n, "camera projection");
+    if (p == "orthographic") projection = Projection::Orthographic;
+    else if (p != "perspective") r.fail(*n, "camera projection must be \"perspective\" or \"orthographic\"");
+  }
+  double fov = 30.0;
+  if (const toml::node* n = t.get("fov")) fov = r.number(*n, "camera fov");
+  Camera cam = defaultCamera(s.clip, projection, fov);
+  if (const toml::node* n = t.get("ortho_height")) cam.orthoHeight = r.number(*n, "camera ortho_height");
+  if (const toml::node* n = t.get("target")) cam.target = r.vec3(*n, "camera target");
+  if (const toml::node* n = t.get("eye")) cam.eye = r.vec3(*n, "camera eye");
+  if (const toml::node* n = t.get("up")) cam.up = r.vec3(*n, "camera up");
+  s.camera = cam;
+}
+
+void readMaterial(const Reader& r, const toml::table& t, Material& m, const std::string& where) {
+  r.allowOnly(t, {"color", "ambient", "diffuse", "specular", "shininess"}, where);
+  if (const toml::node* n = t.get("color")) m.color = glm::dvec3(r.color4(*n, where + " color"));
+  if (const toml::node* n = t.get("ambient")) m.ambient = r.number(*n, "ambient");
+  if (const toml::node* n = t.get("diffuse")) m.diffuse = r.number(*n, "diffuse");
+  if (const toml::node* n = t.get("specular")) m.specular = r.number(*n, "specular");
+  if (const toml::node* n = t.get("shininess")) m.shininess = r.number(*n, "shininess");
+}
+
+void readLights(const Reader& r, const toml::node& node, Scene& s) {
+  const toml::array* a = node.as_array();
+  if (!a) r.fail(node, "light must be an array of tables: [[light]]");
+  s.shading.lights.clear();
+  for (const toml::node& ln : *a) {
+    const toml::table& lt = r.table(ln, "[[light]]");
+    r.allowOnly(lt, {"direction", "color"}, "[[light]]");
+    Light l;
+    if (!lt.contains("direction")) r.fail(ln, "[[light]] needs a direction (camera space, toward the light)");
+    l.direction = r.vec3(*lt.get("direction"), "light direction");
+    if (const toml::node* n = lt.get("color")) l.color = r.vec3(*n, "light color");
+    s.shading.lights.push_back(l);
+  }
+}
+
+} // namespace
+
+Scene parseScene(const std::string& text, const std::string& fileName) {
+  toml::table root;
+  try {
+    root = toml::parse(text, fileName);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(fileName, static_cast<int>(e.source().begin.line), std::string(e.description()));
+  }
+  const Reader r(fileName);
+  r.allowOnly(root, {"name", "title", "formula", "description", "source", "parameters", "clip", "camera", "material",
+                     "light", "background"},
+              "the scene");
+  Scene s;
+  if (!root.contains("formula")) throw SceneError(fileName, 1, "scene has no formula: add formula = \"...\"");
+  s.formula = r.string(*root.get("formula"), "formula");
+  if (const toml::node* n = root.get("name")) s.name = r.string(*n, "name");
+  if (const toml::node* n = root.get("title")) s.title = r.string(*n, "title");
+  if (const toml::node* n = root.get("description")) s.description = r.string(*n, "description");
+  if (const toml::node* n = root.get("source")) s.source = r.string(*n, "source");
+  if (const toml::node* n = root.get("parameters")) readParameters(r, r.table(*n, "[parameters]"), s);
+  if (const toml::node* n = root.get("clip")) readClip(r, r.table(*n, "[clip]"), s);
+  if (const toml::node* n = root.get("camera")) readCamera(r, r.table(*n, "[camera]"), s);
+  if (const toml::node* n = root.get("material")) {
+    const toml::table& mt = r.table(*n, "[material]");
+    r.allowOnly(mt, {"front", "back"}, "[material]");
+    if (const toml::node* f = mt.get("front")) readMaterial(r, r.table(*f, "[material.front]"), s.shading.front, "[material.front]");
+    if (const toml::node* b = mt.get("back")) readMaterial(r, r.table(*b, "[material.back]"), s.shading.back, "[material.back]");
+  }
+  if (const toml::node* n = root.get("light")) readLights(r, *n, s);
+  if (const toml::node* n = root.get("background")) s.shading.background = r.color4(*n, "background");
+  return s;
+}
+
+Scene loadScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::ios_base::failure("cannot read scene file " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  Scene s = parseScene(text.str(), path);
+  if (s.name.empty()) {
+    const std::size_t slash = path.find_last_of('/');
+    std::string base = path.substr(slash == std::string::npos ? 0 : slash + 1);
+    s.name = base.substr(0, base.rfind('.'));
+  }
+  return s;
+}
+
+} // namespace sc

@@ -1,0 +1,52 @@
+// A scene: the formula with its parameters, how to look at it and how to shade it.
+// Loaded from TOML scene files (assets/surfaces/*.toml; format in assets/README.md).
+#pragma once
+
+#include "core/camera.h"
+#include "core/expr/polynomial.h"
+#include "core/shading.h"
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sc {
+
+struct ParameterRange {
+  std::string name;
+  double value = 0.0;
+  double min = 0.0;
+  double max = 1.0;
+};
+
+struct Scene {
+  std::string name;         // command-line name, e.g. barth-sextic
+  std::string title;        // human title
+  std::string formula;
+  std::vector<ParameterRange> parameters;
+  ClipVolume clip;
+  std::optional<Camera> camera; // default: defaultCamera(clip)
+  ShadingModel shading = ShadingModel::standard();
+  std::string description;
+  std::string source;
+
+  expr::ParameterMap parameterValues() const;
+  // Sets (or adds) a parameter value, keeping its range.
+  void setParameter(const std::string& name, double value);
+  Camera effectiveCamera() const { return camera ? *camera : defaultCamera(clip); }
+};
+
+// An error in a scene file, with file and line.
+class SceneError : public std::runtime_error {
+public:
+  SceneError(const std::string& file, int line, const std::string& what)
+      : std::runtime_error(file + ":" + std::to_string(line) + ": " + what) {}
+};
+
+// Throws SceneError (syntax errors, unknown keys, wrong types: with file:line) or
+// std::ios_base::failure when the file cannot be read.
+Scene loadScene(const std::string& path);
+Scene parseScene(const std::string& text, const std::string& fileName);
+
+} // namespace sc

@@ -1,0 +1,49 @@
+#include "core/shading.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sc {
+
+ShadingModel ShadingModel::standard() {
+  ShadingModel m;
+  m.lights = {
+      {{-0.4, 0.6, 1.0}, {0.75, 0.75, 0.75}},  // key: upper left, in front
+      {{0.8, 0.1, 0.6}, {0.35, 0.35, 0.38}},   // fill: right
+      {{0.0, -0.7, 0.4}, {0.18, 0.18, 0.2}},   // from below, for the undersides
+  };
+  return m;
+}
+
+glm::dvec3 facingNormal(glm::dvec3 gradient, const glm::dvec3& toEye, bool& backSide) {
+  const double len = glm::length(gradient);
+  if (!(len > 0.0) || !std::isfinite(len)) {
+    backSide = false;
+    return toEye;
+  }
+  glm::dvec3 n = gradient / len;
+  backSide = glm::dot(n, toEye) < 0.0;
+  return backSide ? -n : n;
+}
+
+glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dvec3 gradient, const glm::dvec3& toEye) {
+  bool back = false;
+  const glm::dvec3 n = facingNormal(gradient, toEye, back);
+  const Material& mat = back ? model.back : model.front;
+  glm::dvec3 color = mat.ambient * mat.color;
+  for (const Light& light : model.lights) {
+    // camera space -> world: (x, y, z) = x right + y up - z forward
+    const glm::dvec3 l = glm::normalize(light.direction.x * frame.right + light.direction.y * frame.up -
+                                        light.direction.z * frame.forward);
+    const double diffuse = std::max(glm::dot(n, l), 0.0);
+    if (diffuse <= 0.0) continue;
+    const glm::dvec3 h = glm::normalize(l + toEye);
+    const double specular = std::pow(std::max(glm::dot(n, h), 0.0), mat.shininess);
+    color += light.color * (mat.diffuse * diffuse * mat.color + mat.specular * specular);
+  }
+  return glm::clamp(color, 0.0, 1.0);
+}
+
+} // namespace sc

@@ -1,0 +1,51 @@
+// Two-sided Blinn-Phong shading (ALGORITHM.md §6), the CPU twin of shaders/lib/shading.glsl.
+//
+// The side of the surface that ∇f points to is the front (for x^2+y^2+z^2-1, the outside);
+// the viewer sees the back where ∇f points away from the eye. Each side has its own material,
+// as in SURFER. Lights are given in camera space (x right, y up, z toward the viewer), so they
+// move with the camera, as in SURFER.
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <vector>
+
+namespace sc {
+
+struct Material {
+  glm::dvec3 color{0.9, 0.6, 0.2};
+  double ambient = 0.15;
+  double diffuse = 0.75;
+  double specular = 0.35;
+  double shininess = 40.0;
+};
+
+struct Light {
+  glm::dvec3 direction{0.0, 0.0, 1.0}; // toward the light, camera space; need not be unit
+  glm::dvec3 color{1.0};
+};
+
+struct ShadingModel {
+  Material front{{0.95, 0.62, 0.18}};
+  Material back{{0.25, 0.55, 0.85}};
+  std::vector<Light> lights;
+  glm::dvec4 background{0.13, 0.13, 0.15, 1.0};
+
+  // Key, fill and rim light, all in front of the surface as seen from the camera.
+  static ShadingModel standard();
+};
+
+struct CameraFrame {
+  glm::dvec3 right, up, forward;
+};
+
+// Color of a hit. gradient: ∇f at the hit (any length, may be zero at singular points);
+// toEye: unit vector from the hit toward the viewer.
+glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dvec3 gradient, const glm::dvec3& toEye);
+
+// The unit normal facing the viewer used by shadeHit, and whether the back side is seen.
+// A zero or non-finite gradient (a singular point) gets the normal toward the eye.
+glm::dvec3 facingNormal(glm::dvec3 gradient, const glm::dvec3& toEye, bool& backSide);
+
+} // namespace sc

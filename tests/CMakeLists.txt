@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+
+# Unit tests of core (no GL) and the CPU renderer.
+add_executable(surfcast_unit_tests
+  expr_test.cpp
+  tape_test.cpp
+  bernstein_test.cpp
+  root_finder_test.cpp
+  frustum_test.cpp
+  frustum_form_test.cpp
+  scene_test.cpp
+)
+target_link_libraries(surfcast_unit_tests PRIVATE surfcast_render_cpu GTest::gtest GTest::gtest_main)
+target_compile_definitions(surfcast_unit_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(surfcast_unit_tests DISCOVERY_TIMEOUT 60)
+
+# The frustum-form CPU renderer against an independent per-ray oracle on the whole gallery.
+add_executable(surfcast_agreement_tests agreement_test.cpp support/ray_oracle.cpp)
+target_link_libraries(surfcast_agreement_tests PRIVATE surfcast_render_cpu GTest::gtest GTest::gtest_main)
+target_compile_definitions(surfcast_agreement_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+add_test(NAME cpu_renderer_agrees_with_oracle COMMAND surfcast_agreement_tests)
+
+# The command line: exit codes, messages, output files.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:surfcast>)
+target_include_directories(surfcast_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(surfcast_agreement_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

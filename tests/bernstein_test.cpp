@@ -1,0 +1,86 @@
+// Bernstein basis, de Casteljau, Chebyshev nodes and the cached collocation inverses.
+#include "core/bernstein.h"
+#include "core/expr/polynomial.h"
+#include "core/frustum_form.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace sc {
+namespace {
+
+TEST(Bernstein, PartitionOfUnityAndNonNegative) {
+  for (int d = 0; d <= 40; ++d)
+    for (double t : {0.0, 0.1, 0.5, 0.77, 1.0}) {
+      std::vector<double> b(static_cast<std::size_t>(d + 1));
+      bernsteinBasis(d, t, b.data());
+      double sum = 0;
+      for (double v : b) {
+        EXPECT_GE(v, 0.0);
+        sum += v;
+      }
+      EXPECT_NEAR(sum, 1.0, 1e-13) << d;
+    }
+}
+
+TEST(Bernstein, EndpointsDerivativeAndSplit) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int d = 1; d <= 20; ++d) {
+    std::vector<double> c(static_cast<std::size_t>(d + 1)), l(c.size()), r(c.size()), db(c.size());
+    for (double& v : c) v = u(rng);
+    EXPECT_DOUBLE_EQ(evaluateBernstein(c.data(), d, 0.0), c[0]);
+    EXPECT_NEAR(evaluateBernstein(c.data(), d, 1.0), c[static_cast<std::size_t>(d)], 1e-15);
+    const double t = 0.37, h = 1e-6;
+    const double numeric = (evaluateBernstein(c.data(), d, t + h) - evaluateBernstein(c.data(), d, t - h)) / (2 * h);
+    EXPECT_NEAR(evaluateBernsteinDerivative(c.data(), d, t), numeric, 1e-6);
+    bernsteinDerivativeBasis(d, t, db.data());
+    double viaBasis = 0;
+    for (int i = 0; i <= d; ++i) viaBasis += c[static_cast<std::size_t>(i)] * db[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(viaBasis, numeric, 1e-6);
+    deCasteljauSplit(c.data(), d, t, l.data(), r.data());
+    for (double s : {0.0, 0.3, 0.9}) {
+      EXPECT_NEAR(evaluateBernstein(l.data(), d, s), evaluateBernstein(c.data(), d, s * t), 1e-13);
+      EXPECT_NEAR(evaluateBernstein(r.data(), d, s), evaluateBernstein(c.data(), d, t + s * (1 - t)), 1e-13);
+    }
+    std::vector<double> sub = c;
+    restrictBernstein(sub.data(), d, 0.2, 0.6);
+    EXPECT_NEAR(evaluateBernstein(sub.data(), d, 0.5), evaluateBernstein(c.data(), d, 0.4), 1e-13);
+  }
+}
+
+TEST(Bernstein, ChebyshevNodesIncreaseInsideTheUnitInterval) {
+  for (int d = 1; d <= 40; ++d)
+    for (int p = 0; p <= d; ++p) {
+      EXPECT_GT(chebyshevNode(d, p), 0.0);
+      EXPECT_LT(chebyshevNode(d, p), 1.0);
+      if (p > 0) EXPECT_GT(chebyshevNode(d, p), chebyshevNode(d, p - 1));
+    }
+}
+
+TEST(Collocation, InverseTimesOmegaIsIdentity) {
+  for (int d = 1; d <= expr::kMaxDegree; ++d) {
+    const Collocation& c = collocation(d);
+    EXPECT_EQ(&c, &collocation(d)) << "cached once per degree";
+    const int n = d + 1;
+    std::vector<double> row(static_cast<std::size_t>(n));
+    double worst = 0;
+    for (int p = 0; p < n; ++p) {
+      bernsteinBasis(d, chebyshevNode(d, p), row.data());
+      for (int j = 0; j < n; ++j) {
+        double s = 0; // (Ω^-1 Ω)_jp... here (Ω^-1)_j· Ω_·p  computed column-wise
+        for (int i = 0; i < n; ++i) {
+          std::vector<double> bi(static_cast<std::size_t>(n));
+          bernsteinBasis(d, chebyshevNode(d, i), bi.data());
+          s += c.inverse[static_cast<std::size_t>(j * n + i)] * bi[static_cast<std::size_t>(p)];
+        }
+        worst = std::max(worst, std::fabs(s - (j == p ? 1.0 : 0.0)));
+      }
+    }
+    EXPECT_LT(worst, 1e-12 * c.condition) << "degree " << d;
+  }
+}
+
+} // namespace
+} // namespace sc

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# The surfcast command line: exit codes, one-line messages, output files, no partial files.
+# Usage: cli_test.sh PATH/TO/surfcast
+set -u
+sc=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+
+# expect CODE "stderr substring" ARGS... : runs surfcast ARGS, checks exit code and message.
+expect() {
+  local code=$1 says=$2; shift 2
+  "$sc" "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [ "$rc" -eq "$code" ] && grep -qF -- "$says" "$tmp/err" "$tmp/out"; then
+    pass=$((pass + 1))
+  else
+    fail=$((fail + 1))
+    echo "FAIL: surfcast $* -> exit $rc (want $code), stderr: $(cat "$tmp/err")" >&2
+  fi
+}
+
+# check NAME CONDITION...: a plain assertion.
+check() {
+  local name=$1; shift
+  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name" >&2; fi
+}
+
+# Success: the default surface and a typed formula, PNG and EXR.
+expect 0 "$tmp/barth.png" render barth-sextic --size 64x48 -o "$tmp/barth.png"
+check "png written" test -s "$tmp/barth.png"
+expect 0 "$tmp/s.exr" render --formula "x^2+y^2+z^2-a" --param a=0.8 --size 32x32 -o "$tmp/s.exr"
+check "exr written" test -s "$tmp/s.exr"
+expect 0 "$tmp/o.png" render torus --ortho 3 --clip box:1.4 --eye 0,0,5 --aa 2 --size 40x40 -o "$tmp/o.png"
+expect 0 "degree 6" render barth-sextic --size 16x16 -v -o "$tmp/v.png"
+expect 0 "barth-sextic" list
+expect 0 "Usage" render --help
+expect 0 "Usage" bench --help
+check "no temporary files left" test -z "$(ls -A "$tmp" | grep -F .tmp)"
+
+# Bad input: exit 2, one line naming what and where.
+expect 2 "formula:1:5: unknown function 'sinh'" render --formula "x^2+sinh(x)" -o "$tmp/bad.png"
+expect 2 "parameter a without a value" render --formula "x^2-a" -o "$tmp/bad.png"
+expect 2 "no gallery surface named 'barth-sextik'; closest: barth-sextic" render barth-sextik -o "$tmp/bad.png"
+expect 2 "--size '100000x100000'" render --size 100000x100000 -o "$tmp/bad.png"
+expect 2 "--size '0x10'" render --size 0x10 -o "$tmp/bad.png"
+expect 2 "--param 'a=nan'" render --param a=nan -o "$tmp/bad.png"
+expect 2 "--clip 'cone:1'" render --clip cone:1 -o "$tmp/bad.png"
+expect 2 "up vector is parallel" render --formula "x^2+y^2+z^2-1" --eye 0,5,0 --target 0,0,0 -o "$tmp/bad.png"
+expect 2 "limit of 40" render --formula "x^41+y" -o "$tmp/bad.png"
+expect 2 "see surfcast --help" render --no-such-flag
+expect 2 "see surfcast --help" frobnicate
+printf 'formula = "x^2+y^2+z^2-1"\ncolour = 3\n' >"$tmp/bad.toml"
+expect 2 "bad.toml:2: unknown key 'colour'" render --scene "$tmp/bad.toml" -o "$tmp/bad.png"
+check "no output after errors" test ! -e "$tmp/bad.png"
+
+# I/O: exit 3.
+expect 3 "does not exist" render --size 16x16 -o "$tmp/missing/dir/x.png"
+expect 3 "unknown image format" render --size 16x16 -o "$tmp/x.bmpx"
+expect 3 "cannot read scene file" render --scene "$tmp/none.toml" -o "$tmp/x.png"
+mkdir "$tmp/ro" && chmod 555 "$tmp/ro"
+if [ "$(id -u)" -ne 0 ]; then expect 3 "not writable" render --size 16x16 -o "$tmp/ro/x.png"; fi
+
+# No renderer: exit 4.
+expect 4 "GPU renderer is not available" render --renderer gpu --size 16x16 -o "$tmp/g.png"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

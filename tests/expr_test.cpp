@@ -1,0 +1,197 @@
+// The formula language: syntax, the polynomial rules, exact degrees, errors with columns, and
+// a random-input fuzz loop (the parser must never crash or hang).
+#include "core/expr/expand.h"
+#include "core/expr/parser.h"
+#include "core/expr/polynomial.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+namespace sc::expr {
+namespace {
+
+double eval(const std::string& f, double x, double y, double z, const ParameterMap& p = {}) {
+  return evaluateTree(compileFormula(f, p).folded, x, y, z);
+}
+
+int degree(const std::string& f, const ParameterMap& p = {}) { return compileFormula(f, p).degree; }
+
+// The error's column and message, for formulas that must fail.
+FormulaError errorOf(const std::string& f, const ParameterMap& p = {}) {
+  try {
+    compileFormula(f, p);
+  } catch (const FormulaError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for: " << f;
+  return FormulaError("none", 1);
+}
+
+TEST(Expr, NumbersAsUsersTypeThem) {
+  EXPECT_DOUBLE_EQ(eval("2*x", 1, 0, 0), 2.0);
+  EXPECT_DOUBLE_EQ(eval("0.5*x", 1, 0, 0), 0.5);
+  EXPECT_DOUBLE_EQ(eval(".78*x", 1, 0, 0), 0.78);
+  EXPECT_DOUBLE_EQ(eval("1e-3*x", 1, 0, 0), 1e-3);
+  EXPECT_DOUBLE_EQ(eval("2.5E+2*x", 1, 0, 0), 250.0);
+}
+
+TEST(Expr, PrecedenceAndAssociativity) {
+  EXPECT_DOUBLE_EQ(eval("1+2*x^2", 3, 0, 0), 19.0);
+  EXPECT_DOUBLE_EQ(eval("-x^2", 3, 0, 0), -9.0);   // -(x^2), as in SURFER
+  EXPECT_DOUBLE_EQ(eval("2^3^2*x", 1, 0, 0), 512.0); // right-associative
+  EXPECT_DOUBLE_EQ(eval("x-y-z", 1, 2, 3), -4.0);    // left-associative
+  EXPECT_DOUBLE_EQ(eval("x/2/2", 8, 0, 0), 2.0);
+  EXPECT_DOUBLE_EQ(eval("(x+y)*(x-y)", 3, 2, 0), 5.0);
+  EXPECT_DOUBLE_EQ(eval("x*-y", 3, 2, 0), -6.0);
+}
+
+TEST(Expr, CommentsWhitespaceConstantsFunctions) {
+  EXPECT_DOUBLE_EQ(eval(" /* torus */ x \t+\n 1 /* end */", 1, 0, 0), 2.0);
+  EXPECT_NEAR(eval("pi*x", 1, 0, 0), M_PI, 1e-15);
+  EXPECT_NEAR(eval("PI*x", 1, 0, 0), M_PI, 1e-15);
+  EXPECT_NEAR(eval("phi*x", 1, 0, 0), (1 + std::sqrt(5.0)) / 2, 1e-15);
+  EXPECT_NEAR(eval("sqrt(2)*x + sin(0)+cos(0)+tan(0)+exp(0)+log(1)+abs(-3)", 1, 0, 0), std::sqrt(2.0) + 5, 1e-15);
+  EXPECT_DOUBLE_EQ(eval("e*x", 2, 0, 0, {{"e", 3.0}}), 6.0); // e is a free parameter name
+}
+
+TEST(Expr, ParametersAreCollectedAndBound) {
+  const Tree t = parse("a*x^2 + mu*y + R - a");
+  EXPECT_EQ(parameterNames(t), (std::vector<std::string>{"a", "mu", "R"}));
+  EXPECT_DOUBLE_EQ(eval("a*x^2 + mu*y + R", 2, 3, 0, {{"a", 0.5}, {"mu", 2}, {"R", 1}}), 9.0);
+}
+
+TEST(Expr, ExactDegreeNotTheSyntacticBound) {
+  EXPECT_EQ(degree("x+x-2*x+y^2"), 2);
+  EXPECT_EQ(degree("(x^2+1)^2-x^4"), 2);
+  EXPECT_EQ(degree("(x+y)^3-(x^3+3*x^2*y+3*x*y^2+y^3)+z"), 1);
+  EXPECT_EQ(degree("x^2+y^2+z^2-1"), 2);
+  EXPECT_EQ(degree("(x^2+y^2+z^2)^20 + x"), 40);
+  EXPECT_EQ(degree("a*x^3 + y", {{"a", 0.0}}), 1); // a parameter value can lower the degree
+  EXPECT_EQ(degree("x^0*y"), 1);
+  const BoundFormula b = compileFormula("(x^2+1)^2-x^4", {});
+  EXPECT_EQ(b.syntacticDegree, 4);
+  EXPECT_TRUE(b.degreeExact);
+}
+
+TEST(Expr, DegreeLimitIsReported) {
+  EXPECT_EQ(degree("x^40+y"), 40);
+  const FormulaError e = errorOf("x^41+y");
+  EXPECT_NE(std::string(e.what()).find("limit of 40"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(errorOf("(x+y+z)^1000000").what()).find("too large"), std::string::npos);
+  // Above the limit syntactically but not exactly: accepted.
+  EXPECT_EQ(degree("(x^21+1)^2-x^42"), 21);
+}
+
+struct ErrorCase {
+  const char* formula;
+  int column;
+  const char* says;
+};
+
+TEST(Expr, ErrorsNameTheColumn) {
+  const ErrorCase cases[] = {
+      {"x^2+sinh(x)", 5, "unknown function 'sinh'"},
+      {"x^0.5+y", 3, "only non-negative integer exponents"},
+      {"x^(-1)+y", 3, "only non-negative integer exponents"},
+      {"1/x", 3, "divide only by constants"},
+      {"y/(x+1)", 3, "divide only by constants"},
+      {"sqrt(x)+1", 1, "functions apply only to constants"},
+      {"x^y", 3, "exponents must be constant"},
+      {"(x+1", 1, "missing ')'"},
+      {"x+1)", 4, "unbalanced ')'"},
+      {"x^2+", 5, "missing operand"},
+      {"x*", 3, "missing operand"},
+      {"", 1, "empty formula"},
+      {"   /* only a comment */ ", 1, "empty formula"},
+      {"x+y/0", 5, "division by zero"},
+      {"x+sqrt(-1)", 3, "not a number"},
+      {"x+log(0)", 3, "infinite"},
+      {"x-x", 1, "identically zero"},
+      {"(x^2+1)^2-x^4-2*x^2-1", 1, "identically zero"},
+      {"3", 1, "non-zero constant"},
+      {"2x", 2, "expected an operator"},
+      {"x $ y", 3, "unexpected character"},
+      {"x^2 /* open", 5, "unterminated comment"},
+      {"x**2", 2, "'**' is not an operator"},
+      {"sin", 1, "needs an argument"},
+      {"()", 1, "empty parentheses"},
+      {"x+1e999", 3, "out of range"},
+  };
+  for (const ErrorCase& c : cases) {
+    const FormulaError e = errorOf(c.formula);
+    EXPECT_EQ(e.column(), c.column) << c.formula << " -> " << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << c.formula << " -> " << e.what();
+  }
+}
+
+TEST(Expr, MissingParametersAreAllListed) {
+  const FormulaError e = errorOf("a*x + b*y + a + c");
+  EXPECT_EQ(e.column(), 1);
+  EXPECT_NE(std::string(e.what()).find("a, b, c"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("--param"), std::string::npos);
+  const FormulaError nan = errorOf("a*x", {{"a", std::nan("")}});
+  EXPECT_NE(std::string(nan.what()).find("non-finite"), std::string::npos);
+}
+
+TEST(Expr, DescribeDrawsACaret) {
+  const FormulaError e = errorOf("x^2+sinh(x)");
+  const std::string d = e.describe("x^2+sinh(x)");
+  EXPECT_EQ(d.substr(0, 11), "formula:1:5");
+  EXPECT_NE(d.find("\n  x^2+sinh(x)\n      ^^^^"), std::string::npos) << d;
+}
+
+TEST(Expr, DeepNestingIsAnErrorNotACrash) {
+  const std::string deep = std::string(100000, '(') + "x" + std::string(100000, ')');
+  EXPECT_NE(std::string(errorOf(deep).what()).find("nested too deeply"), std::string::npos);
+  // A long flat chain is fine: every pass walks the node array, never recursing.
+  std::string chain = "x";
+  for (int i = 0; i < 20000; ++i) chain += "+x";
+  EXPECT_EQ(degree(chain), 1);
+}
+
+TEST(Expr, PrintedFormulaParsesToTheSamePolynomial) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (const char* f : {"x^2+y^2+z^2-1", "(x-y)^3*z/7-2*x", "-(x+2)^2*-y + 1e-3", "4*(x^2-y^2)*(y-z)^2-3"}) {
+    const BoundFormula a = compileFormula(f, {});
+    const BoundFormula b = compileFormula(printFormula(a.folded), {});
+    EXPECT_EQ(a.degree, b.degree) << f;
+    for (int i = 0; i < 20; ++i) {
+      const double x = u(rng), y = u(rng), z = u(rng);
+      EXPECT_NEAR(evaluateTree(a.folded, x, y, z), evaluateTree(b.folded, x, y, z), 1e-12) << f;
+    }
+  }
+}
+
+// Random strings over the formula alphabet: every one must either compile or throw
+// FormulaError, quickly. (The libFuzzer target of the reliability issue goes further.)
+TEST(Expr, RandomInputNeverCrashesOrHangs) {
+  const std::string alphabet = "xyz+-*/^()  0123456789.eEabpi*/sqrtsin(cos)";
+  std::mt19937 rng(12345);
+  int compiled = 0, rejected = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 20000; ++i) {
+    std::string s(std::uniform_int_distribution<int>(0, 40)(rng), ' ');
+    for (char& c : s) c = alphabet[std::uniform_int_distribution<std::size_t>(0, alphabet.size() - 1)(rng)];
+    try {
+      const BoundFormula b = compileFormula(s, {{"a", 0.5}, {"b", 2}, {"e", 3}, {"i", 1}});
+      EXPECT_GE(b.degree, 1);
+      EXPECT_LE(b.degree, kMaxDegree);
+      ++compiled;
+    } catch (const FormulaError& e) {
+      EXPECT_GE(e.column(), 1);
+      EXPECT_LE(e.column(), static_cast<int>(s.size()) + 1) << s;
+      ++rejected;
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("random formulas: %d compiled, %d rejected, %.2f s\n", compiled, rejected, seconds);
+  EXPECT_GT(compiled, 0);
+  EXPECT_GT(rejected, 0);
+}
+
+} // namespace
+} // namespace sc::expr

@@ -1,0 +1,65 @@
+// The compiled tape evaluates every gallery formula like the tree it came from.
+#include "core/expr/polynomial.h"
+#include "core/expr/tape.h"
+#include "support/gallery.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+namespace sc::expr {
+namespace {
+
+TEST(Tape, MatchesTreeOnTheGallery) {
+  std::mt19937 rng(3);
+  for (const Scene& s : test::loadGallery()) {
+    const BoundFormula b = compileFormula(s.formula, s.parameterValues());
+    const Tape tape(b.folded);
+    std::uniform_real_distribution<double> u(-s.clip.radius, s.clip.radius);
+    std::vector<double> xs(300), ys(300), zs(300), out(300);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      xs[i] = u(rng);
+      ys[i] = u(rng);
+      zs[i] = u(rng);
+    }
+    tape.evaluateBatch(xs.data(), ys.data(), zs.data(), out.data(), xs.size());
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const double ref = evaluateTree(b.folded, xs[i], ys[i], zs[i]);
+      // Powers are square-and-multiply on the tape and repeated products in the tree: the
+      // two differ by rounding only.
+      EXPECT_NEAR(out[i], ref, 1e-12 * (1.0 + std::fabs(ref))) << s.name;
+      EXPECT_EQ(out[i], tape.evaluate(xs[i], ys[i], zs[i])) << s.name;
+    }
+  }
+}
+
+TEST(Tape, SharesCommonSubexpressionsAndReusesSlots) {
+  const BoundFormula b = compileFormula("(x^2+y^2)^3 + (x^2+y^2)^2 + (x^2+y^2)", {});
+  const Tape tape(b.folded);
+  // x^2, y^2, their sum, its square and cube: shared, so the tape is short.
+  EXPECT_LE(tape.size(), 10u);
+  EXPECT_LT(tape.slotCount(), tape.size());
+  const double s = 0.3 * 0.3 + 0.4 * 0.4;
+  EXPECT_NEAR(tape.evaluate(0.3, 0.4, 0), s * s * s + s * s + s, 1e-15);
+}
+
+// The measurement the core issue asks for: evaluations per second of the compiled formula.
+TEST(Tape, EvaluationSpeedIsReported) {
+  for (const char* name : {"17-barth-sextic", "40-sarti-dodecic"}) {
+    const Scene s = loadScene(std::string(SURFCAST_ASSETS) + "/surfaces/" + name + ".toml");
+    const BoundFormula b = compileFormula(s.formula, s.parameterValues());
+    const Tape tape(b.folded);
+    const std::size_t n = 1 << 16;
+    std::vector<double> x(n, 0.3), y(n, -0.2), z(n, 0.7), out(n);
+    const auto t0 = std::chrono::steady_clock::now();
+    tape.evaluateBatch(x.data(), y.data(), z.data(), out.data(), n);
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("%s: %zu instructions, %zu slots, %.1f ns per point\n", name, tape.size(), tape.slotCount(), 1e9 * sec / n);
+    EXPECT_TRUE(std::isfinite(out[0]));
+  }
+}
+
+} // namespace
+} // namespace sc::expr
