@@ -1,17 +1,14 @@
 // G reproduces f∘L: for random polynomials of every degree 1..40, the tensor Bernstein form
 // from G equals f(L(u,v,w)) at random points of the unit cube, up to rounding.
 //
-// The documented bound, and why it grows with the degree. G = F ×1 Ω^-1 ×2 Ω^-1 ×3 Ω^-1 is
-// computed from samples F that carry rounding ~eps. Ω^-1 has norm ~cond(Ω) ~ 2^d (printed
-// below), so that rounding reaches G amplified by up to cond(Ω) per axis, cond(Ω)^3 in the
-// tensor. In exact arithmetic the amplified part would cancel again when G is evaluated
-// (B(u) Ω^-1 is the Lagrange basis), but G is stored and evaluated in double: the error is
-// ~eps · max|G| / max|F|, and max|G| / max|F| ("spread", printed) is O(1) while the
-// amplified noise stays below the true coefficients, up to degree ~22. Beyond, it grows by
-// about 10^0.55 per degree. Measured with this test's fixed seed: <= 2e-15 to d = 12,
-// 1e-13 at d = 18, 5e-11 at d = 30, 1e-6 at d = 35, 3e-2 at d = 40.
-// Bound enforced: kFlatBound up to degree 22, then a factor 10^0.65 per degree.
-// Going past this needs the CPU stage in extended precision or exact Bernstein arithmetic.
+// The documented bound: relative error (to max|F|) <= kBound = 1e-12 at every degree.
+// Why it holds: G = F ×1 Ω^-1 ×2 Ω^-1 ×3 Ω^-1, and Ω^-1 has norm ~cond(Ω) ~ 2^d (printed).
+// Rounding noise in F or in the mode products reaches G amplified by up to ~cond(Ω)^3; once G
+// is stored in double that noise no longer cancels when G is evaluated. In plain double this
+// gave (same seed) <= 2e-15 to d = 12, 1e-13 at d = 18, 5e-11 at d = 30, 3e-2 at d = 40. From
+// kExtendedPrecisionDegree (20) on, F, L and the mode products run in double-double with
+// Ω^-1 from binary128, and the error stays ~1e-15 up to d = 40. "spread" = max|G| / max|F|
+// stays O(1) when G is clean: a large spread is the signature of amplified noise.
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "core/frustum.h"
@@ -45,8 +42,8 @@ std::string randomPolynomial(int d, std::mt19937& rng) {
   return s.str();
 }
 
-constexpr double kFlatBound = 1e-12;
-double errorBound(int d) { return d <= 22 ? kFlatBound : kFlatBound * std::pow(10.0, 0.65 * (d - 22)); }
+constexpr double kBound = 1e-12;
+double errorBound(int) { return kBound; }
 
 TEST(FrustumForm, ReproducesRandomPolynomialsOfEveryDegree) {
   std::mt19937 rng(2024);

@@ -11,6 +11,9 @@
 namespace sc::app {
 namespace {
 
+// Relative error of the frustum form above which the picture may visibly suffer.
+constexpr double kAccuracyWarning = 1e-7;
+
 class RenderCommand : public Command {
 public:
   explicit RenderCommand(CLI::App& parent) {
@@ -53,6 +56,11 @@ public:
       throw UserError{kExitBadInput, e.what()};
     }
     writeImage(output, result.color, metadata(scene, compiled));
+    if (result.stats.estimatedRelativeError > kAccuracyWarning)
+      std::fprintf(stderr,
+                   "surfcast: warning: at degree %d the frustum form is accurate only to ~%.0e relative here "
+                   "(double precision limit); the image may show noise\n",
+                   compiled.bound.degree, result.stats.estimatedRelativeError);
     if (m_verbose)
       std::fprintf(stderr, "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, rays %.1f ms, %lld hits (cpu renderer)\n",
                    scene.name.c_str(), compiled.bound.degree, width, height, 1e3 * result.stats.sampleSeconds,

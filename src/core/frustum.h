@@ -49,6 +49,10 @@ public:
 
   double nearDistance() const { return m_near; }
   double farDistance() const { return m_far; }
+  double nearHalfWidth() const { return m_nearHalfW; }
+  double nearHalfHeight() const { return m_nearHalfH; }
+  double farHalfWidth() const { return m_farHalfW; }
+  double farHalfHeight() const { return m_farHalfH; }
   const glm::dvec3& eye() const { return m_eye; }
   const glm::dvec3& right() const { return m_right; }
   const glm::dvec3& up() const { return m_up; }

@@ -12,18 +12,25 @@
 #include "core/expr/tape.h"
 #include "core/frustum.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace sc {
 
 struct Collocation {
   int degree = 0;
-  std::vector<double> inverse; // (d+1) x (d+1), row-major: inverse[i (d+1) + p]
+  std::vector<double> inverse;   // (d+1) x (d+1), row-major: inverse[i (d+1) + p]
+  std::vector<double> inverseLo; // low parts: inverse + inverseLo is Ω^-1 in double-double
   double condition = 0.0;      // ||Ω||_inf ||Ω^-1||_inf
 };
 
-// Cached per degree (thread-safe); computed in long double by Gauss-Jordan with pivoting.
+// Cached per degree (thread-safe); computed in binary128 (__float128) by Gauss-Jordan with
+// partial pivoting, so that even the double-double CPU stage sees an accurate inverse.
 const Collocation& collocation(int degree);
+
+// From this degree on, F and G are computed in double-double (core/double_double.h): below it
+// plain double is accurate to ~1e-13 and ~10x faster.
+inline constexpr int kExtendedPrecisionDegree = 20;
 
 struct FrustumFormTiming {
   double sampleSeconds = 0.0;       // F at the (d+1)^3 nodes
@@ -43,15 +50,27 @@ public:
   // The largest |F| sampled: the scale for relative errors and zero tests.
   double sampleScale() const { return m_sampleScale; }
   const FrustumFormTiming& timing() const { return m_timing; }
+  // max|G| / max|F|: O(1) when G is accurate. Rounding noise amplified by Ω^-1 (high degrees,
+  // see tests/frustum_form_test.cpp) shows as a large spread; the relative error of the
+  // Bernstein form is then about eps · spread.
+  double coefficientSpread() const { return m_spread; }
+  double estimatedRelativeError() const { return 2.2e-16 * std::max(1.0, m_spread); }
 
   // g(u, v, w) = Σ g_ijk B_i(u) B_j(v) B_k(w), directly (for tests).
   double evaluate(double u, double v, double w) const;
 
 private:
+  void sampleDouble(const expr::Tape& formula, const FrustumMap& map);
+  void sampleExtended(const expr::Tape& formula, const FrustumMap& map);
+  void coefficientsDouble(const Collocation& omega);
+  void coefficientsExtended(const Collocation& omega);
+
   int m_degree = 0;
   double m_sampleScale = 0.0;
+  double m_spread = 0.0;
   std::vector<double> m_g;
   std::vector<double> m_samples, m_scratch, m_x, m_y, m_z;
+  std::vector<DoubleDouble> m_samplesDD, m_scratchDD, m_gDD, m_xDD, m_yDD, m_zDD;
   FrustumFormTiming m_timing;
 };
 

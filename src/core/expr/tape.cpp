@@ -127,15 +127,25 @@ double Tape::evaluate(double x, double y, double z) const {
 }
 
 void Tape::evaluateBatch(const double* x, const double* y, const double* z, double* out, std::size_t count) const {
-  std::vector<double> regs(m_slots * kBlock);
+  run(x, y, z, out, count);
+}
+
+void Tape::evaluateBatch(const DoubleDouble* x, const DoubleDouble* y, const DoubleDouble* z, DoubleDouble* out,
+                         std::size_t count) const {
+  run(x, y, z, out, count);
+}
+
+template <class Real>
+void Tape::run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t count) const {
+  std::vector<Real> regs(m_slots * kBlock);
   for (std::size_t start = 0; start < count; start += kBlock) {
     const std::size_t len = std::min(kBlock, count - start);
     for (const Instruction& ins : m_code) {
-      double* r = regs.data() + ins.out * kBlock;
-      const double* a = regs.data() + ins.a * kBlock;
-      const double* b = regs.data() + ins.b * kBlock;
+      Real* r = regs.data() + ins.out * kBlock;
+      const Real* a = regs.data() + ins.a * kBlock;
+      const Real* b = regs.data() + ins.b * kBlock;
       switch (ins.op) {
-      case Op::Const: for (std::size_t k = 0; k < len; ++k) r[k] = ins.value; break;
+      case Op::Const: for (std::size_t k = 0; k < len; ++k) r[k] = Real(ins.value); break;
       case Op::X: for (std::size_t k = 0; k < len; ++k) r[k] = x[start + k]; break;
       case Op::Y: for (std::size_t k = 0; k < len; ++k) r[k] = y[start + k]; break;
       case Op::Z: for (std::size_t k = 0; k < len; ++k) r[k] = z[start + k]; break;
@@ -146,7 +156,7 @@ void Tape::evaluateBatch(const double* x, const double* y, const double* z, doub
       case Op::Div: for (std::size_t k = 0; k < len; ++k) r[k] = a[k] / b[k]; break;
       }
     }
-    const double* res = regs.data() + m_result * kBlock;
+    const Real* res = regs.data() + m_result * kBlock;
     for (std::size_t k = 0; k < len; ++k) out[start + k] = res[k];
   }
 }

@@ -8,6 +8,7 @@
 // hot loop of the CPU stage, F at (d+1)^3 nodes every frame.
 #pragma once
 
+#include "core/double_double.h"
 #include "core/expr/ast.h"
 
 #include <cstddef>
@@ -36,12 +37,18 @@ public:
   double evaluate(double x, double y, double z) const;
   // out[i] = f(x[i], y[i], z[i]) for i < n.
   void evaluateBatch(const double* x, const double* y, const double* z, double* out, std::size_t n) const;
+  // The same in double-double (core/double_double.h), for the high-degree CPU stage.
+  void evaluateBatch(const DoubleDouble* x, const DoubleDouble* y, const DoubleDouble* z, DoubleDouble* out,
+                     std::size_t n) const;
 
   std::size_t size() const { return m_code.size(); }
   std::size_t slotCount() const { return m_slots; }
   const std::vector<Instruction>& code() const { return m_code; }
 
 private:
+  template <class Real>
+  void run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t n) const;
+
   std::vector<Instruction> m_code;
   std::size_t m_slots = 0;
   std::uint32_t m_result = 0;

@@ -209,6 +209,7 @@ RenderResult CpuRenderer::render(const RenderRequest& req) {
   m_form.compute(*req.formula, map, req.degree);
   result.stats.sampleSeconds = m_form.timing().sampleSeconds;
   result.stats.coefficientSeconds = m_form.timing().coefficientSeconds;
+  result.stats.estimatedRelativeError = m_form.estimatedRelativeError();
 
   const auto t0 = Clock::now();
   // The color pass at s x s samples per pixel; one sample per pixel for the surface buffers.

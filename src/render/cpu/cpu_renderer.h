@@ -32,6 +32,7 @@ struct RenderStats {
   double sampleSeconds = 0.0;      // F at the nodes
   double coefficientSeconds = 0.0; // G
   double raySeconds = 0.0;         // contraction, root finding and shading for all pixels
+  double estimatedRelativeError = 0.0; // of the frustum form (FrustumForm::estimatedRelativeError)
   long long hits = 0;
   long long rootSteps = 0;
 };
