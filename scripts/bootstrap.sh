@@ -5,10 +5,12 @@ set -euo pipefail
 SURFCAST_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 SURFCAST_BUILD=${SURFCAST_BUILD:-$SURFCAST_ROOT/build}
 
-# Build tools and the libraries of the core and CPU renderer.
+# Build tools; the libraries of core and the CPU renderer; GL headers, EGL and OSMesa, and
+# Mesa's drivers (llvmpipe) so the GPU renderer runs headless on a machine without a GPU.
 SURFCAST_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libglm-dev libcli11-dev libtomlplusplus-dev libopenimageio-dev libgtest-dev
+  libgl-dev libegl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
 )
 
 surfcast_install_packages() {

@@ -16,9 +16,41 @@ target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(surfcast_core PUBLIC glm::glm PRIVATE PkgConfig::TOMLPP)
 surfcast_warnings(surfcast_core)
 
-add_library(surfcast_render_cpu STATIC render/cpu/cpu_renderer.cpp)
+add_library(surfcast_render_cpu STATIC render/render_types.cpp render/cpu/cpu_renderer.cpp)
 target_link_libraries(surfcast_render_cpu PUBLIC surfcast_core Threads::Threads)
 surfcast_warnings(surfcast_render_cpu)
+
+# gl: GL entry points, RAII objects, programs from the embedded shader files.
+set(SURFCAST_SHADER_FILES
+  fullscreen.vert column.frag surface.frag
+  lib/bernstein.glsl lib/root_finder.glsl lib/frustum.glsl lib/shading.glsl)
+set(shader_paths "")
+foreach(f IN LISTS SURFCAST_SHADER_FILES)
+  list(APPEND shader_paths "${PROJECT_SOURCE_DIR}/shaders/${f}")
+endforeach()
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shader_files_embedded.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/shader_files_embedded.cpp
+          -DROOT=${PROJECT_SOURCE_DIR}/shaders "-DFILES=${SURFCAST_SHADER_FILES}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${shader_paths} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding shaders"
+  VERBATIM)
+add_library(surfcast_gl STATIC gl/gl_api.cpp gl/objects.cpp gl/program.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/shader_files_embedded.cpp)
+target_include_directories(surfcast_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+surfcast_warnings(surfcast_gl)
+
+add_library(surfcast_render_gpu STATIC render/gpu/gpu_renderer.cpp)
+target_link_libraries(surfcast_render_gpu PUBLIC surfcast_render_cpu surfcast_gl)
+surfcast_warnings(surfcast_render_gpu)
+
+# platform: headless EGL, OSMesa (and GLFW for the viewer). Used by app and tests only.
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+add_library(surfcast_platform STATIC platform/context.cpp platform/egl_context.cpp platform/osmesa_context.cpp)
+target_link_libraries(surfcast_platform PUBLIC surfcast_gl PRIVATE PkgConfig::EGL PkgConfig::OSMESA)
+surfcast_warnings(surfcast_platform)
 
 add_library(surfcast_app STATIC
   app/cli.cpp
@@ -29,7 +61,7 @@ add_library(surfcast_app STATIC
   app/bench_command.cpp
   app/list_command.cpp
 )
-target_link_libraries(surfcast_app PUBLIC surfcast_render_cpu CLI11::CLI11)
+target_link_libraries(surfcast_app PUBLIC surfcast_render_gpu surfcast_platform CLI11::CLI11)
 target_compile_definitions(surfcast_app PRIVATE SURFCAST_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 # Debian 12's OpenImageIOConfig.cmake points at OpenCV and PyImath files that its -dev
 # package does not pull in; its pkg-config file is self-contained.

@@ -24,3 +24,10 @@ add_test(NAME cpu_renderer_agrees_with_oracle COMMAND surfcast_agreement_tests)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:surfcast>)
 target_include_directories(surfcast_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(surfcast_agreement_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# GL: the GPU renderer through a real headless context (EGL/llvmpipe in CI).
+add_executable(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp)
+target_link_libraries(surfcast_gpu_tests PRIVATE surfcast_render_gpu surfcast_platform GTest::gtest GTest::gtest_main)
+target_include_directories(surfcast_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(surfcast_gpu_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60)

@@ -61,8 +61,17 @@ expect 3 "cannot read scene file" render --scene "$tmp/none.toml" -o "$tmp/x.png
 mkdir "$tmp/ro" && chmod 555 "$tmp/ro"
 if [ "$(id -u)" -ne 0 ]; then expect 3 "not writable" render --size 16x16 -o "$tmp/ro/x.png"; fi
 
-# No renderer: exit 4.
-expect 4 "GPU renderer is not available" render --renderer gpu --size 16x16 -o "$tmp/g.png"
+# The GPU renderer through each headless backend, and the CPU renderer.
+expect 0 "$tmp/egl.png" render sphere --gl egl --size 32x32 -v -o "$tmp/egl.png"
+check "EGL context used" grep -q "gpu: EGL" "$tmp/err"
+expect 0 "$tmp/osm.png" render sphere --gl osmesa --size 32x32 -v -o "$tmp/osm.png"
+check "OSMesa context used" grep -q "gpu: OSMesa" "$tmp/err"
+expect 0 "(cpu)" render sphere --renderer cpu --size 32x32 -v -o "$tmp/cpu.png"
+
+# No renderer: exit 4, naming what was tried (glvnd finds no EGL vendor here).
+__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent expect 4 "no OpenGL 3.3 context could be created (EGL:" \
+  render --gl egl --size 16x16 -o "$tmp/g.png"
+check "no output without a renderer" test ! -e "$tmp/g.png"
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

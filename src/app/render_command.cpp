@@ -3,7 +3,9 @@
 #include "app/image_io.h"
 #include "app/scene_options.h"
 #include "core/frustum.h"
+#include "platform/context.h"
 #include "render/cpu/cpu_renderer.h"
+#include "render/gpu/gpu_renderer.h"
 
 #include <cstdio>
 #include <iostream>
@@ -20,7 +22,12 @@ public:
     m_sub = parent.add_subcommand("render", "Render a surface to an image file (headless)");
     m_scene.addTo(*m_sub);
     m_sub->add_option("-o,--output", m_output, "Output image (.png or .exr); default NAME.png");
-    m_sub->add_option("--renderer", m_renderer, "Renderer: cpu or gpu")->check(CLI::IsMember({"cpu", "gpu"}))->capture_default_str();
+    m_sub->add_option("--renderer", m_renderer, "Renderer: gpu (GLSL, headless EGL or OSMesa) or cpu (double precision)")
+        ->check(CLI::IsMember({"cpu", "gpu"}))
+        ->capture_default_str();
+    m_sub->add_option("--gl", m_gl, "GL context for the gpu renderer: auto (EGL, then OSMesa), egl or osmesa")
+        ->check(CLI::IsMember({"auto", "egl", "osmesa"}))
+        ->capture_default_str();
     m_sub->add_option("--aa", m_aa, "Anti-aliasing: N x N samples per pixel (1..8)")->check(CLI::Range(1, 8))->capture_default_str();
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
     m_sub->add_flag("-v,--verbose", m_verbose, "Print the degree and timings");
@@ -33,8 +40,6 @@ public:
     const std::string output = m_output.empty() ? scene.name + ".png" : m_output;
     checkWritable(output);
     const CompiledScene compiled = compileScene(scene);
-    if (m_renderer == "gpu")
-      throw UserError{kExitNoRenderer, "the GPU renderer is not available in this build yet: use --renderer cpu"};
 
     RenderRequest req;
     req.formula = &compiled.tape;
@@ -46,10 +51,14 @@ public:
     req.height = height;
     req.supersampling = m_aa;
     req.threads = m_threads;
-    CpuRenderer renderer;
     RenderResult result;
+    std::string rendererName = "cpu";
     try {
-      result = renderer.render(req);
+      result = m_renderer == "gpu" ? renderGpu(req, rendererName) : CpuRenderer().render(req);
+    } catch (const platform::ContextError& e) {
+      throw UserError{kExitNoRenderer, e.what()};
+    } catch (const gl::GlError& e) {
+      throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
     } catch (const CameraError& e) {
       throw UserError{kExitBadInput, std::string("camera: ") + e.what()};
     } catch (const std::invalid_argument& e) {
@@ -62,14 +71,25 @@ public:
                    "(double precision limit); the image may show noise\n",
                    compiled.bound.degree, result.stats.estimatedRelativeError);
     if (m_verbose)
-      std::fprintf(stderr, "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, rays %.1f ms, %lld hits (cpu renderer)\n",
+      std::fprintf(stderr, "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, upload %.2f ms, GPU %.1f ms, rays %.1f ms (%s)\n",
                    scene.name.c_str(), compiled.bound.degree, width, height, 1e3 * result.stats.sampleSeconds,
-                   1e3 * result.stats.coefficientSeconds, 1e3 * result.stats.raySeconds, result.stats.hits);
+                   1e3 * result.stats.coefficientSeconds, 1e3 * result.stats.uploadSeconds, 1e3 * result.stats.gpuSeconds,
+                   1e3 * result.stats.raySeconds, rendererName.c_str());
     std::cout << output << "\n";
     return kExitOk;
   }
 
 private:
+  RenderResult renderGpu(const RenderRequest& req, std::string& rendererName) const {
+    const platform::Backend backend = m_gl == "egl" ? platform::Backend::Egl
+                                      : m_gl == "osmesa" ? platform::Backend::OsMesa
+                                                         : platform::Backend::Auto;
+    const auto context = platform::createHeadlessContext(backend);
+    rendererName = "gpu: " + context->backend() + ", " + platform::rendererString();
+    GpuRenderer renderer;
+    return renderer.render(req);
+  }
+
   Metadata metadata(const Scene& scene, const CompiledScene& compiled) const {
     return {
         {"ImageDescription", scene.title.empty() ? scene.formula : scene.title + ": " + scene.formula},
@@ -85,7 +105,8 @@ private:
 
   SceneOptions m_scene;
   std::string m_output;
-  std::string m_renderer = "cpu";
+  std::string m_renderer = "gpu";
+  std::string m_gl = "auto";
   int m_aa = 1;
   int m_threads = 0;
   bool m_verbose = false;

@@ -4,14 +4,15 @@
 // converges quadratically to the first zero of the polynomial when the polynomial is
 // subdivided there. Here:
 //   1. restrict r to the clip interval [a, b] (two de Casteljau splits);
-//   2. if all c_k have one strict sign there is no root (convex hull): done, or back to a
-//      postponed right part;
+//   2. if all c_k have one strict sign there is no root (convex hull): done, or restart on
+//      the rest of the ray;
 //   3. if exactly one sign change and c_0, c_d differ in sign, the root is isolated: finish with
 //      safeguarded Newton (bisection fallback), O(d) per step;
 //   4. else split at t* = the control polygon's first zero; continue in the left part if it may
 //      hold a root (its coefficients are not all of c_0's strict sign), postponing the right part.
-// Postponed parts are kept on a small stack, so a left part whose sign changes turn out to be
-// spurious never hides a root to its right. Even-multiplicity roots (tangent rays, singular
+// When a part turns out to hold no root, the search restarts on the rest of the ray (from the
+// part's right end to b), so spurious sign changes in a left part never hide a root to its
+// right; this needs no stack, which suits the GPU twin. Even-multiplicity roots (tangent rays, singular
 // curves) have no sign change at the root; the polygon still dips through zero until the
 // subintervals are narrower than the tolerance, so they are found as long as the polygon does.
 // Templated on the real type: this is the CPU twin of the GLSL root finder (GPU issue).
@@ -90,71 +91,61 @@ template <class Real>
 RootResult<Real> firstRoot(const Real* coefficients, int d, Real a, Real b, const RootFinderOptions<Real>& opt = {}) {
   RootResult<Real> result;
   if (!(a < b)) return result;
-  struct Part {
-    std::array<Real, kMaxBernsteinDegree + 1> c;
-    Real lo, hi;
-  };
-  constexpr int kStack = 24;
-  std::array<Part, kStack> stack;
-  int top = 0;
-
-  Part cur;
-  for (int k = 0; k <= d; ++k) cur.c[static_cast<std::size_t>(k)] = coefficients[k];
+  std::array<Real, kMaxBernsteinDegree + 1> original{}, c{}, left{}, right{};
   Real scale = 0;
-  for (int k = 0; k <= d; ++k) scale = std::max(scale, std::fabs(cur.c[static_cast<std::size_t>(k)]));
+  for (int k = 0; k <= d; ++k) {
+    original[static_cast<std::size_t>(k)] = coefficients[k];
+    scale = std::max(scale, std::fabs(coefficients[k]));
+  }
   if (scale == Real(0)) return result; // r vanishes on the whole ray: no isolated hit
-  restrictBernstein(cur.c.data(), d, a, b);
-  cur.lo = a;
-  cur.hi = b;
   const Real zero = opt.zeroRelative * scale;
+  c = original;
+  restrictBernstein(c.data(), d, a, b);
+  Real lo = a, hi = b;
 
   for (; result.steps < opt.maxSteps; ++result.steps) {
-    const Real* c = cur.c.data();
-    const Real t = detail::firstPolygonZero(c, d, zero);
+    const Real t = detail::firstPolygonZero(c.data(), d, zero);
     if (t < Real(0)) {
-      // One strict sign: no root here. Resume the nearest postponed part, if any.
-      if (top == 0) return result;
-      cur = stack[static_cast<std::size_t>(--top)];
+      // One strict sign: no root in [lo, hi], nor (invariant) anywhere in [a, hi). Continue on
+      // the rest of the ray.
+      if (hi >= b) return result;
+      lo = hi;
+      hi = b;
+      c = original;
+      restrictBernstein(c.data(), d, lo, hi);
       continue;
     }
-    const Real width = cur.hi - cur.lo;
+    const Real width = hi - lo;
     if (t == Real(0) || width <= opt.tolerance) {
       result.found = true;
-      result.w = cur.lo + t * width;
+      result.w = lo + t * width;
       return result;
     }
-    if (detail::signChanges(c, d, zero) == 1 && detail::sign(c[0], zero) * detail::sign(c[d], zero) < 0) {
+    if (detail::signChanges(c.data(), d, zero) == 1 && detail::sign(c[0], zero) * detail::sign(c[static_cast<std::size_t>(d)], zero) < 0) {
       result.found = true;
-      result.w = cur.lo + detail::newtonBisection(c, d, t, opt.tolerance / width) * width;
+      result.w = lo + detail::newtonBisection(c.data(), d, t, opt.tolerance / width) * width;
       return result;
     }
     // Split at the polygon's first zero, kept away from the ends so each step shrinks.
     const Real split = std::clamp(t, Real(1) / Real(64), Real(63) / Real(64));
-    Part right;
-    deCasteljauSplit(c, d, split, cur.c.data(), right.c.data());
-    const Real mid = cur.lo + split * width;
-    right.lo = mid;
-    right.hi = cur.hi;
-    cur.hi = mid;
-    const int s0 = detail::sign(cur.c[0], zero);
+    deCasteljauSplit(c.data(), d, split, left.data(), right.data());
+    const Real mid = lo + split * width;
+    const int s0 = detail::sign(left[0], zero);
     bool leftMayHoldRoot = false;
-    for (int k = 1; k <= d; ++k)
-      if (detail::sign(cur.c[static_cast<std::size_t>(k)], zero) != s0) { leftMayHoldRoot = true; break; }
-    if (!leftMayHoldRoot) {
-      cur = right;
-    } else if (top < kStack) {
-      stack[static_cast<std::size_t>(top++)] = right;
+    for (int k = 1; k <= d; ++k) leftMayHoldRoot = leftMayHoldRoot || detail::sign(left[static_cast<std::size_t>(k)], zero) != s0;
+    if (leftMayHoldRoot) {
+      c = left;
+      hi = mid;
     } else {
-      // Stack full (pathological clusters): keep the left, drop the farthest postponed part.
-      for (int i = 1; i < kStack; ++i) stack[static_cast<std::size_t>(i - 1)] = stack[static_cast<std::size_t>(i)];
-      stack[static_cast<std::size_t>(kStack - 1)] = right;
+      c = right;
+      lo = mid;
     }
   }
   // Out of steps (a cluster of near-roots): the polygon still reaches zero here, so report it.
-  const Real t = detail::firstPolygonZero(cur.c.data(), d, zero);
+  const Real t = detail::firstPolygonZero(c.data(), d, zero);
   if (t >= Real(0)) {
     result.found = true;
-    result.w = cur.lo + t * (cur.hi - cur.lo);
+    result.w = lo + t * (hi - lo);
   }
   return result;
 }

@@ -86,7 +86,7 @@ bool tracePixel(const TraceContext& ctx, const RowScratch& rs, int p, int q, Pix
   const double w = root.w;
 
   // ∇g: ∂/∂w from c; ∂/∂u, ∂/∂v from the same contraction with M' and N'.
-  std::array<double, kMaxBernsteinDegree + 1> cu{}, cv{}, bw{};
+  std::array<double, kMaxBernsteinDegree + 1> cu{}, cv{};
   const double* dmp = ctx.columns.derivativeRow(p);
   for (int i = 0; i < n; ++i) {
     const double* s = rs.s.data() + i * n;
@@ -96,12 +96,8 @@ bool tracePixel(const TraceContext& ctx, const RowScratch& rs, int p, int q, Pix
       cv[static_cast<std::size_t>(k)] += mp[i] * ds[k];
     }
   }
-  bernsteinBasis(d, w, bw.data());
-  double gu = 0.0, gv = 0.0;
-  for (int k = 0; k < n; ++k) {
-    gu += cu[static_cast<std::size_t>(k)] * bw[static_cast<std::size_t>(k)];
-    gv += cv[static_cast<std::size_t>(k)] * bw[static_cast<std::size_t>(k)];
-  }
+  const double gu = evaluateBernstein(cu.data(), d, w);
+  const double gv = evaluateBernstein(cv.data(), d, w);
   const double gw = evaluateBernsteinDerivative(c.data(), d, w);
 
   // ∇f = J^-T ∇g with J = ∂L/∂(u, v, w).
@@ -166,33 +162,6 @@ void traceImage(const TraceContext& ctx, int threads, RenderStats& stats) {
   stats.rootSteps += steps;
 }
 
-// Box filter of an s x s supersampled image.
-Image downsample(const Image& big, int s) {
-  Image out(big.width / s, big.height / s);
-  const float norm = 1.0f / static_cast<float>(s * s);
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x) {
-      float* o = out.at(x, y);
-      for (int dy = 0; dy < s; ++dy)
-        for (int dx = 0; dx < s; ++dx) {
-          const float* i = big.at(x * s + dx, y * s + dy);
-          for (int c = 0; c < 4; ++c) o[c] += i[c] * norm;
-        }
-    }
-  return out;
-}
-
-void checkRequest(const RenderRequest& r) {
-  if (!r.formula) throw std::invalid_argument("no formula to render");
-  if (r.width < 1 || r.height < 1 || r.width > kMaxImageSide || r.height > kMaxImageSide)
-    throw std::invalid_argument("image size " + std::to_string(r.width) + "x" + std::to_string(r.height) +
-                                " out of range: each side must be 1.." + std::to_string(kMaxImageSide));
-  if (r.supersampling < 1 || r.supersampling > 8) throw std::invalid_argument("anti-aliasing must be 1..8 samples per axis");
-  const long long samples = static_cast<long long>(r.width) * r.height * r.supersampling * r.supersampling;
-  if (samples > kMaxImagePixels)
-    throw std::invalid_argument("image too large: " + std::to_string(samples) + " samples, limit " + std::to_string(kMaxImagePixels));
-}
-
 } // namespace
 
 const PixelBasis& CpuRenderer::basis(PixelBasis& cache, int count, int degree) {
@@ -201,7 +170,7 @@ const PixelBasis& CpuRenderer::basis(PixelBasis& cache, int count, int degree) {
 }
 
 RenderResult CpuRenderer::render(const RenderRequest& req) {
-  checkRequest(req);
+  checkRenderRequest(req);
   RenderResult result;
   const int threads = req.threads > 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency());
   const int s = req.supersampling;
@@ -228,7 +197,7 @@ RenderResult CpuRenderer::render(const RenderRequest& req) {
                            req.shading, target};
     traceImage(ctx, threads, ignored);
   }
-  result.color = s > 1 ? downsample(big, s) : std::move(big);
+  result.color = s > 1 ? downsampleBox(big, s) : std::move(big);
   result.stats.raySeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return result;
 }

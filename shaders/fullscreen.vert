@@ -1,0 +1,5 @@
+// One triangle that covers the viewport; no vertex buffers (gl_VertexID 0, 1, 2).
+void main() {
+  vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+}

@@ -1,0 +1,106 @@
+// The OpenGL entry points Surfcast uses, loaded at run time through the context's
+// get-proc-address (EGL, OSMesa or GLFW), so one binary works with any of them: glvnd's
+// libOpenGL cannot dispatch to an OSMesa context, and OSMesa's own gl* symbols would clash
+// with it. Prototypes and enums come from Khronos' glcorearb.h.
+//
+// Usage: after a context is current, loadGl(getProcAddress); then gl.GenTextures(...).
+#pragma once
+
+#include <GL/glcorearb.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace sc::gl {
+
+// A GL failure: a GL error, an incomplete framebuffer, a failed allocation.
+class GlError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+// X(type, name): one line per function; gl.name is glname.
+#define SC_GL_FUNCTIONS(X)                                                                                             \
+  X(PFNGLGETERRORPROC, GetError)                                                                                       \
+  X(PFNGLGETSTRINGPROC, GetString)                                                                                     \
+  X(PFNGLGETINTEGERVPROC, GetIntegerv)                                                                                 \
+  X(PFNGLVIEWPORTPROC, Viewport)                                                                                       \
+  X(PFNGLFINISHPROC, Finish)                                                                                           \
+  X(PFNGLDISABLEPROC, Disable)                                                                                         \
+  X(PFNGLCREATESHADERPROC, CreateShader)                                                                               \
+  X(PFNGLSHADERSOURCEPROC, ShaderSource)                                                                               \
+  X(PFNGLCOMPILESHADERPROC, CompileShader)                                                                             \
+  X(PFNGLGETSHADERIVPROC, GetShaderiv)                                                                                 \
+  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                                                                       \
+  X(PFNGLDELETESHADERPROC, DeleteShader)                                                                               \
+  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                                                                             \
+  X(PFNGLATTACHSHADERPROC, AttachShader)                                                                               \
+  X(PFNGLLINKPROGRAMPROC, LinkProgram)                                                                                 \
+  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                                                                               \
+  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                                                                     \
+  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                                                                             \
+  X(PFNGLUSEPROGRAMPROC, UseProgram)                                                                                   \
+  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                                                                   \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                                                                                     \
+  X(PFNGLUNIFORM1FPROC, Uniform1f)                                                                                     \
+  X(PFNGLUNIFORM2FPROC, Uniform2f)                                                                                     \
+  X(PFNGLUNIFORM2IPROC, Uniform2i)                                                                                     \
+  X(PFNGLUNIFORM3FPROC, Uniform3f)                                                                                     \
+  X(PFNGLUNIFORM4FPROC, Uniform4f)                                                                                     \
+  X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                                                                   \
+  X(PFNGLGENTEXTURESPROC, GenTextures)                                                                                 \
+  X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                                                           \
+  X(PFNGLBINDTEXTUREPROC, BindTexture)                                                                                 \
+  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                                                             \
+  X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                                                                   \
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                                                             \
+  X(PFNGLPIXELSTOREIPROC, PixelStorei)                                                                                 \
+  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                                                                         \
+  X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                                                                   \
+  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                                                                         \
+  X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                                                               \
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)                                                           \
+  X(PFNGLDRAWBUFFERSPROC, DrawBuffers)                                                                                 \
+  X(PFNGLREADBUFFERPROC, ReadBuffer)                                                                                   \
+  X(PFNGLREADPIXELSPROC, ReadPixels)                                                                                   \
+  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                                                         \
+  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                                                                   \
+  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                                                                         \
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                                                   \
+  X(PFNGLGENQUERIESPROC, GenQueries)                                                                                   \
+  X(PFNGLDELETEQUERIESPROC, DeleteQueries)                                                                             \
+  X(PFNGLBEGINQUERYPROC, BeginQuery)                                                                                   \
+  X(PFNGLENDQUERYPROC, EndQuery)                                                                                       \
+  X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v)
+
+struct Api {
+#define SC_GL_MEMBER(type, name) type name = nullptr;
+  SC_GL_FUNCTIONS(SC_GL_MEMBER)
+#undef SC_GL_MEMBER
+};
+
+// The entry points of the current context (one context per process in Surfcast).
+extern Api gl;
+
+using ProcAddress = void (*)();
+using GetProcAddress = ProcAddress (*)(const char* name);
+
+// Loads every entry point; returns the name of the first one missing, or "" on success.
+std::string loadGl(GetProcAddress getProcAddress);
+
+// glGetError after a step, as "GL error 0x0502 (GL_INVALID_OPERATION) after STEP", or "".
+std::string checkError(const char* step);
+
+} // namespace sc::gl
+
+// Debug builds check for GL errors after each GL step; release builds leave it to the
+// explicit checks at the end of each pass.
+#ifndef NDEBUG
+#define SC_GL_CHECK(step)                                                                                              \
+  do {                                                                                                                 \
+    const std::string scGlError = ::sc::gl::checkError(step);                                                          \
+    if (!scGlError.empty()) throw ::sc::gl::GlError(scGlError);                                                        \
+  } while (0)
+#else
+#define SC_GL_CHECK(step) ((void)0)
+#endif

@@ -1,0 +1,39 @@
+#include "gl/objects.h"
+
+#include <string>
+
+namespace sc::gl {
+namespace {
+
+GLenum formatOf(GLenum internalFormat) {
+  switch (internalFormat) {
+  case GL_R32F: return GL_RED;
+  case GL_RG32F: return GL_RG;
+  default: return GL_RGBA;
+  }
+}
+
+} // namespace
+
+Texture makeFloatTexture(GLenum internalFormat, int width, int height, const float* data) {
+  Texture t = Texture::create();
+  gl.BindTexture(GL_TEXTURE_2D, t.id());
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), width, height, 0, formatOf(internalFormat), GL_FLOAT, data);
+  const std::string err = checkError("allocating a texture");
+  if (!err.empty())
+    throw GlError(err + " (" + std::to_string(width) + "x" + std::to_string(height) + " float texture): lower --size");
+  return t;
+}
+
+void uploadFloatTexture(const Texture& t, GLenum internalFormat, int width, int height, const float* data) {
+  gl.BindTexture(GL_TEXTURE_2D, t.id());
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), width, height, 0, formatOf(internalFormat), GL_FLOAT, data);
+}
+
+} // namespace sc::gl

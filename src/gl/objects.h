@@ -1,0 +1,73 @@
+// Move-only RAII handles for GL objects, with an explicit empty state (id 0), as in Magnum:
+// copying is deleted, moving transfers ownership, destruction deletes the object.
+#pragma once
+
+#include "gl/gl_api.h"
+
+#include <utility>
+
+namespace sc::gl {
+
+// Handle<Traits>: Traits::create() -> GLuint, Traits::destroy(GLuint).
+template <class Traits> class Handle {
+public:
+  Handle() = default; // empty: owns nothing
+  static Handle create() { return Handle(Traits::create()); }
+  ~Handle() { reset(); }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& o) noexcept : m_id(std::exchange(o.m_id, 0)) {}
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      m_id = std::exchange(o.m_id, 0);
+    }
+    return *this;
+  }
+  GLuint id() const { return m_id; }
+  explicit operator bool() const { return m_id != 0; }
+  void reset() {
+    if (m_id) Traits::destroy(m_id);
+    m_id = 0;
+  }
+
+private:
+  explicit Handle(GLuint id) : m_id(id) {}
+  GLuint m_id = 0;
+};
+
+struct TextureTraits {
+  static GLuint create() { GLuint id = 0; gl.GenTextures(1, &id); return id; }
+  static void destroy(GLuint id) { gl.DeleteTextures(1, &id); }
+};
+struct FramebufferTraits {
+  static GLuint create() { GLuint id = 0; gl.GenFramebuffers(1, &id); return id; }
+  static void destroy(GLuint id) { gl.DeleteFramebuffers(1, &id); }
+};
+struct VertexArrayTraits {
+  static GLuint create() { GLuint id = 0; gl.GenVertexArrays(1, &id); return id; }
+  static void destroy(GLuint id) { gl.DeleteVertexArrays(1, &id); }
+};
+struct QueryTraits {
+  static GLuint create() { GLuint id = 0; gl.GenQueries(1, &id); return id; }
+  static void destroy(GLuint id) { gl.DeleteQueries(1, &id); }
+};
+struct ProgramTraits {
+  static GLuint create() { return gl.CreateProgram(); }
+  static void destroy(GLuint id) { gl.DeleteProgram(id); }
+};
+
+using Texture = Handle<TextureTraits>;
+using Framebuffer = Handle<FramebufferTraits>;
+using VertexArray = Handle<VertexArrayTraits>;
+using Query = Handle<QueryTraits>;
+using ProgramHandle = Handle<ProgramTraits>;
+
+// A float texture (GL_R32F, GL_RG32F or GL_RGBA32F) with nearest filtering, for texelFetch.
+// Throws GlError when the driver cannot allocate it.
+Texture makeFloatTexture(GLenum internalFormat, int width, int height, const float* data);
+
+// Re-uploads a texture made by makeFloatTexture with the same size.
+void uploadFloatTexture(const Texture& t, GLenum internalFormat, int width, int height, const float* data);
+
+} // namespace sc::gl

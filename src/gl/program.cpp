@@ -1,0 +1,116 @@
+#include "gl/program.h"
+
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace sc::gl {
+
+const ShaderFile& shaderFile(const std::string& name) {
+  for (const ShaderFile& f : shaderFiles())
+    if (f.name == "shaders/" + name) return f;
+  throw std::out_of_range("no embedded shader file shaders/" + name);
+}
+
+namespace {
+
+std::string lineOf(const std::string& text, int line) {
+  std::istringstream in(text);
+  std::string s;
+  for (int i = 1; std::getline(in, s); ++i)
+    if (i == line) return s;
+  return "";
+}
+
+std::string infoLog(GLuint object, bool program) {
+  GLint length = 0;
+  if (program) gl.GetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
+  else gl.GetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+  std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+  if (program) gl.GetProgramInfoLog(object, length, nullptr, log.data());
+  else gl.GetShaderInfoLog(object, length, nullptr, log.data());
+  while (!log.empty() && (log.back() == '\0' || log.back() == '\n')) log.pop_back();
+  return log;
+}
+
+const char* stageName(GLenum type) { return type == GL_VERTEX_SHADER ? "vertex" : "fragment"; }
+
+} // namespace
+
+std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files, const Defines& defines,
+                              const char* stage) {
+  // Mesa: "3:41(7): error: ..."; NVIDIA: "3(41) : error C1008: ...".
+  static const std::regex kLocation(R"(^\s*(\d+)[:(](\d+)\)?(?:\(\d+\))?\s*:?\s*(.*)$)");
+  std::ostringstream out;
+  std::istringstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (!std::regex_match(line, m, kLocation)) {
+      out << line << "\n";
+      continue;
+    }
+    const int fileIndex = std::stoi(m[1]) - 1;
+    const int lineNo = std::stoi(m[2]);
+    if (fileIndex < 0 || fileIndex >= static_cast<int>(files.size())) {
+      out << "(" << stage << " shader preamble) " << m[3] << "\n";
+      continue;
+    }
+    const ShaderFile& f = *files[static_cast<std::size_t>(fileIndex)];
+    out << f.name << ":" << lineNo << ": " << m[3] << "\n";
+    for (int l = std::max(1, lineNo - 2); l <= lineNo + 2; ++l) {
+      const std::string text = lineOf(f.text, l);
+      if (text.empty() && l > lineNo) break;
+      out << (l == lineNo ? "  > " : "    ") << l << " | " << text << "\n";
+    }
+  }
+  out << "GLSL " << kGlslVersion << ", " << stage << " shader; defines:";
+  for (const auto& [k, v] : defines) out << " " << k << "=" << v;
+  return out.str();
+}
+
+Program Program::build(const std::vector<StageSource>& stages, const Defines& defines) {
+  Program p;
+  p.m_handle = ProgramHandle::create();
+  std::vector<GLuint> shaders;
+  for (const StageSource& stage : stages) {
+    std::vector<const ShaderFile*> files;
+    std::vector<std::string> strings{std::string("#version ") + kGlslVersion + "\n"};
+    for (const auto& [k, v] : defines) strings.back() += "#define " + k + " " + v + "\n";
+    for (std::size_t i = 0; i < stage.files.size(); ++i) {
+      files.push_back(&shaderFile(stage.files[i]));
+      strings.push_back("#line 1 " + std::to_string(i + 1) + "\n" + files.back()->text + "\n");
+    }
+    std::vector<const GLchar*> ptrs;
+    for (const std::string& s : strings) ptrs.push_back(s.c_str());
+    const GLuint shader = gl.CreateShader(stage.type);
+    gl.ShaderSource(shader, static_cast<GLsizei>(ptrs.size()), ptrs.data(), nullptr);
+    gl.CompileShader(shader);
+    GLint ok = 0;
+    gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      const std::string report = describeShaderLog(infoLog(shader, false), files, defines, stageName(stage.type));
+      gl.DeleteShader(shader);
+      for (GLuint s : shaders) gl.DeleteShader(s);
+      throw ShaderError("shader compile failed:\n" + report);
+    }
+    gl.AttachShader(p.m_handle.id(), shader);
+    shaders.push_back(shader);
+  }
+  gl.LinkProgram(p.m_handle.id());
+  for (GLuint s : shaders) gl.DeleteShader(s);
+  GLint linked = 0;
+  gl.GetProgramiv(p.m_handle.id(), GL_LINK_STATUS, &linked);
+  if (!linked) throw ShaderError("shader link failed:\n" + infoLog(p.m_handle.id(), true));
+  return p;
+}
+
+GLint Program::uniform(const char* name) {
+  const auto it = m_uniforms.find(name);
+  if (it != m_uniforms.end()) return it->second;
+  const GLint loc = gl.GetUniformLocation(m_handle.id(), name);
+  m_uniforms.emplace(name, loc);
+  return loc;
+}
+
+} // namespace sc::gl

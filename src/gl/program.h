@@ -1,0 +1,54 @@
+// Shader programs assembled from shader files, with glslViewer-grade error reports.
+//
+// Each stage's source is a list of strings: first "#version", then one "#define NAME VALUE"
+// per define, then each file preceded by "#line 1 N" (N = the file's index + 1). A driver
+// message "N:LINE(COL): error" or "N(LINE) : error" therefore names the file and line; the
+// report prints file:line, the message, the offending line with two lines of context, the
+// GLSL version and the active defines.
+#pragma once
+
+#include "gl/gl_api.h"
+#include "gl/objects.h"
+#include "gl/shader_files.h"
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sc::gl {
+
+inline constexpr const char* kGlslVersion = "330 core";
+
+class ShaderError : public GlError {
+public:
+  using GlError::GlError;
+};
+
+using Defines = std::vector<std::pair<std::string, std::string>>;
+
+struct StageSource {
+  GLenum type;                    // GL_VERTEX_SHADER, GL_FRAGMENT_SHADER
+  std::vector<std::string> files; // names under shaders/, in order
+};
+
+class Program {
+public:
+  Program() = default;
+  // Throws ShaderError with the full report on a compile or link failure.
+  static Program build(const std::vector<StageSource>& stages, const Defines& defines);
+
+  void use() const { gl.UseProgram(m_handle.id()); }
+  GLint uniform(const char* name); // -1 if unused (optimised away)
+  explicit operator bool() const { return static_cast<bool>(m_handle); }
+
+private:
+  ProgramHandle m_handle;
+  std::map<std::string, GLint, std::less<>> m_uniforms;
+};
+
+// The report for a driver log (exposed for tests): file:line, message, context lines.
+std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files, const Defines& defines,
+                              const char* stage);
+
+} // namespace sc::gl

@@ -1,0 +1,280 @@
+#include "render/gpu/gpu_renderer.h"
+
+#include "core/frustum.h"
+
+#include <glm/geometric.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Root finding in float: w to 1e-6 (world error ~1e-6 of the depth range). Coefficients are
+// compared with exact zero only: in float the ray coefficients of a high-degree surface carry
+// noise of ~1e-6 of max|c|, and a zero band of that width turns every region where f merely
+// comes close to 0 into a hit (measured: 30% of Endraß's pixels), while exact signs keep the
+// hit/miss agreement with the double-precision CPU renderer at >= 99.4% on the gallery.
+constexpr float kTolerance = 1e-6f;
+constexpr int kMaxSteps = 64;
+
+// (value, derivative) interleaved per basis function: texel (i, p) of an RG32F texture.
+std::vector<float> interleave(const PixelBasis& b) {
+  std::vector<float> out(b.value.size() * 2);
+  for (std::size_t i = 0; i < b.value.size(); ++i) {
+    out[2 * i] = static_cast<float>(b.value[i]);
+    out[2 * i + 1] = static_cast<float>(b.derivative[i]);
+  }
+  return out;
+}
+
+void bindTexture(int unit, const gl::Texture& t, GLint location) {
+  gl::gl.ActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
+  gl::gl.BindTexture(GL_TEXTURE_2D, t.id());
+  gl::gl.Uniform1i(location, unit);
+}
+
+void setVec3(gl::Program& p, const char* name, const glm::dvec3& v) {
+  gl::gl.Uniform3f(p.uniform(name), static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
+}
+
+void setMaterial(gl::Program& p, const std::string& prefix, const Material& m) {
+  setVec3(p, (prefix + ".color").c_str(), m.color);
+  gl::gl.Uniform1f(p.uniform((prefix + ".ambient").c_str()), static_cast<float>(m.ambient));
+  gl::gl.Uniform1f(p.uniform((prefix + ".diffuse").c_str()), static_cast<float>(m.diffuse));
+  gl::gl.Uniform1f(p.uniform((prefix + ".specular").c_str()), static_cast<float>(m.specular));
+  gl::gl.Uniform1f(p.uniform((prefix + ".shininess").c_str()), static_cast<float>(m.shininess));
+}
+
+void throwIfError(const char* step) {
+  const std::string e = gl::checkError(step);
+  if (!e.empty()) throw gl::GlError(e);
+}
+
+} // namespace
+
+GpuRenderer::GpuRenderer() {
+  m_vao = gl::VertexArray::create();
+  m_columnFbo = gl::Framebuffer::create();
+  gl::gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &m_maxTextureSize);
+  throwIfError("creating the GPU renderer");
+}
+
+int GpuRenderer::degreeBucket(int d) {
+  for (int b : {4, 8, 12, 16, 24, 32, 40})
+    if (d <= b) return b;
+  return 40;
+}
+
+gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char* fragment, int bucket) {
+  auto it = cache.find(bucket);
+  if (it != cache.end()) return it->second;
+  const gl::Defines defines{{"MAX_DEGREE", std::to_string(bucket)}, {"MAX_COEFFS", std::to_string(bucket + 1)}};
+  std::vector<std::string> files{"lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl", "lib/shading.glsl", fragment};
+  if (std::string(fragment) == "column.frag") files = {fragment};
+  gl::Program p = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, files}}, defines);
+  return cache.emplace(bucket, std::move(p)).first->second;
+}
+
+void GpuRenderer::uploadBases(int width, int height, int degree) {
+  if (width == m_basisWidth && height == m_basisHeight && degree == m_basisDegree) return;
+  const int n = degree + 1;
+  const std::vector<float> m = interleave(makePixelBasis(width, degree));
+  const std::vector<float> nb = interleave(makePixelBasis(height, degree));
+  m_m = gl::makeFloatTexture(GL_RG32F, n, width, m.data());
+  m_n = gl::makeFloatTexture(GL_RG32F, n, height, nb.data());
+  m_t = gl::makeFloatTexture(GL_RG32F, n * n, width, nullptr);
+  m_g = gl::makeFloatTexture(GL_R32F, n, n * n, nullptr);
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m_t.id(), 0);
+  if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw gl::GlError("the column-pass framebuffer is incomplete (RG32F targets unsupported?)");
+  m_basisWidth = width;
+  m_basisHeight = height;
+  m_basisDegree = degree;
+}
+
+void GpuRenderer::ensureTarget(int width, int height) {
+  if (m_target.width == width && m_target.height == height) return;
+  m_target = Target{};
+  m_target.fbo = gl::Framebuffer::create();
+  m_target.color = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+  m_target.position = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+  m_target.normal = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
+  const gl::Texture* textures[] = {&m_target.color, &m_target.position, &m_target.normal};
+  for (GLenum i = 0; i < 3; ++i)
+    gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, textures[i]->id(), 0);
+  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  gl::gl.DrawBuffers(3, buffers);
+  if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw gl::GlError("the surface framebuffer is incomplete (RGBA32F targets unsupported?)");
+  m_target.width = width;
+  m_target.height = height;
+}
+
+void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height) {
+  setVec3(p, "uEye", map.eye());
+  setVec3(p, "uRight", map.right());
+  setVec3(p, "uUp", map.up());
+  setVec3(p, "uForward", map.forward());
+  gl::gl.Uniform2f(p.uniform("uNearFar"), static_cast<float>(map.nearDistance()), static_cast<float>(map.farDistance()));
+  gl::gl.Uniform2f(p.uniform("uNearHalf"), static_cast<float>(map.nearHalfWidth()), static_cast<float>(map.nearHalfHeight()));
+  gl::gl.Uniform2f(p.uniform("uFarHalf"), static_cast<float>(map.farHalfWidth()), static_cast<float>(map.farHalfHeight()));
+  gl::gl.Uniform1i(p.uniform("uPerspective"), map.perspective() ? 1 : 0);
+  const ClipVolume& clip = map.clip();
+  gl::gl.Uniform1i(p.uniform("uClipShape"), clip.shape == ClipShape::Sphere ? 0 : clip.shape == ClipShape::Box ? 1 : 2);
+  setVec3(p, "uClipCenter", clip.center);
+  gl::gl.Uniform1f(p.uniform("uClipRadius"), static_cast<float>(clip.radius));
+  setVec3(p, "uClipHalfExtent", clip.halfExtent);
+  gl::gl.Uniform1i(p.uniform("uDegree"), req.degree);
+  gl::gl.Uniform2i(p.uniform("uImageSize"), width, height);
+  const glm::dvec4 bg = req.shading.background;
+  gl::gl.Uniform4f(p.uniform("uBackground"), static_cast<float>(bg.r), static_cast<float>(bg.g), static_cast<float>(bg.b),
+                   static_cast<float>(bg.a));
+  gl::gl.Uniform1f(p.uniform("uTolerance"), kTolerance);
+  gl::gl.Uniform1f(p.uniform("uZeroRelative"), 0.0f);
+  gl::gl.Uniform1i(p.uniform("uMaxSteps"), kMaxSteps);
+  setMaterial(p, "uFront", req.shading.front);
+  setMaterial(p, "uBack", req.shading.back);
+  const int lights = std::min<int>(8, static_cast<int>(req.shading.lights.size()));
+  gl::gl.Uniform1i(p.uniform("uLightCount"), lights);
+  std::vector<float> dirs, colors;
+  for (int i = 0; i < lights; ++i) {
+    const Light& l = req.shading.lights[static_cast<std::size_t>(i)];
+    // Camera space -> world, as in core/shading.cpp.
+    const glm::dvec3 w = glm::normalize(l.direction.x * map.right() + l.direction.y * map.up() - l.direction.z * map.forward());
+    for (int a = 0; a < 3; ++a) {
+      dirs.push_back(static_cast<float>(w[a]));
+      colors.push_back(static_cast<float>(l.color[a]));
+    }
+  }
+  if (lights > 0) {
+    gl::gl.Uniform3fv(p.uniform("uLightDirection[0]"), lights, dirs.data());
+    gl::gl.Uniform3fv(p.uniform("uLightColor[0]"), lights, colors.data());
+  }
+}
+
+void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
+  const int n = req.degree + 1;
+  const int bucket = degreeBucket(req.degree);
+  gl::gl.BindVertexArray(m_vao.id());
+
+  // Pass 1: T for every image column.
+  gl::Program& column = program(m_columnPrograms, "column.frag", bucket);
+  column.use();
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
+  gl::gl.Viewport(0, 0, n * n, width);
+  bindTexture(0, m_g, column.uniform("uG"));
+  bindTexture(1, m_m, column.uniform("uM"));
+  gl::gl.Uniform1i(column.uniform("uDegree"), req.degree);
+  const auto t0 = Clock::now();
+  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+
+  // Pass 2: per pixel.
+  gl::Program& surface = program(m_surfacePrograms, "surface.frag", bucket);
+  surface.use();
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
+  gl::gl.Viewport(0, 0, width, height);
+  bindTexture(0, m_t, surface.uniform("uT"));
+  bindTexture(1, m_n, surface.uniform("uN"));
+  setSurfaceUniforms(surface, req, map, width, height);
+  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  // GL_TIME_ELAPSED queries return garbage on Mesa 22.3 llvmpipe (~1e15 ns for a 200 ms
+  // frame), so the GPU time is the wall time of both passes up to glFinish.
+  gl::gl.Finish();
+  stats.gpuSeconds += secondsSince(t0);
+  throwIfError("drawing the frustum-form passes");
+}
+
+void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* surface) {
+  gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_target.fbo.id());
+  gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  std::vector<float> rows(static_cast<std::size_t>(width) * height * 4);
+  // GL rows run bottom-up; images run top-down.
+  const auto flipInto = [&](float* dst, int channels) {
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+        for (int c = 0; c < channels; ++c)
+          dst[(static_cast<std::size_t>(height - 1 - y) * width + x) * channels + c] =
+              rows[(static_cast<std::size_t>(y) * width + x) * 4 + c];
+  };
+  if (color) {
+    gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    flipInto(color->pixels.data(), 4);
+  }
+  if (surface) {
+    std::vector<float> pos(rows.size()), nrm(rows.size());
+    gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
+    gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    flipInto(pos.data(), 4);
+    gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT2);
+    gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    flipInto(nrm.data(), 4);
+    surface->resize(width, height);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(width) * height; ++i) {
+      if (!(pos[4 * i + 3] >= 0.0f)) continue; // miss: stays NaN
+      surface->depth[i] = pos[4 * i + 3];
+      for (int a = 0; a < 3; ++a) {
+        surface->position[3 * i + a] = pos[4 * i + a];
+        surface->normal[3 * i + a] = nrm[4 * i + a];
+      }
+    }
+  }
+  throwIfError("reading back the image");
+}
+
+RenderResult GpuRenderer::render(const RenderRequest& req) {
+  checkRenderRequest(req);
+  const int s = req.supersampling;
+  const int width = req.width * s, height = req.height * s;
+  if (width > m_maxTextureSize || height > m_maxTextureSize)
+    throw std::invalid_argument("image of " + std::to_string(width) + "x" + std::to_string(height) +
+                                " samples exceeds this GPU's texture limit " + std::to_string(m_maxTextureSize));
+  RenderResult result;
+  const FrustumMap map(req.camera, req.clip, static_cast<double>(req.width) / req.height);
+  m_form.compute(*req.formula, map, req.degree);
+  result.stats.sampleSeconds = m_form.timing().sampleSeconds;
+  result.stats.coefficientSeconds = m_form.timing().coefficientSeconds;
+  result.stats.estimatedRelativeError = m_form.estimatedRelativeError();
+
+  const auto t0 = Clock::now();
+  const int n = req.degree + 1;
+  uploadBases(width, height, req.degree);
+  const std::vector<float> g(m_form.coefficients().begin(), m_form.coefficients().end());
+  gl::uploadFloatTexture(m_g, GL_R32F, n, n * n, g.data());
+  ensureTarget(width, height);
+  throwIfError("uploading G");
+  result.stats.uploadSeconds = secondsSince(t0);
+
+  const auto t1 = Clock::now();
+  drawPasses(req, map, width, height, result.stats);
+  Image big(width, height);
+  const bool surfaceHere = req.surfaceBuffers && s == 1;
+  const auto t2 = Clock::now();
+  readBack(width, height, &big, surfaceHere ? &result.surface : nullptr);
+  result.stats.readbackSeconds = secondsSince(t2);
+  if (req.surfaceBuffers && s > 1) {
+    // The surface buffers at one sample per pixel center.
+    uploadBases(req.width, req.height, req.degree);
+    gl::uploadFloatTexture(m_g, GL_R32F, n, n * n, g.data());
+    ensureTarget(req.width, req.height);
+    RenderStats ignored;
+    drawPasses(req, map, req.width, req.height, ignored);
+    readBack(req.width, req.height, nullptr, &result.surface);
+  }
+  result.color = s > 1 ? downsampleBox(big, s) : std::move(big);
+  if (req.surfaceBuffers)
+    for (double depth : result.surface.depth) result.stats.hits += !std::isnan(depth);
+  result.stats.raySeconds = secondsSince(t1);
+  return result;
+}
+
+} // namespace sc

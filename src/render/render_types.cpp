@@ -1,0 +1,35 @@
+#include "render/render_types.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace sc {
+
+// Box filter of an s x s supersampled image.
+Image downsampleBox(const Image& big, int s) {
+  Image out(big.width / s, big.height / s);
+  const float norm = 1.0f / static_cast<float>(s * s);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      float* o = out.at(x, y);
+      for (int dy = 0; dy < s; ++dy)
+        for (int dx = 0; dx < s; ++dx) {
+          const float* i = big.at(x * s + dx, y * s + dy);
+          for (int c = 0; c < 4; ++c) o[c] += i[c] * norm;
+        }
+    }
+  return out;
+}
+
+void checkRenderRequest(const RenderRequest& r) {
+  if (!r.formula) throw std::invalid_argument("no formula to render");
+  if (r.width < 1 || r.height < 1 || r.width > kMaxImageSide || r.height > kMaxImageSide)
+    throw std::invalid_argument("image size " + std::to_string(r.width) + "x" + std::to_string(r.height) +
+                                " out of range: each side must be 1.." + std::to_string(kMaxImageSide));
+  if (r.supersampling < 1 || r.supersampling > 8) throw std::invalid_argument("anti-aliasing must be 1..8 samples per axis");
+  const long long samples = static_cast<long long>(r.width) * r.height * r.supersampling * r.supersampling;
+  if (samples > kMaxImagePixels)
+    throw std::invalid_argument("image too large: " + std::to_string(samples) + " samples, limit " + std::to_string(kMaxImagePixels));
+}
+
+} // namespace sc

@@ -1,0 +1,53 @@
+// What a renderer is asked to draw and what it gives back; shared by the CPU and GPU renderers.
+#pragma once
+
+#include "core/camera.h"
+#include "core/expr/tape.h"
+#include "core/image.h"
+#include "core/shading.h"
+
+namespace sc {
+
+struct RenderRequest {
+  const expr::Tape* formula = nullptr;
+  int degree = 1;
+  Camera camera;
+  ClipVolume clip;
+  ShadingModel shading = ShadingModel::standard();
+  int width = 512;
+  int height = 512;
+  int supersampling = 1;       // N: N x N samples per pixel, box-filtered
+  int threads = 0;             // 0: one per hardware thread
+  bool surfaceBuffers = false; // also fill depth/position/normal (one sample at each pixel center)
+};
+
+struct RenderStats {
+  double sampleSeconds = 0.0;      // F at the nodes
+  double coefficientSeconds = 0.0; // G
+  double uploadSeconds = 0.0;      // GPU: G (and M, N when they change) to textures
+  double gpuSeconds = 0.0;         // GPU: both passes, by GL timer queries
+  double readbackSeconds = 0.0;    // GPU: pixels back to memory
+  double raySeconds = 0.0;         // contraction, root finding and shading for all pixels
+  double estimatedRelativeError = 0.0; // of the frustum form (FrustumForm::estimatedRelativeError)
+  long long hits = 0;
+  long long rootSteps = 0;
+};
+
+struct RenderResult {
+  Image color;
+  SurfaceBuffers surface;
+  RenderStats stats;
+};
+
+// Largest image side and pixel count accepted (checked before anything is allocated).
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr long long kMaxImagePixels = 64ll * 1024 * 1024;
+
+// Throws std::invalid_argument for a missing formula or sizes out of range (before any
+// allocation).
+void checkRenderRequest(const RenderRequest& request);
+
+// Box filter of an s x s supersampled image.
+Image downsampleBox(const Image& big, int s);
+
+} // namespace sc
