@@ -1,19 +1,39 @@
 // Pass 1, per image column p: T_pjk = Σ_i M_pi g_ijk and T'_pjk = Σ_i M'_pi g_ijk
 // (ALGORITHM.md §4: the separable contraction, (d+1)^3 per column, shared by the column).
-// Output texel (x = j (d+1) + k, y = p) = (T_pjk, T'_pjk).
-uniform sampler2D uG;  // R32F: texel (k, i (d+1) + j) = g_ijk
-uniform sampler2D uM;  // RG32F: texel (i, p) = (B_i(u_p), B_i'(u_p))
+// k is packed by PACK (lib/precision.glsl): texel (x = j KP + m, y = p) holds
+// k = PACK m .. PACK m + PACK - 1, KP = ceil((d+1) / PACK).
+uniform sampler2D uG;  // RGBA32F: texel (m, i (d+1) + j) = g_ij(PACK m ..), packed
+uniform sampler2D uM;  // RGBA32F: texel (i, p) = B_i(u_p), B_i'(u_p) as hi/lo pairs
 uniform int uDegree;
 
-layout(location = 0) out vec2 outT;
+layout(location = 0) out vec4 outT;       // T_pjk
+layout(location = 1) out vec4 outTPrime;  // T'_pjk
 
 void main() {
   ivec2 texel = ivec2(gl_FragCoord.xy);
-  int n = uDegree + 1;
-  int j = texel.x / n;
-  int k = texel.x - j * n;
+  int n = (FIXED_DEGREE == 1 ? MAX_DEGREE : uDegree) + 1;
+  int kp = (n + PACK - 1) / PACK;
+  int j = texel.x / kp;
+  int m = texel.x - j * kp;
   int p = texel.y;
-  vec2 t = vec2(0.0);
-  for (int i = 0; i < n; ++i) t += texelFetch(uM, ivec2(i, p), 0).rg * texelFetch(uG, ivec2(k, i * n + j), 0).r;
-  outT = t;
+  REAL t[PACK];
+  REAL tPrime[PACK];
+  for (int s = 0; s < PACK; ++s) { t[s] = REAL(0.0); tPrime[s] = REAL(0.0); }
+  for (int i = 0; i < n; ++i) {
+    vec4 basis = texelFetch(uM, ivec2(i, p), 0);
+    REAL value = basisValue(basis), derivative = basisDerivative(basis);
+    vec4 g = texelFetch(uG, ivec2(m, i * n + j), 0);
+    for (int s = 0; s < PACK; ++s) {
+      REAL gs = unpack(g, s);
+      t[s] += value * gs;
+      tPrime[s] += derivative * gs;
+    }
+  }
+#if REAL_IS_DOUBLE
+  outT = pack(t[0], t[1]);
+  outTPrime = pack(tPrime[0], tPrime[1]);
+#else
+  outT = vec4(t[0], t[1], t[2], t[3]);
+  outTPrime = vec4(tPrime[0], tPrime[1], tPrime[2], tPrime[3]);
+#endif
 }

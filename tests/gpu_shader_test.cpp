@@ -2,6 +2,7 @@
 // a broken shader is reported with file:line, the line itself, the GLSL version and defines.
 #include "gl/program.h"
 #include "platform/context.h"
+#include "core/expr/polynomial.h"
 #include "render/gpu/gpu_renderer.h"
 
 #include <gtest/gtest.h>
@@ -18,29 +19,49 @@ gl::Program buildSurface(const gl::Defines& defines) {
                             defines);
 }
 
-TEST(GpuShaders, EveryDegreeBucketCompilesQuickly) {
+// Every degree 1..40 through the real renderer (program build + a 16x16 frame of a surface of
+// that degree), with the time of its first frame, which includes building the program.
+TEST(GpuShaders, EveryDegreeBuildsAndRenders) {
   const auto context = platform::createHeadlessContext();
-  for (int bucket : {4, 8, 12, 16, 24, 32, 40}) {
+  GpuRenderer renderer;
+  for (int d = 1; d <= 40; ++d) {
+    const std::string e = std::to_string(d);
+    const expr::BoundFormula b =
+        expr::compileFormula(d == 1 ? "x+y+z" : d == 2 ? "x^2+y^2+z^2-1" : "x^" + e + "+y^" + e + "+z^" + e + "+x*y*z-1", {});
+    ASSERT_EQ(b.degree, d);
+    const expr::Tape tape(b.folded);
+    RenderRequest req;
+    req.formula = &tape;
+    req.degree = d;
+    req.clip.radius = 1.5;
+    req.camera = defaultCamera(req.clip);
+    req.width = req.height = 16;
+    req.surfaceBuffers = true;
+    if (d > renderer.maxDegree()) {
+      // A documented driver limit (llvmpipe): refused with a clear error, never an empty image.
+      EXPECT_THROW(renderer.render(req), GpuLimitError) << "degree " << d;
+      std::printf("degree %2d: above this driver's limit (%d): refused\n", d, renderer.maxDegree());
+      continue;
+    }
     const auto t0 = std::chrono::steady_clock::now();
-    const gl::Program p = buildSurface({{"MAX_DEGREE", std::to_string(bucket)}, {"MAX_COEFFS", std::to_string(bucket + 1)}});
+    const RenderResult r = renderer.render(req);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("MAX_DEGREE %2d: surface program built in %.3f s\n", bucket, s);
-    EXPECT_TRUE(static_cast<bool>(p));
-    EXPECT_EQ(GpuRenderer::degreeBucket(bucket), bucket);
+    std::printf("degree %2d: first frame (program build included) %.3f s, %lld hits\n", d, s, r.stats.hits);
+    EXPECT_GT(r.stats.hits, 20) << "degree " << d;
+    EXPECT_EQ(gl::checkError("rendering"), "") << "degree " << d;
   }
-  EXPECT_EQ(gl::checkError("building programs"), "");
 }
 
 TEST(GpuShaders, CompileErrorsNameFileLineAndDefines) {
   const auto context = platform::createHeadlessContext();
   try {
-    buildSurface({{"MAX_DEGREE", "4"}, {"MAX_COEFFS", "bogus"}});
+    buildSurface({{"MAX_DEGREE", "4"}, {"MAX_COEFFS", "bogus"}, {"SURFACE_BUFFERS", "0"}, {"FIXED_DEGREE", "0"}});
     FAIL() << "a shader with MAX_COEFFS=bogus compiled";
   } catch (const gl::ShaderError& e) {
     const std::string report = e.what();
     EXPECT_NE(report.find("shaders/lib/bernstein.glsl:"), std::string::npos) << report;
     EXPECT_NE(report.find("  > "), std::string::npos) << "offending line shown:\n" << report;
-    EXPECT_NE(report.find("GLSL 330 core, fragment shader; defines: MAX_DEGREE=4 MAX_COEFFS=bogus"), std::string::npos)
+    EXPECT_NE(report.find("GLSL 330 core, fragment shader; defines: MAX_DEGREE=4 MAX_COEFFS=bogus SURFACE_BUFFERS=0 FIXED_DEGREE=0"), std::string::npos)
         << report;
   }
 }

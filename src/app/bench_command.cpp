@@ -4,7 +4,11 @@
 #include "app/scene_options.h"
 #include "core/frustum.h"
 #include "core/frustum_form.h"
+#include "platform/context.h"
 #include "render/cpu/cpu_renderer.h"
+#include "render/gpu/gpu_renderer.h"
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -51,8 +55,16 @@ std::vector<int> parseList(const std::string& s) {
 class BenchCommand : public Command {
 public:
   explicit BenchCommand(CLI::App& parent) {
-    m_sub = parent.add_subcommand("bench", "Print timings of the CPU stage (F, G) and the CPU renderer");
-    m_sub->add_option("--stage", m_stage, "What to measure: cpu")->check(CLI::IsMember({"cpu"}))->capture_default_str();
+    m_sub = parent.add_subcommand("bench", "Print timings: the GPU renderer (default) or the CPU stage and CPU renderer");
+    m_sub->add_option("--stage", m_stage, "gpu: frames of a turning camera on the GPU renderer; cpu: F, G and the CPU renderer per degree")
+        ->check(CLI::IsMember({"gpu", "cpu"}))
+        ->capture_default_str();
+    m_sub->add_option("--frames", m_frames, "GPU: frames of the turning camera per surface and size")->check(CLI::Range(1, 100000))->capture_default_str();
+    m_sub->add_option("--gpu-sizes", m_gpuSizes, "GPU: image sizes, e.g. 512,1920x1080")->capture_default_str();
+    m_sub->add_option("--precision", m_precision, "GPU: shader precision, auto (float to degree 8, then double), float or double")
+        ->check(CLI::IsMember({"auto", "float", "double"}))
+        ->capture_default_str();
+    m_sub->add_option("--gl", m_gl, "GPU: GL context, auto, egl or osmesa")->check(CLI::IsMember({"auto", "egl", "osmesa"}))->capture_default_str();
     m_sub->add_option("--degrees", m_degrees, "Degrees of the compact test formula, e.g. 2-40")->capture_default_str();
     m_sub->add_option("--sizes", m_sizes, "Image sizes for the CPU renderer, e.g. 256,512 (empty: none)")->capture_default_str();
     m_sub->add_option("--surfaces", m_surfaces, "Gallery surfaces to time as well")->delimiter(',');
@@ -61,6 +73,7 @@ public:
   }
 
   int run() override {
+    if (m_stage == "gpu") return runGpu();
     m_sizeList = parseList(m_sizes);
     for (int s : m_sizeList)
       if (s < 1 || s > 4096) throw UserError{kExitBadInput, "--sizes: each size must be 1..4096"};
@@ -84,6 +97,89 @@ public:
   }
 
 private:
+  // Frames of a camera turning once around the surface; the first frame (which compiles the
+  // program and builds M, N) is reported apart, the rest as the steady state.
+  int runGpu() {
+    std::unique_ptr<platform::GlContext> context;
+    try {
+      context = platform::createHeadlessContext(m_gl == "egl" ? platform::Backend::Egl
+                                                : m_gl == "osmesa" ? platform::Backend::OsMesa
+                                                                   : platform::Backend::Auto);
+    } catch (const platform::ContextError& e) {
+      throw UserError{kExitNoRenderer, e.what()};
+    }
+    std::printf("# surfcast bench --stage gpu: %s via %s; %d frames of a turning camera; times in ms per frame\n",
+                platform::rendererString().c_str(), context->backend().c_str(), m_frames);
+    std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s\n", "surface", "deg", "size", "first", "F+G", "upload",
+                "GPU", "frame", "readback", "FPS");
+    try {
+      benchGpu();
+    } catch (const gl::GlError& e) {
+      throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
+    }
+    return kExitOk;
+  }
+
+  void benchGpu() {
+    GpuRenderer renderer(parsePrecision(m_precision));
+    for (const std::string& name : m_surfaces) {
+      const Scene scene = loadGallerySurface(name);
+      const CompiledScene c = compileScene(scene);
+      for (const std::string& size : splitSizes(m_gpuSizes)) {
+        SceneOptions so;
+        so.size = size;
+        int w = 0, h = 0;
+        so.imageSize(w, h);
+        RenderRequest req;
+        req.formula = &c.tape;
+        req.degree = c.bound.degree;
+        req.clip = scene.clip;
+        req.shading = scene.shading;
+        req.width = w;
+        req.height = h;
+        const Camera base = scene.effectiveCamera();
+        double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0;
+        for (int f = 0; f <= m_frames; ++f) {
+          req.camera = base;
+          const double angle = 2.0 * 3.14159265358979 * f / m_frames;
+          const glm::dmat4 turn = glm::rotate(glm::dmat4(1.0), angle, base.up);
+          req.camera.eye = base.target + glm::dvec3(turn * glm::dvec4(base.eye - base.target, 0.0));
+          const auto t0 = std::chrono::steady_clock::now();
+          const RenderResult r = renderer.render(req);
+          const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          if (f == 0) {
+            first = total;
+            continue;
+          }
+          fg += r.stats.sampleSeconds + r.stats.coefficientSeconds;
+          upload += r.stats.uploadSeconds;
+          gpu += r.stats.gpuSeconds;
+          readback += r.stats.readbackSeconds;
+        }
+        const double n = m_frames;
+        const double frame = (fg + upload + gpu) / n;
+        std::printf("%-20s %4d %10s %8.1f %8.3f %8.3f %8.1f %8.1f %9.1f %8.1f\n", name.c_str(), c.bound.degree,
+                    (std::to_string(w) + "x" + std::to_string(h)).c_str(), 1e3 * first, 1e3 * fg / n, 1e3 * upload / n,
+                    1e3 * gpu / n, 1e3 * frame, 1e3 * readback / n, 1.0 / frame);
+        std::fflush(stdout);
+      }
+    }
+  }
+
+  static std::vector<std::string> splitSizes(const std::string& s) {
+    std::vector<std::string> out;
+    std::size_t pos = 0;
+    while (pos <= s.size()) {
+      std::size_t end = s.find(',', pos);
+      if (end == std::string::npos) end = s.size();
+      std::string part = s.substr(pos, end - pos);
+      if (part.find('x') == std::string::npos) part += "x" + part;
+      out.push_back(part);
+      pos = end + 1;
+    }
+    return out;
+  }
+
   void header(const char* first) const {
     std::printf("%-22s %4s %6s %6s %9s %9s %9s", first, "deg", "nodes", "tape", "F", "G", "F+G");
     for (int s : m_sizeList) std::printf("  render%-4d", s);
@@ -123,7 +219,11 @@ private:
     std::fflush(stdout);
   }
 
-  std::string m_stage = "cpu";
+  std::string m_stage = "gpu";
+  std::string m_gpuSizes = "512";
+  std::string m_gl = "auto";
+  std::string m_precision = "auto";
+  int m_frames = 10;
   std::string m_degrees = "2-40";
   std::string m_sizes = "256,512";
   std::vector<std::string> m_surfaces{"barth-sextic", "endrass-octic", "sarti-dodecic"};

@@ -28,6 +28,9 @@ int runCli(int argc, char** argv) {
   } catch (const UserError& e) {
     std::cerr << "surfcast: " << e.message << "\n";
     return e.code;
+  } catch (const std::exception& e) {
+    std::cerr << "surfcast: internal error: " << e.what() << " (a bug: please report it with the command line)\n";
+    return kExitInternal;
   }
   return kExitBadInput;
 }

@@ -10,7 +10,8 @@ enum ExitCode : int {
   kExitDifferent = 1,  // reserved for image comparisons: images differ
   kExitBadInput = 2,   // bad usage, formula, scene, parameter, size
   kExitIo = 3,         // a file could not be read or written
-  kExitNoRenderer = 4, // no renderer can run (no GL context, renderer not available)
+  kExitNoRenderer = 4, // no renderer can run (no GL context, a GL failure)
+  kExitInternal = 5,   // an internal error (a bug)
 };
 
 // An error for the user: one line (what, where, what to do) and an exit code.

@@ -25,6 +25,9 @@ public:
     m_sub->add_option("--renderer", m_renderer, "Renderer: gpu (GLSL, headless EGL or OSMesa) or cpu (double precision)")
         ->check(CLI::IsMember({"cpu", "gpu"}))
         ->capture_default_str();
+    m_sub->add_option("--precision", m_precision, "GPU shader precision: auto (float to degree 8, then double), float or double")
+        ->check(CLI::IsMember({"auto", "float", "double"}))
+        ->capture_default_str();
     m_sub->add_option("--gl", m_gl, "GL context for the gpu renderer: auto (EGL, then OSMesa), egl or osmesa")
         ->check(CLI::IsMember({"auto", "egl", "osmesa"}))
         ->capture_default_str();
@@ -86,7 +89,13 @@ private:
                                                          : platform::Backend::Auto;
     const auto context = platform::createHeadlessContext(backend);
     rendererName = "gpu: " + context->backend() + ", " + platform::rendererString();
-    GpuRenderer renderer;
+    GpuRenderer renderer(parsePrecision(m_precision));
+    if (req.degree > renderer.maxDegree()) {
+      std::fprintf(stderr, "surfcast: warning: %s renders degrees up to %d only; degree %d uses the CPU renderer\n",
+                   platform::rendererString().c_str(), renderer.maxDegree(), req.degree);
+      rendererName = "cpu (GPU driver limit)";
+      return CpuRenderer().render(req);
+    }
     return renderer.render(req);
   }
 
@@ -107,6 +116,7 @@ private:
   std::string m_output;
   std::string m_renderer = "gpu";
   std::string m_gl = "auto";
+  std::string m_precision = "auto";
   int m_aa = 1;
   int m_threads = 0;
   bool m_verbose = false;

@@ -30,6 +30,17 @@ Texture makeFloatTexture(GLenum internalFormat, int width, int height, const flo
   return t;
 }
 
+Texture makeColorTexture(int width, int height) {
+  Texture t = Texture::create();
+  gl.BindTexture(GL_TEXTURE_2D, t.id());
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  const std::string err = checkError("allocating a color target");
+  if (!err.empty()) throw GlError(err + " (" + std::to_string(width) + "x" + std::to_string(height) + "): lower --size");
+  return t;
+}
+
 void uploadFloatTexture(const Texture& t, GLenum internalFormat, int width, int height, const float* data) {
   gl.BindTexture(GL_TEXTURE_2D, t.id());
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);

@@ -67,6 +67,9 @@ using ProgramHandle = Handle<ProgramTraits>;
 // Throws GlError when the driver cannot allocate it.
 Texture makeFloatTexture(GLenum internalFormat, int width, int height, const float* data);
 
+// An RGBA8 render target.
+Texture makeColorTexture(int width, int height);
+
 // Re-uploads a texture made by makeFloatTexture with the same size.
 void uploadFloatTexture(const Texture& t, GLenum internalFormat, int width, int height, const float* data);
 

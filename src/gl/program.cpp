@@ -38,7 +38,7 @@ const char* stageName(GLenum type) { return type == GL_VERTEX_SHADER ? "vertex" 
 } // namespace
 
 std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files, const Defines& defines,
-                              const char* stage) {
+                              const char* stage, const char* version) {
   // Mesa: "3:41(7): error: ..."; NVIDIA: "3(41) : error C1008: ...".
   static const std::regex kLocation(R"(^\s*(\d+)[:(](\d+)\)?(?:\(\d+\))?\s*:?\s*(.*)$)");
   std::ostringstream out;
@@ -64,18 +64,18 @@ std::string describeShaderLog(const std::string& log, const std::vector<const Sh
       out << (l == lineNo ? "  > " : "    ") << l << " | " << text << "\n";
     }
   }
-  out << "GLSL " << kGlslVersion << ", " << stage << " shader; defines:";
+  out << "GLSL " << version << ", " << stage << " shader; defines:";
   for (const auto& [k, v] : defines) out << " " << k << "=" << v;
   return out.str();
 }
 
-Program Program::build(const std::vector<StageSource>& stages, const Defines& defines) {
+Program Program::build(const std::vector<StageSource>& stages, const Defines& defines, const char* version) {
   Program p;
   p.m_handle = ProgramHandle::create();
   std::vector<GLuint> shaders;
   for (const StageSource& stage : stages) {
     std::vector<const ShaderFile*> files;
-    std::vector<std::string> strings{std::string("#version ") + kGlslVersion + "\n"};
+    std::vector<std::string> strings{std::string("#version ") + version + "\n"};
     for (const auto& [k, v] : defines) strings.back() += "#define " + k + " " + v + "\n";
     for (std::size_t i = 0; i < stage.files.size(); ++i) {
       files.push_back(&shaderFile(stage.files[i]));
@@ -89,7 +89,7 @@ Program Program::build(const std::vector<StageSource>& stages, const Defines& de
     GLint ok = 0;
     gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
     if (!ok) {
-      const std::string report = describeShaderLog(infoLog(shader, false), files, defines, stageName(stage.type));
+      const std::string report = describeShaderLog(infoLog(shader, false), files, defines, stageName(stage.type), version);
       gl.DeleteShader(shader);
       for (GLuint s : shaders) gl.DeleteShader(s);
       throw ShaderError("shader compile failed:\n" + report);

@@ -19,6 +19,7 @@
 namespace sc::gl {
 
 inline constexpr const char* kGlslVersion = "330 core";
+inline constexpr const char* kGlslVersionDouble = "400 core"; // double precision arithmetic
 
 class ShaderError : public GlError {
 public:
@@ -36,7 +37,8 @@ class Program {
 public:
   Program() = default;
   // Throws ShaderError with the full report on a compile or link failure.
-  static Program build(const std::vector<StageSource>& stages, const Defines& defines);
+  static Program build(const std::vector<StageSource>& stages, const Defines& defines,
+                       const char* version = kGlslVersion);
 
   void use() const { gl.UseProgram(m_handle.id()); }
   GLint uniform(const char* name); // -1 if unused (optimised away)
@@ -49,6 +51,6 @@ private:
 
 // The report for a driver log (exposed for tests): file:line, message, context lines.
 std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files, const Defines& defines,
-                              const char* stage);
+                              const char* stage, const char* version = kGlslVersion);
 
 } // namespace sc::gl

@@ -23,13 +23,23 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 // hit/miss agreement with the double-precision CPU renderer at >= 99.4% on the gallery.
 constexpr float kTolerance = 1e-6f;
 constexpr int kMaxSteps = 64;
+// Up to this degree the program is compiled for its exact degree (FIXED_DEGREE=1): loop
+// bounds become constants, llvmpipe unrolls them and keeps the coefficient arrays in
+// registers, 2.5x faster per frame (Barth's sextic at 512x512: 124 -> 50 ms). Compile time
+// grows with the degree (fresh cache, llvmpipe: 0.8 s at d = 6, 1.4 s at 10, 4 s at 14,
+// 6.7 s at 24), so above it the degree stays a uniform and programs build in ~0.1 s.
+constexpr int kMaxFixedDegree = 12;
 
-// (value, derivative) interleaved per basis function: texel (i, p) of an RG32F texture.
+// Texel (i, p) of an RGBA32F texture: value and derivative as float pairs hi + lo (the float
+// shaders read only the hi parts; see shaders/lib/precision.glsl).
 std::vector<float> interleave(const PixelBasis& b) {
-  std::vector<float> out(b.value.size() * 2);
+  std::vector<float> out(b.value.size() * 4);
   for (std::size_t i = 0; i < b.value.size(); ++i) {
-    out[2 * i] = static_cast<float>(b.value[i]);
-    out[2 * i + 1] = static_cast<float>(b.derivative[i]);
+    const float vh = static_cast<float>(b.value[i]), dh = static_cast<float>(b.derivative[i]);
+    out[4 * i] = vh;
+    out[4 * i + 1] = static_cast<float>(b.value[i] - static_cast<double>(vh));
+    out[4 * i + 2] = dh;
+    out[4 * i + 3] = static_cast<float>(b.derivative[i] - static_cast<double>(dh));
   }
   return out;
 }
@@ -52,6 +62,26 @@ void setMaterial(gl::Program& p, const std::string& prefix, const Material& m) {
   gl::gl.Uniform1f(p.uniform((prefix + ".shininess").c_str()), static_cast<float>(m.shininess));
 }
 
+// g_ijk as RGBA texels (row i (d+1) + j, texel m = k / packing), as lib/precision.glsl
+// reads them: four floats, or two float pairs hi + lo for double precision.
+std::vector<float> packCoefficients(const std::vector<double>& g, int n, int packing) {
+  const int kp = (n + packing - 1) / packing;
+  std::vector<float> out(static_cast<std::size_t>(n) * n * kp * 4, 0.0f);
+  for (int row = 0; row < n * n; ++row)
+    for (int k = 0; k < n; ++k) {
+      const double v = g[static_cast<std::size_t>(row) * n + k];
+      float* texel = out.data() + (static_cast<std::size_t>(row) * kp + k / packing) * 4;
+      if (packing == 4) {
+        texel[k % 4] = static_cast<float>(v);
+      } else {
+        const float hi = static_cast<float>(v);
+        texel[2 * (k % 2)] = hi;
+        texel[2 * (k % 2) + 1] = static_cast<float>(v - static_cast<double>(hi));
+      }
+    }
+  return out;
+}
+
 void throwIfError(const char* step) {
   const std::string e = gl::checkError(step);
   if (!e.empty()) throw gl::GlError(e);
@@ -59,7 +89,21 @@ void throwIfError(const char* step) {
 
 } // namespace
 
-GpuRenderer::GpuRenderer() {
+GpuPrecision parsePrecision(const std::string& name) {
+  return name == "float" ? GpuPrecision::Float : name == "double" ? GpuPrecision::Double : GpuPrecision::Auto;
+}
+
+GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
+  const GLubyte* renderer = gl::gl.GetString(GL_RENDERER);
+  // Mesa 22.3's llvmpipe renders nothing once the shaders' coefficient arrays reach 32 entries
+  // (measured: degree 29 in float, 30 in double draw an empty image, one entry less works).
+  if (renderer && std::string(reinterpret_cast<const char*>(renderer)).find("llvmpipe") != std::string::npos)
+    m_maxArray = 31;
+  GLint major = 0;
+  gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
+  m_doubleAvailable = major >= 4;
+  if (precision == GpuPrecision::Double && !m_doubleAvailable)
+    throw gl::GlError("double precision shaders need OpenGL 4.0; this context is older: use --precision float");
   m_vao = gl::VertexArray::create();
   m_columnFbo = gl::Framebuffer::create();
   gl::gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &m_maxTextureSize);
@@ -67,19 +111,51 @@ GpuRenderer::GpuRenderer() {
 }
 
 int GpuRenderer::degreeBucket(int d) {
-  for (int b : {4, 8, 12, 16, 24, 32, 40})
+  if (d <= kMaxFixedDegree) return d;
+  for (int b : {16, 20, 24, 26, 28, 29, 32, 40})
     if (d <= b) return b;
   return 40;
 }
 
-gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char* fragment, int bucket) {
-  auto it = cache.find(bucket);
+int GpuRenderer::coefficientArraySize(int d) const {
+  const int packing = pack(d);
+  return (degreeBucket(d) + 1 + packing - 1) / packing * packing;
+}
+
+int GpuRenderer::maxDegree() const {
+  int d = 40;
+  while (d > 1 && coefficientArraySize(d) > m_maxArray) --d;
+  return d;
+}
+
+bool GpuRenderer::usesDouble(int d) const {
+  switch (m_precision) {
+  case GpuPrecision::Float: return false;
+  case GpuPrecision::Double: return true;
+  case GpuPrecision::Auto: break;
+  }
+  return m_doubleAvailable && d > kFloatMaxDegree;
+}
+
+gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char* fragment, int degree, bool surfaceBuffers) {
+  const int bucket = degreeBucket(degree);
+  const bool useDouble = usesDouble(degree);
+  const int key = 4 * bucket + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0);
+  auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  const gl::Defines defines{{"MAX_DEGREE", std::to_string(bucket)}, {"MAX_COEFFS", std::to_string(bucket + 1)}};
-  std::vector<std::string> files{"lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl", "lib/shading.glsl", fragment};
-  if (std::string(fragment) == "column.frag") files = {fragment};
-  gl::Program p = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, files}}, defines);
-  return cache.emplace(bucket, std::move(p)).first->second;
+  // Arrays hold whole texels of coefficients (T is packed by PACK).
+  const int coeffs = coefficientArraySize(degree);
+  const gl::Defines defines{{"MAX_DEGREE", std::to_string(bucket)},
+                            {"MAX_COEFFS", std::to_string(coeffs)},
+                            {"SURFACE_BUFFERS", surfaceBuffers ? "1" : "0"},
+                            {"FIXED_DEGREE", bucket <= kMaxFixedDegree ? "1" : "0"},
+                            {"REAL_IS_DOUBLE", useDouble ? "1" : "0"}};
+  std::vector<std::string> files{"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl",
+                                 "lib/shading.glsl", fragment};
+  if (std::string(fragment) == "column.frag") files = {"lib/precision.glsl", fragment};
+  gl::Program p = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, files}}, defines,
+                                     useDouble ? gl::kGlslVersionDouble : gl::kGlslVersion);
+  return cache.emplace(key, std::move(p)).first->second;
 }
 
 void GpuRenderer::uploadBases(int width, int height, int degree) {
@@ -87,36 +163,48 @@ void GpuRenderer::uploadBases(int width, int height, int degree) {
   const int n = degree + 1;
   const std::vector<float> m = interleave(makePixelBasis(width, degree));
   const std::vector<float> nb = interleave(makePixelBasis(height, degree));
-  m_m = gl::makeFloatTexture(GL_RG32F, n, width, m.data());
-  m_n = gl::makeFloatTexture(GL_RG32F, n, height, nb.data());
-  m_t = gl::makeFloatTexture(GL_RG32F, n * n, width, nullptr);
-  m_g = gl::makeFloatTexture(GL_R32F, n, n * n, nullptr);
+  m_m = gl::makeFloatTexture(GL_RGBA32F, n, width, m.data());
+  m_n = gl::makeFloatTexture(GL_RGBA32F, n, height, nb.data());
+  const int kp = (n + pack(degree) - 1) / pack(degree);
+  m_t = gl::makeFloatTexture(GL_RGBA32F, n * kp, width, nullptr);
+  m_tPrime = gl::makeFloatTexture(GL_RGBA32F, n * kp, width, nullptr);
+  m_g = gl::makeFloatTexture(GL_RGBA32F, kp, n * n, nullptr);
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
   gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m_t.id(), 0);
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, m_tPrime.id(), 0);
+  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  gl::gl.DrawBuffers(2, buffers);
   if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw gl::GlError("the column-pass framebuffer is incomplete (RG32F targets unsupported?)");
+    throw gl::GlError("the column-pass framebuffer is incomplete (RGBA32F targets unsupported?)");
   m_basisWidth = width;
   m_basisHeight = height;
   m_basisDegree = degree;
 }
 
-void GpuRenderer::ensureTarget(int width, int height) {
-  if (m_target.width == width && m_target.height == height) return;
+// Color only: one RGBA8 target. With surface buffers: color, position and normal in RGBA32F.
+void GpuRenderer::ensureTarget(int width, int height, bool surfaceBuffers) {
+  if (m_target.width == width && m_target.height == height && m_target.surfaceBuffers == surfaceBuffers) return;
   m_target = Target{};
   m_target.fbo = gl::Framebuffer::create();
-  m_target.color = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
-  m_target.position = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
-  m_target.normal = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
+  if (surfaceBuffers) {
+    m_target.color = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+    m_target.position = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+    m_target.normal = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+  } else {
+    m_target.color = gl::makeColorTexture(width, height);
+  }
   const gl::Texture* textures[] = {&m_target.color, &m_target.position, &m_target.normal};
-  for (GLenum i = 0; i < 3; ++i)
-    gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, textures[i]->id(), 0);
+  const GLsizei count = surfaceBuffers ? 3 : 1;
+  for (GLsizei i = 0; i < count; ++i)
+    gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, textures[i]->id(), 0);
   const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-  gl::gl.DrawBuffers(3, buffers);
+  gl::gl.DrawBuffers(count, buffers);
   if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw gl::GlError("the surface framebuffer is incomplete (RGBA32F targets unsupported?)");
   m_target.width = width;
   m_target.height = height;
+  m_target.surfaceBuffers = surfaceBuffers;
 }
 
 void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height) {
@@ -163,14 +251,14 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
 
 void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
   const int n = req.degree + 1;
-  const int bucket = degreeBucket(req.degree);
+  const int kp = (n + pack(req.degree) - 1) / pack(req.degree);
   gl::gl.BindVertexArray(m_vao.id());
 
   // Pass 1: T for every image column.
-  gl::Program& column = program(m_columnPrograms, "column.frag", bucket);
+  gl::Program& column = program(m_columnPrograms, "column.frag", req.degree, false);
   column.use();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
-  gl::gl.Viewport(0, 0, n * n, width);
+  gl::gl.Viewport(0, 0, n * kp, width);
   bindTexture(0, m_g, column.uniform("uG"));
   bindTexture(1, m_m, column.uniform("uM"));
   gl::gl.Uniform1i(column.uniform("uDegree"), req.degree);
@@ -178,12 +266,13 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
 
   // Pass 2: per pixel.
-  gl::Program& surface = program(m_surfacePrograms, "surface.frag", bucket);
+  gl::Program& surface = program(m_surfacePrograms, "surface.frag", req.degree, m_target.surfaceBuffers);
   surface.use();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
   gl::gl.Viewport(0, 0, width, height);
   bindTexture(0, m_t, surface.uniform("uT"));
   bindTexture(1, m_n, surface.uniform("uN"));
+  bindTexture(2, m_tPrime, surface.uniform("uTPrime"));
   setSurfaceUniforms(surface, req, map, width, height);
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
   // GL_TIME_ELAPSED queries return garbage on Mesa 22.3 llvmpipe (~1e15 ns for a 200 ms
@@ -207,7 +296,13 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
   };
   if (color) {
     gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-    gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    if (m_target.surfaceBuffers) {
+      gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    } else {
+      std::vector<unsigned char> bytes(rows.size());
+      gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+      for (std::size_t i = 0; i < bytes.size(); ++i) rows[i] = static_cast<float>(bytes[i]) / 255.0f;
+    }
     flipInto(color->pixels.data(), 4);
   }
   if (surface) {
@@ -233,6 +328,9 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
 
 RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
+  if (req.degree > maxDegree())
+    throw GpuLimitError("degree " + std::to_string(req.degree) + " exceeds what this GL driver renders correctly (up to " +
+                        std::to_string(maxDegree()) + " here)");
   const int s = req.supersampling;
   const int width = req.width * s, height = req.height * s;
   if (width > m_maxTextureSize || height > m_maxTextureSize)
@@ -248,24 +346,25 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   const auto t0 = Clock::now();
   const int n = req.degree + 1;
   uploadBases(width, height, req.degree);
-  const std::vector<float> g(m_form.coefficients().begin(), m_form.coefficients().end());
-  gl::uploadFloatTexture(m_g, GL_R32F, n, n * n, g.data());
-  ensureTarget(width, height);
+  const std::vector<float> g = packCoefficients(m_form.coefficients(), n, pack(req.degree));
+  const int kp = (n + pack(req.degree) - 1) / pack(req.degree);
+  gl::uploadFloatTexture(m_g, GL_RGBA32F, kp, n * n, g.data());
+  const bool surfaceHere = req.surfaceBuffers && s == 1;
+  ensureTarget(width, height, surfaceHere);
   throwIfError("uploading G");
   result.stats.uploadSeconds = secondsSince(t0);
 
   const auto t1 = Clock::now();
   drawPasses(req, map, width, height, result.stats);
   Image big(width, height);
-  const bool surfaceHere = req.surfaceBuffers && s == 1;
   const auto t2 = Clock::now();
   readBack(width, height, &big, surfaceHere ? &result.surface : nullptr);
   result.stats.readbackSeconds = secondsSince(t2);
   if (req.surfaceBuffers && s > 1) {
     // The surface buffers at one sample per pixel center.
     uploadBases(req.width, req.height, req.degree);
-    gl::uploadFloatTexture(m_g, GL_R32F, n, n * n, g.data());
-    ensureTarget(req.width, req.height);
+    gl::uploadFloatTexture(m_g, GL_RGBA32F, kp, n * n, g.data());
+    ensureTarget(req.width, req.height, true);
     RenderStats ignored;
     drawPasses(req, map, req.width, req.height, ignored);
     readBack(req.width, req.height, nullptr, &result.surface);

@@ -2,12 +2,14 @@
 //
 // CPU: G from the formula (core/frustum_form.h), uploaded as a float texture; M, N and their
 // derivatives as textures, rebuilt only when the size or degree changes.
-// Pass 1 (shaders/column.frag): T_pjk = Σ_i M_pi g_ijk per image column, (d+1)^3 per column.
+// Pass 1 (shaders/column.frag): T_pjk = Σ_i M_pi g_ijk (and T' with M') per image column,
+// (d+1)^3 per column; k packed by fours into RGBA texels.
 // Pass 2 (shaders/surface.frag): c_k = Σ_j N_qj T_pjk per pixel, (d+1)^2, the first root,
-// the exact normal, shading; color, world position/depth and normal to three float targets.
-// Programs are built once per degree bucket (MAX_DEGREE 4, 8, 12, 16, 24, 32, 40) with the
-// degree a uniform: loops never unroll, so no compile takes seconds; formula and parameter
-// changes only re-upload G.
+// the exact normal, shading; color to an RGBA8 target, or with surface buffers color, world
+// position/depth and normal to three float targets.
+// One program per degree (cached): up to kMaxFixedDegree (10) the degree is a compile-time
+// constant (fast frames, compile <= ~1.5 s on llvmpipe); above it a uniform (loops never
+// unroll, compile ~0.1 s). Formula and parameter changes only re-upload G.
 // Needs a current GL 3.3 core context with the entry points loaded (platform/context.h).
 #pragma once
 
@@ -20,26 +22,50 @@
 
 namespace sc {
 
+// The shaders' working precision (shaders/lib/precision.glsl). Auto: float up to
+// kFloatMaxDegree, double above (when the context has GLSL 4.00).
+enum class GpuPrecision { Auto, Float, Double };
+
+// A degree this driver cannot render (see GpuRenderer::maxDegree).
+class GpuLimitError : public gl::GlError {
+public:
+  using gl::GlError::GlError;
+};
+
+// "auto", "float" or "double".
+GpuPrecision parsePrecision(const std::string& name);
+
 class GpuRenderer {
 public:
-  GpuRenderer();
+  static constexpr int kFloatMaxDegree = 8;
+
+  explicit GpuRenderer(GpuPrecision precision = GpuPrecision::Auto);
   // Throws gl::GlError (incl. gl::ShaderError) on GL failures, CameraError for a degenerate
   // camera, std::invalid_argument for sizes out of range.
   RenderResult render(const RenderRequest& request);
 
-  // The MAX_DEGREE a program for degree d is compiled with.
+  // The MAX_DEGREE a program for degree d is compiled with: d itself up to kMaxFixedDegree,
+  // then buckets (16, 20, 24, 32, 40), so high degrees share a few programs.
   static int degreeBucket(int d);
+  // Whether degree d renders in double precision.
+  bool usesDouble(int d) const;
+  // The highest degree this driver renders correctly: 40, or 29 on llvmpipe (its shaders
+  // break once a coefficient array reaches 32 entries). render() throws GpuLimitError above.
+  int maxDegree() const;
 
 private:
   struct Target {
     int width = 0, height = 0;
+    bool surfaceBuffers = false;
     gl::Framebuffer fbo;
     gl::Texture color, position, normal;
   };
 
-  gl::Program& program(std::map<int, gl::Program>& cache, const char* fragment, int bucket);
+  gl::Program& program(std::map<int, gl::Program>& cache, const char* fragment, int degree, bool surfaceBuffers);
   void uploadBases(int width, int height, int degree);
-  void ensureTarget(int width, int height);
+  int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
+  int coefficientArraySize(int degree) const;
+  void ensureTarget(int width, int height, bool surfaceBuffers);
   void drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
@@ -47,9 +73,12 @@ private:
   FrustumForm m_form;
   std::map<int, gl::Program> m_columnPrograms, m_surfacePrograms;
   gl::VertexArray m_vao;
-  gl::Texture m_g, m_m, m_n, m_t;
+  gl::Texture m_g, m_m, m_n, m_t, m_tPrime;
   gl::Framebuffer m_columnFbo;
   int m_basisWidth = 0, m_basisHeight = 0, m_basisDegree = -1;
+  GpuPrecision m_precision;
+  bool m_doubleAvailable = false;
+  int m_maxArray = 1 << 20; // longest coefficient array the driver handles
   Target m_target;
   int m_maxTextureSize = 0;
 };
