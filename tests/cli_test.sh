@@ -61,6 +61,19 @@ expect 3 "cannot read scene file" render --scene "$tmp/none.toml" -o "$tmp/x.png
 mkdir "$tmp/ro" && chmod 555 "$tmp/ro"
 if [ "$(id -u)" -ne 0 ]; then expect 3 "not writable" render --size 16x16 -o "$tmp/ro/x.png"; fi
 
+# Reproducible images: --from re-renders from the metadata; AOVs as EXR channels.
+expect 0 "$tmp/t.png" render torus --size 48x32 --param R=0.8 -o "$tmp/t.png"
+expect 0 "$tmp/t2.png" render --from "$tmp/t.png" -o "$tmp/t2.png"
+check "--from reproduces the image" cmp -s "$tmp/t.png" "$tmp/t2.png"
+expect 0 "$tmp/a.exr" render sphere --size 24x24 --aov depth,position,normal -o "$tmp/a.exr"
+expect 2 "only EXR holds" render sphere --size 24x24 --aov depth -o "$tmp/a.png"
+printf 'not an image' >"$tmp/junk.png"
+expect 3 "cannot read image" render --from "$tmp/junk.png" -o "$tmp/j.png"
+# A 1x1 PNG made elsewhere: no Surfcast metadata.
+echo 'iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mNkYPhfDwAChwGA60e6kgAAAABJRU5ErkJggg==' | base64 -d >"$tmp/plain.png"
+expect 2 "no Surfcast metadata" render --from "$tmp/plain.png" -o "$tmp/j.png"
+check "no output for a bad --from" test ! -e "$tmp/j.png"
+
 # The GPU renderer through each headless backend, and the CPU renderer.
 expect 0 "$tmp/egl.png" render sphere --gl egl --size 32x32 -v -o "$tmp/egl.png"
 check "EGL context used" grep -q "gpu: EGL" "$tmp/err"

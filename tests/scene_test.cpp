@@ -67,3 +67,27 @@ TEST(Scene, ErrorsNameFileAndLine) {
 
 } // namespace
 } // namespace sc
+
+namespace sc {
+namespace {
+
+TEST(Scene, WrittenSceneReadsBackTheSame) {
+  for (const Scene& original : test::loadGallery()) {
+    Scene s = original;
+    s.camera = s.effectiveCamera();
+    s.camera->eye += glm::dvec3(0.125, -0.25, 0.0);
+    const Scene back = parseScene(sceneToToml(s), "written.toml");
+    EXPECT_EQ(back.formula, s.formula);
+    EXPECT_EQ(back.name, s.name);
+    EXPECT_EQ(back.parameterValues(), s.parameterValues());
+    EXPECT_EQ(back.clip.radius, s.clip.radius);
+    ASSERT_TRUE(back.camera);
+    EXPECT_EQ(back.camera->eye, s.camera->eye);
+    EXPECT_EQ(back.camera->fovYDegrees, s.camera->fovYDegrees);
+    EXPECT_EQ(back.shading.lights.size(), s.shading.lights.size());
+    EXPECT_EQ(back.shading.front.color, s.shading.front.color);
+  }
+}
+
+} // namespace
+} // namespace sc

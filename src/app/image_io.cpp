@@ -34,7 +34,8 @@ void checkWritable(const std::string& path) {
     throw UserError{kExitIo, "output folder " + (dir.empty() ? std::string(".") : dir.string()) + " is not writable"};
 }
 
-void writeImage(const std::string& path, const Image& image, const Metadata& metadata) {
+void writeImage(const std::string& path, const Image& image, const Metadata& metadata,
+                const std::vector<std::string>& channelNames) {
   checkWritable(path);
   const fs::path target(path);
   // Same folder (so rename is atomic), hidden name, same extension (OIIO picks the format by it).
@@ -45,7 +46,8 @@ void writeImage(const std::string& path, const Image& image, const Metadata& met
   if (!out) throw UserError{kExitIo, "output " + path + ": no image writer for '" + ext + "'"};
   OIIO::ImageSpec spec(image.width, image.height, image.channels,
                        isFloatFormat(ext) ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  if (image.channels == 4) spec.alpha_channel = 3;
+  if (image.channels >= 4) spec.alpha_channel = 3;
+  if (static_cast<int>(channelNames.size()) == image.channels) spec.channelnames = channelNames;
   spec.attribute("Software", "Surfcast");
   for (const auto& [key, value] : metadata) spec.attribute(key, value);
   const bool ok = out->open(temp.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) && out->close();

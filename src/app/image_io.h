@@ -17,7 +17,9 @@ void checkWritable(const std::string& path);
 
 // Writes to a temporary file beside path and renames it over path, so a failed or
 // interrupted write never leaves a truncated image. Throws UserError (exit 3).
-void writeImage(const std::string& path, const Image& image, const Metadata& metadata);
+// channelNames, when given, names every channel (RGBA then AOVs such as Z, P.x, N.x).
+void writeImage(const std::string& path, const Image& image, const Metadata& metadata,
+                const std::vector<std::string>& channelNames = {});
 
 // Reads an image as float RGBA (for tests and comparisons). Throws UserError (exit 3).
 Image readImage(const std::string& path, Metadata* metadata = nullptr);

@@ -7,6 +7,7 @@
 #include "render/cpu/cpu_renderer.h"
 #include "render/gpu/gpu_renderer.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -33,7 +34,9 @@ public:
         ->capture_default_str();
     m_sub->add_option("--aa", m_aa, "Anti-aliasing: N x N samples per pixel (1..8)")->check(CLI::Range(1, 8))->capture_default_str();
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
-    m_sub->add_flag("-v,--verbose", m_verbose, "Print the degree and timings");
+    m_sub->add_option("--aov", m_aov, "Extra EXR channels: depth,position,normal (NaN where the ray misses)")->delimiter(',')
+        ->check(CLI::IsMember({"depth", "position", "normal"}));
+    m_sub->add_flag("-v,--verbose", m_verbose, "Print the degree, timings and GL renderer");
   }
 
   int run() override {
@@ -42,6 +45,8 @@ public:
     m_scene.imageSize(width, height);
     const std::string output = m_output.empty() ? scene.name + ".png" : m_output;
     checkWritable(output);
+    if (!m_aov.empty() && !output.ends_with(".exr"))
+      throw UserError{kExitBadInput, "--aov writes extra channels that only EXR holds: use -o NAME.exr"};
     const CompiledScene compiled = compileScene(scene);
 
     RenderRequest req;
@@ -54,6 +59,7 @@ public:
     req.height = height;
     req.supersampling = m_aa;
     req.threads = m_threads;
+    req.surfaceBuffers = !m_aov.empty();
     RenderResult result;
     std::string rendererName = "cpu";
     try {
@@ -67,7 +73,7 @@ public:
     } catch (const std::invalid_argument& e) {
       throw UserError{kExitBadInput, e.what()};
     }
-    writeImage(output, result.color, metadata(scene, compiled));
+    writeImage(output, m_aov.empty() ? result.color : withAovs(result), metadata(scene, compiled, width, height), channelNames());
     if (result.stats.estimatedRelativeError > kAccuracyWarning)
       std::fprintf(stderr,
                    "surfcast: warning: at degree %d the frustum form is accurate only to ~%.0e relative here "
@@ -99,8 +105,41 @@ private:
     return renderer.render(req);
   }
 
-  Metadata metadata(const Scene& scene, const CompiledScene& compiled) const {
+  // RGBA followed by the requested AOVs, in the order depth, position, normal.
+  std::vector<std::string> channelNames() const {
+    std::vector<std::string> names{"R", "G", "B", "A"};
+    if (wants("depth")) names.push_back("Z");
+    if (wants("position")) names.insert(names.end(), {"P.x", "P.y", "P.z"});
+    if (wants("normal")) names.insert(names.end(), {"N.x", "N.y", "N.z"});
+    return names;
+  }
+
+  bool wants(const char* aov) const { return std::find(m_aov.begin(), m_aov.end(), aov) != m_aov.end(); }
+
+  Image withAovs(const RenderResult& r) const {
+    const int channels = static_cast<int>(channelNames().size());
+    Image out(r.color.width, r.color.height, channels);
+    const SurfaceBuffers& sb = r.surface;
+    for (int y = 0; y < out.height; ++y)
+      for (int x = 0; x < out.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * out.width + x;
+        float* o = out.at(x, y);
+        const float* c = r.color.at(x, y);
+        int k = 0;
+        for (; k < 4; ++k) o[k] = c[k];
+        if (wants("depth")) o[k++] = static_cast<float>(sb.depth[i]);
+        if (wants("position"))
+          for (int a = 0; a < 3; ++a) o[k++] = static_cast<float>(sb.position[3 * i + a]);
+        if (wants("normal"))
+          for (int a = 0; a < 3; ++a) o[k++] = static_cast<float>(sb.normal[3 * i + a]);
+      }
+    return out;
+  }
+
+  Metadata metadata(const Scene& scene, const CompiledScene& compiled, int width, int height) const {
     return {
+        {"surfcast:scene", sceneToToml(scene)},
+        {"surfcast:size", std::to_string(width) + "x" + std::to_string(height)},
         {"ImageDescription", scene.title.empty() ? scene.formula : scene.title + ": " + scene.formula},
         {"surfcast:name", scene.name},
         {"surfcast:formula", scene.formula},
@@ -114,6 +153,7 @@ private:
 
   SceneOptions m_scene;
   std::string m_output;
+  std::vector<std::string> m_aov;
   std::string m_renderer = "gpu";
   std::string m_gl = "auto";
   std::string m_precision = "auto";

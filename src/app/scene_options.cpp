@@ -2,6 +2,7 @@
 
 #include "app/exit_codes.h"
 #include "app/gallery.h"
+#include "app/image_io.h"
 #include "core/expr/parser.h"
 #include "render/cpu/cpu_renderer.h"
 
@@ -37,9 +38,34 @@ glm::dvec3 parseVector(const std::string& text, const char* option) {
   return v;
 }
 
+// The metadata value KEY of an image written by surfcast render, or "".
+std::string metadataValue(const Metadata& m, const std::string& key) {
+  for (const auto& [k, v] : m)
+    if (k == key) return v;
+  return "";
+}
+
+Scene sceneFromImage(const std::string& path, std::string& size) {
+  Metadata metadata;
+  readImage(path, &metadata);
+  const std::string text = metadataValue(metadata, "surfcast:scene");
+  if (text.empty())
+    throw UserError{kExitBadInput, path + " has no Surfcast metadata (surfcast:scene): --from needs an image written by surfcast render"};
+  size = metadataValue(metadata, "surfcast:size");
+  try {
+    return parseScene(text, path + " (surfcast:scene)");
+  } catch (const SceneError& e) {
+    throw UserError{kExitBadInput, e.what()};
+  }
+}
+
 Scene baseScene(const SceneOptions& o) {
-  const int sources = !o.target.empty() + !o.formula.empty() + !o.sceneFile.empty();
-  if (sources > 1) throw UserError{kExitBadInput, "give one of a gallery name, --formula or --scene, not several"};
+  const int sources = !o.target.empty() + !o.formula.empty() + !o.sceneFile.empty() + !o.from.empty();
+  if (sources > 1) throw UserError{kExitBadInput, "give one of a gallery name, --formula, --scene or --from, not several"};
+  if (!o.from.empty()) {
+    std::string size;
+    return sceneFromImage(o.from, size);
+  }
   const std::string file = !o.sceneFile.empty() ? o.sceneFile
                            : (o.target.size() > 5 && o.target.ends_with(".toml")) ? o.target : std::string();
   if (!file.empty()) {
@@ -88,13 +114,14 @@ void SceneOptions::addTo(CLI::App& cmd) {
   cmd.add_option("--formula", formula, "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"");
   cmd.add_option("--scene", sceneFile, "Scene file (.toml)");
   cmd.add_option("--param", params, "Parameter value NAME=VALUE (repeatable)");
-  cmd.add_option("--size", size, "Image size WxH")->capture_default_str();
+  cmd.add_option("--size", size, "Image size WxH")->capture_default_str()->each([this](const std::string&) { sizeGiven = true; });
   cmd.add_option("--eye", eye, "Camera position X,Y,Z");
   cmd.add_option("--target", lookAt, "Point looked at X,Y,Z");
   cmd.add_option("--up", up, "Camera up vector X,Y,Z");
   cmd.add_option("--fov", fov, "Perspective camera, vertical field of view in degrees");
   cmd.add_option("--ortho", ortho, "Orthographic camera with this view height");
   cmd.add_option("--clip", clip, "Clip volume: sphere:R, box:R or none");
+  cmd.add_option("--from", from, "Re-render the scene recorded in an image's metadata (size too, unless --size)");
 }
 
 Scene SceneOptions::resolve() const {
@@ -133,13 +160,19 @@ Scene SceneOptions::resolve() const {
 }
 
 void SceneOptions::imageSize(int& width, int& height) const {
-  const std::size_t x = size.find_first_of("xX");
+  std::string spec = size;
+  if (!from.empty() && !sizeGiven) {
+    std::string recorded;
+    sceneFromImage(from, recorded);
+    if (!recorded.empty()) spec = recorded;
+  }
+  const std::size_t x = spec.find_first_of("xX");
   double w = 0, h = 0;
-  if (x == std::string::npos || !parseNumber(size.substr(0, x), w) || !parseNumber(size.substr(x + 1), h) ||
+  if (x == std::string::npos || !parseNumber(spec.substr(0, x), w) || !parseNumber(spec.substr(x + 1), h) ||
       w != std::floor(w) || h != std::floor(h))
-    throw UserError{kExitBadInput, "--size '" + size + "': expected WIDTHxHEIGHT in pixels, e.g. 512x512"};
+    throw UserError{kExitBadInput, "--size '" + spec + "': expected WIDTHxHEIGHT in pixels, e.g. 512x512"};
   if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide || w * h > static_cast<double>(kMaxImagePixels))
-    throw UserError{kExitBadInput, "--size '" + size + "': each side must be 1.." + std::to_string(kMaxImageSide) +
+    throw UserError{kExitBadInput, "--size '" + spec + "': each side must be 1.." + std::to_string(kMaxImageSide) +
                                        " and at most " + std::to_string(kMaxImagePixels) + " pixels in all"};
   width = static_cast<int>(w);
   height = static_cast<int>(h);

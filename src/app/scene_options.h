@@ -19,9 +19,11 @@ struct SceneOptions {
   std::string sceneFile;
   std::vector<std::string> params; // NAME=VALUE
   std::string size = "512x512";
+  bool sizeGiven = false;
   std::string eye, lookAt, up; // X,Y,Z
   std::optional<double> fov, ortho;
   std::string clip;     // sphere:R | box:R | none
+  std::string from;     // --from IMAGE: the scene and size recorded in an image's metadata
 
   void addTo(CLI::App& cmd);
   // The scene with every option applied. Throws UserError.

@@ -194,6 +194,44 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
   return s;
 }
 
+namespace {
+
+toml::array tomlVector(const glm::dvec3& v) { return toml::array{v.x, v.y, v.z}; }
+
+toml::table tomlMaterial(const Material& m) {
+  return toml::table{{"color", tomlVector(m.color)}, {"ambient", m.ambient}, {"diffuse", m.diffuse},
+                     {"specular", m.specular}, {"shininess", m.shininess}};
+}
+
+} // namespace
+
+std::string sceneToToml(const Scene& s) {
+  toml::table root;
+  if (!s.name.empty()) root.insert("name", s.name);
+  if (!s.title.empty()) root.insert("title", s.title);
+  root.insert("formula", s.formula);
+  toml::table params;
+  for (const ParameterRange& p : s.parameters)
+    params.insert(p.name, toml::table{{"value", p.value}, {"min", p.min}, {"max", p.max}});
+  root.insert("parameters", params);
+  const char* shape = s.clip.shape == ClipShape::Sphere ? "sphere" : s.clip.shape == ClipShape::Box ? "box" : "none";
+  root.insert("clip", toml::table{{"shape", shape}, {"radius", s.clip.radius}, {"center", tomlVector(s.clip.center)},
+                                  {"half_extent", tomlVector(s.clip.halfExtent)}});
+  const Camera c = s.effectiveCamera();
+  root.insert("camera", toml::table{{"projection", c.projection == Projection::Perspective ? "perspective" : "orthographic"},
+                                    {"fov", c.fovYDegrees}, {"ortho_height", c.orthoHeight}, {"eye", tomlVector(c.eye)},
+                                    {"target", tomlVector(c.target)}, {"up", tomlVector(c.up)}});
+  root.insert("material", toml::table{{"front", tomlMaterial(s.shading.front)}, {"back", tomlMaterial(s.shading.back)}});
+  toml::array lights;
+  for (const Light& l : s.shading.lights) lights.push_back(toml::table{{"direction", tomlVector(l.direction)}, {"color", tomlVector(l.color)}});
+  root.insert("light", lights);
+  const glm::dvec4& bg = s.shading.background;
+  root.insert("background", toml::array{bg.r, bg.g, bg.b, bg.a});
+  std::ostringstream out;
+  out << root;
+  return out.str();
+}
+
 Scene loadScene(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::ios_base::failure("cannot read scene file " + path);

@@ -49,4 +49,8 @@ public:
 Scene loadScene(const std::string& path);
 Scene parseScene(const std::string& text, const std::string& fileName);
 
+// The scene as a scene file (TOML) that parseScene reads back to the same scene; images carry
+// it in their metadata so that `surfcast render --from IMAGE` reproduces them.
+std::string sceneToToml(const Scene& scene);
+
 } // namespace sc
