@@ -60,6 +60,7 @@ add_library(surfcast_app STATIC
   app/render_command.cpp
   app/bench_command.cpp
   app/list_command.cpp
+  app/export_command.cpp
 )
 target_link_libraries(surfcast_app PUBLIC surfcast_render_gpu surfcast_platform CLI11::CLI11)
 target_compile_definitions(surfcast_app PRIVATE SURFCAST_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")

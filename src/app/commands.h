@@ -21,6 +21,7 @@ protected:
 std::unique_ptr<Command> makeRenderCommand(CLI::App& parent);
 std::unique_ptr<Command> makeBenchCommand(CLI::App& parent);
 std::unique_ptr<Command> makeListCommand(CLI::App& parent);
+std::unique_ptr<Command> makeExportCommand(CLI::App& parent);
 
 // Parses argv and runs the chosen command; returns the process exit code.
 int runCli(int argc, char** argv);

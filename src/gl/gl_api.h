@@ -92,15 +92,3 @@ std::string loadGl(GetProcAddress getProcAddress);
 std::string checkError(const char* step);
 
 } // namespace sc::gl
-
-// Debug builds check for GL errors after each GL step; release builds leave it to the
-// explicit checks at the end of each pass.
-#ifndef NDEBUG
-#define SC_GL_CHECK(step)                                                                                              \
-  do {                                                                                                                 \
-    const std::string scGlError = ::sc::gl::checkError(step);                                                          \
-    if (!scGlError.empty()) throw ::sc::gl::GlError(scGlError);                                                        \
-  } while (0)
-#else
-#define SC_GL_CHECK(step) ((void)0)
-#endif

@@ -1,0 +1,106 @@
+// surfcast export: a scene as input for the peers Surfcast is measured against (bench/peers):
+// a surf script (surf-alggeo) or a POV-Ray scene with a `poly` object. Both show the same
+// surface, clip sphere and image size; the camera is each program's own orthographic-like
+// default looking down -z, so the pictures agree in content, not in viewpoint.
+#include "app/commands.h"
+#include "app/exit_codes.h"
+#include "app/gallery.h"
+#include "app/scene_options.h"
+#include "core/expr/expand.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace sc::app {
+namespace {
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// surf: `double NAME = VALUE;` per parameter, the formula as typed, its visible region is a
+// ball of radius 9 in screen units, scaled so that it shows the clip sphere.
+std::string surfScript(const Scene& s, int width, int height, const std::string& image) {
+  std::ostringstream o;
+  o << "width = " << width << ";\nheight = " << height << ";\n";
+  for (const ParameterRange& p : s.parameters) o << "double " << p.name << " = " << number(p.value) << ";\n";
+  const double scale = s.clip.boundingRadius() / 9.0;
+  o << "surface = " << s.formula << ";\n"
+    << "clip = sphere;\nradius = 9.0;\n"
+    << "scale_x = " << number(scale) << ";\nscale_y = " << number(scale) << ";\nscale_z = " << number(scale) << ";\n"
+    << "clear_screen;\ndraw_surface;\n"
+    << "filename = \"" << image << "\";\ncolor_file_format = ppm;\nsave_color_image;\n";
+  return o.str();
+}
+
+// POV-Ray: poly { d, <coefficients> } in POV-Ray's term order (x exponent from d down, then y,
+// then z), clipped by the clip sphere; orthographic camera framing it.
+std::string povrayScene(const Scene& s, const CompiledScene& c) {
+  const expr::ExpansionResult ex = expr::expandDegree(c.bound.folded);
+  if (!ex.complete) throw UserError{kExitBadInput, "the formula is too large to expand into POV-Ray's poly form"};
+  const int d = c.bound.degree;
+  if (d > 35) throw UserError{kExitBadInput, "POV-Ray's poly object stops at degree 35; this surface has degree " + std::to_string(d)};
+  std::ostringstream coeffs;
+  bool first = true;
+  for (int i = d; i >= 0; --i)
+    for (int j = d - i; j >= 0; --j)
+      for (int k = d - i - j; k >= 0; --k) {
+        const auto it = ex.terms.find(expr::monomialKey(i, j, k));
+        coeffs << (first ? "" : ",") << number(it == ex.terms.end() ? 0.0 : it->second.coefficient);
+        first = false;
+      }
+  const double r = s.clip.boundingRadius();
+  std::ostringstream o;
+  o << "// " << (s.title.empty() ? s.name : s.title) << ", written by surfcast export\n"
+    << "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n"
+    << "camera { orthographic location <0, 0, " << number(3 * r) << "> look_at <0, 0, 0> right <" << number(2 * r)
+    << ", 0, 0> up <0, " << number(2 * r) << ", 0> }\n"
+    << "light_source { <" << number(-4 * r) << ", " << number(6 * r) << ", " << number(10 * r) << "> color rgb 1 }\n"
+    << "background { color rgb <0.13, 0.13, 0.15> }\n"
+    << "poly { " << d << ", <" << coeffs.str() << "> sturm\n"
+    << "  clipped_by { sphere { <0, 0, 0>, " << number(r) << " } }\n"
+    << "  pigment { color rgb <0.95, 0.62, 0.18> } finish { phong 0.4 }\n}\n";
+  return o.str();
+}
+
+class ExportCommand : public Command {
+public:
+  explicit ExportCommand(CLI::App& parent) {
+    m_sub = parent.add_subcommand("export", "Write a scene as a surf script or a POV-Ray scene (for bench/peers)");
+    m_scene.addTo(*m_sub);
+    m_sub->add_option("--format", m_format, "surf or povray")->check(CLI::IsMember({"surf", "povray"}))->required();
+    m_sub->add_option("--image", m_image, "surf: the image file its script saves")->capture_default_str();
+    m_sub->add_option("-o,--output", m_output, "Output file (default: standard output)");
+  }
+
+  int run() override {
+    const Scene scene = m_scene.resolve();
+    int width = 0, height = 0;
+    m_scene.imageSize(width, height);
+    const CompiledScene compiled = compileScene(scene);
+    const std::string text = m_format == "surf" ? surfScript(scene, width, height, m_image) : povrayScene(scene, compiled);
+    if (m_output.empty()) {
+      std::cout << text;
+      return kExitOk;
+    }
+    std::ofstream out(m_output);
+    if (!(out << text)) throw UserError{kExitIo, "cannot write " + m_output};
+    return kExitOk;
+  }
+
+private:
+  SceneOptions m_scene;
+  std::string m_format;
+  std::string m_image = "surf.ppm";
+  std::string m_output;
+};
+
+} // namespace
+
+std::unique_ptr<Command> makeExportCommand(CLI::App& parent) { return std::make_unique<ExportCommand>(parent); }
+
+} // namespace sc::app
