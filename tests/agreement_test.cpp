@@ -31,13 +31,7 @@ TEST(Agreement, FrustumFormMatchesTheRayOracleOnTheGallery) {
   for (const Scene& scene : test::loadGallery()) {
     const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
     const expr::Tape tape(bound.folded);
-    RenderRequest req;
-    req.formula = &tape;
-    req.degree = bound.degree;
-    req.camera = scene.effectiveCamera();
-    req.clip = scene.clip;
-    req.width = req.height = kSize;
-    req.surfaceBuffers = true;
+    const RenderRequest req = test::galleryRequest(scene, tape, bound.degree, kSize);
     CpuRenderer renderer;
     const RenderResult result = renderer.render(req);
     const test::RayOracle oracle(bound.folded, bound.degree, req.camera, req.clip, kSize, kSize);

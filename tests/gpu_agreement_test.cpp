@@ -56,13 +56,7 @@ Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const Scene& scene, int& d
   const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
   degree = bound.degree;
   const expr::Tape tape(bound.folded);
-  RenderRequest req;
-  req.formula = &tape;
-  req.degree = bound.degree;
-  req.camera = scene.effectiveCamera();
-  req.clip = scene.clip;
-  req.width = req.height = kSize;
-  req.surfaceBuffers = true;
+  const RenderRequest req = test::galleryRequest(scene, tape, bound.degree, kSize);
   const RenderResult g = gpu.render(req);
   const RenderResult c = cpu.render(req);
   EXPECT_EQ(gl::checkError("the gallery render"), "") << scene.name;

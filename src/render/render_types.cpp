@@ -6,6 +6,15 @@
 namespace sc {
 
 // Box filter of an s x s supersampled image.
+FrustumMap runCpuStage(const RenderRequest& req, FrustumForm& form, RenderStats& stats) {
+  const FrustumMap map(req.camera, req.clip, static_cast<double>(req.width) / req.height);
+  form.compute(*req.formula, map, req.degree);
+  stats.sampleSeconds = form.timing().sampleSeconds;
+  stats.coefficientSeconds = form.timing().coefficientSeconds;
+  stats.estimatedRelativeError = form.estimatedRelativeError();
+  return map;
+}
+
 Image downsampleBox(const Image& big, int s) {
   Image out(big.width / s, big.height / s);
   const float norm = 1.0f / static_cast<float>(s * s);

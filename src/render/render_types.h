@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/camera.h"
+#include "core/frustum_form.h"
 #include "core/expr/tape.h"
 #include "core/image.h"
 #include "core/shading.h"
@@ -46,6 +47,10 @@ inline constexpr long long kMaxImagePixels = 64ll * 1024 * 1024;
 // Throws std::invalid_argument for a missing formula or sizes out of range (before any
 // allocation).
 void checkRenderRequest(const RenderRequest& request);
+
+// The CPU stage both renderers share: the frustum map of the request, G into form, and its
+// timings and accuracy estimate into stats.
+FrustumMap runCpuStage(const RenderRequest& request, FrustumForm& form, RenderStats& stats);
 
 // Box filter of an s x s supersampled image.
 Image downsampleBox(const Image& big, int s);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/scene.h"
+#include "render/render_types.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -18,6 +19,18 @@ inline std::vector<Scene> loadGallery() {
   std::vector<Scene> scenes;
   for (const std::string& f : files) scenes.push_back(loadScene(f));
   return scenes;
+}
+
+// A square render of a gallery scene with surface buffers, for the agreement tests.
+inline RenderRequest galleryRequest(const Scene& scene, const expr::Tape& tape, int degree, int size) {
+  RenderRequest req;
+  req.formula = &tape;
+  req.degree = degree;
+  req.camera = scene.effectiveCamera();
+  req.clip = scene.clip;
+  req.width = req.height = size;
+  req.surfaceBuffers = true;
+  return req;
 }
 
 } // namespace sc::test

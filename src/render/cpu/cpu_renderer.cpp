@@ -174,11 +174,7 @@ RenderResult CpuRenderer::render(const RenderRequest& req) {
   RenderResult result;
   const int threads = req.threads > 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency());
   const int s = req.supersampling;
-  const FrustumMap map(req.camera, req.clip, static_cast<double>(req.width) / req.height);
-  m_form.compute(*req.formula, map, req.degree);
-  result.stats.sampleSeconds = m_form.timing().sampleSeconds;
-  result.stats.coefficientSeconds = m_form.timing().coefficientSeconds;
-  result.stats.estimatedRelativeError = m_form.estimatedRelativeError();
+  const FrustumMap map = runCpuStage(req, m_form, result.stats);
 
   const auto t0 = Clock::now();
   // The color pass at s x s samples per pixel; one sample per pixel for the surface buffers.

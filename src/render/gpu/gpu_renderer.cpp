@@ -337,11 +337,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
     throw std::invalid_argument("image of " + std::to_string(width) + "x" + std::to_string(height) +
                                 " samples exceeds this GPU's texture limit " + std::to_string(m_maxTextureSize));
   RenderResult result;
-  const FrustumMap map(req.camera, req.clip, static_cast<double>(req.width) / req.height);
-  m_form.compute(*req.formula, map, req.degree);
-  result.stats.sampleSeconds = m_form.timing().sampleSeconds;
-  result.stats.coefficientSeconds = m_form.timing().coefficientSeconds;
-  result.stats.estimatedRelativeError = m_form.estimatedRelativeError();
+  const FrustumMap map = runCpuStage(req, m_form, result.stats);
 
   const auto t0 = Clock::now();
   const int n = req.degree + 1;
