@@ -57,6 +57,9 @@ REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance,
   for (int k = 0; k <= d; ++k) scale = max(scale, abs(original[k]));
   if (scale == 0.0) return REAL(-1.0);
   REAL zero = zeroRelative * scale;
+  // Convex hull on the whole ray first: one strict sign there means no root anywhere, without
+  // paying for the restriction to [a, b].
+  if (firstPolygonZero(original, d, zero) < REAL(0.0)) return REAL(-1.0);
   REAL c[MAX_COEFFS] = original;
   restrictBernstein(c, d, a, b);
   REAL lo = a, hi = b;

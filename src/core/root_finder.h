@@ -99,6 +99,9 @@ RootResult<Real> firstRoot(const Real* coefficients, int d, Real a, Real b, cons
   }
   if (scale == Real(0)) return result; // r vanishes on the whole ray: no isolated hit
   const Real zero = opt.zeroRelative * scale;
+  // Convex hull on the whole ray first: one strict sign there means no root anywhere, without
+  // paying for the restriction to [a, b].
+  if (detail::firstPolygonZero(original.data(), d, zero) < Real(0)) return result;
   c = original;
   restrictBernstein(c.data(), d, a, b);
   Real lo = a, hi = b;
