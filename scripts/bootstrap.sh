@@ -6,11 +6,13 @@ SURFCAST_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 SURFCAST_BUILD=${SURFCAST_BUILD:-$SURFCAST_ROOT/build}
 
 # Build tools; the libraries of core and the CPU renderer; GL headers, EGL and OSMesa, and
-# Mesa's drivers (llvmpipe) so the GPU renderer runs headless on a machine without a GPU.
+# Mesa's drivers (llvmpipe) so the GPU renderer runs headless on a machine without a GPU;
+# GLFW for windows, and Xvfb so the window tests run without a display.
 SURFCAST_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libglm-dev libcli11-dev libtomlplusplus-dev libopenimageio-dev libgtest-dev
   libgl-dev libegl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
+  libglfw3-dev xvfb xauth
 )
 
 surfcast_install_packages() {

@@ -48,8 +48,10 @@ surfcast_warnings(surfcast_render_gpu)
 # platform: headless EGL, OSMesa (and GLFW for the viewer). Used by app and tests only.
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-add_library(surfcast_platform STATIC platform/context.cpp platform/egl_context.cpp platform/osmesa_context.cpp)
-target_link_libraries(surfcast_platform PUBLIC surfcast_gl PRIVATE PkgConfig::EGL PkgConfig::OSMESA)
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+add_library(surfcast_platform STATIC platform/context.cpp platform/egl_context.cpp platform/osmesa_context.cpp
+  platform/glfw_context.cpp)
+target_link_libraries(surfcast_platform PUBLIC surfcast_gl PRIVATE PkgConfig::EGL PkgConfig::OSMESA PkgConfig::GLFW)
 surfcast_warnings(surfcast_platform)
 
 add_library(surfcast_app STATIC

@@ -31,3 +31,8 @@ target_link_libraries(surfcast_gpu_tests PRIVATE surfcast_render_gpu surfcast_pl
 target_include_directories(surfcast_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(surfcast_gpu_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60)
+
+# The GLFW window backend under Xvfb (Debian's xvfb-run, installed by scripts/bootstrap.sh).
+add_executable(surfcast_window_tests glfw_window_test.cpp)
+target_link_libraries(surfcast_window_tests PRIVATE surfcast_render_gpu surfcast_platform GTest::gtest GTest::gtest_main)
+add_test(NAME glfw_window_under_xvfb COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:surfcast_window_tests>)
