@@ -11,6 +11,7 @@ add_library(surfcast_core STATIC
   core/frustum_form.cpp
   core/shading.cpp
   core/scene.cpp
+  core/image_compare.cpp
 )
 target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(surfcast_core PUBLIC glm::glm PRIVATE PkgConfig::TOMLPP)
@@ -63,6 +64,7 @@ add_library(surfcast_app STATIC
   app/bench_command.cpp
   app/list_command.cpp
   app/export_command.cpp
+  app/diff_command.cpp
 )
 target_link_libraries(surfcast_app PUBLIC surfcast_render_gpu surfcast_platform CLI11::CLI11)
 target_compile_definitions(surfcast_app PRIVATE SURFCAST_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")

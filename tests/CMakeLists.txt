@@ -9,6 +9,7 @@ add_executable(surfcast_unit_tests
   frustum_test.cpp
   frustum_form_test.cpp
   scene_test.cpp
+  image_compare_test.cpp
 )
 target_link_libraries(surfcast_unit_tests PRIVATE surfcast_render_cpu GTest::gtest GTest::gtest_main)
 target_compile_definitions(surfcast_unit_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
@@ -26,7 +27,7 @@ target_include_directories(surfcast_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_include_directories(surfcast_agreement_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # GL: the GPU renderer through a real headless context (EGL/llvmpipe in CI).
-add_executable(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp)
+add_executable(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp analytic_test.cpp)
 target_link_libraries(surfcast_gpu_tests PRIVATE surfcast_render_gpu surfcast_platform GTest::gtest GTest::gtest_main)
 target_include_directories(surfcast_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(surfcast_gpu_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
@@ -36,3 +37,11 @@ gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60)
 add_executable(surfcast_window_tests glfw_window_test.cpp)
 target_link_libraries(surfcast_window_tests PRIVATE surfcast_render_gpu surfcast_platform GTest::gtest GTest::gtest_main)
 add_test(NAME glfw_window_under_xvfb COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:surfcast_window_tests>)
+
+# Reference images (tests/golden/*.png); scripts/update-references regenerates them.
+add_executable(surfcast_golden_tests golden_test.cpp)
+target_link_libraries(surfcast_golden_tests PRIVATE surfcast_app GTest::gtest GTest::gtest_main)
+target_include_directories(surfcast_golden_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(surfcast_golden_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+  SURFCAST_TESTS="${CMAKE_CURRENT_SOURCE_DIR}" SURFCAST_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}")
+add_test(NAME reference_images COMMAND surfcast_golden_tests)

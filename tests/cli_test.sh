@@ -86,6 +86,15 @@ expect 0 "$tmp/osm.png" render sphere --gl osmesa --size 32x32 -v -o "$tmp/osm.p
 check "OSMesa context used" grep -q "gpu: OSMesa" "$tmp/err"
 expect 0 "(cpu)" render sphere --renderer cpu --size 32x32 -v -o "$tmp/cpu.png"
 
+# surfcast diff: exit 0 same, 1 different (idiff's thresholds), 3 unreadable.
+expect 0 "PASS" diff "$tmp/t.png" "$tmp/t2.png"
+expect 1 "FAILURE: sizes differ" diff "$tmp/t.png" "$tmp/barth.png"
+expect 0 "PASS" diff "$tmp/egl.png" "$tmp/osm.png" --fail 0.02 --failpercent 1 -o "$tmp/d.png"
+check "diff image written" test -s "$tmp/d.png"
+expect 0 "$tmp/tor32.png" render torus --size 32x32 -o "$tmp/tor32.png"
+expect 1 "FAILURE: max difference" diff "$tmp/egl.png" "$tmp/tor32.png"
+expect 3 "cannot read image" diff "$tmp/none.png" "$tmp/t.png"
+
 # No renderer: exit 4, naming what was tried (glvnd finds no EGL vendor here).
 __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent expect 4 "no OpenGL 3.3 context could be created (EGL:" \
   render --gl egl --size 16x16 -o "$tmp/g.png"

@@ -22,6 +22,7 @@ std::unique_ptr<Command> makeRenderCommand(CLI::App& parent);
 std::unique_ptr<Command> makeBenchCommand(CLI::App& parent);
 std::unique_ptr<Command> makeListCommand(CLI::App& parent);
 std::unique_ptr<Command> makeExportCommand(CLI::App& parent);
+std::unique_ptr<Command> makeDiffCommand(CLI::App& parent);
 
 // Parses argv and runs the chosen command; returns the process exit code.
 int runCli(int argc, char** argv);
