@@ -12,6 +12,7 @@ add_library(surfcast_core STATIC
   core/shading.cpp
   core/scene.cpp
   core/image_compare.cpp
+  core/jsurf.cpp
 )
 target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(surfcast_core PUBLIC glm::glm PRIVATE PkgConfig::TOMLPP)

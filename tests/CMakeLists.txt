@@ -10,9 +10,11 @@ add_executable(surfcast_unit_tests
   frustum_form_test.cpp
   scene_test.cpp
   image_compare_test.cpp
+  jsurf_test.cpp
 )
 target_link_libraries(surfcast_unit_tests PRIVATE surfcast_render_cpu GTest::gtest GTest::gtest_main)
-target_compile_definitions(surfcast_unit_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(surfcast_unit_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+  SURFCAST_TESTS="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(surfcast_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The frustum-form CPU renderer against an independent per-ray oracle on the whole gallery.

@@ -86,6 +86,13 @@ expect 0 "$tmp/osm.png" render sphere --gl osmesa --size 32x32 -v -o "$tmp/osm.p
 check "OSMesa context used" grep -q "gpu: OSMesa" "$tmp/err"
 expect 0 "(cpu)" render sphere --renderer cpu --size 32x32 -v -o "$tmp/cpu.png"
 
+# SURFER's .jsurf files, with the unsupported keys reported.
+data=$(cd "$(dirname "$0")/data" && pwd)
+expect 0 "jsurf keys not supported, ignored: antialiasing_level, camera_transform" \
+  render "$data/barth.jsurf" --size 48x48 -o "$tmp/j1.png"
+check "jsurf rendered" test -s "$tmp/j1.png"
+expect 2 "malformed.jsurf:3: rotation_matrix needs 16 numbers" render --scene "$data/malformed.jsurf" -o "$tmp/j2.png"
+
 # surfcast diff: exit 0 same, 1 different (idiff's thresholds), 3 unreadable.
 expect 0 "PASS" diff "$tmp/t.png" "$tmp/t2.png"
 expect 1 "FAILURE: sizes differ" diff "$tmp/t.png" "$tmp/barth.png"

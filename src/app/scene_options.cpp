@@ -4,6 +4,7 @@
 #include "app/gallery.h"
 #include "app/image_io.h"
 #include "core/expr/parser.h"
+#include "core/jsurf.h"
 #include "render/cpu/cpu_renderer.h"
 
 #include <charconv>
@@ -67,7 +68,23 @@ Scene baseScene(const SceneOptions& o) {
     return sceneFromImage(o.from, size);
   }
   const std::string file = !o.sceneFile.empty() ? o.sceneFile
-                           : (o.target.size() > 5 && o.target.ends_with(".toml")) ? o.target : std::string();
+                           : (o.target.ends_with(".toml") || o.target.ends_with(".jsurf")) ? o.target : std::string();
+  if (file.ends_with(".jsurf")) {
+    try {
+      std::vector<std::string> unsupported;
+      Scene s = loadJsurf(file, unsupported);
+      if (!unsupported.empty()) {
+        std::string list;
+        for (const std::string& k : unsupported) list += (list.empty() ? "" : ", ") + k;
+        std::fprintf(stderr, "surfcast: %s: jsurf keys not supported, ignored: %s\n", file.c_str(), list.c_str());
+      }
+      return s;
+    } catch (const SceneError& e) {
+      throw UserError{kExitBadInput, e.what()};
+    } catch (const std::ios_base::failure& e) {
+      throw UserError{kExitIo, std::string(e.what()) + ": check the path"};
+    }
+  }
   if (!file.empty()) {
     try {
       return loadScene(file);
@@ -110,9 +127,9 @@ void applyClip(const std::string& spec, Scene& s) {
 } // namespace
 
 void SceneOptions::addTo(CLI::App& cmd) {
-  cmd.add_option("surface", target, "Gallery surface name (surfcast list) or scene file (.toml)");
+  cmd.add_option("surface", target, "Gallery surface name (surfcast list), scene file (.toml) or SURFER file (.jsurf)");
   cmd.add_option("--formula", formula, "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"");
-  cmd.add_option("--scene", sceneFile, "Scene file (.toml)");
+  cmd.add_option("--scene", sceneFile, "Scene file (.toml) or SURFER file (.jsurf)");
   cmd.add_option("--param", params, "Parameter value NAME=VALUE (repeatable)");
   cmd.add_option("--size", size, "Image size WxH")->capture_default_str()->each([this](const std::string&) { sizeGiven = true; });
   cmd.add_option("--eye", eye, "Camera position X,Y,Z");
