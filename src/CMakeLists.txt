@@ -66,6 +66,8 @@ add_library(surfcast_app STATIC
   app/list_command.cpp
   app/export_command.cpp
   app/diff_command.cpp
+  app/render_session.cpp
+  app/frame_sequence.cpp
 )
 target_link_libraries(surfcast_app PUBLIC surfcast_render_gpu surfcast_platform CLI11::CLI11)
 target_compile_definitions(surfcast_app PRIVATE SURFCAST_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")

@@ -86,6 +86,21 @@ expect 0 "$tmp/osm.png" render sphere --gl osmesa --size 32x32 -v -o "$tmp/osm.p
 check "OSMesa context used" grep -q "gpu: OSMesa" "$tmp/err"
 expect 0 "(cpu)" render sphere --renderer cpu --size 32x32 -v -o "$tmp/cpu.png"
 
+# Turntables and animations: numbered frames, sub-ranges, resuming, determinism.
+mkdir "$tmp/tt"
+expect 0 "torus_002.png .. $tmp/tt/torus_003.png (2 rendered" render torus --turntable 6 --frames 2-3 --size 24x24 -o "$tmp/tt/torus_###.png"
+check "only the sub-range rendered" test "$(ls "$tmp/tt" | tr '\n' ' ')" = "torus_002.png torus_003.png "
+expect 0 "(4 rendered, 2 existing kept)" render torus --turntable 6 --size 24x24 -o "$tmp/tt/torus_###.png"
+expect 0 "(6 rendered, 0 existing kept)" render torus --turntable 6 --size 24x24 --overwrite -o "$tmp/tt/torus_###.png"
+check "turntable frames differ" bash -c "! cmp -s '$tmp/tt/torus_000.png' '$tmp/tt/torus_001.png'"
+check "a full turn returns" test -s "$tmp/tt/torus_005.png"
+expect 0 "anim_0000.png .. $tmp/tt/anim_0002.png (3 rendered" render torus --animate r=0.1:0.5 --count 3 --size 24x24 -o "$tmp/tt/anim.png"
+expect 2 "--animate 'r=0.1'" render torus --animate r=0.1 -o "$tmp/tt/bad.png"
+expect 2 "--frames '5-9'" render torus --turntable 6 --frames 5-9 -o "$tmp/tt/bad.png"
+expect 0 "$tmp/same1.png" render barth-sextic --size 64x64 -o "$tmp/same1.png"
+expect 0 "$tmp/same2.png" render barth-sextic --size 64x64 -o "$tmp/same2.png"
+check "the same scene twice gives the same bytes" cmp -s "$tmp/same1.png" "$tmp/same2.png"
+
 # SURFER's .jsurf files, with the unsupported keys reported.
 data=$(cd "$(dirname "$0")/data" && pwd)
 expect 0 "jsurf keys not supported, ignored: antialiasing_level, camera_transform" \

@@ -1,14 +1,15 @@
 #include "app/commands.h"
 #include "app/exit_codes.h"
+#include "app/frame_sequence.h"
 #include "app/image_io.h"
+#include "app/render_session.h"
 #include "app/scene_options.h"
 #include "core/frustum.h"
-#include "platform/context.h"
-#include "render/cpu/cpu_renderer.h"
-#include "render/gpu/gpu_renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 namespace sc::app {
@@ -23,19 +24,26 @@ public:
     m_sub = parent.add_subcommand("render", "Render a surface to an image file (headless)");
     m_scene.addTo(*m_sub);
     m_sub->add_option("-o,--output", m_output, "Output image (.png or .exr); default NAME.png");
-    m_sub->add_option("--renderer", m_renderer, "Renderer: gpu (GLSL, headless EGL or OSMesa) or cpu (double precision)")
+    m_sub->add_option("--renderer", m_choice.renderer, "Renderer: gpu (GLSL, headless EGL or OSMesa) or cpu (double precision)")
         ->check(CLI::IsMember({"cpu", "gpu"}))
         ->capture_default_str();
-    m_sub->add_option("--precision", m_precision, "GPU shader precision: auto (float to degree 8, then double), float or double")
+    m_sub->add_option("--precision", m_choice.precision, "GPU shader precision: auto (float to degree 8, then double), float or double")
         ->check(CLI::IsMember({"auto", "float", "double"}))
         ->capture_default_str();
-    m_sub->add_option("--gl", m_gl, "GL context for the gpu renderer: auto (EGL, then OSMesa), egl or osmesa")
+    m_sub->add_option("--gl", m_choice.gl, "GL context for the gpu renderer: auto (EGL, then OSMesa), egl or osmesa")
         ->check(CLI::IsMember({"auto", "egl", "osmesa"}))
         ->capture_default_str();
     m_sub->add_option("--aa", m_aa, "Anti-aliasing: N x N samples per pixel (1..8)")->check(CLI::Range(1, 8))->capture_default_str();
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
     m_sub->add_option("--aov", m_aov, "Extra EXR channels: depth,position,normal (NaN where the ray misses)")->delimiter(',')
         ->check(CLI::IsMember({"depth", "position", "normal"}));
+    m_sub->add_option("--turntable", m_sequence.turntable, "Render N frames of a full turn to numbered files")
+        ->check(CLI::Range(1, 1000000));
+    m_sub->add_option("--animate", m_sequence.animate, "Animate a parameter over the frames: PARAM=FROM:TO");
+    m_sub->add_option("--count", m_sequence.count, "Frames of an --animate sequence without --turntable")
+        ->check(CLI::Range(1, 1000000))->capture_default_str();
+    m_sub->add_option("--frames", m_sequence.frames, "Render only frames A-B (0-based, inclusive) of the sequence");
+    m_sub->add_flag("--overwrite", m_sequence.overwrite, "Re-render frames whose files exist (default: keep them)");
     m_sub->add_flag("-v,--verbose", m_verbose, "Print the degree, timings and GL renderer");
   }
 
@@ -47,12 +55,48 @@ public:
     checkWritable(output);
     if (!m_aov.empty() && !output.ends_with(".exr"))
       throw UserError{kExitBadInput, "--aov writes extra channels that only EXR holds: use -o NAME.exr"};
-    const CompiledScene compiled = compileScene(scene);
+    if (!m_sequence.active()) {
+      compileScene(scene); // a bad formula is an error before any GL context is made
+      RenderSession session(m_choice);
+      renderOne(session, scene, width, height, output);
+      std::cout << output << "\n";
+      return kExitOk;
+    }
+    return renderSequence(scene, width, height, output);
+  }
 
+private:
+  // Renders the frames of a turntable or animation; frames that exist already are kept unless
+  // --overwrite, so an interrupted run resumes where it stopped.
+  int renderSequence(const Scene& scene, int width, int height, const std::string& output) {
+    const FrameSequence seq(m_sequence, output);
+    compileScene(seq.frameScene(scene, seq.first()));
+    RenderSession session(m_choice);
+    ProgressBar bar(seq.last() - seq.first() + 1);
+    const auto t0 = std::chrono::steady_clock::now();
+    int rendered = 0, skipped = 0;
+    for (int f = seq.first(); f <= seq.last(); ++f) {
+      const std::string path = seq.path(f);
+      if (!m_sequence.overwrite && std::filesystem::exists(path)) {
+        ++skipped;
+      } else {
+        renderOne(session, seq.frameScene(scene, f), width, height, path);
+        ++rendered;
+      }
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      bar.update(f - seq.first() + 1, rendered ? elapsed / rendered : 0.0);
+    }
+    std::cout << seq.path(seq.first()) << " .. " << seq.path(seq.last()) << " (" << rendered << " rendered, " << skipped
+              << " existing kept)\n";
+    return kExitOk;
+  }
+
+  void renderOne(RenderSession& session, const Scene& scene, int width, int height, const std::string& output) {
+    const CompiledScene compiled = compileScene(scene);
     RenderRequest req;
     req.formula = &compiled.tape;
     req.degree = compiled.bound.degree;
-    req.camera = *scene.camera;
+    req.camera = scene.effectiveCamera();
     req.clip = scene.clip;
     req.shading = scene.shading;
     req.width = width;
@@ -60,19 +104,7 @@ public:
     req.supersampling = m_aa;
     req.threads = m_threads;
     req.surfaceBuffers = !m_aov.empty();
-    RenderResult result;
-    std::string rendererName = "cpu";
-    try {
-      result = m_renderer == "gpu" ? renderGpu(req, rendererName) : CpuRenderer().render(req);
-    } catch (const platform::ContextError& e) {
-      throw UserError{kExitNoRenderer, e.what()};
-    } catch (const gl::GlError& e) {
-      throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
-    } catch (const CameraError& e) {
-      throw UserError{kExitBadInput, std::string("camera: ") + e.what()};
-    } catch (const std::invalid_argument& e) {
-      throw UserError{kExitBadInput, e.what()};
-    }
+    const RenderResult result = session.render(req);
     writeImage(output, m_aov.empty() ? result.color : withAovs(result), metadata(scene, compiled, width, height), channelNames());
     if (result.stats.estimatedRelativeError > kAccuracyWarning)
       std::fprintf(stderr,
@@ -83,26 +115,7 @@ public:
       std::fprintf(stderr, "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, upload %.2f ms, GPU %.1f ms, rays %.1f ms (%s)\n",
                    scene.name.c_str(), compiled.bound.degree, width, height, 1e3 * result.stats.sampleSeconds,
                    1e3 * result.stats.coefficientSeconds, 1e3 * result.stats.uploadSeconds, 1e3 * result.stats.gpuSeconds,
-                   1e3 * result.stats.raySeconds, rendererName.c_str());
-    std::cout << output << "\n";
-    return kExitOk;
-  }
-
-private:
-  RenderResult renderGpu(const RenderRequest& req, std::string& rendererName) const {
-    const platform::Backend backend = m_gl == "egl" ? platform::Backend::Egl
-                                      : m_gl == "osmesa" ? platform::Backend::OsMesa
-                                                         : platform::Backend::Auto;
-    const auto context = platform::createHeadlessContext(backend);
-    rendererName = "gpu: " + context->backend() + ", " + platform::rendererString();
-    GpuRenderer renderer(parsePrecision(m_precision));
-    if (req.degree > renderer.maxDegree()) {
-      std::fprintf(stderr, "surfcast: warning: %s renders degrees up to %d only; degree %d uses the CPU renderer\n",
-                   platform::rendererString().c_str(), renderer.maxDegree(), req.degree);
-      rendererName = "cpu (GPU driver limit)";
-      return CpuRenderer().render(req);
-    }
-    return renderer.render(req);
+                   1e3 * result.stats.raySeconds, session.description().c_str());
   }
 
   // RGBA followed by the requested AOVs, in the order depth, position, normal.
@@ -147,16 +160,15 @@ private:
         {"surfcast:degree", std::to_string(compiled.bound.degree)},
         {"surfcast:camera", describeCamera(*scene.camera)},
         {"surfcast:clip", describeClip(scene.clip)},
-        {"surfcast:renderer", m_renderer},
+        {"surfcast:renderer", m_choice.renderer},
     };
   }
 
   SceneOptions m_scene;
   std::string m_output;
   std::vector<std::string> m_aov;
-  std::string m_renderer = "gpu";
-  std::string m_gl = "auto";
-  std::string m_precision = "auto";
+  RendererChoice m_choice;
+  SequenceOptions m_sequence;
   int m_aa = 1;
   int m_threads = 0;
   bool m_verbose = false;

@@ -1,0 +1,39 @@
+// One renderer for the life of a command: the GL context and the GPU renderer's programs are
+// made once and serve every frame of a turntable or animation.
+#pragma once
+
+#include "platform/context.h"
+#include "render/cpu/cpu_renderer.h"
+#include "render/gpu/gpu_renderer.h"
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace sc::app {
+
+struct RendererChoice {
+  std::string renderer = "gpu"; // gpu | cpu
+  std::string gl = "auto";      // auto | egl | osmesa
+  std::string precision = "auto";
+};
+
+class RenderSession {
+public:
+  explicit RenderSession(const RendererChoice& choice);
+  // Renders; throws UserError with the right exit code for GL, camera and size errors. Degrees
+  // above the GPU driver's limit use the CPU renderer, with a one-line warning.
+  RenderResult render(const RenderRequest& request);
+  // "cpu", or "gpu: EGL surfaceless, llvmpipe ... / 4.5 ..." once a context exists.
+  const std::string& description() const { return m_description; }
+
+private:
+  RendererChoice m_choice;
+  std::unique_ptr<platform::GlContext> m_context;
+  std::optional<GpuRenderer> m_gpu;
+  CpuRenderer m_cpu;
+  std::string m_description = "cpu";
+  bool m_warned = false;
+};
+
+} // namespace sc::app
