@@ -12,7 +12,7 @@ SURFCAST_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libglm-dev libcli11-dev libtomlplusplus-dev libopenimageio-dev libgtest-dev
   libgl-dev libegl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
-  libglfw3-dev xvfb xauth
+  libglfw3-dev xvfb xauth libimgui-dev libstb-dev
 )
 
 surfcast_install_packages() {

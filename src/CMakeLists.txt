@@ -68,6 +68,11 @@ add_library(surfcast_app STATIC
   app/diff_command.cpp
   app/render_session.cpp
   app/frame_sequence.cpp
+  app/view_command.cpp
+  app/viewer/orbit_camera.cpp
+  app/viewer/viewer.cpp
+  app/viewer/viewer_panel.cpp
+  app/viewer/viewer_script.cpp
 )
 target_link_libraries(surfcast_app PUBLIC surfcast_render_gpu surfcast_platform CLI11::CLI11)
 target_compile_definitions(surfcast_app PRIVATE SURFCAST_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")
@@ -75,6 +80,10 @@ target_compile_definitions(surfcast_app PRIVATE SURFCAST_SOURCE_ASSETS="${PROJEC
 # package does not pull in; its pkg-config file is self-contained.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 target_link_libraries(surfcast_app PRIVATE PkgConfig::OIIO)
+# Dear ImGui (Debian's libimgui-dev, with its GLFW and OpenGL 3 backends) for the viewer's
+# panel: a well-kept immediate-mode UI instead of hand-drawn widgets.
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+target_link_libraries(surfcast_app PRIVATE PkgConfig::IMGUI PkgConfig::GLFW ${CMAKE_DL_LIBS})
 surfcast_warnings(surfcast_app)
 
 add_executable(surfcast app/main.cpp)

@@ -47,3 +47,6 @@ target_include_directories(surfcast_golden_tests PRIVATE ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(surfcast_golden_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets"
   SURFCAST_TESTS="${CMAKE_CURRENT_SOURCE_DIR}" SURFCAST_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME reference_images COMMAND surfcast_golden_tests)
+
+# The viewer in a real window under Xvfb, driven by a script.
+add_test(NAME viewer_under_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:surfcast>)

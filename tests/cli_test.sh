@@ -117,6 +117,9 @@ expect 0 "$tmp/tor32.png" render torus --size 32x32 -o "$tmp/tor32.png"
 expect 1 "FAILURE: max difference" diff "$tmp/egl.png" "$tmp/tor32.png"
 expect 3 "cannot read image" diff "$tmp/none.png" "$tmp/t.png"
 
+# The viewer without a display: one line, exit 4.
+DISPLAY= WAYLAND_DISPLAY= expect 4 "no display (DISPLAY is not set)" view sphere
+
 # No renderer: exit 4, naming what was tried (glvnd finds no EGL vendor here).
 __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent expect 4 "no OpenGL 3.3 context could be created (EGL:" \
   render --gl egl --size 16x16 -o "$tmp/g.png"

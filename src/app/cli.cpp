@@ -11,7 +11,7 @@ int runCli(int argc, char** argv) {
   app.require_subcommand(1);
   // The command table: one entry per subcommand.
   std::vector<std::unique_ptr<Command>> commands;
-  for (auto make : {makeRenderCommand, makeBenchCommand, makeListCommand, makeExportCommand, makeDiffCommand}) commands.push_back(make(app));
+  for (auto make : {makeRenderCommand, makeViewCommand, makeBenchCommand, makeListCommand, makeExportCommand, makeDiffCommand}) commands.push_back(make(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -23,6 +23,7 @@ std::unique_ptr<Command> makeBenchCommand(CLI::App& parent);
 std::unique_ptr<Command> makeListCommand(CLI::App& parent);
 std::unique_ptr<Command> makeExportCommand(CLI::App& parent);
 std::unique_ptr<Command> makeDiffCommand(CLI::App& parent);
+std::unique_ptr<Command> makeViewCommand(CLI::App& parent);
 
 // Parses argv and runs the chosen command; returns the process exit code.
 int runCli(int argc, char** argv);

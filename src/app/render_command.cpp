@@ -33,7 +33,10 @@ public:
     m_sub->add_option("--gl", m_choice.gl, "GL context for the gpu renderer: auto (EGL, then OSMesa), egl or osmesa")
         ->check(CLI::IsMember({"auto", "egl", "osmesa"}))
         ->capture_default_str();
-    m_sub->add_option("--aa", m_aa, "Anti-aliasing: N x N samples per pixel (1..8)")->check(CLI::Range(1, 8))->capture_default_str();
+    m_sub->add_option("--aa", m_aa, "Anti-aliasing: N x N samples per pixel (1..8)")
+        ->check(CLI::Range(1, 8))
+        ->capture_default_str()
+        ->each([this](const std::string&) { m_aaGiven = true; });
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
     m_sub->add_option("--aov", m_aov, "Extra EXR channels: depth,position,normal (NaN where the ray misses)")->delimiter(',')
         ->check(CLI::IsMember({"depth", "position", "normal"}));
@@ -55,6 +58,7 @@ public:
     checkWritable(output);
     if (!m_aov.empty() && !output.ends_with(".exr"))
       throw UserError{kExitBadInput, "--aov writes extra channels that only EXR holds: use -o NAME.exr"};
+    if (!m_scene.from.empty() && !m_aaGiven) m_aa = m_scene.recordedAntialiasing(m_aa);
     if (!m_sequence.active()) {
       compileScene(scene); // a bad formula is an error before any GL context is made
       RenderSession session(m_choice);
@@ -153,6 +157,7 @@ private:
     return {
         {"surfcast:scene", sceneToToml(scene)},
         {"surfcast:size", std::to_string(width) + "x" + std::to_string(height)},
+        {"surfcast:aa", std::to_string(m_aa)},
         {"ImageDescription", scene.title.empty() ? scene.formula : scene.title + ": " + scene.formula},
         {"surfcast:name", scene.name},
         {"surfcast:formula", scene.formula},
@@ -170,6 +175,7 @@ private:
   RendererChoice m_choice;
   SequenceOptions m_sequence;
   int m_aa = 1;
+  bool m_aaGiven = false;
   int m_threads = 0;
   bool m_verbose = false;
 };

@@ -176,6 +176,15 @@ Scene SceneOptions::resolve() const {
   return s;
 }
 
+int SceneOptions::recordedAntialiasing(int fallback) const {
+  if (from.empty()) return fallback;
+  Metadata metadata;
+  readImage(from, &metadata);
+  const std::string aa = metadataValue(metadata, "surfcast:aa");
+  double v = 0;
+  return parseNumber(aa, v) && v >= 1 && v <= 8 ? static_cast<int>(v) : fallback;
+}
+
 void SceneOptions::imageSize(int& width, int& height) const {
   std::string spec = size;
   if (!from.empty() && !sizeGiven) {

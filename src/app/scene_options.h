@@ -28,6 +28,8 @@ struct SceneOptions {
   void addTo(CLI::App& cmd);
   // The scene with every option applied. Throws UserError.
   Scene resolve() const;
+  // The anti-aliasing recorded in the --from image (surfcast:aa), or fallback.
+  int recordedAntialiasing(int fallback) const;
   // Parses --size (checked against the renderer's limits). Throws UserError.
   void imageSize(int& width, int& height) const;
 };

@@ -63,6 +63,9 @@ public:
   X(PFNGLDRAWBUFFERSPROC, DrawBuffers)                                                                                 \
   X(PFNGLREADBUFFERPROC, ReadBuffer)                                                                                   \
   X(PFNGLREADPIXELSPROC, ReadPixels)                                                                                   \
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                                                                         \
+  X(PFNGLCLEARCOLORPROC, ClearColor)                                                                                   \
+  X(PFNGLCLEARPROC, Clear)                                                                                             \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                                                         \
   X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                                                                   \
   X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                                                                         \

@@ -33,8 +33,11 @@ Texture makeFloatTexture(GLenum internalFormat, int width, int height, const flo
 Texture makeColorTexture(int width, int height) {
   Texture t = Texture::create();
   gl.BindTexture(GL_TEXTURE_2D, t.id());
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  // Linear: shown scaled by the viewer (reduced-resolution previews, supersampled refinements).
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   const std::string err = checkError("allocating a color target");
   if (!err.empty()) throw GlError(err + " (" + std::to_string(width) + "x" + std::to_string(height) + "): lower --size");

@@ -67,7 +67,7 @@ using ProgramHandle = Handle<ProgramTraits>;
 // Throws GlError when the driver cannot allocate it.
 Texture makeFloatTexture(GLenum internalFormat, int width, int height, const float* data);
 
-// An RGBA8 render target.
+// An RGBA8 render target, linearly filtered when sampled.
 Texture makeColorTexture(int width, int height);
 
 // Re-uploads a texture made by makeFloatTexture with the same size.

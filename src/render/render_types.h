@@ -20,6 +20,7 @@ struct RenderRequest {
   int supersampling = 1;       // N: N x N samples per pixel, box-filtered
   int threads = 0;             // 0: one per hardware thread
   bool surfaceBuffers = false; // also fill depth/position/normal (one sample at each pixel center)
+  bool readBack = true;        // GPU: false leaves the image in the renderer's target (GpuRenderer::blit)
 };
 
 struct RenderStats {

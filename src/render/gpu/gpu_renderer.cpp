@@ -352,6 +352,11 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
 
   const auto t1 = Clock::now();
   drawPasses(req, map, width, height, result.stats);
+  if (!req.readBack) {
+    gl::gl.BindFramebuffer(GL_FRAMEBUFFER, 0); // leave the caller's default framebuffer bound
+    result.stats.raySeconds = secondsSince(t1);
+    return result;
+  }
   Image big(width, height);
   const auto t2 = Clock::now();
   readBack(width, height, &big, surfaceHere ? &result.surface : nullptr);
@@ -365,6 +370,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
     drawPasses(req, map, req.width, req.height, ignored);
     readBack(req.width, req.height, nullptr, &result.surface);
   }
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
   result.color = s > 1 ? downsampleBox(big, s) : std::move(big);
   if (req.surfaceBuffers)
     for (double depth : result.surface.depth) result.stats.hits += !std::isnan(depth);

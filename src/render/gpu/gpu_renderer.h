@@ -43,6 +43,10 @@ public:
   // Throws gl::GlError (incl. gl::ShaderError) on GL failures, CameraError for a degenerate
   // camera, std::invalid_argument for sizes out of range.
   RenderResult render(const RenderRequest& request);
+  // The texture holding the last image rendered with readBack = false (RGBA8, rows bottom-up,
+  // linear filtering, so a reduced-resolution or supersampled image scales smoothly); 0 before
+  // the first render. The viewer draws it as an image in its window.
+  GLuint colorTexture() const { return m_target.color.id(); }
 
   // The MAX_DEGREE a program for degree d is compiled with: d itself up to kMaxFixedDegree,
   // then buckets (16, 20, 24, 32, 40), so high degrees share a few programs.

@@ -1,0 +1,51 @@
+#include "app/viewer/orbit_camera.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace sc::app {
+
+void OrbitCamera::reset(const Camera& camera, double clipRadius) {
+  m_base = camera;
+  m_target = camera.target;
+  m_radius = clipRadius;
+  const glm::dvec3 offset = camera.eye - camera.target;
+  const double distance = std::max(glm::length(offset), 1e-9);
+  m_distancePerRadius = distance / clipRadius;
+  m_orthoPerRadius = camera.orthoHeight / clipRadius;
+  // Angles in the frame where the camera's up is +y.
+  m_yaw = std::atan2(offset.x, offset.z);
+  m_pitch = std::asin(std::clamp(offset.y / distance, -1.0, 1.0));
+}
+
+void OrbitCamera::rotate(double dx, double dy, int viewHeight) {
+  const double perPixel = std::numbers::pi / std::max(1, viewHeight); // half a turn per view height
+  m_yaw -= dx * perPixel;
+  m_pitch = std::clamp(m_pitch + dy * perPixel, -1.55, 1.55);
+}
+
+void OrbitCamera::pan(double dx, double dy, int viewHeight) {
+  const Camera c = camera();
+  const glm::dvec3 forward = glm::normalize(c.target - c.eye);
+  const glm::dvec3 right = glm::normalize(glm::cross(forward, c.up));
+  const glm::dvec3 up = glm::cross(right, forward);
+  const double perPixel = 2.0 * m_radius / std::max(1, viewHeight);
+  m_target += (-dx * right + dy * up) * perPixel;
+}
+
+void OrbitCamera::zoom(double steps) { m_radius *= std::pow(0.9, steps); }
+
+Camera OrbitCamera::camera() const {
+  Camera c = m_base;
+  const glm::dvec3 dir(std::cos(m_pitch) * std::sin(m_yaw), std::sin(m_pitch), std::cos(m_pitch) * std::cos(m_yaw));
+  c.target = m_target;
+  c.eye = m_target + m_distancePerRadius * m_radius * dir;
+  c.up = {0.0, 1.0, 0.0};
+  c.orthoHeight = m_orthoPerRadius * m_radius;
+  return c;
+}
+
+} // namespace sc::app

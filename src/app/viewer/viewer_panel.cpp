@@ -1,0 +1,209 @@
+// The viewer's side panel (Dear ImGui): formula, parameters, gallery, look, view, scene files,
+// help; and the frame-time overlay.
+#include "app/exit_codes.h"
+#include "app/gallery.h"
+#include "app/viewer/viewer_state.h"
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <GLFW/glfw3.h>
+
+#include <cstdio>
+#include <fstream>
+
+namespace sc::app::viewer {
+namespace {
+
+void formulaSection(State& s) {
+  ImGui::TextUnformatted("Formula  f(x,y,z) = 0");
+  ImGui::PushItemWidth(-1);
+  if (ImGui::InputTextMultiline("##formula", &s.formulaText, ImVec2(-1, 90))) applyFormula(s, s.formulaText);
+  ImGui::PopItemWidth();
+  if (!s.formulaError.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+    ImGui::TextWrapped("%s", s.formulaError.c_str());
+    ImGui::PopStyleColor();
+    ImGui::TextDisabled("(showing the last good surface)");
+  }
+  if (s.compiled) ImGui::Text("degree %d%s", s.compiled->bound.degree, s.compiled->bound.degreeExact ? "" : " (bound)");
+}
+
+void parameterSection(State& s) {
+  if (s.scene.parameters.empty() || !ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  for (std::size_t i = 0; i < s.scene.parameters.size(); ++i) {
+    ParameterRange& p = s.scene.parameters[i];
+    ImGui::PushID(static_cast<int>(i));
+    float v = static_cast<float>(p.value);
+    if (ImGui::SliderFloat(p.name.c_str(), &v, static_cast<float>(p.min), static_cast<float>(p.max))) setParameter(s, p.name, v);
+    float range[2] = {static_cast<float>(p.min), static_cast<float>(p.max)};
+    if (ImGui::InputFloat2("range", range) && range[0] < range[1]) {
+      p.min = range[0];
+      p.max = range[1];
+    }
+    ImGui::PopID();
+  }
+  Animation& a = s.animation;
+  ImGui::Checkbox("animate (Space)", &a.playing);
+  if (s.scene.parameters.size() > 1) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(100);
+    std::vector<const char*> names;
+    for (const ParameterRange& p : s.scene.parameters) names.push_back(p.name.c_str());
+    ImGui::Combo("##animated", &a.parameter, names.data(), static_cast<int>(names.size()));
+  }
+  float speed = static_cast<float>(a.speed);
+  if (ImGui::SliderFloat("speed", &speed, 0.01f, 2.0f, "%.2f ranges/s")) a.speed = speed;
+  ImGui::Checkbox("bounce (else loop)", &a.bounce);
+}
+
+void gallerySection(State& s) {
+  if (!ImGui::CollapsingHeader("Gallery")) return;
+  if (ImGui::BeginListBox("##gallery", ImVec2(-1, 160))) {
+    for (std::size_t i = 0; i < s.gallery.size(); ++i)
+      if (ImGui::Selectable(s.gallery[i].c_str(), static_cast<int>(i) == s.galleryIndex)) {
+        s.galleryIndex = static_cast<int>(i);
+        try {
+          loadSceneIntoViewer(s, loadGallerySurface(s.gallery[i]));
+        } catch (const UserError& e) {
+          s.message = e.message;
+        }
+      }
+    ImGui::EndListBox();
+  }
+  ImGui::TextDisabled("Page Up / Page Down: previous / next");
+}
+
+bool color3(const char* label, glm::dvec3& c) {
+  float f[3] = {static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b)};
+  if (!ImGui::ColorEdit3(label, f)) return false;
+  c = {f[0], f[1], f[2]};
+  return true;
+}
+
+void lookSection(State& s) {
+  if (!ImGui::CollapsingHeader("Look")) return;
+  ShadingModel& m = s.scene.shading;
+  bool changed = color3("front", m.front.color);
+  changed |= color3("back", m.back.color);
+  glm::dvec3 bg(m.background);
+  if (color3("background", bg)) {
+    m.background = glm::dvec4(bg, m.background.a);
+    changed = true;
+  }
+  for (std::size_t i = 0; i < m.lights.size(); ++i) {
+    ImGui::PushID(static_cast<int>(100 + i));
+    char label[32];
+    std::snprintf(label, sizeof label, "light %zu", i + 1);
+    changed |= color3(label, m.lights[i].color);
+    float dir[3] = {static_cast<float>(m.lights[i].direction.x), static_cast<float>(m.lights[i].direction.y),
+                    static_cast<float>(m.lights[i].direction.z)};
+    if (ImGui::DragFloat3("direction", dir, 0.02f, -2.0f, 2.0f)) {
+      m.lights[i].direction = {dir[0], dir[1], dir[2]};
+      changed = true;
+    }
+    ImGui::PopID();
+  }
+  if (changed) s.changed();
+}
+
+void viewSection(State& s) {
+  if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  Camera base = s.scene.effectiveCamera();
+  int projection = base.projection == Projection::Perspective ? 0 : 1;
+  bool changed = ImGui::Combo("projection", &projection, "perspective\0orthographic\0");
+  float fov = static_cast<float>(base.fovYDegrees);
+  if (projection == 0) changed |= ImGui::SliderFloat("field of view", &fov, 5.0f, 120.0f, "%.0f deg");
+  int shape = s.scene.clip.shape == ClipShape::Sphere ? 0 : s.scene.clip.shape == ClipShape::Box ? 1 : 2;
+  if (ImGui::Combo("clip", &shape, "sphere\0box\0none\0")) {
+    s.scene.clip.shape = shape == 0 ? ClipShape::Sphere : shape == 1 ? ClipShape::Box : ClipShape::None;
+    s.changed();
+  }
+  float radius = static_cast<float>(s.orbit.clipRadius());
+  if (ImGui::SliderFloat("clip radius (wheel)", &radius, 0.05f, 50.0f, "%.3f", ImGuiSliderFlags_Logarithmic) && radius > 0) {
+    s.orbit.zoom(std::log(radius / s.orbit.clipRadius()) / std::log(0.9));
+    s.changed();
+  }
+  if (changed) {
+    // The projection belongs to the scene's camera; the orbit keeps its angles.
+    const OrbitCamera keep = s.orbit;
+    Camera cam = defaultCamera(s.scene.clip, projection == 0 ? Projection::Perspective : Projection::Orthographic, fov);
+    s.scene.camera = cam;
+    s.orbit.reset(cam, s.scene.clip.radius);
+    (void)keep;
+    s.changed();
+  }
+  if (ImGui::SliderInt("anti-aliasing at rest", &s.aa, 1, 4, "%d per axis")) s.changed();
+  float fps = static_cast<float>(s.targetFps);
+  if (ImGui::SliderFloat("target FPS while moving", &fps, 5.0f, 60.0f, "%.0f")) s.targetFps = fps;
+  if (ImGui::Button("Reset view (R)")) {
+    s.orbit.reset(s.scene.effectiveCamera(), s.scene.clip.radius);
+    s.changed();
+  }
+}
+
+void fileSection(State& s) {
+  if (!ImGui::CollapsingHeader("Scene file")) return;
+  ImGui::InputText("path", &s.scenePath);
+  if (ImGui::Button("Save")) {
+    Scene shown = s.scene;
+    shown.camera = s.orbit.camera();
+    shown.clip.radius = s.orbit.clipRadius();
+    std::ofstream out(s.scenePath);
+    s.message = (out << sceneToToml(shown)) ? "saved " + s.scenePath : "cannot write " + s.scenePath;
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Load")) {
+    try {
+      loadSceneIntoViewer(s, loadScene(s.scenePath));
+      s.message = "loaded " + s.scenePath;
+    } catch (const std::exception& e) {
+      s.message = e.what();
+    }
+  }
+}
+
+void helpSection(State& s) {
+  if (!ImGui::CollapsingHeader("Help", s.showHelp ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return;
+  ImGui::TextWrapped(
+      "Drag: rotate. Right or middle drag: pan. Wheel: zoom (the visible ball).\n"
+      "R reset view, S save screenshot (PNG with the scene in its metadata), F frame-time overlay, "
+      "Space animate, Page Up/Down previous/next gallery surface, Esc quit.");
+}
+
+} // namespace
+
+void drawPanel(State& s) {
+  int fbw = 0, fbh = 0;
+  glfwGetFramebufferSize(s.window->window(), &fbw, &fbh);
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(ImVec2(static_cast<float>(kPanelWidth), static_cast<float>(std::max(fbh, 1))));
+  ImGui::Begin("Surfcast", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  ImGui::Text("%s", s.scene.title.empty() ? s.scene.name.c_str() : s.scene.title.c_str());
+  formulaSection(s);
+  parameterSection(s);
+  gallerySection(s);
+  viewSection(s);
+  lookSection(s);
+  fileSection(s);
+  helpSection(s);
+  if (!s.message.empty()) ImGui::TextWrapped("%s", s.message.c_str());
+  ImGui::End();
+}
+
+void drawOverlay(const State& s) {
+  if (!s.overlay && s.pendingCompileDegree < 0) return;
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(kPanelWidth) + 10, 10));
+  ImGui::SetNextWindowBgAlpha(0.5f);
+  ImGui::Begin("overlay", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |
+                   ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+  if (s.pendingCompileDegree >= 0) ImGui::Text("compiling shaders for degree %d ...", s.pendingCompileDegree);
+  if (s.overlay) {
+    ImGui::Text("%.1f FPS  (UI)", ImGui::GetIO().Framerate);
+    ImGui::Text("render %.1f ms at %dx%d%s", s.lastFrameMs, s.internalWidth, s.internalHeight, s.refined ? " (refined)" : "");
+  }
+  ImGui::End();
+}
+
+} // namespace sc::app::viewer

@@ -1,0 +1,106 @@
+// Timed event scripts for the viewer (surfcast view --script FILE): one command per line,
+//   wait SECONDS | drag DX DY | pan DX DY | wheel STEPS | formula TEXT | param NAME VALUE
+//   key R|S|F|SPACE|PAGEUP|PAGEDOWN | size W H | screenshot PATH | windowshot PATH | quit
+// '#' starts a comment. Each command runs on its own frame; the view refines between them only
+// when a wait gives it time, as it would for a person.
+#include "app/exit_codes.h"
+#include "app/viewer/viewer_state.h"
+
+#include <GLFW/glfw3.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace sc::app::viewer {
+namespace {
+
+double number(const ScriptEvent& e, std::size_t i) {
+  if (i >= e.args.size()) throw UserError{kExitBadInput, "script line " + std::to_string(e.line) + ": " + e.command + " needs more arguments"};
+  char* end = nullptr;
+  const double v = std::strtod(e.args[i].c_str(), &end);
+  if (end == e.args[i].c_str() || *end != '\0')
+    throw UserError{kExitBadInput, "script line " + std::to_string(e.line) + ": '" + e.args[i] + "' is not a number"};
+  return v;
+}
+
+std::string rest(const ScriptEvent& e, std::size_t from) {
+  std::string out;
+  for (std::size_t i = from; i < e.args.size(); ++i) out += (i > from ? " " : "") + e.args[i];
+  return out;
+}
+
+} // namespace
+
+std::vector<ScriptEvent> loadScript(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UserError{kExitIo, "cannot read script " + path};
+  static const std::set<std::string> kCommands{"wait", "drag", "pan", "wheel", "formula", "param", "key", "size", "screenshot", "windowshot", "quit"};
+  std::vector<ScriptEvent> events;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream words(line);
+    ScriptEvent e;
+    e.line = n;
+    if (!(words >> e.command)) continue;
+    if (!kCommands.count(e.command))
+      throw UserError{kExitBadInput, path + ":" + std::to_string(n) + ": unknown script command '" + e.command + "'"};
+    for (std::string w; words >> w;) e.args.push_back(w);
+    events.push_back(e);
+  }
+  return events;
+}
+
+void runScript(State& s) {
+  if (Clock::now() < s.scriptWaitUntil) return;
+  if (s.scriptNext >= s.script.size()) {
+    s.quit = true;
+    return;
+  }
+  const ScriptEvent& e = s.script[s.scriptNext++];
+  int x, y, w, h;
+  viewRect(s, x, y, w, h);
+  if (e.command == "wait") {
+    s.scriptWaitUntil = Clock::now() + std::chrono::milliseconds(static_cast<long>(1000 * number(e, 0)));
+  } else if (e.command == "drag") {
+    s.orbit.rotate(number(e, 0), number(e, 1), h);
+    s.changed();
+  } else if (e.command == "pan") {
+    s.orbit.pan(number(e, 0), number(e, 1), h);
+    s.changed();
+  } else if (e.command == "wheel") {
+    s.orbit.zoom(number(e, 0));
+    s.changed();
+  } else if (e.command == "formula") {
+    s.formulaText = rest(e, 0);
+    applyFormula(s, s.formulaText);
+  } else if (e.command == "param") {
+    setParameter(s, e.args.empty() ? "" : e.args[0], number(e, 1));
+  } else if (e.command == "key") {
+    const std::string k = e.args.empty() ? "" : e.args[0];
+    if (k == "R") {
+      s.orbit.reset(s.scene.effectiveCamera(), s.scene.clip.radius);
+      s.changed();
+    } else if (k == "F") {
+      s.overlay = !s.overlay;
+    } else if (k == "SPACE") {
+      s.animation.playing = !s.animation.playing && !s.scene.parameters.empty();
+    } else if (k == "S") {
+      takeScreenshot(s, "surfcast-view-script.png");
+    }
+  } else if (e.command == "size") {
+    glfwSetWindowSize(s.window->window(), static_cast<int>(number(e, 0)), static_cast<int>(number(e, 1)));
+    s.changed();
+  } else if (e.command == "screenshot") {
+    takeScreenshot(s, e.args.empty() ? "surfcast-view-script.png" : e.args[0]);
+    std::printf("viewer: %s\n", s.message.c_str());
+  } else if (e.command == "windowshot") {
+    s.pendingWindowShot = e.args.empty() ? "surfcast-window.png" : e.args[0];
+  } else if (e.command == "quit") {
+    s.quit = true;
+  }
+}
+
+} // namespace sc::app::viewer

@@ -1,0 +1,100 @@
+// The viewer's state, shared by its loop (viewer.cpp), panel (viewer_panel.cpp) and event
+// script (viewer_script.cpp). Internal to the viewer.
+#pragma once
+
+#include "app/scene_options.h"
+#include "app/viewer/orbit_camera.h"
+#include "core/scene.h"
+#include "platform/glfw_context.h"
+#include "render/gpu/gpu_renderer.h"
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace sc::app::viewer {
+
+using Clock = std::chrono::steady_clock;
+
+struct ScriptEvent {
+  std::string command; // wait drag pan wheel formula param key size screenshot windowshot quit
+  std::vector<std::string> args;
+  int line = 0;
+};
+
+struct Animation {
+  bool playing = false;
+  int parameter = 0;    // index into the scene's parameters
+  double speed = 0.25;  // of the range per second
+  bool bounce = true;   // else loop
+  double direction = 1.0;
+};
+
+struct State {
+  std::unique_ptr<platform::GlfwWindow> window;
+  std::unique_ptr<GpuRenderer> gpu;
+
+  Scene scene;                  // the last good scene, on screen
+  std::optional<CompiledScene> compiled;
+  std::string formulaText;      // what the user types
+  std::vector<ParameterRange> knownParameters; // every parameter seen, with its last value
+  std::string formulaError;     // shown under the editor; the last good surface stays
+  std::string message;          // last event worth telling (errors, saves, screenshots)
+  std::vector<std::string> gallery;
+  int galleryIndex = -1;
+  std::string scenePath = "scene.toml";
+
+  OrbitCamera orbit;
+  Animation animation;
+  int aa = 2;                   // anti-aliasing at rest
+  double targetFps = 30.0;
+  double scale = 1.0;           // internal resolution while interacting
+  bool overlay = true;
+  bool showHelp = false;
+  bool quit = false;
+
+  // Rendering bookkeeping.
+  bool dirty = true;            // the scene or view changed since the last render
+  bool refined = false;         // the last render was full resolution with anti-aliasing
+  Clock::time_point lastChange = Clock::now();
+  double lastFrameMs = 0.0;
+  int internalWidth = 0, internalHeight = 0;
+  long long framesDrawn = 0, rendersDone = 0;
+  std::set<int> compiledDegrees;
+  int pendingCompileDegree = -1; // a degree whose programs are built on the next frame
+
+  std::string pendingWindowShot; // the whole window (panel included) is saved here after drawing
+
+  // The script.
+  std::vector<ScriptEvent> script;
+  std::size_t scriptNext = 0;
+  Clock::time_point scriptWaitUntil = Clock::now();
+  bool scripted = false;
+
+  void changed() {
+    dirty = true;
+    refined = false;
+    lastChange = Clock::now();
+  }
+};
+
+// viewer.cpp
+bool applyFormula(State& s, const std::string& text);        // false: error kept in formulaError
+void setParameter(State& s, const std::string& name, double value);
+void loadSceneIntoViewer(State& s, const Scene& scene);
+void takeScreenshot(State& s, const std::string& path);
+void viewRect(const State& s, int& x, int& y, int& width, int& height);
+
+// viewer_panel.cpp
+inline constexpr int kPanelWidth = 340;
+void drawPanel(State& s);
+void drawOverlay(const State& s);
+
+// viewer_script.cpp
+std::vector<ScriptEvent> loadScript(const std::string& path); // throws UserError
+void runScript(State& s);                                     // one step per frame when due
+
+} // namespace sc::app::viewer

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The viewer for real, in a window under Xvfb: a scripted session (drag, wheel, a formula typo,
+# a new formula, sliders, screenshot, quit) must open the window, draw frames, apply the edit,
+# survive the typo, and save a screenshot that a headless `surfcast render --from` reproduces
+# within the reference-image tolerances. Usage: viewer_test.sh PATH/TO/surfcast
+set -u
+sc=$(realpath "$1")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+cat >session.txt <<'SCRIPT'
+wait 0.8
+drag 120 40
+drag 60 10
+wheel 2
+wait 0.4
+formula x^2+y^2+z^2-a^2+sinh(
+wait 0.2
+formula (x^2+y^2+z^2+R^2-r^2)^2-4*R^2*(x^2+y^2)
+param R 0.9
+param r 0.35
+wait 1.0
+screenshot shot.png
+windowshot window.png
+quit
+SCRIPT
+pass=0 fail=0
+check() {
+  local name=$1; shift
+  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name" >&2; fi
+}
+out=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$sc" view barth-sextic --script session.txt --window 900x600 2>&1)
+rc=$?
+echo "$out"
+check "the viewer exits 0" test "$rc" -eq 0
+frames=$(echo "$out" | sed -n 's/.*viewer: \([0-9]*\) frames drawn.*/\1/p')
+check "frames were drawn ($frames)" test "${frames:-0}" -gt 20
+check "the formula edit took effect" grep -q "formula (x^2+y^2+z^2+R^2-r^2)^2-4\*R^2\*(x^2+y^2), degree 4" <<<"$out"
+check "screenshot saved" test -s shot.png
+check "window with its panel saved" test -s window.png
+"$sc" render --from shot.png -o headless.png >/dev/null 2>&1
+check "a headless render reproduces the screenshot" "$sc" diff shot.png headless.png --fail 0.0118 --failpercent 0.5
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
