@@ -69,12 +69,7 @@ public:
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                                                         \
   X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                                                                   \
   X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                                                                         \
-  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                                                   \
-  X(PFNGLGENQUERIESPROC, GenQueries)                                                                                   \
-  X(PFNGLDELETEQUERIESPROC, DeleteQueries)                                                                             \
-  X(PFNGLBEGINQUERYPROC, BeginQuery)                                                                                   \
-  X(PFNGLENDQUERYPROC, EndQuery)                                                                                       \
-  X(PFNGLGETQUERYOBJECTUI64VPROC, GetQueryObjectui64v)
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)
 
 struct Api {
 #define SC_GL_MEMBER(type, name) type name = nullptr;

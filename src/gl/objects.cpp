@@ -13,15 +13,21 @@ GLenum formatOf(GLenum internalFormat) {
   }
 }
 
+// A new texture, bound, with one filter for both directions and edges clamped.
+Texture newTexture(GLint filter) {
+  Texture t = Texture::create();
+  gl.BindTexture(GL_TEXTURE_2D, t.id());
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
 } // namespace
 
 Texture makeFloatTexture(GLenum internalFormat, int width, int height, const float* data) {
-  Texture t = Texture::create();
-  gl.BindTexture(GL_TEXTURE_2D, t.id());
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  Texture t = newTexture(GL_NEAREST);
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), width, height, 0, formatOf(internalFormat), GL_FLOAT, data);
   const std::string err = checkError("allocating a texture");
@@ -31,13 +37,8 @@ Texture makeFloatTexture(GLenum internalFormat, int width, int height, const flo
 }
 
 Texture makeColorTexture(int width, int height) {
-  Texture t = Texture::create();
-  gl.BindTexture(GL_TEXTURE_2D, t.id());
   // Linear: shown scaled by the viewer (reduced-resolution previews, supersampled refinements).
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  Texture t = newTexture(GL_LINEAR);
   gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   const std::string err = checkError("allocating a color target");
   if (!err.empty()) throw GlError(err + " (" + std::to_string(width) + "x" + std::to_string(height) + "): lower --size");

@@ -48,10 +48,6 @@ struct VertexArrayTraits {
   static GLuint create() { GLuint id = 0; gl.GenVertexArrays(1, &id); return id; }
   static void destroy(GLuint id) { gl.DeleteVertexArrays(1, &id); }
 };
-struct QueryTraits {
-  static GLuint create() { GLuint id = 0; gl.GenQueries(1, &id); return id; }
-  static void destroy(GLuint id) { gl.DeleteQueries(1, &id); }
-};
 struct ProgramTraits {
   static GLuint create() { return gl.CreateProgram(); }
   static void destroy(GLuint id) { gl.DeleteProgram(id); }
@@ -60,7 +56,6 @@ struct ProgramTraits {
 using Texture = Handle<TextureTraits>;
 using Framebuffer = Handle<FramebufferTraits>;
 using VertexArray = Handle<VertexArrayTraits>;
-using Query = Handle<QueryTraits>;
 using ProgramHandle = Handle<ProgramTraits>;
 
 // A float texture (GL_R32F, GL_RG32F or GL_RGBA32F) with nearest filtering, for texelFetch.
