@@ -12,6 +12,17 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SURFCAST_BUILD_TESTS "Build the test suite" ON)
+option(SURFCAST_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SURFCAST_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+
+if(SURFCAST_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SURFCAST_FUZZ)
+  # Coverage instrumentation everywhere; the fuzzer main only in the fuzz targets.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
@@ -20,7 +31,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
 function(surfcast_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 endfunction()
 
 add_subdirectory(src)
@@ -28,4 +40,7 @@ add_subdirectory(src)
 if(SURFCAST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SURFCAST_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

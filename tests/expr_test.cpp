@@ -195,3 +195,78 @@ TEST(Expr, RandomInputNeverCrashesOrHangs) {
 
 } // namespace
 } // namespace sc::expr
+
+namespace sc::expr {
+namespace {
+
+// A random valid formula of bounded degree, as text.
+std::string randomFormula(std::mt19937& rng, int depth) {
+  std::uniform_int_distribution<int> pick(0, depth > 0 ? 7 : 2);
+  std::uniform_real_distribution<double> coef(-2.0, 2.0);
+  char buf[64];
+  switch (pick(rng)) {
+  case 0: return std::string(1, "xyz"[std::uniform_int_distribution<int>(0, 2)(rng)]);
+  case 1: std::snprintf(buf, sizeof buf, "%.3f", coef(rng)); return buf;
+  case 2: return "a";
+  case 3: return "(" + randomFormula(rng, depth - 1) + "+" + randomFormula(rng, depth - 1) + ")";
+  case 4: return "(" + randomFormula(rng, depth - 1) + "-" + randomFormula(rng, depth - 1) + ")";
+  case 5: return randomFormula(rng, depth - 1) + "*" + randomFormula(rng, depth - 1);
+  case 6: return "(" + randomFormula(rng, depth - 1) + ")^" + std::to_string(std::uniform_int_distribution<int>(0, 2)(rng));
+  default: return "-" + randomFormula(rng, depth - 1) + "/4";
+  }
+}
+
+// The degree of t -> f(p + t v) from finite differences: the smallest k whose (k+1)-th
+// difference vanishes relative to the values (an independent check of the expansion).
+int degreeAlongLine(const Tree& folded, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double p[3] = {u(rng), u(rng), u(rng)}, v[3] = {u(rng), u(rng), u(rng)};
+  std::vector<double> values;
+  for (int i = 0; i <= 16; ++i) {
+    const double t = 0.25 * i - 2.0;
+    values.push_back(evaluateTree(folded, p[0] + t * v[0], p[1] + t * v[1], p[2] + t * v[2]));
+  }
+  double scale = 1e-300;
+  for (double x : values) scale = std::max(scale, std::fabs(x));
+  for (int k = 0; k < 16; ++k) {
+    std::vector<double> d = values;
+    for (int level = 0; level <= k; ++level)
+      for (std::size_t i = 0; i + 1 < d.size() - level; ++i) d[i] = d[i + 1] - d[i];
+    double worst = 0;
+    for (std::size_t i = 0; i + k + 1 < d.size(); ++i) worst = std::max(worst, std::fabs(d[i]));
+    if (worst <= 1e-9 * scale * std::pow(2.0, k)) return k;
+  }
+  return 16;
+}
+
+TEST(ExprProperty, ParsePrintParseKeepsThePolynomialAndItsDegree) {
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  int checked = 0;
+  for (int i = 0; i < 600; ++i) {
+    const std::string text = randomFormula(rng, 4);
+    BoundFormula a;
+    try {
+      a = compileFormula(text, {{"a", 0.75}});
+    } catch (const FormulaError&) {
+      continue; // constant or identically zero: not a surface
+    }
+    if (a.degree > 12) continue;
+    const std::string printed = printFormula(parse(text));
+    const BoundFormula b = compileFormula(printed, {{"a", 0.75}});
+    EXPECT_EQ(a.degree, b.degree) << text << "\n" << printed;
+    for (int k = 0; k < 8; ++k) {
+      const double x = u(rng), y = u(rng), z = u(rng);
+      const double fa = evaluateTree(a.folded, x, y, z), fb = evaluateTree(b.folded, x, y, z);
+      EXPECT_NEAR(fa, fb, 1e-9 * (1.0 + std::fabs(fa))) << text << "\n" << printed;
+    }
+    // A generic line sees the full total degree.
+    EXPECT_EQ(degreeAlongLine(a.folded, rng), a.degree) << text;
+    ++checked;
+  }
+  std::printf("parse-print-parse: %d random formulas checked\n", checked);
+  EXPECT_GT(checked, 200);
+}
+
+} // namespace
+} // namespace sc::expr

@@ -1,0 +1,7 @@
+# libFuzzer targets (clang): the formula parser, the scene-file loader, the .jsurf importer.
+# scripts/test-sanitizers runs each for a bounded time on its seed corpus in corpus/.
+foreach(target fuzz_formula fuzz_scene fuzz_jsurf)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE surfcast_core)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
