@@ -1,15 +1,24 @@
 #!/usr/bin/env bash
-# The viewer for real, in a window under Xvfb: a scripted session (drag, wheel, a formula typo,
-# a new formula, sliders, screenshot, quit) must open the window, draw frames, apply the edit,
-# survive the typo, and save a screenshot that a headless `surfcast render --from` reproduces
-# within the reference-image tolerances. Usage: viewer_test.sh PATH/TO/surfcast
+# The viewer for real, in a window under Xvfb: a scripted session (gallery with thumbnails,
+# Page Down/Up, a 1x1 window, drag, wheel, a formula typo, a new formula, sliders, screenshot,
+# quit) must open the window, draw frames, apply the edit, survive the typo and the tiny
+# window, and save a screenshot that a headless `surfcast render --from` reproduces within the
+# reference-image tolerances. Usage: viewer_test.sh PATH/TO/surfcast
 set -u
 sc=$(realpath "$1")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
 cat >session.txt <<'SCRIPT'
-wait 0.8
+wait 0.5
+gallery
+key PAGEDOWN
+wait 0.3
+size 1 1
+wait 0.2
+size 900 600
+key PAGEUP
+wait 0.5
 drag 120 40
 drag 60 10
 wheel 2

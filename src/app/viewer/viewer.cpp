@@ -74,6 +74,17 @@ void loadSceneIntoViewer(State& s, const Scene& scene) {
   if (!applyFormula(s, scene.formula)) s.message = "this scene's formula does not compile: " + s.formulaError;
 }
 
+void stepGallery(State& s, int step) {
+  if (s.gallery.empty()) return;
+  const int n = static_cast<int>(s.gallery.size());
+  s.galleryIndex = ((s.galleryIndex < 0 ? 0 : s.galleryIndex + step) % n + n) % n;
+  try {
+    loadSceneIntoViewer(s, loadGallerySurface(s.gallery[static_cast<std::size_t>(s.galleryIndex)]));
+  } catch (const UserError& e) {
+    s.message = e.message;
+  }
+}
+
 void viewRect(const State& s, int& x, int& y, int& width, int& height) {
   int fbw = 0, fbh = 0;
   glfwGetFramebufferSize(s.window->window(), &fbw, &fbh);
@@ -186,11 +197,7 @@ void handleMouseAndKeys(State& s) {
   if (ImGui::IsKeyPressed(GLFW_KEY_SPACE)) s.animation.playing = !s.animation.playing && !s.scene.parameters.empty();
   if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) s.quit = true;
   const int step = ImGui::IsKeyPressed(GLFW_KEY_PAGE_DOWN) ? 1 : ImGui::IsKeyPressed(GLFW_KEY_PAGE_UP) ? -1 : 0;
-  if (step != 0 && !s.gallery.empty()) {
-    const int n = static_cast<int>(s.gallery.size());
-    s.galleryIndex = ((s.galleryIndex < 0 ? 0 : s.galleryIndex + step) % n + n) % n;
-    loadSceneIntoViewer(s, loadGallerySurface(s.gallery[static_cast<std::size_t>(s.galleryIndex)]));
-  }
+  if (step != 0) stepGallery(s, step);
 }
 
 void animate(State& s, double dt) {

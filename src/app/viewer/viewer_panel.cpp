@@ -2,6 +2,7 @@
 // help; and the frame-time overlay.
 #include "app/exit_codes.h"
 #include "app/gallery.h"
+#include "app/image_io.h"
 #include "app/viewer/viewer_state.h"
 
 #include <imgui.h>
@@ -9,7 +10,10 @@
 
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 namespace sc::app::viewer {
@@ -57,20 +61,57 @@ void parameterSection(State& s) {
   ImGui::Checkbox("bounce (else loop)", &a.bounce);
 }
 
-void gallerySection(State& s) {
-  if (!ImGui::CollapsingHeader("Gallery")) return;
-  if (ImGui::BeginListBox("##gallery", ImVec2(-1, 160))) {
-    for (std::size_t i = 0; i < s.gallery.size(); ++i)
-      if (ImGui::Selectable(s.gallery[i].c_str(), static_cast<int>(i) == s.galleryIndex)) {
-        s.galleryIndex = static_cast<int>(i);
-        try {
-          loadSceneIntoViewer(s, loadGallerySurface(s.gallery[i]));
-        } catch (const UserError& e) {
-          s.message = e.message;
+constexpr int kThumbnail = 40;
+
+// The gallery's generated images (screenshots/gallery/NAME.png, made by scripts/screenshots),
+// shrunk to thumbnails; a few per frame so opening the gallery never stalls the window.
+void loadSomeThumbnails(State& s) {
+  s.thumbnails.resize(s.gallery.size());
+  for (int budget = 2; budget > 0 && s.thumbnailsTried < s.gallery.size(); --budget, ++s.thumbnailsTried) {
+    const std::string path = assetDirectory() + "/../screenshots/gallery/" + s.gallery[s.thumbnailsTried] + ".png";
+    if (!std::filesystem::exists(path)) continue;
+    try {
+      const Image full = readImage(path);
+      const int step = std::max(1, std::min(full.width, full.height) / kThumbnail);
+      Image small(kThumbnail, kThumbnail);
+      for (int y = 0; y < kThumbnail; ++y)
+        for (int x = 0; x < kThumbnail; ++x) {
+          const float* src = full.at(std::min(full.width - 1, x * step), std::min(full.height - 1, y * step));
+          // Texture rows run bottom-up.
+          std::copy(src, src + 4, small.at(x, kThumbnail - 1 - y));
         }
-      }
-    ImGui::EndListBox();
+      s.thumbnails[s.thumbnailsTried] = gl::makeFloatTexture(GL_RGBA32F, kThumbnail, kThumbnail, small.pixels.data());
+    } catch (const std::exception&) {
+      // A missing or unreadable thumbnail only leaves the entry without one.
+    }
   }
+}
+
+void gallerySection(State& s) {
+  if (s.showGallery) ImGui::SetNextItemOpen(true);
+  if (!ImGui::CollapsingHeader("Gallery")) return;
+  loadSomeThumbnails(s);
+  ImGui::BeginChild("##gallery", ImVec2(-1, 220), true);
+  for (std::size_t i = 0; i < s.gallery.size(); ++i) {
+    ImGui::PushID(static_cast<int>(i));
+    if (i < s.thumbnails.size() && s.thumbnails[i]) {
+      const auto id = reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(s.thumbnails[i].id()));
+      ImGui::Image(id, ImVec2(kThumbnail, kThumbnail), ImVec2(0, 1), ImVec2(1, 0));
+    } else {
+      ImGui::Dummy(ImVec2(kThumbnail, kThumbnail));
+    }
+    ImGui::SameLine();
+    if (ImGui::Selectable(s.gallery[i].c_str(), static_cast<int>(i) == s.galleryIndex, 0, ImVec2(0, kThumbnail))) {
+      s.galleryIndex = static_cast<int>(i);
+      try {
+        loadSceneIntoViewer(s, loadGallerySurface(s.gallery[i]));
+      } catch (const UserError& e) {
+        s.message = e.message;
+      }
+    }
+    ImGui::PopID();
+  }
+  ImGui::EndChild();
   ImGui::TextDisabled("Page Up / Page Down: previous / next");
 }
 

@@ -1,6 +1,7 @@
 // Timed event scripts for the viewer (surfcast view --script FILE): one command per line,
 //   wait SECONDS | drag DX DY | pan DX DY | wheel STEPS | formula TEXT | param NAME VALUE
-//   key R|S|F|SPACE|PAGEUP|PAGEDOWN | size W H | screenshot PATH | windowshot PATH | quit
+//   key R|S|F|SPACE|PAGEUP|PAGEDOWN | size W H | screenshot PATH | windowshot PATH
+//   | gallery (opens the gallery section) | quit
 // '#' starts a comment. Each command runs on its own frame; the view refines between them only
 // when a wait gives it time, as it would for a person.
 #include "app/exit_codes.h"
@@ -35,7 +36,8 @@ std::string rest(const ScriptEvent& e, std::size_t from) {
 std::vector<ScriptEvent> loadScript(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw UserError{kExitIo, "cannot read script " + path};
-  static const std::set<std::string> kCommands{"wait", "drag", "pan", "wheel", "formula", "param", "key", "size", "screenshot", "windowshot", "quit"};
+  static const std::set<std::string> kCommands{"wait", "drag", "pan", "wheel", "formula", "param", "key", "size", "screenshot",
+                                                "windowshot", "gallery", "quit"};
   std::vector<ScriptEvent> events;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
@@ -89,6 +91,8 @@ void runScript(State& s) {
       s.animation.playing = !s.animation.playing && !s.scene.parameters.empty();
     } else if (k == "S") {
       takeScreenshot(s, "surfcast-view-script.png");
+    } else if (k == "PAGEDOWN" || k == "PAGEUP") {
+      stepGallery(s, k == "PAGEDOWN" ? 1 : -1);
     }
   } else if (e.command == "size") {
     glfwSetWindowSize(s.window->window(), static_cast<int>(number(e, 0)), static_cast<int>(number(e, 1)));
@@ -96,6 +100,8 @@ void runScript(State& s) {
   } else if (e.command == "screenshot") {
     takeScreenshot(s, e.args.empty() ? "surfcast-view-script.png" : e.args[0]);
     std::printf("viewer: %s\n", s.message.c_str());
+  } else if (e.command == "gallery") {
+    s.showGallery = true;
   } else if (e.command == "windowshot") {
     s.pendingWindowShot = e.args.empty() ? "surfcast-window.png" : e.args[0];
   } else if (e.command == "quit") {

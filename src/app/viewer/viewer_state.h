@@ -5,9 +5,11 @@
 #include "app/scene_options.h"
 #include "app/viewer/orbit_camera.h"
 #include "core/scene.h"
+#include "gl/objects.h"
 #include "platform/glfw_context.h"
 #include "render/gpu/gpu_renderer.h"
 
+#include <map>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -45,6 +47,8 @@ struct State {
   std::string message;          // last event worth telling (errors, saves, screenshots)
   std::vector<std::string> gallery;
   int galleryIndex = -1;
+  std::vector<gl::Texture> thumbnails; // per gallery entry; empty handle: none (yet)
+  std::size_t thumbnailsTried = 0;     // entries looked up so far (a few per frame)
   std::string scenePath = "scene.toml";
 
   OrbitCamera orbit;
@@ -54,6 +58,7 @@ struct State {
   double scale = 1.0;           // internal resolution while interacting
   bool overlay = true;
   bool showHelp = false;
+  bool showGallery = false;   // open the gallery section (scripts)
   bool quit = false;
 
   // Rendering bookkeeping.
@@ -87,6 +92,7 @@ void setParameter(State& s, const std::string& name, double value);
 void loadSceneIntoViewer(State& s, const Scene& scene);
 void takeScreenshot(State& s, const std::string& path);
 void viewRect(const State& s, int& x, int& y, int& width, int& height);
+void stepGallery(State& s, int step);                          // Page Up / Page Down
 
 // viewer_panel.cpp
 inline constexpr int kPanelWidth = 340;
