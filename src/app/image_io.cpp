@@ -65,6 +65,21 @@ void writeImage(const std::string& path, const Image& image, const Metadata& met
   }
 }
 
+namespace {
+void appendMetadata(const OIIO::ImageSpec& spec, Metadata& metadata) {
+  for (const auto& p : spec.extra_attribs) metadata.emplace_back(p.name().string(), p.get_string());
+}
+} // namespace
+
+Metadata readMetadata(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw UserError{kExitIo, "cannot read image " + path + ": " + OIIO::geterror()};
+  Metadata metadata;
+  appendMetadata(in->spec(), metadata);
+  in->close();
+  return metadata;
+}
+
 Image readImage(const std::string& path, Metadata* metadata) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw UserError{kExitIo, "cannot read image " + path + ": " + OIIO::geterror()};
@@ -78,8 +93,7 @@ Image readImage(const std::string& path, Metadata* metadata) {
       const int src = c < spec.nchannels ? c : (c == 3 ? -1 : spec.nchannels - 1);
       img.pixels[4 * i + static_cast<std::size_t>(c)] = src < 0 ? 1.0f : raw[i * static_cast<std::size_t>(spec.nchannels) + static_cast<std::size_t>(src)];
     }
-  if (metadata)
-    for (const auto& p : spec.extra_attribs) metadata->emplace_back(p.name().string(), p.get_string());
+  if (metadata) appendMetadata(spec, *metadata);
   in->close();
   return img;
 }

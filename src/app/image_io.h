@@ -21,6 +21,9 @@ void checkWritable(const std::string& path);
 void writeImage(const std::string& path, const Image& image, const Metadata& metadata,
                 const std::vector<std::string>& channelNames = {});
 
+// Only the metadata of an image (no pixels decoded). Throws UserError (exit 3).
+Metadata readMetadata(const std::string& path);
+
 // Reads an image as float RGBA (for tests and comparisons). Throws UserError (exit 3).
 Image readImage(const std::string& path, Metadata* metadata = nullptr);
 

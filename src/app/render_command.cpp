@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 namespace sc::app {
 namespace {
@@ -60,9 +61,9 @@ public:
       throw UserError{kExitBadInput, "--aov writes extra channels that only EXR holds: use -o NAME.exr"};
     if (!m_scene.from.empty() && !m_aaGiven) m_aa = m_scene.recordedAntialiasing(m_aa);
     if (!m_sequence.active()) {
-      compileScene(scene); // a bad formula is an error before any GL context is made
+      const CompiledScene compiled = compileScene(scene); // a bad formula fails before any GL context is made
       RenderSession session(m_choice);
-      renderOne(session, scene, width, height, output);
+      renderOne(session, scene, compiled, width, height, output);
       std::cout << output << "\n";
       return kExitOk;
     }
@@ -74,7 +75,7 @@ private:
   // --overwrite, so an interrupted run resumes where it stopped.
   int renderSequence(const Scene& scene, int width, int height, const std::string& output) {
     const FrameSequence seq(m_sequence, output);
-    compileScene(seq.frameScene(scene, seq.first()));
+    std::optional<CompiledScene> first = compileScene(seq.frameScene(scene, seq.first())); // fails before GL
     RenderSession session(m_choice);
     ProgressBar bar(seq.last() - seq.first() + 1);
     const auto t0 = std::chrono::steady_clock::now();
@@ -84,7 +85,9 @@ private:
       if (!m_sequence.overwrite && std::filesystem::exists(path)) {
         ++skipped;
       } else {
-        renderOne(session, seq.frameScene(scene, f), width, height, path);
+        const Scene frame = seq.frameScene(scene, f);
+        const CompiledScene compiled = f == seq.first() && first ? std::move(*first) : compileScene(frame);
+        renderOne(session, frame, compiled, width, height, path);
         ++rendered;
       }
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -95,8 +98,8 @@ private:
     return kExitOk;
   }
 
-  void renderOne(RenderSession& session, const Scene& scene, int width, int height, const std::string& output) {
-    const CompiledScene compiled = compileScene(scene);
+  void renderOne(RenderSession& session, const Scene& scene, const CompiledScene& compiled, int width, int height,
+                 const std::string& output) {
     RenderRequest req;
     req.formula = &compiled.tape;
     req.degree = compiled.bound.degree;

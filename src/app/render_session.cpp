@@ -7,7 +7,7 @@
 
 namespace sc::app {
 
-RenderSession::RenderSession(const RendererChoice& choice) : m_choice(choice) {
+RenderSession::RenderSession(const RendererChoice& choice) {
   if (choice.renderer != "gpu") return;
   const platform::Backend backend = choice.gl == "egl"      ? platform::Backend::Egl
                                     : choice.gl == "osmesa" ? platform::Backend::OsMesa

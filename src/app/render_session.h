@@ -28,7 +28,6 @@ public:
   const std::string& description() const { return m_description; }
 
 private:
-  RendererChoice m_choice;
   std::unique_ptr<platform::GlContext> m_context;
   std::optional<GpuRenderer> m_gpu;
   CpuRenderer m_cpu;

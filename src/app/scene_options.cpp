@@ -46,13 +46,10 @@ std::string metadataValue(const Metadata& m, const std::string& key) {
   return "";
 }
 
-Scene sceneFromImage(const std::string& path, std::string& size) {
-  Metadata metadata;
-  readImage(path, &metadata);
+Scene sceneFromImage(const std::string& path, const Metadata& metadata) {
   const std::string text = metadataValue(metadata, "surfcast:scene");
   if (text.empty())
     throw UserError{kExitBadInput, path + " has no Surfcast metadata (surfcast:scene): --from needs an image written by surfcast render"};
-  size = metadataValue(metadata, "surfcast:size");
   try {
     return parseScene(text, path + " (surfcast:scene)");
   } catch (const SceneError& e) {
@@ -63,10 +60,7 @@ Scene sceneFromImage(const std::string& path, std::string& size) {
 Scene baseScene(const SceneOptions& o) {
   const int sources = !o.target.empty() + !o.formula.empty() + !o.sceneFile.empty() + !o.from.empty();
   if (sources > 1) throw UserError{kExitBadInput, "give one of a gallery name, --formula, --scene or --from, not several"};
-  if (!o.from.empty()) {
-    std::string size;
-    return sceneFromImage(o.from, size);
-  }
+  if (!o.from.empty()) return sceneFromImage(o.from, o.recordedMetadata());
   const std::string file = !o.sceneFile.empty() ? o.sceneFile
                            : (o.target.ends_with(".toml") || o.target.ends_with(".jsurf")) ? o.target : std::string();
   if (file.ends_with(".jsurf")) {
@@ -176,11 +170,14 @@ Scene SceneOptions::resolve() const {
   return s;
 }
 
+const Metadata& SceneOptions::recordedMetadata() const {
+  if (!m_recorded) m_recorded = readMetadata(from);
+  return *m_recorded;
+}
+
 int SceneOptions::recordedAntialiasing(int fallback) const {
   if (from.empty()) return fallback;
-  Metadata metadata;
-  readImage(from, &metadata);
-  const std::string aa = metadataValue(metadata, "surfcast:aa");
+  const std::string aa = metadataValue(recordedMetadata(), "surfcast:aa");
   double v = 0;
   return parseNumber(aa, v) && v >= 1 && v <= 8 ? static_cast<int>(v) : fallback;
 }
@@ -188,8 +185,7 @@ int SceneOptions::recordedAntialiasing(int fallback) const {
 void SceneOptions::imageSize(int& width, int& height) const {
   std::string spec = size;
   if (!from.empty() && !sizeGiven) {
-    std::string recorded;
-    sceneFromImage(from, recorded);
+    const std::string recorded = metadataValue(recordedMetadata(), "surfcast:size");
     if (!recorded.empty()) spec = recorded;
   }
   const std::size_t x = spec.find_first_of("xX");

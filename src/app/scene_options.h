@@ -24,12 +24,15 @@ struct SceneOptions {
   std::optional<double> fov, ortho;
   std::string clip;     // sphere:R | box:R | none
   std::string from;     // --from IMAGE: the scene and size recorded in an image's metadata
+  mutable std::optional<std::vector<std::pair<std::string, std::string>>> m_recorded;
 
   void addTo(CLI::App& cmd);
   // The scene with every option applied. Throws UserError.
   Scene resolve() const;
   // The anti-aliasing recorded in the --from image (surfcast:aa), or fallback.
   int recordedAntialiasing(int fallback) const;
+  // The --from image's metadata, read once (scene, size and anti-aliasing all come from it).
+  const std::vector<std::pair<std::string, std::string>>& recordedMetadata() const;
   // Parses --size (checked against the renderer's limits). Throws UserError.
   void imageSize(int& width, int& height) const;
 };

@@ -166,12 +166,10 @@ void viewSection(State& s) {
     s.changed();
   }
   if (changed) {
-    // The projection belongs to the scene's camera; the orbit keeps its angles.
-    const OrbitCamera keep = s.orbit;
+    // The projection belongs to the scene's camera: the view restarts from its default framing.
     Camera cam = defaultCamera(s.scene.clip, projection == 0 ? Projection::Perspective : Projection::Orthographic, fov);
     s.scene.camera = cam;
     s.orbit.reset(cam, s.scene.clip.radius);
-    (void)keep;
     s.changed();
   }
   if (ImGui::SliderInt("anti-aliasing at rest", &s.aa, 1, 4, "%d per axis")) s.changed();
