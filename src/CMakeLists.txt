@@ -59,6 +59,7 @@ surfcast_warnings(surfcast_platform)
 add_library(surfcast_app STATIC
   app/cli.cpp
   app/gallery.cpp
+  app/atomic_file.cpp
   app/image_io.cpp
   app/scene_options.cpp
   app/render_command.cpp

@@ -50,3 +50,5 @@ add_test(NAME reference_images COMMAND surfcast_golden_tests)
 
 # The viewer in a real window under Xvfb, driven by a script.
 add_test(NAME viewer_under_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:surfcast>)
+# Every bad input the viewer can receive: shown, survived, the last good surface kept.
+add_test(NAME viewer_bad_input_under_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_bad_input_test.sh $<TARGET_FILE:surfcast>)

@@ -57,7 +57,7 @@ check "no output after errors" test ! -e "$tmp/bad.png"
 # I/O: exit 3.
 expect 3 "does not exist" render --size 16x16 -o "$tmp/missing/dir/x.png"
 expect 3 "unknown image format" render --size 16x16 -o "$tmp/x.bmpx"
-expect 3 "cannot read scene file" render --scene "$tmp/none.toml" -o "$tmp/x.png"
+expect 3 "scene file $tmp/none.toml does not exist: check the path" render --scene "$tmp/none.toml" -o "$tmp/x.png"
 mkdir "$tmp/ro" && chmod 555 "$tmp/ro"
 if [ "$(id -u)" -ne 0 ]; then expect 3 "not writable" render --size 16x16 -o "$tmp/ro/x.png"; fi
 

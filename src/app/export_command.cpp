@@ -2,6 +2,7 @@
 // a surf script (surf-alggeo) or a POV-Ray scene with a `poly` object. Both show the same
 // surface, clip sphere and image size; the camera is each program's own orthographic-like
 // default looking down -z, so the pictures agree in content, not in viewpoint.
+#include "app/atomic_file.h"
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/gallery.h"
@@ -9,7 +10,6 @@
 #include "core/expr/expand.h"
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -87,8 +87,7 @@ public:
       std::cout << text;
       return kExitOk;
     }
-    std::ofstream out(m_output);
-    if (!(out << text)) throw UserError{kExitIo, "cannot write " + m_output};
+    writeTextFile(m_output, text);
     return kExitOk;
   }
 

@@ -1,12 +1,12 @@
 #include "app/image_io.h"
 
+#include "app/atomic_file.h"
 #include "app/exit_codes.h"
 
 #include <OpenImageIO/imageio.h>
 
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 
 namespace sc::app {
 namespace fs = std::filesystem;
@@ -27,42 +27,26 @@ void checkWritable(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
     throw UserError{kExitIo, "output " + path + ": unknown image format '" + ext + "': use .png or .exr"};
-  const fs::path dir = fs::path(path).parent_path();
-  if (!dir.empty() && !fs::is_directory(dir))
-    throw UserError{kExitIo, "output folder " + dir.string() + " does not exist: create it or choose another -o"};
-  if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0)
-    throw UserError{kExitIo, "output folder " + (dir.empty() ? std::string(".") : dir.string()) + " is not writable"};
+  checkFolderWritable(path);
 }
 
 void writeImage(const std::string& path, const Image& image, const Metadata& metadata,
                 const std::vector<std::string>& channelNames) {
   checkWritable(path);
-  const fs::path target(path);
-  // Same folder (so rename is atomic), hidden name, same extension (OIIO picks the format by it).
-  const fs::path temp = target.parent_path() /
-                        ("." + target.stem().string() + ".tmp" + std::to_string(getpid()) + target.extension().string());
   const std::string ext = lowerExtension(path);
-  auto out = OIIO::ImageOutput::create(temp.string());
-  if (!out) throw UserError{kExitIo, "output " + path + ": no image writer for '" + ext + "'"};
-  OIIO::ImageSpec spec(image.width, image.height, image.channels,
-                       isFloatFormat(ext) ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  if (image.channels >= 4) spec.alpha_channel = 3;
-  if (static_cast<int>(channelNames.size()) == image.channels) spec.channelnames = channelNames;
-  spec.attribute("Software", "Surfcast");
-  for (const auto& [key, value] : metadata) spec.attribute(key, value);
-  const bool ok = out->open(temp.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) && out->close();
-  if (!ok) {
+  writeAtomically(path, [&](const std::string& temp) -> std::string {
+    auto out = OIIO::ImageOutput::create(temp);
+    if (!out) return "no image writer for '" + ext + "'";
+    OIIO::ImageSpec spec(image.width, image.height, image.channels,
+                         isFloatFormat(ext) ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+    if (image.channels >= 4) spec.alpha_channel = 3;
+    if (static_cast<int>(channelNames.size()) == image.channels) spec.channelnames = channelNames;
+    spec.attribute("Software", "Surfcast");
+    for (const auto& [key, value] : metadata) spec.attribute(key, value);
+    if (out->open(temp, spec) && out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) && out->close()) return {};
     const std::string why = out->geterror();
-    std::error_code ec;
-    fs::remove(temp, ec);
-    throw UserError{kExitIo, "cannot write " + path + ": " + (why.empty() ? "write failed" : why)};
-  }
-  std::error_code ec;
-  fs::rename(temp, target, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    throw UserError{kExitIo, "cannot write " + path + ": rename failed (" + ec.message() + ")"};
-  }
+    return why.empty() ? "write failed" : why;
+  });
 }
 
 namespace {

@@ -9,6 +9,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <sstream>
 
@@ -57,36 +58,24 @@ Scene sceneFromImage(const std::string& path, const Metadata& metadata) {
   }
 }
 
+std::string joined(const std::vector<std::string>& words) {
+  std::string list;
+  for (const std::string& w : words) list += (list.empty() ? "" : ", ") + w;
+  return list;
+}
+
 Scene baseScene(const SceneOptions& o) {
   const int sources = !o.target.empty() + !o.formula.empty() + !o.sceneFile.empty() + !o.from.empty();
   if (sources > 1) throw UserError{kExitBadInput, "give one of a gallery name, --formula, --scene or --from, not several"};
   if (!o.from.empty()) return sceneFromImage(o.from, o.recordedMetadata());
   const std::string file = !o.sceneFile.empty() ? o.sceneFile
                            : (o.target.ends_with(".toml") || o.target.ends_with(".jsurf")) ? o.target : std::string();
-  if (file.ends_with(".jsurf")) {
-    try {
-      std::vector<std::string> unsupported;
-      Scene s = loadJsurf(file, unsupported);
-      if (!unsupported.empty()) {
-        std::string list;
-        for (const std::string& k : unsupported) list += (list.empty() ? "" : ", ") + k;
-        std::fprintf(stderr, "surfcast: %s: jsurf keys not supported, ignored: %s\n", file.c_str(), list.c_str());
-      }
-      return s;
-    } catch (const SceneError& e) {
-      throw UserError{kExitBadInput, e.what()};
-    } catch (const std::ios_base::failure& e) {
-      throw UserError{kExitIo, std::string(e.what()) + ": check the path"};
-    }
-  }
   if (!file.empty()) {
-    try {
-      return loadScene(file);
-    } catch (const SceneError& e) {
-      throw UserError{kExitBadInput, e.what()};
-    } catch (const std::ios_base::failure& e) {
-      throw UserError{kExitIo, std::string(e.what()) + ": check the path"};
-    }
+    std::vector<std::string> unsupported;
+    Scene s = loadSceneFile(file, unsupported);
+    if (!unsupported.empty())
+      std::fprintf(stderr, "surfcast: %s: jsurf keys not supported, ignored: %s\n", file.c_str(), joined(unsupported).c_str());
+    return s;
   }
   if (!o.formula.empty()) {
     Scene s;
@@ -239,6 +228,20 @@ std::string describeClip(const ClipVolume& clip) {
   case ClipShape::None: return "none;bounding_radius=" + num(clip.radius);
   }
   return "";
+}
+
+Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupported) {
+  try {
+    if (file.ends_with(".jsurf")) return loadJsurf(file, unsupported);
+    return loadScene(file);
+  } catch (const SceneError& e) {
+    throw UserError{kExitBadInput, e.what()};
+  } catch (const std::ios_base::failure&) {
+    // The stream's own text ("iostream error") says nothing useful: say what is wrong.
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) throw UserError{kExitIo, "scene file " + file + " does not exist: check the path"};
+    throw UserError{kExitIo, "cannot read scene file " + file + ": check its permissions"};
+  }
 }
 
 } // namespace sc::app

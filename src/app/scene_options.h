@@ -42,6 +42,10 @@ struct CompiledScene {
   expr::Tape tape;
 };
 
+// A scene file: TOML (.toml) or SURFER (.jsurf); the .jsurf keys Surfcast ignores are added to
+// unsupported. Throws UserError (2: FILE:LINE: what; 3: unreadable).
+Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupported);
+
 // Parses, binds and compiles the scene's formula. Throws UserError with the formula error
 // and a caret under its column.
 CompiledScene compileScene(const Scene& scene);

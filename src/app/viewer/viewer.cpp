@@ -1,5 +1,6 @@
 #include "app/viewer/viewer.h"
 
+#include "app/atomic_file.h"
 #include "app/exit_codes.h"
 #include "app/gallery.h"
 #include "app/image_io.h"
@@ -30,12 +31,67 @@ void rememberParameter(State& s, const ParameterRange& p) {
   s.knownParameters.push_back(p);
 }
 
+void notify(State& s, const std::string& message) {
+  s.message = message;
+  std::printf("viewer: %s\n", message.c_str());
+  std::fflush(stdout);
+}
+
+namespace {
+
+// Compiles candidate and, only when it compiles and this GL driver draws its degree, makes it
+// the scene on screen. Otherwise the reason goes to error and nothing changes: the last good
+// surface stays.
+bool commitScene(State& s, const Scene& candidate, std::string& error) {
+  try {
+    CompiledScene compiled = compileScene(candidate);
+    const int degree = compiled.bound.degree;
+    if (degree > s.gpu->maxDegree()) {
+      error = "degree " + std::to_string(degree) + " is above what this GL driver draws (" +
+              std::to_string(s.gpu->maxDegree()) + "): `surfcast render` draws it with the CPU renderer";
+      return false;
+    }
+    s.scene = candidate;
+    for (const ParameterRange& p : candidate.parameters) rememberParameter(s, p);
+    s.compiled = std::move(compiled);
+    if (!s.compiledDegrees.count(degree)) s.pendingCompileDegree = degree;
+    s.changed();
+    return true;
+  } catch (const expr::FormulaError& e) {
+    error = e.describe(candidate.formula);
+  } catch (const UserError& e) {
+    error = e.message;
+  }
+  return false;
+}
+
+ParameterRange* findParameter(Scene& scene, const std::string& name) {
+  for (ParameterRange& p : scene.parameters)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+std::string parameterList(const Scene& scene) {
+  std::string names;
+  for (const ParameterRange& p : scene.parameters) names += (names.empty() ? "" : ", ") + p.name;
+  return names.empty() ? "none" : names;
+}
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+} // namespace
+
 bool applyFormula(State& s, const std::string& text) {
   Scene candidate = s.scene;
   candidate.formula = text;
-  // One slider per identifier of the formula: known ones keep their value and range (also
-  // across an edit that passed through a typo), new ones start at 1 in [0, 2].
+  std::string error;
   try {
+    // One slider per identifier of the formula: known ones keep their value and range (also
+    // across an edit that passed through a typo), new ones start at 1 in [0, 2].
     candidate.parameters.clear();
     for (const std::string& name : expr::parameterNames(expr::parse(text))) {
       ParameterRange range{name, 1.0, 0.0, 2.0};
@@ -43,35 +99,79 @@ bool applyFormula(State& s, const std::string& text) {
         if (p.name == name) range = p;
       candidate.parameters.push_back(range);
     }
-    CompiledScene compiled = compileScene(candidate);
-    s.scene = candidate;
-    for (const ParameterRange& p : candidate.parameters) rememberParameter(s, p);
-    s.compiled = std::move(compiled);
-    s.formulaError.clear();
-    if (!s.compiledDegrees.count(s.compiled->bound.degree)) s.pendingCompileDegree = s.compiled->bound.degree;
-    s.changed();
-    return true;
+    if (commitScene(s, candidate, error)) {
+      s.formulaError.clear();
+      return true;
+    }
   } catch (const expr::FormulaError& e) {
-    s.formulaError = e.describe(text);
-  } catch (const UserError& e) {
-    s.formulaError = e.message;
+    error = e.describe(text);
   }
+  s.formulaError = error;
+  if (s.scripted) notify(s, "formula error: " + error);
   return false;
 }
 
 void setParameter(State& s, const std::string& name, double value) {
-  s.scene.setParameter(name, value);
-  for (const ParameterRange& p : s.scene.parameters) rememberParameter(s, p);
-  applyFormula(s, s.scene.formula);
+  Scene candidate = s.scene;
+  ParameterRange* p = findParameter(candidate, name);
+  if (!p) {
+    notify(s, "no parameter '" + name + "' in this formula (it has: " + parameterList(s.scene) + ")");
+    return;
+  }
+  if (!std::isfinite(value)) {
+    notify(s, "parameter " + name + " = " + number(value) + " is not a finite number: kept " + number(p->value));
+    return;
+  }
+  p->value = value;
+  p->min = std::min(p->min, value); // a typed value outside the slider widens it
+  p->max = std::max(p->max, value);
+  std::string error;
+  if (!commitScene(s, candidate, error))
+    notify(s, "parameter " + name + " = " + number(value) + ": " + error + "; kept " + number(findParameter(s.scene, name)->value));
 }
 
-void loadSceneIntoViewer(State& s, const Scene& scene) {
-  s.scene = scene;
+void setParameterRange(State& s, const std::string& name, double min, double max) {
+  ParameterRange* p = findParameter(s.scene, name);
+  if (!p) {
+    notify(s, "no parameter '" + name + "' in this formula (it has: " + parameterList(s.scene) + ")");
+    return;
+  }
+  if (!(std::isfinite(min) && std::isfinite(max) && min < max)) {
+    notify(s, "range of " + name + " [" + number(min) + ", " + number(max) + "]: needs finite MIN < MAX; kept [" +
+                  number(p->min) + ", " + number(p->max) + "]");
+    return;
+  }
+  p->min = min;
+  p->max = max;
+  rememberParameter(s, *p);
+  if (p->value < min || p->value > max) setParameter(s, name, std::clamp(p->value, min, max));
+}
+
+bool loadSceneIntoViewer(State& s, const Scene& scene, const std::string& origin) {
+  std::string error;
+  if (!commitScene(s, scene, error)) {
+    notify(s, "kept the last good surface: " + origin + ": " + error);
+    return false;
+  }
   s.knownParameters = scene.parameters;
   s.formulaText = scene.formula;
+  s.formulaError.clear();
   s.orbit.reset(scene.effectiveCamera(), scene.clip.radius);
   s.animation = Animation{};
-  if (!applyFormula(s, scene.formula)) s.message = "this scene's formula does not compile: " + s.formulaError;
+  return true;
+}
+
+void loadSceneFileIntoViewer(State& s, const std::string& path) {
+  try {
+    std::vector<std::string> unsupported;
+    const Scene scene = loadSceneFile(path, unsupported);
+    if (!loadSceneIntoViewer(s, scene, path)) return;
+    std::string ignored;
+    for (const std::string& k : unsupported) ignored += (ignored.empty() ? "; jsurf keys ignored: " : ", ") + k;
+    notify(s, "loaded " + path + ignored);
+  } catch (const UserError& e) {
+    notify(s, "kept the last good surface: " + e.message);
+  }
 }
 
 void stepGallery(State& s, int step) {
@@ -79,9 +179,10 @@ void stepGallery(State& s, int step) {
   const int n = static_cast<int>(s.gallery.size());
   s.galleryIndex = ((s.galleryIndex < 0 ? 0 : s.galleryIndex + step) % n + n) % n;
   try {
-    loadSceneIntoViewer(s, loadGallerySurface(s.gallery[static_cast<std::size_t>(s.galleryIndex)]));
+    const std::string& name = s.gallery[static_cast<std::size_t>(s.galleryIndex)];
+    loadSceneIntoViewer(s, loadGallerySurface(name), name);
   } catch (const UserError& e) {
-    s.message = e.message;
+    notify(s, e.message);
   }
 }
 
@@ -112,7 +213,8 @@ RenderRequest requestFor(const State& s, int width, int height, int aa) {
   return req;
 }
 
-// The scene as shown now (camera and clip radius from the orbit), for saving and screenshots.
+} // namespace
+
 Scene currentScene(const State& s) {
   Scene out = s.scene;
   out.camera = s.orbit.camera();
@@ -120,6 +222,8 @@ Scene currentScene(const State& s) {
   out.clip.halfExtent = glm::dvec3(out.clip.radius);
   return out;
 }
+
+namespace {
 
 bool interacting(const State& s) {
   const double sinceChange = std::chrono::duration<double>(Clock::now() - s.lastChange).count();
@@ -147,7 +251,7 @@ void renderIfNeeded(State& s) {
   try {
     s.gpu->render(requestFor(s, iw, ih, full ? s.aa : 1));
   } catch (const std::exception& e) {
-    s.message = std::string("render failed: ") + e.what();
+    notify(s, std::string("render failed: ") + e.what() + " (showing the last image)");
     s.dirty = false;
     return;
   }
@@ -214,7 +318,8 @@ void animate(State& s, double dt) {
       v = v > p.max ? p.min : p.max;
     }
   }
-  setParameter(s, p.name, v);
+  const std::string name = p.name; // setParameter replaces the scene p lives in
+  setParameter(s, name, v);
 }
 
 // The rendered image fills the view rectangle, under the panel and the overlay.
@@ -250,11 +355,10 @@ void saveWindow(State& s, int width, int height) {
         img.at(x, height - 1 - y)[c] = c == 3 ? 1.0f : bytes[(static_cast<std::size_t>(y) * width + x) * 4 + c] / 255.0f;
   try {
     writeImage(s.pendingWindowShot, img, {});
-    s.message = "saved window " + s.pendingWindowShot;
+    notify(s, "saved window " + s.pendingWindowShot);
   } catch (const UserError& e) {
-    s.message = e.message;
+    notify(s, e.message);
   }
-  std::printf("viewer: %s\n", s.message.c_str());
   s.pendingWindowShot.clear();
 }
 
@@ -266,7 +370,7 @@ void takeScreenshot(State& s, const std::string& path) {
   int x, y, w, h;
   viewRect(s, x, y, w, h);
   if (w < 1 || h < 1 || !s.compiled) {
-    s.message = "no view to save (the window is too small)";
+    notify(s, "no view to save: the window is too small; enlarge it");
     return;
   }
   try {
@@ -280,11 +384,20 @@ void takeScreenshot(State& s, const std::string& path) {
                 {"surfcast:aa", std::to_string(s.aa)}, {"surfcast:renderer", "gpu"}});
     s.refined = false; // the target was redrawn at full resolution: show the refined view again
     s.dirty = true;
-    s.message = "saved " + path;
+    notify(s, "saved " + path);
   } catch (const UserError& e) {
-    s.message = e.message;
+    notify(s, e.message);
   } catch (const std::exception& e) {
-    s.message = std::string("screenshot failed: ") + e.what();
+    notify(s, std::string("screenshot failed: ") + e.what());
+  }
+}
+
+void saveSceneFile(State& s, const std::string& path) {
+  try {
+    writeTextFile(path, sceneToToml(currentScene(s)));
+    notify(s, "saved " + path);
+  } catch (const UserError& e) {
+    notify(s, e.message);
   }
 }
 
@@ -306,8 +419,7 @@ int runViewer(const ViewerOptions& options) {
     s.script = loadScript(options.script);
     s.scripted = true;
   }
-  loadSceneIntoViewer(s, options.scene);
-  if (!s.compiled) throw UserError{kExitBadInput, s.formulaError};
+  if (!loadSceneIntoViewer(s, options.scene, options.scene.name)) throw UserError{kExitBadInput, s.message};
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();

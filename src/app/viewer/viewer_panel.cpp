@@ -36,15 +36,14 @@ void formulaSection(State& s) {
 void parameterSection(State& s) {
   if (s.scene.parameters.empty() || !ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
   for (std::size_t i = 0; i < s.scene.parameters.size(); ++i) {
-    ParameterRange& p = s.scene.parameters[i];
+    const ParameterRange p = s.scene.parameters[i]; // a copy: the edits below replace the scene
     ImGui::PushID(static_cast<int>(i));
     float v = static_cast<float>(p.value);
     if (ImGui::SliderFloat(p.name.c_str(), &v, static_cast<float>(p.min), static_cast<float>(p.max))) setParameter(s, p.name, v);
+    // Enter applies the range, so one typed digit by digit is checked once, when complete.
     float range[2] = {static_cast<float>(p.min), static_cast<float>(p.max)};
-    if (ImGui::InputFloat2("range", range) && range[0] < range[1]) {
-      p.min = range[0];
-      p.max = range[1];
-    }
+    if (ImGui::InputFloat2("range", range, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue))
+      setParameterRange(s, p.name, range[0], range[1]);
     ImGui::PopID();
   }
   Animation& a = s.animation;
@@ -104,9 +103,9 @@ void gallerySection(State& s) {
     if (ImGui::Selectable(s.gallery[i].c_str(), static_cast<int>(i) == s.galleryIndex, 0, ImVec2(0, kThumbnail))) {
       s.galleryIndex = static_cast<int>(i);
       try {
-        loadSceneIntoViewer(s, loadGallerySurface(s.gallery[i]));
+        loadSceneIntoViewer(s, loadGallerySurface(s.gallery[i]), s.gallery[i]);
       } catch (const UserError& e) {
-        s.message = e.message;
+        notify(s, e.message);
       }
     }
     ImGui::PopID();
@@ -184,22 +183,9 @@ void viewSection(State& s) {
 void fileSection(State& s) {
   if (!ImGui::CollapsingHeader("Scene file")) return;
   ImGui::InputText("path", &s.scenePath);
-  if (ImGui::Button("Save")) {
-    Scene shown = s.scene;
-    shown.camera = s.orbit.camera();
-    shown.clip.radius = s.orbit.clipRadius();
-    std::ofstream out(s.scenePath);
-    s.message = (out << sceneToToml(shown)) ? "saved " + s.scenePath : "cannot write " + s.scenePath;
-  }
+  if (ImGui::Button("Save")) saveSceneFile(s, s.scenePath);
   ImGui::SameLine();
-  if (ImGui::Button("Load")) {
-    try {
-      loadSceneIntoViewer(s, loadScene(s.scenePath));
-      s.message = "loaded " + s.scenePath;
-    } catch (const std::exception& e) {
-      s.message = e.what();
-    }
-  }
+  if (ImGui::Button("Load")) loadSceneFileIntoViewer(s, s.scenePath);
 }
 
 void helpSection(State& s) {

@@ -1,7 +1,8 @@
 // Timed event scripts for the viewer (surfcast view --script FILE): one command per line,
 //   wait SECONDS | drag DX DY | pan DX DY | wheel STEPS | formula TEXT | param NAME VALUE
-//   key R|S|F|SPACE|PAGEUP|PAGEDOWN | size W H | screenshot PATH | windowshot PATH
-//   | gallery (opens the gallery section) | quit
+//   range NAME MIN MAX | key R|S|F|SPACE|PAGEUP|PAGEDOWN | size W H | screenshot PATH
+//   | windowshot PATH | load SCENE.toml|.jsurf | save SCENE.toml | gallery (opens the gallery
+//   section) | quit
 // '#' starts a comment. Each command runs on its own frame; the view refines between them only
 // when a wait gives it time, as it would for a person.
 #include "app/exit_codes.h"
@@ -36,8 +37,8 @@ std::string rest(const ScriptEvent& e, std::size_t from) {
 std::vector<ScriptEvent> loadScript(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw UserError{kExitIo, "cannot read script " + path};
-  static const std::set<std::string> kCommands{"wait", "drag", "pan", "wheel", "formula", "param", "key", "size", "screenshot",
-                                                "windowshot", "gallery", "quit"};
+  static const std::set<std::string> kCommands{"wait", "drag", "pan", "wheel", "formula", "param", "range", "key", "size",
+                                                "screenshot", "windowshot", "load", "save", "gallery", "quit"};
   std::vector<ScriptEvent> events;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
@@ -80,6 +81,12 @@ void runScript(State& s) {
     applyFormula(s, s.formulaText);
   } else if (e.command == "param") {
     setParameter(s, e.args.empty() ? "" : e.args[0], number(e, 1));
+  } else if (e.command == "range") {
+    setParameterRange(s, e.args.empty() ? "" : e.args[0], number(e, 1), number(e, 2));
+  } else if (e.command == "load") {
+    loadSceneFileIntoViewer(s, rest(e, 0));
+  } else if (e.command == "save") {
+    saveSceneFile(s, rest(e, 0));
   } else if (e.command == "key") {
     const std::string k = e.args.empty() ? "" : e.args[0];
     if (k == "R") {
@@ -99,7 +106,6 @@ void runScript(State& s) {
     s.changed();
   } else if (e.command == "screenshot") {
     takeScreenshot(s, e.args.empty() ? "surfcast-view-script.png" : e.args[0]);
-    std::printf("viewer: %s\n", s.message.c_str());
   } else if (e.command == "gallery") {
     s.showGallery = true;
   } else if (e.command == "windowshot") {

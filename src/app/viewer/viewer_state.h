@@ -22,7 +22,7 @@ namespace sc::app::viewer {
 using Clock = std::chrono::steady_clock;
 
 struct ScriptEvent {
-  std::string command; // wait drag pan wheel formula param key size screenshot windowshot quit
+  std::string command; // see viewer_script.cpp
   std::vector<std::string> args;
   int line = 0;
 };
@@ -86,10 +86,16 @@ struct State {
   }
 };
 
-// viewer.cpp
+// viewer.cpp. Every edit below either takes effect or leaves the scene on screen as it was,
+// with the reason in the panel (and on stdout, for scripts and logs).
+void notify(State& s, const std::string& message);          // the panel's message line
 bool applyFormula(State& s, const std::string& text);        // false: error kept in formulaError
 void setParameter(State& s, const std::string& name, double value);
-void loadSceneIntoViewer(State& s, const Scene& scene);
+void setParameterRange(State& s, const std::string& name, double min, double max);
+bool loadSceneIntoViewer(State& s, const Scene& scene, const std::string& origin);
+void loadSceneFileIntoViewer(State& s, const std::string& path); // .toml or .jsurf
+void saveSceneFile(State& s, const std::string& path);
+Scene currentScene(const State& s); // camera and clip radius from the orbit
 void takeScreenshot(State& s, const std::string& path);
 void viewRect(const State& s, int& x, int& y, int& width, int& height);
 void stepGallery(State& s, int step);                          // Page Up / Page Down
