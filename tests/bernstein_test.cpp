@@ -24,6 +24,30 @@ TEST(Bernstein, PartitionOfUnityAndNonNegative) {
     }
 }
 
+// The O(d) Volk–Schumaker evaluation (used by both renderers' Newton steps and normals) against
+// de Casteljau, all degrees, t across [0,1] including the ends: within a few ulps of the
+// condition bound Σ |c_i| B_i(t).
+TEST(Bernstein, VolkSchumakerMatchesDeCasteljau) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  for (int d = 0; d <= 40; ++d)
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> c(static_cast<std::size_t>(d + 1)), absC(c.size());
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        c[i] = u(rng);
+        absC[i] = std::fabs(c[i]);
+      }
+      for (double t : {0.0, 1e-9, 0.013, 0.25, 0.5, 0.61, 0.999, 1.0}) {
+        const double bound = evaluateBernsteinDeCasteljau(absC.data(), d, t);
+        const double error = std::fabs(evaluateBernstein(c.data(), d, t) - evaluateBernsteinDeCasteljau(c.data(), d, t));
+        worst = std::max(worst, error / bound);
+      }
+    }
+  EXPECT_LT(worst, 100 * 2.2e-16);
+  std::printf("Volk-Schumaker vs de Casteljau, degrees 0..40: worst error %.2g of sum |c_i| B_i\n", worst);
+}
+
 TEST(Bernstein, EndpointsDerivativeAndSplit) {
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-1, 1);

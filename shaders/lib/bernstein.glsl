@@ -3,32 +3,60 @@
 // Arrays hold MAX_COEFFS = MAX_DEGREE + 1 floats; d <= MAX_DEGREE is a runtime value, so loops
 // are not unrolled (a per-degree unrolled compile takes tens of seconds on llvmpipe).
 
-// r(t) = Σ c_i B_i(t) by de Casteljau.
+// r(t) = Σ c_i B_i(t) by the Volk–Schumaker scheme: Horner in s = 1 - t, with t^k and C(d,k)
+// built up on the way. O(d) (de Casteljau is O(d^2)), no division by t or s, so it is stable on
+// all of [0,1]; with a fixed degree the binomials fold to constants.
 REAL evaluateBernstein(REAL c[MAX_COEFFS], int d, REAL t) {
   d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
-  REAL s = 1.0 - t;
-  for (int level = 1; level <= d; ++level)
-    for (int i = 0; i <= d - level; ++i) c[i] = s * c[i] + t * c[i + 1];
-  return c[0];
+  if (d == 0) return c[0];
+  REAL s = REAL(1.0) - t;
+  REAL power = REAL(1.0); // t^k
+  REAL binom = REAL(1.0); // C(d, k)
+  REAL acc = c[0] * s;
+  for (int k = 1; k < d; ++k) {
+    power *= t;
+    binom = binom * REAL(d - k + 1) * kInverse[k];
+    acc = (acc + power * binom * c[k]) * s;
+  }
+  return acc + power * t * c[d];
 }
 
-// r'(t) = d (b_1 - b_0) where b_0, b_1 are de Casteljau's values one level before the last
-// (the same as d Σ (c_{i+1} - c_i) B^{d-1}_i(t), without a degree-(d-1) call, so a program
-// with a fixed degree keeps one constant loop bound).
+// r'(t) = d Σ (c_{i+1} - c_i) B^{d-1}_i(t), the same scheme on the differences.
 REAL evaluateBernsteinDerivative(REAL c[MAX_COEFFS], int d, REAL t) {
   d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
   if (d == 0) return REAL(0.0);
+  int e = d - 1;
   REAL s = REAL(1.0) - t;
-  for (int level = 1; level < d; ++level)
-    for (int i = 0; i <= d - level; ++i) c[i] = s * c[i] + t * c[i + 1];
-  return REAL(d) * (c[1] - c[0]);
+  REAL power = REAL(1.0);
+  REAL binom = REAL(1.0);
+  REAL acc = (c[1] - c[0]) * s;
+  for (int k = 1; k < e; ++k) {
+    power *= t;
+    binom = binom * REAL(e - k + 1) * kInverse[k];
+    acc = (acc + power * binom * (c[k + 1] - c[k])) * s;
+  }
+  return e == 0 ? REAL(d) * (c[1] - c[0]) : REAL(d) * (acc + power * t * (c[d] - c[d - 1]));
 }
 
 // Splits c at t: left on [0,t], right on [t,1].
 void deCasteljauSplit(REAL c[MAX_COEFFS], int d, REAL t, out REAL left[MAX_COEFFS], out REAL right[MAX_COEFFS]) {
-  d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
   REAL s = 1.0 - t;
   for (int i = 0; i < MAX_COEFFS; ++i) { left[i] = 0.0; right[i] = 0.0; }
+#if FIXED_DEGREE == 1
+  // Only constant array indices, whether or not the compiler unrolls the level loop (Mesa's
+  // NIR stops unrolling it from about degree 8, and a level-dependent index then puts the
+  // arrays in memory: 3x slower). The triangle runs in place, so c ends as the right part
+  // (entry i last written at level d - i); left fills as a shift register (entry `level` is
+  // c_0 after `level` levels).
+  left[MAX_DEGREE] = c[0];
+  for (int level = 1; level <= MAX_DEGREE; ++level) {
+    for (int i = 0; i < MAX_DEGREE; ++i)
+      if (i <= MAX_DEGREE - level) c[i] = s * c[i] + t * c[i + 1];
+    for (int i = 0; i < MAX_DEGREE; ++i) left[i] = left[i + 1];
+    left[MAX_DEGREE] = c[0];
+  }
+  right = c;
+#else
   left[0] = c[0];
   right[d] = c[d];
   for (int level = 1; level <= d; ++level) {
@@ -36,6 +64,7 @@ void deCasteljauSplit(REAL c[MAX_COEFFS], int d, REAL t, out REAL left[MAX_COEFF
     left[level] = c[0];
     right[d - level] = c[d - level];
   }
+#endif
 }
 
 // The coefficients of r on [a, b] within [0,1].

@@ -25,3 +25,12 @@ REAL unpack(vec4 texel, int slot) { return texel[slot]; }
 REAL basisValue(vec4 texel) { return texel.x; }
 REAL basisDerivative(vec4 texel) { return texel.z; }
 #endif
+
+// 1/k for k = 0..40 (entry 0 unused), folded by the compiler in the working precision: the
+// O(d) Bernstein evaluation builds C(d,k) with multiplications only (a division per term in
+// double costs more than the rest of the term on llvmpipe).
+#if REAL_IS_DOUBLE
+const double kInverse[41] = double[](0.0LF, 1.0LF, 1.0LF / 2.0LF, 1.0LF / 3.0LF, 1.0LF / 4.0LF, 1.0LF / 5.0LF, 1.0LF / 6.0LF, 1.0LF / 7.0LF, 1.0LF / 8.0LF, 1.0LF / 9.0LF, 1.0LF / 10.0LF, 1.0LF / 11.0LF, 1.0LF / 12.0LF, 1.0LF / 13.0LF, 1.0LF / 14.0LF, 1.0LF / 15.0LF, 1.0LF / 16.0LF, 1.0LF / 17.0LF, 1.0LF / 18.0LF, 1.0LF / 19.0LF, 1.0LF / 20.0LF, 1.0LF / 21.0LF, 1.0LF / 22.0LF, 1.0LF / 23.0LF, 1.0LF / 24.0LF, 1.0LF / 25.0LF, 1.0LF / 26.0LF, 1.0LF / 27.0LF, 1.0LF / 28.0LF, 1.0LF / 29.0LF, 1.0LF / 30.0LF, 1.0LF / 31.0LF, 1.0LF / 32.0LF, 1.0LF / 33.0LF, 1.0LF / 34.0LF, 1.0LF / 35.0LF, 1.0LF / 36.0LF, 1.0LF / 37.0LF, 1.0LF / 38.0LF, 1.0LF / 39.0LF, 1.0LF / 40.0LF);
+#else
+const float kInverse[41] = float[](0.0, 1.0, 1.0 / 2.0, 1.0 / 3.0, 1.0 / 4.0, 1.0 / 5.0, 1.0 / 6.0, 1.0 / 7.0, 1.0 / 8.0, 1.0 / 9.0, 1.0 / 10.0, 1.0 / 11.0, 1.0 / 12.0, 1.0 / 13.0, 1.0 / 14.0, 1.0 / 15.0, 1.0 / 16.0, 1.0 / 17.0, 1.0 / 18.0, 1.0 / 19.0, 1.0 / 20.0, 1.0 / 21.0, 1.0 / 22.0, 1.0 / 23.0, 1.0 / 24.0, 1.0 / 25.0, 1.0 / 26.0, 1.0 / 27.0, 1.0 / 28.0, 1.0 / 29.0, 1.0 / 30.0, 1.0 / 31.0, 1.0 / 32.0, 1.0 / 33.0, 1.0 / 34.0, 1.0 / 35.0, 1.0 / 36.0, 1.0 / 37.0, 1.0 / 38.0, 1.0 / 39.0, 1.0 / 40.0);
+#endif

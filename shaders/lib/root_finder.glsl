@@ -6,15 +6,18 @@
 
 int signOf(REAL v, REAL zero) { return v > zero ? 1 : (v < -zero ? -1 : 0); }
 
+// Loops below run to a fixed end with no early exit or continue, so that with a fixed degree
+// they unroll and index the coefficient arrays with constants only (see bernstein.glsl).
 int signChanges(REAL c[MAX_COEFFS], int d, REAL zero) {
   d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
   int changes = 0;
   int last = signOf(c[0], zero);
   for (int k = 1; k <= d; ++k) {
     int s = signOf(c[k], zero);
-    if (s == 0) continue;
-    if (last != 0 && s != last) ++changes;
-    last = s;
+    if (s != 0) {
+      if (last != 0 && s != last) ++changes;
+      last = s;
+    }
   }
   return changes;
 }
@@ -24,12 +27,20 @@ REAL firstPolygonZero(REAL c[MAX_COEFFS], int d, REAL zero) {
   d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
   int s0 = signOf(c[0], zero);
   if (s0 == 0) return REAL(0.0);
+  int found = -1; // first k where the polygon leaves the sign of c_0
+  bool onZero = false;
+  REAL here = REAL(0.0), next = REAL(0.0);
   for (int k = 0; k < d; ++k) {
     int s1 = signOf(c[k + 1], zero);
-    if (s1 == 0) return REAL(k + 1) / REAL(d);
-    if (s1 != s0) return (REAL(k) + c[k] / (c[k] - c[k + 1])) / REAL(d);
+    if (found < 0 && s1 != s0) {
+      found = k;
+      onZero = s1 == 0;
+      here = c[k];
+      next = c[k + 1];
+    }
   }
-  return REAL(-1.0);
+  if (found < 0) return REAL(-1.0);
+  return onZero ? REAL(found + 1) / REAL(d) : (REAL(found) + here / (here - next)) / REAL(d);
 }
 
 REAL newtonBisection(REAL c[MAX_COEFFS], int d, REAL t, REAL tol) {
@@ -50,6 +61,9 @@ REAL newtonBisection(REAL c[MAX_COEFFS], int d, REAL t, REAL tol) {
 }
 
 // Returns the root in w, or -1 when there is none in [a, b].
+// The subdivision loop only isolates; Newton runs after it. On a SIMD rasterizer (llvmpipe runs
+// 8-16 pixels in lock step) a Newton loop inside the subdivision loop is paid by every pixel of
+// the group in every step where one of them reaches it.
 REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance, REAL zeroRelative, int maxSteps) {
   d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
   if (!(a < b)) return REAL(-1.0);
@@ -60,27 +74,32 @@ REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance,
   // Convex hull on the whole ray first: one strict sign there means no root anywhere, without
   // paying for the restriction to [a, b].
   if (firstPolygonZero(original, d, zero) < REAL(0.0)) return REAL(-1.0);
-  REAL c[MAX_COEFFS] = original;
-  restrictBernstein(c, d, a, b);
+  // base: r on [a, b]. A restart on the rest of the ray [hi, b] is one split of it.
+  REAL base[MAX_COEFFS] = original;
+  restrictBernstein(base, d, a, b);
+  REAL c[MAX_COEFFS] = base;
+  REAL left[MAX_COEFFS];
+  REAL right[MAX_COEFFS];
   REAL lo = a, hi = b;
+  REAL t = REAL(-1.0);
+  bool isolated = false;
   for (int step = 0; step < maxSteps; ++step) {
-    REAL t = firstPolygonZero(c, d, zero);
+    t = firstPolygonZero(c, d, zero);
     if (t < 0.0) {
-      // No root in [lo, hi]: continue on the rest of the ray.
+      // No root in [lo, hi], nor (invariant) anywhere in [a, hi): continue on [hi, b].
       if (hi >= b) return REAL(-1.0);
+      deCasteljauSplit(base, d, (hi - a) / (b - a), left, c);
       lo = hi;
       hi = b;
-      c = original;
-      restrictBernstein(c, d, lo, hi);
       continue;
     }
     REAL width = hi - lo;
     if (t == 0.0 || width <= tolerance) return lo + t * width;
-    if (signChanges(c, d, zero) == 1 && signOf(c[0], zero) * signOf(c[d], zero) < 0)
-      return lo + newtonBisection(c, d, t, tolerance / width) * width;
+    if (signChanges(c, d, zero) == 1 && signOf(c[0], zero) * signOf(c[d], zero) < 0) {
+      isolated = true;
+      break;
+    }
     REAL split = clamp(t, 1.0 / 64.0, 63.0 / 64.0);
-    REAL left[MAX_COEFFS];
-    REAL right[MAX_COEFFS];
     deCasteljauSplit(c, d, split, left, right);
     REAL mid = lo + split * width;
     int s0 = signOf(left[0], zero);
@@ -95,6 +114,7 @@ REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance,
       lo = mid;
     }
   }
-  REAL t = firstPolygonZero(c, d, zero);
+  if (isolated) return lo + newtonBisection(c, d, t, tolerance / (hi - lo)) * (hi - lo);
+  t = firstPolygonZero(c, d, zero);
   return t >= 0.0 ? lo + t * (hi - lo) : REAL(-1.0);
 }

@@ -46,8 +46,9 @@ template <class Real> void bernsteinDerivativeBasis(int d, Real t, Real* out) {
   }
 }
 
-// r(t) = Σ c_i B^d_i(t), by de Casteljau (O(d^2), the stable reference).
-template <class Real> Real evaluateBernstein(const Real* c, int d, Real t) {
+// r(t) = Σ c_i B^d_i(t), by de Casteljau (O(d^2)): the reference the O(d) scheme is tested
+// against.
+template <class Real> Real evaluateBernsteinDeCasteljau(const Real* c, int d, Real t) {
   std::array<Real, kMaxBernsteinDegree + 1> b{};
   for (int i = 0; i <= d; ++i) b[static_cast<std::size_t>(i)] = c[i];
   const Real s = Real(1) - t;
@@ -55,6 +56,23 @@ template <class Real> Real evaluateBernstein(const Real* c, int d, Real t) {
     for (int i = 0; i <= d - level; ++i)
       b[static_cast<std::size_t>(i)] = s * b[static_cast<std::size_t>(i)] + t * b[static_cast<std::size_t>(i + 1)];
   return b[0];
+}
+
+// r(t) = Σ c_i B^d_i(t) by the Volk–Schumaker scheme: Horner in s = 1 - t with t^k and C(d,k)
+// built up on the way, O(d). No division by t or s, so it is stable on all of [0,1] (its
+// error stays within a small multiple of de Casteljau's: tests/bernstein_test.cpp).
+template <class Real> Real evaluateBernstein(const Real* c, int d, Real t) {
+  if (d == 0) return c[0];
+  const Real s = Real(1) - t;
+  Real power = Real(1); // t^k
+  Real binom = Real(1); // C(d, k)
+  Real acc = c[0] * s;
+  for (int k = 1; k < d; ++k) {
+    power *= t;
+    binom = binom * static_cast<Real>(d - k + 1) * (Real(1) / static_cast<Real>(k));
+    acc = (acc + power * binom * c[k]) * s;
+  }
+  return acc + power * t * c[d];
 }
 
 // r'(t) = d Σ (c_{i+1} - c_i) B^{d-1}_i(t).

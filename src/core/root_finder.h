@@ -102,8 +102,10 @@ RootResult<Real> firstRoot(const Real* coefficients, int d, Real a, Real b, cons
   // Convex hull on the whole ray first: one strict sign there means no root anywhere, without
   // paying for the restriction to [a, b].
   if (detail::firstPolygonZero(original.data(), d, zero) < Real(0)) return result;
-  c = original;
-  restrictBernstein(c.data(), d, a, b);
+  // base: r on [a, b]; a restart on the rest of the ray [hi, b] is one split of it.
+  std::array<Real, kMaxBernsteinDegree + 1> base = original;
+  restrictBernstein(base.data(), d, a, b);
+  c = base;
   Real lo = a, hi = b;
 
   for (; result.steps < opt.maxSteps; ++result.steps) {
@@ -112,10 +114,9 @@ RootResult<Real> firstRoot(const Real* coefficients, int d, Real a, Real b, cons
       // One strict sign: no root in [lo, hi], nor (invariant) anywhere in [a, hi). Continue on
       // the rest of the ray.
       if (hi >= b) return result;
+      deCasteljauSplit(base.data(), d, (hi - a) / (b - a), left.data(), c.data());
       lo = hi;
       hi = b;
-      c = original;
-      restrictBernstein(c.data(), d, lo, hi);
       continue;
     }
     const Real width = hi - lo;
