@@ -39,6 +39,27 @@ void contract(sampler2D coefficients, int p, int q, int channel, int n, out REAL
   }
 }
 
+// c_k = Σ_j N_qj T_pjk and cv_k = Σ_j N'_qj T_pjk in one pass over the texels of T: a hit
+// needs both. In double (two coefficients per texel) the second pass over T cost more than
+// cv's multiply-adds on every ray (Sarti's dodecic at 512x512 on llvmpipe: 144 -> 107 ms); in
+// float it does not pay, as most rays miss.
+void contractBoth(int p, int q, int n, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {
+  for (int k = 0; k < MAX_COEFFS; ++k) { c[k] = REAL(0.0); cv[k] = REAL(0.0); }
+  int kp = (n + PACK - 1) / PACK;
+  for (int j = 0; j < n; ++j) {
+    vec4 basis = texelFetch(uN, ivec2(j, q), 0);
+    REAL b = basisValue(basis), bv = basisDerivative(basis);
+    for (int m = 0; m < kp; ++m) {
+      vec4 t = texelFetch(uT, ivec2(j * kp + m, p), 0);
+      for (int s = 0; s < PACK; ++s) {
+        REAL x = unpack(t, s);
+        c[PACK * m + s] += b * x;
+        cv[PACK * m + s] += bv * x;
+      }
+    }
+  }
+}
+
 void main() {
   int p = int(gl_FragCoord.x);
   int q = uImageSize.y - 1 - int(gl_FragCoord.y); // image rows from the top
@@ -50,7 +71,12 @@ void main() {
   int d = FIXED_DEGREE == 1 ? MAX_DEGREE : uDegree;
   int n = d + 1;
   REAL c[MAX_COEFFS];
+  REAL cv[MAX_COEFFS];
+#if REAL_IS_DOUBLE
+  contractBoth(p, q, n, c, cv);
+#else
   contract(uT, p, q, 0, n, c);
+#endif
   REAL root = firstRoot(c, d, REAL(clip.x), REAL(clip.y), REAL(uTolerance), REAL(uZeroRelative), uMaxSteps);
   if (root < REAL(0.0)) { miss(); return; }
   float w = float(root);
@@ -58,9 +84,10 @@ void main() {
   // ∇g: ∂/∂w from c; ∂/∂u and ∂/∂v from the ray coefficients of the same contraction with
   // M' (in T') and N': cu_k = Σ_j N_qj T'_pjk, cv_k = Σ_j N'_qj T_pjk.
   REAL cu[MAX_COEFFS];
-  REAL cv[MAX_COEFFS];
   contract(uTPrime, p, q, 0, n, cu);
+#if !REAL_IS_DOUBLE
   contract(uT, p, q, 1, n, cv);
+#endif
   float gu = float(evaluateBernstein(cu, d, root));
   float gv = float(evaluateBernstein(cv, d, root));
   float gw = float(evaluateBernsteinDerivative(c, d, root));
