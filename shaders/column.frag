@@ -2,7 +2,14 @@
 // (ALGORITHM.md §4: the separable contraction, (d+1)^3 per column, shared by the column).
 // k is packed by PACK (lib/precision.glsl): texel (x = j KP + m, y = p) holds
 // k = PACK m .. PACK m + PACK - 1, KP = ceil((d+1) / PACK).
+#if G_IN_BLOCK
+// G in a uniform block while it fits (degree ~20 and below): vec4 (i (d+1) + j) KP + m.
+layout(std140) uniform GBlock { vec4 uGBlock[G_TEXELS]; };
+vec4 gTexel(int m, int row, int kp) { return uGBlock[row * kp + m]; }
+#else
 uniform sampler2D uG;  // RGBA32F: texel (m, i (d+1) + j) = g_ij(PACK m ..), packed
+vec4 gTexel(int m, int row, int kp) { return texelFetch(uG, ivec2(m, row), 0); }
+#endif
 uniform sampler2D uM;  // RGBA32F: texel (i, p) = B_i(u_p), B_i'(u_p) as hi/lo pairs
 uniform int uDegree;
 
@@ -22,7 +29,7 @@ void main() {
   for (int i = 0; i < n; ++i) {
     vec4 basis = texelFetch(uM, ivec2(i, p), 0);
     REAL value = basisValue(basis), derivative = basisDerivative(basis);
-    vec4 g = texelFetch(uG, ivec2(m, i * n + j), 0);
+    vec4 g = gTexel(m, i * n + j, kp);
     for (int s = 0; s < PACK; ++s) {
       REAL gs = unpack(g, s);
       t[s] += value * gs;

@@ -24,6 +24,7 @@ gl::Program buildSurface(const gl::Defines& defines) {
 TEST(GpuShaders, EveryDegreeBuildsAndRenders) {
   const auto context = platform::createHeadlessContext();
   GpuRenderer renderer;
+  int inBlock = 0, inTexture = 0; // how G reached the column pass, over the degrees rendered
   for (int d = 1; d <= 40; ++d) {
     const std::string e = std::to_string(d);
     const expr::BoundFormula b =
@@ -46,10 +47,18 @@ TEST(GpuShaders, EveryDegreeBuildsAndRenders) {
     const auto t0 = std::chrono::steady_clock::now();
     const RenderResult r = renderer.render(req);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("degree %2d: first frame (program build included) %.3f s, %lld hits\n", d, s, r.stats.hits);
+    const bool block = renderer.coefficientsInUniformBlock(d);
+    (block ? inBlock : inTexture)++;
+    std::printf("degree %2d: first frame (program build included) %.3f s, %lld hits, G in a %s\n", d, s, r.stats.hits,
+                block ? "uniform block" : "texture");
     EXPECT_GT(r.stats.hits, 20) << "degree " << d;
     EXPECT_EQ(gl::checkError("rendering"), "") << "degree " << d;
   }
+  // Both ways of passing G are exercised: a uniform block while it fits (llvmpipe allows
+  // 64 KiB: degree 16 and below), a texture beyond. Degree 6 (1.5 KiB) fits every GL driver.
+  EXPECT_TRUE(renderer.coefficientsInUniformBlock(6));
+  EXPECT_GT(inBlock, 10);
+  EXPECT_GT(inTexture, 0);
 }
 
 TEST(GpuShaders, CompileErrorsNameFileLineAndDefines) {

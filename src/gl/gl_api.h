@@ -69,7 +69,14 @@ public:
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                                                         \
   X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                                                                   \
   X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                                                                         \
-  X(PFNGLDRAWARRAYSPROC, DrawArrays)
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                                                   \
+  X(PFNGLGENBUFFERSPROC, GenBuffers)                                                                                   \
+  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                                                             \
+  X(PFNGLBINDBUFFERPROC, BindBuffer)                                                                                   \
+  X(PFNGLBUFFERDATAPROC, BufferData)                                                                                   \
+  X(PFNGLBINDBUFFERBASEPROC, BindBufferBase)                                                                           \
+  X(PFNGLGETUNIFORMBLOCKINDEXPROC, GetUniformBlockIndex)                                                               \
+  X(PFNGLUNIFORMBLOCKBINDINGPROC, UniformBlockBinding)
 
 struct Api {
 #define SC_GL_MEMBER(type, name) type name = nullptr;

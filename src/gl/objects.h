@@ -53,7 +53,13 @@ struct ProgramTraits {
   static void destroy(GLuint id) { gl.DeleteProgram(id); }
 };
 
+struct BufferTraits {
+  static GLuint create() { GLuint id = 0; gl.GenBuffers(1, &id); return id; }
+  static void destroy(GLuint id) { gl.DeleteBuffers(1, &id); }
+};
+
 using Texture = Handle<TextureTraits>;
+using Buffer = Handle<BufferTraits>;
 using Framebuffer = Handle<FramebufferTraits>;
 using VertexArray = Handle<VertexArrayTraits>;
 using ProgramHandle = Handle<ProgramTraits>;

@@ -105,6 +105,13 @@ Program Program::build(const std::vector<StageSource>& stages, const Defines& de
   return p;
 }
 
+bool Program::bindUniformBlock(const char* name, GLuint binding) {
+  const GLuint index = gl.GetUniformBlockIndex(m_handle.id(), name);
+  if (index == GL_INVALID_INDEX) return false;
+  gl.UniformBlockBinding(m_handle.id(), index, binding);
+  return true;
+}
+
 GLint Program::uniform(const char* name) {
   const auto it = m_uniforms.find(name);
   if (it != m_uniforms.end()) return it->second;

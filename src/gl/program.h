@@ -42,6 +42,9 @@ public:
 
   void use() const { gl.UseProgram(m_handle.id()); }
   GLint uniform(const char* name); // -1 if unused (optimised away)
+  // Binds the uniform block `name` to binding point `binding`; false if the program has no
+  // such (active) block.
+  bool bindUniformBlock(const char* name, GLuint binding);
   explicit operator bool() const { return static_cast<bool>(m_handle); }
 
 private:

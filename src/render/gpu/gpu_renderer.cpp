@@ -29,6 +29,7 @@ constexpr int kMaxSteps = 64;
 // grows with the degree (fresh cache, llvmpipe: 0.8 s at d = 6, 1.4 s at 10, 4 s at 14,
 // 6.7 s at 24), so above it the degree stays a uniform and programs build in ~0.1 s.
 constexpr int kMaxFixedDegree = 12;
+constexpr GLuint kGBlockBinding = 0; // uniform buffer binding point of column.frag's GBlock
 
 // Texel (i, p) of an RGBA32F texture: value and derivative as float pairs hi + lo (the float
 // shaders read only the hi parts; see shaders/lib/precision.glsl).
@@ -107,7 +108,20 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
   m_vao = gl::VertexArray::create();
   m_columnFbo = gl::Framebuffer::create();
   gl::gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &m_maxTextureSize);
+  gl::gl.GetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &m_maxUniformBlockSize);
+  m_gBlock = gl::Buffer::create();
   throwIfError("creating the GPU renderer");
+}
+
+int GpuRenderer::blockTexels(int d) const {
+  // The block is declared for the program's MAX_DEGREE (a bucket shares one program), with G's
+  // rows laid out for the degree rendered: (d+1)^2 rows of ceil((d+1)/PACK) texels.
+  const int n = degreeBucket(d) + 1;
+  return n * n * ((n + pack(d) - 1) / pack(d));
+}
+
+bool GpuRenderer::coefficientsInUniformBlock(int d) const {
+  return static_cast<long long>(blockTexels(d)) * 16 <= m_maxUniformBlockSize;
 }
 
 int GpuRenderer::degreeBucket(int d) {
@@ -149,12 +163,15 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char*
                             {"MAX_COEFFS", std::to_string(coeffs)},
                             {"SURFACE_BUFFERS", surfaceBuffers ? "1" : "0"},
                             {"FIXED_DEGREE", bucket <= kMaxFixedDegree ? "1" : "0"},
-                            {"REAL_IS_DOUBLE", useDouble ? "1" : "0"}};
+                            {"REAL_IS_DOUBLE", useDouble ? "1" : "0"},
+                            {"G_IN_BLOCK", coefficientsInUniformBlock(degree) ? "1" : "0"},
+                            {"G_TEXELS", std::to_string(blockTexels(degree))}};
   std::vector<std::string> files{"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl",
                                  "lib/shading.glsl", fragment};
   if (std::string(fragment) == "column.frag") files = {"lib/precision.glsl", fragment};
   gl::Program p = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, files}}, defines,
                                      useDouble ? gl::kGlslVersionDouble : gl::kGlslVersion);
+  p.bindUniformBlock("GBlock", kGBlockBinding);
   return cache.emplace(key, std::move(p)).first->second;
 }
 
@@ -259,7 +276,8 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   column.use();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
   gl::gl.Viewport(0, 0, n * kp, width);
-  bindTexture(0, m_g, column.uniform("uG"));
+  if (coefficientsInUniformBlock(req.degree)) gl::gl.BindBufferBase(GL_UNIFORM_BUFFER, kGBlockBinding, m_gBlock.id());
+  else bindTexture(0, m_g, column.uniform("uG"));
   bindTexture(1, m_m, column.uniform("uM"));
   gl::gl.Uniform1i(column.uniform("uDegree"), req.degree);
   const auto t0 = Clock::now();
@@ -326,6 +344,22 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
   throwIfError("reading back the image");
 }
 
+// G to the column pass: the uniform block (zero-padded to the size its program declares) or
+// the texture of (d+1)^2 rows.
+void GpuRenderer::uploadCoefficients(int degree) {
+  const int n = degree + 1;
+  std::vector<float> g = packCoefficients(m_form.coefficients(), n, pack(degree));
+  if (coefficientsInUniformBlock(degree)) {
+    g.resize(static_cast<std::size_t>(blockTexels(degree)) * 4, 0.0f);
+    gl::gl.BindBuffer(GL_UNIFORM_BUFFER, m_gBlock.id());
+    gl::gl.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(float)), g.data(), GL_DYNAMIC_DRAW);
+    gl::gl.BindBuffer(GL_UNIFORM_BUFFER, 0);
+    return;
+  }
+  const int kp = (n + pack(degree) - 1) / pack(degree);
+  gl::uploadFloatTexture(m_g, GL_RGBA32F, kp, n * n, g.data());
+}
+
 RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
   if (req.degree > maxDegree())
@@ -340,11 +374,8 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   const FrustumMap map = runCpuStage(req, m_form, result.stats);
 
   const auto t0 = Clock::now();
-  const int n = req.degree + 1;
   uploadBases(width, height, req.degree);
-  const std::vector<float> g = packCoefficients(m_form.coefficients(), n, pack(req.degree));
-  const int kp = (n + pack(req.degree) - 1) / pack(req.degree);
-  gl::uploadFloatTexture(m_g, GL_RGBA32F, kp, n * n, g.data());
+  uploadCoefficients(req.degree);
   const bool surfaceHere = req.surfaceBuffers && s == 1;
   ensureTarget(width, height, surfaceHere);
   throwIfError("uploading G");
@@ -364,7 +395,6 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   if (req.surfaceBuffers && s > 1) {
     // The surface buffers at one sample per pixel center.
     uploadBases(req.width, req.height, req.degree);
-    gl::uploadFloatTexture(m_g, GL_RGBA32F, kp, n * n, g.data());
     ensureTarget(req.width, req.height, true);
     RenderStats ignored;
     drawPasses(req, map, req.width, req.height, ignored);

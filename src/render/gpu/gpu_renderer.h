@@ -56,6 +56,9 @@ public:
   // The highest degree this driver renders correctly: 40, or 29 on llvmpipe (its shaders
   // break once a coefficient array reaches 32 entries). render() throws GpuLimitError above.
   int maxDegree() const;
+  // Whether degree d's G goes to the column pass in a uniform block (while the block, sized
+  // for d's program, fits GL_MAX_UNIFORM_BLOCK_SIZE), else in a texture.
+  bool coefficientsInUniformBlock(int d) const;
 
 private:
   struct Target {
@@ -69,6 +72,8 @@ private:
   void uploadBases(int width, int height, int degree);
   int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
   int coefficientArraySize(int degree) const;
+  int blockTexels(int degree) const; // vec4s in the G block of degree's program
+  void uploadCoefficients(int degree);
   void ensureTarget(int width, int height, bool surfaceBuffers);
   void drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
@@ -78,6 +83,7 @@ private:
   std::map<int, gl::Program> m_columnPrograms, m_surfacePrograms;
   gl::VertexArray m_vao;
   gl::Texture m_g, m_m, m_n, m_t, m_tPrime;
+  gl::Buffer m_gBlock;
   gl::Framebuffer m_columnFbo;
   int m_basisWidth = 0, m_basisHeight = 0, m_basisDegree = -1;
   GpuPrecision m_precision;
@@ -85,6 +91,7 @@ private:
   int m_maxArray = 1 << 20; // longest coefficient array the driver handles
   Target m_target;
   int m_maxTextureSize = 0;
+  int m_maxUniformBlockSize = 0;
 };
 
 } // namespace sc
