@@ -24,11 +24,13 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 constexpr float kTolerance = 1e-6f;
 constexpr int kMaxSteps = 64;
 // Up to this degree the program is compiled for its exact degree (FIXED_DEGREE=1): loop
-// bounds become constants, llvmpipe unrolls them and keeps the coefficient arrays in
-// registers, 2.5x faster per frame (Barth's sextic at 512x512: 124 -> 50 ms). Compile time
-// grows with the degree (fresh cache, llvmpipe: 0.8 s at d = 6, 1.4 s at 10, 4 s at 14,
-// 6.7 s at 24), so above it the degree stays a uniform and programs build in ~0.1 s.
-constexpr int kMaxFixedDegree = 12;
+// bounds become constants and, as the shaders are written, every array index too, so llvmpipe
+// keeps the coefficient arrays in registers. Measured on llvmpipe at 512x512 against the
+// runtime-degree programs (FIXED_DEGREE=0, degree buckets): frames 2-3x faster (x^d+y^d+z^d+xyz-1:
+// d = 13 158 vs 398 ms, 20 273 vs 742 ms, 24 579 vs 1201 ms, 29 527 vs 1770 ms) and a fresh
+// compile 0.35-1.2 s instead of 5-11 s. So every degree gets its own program; the bucket path
+// stays for a driver where per-degree programs would not pay.
+constexpr int kMaxFixedDegree = 40;
 constexpr GLuint kGBlockBinding = 0; // uniform buffer binding point of column.frag's GBlock
 
 // Texel (i, p) of an RGBA32F texture: value and derivative as float pairs hi + lo (the float

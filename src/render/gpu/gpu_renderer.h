@@ -7,9 +7,9 @@
 // Pass 2 (shaders/surface.frag): c_k = Σ_j N_qj T_pjk per pixel, (d+1)^2, the first root,
 // the exact normal, shading; color to an RGBA8 target, or with surface buffers color, world
 // position/depth and normal to three float targets.
-// One program per degree (cached): up to kMaxFixedDegree (10) the degree is a compile-time
-// constant (fast frames, compile <= ~1.5 s on llvmpipe); above it a uniform (loops never
-// unroll, compile ~0.1 s). Formula and parameter changes only re-upload G.
+// One program per degree (cached): the degree is a compile-time constant up to
+// kMaxFixedDegree (40, so every degree; fast frames, a fresh compile 0.35-1.2 s on llvmpipe),
+// above it a uniform. Formula and parameter changes only re-upload G.
 // Needs a current GL 3.3 core context with the entry points loaded (platform/context.h).
 #pragma once
 
@@ -48,8 +48,8 @@ public:
   // the first render. The viewer draws it as an image in its window.
   GLuint colorTexture() const { return m_target.color.id(); }
 
-  // The MAX_DEGREE a program for degree d is compiled with: d itself up to kMaxFixedDegree,
-  // then buckets (16, 20, 24, 32, 40), so high degrees share a few programs.
+  // The MAX_DEGREE a program for degree d is compiled with: d itself up to kMaxFixedDegree
+  // (now 40: every degree), then buckets (16, 20, 24, 26, 28, 29, 32, 40).
   static int degreeBucket(int d);
   // Whether degree d renders in double precision.
   bool usesDouble(int d) const;
