@@ -6,6 +6,7 @@
 # pixel-identical to one taken before. Usage: viewer_bad_input_test.sh PATH/TO/surfcast
 set -u
 sc=$(realpath "$1")
+support=$(realpath "$(dirname "$0")/support")
 data=$(realpath "$(dirname "$0")/data")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -44,11 +45,7 @@ wait 1.0
 screenshot after.png
 quit
 SCRIPT
-pass=0 fail=0
-check() {
-  local name=$1; shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name" >&2; fi
-}
+source "$support/check.sh"
 shows() { grep -qF -- "$2" <<<"$out" || { echo "  missing: $2" >&2; return 1; }; }
 out=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$sc" view torus --script session.txt --window 700x500 2>&1)
 rc=$?
@@ -78,5 +75,4 @@ check "unknown image format" shows x "unknown image format"
 check "no partial files" test ! -e nosuchfolder -a ! -e shot.txt
 check "screenshots saved" test -s before.png -a -s after.png
 check "the last good surface stayed on screen" "$sc" diff before.png after.png --fail 0 --failpercent 0
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

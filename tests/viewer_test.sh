@@ -6,6 +6,7 @@
 # reference-image tolerances. Usage: viewer_test.sh PATH/TO/surfcast
 set -u
 sc=$(realpath "$1")
+support=$(realpath "$(dirname "$0")/support")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
@@ -33,11 +34,7 @@ screenshot shot.png
 windowshot window.png
 quit
 SCRIPT
-pass=0 fail=0
-check() {
-  local name=$1; shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name" >&2; fi
-}
+source "$support/check.sh"
 out=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$sc" view barth-sextic --script session.txt --window 900x600 2>&1)
 rc=$?
 echo "$out"
@@ -49,5 +46,4 @@ check "screenshot saved" test -s shot.png
 check "window with its panel saved" test -s window.png
 "$sc" render --from shot.png -o headless.png >/dev/null 2>&1
 check "a headless render reproduces the screenshot" "$sc" diff shot.png headless.png --fail 0.0118 --failpercent 0.5
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -23,16 +23,22 @@ bool isFloatFormat(const std::string& ext) { return ext == ".exr" || ext == ".hd
 
 } // namespace
 
-void checkWritable(const std::string& path) {
+namespace {
+void checkImageFormat(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
     throw UserError{kExitIo, "output " + path + ": unknown image format '" + ext + "': use .png or .exr"};
+}
+} // namespace
+
+void checkWritable(const std::string& path) {
+  checkImageFormat(path);
   checkFolderWritable(path);
 }
 
 void writeImage(const std::string& path, const Image& image, const Metadata& metadata,
                 const std::vector<std::string>& channelNames) {
-  checkWritable(path);
+  checkImageFormat(path); // the folder is checked by writeAtomically
   const std::string ext = lowerExtension(path);
   writeAtomically(path, [&](const std::string& temp) -> std::string {
     auto out = OIIO::ImageOutput::create(temp);
