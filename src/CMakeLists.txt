@@ -24,8 +24,9 @@ surfcast_warnings(surfcast_render_cpu)
 
 # gl: GL entry points, RAII objects, programs from the embedded shader files.
 set(SURFCAST_SHADER_FILES
-  fullscreen.vert column.frag surface.frag lib/precision.glsl
-  lib/bernstein.glsl lib/root_finder.glsl lib/frustum.glsl lib/shading.glsl)
+  fullscreen.vert column.frag root.frag shade.frag mask.frag lib/precision.glsl lib/contract.glsl
+  lib/bernstein.glsl lib/root_finder.glsl lib/frustum.glsl
+  lib/shading.glsl)
 set(shader_paths "")
 foreach(f IN LISTS SURFCAST_SHADER_FILES)
   list(APPEND shader_paths "${PROJECT_SOURCE_DIR}/shaders/${f}")

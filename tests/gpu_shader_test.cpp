@@ -12,10 +12,10 @@
 namespace sc {
 namespace {
 
-gl::Program buildSurface(const gl::Defines& defines) {
+gl::Program buildRootPass(const gl::Defines& defines) {
   return gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}},
                              {GL_FRAGMENT_SHADER,
-                              {"lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl", "lib/shading.glsl", "surface.frag"}}},
+                              {"lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl", "lib/contract.glsl", "root.frag"}}},
                             defines);
 }
 
@@ -64,7 +64,7 @@ TEST(GpuShaders, EveryDegreeBuildsAndRenders) {
 TEST(GpuShaders, CompileErrorsNameFileLineAndDefines) {
   const auto context = platform::createHeadlessContext();
   try {
-    buildSurface({{"MAX_DEGREE", "4"}, {"MAX_COEFFS", "bogus"}, {"SURFACE_BUFFERS", "0"}, {"FIXED_DEGREE", "0"}});
+    buildRootPass({{"MAX_DEGREE", "4"}, {"MAX_COEFFS", "bogus"}, {"SURFACE_BUFFERS", "0"}, {"FIXED_DEGREE", "0"}});
     FAIL() << "a shader with MAX_COEFFS=bogus compiled";
   } catch (const gl::ShaderError& e) {
     const std::string report = e.what();

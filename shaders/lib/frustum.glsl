@@ -13,6 +13,15 @@ uniform int uClipShape;      // 0 sphere, 1 box, 2 none
 uniform vec3 uClipCenter;
 uniform float uClipRadius;
 uniform vec3 uClipHalfExtent;
+uniform ivec2 uImageSize;    // W, H in samples
+
+// This fragment's pixel: column p, row q from the top, and its center (u, v) in [0,1]^2.
+void pixelOf(out int p, out int q, out float u, out float v) {
+  p = int(gl_FragCoord.x);
+  q = uImageSize.y - 1 - int(gl_FragCoord.y);
+  u = (float(p) + 0.5) / float(uImageSize.x);
+  v = (float(q) + 0.5) / float(uImageSize.y);
+}
 
 vec3 nearPoint(float u, float v) {
   return uEye + uNearFar.x * uForward + (2.0 * u - 1.0) * uNearHalf.x * uRight + (1.0 - 2.0 * v) * uNearHalf.y * uUp;

@@ -27,6 +27,12 @@ public:
   X(PFNGLVIEWPORTPROC, Viewport)                                                                                       \
   X(PFNGLFINISHPROC, Finish)                                                                                           \
   X(PFNGLDISABLEPROC, Disable)                                                                                         \
+  X(PFNGLENABLEPROC, Enable)                                                                                           \
+  X(PFNGLDEPTHFUNCPROC, DepthFunc)                                                                                     \
+  X(PFNGLDEPTHMASKPROC, DepthMask)                                                                                     \
+  X(PFNGLCOLORMASKPROC, ColorMask)                                                                                     \
+  X(PFNGLSCISSORPROC, Scissor)                                                                                         \
+  X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                                                                             \
   X(PFNGLCREATESHADERPROC, CreateShader)                                                                               \
   X(PFNGLSHADERSOURCEPROC, ShaderSource)                                                                               \
   X(PFNGLCOMPILESHADERPROC, CompileShader)                                                                             \

@@ -9,6 +9,7 @@ GLenum formatOf(GLenum internalFormat) {
   switch (internalFormat) {
   case GL_R32F: return GL_RED;
   case GL_RG32F: return GL_RG;
+  case GL_DEPTH_COMPONENT32F: return GL_DEPTH_COMPONENT;
   default: return GL_RGBA;
   }
 }

@@ -64,7 +64,8 @@ using Framebuffer = Handle<FramebufferTraits>;
 using VertexArray = Handle<VertexArrayTraits>;
 using ProgramHandle = Handle<ProgramTraits>;
 
-// A float texture (GL_R32F, GL_RG32F or GL_RGBA32F) with nearest filtering, for texelFetch.
+// A float texture (GL_R32F, GL_RG32F, GL_RGBA32F, or GL_DEPTH_COMPONENT32F as a depth target)
+// with nearest filtering, for texelFetch.
 // Throws GlError when the driver cannot allocate it.
 Texture makeFloatTexture(GLenum internalFormat, int width, int height, const float* data);
 

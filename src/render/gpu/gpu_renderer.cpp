@@ -168,13 +168,42 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char*
                             {"REAL_IS_DOUBLE", useDouble ? "1" : "0"},
                             {"G_IN_BLOCK", coefficientsInUniformBlock(degree) ? "1" : "0"},
                             {"G_TEXELS", std::to_string(blockTexels(degree))}};
-  std::vector<std::string> files{"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl",
-                                 "lib/shading.glsl", fragment};
-  if (std::string(fragment) == "column.frag") files = {"lib/precision.glsl", fragment};
+  std::vector<std::string> files{"lib/precision.glsl"};
+  const std::string name = fragment;
+  if (name == "root.frag") {
+    for (const char* f : {"lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl", "lib/contract.glsl"}) files.emplace_back(f);
+  } else if (name == "shade.frag") {
+    for (const char* f : {"lib/bernstein.glsl", "lib/frustum.glsl", "lib/shading.glsl", "lib/contract.glsl"}) files.emplace_back(f);
+  }
+  files.emplace_back(fragment);
   gl::Program p = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, files}}, defines,
                                      useDouble ? gl::kGlslVersionDouble : gl::kGlslVersion);
   p.bindUniformBlock("GBlock", kGBlockBinding);
   return cache.emplace(key, std::move(p)).first->second;
+}
+
+gl::Program& GpuRenderer::maskProgram(bool fromRoots) {
+  gl::Program& p = m_maskPrograms[fromRoots ? 1 : 0];
+  if (!p)
+    p = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, {"lib/frustum.glsl", "mask.frag"}}},
+                           {{"MASK_FROM_ROOTS", fromRoots ? "1" : "0"}});
+  return p;
+}
+
+// The depth mask for the next pass (shaders/mask.frag): depth 0 where it runs, 1 elsewhere.
+void GpuRenderer::drawMask(bool fromRoots, const RenderRequest& req, const FrustumMap& map, int width, int height) {
+  gl::Program& mask = maskProgram(fromRoots);
+  mask.use();
+  if (fromRoots) bindTexture(0, m_target.roots, mask.uniform("uRoot"));
+  else setSurfaceUniforms(mask, req, map, width, height);
+  gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  gl::gl.DepthMask(GL_TRUE);
+  gl::gl.DepthFunc(GL_ALWAYS);
+  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  gl::gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  // The next pass is drawn at depth 0.5 (fullscreen.vert) and runs where the mask wrote 0.
+  gl::gl.DepthMask(GL_FALSE);
+  gl::gl.DepthFunc(GL_GREATER);
 }
 
 void GpuRenderer::uploadBases(int width, int height, int degree) {
@@ -213,14 +242,25 @@ void GpuRenderer::ensureTarget(int width, int height, bool surfaceBuffers) {
   } else {
     m_target.color = gl::makeColorTexture(width, height);
   }
+  m_target.depth = gl::makeFloatTexture(GL_DEPTH_COMPONENT32F, width, height, nullptr);
   const gl::Texture* textures[] = {&m_target.color, &m_target.position, &m_target.normal};
   const GLsizei count = surfaceBuffers ? 3 : 1;
   for (GLsizei i = 0; i < count; ++i)
     gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, textures[i]->id(), 0);
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, m_target.depth.id(), 0);
   const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
   gl::gl.DrawBuffers(count, buffers);
   if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw gl::GlError("the surface framebuffer is incomplete (RGBA32F targets unsupported?)");
+  // The roots share the depth buffer, so root.frag and shade.frag see the same masks.
+  m_target.roots = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+  m_target.rootFbo = gl::Framebuffer::create();
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.rootFbo.id());
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m_target.roots.id(), 0);
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, m_target.depth.id(), 0);
+  gl::gl.DrawBuffers(1, buffers);
+  if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw gl::GlError("the root framebuffer is incomplete (RGBA32F or 32-bit float depth targets unsupported?)");
   m_target.width = width;
   m_target.height = height;
   m_target.surfaceBuffers = surfaceBuffers;
@@ -285,16 +325,39 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   const auto t0 = Clock::now();
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
 
-  // Pass 2: per pixel.
-  gl::Program& surface = program(m_surfacePrograms, "surface.frag", req.degree, m_target.surfaceBuffers);
-  surface.use();
-  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
+  // Pass 2: the first root per pixel, where the ray meets the clip volume.
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.rootFbo.id());
   gl::gl.Viewport(0, 0, width, height);
-  bindTexture(0, m_t, surface.uniform("uT"));
-  bindTexture(1, m_n, surface.uniform("uN"));
-  bindTexture(2, m_tPrime, surface.uniform("uTPrime"));
-  setSurfaceUniforms(surface, req, map, width, height);
+  gl::gl.Enable(GL_DEPTH_TEST);
+  drawMask(false, req, map, width, height);
+  const float noRoot[] = {-1.0f, 0.0f, 0.0f, 0.0f};
+  gl::gl.ClearBufferfv(GL_COLOR, 0, noRoot);
+  gl::Program& root = program(m_rootPrograms, "root.frag", req.degree, false);
+  root.use();
+  bindTexture(0, m_t, root.uniform("uT"));
+  bindTexture(1, m_n, root.uniform("uN"));
+  setSurfaceUniforms(root, req, map, width, height);
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+
+  // Pass 3: normal and shading where there is a root; the rest keeps the cleared values.
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id()); // not rootFbo: mask.frag reads the roots
+  drawMask(true, req, map, width, height);
+  const glm::vec4 background(req.shading.background);
+  const float miss[] = {0.0f, 0.0f, 0.0f, -1.0f}, zero[] = {0.0f, 0.0f, 0.0f, 0.0f};
+  gl::gl.ClearBufferfv(GL_COLOR, 0, &background.x);
+  if (m_target.surfaceBuffers) {
+    gl::gl.ClearBufferfv(GL_COLOR, 1, miss);
+    gl::gl.ClearBufferfv(GL_COLOR, 2, zero);
+  }
+  gl::Program& shade = program(m_shadePrograms, "shade.frag", req.degree, m_target.surfaceBuffers);
+  shade.use();
+  bindTexture(0, m_target.roots, shade.uniform("uRoot"));
+  bindTexture(1, m_n, shade.uniform("uN"));
+  bindTexture(2, m_tPrime, shade.uniform("uTPrime"));
+  setSurfaceUniforms(shade, req, map, width, height);
+  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  gl::gl.Disable(GL_DEPTH_TEST);
+  gl::gl.DepthMask(GL_TRUE);
   // GL_TIME_ELAPSED queries return garbage on Mesa 22.3 llvmpipe (~1e15 ns for a 200 ms
   // frame), so the GPU time is the wall time of both passes up to glFinish.
   gl::gl.Finish();

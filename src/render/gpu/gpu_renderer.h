@@ -1,12 +1,16 @@
-// The GPU renderer: the frustum form in GLSL (ALGORITHM.md §4-6), two fragment passes.
+// The GPU renderer: the frustum form in GLSL (ALGORITHM.md §4-6), three fragment passes.
 //
 // CPU: G from the formula (core/frustum_form.h), uploaded as a float texture; M, N and their
 // derivatives as textures, rebuilt only when the size or degree changes.
 // Pass 1 (shaders/column.frag): T_pjk = Σ_i M_pi g_ijk (and T' with M') per image column,
 // (d+1)^3 per column; k packed by fours into RGBA texels.
-// Pass 2 (shaders/surface.frag): c_k = Σ_j N_qj T_pjk per pixel, (d+1)^2, the first root,
-// the exact normal, shading; color to an RGBA8 target, or with surface buffers color, world
+// Pass 2 (shaders/root.frag), where the ray meets the clip volume: c_k = Σ_j N_qj T_pjk per
+// pixel, (d+1)^2, the first root, two of the gradient's components there.
+// Pass 3 (shaders/shade.frag), where there is a root: the third component (T'), the exact
+// normal, shading; color to an RGBA8 target, or with surface buffers color, world
 // position/depth and normal to three float targets.
+// Depth masks (shaders/mask.frag) make passes 2 and 3 skip the pixels they do not concern
+// (see shaders/README.md for why that pays on llvmpipe).
 // One program per degree (cached): the degree is a compile-time constant up to
 // kMaxFixedDegree (40, so every degree; fast frames, a fresh compile 0.35-1.2 s on llvmpipe),
 // above it a uniform. Formula and parameter changes only re-upload G.
@@ -64,11 +68,16 @@ private:
   struct Target {
     int width = 0, height = 0;
     bool surfaceBuffers = false;
-    gl::Framebuffer fbo;
+    gl::Framebuffer fbo;                  // color [, position, normal] + depth: shade.frag
     gl::Texture color, position, normal;
+    gl::Framebuffer rootFbo;              // roots + depth: root.frag
+    gl::Texture roots;                    // RGBA32F: root.frag's (w, low part, ∂g/∂w, 1)
+    gl::Texture depth;                    // mask.frag's masks for the next pass
   };
 
   gl::Program& program(std::map<int, gl::Program>& cache, const char* fragment, int degree, bool surfaceBuffers);
+  gl::Program& maskProgram(bool fromRoots);
+  void drawMask(bool fromRoots, const RenderRequest& req, const FrustumMap& map, int width, int height);
   void uploadBases(int width, int height, int degree);
   int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
   int coefficientArraySize(int degree) const;
@@ -80,7 +89,8 @@ private:
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
 
   FrustumForm m_form;
-  std::map<int, gl::Program> m_columnPrograms, m_surfacePrograms;
+  std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_shadePrograms;
+  gl::Program m_maskPrograms[2]; // mask.frag: from the clip volume, from the roots
   gl::VertexArray m_vao;
   gl::Texture m_g, m_m, m_n, m_t, m_tPrime;
   gl::Buffer m_gBlock;

@@ -1,0 +1,54 @@
+// Pass 3, per pixel (p, q) whose ray has a root w (root.frag; mask.frag lets only those
+// through): the exact normal from the Bernstein form and two-sided shading. The other pixels
+// keep the values the targets were cleared to (background, a miss).
+uniform sampler2D uRoot;    // root.frag's output: (w, low part, ∂g/∂w, ∂g/∂v)
+uniform sampler2D uTPrime;  // RGBA32F from column.frag: texel (j KP + m, p) = T'_pj(PACK m ..), packed
+uniform vec4 uBackground;
+
+layout(location = 0) out vec4 outColor;
+#if SURFACE_BUFFERS
+layout(location = 1) out vec4 outPosition; // world position, depth along the ray; depth < 0: miss
+layout(location = 2) out vec4 outNormal;   // world unit normal facing the viewer
+#endif
+
+void main() {
+  int p, q;
+  float u, v;
+  pixelOf(p, q, u, v);
+  vec4 hit = texelFetch(uRoot, ivec2(gl_FragCoord.xy), 0);
+  if (hit.x < 0.0) { // only without the mask's depth test
+    outColor = uBackground;
+#if SURFACE_BUFFERS
+    outPosition = vec4(0.0, 0.0, 0.0, -1.0);
+    outNormal = vec4(0.0);
+#endif
+    return;
+  }
+  REAL root = REAL(hit.x) + REAL(hit.y);
+  float w = hit.x;
+
+  // ∇g: ∂/∂w and ∂/∂v from root.frag; ∂/∂u from the ray coefficients of the same contraction
+  // with M' in place of M (T'): cu_k = Σ_j N_qj T'_pjk.
+  int d = degree();
+  REAL cu[MAX_COEFFS];
+  contract(uTPrime, p, q, 0, d + 1, cu);
+  float gu = float(evaluateBernstein(cu, d, root));
+  vec3 gradient = inverse(transpose(frustumJacobian(u, v, w))) * vec3(gu, hit.w, hit.z);
+
+  vec3 position = worldFromFrustum(u, v, w);
+  float depth;
+  vec3 toEye;
+  if (uPerspective == 1) {
+    depth = length(position - uEye);
+    toEye = (uEye - position) / depth;
+  } else {
+    depth = dot(position - uEye, uForward);
+    toEye = -uForward;
+  }
+  outColor = vec4(shadeHit(gradient, toEye), 1.0);
+#if SURFACE_BUFFERS
+  bool back;
+  outPosition = vec4(position, depth);
+  outNormal = vec4(facingNormal(gradient, toEye, back), 1.0);
+#endif
+}
