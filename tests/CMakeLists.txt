@@ -7,6 +7,7 @@ add_executable(surfcast_unit_tests
   bernstein_test.cpp
   root_finder_test.cpp
   frustum_test.cpp
+  clip_outline_test.cpp
   frustum_form_test.cpp
   scene_test.cpp
   image_compare_test.cpp

@@ -53,6 +53,7 @@ public:
   X(PFNGLUNIFORM2IPROC, Uniform2i)                                                                                     \
   X(PFNGLUNIFORM3FPROC, Uniform3f)                                                                                     \
   X(PFNGLUNIFORM4FPROC, Uniform4f)                                                                                     \
+  X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                                                                   \
   X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                                                                   \
   X(PFNGLGENTEXTURESPROC, GenTextures)                                                                                 \
   X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                                                           \

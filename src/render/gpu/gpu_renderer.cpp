@@ -1,9 +1,11 @@
 #include "render/gpu/gpu_renderer.h"
 
+#include "core/clip_outline.h"
 #include "core/frustum.h"
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -31,6 +33,8 @@ constexpr int kMaxSteps = 64;
 // compile 0.35-1.2 s instead of 5-11 s. So every degree gets its own program; the bucket path
 // stays for a driver where per-degree programs would not pay.
 constexpr int kMaxFixedDegree = 40;
+// Vertices of the clip outline (core/clip_outline.h): a sphere's polygon, a box's hull (<= 8).
+constexpr int kMaxOutline = std::max(kClipOutlineSides, 8);
 constexpr GLuint kGBlockBinding = 0; // uniform buffer binding point of column.frag's GBlock
 
 // Texel (i, p) of an RGBA32F texture: value and derivative as float pairs hi + lo (the float
@@ -167,7 +171,8 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char*
                             {"FIXED_DEGREE", bucket <= kMaxFixedDegree ? "1" : "0"},
                             {"REAL_IS_DOUBLE", useDouble ? "1" : "0"},
                             {"G_IN_BLOCK", coefficientsInUniformBlock(degree) ? "1" : "0"},
-                            {"G_TEXELS", std::to_string(blockTexels(degree))}};
+                            {"G_TEXELS", std::to_string(blockTexels(degree))},
+                            {"MAX_OUTLINE", std::to_string(kMaxOutline)}};
   std::vector<std::string> files{"lib/precision.glsl"};
   const std::string name = fragment;
   if (name == "root.frag") {
@@ -176,34 +181,50 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char*
     for (const char* f : {"lib/bernstein.glsl", "lib/frustum.glsl", "lib/shading.glsl", "lib/contract.glsl"}) files.emplace_back(f);
   }
   files.emplace_back(fragment);
-  gl::Program p = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, files}}, defines,
+  const char* vertex = name == "root.frag" ? "outline.vert" : "fullscreen.vert";
+  gl::Program p = gl::Program::build({{GL_VERTEX_SHADER, {vertex}}, {GL_FRAGMENT_SHADER, files}}, defines,
                                      useDouble ? gl::kGlslVersionDouble : gl::kGlslVersion);
   p.bindUniformBlock("GBlock", kGBlockBinding);
   return cache.emplace(key, std::move(p)).first->second;
 }
 
-gl::Program& GpuRenderer::maskProgram(bool fromRoots) {
-  gl::Program& p = m_maskPrograms[fromRoots ? 1 : 0];
-  if (!p)
-    p = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, {"lib/frustum.glsl", "mask.frag"}}},
-                           {{"MASK_FROM_ROOTS", fromRoots ? "1" : "0"}});
-  return p;
-}
-
-// The depth mask for the next pass (shaders/mask.frag): depth 0 where it runs, 1 elsewhere.
-void GpuRenderer::drawMask(bool fromRoots, const RenderRequest& req, const FrustumMap& map, int width, int height) {
-  gl::Program& mask = maskProgram(fromRoots);
-  mask.use();
-  if (fromRoots) bindTexture(0, m_target.roots, mask.uniform("uRoot"));
-  else setSurfaceUniforms(mask, req, map, width, height);
+// The depth mask for shade.frag (shaders/mask.frag): depth 0 where root.frag found a root, 1
+// elsewhere; shade.frag is drawn at depth 0.5 (fullscreen.vert) with GL_GREATER.
+void GpuRenderer::drawRootMask() {
+  if (!m_maskProgram)
+    m_maskProgram = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, {"mask.frag"}}}, {});
+  m_maskProgram.use();
+  bindTexture(0, m_target.roots, m_maskProgram.uniform("uRoot"));
+  gl::gl.Enable(GL_DEPTH_TEST);
   gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   gl::gl.DepthMask(GL_TRUE);
   gl::gl.DepthFunc(GL_ALWAYS);
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
   gl::gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  // The next pass is drawn at depth 0.5 (fullscreen.vert) and runs where the mask wrote 0.
   gl::gl.DepthMask(GL_FALSE);
   gl::gl.DepthFunc(GL_GREATER);
+}
+
+// root.frag over the clip volume's outline (core/clip_outline.h), into roots cleared to "no root".
+void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height) {
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.rootFbo.id());
+  gl::gl.Viewport(0, 0, width, height);
+  const float noRoot[] = {-1.0f, 0.0f, 0.0f, 0.0f};
+  gl::gl.ClearBufferfv(GL_COLOR, 0, noRoot);
+  gl::Program& root = program(m_rootPrograms, "root.frag", req.degree, false);
+  root.use();
+  bindTexture(0, m_t, root.uniform("uT"));
+  bindTexture(1, m_n, root.uniform("uN"));
+  setSurfaceUniforms(root, req, map, width, height);
+  std::vector<float> ndc;
+  for (const glm::dvec2& uv : clipOutline(map)) {
+    ndc.push_back(static_cast<float>(2.0 * uv.x - 1.0));
+    ndc.push_back(static_cast<float>(1.0 - 2.0 * uv.y)); // v grows downward
+  }
+  const GLsizei count = static_cast<GLsizei>(ndc.size() / 2);
+  gl::gl.Uniform1i(root.uniform("uOutlineCount"), count);
+  if (count > 0) gl::gl.Uniform2fv(root.uniform("uOutline[0]"), count, ndc.data());
+  gl::gl.DrawArrays(count > 0 ? GL_TRIANGLE_FAN : GL_TRIANGLES, 0, count > 0 ? count : 3);
 }
 
 void GpuRenderer::uploadBases(int width, int height, int degree) {
@@ -325,23 +346,12 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   const auto t0 = Clock::now();
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
 
-  // Pass 2: the first root per pixel, where the ray meets the clip volume.
-  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.rootFbo.id());
-  gl::gl.Viewport(0, 0, width, height);
-  gl::gl.Enable(GL_DEPTH_TEST);
-  drawMask(false, req, map, width, height);
-  const float noRoot[] = {-1.0f, 0.0f, 0.0f, 0.0f};
-  gl::gl.ClearBufferfv(GL_COLOR, 0, noRoot);
-  gl::Program& root = program(m_rootPrograms, "root.frag", req.degree, false);
-  root.use();
-  bindTexture(0, m_t, root.uniform("uT"));
-  bindTexture(1, m_n, root.uniform("uN"));
-  setSurfaceUniforms(root, req, map, width, height);
-  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  // Pass 2: the first root per pixel whose ray can meet the clip volume.
+  drawRootPass(req, map, width, height);
 
   // Pass 3: normal and shading where there is a root; the rest keeps the cleared values.
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id()); // not rootFbo: mask.frag reads the roots
-  drawMask(true, req, map, width, height);
+  drawRootMask();
   const glm::vec4 background(req.shading.background);
   const float miss[] = {0.0f, 0.0f, 0.0f, -1.0f}, zero[] = {0.0f, 0.0f, 0.0f, 0.0f};
   gl::gl.ClearBufferfv(GL_COLOR, 0, &background.x);
@@ -359,7 +369,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   gl::gl.Disable(GL_DEPTH_TEST);
   gl::gl.DepthMask(GL_TRUE);
   // GL_TIME_ELAPSED queries return garbage on Mesa 22.3 llvmpipe (~1e15 ns for a 200 ms
-  // frame), so the GPU time is the wall time of both passes up to glFinish.
+  // frame), so the GPU time is the wall time of the passes up to glFinish.
   gl::gl.Finish();
   stats.gpuSeconds += secondsSince(t0);
   throwIfError("drawing the frustum-form passes");

@@ -4,13 +4,13 @@
 // derivatives as textures, rebuilt only when the size or degree changes.
 // Pass 1 (shaders/column.frag): T_pjk = Σ_i M_pi g_ijk (and T' with M') per image column,
 // (d+1)^3 per column; k packed by fours into RGBA texels.
-// Pass 2 (shaders/root.frag), where the ray meets the clip volume: c_k = Σ_j N_qj T_pjk per
+// Pass 2 (shaders/root.frag), over the clip volume's outline (core/clip_outline.h): c_k = Σ_j N_qj T_pjk per
 // pixel, (d+1)^2, the first root, two of the gradient's components there.
 // Pass 3 (shaders/shade.frag), where there is a root: the third component (T'), the exact
 // normal, shading; color to an RGBA8 target, or with surface buffers color, world
 // position/depth and normal to three float targets.
-// Depth masks (shaders/mask.frag) make passes 2 and 3 skip the pixels they do not concern
-// (see shaders/README.md for why that pays on llvmpipe).
+// A depth mask of the pixels with a root (shaders/mask.frag) lets pass 3 skip the others (see
+// shaders/README.md for why the outline and the mask pay on llvmpipe).
 // One program per degree (cached): the degree is a compile-time constant up to
 // kMaxFixedDegree (40, so every degree; fast frames, a fresh compile 0.35-1.2 s on llvmpipe),
 // above it a uniform. Formula and parameter changes only re-upload G.
@@ -76,8 +76,8 @@ private:
   };
 
   gl::Program& program(std::map<int, gl::Program>& cache, const char* fragment, int degree, bool surfaceBuffers);
-  gl::Program& maskProgram(bool fromRoots);
-  void drawMask(bool fromRoots, const RenderRequest& req, const FrustumMap& map, int width, int height);
+  void drawRootMask();
+  void drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height);
   void uploadBases(int width, int height, int degree);
   int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
   int coefficientArraySize(int degree) const;
@@ -90,7 +90,7 @@ private:
 
   FrustumForm m_form;
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_shadePrograms;
-  gl::Program m_maskPrograms[2]; // mask.frag: from the clip volume, from the roots
+  gl::Program m_maskProgram; // mask.frag
   gl::VertexArray m_vao;
   gl::Texture m_g, m_m, m_n, m_t, m_tPrime;
   gl::Buffer m_gBlock;
