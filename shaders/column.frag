@@ -4,17 +4,17 @@
 // k = PACK m .. PACK m + PACK - 1, KP = ceil((d+1) / PACK).
 #if G_IN_BLOCK
 // G in a uniform block while it fits (degree ~20 and below): vec4 (i (d+1) + j) KP + m.
-layout(std140) uniform GBlock { vec4 uGBlock[G_TEXELS]; };
-vec4 gTexel(int m, int row, int kp) { return uGBlock[row * kp + m]; }
+layout(std140) uniform GBlock { TEXEL uGBlock[G_TEXELS]; };
+TEXEL gTexel(int m, int row, int kp) { return uGBlock[row * kp + m]; }
 #else
-uniform sampler2D uG;  // RGBA32F: texel (m, i (d+1) + j) = g_ij(PACK m ..), packed
-vec4 gTexel(int m, int row, int kp) { return texelFetch(uG, ivec2(m, row), 0); }
+uniform TEXEL_SAMPLER uG;  // texel (m, i (d+1) + j) = g_ij(PACK m ..), packed
+TEXEL gTexel(int m, int row, int kp) { return texelFetch(uG, ivec2(m, row), 0); }
 #endif
-uniform sampler2D uM;  // RGBA32F: texel (i, p) = B_i(u_p), B_i'(u_p) as hi/lo pairs
+uniform TEXEL_SAMPLER uM;  // texel (i, p) = B_i(u_p), B_i'(u_p)
 uniform int uDegree;
 
-layout(location = 0) out vec4 outT;       // T_pjk
-layout(location = 1) out vec4 outTPrime;  // T'_pjk
+layout(location = 0) out TEXEL outT;       // T_pjk
+layout(location = 1) out TEXEL outTPrime;  // T'_pjk
 
 void main() {
   ivec2 texel = ivec2(gl_FragCoord.xy);
@@ -27,9 +27,9 @@ void main() {
   REAL tPrime[PACK];
   for (int s = 0; s < PACK; ++s) { t[s] = REAL(0.0); tPrime[s] = REAL(0.0); }
   for (int i = 0; i < n; ++i) {
-    vec4 basis = texelFetch(uM, ivec2(i, p), 0);
+    TEXEL basis = texelFetch(uM, ivec2(i, p), 0);
     REAL value = basisValue(basis), derivative = basisDerivative(basis);
-    vec4 g = gTexel(m, i * n + j, kp);
+    TEXEL g = gTexel(m, i * n + j, kp);
     for (int s = 0; s < PACK; ++s) {
       REAL gs = unpack(g, s);
       t[s] += value * gs;

@@ -1,27 +1,30 @@
 // The working precision of the frustum-form passes.
-//   REAL_IS_DOUBLE 0: REAL = float; textures hold four coefficients per RGBA texel (PACK 4).
-//   REAL_IS_DOUBLE 1: REAL = double (GLSL 4.00); each coefficient is stored as a float pair
-//     hi + lo (hi = float(v), lo = float(v - hi)), two per texel (PACK 2): ~48 bits.
+//   REAL_IS_DOUBLE 0: REAL = float; textures hold four coefficients per RGBA32F texel (PACK 4).
+//   REAL_IS_DOUBLE 1: REAL = double (GLSL 4.00); textures and the G block hold two doubles per
+//     RGBA32UI texel, each as its two 32-bit halves (PACK 2), read with packDouble2x32: all 53
+//     bits (float pairs hi + lo kept ~48) and no conversion (no faster on llvmpipe, though).
+// TEXEL and TEXEL_SAMPLER are the texel and sampler types of those textures.
 // Why double: a high-degree f grows toward the corners of the frustum box far faster than it
 // varies near the surface (x^28 at a clip radius of 1.5: corners ~1e12 times the values at the
 // surface), so in float the ray coefficients drown in rounding noise.
 #if REAL_IS_DOUBLE
 #define REAL double
 #define PACK 2
+#define TEXEL uvec4
+#define TEXEL_SAMPLER usampler2D
 // Coefficient number `slot` (0 .. PACK-1) of a packed texel.
-REAL unpack(vec4 texel, int slot) { return slot == 0 ? double(texel.x) + double(texel.y) : double(texel.z) + double(texel.w); }
-vec2 split(REAL v) {
-  float hi = float(v);
-  return vec2(hi, float(v - double(hi)));
-}
-vec4 pack(REAL a, REAL b) { return vec4(split(a), split(b)); }
-// M, N texels: (value hi, value lo, derivative hi, derivative lo).
-REAL basisValue(vec4 texel) { return double(texel.x) + double(texel.y); }
-REAL basisDerivative(vec4 texel) { return double(texel.z) + double(texel.w); }
+REAL unpack(uvec4 texel, int slot) { return packDouble2x32(slot == 0 ? texel.xy : texel.zw); }
+uvec4 pack(REAL a, REAL b) { return uvec4(unpackDouble2x32(a), unpackDouble2x32(b)); }
+// M, N texels: (value, derivative).
+REAL basisValue(uvec4 texel) { return packDouble2x32(texel.xy); }
+REAL basisDerivative(uvec4 texel) { return packDouble2x32(texel.zw); }
 #else
 #define REAL float
 #define PACK 4
+#define TEXEL vec4
+#define TEXEL_SAMPLER sampler2D
 REAL unpack(vec4 texel, int slot) { return texel[slot]; }
+// M, N texels: (value, 0, derivative, 0).
 REAL basisValue(vec4 texel) { return texel.x; }
 REAL basisDerivative(vec4 texel) { return texel.z; }
 #endif

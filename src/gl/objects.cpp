@@ -9,10 +9,13 @@ GLenum formatOf(GLenum internalFormat) {
   switch (internalFormat) {
   case GL_R32F: return GL_RED;
   case GL_RG32F: return GL_RG;
+  case GL_RGBA32UI: return GL_RGBA_INTEGER;
   case GL_DEPTH_COMPONENT32F: return GL_DEPTH_COMPONENT;
   default: return GL_RGBA;
   }
 }
+
+GLenum typeOf(GLenum internalFormat) { return internalFormat == GL_RGBA32UI ? GL_UNSIGNED_INT : GL_FLOAT; }
 
 // A new texture, bound, with one filter for both directions and edges clamped.
 Texture newTexture(GLint filter) {
@@ -27,14 +30,19 @@ Texture newTexture(GLint filter) {
 
 } // namespace
 
-Texture makeFloatTexture(GLenum internalFormat, int width, int height, const float* data) {
+Texture makeWordTexture(GLenum internalFormat, int width, int height, const void* data) {
   Texture t = newTexture(GL_NEAREST);
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), width, height, 0, formatOf(internalFormat), GL_FLOAT, data);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), width, height, 0, formatOf(internalFormat),
+                typeOf(internalFormat), data);
   const std::string err = checkError("allocating a texture");
   if (!err.empty())
     throw GlError(err + " (" + std::to_string(width) + "x" + std::to_string(height) + " float texture): lower --size");
   return t;
+}
+
+Texture makeFloatTexture(GLenum internalFormat, int width, int height, const float* data) {
+  return makeWordTexture(internalFormat, width, height, data);
 }
 
 Texture makeColorTexture(int width, int height) {
@@ -46,10 +54,11 @@ Texture makeColorTexture(int width, int height) {
   return t;
 }
 
-void uploadFloatTexture(const Texture& t, GLenum internalFormat, int width, int height, const float* data) {
+void uploadWordTexture(const Texture& t, GLenum internalFormat, int width, int height, const void* data) {
   gl.BindTexture(GL_TEXTURE_2D, t.id());
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), width, height, 0, formatOf(internalFormat), GL_FLOAT, data);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), width, height, 0, formatOf(internalFormat),
+                typeOf(internalFormat), data);
 }
 
 } // namespace sc::gl

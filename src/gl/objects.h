@@ -72,7 +72,11 @@ Texture makeFloatTexture(GLenum internalFormat, int width, int height, const flo
 // An RGBA8 render target, linearly filtered when sampled.
 Texture makeColorTexture(int width, int height);
 
-// Re-uploads a texture made by makeFloatTexture with the same size.
-void uploadFloatTexture(const Texture& t, GLenum internalFormat, int width, int height, const float* data);
+// A texture of 32-bit words: a float format as above, or GL_RGBA32UI (read with usampler2D);
+// data holds floats or unsigned ints accordingly, or is null.
+Texture makeWordTexture(GLenum internalFormat, int width, int height, const void* data);
+
+// Re-uploads a texture made by makeWordTexture or makeFloatTexture with the same size.
+void uploadWordTexture(const Texture& t, GLenum internalFormat, int width, int height, const void* data);
 
 } // namespace sc::gl

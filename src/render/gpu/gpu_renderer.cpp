@@ -6,6 +6,8 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -37,16 +39,25 @@ constexpr int kMaxFixedDegree = 40;
 constexpr int kMaxOutline = std::max(kClipOutlineSides, 8);
 constexpr GLuint kGBlockBinding = 0; // uniform buffer binding point of column.frag's GBlock
 
-// Texel (i, p) of an RGBA32F texture: value and derivative as float pairs hi + lo (the float
-// shaders read only the hi parts; see shaders/lib/precision.glsl).
-std::vector<float> interleave(const PixelBasis& b) {
-  std::vector<float> out(b.value.size() * 4);
+// Texture and uniform-block data as 32-bit words: floats in float precision; in double each
+// value as the two words packDouble2x32 takes, least significant first (exact, and the
+// shaders need no conversion: see shaders/lib/precision.glsl).
+using Words = std::vector<std::uint32_t>;
+
+void putFloat(std::uint32_t* word, double v) { word[0] = std::bit_cast<std::uint32_t>(static_cast<float>(v)); }
+
+void putDouble(std::uint32_t* word, double v) {
+  const auto bits = std::bit_cast<std::uint64_t>(v);
+  word[0] = static_cast<std::uint32_t>(bits);
+  word[1] = static_cast<std::uint32_t>(bits >> 32);
+}
+
+// Texel (i, p): value and derivative, in words 0 and 2 (float) or 0-1 and 2-3 (double).
+Words interleave(const PixelBasis& b, bool inDouble) {
+  Words out(b.value.size() * 4, 0u);
   for (std::size_t i = 0; i < b.value.size(); ++i) {
-    const float vh = static_cast<float>(b.value[i]), dh = static_cast<float>(b.derivative[i]);
-    out[4 * i] = vh;
-    out[4 * i + 1] = static_cast<float>(b.value[i] - static_cast<double>(vh));
-    out[4 * i + 2] = dh;
-    out[4 * i + 3] = static_cast<float>(b.derivative[i] - static_cast<double>(dh));
+    (inDouble ? putDouble : putFloat)(&out[4 * i], b.value[i]);
+    (inDouble ? putDouble : putFloat)(&out[4 * i + 2], b.derivative[i]);
   }
   return out;
 }
@@ -69,22 +80,17 @@ void setMaterial(gl::Program& p, const std::string& prefix, const Material& m) {
   gl::gl.Uniform1f(p.uniform((prefix + ".shininess").c_str()), static_cast<float>(m.shininess));
 }
 
-// g_ijk as RGBA texels (row i (d+1) + j, texel m = k / packing), as lib/precision.glsl
-// reads them: four floats, or two float pairs hi + lo for double precision.
-std::vector<float> packCoefficients(const std::vector<double>& g, int n, int packing) {
+// g_ijk as texels (row i (d+1) + j, texel m = k / packing), as lib/precision.glsl reads them:
+// four floats, or two doubles.
+Words packCoefficients(const std::vector<double>& g, int n, int packing) {
   const int kp = (n + packing - 1) / packing;
-  std::vector<float> out(static_cast<std::size_t>(n) * n * kp * 4, 0.0f);
+  Words out(static_cast<std::size_t>(n) * n * kp * 4, 0u);
   for (int row = 0; row < n * n; ++row)
     for (int k = 0; k < n; ++k) {
+      std::uint32_t* texel = out.data() + (static_cast<std::size_t>(row) * kp + k / packing) * 4;
       const double v = g[static_cast<std::size_t>(row) * n + k];
-      float* texel = out.data() + (static_cast<std::size_t>(row) * kp + k / packing) * 4;
-      if (packing == 4) {
-        texel[k % 4] = static_cast<float>(v);
-      } else {
-        const float hi = static_cast<float>(v);
-        texel[2 * (k % 2)] = hi;
-        texel[2 * (k % 2) + 1] = static_cast<float>(v - static_cast<double>(hi));
-      }
+      if (packing == 4) putFloat(texel + k % 4, v);
+      else putDouble(texel + 2 * (k % 2), v);
     }
   return out;
 }
@@ -230,21 +236,22 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
 void GpuRenderer::uploadBases(int width, int height, int degree) {
   if (width == m_basisWidth && height == m_basisHeight && degree == m_basisDegree) return;
   const int n = degree + 1;
-  const std::vector<float> m = interleave(makePixelBasis(width, degree));
-  const std::vector<float> nb = interleave(makePixelBasis(height, degree));
-  m_m = gl::makeFloatTexture(GL_RGBA32F, n, width, m.data());
-  m_n = gl::makeFloatTexture(GL_RGBA32F, n, height, nb.data());
+  const GLenum format = texelFormat(degree);
+  const Words m = interleave(makePixelBasis(width, degree), usesDouble(degree));
+  const Words nb = interleave(makePixelBasis(height, degree), usesDouble(degree));
+  m_m = gl::makeWordTexture(format, n, width, m.data());
+  m_n = gl::makeWordTexture(format, n, height, nb.data());
   const int kp = (n + pack(degree) - 1) / pack(degree);
-  m_t = gl::makeFloatTexture(GL_RGBA32F, n * kp, width, nullptr);
-  m_tPrime = gl::makeFloatTexture(GL_RGBA32F, n * kp, width, nullptr);
-  m_g = gl::makeFloatTexture(GL_RGBA32F, kp, n * n, nullptr);
+  m_t = gl::makeWordTexture(format, n * kp, width, nullptr);
+  m_tPrime = gl::makeWordTexture(format, n * kp, width, nullptr);
+  m_g = gl::makeWordTexture(format, kp, n * n, nullptr);
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
   gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m_t.id(), 0);
   gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, m_tPrime.id(), 0);
   const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   gl::gl.DrawBuffers(2, buffers);
   if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw gl::GlError("the column-pass framebuffer is incomplete (RGBA32F targets unsupported?)");
+    throw gl::GlError("the column-pass framebuffer is incomplete (RGBA32F or RGBA32UI targets unsupported?)");
   m_basisWidth = width;
   m_basisHeight = height;
   m_basisDegree = degree;
@@ -423,16 +430,16 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
 // the texture of (d+1)^2 rows.
 void GpuRenderer::uploadCoefficients(int degree) {
   const int n = degree + 1;
-  std::vector<float> g = packCoefficients(m_form.coefficients(), n, pack(degree));
+  Words g = packCoefficients(m_form.coefficients(), n, pack(degree));
   if (coefficientsInUniformBlock(degree)) {
-    g.resize(static_cast<std::size_t>(blockTexels(degree)) * 4, 0.0f);
+    g.resize(static_cast<std::size_t>(blockTexels(degree)) * 4, 0u);
     gl::gl.BindBuffer(GL_UNIFORM_BUFFER, m_gBlock.id());
-    gl::gl.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(float)), g.data(), GL_DYNAMIC_DRAW);
+    gl::gl.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(std::uint32_t)), g.data(), GL_DYNAMIC_DRAW);
     gl::gl.BindBuffer(GL_UNIFORM_BUFFER, 0);
     return;
   }
   const int kp = (n + pack(degree) - 1) / pack(degree);
-  gl::uploadFloatTexture(m_g, GL_RGBA32F, kp, n * n, g.data());
+  gl::uploadWordTexture(m_g, texelFormat(degree), kp, n * n, g.data());
 }
 
 RenderResult GpuRenderer::render(const RenderRequest& req) {

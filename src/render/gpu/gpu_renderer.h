@@ -80,6 +80,8 @@ private:
   void drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height);
   void uploadBases(int width, int height, int degree);
   int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
+  // G, M, N, T, T': four floats (RGBA32F) or two doubles as 32-bit words (RGBA32UI) per texel.
+  GLenum texelFormat(int degree) const { return usesDouble(degree) ? GL_RGBA32UI : GL_RGBA32F; }
   int coefficientArraySize(int degree) const;
   int blockTexels(int degree) const; // vec4s in the G block of degree's program
   void uploadCoefficients(int degree);
