@@ -2,7 +2,7 @@
 // c_k = Σ_j N_qj T_pjk, and its first root in the clip interval. The shader never sees f:
 // everything comes from G through T (column.frag). It runs only where mask.frag's clip mask
 // lets it (depth test); shade.frag then shades the pixels with a root.
-uniform TEXEL_SAMPLER uT;    // from column.frag: texel (j KP + m, p) = T_pj(PACK m ..), packed
+uniform TEXEL_BUFFER uT;     // from column.frag: texel (j KP + m, p) = T_pj(PACK m ..), packed
 uniform float uTolerance;    // root width in w
 uniform float uZeroRelative; // |c| below this times max|c| counts as zero
 uniform int uMaxSteps;

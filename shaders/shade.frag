@@ -2,7 +2,7 @@
 // through): the exact normal from the Bernstein form and two-sided shading. The other pixels
 // keep the values the targets were cleared to (background, a miss).
 uniform sampler2D uRoot;    // root.frag's output: (w, low part, ∂g/∂w, ∂g/∂v)
-uniform TEXEL_SAMPLER uTPrime; // from column.frag: texel (j KP + m, p) = T'_pj(PACK m ..), packed
+uniform TEXEL_BUFFER uTPrime;  // from column.frag: texel (j KP + m, p) = T'_pj(PACK m ..), packed
 uniform vec4 uBackground;
 
 layout(location = 0) out vec4 outColor;

@@ -1,18 +1,20 @@
 // The per-pixel contraction of pass 2 (ALGORITHM.md §4): c_k = Σ_j b_j X_pjk for a texture X
 // written by column.frag (T or T') and weights b_j = N_qj or N'_qj (the texture uN).
-// (d+1)^2 multiply-adds; texel (j KP + m, p) of X holds k = PACK m .. PACK m + PACK - 1.
-uniform TEXEL_SAMPLER uN;  // texel (j, q) = B_j(v_q), B_j'(v_q)
+// (d+1)^2 multiply-adds. X and N are buffer textures (why: gl/objects.h, BufferTexture):
+// texel p (d+1) KP + j KP + m of X holds k = PACK m .. PACK m + PACK - 1 of X_pj.
+uniform TEXEL_BUFFER uN;  // texel q (d+1) + j = B_j(v_q), B_j'(v_q)
 uniform int uDegree;
 
 // channel 0: the weights N_qj; 1: N'_qj.
-void contract(TEXEL_SAMPLER coefficients, int p, int q, int channel, int n, out REAL c[MAX_COEFFS]) {
+void contract(TEXEL_BUFFER coefficients, int p, int q, int channel, int n, out REAL c[MAX_COEFFS]) {
   for (int k = 0; k < MAX_COEFFS; ++k) c[k] = REAL(0.0);
   int kp = (n + PACK - 1) / PACK;
+  int row = p * n * kp;
   for (int j = 0; j < n; ++j) {
-    TEXEL basis = texelFetch(uN, ivec2(j, q), 0);
+    TEXEL basis = texelFetch(uN, q * n + j);
     REAL b = channel == 0 ? basisValue(basis) : basisDerivative(basis);
     for (int m = 0; m < kp; ++m) {
-      TEXEL t = texelFetch(coefficients, ivec2(j * kp + m, p), 0);
+      TEXEL t = texelFetch(coefficients, row + j * kp + m);
       for (int s = 0; s < PACK; ++s) c[PACK * m + s] += b * unpack(t, s);
     }
   }
@@ -21,14 +23,15 @@ void contract(TEXEL_SAMPLER coefficients, int p, int q, int channel, int n, out 
 // c with the weights N_qj and cv with N'_qj in one pass over the texels of X: in double (two
 // coefficients per texel) a second pass over T cost more than cv's multiply-adds on every ray
 // (Sarti's dodecic at 512x512 on llvmpipe: 144 -> 107 ms).
-void contractBoth(TEXEL_SAMPLER coefficients, int p, int q, int n, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {
+void contractBoth(TEXEL_BUFFER coefficients, int p, int q, int n, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {
   for (int k = 0; k < MAX_COEFFS; ++k) { c[k] = REAL(0.0); cv[k] = REAL(0.0); }
   int kp = (n + PACK - 1) / PACK;
+  int row = p * n * kp;
   for (int j = 0; j < n; ++j) {
-    TEXEL basis = texelFetch(uN, ivec2(j, q), 0);
+    TEXEL basis = texelFetch(uN, q * n + j);
     REAL b = basisValue(basis), bv = basisDerivative(basis);
     for (int m = 0; m < kp; ++m) {
-      TEXEL t = texelFetch(coefficients, ivec2(j * kp + m, p), 0);
+      TEXEL t = texelFetch(coefficients, row + j * kp + m);
       for (int s = 0; s < PACK; ++s) {
         REAL x = unpack(t, s);
         c[PACK * m + s] += b * x;

@@ -3,7 +3,8 @@
 //   REAL_IS_DOUBLE 1: REAL = double (GLSL 4.00); textures and the G block hold two doubles per
 //     RGBA32UI texel, each as its two 32-bit halves (PACK 2), read with packDouble2x32: all 53
 //     bits (float pairs hi + lo kept ~48) and no conversion (no faster on llvmpipe, though).
-// TEXEL and TEXEL_SAMPLER are the texel and sampler types of those textures.
+// TEXEL, TEXEL_SAMPLER and TEXEL_BUFFER: the texel type, and the sampler types of those
+// textures and of buffer textures of the same format.
 // Why double: a high-degree f grows toward the corners of the frustum box far faster than it
 // varies near the surface (x^28 at a clip radius of 1.5: corners ~1e12 times the values at the
 // surface), so in float the ray coefficients drown in rounding noise.
@@ -12,6 +13,7 @@
 #define PACK 2
 #define TEXEL uvec4
 #define TEXEL_SAMPLER usampler2D
+#define TEXEL_BUFFER usamplerBuffer
 // Coefficient number `slot` (0 .. PACK-1) of a packed texel.
 REAL unpack(uvec4 texel, int slot) { return packDouble2x32(slot == 0 ? texel.xy : texel.zw); }
 uvec4 pack(REAL a, REAL b) { return uvec4(unpackDouble2x32(a), unpackDouble2x32(b)); }
@@ -23,6 +25,7 @@ REAL basisDerivative(uvec4 texel) { return packDouble2x32(texel.zw); }
 #define PACK 4
 #define TEXEL vec4
 #define TEXEL_SAMPLER sampler2D
+#define TEXEL_BUFFER samplerBuffer
 REAL unpack(vec4 texel, int slot) { return texel[slot]; }
 // M, N texels: (value, 0, derivative, 0).
 REAL basisValue(vec4 texel) { return texel.x; }

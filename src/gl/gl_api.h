@@ -82,6 +82,7 @@ public:
   X(PFNGLBINDBUFFERPROC, BindBuffer)                                                                                   \
   X(PFNGLBUFFERDATAPROC, BufferData)                                                                                   \
   X(PFNGLBINDBUFFERBASEPROC, BindBufferBase)                                                                           \
+  X(PFNGLTEXBUFFERPROC, TexBuffer)                                                                                     \
   X(PFNGLGETUNIFORMBLOCKINDEXPROC, GetUniformBlockIndex)                                                               \
   X(PFNGLUNIFORMBLOCKBINDINGPROC, UniformBlockBinding)
 

@@ -54,6 +54,26 @@ Texture makeColorTexture(int width, int height) {
   return t;
 }
 
+BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const void* data) {
+  BufferTexture t{Buffer::create(), Texture::create()};
+  gl.BindBuffer(GL_TEXTURE_BUFFER, t.buffer.id());
+  gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), data, data ? GL_STATIC_DRAW : GL_STREAM_COPY);
+  gl.BindTexture(GL_TEXTURE_BUFFER, t.texture.id());
+  gl.TexBuffer(GL_TEXTURE_BUFFER, internalFormat, t.buffer.id());
+  gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+  const std::string err = checkError("allocating a buffer texture");
+  if (!err.empty()) throw GlError(err + " (" + std::to_string(bytes) + " bytes): lower --size");
+  return t;
+}
+
+void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to) {
+  gl.BindBuffer(GL_PIXEL_PACK_BUFFER, to.buffer.id());
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.ReadBuffer(attachment);
+  gl.ReadPixels(0, 0, width, height, formatOf(internalFormat), typeOf(internalFormat), nullptr);
+  gl.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+}
+
 void uploadWordTexture(const Texture& t, GLenum internalFormat, int width, int height, const void* data) {
   gl.BindTexture(GL_TEXTURE_2D, t.id());
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);

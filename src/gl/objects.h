@@ -4,6 +4,7 @@
 
 #include "gl/gl_api.h"
 
+#include <cstddef>
 #include <utility>
 
 namespace sc::gl {
@@ -75,6 +76,20 @@ Texture makeColorTexture(int width, int height);
 // A texture of 32-bit words: a float format as above, or GL_RGBA32UI (read with usampler2D);
 // data holds floats or unsigned ints accordingly, or is null.
 Texture makeWordTexture(GLenum internalFormat, int width, int height, const void* data);
+
+// A buffer texture (GL_TEXTURE_BUFFER): a buffer of `bytes` (initialised from data unless null)
+// read in the shader with texelFetch(samplerBuffer or usamplerBuffer, index). Why: on
+// llvmpipe a 2D texelFetch treats the mip level as varying per pixel (8 scalar lookups of
+// level size, stride and offset per fetch); a buffer fetch is one bounds-checked gather.
+struct BufferTexture {
+  Buffer buffer;
+  Texture texture;
+};
+BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const void* data);
+
+// Copies a color attachment (width x height texels) of the bound read framebuffer into the
+// buffer of a buffer texture of the same format, row after row, on the GPU (a pixel-pack copy).
+void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to);
 
 // Re-uploads a texture made by makeWordTexture or makeFloatTexture with the same size.
 void uploadWordTexture(const Texture& t, GLenum internalFormat, int width, int height, const void* data);

@@ -62,10 +62,14 @@ Words interleave(const PixelBasis& b, bool inDouble) {
   return out;
 }
 
-void bindTexture(int unit, const gl::Texture& t, GLint location) {
+void bindTexture(int unit, const gl::Texture& t, GLint location, GLenum target = GL_TEXTURE_2D) {
   gl::gl.ActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
-  gl::gl.BindTexture(GL_TEXTURE_2D, t.id());
+  gl::gl.BindTexture(target, t.id());
   gl::gl.Uniform1i(location, unit);
+}
+
+void bindTexture(int unit, const gl::BufferTexture& t, GLint location) {
+  bindTexture(unit, t.texture, location, GL_TEXTURE_BUFFER);
 }
 
 void setVec3(gl::Program& p, const char* name, const glm::dvec3& v) {
@@ -120,6 +124,7 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
   m_vao = gl::VertexArray::create();
   m_columnFbo = gl::Framebuffer::create();
   gl::gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &m_maxTextureSize);
+  gl::gl.GetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &m_maxBufferTexels);
   gl::gl.GetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &m_maxUniformBlockSize);
   m_gBlock = gl::Buffer::create();
   throwIfError("creating the GPU renderer");
@@ -219,7 +224,7 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
   gl::gl.ClearBufferfv(GL_COLOR, 0, noRoot);
   gl::Program& root = program(m_rootPrograms, "root.frag", req.degree, false);
   root.use();
-  bindTexture(0, m_t, root.uniform("uT"));
+  bindTexture(0, m_tRows, root.uniform("uT"));
   bindTexture(1, m_n, root.uniform("uN"));
   setSurfaceUniforms(root, req, map, width, height);
   std::vector<float> ndc;
@@ -240,10 +245,13 @@ void GpuRenderer::uploadBases(int width, int height, int degree) {
   const Words m = interleave(makePixelBasis(width, degree), usesDouble(degree));
   const Words nb = interleave(makePixelBasis(height, degree), usesDouble(degree));
   m_m = gl::makeWordTexture(format, n, width, m.data());
-  m_n = gl::makeWordTexture(format, n, height, nb.data());
+  m_n = gl::makeBufferTexture(format, nb.size() * sizeof(std::uint32_t), nb.data());
   const int kp = (n + pack(degree) - 1) / pack(degree);
   m_t = gl::makeWordTexture(format, n * kp, width, nullptr);
   m_tPrime = gl::makeWordTexture(format, n * kp, width, nullptr);
+  const std::size_t tBytes = static_cast<std::size_t>(n) * kp * width * 16;
+  m_tRows = gl::makeBufferTexture(format, tBytes, nullptr);
+  m_tPrimeRows = gl::makeBufferTexture(format, tBytes, nullptr);
   m_g = gl::makeWordTexture(format, kp, n * n, nullptr);
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
   gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m_t.id(), 0);
@@ -352,6 +360,10 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   gl::gl.Uniform1i(column.uniform("uDegree"), req.degree);
   const auto t0 = Clock::now();
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  // T and T' into buffer textures, row p after row p, for the per-pixel passes.
+  gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_columnFbo.id());
+  gl::copyAttachment(GL_COLOR_ATTACHMENT0, n * kp, width, texelFormat(req.degree), m_tRows);
+  gl::copyAttachment(GL_COLOR_ATTACHMENT1, n * kp, width, texelFormat(req.degree), m_tPrimeRows);
 
   // Pass 2: the first root per pixel whose ray can meet the clip volume.
   drawRootPass(req, map, width, height);
@@ -370,7 +382,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   shade.use();
   bindTexture(0, m_target.roots, shade.uniform("uRoot"));
   bindTexture(1, m_n, shade.uniform("uN"));
-  bindTexture(2, m_tPrime, shade.uniform("uTPrime"));
+  bindTexture(2, m_tPrimeRows, shade.uniform("uTPrime"));
   setSurfaceUniforms(shade, req, map, width, height);
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
   gl::gl.Disable(GL_DEPTH_TEST);
@@ -452,6 +464,11 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   if (width > m_maxTextureSize || height > m_maxTextureSize)
     throw std::invalid_argument("image of " + std::to_string(width) + "x" + std::to_string(height) +
                                 " samples exceeds this GPU's texture limit " + std::to_string(m_maxTextureSize));
+  const long long rowTexels = static_cast<long long>(req.degree + 1) * ((req.degree + pack(req.degree)) / pack(req.degree));
+  if (rowTexels * width > m_maxBufferTexels)
+    throw std::invalid_argument("image width " + std::to_string(width) + " at degree " + std::to_string(req.degree) +
+                                " exceeds this GPU's texture buffer limit (" + std::to_string(m_maxBufferTexels) +
+                                " texels): lower --size or --aa");
   RenderResult result;
   const FrustumMap map = runCpuStage(req, m_form, result.stats);
 

@@ -94,7 +94,8 @@ private:
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_shadePrograms;
   gl::Program m_maskProgram; // mask.frag
   gl::VertexArray m_vao;
-  gl::Texture m_g, m_m, m_n, m_t, m_tPrime;
+  gl::Texture m_g, m_m, m_t, m_tPrime;       // column pass: inputs, targets
+  gl::BufferTexture m_n, m_tRows, m_tPrimeRows; // root, shade: N, and T, T' copied from the targets
   gl::Buffer m_gBlock;
   gl::Framebuffer m_columnFbo;
   int m_basisWidth = 0, m_basisHeight = 0, m_basisDegree = -1;
@@ -103,6 +104,7 @@ private:
   int m_maxArray = 1 << 20; // longest coefficient array the driver handles
   Target m_target;
   int m_maxTextureSize = 0;
+  int m_maxBufferTexels = 0; // GL_MAX_TEXTURE_BUFFER_SIZE
   int m_maxUniformBlockSize = 0;
 };
 
