@@ -74,11 +74,4 @@ void copyAttachment(GLenum attachment, int width, int height, GLenum internalFor
   gl.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
 }
 
-void uploadWordTexture(const Texture& t, GLenum internalFormat, int width, int height, const void* data) {
-  gl.BindTexture(GL_TEXTURE_2D, t.id());
-  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), width, height, 0, formatOf(internalFormat),
-                typeOf(internalFormat), data);
-}
-
 } // namespace sc::gl

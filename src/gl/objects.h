@@ -91,7 +91,5 @@ BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const 
 // buffer of a buffer texture of the same format, row after row, on the GPU (a pixel-pack copy).
 void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to);
 
-// Re-uploads a texture made by makeWordTexture or makeFloatTexture with the same size.
-void uploadWordTexture(const Texture& t, GLenum internalFormat, int width, int height, const void* data);
 
 } // namespace sc::gl

@@ -244,7 +244,7 @@ void GpuRenderer::uploadBases(int width, int height, int degree) {
   const GLenum format = texelFormat(degree);
   const Words m = interleave(makePixelBasis(width, degree), usesDouble(degree));
   const Words nb = interleave(makePixelBasis(height, degree), usesDouble(degree));
-  m_m = gl::makeWordTexture(format, n, width, m.data());
+  m_m = gl::makeBufferTexture(format, m.size() * sizeof(std::uint32_t), m.data());
   m_n = gl::makeBufferTexture(format, nb.size() * sizeof(std::uint32_t), nb.data());
   const int kp = (n + pack(degree) - 1) / pack(degree);
   m_t = gl::makeWordTexture(format, n * kp, width, nullptr);
@@ -252,7 +252,7 @@ void GpuRenderer::uploadBases(int width, int height, int degree) {
   const std::size_t tBytes = static_cast<std::size_t>(n) * kp * width * 16;
   m_tRows = gl::makeBufferTexture(format, tBytes, nullptr);
   m_tPrimeRows = gl::makeBufferTexture(format, tBytes, nullptr);
-  m_g = gl::makeWordTexture(format, kp, n * n, nullptr);
+  m_g = gl::makeBufferTexture(format, static_cast<std::size_t>(n) * n * kp * 16, nullptr);
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
   gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m_t.id(), 0);
   gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, m_tPrime.id(), 0);
@@ -439,7 +439,7 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
 }
 
 // G to the column pass: the uniform block (zero-padded to the size its program declares) or
-// the texture of (d+1)^2 rows.
+// the buffer texture.
 void GpuRenderer::uploadCoefficients(int degree) {
   const int n = degree + 1;
   Words g = packCoefficients(m_form.coefficients(), n, pack(degree));
@@ -450,8 +450,9 @@ void GpuRenderer::uploadCoefficients(int degree) {
     gl::gl.BindBuffer(GL_UNIFORM_BUFFER, 0);
     return;
   }
-  const int kp = (n + pack(degree) - 1) / pack(degree);
-  gl::uploadWordTexture(m_g, texelFormat(degree), kp, n * n, g.data());
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_g.buffer.id());
+  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(std::uint32_t)), g.data(), GL_STREAM_DRAW);
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 
 RenderResult GpuRenderer::render(const RenderRequest& req) {

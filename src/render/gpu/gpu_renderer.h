@@ -94,7 +94,8 @@ private:
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_shadePrograms;
   gl::Program m_maskProgram; // mask.frag
   gl::VertexArray m_vao;
-  gl::Texture m_g, m_m, m_t, m_tPrime;       // column pass: inputs, targets
+  gl::BufferTexture m_g, m_m;                   // column pass: G (beyond the uniform block), M
+  gl::Texture m_t, m_tPrime;                    // column pass: targets
   gl::BufferTexture m_n, m_tRows, m_tPrimeRows; // root, shade: N, and T, T' copied from the targets
   gl::Buffer m_gBlock;
   gl::Framebuffer m_columnFbo;
