@@ -55,7 +55,9 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 add_library(surfcast_platform STATIC platform/context.cpp platform/egl_context.cpp platform/osmesa_context.cpp
   platform/glfw_context.cpp)
-target_link_libraries(surfcast_platform PUBLIC surfcast_gl PRIVATE PkgConfig::EGL PkgConfig::OSMESA PkgConfig::GLFW)
+# OSMesa: its headers only; the library is loaded with dlopen when the fallback is used.
+target_include_directories(surfcast_platform PRIVATE ${OSMESA_INCLUDE_DIRS})
+target_link_libraries(surfcast_platform PUBLIC surfcast_gl PRIVATE PkgConfig::EGL PkgConfig::GLFW ${CMAKE_DL_LIBS})
 surfcast_warnings(surfcast_platform)
 
 add_library(surfcast_app STATIC
