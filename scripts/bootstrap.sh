@@ -10,7 +10,7 @@ SURFCAST_BUILD=${SURFCAST_BUILD:-$SURFCAST_ROOT/build}
 # GLFW for windows, and Xvfb so the window tests run without a display.
 SURFCAST_PACKAGES=(
   build-essential cmake ninja-build pkg-config
-  libglm-dev libcli11-dev libtomlplusplus-dev libopenimageio-dev libgtest-dev
+  libglm-dev libcli11-dev libtomlplusplus-dev libopenimageio-dev libpng-dev libgtest-dev
   libgl-dev libegl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
   libglfw3-dev xvfb xauth libimgui-dev libstb-dev
 )

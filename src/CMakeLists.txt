@@ -65,6 +65,7 @@ add_library(surfcast_app STATIC
   app/gallery.cpp
   app/atomic_file.cpp
   app/image_io.cpp
+  app/png_codec.cpp
   app/scene_options.cpp
   app/render_command.cpp
   app/bench_command.cpp
@@ -81,10 +82,18 @@ add_library(surfcast_app STATIC
 )
 target_link_libraries(surfcast_app PUBLIC surfcast_render_gpu surfcast_platform CLI11::CLI11)
 target_compile_definitions(surfcast_app PRIVATE SURFCAST_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+# PNG through libpng in the executable; every other image format through OpenImageIO in the
+# plugin libsurfcast_oiio.so, loaded on first use (why: app/image_codec.h).
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+target_link_libraries(surfcast_app PRIVATE PkgConfig::PNG)
 # Debian 12's OpenImageIOConfig.cmake points at OpenCV and PyImath files that its -dev
 # package does not pull in; its pkg-config file is self-contained.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-target_link_libraries(surfcast_app PRIVATE PkgConfig::OIIO)
+add_library(surfcast_oiio MODULE app/oiio_codec.cpp)
+target_include_directories(surfcast_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(surfcast_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(surfcast_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+surfcast_warnings(surfcast_oiio)
 # Dear ImGui (Debian's libimgui-dev, with its GLFW and OpenGL 3 backends) for the viewer's
 # panel: a well-kept immediate-mode UI instead of hand-drawn widgets.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
@@ -94,3 +103,5 @@ surfcast_warnings(surfcast_app)
 add_executable(surfcast app/main.cpp)
 target_link_libraries(surfcast PRIVATE surfcast_app)
 set_target_properties(surfcast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(surfcast surfcast_oiio)
+add_dependencies(surfcast_app surfcast_oiio) # the tests that link the app write EXR too

@@ -49,6 +49,13 @@ target_compile_definitions(surfcast_golden_tests PRIVATE SURFCAST_ASSETS="${PROJ
   SURFCAST_TESTS="${CMAKE_CURRENT_SOURCE_DIR}" SURFCAST_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME reference_images COMMAND surfcast_golden_tests)
 
+# PNG (libpng) and the OpenImageIO plugin, each checked against the other.
+add_executable(surfcast_image_tests image_codec_test.cpp)
+target_link_libraries(surfcast_image_tests PRIVATE surfcast_app GTest::gtest GTest::gtest_main)
+target_compile_definitions(surfcast_image_tests PRIVATE SURFCAST_TESTS="${CMAKE_CURRENT_SOURCE_DIR}")
+add_test(NAME image_codecs COMMAND surfcast_image_tests)
+set_tests_properties(image_codecs PROPERTIES ENVIRONMENT "SURFCAST_PLUGIN_DIR=${PROJECT_BINARY_DIR}")
+
 # The viewer in a real window under Xvfb, driven by a script.
 add_test(NAME viewer_under_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:surfcast>)
 # Every bad input the viewer can receive: shown, survived, the last good surface kept.

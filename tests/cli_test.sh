@@ -125,5 +125,15 @@ __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent expect 4 "no OpenGL 3.3 context coul
   render --gl egl --size 16x16 -o "$tmp/g.png"
 check "no output without a renderer" test ! -e "$tmp/g.png"
 
+# The OpenImageIO plugin missing (the executable alone in a folder): PNG still works; EXR is
+# refused in one line, exit 3, before anything is rendered or written.
+mkdir -p "$tmp/alone" && cp "$sc" "$tmp/alone/surfcast"
+sc_real=$sc sc="$tmp/alone/surfcast"
+expect 0 "$tmp/alone.png" render sphere --size 16x16 -o "$tmp/alone.png"
+expect 3 "need the OpenImageIO plugin libsurfcast_oiio.so" render sphere --size 16x16 -o "$tmp/alone.exr"
+check "no EXR without the plugin" test ! -e "$tmp/alone.exr"
+SURFCAST_PLUGIN_DIR=$(dirname "$sc_real") expect 0 "$tmp/alone.exr" render sphere --size 16x16 -o "$tmp/alone.exr"
+sc=$sc_real
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

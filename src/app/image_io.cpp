@@ -2,10 +2,11 @@
 
 #include "app/atomic_file.h"
 #include "app/exit_codes.h"
+#include "app/image_codec.h"
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 
-#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 namespace sc::app {
@@ -19,73 +20,84 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-bool isFloatFormat(const std::string& ext) { return ext == ".exr" || ext == ".hdr"; }
-
-} // namespace
-
-namespace {
 void checkImageFormat(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
     throw UserError{kExitIo, "output " + path + ": unknown image format '" + ext + "': use .png or .exr"};
 }
+
+// Where libsurfcast_oiio.so may be: $SURFCAST_PLUGIN_DIR (the tests, whose executables live in
+// build/tests, set it), then beside the executable.
+std::vector<fs::path> pluginCandidates() {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("SURFCAST_PLUGIN_DIR"); env && *env) dirs.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) dirs.push_back(exe.parent_path());
+  std::vector<fs::path> files;
+  for (const fs::path& d : dirs) files.push_back(d / "libsurfcast_oiio.so");
+  return files;
+}
+
+const ImageCodec& codecFor(const std::string& path) {
+  if (lowerExtension(path) == ".png") return pngCodec();
+  std::string why;
+  const ImageCodec* codec = oiioCodec(why);
+  if (!codec) throw UserError{kExitIo, path + ": " + why};
+  return *codec;
+}
+
 } // namespace
+
+const ImageCodec* oiioCodec(std::string& why) {
+  static std::string failure;
+  static const ImageCodec* const codec = [] () -> const ImageCodec* {
+    std::string tried;
+    for (const fs::path& file : pluginCandidates()) {
+      void* lib = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL); // kept loaded: its codec is static
+      if (!lib) {
+        if (fs::exists(file)) tried += std::string(tried.empty() ? "" : "; ") + dlerror();
+        continue;
+      }
+      if (auto entry = reinterpret_cast<decltype(&surfcast_oiio_codec)>(dlsym(lib, "surfcast_oiio_codec"))) return entry();
+      tried += std::string(tried.empty() ? "" : "; ") + file.string() + " has no surfcast_oiio_codec";
+    }
+    failure = "formats other than PNG need the OpenImageIO plugin libsurfcast_oiio.so beside the surfcast executable (" +
+              (tried.empty() ? std::string("not found") : tried) + "): rebuild Surfcast, or set SURFCAST_PLUGIN_DIR, or write .png";
+    return nullptr;
+  }();
+  if (!codec) why = failure;
+  return codec;
+}
 
 void checkWritable(const std::string& path) {
   checkImageFormat(path);
+  codecFor(path); // a missing plugin is found before any rendering work is spent
   checkFolderWritable(path);
 }
 
 void writeImage(const std::string& path, const Image& image, const Metadata& metadata,
                 const std::vector<std::string>& channelNames) {
   checkImageFormat(path); // the folder is checked by writeAtomically
+  const ImageCodec& codec = codecFor(path);
   const std::string ext = lowerExtension(path);
-  writeAtomically(path, [&](const std::string& temp) -> std::string {
-    auto out = OIIO::ImageOutput::create(temp);
-    if (!out) return "no image writer for '" + ext + "'";
-    OIIO::ImageSpec spec(image.width, image.height, image.channels,
-                         isFloatFormat(ext) ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-    if (image.channels >= 4) spec.alpha_channel = 3;
-    if (static_cast<int>(channelNames.size()) == image.channels) spec.channelnames = channelNames;
-    spec.attribute("Software", "Surfcast");
-    for (const auto& [key, value] : metadata) spec.attribute(key, value);
-    if (out->open(temp, spec) && out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) && out->close()) return {};
-    const std::string why = out->geterror();
-    return why.empty() ? "write failed" : why;
-  });
+  writeAtomically(path, [&](const std::string& temp) { return codec.write(temp, ext, image, metadata, channelNames); });
 }
-
-namespace {
-void appendMetadata(const OIIO::ImageSpec& spec, Metadata& metadata) {
-  for (const auto& p : spec.extra_attribs) metadata.emplace_back(p.name().string(), p.get_string());
-}
-} // namespace
 
 Metadata readMetadata(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw UserError{kExitIo, "cannot read image " + path + ": " + OIIO::geterror()};
   Metadata metadata;
-  appendMetadata(in->spec(), metadata);
-  in->close();
+  const std::string why = codecFor(path).read(path, nullptr, metadata);
+  if (!why.empty()) throw UserError{kExitIo, "cannot read image " + path + ": " + why};
   return metadata;
 }
 
 Image readImage(const std::string& path, Metadata* metadata) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw UserError{kExitIo, "cannot read image " + path + ": " + OIIO::geterror()};
-  const OIIO::ImageSpec& spec = in->spec();
-  Image img(spec.width, spec.height, 4);
-  std::vector<float> raw(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, raw.data()))
-    throw UserError{kExitIo, "cannot read image " + path + ": " + in->geterror()};
-  for (std::size_t i = 0; i < static_cast<std::size_t>(spec.width) * spec.height; ++i)
-    for (int c = 0; c < 4; ++c) {
-      const int src = c < spec.nchannels ? c : (c == 3 ? -1 : spec.nchannels - 1);
-      img.pixels[4 * i + static_cast<std::size_t>(c)] = src < 0 ? 1.0f : raw[i * static_cast<std::size_t>(spec.nchannels) + static_cast<std::size_t>(src)];
-    }
-  if (metadata) appendMetadata(spec, *metadata);
-  in->close();
-  return img;
+  Image image;
+  Metadata m;
+  const std::string why = codecFor(path).read(path, &image, m);
+  if (!why.empty()) throw UserError{kExitIo, "cannot read image " + path + ": " + why};
+  if (metadata) *metadata = std::move(m);
+  return image;
 }
 
 } // namespace sc::app

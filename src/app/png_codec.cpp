@@ -1,0 +1,180 @@
+// PNG through libpng: 8-bit RGBA (or RGB, gray) out, any PNG in as float RGBA, with the
+// metadata as text chunks, written and read as OpenImageIO does (so images written before the
+// codec split, and the golden references, read the same; tests/image_codec_test.cpp checks it
+// against the plugin): one tEXt chunk per key, iTXt when the value is not ASCII,
+// "ImageDescription" as the standard keyword "Description", color associated with alpha in
+// memory and not in the file.
+// libpng reports errors by longjmp, so the functions that call it (encode, decode) hold only
+// plain pointers and values.
+#include "app/image_codec.h"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+namespace sc::app {
+namespace {
+
+// zlib level 3 with the "up" filter on every row: a 512x512 render of Sarti's dodecic in
+// 12.6 ms and 236 KB, against 41-51 ms and 209 KB with libpng's defaults (level 6, the filter
+// chosen per row), which were a third of a whole `surfcast render` process.
+constexpr int kCompressionLevel = 3;
+
+const char* pngKey(const std::string& key) { return key == "ImageDescription" ? "Description" : key.c_str(); }
+std::string metadataKey(const char* key) { return std::strcmp(key, "Description") == 0 ? "ImageDescription" : key; }
+
+bool isAscii(const std::string& s) {
+  return std::all_of(s.begin(), s.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+}
+
+struct File {
+  std::FILE* f = nullptr;
+  ~File() {
+    if (f) std::fclose(f);
+  }
+};
+
+void onError(png_structp png, png_const_charp message) {
+  auto* why = static_cast<std::string*>(png_get_error_ptr(png));
+  *why = message;
+  png_longjmp(png, 1);
+}
+
+void onWarning(png_structp, png_const_charp) {}
+
+// rows: height pointers to channels-byte-per-pixel rows. Returns false on a libpng error.
+bool encode(std::FILE* f, int width, int height, int colorType, png_bytep* rows, png_text* text, int texts, std::string* why) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, why, onError, onWarning);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, info ? &info : nullptr);
+    return false;
+  }
+  png_init_io(png, f);
+  png_set_compression_level(png, kCompressionLevel);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, colorType, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (texts > 0) png_set_text(png, info, text, texts);
+  png_write_info(png, info);
+  png_write_image(png, rows);
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+std::string writePng(const std::string& path, const std::string&, const Image& image, const Metadata& metadata,
+                     const std::vector<std::string>&) {
+  static const int kColorType[] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGBA};
+  if (image.channels < 1 || image.channels > 4) return "PNG holds 1 to 4 channels, not " + std::to_string(image.channels);
+  // In memory color is associated with alpha (premultiplied), in PNG it is not: divided by
+  // alpha where alpha > 0, as OpenImageIO writes it. Then clamp, scale and round.
+  std::vector<png_byte> bytes(image.pixels.size());
+  const std::size_t channels = static_cast<std::size_t>(image.channels);
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    float v = image.pixels[i];
+    if (channels == 4 && i % 4 != 3 && image.pixels[i - i % 4 + 3] > 0.0f) v /= image.pixels[i - i % 4 + 3];
+    bytes[i] = static_cast<png_byte>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+  }
+  std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
+  for (int y = 0; y < image.height; ++y) rows[static_cast<std::size_t>(y)] = bytes.data() + static_cast<std::size_t>(y) * image.width * image.channels;
+  Metadata all{{"Software", "Surfcast"}};
+  all.insert(all.end(), metadata.begin(), metadata.end());
+  std::vector<png_text> text(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const bool ascii = isAscii(all[i].second);
+    text[i].compression = ascii ? PNG_TEXT_COMPRESSION_NONE : PNG_ITXT_COMPRESSION_NONE;
+    text[i].key = const_cast<png_charp>(pngKey(all[i].first));
+    text[i].text = const_cast<png_charp>(all[i].second.c_str());
+    (ascii ? text[i].text_length : text[i].itxt_length) = all[i].second.size();
+  }
+  File file{std::fopen(path.c_str(), "wb")};
+  if (!file.f) return std::strerror(errno);
+  std::string why;
+  if (!encode(file.f, image.width, image.height, kColorType[image.channels], rows.data(), text.data(), static_cast<int>(text.size()), &why))
+    return why.empty() ? "libpng could not write the image" : why;
+  if (std::fclose(std::exchange(file.f, nullptr)) != 0) return std::strerror(errno);
+  return {};
+}
+
+// Reads the header and text; with rgba, also the pixels as 8- or 16-bit RGBA (16-bit
+// big-endian as libpng gives it). Returns false on a libpng error. Every object with a destructor
+// lives in the caller's frame, so a longjmp out of libpng skips none.
+bool decode(std::FILE* f, Metadata* metadata, std::vector<png_byte>* rgba, std::vector<png_bytep>* rows, int* width, int* height,
+            int* depth, std::string* why) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, why, onError, onWarning);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info || setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+    return false;
+  }
+  png_init_io(png, f);
+  png_read_info(png, info);
+  *width = static_cast<int>(png_get_image_width(png, info));
+  *height = static_cast<int>(png_get_image_height(png, info));
+  png_textp text = nullptr;
+  const int texts = png_get_text(png, info, &text, nullptr);
+  for (int i = 0; i < texts; ++i) {
+    const bool international = text[i].compression >= PNG_ITXT_COMPRESSION_NONE; // iTXt: UTF-8
+    metadata->emplace_back(metadataKey(text[i].key), std::string(text[i].text, international ? text[i].itxt_length : text[i].text_length));
+  }
+  if (rgba) {
+    // Every color type to RGBA: palette and low bit depths expanded, gray to RGB, opaque alpha.
+    png_set_expand(png);
+    png_set_gray_to_rgb(png);
+    png_set_add_alpha(png, 0xffff, PNG_FILLER_AFTER);
+    png_read_update_info(png, info);
+    *depth = png_get_bit_depth(png, info);
+    const std::size_t rowBytes = png_get_rowbytes(png, info);
+    rgba->resize(rowBytes * static_cast<std::size_t>(*height));
+    rows->resize(static_cast<std::size_t>(*height));
+    for (int y = 0; y < *height; ++y) (*rows)[static_cast<std::size_t>(y)] = rgba->data() + rowBytes * static_cast<std::size_t>(y);
+    png_read_image(png, rows->data());
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  return true;
+}
+
+std::string readPng(const std::string& path, Image* pixels, Metadata& metadata) {
+  File file{std::fopen(path.c_str(), "rb")};
+  if (!file.f) return std::strerror(errno);
+  png_byte signature[8] = {};
+  if (std::fread(signature, 1, 8, file.f) != 8 || png_sig_cmp(signature, 0, 8) != 0) return "not a PNG file";
+  std::rewind(file.f);
+  std::vector<png_byte> rgba;
+  std::vector<png_bytep> rows;
+  int width = 0, height = 0, depth = 8;
+  std::string why;
+  if (!decode(file.f, &metadata, pixels ? &rgba : nullptr, &rows, &width, &height, &depth, &why))
+    return why.empty() ? "libpng could not read the image" : why;
+  if (!pixels) return {};
+  *pixels = Image(width, height, 4);
+  // Color associated with alpha (see writePng) in integers, truncated, then times the
+  // reciprocal of the largest value: as OpenImageIO reads PNG, to the same floats.
+  const unsigned top = depth == 16 ? 65535u : 255u;
+  const auto sample = [&](std::size_t i) -> unsigned { return depth == 16 ? unsigned(rgba[2 * i] << 8 | rgba[2 * i + 1]) : rgba[i]; };
+  std::vector<float>& p = pixels->pixels;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const unsigned alpha = sample(i - i % 4 + 3);
+    const unsigned v = i % 4 == 3 ? alpha : sample(i) * alpha / top;
+    p[i] = static_cast<float>(v) * (1.0f / static_cast<float>(top));
+  }
+  return {};
+}
+
+} // namespace
+
+const ImageCodec& pngCodec() {
+  static const ImageCodec codec{writePng, readPng};
+  return codec;
+}
+
+} // namespace sc::app

@@ -1,0 +1,118 @@
+// The two image codecs (app/image_codec.h): PNG through libpng in the executable, the rest
+// through the OpenImageIO plugin. Each PNG read is checked against the other codec's read of
+// the same file, so libpng and OpenImageIO must agree on pixels and metadata.
+#include "app/exit_codes.h"
+#include "app/image_codec.h"
+#include "app/image_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace sc::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string value(const Metadata& m, const std::string& key) {
+  for (const auto& [k, v] : m)
+    if (k == key) return v;
+  return "<missing>";
+}
+
+Image gradient(int w, int h) {
+  Image img(w, h, 4);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float* p = img.at(x, y);
+      p[0] = static_cast<float>(x) / (w - 1);
+      p[1] = static_cast<float>(y) / (h - 1);
+      p[2] = 0.5f * static_cast<float>((x + y) % 7) / 6.0f;
+      p[3] = x < w / 2 ? 1.0f : 0.25f;
+      if (p[3] < 1.0f) p[0] *= p[3], p[1] *= p[3], p[2] *= p[3]; // associated alpha
+    }
+  return img;
+}
+
+const ImageCodec& oiio() {
+  std::string why;
+  const ImageCodec* codec = oiioCodec(why);
+  if (!codec) throw std::runtime_error(why);
+  return *codec;
+}
+
+TEST(ImageCodecs, PngRoundTripKeepsPixelsAndMetadata) {
+  const std::string path = (fs::temp_directory_path() / "surfcast-codec-test.png").string();
+  const Image img = gradient(37, 21);
+  const std::string scene = std::string("title = \"Endra\xc3\x9f octic\"\nformula = '") + std::string(3000, 'x') + "'\n";
+  writeImage(path, img, {{"surfcast:scene", scene}, {"surfcast:degree", "8"}, {"ImageDescription", "a torus"}});
+  Metadata m;
+  const Image back = readImage(path, &m);
+  ASSERT_EQ(back.width, 37);
+  ASSERT_EQ(back.height, 21);
+  // 8-bit steps; color is associated with alpha in memory, not in the file, so its error adds
+  // alpha's rounding to its own.
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) ASSERT_NEAR(back.pixels[i], img.pixels[i], 1.0 / 255.0) << i;
+  EXPECT_EQ(value(m, "surfcast:scene"), scene); // UTF-8 and 3 KB survive (iTXt)
+  EXPECT_EQ(value(m, "surfcast:degree"), "8");
+  EXPECT_EQ(value(m, "ImageDescription"), "a torus");
+  EXPECT_EQ(value(m, "Software"), "Surfcast");
+
+  // OpenImageIO reads the same pixels and metadata from the file libpng wrote.
+  Image viaOiio;
+  Metadata mo;
+  ASSERT_EQ(oiio().read(path, &viaOiio, mo), "");
+  ASSERT_EQ(viaOiio.pixels.size(), back.pixels.size());
+  for (std::size_t i = 0; i < back.pixels.size(); ++i) ASSERT_EQ(viaOiio.pixels[i], back.pixels[i]) << i;
+  EXPECT_EQ(value(mo, "surfcast:scene"), scene);
+  EXPECT_EQ(value(mo, "ImageDescription"), "a torus");
+  fs::remove(path);
+}
+
+TEST(ImageCodecs, PngWrittenByOpenImageIoReadsTheSame) {
+  // The golden references were written through OpenImageIO before the codec split.
+  const std::string path = std::string(SURFCAST_TESTS) + "/golden/barth-sextic.png";
+  Metadata viaPng, viaOiio;
+  Image a, b;
+  ASSERT_EQ(pngCodec().read(path, &a, viaPng), "");
+  ASSERT_EQ(oiio().read(path, &b, viaOiio), "");
+  ASSERT_GT(a.width, 0);
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) ASSERT_EQ(a.pixels[i], b.pixels[i]) << i << " of " << a.pixels.size();
+  EXPECT_EQ(value(viaPng, "surfcast:reference"), value(viaOiio, "surfcast:reference"));
+  EXPECT_NE(value(viaPng, "surfcast:reference"), "<missing>");
+}
+
+TEST(ImageCodecs, ExrGoesThroughThePlugin) {
+  const std::string path = (fs::temp_directory_path() / "surfcast-codec-test.exr").string();
+  Image img(4, 3, 5);
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = 0.1f * static_cast<float>(i) - 2.0f; // float, negative too
+  writeImage(path, img, {{"surfcast:degree", "6"}}, {"R", "G", "B", "A", "Z"});
+  Metadata m;
+  const Image back = readImage(path, &m); // RGBA of it
+  ASSERT_EQ(back.width, 4);
+  for (int i = 0; i < 12; ++i)
+    for (int c = 0; c < 4; ++c) EXPECT_FLOAT_EQ(back.pixels[4 * i + c], img.pixels[5 * i + c]);
+  EXPECT_EQ(value(m, "surfcast:degree"), "6");
+  fs::remove(path);
+}
+
+TEST(ImageCodecs, ABrokenPngIsAClearError) {
+  const std::string path = (fs::temp_directory_path() / "surfcast-not-a.png").string();
+  std::ofstream(path) << "this is not a PNG";
+  try {
+    readImage(path);
+    FAIL() << "read a text file as PNG";
+  } catch (const UserError& e) {
+    EXPECT_EQ(e.code, kExitIo);
+    EXPECT_NE(e.message.find("not a PNG file"), std::string::npos) << e.message;
+  }
+  std::ofstream(path, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) << std::string(40, '\0'); // truncated
+  EXPECT_THROW(readImage(path), UserError);
+  fs::remove(path);
+}
+
+} // namespace
+} // namespace sc::app
