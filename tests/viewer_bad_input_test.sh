@@ -75,4 +75,21 @@ check "unknown image format" shows x "unknown image format"
 check "no partial files" test ! -e nosuchfolder -a ! -e shot.txt
 check "screenshots saved" test -s before.png -a -s after.png
 check "the last good surface stayed on screen" "$sc" diff before.png after.png --fail 0 --failpercent 0
+
+# An animation that reaches a value the formula refuses (a = 0: identically zero, as the bounce
+# clamps to the range's end): it pauses there, saying so once, the last good surface kept.
+cat >animate.txt <<SCRIPT
+formula a*(x^2+y^2+z^2-1)
+range a 0 1
+param a 0.99
+key SPACE
+wait 5.0
+quit
+SCRIPT
+out=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$sc" view sphere --script animate.txt --window 400x300 2>&1)
+rc=$?
+echo "$out"
+check "the animated viewer exits 0" test "$rc" -eq 0
+check "the refused value is named" shows x "parameter a = 0: formula:1:1: formula is identically zero"
+check "the animation paused once" test "$(grep -c "animation paused at a = " <<<"$out")" -eq 1
 finish

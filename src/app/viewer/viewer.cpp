@@ -320,6 +320,13 @@ void animate(State& s, double dt) {
   }
   const std::string name = p.name; // setParameter replaces the scene p lives in
   setParameter(s, name, v);
+  const ParameterRange* now = findParameter(s.scene, name);
+  if (now && now->value != v) {
+    // Refused (setParameter said why, e.g. the formula vanishes identically there): playing on
+    // would retry the same value every frame and repeat the message.
+    a.playing = false;
+    notify(s, "animation paused at " + name + " = " + number(now->value) + " (" + number(v) + " was refused)");
+  }
 }
 
 // The rendered image fills the view rectangle, under the panel and the overlay.
