@@ -119,9 +119,10 @@ private:
                    "(double precision limit); the image may show noise\n",
                    compiled.bound.degree, result.stats.estimatedRelativeError);
     if (m_verbose)
-      std::fprintf(stderr, "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, upload %.2f ms, GPU %.1f ms, rays %.1f ms (%s)\n",
+      std::fprintf(stderr, "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, upload %.2f ms, GPU %.1f ms%s, rays %.1f ms (%s)\n",
                    scene.name.c_str(), compiled.bound.degree, width, height, 1e3 * result.stats.sampleSeconds,
                    1e3 * result.stats.coefficientSeconds, 1e3 * result.stats.uploadSeconds, 1e3 * result.stats.gpuSeconds,
+                   result.stats.gpuFirstUse ? " (first use: includes building the shader programs; surfcast bench gives steady frames)" : "",
                    1e3 * result.stats.raySeconds, session.description().c_str());
   }
 

@@ -27,7 +27,9 @@ struct RenderStats {
   double sampleSeconds = 0.0;      // F at the nodes
   double coefficientSeconds = 0.0; // G
   double uploadSeconds = 0.0;      // GPU: G (and M, N when they change) to textures
-  double gpuSeconds = 0.0;         // GPU: both passes, by GL timer queries
+  double gpuSeconds = 0.0;         // GPU: the passes, wall time up to glFinish
+  bool gpuFirstUse = false;        // GPU: this render built programs, so gpuSeconds includes
+                                   // building them and the driver's first compile of its code
   double readbackSeconds = 0.0;    // GPU: pixels back to memory
   double raySeconds = 0.0;         // contraction, root finding and shading for all pixels
   double estimatedRelativeError = 0.0; // of the frustum form (FrustumForm::estimatedRelativeError)

@@ -193,6 +193,7 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char*
   }
   files.emplace_back(fragment);
   const char* vertex = name == "root.frag" ? "outline.vert" : "fullscreen.vert";
+  m_builtProgram = true;
   gl::Program p = gl::Program::build({{GL_VERTEX_SHADER, {vertex}}, {GL_FRAGMENT_SHADER, files}}, defines,
                                      useDouble ? gl::kGlslVersionDouble : gl::kGlslVersion);
   p.bindUniformBlock("GBlock", kGBlockBinding);
@@ -202,8 +203,10 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char*
 // The depth mask for shade.frag (shaders/mask.frag): depth 0 where root.frag found a root, 1
 // elsewhere; shade.frag is drawn at depth 0.5 (fullscreen.vert) with GL_GREATER.
 void GpuRenderer::drawRootMask() {
-  if (!m_maskProgram)
+  if (!m_maskProgram) {
+    m_builtProgram = true;
     m_maskProgram = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, {"mask.frag"}}}, {});
+  }
   m_maskProgram.use();
   bindTexture(0, m_target.roots, m_maskProgram.uniform("uRoot"));
   gl::gl.Enable(GL_DEPTH_TEST);
@@ -391,6 +394,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   // frame), so the GPU time is the wall time of the passes up to glFinish.
   gl::gl.Finish();
   stats.gpuSeconds += secondsSince(t0);
+  stats.gpuFirstUse = stats.gpuFirstUse || m_builtProgram;
   throwIfError("drawing the frustum-form passes");
 }
 
@@ -471,6 +475,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
                                 " exceeds this GPU's texture buffer limit (" + std::to_string(m_maxBufferTexels) +
                                 " texels): lower --size or --aa");
   RenderResult result;
+  m_builtProgram = false;
   const FrustumMap map = runCpuStage(req, m_form, result.stats);
 
   const auto t0 = Clock::now();

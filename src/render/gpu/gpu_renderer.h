@@ -106,6 +106,7 @@ private:
   Target m_target;
   int m_maxTextureSize = 0;
   int m_maxBufferTexels = 0; // GL_MAX_TEXTURE_BUFFER_SIZE
+  bool m_builtProgram = false; // since the last render() began
   int m_maxUniformBlockSize = 0;
 };
 
