@@ -46,37 +46,42 @@ const std::set<std::string> kSinglePrecisionLimited = {
     "barth-sextic-30-cusps", "klein-bottle", "heptagon-septic", "steiner-roman", "steiner-luma", "barth-quintic-15a2"};
 
 struct Agreement {
-  int gpuHits = 0, cpuHits = 0, agree = 0, both = 0, close = 0;
+  int pixels = 0, gpuHits = 0, cpuHits = 0, agree = 0, both = 0, close = 0;
   double maxErr = 0;
-  double hitMiss() const { return static_cast<double>(agree) / (kSize * kSize); }
+  double hitMiss() const { return static_cast<double>(agree) / pixels; }
   double positions() const { return both ? static_cast<double>(close) / both : 1.0; }
 };
 
-Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const Scene& scene, int& degree) {
-  const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
-  degree = bound.degree;
-  const expr::Tape tape(bound.folded);
-  const RenderRequest req = test::galleryRequest(scene, tape, bound.degree, kSize);
+// Both renderers on one request (with surface buffers); positions relative to radius.
+Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const RenderRequest& req, double radius, const std::string& what) {
   const RenderResult g = gpu.render(req);
   const RenderResult c = cpu.render(req);
-  EXPECT_EQ(gl::checkError("the gallery render"), "") << scene.name;
+  EXPECT_EQ(gl::checkError("the gallery render"), "") << what;
   Agreement a;
-  for (int q = 0; q < kSize; ++q)
-    for (int p = 0; p < kSize; ++p) {
+  a.pixels = req.width * req.height;
+  for (int q = 0; q < req.height; ++q)
+    for (int p = 0; p < req.width; ++p) {
       const bool hg = g.surface.hit(p, q), hc = c.surface.hit(p, q);
       a.gpuHits += hg;
       a.cpuHits += hc;
       a.agree += hg == hc;
       if (!(hg && hc)) continue;
       ++a.both;
-      const std::size_t i = 3 * (static_cast<std::size_t>(q) * kSize + p);
+      const std::size_t i = 3 * (static_cast<std::size_t>(q) * req.width + p);
       const glm::dvec3 pg(g.surface.position[i], g.surface.position[i + 1], g.surface.position[i + 2]);
       const glm::dvec3 pc(c.surface.position[i], c.surface.position[i + 1], c.surface.position[i + 2]);
-      const double err = glm::length(pg - pc) / scene.clip.radius;
+      const double err = glm::length(pg - pc) / radius;
       a.maxErr = std::max(a.maxErr, err);
       a.close += err <= kPositionTolerance;
     }
   return a;
+}
+
+Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const Scene& scene, int& degree) {
+  const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+  degree = bound.degree;
+  const expr::Tape tape(bound.folded);
+  return compare(gpu, cpu, test::galleryRequest(scene, tape, bound.degree, kSize), scene.clip.radius, scene.name);
 }
 
 TEST(GpuAgreement, GpuMatchesCpuOnTheGallery) {
@@ -119,6 +124,41 @@ TEST(GpuAgreement, DoublePrecisionSettlesTheSinglePrecisionLimits) {
     EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name;
     EXPECT_EQ(a.close, a.both) << scene.name << " (max " << a.maxErr << " R)";
   }
+}
+
+// The root pass covers only the clip volume's outline (core/clip_outline.h): with every clip
+// shape, both projections, a wide image and the eye inside the clip sphere, no pixel the CPU
+// renderer hits is lost, in float (the torus) and in double (Sarti's dodecic).
+TEST(GpuAgreement, EveryClipShapeAndProjection) {
+  const auto context = platform::createHeadlessContext();
+  GpuRenderer gpu;
+  CpuRenderer cpu;
+  int cases = 0;
+  for (const Scene& scene : test::loadGallery()) {
+    if (scene.name != "torus" && scene.name != "sarti-dodecic") continue;
+    const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+    const expr::Tape tape(bound.folded);
+    for (const char* view : {"perspective", "orthographic", "box", "no clip", "eye inside"}) {
+      RenderRequest req = test::galleryRequest(scene, tape, bound.degree, 96);
+      req.width = 160; // wide: the outline's aspect
+      const std::string v = view;
+      if (v == "box") {
+        req.clip.shape = ClipShape::Box;
+        req.clip.halfExtent = glm::dvec3(0.6 * scene.clip.radius, 0.4 * scene.clip.radius, 0.5 * scene.clip.radius);
+      }
+      if (v == "no clip") req.clip.shape = ClipShape::None;
+      req.camera = defaultCamera(req.clip, v == "orthographic" ? Projection::Orthographic : Projection::Perspective);
+      if (v == "eye inside") req.camera.eye = req.clip.center + 0.9 * req.clip.radius * glm::normalize(req.camera.eye - req.clip.center);
+      const Agreement a = compare(gpu, cpu, req, scene.clip.radius, scene.name + " " + v);
+      std::printf("%-14s %-13s %6d %6d %8.3f%% %9.3f%% %11.2e\n", scene.name.c_str(), view, a.gpuHits, a.cpuHits, 100 * a.hitMiss(),
+                  100 * a.positions(), a.maxErr);
+      EXPECT_GT(a.cpuHits, 100) << scene.name << " " << v;
+      EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name << " " << v;
+      EXPECT_EQ(a.close, a.both) << scene.name << " " << v << " (max " << a.maxErr << " R)";
+      ++cases;
+    }
+  }
+  EXPECT_EQ(cases, 10);
 }
 
 } // namespace
