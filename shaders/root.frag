@@ -1,8 +1,12 @@
-// Pass 2, per pixel (p, q) inside the clip volume: the ray polynomial r(w) = Σ c_k B_k(w) with
-// c_k = Σ_j N_qj T_pjk, and its first root in the clip interval. The shader never sees f:
-// everything comes from G through T (column.frag). It runs only where mask.frag's clip mask
-// lets it (depth test); shade.frag then shades the pixels with a root.
-uniform TEXEL_BUFFER uT;     // from column.frag: texel (j KP + m, p) = T_pj(PACK m ..), packed
+// Pass 2, per pixel (p, q) whose ray can meet the clip volume (drawn over its outline,
+// outline.vert): the ray polynomial r(w) = Σ c_k B_k(w) with c_k = Σ_j N_qj T_pjk, and its
+// first root in the clip interval. The shader never sees f: everything comes from G through T
+// (column.frag). Its depth is the mask for shade.frag: 0 where there is a root, 1 elsewhere.
+// Why a mask: llvmpipe runs a fragment shader on 8 pixels at once and executes every
+// instruction any of them needs (its branches skip nothing), so in one pass a pixel without a
+// root paid for its neighbours' normal and shading; its early depth test skips a group of 8
+// that all fail before the shader runs. A GPU skips such work the same way.
+uniform TEXEL_BUFFER uT;     // from column.frag: texel p (d+1) KP + j KP + m = T_pj(PACK m ..)
 uniform float uTolerance;    // root width in w
 uniform float uZeroRelative; // |c| below this times max|c| counts as zero
 uniform int uMaxSteps;
@@ -15,6 +19,7 @@ void main() {
   float u, v;
   pixelOf(p, q, u, v);
   outRoot = vec4(-1.0, 0.0, 0.0, 0.0);
+  gl_FragDepth = 1.0;
   vec2 clip = clipInterval(u, v);
   if (!(clip.x < clip.y)) return;
 
@@ -29,4 +34,5 @@ void main() {
   // of T, so shade.frag needs only T' (∂g/∂u).
   outRoot = vec4(high, float(root - REAL(high)), float(evaluateBernsteinDerivative(c, d, root)),
                  float(evaluateBernstein(cv, d, root)));
+  gl_FragDepth = 0.0;
 }

@@ -1,8 +1,8 @@
-// Pass 3, per pixel (p, q) whose ray has a root w (root.frag; mask.frag lets only those
+// Pass 3, per pixel (p, q) whose ray has a root w (root.frag; its depth mask lets only those
 // through): the exact normal from the Bernstein form and two-sided shading. The other pixels
 // keep the values the targets were cleared to (background, a miss).
 uniform sampler2D uRoot;    // root.frag's output: (w, low part, ∂g/∂w, ∂g/∂v)
-uniform TEXEL_BUFFER uTPrime;  // from column.frag: texel (j KP + m, p) = T'_pj(PACK m ..), packed
+uniform TEXEL_BUFFER uTPrime;  // from column.frag: texel p (d+1) KP + j KP + m = T'_pj(PACK m ..)
 uniform vec4 uBackground;
 
 layout(location = 0) out vec4 outColor;
@@ -16,7 +16,7 @@ void main() {
   float u, v;
   pixelOf(p, q, u, v);
   vec4 hit = texelFetch(uRoot, ivec2(gl_FragCoord.xy), 0);
-  if (hit.x < 0.0) { // only without the mask's depth test
+  if (hit.x < 0.0) { // only where a driver ignored the depth mask
     outColor = uBackground;
 #if SURFACE_BUFFERS
     outPosition = vec4(0.0, 0.0, 0.0, -1.0);

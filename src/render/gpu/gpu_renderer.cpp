@@ -200,31 +200,18 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char*
   return cache.emplace(key, std::move(p)).first->second;
 }
 
-// The depth mask for shade.frag (shaders/mask.frag): depth 0 where root.frag found a root, 1
-// elsewhere; shade.frag is drawn at depth 0.5 (fullscreen.vert) with GL_GREATER.
-void GpuRenderer::drawRootMask() {
-  if (!m_maskProgram) {
-    m_builtProgram = true;
-    m_maskProgram = gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}}, {GL_FRAGMENT_SHADER, {"mask.frag"}}}, {});
-  }
-  m_maskProgram.use();
-  bindTexture(0, m_target.roots, m_maskProgram.uniform("uRoot"));
-  gl::gl.Enable(GL_DEPTH_TEST);
-  gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  gl::gl.DepthMask(GL_TRUE);
-  gl::gl.DepthFunc(GL_ALWAYS);
-  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
-  gl::gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  gl::gl.DepthMask(GL_FALSE);
-  gl::gl.DepthFunc(GL_GREATER);
-}
-
-// root.frag over the clip volume's outline (core/clip_outline.h), into roots cleared to "no root".
+// root.frag over the clip volume's outline (core/clip_outline.h), into roots cleared to "no
+// root" and depth cleared to 1; root.frag writes depth 0 where it finds a root. Then the depth
+// test for shade.frag, drawn at depth 0.5 (fullscreen.vert): GL_GREATER, no writes.
 void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height) {
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.rootFbo.id());
   gl::gl.Viewport(0, 0, width, height);
-  const float noRoot[] = {-1.0f, 0.0f, 0.0f, 0.0f};
+  const float noRoot[] = {-1.0f, 0.0f, 0.0f, 0.0f}, far = 1.0f;
   gl::gl.ClearBufferfv(GL_COLOR, 0, noRoot);
+  gl::gl.Enable(GL_DEPTH_TEST);
+  gl::gl.DepthMask(GL_TRUE);
+  gl::gl.ClearBufferfv(GL_DEPTH, 0, &far);
+  gl::gl.DepthFunc(GL_ALWAYS);
   gl::Program& root = program(m_rootPrograms, "root.frag", req.degree, false);
   root.use();
   bindTexture(0, m_tRows, root.uniform("uT"));
@@ -239,6 +226,8 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
   gl::gl.Uniform1i(root.uniform("uOutlineCount"), count);
   if (count > 0) gl::gl.Uniform2fv(root.uniform("uOutline[0]"), count, ndc.data());
   gl::gl.DrawArrays(count > 0 ? GL_TRIANGLE_FAN : GL_TRIANGLES, 0, count > 0 ? count : 3);
+  gl::gl.DepthMask(GL_FALSE);
+  gl::gl.DepthFunc(GL_GREATER);
 }
 
 void GpuRenderer::uploadBases(int width, int height, int degree) {
@@ -291,7 +280,7 @@ void GpuRenderer::ensureTarget(int width, int height, bool surfaceBuffers) {
   gl::gl.DrawBuffers(count, buffers);
   if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw gl::GlError("the surface framebuffer is incomplete (RGBA32F targets unsupported?)");
-  // The roots share the depth buffer, so root.frag and shade.frag see the same masks.
+  // The roots share the depth buffer: root.frag writes the mask shade.frag is tested against.
   m_target.roots = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
   m_target.rootFbo = gl::Framebuffer::create();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.rootFbo.id());
@@ -372,8 +361,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   drawRootPass(req, map, width, height);
 
   // Pass 3: normal and shading where there is a root; the rest keeps the cleared values.
-  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id()); // not rootFbo: mask.frag reads the roots
-  drawRootMask();
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
   const glm::vec4 background(req.shading.background);
   const float miss[] = {0.0f, 0.0f, 0.0f, -1.0f}, zero[] = {0.0f, 0.0f, 0.0f, 0.0f};
   gl::gl.ClearBufferfv(GL_COLOR, 0, &background.x);

@@ -9,7 +9,7 @@
 // Pass 3 (shaders/shade.frag), where there is a root: the third component (T'), the exact
 // normal, shading; color to an RGBA8 target, or with surface buffers color, world
 // position/depth and normal to three float targets.
-// A depth mask of the pixels with a root (shaders/mask.frag) lets pass 3 skip the others (see
+// Pass 2's depth, a mask of the pixels with a root, lets pass 3 skip the others (see
 // shaders/README.md for why the outline and the mask pay on llvmpipe).
 // One program per degree (cached): the degree is a compile-time constant up to
 // kMaxFixedDegree (40, so every degree; fast frames, a fresh compile 0.35-1.2 s on llvmpipe),
@@ -72,11 +72,10 @@ private:
     gl::Texture color, position, normal;
     gl::Framebuffer rootFbo;              // roots + depth: root.frag
     gl::Texture roots;                    // RGBA32F: root.frag's (w, low part, ∂g/∂w, 1)
-    gl::Texture depth;                    // mask.frag's masks for the next pass
+    gl::Texture depth;                    // root.frag's mask for shade.frag: 0 where there is a root
   };
 
   gl::Program& program(std::map<int, gl::Program>& cache, const char* fragment, int degree, bool surfaceBuffers);
-  void drawRootMask();
   void drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height);
   void uploadBases(int width, int height, int degree);
   int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
@@ -92,7 +91,6 @@ private:
 
   FrustumForm m_form;
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_shadePrograms;
-  gl::Program m_maskProgram; // mask.frag
   gl::VertexArray m_vao;
   gl::BufferTexture m_g, m_m;                   // column pass: G (beyond the uniform block), M
   gl::Texture m_t, m_tPrime;                    // column pass: targets
