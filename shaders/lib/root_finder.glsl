@@ -85,28 +85,34 @@ REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance,
   bool isolated = false;
   for (int step = 0; step < maxSteps; ++step) {
     t = firstPolygonZero(c, d, zero);
-    if (t < 0.0) {
-      // No root in [lo, hi], nor (invariant) anywhere in [a, hi): continue on [hi, b].
-      if (hi >= b) return REAL(-1.0);
-      deCasteljauSplit(base, d, (hi - a) / (b - a), left, c);
-      lo = hi;
-      hi = b;
-      continue;
-    }
+    // No polygon zero: no root in [lo, hi], nor (invariant) anywhere in [a, hi); restart on
+    // [hi, b], the right part of base split at hi.
+    bool restart = t < REAL(0.0);
+    if (restart && hi >= b) return REAL(-1.0);
     REAL width = hi - lo;
-    if (t == 0.0 || width <= tolerance) return lo + t * width;
-    if (signChanges(c, d, zero) == 1 && signOf(c[0], zero) * signOf(c[d], zero) < 0) {
-      isolated = true;
-      break;
+    if (!restart) {
+      if (t == REAL(0.0) || width <= tolerance) return lo + t * width;
+      if (signChanges(c, d, zero) == 1 && signOf(c[0], zero) * signOf(c[d], zero) < 0) {
+        isolated = true;
+        break;
+      }
     }
-    REAL split = clamp(t, 1.0 / 64.0, 63.0 / 64.0);
-    deCasteljauSplit(c, d, split, left, right);
+    // One split per step, of base (restart) or of c at its polygon's zero: on a SIMD rasterizer
+    // a split in each branch was two per step, as every pixel of a group runs both branches.
+    REAL source[MAX_COEFFS];
+    for (int k = 0; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
+    REAL split = restart ? (hi - a) / (b - a) : clamp(t, REAL(1.0 / 64.0), REAL(63.0 / 64.0));
+    deCasteljauSplit(source, d, split, left, right);
     REAL mid = lo + split * width;
     int s0 = signOf(left[0], zero);
     bool leftMayHoldRoot = false;
     for (int k = 1; k <= d; ++k)
       if (signOf(left[k], zero) != s0) leftMayHoldRoot = true;
-    if (leftMayHoldRoot) {
+    if (restart) {
+      c = right;
+      lo = hi;
+      hi = b;
+    } else if (leftMayHoldRoot) {
       c = left;
       hi = mid;
     } else {
