@@ -1,4 +1,5 @@
-// Image files through OpenImageIO: PNG (8-bit) and EXR (float), with string metadata.
+// Image files with string metadata: PNG (8-bit) through libpng, EXR (float), TIFF and JPEG through
+// the OpenImageIO plugin (app/image_codec.h).
 #pragma once
 
 #include "core/image.h"

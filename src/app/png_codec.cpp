@@ -12,11 +12,9 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
-#include <memory>
 
 namespace sc::app {
 namespace {
