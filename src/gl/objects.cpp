@@ -37,7 +37,7 @@ Texture makeWordTexture(GLenum internalFormat, int width, int height, const void
                 typeOf(internalFormat), data);
   const std::string err = checkError("allocating a texture");
   if (!err.empty())
-    throw GlError(err + " (" + std::to_string(width) + "x" + std::to_string(height) + " float texture): lower --size");
+    throw GlError(err + " (" + std::to_string(width) + "x" + std::to_string(height) + " texture): lower --size");
   return t;
 }
 
