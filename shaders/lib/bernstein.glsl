@@ -1,7 +1,8 @@
 // Bernstein polynomials of degree d on [0,1], GPU twin of src/core/bernstein.h.
 // REAL is float, or double where the program is built with REAL_IS_DOUBLE (GLSL 4.00).
-// Arrays hold MAX_COEFFS = MAX_DEGREE + 1 floats; d <= MAX_DEGREE is a runtime value, so loops
-// are not unrolled (a per-degree unrolled compile takes tens of seconds on llvmpipe).
+// Arrays hold MAX_COEFFS >= MAX_DEGREE + 1 entries. With FIXED_DEGREE (every program the renderer
+// builds now: kMaxFixedDegree is 40) d is the constant MAX_DEGREE, so the loops unroll and index
+// the arrays with constants only; the runtime-degree branches (FIXED_DEGREE 0) are unused.
 
 // r(t) = Σ c_i B_i(t) by the Volk–Schumaker scheme: Horner in s = 1 - t, with t^k and C(d,k)
 // built up on the way. O(d) (de Casteljau is O(d^2)), no division by t or s, so it is stable on
