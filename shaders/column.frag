@@ -11,15 +11,14 @@ uniform TEXEL_BUFFER uG;  // buffer texture: texel (i (d+1) + j) KP + m = g_ij(P
 TEXEL gTexel(int m, int row, int kp) { return texelFetch(uG, row * kp + m); }
 #endif
 uniform TEXEL_BUFFER uM;  // buffer texture: texel p (d+1) + i = B_i(u_p), B_i'(u_p)
-uniform int uDegree;
 
 layout(location = 0) out TEXEL outT;       // T_pjk
 layout(location = 1) out TEXEL outTPrime;  // T'_pjk
 
 void main() {
   ivec2 texel = ivec2(gl_FragCoord.xy);
-  int n = (FIXED_DEGREE == 1 ? MAX_DEGREE : uDegree) + 1;
-  int kp = (n + PACK - 1) / PACK;
+  const int n = MAX_DEGREE + 1;
+  const int kp = (n + PACK - 1) / PACK;
   int j = texel.x / kp;
   int m = texel.x - j * kp;
   int p = texel.y;

@@ -23,16 +23,15 @@ void main() {
   vec2 clip = clipInterval(u, v);
   if (!(clip.x < clip.y)) return;
 
-  int d = degree();
   REAL c[MAX_COEFFS];
   REAL cv[MAX_COEFFS];
-  contractBoth(uT, p, q, d + 1, c, cv);
-  REAL root = firstRoot(c, d, REAL(clip.x), REAL(clip.y), REAL(uTolerance), REAL(uZeroRelative), uMaxSteps);
+  contractBoth(uT, p, q, c, cv);
+  REAL root = firstRoot(c, REAL(clip.x), REAL(clip.y), REAL(uTolerance), REAL(uZeroRelative), uMaxSteps);
   if (root < REAL(0.0)) return;
   float high = float(root);
   // ∂g/∂w and ∂g/∂v for the normal: cv_k = Σ_j N'_qj T_pjk comes with c from the same texels
   // of T, so shade.frag needs only T' (∂g/∂u).
-  outRoot = vec4(high, float(root - REAL(high)), float(evaluateBernsteinDerivative(c, d, root)),
-                 float(evaluateBernstein(cv, d, root)));
+  outRoot = vec4(high, float(root - REAL(high)), float(evaluateBernsteinDerivative(c, root)),
+                 float(evaluateBernstein(cv, root)));
   gl_FragDepth = 0.0;
 }

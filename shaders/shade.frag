@@ -3,7 +3,6 @@
 // keep the values the targets were cleared to (background, a miss).
 uniform sampler2D uRoot;    // root.frag's output: (w, low part, ∂g/∂w, ∂g/∂v)
 uniform TEXEL_BUFFER uTPrime;  // from column.frag: texel p (d+1) KP + j KP + m = T'_pj(PACK m ..)
-uniform vec4 uBackground;
 
 layout(location = 0) out vec4 outColor;
 #if SURFACE_BUFFERS
@@ -16,23 +15,14 @@ void main() {
   float u, v;
   pixelOf(p, q, u, v);
   vec4 hit = texelFetch(uRoot, ivec2(gl_FragCoord.xy), 0);
-  if (hit.x < 0.0) { // only where a driver ignored the depth mask
-    outColor = uBackground;
-#if SURFACE_BUFFERS
-    outPosition = vec4(0.0, 0.0, 0.0, -1.0);
-    outNormal = vec4(0.0);
-#endif
-    return;
-  }
   REAL root = REAL(hit.x) + REAL(hit.y);
   float w = hit.x;
 
   // ∇g: ∂/∂w and ∂/∂v from root.frag; ∂/∂u from the ray coefficients of the same contraction
   // with M' in place of M (T'): cu_k = Σ_j N_qj T'_pjk.
-  int d = degree();
   REAL cu[MAX_COEFFS];
-  contract(uTPrime, p, q, 0, d + 1, cu);
-  float gu = float(evaluateBernstein(cu, d, root));
+  contract(uTPrime, p, q, cu);
+  float gu = float(evaluateBernstein(cu, root));
   vec3 gradient = inverse(transpose(frustumJacobian(u, v, w))) * vec3(gu, hit.w, hit.z);
 
   vec3 position = worldFromFrustum(u, v, w);

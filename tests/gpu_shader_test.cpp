@@ -64,13 +64,13 @@ TEST(GpuShaders, EveryDegreeBuildsAndRenders) {
 TEST(GpuShaders, CompileErrorsNameFileLineAndDefines) {
   const auto context = platform::createHeadlessContext();
   try {
-    buildRootPass({{"MAX_DEGREE", "4"}, {"MAX_COEFFS", "bogus"}, {"SURFACE_BUFFERS", "0"}, {"FIXED_DEGREE", "0"}});
+    buildRootPass({{"MAX_DEGREE", "4"}, {"MAX_COEFFS", "bogus"}, {"SURFACE_BUFFERS", "0"}});
     FAIL() << "a shader with MAX_COEFFS=bogus compiled";
   } catch (const gl::ShaderError& e) {
     const std::string report = e.what();
     EXPECT_NE(report.find("shaders/lib/bernstein.glsl:"), std::string::npos) << report;
     EXPECT_NE(report.find("  > "), std::string::npos) << "offending line shown:\n" << report;
-    EXPECT_NE(report.find("GLSL 330 core, fragment shader; defines: MAX_DEGREE=4 MAX_COEFFS=bogus SURFACE_BUFFERS=0 FIXED_DEGREE=0"), std::string::npos)
+    EXPECT_NE(report.find("GLSL 330 core, fragment shader; defines: MAX_DEGREE=4 MAX_COEFFS=bogus SURFACE_BUFFERS=0"), std::string::npos)
         << report;
   }
 }

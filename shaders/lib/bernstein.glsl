@@ -1,14 +1,14 @@
 // Bernstein polynomials of degree d on [0,1], GPU twin of src/core/bernstein.h.
 // REAL is float, or double where the program is built with REAL_IS_DOUBLE (GLSL 4.00).
-// Arrays hold MAX_COEFFS >= MAX_DEGREE + 1 entries. With FIXED_DEGREE (every program the renderer
-// builds now: kMaxFixedDegree is 40) d is the constant MAX_DEGREE, so the loops unroll and index
-// the arrays with constants only; the runtime-degree branches (FIXED_DEGREE 0) are unused.
+// Arrays hold MAX_COEFFS >= MAX_DEGREE + 1 entries. The degree d is the program's MAX_DEGREE, a
+// constant (one program per degree), so the loops unroll and index the arrays with constants
+// only, and llvmpipe keeps them in registers (2.5-3x faster frames than a runtime degree).
 
 // r(t) = Σ c_i B_i(t) by the Volk–Schumaker scheme: Horner in s = 1 - t, with t^k and C(d,k)
 // built up on the way. O(d) (de Casteljau is O(d^2)), no division by t or s, so it is stable on
 // all of [0,1]; with a fixed degree the binomials fold to constants.
-REAL evaluateBernstein(REAL c[MAX_COEFFS], int d, REAL t) {
-  d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
+REAL evaluateBernstein(REAL c[MAX_COEFFS], REAL t) {
+  const int d = MAX_DEGREE;
   if (d == 0) return c[0];
   REAL s = REAL(1.0) - t;
   REAL power = REAL(1.0); // t^k
@@ -23,8 +23,8 @@ REAL evaluateBernstein(REAL c[MAX_COEFFS], int d, REAL t) {
 }
 
 // r'(t) = d Σ (c_{i+1} - c_i) B^{d-1}_i(t), the same scheme on the differences.
-REAL evaluateBernsteinDerivative(REAL c[MAX_COEFFS], int d, REAL t) {
-  d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
+REAL evaluateBernsteinDerivative(REAL c[MAX_COEFFS], REAL t) {
+  const int d = MAX_DEGREE;
   if (d == 0) return REAL(0.0);
   int e = d - 1;
   REAL s = REAL(1.0) - t;
@@ -40,10 +40,9 @@ REAL evaluateBernsteinDerivative(REAL c[MAX_COEFFS], int d, REAL t) {
 }
 
 // Splits c at t: left on [0,t], right on [t,1].
-void deCasteljauSplit(REAL c[MAX_COEFFS], int d, REAL t, out REAL left[MAX_COEFFS], out REAL right[MAX_COEFFS]) {
+void deCasteljauSplit(REAL c[MAX_COEFFS], REAL t, out REAL left[MAX_COEFFS], out REAL right[MAX_COEFFS]) {
   REAL s = 1.0 - t;
   for (int i = 0; i < MAX_COEFFS; ++i) { left[i] = 0.0; right[i] = 0.0; }
-#if FIXED_DEGREE == 1
   // Only constant array indices, whether or not the compiler unrolls the level loop (Mesa's
   // NIR stops unrolling it from about degree 8, and a level-dependent index then puts the
   // arrays in memory: 3x slower). The triangle runs in place, so c ends as the right part
@@ -57,21 +56,11 @@ void deCasteljauSplit(REAL c[MAX_COEFFS], int d, REAL t, out REAL left[MAX_COEFF
     left[MAX_DEGREE] = c[0];
   }
   right = c;
-#else
-  left[0] = c[0];
-  right[d] = c[d];
-  for (int level = 1; level <= d; ++level) {
-    for (int i = 0; i <= d - level; ++i) c[i] = s * c[i] + t * c[i + 1];
-    left[level] = c[0];
-    right[d - level] = c[d - level];
-  }
-#endif
 }
 
 // The coefficients of r on [a, b] within [0,1].
-void restrictBernstein(inout REAL c[MAX_COEFFS], int d, REAL a, REAL b) {
-  d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
+void restrictBernstein(inout REAL c[MAX_COEFFS], REAL a, REAL b) {
   REAL scratch[MAX_COEFFS];
-  if (b < 1.0) deCasteljauSplit(c, d, b, c, scratch);
-  if (a > 0.0) deCasteljauSplit(c, d, a / b, scratch, c);
+  if (b < 1.0) deCasteljauSplit(c, b, c, scratch);
+  if (a > 0.0) deCasteljauSplit(c, a / b, scratch, c);
 }

@@ -3,16 +3,16 @@
 // (d+1)^2 multiply-adds. X and N are buffer textures (why: gl/objects.h, BufferTexture):
 // texel p (d+1) KP + j KP + m of X holds k = PACK m .. PACK m + PACK - 1 of X_pj.
 uniform TEXEL_BUFFER uN;  // texel q (d+1) + j = B_j(v_q), B_j'(v_q)
-uniform int uDegree;
 
-// channel 0: the weights N_qj; 1: N'_qj.
-void contract(TEXEL_BUFFER coefficients, int p, int q, int channel, int n, out REAL c[MAX_COEFFS]) {
+// c_k = Σ_j N_qj X_pjk.
+void contract(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS]) {
   for (int k = 0; k < MAX_COEFFS; ++k) c[k] = REAL(0.0);
-  int kp = (n + PACK - 1) / PACK;
+  const int n = MAX_DEGREE + 1;
+  const int kp = (n + PACK - 1) / PACK;
   int row = p * n * kp;
   for (int j = 0; j < n; ++j) {
     TEXEL basis = texelFetch(uN, q * n + j);
-    REAL b = channel == 0 ? basisValue(basis) : basisDerivative(basis);
+    REAL b = basisValue(basis);
     for (int m = 0; m < kp; ++m) {
       TEXEL t = texelFetch(coefficients, row + j * kp + m);
       for (int s = 0; s < PACK; ++s) c[PACK * m + s] += b * unpack(t, s);
@@ -23,9 +23,10 @@ void contract(TEXEL_BUFFER coefficients, int p, int q, int channel, int n, out R
 // c with the weights N_qj and cv with N'_qj in one pass over the texels of X: in double (two
 // coefficients per texel) a second pass over T cost more than cv's multiply-adds on every ray
 // (Sarti's dodecic at 512x512 on llvmpipe: 144 -> 107 ms).
-void contractBoth(TEXEL_BUFFER coefficients, int p, int q, int n, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {
+void contractBoth(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {
   for (int k = 0; k < MAX_COEFFS; ++k) { c[k] = REAL(0.0); cv[k] = REAL(0.0); }
-  int kp = (n + PACK - 1) / PACK;
+  const int n = MAX_DEGREE + 1;
+  const int kp = (n + PACK - 1) / PACK;
   int row = p * n * kp;
   for (int j = 0; j < n; ++j) {
     TEXEL basis = texelFetch(uN, q * n + j);
@@ -40,5 +41,3 @@ void contractBoth(TEXEL_BUFFER coefficients, int p, int q, int n, out REAL c[MAX
     }
   }
 }
-
-int degree() { return FIXED_DEGREE == 1 ? MAX_DEGREE : uDegree; }

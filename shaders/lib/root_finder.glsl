@@ -8,8 +8,8 @@ int signOf(REAL v, REAL zero) { return v > zero ? 1 : (v < -zero ? -1 : 0); }
 
 // Loops below run to a fixed end with no early exit or continue, so that with a fixed degree
 // they unroll and index the coefficient arrays with constants only (see bernstein.glsl).
-int signChanges(REAL c[MAX_COEFFS], int d, REAL zero) {
-  d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
+int signChanges(REAL c[MAX_COEFFS], REAL zero) {
+  const int d = MAX_DEGREE;
   int changes = 0;
   int last = signOf(c[0], zero);
   for (int k = 1; k <= d; ++k) {
@@ -23,8 +23,8 @@ int signChanges(REAL c[MAX_COEFFS], int d, REAL zero) {
 }
 
 // Position in [0,1] of the control polygon's first zero, or -1.
-REAL firstPolygonZero(REAL c[MAX_COEFFS], int d, REAL zero) {
-  d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
+REAL firstPolygonZero(REAL c[MAX_COEFFS], REAL zero) {
+  const int d = MAX_DEGREE;
   int s0 = signOf(c[0], zero);
   if (s0 == 0) return REAL(0.0);
   int found = -1; // first k where the polygon leaves the sign of c_0
@@ -43,15 +43,15 @@ REAL firstPolygonZero(REAL c[MAX_COEFFS], int d, REAL zero) {
   return onZero ? REAL(found + 1) / REAL(d) : (REAL(found) + here / (here - next)) / REAL(d);
 }
 
-REAL newtonBisection(REAL c[MAX_COEFFS], int d, REAL t, REAL tol) {
-  d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
+REAL newtonBisection(REAL c[MAX_COEFFS], REAL t, REAL tol) {
+  const int d = MAX_DEGREE;
   REAL lo = 0.0, hi = 1.0;
   bool increasing = c[d] > c[0];
   for (int it = 0; it < 24 && hi - lo > tol; ++it) {
-    REAL f = evaluateBernstein(c, d, t);
+    REAL f = evaluateBernstein(c, t);
     if (f == 0.0) return t;
     if ((f > 0.0) == increasing) hi = t; else lo = t;
-    REAL df = evaluateBernsteinDerivative(c, d, t);
+    REAL df = evaluateBernsteinDerivative(c, t);
     REAL next = df != 0.0 ? t - f / df : REAL(-1.0);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (abs(next - t) < tol) return next;
@@ -64,8 +64,8 @@ REAL newtonBisection(REAL c[MAX_COEFFS], int d, REAL t, REAL tol) {
 // The subdivision loop only isolates; Newton runs after it. On a SIMD rasterizer (llvmpipe runs
 // 8-16 pixels in lock step) a Newton loop inside the subdivision loop is paid by every pixel of
 // the group in every step where one of them reaches it.
-REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance, REAL zeroRelative, int maxSteps) {
-  d = FIXED_DEGREE == 1 ? MAX_DEGREE : d;
+REAL firstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, REAL tolerance, REAL zeroRelative, int maxSteps) {
+  const int d = MAX_DEGREE;
   if (!(a < b)) return REAL(-1.0);
   REAL scale = 0.0;
   for (int k = 0; k <= d; ++k) scale = max(scale, abs(original[k]));
@@ -73,10 +73,10 @@ REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance,
   REAL zero = zeroRelative * scale;
   // Convex hull on the whole ray first: one strict sign there means no root anywhere, without
   // paying for the restriction to [a, b].
-  if (firstPolygonZero(original, d, zero) < REAL(0.0)) return REAL(-1.0);
+  if (firstPolygonZero(original, zero) < REAL(0.0)) return REAL(-1.0);
   // base: r on [a, b]. A restart on the rest of the ray [hi, b] is one split of it.
   REAL base[MAX_COEFFS] = original;
-  restrictBernstein(base, d, a, b);
+  restrictBernstein(base, a, b);
   REAL c[MAX_COEFFS] = base;
   REAL left[MAX_COEFFS];
   REAL right[MAX_COEFFS];
@@ -84,7 +84,7 @@ REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance,
   REAL t = REAL(-1.0);
   bool isolated = false;
   for (int step = 0; step < maxSteps; ++step) {
-    t = firstPolygonZero(c, d, zero);
+    t = firstPolygonZero(c, zero);
     // No polygon zero: no root in [lo, hi], nor (invariant) anywhere in [a, hi); restart on
     // [hi, b], the right part of base split at hi.
     bool restart = t < REAL(0.0);
@@ -92,7 +92,7 @@ REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance,
     REAL width = hi - lo;
     if (!restart) {
       if (t == REAL(0.0) || width <= tolerance) return lo + t * width;
-      if (signChanges(c, d, zero) == 1 && signOf(c[0], zero) * signOf(c[d], zero) < 0) {
+      if (signChanges(c, zero) == 1 && signOf(c[0], zero) * signOf(c[d], zero) < 0) {
         isolated = true;
         break;
       }
@@ -102,7 +102,7 @@ REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance,
     REAL source[MAX_COEFFS];
     for (int k = 0; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
     REAL split = restart ? (hi - a) / (b - a) : clamp(t, REAL(1.0 / 64.0), REAL(63.0 / 64.0));
-    deCasteljauSplit(source, d, split, left, right);
+    deCasteljauSplit(source, split, left, right);
     REAL mid = lo + split * width;
     int s0 = signOf(left[0], zero);
     bool leftMayHoldRoot = false;
@@ -120,7 +120,7 @@ REAL firstRoot(REAL original[MAX_COEFFS], int d, REAL a, REAL b, REAL tolerance,
       lo = mid;
     }
   }
-  if (isolated) return lo + newtonBisection(c, d, t, tolerance / (hi - lo)) * (hi - lo);
-  t = firstPolygonZero(c, d, zero);
+  if (isolated) return lo + newtonBisection(c, t, tolerance / (hi - lo)) * (hi - lo);
+  t = firstPolygonZero(c, zero);
   return t >= 0.0 ? lo + t * (hi - lo) : REAL(-1.0);
 }

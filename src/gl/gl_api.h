@@ -30,8 +30,6 @@ public:
   X(PFNGLENABLEPROC, Enable)                                                                                           \
   X(PFNGLDEPTHFUNCPROC, DepthFunc)                                                                                     \
   X(PFNGLDEPTHMASKPROC, DepthMask)                                                                                     \
-  X(PFNGLCOLORMASKPROC, ColorMask)                                                                                     \
-  X(PFNGLSCISSORPROC, Scissor)                                                                                         \
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                                                                             \
   X(PFNGLCREATESHADERPROC, CreateShader)                                                                               \
   X(PFNGLSHADERSOURCEPROC, ShaderSource)                                                                               \
@@ -70,7 +68,6 @@ public:
   X(PFNGLDRAWBUFFERSPROC, DrawBuffers)                                                                                 \
   X(PFNGLREADBUFFERPROC, ReadBuffer)                                                                                   \
   X(PFNGLREADPIXELSPROC, ReadPixels)                                                                                   \
-  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                                                                         \
   X(PFNGLCLEARCOLORPROC, ClearColor)                                                                                   \
   X(PFNGLCLEARPROC, Clear)                                                                                             \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                                                         \

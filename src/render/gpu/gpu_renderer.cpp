@@ -27,14 +27,12 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 // hit/miss agreement with the double-precision CPU renderer at >= 99.4% on the gallery.
 constexpr float kTolerance = 1e-6f;
 constexpr int kMaxSteps = 64;
-// Up to this degree the program is compiled for its exact degree (FIXED_DEGREE=1): loop
+// Every degree gets its own program, compiled with the degree as the constant MAX_DEGREE: loop
 // bounds become constants and, as the shaders are written, every array index too, so llvmpipe
-// keeps the coefficient arrays in registers. Measured on llvmpipe at 512x512 against the
-// runtime-degree programs (FIXED_DEGREE=0, degree buckets): frames 2-3x faster (x^d+y^d+z^d+xyz-1:
-// d = 13 158 vs 398 ms, 20 273 vs 742 ms, 24 579 vs 1201 ms, 29 527 vs 1770 ms) and a fresh
-// compile 0.35-1.2 s instead of 5-11 s. So every degree gets its own program; the bucket path
-// stays for a driver where per-degree programs would not pay.
-constexpr int kMaxFixedDegree = 40;
+// keeps the coefficient arrays in registers. Measured on llvmpipe at 512x512 against programs
+// shared by degree buckets with the degree as a uniform (x^d+y^d+z^d+xyz-1): frames 2-3x faster
+// (d = 13 158 vs 398 ms, 20 273 vs 742 ms, 24 579 vs 1201 ms, 29 527 vs 1770 ms) and a fresh
+// compile 0.35-1.2 s instead of 5-11 s; the runtime-degree code was removed since.
 // Vertices of the clip outline (core/clip_outline.h): a sphere's polygon, a box's hull (<= 8).
 constexpr int kMaxOutline = std::max(kClipOutlineSides, 8);
 constexpr GLuint kGBlockBinding = 0; // uniform buffer binding point of column.frag's GBlock
@@ -131,9 +129,8 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
 }
 
 int GpuRenderer::blockTexels(int d) const {
-  // The block is declared for the program's MAX_DEGREE (a bucket shares one program), with G's
-  // rows laid out for the degree rendered: (d+1)^2 rows of ceil((d+1)/PACK) texels.
-  const int n = degreeBucket(d) + 1;
+  // G's (d+1)^2 rows of ceil((d+1)/PACK) texels.
+  const int n = d + 1;
   return n * n * ((n + pack(d) - 1) / pack(d));
 }
 
@@ -141,16 +138,9 @@ bool GpuRenderer::coefficientsInUniformBlock(int d) const {
   return static_cast<long long>(blockTexels(d)) * 16 <= m_maxUniformBlockSize;
 }
 
-int GpuRenderer::degreeBucket(int d) {
-  if (d <= kMaxFixedDegree) return d;
-  for (int b : {16, 20, 24, 26, 28, 29, 32, 40})
-    if (d <= b) return b;
-  return 40;
-}
-
 int GpuRenderer::coefficientArraySize(int d) const {
   const int packing = pack(d);
-  return (degreeBucket(d) + 1 + packing - 1) / packing * packing;
+  return (d + 1 + packing - 1) / packing * packing;
 }
 
 int GpuRenderer::maxDegree() const {
@@ -169,17 +159,15 @@ bool GpuRenderer::usesDouble(int d) const {
 }
 
 gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char* fragment, int degree, bool surfaceBuffers) {
-  const int bucket = degreeBucket(degree);
   const bool useDouble = usesDouble(degree);
-  const int key = 4 * bucket + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0);
+  const int key = 4 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   // Arrays hold whole texels of coefficients (T is packed by PACK).
   const int coeffs = coefficientArraySize(degree);
-  const gl::Defines defines{{"MAX_DEGREE", std::to_string(bucket)},
+  const gl::Defines defines{{"MAX_DEGREE", std::to_string(degree)},
                             {"MAX_COEFFS", std::to_string(coeffs)},
                             {"SURFACE_BUFFERS", surfaceBuffers ? "1" : "0"},
-                            {"FIXED_DEGREE", bucket <= kMaxFixedDegree ? "1" : "0"},
                             {"REAL_IS_DOUBLE", useDouble ? "1" : "0"},
                             {"G_IN_BLOCK", coefficientsInUniformBlock(degree) ? "1" : "0"},
                             {"G_TEXELS", std::to_string(blockTexels(degree))},
@@ -308,11 +296,7 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
   setVec3(p, "uClipCenter", clip.center);
   gl::gl.Uniform1f(p.uniform("uClipRadius"), static_cast<float>(clip.radius));
   setVec3(p, "uClipHalfExtent", clip.halfExtent);
-  gl::gl.Uniform1i(p.uniform("uDegree"), req.degree);
   gl::gl.Uniform2i(p.uniform("uImageSize"), width, height);
-  const glm::dvec4 bg = req.shading.background;
-  gl::gl.Uniform4f(p.uniform("uBackground"), static_cast<float>(bg.r), static_cast<float>(bg.g), static_cast<float>(bg.b),
-                   static_cast<float>(bg.a));
   gl::gl.Uniform1f(p.uniform("uTolerance"), kTolerance);
   gl::gl.Uniform1f(p.uniform("uZeroRelative"), 0.0f);
   gl::gl.Uniform1i(p.uniform("uMaxSteps"), kMaxSteps);
@@ -349,7 +333,6 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   if (coefficientsInUniformBlock(req.degree)) gl::gl.BindBufferBase(GL_UNIFORM_BUFFER, kGBlockBinding, m_gBlock.id());
   else bindTexture(0, m_g, column.uniform("uG"));
   bindTexture(1, m_m, column.uniform("uM"));
-  gl::gl.Uniform1i(column.uniform("uDegree"), req.degree);
   const auto t0 = Clock::now();
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
   // T and T' into buffer textures, row p after row p, for the per-pixel passes.

@@ -11,9 +11,8 @@
 // position/depth and normal to three float targets.
 // Pass 2's depth, a mask of the pixels with a root, lets pass 3 skip the others (see
 // shaders/README.md for why the outline and the mask pay on llvmpipe).
-// One program per degree (cached): the degree is a compile-time constant up to
-// kMaxFixedDegree (40, so every degree; fast frames, a fresh compile 0.35-1.2 s on llvmpipe),
-// above it a uniform. Formula and parameter changes only re-upload G.
+// One program per degree (cached): the degree is a compile-time constant (fast frames; a fresh
+// compile 0.35-1.2 s on llvmpipe). Formula and parameter changes only re-upload G.
 // Needs a current GL 3.3 core context with the entry points loaded (platform/context.h).
 #pragma once
 
@@ -52,16 +51,13 @@ public:
   // the first render. The viewer draws it as an image in its window.
   GLuint colorTexture() const { return m_target.color.id(); }
 
-  // The MAX_DEGREE a program for degree d is compiled with: d itself up to kMaxFixedDegree
-  // (now 40: every degree), then buckets (16, 20, 24, 26, 28, 29, 32, 40).
-  static int degreeBucket(int d);
   // Whether degree d renders in double precision.
   bool usesDouble(int d) const;
   // The highest degree this driver renders correctly: 40, or 29 on llvmpipe (its shaders
   // break once a coefficient array reaches 32 entries). render() throws GpuLimitError above.
   int maxDegree() const;
   // Whether degree d's G goes to the column pass in a uniform block (while the block, sized
-  // for d's program, fits GL_MAX_UNIFORM_BLOCK_SIZE), else in a texture.
+  // for d's program, fits GL_MAX_UNIFORM_BLOCK_SIZE), else in a buffer texture.
   bool coefficientsInUniformBlock(int d) const;
 
 private:
