@@ -131,7 +131,7 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
 int GpuRenderer::blockTexels(int d) const {
   // G's (d+1)^2 rows of ceil((d+1)/PACK) texels.
   const int n = d + 1;
-  return n * n * ((n + pack(d) - 1) / pack(d));
+  return n * n * texelsPerRow(d);
 }
 
 bool GpuRenderer::coefficientsInUniformBlock(int d) const {
@@ -139,8 +139,7 @@ bool GpuRenderer::coefficientsInUniformBlock(int d) const {
 }
 
 int GpuRenderer::coefficientArraySize(int d) const {
-  const int packing = pack(d);
-  return (d + 1 + packing - 1) / packing * packing;
+  return texelsPerRow(d) * pack(d);
 }
 
 int GpuRenderer::maxDegree() const {
@@ -226,7 +225,7 @@ void GpuRenderer::uploadBases(int width, int height, int degree) {
   const Words nb = interleave(makePixelBasis(height, degree), usesDouble(degree));
   m_m = gl::makeBufferTexture(format, m.size() * sizeof(std::uint32_t), m.data());
   m_n = gl::makeBufferTexture(format, nb.size() * sizeof(std::uint32_t), nb.data());
-  const int kp = (n + pack(degree) - 1) / pack(degree);
+  const int kp = texelsPerRow(degree);
   m_t = gl::makeWordTexture(format, n * kp, width, nullptr);
   m_tPrime = gl::makeWordTexture(format, n * kp, width, nullptr);
   const std::size_t tBytes = static_cast<std::size_t>(n) * kp * width * 16;
@@ -322,7 +321,7 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
 
 void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
   const int n = req.degree + 1;
-  const int kp = (n + pack(req.degree) - 1) / pack(req.degree);
+  const int kp = texelsPerRow(req.degree);
   gl::gl.BindVertexArray(m_vao.id());
 
   // Pass 1: T for every image column.
@@ -447,7 +446,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   if (width > m_maxTextureSize || height > m_maxTextureSize)
     throw std::invalid_argument("image of " + std::to_string(width) + "x" + std::to_string(height) +
                                 " samples exceeds this GPU's texture limit " + std::to_string(m_maxTextureSize));
-  const long long rowTexels = static_cast<long long>(req.degree + 1) * ((req.degree + pack(req.degree)) / pack(req.degree));
+  const long long rowTexels = static_cast<long long>(req.degree + 1) * texelsPerRow(req.degree);
   if (rowTexels * width > m_maxBufferTexels)
     throw std::invalid_argument("image width " + std::to_string(width) + " at degree " + std::to_string(req.degree) +
                                 " exceeds this GPU's texture buffer limit (" + std::to_string(m_maxBufferTexels) +

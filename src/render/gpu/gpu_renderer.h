@@ -75,6 +75,8 @@ private:
   void drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height);
   void uploadBases(int width, int height, int degree);
   int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
+  // KP: texels per row of (d+1) coefficients, ceil((d+1) / PACK).
+  int texelsPerRow(int degree) const { return (degree + pack(degree)) / pack(degree); }
   // G, M, N, T, T': four floats (RGBA32F) or two doubles as 32-bit words (RGBA32UI) per texel.
   GLenum texelFormat(int degree) const { return usesDouble(degree) ? GL_RGBA32UI : GL_RGBA32F; }
   int coefficientArraySize(int degree) const;
