@@ -10,8 +10,30 @@ uniform TEXEL_BUFFER uT;     // from column.frag: texel p (d+1) KP + j KP + m = 
 uniform float uTolerance;    // root width in w
 uniform float uZeroRelative; // |c| below this times max|c| counts as zero
 uniform int uMaxSteps;
+#if CERTIFIED
+// The certified float path (lib/certified_root.glsl): B_pj = max_k Σ_i |M_pi g_ijk| per column,
+// four j per texel (texel p KB + m holds j = 4m .. 4m+3, KB = ceil((d+1)/4)), and the unit of
+// the ray's start bound E_0 = uBoundUnit Σ_j N_qj B_pj (shaders/README.md, "Certified float").
+uniform samplerBuffer uBound;
+uniform float uBoundUnit;
+uniform float uPositionWidth; // δ in w
+
+float rayBound(int p, int q) {
+  const int n = MAX_DEGREE + 1;
+  const int kb = (n + 3) / 4;
+  float sum = 0.0;
+  for (int m = 0; m < kb; ++m) {
+    vec4 b = texelFetch(uBound, p * kb + m);
+    for (int s = 0; s < 4; ++s)
+      if (4 * m + s < n) sum += float(basisValue(texelFetch(uN, q * n + 4 * m + s))) * b[s];
+  }
+  return uBoundUnit * sum;
+}
+#endif
 
 // (w, its low part in double, ∂g/∂w, ∂g/∂v) at the root; (-1, 0, 0, 0) where the ray has none.
+// CERTIFIED: y is 0 where the answer is certain, 1 where it is not (and depth 0.25: the
+// repair's mask; shade.frag runs there too, on the repaired root).
 layout(location = 0) out vec4 outRoot;
 
 void main() {
@@ -26,12 +48,23 @@ void main() {
   REAL c[MAX_COEFFS];
   REAL cv[MAX_COEFFS];
   contractBoth(uT, p, q, c, cv);
+#if CERTIFIED
+  bool certain;
+  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), rayBound(p, q), REAL(uTolerance), REAL(uPositionWidth),
+                                 uMaxSteps, certain);
+  if (!certain) {
+    outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
+    gl_FragDepth = 0.25;
+    return;
+  }
+#else
   REAL root = firstRoot(c, REAL(clip.x), REAL(clip.y), REAL(uTolerance), REAL(uZeroRelative), uMaxSteps);
+#endif
   if (root < REAL(0.0)) return;
   float high = float(root);
   // ∂g/∂w and ∂g/∂v for the normal: cv_k = Σ_j N'_qj T_pjk comes with c from the same texels
   // of T, so shade.frag needs only T' (∂g/∂u).
-  outRoot = vec4(high, float(root - REAL(high)), float(evaluateBernsteinDerivative(c, root)),
+  outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(root - REAL(high)) : 0.0, float(evaluateBernsteinDerivative(c, root)),
                  float(evaluateBernstein(cv, root)));
   gl_FragDepth = 0.0;
 }

@@ -15,7 +15,14 @@ void main() {
   float u, v;
   pixelOf(p, q, u, v);
   vec4 hit = texelFetch(uRoot, ivec2(gl_FragCoord.xy), 0);
+#if CERTIFIED
+  if (hit.x < 0.0) discard; // an uncertain ray that the repair found to miss
+#endif
+#if REAL_IS_DOUBLE
   REAL root = REAL(hit.x) + REAL(hit.y);
+#else
+  REAL root = REAL(hit.x); // y: the certified path's status
+#endif
   float w = hit.x;
 
   // ∇g: ∂/∂w and ∂/∂v from root.frag; ∂/∂u from the ray coefficients of the same contraction

@@ -35,6 +35,9 @@ target_link_libraries(surfcast_gpu_tests PRIVATE surfcast_render_gpu surfcast_pl
 target_include_directories(surfcast_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(surfcast_gpu_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60)
+# The gallery agreement again on a GL without fp64 (llvmpipe then offers GL 3.3).
+add_test(NAME GpuAgreement.GalleryWithoutFp64 COMMAND surfcast_gpu_tests --gtest_filter=GpuAgreement.GpuMatchesCpuOnTheGallery)
+set_tests_properties(GpuAgreement.GalleryWithoutFp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 
 # The GLFW window backend under Xvfb (Debian's xvfb-run, installed by scripts/bootstrap.sh).
 add_executable(surfcast_window_tests glfw_window_test.cpp)

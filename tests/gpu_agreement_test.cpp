@@ -1,9 +1,10 @@
-// The GPU renderer against the CPU oracle on every gallery surface at 256x256, through a real
-// headless GL context (EGL on Mesa llvmpipe in CI; an NVIDIA EGL device on a GPU server).
-// Criteria (GPU issue §4): hit/miss agreement on >= 99.5% of pixels; on pixels both hit,
-// world positions within 1e-3 of the clip radius. The GPU works in single precision (G, T,
-// the ray coefficients, the root finder), so neither figure is exact; where a surface misses,
-// the test prints by how much, and the tolerances stay where the issue sets them.
+// The default GPU renderer (certified float, core/certified_root.h) against the CPU renderer
+// (certified double, redone in double-double) on every gallery surface at 256x256, through a
+// real headless GL context (EGL on Mesa llvmpipe in CI; an NVIDIA EGL device on a GPU server).
+// Criteria ("Exact pictures without doubles" §5), on every surface, with no exemption:
+// hit/miss agreement on >= 99.9% of pixels, and on >= 99.9% of the pixels both hit, world
+// positions within 1e-3 of the clip radius. ctest runs it twice: as is, and with fp64 hidden
+// (MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64: GL 3.3 on llvmpipe).
 // No context is a failure, never a skip: a GL test that does not run is not a passing test.
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
@@ -17,37 +18,23 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <set>
 #include <string>
 
 namespace sc {
 namespace {
 
 constexpr int kSize = 256;
-constexpr double kMinHitAgreement = 0.995;
+// What remains beyond certification: a root within δ (~2.6e-4 R) of the true one; pixels
+// whose centre ray grazes the surface, where the two renderers' float and double
+// clip intervals (rounded differently) disagree on a hit within 1e-7 of the clip boundary.
+constexpr double kMinHitAgreement = 0.999;
+constexpr double kMinPositionAgreement = 0.999;
 constexpr double kPositionTolerance = 1e-3; // of the clip radius
-
-// Surfaces where single precision cannot meet the criteria, measured on llvmpipe (Mesa
-// 22.3.6). Degrees above GpuRenderer::kFloatMaxDegree (8) render in double precision and meet
-// both criteria (max position error ~4e-7 R); at degree <= 8 the shaders run in float, and on
-// some both-hit pixels the GPU takes a different root than the double-precision CPU renderer:
-// there the ray polynomial only nearly touches zero (tangent rays at nodes, thin features), and
-// float coefficients (noise ~1e-6 of max|c|) cannot decide. Share of both-hit pixels within
-// 1e-3 R (hit/miss agreement is >= 99.5% everywhere):
-//   endrass-octic-real 96.3%, labs-septic 97.2%, endrass-octic 98.6%, boy-surface 98.6%,
-//   heart-suess 99.3%, heart-luma 99.3%, kreisel 99.4%, monoid-quintic 99.6%, heart 99.6%,
-//   and 1 to 7 pixels on chmutov-octic, horned-cube, chmutov-octic-t4, stagnaro-quintic,
-//   barth-sextic-30-cusps, klein-bottle, heptagon-septic, steiner-roman, steiner-luma,
-//   barth-quintic-15a2. (--precision double renders all of them within the criteria, ~1.5x slower.)
-// The test prints their figures and still requires every other surface to meet both criteria.
-const std::set<std::string> kSinglePrecisionLimited = {
-    "endrass-octic-real", "labs-septic", "endrass-octic", "boy-surface", "heart-suess", "heart-luma", "kreisel",
-    "monoid-quintic", "heart", "chmutov-octic", "horned-cube", "chmutov-octic-t4", "stagnaro-quintic",
-    "barth-sextic-30-cusps", "klein-bottle", "heptagon-septic", "steiner-roman", "steiner-luma", "barth-quintic-15a2"};
 
 struct Agreement {
   int pixels = 0, gpuHits = 0, cpuHits = 0, agree = 0, both = 0, close = 0;
   double maxErr = 0;
+  double repaired = 0, undecided = 0; // the GPU's certified path
   double hitMiss() const { return static_cast<double>(agree) / pixels; }
   double positions() const { return both ? static_cast<double>(close) / both : 1.0; }
 };
@@ -59,6 +46,8 @@ Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const RenderRequest& req, 
   EXPECT_EQ(gl::checkError("the gallery render"), "") << what;
   Agreement a;
   a.pixels = req.width * req.height;
+  a.repaired = g.stats.repairedFraction();
+  a.undecided = g.stats.undecidedFraction();
   for (int q = 0; q < req.height; ++q)
     for (int p = 0; p < req.width; ++p) {
       const bool hg = g.surface.hit(p, q), hc = c.surface.hit(p, q);
@@ -87,43 +76,27 @@ Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const Scene& scene, int& d
 TEST(GpuAgreement, GpuMatchesCpuOnTheGallery) {
   std::unique_ptr<platform::GlContext> context;
   ASSERT_NO_THROW(context = platform::createHeadlessContext()) << "no GL context: the GPU tests must run";
-  std::printf("GL: %s via %s\n", platform::rendererString().c_str(), context->backend().c_str());
+  GLint major = 0;
+  gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
+  std::printf("GL: %s via %s, GL major version %d\n", platform::rendererString().c_str(), context->backend().c_str(), major);
   GpuRenderer gpu;
+  ASSERT_TRUE(gpu.certified());
   CpuRenderer cpu;
-  std::printf("%-24s %3s %7s %7s %9s %10s %11s\n", "surface", "deg", "gpu", "cpu", "hit/miss", "pos<1e-3R", "max err/R");
-  int outside = 0;
+  std::printf("%-24s %3s %7s %7s %9s %10s %11s %9s %9s\n", "surface", "deg", "gpu", "cpu", "hit/miss", "pos<1e-3R",
+              "max err/R", "repaired", "undecided");
+  int surfaces = 0;
   for (const Scene& scene : test::loadGallery()) {
     int degree = 0;
     const Agreement a = compare(gpu, cpu, scene, degree);
-    const bool ok = a.hitMiss() >= kMinHitAgreement && a.close == a.both;
-    const bool limited = kSinglePrecisionLimited.count(scene.name) > 0;
-    std::printf("%-24s %3d %7d %7d %8.3f%% %9.3f%% %11.2e%s\n", scene.name.c_str(), degree, a.gpuHits, a.cpuHits,
-                100 * a.hitMiss(), 100 * a.positions(), a.maxErr,
-                ok ? "" : limited ? "  <- single-precision limit (documented)" : "  <- outside the tolerances");
+    std::printf("%-24s %3d %7d %7d %8.3f%% %9.3f%% %11.2e %8.3f%% %8.4f%%\n", scene.name.c_str(), degree, a.gpuHits, a.cpuHits,
+                100 * a.hitMiss(), 100 * a.positions(), a.maxErr, 100 * a.repaired, 100 * a.undecided);
     std::fflush(stdout);
-    if (!limited) EXPECT_EQ(a.close, a.both) << scene.name << ": " << a.both - a.close << " pixels beyond 1e-3 R (max " << a.maxErr << " R)";
-    // Even where float cannot match double everywhere, the picture must be the same surface.
     EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name;
-    EXPECT_GE(a.positions(), 0.95) << scene.name;
+    EXPECT_GE(a.positions(), kMinPositionAgreement) << scene.name << " (max " << a.maxErr << " R)";
     EXPECT_GT(a.cpuHits, 0) << scene.name;
-    outside += !ok;
+    ++surfaces;
   }
-  std::printf("%d surfaces outside the tolerances in the default precision\n", outside);
-}
-
-// The surfaces float cannot settle meet both criteria in double precision.
-TEST(GpuAgreement, DoublePrecisionSettlesTheSinglePrecisionLimits) {
-  const auto context = platform::createHeadlessContext();
-  GpuRenderer gpu(GpuPrecision::Double);
-  CpuRenderer cpu;
-  for (const Scene& scene : test::loadGallery()) {
-    if (!kSinglePrecisionLimited.count(scene.name)) continue;
-    int degree = 0;
-    const Agreement a = compare(gpu, cpu, scene, degree);
-    std::printf("double %-24s %8.3f%% %9.3f%% %11.2e\n", scene.name.c_str(), 100 * a.hitMiss(), 100 * a.positions(), a.maxErr);
-    EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name;
-    EXPECT_EQ(a.close, a.both) << scene.name << " (max " << a.maxErr << " R)";
-  }
+  EXPECT_EQ(surfaces, 49);
 }
 
 // The root pass covers only the clip volume's outline (core/clip_outline.h): with every clip

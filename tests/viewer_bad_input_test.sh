@@ -26,7 +26,7 @@ formula 1/x+y^2
 formula
 formula 0*x
 formula x^41+y^2+z^2-1
-formula x^30+y^2+z^2-1
+formula x^33+y^2+z^2-1
 param R nan
 param R 1e999
 range R 2 1

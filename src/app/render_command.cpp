@@ -124,6 +124,9 @@ private:
                    1e3 * result.stats.coefficientSeconds, 1e3 * result.stats.uploadSeconds, 1e3 * result.stats.gpuSeconds,
                    result.stats.gpuFirstUse ? " (first use: includes building the shader programs; surfcast bench gives steady frames)" : "",
                    1e3 * result.stats.raySeconds, session.description().c_str());
+    if (m_verbose && result.stats.certified)
+      std::fprintf(stderr, "surfcast: certified: %lld rays, %.4f%% repaired in higher precision, %.4f%% undecided\n",
+                   result.stats.rays, 100.0 * result.stats.repairedFraction(), 100.0 * result.stats.undecidedFraction());
   }
 
   // RGBA followed by the requested AOVs, in the order depth, position, normal.

@@ -75,5 +75,6 @@ inline DoubleDouble operator/(DoubleDouble a, DoubleDouble b) {
 }
 
 inline DoubleDouble& operator+=(DoubleDouble& a, DoubleDouble b) { return a = a + b; }
+inline DoubleDouble& operator*=(DoubleDouble& a, DoubleDouble b) { return a = a * b; }
 
 } // namespace sc

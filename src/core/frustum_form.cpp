@@ -119,10 +119,11 @@ const Collocation& collocation(int degree) {
   return cache[static_cast<std::size_t>(degree)];
 }
 
-void FrustumForm::compute(const expr::Tape& formula, const FrustumMap& map, int degree) {
+void FrustumForm::compute(const expr::Tape& formula, const FrustumMap& map, int degree, bool extendedRequested) {
   const Collocation& omega = collocation(degree);
   m_degree = degree;
-  const bool extended = degree >= kExtendedPrecisionDegree;
+  const bool extended = extendedRequested || degree >= kExtendedPrecisionDegree;
+  if (!extended) m_gExtended.clear();
   const auto t0 = Clock::now();
   if (extended) sampleExtended(formula, map); else sampleDouble(formula, map);
   m_timing.sampleSeconds = secondsSince(t0);
@@ -222,6 +223,7 @@ void FrustumForm::coefficientsExtended(const Collocation& omega) {
   modeProduct(inv, m_gDD.data(), m_scratchDD.data(), 1, n, n * n);
   m_g.resize(total);
   for (std::size_t i = 0; i < total; ++i) m_g[i] = static_cast<double>(m_scratchDD[i]);
+  m_gExtended.swap(m_scratchDD);
 }
 
 double FrustumForm::evaluate(double u, double v, double w) const {

@@ -39,13 +39,19 @@ struct FrustumFormTiming {
 
 class FrustumForm {
 public:
-  // Samples f (the compiled formula) through L and computes G for degree d.
-  void compute(const expr::Tape& formula, const FrustumMap& map, int degree);
+  // Samples f (the compiled formula) through L and computes G for degree d. With `extended`
+  // (or from kExtendedPrecisionDegree on) F and G are computed in double-double and G is also
+  // kept in double-double (extendedCoefficients): the CPU renderer's redo of uncertain rays.
+  void compute(const expr::Tape& formula, const FrustumMap& map, int degree, bool extended = false);
 
   int degree() const { return m_degree; }
   int size() const { return m_degree + 1; }
   // g_ijk at index (i (d+1) + j) (d+1) + k: i along u, j along v, k along w.
   const std::vector<double>& coefficients() const { return m_g; }
+  // G in double-double, same layout; empty unless the last compute() ran in double-double.
+  const std::vector<DoubleDouble>& extendedCoefficients() const { return m_gExtended; }
+  // max|g_ijk|.
+  double coefficientScale() const { return m_spread * m_sampleScale; }
   double coefficient(int i, int j, int k) const { return m_g[static_cast<std::size_t>((i * size() + j) * size() + k)]; }
   // The largest |F| sampled: the scale for relative errors and zero tests.
   double sampleScale() const { return m_sampleScale; }
@@ -55,6 +61,12 @@ public:
   // Bernstein form is then about eps · spread.
   double coefficientSpread() const { return m_spread; }
   double estimatedRelativeError() const { return 2.2e-16 * std::max(1.0, m_spread); }
+  // The relative error of the g_ijk that the certified paths assume for the CPU stage (F and
+  // the mode products; the final rounding of G is in the bound's unit): |δg_ijk| <= ρ Σ-weighted
+  // like the rounding, i.e. E_0 gains ρ Σ M N |g|. Double: ρ = 2^-48, 32 units of roundoff;
+  // double-double: 2^-96. An assumption, not a proof: tests/frustum_form_test.cpp checks that
+  // g from G matches f to 1e-12 of max|F|, and the oracle tests check the pictures.
+  double stageRelativeError() const { return m_gExtended.empty() ? 0x1p-48 : 0x1p-96; }
 
   // g(u, v, w) = Σ g_ijk B_i(u) B_j(v) B_k(w), directly (for tests).
   double evaluate(double u, double v, double w) const;
@@ -70,7 +82,7 @@ private:
   double m_spread = 0.0;
   std::vector<double> m_g;
   std::vector<double> m_samples, m_scratch, m_x, m_y, m_z;
-  std::vector<DoubleDouble> m_samplesDD, m_scratchDD, m_gDD, m_xDD, m_yDD, m_zDD;
+  std::vector<DoubleDouble> m_samplesDD, m_scratchDD, m_gDD, m_xDD, m_yDD, m_zDD, m_gExtended;
   FrustumFormTiming m_timing;
 };
 

@@ -58,6 +58,7 @@ public:
   X(PFNGLBINDTEXTUREPROC, BindTexture)                                                                                 \
   X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                                                             \
   X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                                                                   \
+  X(PFNGLTEXSUBIMAGE2DPROC, TexSubImage2D)                                                                             \
   X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                                                             \
   X(PFNGLPIXELSTOREIPROC, PixelStorei)                                                                                 \
   X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                                                                         \

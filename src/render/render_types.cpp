@@ -6,9 +6,9 @@
 namespace sc {
 
 // Box filter of an s x s supersampled image.
-FrustumMap runCpuStage(const RenderRequest& req, FrustumForm& form, RenderStats& stats) {
+FrustumMap runCpuStage(const RenderRequest& req, FrustumForm& form, RenderStats& stats, bool extended) {
   const FrustumMap map(req.camera, req.clip, static_cast<double>(req.width) / req.height);
-  form.compute(*req.formula, map, req.degree);
+  form.compute(*req.formula, map, req.degree, extended);
   stats.sampleSeconds = form.timing().sampleSeconds;
   stats.coefficientSeconds = form.timing().coefficientSeconds;
   stats.estimatedRelativeError = form.estimatedRelativeError();

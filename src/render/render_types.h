@@ -31,10 +31,20 @@ struct RenderStats {
   bool gpuFirstUse = false;        // GPU: this render built programs, so gpuSeconds includes
                                    // building them and the driver's first compile of its code
   double readbackSeconds = 0.0;    // GPU: pixels back to memory
+  double repairSeconds = 0.0;      // GPU, certified: reading back the marks and redoing those rays
   double raySeconds = 0.0;         // contraction, root finding and shading for all pixels
   double estimatedRelativeError = 0.0; // of the frustum form (FrustumForm::estimatedRelativeError)
   long long hits = 0;
   long long rootSteps = 0;
+  // Certified paths (core/certified_root.h): rays traced, rays whose first pass was uncertain
+  // and were redone in higher precision, and rays even the redo could not decide (drawn with
+  // its best guess). Zero where the path does not certify (GPU --precision float/double).
+  long long rays = 0;
+  long long repaired = 0;
+  long long undecided = 0;
+  bool certified = false;
+  double repairedFraction() const { return rays > 0 ? static_cast<double>(repaired) / static_cast<double>(rays) : 0.0; }
+  double undecidedFraction() const { return rays > 0 ? static_cast<double>(undecided) / static_cast<double>(rays) : 0.0; }
 };
 
 struct RenderResult {
@@ -52,8 +62,9 @@ inline constexpr long long kMaxImagePixels = 64ll * 1024 * 1024;
 void checkRenderRequest(const RenderRequest& request);
 
 // The CPU stage both renderers share: the frustum map of the request, G into form, and its
-// timings and accuracy estimate into stats.
-FrustumMap runCpuStage(const RenderRequest& request, FrustumForm& form, RenderStats& stats);
+// timings and accuracy estimate into stats. `extended`: G also in double-double
+// (FrustumForm::compute).
+FrustumMap runCpuStage(const RenderRequest& request, FrustumForm& form, RenderStats& stats, bool extended = false);
 
 // Box filter of an s x s supersampled image.
 Image downsampleBox(const Image& big, int s);

@@ -10,7 +10,24 @@
 #include "core/frustum_form.h"
 #include "render/render_types.h"
 
+#include <vector>
+
 namespace sc {
+
+// One ray of a width x height image and its certified first root (w, ∇g in frustum
+// coordinates), from traceRays.
+struct RayAnswer {
+  int p = 0, q = 0;   // pixel column, and row counted from the top
+  bool found = false;
+  bool certain = true;
+  double w = -1.0, gu = 0.0, gv = 0.0, gw = 0.0;
+};
+
+// The CPU renderer's certified trace (double, redone in double-double where double cannot
+// decide) of the listed rays only: the GPU renderer's repair of the rays its float pass marked.
+// form must hold G in double-double (FrustumForm::compute with extended). Counts into stats.
+void traceRays(const FrustumForm& form, const FrustumMap& map, int width, int height, std::vector<RayAnswer>& rays,
+               RenderStats& stats);
 
 class CpuRenderer {
 public:

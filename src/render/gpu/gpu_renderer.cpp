@@ -36,6 +36,11 @@ constexpr int kMaxSteps = 64;
 // Vertices of the clip outline (core/clip_outline.h): a sphere's polygon, a box's hull (<= 8).
 constexpr int kMaxOutline = std::max(kClipOutlineSides, 8);
 constexpr GLuint kGBlockBinding = 0; // uniform buffer binding point of column.frag's GBlock
+// Certified float: δ, the width in w within which a certain root is pinned (1e-4 of the clip
+// depth range, ~2.6e-4 R for a clip sphere of radius R: well inside the 1e-3 R the tests ask).
+constexpr float kPositionWidth = 1e-4f;
+// root.frag's depth: 0 a certain root, 0.25 uncertain (shade.frag, drawn at 0.5 with
+// GL_GREATER, runs there too, on the repaired root), 1 no root for certain (the clear value).
 
 // Texture and uniform-block data as 32-bit words: floats in float precision; in double each
 // value as the two words packDouble2x32 takes, least significant first (exact, and the
@@ -110,10 +115,15 @@ GpuPrecision parsePrecision(const std::string& name) {
 
 GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
   const GLubyte* renderer = gl::gl.GetString(GL_RENDERER);
-  // Mesa 22.3's llvmpipe renders nothing once the shaders' coefficient arrays reach 32 entries
-  // (measured: degree 29 in float, 30 in double draw an empty image, one entry less works).
+  // Mesa 22.3's llvmpipe draws wrong images from degree 33 on, in float and in double: an
+  // empty image in double, a shrunken blob in float (x^34+y^34+z^34-1 at 64x64: 730 pixels
+  // covered against the CPU's 1354; degree 32: 1344 against 1344 in double). Not the array
+  // size (degree 32 and 33 both have 34-entry arrays in double): the loops over the
+  // coefficients then run 33+ times. Mesa's NIR unrolls loops of at most 32 iterations
+  // (max_unroll_iterations), so from degree 33 the arrays are indexed with a loop variable,
+  // which llvmpipe gets wrong. tests/gpu_shader_test.cpp keeps the reproducer.
   if (renderer && std::string(reinterpret_cast<const char*>(renderer)).find("llvmpipe") != std::string::npos)
-    m_maxArray = 31;
+    m_maxDriverDegree = 32;
   GLint major = 0;
   gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
   m_doubleAvailable = major >= 4;
@@ -143,9 +153,7 @@ int GpuRenderer::coefficientArraySize(int d) const {
 }
 
 int GpuRenderer::maxDegree() const {
-  int d = 40;
-  while (d > 1 && coefficientArraySize(d) > m_maxArray) --d;
-  return d;
+  return m_maxDriverDegree;
 }
 
 bool GpuRenderer::usesDouble(int d) const {
@@ -154,7 +162,8 @@ bool GpuRenderer::usesDouble(int d) const {
   case GpuPrecision::Double: return true;
   case GpuPrecision::Auto: break;
   }
-  return m_doubleAvailable && d > kFloatMaxDegree;
+  (void)d;
+  return false;
 }
 
 gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char* fragment, int degree, bool surfaceBuffers) {
@@ -168,13 +177,15 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char*
                             {"MAX_COEFFS", std::to_string(coeffs)},
                             {"SURFACE_BUFFERS", surfaceBuffers ? "1" : "0"},
                             {"REAL_IS_DOUBLE", useDouble ? "1" : "0"},
+                            {"CERTIFIED", certified() ? "1" : "0"},
                             {"G_IN_BLOCK", coefficientsInUniformBlock(degree) ? "1" : "0"},
                             {"G_TEXELS", std::to_string(blockTexels(degree))},
                             {"MAX_OUTLINE", std::to_string(kMaxOutline)}};
   std::vector<std::string> files{"lib/precision.glsl"};
   const std::string name = fragment;
   if (name == "root.frag") {
-    for (const char* f : {"lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl", "lib/contract.glsl"}) files.emplace_back(f);
+    for (const char* f : {"lib/bernstein.glsl", "lib/root_finder.glsl", "lib/certified_root.glsl", "lib/frustum.glsl", "lib/contract.glsl"})
+      files.emplace_back(f);
   } else if (name == "shade.frag") {
     for (const char* f : {"lib/bernstein.glsl", "lib/frustum.glsl", "lib/shading.glsl", "lib/contract.glsl"}) files.emplace_back(f);
   }
@@ -202,6 +213,14 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
   gl::Program& root = program(m_rootPrograms, "root.frag", req.degree, false);
   root.use();
   bindTexture(0, m_tRows, root.uniform("uT"));
+  if (certified()) {
+    bindTexture(2, m_bound, root.uniform("uBound"));
+    // E_0 = ((2d + 12) u + ρ) Σ_j N_qj B_pj, and 1e-5 for the float rounding of B and of the
+    // sum ((d + 1) u <= 2.5e-6): shaders/README.md, "Certified float".
+    const double unit = ((2.0 * req.degree + 12.0) * 0x1p-24 + m_form.stageRelativeError()) * (1.0 + 1e-5);
+    gl::gl.Uniform1f(root.uniform("uBoundUnit"), static_cast<float>(unit));
+    gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
+  }
   bindTexture(1, m_n, root.uniform("uN"));
   setSurfaceUniforms(root, req, map, width, height);
   std::vector<float> ndc;
@@ -339,8 +358,11 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   gl::copyAttachment(GL_COLOR_ATTACHMENT0, n * kp, width, texelFormat(req.degree), m_tRows);
   gl::copyAttachment(GL_COLOR_ATTACHMENT1, n * kp, width, texelFormat(req.degree), m_tPrimeRows);
 
-  // Pass 2: the first root per pixel whose ray can meet the clip volume.
+  // Pass 2: the first root per pixel whose ray can meet the clip volume; certified: the rays
+  // it could not decide, redone on the CPU.
+  if (certified()) uploadBound(width, req.degree);
   drawRootPass(req, map, width, height);
+  if (certified()) repair(req, map, width, height, stats);
 
   // Pass 3: normal and shading where there is a root; the rest keeps the cleared values.
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
@@ -417,6 +439,83 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
     }
   }
   throwIfError("reading back the image");
+}
+
+// B_pj = max_k Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds
+// (Sarti at 512 wide: ~1 ms), four j per texel (root.frag's uBound).
+void GpuRenderer::uploadBound(int width, int degree) {
+  const int n = degree + 1, kb = (n + 3) / 4;
+  if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
+  const std::vector<double>& g = m_form.coefficients();
+  std::vector<double> absG(g.size()), acc(static_cast<std::size_t>(n) * n);
+  for (std::size_t i = 0; i < g.size(); ++i) absG[i] = std::fabs(g[i]);
+  m_boundValues.assign(static_cast<std::size_t>(width) * kb * 4, 0.0f);
+  for (int p = 0; p < width; ++p) {
+    std::fill(acc.begin(), acc.end(), 0.0);
+    const double* mp = m_boundBasis.row(p);
+    for (int i = 0; i < n; ++i) {
+      const double* a = absG.data() + static_cast<std::size_t>(i) * n * n;
+      for (std::size_t jk = 0; jk < acc.size(); ++jk) acc[jk] += mp[i] * a[jk];
+    }
+    for (int j = 0; j < n; ++j) {
+      const double* row = acc.data() + static_cast<std::size_t>(j) * n;
+      // Rounded up to float: the bound must not shrink.
+      const double b = *std::max_element(row, row + n) * (1.0 + 0x1p-23);
+      m_boundValues[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] = static_cast<float>(b);
+    }
+  }
+  const std::size_t bytes = m_boundValues.size() * sizeof(float);
+  if (m_bound.texture.id() == 0 || m_boundBytes != bytes) {
+    m_bound = gl::makeBufferTexture(GL_RGBA32F, bytes, m_boundValues.data());
+    m_boundBytes = bytes;
+    return;
+  }
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_bound.buffer.id());
+  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), m_boundValues.data(), GL_STREAM_DRAW);
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+}
+
+// The rays root.frag marked uncertain (roots.y = 1): read back, traced by the CPU's certified
+// path (double, then double-double; render/cpu/cpu_renderer.h, traceRays) and written back,
+// so that shade.frag (which runs where the depth is 0.25) shades the repaired roots.
+// roots.y becomes 0 where the redo is certain, 2 where even double-double could not decide.
+void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
+  const auto t0 = Clock::now();
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  m_rootValues.resize(pixels * 4);
+  gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_target.rootFbo.id());
+  gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+  gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, m_rootValues.data());
+  std::vector<RayAnswer> rays;
+  for (std::size_t i = 0; i < pixels; ++i)
+    if (m_rootValues[4 * i + 1] == 1.0f) {
+      RayAnswer a;
+      a.p = static_cast<int>(i % static_cast<std::size_t>(width));
+      a.q = height - 1 - static_cast<int>(i / static_cast<std::size_t>(width)); // rows bottom-up in GL
+      rays.push_back(a);
+    }
+  stats.certified = true;
+  stats.rays += static_cast<long long>(pixels);
+  stats.repaired += static_cast<long long>(rays.size());
+  if (!rays.empty()) {
+    if (m_form.extendedCoefficients().empty()) m_form.compute(*req.formula, map, req.degree, true);
+    RenderStats cpu;
+    traceRays(m_form, map, width, height, rays, cpu);
+    stats.undecided += cpu.undecided;
+    for (const RayAnswer& a : rays) {
+      float* texel = &m_rootValues[(static_cast<std::size_t>(height - 1 - a.q) * width + static_cast<std::size_t>(a.p)) * 4];
+      texel[0] = a.found ? static_cast<float>(a.w) : -1.0f;
+      texel[1] = a.certain ? 0.0f : 2.0f;
+      texel[2] = static_cast<float>(a.gw);
+      texel[3] = static_cast<float>(a.gv);
+    }
+    gl::gl.BindTexture(GL_TEXTURE_2D, m_target.roots.id());
+    gl::gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    gl::gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RGBA, GL_FLOAT, m_rootValues.data());
+    gl::gl.BindTexture(GL_TEXTURE_2D, 0);
+  }
+  stats.repairSeconds += secondsSince(t0);
 }
 
 // G to the column pass: the uniform block (zero-padded to the size its program declares) or

@@ -19,14 +19,17 @@
 #include "core/frustum_form.h"
 #include "gl/objects.h"
 #include "gl/program.h"
+#include "render/cpu/cpu_renderer.h"
 #include "render/render_types.h"
 
 #include <map>
 
 namespace sc {
 
-// The shaders' working precision (shaders/lib/precision.glsl). Auto: float up to
-// kFloatMaxDegree, double above (when the context has GLSL 4.00).
+// The shaders' working precision (shaders/lib/precision.glsl). Auto: certified float at every
+// degree (lib/certified_root.glsl; the rays it cannot decide are redone by the CPU's certified
+// double and double-double trace); Float: plain float, Double: plain double (GLSL 4.00), both
+// uncertified, for comparison and benchmarks.
 enum class GpuPrecision { Auto, Float, Double };
 
 // A degree this driver cannot render (see GpuRenderer::maxDegree).
@@ -40,7 +43,6 @@ GpuPrecision parsePrecision(const std::string& name);
 
 class GpuRenderer {
 public:
-  static constexpr int kFloatMaxDegree = 8;
 
   explicit GpuRenderer(GpuPrecision precision = GpuPrecision::Auto);
   // Throws gl::GlError (incl. gl::ShaderError) on GL failures, CameraError for a degenerate
@@ -53,8 +55,11 @@ public:
 
   // Whether degree d renders in double precision.
   bool usesDouble(int d) const;
-  // The highest degree this driver renders correctly: 40, or 29 on llvmpipe (its shaders
-  // break once a coefficient array reaches 32 entries). render() throws GpuLimitError above.
+  // Whether frames are certified (GpuPrecision::Auto).
+  bool certified() const { return m_precision == GpuPrecision::Auto; }
+  // The highest degree this driver renders correctly: 40, or 32 on llvmpipe (its shaders
+  // break once loops over the coefficients run more than 32 times). render() throws
+  // GpuLimitError above.
   int maxDegree() const;
   // Whether degree d's G goes to the column pass in a uniform block (while the block, sized
   // for d's program, fits GL_MAX_UNIFORM_BLOCK_SIZE), else in a buffer texture.
@@ -86,6 +91,8 @@ private:
   void drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
+  void uploadBound(int width, int degree);
+  void repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
 
   FrustumForm m_form;
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_shadePrograms;
@@ -94,11 +101,15 @@ private:
   gl::Texture m_t, m_tPrime;                    // column pass: targets
   gl::BufferTexture m_n, m_tRows, m_tPrimeRows; // root, shade: N, and T, T' copied from the targets
   gl::Buffer m_gBlock;
+  gl::BufferTexture m_bound;  // certified: B_pj = max_k Σ_i M_pi |g_ijk| (root.frag's uBound)
+  PixelBasis m_boundBasis;    // M in double for B
+  std::size_t m_boundBytes = 0;
+  std::vector<float> m_boundValues, m_rootValues;
   gl::Framebuffer m_columnFbo;
   int m_basisWidth = 0, m_basisHeight = 0, m_basisDegree = -1;
   GpuPrecision m_precision;
   bool m_doubleAvailable = false;
-  int m_maxArray = 1 << 20; // longest coefficient array the driver handles
+  int m_maxDriverDegree = 40; // highest degree the driver draws right (32 on llvmpipe)
   Target m_target;
   int m_maxTextureSize = 0;
   int m_maxBufferTexels = 0; // GL_MAX_TEXTURE_BUFFER_SIZE

@@ -1,0 +1,272 @@
+// The certified first root: the Mørken–Reimers root finder (core/root_finder.h) in a low
+// precision, where every decision is checked against a rounding-error bound, so the result is
+// either certain or marked as not (then a higher precision redoes the ray).
+// CPU twin of shaders/lib/certified_root.glsl (float) and shaders/lib/root_ff.glsl
+// (float-float): same steps, same bound updates. Used by the CPU renderer in double (with a
+// double-double redo) and by the tests as the oracle of the shaders' decisions.
+//
+// The bound (shaders/README.md, "Certified float", has the derivation):
+//   |ĉ_k − c_k| <= E  for every coefficient the finder holds, where the ray's start value
+//   E_0 = (2d + 12) u Σ_j N_qj max_k Σ_i M_pi |g_ijk|  (+ the CPU stage's error of G)
+//   covers the contraction c_k = Σ_ij M_pi N_qj g_ijk in working precision (weights >= 0,
+//   Σ = 1, two sums of d+1 terms, inputs rounded once each: γ_{2d+5}, rounded up), and each
+//   de Casteljau split (convex, d levels of s c_i + t c_{i+1}) maps E to
+//   E (1 + 2 d u) + 4 d u max|c|.
+// Decisions and what makes them certain:
+//   sign of c_k: |c_k| > E;
+//   "no root in [lo, hi]": every c_k > E, or every c_k < −E (convex hull of the exact c);
+//   a root in [lo, hi]: c_0 and c_d certain and of opposite signs (r(lo) = c_0, r(hi) = c_d);
+//   that it is the first: every part before lo was excluded with certainty;
+//   its position within δ: the bracket is narrower than 2δ, or the root is the only one in it
+//   (all c_k certain, one sign change) and r(w ± δ) have certain, opposite signs.
+// Anything else (a coefficient within E of 0 where it matters, a touching ray with no sign
+// change, steps exhausted) is uncertain.
+#pragma once
+
+#include "core/bernstein.h"
+#include "core/double_double.h"
+#include "core/float_float.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace sc {
+
+// Per working type: its unit roundoff for one multiply-add, and the conversions the finder uses.
+template <class Real> struct WorkingPrecision;
+template <> struct WorkingPrecision<float> {
+  static constexpr double unit = kFloatUnit;
+  static double value(float v) { return v; }
+  static float fromParam(double t) { return static_cast<float>(t); }
+  static float oneMinus(double t) { return 1.0f - static_cast<float>(t); }
+  static float param(double t) { return static_cast<float>(t); } // split points are floats
+};
+template <> struct WorkingPrecision<double> {
+  static constexpr double unit = 0x1p-53;
+  static double value(double v) { return v; }
+  static double fromParam(double t) { return t; }
+  static double oneMinus(double t) { return 1.0 - t; }
+  static double param(double t) { return t; }
+};
+template <> struct WorkingPrecision<FloatFloat> {
+  static constexpr double unit = kFloatFloatUnit;
+  static double value(FloatFloat v) { return static_cast<double>(v); }
+  static FloatFloat fromParam(double t) { return {static_cast<float>(t), 0.0f}; }
+  static FloatFloat oneMinus(double t) { return ff::twoSum(1.0f, -static_cast<float>(t)); } // exact
+  static double param(double t) { return static_cast<float>(t); }
+};
+template <> struct WorkingPrecision<DoubleDouble> {
+  static constexpr double unit = 16.0 * 0x1p-106;
+  static double value(DoubleDouble v) { return static_cast<double>(v); }
+  static DoubleDouble fromParam(double t) { return DoubleDouble(t); }
+  static DoubleDouble oneMinus(double t) { return dd::twoSum(1.0, -t); } // exact
+  static double param(double t) { return t; }
+};
+
+enum class Certainty { Certain, Uncertain };
+
+struct CertifiedRoot {
+  bool found = false;       // the finder's answer (its best guess where uncertain)
+  double w = -1.0;          // the root in w where found
+  Certainty certainty = Certainty::Certain;
+  int steps = 0;
+  bool certain() const { return certainty == Certainty::Certain; }
+};
+
+struct CertifiedOptions {
+  double tolerance = 1e-6;    // bracket width in w at which the subdivision stops
+  double positionWidth = 1e-4; // δ: a certain root is within δ of the true first root (in w)
+  int maxSteps = 64;
+};
+
+namespace certified {
+
+inline int sign(double v, double bound) { return v > bound ? 1 : (v < -bound ? -1 : 0); }
+
+template <class Real> double maxAbs(const Real* c, int d) {
+  double m = 0.0;
+  for (int k = 0; k <= d; ++k) m = std::max(m, std::fabs(WorkingPrecision<Real>::value(c[k])));
+  return m;
+}
+
+// E after one de Casteljau split of coefficients bounded by maxAbs (see the header comment).
+inline double splitBound(double e, int d, double unit, double maxAbsC) {
+  return e * (1.0 + 2.0 * d * unit) + 4.0 * d * unit * maxAbsC;
+}
+
+// The control polygon's first zero in [0,1] with signs certain beyond `bound`; -1 when all
+// coefficients have c_0's certain sign; 0 when c_0's sign is uncertain.
+template <class Real> double firstPolygonZero(const Real* c, int d, double bound) {
+  using P = WorkingPrecision<Real>;
+  const int s0 = sign(P::value(c[0]), bound);
+  if (s0 == 0) return 0.0;
+  for (int k = 0; k < d; ++k) {
+    const int s1 = sign(P::value(c[k + 1]), bound);
+    if (s1 == 0) return static_cast<double>(k + 1) / d;
+    if (s1 != s0) {
+      const double here = P::value(c[k]), next = P::value(c[k + 1]);
+      return P::param((k + here / (here - next)) / d);
+    }
+  }
+  return -1.0;
+}
+
+// One sign change, counted over certain signs only; `allCertain` says whether every sign was.
+template <class Real> int signChanges(const Real* c, int d, double bound, bool& allCertain) {
+  using P = WorkingPrecision<Real>;
+  int changes = 0, last = sign(P::value(c[0]), bound);
+  allCertain = last != 0;
+  for (int k = 1; k <= d; ++k) {
+    const int s = sign(P::value(c[k]), bound);
+    if (s == 0) { allCertain = false; continue; }
+    if (last != 0 && s != last) ++changes;
+    last = s;
+  }
+  return changes;
+}
+
+// In place: c becomes the part on [t, 1], left the part on [0, t]. The GLSL twin's order.
+template <class Real> void split(Real* c, int d, double t, Real* left) {
+  using P = WorkingPrecision<Real>;
+  const Real tr = P::fromParam(t), s = P::oneMinus(t);
+  left[0] = c[0];
+  for (int level = 1; level <= d; ++level) {
+    for (int i = 0; i <= d - level; ++i) c[i] = s * c[i] + tr * c[i + 1];
+    left[level] = c[0];
+  }
+}
+
+// r(t) by de Casteljau (convex, so its rounding stays within d levels of the split's).
+template <class Real> double evaluate(const Real* c, int d, double t) {
+  std::array<Real, kMaxBernsteinDegree + 1> b{}, left{};
+  for (int k = 0; k <= d; ++k) b[static_cast<std::size_t>(k)] = c[k];
+  split(b.data(), d, t, left.data());
+  return WorkingPrecision<Real>::value(b[0]);
+}
+
+// Newton's method bracketed in [0, 1] (c_0, c_d of opposite signs), on the values in double.
+template <class Real> double newtonBisection(const Real* c, int d, double t, double tol) {
+  using P = WorkingPrecision<Real>;
+  double lo = 0.0, hi = 1.0;
+  const bool increasing = P::value(c[d]) > P::value(c[0]);
+  std::array<Real, kMaxBernsteinDegree + 1> diff{};
+  for (int k = 0; k < d; ++k) diff[static_cast<std::size_t>(k)] = c[k + 1] - c[k];
+  for (int it = 0; it < 40 && hi - lo > tol; ++it) {
+    const double f = evaluate(c, d, t);
+    if (f == 0.0) return t;
+    if ((f > 0.0) == increasing) hi = t; else lo = t;
+    const double df = d * evaluate(diff.data(), d - 1, t);
+    double next = df != 0.0 ? t - f / df : -1.0;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    next = P::param(next);
+    if (std::fabs(next - t) < tol) return next;
+    t = next;
+  }
+  return P::param(0.5 * (lo + hi));
+}
+
+} // namespace certified
+
+// The first root of r(w) = Σ c_k B_k(w) in [a, b], with |ĉ_k − c_k| <= bound for the given c.
+template <class Real>
+CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, double b, double bound,
+                                 const CertifiedOptions& opt = {}) {
+  using namespace certified;
+  constexpr double unit = WorkingPrecision<Real>::unit;
+  CertifiedRoot result;
+  if (!(a < b)) return result;
+  const auto uncertain = [&](double w) {
+    result.certainty = Certainty::Uncertain;
+    result.found = w >= 0.0;
+    result.w = w;
+    return result;
+  };
+  if (!std::isfinite(bound)) return uncertain(-1.0);
+  std::array<Real, kMaxBernsteinDegree + 1> base{}, c{}, left{};
+  for (int k = 0; k <= d; ++k) base[static_cast<std::size_t>(k)] = coefficients[k];
+  // Convex hull on the whole ray: one certain sign, no root anywhere.
+  if (firstPolygonZero(base.data(), d, bound) < 0.0) return result;
+  // base: r on [a, b], and its bound.
+  double baseBound = bound;
+  if (b < 1.0) {
+    baseBound = splitBound(baseBound, d, unit, maxAbs(base.data(), d));
+    split(base.data(), d, WorkingPrecision<Real>::param(b), left.data()); // left: r on [0, b]
+    base = left;
+  }
+  if (a > 0.0) {
+    baseBound = splitBound(baseBound, d, unit, maxAbs(base.data(), d));
+    split(base.data(), d, WorkingPrecision<Real>::param(a / b), left.data()); // base: r on [a, b]
+  }
+  c = base;
+  double e = baseBound, lo = a, hi = b, t = -1.0;
+  bool isolated = false, allCertain = false;
+  for (; result.steps < opt.maxSteps; ++result.steps) {
+    t = firstPolygonZero(c.data(), d, e);
+    const bool restart = t < 0.0;
+    if (restart && hi >= b) return result; // every part of [a, b] excluded with certainty
+    const double width = hi - lo;
+    if (!restart) {
+      if (t == 0.0) return uncertain(lo); // r(lo)'s sign is uncertain
+      const bool bracket = sign(WorkingPrecision<Real>::value(c[0]), e) *
+                               sign(WorkingPrecision<Real>::value(c[static_cast<std::size_t>(d)]), e) < 0;
+      if (width <= opt.tolerance) {
+        if (!bracket) return uncertain(lo + t * width); // a touching ray: no certain sign change
+        result.found = true;
+        result.w = lo + t * width;
+        return result;
+      }
+      if (bracket && signChanges(c.data(), d, e, allCertain) == 1) {
+        isolated = true;
+        break;
+      }
+    }
+    // One split per step: of base at hi (restart on [hi, b]) or of c at the polygon's zero.
+    std::array<Real, kMaxBernsteinDegree + 1> source = restart ? base : c;
+    const double sourceBound = restart ? baseBound : e;
+    const double at = restart ? WorkingPrecision<Real>::param((hi - a) / (b - a))
+                              : WorkingPrecision<Real>::param(std::clamp(t, 1.0 / 64.0, 63.0 / 64.0));
+    const double newBound = splitBound(sourceBound, d, unit, maxAbs(source.data(), d));
+    split(source.data(), d, at, left.data()); // source: the right part
+    const double mid = restart ? hi : lo + at * width;
+    // The left part is skipped only when it holds no root for certain.
+    const int s0 = sign(WorkingPrecision<Real>::value(left[0]), newBound);
+    bool leftExcluded = !restart && s0 != 0;
+    for (int k = 1; k <= d && leftExcluded; ++k)
+      leftExcluded = sign(WorkingPrecision<Real>::value(left[static_cast<std::size_t>(k)]), newBound) == s0;
+    e = newBound;
+    if (restart) {
+      c = source;
+      lo = hi;
+      hi = b;
+    } else if (!leftExcluded) {
+      c = left;
+      hi = mid;
+    } else {
+      c = source;
+      lo = mid;
+    }
+  }
+  if (!isolated) {
+    t = firstPolygonZero(c.data(), d, e);
+    return uncertain(t >= 0.0 ? lo + t * (hi - lo) : -1.0); // out of steps
+  }
+  const double width = hi - lo;
+  const double local = newtonBisection(c.data(), d, t, opt.tolerance / width);
+  result.found = true;
+  result.w = lo + local * width;
+  if (width <= 2.0 * opt.positionWidth) return result;
+  if (!allCertain) return uncertain(result.w);
+  // The only root of [lo, hi] lies between w - δ and w + δ if r has c_0's sign at the left and
+  // c_d's at the right, for certain (evaluation by de Casteljau: the split's bound).
+  const double delta = opt.positionWidth / width;
+  const double evalBound = splitBound(e, d, unit, maxAbs(c.data(), d));
+  const int s0 = sign(WorkingPrecision<Real>::value(c[0]), e);
+  const double left0 = local - delta, right0 = local + delta;
+  const bool leftOk = left0 <= 0.0 || sign(evaluate(c.data(), d, WorkingPrecision<Real>::param(left0)), evalBound) == s0;
+  const bool rightOk = right0 >= 1.0 || sign(evaluate(c.data(), d, WorkingPrecision<Real>::param(right0)), evalBound) == -s0;
+  if (!(leftOk && rightOk)) return uncertain(result.w);
+  return result;
+}
+
+} // namespace sc
