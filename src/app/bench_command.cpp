@@ -61,11 +61,12 @@ public:
         ->capture_default_str();
     m_sub->add_option("--frames", m_frames, "GPU: frames of the turning camera per surface and size")->check(CLI::Range(1, 100000))->capture_default_str();
     m_sub->add_option("--gpu-sizes", m_gpuSizes, "GPU: image sizes, e.g. 512,1920x1080")->capture_default_str();
-    m_sub->add_option("--precision", m_precision, "GPU: shader precision, auto (float to degree 8, then double), float or double")
+    m_sub->add_option("--precision", m_precision, "GPU: shader precision, auto (certified float), float or double (plain)")
         ->check(CLI::IsMember({"auto", "float", "double"}))
         ->capture_default_str();
     m_sub->add_option("--gl", m_gl, "GPU: GL context, auto, egl or osmesa")->check(CLI::IsMember({"auto", "egl", "osmesa"}))->capture_default_str();
     m_sub->add_option("--degrees", m_degrees, "Degrees of the compact test formula, e.g. 2-40")->capture_default_str();
+    m_sub->add_option("--sweep", m_sweep, "GPU: also the compact formula at these degrees, e.g. 2-40 (empty: none)")->capture_default_str();
     m_sub->add_option("--sizes", m_sizes, "Image sizes for the CPU renderer, e.g. 256,512 (empty: none)")->capture_default_str();
     m_sub->add_option("--surfaces", m_surfaces, "Gallery surfaces to time as well")->delimiter(',');
     m_sub->add_option("--repeat", m_repeat, "Repetitions of the CPU stage (median)")->check(CLI::Range(1, 100000))->capture_default_str();
@@ -110,8 +111,8 @@ private:
     }
     std::printf("# surfcast bench --stage gpu: %s via %s; %d frames of a turning camera; times in ms per frame\n",
                 platform::rendererString().c_str(), context->backend().c_str(), m_frames);
-    std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s\n", "surface", "deg", "size", "first", "F+G", "upload",
-                "GPU", "frame", "readback", "FPS");
+    std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s %9s %9s\n", "surface", "deg", "size", "first", "F+G", "upload",
+                "GPU", "frame", "readback", "FPS", "repaired", "undecided");
     try {
       benchGpu();
     } catch (const gl::GlError& e) {
@@ -120,10 +121,31 @@ private:
     return kExitOk;
   }
 
+  // The gallery surfaces, then the compact formula at each --sweep degree. "repaired" and
+  // "undecided": the certified path's shares of the image's rays (GpuRenderer::repair), over
+  // all frames; "-" where the precision does not certify.
   void benchGpu() {
     GpuRenderer renderer(parsePrecision(m_precision));
-    for (const std::string& name : m_surfaces) {
-      const Scene scene = loadGallerySurface(name);
+    for (const std::string& name : m_surfaces) benchGpuScene(renderer, loadGallerySurface(name));
+    if (m_sweep.empty()) return;
+    for (int d : parseList(m_sweep)) {
+      if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--sweep: each degree must be 1..40"};
+      Scene s;
+      s.name = "compact-" + std::to_string(d);
+      s.formula = compactFormula(d);
+      s.clip.radius = 1.5;
+      if (d > renderer.maxDegree()) {
+        std::printf("%-20s %4d  above this GL driver's limit (%d): surfcast render uses the CPU renderer\n", s.name.c_str(), d,
+                    renderer.maxDegree());
+        continue;
+      }
+      benchGpuScene(renderer, s);
+    }
+  }
+
+  void benchGpuScene(GpuRenderer& renderer, const Scene& scene) {
+    const std::string& name = scene.name;
+    {
       const CompiledScene c = compileScene(scene);
       for (const std::string& size : splitSizes(m_gpuSizes)) {
         SceneOptions so;
@@ -139,6 +161,7 @@ private:
         req.height = h;
         const Camera base = scene.effectiveCamera();
         double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0;
+        RenderStats certified;
         for (int f = 0; f <= m_frames; ++f) {
           req.camera = base;
           const double angle = 2.0 * 3.14159265358979 * f / m_frames;
@@ -155,12 +178,19 @@ private:
           upload += r.stats.uploadSeconds;
           gpu += r.stats.gpuSeconds;
           readback += r.stats.readbackSeconds;
+          certified.rays += r.stats.rays;
+          certified.repaired += r.stats.repaired;
+          certified.undecided += r.stats.undecided;
         }
         const double n = m_frames;
         const double frame = (fg + upload + gpu) / n;
-        std::printf("%-20s %4d %10s %8.1f %8.3f %8.3f %8.1f %8.1f %9.1f %8.1f\n", name.c_str(), c.bound.degree,
+        std::printf("%-20s %4d %10s %8.1f %8.3f %8.3f %8.1f %8.1f %9.1f %8.1f", name.c_str(), c.bound.degree,
                     (std::to_string(w) + "x" + std::to_string(h)).c_str(), 1e3 * first, 1e3 * fg / n, 1e3 * upload / n,
                     1e3 * gpu / n, 1e3 * frame, 1e3 * readback / n, 1.0 / frame);
+        if (renderer.certified())
+          std::printf(" %8.3f%% %8.4f%%\n", 100.0 * certified.repairedFraction(), 100.0 * certified.undecidedFraction());
+        else
+          std::printf(" %9s %9s\n", "-", "-");
         std::fflush(stdout);
       }
     }
@@ -225,6 +255,7 @@ private:
   std::string m_precision = "auto";
   int m_frames = 10;
   std::string m_degrees = "2-40";
+  std::string m_sweep;
   std::string m_sizes = "256,512";
   std::vector<std::string> m_surfaces{"barth-sextic", "endrass-octic", "sarti-dodecic"};
   std::vector<int> m_sizeList;
