@@ -6,6 +6,7 @@ add_executable(surfcast_unit_tests
   tape_test.cpp
   bernstein_test.cpp
   root_finder_test.cpp
+  certified_root_test.cpp
   frustum_test.cpp
   clip_outline_test.cpp
   frustum_form_test.cpp

@@ -1,0 +1,162 @@
+// The certified path's claims, tested on the CPU twin (core/certified_root.h):
+//  1. the float contraction's error stays within E_0 (the bound root.frag starts from), for
+//     random frustum forms of every degree 1..40 with coefficients spread over 12 decades;
+//  2. a certified answer in float is the exact answer: the first root of polynomials built
+//     from known roots (simple, clustered, double, near-touching), rounded to float, agrees
+//     with the true first root within δ wherever the float finder says it is certain;
+//  3. float-float's building blocks are error-free where they claim to be.
+#include "core/bernstein.h"
+#include "core/certified_root.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+namespace sc {
+namespace {
+
+TEST(FloatFloat, TwoSumAndTwoProdAreExact) {
+  const FloatFloat s = ff::twoSum(1.0f, 1e-8f);
+  EXPECT_EQ(s.hi, 1.0f);
+  EXPECT_EQ(static_cast<double>(s.hi) + static_cast<double>(s.lo), 1.0 + static_cast<double>(1e-8f));
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> x(-1e3f, 1e3f);
+  for (int i = 0; i < 10000; ++i) {
+    const float a = x(rng), b = x(rng);
+    const FloatFloat p = ff::twoProd(a, b);
+    EXPECT_EQ(static_cast<double>(p.hi) + static_cast<double>(p.lo), static_cast<double>(a) * b);
+    const FloatFloat q = ff::twoSum(a, b);
+    EXPECT_EQ(static_cast<double>(q.hi) + static_cast<double>(q.lo), static_cast<double>(a) + b);
+  }
+}
+
+TEST(FloatFloat, MultiplyAddWithinItsUnit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> x(-1.0, 1.0);
+  for (int i = 0; i < 10000; ++i) {
+    const FloatFloat a = FloatFloat::fromDouble(x(rng)), b = FloatFloat::fromDouble(x(rng)), c = FloatFloat::fromDouble(x(rng));
+    const double exact = static_cast<double>(a) * static_cast<double>(b) + static_cast<double>(c);
+    const double scale = std::fabs(static_cast<double>(a) * static_cast<double>(b)) + std::fabs(static_cast<double>(c));
+    EXPECT_LE(std::fabs(static_cast<double>(a * b + c) - exact), kFloatFloatUnit * scale);
+  }
+}
+
+// ĉ_k = fl(Σ_j N_qj fl(Σ_i M_pi ĝ_ijk)) in float, as column.frag and contract.glsl compute it,
+// against c_k in double: |ĉ_k − c_k| <= E_0 = (2d + 12) u Σ_j N_qj max_k Σ_i M_pi |g_ijk|.
+TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), exponent(-6.0, 6.0);
+  double worst = 0.0;
+  for (int d = 1; d <= 40; ++d) {
+    const int n = d + 1;
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> g(static_cast<std::size_t>(n * n * n));
+      for (double& v : g) v = (unit(rng) - 0.5) * std::pow(10.0, exponent(rng));
+      std::vector<double> m(static_cast<std::size_t>(n)), nq(static_cast<std::size_t>(n));
+      bernsteinBasis(d, unit(rng), m.data());
+      bernsteinBasis(d, unit(rng), nq.data());
+      double s = 0.0;
+      for (int j = 0; j < n; ++j) {
+        double mx = 0.0;
+        for (int k = 0; k < n; ++k) {
+          double a = 0.0;
+          for (int i = 0; i < n; ++i) a += m[static_cast<std::size_t>(i)] * std::fabs(g[static_cast<std::size_t>((i * n + j) * n + k)]);
+          mx = std::max(mx, a);
+        }
+        s += nq[static_cast<std::size_t>(j)] * mx;
+      }
+      const double bound = (2.0 * d + 12.0) * kFloatUnit * s;
+      for (int k = 0; k < n; ++k) {
+        float cf = 0.0f;
+        double c = 0.0;
+        for (int j = 0; j < n; ++j) {
+          float t = 0.0f;
+          double td = 0.0;
+          for (int i = 0; i < n; ++i) {
+            const double gv = g[static_cast<std::size_t>((i * n + j) * n + k)];
+            t += static_cast<float>(m[static_cast<std::size_t>(i)]) * static_cast<float>(gv);
+            td += m[static_cast<std::size_t>(i)] * gv;
+          }
+          cf += static_cast<float>(nq[static_cast<std::size_t>(j)]) * t;
+          c += nq[static_cast<std::size_t>(j)] * td;
+        }
+        const double err = std::fabs(static_cast<double>(cf) - c);
+        worst = std::max(worst, err / bound);
+        ASSERT_LE(err, bound) << "degree " << d << " k " << k;
+      }
+    }
+  }
+  std::printf("worst float contraction error: %.3f of the bound\n", worst);
+}
+
+// Bernstein coefficients on [0, 1] of scale * Π (t - r_i).
+std::vector<double> fromRoots(const std::vector<double>& roots, double scale) {
+  std::vector<double> c{scale};
+  for (double r : roots) {
+    // (t - r) = (1 - r) B^1_1 - r B^1_0; multiply degree-m c by it (degree elevation by product).
+    const int m = static_cast<int>(c.size()) - 1;
+    std::vector<double> out(static_cast<std::size_t>(m + 2), 0.0);
+    for (int i = 0; i <= m; ++i) {
+      const double wi = c[static_cast<std::size_t>(i)];
+      out[static_cast<std::size_t>(i)] += wi * (-r) * (m + 1 - i) / (m + 1);
+      out[static_cast<std::size_t>(i + 1)] += wi * (1 - r) * (i + 1) / (m + 1);
+    }
+    c = out;
+  }
+  return c;
+}
+
+TEST(CertifiedRoot, CertainAnswersAreExact) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  CertifiedOptions opt;
+  int certain = 0, total = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int d = 2 + trial % 30;
+    std::vector<double> roots;
+    const int kind = trial % 4;
+    for (int i = 0; i < d; ++i) roots.push_back(unit(rng) * 3.0 - 1.0); // many outside [0, 1]
+    if (kind == 1) roots[1] = roots[0] + 1e-5 * unit(rng);               // a cluster
+    if (kind == 2) roots[1] = roots[0] + 1e-7;                           // nearly a double root
+    std::vector<double> c = fromRoots(roots, 1.0);
+    if (kind == 3) c[0] += 1e-4 * std::fabs(c[0]) + 1e-6;                // lifted: near-touching
+    // The exact first root in [0, 1]: the smallest given root there; for the lifted polynomial,
+    // by a dense sign scan and bisection.
+    double exact = -1.0;
+    if (kind != 3)
+      for (double r : roots)
+        if (r >= 0.0 && r <= 1.0 && (exact < 0.0 || r < exact)) exact = r;
+    double prev = evaluateBernsteinDeCasteljau(c.data(), d, 0.0);
+    for (int s = 1; s <= 20000 && exact < 0.0 && kind == 3; ++s) {
+      const double t = s / 20000.0, v = evaluateBernsteinDeCasteljau(c.data(), d, t);
+      if ((v > 0) != (prev > 0) || v == 0.0) {
+        double lo = (s - 1) / 20000.0, hi = t;
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          const double vm = evaluateBernsteinDeCasteljau(c.data(), d, mid);
+          if ((vm > 0) == (prev > 0)) lo = mid; else hi = mid;
+        }
+        exact = 0.5 * (lo + hi);
+      }
+      prev = v;
+    }
+    std::vector<float> cf(c.begin(), c.end());
+    double maxAbs = 0.0;
+    for (double v : c) maxAbs = std::max(maxAbs, std::fabs(v));
+    const double bound = kFloatUnit * maxAbs; // rounding c to float
+    const CertifiedRoot r = certifiedFirstRoot(cf.data(), d, 0.0, 1.0, bound, opt);
+    ++total;
+    if (!r.certain()) continue;
+    ++certain;
+    ASSERT_EQ(r.found, exact >= 0.0) << "trial " << trial << " degree " << d << " kind " << kind;
+    if (r.found) ASSERT_NEAR(r.w, exact, opt.positionWidth + 1e-4) << "trial " << trial << " degree " << d;
+  }
+  std::printf("%d of %d rays certain in float\n", certain, total);
+  EXPECT_GT(certain, total / 2);
+}
+
+} // namespace
+} // namespace sc
