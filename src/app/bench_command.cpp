@@ -25,6 +25,15 @@ std::string compactFormula(int d) {
   return "x^" + e + "+y^" + e + "+z^" + e + "+x*y*z-1";
 }
 
+// The compact formula of degree d as a scene, clip sphere 1.5 (both bench stages).
+Scene compactScene(int d) {
+  Scene s;
+  s.name = "compact-" + std::to_string(d);
+  s.formula = compactFormula(d);
+  s.clip.radius = 1.5;
+  return s;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -83,11 +92,7 @@ public:
     header("degree");
     for (int d : parseList(m_degrees)) {
       if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--degrees: each degree must be 1..40"};
-      Scene s;
-      s.name = "compact-" + std::to_string(d);
-      s.formula = compactFormula(d);
-      s.clip.radius = 1.5;
-      measure(std::to_string(d), s);
+      measure(std::to_string(d), compactScene(d));
     }
     if (!m_surfaces.empty()) {
       std::printf("\n");
@@ -130,10 +135,7 @@ private:
     if (m_sweep.empty()) return;
     for (int d : parseList(m_sweep)) {
       if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--sweep: each degree must be 1..40"};
-      Scene s;
-      s.name = "compact-" + std::to_string(d);
-      s.formula = compactFormula(d);
-      s.clip.radius = 1.5;
+      const Scene s = compactScene(d);
       if (d > renderer.maxDegree()) {
         std::printf("%-20s %4d  above this GL driver's limit (%d): surfcast render uses the CPU renderer\n", s.name.c_str(), d,
                     renderer.maxDegree());

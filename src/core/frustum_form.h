@@ -50,8 +50,6 @@ public:
   const std::vector<double>& coefficients() const { return m_g; }
   // G in double-double, same layout; empty unless the last compute() ran in double-double.
   const std::vector<DoubleDouble>& extendedCoefficients() const { return m_gExtended; }
-  // max|g_ijk|.
-  double coefficientScale() const { return m_spread * m_sampleScale; }
   double coefficient(int i, int j, int k) const { return m_g[static_cast<std::size_t>((i * size() + j) * size() + k)]; }
   // The largest |F| sampled: the scale for relative errors and zero tests.
   double sampleScale() const { return m_sampleScale; }
