@@ -83,6 +83,19 @@ TEST(Expr, DegreeLimitIsReported) {
   EXPECT_NE(std::string(errorOf("(x+y+z)^1000000").what()).find("too large"), std::string::npos);
   // Above the limit syntactically but not exactly: accepted.
   EXPECT_EQ(degree("(x^21+1)^2-x^42"), 21);
+  // Far above the limit: rejected by its bound, without an expansion (a fuzzer found this one
+  // taking 10 s under AddressSanitizer, and the expansion then called it identically zero).
+  const std::string far = errorOf("(x^2+y^2+1)^210*(x^2+y^2)").what();
+  EXPECT_NE(far.find("degree (upper bound) 422 exceeds"), std::string::npos) << far;
+}
+
+TEST(Expr, ExpansionGivesUpWithinItsBudget) {
+  // (x+y+z+1)^60 has 39,711 terms: squaring its ^32 part alone exceeds the budget, so the
+  // expansion reports itself incomplete instead of running on.
+  const std::string over = errorOf("(x+y+z+1)^60-(x+y+z+1)^60+x").what();
+  EXPECT_NE(over.find("degree (upper bound) 60 exceeds"), std::string::npos) << over;
+  // A dense degree-40 polynomial still fits.
+  EXPECT_TRUE(sc::expr::expandDegree(compileFormula("(x+y+z+1)^40", {}).folded).complete);
 }
 
 struct ErrorCase {

@@ -16,8 +16,11 @@
 namespace sc::expr {
 
 inline constexpr double kCancelTolerance = 1e-11;
-// Upper bound on coefficient-pair products an expansion may do before it gives up.
-inline constexpr std::int64_t kExpansionBudget = 40'000'000;
+// Upper bound on coefficient-pair products an expansion may do before it gives up. Every
+// gallery formula needs under 2,000; a dense degree-40 polynomial in three variables, (x+y+z+1)^40,
+// about 3 million. Each product is a hash-map update (~35 ns, ~10x that under AddressSanitizer),
+// so the budget keeps a hopeless expansion under 0.2 s while the user types.
+inline constexpr std::int64_t kExpansionBudget = 4'000'000;
 
 struct Monomial {
   double coefficient = 0.0;

@@ -206,7 +206,10 @@ private:
       return errorUnder(rootNode, which + std::to_string(d) + " exceeds Surfcast's limit of " +
                                       std::to_string(kMaxDegree) + ": simplify the formula or lower its degree");
     };
-    const ExpansionResult ex = expandDegree(bound.folded);
+    // Cancellation that brings a degree above twice the limit back under it is a contrived
+    // formula; expanding one is costly and no help, so its bound is the answer.
+    const bool worthExpanding = bound.syntacticDegree <= 2 * kMaxDegree;
+    const ExpansionResult ex = worthExpanding ? expandDegree(bound.folded) : ExpansionResult{};
     if (ex.complete) {
       if (ex.identicallyZero)
         throw errorUnder(rootNode, "formula is identically zero: every point would be on the surface");
