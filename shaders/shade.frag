@@ -4,6 +4,9 @@
 uniform sampler2D uRoot;    // root.frag's output: (w, low part, ∂g/∂w, ∂g/∂v)
 uniform TEXEL_BUFFER uTPrime;  // from column.frag: texel p (d+1) KP + j KP + m = T'_pj(PACK m ..)
 
+#if CERTIFIED
+uniform vec4 uBackground; // the colour target's clear value
+#endif
 layout(location = 0) out vec4 outColor;
 #if SURFACE_BUFFERS
 layout(location = 1) out vec4 outPosition; // world position, depth along the ray; depth < 0: miss
@@ -16,7 +19,17 @@ void main() {
   pixelOf(p, q, u, v);
   vec4 hit = texelFetch(uRoot, ivec2(gl_FragCoord.xy), 0);
 #if CERTIFIED
-  if (hit.x < 0.0) discard; // an uncertain ray that the repair found to miss
+  // An uncertain ray that the repair found to miss: the values the targets were cleared to.
+  // Written, not discarded: llvmpipe tests depth after a shader that may discard, so a discard
+  // anywhere in it made every pixel of the image pay for shading (Endraß: 52 ms against 19).
+  if (hit.x < 0.0) {
+    outColor = uBackground;
+#if SURFACE_BUFFERS
+    outPosition = vec4(0.0, 0.0, 0.0, -1.0);
+    outNormal = vec4(0.0);
+#endif
+    return;
+  }
 #endif
 #if REAL_IS_DOUBLE
   REAL root = REAL(hit.x) + REAL(hit.y);

@@ -1,4 +1,5 @@
-// The certified first root in float: GPU twin of src/core/certified_root.h (same steps, same
+// The certified first root in the working precision (float, or double where the GL's fp64 is
+// as fast as float: GpuRenderer::usesDouble): GPU twin of src/core/certified_root.h (same steps, same
 // bound updates; see that header and shaders/README.md "Certified float" for the bound).
 // Every decision is checked against E, a bound on |ĉ_k − c_k| for the coefficients held:
 // a sign is certain where |c_k| > E; a part is excluded only when all its coefficients have
@@ -7,13 +8,22 @@
 // pixel is marked uncertain and redone in higher precision (GpuRenderer::repair).
 // Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, firstPolygonZero, newtonBisection).
 
-const float kUnit = 1.0 / 16777216.0; // u = 2^-24
+// u: the working precision's unit roundoff. The bounds themselves are floats in either
+// precision (E is far above float's smallest normal, 1.2e-38, wherever it decides anything);
+// kBoundRounding covers the float rounding of the bound's own arithmetic (at most three
+// operations of relative 2^-24 each, rounded up), which 2 d u no longer covers in double.
+#if REAL_IS_DOUBLE
+const float kUnit = 1.0 / 9007199254740992.0; // 2^-53
+#else
+const float kUnit = 1.0 / 16777216.0; // 2^-24
+#endif
+const float kBoundRounding = 1.0 + 1.0 / 2097152.0; // 1 + 2^-21
 
 // E after one de Casteljau split of coefficients bounded by maxAbs: the old errors pass
 // through d convex levels (relative 2 d u), and each level adds at most 4 u max|c|.
 float splitBound(float e, float maxAbsC) {
   const float d = float(MAX_DEGREE);
-  return e * (1.0 + 2.0 * d * kUnit) + 4.0 * d * kUnit * maxAbsC;
+  return (e * (1.0 + 2.0 * d * kUnit) + 4.0 * d * kUnit * maxAbsC) * kBoundRounding;
 }
 
 float maxAbsOf(REAL c[MAX_COEFFS]) {
@@ -24,7 +34,7 @@ float maxAbsOf(REAL c[MAX_COEFFS]) {
 
 bool allSignsCertain(REAL c[MAX_COEFFS], float bound) {
   bool all = true;
-  for (int k = 0; k <= MAX_DEGREE; ++k) all = all && abs(float(c[k])) > bound;
+  for (int k = 0; k <= MAX_DEGREE; ++k) all = all && abs(c[k]) > REAL(bound);
   return all;
 }
 
@@ -36,7 +46,7 @@ bool allSignsCertain(REAL c[MAX_COEFFS], float bound) {
 bool pinnedByBase(REAL base[MAX_COEFFS], float baseBound, REAL a, REAL b, REAL lo, REAL w, REAL delta) {
   if (w - delta > lo) return false;
   const int d = MAX_DEGREE;
-  float evalBound = baseBound * (1.0 + 2.0 * float(d) * kUnit) + 6.0 * float(d) * kUnit * maxAbsOf(base);
+  float evalBound = (baseBound * (1.0 + 2.0 * float(d) * kUnit) + 6.0 * float(d) * kUnit * maxAbsOf(base)) * kBoundRounding;
   REAL l = (w - delta - a) / (b - a), r = (w + delta - a) / (b - a);
   int sl = l <= REAL(0.0) ? signOf(base[0], baseBound) : signOf(evaluateBernstein(base, l), evalBound);
   int sr = r >= REAL(1.0) ? signOf(base[d], baseBound) : signOf(evaluateBernstein(base, r), evalBound);
@@ -124,7 +134,7 @@ REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, float bound, 
   // rounding is within (5d + 4) u max|c| (3d + 2 operations per term, C(d,k) built up by 2d
   // products); 6 d u leaves a margin.
   if (!allSignsCertain(c, e)) { certain = pinnedByBase(base, baseBound, a, b, lo, w, delta); return w; }
-  float evalBound = e * (1.0 + 2.0 * float(d) * kUnit) + 6.0 * float(d) * kUnit * maxAbsOf(c);
+  float evalBound = (e * (1.0 + 2.0 * float(d) * kUnit) + 6.0 * float(d) * kUnit * maxAbsOf(c)) * kBoundRounding;
   int s0 = signOf(c[0], e);
   REAL l = local - delta / width, r = local + delta / width;
   bool leftOk = l <= REAL(0.0) || signOf(evaluateBernstein(c, l), evalBound) == s0;

@@ -116,8 +116,8 @@ private:
     }
     std::printf("# surfcast bench --stage gpu: %s via %s; %d frames of a turning camera; times in ms per frame\n",
                 platform::rendererString().c_str(), context->backend().c_str(), m_frames);
-    std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s %9s %9s\n", "surface", "deg", "size", "first", "F+G", "upload",
-                "GPU", "frame", "readback", "FPS", "repaired", "undecided");
+    std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s %9s %9s %8s\n", "surface", "deg", "size", "first", "F+G", "upload",
+                "GPU", "frame", "readback", "FPS", "repaired", "undecided", "repair");
     try {
       benchGpu();
     } catch (const gl::GlError& e) {
@@ -128,7 +128,8 @@ private:
 
   // The gallery surfaces, then the compact formula at each --sweep degree. "repaired" and
   // "undecided": the certified path's shares of the image's rays (GpuRenderer::repair), over
-  // all frames; "-" where the precision does not certify.
+  // all frames; "repair": the ms of "GPU" spent reading the marks back and redoing those rays;
+  // "-" where the precision does not certify.
   void benchGpu() {
     GpuRenderer renderer(parsePrecision(m_precision));
     for (const std::string& name : m_surfaces) benchGpuScene(renderer, loadGallerySurface(name));
@@ -162,7 +163,7 @@ private:
         req.width = w;
         req.height = h;
         const Camera base = scene.effectiveCamera();
-        double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0;
+        double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0, repair = 0;
         RenderStats certified;
         for (int f = 0; f <= m_frames; ++f) {
           req.camera = base;
@@ -180,6 +181,7 @@ private:
           upload += r.stats.uploadSeconds;
           gpu += r.stats.gpuSeconds;
           readback += r.stats.readbackSeconds;
+          repair += r.stats.repairSeconds;
           certified.rays += r.stats.rays;
           certified.repaired += r.stats.repaired;
           certified.undecided += r.stats.undecided;
@@ -190,9 +192,10 @@ private:
                     (std::to_string(w) + "x" + std::to_string(h)).c_str(), 1e3 * first, 1e3 * fg / n, 1e3 * upload / n,
                     1e3 * gpu / n, 1e3 * frame, 1e3 * readback / n, 1.0 / frame);
         if (renderer.certified())
-          std::printf(" %8.3f%% %8.4f%%\n", 100.0 * certified.repairedFraction(), 100.0 * certified.undecidedFraction());
+          std::printf(" %8.3f%% %8.4f%% %8.1f\n", 100.0 * certified.repairedFraction(), 100.0 * certified.undecidedFraction(),
+                      1e3 * repair / n);
         else
-          std::printf(" %9s %9s\n", "-", "-");
+          std::printf(" %9s %9s %8s\n", "-", "-", "-");
         std::fflush(stdout);
       }
     }

@@ -82,7 +82,13 @@ public:
   X(PFNGLBINDBUFFERBASEPROC, BindBufferBase)                                                                           \
   X(PFNGLTEXBUFFERPROC, TexBuffer)                                                                                     \
   X(PFNGLGETUNIFORMBLOCKINDEXPROC, GetUniformBlockIndex)                                                               \
-  X(PFNGLUNIFORMBLOCKBINDINGPROC, UniformBlockBinding)
+  X(PFNGLUNIFORMBLOCKBINDINGPROC, UniformBlockBinding)                                                                 \
+  X(PFNGLGENQUERIESPROC, GenQueries)                                                                                   \
+  X(PFNGLDELETEQUERIESPROC, DeleteQueries)                                                                             \
+  X(PFNGLBEGINQUERYPROC, BeginQuery)                                                                                   \
+  X(PFNGLENDQUERYPROC, EndQuery)                                                                                       \
+  X(PFNGLGETQUERYOBJECTUIVPROC, GetQueryObjectuiv)                                                                     \
+  X(PFNGLCOLORMASKPROC, ColorMask)
 
 struct Api {
 #define SC_GL_MEMBER(type, name) type name = nullptr;

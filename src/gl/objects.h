@@ -59,7 +59,13 @@ struct BufferTraits {
   static void destroy(GLuint id) { gl.DeleteBuffers(1, &id); }
 };
 
+struct QueryTraits {
+  static GLuint create() { GLuint id = 0; gl.GenQueries(1, &id); return id; }
+  static void destroy(GLuint id) { gl.DeleteQueries(1, &id); }
+};
+
 using Texture = Handle<TextureTraits>;
+using Query = Handle<QueryTraits>;
 using Buffer = Handle<BufferTraits>;
 using Framebuffer = Handle<FramebufferTraits>;
 using VertexArray = Handle<VertexArrayTraits>;

@@ -127,6 +127,12 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
   GLint major = 0;
   gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
   m_doubleAvailable = major >= 4;
+  // A software rasterizer runs double on the CPU's vector units at half float's lanes, and
+  // the passes are bound by memory and control flow more than by arithmetic: measured on
+  // llvmpipe at 512x512, plain double 78 ms against float 75 (Endraß), 142 against 112
+  // (Sarti). GPUs run fp64 at 1/16 to 1/64 of the float rate, so they keep float.
+  const std::string name = renderer ? reinterpret_cast<const char*>(renderer) : "";
+  m_fastDouble = m_doubleAvailable && (name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos);
   if (precision == GpuPrecision::Double && !m_doubleAvailable)
     throw gl::GlError("double precision shaders need OpenGL 4.0; this context is older: use --precision float");
   m_vao = gl::VertexArray::create();
@@ -163,7 +169,7 @@ bool GpuRenderer::usesDouble(int d) const {
   case GpuPrecision::Auto: break;
   }
   (void)d;
-  return false;
+  return m_fastDouble; // certified in double where fp64 costs no more than float
 }
 
 gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, const char* fragment, int degree, bool surfaceBuffers) {
@@ -217,7 +223,8 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
     bindTexture(2, m_bound, root.uniform("uBound"));
     // E_0 = ((2d + 12) u + ρ) Σ_j N_qj B_pj, and 1e-5 for the float rounding of B and of the
     // sum ((d + 1) u <= 2.5e-6): shaders/README.md, "Certified float".
-    const double unit = ((2.0 * req.degree + 12.0) * 0x1p-24 + m_form.stageRelativeError()) * (1.0 + 1e-5);
+    const double u = usesDouble(req.degree) ? 0x1p-53 : 0x1p-24;
+    const double unit = ((2.0 * req.degree + 12.0) * u + m_form.stageRelativeError()) * (1.0 + 1e-5);
     gl::gl.Uniform1f(root.uniform("uBoundUnit"), static_cast<float>(unit));
     gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
   }
@@ -362,7 +369,8 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   // it could not decide, redone on the CPU.
   if (certified()) uploadBound(width, req.degree);
   drawRootPass(req, map, width, height);
-  if (certified()) repair(req, map, width, height, stats);
+  if (certified() && anyMarked(req.degree)) repair(req, map, width, height, stats);
+  else if (certified()) stats.rays += static_cast<long long>(width) * height;
 
   // Pass 3: normal and shading where there is a root; the rest keeps the cleared values.
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
@@ -379,6 +387,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   bindTexture(1, m_n, shade.uniform("uN"));
   bindTexture(2, m_tPrimeRows, shade.uniform("uTPrime"));
   setSurfaceUniforms(shade, req, map, width, height);
+  if (certified()) gl::gl.Uniform4f(shade.uniform("uBackground"), background.r, background.g, background.b, background.a);
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
   gl::gl.Disable(GL_DEPTH_TEST);
   gl::gl.DepthMask(GL_TRUE);
@@ -475,10 +484,29 @@ void GpuRenderer::uploadBound(int width, int degree) {
   gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 
+// Whether root.frag marked any ray uncertain (marks.frag). Leaves the root pass's depth state.
+bool GpuRenderer::anyMarked(int degree) {
+  gl::Program& marks = program(m_markPrograms, "marks.frag", degree, false);
+  marks.use();
+  gl::gl.Uniform1f(marks.uniform("uNdcDepth"), -0.5f); // window depth 0.25
+  gl::gl.DepthFunc(GL_EQUAL);
+  gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  if (m_marksQuery.id() == 0) m_marksQuery = gl::Query::create();
+  gl::gl.BeginQuery(GL_ANY_SAMPLES_PASSED, m_marksQuery.id());
+  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  gl::gl.EndQuery(GL_ANY_SAMPLES_PASSED);
+  gl::gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  gl::gl.DepthFunc(GL_GREATER);
+  GLuint any = 0;
+  gl::gl.GetQueryObjectuiv(m_marksQuery.id(), GL_QUERY_RESULT, &any);
+  return any != 0;
+}
+
 // The rays root.frag marked uncertain (roots.y = 1): read back, traced by the CPU's certified
 // path (double, then double-double; render/cpu/cpu_renderer.h, traceRays) and written back,
 // so that shade.frag (which runs where the depth is 0.25) shades the repaired roots.
-// roots.y becomes 0 where the redo is certain, 2 where even double-double could not decide.
+// roots.y becomes the root's low part (double programs) or 0; the rays even double-double
+// could not decide are counted in stats.undecided and drawn with its best guess.
 void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
   const auto t0 = Clock::now();
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
@@ -502,11 +530,12 @@ void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int wi
     if (m_form.extendedCoefficients().empty()) m_form.compute(*req.formula, map, req.degree, true);
     RenderStats cpu;
     traceRays(m_form, map, width, height, rays, cpu);
+    const bool inDouble = usesDouble(req.degree);
     stats.undecided += cpu.undecided;
     for (const RayAnswer& a : rays) {
       float* texel = &m_rootValues[(static_cast<std::size_t>(height - 1 - a.q) * width + static_cast<std::size_t>(a.p)) * 4];
       texel[0] = a.found ? static_cast<float>(a.w) : -1.0f;
-      texel[1] = a.certain ? 0.0f : 2.0f;
+      texel[1] = a.found && inDouble ? static_cast<float>(a.w - static_cast<double>(texel[0])) : 0.0f; // shade.frag's low part
       texel[2] = static_cast<float>(a.gw);
       texel[3] = static_cast<float>(a.gv);
     }

@@ -26,9 +26,10 @@
 
 namespace sc {
 
-// The shaders' working precision (shaders/lib/precision.glsl). Auto: certified float at every
-// degree (lib/certified_root.glsl; the rays it cannot decide are redone by the CPU's certified
-// double and double-double trace); Float: plain float, Double: plain double (GLSL 4.00), both
+// The shaders' working precision (shaders/lib/precision.glsl). Auto: certified at every degree
+// (lib/certified_root.glsl; the rays it cannot decide are redone by the CPU's certified double
+// and double-double trace), in float, or in double where the GL has fp64 and it is as fast as
+// float (software rasterizers); Float: plain float, Double: plain double (GLSL 4.00), both
 // uncertified, for comparison and benchmarks.
 enum class GpuPrecision { Auto, Float, Double };
 
@@ -92,10 +93,12 @@ private:
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
   void uploadBound(int width, int degree);
+  bool anyMarked(int degree);
   void repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
 
   FrustumForm m_form;
-  std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_shadePrograms;
+  std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_markPrograms, m_shadePrograms;
+  gl::Query m_marksQuery; // certified: whether any ray was marked (marks.frag)
   gl::VertexArray m_vao;
   gl::BufferTexture m_g, m_m;                   // column pass: G (beyond the uniform block), M
   gl::Texture m_t, m_tPrime;                    // column pass: targets
@@ -109,6 +112,7 @@ private:
   int m_basisWidth = 0, m_basisHeight = 0, m_basisDegree = -1;
   GpuPrecision m_precision;
   bool m_doubleAvailable = false;
+  bool m_fastDouble = false;  // fp64 as fast as float (software rasterizers): Auto certifies in double
   int m_maxDriverDegree = 40; // highest degree the driver draws right (32 on llvmpipe)
   Target m_target;
   int m_maxTextureSize = 0;
