@@ -7,12 +7,14 @@ SURFCAST_BUILD=${SURFCAST_BUILD:-$SURFCAST_ROOT/build}
 
 # Build tools; the libraries of core and the CPU renderer; GL headers, EGL and OSMesa, and
 # Mesa's drivers (llvmpipe) so the GPU renderer runs headless on a machine without a GPU;
-# GLFW for windows, and Xvfb so the window tests run without a display.
+# GLFW for windows, and Xvfb so the window tests run without a display; FLINT (exact integers)
+# for the tests' certified root oracle.
 SURFCAST_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libglm-dev libcli11-dev libtomlplusplus-dev libopenimageio-dev libpng-dev libgtest-dev
   libgl-dev libegl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
   libglfw3-dev xvfb xauth libimgui-dev libstb-dev
+  libflint-dev
 )
 
 surfcast_install_packages() {

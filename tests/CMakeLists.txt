@@ -64,3 +64,16 @@ set_tests_properties(image_codecs PROPERTIES ENVIRONMENT "SURFCAST_PLUGIN_DIR=${
 add_test(NAME viewer_under_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:surfcast>)
 # Every bad input the viewer can receive: shown, survived, the last good surface kept.
 add_test(NAME viewer_bad_input_under_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_bad_input_test.sh $<TARGET_FILE:surfcast>)
+
+# Every degree 1..40, both renderers against the certified oracle (exact rational rays, real
+# roots isolated on FLINT's exact integers: Debian's libflint-dev), with and without fp64.
+find_path(FLINT_INCLUDE_DIR flint/fmpz_poly.h REQUIRED)
+find_library(FLINT_LIBRARY flint REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+add_executable(surfcast_degree_tests degree_oracle_test.cpp support/exact_oracle.cpp)
+target_include_directories(surfcast_degree_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FLINT_INCLUDE_DIR})
+target_link_libraries(surfcast_degree_tests PRIVATE surfcast_render_gpu surfcast_platform ${FLINT_LIBRARY} ${GMP_LIBRARY}
+  GTest::gtest GTest::gtest_main)
+add_test(NAME degrees_against_exact_oracle COMMAND surfcast_degree_tests)
+add_test(NAME degrees_against_exact_oracle_without_fp64 COMMAND surfcast_degree_tests --gtest_filter=DegreeOracle.*)
+set_tests_properties(degrees_against_exact_oracle_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")

@@ -1,0 +1,241 @@
+#include "support/exact_oracle.h"
+
+#include <flint/fmpq_poly.h>
+#include <flint/fmpz_poly.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace sc::test {
+namespace {
+
+// RAII for the FLINT types used here.
+struct Rational {
+  fmpq_t v;
+  Rational() { fmpq_init(v); }
+  ~Rational() { fmpq_clear(v); }
+  Rational(const Rational&) = delete;
+  Rational& operator=(const Rational&) = delete;
+};
+struct RationalPoly {
+  fmpq_poly_t v;
+  RationalPoly() { fmpq_poly_init(v); }
+  ~RationalPoly() { fmpq_poly_clear(v); }
+  RationalPoly(const RationalPoly&) = delete;
+  RationalPoly& operator=(const RationalPoly&) = delete;
+};
+struct IntegerPoly {
+  fmpz_poly_t v;
+  IntegerPoly() { fmpz_poly_init(v); }
+  ~IntegerPoly() { fmpz_poly_clear(v); }
+  IntegerPoly(const IntegerPoly&) = delete;
+  IntegerPoly& operator=(const IntegerPoly&) = delete;
+};
+
+// A double as the rational it is: m 2^e with m a 53-bit integer.
+void setExact(fmpq_t r, double x) {
+  if (x == 0.0) {
+    fmpq_zero(r);
+    return;
+  }
+  int e = 0;
+  const double m = std::frexp(x, &e);
+  fmpz_t n;
+  fmpz_init(n);
+  fmpz_set_si(n, static_cast<slong>(std::ldexp(m, 53)));
+  fmpz_set(fmpq_numref(r), n);
+  fmpz_one(fmpq_denref(r));
+  e -= 53;
+  if (e > 0) fmpq_mul_2exp(r, r, static_cast<flint_bitcnt_t>(e));
+  else if (e < 0) fmpq_div_2exp(r, r, static_cast<flint_bitcnt_t>(-e));
+  fmpz_clear(n);
+}
+
+const fmpz* one() {
+  static const fmpz value = 1; // an fmpz below 2^62 is the integer itself
+  return &value;
+}
+
+// x rounded to a multiple of 2^-kGridBits, as a rational.
+constexpr int kGridBits = 20;
+void setGrid(fmpq_t r, double x) {
+  const double n = std::nearbyint(std::ldexp(x, kGridBits));
+  fmpq_set_si(r, static_cast<slong>(n), 1);
+  fmpq_div_2exp(r, r, kGridBits);
+}
+
+// Sign variations of the coefficients (zeros skipped).
+int variations(const fmpz_poly_t p) {
+  int count = 0, last = 0;
+  for (slong k = 0; k <= fmpz_poly_degree(p); ++k) {
+    const int s = fmpz_sgn(p->coeffs + k);
+    if (s == 0) continue;
+    if (last != 0 && s != last) ++count;
+    last = s;
+  }
+  return count;
+}
+
+// Descartes' bound for the roots of q in (0, 1): the sign variations of (x+1)^n q(1/(x+1)),
+// exact for 0 and 1.
+int rootsInUnitBound(const fmpz_poly_t q) {
+  IntegerPoly r;
+  fmpz_poly_reverse(r.v, q, fmpz_poly_degree(q) + 1);
+  fmpz_poly_taylor_shift(r.v, r.v, one());
+  return variations(r.v);
+}
+
+// 2^n q(x/2) (left half) and 2^n q((x+1)/2) (right half) of q on (0, 1).
+void halves(const fmpz_poly_t q, fmpz_poly_t left, fmpz_poly_t right) {
+  const slong n = fmpz_poly_degree(q);
+  fmpz_poly_set(left, q);
+  for (slong k = 0; k <= n; ++k) fmpz_mul_2exp(left->coeffs + k, left->coeffs + k, static_cast<ulong>(n - k));
+  fmpz_poly_taylor_shift(right, left, one());
+}
+
+struct Isolated {
+  bool found = false, multiple = false;
+  fmpq_t lo, hi; // the first root's interval, within the original (0, 1)
+};
+
+// The first root of q in [0, 1) by Vincent–Collins–Akritas bisection on exact integers,
+// bisected to width 2^-depth. `multiple`: a part kept more than one variation down to the
+// finest width (a multiple root or a cluster narrower than 2^-kMaxDepth).
+constexpr int kMaxDepth = 40; // w to ~2.5e-12 of the clip depth range
+bool firstInUnit(const fmpz_poly_t q, int depth, fmpz_t index, fmpz_t outIndex, int& outDepth, bool& multiple) {
+  if (fmpz_is_zero(q->coeffs)) { // a root at the left end of this part
+    fmpz_set(outIndex, index);
+    outDepth = depth;
+    return true;
+  }
+  const int v = rootsInUnitBound(q);
+  if (v == 0) return false;
+  if (depth >= kMaxDepth) {
+    multiple = v > 1;
+    fmpz_set(outIndex, index);
+    outDepth = depth;
+    return true;
+  }
+  IntegerPoly left, right;
+  halves(q, left.v, right.v);
+  fmpz_t child;
+  fmpz_init(child);
+  fmpz_mul_2exp(child, index, 1);
+  bool found = firstInUnit(left.v, depth + 1, child, outIndex, outDepth, multiple);
+  if (!found) {
+    fmpz_add_ui(child, child, 1);
+    found = firstInUnit(right.v, depth + 1, child, outIndex, outDepth, multiple);
+  }
+  fmpz_clear(child);
+  return found;
+}
+
+// The first root of p in [lo, hi] (ExactOracle::trace's rules); p is not zero.
+ExactHit firstRootOf(const fmpz_poly_t p, double lo, double hi) {
+  ExactHit out;
+  const slong n = fmpz_poly_degree(p);
+  if (n < 1) return out;
+  // [a, b] = [lo - margin, hi + margin] on a 2^-24 grid, and q(s) = 2^(24 n) p(a + (b - a) s).
+  const int k = 24;
+  const double a = std::floor(std::ldexp(lo - kClipMargin, k)), b = std::ceil(std::ldexp(hi + kClipMargin, k));
+  IntegerPoly q;
+  fmpz_poly_set(q.v, p);
+  for (slong j = 0; j <= n; ++j) fmpz_mul_2exp(q.v->coeffs + j, q.v->coeffs + j, static_cast<ulong>(k * (n - j)));
+  fmpz_t c;
+  fmpz_init(c);
+  fmpz_set_si(c, static_cast<slong>(a));
+  fmpz_poly_taylor_shift(q.v, q.v, c); // q(x) = P(a + x), P(x) = 2^(kn) p(x / 2^k)
+  fmpz_set_si(c, static_cast<slong>(b - a));
+  fmpz_t power;
+  fmpz_init_set_ui(power, 1);
+  for (slong j = 0; j <= n; ++j) { // x = (b - a) s
+    fmpz_mul(q.v->coeffs + j, q.v->coeffs + j, power);
+    fmpz_mul(power, power, c);
+  }
+  fmpz_clear(power);
+  fmpz_t index, found;
+  fmpz_init(index);
+  fmpz_init(found);
+  int depth = 0;
+  bool multiple = false;
+  const bool any = firstInUnit(q.v, 0, index, found, depth, multiple);
+  if (any) {
+    // w = a' + (b' - a') (found + 1/2) / 2^depth, with a' = a 2^-k, b' = b 2^-k.
+    const double s = std::ldexp(fmpz_get_d(found) + 0.5, -depth);
+    const double w = std::ldexp(a + (b - a) * s, -k);
+    out.w = w;
+    if (w < lo + kClipMargin || std::fabs(w - hi) <= kClipMargin || multiple) out.ambiguous = true;
+    out.hit = w <= hi + kClipMargin;
+    if (w > hi + kClipMargin) out.w = -1.0;
+  }
+  fmpz_clear(index);
+  fmpz_clear(found);
+  fmpz_clear(c);
+  return out;
+}
+
+} // namespace
+
+ExactOracle::ExactOracle(const expr::Tree& folded, const FrustumMap& map, int width, int height)
+    : m_formula(folded), m_map(map), m_width(width), m_height(height) {}
+
+ExactHit ExactOracle::trace(int p, int q) const {
+  const double u = (p + 0.5) / m_width, v = (q + 0.5) / m_height;
+  const Interval clip = m_map.clipInterval(u, v);
+  if (clip.empty()) return {};
+  const glm::dvec3 a = m_map.worldFromFrustum(u, v, 0.0), b = m_map.worldFromFrustum(u, v, 1.0);
+  // Each node's value as a polynomial in w, children before parents (the folded tree's order).
+  const std::vector<expr::Node>& nodes = m_formula.nodes;
+  std::vector<RationalPoly> value(nodes.size());
+  Rational c0, c1;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const expr::Node& nd = nodes[i];
+    fmpq_poly_struct* out = value[i].v;
+    const auto operand = [&](std::int32_t k) { return value[static_cast<std::size_t>(k)].v; };
+    switch (nd.kind) {
+    case expr::NodeKind::Number:
+      setExact(c0.v, nd.value);
+      fmpq_poly_set_fmpq(out, c0.v);
+      break;
+    case expr::NodeKind::Variable:
+      setGrid(c0.v, a[nd.variable]);
+      setGrid(c1.v, b[nd.variable]);
+      fmpq_sub(c1.v, c1.v, c0.v); // x(w) = a + (b - a) w
+      fmpq_poly_zero(out);
+      fmpq_poly_set_coeff_fmpq(out, 0, c0.v);
+      fmpq_poly_set_coeff_fmpq(out, 1, c1.v);
+      break;
+    case expr::NodeKind::Negate: fmpq_poly_neg(out, operand(nd.lhs)); break;
+    case expr::NodeKind::Add: fmpq_poly_add(out, operand(nd.lhs), operand(nd.rhs)); break;
+    case expr::NodeKind::Sub: fmpq_poly_sub(out, operand(nd.lhs), operand(nd.rhs)); break;
+    case expr::NodeKind::Mul: fmpq_poly_mul(out, operand(nd.lhs), operand(nd.rhs)); break;
+    case expr::NodeKind::Div:
+      setExact(c0.v, nodes[static_cast<std::size_t>(nd.rhs)].value);
+      fmpq_poly_scalar_div_fmpq(out, operand(nd.lhs), c0.v);
+      break;
+    case expr::NodeKind::Pow:
+      fmpq_poly_pow(out, operand(nd.lhs), static_cast<ulong>(nodes[static_cast<std::size_t>(nd.rhs)].value));
+      break;
+    default: throw std::invalid_argument("ExactOracle: not a folded polynomial tree");
+    }
+  }
+  IntegerPoly numerator;
+  fmpq_poly_get_numerator(numerator.v, value[static_cast<std::size_t>(m_formula.root)].v);
+  if (fmpz_poly_is_zero(numerator.v)) return {true, false, -1.0}; // the ray lies in the surface
+  return firstRootOf(numerator.v, clip.lo, clip.hi);
+}
+
+ExactHit ExactOracle::firstRootOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi) {
+  IntegerPoly p, factor;
+  fmpz_poly_set_si(p.v, 1);
+  for (const auto& [num, den] : roots) {
+    fmpz_poly_zero(factor.v);
+    fmpz_poly_set_coeff_si(factor.v, 0, -num);
+    fmpz_poly_set_coeff_si(factor.v, 1, den);
+    fmpz_poly_mul(p.v, p.v, factor.v);
+  }
+  return firstRootOf(p.v, lo, hi);
+}
+
+} // namespace sc::test

@@ -1,0 +1,51 @@
+// A certified first-root oracle, trustworthy at every degree to 40: exact rational rays and
+// exact real-root isolation on FLINT's integers.
+//
+// The ray of pixel (u, v) is the renderers' own line w -> L(u, v, w) (core/frustum.h), its two
+// ends rounded to multiples of 2^-20 (so the ray polynomial's integers stay small; the ray moves
+// by ~1e-6, far below a pixel and the tests' 1e-3 R). f(L(w)) is then a polynomial in w with
+// rational coefficients, computed exactly from the folded formula tree (every literal a
+// double, hence a rational). Its first root in the clip interval is isolated by
+// Vincent–Collins–Akritas bisection: Descartes' rule of signs on exact integer transforms of
+// the polynomial, which is exact where it counts 0 or 1 sign variations, down to 2^-40 of the
+// interval. Nothing is rounded before the root is isolated, so the answer is the true first
+// root of that ray, within ~1e-12 in w.
+//
+// A pixel is ambiguous, and left out of the error counts, where no finite precision can decide
+// it the same way for the renderers' slightly different rays: the first root in the clip
+// interval is a multiple root or a cluster narrower than 2^-40 (a tangent ray, or a ray through
+// a singular point), or it lies within kClipMargin of the clip interval's ends (the GPU computes
+// that interval in float).
+#pragma once
+
+#include "core/expr/ast.h"
+#include "core/frustum.h"
+
+#include <utility>
+#include <vector>
+
+namespace sc::test {
+
+struct ExactHit {
+  bool ambiguous = false;
+  bool hit = false;
+  double w = -1.0; // the first root in the clip interval, in w
+};
+
+inline constexpr double kClipMargin = 1e-5; // in w
+
+class ExactOracle {
+public:
+  ExactOracle(const expr::Tree& folded, const FrustumMap& map, int width, int height);
+  ExactHit trace(int p, int q) const;
+  // The first root in [lo, hi] of Π (den_i w - num_i) over the given (num_i, den_i), by the
+  // same isolation: the oracle's self-test.
+  static ExactHit firstRootOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi);
+
+private:
+  const expr::Tree& m_formula;
+  const FrustumMap& m_map;
+  int m_width, m_height;
+};
+
+} // namespace sc::test
