@@ -56,11 +56,6 @@ struct PixelHit {
 // Certified root finding on the CPU: double, then double-double for the uncertain rays.
 constexpr double kDoubleTolerance = 1e-12;
 constexpr double kDoublePositionWidth = 1e-6; // δ in w: 1e-6 of the clip depth range, ~3e-6 R
-// The double-double redo pins its roots within the GPU's δ (1e-4 in w, ~2.6e-4 R): what is
-// left to it are the rays double could not decide, where f's frustum form is largest against
-// its values (Chmutov T_40: G ~1e25, so E ~1e-4 while r'(w) δ at 1e-6 is ~1e-4 too; measured:
-// 13% of its pixels wrong with δ = 1e-6, from the redo's guesses).
-constexpr double kExtendedPositionWidth = 1e-4;
 
 // S_ik = Σ_j N_qj g_ijk and S'_ik = Σ_j N'_qj g_ijk for row q, and the bound rows.
 void contractRow(const TraceContext& ctx, int q, RowScratch& rs) {
@@ -122,7 +117,7 @@ CertifiedRoot redoExtended(const TraceContext& ctx, RowScratch& rs, int p, const
     for (int k = 0; k < n; ++k)
       c[static_cast<std::size_t>(k)] += mp[static_cast<std::size_t>(i)] * rs.sExtended[static_cast<std::size_t>(i * n + k)];
   const double bound = rayBound(ctx, rs, ctx.columns.row(p), WorkingPrecision<DoubleDouble>::unit, ctx.form.stageRelativeError());
-  return certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kExtendedPositionWidth, 400});
+  return certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 400});
 }
 
 // The first root of ray (p, q) in w and ∇g there (frustum coordinates), certified.
