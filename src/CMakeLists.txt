@@ -81,7 +81,8 @@ add_library(surfcast_app STATIC
   app/viewer/viewer_script.cpp
 )
 target_link_libraries(surfcast_app PUBLIC surfcast_render_gpu surfcast_platform CLI11::CLI11)
-target_compile_definitions(surfcast_app PRIVATE SURFCAST_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(surfcast_app PRIVATE SURFCAST_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+  SURFCAST_VERSION="${PROJECT_VERSION}")
 # PNG through libpng in the executable; every other image format through OpenImageIO in the
 # plugin libsurfcast_oiio.so, loaded on first use (why: app/image_codec.h).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)

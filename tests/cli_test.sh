@@ -36,6 +36,7 @@ expect 0 "degree 6" render barth-sextic --size 16x16 -v -o "$tmp/v.png"
 expect 0 "barth-sextic" list
 expect 0 "Usage" render --help
 expect 0 "Usage" bench --help
+expect 0 "surfcast 0.1.0" --version
 check "no temporary files left" test -z "$(ls -A "$tmp" | grep -F .tmp)"
 
 # Bad input: exit 2, one line naming what and where.
@@ -48,6 +49,8 @@ expect 2 "--param 'a=nan'" render --param a=nan -o "$tmp/bad.png"
 expect 2 "--clip 'cone:1'" render --clip cone:1 -o "$tmp/bad.png"
 expect 2 "up vector is parallel" render --formula "x^2+y^2+z^2-1" --eye 0,5,0 --target 0,0,0 -o "$tmp/bad.png"
 expect 2 "limit of 40" render --formula "x^41+y" -o "$tmp/bad.png"
+expect 2 "formula:1:1: empty formula" render --formula "" -o "$tmp/bad.png"
+expect 2 "give one of a gallery name, --formula" render sphere --formula "" -o "$tmp/bad.png"
 expect 2 "see surfcast --help" render --no-such-flag
 expect 2 "see surfcast --help" frobnicate
 printf 'formula = "x^2+y^2+z^2-1"\ncolour = 3\n' >"$tmp/bad.toml"

@@ -8,6 +8,7 @@ namespace sc::app {
 
 int runCli(int argc, char** argv) {
   CLI::App app{"Surfcast: ray-casting real algebraic surfaces f(x,y,z) = 0 with the frustum form"};
+  app.set_version_flag("--version", "surfcast " SURFCAST_VERSION);
   app.require_subcommand(1);
   // The command table: one entry per subcommand.
   std::vector<std::unique_ptr<Command>> commands;
@@ -17,6 +18,8 @@ int runCli(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "surfcast: " << e.what() << " (see surfcast --help)\n";

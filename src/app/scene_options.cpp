@@ -65,7 +65,7 @@ std::string joined(const std::vector<std::string>& words) {
 }
 
 Scene baseScene(const SceneOptions& o) {
-  const int sources = !o.target.empty() + !o.formula.empty() + !o.sceneFile.empty() + !o.from.empty();
+  const int sources = !o.target.empty() + o.formulaGiven() + !o.sceneFile.empty() + !o.from.empty();
   if (sources > 1) throw UserError{kExitBadInput, "give one of a gallery name, --formula, --scene or --from, not several"};
   if (!o.from.empty()) return sceneFromImage(o.from, o.recordedMetadata());
   const std::string file = !o.sceneFile.empty() ? o.sceneFile
@@ -77,7 +77,7 @@ Scene baseScene(const SceneOptions& o) {
       std::fprintf(stderr, "surfcast: %s: jsurf keys not supported, ignored: %s\n", file.c_str(), joined(unsupported).c_str());
     return s;
   }
-  if (!o.formula.empty()) {
+  if (o.formulaGiven()) { // an explicitly empty one too: the compiler reports it
     Scene s;
     s.name = "formula";
     s.formula = o.formula;
@@ -111,7 +111,7 @@ void applyClip(const std::string& spec, Scene& s) {
 
 void SceneOptions::addTo(CLI::App& cmd) {
   cmd.add_option("surface", target, "Gallery surface name (surfcast list), scene file (.toml) or SURFER file (.jsurf)");
-  cmd.add_option("--formula", formula, "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"");
+  formulaOption = cmd.add_option("--formula", formula, "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"");
   cmd.add_option("--scene", sceneFile, "Scene file (.toml) or SURFER file (.jsurf)");
   cmd.add_option("--param", params, "Parameter value NAME=VALUE (repeatable)");
   cmd.add_option("--size", size, "Image size WxH")->capture_default_str()->each([this](const std::string&) { sizeGiven = true; });

@@ -16,6 +16,8 @@ namespace sc::app {
 struct SceneOptions {
   std::string target;   // gallery name or scene file path (positional)
   std::string formula;  // --formula
+  CLI::Option* formulaOption = nullptr; // whether --formula was given, even as ''
+  bool formulaGiven() const { return !formula.empty() || (formulaOption && formulaOption->count() > 0); }
   std::string sceneFile;
   std::vector<std::string> params; // NAME=VALUE
   std::string size = "512x512";
