@@ -17,6 +17,7 @@ uniform int uMaxSteps;
 uniform samplerBuffer uBound;
 uniform float uBoundUnit;
 uniform float uPositionWidth; // δ in w
+uniform float uStageBound;    // E_G: the CPU stage's error in every g_ijk (FrustumForm::stageError)
 
 float rayBound(int p, int q) {
   const int n = MAX_DEGREE + 1;
@@ -27,7 +28,7 @@ float rayBound(int p, int q) {
     for (int s = 0; s < 4; ++s)
       if (4 * m + s < n) sum += float(basisValue(texelFetch(uN, q * n + 4 * m + s))) * b[s];
   }
-  return uBoundUnit * sum;
+  return uBoundUnit * sum + uStageBound; // Σ_ij M_pi N_qj = 1: E_G passes through unscaled
 }
 #endif
 

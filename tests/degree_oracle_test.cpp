@@ -73,10 +73,10 @@ std::vector<Case> cases() {
   Camera chCamera;
   chCamera.eye = {1.54, 1.12, 3.49};
   chCamera.fovYDegrees = 40.0;
-  // T_40 is not here: the CPU renderer draws 12.9% of its pixels wrong (32x32; 95% of its rays
-  // need double-double, 6.4% stay undecided, and some that double-double calls certain are
-  // wrong, so a bound of the double-double path does not hold at degree 40). An open defect,
-  // not a tolerance: see the closing note of "Exact pictures without doubles".
+  // T_40 is not here: the CPU renderer draws 20.6% of its pixels wrong (32x32; 61% of its rays
+  // stay undecided even in double-double, and 21 that it calls certain are wrong: the assumed
+  // error of the double-double CPU stage, FrustumForm::stageError, does not hold at degree 40).
+  // An open defect, not a tolerance: see the closing note of "Exact pictures without doubles".
   for (int d = 12; d <= 36; d += 4)
     out.push_back({"chmutov-" + std::to_string(d), chebyshev(d, 'x') + "+" + chebyshev(d, 'y') + "+" + chebyshev(d, 'z') + "+1",
                    chCamera, chClip});

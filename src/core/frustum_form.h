@@ -59,12 +59,16 @@ public:
   // Bernstein form is then about eps · spread.
   double coefficientSpread() const { return m_spread; }
   double estimatedRelativeError() const { return 2.2e-16 * std::max(1.0, m_spread); }
-  // The relative error of the g_ijk that the certified paths assume for the CPU stage (F and
-  // the mode products; the final rounding of G is in the bound's unit): |δg_ijk| <= ρ Σ-weighted
-  // like the rounding, i.e. E_0 gains ρ Σ M N |g|. Double: ρ = 2^-48, 32 units of roundoff;
-  // double-double: 2^-96. An assumption, not a proof: tests/frustum_form_test.cpp checks that
-  // g from G matches f to 1e-12 of max|F|, and the oracle tests check the pictures.
-  double stageRelativeError() const { return m_gExtended.empty() ? 0x1p-48 : 0x1p-96; }
+  // The certified paths' bound on |δg_ijk|, the CPU stage's error in the G they get (F and the
+  // mode products; rounding G to the working precision is in the bound's unit): after an
+  // extended compute, 2^-96 max|G|, an assumption for double-double; infinite otherwise. Why
+  // extended at every degree: the double stage's error, measured against double-double
+  // (doubleStageError), is far above any fixed ρ (Chmutov T_12: 6e-9 max|G| against the 2^-48
+  // assumed before). The assumption is checked by the exact oracle (tests/degree_oracle_test.cpp)
+  // and holds there up to degree 36; at Chmutov's T_40 it does not (README, Tests).
+  double stageError() const { return m_stageError; }
+  // max |G_double − G_double-double| of the last extended compute (0 otherwise).
+  double doubleStageError() const { return m_doubleStageError; }
 
   // g(u, v, w) = Σ g_ijk B_i(u) B_j(v) B_k(w), directly (for tests).
   double evaluate(double u, double v, double w) const;
@@ -78,7 +82,8 @@ private:
   int m_degree = 0;
   double m_sampleScale = 0.0;
   double m_spread = 0.0;
-  std::vector<double> m_g;
+  std::vector<double> m_g, m_gCheck;
+  double m_stageError = 0.0, m_doubleStageError = 0.0;
   std::vector<double> m_samples, m_scratch, m_x, m_y, m_z;
   std::vector<DoubleDouble> m_samplesDD, m_scratchDD, m_gDD, m_xDD, m_yDD, m_zDD, m_gExtended;
   FrustumFormTiming m_timing;

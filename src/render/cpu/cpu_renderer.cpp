@@ -98,13 +98,13 @@ void contractRowExtended(const TraceContext& ctx, RowScratch& rs) {
         rs.sExtended[static_cast<std::size_t>(i * n + k)] += nq[static_cast<std::size_t>(j)] * g[(static_cast<std::size_t>(i) * n + j) * n + k];
 }
 
-// E_0 = ((2d + 12) u + ρ) Σ_i M_pi max_k Σ_j N_qj |g_ijk|, ρ the CPU stage's relative error
-// (core/certified_root.h, FrustumForm::stageRelativeError).
-double rayBound(const TraceContext& ctx, const RowScratch& rs, const double* mp, double unit, double rho) {
+// E_0 = (2d + 12) u Σ_i M_pi max_k Σ_j N_qj |g_ijk| + E_G, E_G the CPU stage's error
+// (core/certified_root.h, FrustumForm::stageError).
+double rayBound(const TraceContext& ctx, const RowScratch& rs, const double* mp, double unit) {
   const int n = ctx.form.size();
   double sum = 0.0;
   for (int i = 0; i < n; ++i) sum += mp[i] * rs.bound[static_cast<std::size_t>(i)];
-  return ((2.0 * (n - 1) + 12.0) * unit + rho) * sum * (1.0 + 1e-6);
+  return ((2.0 * (n - 1) + 12.0) * unit * sum + ctx.form.stageError()) * (1.0 + 1e-6);
 }
 
 // The uncertain ray again: c in double-double from S in double-double and M_p in double-double.
@@ -116,7 +116,7 @@ CertifiedRoot redoExtended(const TraceContext& ctx, RowScratch& rs, int p, const
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < n; ++k)
       c[static_cast<std::size_t>(k)] += mp[static_cast<std::size_t>(i)] * rs.sExtended[static_cast<std::size_t>(i * n + k)];
-  const double bound = rayBound(ctx, rs, ctx.columns.row(p), WorkingPrecision<DoubleDouble>::unit, ctx.form.stageRelativeError());
+  const double bound = rayBound(ctx, rs, ctx.columns.row(p), WorkingPrecision<DoubleDouble>::unit);
   return certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 400});
 }
 
@@ -140,7 +140,7 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
   }
   ++counts.rays;
   // The double G is the double-double one rounded (within the unit's budget) when it is kept.
-  const double bound = rayBound(ctx, rs, mp, WorkingPrecision<double>::unit, ctx.form.stageRelativeError());
+  const double bound = rayBound(ctx, rs, mp, WorkingPrecision<double>::unit);
   CertifiedRoot root = certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 200});
   counts.steps += root.steps;
   if (!root.certain() && !ctx.form.extendedCoefficients().empty()) {

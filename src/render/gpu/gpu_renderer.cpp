@@ -221,11 +221,13 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
   bindTexture(0, m_tRows, root.uniform("uT"));
   if (certified()) {
     bindTexture(2, m_bound, root.uniform("uBound"));
-    // E_0 = ((2d + 12) u + ρ) Σ_j N_qj B_pj, and 1e-5 for the float rounding of B and of the
-    // sum ((d + 1) u <= 2.5e-6): shaders/README.md, "Certified float".
+    // E_0 = (2d + 12) u Σ_j N_qj B_pj + E_G, and 1e-5 for the float rounding of B and of the
+    // sum ((d + 1) u <= 2.5e-6): shaders/README.md, "Certified float". E_G: the CPU stage's
+    // error (FrustumForm::stageError), rounded up to float.
     const double u = usesDouble(req.degree) ? 0x1p-53 : 0x1p-24;
-    const double unit = ((2.0 * req.degree + 12.0) * u + m_form.stageRelativeError()) * (1.0 + 1e-5);
+    const double unit = (2.0 * req.degree + 12.0) * u * (1.0 + 1e-5);
     gl::gl.Uniform1f(root.uniform("uBoundUnit"), static_cast<float>(unit));
+    gl::gl.Uniform1f(root.uniform("uStageBound"), static_cast<float>(std::min(m_form.stageError() * (1.0 + 1e-5), 3e38)));
     gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
   }
   bindTexture(1, m_n, root.uniform("uN"));
@@ -527,7 +529,6 @@ void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int wi
   stats.rays += static_cast<long long>(pixels);
   stats.repaired += static_cast<long long>(rays.size());
   if (!rays.empty()) {
-    if (m_form.extendedCoefficients().empty()) m_form.compute(*req.formula, map, req.degree, true);
     RenderStats cpu;
     traceRays(m_form, map, width, height, rays, cpu);
     const bool inDouble = usesDouble(req.degree);
@@ -581,7 +582,8 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
                                 " texels): lower --size or --aa");
   RenderResult result;
   m_builtProgram = false;
-  const FrustumMap map = runCpuStage(req, m_form, result.stats);
+  // Certified: G from double-double, with the stage's error measured (FrustumForm::stageError).
+  const FrustumMap map = runCpuStage(req, m_form, result.stats, certified());
 
   const auto t0 = Clock::now();
   uploadBases(width, height, req.degree);
