@@ -94,11 +94,6 @@ void halves(const fmpz_poly_t q, fmpz_poly_t left, fmpz_poly_t right) {
   fmpz_poly_taylor_shift(right, left, one());
 }
 
-struct Isolated {
-  bool found = false, multiple = false;
-  fmpq_t lo, hi; // the first root's interval, within the original (0, 1)
-};
-
 // The first root of q in [0, 1) by Vincent–Collins–Akritas bisection on exact integers,
 // bisected to width 2^-depth. `multiple`: a part kept more than one variation down to the
 // finest width (a multiple root or a cluster narrower than 2^-kMaxDepth).
