@@ -126,12 +126,6 @@ void FrustumForm::compute(const expr::Tape& formula, const FrustumMap& map, int 
   const bool extended = extendedRequested || degree >= kExtendedPrecisionDegree;
   if (!extended) m_gExtended.clear();
   const auto t0 = Clock::now();
-  // Extended: the double stage first, kept to measure the stage's error (stageError()).
-  if (extended) {
-    sampleDouble(formula, map);
-    coefficientsDouble(omega);
-    m_gCheck.swap(m_g);
-  }
   if (extended) sampleExtended(formula, map); else sampleDouble(formula, map);
   m_timing.sampleSeconds = secondsSince(t0);
   const auto t1 = Clock::now();
@@ -140,17 +134,12 @@ void FrustumForm::compute(const expr::Tape& formula, const FrustumMap& map, int 
   double largest = 0.0;
   for (double g : m_g) largest = std::max(largest, std::fabs(g));
   m_spread = m_sampleScale > 0.0 ? largest / m_sampleScale : 0.0;
-  m_stageError = std::numeric_limits<double>::infinity();
-  if (extended) {
-    double doubleError = 0.0;
-    for (std::size_t i = 0; i < m_g.size(); ++i) doubleError = std::max(doubleError, std::fabs(m_gCheck[i] - m_g[i]));
-    m_doubleStageError = doubleError;
-    // Double-double's error, assumed 2^-96 max|G|. Scaling the measured double error by the
-    // ratio of units (2^-53) instead, as first-order error analysis suggests, overshoots by
-    // many orders from degree ~20 (Chmutov T_28: it predicts 8e8 where the pictures, checked
-    // against the exact oracle, are right; T_20: 2e-4, leaving 67% of the rays undecided).
-    m_stageError = 0x1p-96 * largest;
-  }
+  // Double-double's error, assumed 2^-96 max|G| (FrustumForm::stageError says why). Scaling the
+  // double stage's measured error by the ratio of units (2^-53) instead, as first-order error
+  // analysis suggests, overshoots by many orders from degree ~20 (Chmutov T_28: it predicts 8e8
+  // where the pictures, checked against the exact oracle, are right; T_20: 2e-4, leaving 67%
+  // of the rays undecided).
+  m_stageError = extended ? 0x1p-96 * largest : std::numeric_limits<double>::infinity();
 }
 
 // F at L(x_p, x_q, x_r). L is affine in w, so each (p, q) line is near + w (far - near).

@@ -62,13 +62,10 @@ public:
   // The certified paths' bound on |δg_ijk|, the CPU stage's error in the G they get (F and the
   // mode products; rounding G to the working precision is in the bound's unit): after an
   // extended compute, 2^-96 max|G|, an assumption for double-double; infinite otherwise. Why
-  // extended at every degree: the double stage's error, measured against double-double
-  // (doubleStageError), is far above any fixed ρ (Chmutov T_12: 6e-9 max|G| against the 2^-48
-  // assumed before). The assumption is checked by the exact oracle (tests/degree_oracle_test.cpp)
+  // extended at every degree: the double stage's error, measured against double-double, is far
+  // above any fixed ρ (Chmutov T_12: 6e-9 max|G| against the 2^-48 assumed before). The assumption is checked by the exact oracle (tests/degree_oracle_test.cpp)
   // and holds there up to degree 36; at Chmutov's T_40 it does not (README, Tests).
   double stageError() const { return m_stageError; }
-  // max |G_double − G_double-double| of the last extended compute (0 otherwise).
-  double doubleStageError() const { return m_doubleStageError; }
 
   // g(u, v, w) = Σ g_ijk B_i(u) B_j(v) B_k(w), directly (for tests).
   double evaluate(double u, double v, double w) const;
@@ -82,8 +79,8 @@ private:
   int m_degree = 0;
   double m_sampleScale = 0.0;
   double m_spread = 0.0;
-  std::vector<double> m_g, m_gCheck;
-  double m_stageError = 0.0, m_doubleStageError = 0.0;
+  std::vector<double> m_g;
+  double m_stageError = 0.0;
   std::vector<double> m_samples, m_scratch, m_x, m_y, m_z;
   std::vector<DoubleDouble> m_samplesDD, m_scratchDD, m_gDD, m_xDD, m_yDD, m_zDD, m_gExtended;
   FrustumFormTiming m_timing;

@@ -10,28 +10,17 @@
 namespace sc::test {
 namespace {
 
-// RAII for the FLINT types used here.
-struct Rational {
-  fmpq_t v;
-  Rational() { fmpq_init(v); }
-  ~Rational() { fmpq_clear(v); }
-  Rational(const Rational&) = delete;
-  Rational& operator=(const Rational&) = delete;
+// A FLINT value (fmpq, fmpq_poly, fmpz_poly) owned for its scope: v is the T_t a call takes.
+template <class T, void (*Init)(T*), void (*Clear)(T*)> struct Owned {
+  T v[1];
+  Owned() { Init(v); }
+  ~Owned() { Clear(v); }
+  Owned(const Owned&) = delete;
+  Owned& operator=(const Owned&) = delete;
 };
-struct RationalPoly {
-  fmpq_poly_t v;
-  RationalPoly() { fmpq_poly_init(v); }
-  ~RationalPoly() { fmpq_poly_clear(v); }
-  RationalPoly(const RationalPoly&) = delete;
-  RationalPoly& operator=(const RationalPoly&) = delete;
-};
-struct IntegerPoly {
-  fmpz_poly_t v;
-  IntegerPoly() { fmpz_poly_init(v); }
-  ~IntegerPoly() { fmpz_poly_clear(v); }
-  IntegerPoly(const IntegerPoly&) = delete;
-  IntegerPoly& operator=(const IntegerPoly&) = delete;
-};
+using Rational = Owned<fmpq, fmpq_init, fmpq_clear>;
+using RationalPoly = Owned<fmpq_poly_struct, fmpq_poly_init, fmpq_poly_clear>;
+using IntegerPoly = Owned<fmpz_poly_struct, fmpz_poly_init, fmpz_poly_clear>;
 
 // A double as the rational it is: m 2^e with m a 53-bit integer.
 void setExact(fmpq_t r, double x) {

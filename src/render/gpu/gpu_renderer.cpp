@@ -115,15 +115,17 @@ GpuPrecision parsePrecision(const std::string& name) {
 
 GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
   const GLubyte* renderer = gl::gl.GetString(GL_RENDERER);
+  const std::string name = renderer ? reinterpret_cast<const char*>(renderer) : "";
+  const bool llvmpipe = name.find("llvmpipe") != std::string::npos;
   // Mesa 22.3's llvmpipe draws wrong images from degree 33 on, in float and in double: an
   // empty image in double, a shrunken blob in float (x^34+y^34+z^34-1 at 64x64: 730 pixels
   // covered against the CPU's 1354; degree 32: 1344 against 1344 in double). Not the array
   // size (degree 32 and 33 both have 34-entry arrays in double): the loops over the
-  // coefficients then run 33+ times. Mesa's NIR unrolls loops of at most 32 iterations
-  // (max_unroll_iterations), so from degree 33 the arrays are indexed with a loop variable,
-  // which llvmpipe gets wrong. tests/gpu_shader_test.cpp keeps the reproducer.
-  if (renderer && std::string(reinterpret_cast<const char*>(renderer)).find("llvmpipe") != std::string::npos)
-    m_maxDriverDegree = 32;
+  // coefficients then run 33+ times, past NIR's unroll limit of 32 iterations. Not that alone,
+  // though: a bare shader with 33..41-entry arrays filled, shifted and summed in such loops
+  // (through functions with out and inout arrays) computes the right values, so the trigger in
+  // the frustum-form programs is not isolated yet and there is no minimal reproducer.
+  if (llvmpipe) m_maxDriverDegree = 32;
   GLint major = 0;
   gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
   m_doubleAvailable = major >= 4;
@@ -131,8 +133,7 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
   // the passes are bound by memory and control flow more than by arithmetic: measured on
   // llvmpipe at 512x512, plain double 78 ms against float 75 (Endraß), 142 against 112
   // (Sarti). GPUs run fp64 at 1/16 to 1/64 of the float rate, so they keep float.
-  const std::string name = renderer ? reinterpret_cast<const char*>(renderer) : "";
-  m_fastDouble = m_doubleAvailable && (name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos);
+  m_fastDouble = m_doubleAvailable && (llvmpipe || name.find("softpipe") != std::string::npos);
   if (precision == GpuPrecision::Double && !m_doubleAvailable)
     throw gl::GlError("double precision shaders need OpenGL 4.0; this context is older: use --precision float");
   m_vao = gl::VertexArray::create();
@@ -371,8 +372,11 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   // it could not decide, redone on the CPU.
   if (certified()) uploadBound(width, req.degree);
   drawRootPass(req, map, width, height);
-  if (certified() && anyMarked(req.degree)) repair(req, map, width, height, stats);
-  else if (certified()) stats.rays += static_cast<long long>(width) * height;
+  if (certified()) {
+    stats.certified = true;
+    stats.rays += static_cast<long long>(width) * height;
+    if (anyMarked(req.degree)) repair(req, map, width, height, stats);
+  }
 
   // Pass 3: normal and shading where there is a root; the rest keeps the cleared values.
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
@@ -525,8 +529,6 @@ void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int wi
       a.q = height - 1 - static_cast<int>(i / static_cast<std::size_t>(width)); // rows bottom-up in GL
       rays.push_back(a);
     }
-  stats.certified = true;
-  stats.rays += static_cast<long long>(pixels);
   stats.repaired += static_cast<long long>(rays.size());
   if (!rays.empty()) {
     RenderStats cpu;
