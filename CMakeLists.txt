@@ -11,7 +11,15 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+include(CMakeDependentOption)
 option(SURFCAST_BUILD_TESTS "Build the test suite" ON)
+# Building in parts: with SURFCAST_WITH_GL=OFF, core, the CPU renderer, the CLI and their tests
+# build with none of the GL, EGL, OSMesa, GLFW or ImGui packages installed.
+option(SURFCAST_WITH_GL "The GPU renderer (GL, headless EGL)" ON)
+cmake_dependent_option(SURFCAST_WITH_VIEWER "The interactive viewer (GLFW, Dear ImGui)" ON "SURFCAST_WITH_GL" OFF)
+cmake_dependent_option(SURFCAST_WITH_OSMESA "OSMesa as the headless fallback (headers only; loaded with dlopen)" ON
+  "SURFCAST_WITH_GL" OFF)
+option(SURFCAST_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SURFCAST_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SURFCAST_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
@@ -30,10 +38,27 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
+# The warnings of every target of ours (src, tests, fuzz targets): one interface target.
+add_library(surfcast_warnings INTERFACE)
+target_compile_options(surfcast_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${SURFCAST_WERROR}>:-Werror>)
 function(surfcast_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+  target_link_libraries(${target} PRIVATE surfcast_warnings)
 endfunction()
+
+# The installed layout, relative to the prefix; the executable finds its plugin and data from
+# its own path (../lib/surfcast, ../share/surfcast), so an installed tree can be moved.
+set(SURFCAST_INSTALL_BINDIR bin)
+set(SURFCAST_INSTALL_PLUGINDIR lib/surfcast)
+set(SURFCAST_INSTALL_SHAREDIR share/surfcast)
+set(SURFCAST_INSTALL_DOCDIR share/doc/surfcast)
+set(SURFCAST_INSTALL_PLUGINDIR_FROM_BIN ../${SURFCAST_INSTALL_PLUGINDIR})
+set(SURFCAST_INSTALL_SHAREDIR_FROM_BIN ../${SURFCAST_INSTALL_SHAREDIR})
+# In the build tree the executable finds the data through this link to the source tree.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/share/surfcast SYMBOLIC)
+# What `surfcast --version -v` reports.
+set(SURFCAST_BUILD_OPTIONS "GL=${SURFCAST_WITH_GL} VIEWER=${SURFCAST_WITH_VIEWER} OSMESA=${SURFCAST_WITH_OSMESA} ${CMAKE_BUILD_TYPE}")
 
 add_subdirectory(src)
 
@@ -44,3 +69,5 @@ endif()
 if(SURFCAST_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+include(cmake/install.cmake)

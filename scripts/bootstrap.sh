@@ -8,9 +8,10 @@ SURFCAST_BUILD=${SURFCAST_BUILD:-$SURFCAST_ROOT/build}
 # Build tools; the libraries of core and the CPU renderer; GL headers, EGL and OSMesa, and
 # Mesa's drivers (llvmpipe) so the GPU renderer runs headless on a machine without a GPU;
 # GLFW for windows, and Xvfb so the window tests run without a display; FLINT (exact integers)
-# for the tests' certified root oracle.
+# for the tests' certified root oracle. ccache: the GL-free build (scripts/test-without-gl)
+# and rebuilds reuse the objects that do not change.
 SURFCAST_PACKAGES=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache
   libglm-dev libcli11-dev libtomlplusplus-dev libopenimageio-dev libpng-dev libgtest-dev
   libgl-dev libegl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
   libglfw3-dev xvfb xauth libimgui-dev libstb-dev
@@ -30,13 +31,16 @@ surfcast_install_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 }
 
+# surfcast_build [CMAKE OPTIONS...]: configures (once) and builds $SURFCAST_BUILD. In CI
+# (SURFCAST_WERROR=ON, as .ci/run sets) warnings are errors.
 surfcast_build() {
   if [ ! -f "$SURFCAST_BUILD/build.ninja" ]; then
-    cmake -S "$SURFCAST_ROOT" -B "$SURFCAST_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+    cmake -S "$SURFCAST_ROOT" -B "$SURFCAST_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DSURFCAST_WERROR="${SURFCAST_WERROR:-OFF}" "$@" >/dev/null
   fi
   # Two cores on the reference machine: ninja's default job count fits.
   ninja -C "$SURFCAST_BUILD" >&2
 }
 
 surfcast_install_packages
-surfcast_build
+[ "${SURFCAST_NO_BUILD:-0}" = 1 ] || surfcast_build

@@ -18,7 +18,7 @@ layout(location = 1) out TEXEL outTPrime;  // T'_pjk
 void main() {
   ivec2 texel = ivec2(gl_FragCoord.xy);
   const int n = MAX_DEGREE + 1;
-  const int kp = (n + PACK - 1) / PACK;
+  const int kp = KP; // texels per row of d + 1 coefficients (from the renderer: texelsPerRow)
   int j = texel.x / kp;
   int m = texel.x - j * kp;
   int p = texel.y;

@@ -1,7 +1,27 @@
+# The test suite. Labels (ctest -L LABEL): unit (core and the CPU renderer, no GL), gl (the GPU
+# renderer on a real headless context: EGL/llvmpipe in CI), golden (reference images), cli
+# (the surfcast command), viewer (windows under Xvfb), install (the installed tree, the .deb).
+# A GL-free build (SURFCAST_WITH_GL=OFF) has the unit and cli tests and the install test.
 find_package(GTest REQUIRED)
 
+# surfcast_test(NAME LABEL COMMAND...): add_test with its label.
+function(surfcast_test name label)
+  add_test(NAME ${name} COMMAND ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS ${label})
+endfunction()
+
+# A gtest executable of ours: warnings, includes, gtest_main.
+function(surfcast_gtest target)
+  add_executable(${target} ${ARGN})
+  target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+    SURFCAST_TESTS="${CMAKE_CURRENT_SOURCE_DIR}")
+  surfcast_warnings(${target})
+endfunction()
+
 # Unit tests of core (no GL) and the CPU renderer.
-add_executable(surfcast_unit_tests
+surfcast_gtest(surfcast_unit_tests
   expr_test.cpp
   tape_test.cpp
   bernstein_test.cpp
@@ -14,66 +34,69 @@ add_executable(surfcast_unit_tests
   image_compare_test.cpp
   jsurf_test.cpp
 )
-target_link_libraries(surfcast_unit_tests PRIVATE surfcast_render_cpu GTest::gtest GTest::gtest_main)
-target_compile_definitions(surfcast_unit_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets"
-  SURFCAST_TESTS="${CMAKE_CURRENT_SOURCE_DIR}")
-gtest_discover_tests(surfcast_unit_tests DISCOVERY_TIMEOUT 60)
+target_link_libraries(surfcast_unit_tests PRIVATE surfcast_render_cpu)
+gtest_discover_tests(surfcast_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # The frustum-form CPU renderer against an independent per-ray oracle on the whole gallery.
-add_executable(surfcast_agreement_tests agreement_test.cpp support/ray_oracle.cpp)
-target_link_libraries(surfcast_agreement_tests PRIVATE surfcast_render_cpu GTest::gtest GTest::gtest_main)
-target_compile_definitions(surfcast_agreement_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
-add_test(NAME cpu_renderer_agrees_with_oracle COMMAND surfcast_agreement_tests)
-
-# The command line: exit codes, messages, output files.
-add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:surfcast>)
-target_include_directories(surfcast_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(surfcast_agreement_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-
-# GL: the GPU renderer through a real headless context (EGL/llvmpipe in CI).
-add_executable(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp analytic_test.cpp)
-target_link_libraries(surfcast_gpu_tests PRIVATE surfcast_render_gpu surfcast_platform GTest::gtest GTest::gtest_main)
-target_include_directories(surfcast_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(surfcast_gpu_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets")
-gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60)
-# The gallery agreement again on a GL without fp64 (llvmpipe then offers GL 3.3).
-add_test(NAME GpuAgreement.GalleryWithoutFp64 COMMAND surfcast_gpu_tests --gtest_filter=GpuAgreement.GpuMatchesCpuOnTheGallery)
-set_tests_properties(GpuAgreement.GalleryWithoutFp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
-
-# The GLFW window backend under Xvfb (Debian's xvfb-run, installed by scripts/bootstrap.sh).
-add_executable(surfcast_window_tests glfw_window_test.cpp)
-target_link_libraries(surfcast_window_tests PRIVATE surfcast_render_gpu surfcast_platform GTest::gtest GTest::gtest_main)
-add_test(NAME glfw_window_under_xvfb COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:surfcast_window_tests>)
-
-# Reference images (tests/golden/*.png); scripts/update-references regenerates them.
-add_executable(surfcast_golden_tests golden_test.cpp)
-target_link_libraries(surfcast_golden_tests PRIVATE surfcast_app GTest::gtest GTest::gtest_main)
-target_include_directories(surfcast_golden_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(surfcast_golden_tests PRIVATE SURFCAST_ASSETS="${PROJECT_SOURCE_DIR}/assets"
-  SURFCAST_TESTS="${CMAKE_CURRENT_SOURCE_DIR}" SURFCAST_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}")
-add_test(NAME reference_images COMMAND surfcast_golden_tests)
+surfcast_gtest(surfcast_agreement_tests agreement_test.cpp support/ray_oracle.cpp)
+target_link_libraries(surfcast_agreement_tests PRIVATE surfcast_render_cpu)
+surfcast_test(cpu_renderer_agrees_with_oracle unit surfcast_agreement_tests)
 
 # PNG (libpng) and the OpenImageIO plugin, each checked against the other.
-add_executable(surfcast_image_tests image_codec_test.cpp)
-target_link_libraries(surfcast_image_tests PRIVATE surfcast_app GTest::gtest GTest::gtest_main)
-target_compile_definitions(surfcast_image_tests PRIVATE SURFCAST_TESTS="${CMAKE_CURRENT_SOURCE_DIR}")
-add_test(NAME image_codecs COMMAND surfcast_image_tests)
+surfcast_gtest(surfcast_image_tests image_codec_test.cpp)
+target_link_libraries(surfcast_image_tests PRIVATE surfcast_io)
+surfcast_test(image_codecs unit surfcast_image_tests)
 set_tests_properties(image_codecs PROPERTIES ENVIRONMENT "SURFCAST_PLUGIN_DIR=${PROJECT_BINARY_DIR}")
 
-# The viewer in a real window under Xvfb, driven by a script.
-add_test(NAME viewer_under_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:surfcast>)
-# Every bad input the viewer can receive: shown, survived, the last good surface kept.
-add_test(NAME viewer_bad_input_under_xvfb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_bad_input_test.sh $<TARGET_FILE:surfcast>)
+# The command line: exit codes, messages, output files.
+surfcast_test(cli cli bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:surfcast>)
 
-# Every degree 1..40, both renderers against the certified oracle (exact rational rays, real
-# roots isolated on FLINT's exact integers: Debian's libflint-dev), with and without fp64.
+# cmake --install into a prefix that is then moved; DESTDIR; the .deb (cpack).
+surfcast_test(install_and_move install bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+
+# Every degree 1..40 against the certified oracle (exact rational rays, real roots isolated on
+# FLINT's exact integers: Debian's libflint-dev): the CPU renderer always, the GPU renderer
+# where GL is built, with and without fp64.
 find_path(FLINT_INCLUDE_DIR flint/fmpz_poly.h REQUIRED)
 find_library(FLINT_LIBRARY flint REQUIRED)
 find_library(GMP_LIBRARY gmp REQUIRED)
-add_executable(surfcast_degree_tests degree_oracle_test.cpp support/exact_oracle.cpp)
-target_include_directories(surfcast_degree_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FLINT_INCLUDE_DIR})
-target_link_libraries(surfcast_degree_tests PRIVATE surfcast_render_gpu surfcast_platform ${FLINT_LIBRARY} ${GMP_LIBRARY}
-  GTest::gtest GTest::gtest_main)
-add_test(NAME degrees_against_exact_oracle COMMAND surfcast_degree_tests)
-add_test(NAME degrees_against_exact_oracle_without_fp64 COMMAND surfcast_degree_tests --gtest_filter=DegreeOracle.*)
+surfcast_gtest(surfcast_degree_tests degree_oracle_test.cpp support/exact_oracle.cpp)
+target_include_directories(surfcast_degree_tests PRIVATE ${FLINT_INCLUDE_DIR})
+target_link_libraries(surfcast_degree_tests PRIVATE surfcast_render_cpu ${FLINT_LIBRARY} ${GMP_LIBRARY})
+
+if(NOT SURFCAST_WITH_GL)
+  surfcast_test(degrees_against_exact_oracle unit surfcast_degree_tests)
+  return()
+endif()
+
+target_link_libraries(surfcast_degree_tests PRIVATE surfcast_render_gpu surfcast_platform)
+target_compile_definitions(surfcast_degree_tests PRIVATE SURFCAST_TEST_GPU=1)
+surfcast_test(degrees_against_exact_oracle gl surfcast_degree_tests)
+surfcast_test(degrees_against_exact_oracle_without_fp64 gl surfcast_degree_tests --gtest_filter=DegreeOracle.*)
 set_tests_properties(degrees_against_exact_oracle_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
+
+# GL: the GPU renderer through a real headless context (EGL/llvmpipe in CI).
+surfcast_gtest(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp analytic_test.cpp)
+target_link_libraries(surfcast_gpu_tests PRIVATE surfcast_render_gpu surfcast_platform)
+gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
+# The gallery agreement again on a GL without fp64 (llvmpipe then offers GL 3.3).
+surfcast_test(GpuAgreement.GalleryWithoutFp64 gl surfcast_gpu_tests --gtest_filter=GpuAgreement.GpuMatchesCpuOnTheGallery)
+set_tests_properties(GpuAgreement.GalleryWithoutFp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
+
+# Reference images (tests/golden/*.png); scripts/update-references regenerates them.
+surfcast_gtest(surfcast_golden_tests golden_test.cpp)
+target_link_libraries(surfcast_golden_tests PRIVATE surfcast_render_gpu surfcast_platform surfcast_io)
+target_compile_definitions(surfcast_golden_tests PRIVATE SURFCAST_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}")
+surfcast_test(reference_images golden surfcast_golden_tests)
+
+if(NOT SURFCAST_WITH_VIEWER)
+  return()
+endif()
+# The GLFW window backend under Xvfb (Debian's xvfb-run, installed by scripts/bootstrap.sh).
+surfcast_gtest(surfcast_window_tests glfw_window_test.cpp)
+target_link_libraries(surfcast_window_tests PRIVATE surfcast_render_gpu surfcast_platform)
+surfcast_test(glfw_window_under_xvfb viewer xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:surfcast_window_tests>)
+# The viewer in a real window under Xvfb, driven by a script.
+surfcast_test(viewer_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:surfcast>)
+# Every bad input the viewer can receive: shown, survived, the last good surface kept.
+surfcast_test(viewer_bad_input_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_bad_input_test.sh $<TARGET_FILE:surfcast>)

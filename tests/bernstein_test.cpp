@@ -79,7 +79,9 @@ TEST(Bernstein, ChebyshevNodesIncreaseInsideTheUnitInterval) {
     for (int p = 0; p <= d; ++p) {
       EXPECT_GT(chebyshevNode(d, p), 0.0);
       EXPECT_LT(chebyshevNode(d, p), 1.0);
-      if (p > 0) EXPECT_GT(chebyshevNode(d, p), chebyshevNode(d, p - 1));
+      if (p > 0) {
+        EXPECT_GT(chebyshevNode(d, p), chebyshevNode(d, p - 1));
+      }
     }
 }
 

@@ -152,7 +152,9 @@ TEST(CertifiedRoot, CertainAnswersAreExact) {
     if (!r.certain()) continue;
     ++certain;
     ASSERT_EQ(r.found, exact >= 0.0) << "trial " << trial << " degree " << d << " kind " << kind;
-    if (r.found) ASSERT_NEAR(r.w, exact, opt.positionWidth + 1e-4) << "trial " << trial << " degree " << d;
+    if (r.found) {
+      ASSERT_NEAR(r.w, exact, opt.positionWidth + 1e-4) << "trial " << trial << " degree " << d;
+    }
   }
   std::printf("%d of %d rays certain in float\n", certain, total);
   EXPECT_GT(certain, total / 2);

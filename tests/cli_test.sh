@@ -37,6 +37,9 @@ expect 0 "barth-sextic" list
 expect 0 "Usage" render --help
 expect 0 "Usage" bench --help
 expect 0 "surfcast 0.1.0" --version
+expect 0 "build: GL=" --version -v
+check "--version -v names the renderer" grep -q "^renderer: " "$tmp/out"
+expect 2 "a command is required: render, view"  # no arguments at all
 check "no temporary files left" test -z "$(ls -A "$tmp" | grep -F .tmp)"
 
 # Bad input: exit 2, one line naming what and where.
@@ -82,11 +85,23 @@ expect 0 "surface = x^2+y^2+z^2-a^2;" export sphere --format surf
 expect 0 "poly { 2, <1,0,0,0,1,0,0,1,0,-1> sturm" export sphere --format povray
 expect 2 "stops at degree 35" export --formula "x^36+y" --format povray
 
-# The GPU renderer through each headless backend, and the CPU renderer.
-expect 0 "$tmp/egl.png" render sphere --gl egl --size 32x32 -v -o "$tmp/egl.png"
-check "EGL context used" grep -q "gpu: EGL" "$tmp/err"
-expect 0 "$tmp/osm.png" render sphere --gl osmesa --size 32x32 -v -o "$tmp/osm.png"
-check "OSMesa context used" grep -q "gpu: OSMesa" "$tmp/err"
+# The GPU renderer through each headless backend, and the CPU renderer; a build without GL
+# (SURFCAST_WITH_GL=OFF) renders on the CPU by default and refuses the GPU in one line.
+if "$sc" --version -v | grep -q 'GL=ON'; then
+  with_gl=1
+  expect 0 "$tmp/egl.png" render sphere --gl egl --size 32x32 -v -o "$tmp/egl.png"
+  check "EGL context used" grep -q "gpu: EGL" "$tmp/err"
+  expect 0 "$tmp/osm.png" render sphere --gl osmesa --size 32x32 -v -o "$tmp/osm.png"
+  check "OSMesa context used" grep -q "gpu: OSMesa" "$tmp/err"
+  same_a="$tmp/egl.png" same_b="$tmp/osm.png"
+else
+  with_gl=0
+  expect 4 "built without GL (SURFCAST_WITH_GL=OFF): use --renderer cpu" render sphere --renderer gpu -o "$tmp/g.png"
+  expect 4 "built without GL (SURFCAST_WITH_GL=OFF): use surfcast bench --stage cpu" bench
+  expect 0 "(cpu)" render sphere --size 32x32 -v -o "$tmp/cpu-default.png"
+  expect 0 "$tmp/cpu1.png" render sphere --size 32x32 --threads 1 -o "$tmp/cpu1.png"
+  same_a="$tmp/cpu-default.png" same_b="$tmp/cpu1.png"
+fi
 expect 0 "(cpu)" render sphere --renderer cpu --size 32x32 -v -o "$tmp/cpu.png"
 
 # Turntables and animations: numbered frames, sub-ranges, resuming, determinism.
@@ -114,29 +129,35 @@ expect 2 "malformed.jsurf:3: rotation_matrix needs 16 numbers" render --scene "$
 # surfcast diff: exit 0 same, 1 different (idiff's thresholds), 3 unreadable.
 expect 0 "PASS" diff "$tmp/t.png" "$tmp/t2.png"
 expect 1 "FAILURE: sizes differ" diff "$tmp/t.png" "$tmp/barth.png"
-expect 0 "PASS" diff "$tmp/egl.png" "$tmp/osm.png" --fail 0.02 --failpercent 1 -o "$tmp/d.png"
+expect 0 "PASS" diff "$same_a" "$same_b" --fail 0.02 --failpercent 1 -o "$tmp/d.png"
 check "diff image written" test -s "$tmp/d.png"
 expect 0 "$tmp/tor32.png" render torus --size 32x32 -o "$tmp/tor32.png"
-expect 1 "FAILURE: max difference" diff "$tmp/egl.png" "$tmp/tor32.png"
+expect 1 "FAILURE: max difference" diff "$same_a" "$tmp/tor32.png"
 expect 3 "cannot read image" diff "$tmp/none.png" "$tmp/t.png"
 
 # The viewer without a display: one line, exit 4.
 DISPLAY= WAYLAND_DISPLAY= expect 4 "no display (DISPLAY is not set)" view sphere
 
 # No renderer: exit 4, naming what was tried (glvnd finds no EGL vendor here).
-__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent expect 4 "no OpenGL 3.3 context could be created (EGL:" \
-  render --gl egl --size 16x16 -o "$tmp/g.png"
+if [ "$with_gl" -eq 1 ]; then
+  __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent expect 4 "no OpenGL 3.3 context could be created (EGL:" \
+    render --gl egl --size 16x16 -o "$tmp/g.png"
+fi
 check "no output without a renderer" test ! -e "$tmp/g.png"
 
 # The OpenImageIO plugin missing (the executable alone in a folder): PNG still works; EXR is
 # refused in one line, exit 3, before anything is rendered or written.
 mkdir -p "$tmp/alone" && cp "$sc" "$tmp/alone/surfcast"
 sc_real=$sc sc="$tmp/alone/surfcast"
+# Alone it has no gallery either (found from its own path, nothing compiled in): said in one line.
+expect 3 "no gallery found in $tmp/share/surfcast/assets/surfaces: set SURFCAST_ASSETS" render sphere -o "$tmp/alone.png"
+export SURFCAST_ASSETS="$(cd "$(dirname "$0")/../assets" && pwd)"
 expect 0 "$tmp/alone.png" render sphere --size 16x16 -o "$tmp/alone.png"
 expect 3 "need the OpenImageIO plugin libsurfcast_oiio.so" render sphere --size 16x16 -o "$tmp/alone.exr"
 check "no EXR without the plugin" test ! -e "$tmp/alone.exr"
 SURFCAST_PLUGIN_DIR=$(dirname "$sc_real") expect 0 "$tmp/alone.exr" render sphere --size 16x16 -o "$tmp/alone.exr"
 sc=$sc_real
+unset SURFCAST_ASSETS
 
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -12,11 +12,14 @@
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "core/frustum.h"
+#include "core/scene.h"
+#include "render/cpu/cpu_renderer.h"
+#include "support/exact_oracle.h"
+#ifdef SURFCAST_TEST_GPU // a build with GL (tests/CMakeLists.txt); the CPU renderer alone otherwise
 #include "gl/gl_api.h"
 #include "platform/context.h"
-#include "render/cpu/cpu_renderer.h"
 #include "render/gpu/gpu_renderer.h"
-#include "support/exact_oracle.h"
+#endif
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -64,10 +67,7 @@ std::vector<Case> cases() {
   const Camera compactCamera = defaultCamera(compactClip);
   out.push_back({"plane", "x+0.3*y-0.2*z-0.1", compactCamera, compactClip});
   out.push_back({"sphere", "x^2+y^2+z^2-1", compactCamera, compactClip});
-  for (int d = 3; d <= 40; ++d) {
-    const std::string e = std::to_string(d);
-    out.push_back({"compact-" + e, "x^" + e + "+y^" + e + "+z^" + e + "+x*y*z-1", compactCamera, compactClip});
-  }
+  for (int d = 3; d <= 40; ++d) out.push_back({"compact-" + std::to_string(d), compactTestFormula(d), compactCamera, compactClip});
   ClipVolume chClip;
   chClip.radius = 1.3;
   Camera chCamera;
@@ -155,12 +155,16 @@ TEST(ExactOracle, FindsTheFirstRootOfDegree40Products) {
 }
 
 TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
+#ifdef SURFCAST_TEST_GPU
   std::unique_ptr<platform::GlContext> context;
   ASSERT_NO_THROW(context = platform::createHeadlessContext()) << "no GL context: the GPU tests must run";
   GpuRenderer gpu;
-  CpuRenderer cpu;
   std::printf("GL: %s; GPU certified in %s up to degree %d\n", platform::rendererString().c_str(),
               gpu.usesDouble(12) ? "double" : "float", gpu.maxDegree());
+#else
+  std::printf("a build without GL: the CPU renderer only\n");
+#endif
+  CpuRenderer cpu;
   std::printf("%-12s %3s %6s %5s %9s %9s %9s\n", "case", "deg", "clear", "hits", "cpu wrong", "gpu wrong", "gpu rep.");
   for (const Case& c : cases()) {
     const expr::BoundFormula bound = expr::compileFormula(c.formula, {});
@@ -178,6 +182,9 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
     const Score onCpu = score(cpu.render(req).surface, truth, map, c.clip.radius);
     EXPECT_LE(onCpu.fraction(), kMaxWrong) << c.name << ": CPU renderer";
     std::printf("%-12s %3d %6d %5d %8.3f%%", c.name.c_str(), bound.degree, onCpu.unambiguous, onCpu.hits, 100.0 * onCpu.fraction());
+#ifndef SURFCAST_TEST_GPU
+    std::printf("\n");
+#else
     if (bound.degree > gpu.maxDegree()) {
       EXPECT_THROW(gpu.render(req), GpuLimitError) << c.name;
       std::printf(" %9s\n", "(limit)");
@@ -187,6 +194,7 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
     const Score onGpu = score(g.surface, truth, map, c.clip.radius);
     EXPECT_LE(onGpu.fraction(), kMaxWrong) << c.name << ": GPU renderer";
     std::printf(" %8.3f%% %8.3f%%\n", 100.0 * onGpu.fraction(), 100.0 * g.stats.repairedFraction());
+#endif
     std::fflush(stdout);
   }
 }

@@ -1,15 +1,22 @@
 // Reference images: every gallery surface rendered headless by the GPU renderer (EGL, llvmpipe
 // in CI) at 256x256 and compared with tests/golden/NAME.png.
 //
-// Tolerances, with idiff's names (reproduce a failure with the idiff line it prints):
-//   kFail = 3/255: a pixel fails when a channel differs by more than this. Not zero because
-//     shading runs in float and is stored in 8 bits: llvmpipe on another CPU (AVX2 vs AVX-512
-//     code paths) or another LLVM rounds differently by a level or two.
-//   kFailPercent = 0.5: percent of pixels allowed to fail. Not zero because silhouette and
-//     tangent-ray pixels, where the ray only grazes the surface, can flip between hit and miss
-//     with the last bit of a float, moving a handful of pixels by a whole color.
+// Tolerances, with idiff's names (reproduce a failure with the idiff line it prints). The
+// default (certified) renderer decides every hit exactly, so the images are deterministic:
+// measured bit-identical (max difference 0 on all 49) between llvmpipe's 256-bit and 128-bit
+// code paths (LP_NATIVE_VECTOR_WIDTH=128, the AVX vs SSE paths of other CPUs). What is left
+// is shading, run in float and stored in 8 bits, which another LLVM may round differently:
+//   kFail = 3/255: a pixel fails when a channel differs by more than this;
+//   kFailPercent = 0.05: at most 33 of the 65536 pixels may fail (where the normal is
+//     ill-conditioned, next to singular points);
+//   kHardFail = 0.25: no pixel may differ by more, whatever the count: a wrong hit or miss, or
+//     a wrong normal, moves a pixel by more than that.
+// For scale: the same gallery through the float certified path (fp64 hidden), whose roots
+// differ within the certified width, differs by up to 0.25% of pixels (sarti-dodecic) and by
+// up to 0.62 at single pixels where the gradient vanishes (monoid-quintic): that is not this
+// test's configuration.
 // Regenerate the references with scripts/update-references (review them as an image diff).
-#include "app/image_io.h"
+#include "io/image_io.h"
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "core/image_compare.h"
@@ -28,7 +35,16 @@ namespace {
 
 constexpr int kSize = 256;
 constexpr double kFail = 3.0 / 255.0;
-constexpr double kFailPercent = 0.5;
+constexpr double kFailPercent = 0.05;
+constexpr double kHardFail = 0.25;
+
+// The gallery's scene files, counted apart from the loader, so that a surface the loader
+// skipped cannot pass unnoticed.
+std::size_t filesIn(const std::filesystem::path& dir, const std::string& extension) {
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) n += e.path().extension() == extension;
+  return n;
+}
 
 TEST(Golden, GalleryMatchesTheReferenceImages) {
   std::unique_ptr<platform::GlContext> context;
@@ -39,8 +55,9 @@ TEST(Golden, GalleryMatchesTheReferenceImages) {
   const std::filesystem::path out = std::filesystem::path(SURFCAST_TEST_OUTPUT) / "golden-out";
   std::filesystem::create_directories(out);
   GpuRenderer gpu;
-  int checked = 0;
-  for (const Scene& scene : test::loadGallery()) {
+  std::size_t checked = 0, updated = 0;
+  const std::vector<Scene> gallery = test::loadGallery();
+  for (const Scene& scene : gallery) {
     const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
     const expr::Tape tape(bound.folded);
     RenderRequest req = test::galleryRequest(scene, tape, bound.degree, kSize);
@@ -49,32 +66,41 @@ TEST(Golden, GalleryMatchesTheReferenceImages) {
     const Image actual = gpu.render(req).color;
     const std::string reference = (refs / (scene.name + ".png")).string();
     if (update) {
-      app::writeImage(reference, actual, {{"surfcast:reference", renderer}});
-      std::printf("updated %s\n", reference.c_str());
+      io::writeImage(reference, actual, {{"surfcast:reference", renderer}});
+      ++updated;
       continue;
     }
     ASSERT_TRUE(std::filesystem::exists(reference)) << reference << " missing: run scripts/update-references";
     // Through the same 8-bit PNG round trip as the reference.
     const std::string actualPath = (out / (scene.name + ".actual.png")).string();
-    app::writeImage(actualPath, actual, {});
-    const Image got = app::readImage(actualPath);
-    const Image want = app::readImage(reference);
-    const CompareResult r = compareImages(got, want, {kFail, kFailPercent});
+    io::writeImage(actualPath, actual, {});
+    const Image got = io::readImage(actualPath);
+    const Image want = io::readImage(reference);
+    const CompareResult r = compareImages(got, want, {kFail, kFailPercent, kHardFail});
     ++checked;
+    std::printf("%-26s %7.3f%% over %.4f, max %.4f\n", scene.name.c_str(), r.failingPercent, kFail, r.maxDifference);
     if (r.passed) {
       std::filesystem::remove(actualPath);
       continue;
     }
     const std::string diffPath = (out / (scene.name + ".diff.png")).string();
-    app::writeImage(diffPath, differenceImage(got, want), {});
+    io::writeImage(diffPath, differenceImage(got, want), {});
     ADD_FAILURE() << scene.name << ": " << r.failingPercent << "% of pixels differ by more than " << kFail
                   << " (allowed " << kFailPercent << "%); worst " << r.maxDifference << " at (" << r.worstX << ", "
-                  << r.worstY << "); GL: " << renderer << "\n  actual " << actualPath << "\n  diff   " << diffPath
-                  << "\n  reproduce: idiff -fail " << kFail << " -failpercent " << kFailPercent << " " << actualPath << " "
-                  << reference;
+                  << r.worstY << ") (cap " << kHardFail << "); GL: " << renderer << "\n  actual " << actualPath
+                  << "\n  diff   " << diffPath << "\n  reproduce: idiff -fail " << kFail << " -failpercent " << kFailPercent
+                  << " -hardfail " << kHardFail << " " << actualPath << " " << reference;
   }
-  if (!update) std::printf("%d reference images compared (fail %.4f, failpercent %.1f); GL: %s\n", checked, kFail,
-                           kFailPercent, renderer.c_str());
+  // Update mode never passes: a run with SURFCAST_UPDATE_REFERENCES set compared nothing.
+  if (update)
+    FAIL() << "updated " << updated << " reference images in " << refs.string()
+           << " and compared none (SURFCAST_UPDATE_REFERENCES is set): review them as an image diff, then run the test without it";
+  // The whole gallery, every reference, nothing else.
+  EXPECT_EQ(gallery.size(), filesIn(std::filesystem::path(SURFCAST_ASSETS) / "surfaces", ".toml"));
+  EXPECT_EQ(checked, gallery.size());
+  EXPECT_EQ(filesIn(refs, ".png"), gallery.size()) << "a reference image without a gallery surface in " << refs.string();
+  std::printf("%zu reference images compared (fail %.4f, failpercent %.2f, hardfail %.2f); GL: %s\n", checked, kFail,
+              kFailPercent, kHardFail, renderer.c_str());
 }
 
 } // namespace

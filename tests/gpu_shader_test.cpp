@@ -3,6 +3,7 @@
 #include "gl/program.h"
 #include "platform/context.h"
 #include "core/expr/polynomial.h"
+#include "core/scene.h"
 #include "render/gpu/gpu_renderer.h"
 
 #include <gtest/gtest.h>
@@ -12,10 +13,11 @@
 namespace sc {
 namespace {
 
+// The root pass's files from the renderer's pass table, with the defines given.
 gl::Program buildRootPass(const gl::Defines& defines) {
-  return gl::Program::build({{GL_VERTEX_SHADER, {"fullscreen.vert"}},
-                             {GL_FRAGMENT_SHADER,
-                              {"lib/bernstein.glsl", "lib/root_finder.glsl", "lib/frustum.glsl", "lib/contract.glsl", "root.frag"}}},
+  const gpu::PassFiles& files = gpu::passFiles(gpu::Pass::Root);
+  return gl::Program::build({{GL_VERTEX_SHADER, {files.vertex}},
+                             {GL_FRAGMENT_SHADER, std::vector<std::string>(files.fragment.begin(), files.fragment.end())}},
                             defines);
 }
 
@@ -26,9 +28,7 @@ TEST(GpuShaders, EveryDegreeBuildsAndRenders) {
   GpuRenderer renderer;
   int inBlock = 0, inTexture = 0; // how G reached the column pass, over the degrees rendered
   for (int d = 1; d <= 40; ++d) {
-    const std::string e = std::to_string(d);
-    const expr::BoundFormula b =
-        expr::compileFormula(d == 1 ? "x+y+z" : d == 2 ? "x^2+y^2+z^2-1" : "x^" + e + "+y^" + e + "+z^" + e + "+x*y*z-1", {});
+    const expr::BoundFormula b = expr::compileFormula(compactTestFormula(d), {});
     ASSERT_EQ(b.degree, d);
     const expr::Tape tape(b.folded);
     RenderRequest req;
@@ -64,13 +64,21 @@ TEST(GpuShaders, EveryDegreeBuildsAndRenders) {
 TEST(GpuShaders, CompileErrorsNameFileLineAndDefines) {
   const auto context = platform::createHeadlessContext();
   try {
-    buildRootPass({{"MAX_DEGREE", "4"}, {"MAX_COEFFS", "bogus"}, {"SURFACE_BUFFERS", "0"}});
+    // The renderer's own defines for degree 4, but for one.
+    gpu::ProgramConfig config;
+    config.degree = 4;
+    config.coefficients = 8;
+    config.texelsPerRow = 2;
+    gl::Defines defines = gpu::passDefines(config);
+    for (auto& [name, value] : defines)
+      if (name == "MAX_COEFFS") value = "bogus";
+    buildRootPass(defines);
     FAIL() << "a shader with MAX_COEFFS=bogus compiled";
   } catch (const gl::ShaderError& e) {
     const std::string report = e.what();
     EXPECT_NE(report.find("shaders/lib/bernstein.glsl:"), std::string::npos) << report;
     EXPECT_NE(report.find("  > "), std::string::npos) << "offending line shown:\n" << report;
-    EXPECT_NE(report.find("GLSL 330 core, fragment shader; defines: MAX_DEGREE=4 MAX_COEFFS=bogus SURFACE_BUFFERS=0"), std::string::npos)
+    EXPECT_NE(report.find("GLSL 330 core, fragment shader; defines: MAX_DEGREE=4 MAX_COEFFS=bogus KP=2 SURFACE_BUFFERS=0"), std::string::npos)
         << report;
   }
 }

@@ -1,9 +1,8 @@
-// The two image codecs (app/image_codec.h): PNG through libpng in the executable, the rest
+// The two image codecs (io/image_codec.h): PNG through libpng in the executable, the rest
 // through the OpenImageIO plugin. Each PNG read is checked against the other codec's read of
 // the same file, so libpng and OpenImageIO must agree on pixels and metadata.
-#include "app/exit_codes.h"
-#include "app/image_codec.h"
-#include "app/image_io.h"
+#include "io/image_codec.h"
+#include "io/image_io.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
-namespace sc::app {
+namespace sc::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -27,8 +26,8 @@ Image gradient(int w, int h) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       float* p = img.at(x, y);
-      p[0] = static_cast<float>(x) / (w - 1);
-      p[1] = static_cast<float>(y) / (h - 1);
+      p[0] = static_cast<float>(x) / static_cast<float>(w - 1);
+      p[1] = static_cast<float>(y) / static_cast<float>(h - 1);
       p[2] = 0.5f * static_cast<float>((x + y) % 7) / 6.0f;
       p[3] = x < w / 2 ? 1.0f : 0.25f;
       if (p[3] < 1.0f) p[0] *= p[3], p[1] *= p[3], p[2] *= p[3]; // associated alpha
@@ -47,9 +46,9 @@ TEST(ImageCodecs, PngRoundTripKeepsPixelsAndMetadata) {
   const std::string path = (fs::temp_directory_path() / "surfcast-codec-test.png").string();
   const Image img = gradient(37, 21);
   const std::string scene = std::string("title = \"Endra\xc3\x9f octic\"\nformula = '") + std::string(3000, 'x') + "'\n";
-  writeImage(path, img, {{"surfcast:scene", scene}, {"surfcast:degree", "8"}, {"ImageDescription", "a torus"}});
+  io::writeImage(path, img, {{"surfcast:scene", scene}, {"surfcast:degree", "8"}, {"ImageDescription", "a torus"}});
   Metadata m;
-  const Image back = readImage(path, &m);
+  const Image back = io::readImage(path, &m);
   ASSERT_EQ(back.width, 37);
   ASSERT_EQ(back.height, 21);
   // 8-bit steps; color is associated with alpha in memory, not in the file, so its error adds
@@ -89,9 +88,9 @@ TEST(ImageCodecs, ExrGoesThroughThePlugin) {
   const std::string path = (fs::temp_directory_path() / "surfcast-codec-test.exr").string();
   Image img(4, 3, 5);
   for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = 0.1f * static_cast<float>(i) - 2.0f; // float, negative too
-  writeImage(path, img, {{"surfcast:degree", "6"}}, {"R", "G", "B", "A", "Z"});
+  io::writeImage(path, img, {{"surfcast:degree", "6"}}, {"R", "G", "B", "A", "Z"});
   Metadata m;
-  const Image back = readImage(path, &m); // RGBA of it
+  const Image back = io::readImage(path, &m); // RGBA of it
   ASSERT_EQ(back.width, 4);
   for (int i = 0; i < 12; ++i)
     for (int c = 0; c < 4; ++c) EXPECT_FLOAT_EQ(back.pixels[4 * i + c], img.pixels[5 * i + c]);
@@ -103,16 +102,15 @@ TEST(ImageCodecs, ABrokenPngIsAClearError) {
   const std::string path = (fs::temp_directory_path() / "surfcast-not-a.png").string();
   std::ofstream(path) << "this is not a PNG";
   try {
-    readImage(path);
+    io::readImage(path);
     FAIL() << "read a text file as PNG";
-  } catch (const UserError& e) {
-    EXPECT_EQ(e.code, kExitIo);
-    EXPECT_NE(e.message.find("not a PNG file"), std::string::npos) << e.message;
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a PNG file"), std::string::npos) << e.what();
   }
   std::ofstream(path, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) << std::string(40, '\0'); // truncated
-  EXPECT_THROW(readImage(path), UserError);
+  EXPECT_THROW(io::readImage(path), IoError);
   fs::remove(path);
 }
 
 } // namespace
-} // namespace sc::app
+} // namespace sc::io

@@ -23,5 +23,13 @@ TEST(ImageCompare, ThresholdsAsIdiff) {
   EXPECT_FLOAT_EQ(differenceImage(a, b, 2.0f).at(3, 4)[1], 1.0f);
 }
 
+TEST(ImageCompare, HardFailCapsTheLargestDifference) {
+  Image a(10, 10), b(10, 10);
+  b.at(7, 1)[0] = 0.25f;
+  EXPECT_TRUE(compareImages(a, b, {0.1, 1.0}).passed);         // 1% allowed, no cap
+  EXPECT_FALSE(compareImages(a, b, {0.1, 1.0, 0.2}).passed);   // but 0.25 > the cap 0.2
+  EXPECT_TRUE(compareImages(a, b, {0.1, 1.0, 0.25}).passed);   // the cap itself is allowed
+}
+
 } // namespace
 } // namespace sc

@@ -8,7 +8,7 @@ uniform TEXEL_BUFFER uN;  // texel q (d+1) + j = B_j(v_q), B_j'(v_q)
 void contract(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS]) {
   for (int k = 0; k < MAX_COEFFS; ++k) c[k] = REAL(0.0);
   const int n = MAX_DEGREE + 1;
-  const int kp = (n + PACK - 1) / PACK;
+  const int kp = KP; // texels per row of d + 1 coefficients (from the renderer: texelsPerRow)
   int row = p * n * kp;
   for (int j = 0; j < n; ++j) {
     TEXEL basis = texelFetch(uN, q * n + j);
@@ -26,7 +26,7 @@ void contract(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS]) {
 void contractBoth(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {
   for (int k = 0; k < MAX_COEFFS; ++k) { c[k] = REAL(0.0); cv[k] = REAL(0.0); }
   const int n = MAX_DEGREE + 1;
-  const int kp = (n + PACK - 1) / PACK;
+  const int kp = KP; // texels per row of d + 1 coefficients (from the renderer: texelsPerRow)
   int row = p * n * kp;
   for (int j = 0; j < n; ++j) {
     TEXEL basis = texelFetch(uN, q * n + j);

@@ -1,5 +1,5 @@
 // Two-sided Blinn-Phong, GPU twin of src/core/shading.h: the side ∇f points to is the front.
-#define MAX_LIGHTS 8
+// MAX_LIGHTS: from the renderer (kMaxLights, core/shading.h).
 
 struct Material {
   vec3 color;

@@ -1,14 +1,12 @@
 #include "app/commands.h"
 #include "app/exit_codes.h"
+#include "app/gpu_session.h"
 #include "app/gallery.h"
 #include "app/scene_options.h"
 #include "core/frustum.h"
 #include "core/frustum_form.h"
-#include "platform/context.h"
 #include "render/cpu/cpu_renderer.h"
-#include "render/gpu/gpu_renderer.h"
-
-#include <glm/gtc/matrix_transform.hpp>
+#include "core/timing.h"
 
 #include <algorithm>
 #include <chrono>
@@ -17,22 +15,6 @@
 
 namespace sc::app {
 namespace {
-
-// A compact formula of exact degree d: x^d + y^d + z^d + xyz - 1 (a sphere for d = 2).
-std::string compactFormula(int d) {
-  if (d == 2) return "x^2+y^2+z^2-1";
-  const std::string e = std::to_string(d);
-  return "x^" + e + "+y^" + e + "+z^" + e + "+x*y*z-1";
-}
-
-// The compact formula of degree d as a scene, clip sphere 1.5 (both bench stages).
-Scene compactScene(int d) {
-  Scene s;
-  s.name = "compact-" + std::to_string(d);
-  s.formula = compactFormula(d);
-  s.clip.radius = 1.5;
-  return s;
-}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -83,7 +65,18 @@ public:
   }
 
   int run() override {
-    if (m_stage == "gpu") return runGpu();
+    if (m_stage == "gpu") {
+      GpuBenchOptions o;
+      o.gl = m_gl;
+      o.precision = m_precision;
+      o.frames = m_frames;
+      o.sizes = splitSizes(m_gpuSizes);
+      o.surfaces = m_surfaces;
+      if (!m_sweep.empty()) o.sweep = parseList(m_sweep);
+      for (int d : o.sweep)
+        if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--sweep: each degree must be 1..40"};
+      return runGpuBench(o);
+    }
     m_sizeList = parseList(m_sizes);
     for (int s : m_sizeList)
       if (s < 1 || s > 4096) throw UserError{kExitBadInput, "--sizes: each size must be 1..4096"};
@@ -92,7 +85,7 @@ public:
     header("degree");
     for (int d : parseList(m_degrees)) {
       if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--degrees: each degree must be 1..40"};
-      measure(std::to_string(d), compactScene(d));
+      measure(std::to_string(d), compactTestScene(d));
     }
     if (!m_surfaces.empty()) {
       std::printf("\n");
@@ -103,104 +96,6 @@ public:
   }
 
 private:
-  // Frames of a camera turning once around the surface; the first frame (which compiles the
-  // program and builds M, N) is reported apart, the rest as the steady state.
-  int runGpu() {
-    std::unique_ptr<platform::GlContext> context;
-    try {
-      context = platform::createHeadlessContext(m_gl == "egl" ? platform::Backend::Egl
-                                                : m_gl == "osmesa" ? platform::Backend::OsMesa
-                                                                   : platform::Backend::Auto);
-    } catch (const platform::ContextError& e) {
-      throw UserError{kExitNoRenderer, e.what()};
-    }
-    std::printf("# surfcast bench --stage gpu: %s via %s; %d frames of a turning camera; times in ms per frame\n",
-                platform::rendererString().c_str(), context->backend().c_str(), m_frames);
-    std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s %9s %9s %8s\n", "surface", "deg", "size", "first", "F+G", "upload",
-                "GPU", "frame", "readback", "FPS", "repaired", "undecided", "repair");
-    try {
-      benchGpu();
-    } catch (const gl::GlError& e) {
-      throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
-    }
-    return kExitOk;
-  }
-
-  // The gallery surfaces, then the compact formula at each --sweep degree. "repaired" and
-  // "undecided": the certified path's shares of the image's rays (GpuRenderer::repair), over
-  // all frames; "repair": the ms of "GPU" spent reading the marks back and redoing those rays;
-  // "-" where the precision does not certify.
-  void benchGpu() {
-    GpuRenderer renderer(parsePrecision(m_precision));
-    for (const std::string& name : m_surfaces) benchGpuScene(renderer, loadGallerySurface(name));
-    if (m_sweep.empty()) return;
-    for (int d : parseList(m_sweep)) {
-      if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--sweep: each degree must be 1..40"};
-      const Scene s = compactScene(d);
-      if (d > renderer.maxDegree()) {
-        std::printf("%-20s %4d  above this GL driver's limit (%d): surfcast render uses the CPU renderer\n", s.name.c_str(), d,
-                    renderer.maxDegree());
-        continue;
-      }
-      benchGpuScene(renderer, s);
-    }
-  }
-
-  void benchGpuScene(GpuRenderer& renderer, const Scene& scene) {
-    const std::string& name = scene.name;
-    {
-      const CompiledScene c = compileScene(scene);
-      for (const std::string& size : splitSizes(m_gpuSizes)) {
-        SceneOptions so;
-        so.size = size;
-        int w = 0, h = 0;
-        so.imageSize(w, h);
-        RenderRequest req;
-        req.formula = &c.tape;
-        req.degree = c.bound.degree;
-        req.clip = scene.clip;
-        req.shading = scene.shading;
-        req.width = w;
-        req.height = h;
-        const Camera base = scene.effectiveCamera();
-        double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0, repair = 0;
-        RenderStats certified;
-        for (int f = 0; f <= m_frames; ++f) {
-          req.camera = base;
-          const double angle = 2.0 * 3.14159265358979 * f / m_frames;
-          const glm::dmat4 turn = glm::rotate(glm::dmat4(1.0), angle, base.up);
-          req.camera.eye = base.target + glm::dvec3(turn * glm::dvec4(base.eye - base.target, 0.0));
-          const auto t0 = std::chrono::steady_clock::now();
-          const RenderResult r = renderer.render(req);
-          const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          if (f == 0) {
-            first = total;
-            continue;
-          }
-          fg += r.stats.sampleSeconds + r.stats.coefficientSeconds;
-          upload += r.stats.uploadSeconds;
-          gpu += r.stats.gpuSeconds;
-          readback += r.stats.readbackSeconds;
-          repair += r.stats.repairSeconds;
-          certified.rays += r.stats.rays;
-          certified.repaired += r.stats.repaired;
-          certified.undecided += r.stats.undecided;
-        }
-        const double n = m_frames;
-        const double frame = (fg + upload + gpu) / n;
-        std::printf("%-20s %4d %10s %8.1f %8.3f %8.3f %8.1f %8.1f %9.1f %8.1f", name.c_str(), c.bound.degree,
-                    (std::to_string(w) + "x" + std::to_string(h)).c_str(), 1e3 * first, 1e3 * fg / n, 1e3 * upload / n,
-                    1e3 * gpu / n, 1e3 * frame, 1e3 * readback / n, 1.0 / frame);
-        if (renderer.certified())
-          std::printf(" %8.3f%% %8.4f%% %8.1f\n", 100.0 * certified.repairedFraction(), 100.0 * certified.undecidedFraction(),
-                      1e3 * repair / n);
-        else
-          std::printf(" %9s %9s %8s\n", "-", "-", "-");
-        std::fflush(stdout);
-      }
-    }
-  }
-
   static std::vector<std::string> splitSizes(const std::string& s) {
     std::vector<std::string> out;
     std::size_t pos = 0;
@@ -246,9 +141,9 @@ private:
       req.shading = scene.shading;
       req.width = req.height = size;
       req.threads = m_threads;
-      const auto t0 = std::chrono::steady_clock::now();
+      const auto t0 = Clock::now();
       renderer.render(req);
-      std::printf("  %10.1f", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      std::printf("  %10.1f", 1e3 * secondsSince(t0));
     }
     std::printf("\n");
     std::fflush(stdout);

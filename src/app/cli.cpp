@@ -1,5 +1,7 @@
 #include "app/commands.h"
 #include "app/exit_codes.h"
+#include "app/gpu_session.h"
+#include "io/atomic_file.h"
 
 #include <iostream>
 #include <vector>
@@ -8,8 +10,11 @@ namespace sc::app {
 
 int runCli(int argc, char** argv) {
   CLI::App app{"Surfcast: ray-casting real algebraic surfaces f(x,y,z) = 0 with the frustum form"};
-  app.set_version_flag("--version", "surfcast " SURFCAST_VERSION);
-  app.require_subcommand(1);
+  // --version by hand rather than CLI11's version flag, so that -v can add to it.
+  bool version = false, verbose = false;
+  app.add_flag("--version", version, "Print the version (with -v: the build options and the GL renderer found)");
+  app.add_flag("-v,--verbose", verbose, "With --version: the build options and the GL renderer found");
+  app.require_subcommand(0, 1);
   // The command table: one entry per subcommand.
   std::vector<std::unique_ptr<Command>> commands;
   for (auto make : {makeRenderCommand, makeViewCommand, makeBenchCommand, makeListCommand, makeExportCommand, makeDiffCommand}) commands.push_back(make(app));
@@ -19,10 +24,17 @@ int runCli(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "surfcast: " << e.what() << " (see surfcast --help)\n";
+    return kExitBadInput;
+  }
+  if (version) {
+    std::cout << "surfcast " SURFCAST_VERSION "\n";
+    if (verbose) std::cout << "build: " SURFCAST_BUILD_OPTIONS "\n" << "renderer: " << describeRenderer() << "\n";
+    return kExitOk;
+  }
+  if (app.get_subcommands().empty()) {
+    std::cerr << "surfcast: a command is required: render, view, bench, list, export or diff (see surfcast --help)\n";
     return kExitBadInput;
   }
   try {
@@ -31,6 +43,9 @@ int runCli(int argc, char** argv) {
   } catch (const UserError& e) {
     std::cerr << "surfcast: " << e.message << "\n";
     return e.code;
+  } catch (const io::IoError& e) {
+    std::cerr << "surfcast: " << e.what() << "\n";
+    return kExitIo;
   } catch (const std::exception& e) {
     std::cerr << "surfcast: internal error: " << e.what() << " (a bug: please report it with the command line)\n";
     return kExitInternal;

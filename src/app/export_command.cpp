@@ -2,7 +2,7 @@
 // a surf script (surf-alggeo) or a POV-Ray scene with a `poly` object. Both show the same
 // surface, clip sphere and image size; the camera is each program's own orthographic-like
 // default looking down -z, so the pictures agree in content, not in viewpoint.
-#include "app/atomic_file.h"
+#include "io/atomic_file.h"
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/gallery.h"
@@ -87,7 +87,7 @@ public:
       std::cout << text;
       return kExitOk;
     }
-    writeTextFile(m_output, text);
+    io::writeTextFile(m_output, text);
     return kExitOk;
   }
 

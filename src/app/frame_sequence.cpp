@@ -2,11 +2,8 @@
 
 #include "app/exit_codes.h"
 
-#include <glm/gtc/matrix_transform.hpp>
-
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <unistd.h>
 
 namespace sc::app {
@@ -71,13 +68,8 @@ std::string FrameSequence::path(int frame) const {
 
 Scene FrameSequence::frameScene(const Scene& base, int frame) const {
   Scene s = base;
-  Camera cam = s.effectiveCamera();
-  if (m_options.turntable > 0) {
-    const double angle = 2.0 * std::numbers::pi * frame / m_total;
-    const glm::dmat4 turn = glm::rotate(glm::dmat4(1.0), angle, cam.up);
-    cam.eye = cam.target + glm::dvec3(turn * glm::dvec4(cam.eye - cam.target, 0.0));
-  }
-  s.camera = cam;
+  const Camera cam = s.effectiveCamera();
+  s.camera = m_options.turntable > 0 ? turnedAboutUp(cam, static_cast<double>(frame) / m_total) : cam;
   if (!m_parameter.empty()) {
     const double t = m_total > 1 ? static_cast<double>(frame) / (m_total - 1) : 0.0;
     s.setParameter(m_parameter, m_from + t * (m_to - m_from));

@@ -10,14 +10,17 @@
 namespace sc::app {
 namespace fs = std::filesystem;
 
+std::string shareDirectory() {
+  std::error_code ec;
+  const fs::path bin = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  const fs::path buildTree = bin / "share" / "surfcast"; // a link to the source tree (CMakeLists.txt)
+  if (fs::is_directory(buildTree / "assets", ec)) return buildTree.string();
+  return (bin / SURFCAST_SHAREDIR_FROM_BIN).lexically_normal().string();
+}
+
 std::string assetDirectory() {
   if (const char* env = std::getenv("SURFCAST_ASSETS"); env && *env) return env;
-#ifdef SURFCAST_SOURCE_ASSETS
-  if (fs::is_directory(SURFCAST_SOURCE_ASSETS)) return SURFCAST_SOURCE_ASSETS;
-#endif
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return (exe.parent_path() / ".." / "share" / "surfcast" / "assets").string();
+  return shareDirectory() + "/assets";
 }
 
 std::vector<std::string> galleryFiles() {

@@ -8,8 +8,14 @@
 
 namespace sc::app {
 
-// The assets folder: $SURFCAST_ASSETS, else the source tree's assets/ (compiled in), else
-// ../share/surfcast/assets beside the executable.
+// Surfcast's data folder, found from the executable's own path so that an installed tree
+// works wherever it is moved (nothing in the binary names the source tree): share/surfcast
+// beside the executable in a build tree (where CMake links it to the source tree), else
+// ../share/surfcast from bin/ in an install (SURFCAST_SHAREDIR_FROM_BIN). It holds assets/
+// (the gallery) and screenshots/gallery (the viewer's thumbnails).
+std::string shareDirectory();
+
+// The assets folder: $SURFCAST_ASSETS, else shareDirectory()/assets.
 std::string assetDirectory();
 
 // All gallery scene file paths, sorted by file name.

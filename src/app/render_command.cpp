@@ -1,10 +1,11 @@
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/frame_sequence.h"
-#include "app/image_io.h"
+#include "io/image_io.h"
 #include "app/render_session.h"
 #include "app/scene_options.h"
 #include "core/frustum.h"
+#include "core/timing.h"
 
 #include <algorithm>
 #include <chrono>
@@ -25,10 +26,11 @@ public:
     m_sub = parent.add_subcommand("render", "Render a surface to an image file (headless)");
     m_scene.addTo(*m_sub);
     m_sub->add_option("-o,--output", m_output, "Output image (.png or .exr); default NAME.png");
+    m_choice.renderer = defaultRenderer();
     m_sub->add_option("--renderer", m_choice.renderer, "Renderer: gpu (GLSL, headless EGL or OSMesa) or cpu (double precision)")
         ->check(CLI::IsMember({"cpu", "gpu"}))
         ->capture_default_str();
-    m_sub->add_option("--precision", m_choice.precision, "GPU shader precision: auto (float to degree 8, then double), float or double")
+    m_sub->add_option("--precision", m_choice.precision, "GPU shader precision: auto (certified: float, or double where fp64 is fast), float or double (plain, uncertified)")
         ->check(CLI::IsMember({"auto", "float", "double"}))
         ->capture_default_str();
     m_sub->add_option("--gl", m_choice.gl, "GL context for the gpu renderer: auto (EGL, then OSMesa), egl or osmesa")
@@ -56,7 +58,7 @@ public:
     int width = 0, height = 0;
     m_scene.imageSize(width, height);
     const std::string output = m_output.empty() ? scene.name + ".png" : m_output;
-    checkWritable(output);
+    io::checkWritable(output);
     if (!m_aov.empty() && !output.ends_with(".exr"))
       throw UserError{kExitBadInput, "--aov writes extra channels that only EXR holds: use -o NAME.exr"};
     if (!m_scene.from.empty() && !m_aaGiven) m_aa = m_scene.recordedAntialiasing(m_aa);
@@ -78,7 +80,7 @@ private:
     std::optional<CompiledScene> first = compileScene(seq.frameScene(scene, seq.first())); // fails before GL
     RenderSession session(m_choice);
     ProgressBar bar(seq.last() - seq.first() + 1);
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
     int rendered = 0, skipped = 0;
     for (int f = seq.first(); f <= seq.last(); ++f) {
       const std::string path = seq.path(f);
@@ -90,7 +92,7 @@ private:
         renderOne(session, frame, compiled, width, height, path);
         ++rendered;
       }
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double elapsed = secondsSince(t0);
       bar.update(f - seq.first() + 1, rendered ? elapsed / rendered : 0.0);
     }
     std::cout << seq.path(seq.first()) << " .. " << seq.path(seq.last()) << " (" << rendered << " rendered, " << skipped
@@ -112,7 +114,7 @@ private:
     req.threads = m_threads;
     req.surfaceBuffers = !m_aov.empty();
     const RenderResult result = session.render(req);
-    writeImage(output, m_aov.empty() ? result.color : withAovs(result), metadata(scene, compiled, width, height), channelNames());
+    io::writeImage(output, m_aov.empty() ? result.color : withAovs(result), metadata(scene, compiled, width, height), channelNames());
     if (result.stats.estimatedRelativeError > kAccuracyWarning)
       std::fprintf(stderr,
                    "surfcast: warning: at degree %d the frustum form is accurate only to ~%.0e relative here "
@@ -160,7 +162,7 @@ private:
     return out;
   }
 
-  Metadata metadata(const Scene& scene, const CompiledScene& compiled, int width, int height) const {
+  io::Metadata metadata(const Scene& scene, const CompiledScene& compiled, int width, int height) const {
     return {
         {"surfcast:scene", sceneToToml(scene)},
         {"surfcast:size", std::to_string(width) + "x" + std::to_string(height)},

@@ -2,21 +2,13 @@
 // made once and serve every frame of a turntable or animation.
 #pragma once
 
-#include "platform/context.h"
+#include "app/gpu_session.h"
 #include "render/cpu/cpu_renderer.h"
-#include "render/gpu/gpu_renderer.h"
 
 #include <memory>
-#include <optional>
 #include <string>
 
 namespace sc::app {
-
-struct RendererChoice {
-  std::string renderer = "gpu"; // gpu | cpu
-  std::string gl = "auto";      // auto | egl | osmesa
-  std::string precision = "auto";
-};
 
 class RenderSession {
 public:
@@ -25,13 +17,12 @@ public:
   // above the GPU driver's limit use the CPU renderer, with a one-line warning.
   RenderResult render(const RenderRequest& request);
   // "cpu", or "gpu: EGL surfaceless, llvmpipe ... / 4.5 ..." once a context exists.
-  const std::string& description() const { return m_description; }
+  const std::string& description() const { return m_gpu ? m_gpu->description() : m_cpuDescription; }
 
 private:
-  std::unique_ptr<platform::GlContext> m_context;
-  std::optional<GpuRenderer> m_gpu;
+  std::unique_ptr<GpuSession> m_gpu;
   CpuRenderer m_cpu;
-  std::string m_description = "cpu";
+  std::string m_cpuDescription = "cpu";
   bool m_warned = false;
 };
 

@@ -2,7 +2,7 @@
 
 #include "app/exit_codes.h"
 #include "app/gallery.h"
-#include "app/image_io.h"
+#include "io/image_io.h"
 #include "core/expr/parser.h"
 #include "core/jsurf.h"
 #include "render/cpu/cpu_renderer.h"
@@ -41,13 +41,13 @@ glm::dvec3 parseVector(const std::string& text, const char* option) {
 }
 
 // The metadata value KEY of an image written by surfcast render, or "".
-std::string metadataValue(const Metadata& m, const std::string& key) {
+std::string metadataValue(const io::Metadata& m, const std::string& key) {
   for (const auto& [k, v] : m)
     if (k == key) return v;
   return "";
 }
 
-Scene sceneFromImage(const std::string& path, const Metadata& metadata) {
+Scene sceneFromImage(const std::string& path, const io::Metadata& metadata) {
   const std::string text = metadataValue(metadata, "surfcast:scene");
   if (text.empty())
     throw UserError{kExitBadInput, path + " has no Surfcast metadata (surfcast:scene): --from needs an image written by surfcast render"};
@@ -159,8 +159,8 @@ Scene SceneOptions::resolve() const {
   return s;
 }
 
-const Metadata& SceneOptions::recordedMetadata() const {
-  if (!m_recorded) m_recorded = readMetadata(from);
+const io::Metadata& SceneOptions::recordedMetadata() const {
+  if (!m_recorded) m_recorded = io::readMetadata(from);
   return *m_recorded;
 }
 

@@ -1,6 +1,7 @@
 #include "core/camera.h"
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +29,13 @@ Camera defaultCamera(const ClipVolume& clip, Projection projection, double fovYD
   cam.eye = clip.center + distance * defaultViewDirection();
   cam.orthoHeight = 2.0 * kMargin * r;
   return cam;
+}
+
+Camera turnedAboutUp(const Camera& camera, double turns) {
+  Camera turned = camera;
+  const glm::dmat4 turn = glm::rotate(glm::dmat4(1.0), 2.0 * std::numbers::pi * turns, camera.up);
+  turned.eye = camera.target + glm::dvec3(turn * glm::dvec4(camera.eye - camera.target, 0.0));
+  return turned;
 }
 
 } // namespace sc

@@ -38,4 +38,8 @@ glm::dvec3 defaultViewDirection();
 // small margin, looking at its center from defaultViewDirection().
 Camera defaultCamera(const ClipVolume& clip, Projection projection = Projection::Perspective, double fovYDegrees = 30.0);
 
+// The camera turned by turns * 360 degrees about the line through its target along its up
+// vector (turntables, the GPU benchmark's turning camera): the eye moves, target and up stay.
+Camera turnedAboutUp(const Camera& camera, double turns);
+
 } // namespace sc

@@ -2,6 +2,7 @@
 
 #include "core/bernstein.h"
 #include "core/expr/polynomial.h"
+#include "core/timing.h"
 
 #include <array>
 #include <chrono>
@@ -12,9 +13,6 @@
 
 namespace sc {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 using Quad = __float128;
 Quad absQ(Quad v) { return v < 0 ? -v : v; }

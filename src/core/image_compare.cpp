@@ -29,7 +29,7 @@ CompareResult compareImages(const Image& a, const Image& b, const CompareOptions
   const double pixels = static_cast<double>(a.width) * a.height;
   r.meanDifference = pixels > 0 ? sum / (pixels * channels) : 0.0;
   r.failingPercent = pixels > 0 ? 100.0 * static_cast<double>(r.failing) / pixels : 0.0;
-  r.passed = r.failingPercent <= o.failPercent;
+  r.passed = r.failingPercent <= o.failPercent && !(r.maxDifference > o.hardFail);
   return r;
 }
 

@@ -12,6 +12,7 @@ namespace sc {
 struct CompareOptions {
   double fail = 0.0;        // largest channel difference a pixel may have without failing
   double failPercent = 0.0; // percentage of pixels allowed to fail
+  double hardFail = 1.0;    // a single pixel differing by more than this fails (idiff -hardfail); 1: no cap
 };
 
 struct CompareResult {

@@ -156,6 +156,8 @@ void readLights(const Reader& r, const toml::node& node, Scene& s) {
     if (!lt.contains("direction")) r.fail(ln, "[[light]] needs a direction (camera space, toward the light)");
     l.direction = r.vec3(*lt.get("direction"), "light direction");
     if (const toml::node* n = lt.get("color")) l.color = r.vec3(*n, "light color");
+    if (s.shading.lights.size() == static_cast<std::size_t>(kMaxLights))
+      r.fail(ln, "at most " + std::to_string(kMaxLights) + " [[light]] tables: remove some");
     s.shading.lights.push_back(l);
   }
 }
@@ -243,6 +245,21 @@ Scene loadScene(const std::string& path) {
     std::string base = path.substr(slash == std::string::npos ? 0 : slash + 1);
     s.name = base.substr(0, base.rfind('.'));
   }
+  return s;
+}
+
+std::string compactTestFormula(int d) {
+  if (d == 1) return "x+y+z";
+  if (d == 2) return "x^2+y^2+z^2-1";
+  const std::string e = std::to_string(d);
+  return "x^" + e + "+y^" + e + "+z^" + e + "+x*y*z-1";
+}
+
+Scene compactTestScene(int d) {
+  Scene s;
+  s.name = "compact-" + std::to_string(d);
+  s.formula = compactTestFormula(d);
+  s.clip.radius = 1.5;
   return s;
 }
 

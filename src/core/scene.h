@@ -53,4 +53,11 @@ Scene parseScene(const std::string& text, const std::string& fileName);
 // it in their metadata so that `surfcast render --from IMAGE` reproduces them.
 std::string sceneToToml(const Scene& scene);
 
+// The compact test formula of exact degree d, used by the benchmark's degree sweep and the
+// tests: x + y + z for d = 1, the unit sphere for d = 2, else x^d + y^d + z^d + xyz - 1 (a
+// closed surface inside the clip sphere 1.5 at every degree).
+std::string compactTestFormula(int d);
+// That formula as a scene named compact-D, clip sphere 1.5, the default camera.
+Scene compactTestScene(int d);
+
 } // namespace sc

@@ -28,15 +28,17 @@ glm::dvec3 facingNormal(glm::dvec3 gradient, const glm::dvec3& toEye, bool& back
   return backSide ? -n : n;
 }
 
+glm::dvec3 worldLightDirection(const Light& light, const CameraFrame& frame) {
+  return glm::normalize(light.direction.x * frame.right + light.direction.y * frame.up - light.direction.z * frame.forward);
+}
+
 glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dvec3 gradient, const glm::dvec3& toEye) {
   bool back = false;
   const glm::dvec3 n = facingNormal(gradient, toEye, back);
   const Material& mat = back ? model.back : model.front;
   glm::dvec3 color = mat.ambient * mat.color;
   for (const Light& light : model.lights) {
-    // camera space -> world: (x, y, z) = x right + y up - z forward
-    const glm::dvec3 l = glm::normalize(light.direction.x * frame.right + light.direction.y * frame.up -
-                                        light.direction.z * frame.forward);
+    const glm::dvec3 l = worldLightDirection(light, frame);
     const double diffuse = std::max(glm::dot(n, l), 0.0);
     if (diffuse <= 0.0) continue;
     const glm::dvec3 h = glm::normalize(l + toEye);

@@ -26,6 +26,10 @@ struct Light {
   glm::dvec3 color{1.0};
 };
 
+// The most lights a scene may have: the shaders' light arrays (MAX_LIGHTS, passed to
+// lib/shading.glsl as a define) and the scene files' [[light]] limit; SURFER has 8 too.
+inline constexpr int kMaxLights = 8;
+
 struct ShadingModel {
   Material front{{0.95, 0.62, 0.18}};
   Material back{{0.25, 0.55, 0.85}};
@@ -39,6 +43,10 @@ struct ShadingModel {
 struct CameraFrame {
   glm::dvec3 right, up, forward;
 };
+
+// A light's direction in world space, unit: camera space (x right, y up, z toward the viewer)
+// -> world, x right + y up - z forward. The GPU renderer uploads these (lib/shading.glsl).
+glm::dvec3 worldLightDirection(const Light& light, const CameraFrame& frame);
 
 // Color of a hit. gradient: ∇f at the hit (any length, may be zero at singular points);
 // toEye: unit vector from the hit toward the viewer.

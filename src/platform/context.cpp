@@ -2,6 +2,10 @@
 
 namespace sc::platform {
 
+Backend backendNamed(const std::string& name) {
+  return name == "egl" ? Backend::Egl : name == "osmesa" ? Backend::OsMesa : Backend::Auto;
+}
+
 std::unique_ptr<GlContext> createHeadlessContext(Backend backend) {
   std::string tried;
   const auto attempt = [&](const char* name, auto create) -> std::unique_ptr<GlContext> {

@@ -19,6 +19,9 @@ public:
 
 enum class Backend { Auto, Egl, OsMesa };
 
+// "egl", "osmesa", anything else (the CLI's "auto"): Auto.
+Backend backendNamed(const std::string& name);
+
 // No context could be had: what was tried and why each attempt failed (exit code 4).
 class ContextError : public std::runtime_error {
 public:

@@ -1,9 +1,9 @@
 #include "app/viewer/viewer.h"
 
-#include "app/atomic_file.h"
+#include "io/atomic_file.h"
 #include "app/exit_codes.h"
 #include "app/gallery.h"
-#include "app/image_io.h"
+#include "io/image_io.h"
 #include "app/viewer/viewer_state.h"
 #include "core/expr/parser.h"
 #include "gl/gl_api.h"
@@ -361,10 +361,10 @@ void saveWindow(State& s, int width, int height) {
       for (int c = 0; c < 4; ++c)
         img.at(x, height - 1 - y)[c] = c == 3 ? 1.0f : bytes[(static_cast<std::size_t>(y) * width + x) * 4 + c] / 255.0f;
   try {
-    writeImage(s.pendingWindowShot, img, {});
+    io::writeImage(s.pendingWindowShot, img, {});
     notify(s, "saved window " + s.pendingWindowShot);
-  } catch (const UserError& e) {
-    notify(s, e.message);
+  } catch (const io::IoError& e) {
+    notify(s, e.what());
   }
   s.pendingWindowShot.clear();
 }
@@ -385,7 +385,7 @@ void takeScreenshot(State& s, const std::string& path) {
     req.readBack = true;
     const RenderResult r = s.gpu->render(req);
     const Scene shown = currentScene(s);
-    writeImage(path, r.color,
+    io::writeImage(path, r.color,
                {{"surfcast:scene", sceneToToml(shown)}, {"surfcast:size", std::to_string(w) + "x" + std::to_string(h)},
                 {"surfcast:formula", shown.formula}, {"surfcast:degree", std::to_string(s.compiled->bound.degree)},
                 {"surfcast:aa", std::to_string(s.aa)}, {"surfcast:renderer", "gpu"}});
@@ -394,6 +394,8 @@ void takeScreenshot(State& s, const std::string& path) {
     notify(s, "saved " + path);
   } catch (const UserError& e) {
     notify(s, e.message);
+  } catch (const io::IoError& e) {
+    notify(s, e.what());
   } catch (const std::exception& e) {
     notify(s, std::string("screenshot failed: ") + e.what());
   }
@@ -401,10 +403,10 @@ void takeScreenshot(State& s, const std::string& path) {
 
 void saveSceneFile(State& s, const std::string& path) {
   try {
-    writeTextFile(path, sceneToToml(currentScene(s)));
+    io::writeTextFile(path, sceneToToml(currentScene(s)));
     notify(s, "saved " + path);
-  } catch (const UserError& e) {
-    notify(s, e.message);
+  } catch (const io::IoError& e) {
+    notify(s, e.what());
   }
 }
 

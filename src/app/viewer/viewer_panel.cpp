@@ -2,7 +2,7 @@
 // help; and the frame-time overlay.
 #include "app/exit_codes.h"
 #include "app/gallery.h"
-#include "app/image_io.h"
+#include "io/image_io.h"
 #include "app/viewer/viewer_state.h"
 
 #include <imgui.h>
@@ -67,10 +67,10 @@ constexpr int kThumbnail = 40;
 void loadSomeThumbnails(State& s) {
   s.thumbnails.resize(s.gallery.size());
   for (int budget = 2; budget > 0 && s.thumbnailsTried < s.gallery.size(); --budget, ++s.thumbnailsTried) {
-    const std::string path = assetDirectory() + "/../screenshots/gallery/" + s.gallery[s.thumbnailsTried] + ".png";
+    const std::string path = shareDirectory() + "/screenshots/gallery/" + s.gallery[s.thumbnailsTried] + ".png";
     if (!std::filesystem::exists(path)) continue;
     try {
-      const Image full = readImage(path);
+      const Image full = io::readImage(path);
       const int step = std::max(1, std::min(full.width, full.height) / kThumbnail);
       Image small(kThumbnail, kThumbnail);
       for (int y = 0; y < kThumbnail; ++y)

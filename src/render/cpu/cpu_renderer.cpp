@@ -2,6 +2,7 @@
 
 #include "core/frustum.h"
 #include "core/certified_root.h"
+#include "core/timing.h"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -17,8 +18,6 @@
 
 namespace sc {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 struct TraceTarget {
   int width = 0;
@@ -317,7 +316,7 @@ RenderResult CpuRenderer::render(const RenderRequest& req) {
     traceImage(ctx, threads, ignored);
   }
   result.color = s > 1 ? downsampleBox(big, s) : std::move(big);
-  result.stats.raySeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  result.stats.raySeconds = secondsSince(t0);
   return result;
 }
 

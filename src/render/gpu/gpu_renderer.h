@@ -20,6 +20,7 @@
 #include "gl/objects.h"
 #include "gl/program.h"
 #include "render/cpu/cpu_renderer.h"
+#include "render/gpu/passes.h"
 #include "render/render_types.h"
 
 #include <map>
@@ -77,7 +78,7 @@ private:
     gl::Texture depth;                    // root.frag's mask for shade.frag: 0 where there is a root
   };
 
-  gl::Program& program(std::map<int, gl::Program>& cache, const char* fragment, int degree, bool surfaceBuffers);
+  gl::Program& program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers);
   void drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height);
   void uploadBases(int width, int height, int degree);
   int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
@@ -91,6 +92,7 @@ private:
   void ensureTarget(int width, int height, bool surfaceBuffers);
   void drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
+  void setCertifiedUniforms(gl::Program& root, int degree);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
   void uploadBound(int width, int degree);
   bool anyMarked(int degree);

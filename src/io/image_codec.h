@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-namespace sc::app {
+namespace sc::io {
 
 using Metadata = std::vector<std::pair<std::string, std::string>>;
 
@@ -32,7 +32,7 @@ const ImageCodec& pngCodec();
 // The OpenImageIO plugin, loaded on the first call; null with why when it cannot be loaded.
 const ImageCodec* oiioCodec(std::string& why);
 
-} // namespace sc::app
+} // namespace sc::io
 
 // The plugin's one entry point.
-extern "C" const sc::app::ImageCodec* surfcast_oiio_codec();
+extern "C" const sc::io::ImageCodec* surfcast_oiio_codec();

@@ -3,11 +3,18 @@
 #pragma once
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 
-namespace sc::app {
+namespace sc::io {
 
-// Throws UserError (exit 3) when path's folder is missing or not writable.
+// A file that cannot be read or written: one line, what and where. The app turns it into
+// exit code 3 (app/exit_codes.h); io knows nothing of exit codes.
+struct IoError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Throws IoError when path's folder is missing or not writable.
 void checkFolderWritable(const std::string& path);
 
 // The temporary name used for path: same folder, hidden, same extension (OpenImageIO picks the
@@ -15,11 +22,11 @@ void checkFolderWritable(const std::string& path);
 std::string temporaryPathFor(const std::string& path);
 
 // Checks the folder, runs write(temporaryPath) (it returns an error text, empty on success) and
-// renames the result over path. On any failure the temporary file is removed and UserError
-// (exit 3) thrown; path is untouched.
+// renames the result over path. On any failure the temporary file is removed and IoError
+// thrown; path is untouched.
 void writeAtomically(const std::string& path, const std::function<std::string(const std::string&)>& write);
 
 // writeAtomically for a text.
 void writeTextFile(const std::string& path, const std::string& text);
 
-} // namespace sc::app
+} // namespace sc::io

@@ -1,31 +1,32 @@
 // Image files with string metadata: PNG (8-bit) through libpng, EXR (float), TIFF and JPEG through
-// the OpenImageIO plugin (app/image_codec.h).
+// the OpenImageIO plugin (io/image_codec.h).
 #pragma once
 
 #include "core/image.h"
+#include "io/atomic_file.h"
 
 #include <string>
 #include <utility>
 #include <vector>
 
-namespace sc::app {
+namespace sc::io {
 
 using Metadata = std::vector<std::pair<std::string, std::string>>;
 
-// Throws UserError (exit 3) when the folder is missing or the format unknown, before any
+// Throws IoError when the folder is missing or the format unknown, before any
 // rendering work is spent.
 void checkWritable(const std::string& path);
 
 // Writes to a temporary file beside path and renames it over path, so a failed or
-// interrupted write never leaves a truncated image. Throws UserError (exit 3).
+// interrupted write never leaves a truncated image. Throws IoError.
 // channelNames, when given, names every channel (RGBA then AOVs such as Z, P.x, N.x).
 void writeImage(const std::string& path, const Image& image, const Metadata& metadata,
                 const std::vector<std::string>& channelNames = {});
 
-// Only the metadata of an image (no pixels decoded). Throws UserError (exit 3).
+// Only the metadata of an image (no pixels decoded). Throws IoError.
 Metadata readMetadata(const std::string& path);
 
-// Reads an image as float RGBA (for tests and comparisons). Throws UserError (exit 3).
+// Reads an image as float RGBA (for tests and comparisons). Throws IoError.
 Image readImage(const std::string& path, Metadata* metadata = nullptr);
 
-} // namespace sc::app
+} // namespace sc::io

@@ -1,21 +1,20 @@
-#include "app/atomic_file.h"
+#include "io/atomic_file.h"
 
-#include "app/exit_codes.h"
 
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
 
-namespace sc::app {
+namespace sc::io {
 namespace fs = std::filesystem;
 
 void checkFolderWritable(const std::string& path) {
   const fs::path dir = fs::path(path).parent_path();
   if (!dir.empty() && !fs::is_directory(dir))
-    throw UserError{kExitIo, "output folder " + dir.string() + " does not exist: create it or choose another output path"};
+    throw IoError("output folder " + dir.string() + " does not exist: create it or choose another output path");
   if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0)
-    throw UserError{kExitIo, "output folder " + (dir.empty() ? std::string(".") : dir.string()) +
-                                 " is not writable: choose another output path"};
+    throw IoError("output folder " + (dir.empty() ? std::string(".") : dir.string()) +
+                                 " is not writable: choose another output path");
 }
 
 std::string temporaryPathFor(const std::string& path) {
@@ -32,12 +31,12 @@ void writeAtomically(const std::string& path, const std::function<std::string(co
   std::error_code ec;
   if (!why.empty()) {
     fs::remove(temp, ec);
-    throw UserError{kExitIo, "cannot write " + path + ": " + why};
+    throw IoError("cannot write " + path + ": " + why);
   }
   fs::rename(temp, path, ec);
   if (ec) {
     fs::remove(temp, ec);
-    throw UserError{kExitIo, "cannot write " + path + ": rename failed (" + ec.message() + ")"};
+    throw IoError("cannot write " + path + ": rename failed (" + ec.message() + ")");
   }
 }
 
@@ -52,4 +51,4 @@ void writeTextFile(const std::string& path, const std::string& text) {
       });
 }
 
-} // namespace sc::app
+} // namespace sc::io

@@ -1,15 +1,14 @@
-#include "app/image_io.h"
+#include "io/image_io.h"
 
-#include "app/atomic_file.h"
-#include "app/exit_codes.h"
-#include "app/image_codec.h"
+#include "io/atomic_file.h"
+#include "io/image_codec.h"
 
 #include <dlfcn.h>
 
 #include <cstdlib>
 #include <filesystem>
 
-namespace sc::app {
+namespace sc::io {
 namespace fs = std::filesystem;
 
 namespace {
@@ -23,17 +22,22 @@ std::string lowerExtension(const std::string& path) {
 void checkImageFormat(const std::string& path) {
   const std::string ext = lowerExtension(path);
   if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
-    throw UserError{kExitIo, "output " + path + ": unknown image format '" + ext + "': use .png or .exr"};
+    throw IoError("output " + path + ": unknown image format '" + ext + "': use .png or .exr");
 }
 
 // Where libsurfcast_oiio.so may be: $SURFCAST_PLUGIN_DIR (the tests, whose executables live in
-// build/tests, set it), then beside the executable.
+// build/tests, set it), then beside the executable (a build tree), then ../lib/surfcast from
+// bin/ (an install, SURFCAST_PLUGIN_RELDIR), found from the executable's own path so that an
+// installed tree still works after it is moved.
 std::vector<fs::path> pluginCandidates() {
   std::vector<fs::path> dirs;
   if (const char* env = std::getenv("SURFCAST_PLUGIN_DIR"); env && *env) dirs.emplace_back(env);
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back(exe.parent_path());
+  if (!ec) {
+    dirs.push_back(exe.parent_path());
+    dirs.push_back((exe.parent_path() / SURFCAST_PLUGIN_RELDIR).lexically_normal());
+  }
   std::vector<fs::path> files;
   for (const fs::path& d : dirs) files.push_back(d / "libsurfcast_oiio.so");
   return files;
@@ -43,7 +47,7 @@ const ImageCodec& codecFor(const std::string& path) {
   if (lowerExtension(path) == ".png") return pngCodec();
   std::string why;
   const ImageCodec* codec = oiioCodec(why);
-  if (!codec) throw UserError{kExitIo, path + ": " + why};
+  if (!codec) throw IoError(path + ": " + why);
   return *codec;
 }
 
@@ -62,7 +66,7 @@ const ImageCodec* oiioCodec(std::string& why) {
       if (auto entry = reinterpret_cast<decltype(&surfcast_oiio_codec)>(dlsym(lib, "surfcast_oiio_codec"))) return entry();
       tried += std::string(tried.empty() ? "" : "; ") + file.string() + " has no surfcast_oiio_codec";
     }
-    failure = "formats other than PNG need the OpenImageIO plugin libsurfcast_oiio.so beside the surfcast executable (" +
+    failure = "formats other than PNG need the OpenImageIO plugin libsurfcast_oiio.so beside the surfcast executable or in ../lib/surfcast (" +
               (tried.empty() ? std::string("not found") : tried) + "): rebuild Surfcast, or set SURFCAST_PLUGIN_DIR, or write .png";
     return nullptr;
   }();
@@ -87,7 +91,7 @@ void writeImage(const std::string& path, const Image& image, const Metadata& met
 Metadata readMetadata(const std::string& path) {
   Metadata metadata;
   const std::string why = codecFor(path).read(path, nullptr, metadata);
-  if (!why.empty()) throw UserError{kExitIo, "cannot read image " + path + ": " + why};
+  if (!why.empty()) throw IoError("cannot read image " + path + ": " + why);
   return metadata;
 }
 
@@ -95,9 +99,9 @@ Image readImage(const std::string& path, Metadata* metadata) {
   Image image;
   Metadata m;
   const std::string why = codecFor(path).read(path, &image, m);
-  if (!why.empty()) throw UserError{kExitIo, "cannot read image " + path + ": " + why};
+  if (!why.empty()) throw IoError("cannot read image " + path + ": " + why);
   if (metadata) *metadata = std::move(m);
   return image;
 }
 
-} // namespace sc::app
+} // namespace sc::io

@@ -1,12 +1,12 @@
 // The OpenImageIO plugin (libsurfcast_oiio.so): every image format but PNG, loaded by
-// app/image_io.cpp on first use (why a plugin: app/image_codec.h).
-#include "app/image_codec.h"
+// app/image_io.cpp on first use (why a plugin: io/image_codec.h).
+#include "io/image_codec.h"
 
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 
-namespace sc::app {
+namespace sc::io {
 namespace {
 
 bool isFloatFormat(const std::string& ext) { return ext == ".exr" || ext == ".hdr"; }
@@ -45,9 +45,9 @@ std::string readOiio(const std::string& path, Image* pixels, Metadata& metadata)
 }
 
 } // namespace
-} // namespace sc::app
+} // namespace sc::io
 
-extern "C" const sc::app::ImageCodec* surfcast_oiio_codec() {
-  static const sc::app::ImageCodec codec{sc::app::writeOiio, sc::app::readOiio};
+extern "C" const sc::io::ImageCodec* surfcast_oiio_codec() {
+  static const sc::io::ImageCodec codec{sc::io::writeOiio, sc::io::readOiio};
   return &codec;
 }

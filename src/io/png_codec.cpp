@@ -6,7 +6,7 @@
 // memory and not in the file.
 // libpng reports errors by longjmp, so the functions that call it (encode, decode) hold only
 // plain pointers and values.
-#include "app/image_codec.h"
+#include "io/image_codec.h"
 
 #include <png.h>
 
@@ -16,7 +16,7 @@
 #include <cstdio>
 #include <cstring>
 
-namespace sc::app {
+namespace sc::io {
 namespace {
 
 // zlib level 3 with the "up" filter on every row: a 512x512 render of Sarti's dodecic in
@@ -175,4 +175,4 @@ const ImageCodec& pngCodec() {
   return codec;
 }
 
-} // namespace sc::app
+} // namespace sc::io

@@ -1,0 +1,127 @@
+// surfcast bench --stage gpu: frames of a camera turning once around each surface, on a
+// headless context (SURFCAST_WITH_GL=ON).
+//
+// Columns, in ms per frame over the steady frames (the first frame, which compiles the program
+// and builds M and N, is reported apart as "first"): F+G (CPU stage), upload, GPU (the passes
+// to a finished image, the certified repair included), frame = F+G + upload + GPU, readback
+// (pixels to memory), wall (the clock around the whole render call: everything above plus
+// what falls between), FPS = 1000 / wall. "repaired" and "undecided": the certified path's
+// shares of the image's rays (GpuRenderer::repair), over all frames; "repair": the ms of "GPU"
+// spent reading the marks back and redoing those rays; "-" where the precision does not
+// certify.
+#include "app/exit_codes.h"
+#include "app/gallery.h"
+#include "app/gpu_session.h"
+#include "app/scene_options.h"
+#include "platform/context.h"
+#include "render/gpu/gpu_renderer.h"
+#include "core/timing.h"
+
+#include <chrono>
+#include <cstdio>
+
+namespace sc::app {
+namespace {
+
+struct Totals {
+  double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0, repair = 0, wall = 0;
+  RenderStats certified;
+
+  void add(const RenderStats& s, double seconds) {
+    fg += s.sampleSeconds + s.coefficientSeconds;
+    upload += s.uploadSeconds;
+    gpu += s.gpuSeconds;
+    readback += s.readbackSeconds;
+    repair += s.repairSeconds;
+    wall += seconds;
+    certified.rays += s.rays;
+    certified.repaired += s.repaired;
+    certified.undecided += s.undecided;
+  }
+};
+
+void printHeader() {
+  std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s %8s %9s %9s %8s\n", "surface", "deg", "size", "first", "F+G", "upload",
+              "GPU", "frame", "readback", "wall", "FPS", "repaired", "undecided", "repair");
+}
+
+void printRow(const std::string& name, int degree, int w, int h, const Totals& t, int frames, bool certified) {
+  const double n = frames;
+  const double frame = (t.fg + t.upload + t.gpu) / n;
+  std::printf("%-20s %4d %10s %8.1f %8.3f %8.3f %8.1f %8.1f %9.1f %8.1f %8.1f", name.c_str(), degree,
+              (std::to_string(w) + "x" + std::to_string(h)).c_str(), 1e3 * t.first, 1e3 * t.fg / n, 1e3 * t.upload / n,
+              1e3 * t.gpu / n, 1e3 * frame, 1e3 * t.readback / n, 1e3 * t.wall / n, n / t.wall);
+  if (certified)
+    std::printf(" %8.3f%% %8.4f%% %8.1f\n", 100.0 * t.certified.repairedFraction(), 100.0 * t.certified.undecidedFraction(),
+                1e3 * t.repair / n);
+  else
+    std::printf(" %9s %9s %8s\n", "-", "-", "-");
+  std::fflush(stdout);
+}
+
+void benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions& o) {
+  const CompiledScene c = compileScene(scene);
+  for (const std::string& size : o.sizes) {
+    SceneOptions so;
+    so.size = size;
+    int w = 0, h = 0;
+    so.imageSize(w, h);
+    RenderRequest req;
+    req.formula = &c.tape;
+    req.degree = c.bound.degree;
+    req.clip = scene.clip;
+    req.shading = scene.shading;
+    req.width = w;
+    req.height = h;
+    const Camera base = scene.effectiveCamera();
+    Totals t;
+    for (int f = 0; f <= o.frames; ++f) {
+      req.camera = turnedAboutUp(base, static_cast<double>(f) / o.frames);
+      const auto t0 = Clock::now();
+      const RenderResult r = renderer.render(req);
+      const double seconds = secondsSince(t0);
+      if (f == 0)
+        t.first = seconds;
+      else
+        t.add(r.stats, seconds);
+    }
+    printRow(scene.name, c.bound.degree, w, h, t, o.frames, renderer.certified());
+  }
+}
+
+// The gallery surfaces, then the compact formula at each sweep degree.
+void benchAll(const GpuBenchOptions& o) {
+  GpuRenderer renderer(parsePrecision(o.precision));
+  for (const std::string& name : o.surfaces) benchScene(renderer, loadGallerySurface(name), o);
+  for (int d : o.sweep) {
+    const Scene s = compactTestScene(d);
+    if (d > renderer.maxDegree()) {
+      std::printf("%-20s %4d  above this GL driver's limit (%d): surfcast render uses the CPU renderer\n", s.name.c_str(), d,
+                  renderer.maxDegree());
+      continue;
+    }
+    benchScene(renderer, s, o);
+  }
+}
+
+} // namespace
+
+int runGpuBench(const GpuBenchOptions& o) {
+  std::unique_ptr<platform::GlContext> context;
+  try {
+    context = platform::createHeadlessContext(platform::backendNamed(o.gl));
+  } catch (const platform::ContextError& e) {
+    throw UserError{kExitNoRenderer, e.what()};
+  }
+  std::printf("# surfcast bench --stage gpu: %s via %s; %d frames of a turning camera; times in ms per frame\n",
+              platform::rendererString().c_str(), context->backend().c_str(), o.frames);
+  printHeader();
+  try {
+    benchAll(o);
+  } catch (const gl::GlError& e) {
+    throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
+  }
+  return kExitOk;
+}
+
+} // namespace sc::app

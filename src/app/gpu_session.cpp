@@ -1,0 +1,60 @@
+// The GPU side of the surfcast command on a headless context (SURFCAST_WITH_GL=ON).
+#include "app/gpu_session.h"
+
+#include "app/exit_codes.h"
+#include "platform/context.h"
+#include "render/gpu/gpu_renderer.h"
+
+#include <optional>
+
+namespace sc::app {
+namespace {
+
+class HeadlessGpuSession : public GpuSession {
+public:
+  explicit HeadlessGpuSession(const RendererChoice& choice) {
+    try {
+      m_context = platform::createHeadlessContext(platform::backendNamed(choice.gl));
+      m_gpu.emplace(parsePrecision(choice.precision));
+    } catch (const platform::ContextError& e) {
+      throw UserError{kExitNoRenderer, e.what()};
+    } catch (const gl::GlError& e) {
+      throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
+    }
+    m_description = "gpu: " + m_context->backend() + ", " + platform::rendererString();
+  }
+
+  RenderResult render(const RenderRequest& request) override {
+    try {
+      return m_gpu->render(request);
+    } catch (const gl::GlError& e) {
+      throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
+    }
+  }
+  int maxDegree() const override { return m_gpu->maxDegree(); }
+  const std::string& description() const override { return m_description; }
+
+private:
+  std::unique_ptr<platform::GlContext> m_context; // made before, destroyed after the renderer
+  std::optional<GpuRenderer> m_gpu;
+  std::string m_description;
+};
+
+} // namespace
+
+bool gpuBuiltIn() { return true; }
+
+std::string describeRenderer() {
+  try {
+    const auto context = platform::createHeadlessContext();
+    return context->backend() + ", " + platform::rendererString();
+  } catch (const platform::ContextError& e) {
+    return std::string("none: ") + e.what();
+  }
+}
+
+std::unique_ptr<GpuSession> openGpuSession(const RendererChoice& choice) {
+  return std::make_unique<HeadlessGpuSession>(choice);
+}
+
+} // namespace sc::app

@@ -1,0 +1,55 @@
+// The GPU side of the surfcast command, behind a GL-free interface, so that the CLI builds
+// without any GL package (SURFCAST_WITH_GL=OFF): app/gpu_session.cpp implements it on a
+// headless context and the GPU renderer; app/without_gl.cpp, in a GL-free build, refuses in
+// one line (exit 4) and points at --renderer cpu.
+#pragma once
+
+#include "render/render_types.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sc::app {
+
+struct RendererChoice {
+  std::string renderer = "gpu"; // gpu | cpu (a GL-free build makes cpu the default)
+  std::string gl = "auto";      // auto | egl | osmesa
+  std::string precision = "auto";
+};
+
+// Whether this build has the GPU renderer (SURFCAST_WITH_GL).
+bool gpuBuiltIn();
+// The renderer --renderer defaults to: "gpu" where it is built in, else "cpu".
+inline std::string defaultRenderer() { return gpuBuiltIn() ? "gpu" : "cpu"; }
+
+// A headless GL context and the GPU renderer, made once for the life of a command.
+class GpuSession {
+public:
+  virtual ~GpuSession() = default;
+  // Throws UserError (exit 4) on GL failures; CameraError and std::invalid_argument as
+  // GpuRenderer::render does.
+  virtual RenderResult render(const RenderRequest& request) = 0;
+  virtual int maxDegree() const = 0;
+  // "gpu: EGL surfaceless, llvmpipe ... / 4.5 ...".
+  virtual const std::string& description() const = 0;
+};
+
+// The GL renderer a headless context finds here, or why there is none (surfcast --version -v).
+std::string describeRenderer();
+
+// Throws UserError (exit 4) when no context can be made or the build has no GL.
+std::unique_ptr<GpuSession> openGpuSession(const RendererChoice& choice);
+
+// surfcast bench --stage gpu: frames of a turning camera per surface and size.
+struct GpuBenchOptions {
+  std::string gl = "auto";
+  std::string precision = "auto";
+  int frames = 10;
+  std::vector<std::string> sizes;     // "WxH"
+  std::vector<std::string> surfaces;  // gallery names
+  std::vector<int> sweep;             // degrees of the compact formula
+};
+int runGpuBench(const GpuBenchOptions& options);
+
+} // namespace sc::app

@@ -1,0 +1,122 @@
+// The GPU renderer's reads from the GPU: the finished image and surface buffers, and, on the
+// certified path, the marked rays (an occlusion query first, so that a frame without marks
+// reads nothing back) and their repair on the CPU.
+#include "render/gpu/gpu_renderer.h"
+
+#include "core/timing.h"
+#include "render/gpu/gpu_detail.h"
+
+namespace sc {
+
+void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* surface) {
+  gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_target.fbo.id());
+  gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  const std::size_t row = static_cast<std::size_t>(width) * 4, values = row * static_cast<std::size_t>(height);
+  std::vector<float> rows;
+  // GL rows run bottom-up; images run top-down.
+  const auto flipInto = [&](float* dst, int channels) {
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+        for (int c = 0; c < channels; ++c)
+          dst[(static_cast<std::size_t>(height - 1 - y) * width + x) * channels + c] =
+              rows[(static_cast<std::size_t>(y) * width + x) * 4 + c];
+  };
+  if (color && m_target.surfaceBuffers) {
+    rows.resize(values);
+    gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    flipInto(color->pixels.data(), 4);
+  } else if (color) {
+    // RGBA8: flipped and scaled in one pass, with no float copy (1920x1080 on llvmpipe: 30 -> 9 ms).
+    std::vector<unsigned char> bytes(values);
+    gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+    for (int y = 0; y < height; ++y) {
+      const unsigned char* src = bytes.data() + static_cast<std::size_t>(height - 1 - y) * row;
+      float* dst = color->pixels.data() + static_cast<std::size_t>(y) * row;
+      for (std::size_t i = 0; i < row; ++i) dst[i] = static_cast<float>(src[i]) / 255.0f;
+    }
+  }
+  if (surface) {
+    rows.resize(values);
+    std::vector<float> pos(values), nrm(values);
+    gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
+    gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    flipInto(pos.data(), 4);
+    gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT2);
+    gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
+    flipInto(nrm.data(), 4);
+    surface->resize(width, height);
+    for (std::size_t i = 0; i < static_cast<std::size_t>(width) * height; ++i) {
+      if (!(pos[4 * i + 3] >= 0.0f)) continue; // miss: stays NaN
+      surface->depth[i] = pos[4 * i + 3];
+      for (int a = 0; a < 3; ++a) {
+        surface->position[3 * i + a] = pos[4 * i + a];
+        surface->normal[3 * i + a] = nrm[4 * i + a];
+      }
+    }
+  }
+  gpu::throwIfError("reading back the image");
+}
+
+// Whether root.frag marked any ray uncertain (marks.frag). Leaves the root pass's depth state.
+bool GpuRenderer::anyMarked(int degree) {
+  gl::Program& marks = program(m_markPrograms, gpu::Pass::Marks, degree, false);
+  marks.use();
+  gl::gl.Uniform1f(marks.uniform("uNdcDepth"), -0.5f); // window depth 0.25
+  gl::gl.DepthFunc(GL_EQUAL);
+  gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  if (m_marksQuery.id() == 0) m_marksQuery = gl::Query::create();
+  gl::gl.BeginQuery(GL_ANY_SAMPLES_PASSED, m_marksQuery.id());
+  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  gl::gl.EndQuery(GL_ANY_SAMPLES_PASSED);
+  gl::gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  gl::gl.DepthFunc(GL_GREATER);
+  GLuint any = 0;
+  gl::gl.GetQueryObjectuiv(m_marksQuery.id(), GL_QUERY_RESULT, &any);
+  return any != 0;
+}
+
+// The rays root.frag marked uncertain (roots.y = 1): read back, traced by the CPU's certified
+// path (double, then double-double; render/cpu/cpu_renderer.h, traceRays) and written back,
+// so that shade.frag (which runs where the depth is 0.25) shades the repaired roots.
+// roots.y becomes the root's low part (double programs) or 0; the rays even double-double
+// could not decide are counted in stats.undecided and drawn with its best guess.
+void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
+  const auto t0 = Clock::now();
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  m_rootValues.resize(pixels * 4);
+  gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_target.rootFbo.id());
+  gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
+  gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, m_rootValues.data());
+  std::vector<RayAnswer> rays;
+  for (std::size_t i = 0; i < pixels; ++i)
+    if (m_rootValues[4 * i + 1] == 1.0f) {
+      RayAnswer a;
+      a.p = static_cast<int>(i % static_cast<std::size_t>(width));
+      a.q = height - 1 - static_cast<int>(i / static_cast<std::size_t>(width)); // rows bottom-up in GL
+      rays.push_back(a);
+    }
+  stats.repaired += static_cast<long long>(rays.size());
+  if (!rays.empty()) {
+    RenderStats cpu;
+    traceRays(m_form, map, width, height, rays, cpu);
+    const bool inDouble = usesDouble(req.degree);
+    stats.undecided += cpu.undecided;
+    for (const RayAnswer& a : rays) {
+      float* texel = &m_rootValues[(static_cast<std::size_t>(height - 1 - a.q) * width + static_cast<std::size_t>(a.p)) * 4];
+      texel[0] = a.found ? static_cast<float>(a.w) : -1.0f;
+      texel[1] = a.found && inDouble ? static_cast<float>(a.w - static_cast<double>(texel[0])) : 0.0f; // shade.frag's low part
+      texel[2] = static_cast<float>(a.gw);
+      texel[3] = static_cast<float>(a.gv);
+    }
+    gl::gl.BindTexture(GL_TEXTURE_2D, m_target.roots.id());
+    gl::gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    gl::gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RGBA, GL_FLOAT, m_rootValues.data());
+    gl::gl.BindTexture(GL_TEXTURE_2D, 0);
+  }
+  stats.repairSeconds += secondsSince(t0);
+}
+
+} // namespace sc

@@ -1,0 +1,90 @@
+// The GPU renderer's uniforms: the frustum, the clip volume, the root finder's settings,
+// materials and lights (shared by root.frag and shade.frag), and the certified bound's terms.
+#include "render/gpu/gpu_renderer.h"
+
+#include "render/gpu/gpu_detail.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+
+namespace sc {
+namespace {
+
+// Root finding in float: w to 1e-6 (world error ~1e-6 of the depth range). Coefficients are
+// compared with exact zero only: in float the ray coefficients of a high-degree surface carry
+// noise of ~1e-6 of max|c|, and a zero band of that width turns every region where f merely
+// comes close to 0 into a hit (measured: 30% of Endraß's pixels), while exact signs keep the
+// hit/miss agreement with the double-precision CPU renderer at >= 99.4% on the gallery.
+constexpr float kTolerance = 1e-6f;
+constexpr int kMaxSteps = 64;
+// Certified float: δ, the width in w within which a certain root is pinned (1e-4 of the clip
+// depth range, ~2.6e-4 R for a clip sphere of radius R: well inside the 1e-3 R the tests ask).
+constexpr float kPositionWidth = 1e-4f;
+
+void setVec3(gl::Program& p, const char* name, const glm::dvec3& v) {
+  gl::gl.Uniform3f(p.uniform(name), static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
+}
+
+void setMaterial(gl::Program& p, const std::string& prefix, const Material& m) {
+  setVec3(p, (prefix + ".color").c_str(), m.color);
+  gl::gl.Uniform1f(p.uniform((prefix + ".ambient").c_str()), static_cast<float>(m.ambient));
+  gl::gl.Uniform1f(p.uniform((prefix + ".diffuse").c_str()), static_cast<float>(m.diffuse));
+  gl::gl.Uniform1f(p.uniform((prefix + ".specular").c_str()), static_cast<float>(m.specular));
+  gl::gl.Uniform1f(p.uniform((prefix + ".shininess").c_str()), static_cast<float>(m.shininess));
+}
+
+} // namespace
+
+void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height) {
+  setVec3(p, "uEye", map.eye());
+  setVec3(p, "uRight", map.right());
+  setVec3(p, "uUp", map.up());
+  setVec3(p, "uForward", map.forward());
+  gl::gl.Uniform2f(p.uniform("uNearFar"), static_cast<float>(map.nearDistance()), static_cast<float>(map.farDistance()));
+  gl::gl.Uniform2f(p.uniform("uNearHalf"), static_cast<float>(map.nearHalfWidth()), static_cast<float>(map.nearHalfHeight()));
+  gl::gl.Uniform2f(p.uniform("uFarHalf"), static_cast<float>(map.farHalfWidth()), static_cast<float>(map.farHalfHeight()));
+  gl::gl.Uniform1i(p.uniform("uPerspective"), map.perspective() ? 1 : 0);
+  const ClipVolume& clip = map.clip();
+  gl::gl.Uniform1i(p.uniform("uClipShape"), clip.shape == ClipShape::Sphere ? 0 : clip.shape == ClipShape::Box ? 1 : 2);
+  setVec3(p, "uClipCenter", clip.center);
+  gl::gl.Uniform1f(p.uniform("uClipRadius"), static_cast<float>(clip.radius));
+  setVec3(p, "uClipHalfExtent", clip.halfExtent);
+  gl::gl.Uniform2i(p.uniform("uImageSize"), width, height);
+  gl::gl.Uniform1f(p.uniform("uTolerance"), kTolerance);
+  gl::gl.Uniform1f(p.uniform("uZeroRelative"), 0.0f);
+  gl::gl.Uniform1i(p.uniform("uMaxSteps"), kMaxSteps);
+  setMaterial(p, "uFront", req.shading.front);
+  setMaterial(p, "uBack", req.shading.back);
+  const int lights = std::min<int>(kMaxLights, static_cast<int>(req.shading.lights.size()));
+  gl::gl.Uniform1i(p.uniform("uLightCount"), lights);
+  std::vector<float> dirs, colors;
+  for (int i = 0; i < lights; ++i) {
+    const Light& l = req.shading.lights[static_cast<std::size_t>(i)];
+    const glm::dvec3 w = worldLightDirection(l, {map.right(), map.up(), map.forward()});
+    for (int a = 0; a < 3; ++a) {
+      dirs.push_back(static_cast<float>(w[a]));
+      colors.push_back(static_cast<float>(l.color[a]));
+    }
+  }
+  if (lights > 0) {
+    gl::gl.Uniform3fv(p.uniform("uLightDirection[0]"), lights, dirs.data());
+    gl::gl.Uniform3fv(p.uniform("uLightColor[0]"), lights, colors.data());
+  }
+}
+
+// root.frag's certified bound: B (uploadBound), the unit its sum is scaled by, the CPU
+// stage's error and the width a certain root is pinned to.
+void GpuRenderer::setCertifiedUniforms(gl::Program& root, int degree) {
+  gpu::bindTexture(2, m_bound, root.uniform("uBound"));
+  // E_0 = (2d + 12) u Σ_j N_qj B_pj + E_G, and 1e-5 for the float rounding of B and of the
+  // sum ((d + 1) u <= 2.5e-6): shaders/README.md, "Certified float". E_G: the CPU stage's
+  // error (FrustumForm::stageError), rounded up to float.
+  const double u = usesDouble(degree) ? 0x1p-53 : 0x1p-24;
+  const double unit = (2.0 * degree + 12.0) * u * (1.0 + 1e-5);
+  gl::gl.Uniform1f(root.uniform("uBoundUnit"), static_cast<float>(unit));
+  gl::gl.Uniform1f(root.uniform("uStageBound"), static_cast<float>(std::min(m_form.stageError() * (1.0 + 1e-5), 3e38)));
+  gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
+}
+
+} // namespace sc

@@ -1,0 +1,157 @@
+// The GPU renderer's data on the GPU: the bases M and N and the targets (rebuilt when the size
+// or degree changes), G every frame, and the certified path's bound B.
+#include "render/gpu/gpu_renderer.h"
+
+#include "render/gpu/gpu_detail.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sc {
+namespace {
+
+using gpu::Words;
+
+// Texel (i, p): value and derivative, in words 0 and 2 (float) or 0-1 and 2-3 (double).
+Words interleave(const PixelBasis& b, bool inDouble) {
+  Words out(b.value.size() * 4, 0u);
+  for (std::size_t i = 0; i < b.value.size(); ++i) {
+    (inDouble ? gpu::putDouble : gpu::putFloat)(&out[4 * i], b.value[i]);
+    (inDouble ? gpu::putDouble : gpu::putFloat)(&out[4 * i + 2], b.derivative[i]);
+  }
+  return out;
+}
+
+// g_ijk as texels (row i (d+1) + j, texel m = k / packing), as lib/precision.glsl reads them:
+// four floats, or two doubles.
+Words packCoefficients(const std::vector<double>& g, int n, int packing) {
+  const int kp = (n + packing - 1) / packing;
+  Words out(static_cast<std::size_t>(n) * n * kp * 4, 0u);
+  for (int row = 0; row < n * n; ++row)
+    for (int k = 0; k < n; ++k) {
+      std::uint32_t* texel = out.data() + (static_cast<std::size_t>(row) * kp + k / packing) * 4;
+      const double v = g[static_cast<std::size_t>(row) * n + k];
+      if (packing == 4) gpu::putFloat(texel + k % 4, v);
+      else gpu::putDouble(texel + 2 * (k % 2), v);
+    }
+  return out;
+}
+
+} // namespace
+
+void GpuRenderer::uploadBases(int width, int height, int degree) {
+  if (width == m_basisWidth && height == m_basisHeight && degree == m_basisDegree) return;
+  const int n = degree + 1;
+  const GLenum format = texelFormat(degree);
+  const Words m = interleave(makePixelBasis(width, degree), usesDouble(degree));
+  const Words nb = interleave(makePixelBasis(height, degree), usesDouble(degree));
+  m_m = gl::makeBufferTexture(format, m.size() * sizeof(std::uint32_t), m.data());
+  m_n = gl::makeBufferTexture(format, nb.size() * sizeof(std::uint32_t), nb.data());
+  const int kp = texelsPerRow(degree);
+  m_t = gl::makeWordTexture(format, n * kp, width, nullptr);
+  m_tPrime = gl::makeWordTexture(format, n * kp, width, nullptr);
+  const std::size_t tBytes = static_cast<std::size_t>(n) * kp * width * 16;
+  m_tRows = gl::makeBufferTexture(format, tBytes, nullptr);
+  m_tPrimeRows = gl::makeBufferTexture(format, tBytes, nullptr);
+  m_g = gl::makeBufferTexture(format, static_cast<std::size_t>(n) * n * kp * 16, nullptr);
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m_t.id(), 0);
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, m_tPrime.id(), 0);
+  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  gl::gl.DrawBuffers(2, buffers);
+  if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw gl::GlError("the column-pass framebuffer is incomplete (RGBA32F or RGBA32UI targets unsupported?)");
+  m_basisWidth = width;
+  m_basisHeight = height;
+  m_basisDegree = degree;
+}
+
+// Color only: one RGBA8 target. With surface buffers: color, position and normal in RGBA32F.
+void GpuRenderer::ensureTarget(int width, int height, bool surfaceBuffers) {
+  if (m_target.width == width && m_target.height == height && m_target.surfaceBuffers == surfaceBuffers) return;
+  m_target = Target{};
+  m_target.fbo = gl::Framebuffer::create();
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
+  if (surfaceBuffers) {
+    m_target.color = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+    m_target.position = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+    m_target.normal = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+  } else {
+    m_target.color = gl::makeColorTexture(width, height);
+  }
+  m_target.depth = gl::makeFloatTexture(GL_DEPTH_COMPONENT32F, width, height, nullptr);
+  const gl::Texture* textures[] = {&m_target.color, &m_target.position, &m_target.normal};
+  const GLsizei count = surfaceBuffers ? 3 : 1;
+  for (GLsizei i = 0; i < count; ++i)
+    gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, textures[i]->id(), 0);
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, m_target.depth.id(), 0);
+  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  gl::gl.DrawBuffers(count, buffers);
+  if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw gl::GlError("the surface framebuffer is incomplete (RGBA32F targets unsupported?)");
+  // The roots share the depth buffer: root.frag writes the mask shade.frag is tested against.
+  m_target.roots = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
+  m_target.rootFbo = gl::Framebuffer::create();
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.rootFbo.id());
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m_target.roots.id(), 0);
+  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, m_target.depth.id(), 0);
+  gl::gl.DrawBuffers(1, buffers);
+  if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw gl::GlError("the root framebuffer is incomplete (RGBA32F or 32-bit float depth targets unsupported?)");
+  m_target.width = width;
+  m_target.height = height;
+  m_target.surfaceBuffers = surfaceBuffers;
+}
+
+// G to the column pass: the uniform block (zero-padded to the size its program declares) or
+// the buffer texture.
+void GpuRenderer::uploadCoefficients(int degree) {
+  const int n = degree + 1;
+  Words g = packCoefficients(m_form.coefficients(), n, pack(degree));
+  if (coefficientsInUniformBlock(degree)) {
+    g.resize(static_cast<std::size_t>(blockTexels(degree)) * 4, 0u);
+    gl::gl.BindBuffer(GL_UNIFORM_BUFFER, m_gBlock.id());
+    gl::gl.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(std::uint32_t)), g.data(), GL_DYNAMIC_DRAW);
+    gl::gl.BindBuffer(GL_UNIFORM_BUFFER, 0);
+    return;
+  }
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_g.buffer.id());
+  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(std::uint32_t)), g.data(), GL_STREAM_DRAW);
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+}
+
+// B_pj = max_k Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds
+// (Sarti at 512 wide: ~1 ms), four j per texel (root.frag's uBound).
+void GpuRenderer::uploadBound(int width, int degree) {
+  const int n = degree + 1, kb = (n + 3) / 4;
+  if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
+  const std::vector<double>& g = m_form.coefficients();
+  std::vector<double> absG(g.size()), acc(static_cast<std::size_t>(n) * n);
+  for (std::size_t i = 0; i < g.size(); ++i) absG[i] = std::fabs(g[i]);
+  m_boundValues.assign(static_cast<std::size_t>(width) * kb * 4, 0.0f);
+  for (int p = 0; p < width; ++p) {
+    std::fill(acc.begin(), acc.end(), 0.0);
+    const double* mp = m_boundBasis.row(p);
+    for (int i = 0; i < n; ++i) {
+      const double* a = absG.data() + static_cast<std::size_t>(i) * n * n;
+      for (std::size_t jk = 0; jk < acc.size(); ++jk) acc[jk] += mp[i] * a[jk];
+    }
+    for (int j = 0; j < n; ++j) {
+      const double* row = acc.data() + static_cast<std::size_t>(j) * n;
+      // Rounded up to float: the bound must not shrink.
+      const double b = *std::max_element(row, row + n) * (1.0 + 0x1p-23);
+      m_boundValues[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] = static_cast<float>(b);
+    }
+  }
+  const std::size_t bytes = m_boundValues.size() * sizeof(float);
+  if (m_bound.texture.id() == 0 || m_boundBytes != bytes) {
+    m_bound = gl::makeBufferTexture(GL_RGBA32F, bytes, m_boundValues.data());
+    m_boundBytes = bytes;
+    return;
+  }
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_bound.buffer.id());
+  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), m_boundValues.data(), GL_STREAM_DRAW);
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+}
+
+} // namespace sc

@@ -1,0 +1,55 @@
+#include "render/gpu/passes.h"
+
+#include "core/clip_outline.h"
+#include "core/shading.h"
+
+#include <algorithm>
+#include <string>
+
+namespace sc::gpu {
+namespace {
+
+// Vertices of the clip outline (core/clip_outline.h): a sphere's polygon, a box's hull (<= 8).
+constexpr int kMaxOutline = std::max(kClipOutlineSides, 8);
+
+} // namespace
+
+const PassFiles& passFiles(Pass pass) {
+  static const PassFiles column{"fullscreen.vert", {"lib/precision.glsl", "column.frag"}};
+  static const PassFiles root{"outline.vert",
+                              {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl", "lib/certified_root.glsl",
+                               "lib/frustum.glsl", "lib/contract.glsl", "root.frag"}};
+  static const PassFiles marks{"fullscreen.vert", {"lib/precision.glsl", "marks.frag"}};
+  static const PassFiles shade{"fullscreen.vert",
+                               {"lib/precision.glsl", "lib/bernstein.glsl", "lib/frustum.glsl", "lib/shading.glsl",
+                                "lib/contract.glsl", "shade.frag"}};
+  switch (pass) {
+  case Pass::Column: return column;
+  case Pass::Root: return root;
+  case Pass::Marks: return marks;
+  case Pass::Shade: break;
+  }
+  return shade;
+}
+
+gl::Defines passDefines(const ProgramConfig& c) {
+  return {{"MAX_DEGREE", std::to_string(c.degree)},
+          {"MAX_COEFFS", std::to_string(c.coefficients)},
+          {"KP", std::to_string(c.texelsPerRow)},
+          {"SURFACE_BUFFERS", c.surfaceBuffers ? "1" : "0"},
+          {"REAL_IS_DOUBLE", c.inDouble ? "1" : "0"},
+          {"CERTIFIED", c.certified ? "1" : "0"},
+          {"G_IN_BLOCK", c.gInBlock ? "1" : "0"},
+          {"G_TEXELS", std::to_string(c.blockTexels)},
+          {"MAX_OUTLINE", std::to_string(kMaxOutline)},
+          {"MAX_LIGHTS", std::to_string(kMaxLights)}};
+}
+
+gl::Program buildPass(Pass pass, const ProgramConfig& config) {
+  const PassFiles& files = passFiles(pass);
+  std::vector<std::string> fragment(files.fragment.begin(), files.fragment.end());
+  return gl::Program::build({{GL_VERTEX_SHADER, {files.vertex}}, {GL_FRAGMENT_SHADER, fragment}}, passDefines(config),
+                            config.inDouble ? gl::kGlslVersionDouble : gl::kGlslVersion);
+}
+
+} // namespace sc::gpu

@@ -1,0 +1,45 @@
+// The GPU renderer's passes as a table: for each pass, its shader files (vertex, then the
+// fragment stage's library files and main file, in order) and the defines its programs are
+// compiled with. GpuRenderer builds its programs from it, and the shader tests build the same
+// programs from it, so the two cannot drift apart.
+#pragma once
+
+#include "gl/program.h"
+
+#include <vector>
+
+namespace sc::gpu {
+
+enum class Pass {
+  Column, // column.frag: T_pjk = Σ_i M_pi g_ijk (and T') per image column
+  Root,   // root.frag over the clip outline: c_k per pixel, the first root, certified or not
+  Marks,  // marks.frag: whether root.frag marked any ray uncertain (an occlusion query)
+  Shade,  // shade.frag: the normal and the shaded color where there is a root
+};
+
+struct PassFiles {
+  const char* vertex;
+  std::vector<const char*> fragment; // library files first, the pass's own file last
+};
+
+const PassFiles& passFiles(Pass pass);
+
+// What a program of a pass is compiled for (the defines of shaders/README.md).
+struct ProgramConfig {
+  int degree = 0;
+  int coefficients = 0;     // MAX_COEFFS: array length, whole texels of coefficients
+  int texelsPerRow = 0;     // KP = ceil((d+1) / PACK)
+  int blockTexels = 0;      // G_TEXELS: vec4s of the G uniform block
+  bool surfaceBuffers = false;
+  bool inDouble = false;    // REAL_IS_DOUBLE
+  bool certified = false;
+  bool gInBlock = false;    // G_IN_BLOCK
+};
+
+gl::Defines passDefines(const ProgramConfig& config);
+
+// The program of pass for config (GLSL 400 core in double, 330 core in float). Throws
+// gl::ShaderError with file:line on a compile or link error.
+gl::Program buildPass(Pass pass, const ProgramConfig& config);
+
+} // namespace sc::gpu
