@@ -92,6 +92,12 @@ surfcast_test(reference_images golden surfcast_golden_tests)
 if(NOT SURFCAST_WITH_VIEWER)
   return()
 endif()
+# The viewer's scene actions on a bare state: no window, no GL.
+surfcast_gtest(surfcast_viewer_actions_tests viewer_actions_test.cpp)
+target_link_libraries(surfcast_viewer_actions_tests PRIVATE surfcast_app)
+target_include_directories(surfcast_viewer_actions_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+gtest_discover_tests(surfcast_viewer_actions_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
 # The GLFW window backend under Xvfb (Debian's xvfb-run, installed by scripts/bootstrap.sh).
 surfcast_gtest(surfcast_window_tests glfw_window_test.cpp)
 target_link_libraries(surfcast_window_tests PRIVATE surfcast_render_gpu surfcast_platform)

@@ -38,6 +38,7 @@ struct Animation {
 struct State {
   std::unique_ptr<platform::GlfwWindow> window;
   std::unique_ptr<GpuRenderer> gpu;
+  int maxDegree = 40;           // the highest degree gpu draws (GpuRenderer::maxDegree)
 
   Scene scene;                  // the last good scene, on screen
   std::optional<CompiledScene> compiled;
@@ -86,8 +87,8 @@ struct State {
   }
 };
 
-// viewer.cpp. Every edit below either takes effect or leaves the scene on screen as it was,
-// with the reason in the panel (and on stdout, for scripts and logs).
+// viewer_actions.cpp (no window, no GL). Every edit below either takes effect or leaves the
+// scene on screen as it was, with the reason in the panel (and on stdout, for scripts and logs).
 void notify(State& s, const std::string& message);          // the panel's message line
 bool applyFormula(State& s, const std::string& text);        // false: error kept in formulaError
 void setParameter(State& s, const std::string& name, double value);
@@ -96,9 +97,14 @@ bool loadSceneIntoViewer(State& s, const Scene& scene, const std::string& origin
 void loadSceneFileIntoViewer(State& s, const std::string& path); // .toml or .jsurf
 void saveSceneFile(State& s, const std::string& path);
 Scene currentScene(const State& s); // camera and clip radius from the orbit
+void stepGallery(State& s, int step);                          // Page Up / Page Down
+// The animated parameter moved on by dt seconds (bounce or loop); a value the formula refuses
+// pauses the animation, once, with the reason.
+void animateParameter(State& s, double dt);
+
+// viewer.cpp: the window, the frame loop, input, rendering, screenshots.
 void takeScreenshot(State& s, const std::string& path);
 void viewRect(const State& s, int& x, int& y, int& width, int& height);
-void stepGallery(State& s, int step);                          // Page Up / Page Down
 
 // viewer_panel.cpp
 inline constexpr int kPanelWidth = 340;

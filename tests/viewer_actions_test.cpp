@@ -1,0 +1,120 @@
+// The viewer's scene actions (app/viewer/viewer_actions.cpp) on a bare State: no window, no GL.
+// Each edit either takes effect or leaves the scene on screen exactly as it was, with its own
+// reason in the panel's message or the formula editor's error line.
+#include "app/gallery.h"
+#include "app/viewer/viewer_state.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+namespace sc::app::viewer {
+namespace {
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+class ViewerActions : public ::testing::Test {
+protected:
+  void SetUp() override {
+    setenv("SURFCAST_ASSETS", SURFCAST_ASSETS, 1);
+    s.maxDegree = 32; // llvmpipe's
+    Scene sphere;
+    sphere.name = "sphere";
+    sphere.formula = "x^2+y^2+z^2-1";
+    ASSERT_TRUE(loadSceneIntoViewer(s, sphere, "sphere"));
+  }
+  State s;
+};
+
+TEST_F(ViewerActions, AFormulaTakesEffectAndATypoKeepsTheLastGoodSurface) {
+  ASSERT_TRUE(applyFormula(s, "x^2+y^2+z^2-a"));
+  EXPECT_EQ(s.scene.formula, "x^2+y^2+z^2-a");
+  ASSERT_EQ(s.scene.parameters.size(), 1u);
+  EXPECT_EQ(s.scene.parameters[0].value, 1.0); // a new parameter starts at 1 in [0, 2]
+  EXPECT_EQ(s.scene.parameters[0].max, 2.0);
+  EXPECT_TRUE(s.formulaError.empty());
+  EXPECT_FALSE(applyFormula(s, "x^2+y^2+z^2-"));
+  EXPECT_TRUE(contains(s.formulaError, "formula:1:13:")) << s.formulaError;
+  EXPECT_EQ(s.scene.formula, "x^2+y^2+z^2-a"); // still on screen
+  EXPECT_EQ(s.compiled->bound.degree, 2);
+  EXPECT_FALSE(applyFormula(s, ""));
+  EXPECT_TRUE(contains(s.formulaError, "empty formula")) << s.formulaError;
+  EXPECT_FALSE(applyFormula(s, "x^2+sinh(y)"));
+  EXPECT_TRUE(contains(s.formulaError, "unknown function 'sinh'")) << s.formulaError;
+  EXPECT_EQ(s.scene.formula, "x^2+y^2+z^2-a");
+}
+
+TEST_F(ViewerActions, ADegreeTheDriverCannotDrawIsRefused) {
+  EXPECT_FALSE(applyFormula(s, "x^34+y^34+z^34-1"));
+  EXPECT_TRUE(contains(s.formulaError, "degree 34 is above what this GL driver draws (32)")) << s.formulaError;
+  EXPECT_EQ(s.scene.formula, "x^2+y^2+z^2-1");
+  EXPECT_TRUE(applyFormula(s, "x^32+y^32+z^32-1"));
+}
+
+TEST_F(ViewerActions, ParametersTakeFiniteValuesAndRangesMinBelowMax) {
+  ASSERT_TRUE(applyFormula(s, "x^2+y^2+z^2-a"));
+  setParameter(s, "a", 3.0);
+  EXPECT_EQ(s.scene.parameters[0].value, 3.0);
+  EXPECT_EQ(s.scene.parameters[0].max, 3.0); // a typed value outside the slider widens it
+  setParameter(s, "a", std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(contains(s.message, "parameter a = nan is not a finite number: kept 3")) << s.message;
+  EXPECT_EQ(s.scene.parameters[0].value, 3.0);
+  setParameter(s, "b", 1.0);
+  EXPECT_TRUE(contains(s.message, "no parameter 'b' in this formula (it has: a)")) << s.message;
+  setParameterRange(s, "a", 2.0, 1.0);
+  EXPECT_TRUE(contains(s.message, "range of a [2, 1]: needs finite MIN < MAX; kept [0, 3]")) << s.message;
+  setParameterRange(s, "a", 0.0, 1.0); // the value is clamped into the new range
+  EXPECT_EQ(s.scene.parameters[0].value, 1.0);
+}
+
+TEST_F(ViewerActions, AValueTheFormulaRefusesKeepsTheOldOne) {
+  ASSERT_TRUE(applyFormula(s, "(x^2+y^2+z^2-1)*a"));
+  setParameter(s, "a", 0.0); // identically zero there
+  EXPECT_TRUE(contains(s.message, "parameter a = 0: ")) << s.message;
+  EXPECT_TRUE(contains(s.message, "; kept 1")) << s.message;
+  EXPECT_EQ(s.scene.parameters[0].value, 1.0);
+}
+
+TEST_F(ViewerActions, AnAnimationPausesOnceAtARefusedValue) {
+  ASSERT_TRUE(applyFormula(s, "(x^2+y^2+z^2-1)*a"));
+  setParameterRange(s, "a", 0.0, 1.0);
+  setParameter(s, "a", 0.1);
+  s.animation.playing = true;
+  s.animation.direction = -1.0;
+  s.animation.speed = 1.0;
+  animateParameter(s, 0.05); // 0.1 -> 0.05
+  EXPECT_NEAR(s.scene.parameters[0].value, 0.05, 1e-12);
+  animateParameter(s, 0.2); // past 0: bounces at the range's end, a = 0, refused
+  EXPECT_FALSE(s.animation.playing);
+  EXPECT_TRUE(contains(s.message, "animation paused at a = 0.05 (0 was refused)")) << s.message;
+}
+
+TEST_F(ViewerActions, SceneFilesThatFailKeepTheSurface) {
+  loadSceneFileIntoViewer(s, "/nonexistent/scene.toml");
+  EXPECT_TRUE(contains(s.message, "kept the last good surface: scene file /nonexistent/scene.toml does not exist")) << s.message;
+  loadSceneFileIntoViewer(s, std::string(SURFCAST_TESTS) + "/data/malformed.jsurf");
+  EXPECT_TRUE(contains(s.message, "kept the last good surface: ")) << s.message;
+  EXPECT_TRUE(contains(s.message, "malformed.jsurf:3: rotation_matrix needs 16 numbers")) << s.message;
+  EXPECT_EQ(s.scene.formula, "x^2+y^2+z^2-1");
+  loadSceneFileIntoViewer(s, std::string(SURFCAST_TESTS) + "/data/barth.jsurf");
+  EXPECT_TRUE(contains(s.message, "loaded ")) << s.message;
+  EXPECT_EQ(s.compiled->bound.degree, 6);
+}
+
+TEST_F(ViewerActions, TheGalleryStepsAndWraps) {
+  s.gallery = {"sphere", "torus", "barth-sextic"};
+  stepGallery(s, 1); // from nothing chosen: the first
+  EXPECT_EQ(s.galleryIndex, 0);
+  stepGallery(s, -1); // wraps to the last
+  EXPECT_EQ(s.galleryIndex, 2);
+  EXPECT_EQ(s.scene.name, "barth-sextic");
+  EXPECT_EQ(s.compiled->bound.degree, 6);
+  stepGallery(s, 1);
+  EXPECT_EQ(s.galleryIndex, 0);
+  EXPECT_EQ(s.compiled->bound.degree, 2);
+}
+
+} // namespace
+} // namespace sc::app::viewer
