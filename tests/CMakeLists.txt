@@ -76,12 +76,14 @@ surfcast_test(degrees_against_exact_oracle_without_fp64 gl surfcast_degree_tests
 set_tests_properties(degrees_against_exact_oracle_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 
 # GL: the GPU renderer through a real headless context (EGL/llvmpipe in CI).
-surfcast_gtest(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp analytic_test.cpp)
+surfcast_gtest(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp analytic_test.cpp normal_test.cpp)
 target_link_libraries(surfcast_gpu_tests PRIVATE surfcast_render_gpu surfcast_platform)
 gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 # The gallery agreement again on a GL without fp64 (llvmpipe then offers GL 3.3).
 surfcast_test(GpuAgreement.GalleryWithoutFp64 gl surfcast_gpu_tests --gtest_filter=GpuAgreement.GpuMatchesCpuOnTheGallery)
 set_tests_properties(GpuAgreement.GalleryWithoutFp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
+surfcast_test(Normals.GalleryWithoutFp64 gl surfcast_gpu_tests --gtest_filter=Normals.*)
+set_tests_properties(Normals.GalleryWithoutFp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 
 # Reference images (tests/golden/*.png); scripts/update-references regenerates them.
 surfcast_gtest(surfcast_golden_tests golden_test.cpp)

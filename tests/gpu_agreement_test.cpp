@@ -17,6 +17,8 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -30,13 +32,26 @@ constexpr int kSize = 256;
 constexpr double kMinHitAgreement = 0.999;
 constexpr double kMinPositionAgreement = 0.999;
 constexpr double kPositionTolerance = 1e-3; // of the clip radius
+// Colors, where both renderers agree on hit or miss: the same two-sided Blinn-Phong, in double
+// on the CPU and in float on the GPU, at roots within δ of each other. With fp64 the GPU's
+// normal comes from double coefficients: measured 99.995% within 2/255 (kreisel, max 0.015).
+// Without it the normal is contracted in float, and its error grows as |∇f| shrinks: measured
+// 99.64% on sarti-dodecic (max 0.38, at its nodes), 99.99% on vielesing-nonic. The certified
+// path certifies the root, not yet the normal (the repaired rays' gradient is the CPU's, but
+// shade.frag recomputes one component in float): an open defect, not a tolerance to grow.
+constexpr double kColorTolerance = 2.0 / 255.0;
+constexpr double kMinColorAgreementDouble = 0.999;
+constexpr double kMinColorAgreementFloat = 0.995;
 
 struct Agreement {
   int pixels = 0, gpuHits = 0, cpuHits = 0, agree = 0, both = 0, close = 0;
+  int colorClose = 0;    // of the pixels where both agree on hit or miss
   double maxErr = 0;
+  double maxColor = 0;   // largest channel difference of the colors where both agree
   double repaired = 0, undecided = 0; // the GPU's certified path
   double hitMiss() const { return static_cast<double>(agree) / pixels; }
   double positions() const { return both ? static_cast<double>(close) / both : 1.0; }
+  double colors() const { return agree ? static_cast<double>(colorClose) / agree : 1.0; }
 };
 
 // Both renderers on one request (with surface buffers); positions relative to radius.
@@ -54,7 +69,12 @@ Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const RenderRequest& req, 
       a.gpuHits += hg;
       a.cpuHits += hc;
       a.agree += hg == hc;
-      if (!(hg && hc)) continue;
+      if (hg != hc) continue;
+      double color = 0.0;
+      for (int ch = 0; ch < 4; ++ch) color = std::max(color, static_cast<double>(std::fabs(g.color.at(p, q)[ch] - c.color.at(p, q)[ch])));
+      a.maxColor = std::max(a.maxColor, color);
+      a.colorClose += color <= kColorTolerance;
+      if (!hg) continue;
       ++a.both;
       const std::size_t i = 3 * (static_cast<std::size_t>(q) * req.width + p);
       const glm::dvec3 pg(g.surface.position[i], g.surface.position[i + 1], g.surface.position[i + 2]);
@@ -70,7 +90,9 @@ Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const Scene& scene, int& d
   const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
   degree = bound.degree;
   const expr::Tape tape(bound.folded);
-  return compare(gpu, cpu, test::galleryRequest(scene, tape, bound.degree, kSize), scene.clip.radius, scene.name);
+  RenderRequest req = test::galleryRequest(scene, tape, bound.degree, kSize);
+  req.shading = scene.shading; // the scene's lights and materials, as the images show them
+  return compare(gpu, cpu, req, scene.clip.radius, scene.name);
 }
 
 TEST(GpuAgreement, GpuMatchesCpuOnTheGallery) {
@@ -82,17 +104,20 @@ TEST(GpuAgreement, GpuMatchesCpuOnTheGallery) {
   GpuRenderer gpu;
   ASSERT_TRUE(gpu.certified());
   CpuRenderer cpu;
-  std::printf("%-24s %3s %7s %7s %9s %10s %11s %9s %9s\n", "surface", "deg", "gpu", "cpu", "hit/miss", "pos<1e-3R",
-              "max err/R", "repaired", "undecided");
+  std::printf("%-24s %3s %7s %7s %9s %10s %11s %9s %9s %9s %9s\n", "surface", "deg", "gpu", "cpu", "hit/miss", "pos<1e-3R",
+              "max err/R", "color", "max color", "repaired", "undecided");
   int surfaces = 0;
   for (const Scene& scene : test::loadGallery()) {
     int degree = 0;
     const Agreement a = compare(gpu, cpu, scene, degree);
-    std::printf("%-24s %3d %7d %7d %8.3f%% %9.3f%% %11.2e %8.3f%% %8.4f%%\n", scene.name.c_str(), degree, a.gpuHits, a.cpuHits,
-                100 * a.hitMiss(), 100 * a.positions(), a.maxErr, 100 * a.repaired, 100 * a.undecided);
+    std::printf("%-24s %3d %7d %7d %8.3f%% %9.3f%% %11.2e %8.3f%% %9.4f %8.3f%% %8.4f%%\n", scene.name.c_str(), degree, a.gpuHits,
+                a.cpuHits, 100 * a.hitMiss(), 100 * a.positions(), a.maxErr, 100 * a.colors(), a.maxColor, 100 * a.repaired,
+                100 * a.undecided);
     std::fflush(stdout);
     EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name;
     EXPECT_GE(a.positions(), kMinPositionAgreement) << scene.name << " (max " << a.maxErr << " R)";
+    EXPECT_GE(a.colors(), gpu.usesDouble(degree) ? kMinColorAgreementDouble : kMinColorAgreementFloat)
+        << scene.name << " (max color difference " << a.maxColor << ")";
     EXPECT_GT(a.cpuHits, 0) << scene.name;
     ++surfaces;
   }
