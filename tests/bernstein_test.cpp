@@ -85,26 +85,49 @@ TEST(Bernstein, ChebyshevNodesIncreaseInsideTheUnitInterval) {
     }
 }
 
+// Ω^-1 Ω = I, with the residual computed in binary128 against Ω in binary128 (at the same
+// double nodes), so that the test measures the stored inverse and not its own rounding. Bounds
+// from the representation alone: rounding an exact inverse X to double moves each entry by at
+// most u |X| (u = 2^-53), so |X̃ Ω - I| <= u |X| |Ω| <= u cond (Ω >= 0, rows of Ω summing to 1,
+// cond = ||Ω||∞ ||Ω^-1||∞); in double-double (inverse + inverseLo) by 2^-104 cond. Measured:
+// at most 0.6 u cond in double and 0.05 2^-104 cond in double-double, degrees 1..40 (at 40:
+// 9e-7 and 4e-23, cond 9.9e11), so the bounds hold with no slack factor and still fail a
+// double-double inverse that is only double-accurate by 1e9.
 TEST(Collocation, InverseTimesOmegaIsIdentity) {
+  using Quad = __float128;
+  const auto absQ = [](Quad v) { return v < 0 ? -v : v; };
   for (int d = 1; d <= expr::kMaxDegree; ++d) {
     const Collocation& c = collocation(d);
     EXPECT_EQ(&c, &collocation(d)) << "cached once per degree";
     const int n = d + 1;
-    std::vector<double> row(static_cast<std::size_t>(n));
-    double worst = 0;
-    for (int p = 0; p < n; ++p) {
-      bernsteinBasis(d, chebyshevNode(d, p), row.data());
-      for (int j = 0; j < n; ++j) {
-        double s = 0; // (Ω^-1 Ω)_jp... here (Ω^-1)_j· Ω_·p  computed column-wise
-        for (int i = 0; i < n; ++i) {
-          std::vector<double> bi(static_cast<std::size_t>(n));
-          bernsteinBasis(d, chebyshevNode(d, i), bi.data());
-          s += c.inverse[static_cast<std::size_t>(j * n + i)] * bi[static_cast<std::size_t>(p)];
-        }
-        worst = std::max(worst, std::fabs(s - (j == p ? 1.0 : 0.0)));
+    // omega[i][p] = B_p(t_i) in binary128.
+    std::vector<std::vector<Quad>> omega(static_cast<std::size_t>(n), std::vector<Quad>(static_cast<std::size_t>(n)));
+    for (int i = 0; i < n; ++i) {
+      const Quad t = chebyshevNode(d, i);
+      for (int p = 0; p < n; ++p) {
+        Quad b = 1;
+        for (int k = 0; k < p; ++k) b = b * (d - k) / (k + 1) * t;
+        for (int k = 0; k < d - p; ++k) b *= 1 - t;
+        omega[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)] = b;
       }
     }
-    EXPECT_LT(worst, 1e-12 * c.condition) << "degree " << d;
+    double worstDouble = 0, worstDd = 0;
+    for (int j = 0; j < n; ++j)
+      for (int p = 0; p < n; ++p) {
+        Quad hi = 0, dd = 0;
+        for (int i = 0; i < n; ++i) {
+          const std::size_t ji = static_cast<std::size_t>(j * n + i);
+          const Quad b = omega[static_cast<std::size_t>(i)][static_cast<std::size_t>(p)];
+          hi += static_cast<Quad>(c.inverse[ji]) * b;
+          dd += (static_cast<Quad>(c.inverse[ji]) + static_cast<Quad>(c.inverseLo[ji])) * b;
+        }
+        const Quad e = j == p ? 1 : 0;
+        worstDouble = std::max(worstDouble, static_cast<double>(absQ(hi - e)));
+        worstDd = std::max(worstDd, static_cast<double>(absQ(dd - e)));
+      }
+    EXPECT_LE(worstDouble, 0x1p-53 * c.condition) << "degree " << d;
+    EXPECT_LE(worstDd, 0x1p-104 * c.condition) << "degree " << d;
+    EXPECT_GT(c.condition, 1.0) << "degree " << d;
   }
 }
 

@@ -47,7 +47,9 @@ REAL newtonBisection(REAL c[MAX_COEFFS], REAL t, REAL tol) {
   const int d = MAX_DEGREE;
   REAL lo = 0.0, hi = 1.0;
   bool increasing = c[d] > c[0];
-  for (int it = 0; it < 24 && hi - lo > tol; ++it) {
+  // The step limit of core/root_finder.h's newtonStepLimit: the halvings from 1 to tol, plus 4.
+  int limit = 4 + int(ceil(log2(1.0 / float(tol))));
+  for (int it = 0; it < limit && hi - lo > tol; ++it) {
     REAL f = evaluateBernstein(c, t);
     if (f == 0.0) return t;
     if ((f > 0.0) == increasing) hi = t; else lo = t;

@@ -26,6 +26,7 @@
 #include "core/bernstein.h"
 #include "core/double_double.h"
 #include "core/float_float.h"
+#include "core/root_finder.h"
 
 #include <algorithm>
 #include <array>
@@ -152,7 +153,8 @@ template <class Real> double newtonBisection(const Real* c, int d, double t, dou
   const bool increasing = P::value(c[d]) > P::value(c[0]);
   std::array<Real, kMaxBernsteinDegree + 1> diff{};
   for (int k = 0; k < d; ++k) diff[static_cast<std::size_t>(k)] = c[k + 1] - c[k];
-  for (int it = 0; it < 40 && hi - lo > tol; ++it) {
+  const int limit = newtonStepLimit(tol); // core/root_finder.h
+  for (int it = 0; it < limit && hi - lo > tol; ++it) {
     const double f = evaluate(c, d, t);
     if (f == 0.0) return t;
     if ((f > 0.0) == increasing) hi = t; else lo = t;

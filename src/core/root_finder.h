@@ -67,11 +67,27 @@ template <class Real> Real firstPolygonZero(const Real* c, int d, Real zero) {
   return Real(-1);
 }
 
+} // namespace detail
+
+// The step limit of the safeguarded Newton iterations (both CPU root finders and
+// shaders/lib/root_finder.glsl, which computes the same number): the halvings that take a
+// bracket of width 1 below tol, plus 4. Newton steps outside the bracket fall back to
+// bisection, so a root is pinned within the limit even where Newton converges only linearly
+// (a multiple root). Float's tolerance 1e-6: 24 steps; double's 1e-12: 44.
+inline int newtonStepLimit(double tol) {
+  int halvings = 0;
+  for (double width = 1.0; width > tol && halvings < 1100; width *= 0.5) ++halvings;
+  return halvings + 4;
+}
+
+namespace detail {
+
 // Newton's method bracketed in [0,1] where c_0 and c_d differ in sign (one root inside).
 template <class Real> Real newtonBisection(const Real* c, int d, Real t, Real tol) {
   Real lo = 0, hi = 1;
   const bool increasing = c[d] > c[0];
-  for (int it = 0; it < 100 && hi - lo > tol; ++it) {
+  const int limit = newtonStepLimit(static_cast<double>(tol));
+  for (int it = 0; it < limit && hi - lo > tol; ++it) {
     const Real f = evaluateBernstein(c, d, t);
     if (f == Real(0)) return t;
     if ((f > Real(0)) == increasing) hi = t; else lo = t;
