@@ -2,6 +2,7 @@
 // roots, no root, roots at the interval ends, huge coefficient spread.
 #include "core/bernstein.h"
 #include "core/root_finder.h"
+#include "support/bernstein_cases.h"
 
 #include <gtest/gtest.h>
 
@@ -11,23 +12,7 @@
 namespace sc {
 namespace {
 
-// Bernstein coefficients of Π (w - r_i) · scale on [0,1], by interpolation-free expansion:
-// multiply Bernstein forms of the linear factors (degree elevation by products).
-std::vector<double> fromRoots(const std::vector<double>& roots, double scale = 1.0) {
-  std::vector<double> c{scale};
-  for (double r : roots) {
-    // (w - r) = -r B0^1 + (1 - r) B1^1; product of degree m and 1 in Bernstein form.
-    const int m = static_cast<int>(c.size()) - 1;
-    std::vector<double> out(c.size() + 1, 0.0);
-    for (int i = 0; i <= m; ++i) {
-      const double bi = binomial(m, i);
-      out[static_cast<std::size_t>(i)] += c[static_cast<std::size_t>(i)] * bi * (-r) / binomial(m + 1, i);
-      out[static_cast<std::size_t>(i + 1)] += c[static_cast<std::size_t>(i)] * bi * (1 - r) / binomial(m + 1, i + 1);
-    }
-    c = out;
-  }
-  return c;
-}
+using test::fromRoots;
 
 RootResult<double> first(const std::vector<double>& c, double a = 0, double b = 1) {
   return firstRoot(c.data(), static_cast<int>(c.size()) - 1, a, b);

@@ -23,7 +23,10 @@ const PassFiles& passFiles(Pass pass) {
   static const PassFiles shade{"fullscreen.vert",
                                {"lib/precision.glsl", "lib/bernstein.glsl", "lib/frustum.glsl", "lib/shading.glsl",
                                 "lib/contract.glsl", "shade.frag"}};
+  static const PassFiles probe{"fullscreen.vert",
+                               {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl", "probe.frag"}};
   switch (pass) {
+  case Pass::Probe: return probe;
   case Pass::Column: return column;
   case Pass::Root: return root;
   case Pass::Marks: return marks;

@@ -15,6 +15,7 @@ enum class Pass {
   Root,   // root.frag over the clip outline: c_k per pixel, the first root, certified or not
   Marks,  // marks.frag: whether root.frag marked any ray uncertain (an occlusion query)
   Shade,  // shade.frag: the normal and the shaded color where there is a root
+  Probe,  // probe.frag, for the tests only: the root finder on rows of coefficients
 };
 
 struct PassFiles {
