@@ -4,6 +4,7 @@
 # message (the panel's message line, echoed on stdout as "viewer: ..."), keep the viewer
 # running and keep the last good surface on screen: a screenshot taken after all of them is
 # pixel-identical to one taken before. Usage: viewer_bad_input_test.sh PATH/TO/surfcast
+# (VIEWER_LOG=FILE keeps the first session's output there.)
 set -u
 sc=$(realpath "$1")
 support=$(realpath "$(dirname "$0")/support")
@@ -39,7 +40,7 @@ load degree.toml
 load $data/malformed.jsurf
 param nosuch 1
 save nosuchfolder/scene.toml
-screenshot nosuchfolder/shot.png
+screenshot nosuchshots/shot.png
 screenshot shot.txt
 wait 1.0
 screenshot after.png
@@ -52,27 +53,32 @@ rc=$?
 echo "$out"
 check "the viewer kept running and exits 0" test "$rc" -eq 0
 check "the torus stayed the scene" shows x "formula (x^2+y^2+z^2+R^2-r^2)^2-4*R^2*(x^2+y^2), degree 4"
-check "unknown function" shows x "formula error: formula:1:"
-check "unknown function named" shows x "sinh"
-check "unbalanced parenthesis" shows x "formula error: formula:1:"
-check "non-integer power" shows x "0.5"
-check "degree above 40" shows x "degree 41 exceeds"
-check "identically zero" shows x "formula error"
+# Each input's own message, in full, so that no check can be met by another input's error.
+check "unknown function" shows x "formula error: formula:1:15: unknown function 'sinh' (known: sqrt sin cos tan exp log abs)"
+check "unbalanced parenthesis" shows x "formula error: formula:1:9: unbalanced '(': missing ')'"
+check "trailing operator" shows x "formula error: formula:1:13: missing operand at the end of the formula"
+check "non-integer power" shows x "formula error: formula:1:3: exponent 0.5 on an expression in x, y or z"
+check "division by a variable" shows x "formula error: formula:1:3: division by an expression in x, y or z is not a polynomial"
+check "empty formula" shows x "formula error: formula:1:1: empty formula: type a polynomial in x, y, z"
+check "identically zero" shows x "formula error: formula:1:1: formula is identically zero"
+check "degree above 40" shows x "formula error: formula:1:1: degree 41 exceeds Surfcast's limit of 40"
+check "degree above this driver's limit" shows x "formula error: degree 33 is above what this GL driver draws"
 check "NaN parameter" shows x "parameter R = nan is not a finite number: kept 0.9"
 check "infinite parameter" shows x "parameter R = inf is not a finite number: kept 0.9"
-check "empty range" shows x "range of R [2, 1]: needs finite MIN < MAX"
-check "NaN range" shows x "range of r [nan, 1]: needs finite MIN < MAX"
-check "missing scene file" shows x "scene file missing.toml does not exist: check the path"
-check "scene syntax error with line" shows x "syntax.toml:"
-check "scene type error with line" shows x "type.toml:2"
-check "scene unknown key with line" shows x "key.toml:3"
-check "scene degree above the limit" shows x "degree.toml: formula:1:1: degree 41 exceeds"
-check "degree above this driver's limit" shows x "is above what this GL driver draws"
-check "malformed jsurf with line" shows x "malformed.jsurf:"
+check "empty range" shows x "range of R [2, 1]: needs finite MIN < MAX; kept [0, 1.3]"
+check "NaN range" shows x "range of r [nan, 1]: needs finite MIN < MAX; kept [0, 1]"
+check "missing scene file" shows x "kept the last good surface: scene file missing.toml does not exist: check the path"
+check "scene syntax error with line" shows x "kept the last good surface: syntax.toml:2: "
+check "scene type error with line" shows x "kept the last good surface: type.toml:2: formula must be a string"
+check "scene unknown key with line" shows x "kept the last good surface: key.toml:3: unknown key 'colour'"
+check "scene degree above the limit" shows x "kept the last good surface: degree.toml: formula:1:1: degree 41 exceeds"
+check "malformed jsurf with line" shows x "kept the last good surface: $data/malformed.jsurf:3: rotation_matrix needs 16 numbers"
 check "unknown parameter" shows x "no parameter 'nosuch' in this formula (it has: R, r)"
-check "missing folder for the scene" shows x "output folder nosuchfolder does not exist"
-check "unknown image format" shows x "unknown image format"
-check "no partial files" test ! -e nosuchfolder -a ! -e shot.txt
+check "missing folder for the scene" shows x "output folder nosuchfolder does not exist: create it"
+check "missing folder for a screenshot" shows x "output folder nosuchshots does not exist: create it"
+check "unknown image format" shows x "output shot.txt: unknown image format '.txt': use .png or .exr"
+echo "$out" >"${VIEWER_LOG:-/dev/null}"
+check "no partial files" test ! -e nosuchfolder -a ! -e nosuchshots -a ! -e shot.txt
 check "screenshots saved" test -s before.png -a -s after.png
 check "the last good surface stayed on screen" "$sc" diff before.png after.png --fail 0 --failpercent 0
 
