@@ -1,9 +1,11 @@
 // Pass 1, per image column p: T_pjk = Σ_i M_pi g_ijk and T'_pjk = Σ_i M'_pi g_ijk
-// (ALGORITHM.md §4: the separable contraction, (d+1)^3 per column, shared by the column).
+// (docs/method.md §4: the separable contraction, (d+1)^3 per column, shared by the column).
 // k is packed by PACK (lib/precision.glsl): texel (x = j KP + m, y = p) holds
 // k = PACK m .. PACK m + PACK - 1, KP = ceil((d+1) / PACK).
 #if G_IN_BLOCK
-// G in a uniform block while it fits (degree ~20 and below): vec4 (i (d+1) + j) KP + m.
+// G in a uniform block while its (d+1)^2 KP texels of 16 bytes fit GL_MAX_UNIFORM_BLOCK_SIZE
+// (GpuRenderer::coefficientsInUniformBlock; 64 KiB: degree 23 in float, 19 in double):
+// vec4 (i (d+1) + j) KP + m.
 layout(std140) uniform GBlock { TEXEL uGBlock[G_TEXELS]; };
 TEXEL gTexel(int m, int row, int kp) { return uGBlock[row * kp + m]; }
 #else

@@ -55,7 +55,7 @@ TEST(GpuShaders, EveryDegreeBuildsAndRenders) {
     EXPECT_EQ(gl::checkError("rendering"), "") << "degree " << d;
   }
   // Both ways of passing G are exercised: a uniform block while it fits (llvmpipe allows
-  // 64 KiB: degree 16 and below), a texture beyond. Degree 6 (1.5 KiB) fits every GL driver.
+  // 64 KiB: degree 23 and below in float, 19 in double), a texture beyond. Degree 6 (1.5 KiB) fits every GL driver.
   EXPECT_TRUE(renderer.coefficientsInUniformBlock(6));
   EXPECT_GT(inBlock, 10);
   EXPECT_GT(inTexture, 0);

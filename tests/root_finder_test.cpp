@@ -1,4 +1,4 @@
-// The first-root finder on the hard cases of ALGORITHM.md §5: simple, double and clustered
+// The first-root finder on the hard cases of docs/method.md §5: simple, double and clustered
 // roots, no root, roots at the interval ends, huge coefficient spread.
 #include "core/bernstein.h"
 #include "core/root_finder.h"

@@ -1,4 +1,4 @@
-// The per-pixel contraction of pass 2 (ALGORITHM.md §4): c_k = Σ_j b_j X_pjk for a texture X
+// The per-pixel contraction of pass 2 (docs/method.md §4): c_k = Σ_j b_j X_pjk for a texture X
 // written by column.frag (T or T') and weights b_j = N_qj or N'_qj (the texture uN).
 // (d+1)^2 multiply-adds. X and N are buffer textures (why: gl/objects.h, BufferTexture):
 // texel p (d+1) KP + j KP + m of X holds k = PACK m .. PACK m + PACK - 1 of X_pj.

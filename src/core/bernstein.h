@@ -3,7 +3,7 @@
 // Properties the method relies on: Σ_i B_i = 1 and B_i >= 0 on [0,1] (so a polynomial lies in
 // the convex hull of its control points (i/d, c_i)); r(0) = c_0, r(1) = c_d; de Casteljau's
 // algorithm splits r at any t into Bernstein polynomials on [0,t] and [t,1].
-// These are the CPU twins of shaders/lib/bernstein.glsl (GPU issue): same names, same steps.
+// These are the CPU twins of shaders/lib/bernstein.glsl: same names, same steps.
 #pragma once
 
 #include <array>

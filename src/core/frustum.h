@@ -6,7 +6,7 @@
 // E eye, (R, U, F) the camera frame (right, up, forward), n < f the near and far distances.
 // v runs downward so that v_q = (q + 0.5) / H for pixel row q counted from the top.
 // Perspective: wf/wn = hf/hn = f/n (every ray passes through E). Orthographic: wf = wn, hf = hn.
-// L is affine in each of u, v, w separately, so g = f∘L has degree <= d in each (ALGORITHM.md §2).
+// L is affine in each of u, v, w separately, so g = f∘L has degree <= d in each (docs/method.md §2).
 // n and f are fitted tightly around the clip volume, so w in [0,1] spans only depths where
 // surface can be visible.
 #pragma once

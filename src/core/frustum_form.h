@@ -1,4 +1,4 @@
-// The frustum form g = f∘L as tensor Bernstein coefficients G (ALGORITHM.md §3).
+// The frustum form g = f∘L as tensor Bernstein coefficients G (docs/method.md §3).
 //
 //   F_pqr = f(L(x_p, x_q, x_r))                  at d+1 Chebyshev nodes x_p per axis
 //   Ω_pi  = B^d_i(x_p)                           collocation matrix, inverted once per degree

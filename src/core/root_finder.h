@@ -1,4 +1,4 @@
-// The first root of a Bernstein polynomial in an interval (ALGORITHM.md §5).
+// The first root of a Bernstein polynomial in an interval (docs/method.md §5).
 //
 // Mørken & Reimers (Math. Comp. 76, 2007): the first zero of the control polygon (k/d, c_k)
 // converges quadratically to the first zero of the polynomial when the polynomial is
@@ -15,7 +15,7 @@
 // right; this needs no stack, which suits the GPU twin. Even-multiplicity roots (tangent rays, singular
 // curves) have no sign change at the root; the polygon still dips through zero until the
 // subintervals are narrower than the tolerance, so they are found as long as the polygon does.
-// Templated on the real type: this is the CPU twin of the GLSL root finder (GPU issue).
+// Templated on the real type: this is the CPU twin of the GLSL root finder.
 #pragma once
 
 #include "core/bernstein.h"

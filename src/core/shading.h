@@ -1,4 +1,4 @@
-// Two-sided Blinn-Phong shading (ALGORITHM.md §6), the CPU twin of shaders/lib/shading.glsl.
+// Two-sided Blinn-Phong shading (docs/method.md §6), the CPU twin of shaders/lib/shading.glsl.
 //
 // The side of the surface that ∇f points to is the front (for x^2+y^2+z^2-1, the outside);
 // the viewer sees the back where ∇f points away from the eye. Each side has its own material,

@@ -1,9 +1,13 @@
-// The GPU renderer: the frustum form in GLSL (ALGORITHM.md §4-6), three fragment passes.
+// The GPU renderer: the frustum form in GLSL (docs/method.md §4-7), three fragment passes (the
+// table of passes, their files and defines: render/gpu/passes.h).
 //
-// CPU: G from the formula (core/frustum_form.h), uploaded as a float texture; M, N and their
-// derivatives as textures, rebuilt only when the size or degree changes.
+// CPU: G from the formula (core/frustum_form.h; double-double on the certified paths), uploaded
+// every frame in a uniform block while it fits, else a buffer texture (coefficientsInUniformBlock);
+// M, N and their derivatives as buffer textures, rebuilt only when the size or degree changes.
+// Texels hold four floats (RGBA32F) or two doubles as 32-bit words (RGBA32UI): PACK, KP in
+// shaders/lib/precision.glsl.
 // Pass 1 (shaders/column.frag): T_pjk = Σ_i M_pi g_ijk (and T' with M') per image column,
-// (d+1)^3 per column; k packed by fours into RGBA texels.
+// (d+1)^3 per column; k packed by PACK.
 // Pass 2 (shaders/root.frag), over the clip volume's outline (core/clip_outline.h): c_k = Σ_j N_qj T_pjk per
 // pixel, (d+1)^2, the first root, two of the gradient's components there.
 // Pass 3 (shaders/shade.frag), where there is a root: the third component (T'), the exact
@@ -74,7 +78,7 @@ private:
     gl::Framebuffer fbo;                  // color [, position, normal] + depth: shade.frag
     gl::Texture color, position, normal;
     gl::Framebuffer rootFbo;              // roots + depth: root.frag
-    gl::Texture roots;                    // RGBA32F: root.frag's (w, low part, ∂g/∂w, 1)
+    gl::Texture roots;                    // RGBA32F: root.frag's (w, low part of w or the mark 1, ∂g/∂w, ∂g/∂v)
     gl::Texture depth;                    // root.frag's mask for shade.frag: 0 where there is a root
   };
 
