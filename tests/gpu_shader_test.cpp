@@ -96,3 +96,20 @@ TEST(GpuShaders, LogParsingHandlesMesaAndNvidiaFormats) {
 
 } // namespace
 } // namespace sc
+
+namespace sc {
+namespace {
+
+// --gl-debug: with KHR_debug on, a GL error is reported on stderr inside the call that made it.
+TEST(GpuShaders, GlDebugOutputReportsErrorsAsTheyHappen) {
+  const auto context = platform::createHeadlessContext();
+  ASSERT_TRUE(gl::enableDebugOutput()) << "llvmpipe has KHR_debug";
+  testing::internal::CaptureStderr();
+  gl::gl.BindTexture(GL_TEXTURE_2D, 987654); // never generated: GL_INVALID_OPERATION in a core context
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find("surfcast: GL debug (high, error"), std::string::npos) << log;
+  EXPECT_NE(gl::checkError("binding a name never generated"), "");
+}
+
+} // namespace
+} // namespace sc

@@ -56,6 +56,7 @@ public:
         ->check(CLI::IsMember({"auto", "float", "double"}))
         ->capture_default_str();
     m_sub->add_option("--gl", m_gl, "GPU: GL context, auto, egl or osmesa")->check(CLI::IsMember({"auto", "egl", "osmesa"}))->capture_default_str();
+    m_sub->add_flag("--gl-debug", m_glDebug, "GPU: print the GL driver's debug messages (KHR_debug) on stderr");
     m_sub->add_option("--degrees", m_degrees, "Degrees of the compact test formula, e.g. 2-40")->capture_default_str();
     m_sub->add_option("--sweep", m_sweep, "GPU: also the compact formula at these degrees, e.g. 2-40 (empty: none)")->capture_default_str();
     m_sub->add_option("--sizes", m_sizes, "Image sizes for the CPU renderer, e.g. 256,512 (empty: none)")->capture_default_str();
@@ -68,6 +69,7 @@ public:
     if (m_stage == "gpu") {
       GpuBenchOptions o;
       o.gl = m_gl;
+      o.glDebug = m_glDebug;
       o.precision = m_precision;
       o.frames = m_frames;
       o.sizes = splitSizes(m_gpuSizes);
@@ -152,6 +154,7 @@ private:
   std::string m_stage = "gpu";
   std::string m_gpuSizes = "512";
   std::string m_gl = "auto";
+  bool m_glDebug = false;
   std::string m_precision = "auto";
   int m_frames = 10;
   std::string m_degrees = "2-40";

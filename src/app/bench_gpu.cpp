@@ -110,6 +110,8 @@ int runGpuBench(const GpuBenchOptions& o) {
   std::unique_ptr<platform::GlContext> context;
   try {
     context = platform::createHeadlessContext(platform::backendNamed(o.gl));
+    if (o.glDebug && !gl::enableDebugOutput())
+      std::fprintf(stderr, "surfcast: warning: --gl-debug: this GL context has no KHR_debug\n");
   } catch (const platform::ContextError& e) {
     throw UserError{kExitNoRenderer, e.what()};
   }

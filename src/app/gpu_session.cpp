@@ -5,6 +5,7 @@
 #include "platform/context.h"
 #include "render/gpu/gpu_renderer.h"
 
+#include <cstdio>
 #include <optional>
 
 namespace sc::app {
@@ -15,6 +16,8 @@ public:
   explicit HeadlessGpuSession(const RendererChoice& choice) {
     try {
       m_context = platform::createHeadlessContext(platform::backendNamed(choice.gl));
+      if (choice.glDebug && !gl::enableDebugOutput())
+        std::fprintf(stderr, "surfcast: warning: --gl-debug: this GL context has no KHR_debug\n");
       m_gpu.emplace(parsePrecision(choice.precision));
     } catch (const platform::ContextError& e) {
       throw UserError{kExitNoRenderer, e.what()};

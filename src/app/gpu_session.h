@@ -16,6 +16,7 @@ struct RendererChoice {
   std::string renderer = "gpu"; // gpu | cpu (a GL-free build makes cpu the default)
   std::string gl = "auto";      // auto | egl | osmesa
   std::string precision = "auto";
+  bool glDebug = false;         // --gl-debug: the driver's KHR_debug messages on stderr
 };
 
 // Whether this build has the GPU renderer (SURFCAST_WITH_GL).
@@ -44,6 +45,7 @@ std::unique_ptr<GpuSession> openGpuSession(const RendererChoice& choice);
 // surfcast bench --stage gpu: frames of a turning camera per surface and size.
 struct GpuBenchOptions {
   std::string gl = "auto";
+  bool glDebug = false;
   std::string precision = "auto";
   int frames = 10;
   std::vector<std::string> sizes;     // "WxH"

@@ -51,6 +51,7 @@ public:
     m_sub->add_option("--frames", m_sequence.frames, "Render only frames A-B (0-based, inclusive) of the sequence");
     m_sub->add_flag("--overwrite", m_sequence.overwrite, "Re-render frames whose files exist (default: keep them)");
     m_sub->add_flag("-v,--verbose", m_verbose, "Print the degree, timings and GL renderer");
+    m_sub->add_flag("--gl-debug", m_choice.glDebug, "Print the GL driver's debug messages (KHR_debug) on stderr");
   }
 
   int run() override {

@@ -6,7 +6,38 @@ namespace sc::gl {
 
 Api gl;
 
+namespace {
+
+GetProcAddress g_getProcAddress = nullptr; // of the context loadGl loaded last
+
+void APIENTRY printDebugMessage(GLenum source, GLenum type, GLuint id, GLenum severity, GLsizei, const GLchar* message,
+                                  const void*) {
+  const char* level = severity == GL_DEBUG_SEVERITY_HIGH     ? "high"
+                      : severity == GL_DEBUG_SEVERITY_MEDIUM ? "medium"
+                      : severity == GL_DEBUG_SEVERITY_LOW    ? "low"
+                                                             : "note";
+  const char* kind = type == GL_DEBUG_TYPE_ERROR                 ? "error"
+                     : type == GL_DEBUG_TYPE_PERFORMANCE         ? "performance"
+                     : type == GL_DEBUG_TYPE_DEPRECATED_BEHAVIOR ? "deprecated"
+                     : type == GL_DEBUG_TYPE_UNDEFINED_BEHAVIOR  ? "undefined behaviour"
+                                                                 : "other";
+  std::fprintf(stderr, "surfcast: GL debug (%s, %s, source 0x%x, id %u): %s\n", level, kind, source, id, message);
+}
+
+} // namespace
+
+bool enableDebugOutput() {
+  if (!g_getProcAddress) return false;
+  auto callback = reinterpret_cast<PFNGLDEBUGMESSAGECALLBACKPROC>(g_getProcAddress("glDebugMessageCallback"));
+  if (!callback) return false;
+  gl.Enable(GL_DEBUG_OUTPUT);
+  gl.Enable(GL_DEBUG_OUTPUT_SYNCHRONOUS); // the message arrives inside the call that caused it
+  callback(printDebugMessage, nullptr);
+  return gl.GetError() == GL_NO_ERROR;
+}
+
 std::string loadGl(GetProcAddress getProcAddress) {
+  g_getProcAddress = getProcAddress;
   Api api;
 #define SC_GL_LOAD(type, name)                                                                                         \
   api.name = reinterpret_cast<type>(getProcAddress("gl" #name));                                                       \

@@ -105,6 +105,10 @@ using GetProcAddress = ProcAddress (*)(const char* name);
 // Loads every entry point; returns the name of the first one missing, or "" on success.
 std::string loadGl(GetProcAddress getProcAddress);
 
+// KHR_debug (GL 4.3, or the extension): every message of the driver goes to stderr, one line
+// each, as it happens. False where the context has no KHR_debug. (surfcast --gl-debug)
+bool enableDebugOutput();
+
 // glGetError after a step, as "GL error 0x0502 (GL_INVALID_OPERATION) after STEP", or "".
 std::string checkError(const char* step);
 
