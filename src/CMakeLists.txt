@@ -139,3 +139,9 @@ surfcast_warnings(surfcast_app)
 add_executable(surfcast app/main.cpp)
 target_link_libraries(surfcast PRIVATE surfcast_app)
 set_target_properties(surfcast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# bench/coverage_iou: coverage masks of two images compared (bench/jsurf-compare).
+add_executable(coverage_iou ${PROJECT_SOURCE_DIR}/bench/coverage_iou.cpp)
+target_link_libraries(coverage_iou PRIVATE surfcast_io)
+set_target_properties(coverage_iou PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+surfcast_warnings(coverage_iou)

@@ -121,10 +121,17 @@ check "the same scene twice gives the same bytes" cmp -s "$tmp/same1.png" "$tmp/
 
 # SURFER's .jsurf files, with the unsupported keys reported.
 data=$(cd "$(dirname "$0")/data" && pwd)
-expect 0 "jsurf keys not supported, ignored: antialiasing_level, camera_transform" \
+expect 0 "jsurf keys not supported, ignored: antialiasing_level" \
   render "$data/barth.jsurf" --size 48x48 -o "$tmp/j1.png"
 check "jsurf rendered" test -s "$tmp/j1.png"
 expect 2 "malformed.jsurf:3: rotation_matrix needs 16 numbers" render --scene "$data/malformed.jsurf" -o "$tmp/j2.png"
+# Back to SURFER: export --format jsurf, and the file renders as the scene it came from.
+check "export --format jsurf" "$sc" export endrass-octic --format jsurf -o "$tmp/e.jsurf"
+check "the export has jsurf's keys" grep -q '^camera_transform=' "$tmp/e.jsurf"
+expect 0 "$tmp/e1.png" render endrass-octic --size 48x48 -o "$tmp/e1.png"
+expect 0 "$tmp/e2.png" render "$tmp/e.jsurf" --size 48x48 -o "$tmp/e2.png"
+expect 0 "PASS" diff "$tmp/e1.png" "$tmp/e2.png" --fail 0.02 --failpercent 0.5
+expect 2 "export --format jsurf: a .jsurf holds a clip sphere only" export torus --clip box:1.4 --format jsurf
 
 # surfcast diff: exit 0 same, 1 different (idiff's thresholds), 3 unreadable.
 expect 0 "PASS" diff "$tmp/t.png" "$tmp/t2.png"

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace sc {
 namespace {
@@ -32,19 +33,115 @@ TEST(Jsurf, BarthMapsEveryKey) {
   EXPECT_EQ(s.shading.lights[0].color, glm::dvec3(0.5));
   EXPECT_EQ(s.shading.background, glm::dvec4(1.0));
   std::sort(unsupported.begin(), unsupported.end());
-  EXPECT_EQ(unsupported, (std::vector<std::string>{"antialiasing_level", "camera_transform"}));
+  EXPECT_EQ(unsupported, (std::vector<std::string>{"antialiasing_level"}));
 }
 
-TEST(Jsurf, RotationTurnsTheCameraTheOtherWay) {
+// jsurf's convention (FileFormat.load, RayCreator): the camera-space eye, view direction and
+// up vector go to the surface's space by S T C^-1, T = rotation_matrix (row-major, applied to
+// column vectors), C = camera_transform, S = 10^scale_factor. rotated.jsurf turns by 90 degrees
+// about y (M (0,0,1) = (1,0,0)) with the camera 3 radii out: the eye at +x, looking down -x.
+TEST(Jsurf, RotationMatrixAsJsurfAppliesIt) {
   std::vector<std::string> unsupported;
   const Scene s = loadJsurf(kData + "rotated.jsurf", unsupported);
   ASSERT_TRUE(s.camera);
   EXPECT_EQ(s.camera->projection, Projection::Perspective);
   EXPECT_DOUBLE_EQ(s.camera->fovYDegrees, 40.0);
-  // SURFER turns the surface by M (x -> -z...); Surfcast looks from M^T (0,0,1) = (-1,0,0).
-  EXPECT_NEAR(glm::length(glm::normalize(s.camera->eye) - glm::dvec3(-1, 0, 0)), 0.0, 1e-12);
+  const double r = std::pow(10.0, 0.1);
+  EXPECT_NEAR(glm::length(s.camera->eye - glm::dvec3(3.0 * r, 0, 0)), 0.0, 1e-12);
+  EXPECT_NEAR(glm::length(glm::normalize(s.camera->target - s.camera->eye) - glm::dvec3(-1, 0, 0)), 0.0, 1e-12);
   EXPECT_NEAR(glm::length(s.camera->up - glm::dvec3(0, 1, 0)), 0.0, 1e-12);
   EXPECT_TRUE(unsupported.empty());
+}
+
+std::string viewFile(const std::string& rotation, const std::string& camera) {
+  return "surface_equation=x^2+y^2+z^2-1\nrotation_matrix=" + rotation + "\ncamera_transform=" + camera + "\n";
+}
+
+// About each axis and a general rotation, with the eye 2 out along camera-space z.
+TEST(Jsurf, RotationsAboutEachAxis) {
+  struct Case {
+    const char* name;
+    std::string rotation;
+    glm::dvec3 eye, up; // M (0,0,2) and M (0,1,0)
+  };
+  const double c = std::sqrt(0.5);
+  const std::string q = std::to_string(c);
+  const std::vector<Case> cases{
+      {"x by 90", "1 0 0 0  0 0 -1 0  0 1 0 0  0 0 0 1", {0, -2, 0}, {0, 0, 1}},
+      {"y by 90", "0 0 1 0  0 1 0 0  -1 0 0 0  0 0 0 1", {2, 0, 0}, {0, 1, 0}},
+      {"z by 90", "0 -1 0 0  1 0 0 0  0 0 1 0  0 0 0 1", {0, 0, 2}, {-1, 0, 0}},
+      // y by 45 then x by 90: rows of Rx(90) Ry(45)
+      {"general", q + " 0 " + q + " 0  " + q + " 0 " + "-" + q + " 0  0 1 0 0  0 0 0 1", {2 * c, -2 * c, 0}, {0, 0, 1}},
+  };
+  for (const Case& k : cases) {
+    std::vector<std::string> unsupported;
+    const Scene s = parseJsurf(viewFile(k.rotation, "1 0 0 0  0 1 0 0  0 0 1 -2  0 0 0 1"), "view.jsurf", unsupported);
+    ASSERT_TRUE(s.camera) << k.name;
+    EXPECT_EQ(s.camera->projection, Projection::Orthographic) << k.name;
+    // Orthographic: the eye steps back to outside the ball along the same view line.
+    EXPECT_NEAR(glm::length(glm::normalize(s.camera->eye) - glm::normalize(k.eye)), 0.0, 1e-6) << k.name;
+    EXPECT_NEAR(glm::length(s.camera->up - k.up), 0.0, 1e-6) << k.name;
+    EXPECT_NEAR(glm::length(s.camera->target), 0.0, 1e-6) << k.name;
+  }
+}
+
+TEST(Jsurf, ScaleFactorCameraHeightAndParameters) {
+  std::vector<std::string> unsupported;
+  const Scene s = parseJsurf("surface_equation=x^2+y^2+z^2-a*b\nsurface_parameter_a=0.5\nsurface_parameter_b=2\n"
+                             "scale_factor=-0.5\ncamera_height=3\ncamera_transform=1 0 0 0 0 1 0 0 0 0 1 -1 0 0 0 1\n",
+                             "p.jsurf", unsupported);
+  EXPECT_NEAR(s.clip.radius, std::pow(10.0, -0.5), 1e-15);
+  EXPECT_NEAR(s.camera->orthoHeight, 3.0 * std::pow(10.0, -0.5), 1e-15); // camera space scaled by S
+  EXPECT_DOUBLE_EQ(s.parameterValues().at("a"), 0.5);
+  EXPECT_DOUBLE_EQ(s.parameterValues().at("b"), 2.0);
+  // A surface_transform_matrix that is no similarity would make the clip sphere an ellipsoid.
+  EXPECT_THROW(parseJsurf("surface_equation=x\nsurface_transform_matrix=2 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n", "e.jsurf",
+                          unsupported),
+               SceneError);
+}
+
+// Export, then import: the same scene, on the whole gallery (the lights' distance aside:
+// jsurf's lights are points, Surfcast's directions).
+TEST(Jsurf, ExportThenImportIsTheIdentityOnTheGallery) {
+  int checked = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(SURFCAST_ASSETS) + "/surfaces")) {
+    if (e.path().extension() != ".toml") continue;
+    const Scene a = loadScene(e.path().string());
+    std::vector<std::string> unsupported;
+    const Scene b = parseJsurf(sceneToJsurf(a), "export.jsurf", unsupported);
+    EXPECT_TRUE(unsupported.empty()) << a.name;
+    EXPECT_EQ(b.formula, a.formula) << a.name;
+    EXPECT_EQ(b.parameterValues(), a.parameterValues()) << a.name;
+    EXPECT_NEAR(b.clip.radius, a.clip.radius, 1e-12 * a.clip.radius) << a.name;
+    EXPECT_NEAR(glm::length(b.clip.center - a.clip.center), 0.0, 1e-12) << a.name;
+    const Camera ca = a.effectiveCamera(), cb = b.effectiveCamera();
+    EXPECT_EQ(cb.projection, ca.projection) << a.name;
+    const double scale = a.clip.radius;
+    EXPECT_NEAR(glm::length(cb.target - ca.target), 0.0, 1e-9 * scale) << a.name;
+    EXPECT_NEAR(glm::length(glm::normalize(cb.eye - cb.target) - glm::normalize(ca.eye - ca.target)), 0.0, 1e-9) << a.name;
+    EXPECT_NEAR(glm::length(cb.up - glm::normalize(ca.up - glm::dot(ca.up, glm::normalize(ca.eye - ca.target)) *
+                                                                 glm::normalize(ca.eye - ca.target))),
+                0.0, 1e-9)
+        << a.name;
+    if (ca.projection == Projection::Perspective) {
+      EXPECT_NEAR(glm::length(cb.eye - ca.eye), 0.0, 1e-9 * scale) << a.name;
+      EXPECT_NEAR(cb.fovYDegrees, ca.fovYDegrees, 1e-12) << a.name;
+    } else {
+      EXPECT_NEAR(cb.orthoHeight, ca.orthoHeight, 1e-12 * scale) << a.name;
+    }
+    EXPECT_EQ(b.shading.front.color, a.shading.front.color) << a.name;
+    EXPECT_EQ(b.shading.back.shininess, a.shading.back.shininess) << a.name;
+    ASSERT_EQ(b.shading.lights.size(), a.shading.lights.size()) << a.name;
+    for (std::size_t i = 0; i < a.shading.lights.size(); ++i) {
+      EXPECT_NEAR(glm::length(glm::normalize(b.shading.lights[i].direction) - glm::normalize(a.shading.lights[i].direction)),
+                  0.0, 1e-12)
+          << a.name;
+      EXPECT_NEAR(glm::length(b.shading.lights[i].color - a.shading.lights[i].color), 0.0, 1e-12) << a.name;
+    }
+    EXPECT_EQ(glm::dvec3(b.shading.background), glm::dvec3(a.shading.background)) << a.name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 49);
 }
 
 TEST(Jsurf, MalformedValuesNameTheLine) {

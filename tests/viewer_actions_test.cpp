@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 
@@ -101,6 +102,18 @@ TEST_F(ViewerActions, SceneFilesThatFailKeepTheSurface) {
   loadSceneFileIntoViewer(s, std::string(SURFCAST_TESTS) + "/data/barth.jsurf");
   EXPECT_TRUE(contains(s.message, "loaded ")) << s.message;
   EXPECT_EQ(s.compiled->bound.degree, 6);
+}
+
+TEST_F(ViewerActions, SaveAsJsurfWritesWhatSurferOpens) {
+  ASSERT_TRUE(applyFormula(s, "x^2+y^2+z^2-a"));
+  const std::string path = testing::TempDir() + "surfcast-viewer-save.jsurf";
+  saveSceneFile(s, path);
+  EXPECT_EQ(s.message, "saved " + path);
+  loadSceneFileIntoViewer(s, path); // and back, as SURFER's file
+  EXPECT_TRUE(contains(s.message, "loaded " + path)) << s.message;
+  EXPECT_EQ(s.scene.formula, "x^2+y^2+z^2-a");
+  EXPECT_EQ(s.scene.parameters[0].value, 1.0);
+  std::remove(path.c_str());
 }
 
 TEST_F(ViewerActions, TheGalleryStepsAndWraps) {

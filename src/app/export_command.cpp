@@ -1,17 +1,21 @@
-// surfcast export: a scene as input for the peers Surfcast is measured against (bench/peers):
-// a surf script (surf-alggeo) or a POV-Ray scene with a `poly` object. Both show the same
-// surface, clip sphere and image size; the camera is each program's own orthographic-like
-// default looking down -z, so the pictures agree in content, not in viewpoint.
+// surfcast export: a scene for another program. jsurf: a SURFER/jsurf file with the same view,
+// parameters, colours and lights (core/jsurf.h), which SURFER opens as Surfcast shows it. surf
+// and povray: input for the peers Surfcast is measured against (bench/peers), a surf script
+// (surf-alggeo) or a POV-Ray scene with a `poly` object; both show the same surface, clip
+// sphere and image size, with each program's own orthographic-like camera looking down -z, so
+// those pictures agree in content, not in viewpoint.
 #include "io/atomic_file.h"
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/gallery.h"
 #include "app/scene_options.h"
 #include "core/expr/expand.h"
+#include "core/jsurf.h"
 
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 namespace sc::app {
 namespace {
@@ -70,9 +74,11 @@ std::string povrayScene(const Scene& s, const CompiledScene& c) {
 class ExportCommand : public Command {
 public:
   explicit ExportCommand(CLI::App& parent) {
-    m_sub = parent.add_subcommand("export", "Write a scene as a surf script or a POV-Ray scene (for bench/peers)");
+    m_sub = parent.add_subcommand("export", "Write a scene as a SURFER/jsurf file, a surf script or a POV-Ray scene");
     m_scene.addTo(*m_sub);
-    m_sub->add_option("--format", m_format, "surf or povray")->check(CLI::IsMember({"surf", "povray"}))->required();
+    m_sub->add_option("--format", m_format, "jsurf (SURFER), surf or povray (bench/peers)")
+        ->check(CLI::IsMember({"jsurf", "surf", "povray"}))
+        ->required();
     m_sub->add_option("--image", m_image, "surf: the image file its script saves")->capture_default_str();
     m_sub->add_option("-o,--output", m_output, "Output file (default: standard output)");
   }
@@ -81,8 +87,17 @@ public:
     const Scene scene = m_scene.resolve();
     int width = 0, height = 0;
     m_scene.imageSize(width, height);
-    const CompiledScene compiled = compileScene(scene);
-    const std::string text = m_format == "surf" ? surfScript(scene, width, height, m_image) : povrayScene(scene, compiled);
+    const CompiledScene compiled = compileScene(scene); // a bad formula is refused in every format
+    std::string text;
+    if (m_format == "jsurf") {
+      try {
+        text = sceneToJsurf(scene);
+      } catch (const std::invalid_argument& e) {
+        throw UserError{kExitBadInput, std::string("export --format jsurf: ") + e.what()};
+      }
+    } else {
+      text = m_format == "surf" ? surfScript(scene, width, height, m_image) : povrayScene(scene, compiled);
+    }
     if (m_output.empty()) {
       std::cout << text;
       return kExitOk;

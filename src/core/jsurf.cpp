@@ -2,8 +2,13 @@
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
 
+#include <algorithm>
 #include <charconv>
+#include <cstdio>
+#include <stdexcept>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -157,31 +162,80 @@ void readLights(Reader& r, Scene& s) {
   if (!lights.empty()) s.shading.lights = lights;
 }
 
-// SURFER rotates the surface by M; Surfcast keeps the surface and turns the camera by M^-1 = M^T.
-void readCamera(Reader& r, Scene& s) {
-  glm::dmat3 rotation(1.0);
-  if (r.has("rotation_matrix")) {
-    const auto m = r.numbers("rotation_matrix", 16);
-    for (int row = 0; row < 3; ++row)
-      for (int col = 0; col < 3; ++col) rotation[col][row] = m[static_cast<std::size_t>(row * 4 + col)];
-  }
-  const glm::dmat3 inverse = glm::transpose(rotation);
-  const double radius = s.clip.radius;
+// A 4x4 matrix key: 16 numbers, row-major, as jsurf writes them (BasicIO); applied to column
+// vectors (javax.vecmath's transform), so glm's m[col][row] = number (row, col).
+glm::dmat4 readMatrix(Reader& r, const std::string& key) {
+  glm::dmat4 m(1.0);
+  if (!r.has(key)) return m;
+  const auto v = r.numbers(key, 16);
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) m[col][row] = v[static_cast<std::size_t>(row * 4 + col)];
+  return m;
+}
+
+// Whether m's linear part is a rotation times a uniform scale (returned in scale), so that it
+// maps spheres to spheres.
+bool isSimilarity(const glm::dmat4& m, double& scale) {
+  const glm::dvec3 c0(m[0]), c1(m[1]), c2(m[2]);
+  scale = glm::length(c0);
+  const double tol = 1e-9 * std::max(scale, 1e-300);
+  return scale > 0.0 && std::fabs(glm::length(c1) - scale) <= tol && std::fabs(glm::length(c2) - scale) <= tol &&
+         std::fabs(glm::dot(c0, c1)) <= tol * scale && std::fabs(glm::dot(c0, c2)) <= tol * scale &&
+         std::fabs(glm::dot(c1, c2)) <= tol * scale && m[0][3] == 0.0 && m[1][3] == 0.0 && m[2][3] == 0.0 && m[3][3] == 1.0;
+}
+
+// jsurf's view (FileFormat.load, RayCreator): a camera-space point p (eye at the origin, looking
+// down -z, y up) is at T C^-1 p in clipping space, where the clip sphere is the unit ball, and at
+// S T C^-1 p in surface space, where f is evaluated: T = transform_matrix · rotation_matrix,
+// C = camera_transform, S = surface_transform_matrix · 10^scale_factor. Surfcast's world is
+// jsurf's surface space, so the camera is W = S T C^-1 applied to the camera-space eye, view
+// direction and up vector, and the clip sphere is S's image of the unit ball.
+void readView(Reader& r, Scene& s) {
+  const double scaleFactor = r.has("scale_factor") ? r.number("scale_factor") : 0.0;
+  if (!(std::fabs(scaleFactor) < 300)) throw SceneError(r.file(), r.line("scale_factor"), "scale_factor out of range");
+  const glm::dmat4 surface = readMatrix(r, "surface_transform_matrix") * glm::dmat4(glm::dmat3(std::pow(10.0, scaleFactor)));
+  double radius = 0.0;
+  if (!isSimilarity(surface, radius))
+    throw SceneError(r.file(), r.has("surface_transform_matrix") ? r.line("surface_transform_matrix") : 1,
+                     "surface_transform_matrix must be a rotation, uniform scale and translation: Surfcast's clip "
+                     "sphere cannot become an ellipsoid");
+  const glm::dmat4 transform = readMatrix(r, "transform_matrix") * readMatrix(r, "rotation_matrix");
+  const glm::dmat4 camera = readMatrix(r, "camera_transform");
+  if (std::fabs(glm::determinant(camera)) < 1e-300)
+    throw SceneError(r.file(), r.line("camera_transform"), "camera_transform is not invertible");
+  const glm::dmat4 world = surface * transform * glm::inverse(camera);
+  s.clip.shape = ClipShape::Sphere;
+  s.clip.center = glm::dvec3(surface[3]);
+  s.clip.radius = radius;
+  s.clip.halfExtent = glm::dvec3(radius);
+
+  const glm::dvec3 eye(world * glm::dvec4(0.0, 0.0, 0.0, 1.0));
+  const glm::dvec3 forward = glm::normalize(glm::dvec3(world * glm::dvec4(0.0, 0.0, -1.0, 0.0)));
+  const glm::dvec3 up(world * glm::dvec4(0.0, 1.0, 0.0, 0.0));
   Camera cam;
+  cam.up = glm::normalize(up);
   const std::string type = r.has("camera_type") ? r.text("camera_type") : "ORTHOGRAPHIC_CAMERA";
+  // The point of the view line nearest the clip centre: the target, and the orbit's pivot.
+  const double along = glm::dot(s.clip.center - eye, forward);
   if (type == "ORTHOGRAPHIC_CAMERA") {
     cam.projection = Projection::Orthographic;
-    cam.orthoHeight = (r.has("camera_height") ? r.number("camera_height") : 2.0) * radius;
+    // jsurf's orthographic rays are whole lines through the clip sphere; Surfcast's start at
+    // the eye, so the eye steps back along the view line to outside the sphere.
+    cam.target = eye + along * forward;
+    cam.eye = cam.target - 3.0 * radius * forward;
+    cam.orthoHeight = (r.has("camera_height") ? r.number("camera_height") : 2.0) * glm::length(up);
+    if (r.has("camera_fov_y")) r.use("camera_fov_y");
   } else if (type == "PERSPECTIVE_CAMERA") {
-    cam = defaultCamera(s.clip, Projection::Perspective, r.has("camera_fov_y") ? r.number("camera_fov_y") : 60.0);
+    cam.projection = Projection::Perspective;
+    cam.fovYDegrees = r.has("camera_fov_y") ? r.number("camera_fov_y") : 60.0;
+    if (!(cam.fovYDegrees > 0.0 && cam.fovYDegrees < 180.0))
+      throw SceneError(r.file(), r.line("camera_fov_y"), "camera_fov_y must be between 0 and 180 degrees");
+    cam.eye = eye;
+    cam.target = eye + std::max(along, 1e-3 * radius) * forward;
     if (r.has("camera_height")) r.use("camera_height");
   } else {
     throw SceneError(r.file(), r.line("camera_type"), "camera_type '" + type + "': expected ORTHOGRAPHIC_CAMERA or PERSPECTIVE_CAMERA");
   }
-  const double distance = cam.projection == Projection::Perspective ? glm::length(cam.eye - cam.target) : 3.0 * radius;
-  cam.target = glm::dvec3(0.0);
-  cam.eye = distance * (inverse * glm::dvec3(0.0, 0.0, 1.0));
-  cam.up = inverse * glm::dvec3(0.0, 1.0, 0.0);
   s.camera = cam;
 }
 
@@ -198,17 +252,92 @@ Scene parseJsurf(const std::string& text, const std::string& fileName, std::vect
       const std::string name = key.substr(std::string("surface_parameter_").size());
       s.setParameter(name, r.number(key));
     }
-  const double scaleFactor = r.has("scale_factor") ? r.number("scale_factor") : 0.0;
-  if (!(std::fabs(scaleFactor) < 300)) throw SceneError(fileName, r.line("scale_factor"), "scale_factor out of range");
-  s.clip.radius = std::pow(10.0, scaleFactor);
-  s.clip.halfExtent = glm::dvec3(s.clip.radius);
-  readCamera(r, s);
+  readView(r, s);
   readMaterial(r, "front", s.shading.front);
   readMaterial(r, "back", s.shading.back);
   readLights(r, s);
   if (r.has("background_color")) s.shading.background = glm::dvec4(r.vec3("background_color"), 1.0);
   unsupported = r.unused();
   return s;
+}
+
+namespace {
+
+// Numbers as Java's Double.toString reads them back exactly: 17 significant digits.
+std::string number(double v) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+std::string vec3Text(const glm::dvec3& v) { return number(v.x) + " " + number(v.y) + " " + number(v.z); }
+
+// Row-major, as readMatrix reads it.
+std::string matrixText(const glm::dmat4& m) {
+  std::string out;
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) out += (out.empty() ? "" : " ") + number(m[col][row]);
+  return out;
+}
+
+void writeMaterial(std::ostringstream& out, const std::string& side, const Material& m) {
+  out << side << "_material_color=" << vec3Text(m.color) << "\n"
+      << side << "_material_ambient_intensity=" << number(m.ambient) << "\n"
+      << side << "_material_diffuse_intensity=" << number(m.diffuse) << "\n"
+      << side << "_material_specular_intensity=" << number(m.specular) << "\n"
+      << side << "_material_shininess=" << number(m.shininess) << "\n";
+}
+
+} // namespace
+
+std::string sceneToJsurf(const Scene& scene) {
+  if (scene.clip.shape != ClipShape::Sphere)
+    throw std::invalid_argument("a .jsurf holds a clip sphere only: give the scene a clip sphere (clip = sphere:R)");
+  const Camera cam = scene.effectiveCamera();
+  const double radius = scene.clip.radius;
+  // The inverse of readView: S = translate(centre) · radius (scale_factor = log10 radius),
+  // T = rotation_matrix with the camera's right, up and backward axes as columns, and
+  // C = camera_transform moving the eye to the origin, so that S T C^-1 is the camera.
+  const glm::dvec3 back = glm::normalize(cam.eye - cam.target);
+  const glm::dvec3 right = glm::normalize(glm::cross(cam.up, back));
+  const glm::dvec3 up = glm::cross(back, right);
+  glm::dmat4 rotation(1.0);
+  rotation[0] = glm::dvec4(right, 0.0);
+  rotation[1] = glm::dvec4(up, 0.0);
+  rotation[2] = glm::dvec4(back, 0.0);
+  const glm::dvec3 eyeInClip = glm::transpose(glm::dmat3(rotation)) * ((cam.eye - scene.clip.center) / radius);
+  glm::dmat4 camera(1.0);
+  camera[3] = glm::dvec4(-eyeInClip, 1.0);
+  glm::dmat4 surface(1.0);
+  surface[3] = glm::dvec4(scene.clip.center, 1.0);
+
+  std::ostringstream out;
+  out << "# Written by Surfcast" << (scene.name.empty() ? std::string() : " from " + scene.name) << "\n"
+      << "surface_equation=" << scene.formula << "\n";
+  for (const ParameterRange& p : scene.parameters) out << "surface_parameter_" << p.name << "=" << number(p.value) << "\n";
+  out << "scale_factor=" << number(std::log10(radius)) << "\n";
+  if (scene.clip.center != glm::dvec3(0.0)) out << "surface_transform_matrix=" << matrixText(surface) << "\n";
+  out << "rotation_matrix=" << matrixText(rotation) << "\n"
+      << "camera_transform=" << matrixText(camera) << "\n";
+  if (cam.projection == Projection::Perspective)
+    out << "camera_type=PERSPECTIVE_CAMERA\ncamera_fov_y=" << number(cam.fovYDegrees) << "\n";
+  else
+    out << "camera_type=ORTHOGRAPHIC_CAMERA\ncamera_height=" << number(cam.orthoHeight / radius) << "\n";
+  writeMaterial(out, "front", scene.shading.front);
+  writeMaterial(out, "back", scene.shading.back);
+  // Surfcast's lights are directions in camera space; jsurf's are points there, so each goes
+  // far out along its direction (1000 clip radii: within 1e-3 rad of parallel over the ball).
+  // Colours above 1 become an intensity.
+  for (std::size_t i = 0; i < scene.shading.lights.size() && i < static_cast<std::size_t>(kMaxLights); ++i) {
+    const Light& l = scene.shading.lights[i];
+    const double intensity = std::max({1.0, l.color.r, l.color.g, l.color.b});
+    out << "light_status_" << i << "=ON\n"
+        << "light_position_" << i << "=" << vec3Text(1000.0 * glm::normalize(l.direction)) << "\n"
+        << "light_color_" << i << "=" << vec3Text(l.color / intensity) << "\n"
+        << "light_intensity_" << i << "=" << number(intensity) << "\n";
+  }
+  out << "background_color=" << vec3Text(glm::dvec3(scene.shading.background)) << "\n";
+  return out.str();
 }
 
 Scene loadJsurf(const std::string& path, std::vector<std::string>& unsupported) {

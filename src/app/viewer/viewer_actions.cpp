@@ -6,11 +6,13 @@
 #include "app/gallery.h"
 #include "app/viewer/viewer_state.h"
 #include "core/expr/parser.h"
+#include "core/jsurf.h"
 #include "io/atomic_file.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 namespace sc::app::viewer {
 
@@ -211,12 +213,16 @@ void animateParameter(State& s, double dt) {
   }
 }
 
+// By the extension: .jsurf for SURFER (core/jsurf.h), else a Surfcast scene file (TOML).
 void saveSceneFile(State& s, const std::string& path) {
   try {
-    io::writeTextFile(path, sceneToToml(currentScene(s)));
+    const bool jsurf = path.size() >= 6 && path.compare(path.size() - 6, 6, ".jsurf") == 0;
+    io::writeTextFile(path, jsurf ? sceneToJsurf(currentScene(s)) : sceneToToml(currentScene(s)));
     notify(s, "saved " + path);
   } catch (const io::IoError& e) {
     notify(s, e.what());
+  } catch (const std::invalid_argument& e) {
+    notify(s, "not saved: " + path + ": " + e.what());
   }
 }
 

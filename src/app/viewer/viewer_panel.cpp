@@ -183,6 +183,7 @@ void viewSection(State& s) {
 void fileSection(State& s) {
   if (!ImGui::CollapsingHeader("Scene file")) return;
   ImGui::InputText("path", &s.scenePath);
+  ImGui::TextDisabled("NAME.toml: Surfcast; NAME.jsurf: SURFER");
   if (ImGui::Button("Save")) saveSceneFile(s, s.scenePath);
   ImGui::SameLine();
   if (ImGui::Button("Load")) loadSceneFileIntoViewer(s, s.scenePath);
