@@ -214,7 +214,12 @@ void readView(Reader& r, Scene& s) {
   const glm::dvec3 up(world * glm::dvec4(0.0, 1.0, 0.0, 0.0));
   Camera cam;
   cam.up = glm::normalize(up);
-  const std::string type = r.has("camera_type") ? r.text("camera_type") : "ORTHOGRAPHIC_CAMERA";
+  // Surfcast's own exports keep a perspective camera in surfcast_camera_* (sceneToJsurf).
+  const bool ours = r.has("surfcast_camera_type");
+  const std::string typeKey = ours ? "surfcast_camera_type" : "camera_type";
+  const std::string fovKey = ours ? "surfcast_camera_fov_y" : "camera_fov_y";
+  if (ours && r.has("camera_type")) r.use("camera_type");
+  const std::string type = r.has(typeKey) ? r.text(typeKey) : "ORTHOGRAPHIC_CAMERA";
   // The point of the view line nearest the clip centre: the target, and the orbit's pivot.
   const double along = glm::dot(s.clip.center - eye, forward);
   if (type == "ORTHOGRAPHIC_CAMERA") {
@@ -224,17 +229,17 @@ void readView(Reader& r, Scene& s) {
     cam.target = eye + along * forward;
     cam.eye = cam.target - 3.0 * radius * forward;
     cam.orthoHeight = (r.has("camera_height") ? r.number("camera_height") : 2.0) * glm::length(up);
-    if (r.has("camera_fov_y")) r.use("camera_fov_y");
+    if (r.has(fovKey)) r.use(fovKey);
   } else if (type == "PERSPECTIVE_CAMERA") {
     cam.projection = Projection::Perspective;
-    cam.fovYDegrees = r.has("camera_fov_y") ? r.number("camera_fov_y") : 60.0;
+    cam.fovYDegrees = r.has(fovKey) ? r.number(fovKey) : 60.0;
     if (!(cam.fovYDegrees > 0.0 && cam.fovYDegrees < 180.0))
-      throw SceneError(r.file(), r.line("camera_fov_y"), "camera_fov_y must be between 0 and 180 degrees");
+      throw SceneError(r.file(), r.line(fovKey), fovKey + " must be between 0 and 180 degrees");
     cam.eye = eye;
     cam.target = eye + std::max(along, 1e-3 * radius) * forward;
     if (r.has("camera_height")) r.use("camera_height");
   } else {
-    throw SceneError(r.file(), r.line("camera_type"), "camera_type '" + type + "': expected ORTHOGRAPHIC_CAMERA or PERSPECTIVE_CAMERA");
+    throw SceneError(r.file(), r.line(typeKey), typeKey + " '" + type + "': expected ORTHOGRAPHIC_CAMERA or PERSPECTIVE_CAMERA");
   }
   s.camera = cam;
 }
@@ -268,6 +273,23 @@ std::string number(double v) {
   char text[40];
   std::snprintf(text, sizeof text, "%.17g", v);
   return text;
+}
+
+// The formula without its /* comments */, which jsurf's parser does not take.
+std::string withoutComments(const std::string& formula) {
+  std::string out;
+  for (std::size_t i = 0; i < formula.size(); ++i) {
+    if (formula.compare(i, 2, "/*") == 0) {
+      const std::size_t end = formula.find("*/", i + 2);
+      if (end == std::string::npos) break;
+      i = end + 1;
+      out += ' ';
+      continue;
+    }
+    out += formula[i];
+  }
+  const std::size_t first = out.find_first_not_of(' '), last = out.find_last_not_of(' ');
+  return first == std::string::npos ? std::string() : out.substr(first, last - first + 1);
 }
 
 std::string vec3Text(const glm::dvec3& v) { return number(v.x) + " " + number(v.y) + " " + number(v.z); }
@@ -313,16 +335,23 @@ std::string sceneToJsurf(const Scene& scene) {
 
   std::ostringstream out;
   out << "# Written by Surfcast" << (scene.name.empty() ? std::string() : " from " + scene.name) << "\n"
-      << "surface_equation=" << scene.formula << "\n";
+      << "surface_equation=" << withoutComments(scene.formula) << "\n";
   for (const ParameterRange& p : scene.parameters) out << "surface_parameter_" << p.name << "=" << number(p.value) << "\n";
   out << "scale_factor=" << number(std::log10(radius)) << "\n";
   if (scene.clip.center != glm::dvec3(0.0)) out << "surface_transform_matrix=" << matrixText(surface) << "\n";
   out << "rotation_matrix=" << matrixText(rotation) << "\n"
       << "camera_transform=" << matrixText(camera) << "\n";
-  if (cam.projection == Projection::Perspective)
-    out << "camera_type=PERSPECTIVE_CAMERA\ncamera_fov_y=" << number(cam.fovYDegrees) << "\n";
-  else
-    out << "camera_type=ORTHOGRAPHIC_CAMERA\ncamera_height=" << number(cam.orthoHeight / radius) << "\n";
+  // SURFER has only orthographic views, and jsurf's perspective camera draws nothing once the
+  // eye is outside its clip sphere (measured with jsurf-alggeo 0.4.1: a sphere filling the
+  // view from 1.5 to 4 radii out, 0 pixels). So a perspective camera goes to them as the
+  // orthographic view of the same direction and framing (the height the perspective view has
+  // at the target), and to Surfcast as itself, in keys SURFER ignores.
+  double height = cam.orthoHeight;
+  if (cam.projection == Projection::Perspective) {
+    height = 2.0 * glm::length(cam.eye - cam.target) * std::tan(0.5 * cam.fovYDegrees * 3.14159265358979323846 / 180.0);
+    out << "surfcast_camera_type=PERSPECTIVE_CAMERA\nsurfcast_camera_fov_y=" << number(cam.fovYDegrees) << "\n";
+  }
+  out << "camera_type=ORTHOGRAPHIC_CAMERA\ncamera_height=" << number(height / radius) << "\n";
   writeMaterial(out, "front", scene.shading.front);
   writeMaterial(out, "back", scene.shading.back);
   // Surfcast's lights are directions in camera space; jsurf's are points there, so each goes
