@@ -49,7 +49,8 @@ TEST(Agreement, FrustumFormMatchesTheRayOracleOnTheGallery) {
         if (!(h && o.hit)) continue;
         ++bothHit;
         const std::size_t i = 3 * (static_cast<std::size_t>(q) * kSize + p);
-        const glm::dvec3 pos(result.surface.position[i], result.surface.position[i + 1], result.surface.position[i + 2]);
+        const glm::dvec3 pos(result.surface.position[i], result.surface.position[i + 1],
+                             result.surface.position[i + 2]);
         const double err = glm::length(pos - o.position) / scene.clip.radius;
         errs.push_back(err);
         maxErr = std::max(maxErr, err);

@@ -29,7 +29,7 @@ constexpr int kSize = 128;
 struct Expected {
   std::function<double(double, double)> signedDistance; // < 0 inside the silhouette (in world units)
   std::function<double(double, double)> depth;
-  std::function<glm::dvec3(double, double)> normal;     // unit, at the hit seen through (x, y)
+  std::function<glm::dvec3(double, double)> normal; // unit, at the hit seen through (x, y)
 };
 
 struct Tolerances {
@@ -100,7 +100,8 @@ void runAll(const std::function<RenderResult(const RenderRequest&)>& render, con
          [](double, double) { return 4.7; }, [](double, double) { return glm::dvec3(0.0, 0.0, 1.0); }},
         tol);
 
-  const expr::BoundFormula t = expr::compileFormula("(x^2+y^2+z^2+R^2-r^2)^2-4*R^2*(x^2+y^2)", {{"R", 1.0}, {"r", 0.4}});
+  const expr::BoundFormula t =
+      expr::compileFormula("(x^2+y^2+z^2+R^2-r^2)^2-4*R^2*(x^2+y^2)", {{"R", 1.0}, {"r", 0.4}});
   const expr::Tape tTape(t.folded);
   check((std::string(name) + " torus silhouette").c_str(), render(orthoRequest(tTape, 4, sphere)),
         {[](double x, double y) { return std::fabs(std::hypot(x, y) - 1.0) - 0.4; },

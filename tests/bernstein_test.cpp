@@ -40,7 +40,8 @@ TEST(Bernstein, VolkSchumakerMatchesDeCasteljau) {
       }
       for (double t : {0.0, 1e-9, 0.013, 0.25, 0.5, 0.61, 0.999, 1.0}) {
         const double bound = evaluateBernsteinDeCasteljau(absC.data(), d, t);
-        const double error = std::fabs(evaluateBernstein(c.data(), d, t) - evaluateBernsteinDeCasteljau(c.data(), d, t));
+        const double error =
+            std::fabs(evaluateBernstein(c.data(), d, t) - evaluateBernsteinDeCasteljau(c.data(), d, t));
         worst = std::max(worst, error / bound);
       }
     }

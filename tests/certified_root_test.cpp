@@ -37,7 +37,8 @@ TEST(FloatFloat, MultiplyAddWithinItsUnit) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> x(-1.0, 1.0);
   for (int i = 0; i < 10000; ++i) {
-    const FloatFloat a = FloatFloat::fromDouble(x(rng)), b = FloatFloat::fromDouble(x(rng)), c = FloatFloat::fromDouble(x(rng));
+    const FloatFloat a = FloatFloat::fromDouble(x(rng)), b = FloatFloat::fromDouble(x(rng)),
+                     c = FloatFloat::fromDouble(x(rng));
     const double exact = static_cast<double>(a) * static_cast<double>(b) + static_cast<double>(c);
     const double scale = std::fabs(static_cast<double>(a) * static_cast<double>(b)) + std::fabs(static_cast<double>(c));
     EXPECT_LE(std::fabs(static_cast<double>(a * b + c) - exact), kFloatFloatUnit * scale);
@@ -63,7 +64,8 @@ TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
         double mx = 0.0;
         for (int k = 0; k < n; ++k) {
           double a = 0.0;
-          for (int i = 0; i < n; ++i) a += m[static_cast<std::size_t>(i)] * std::fabs(g[static_cast<std::size_t>((i * n + j) * n + k)]);
+          for (int i = 0; i < n; ++i)
+            a += m[static_cast<std::size_t>(i)] * std::fabs(g[static_cast<std::size_t>((i * n + j) * n + k)]);
           mx = std::max(mx, a);
         }
         s += nq[static_cast<std::size_t>(j)] * mx;
@@ -119,10 +121,10 @@ TEST(CertifiedRoot, CertainAnswersAreExact) {
     std::vector<double> roots;
     const int kind = trial % 4;
     for (int i = 0; i < d; ++i) roots.push_back(unit(rng) * 3.0 - 1.0); // many outside [0, 1]
-    if (kind == 1) roots[1] = roots[0] + 1e-5 * unit(rng);               // a cluster
-    if (kind == 2) roots[1] = roots[0] + 1e-7;                           // nearly a double root
+    if (kind == 1) roots[1] = roots[0] + 1e-5 * unit(rng);              // a cluster
+    if (kind == 2) roots[1] = roots[0] + 1e-7;                          // nearly a double root
     std::vector<double> c = fromRoots(roots, 1.0);
-    if (kind == 3) c[0] += 1e-4 * std::fabs(c[0]) + 1e-6;                // lifted: near-touching
+    if (kind == 3) c[0] += 1e-4 * std::fabs(c[0]) + 1e-6; // lifted: near-touching
     // The exact first root in [0, 1]: the smallest given root there; for the lifted polynomial,
     // by a dense sign scan and bisection.
     double exact = -1.0;
@@ -137,7 +139,8 @@ TEST(CertifiedRoot, CertainAnswersAreExact) {
         for (int it = 0; it < 60; ++it) {
           const double mid = 0.5 * (lo + hi);
           const double vm = evaluateBernsteinDeCasteljau(c.data(), d, mid);
-          if ((vm > 0) == (prev > 0)) lo = mid; else hi = mid;
+          if ((vm > 0) == (prev > 0)) lo = mid;
+          else hi = mid;
         }
         exact = 0.5 * (lo + hi);
       }

@@ -27,14 +27,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace sc {
 namespace {
 
-constexpr int kSize = 32; // 1024 rays: one wrong pixel is 0.1%
+constexpr int kSize = 32;                   // 1024 rays: one wrong pixel is 0.1%
 constexpr double kMaxWrong = 0.001;         // of the unambiguous pixels
 constexpr double kPositionTolerance = 1e-3; // of the clip radius
 
@@ -67,7 +67,8 @@ std::vector<Case> cases() {
   const Camera compactCamera = defaultCamera(compactClip);
   out.push_back({"plane", "x+0.3*y-0.2*z-0.1", compactCamera, compactClip});
   out.push_back({"sphere", "x^2+y^2+z^2-1", compactCamera, compactClip});
-  for (int d = 3; d <= 40; ++d) out.push_back({"compact-" + std::to_string(d), compactTestFormula(d), compactCamera, compactClip});
+  for (int d = 3; d <= 40; ++d)
+    out.push_back({"compact-" + std::to_string(d), compactTestFormula(d), compactCamera, compactClip});
   ClipVolume chClip;
   chClip.radius = 1.3;
   Camera chCamera;
@@ -78,8 +79,8 @@ std::vector<Case> cases() {
   // error of the double-double CPU stage, FrustumForm::stageError, does not hold at degree 40).
   // An open defect, not a tolerance: see the closing note of "Exact pictures without doubles".
   for (int d = 12; d <= 36; d += 4)
-    out.push_back({"chmutov-" + std::to_string(d), chebyshev(d, 'x') + "+" + chebyshev(d, 'y') + "+" + chebyshev(d, 'z') + "+1",
-                   chCamera, chClip});
+    out.push_back({"chmutov-" + std::to_string(d),
+                   chebyshev(d, 'x') + "+" + chebyshev(d, 'y') + "+" + chebyshev(d, 'z') + "+1", chCamera, chClip});
   return out;
 }
 
@@ -181,7 +182,8 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
     const std::vector<test::ExactHit> truth = oracleImage(oracle);
     const Score onCpu = score(cpu.render(req).surface, truth, map, c.clip.radius);
     EXPECT_LE(onCpu.fraction(), kMaxWrong) << c.name << ": CPU renderer";
-    std::printf("%-12s %3d %6d %5d %8.3f%%", c.name.c_str(), bound.degree, onCpu.unambiguous, onCpu.hits, 100.0 * onCpu.fraction());
+    std::printf("%-12s %3d %6d %5d %8.3f%%", c.name.c_str(), bound.degree, onCpu.unambiguous, onCpu.hits,
+                100.0 * onCpu.fraction());
 #ifndef SURFCAST_TEST_GPU
     std::printf("\n");
 #else

@@ -40,7 +40,7 @@ TEST(Expr, NumbersAsUsersTypeThem) {
 
 TEST(Expr, PrecedenceAndAssociativity) {
   EXPECT_DOUBLE_EQ(eval("1+2*x^2", 3, 0, 0), 19.0);
-  EXPECT_DOUBLE_EQ(eval("-x^2", 3, 0, 0), -9.0);   // -(x^2), as in SURFER
+  EXPECT_DOUBLE_EQ(eval("-x^2", 3, 0, 0), -9.0);     // -(x^2), as in SURFER
   EXPECT_DOUBLE_EQ(eval("2^3^2*x", 1, 0, 0), 512.0); // right-associative
   EXPECT_DOUBLE_EQ(eval("x-y-z", 1, 2, 3), -4.0);    // left-associative
   EXPECT_DOUBLE_EQ(eval("x/2/2", 8, 0, 0), 2.0);
@@ -224,7 +224,8 @@ std::string randomFormula(std::mt19937& rng, int depth) {
   case 3: return "(" + randomFormula(rng, depth - 1) + "+" + randomFormula(rng, depth - 1) + ")";
   case 4: return "(" + randomFormula(rng, depth - 1) + "-" + randomFormula(rng, depth - 1) + ")";
   case 5: return randomFormula(rng, depth - 1) + "*" + randomFormula(rng, depth - 1);
-  case 6: return "(" + randomFormula(rng, depth - 1) + ")^" + std::to_string(std::uniform_int_distribution<int>(0, 2)(rng));
+  case 6:
+    return "(" + randomFormula(rng, depth - 1) + ")^" + std::to_string(std::uniform_int_distribution<int>(0, 2)(rng));
   default: return "-" + randomFormula(rng, depth - 1) + "/4";
   }
 }

@@ -26,8 +26,8 @@ RenderResult renderBarth(const expr::Tape& tape, int degree) {
 
 TEST(GlfwWindow, RendersLikeTheHeadlessBackend) {
   ASSERT_NE(std::getenv("DISPLAY"), nullptr) << "run under xvfb-run (ctest does)";
-  const expr::BoundFormula b = expr::compileFormula(
-      "4*(phi^2*x^2-y^2)*(phi^2*y^2-z^2)*(phi^2*z^2-x^2)-(1+2*phi)*(x^2+y^2+z^2-1)^2", {});
+  const expr::BoundFormula b =
+      expr::compileFormula("4*(phi^2*x^2-y^2)*(phi^2*y^2-z^2)*(phi^2*z^2-x^2)-(1+2*phi)*(x^2+y^2+z^2-1)^2", {});
   const expr::Tape tape(b.folded);
   RenderResult headless;
   {

@@ -16,10 +16,10 @@
 // up to 0.62 at single pixels where the gradient vanishes (monoid-quintic): that is not this
 // test's configuration.
 // Regenerate the references with scripts/update-references (review them as an image diff).
-#include "io/image_io.h"
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "core/image_compare.h"
+#include "io/image_io.h"
 #include "platform/context.h"
 #include "render/gpu/gpu_renderer.h"
 #include "support/gallery.h"
@@ -88,17 +88,19 @@ TEST(Golden, GalleryMatchesTheReferenceImages) {
     ADD_FAILURE() << scene.name << ": " << r.failingPercent << "% of pixels differ by more than " << kFail
                   << " (allowed " << kFailPercent << "%); worst " << r.maxDifference << " at (" << r.worstX << ", "
                   << r.worstY << ") (cap " << kHardFail << "); GL: " << renderer << "\n  actual " << actualPath
-                  << "\n  diff   " << diffPath << "\n  reproduce: idiff -fail " << kFail << " -failpercent " << kFailPercent
-                  << " -hardfail " << kHardFail << " " << actualPath << " " << reference;
+                  << "\n  diff   " << diffPath << "\n  reproduce: idiff -fail " << kFail << " -failpercent "
+                  << kFailPercent << " -hardfail " << kHardFail << " " << actualPath << " " << reference;
   }
   // Update mode never passes: a run with SURFCAST_UPDATE_REFERENCES set compared nothing.
   if (update)
     FAIL() << "updated " << updated << " reference images in " << refs.string()
-           << " and compared none (SURFCAST_UPDATE_REFERENCES is set): review them as an image diff, then run the test without it";
+           << " and compared none (SURFCAST_UPDATE_REFERENCES is set): review them as an image diff, then run the test "
+              "without it";
   // The whole gallery, every reference, nothing else.
   EXPECT_EQ(gallery.size(), filesIn(std::filesystem::path(SURFCAST_ASSETS) / "surfaces", ".toml"));
   EXPECT_EQ(checked, gallery.size());
-  EXPECT_EQ(filesIn(refs, ".png"), gallery.size()) << "a reference image without a gallery surface in " << refs.string();
+  EXPECT_EQ(filesIn(refs, ".png"), gallery.size())
+      << "a reference image without a gallery surface in " << refs.string();
   std::printf("%zu reference images compared (fail %.4f, failpercent %.2f, hardfail %.2f); GL: %s\n", checked, kFail,
               kFailPercent, kHardFail, renderer.c_str());
 }

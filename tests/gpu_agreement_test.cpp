@@ -45,9 +45,9 @@ constexpr double kMinColorAgreementFloat = 0.995;
 
 struct Agreement {
   int pixels = 0, gpuHits = 0, cpuHits = 0, agree = 0, both = 0, close = 0;
-  int colorClose = 0;    // of the pixels where both agree on hit or miss
+  int colorClose = 0; // of the pixels where both agree on hit or miss
   double maxErr = 0;
-  double maxColor = 0;   // largest channel difference of the colors where both agree
+  double maxColor = 0;                // largest channel difference of the colors where both agree
   double repaired = 0, undecided = 0; // the GPU's certified path
   double hitMiss() const { return static_cast<double>(agree) / pixels; }
   double positions() const { return both ? static_cast<double>(close) / both : 1.0; }
@@ -55,7 +55,8 @@ struct Agreement {
 };
 
 // Both renderers on one request (with surface buffers); positions relative to radius.
-Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const RenderRequest& req, double radius, const std::string& what) {
+Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const RenderRequest& req, double radius,
+                  const std::string& what) {
   const RenderResult g = gpu.render(req);
   const RenderResult c = cpu.render(req);
   EXPECT_EQ(gl::checkError("the gallery render"), "") << what;
@@ -71,7 +72,8 @@ Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const RenderRequest& req, 
       a.agree += hg == hc;
       if (hg != hc) continue;
       double color = 0.0;
-      for (int ch = 0; ch < 4; ++ch) color = std::max(color, static_cast<double>(std::fabs(g.color.at(p, q)[ch] - c.color.at(p, q)[ch])));
+      for (int ch = 0; ch < 4; ++ch)
+        color = std::max(color, static_cast<double>(std::fabs(g.color.at(p, q)[ch] - c.color.at(p, q)[ch])));
       a.maxColor = std::max(a.maxColor, color);
       a.colorClose += color <= kColorTolerance;
       if (!hg) continue;
@@ -100,19 +102,20 @@ TEST(GpuAgreement, GpuMatchesCpuOnTheGallery) {
   ASSERT_NO_THROW(context = platform::createHeadlessContext()) << "no GL context: the GPU tests must run";
   GLint major = 0;
   gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
-  std::printf("GL: %s via %s, GL major version %d\n", platform::rendererString().c_str(), context->backend().c_str(), major);
+  std::printf("GL: %s via %s, GL major version %d\n", platform::rendererString().c_str(), context->backend().c_str(),
+              major);
   GpuRenderer gpu;
   ASSERT_TRUE(gpu.certified());
   CpuRenderer cpu;
-  std::printf("%-24s %3s %7s %7s %9s %10s %11s %9s %9s %9s %9s\n", "surface", "deg", "gpu", "cpu", "hit/miss", "pos<1e-3R",
-              "max err/R", "color", "max color", "repaired", "undecided");
+  std::printf("%-24s %3s %7s %7s %9s %10s %11s %9s %9s %9s %9s\n", "surface", "deg", "gpu", "cpu", "hit/miss",
+              "pos<1e-3R", "max err/R", "color", "max color", "repaired", "undecided");
   int surfaces = 0;
   for (const Scene& scene : test::loadGallery()) {
     int degree = 0;
     const Agreement a = compare(gpu, cpu, scene, degree);
-    std::printf("%-24s %3d %7d %7d %8.3f%% %9.3f%% %11.2e %8.3f%% %9.4f %8.3f%% %8.4f%%\n", scene.name.c_str(), degree, a.gpuHits,
-                a.cpuHits, 100 * a.hitMiss(), 100 * a.positions(), a.maxErr, 100 * a.colors(), a.maxColor, 100 * a.repaired,
-                100 * a.undecided);
+    std::printf("%-24s %3d %7d %7d %8.3f%% %9.3f%% %11.2e %8.3f%% %9.4f %8.3f%% %8.4f%%\n", scene.name.c_str(), degree,
+                a.gpuHits, a.cpuHits, 100 * a.hitMiss(), 100 * a.positions(), a.maxErr, 100 * a.colors(), a.maxColor,
+                100 * a.repaired, 100 * a.undecided);
     std::fflush(stdout);
     EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name;
     EXPECT_GE(a.positions(), kMinPositionAgreement) << scene.name << " (max " << a.maxErr << " R)";
@@ -146,10 +149,11 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
       }
       if (v == "no clip") req.clip.shape = ClipShape::None;
       req.camera = defaultCamera(req.clip, v == "orthographic" ? Projection::Orthographic : Projection::Perspective);
-      if (v == "eye inside") req.camera.eye = req.clip.center + 0.9 * req.clip.radius * glm::normalize(req.camera.eye - req.clip.center);
+      if (v == "eye inside")
+        req.camera.eye = req.clip.center + 0.9 * req.clip.radius * glm::normalize(req.camera.eye - req.clip.center);
       const Agreement a = compare(gpu, cpu, req, scene.clip.radius, scene.name + " " + v);
-      std::printf("%-14s %-13s %6d %6d %8.3f%% %9.3f%% %11.2e\n", scene.name.c_str(), view, a.gpuHits, a.cpuHits, 100 * a.hitMiss(),
-                  100 * a.positions(), a.maxErr);
+      std::printf("%-14s %-13s %6d %6d %8.3f%% %9.3f%% %11.2e\n", scene.name.c_str(), view, a.gpuHits, a.cpuHits,
+                  100 * a.hitMiss(), 100 * a.positions(), a.maxErr);
       EXPECT_GT(a.cpuHits, 100) << scene.name << " " << v;
       EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name << " " << v;
       EXPECT_EQ(a.close, a.both) << scene.name << " " << v << " (max " << a.maxErr << " R)";

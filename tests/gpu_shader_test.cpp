@@ -1,9 +1,9 @@
 // Shader programs on a real driver: every degree bucket compiles (and how long it takes), and
 // a broken shader is reported with file:line, the line itself, the GLSL version and defines.
-#include "gl/program.h"
-#include "platform/context.h"
 #include "core/expr/polynomial.h"
 #include "core/scene.h"
+#include "gl/program.h"
+#include "platform/context.h"
 #include "render/gpu/gpu_renderer.h"
 
 #include <gtest/gtest.h>
@@ -16,9 +16,10 @@ namespace {
 // The root pass's files from the renderer's pass table, with the defines given.
 gl::Program buildRootPass(const gl::Defines& defines) {
   const gpu::PassFiles& files = gpu::passFiles(gpu::Pass::Root);
-  return gl::Program::build({{GL_VERTEX_SHADER, {files.vertex}},
-                             {GL_FRAGMENT_SHADER, std::vector<std::string>(files.fragment.begin(), files.fragment.end())}},
-                            defines);
+  return gl::Program::build(
+      {{GL_VERTEX_SHADER, {files.vertex}},
+       {GL_FRAGMENT_SHADER, std::vector<std::string>(files.fragment.begin(), files.fragment.end())}},
+      defines);
 }
 
 // Every degree 1..40 through the real renderer (program build + a 16x16 frame of a surface of
@@ -78,7 +79,9 @@ TEST(GpuShaders, CompileErrorsNameFileLineAndDefines) {
     const std::string report = e.what();
     EXPECT_NE(report.find("shaders/lib/bernstein.glsl:"), std::string::npos) << report;
     EXPECT_NE(report.find("  > "), std::string::npos) << "offending line shown:\n" << report;
-    EXPECT_NE(report.find("GLSL 330 core, fragment shader; defines: MAX_DEGREE=4 MAX_COEFFS=bogus KP=2 SURFACE_BUFFERS=0"), std::string::npos)
+    EXPECT_NE(
+        report.find("GLSL 330 core, fragment shader; defines: MAX_DEGREE=4 MAX_COEFFS=bogus KP=2 SURFACE_BUFFERS=0"),
+        std::string::npos)
         << report;
   }
 }

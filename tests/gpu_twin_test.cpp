@@ -130,7 +130,8 @@ std::vector<GpuAnswer> runProbe(int d, const std::vector<Row>& rows, bool inDoub
 // within twice the tolerance (each side stops within it), or none on both sides. B and B':
 // within 16 units of Real's rounding of the condition sums Σ |c_i| B_i(t) and d Σ |Δc_i| B_i(t)
 // (the O(d) evaluation's error bound, with float's or double's unit on both sides).
-template <class Real> int compareRows(int d, const std::vector<Row>& rows, const std::vector<GpuAnswer>& gpu, const char* what) {
+template <class Real>
+int compareRows(int d, const std::vector<Row>& rows, const std::vector<GpuAnswer>& gpu, const char* what) {
   int mismatches = 0;
   const double unit = std::numeric_limits<Real>::epsilon();
   for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -144,20 +145,23 @@ template <class Real> int compareRows(int d, const std::vector<Row>& rows, const
     const Real a = static_cast<Real>(rows[r].a), b = static_cast<Real>(rows[r].b), t = static_cast<Real>(rows[r].t);
     const RootResult<Real> cpu = firstRoot(c.data(), d, a, b, opt);
     const bool gpuFound = gpu[r].w >= 0.0f;
-    bool ok = cpu.found == gpuFound && (!gpuFound || std::fabs(static_cast<double>(cpu.w) - gpu[r].w) <= 2.0 * kTolerance);
+    bool ok =
+        cpu.found == gpuFound && (!gpuFound || std::fabs(static_cast<double>(cpu.w) - gpu[r].w) <= 2.0 * kTolerance);
     ok = ok && static_cast<int>(gpu[r].changes) == detail::signChanges(c.data(), d, Real(0));
     const double value = static_cast<double>(evaluateBernstein(c.data(), d, t));
     const double valueBound = 16 * unit * static_cast<double>(evaluateBernsteinDeCasteljau(absC.data(), d, t));
     ok = ok && std::fabs(value - gpu[r].value) <= valueBound;
     if (d > 0) {
       const double derivative = static_cast<double>(evaluateBernsteinDerivative(c.data(), d, t));
-      const double derivativeBound = 16 * unit * d * static_cast<double>(evaluateBernsteinDeCasteljau(absDiff.data(), d - 1, t));
+      const double derivativeBound =
+          16 * unit * d * static_cast<double>(evaluateBernsteinDeCasteljau(absDiff.data(), d - 1, t));
       ok = ok && std::fabs(derivative - gpu[r].derivative) <= derivativeBound;
     }
     if (!ok) {
       ++mismatches;
-      ADD_FAILURE() << what << " degree " << d << " row " << r << ": C++ root " << (cpu.found ? static_cast<double>(cpu.w) : -1.0)
-                    << ", GLSL " << gpu[r].w << "; B(t) " << value << " vs " << gpu[r].value;
+      ADD_FAILURE() << what << " degree " << d << " row " << r << ": C++ root "
+                    << (cpu.found ? static_cast<double>(cpu.w) : -1.0) << ", GLSL " << gpu[r].w << "; B(t) " << value
+                    << " vs " << gpu[r].value;
     }
   }
   return mismatches;

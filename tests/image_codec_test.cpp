@@ -45,7 +45,8 @@ const ImageCodec& oiio() {
 TEST(ImageCodecs, PngRoundTripKeepsPixelsAndMetadata) {
   const std::string path = (fs::temp_directory_path() / "surfcast-codec-test.png").string();
   const Image img = gradient(37, 21);
-  const std::string scene = std::string("title = \"Endra\xc3\x9f octic\"\nformula = '") + std::string(3000, 'x') + "'\n";
+  const std::string scene =
+      std::string("title = \"Endra\xc3\x9f octic\"\nformula = '") + std::string(3000, 'x') + "'\n";
   io::writeImage(path, img, {{"surfcast:scene", scene}, {"surfcast:degree", "8"}, {"ImageDescription", "a torus"}});
   Metadata m;
   const Image back = io::readImage(path, &m);
@@ -79,7 +80,8 @@ TEST(ImageCodecs, PngWrittenByOpenImageIoReadsTheSame) {
   ASSERT_EQ(oiio().read(path, &b, viaOiio), "");
   ASSERT_GT(a.width, 0);
   ASSERT_EQ(a.pixels.size(), b.pixels.size());
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) ASSERT_EQ(a.pixels[i], b.pixels[i]) << i << " of " << a.pixels.size();
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    ASSERT_EQ(a.pixels[i], b.pixels[i]) << i << " of " << a.pixels.size();
   EXPECT_EQ(value(viaPng, "surfcast:reference"), value(viaOiio, "surfcast:reference"));
   EXPECT_NE(value(viaPng, "surfcast:reference"), "<missing>");
 }
@@ -87,7 +89,8 @@ TEST(ImageCodecs, PngWrittenByOpenImageIoReadsTheSame) {
 TEST(ImageCodecs, ExrGoesThroughThePlugin) {
   const std::string path = (fs::temp_directory_path() / "surfcast-codec-test.exr").string();
   Image img(4, 3, 5);
-  for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = 0.1f * static_cast<float>(i) - 2.0f; // float, negative too
+  for (std::size_t i = 0; i < img.pixels.size(); ++i)
+    img.pixels[i] = 0.1f * static_cast<float>(i) - 2.0f; // float, negative too
   io::writeImage(path, img, {{"surfcast:degree", "6"}}, {"R", "G", "B", "A", "Z"});
   Metadata m;
   const Image back = io::readImage(path, &m); // RGBA of it

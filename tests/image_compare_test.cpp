@@ -17,8 +17,8 @@ TEST(ImageCompare, ThresholdsAsIdiff) {
   EXPECT_DOUBLE_EQ(r.maxDifference, 0.5);
   EXPECT_EQ(r.worstX, 3);
   EXPECT_EQ(r.worstY, 4);
-  EXPECT_TRUE(compareImages(a, b, {0.1, 1.0}).passed);  // 1% allowed
-  EXPECT_TRUE(compareImages(a, b, {0.5, 0.0}).passed);  // under the threshold
+  EXPECT_TRUE(compareImages(a, b, {0.1, 1.0}).passed); // 1% allowed
+  EXPECT_TRUE(compareImages(a, b, {0.5, 0.0}).passed); // under the threshold
   EXPECT_FALSE(compareImages(a, Image(10, 11), {1.0, 100.0}).passed);
   EXPECT_FLOAT_EQ(differenceImage(a, b, 2.0f).at(3, 4)[1], 1.0f);
 }
@@ -26,9 +26,9 @@ TEST(ImageCompare, ThresholdsAsIdiff) {
 TEST(ImageCompare, HardFailCapsTheLargestDifference) {
   Image a(10, 10), b(10, 10);
   b.at(7, 1)[0] = 0.25f;
-  EXPECT_TRUE(compareImages(a, b, {0.1, 1.0}).passed);         // 1% allowed, no cap
-  EXPECT_FALSE(compareImages(a, b, {0.1, 1.0, 0.2}).passed);   // but 0.25 > the cap 0.2
-  EXPECT_TRUE(compareImages(a, b, {0.1, 1.0, 0.25}).passed);   // the cap itself is allowed
+  EXPECT_TRUE(compareImages(a, b, {0.1, 1.0}).passed);       // 1% allowed, no cap
+  EXPECT_FALSE(compareImages(a, b, {0.1, 1.0, 0.2}).passed); // but 0.25 > the cap 0.2
+  EXPECT_TRUE(compareImages(a, b, {0.1, 1.0, 0.25}).passed); // the cap itself is allowed
 }
 
 } // namespace

@@ -111,7 +111,9 @@ TEST(Jsurf, ExportThenImportIsTheIdentityOnTheGallery) {
     const Scene b = parseJsurf(sceneToJsurf(a), "export.jsurf", unsupported);
     EXPECT_TRUE(unsupported.empty()) << a.name;
     // The formula as typed, less its /* comments */ (jsurf's parser takes none).
-    EXPECT_EQ(expr::compileFormula(b.formula, b.parameterValues()).degree, expr::compileFormula(a.formula, a.parameterValues()).degree) << a.name;
+    EXPECT_EQ(expr::compileFormula(b.formula, b.parameterValues()).degree,
+              expr::compileFormula(a.formula, a.parameterValues()).degree)
+        << a.name;
     EXPECT_EQ(b.formula.find("/*"), std::string::npos) << a.name;
     EXPECT_EQ(b.parameterValues(), a.parameterValues()) << a.name;
     EXPECT_NEAR(b.clip.radius, a.clip.radius, 1e-12 * a.clip.radius) << a.name;
@@ -120,9 +122,10 @@ TEST(Jsurf, ExportThenImportIsTheIdentityOnTheGallery) {
     EXPECT_EQ(cb.projection, ca.projection) << a.name;
     const double scale = a.clip.radius;
     EXPECT_NEAR(glm::length(cb.target - ca.target), 0.0, 1e-9 * scale) << a.name;
-    EXPECT_NEAR(glm::length(glm::normalize(cb.eye - cb.target) - glm::normalize(ca.eye - ca.target)), 0.0, 1e-9) << a.name;
+    EXPECT_NEAR(glm::length(glm::normalize(cb.eye - cb.target) - glm::normalize(ca.eye - ca.target)), 0.0, 1e-9)
+        << a.name;
     EXPECT_NEAR(glm::length(cb.up - glm::normalize(ca.up - glm::dot(ca.up, glm::normalize(ca.eye - ca.target)) *
-                                                                 glm::normalize(ca.eye - ca.target))),
+                                                               glm::normalize(ca.eye - ca.target))),
                 0.0, 1e-9)
         << a.name;
     if (ca.projection == Projection::Perspective) {
@@ -135,8 +138,9 @@ TEST(Jsurf, ExportThenImportIsTheIdentityOnTheGallery) {
     EXPECT_EQ(b.shading.back.shininess, a.shading.back.shininess) << a.name;
     ASSERT_EQ(b.shading.lights.size(), a.shading.lights.size()) << a.name;
     for (std::size_t i = 0; i < a.shading.lights.size(); ++i) {
-      EXPECT_NEAR(glm::length(glm::normalize(b.shading.lights[i].direction) - glm::normalize(a.shading.lights[i].direction)),
-                  0.0, 1e-12)
+      EXPECT_NEAR(
+          glm::length(glm::normalize(b.shading.lights[i].direction) - glm::normalize(a.shading.lights[i].direction)),
+          0.0, 1e-12)
           << a.name;
       EXPECT_NEAR(glm::length(b.shading.lights[i].color - a.shading.lights[i].color), 0.0, 1e-12) << a.name;
     }
@@ -152,7 +156,8 @@ TEST(Jsurf, MalformedValuesNameTheLine) {
     loadJsurf(kData + "malformed.jsurf", unsupported);
     FAIL() << "no error";
   } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("malformed.jsurf:3: rotation_matrix needs 16 numbers, found 3"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("malformed.jsurf:3: rotation_matrix needs 16 numbers, found 3"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_THROW(parseJsurf("scale_factor=1\n", "x.jsurf", unsupported), SceneError);

@@ -111,13 +111,13 @@ TEST(Normals, BothRenderersMatchTheGradientOnTheGallery) {
     const NormalScore g = scoreNormals(gpu.render(req), tape, req, gpuTolerance);
     for (const auto& [name, score, tolerance] :
          {std::tuple{"CPU", c, kCpuTolerance}, std::tuple{"GPU", g, gpuTolerance}}) {
-      EXPECT_EQ(score.wrong, 0) << scene.name << ", " << name << ": " << score.wrong << " normals off by more than " << tolerance
-                                << " rad (worst " << score.worst << ")";
+      EXPECT_EQ(score.wrong, 0) << scene.name << ", " << name << ": " << score.wrong << " normals off by more than "
+                                << tolerance << " rad (worst " << score.worst << ")";
       EXPECT_GE(score.compared, kMinCompared * score.hits) << scene.name << ", " << name;
       EXPECT_GT(score.hits, 0) << scene.name << ", " << name;
     }
-    std::printf("%-26s cpu %5d/%5d compared, worst %.2e rad | gpu %5d/%5d, worst %.2e rad\n", scene.name.c_str(), c.compared,
-                c.hits, c.worst, g.compared, g.hits, g.worst);
+    std::printf("%-26s cpu %5d/%5d compared, worst %.2e rad | gpu %5d/%5d, worst %.2e rad\n", scene.name.c_str(),
+                c.compared, c.hits, c.worst, g.compared, g.hits, g.worst);
     ++surfaces;
   }
   EXPECT_EQ(surfaces, 49);

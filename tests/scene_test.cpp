@@ -60,7 +60,8 @@ TEST(Scene, ErrorsNameFileAndLine) {
   EXPECT_NE(errorOf("formula = 3\n").find("test.toml:1: formula must be a string"), std::string::npos);
   EXPECT_NE(errorOf("formula = \"x\"\n[clip]\nradius = -1\n").find("test.toml:3:"), std::string::npos);
   EXPECT_NE(errorOf("formula = \"x\"\n[clip]\nshape = \"cone\"\n").find("sphere"), std::string::npos);
-  EXPECT_NE(errorOf("formula = \"x\"\n[camera]\neye = [1, 2]\n").find("test.toml:3: camera eye must be an array of 3"), std::string::npos);
+  EXPECT_NE(errorOf("formula = \"x\"\n[camera]\neye = [1, 2]\n").find("test.toml:3: camera eye must be an array of 3"),
+            std::string::npos);
   EXPECT_NE(errorOf("formula = \"x\n").find("test.toml:1:"), std::string::npos);
   EXPECT_NE(errorOf("name = \"x\"\n").find("no formula"), std::string::npos);
 }

@@ -56,7 +56,8 @@ TEST(Tape, EvaluationSpeedIsReported) {
     const auto t0 = std::chrono::steady_clock::now();
     tape.evaluateBatch(x.data(), y.data(), z.data(), out.data(), n);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%s: %zu instructions, %zu slots, %.1f ns per point\n", name, tape.size(), tape.slotCount(), 1e9 * sec / n);
+    std::printf("%s: %zu instructions, %zu slots, %.1f ns per point\n", name, tape.size(), tape.slotCount(),
+                1e9 * sec / n);
     EXPECT_TRUE(std::isfinite(out[0]));
   }
 }

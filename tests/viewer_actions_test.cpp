@@ -94,7 +94,8 @@ TEST_F(ViewerActions, AnAnimationPausesOnceAtARefusedValue) {
 
 TEST_F(ViewerActions, SceneFilesThatFailKeepTheSurface) {
   loadSceneFileIntoViewer(s, "/nonexistent/scene.toml");
-  EXPECT_TRUE(contains(s.message, "kept the last good surface: scene file /nonexistent/scene.toml does not exist")) << s.message;
+  EXPECT_TRUE(contains(s.message, "kept the last good surface: scene file /nonexistent/scene.toml does not exist"))
+      << s.message;
   loadSceneFileIntoViewer(s, std::string(SURFCAST_TESTS) + "/data/malformed.jsurf");
   EXPECT_TRUE(contains(s.message, "kept the last good surface: ")) << s.message;
   EXPECT_TRUE(contains(s.message, "malformed.jsurf:3: rotation_matrix needs 16 numbers")) << s.message;

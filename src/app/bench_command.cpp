@@ -1,12 +1,12 @@
 #include "app/commands.h"
 #include "app/exit_codes.h"
-#include "app/gpu_session.h"
 #include "app/gallery.h"
+#include "app/gpu_session.h"
 #include "app/scene_options.h"
 #include "core/frustum.h"
 #include "core/frustum_form.h"
-#include "render/cpu/cpu_renderer.h"
 #include "core/timing.h"
+#include "render/cpu/cpu_renderer.h"
 
 #include <algorithm>
 #include <chrono>
@@ -46,22 +46,35 @@ std::vector<int> parseList(const std::string& s) {
 class BenchCommand : public Command {
 public:
   explicit BenchCommand(CLI::App& parent) {
-    m_sub = parent.add_subcommand("bench", "Print timings: the GPU renderer (default) or the CPU stage and CPU renderer");
-    m_sub->add_option("--stage", m_stage, "gpu: frames of a turning camera on the GPU renderer; cpu: F, G and the CPU renderer per degree")
+    m_sub =
+        parent.add_subcommand("bench", "Print timings: the GPU renderer (default) or the CPU stage and CPU renderer");
+    m_sub
+        ->add_option("--stage", m_stage,
+                     "gpu: frames of a turning camera on the GPU renderer; cpu: F, G and the CPU renderer per degree")
         ->check(CLI::IsMember({"gpu", "cpu"}))
         ->capture_default_str();
-    m_sub->add_option("--frames", m_frames, "GPU: frames of the turning camera per surface and size")->check(CLI::Range(1, 100000))->capture_default_str();
+    m_sub->add_option("--frames", m_frames, "GPU: frames of the turning camera per surface and size")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
     m_sub->add_option("--gpu-sizes", m_gpuSizes, "GPU: image sizes, e.g. 512,1920x1080")->capture_default_str();
-    m_sub->add_option("--precision", m_precision, "GPU: shader precision, auto (certified float), float or double (plain)")
+    m_sub
+        ->add_option("--precision", m_precision,
+                     "GPU: shader precision, auto (certified float), float or double (plain)")
         ->check(CLI::IsMember({"auto", "float", "double"}))
         ->capture_default_str();
-    m_sub->add_option("--gl", m_gl, "GPU: GL context, auto, egl or osmesa")->check(CLI::IsMember({"auto", "egl", "osmesa"}))->capture_default_str();
+    m_sub->add_option("--gl", m_gl, "GPU: GL context, auto, egl or osmesa")
+        ->check(CLI::IsMember({"auto", "egl", "osmesa"}))
+        ->capture_default_str();
     m_sub->add_flag("--gl-debug", m_glDebug, "GPU: print the GL driver's debug messages (KHR_debug) on stderr");
     m_sub->add_option("--degrees", m_degrees, "Degrees of the compact test formula, e.g. 2-40")->capture_default_str();
-    m_sub->add_option("--sweep", m_sweep, "GPU: also the compact formula at these degrees, e.g. 2-40 (empty: none)")->capture_default_str();
-    m_sub->add_option("--sizes", m_sizes, "Image sizes for the CPU renderer, e.g. 256,512 (empty: none)")->capture_default_str();
+    m_sub->add_option("--sweep", m_sweep, "GPU: also the compact formula at these degrees, e.g. 2-40 (empty: none)")
+        ->capture_default_str();
+    m_sub->add_option("--sizes", m_sizes, "Image sizes for the CPU renderer, e.g. 256,512 (empty: none)")
+        ->capture_default_str();
     m_sub->add_option("--surfaces", m_surfaces, "Gallery surfaces to time as well")->delimiter(',');
-    m_sub->add_option("--repeat", m_repeat, "Repetitions of the CPU stage (median)")->check(CLI::Range(1, 100000))->capture_default_str();
+    m_sub->add_option("--repeat", m_repeat, "Repetitions of the CPU stage (median)")
+        ->check(CLI::Range(1, 100000))
+        ->capture_default_str();
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
   }
 

@@ -13,9 +13,9 @@
 #include "app/gallery.h"
 #include "app/gpu_session.h"
 #include "app/scene_options.h"
+#include "core/timing.h"
 #include "platform/context.h"
 #include "render/gpu/gpu_renderer.h"
-#include "core/timing.h"
 
 #include <chrono>
 #include <cstdio>
@@ -41,8 +41,8 @@ struct Totals {
 };
 
 void printHeader() {
-  std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s %8s %9s %9s %8s\n", "surface", "deg", "size", "first", "F+G", "upload",
-              "GPU", "frame", "readback", "wall", "FPS", "repaired", "undecided", "repair");
+  std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s %8s %9s %9s %8s\n", "surface", "deg", "size", "first", "F+G",
+              "upload", "GPU", "frame", "readback", "wall", "FPS", "repaired", "undecided", "repair");
 }
 
 void printRow(const std::string& name, int degree, int w, int h, const Totals& t, int frames, bool certified) {
@@ -52,10 +52,9 @@ void printRow(const std::string& name, int degree, int w, int h, const Totals& t
               (std::to_string(w) + "x" + std::to_string(h)).c_str(), 1e3 * t.first, 1e3 * t.fg / n, 1e3 * t.upload / n,
               1e3 * t.gpu / n, 1e3 * frame, 1e3 * t.readback / n, 1e3 * t.wall / n, n / t.wall);
   if (certified)
-    std::printf(" %8.3f%% %8.4f%% %8.1f\n", 100.0 * t.certified.repairedFraction(), 100.0 * t.certified.undecidedFraction(),
-                1e3 * t.repair / n);
-  else
-    std::printf(" %9s %9s %8s\n", "-", "-", "-");
+    std::printf(" %8.3f%% %8.4f%% %8.1f\n", 100.0 * t.certified.repairedFraction(),
+                100.0 * t.certified.undecidedFraction(), 1e3 * t.repair / n);
+  else std::printf(" %9s %9s %8s\n", "-", "-", "-");
   std::fflush(stdout);
 }
 
@@ -80,10 +79,8 @@ void benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions
       const auto t0 = Clock::now();
       const RenderResult r = renderer.render(req);
       const double seconds = secondsSince(t0);
-      if (f == 0)
-        t.first = seconds;
-      else
-        t.add(r.stats, seconds);
+      if (f == 0) t.first = seconds;
+      else t.add(r.stats, seconds);
     }
     printRow(scene.name, c.bound.degree, w, h, t, o.frames, renderer.certified());
   }
@@ -96,8 +93,8 @@ void benchAll(const GpuBenchOptions& o) {
   for (int d : o.sweep) {
     const Scene s = compactTestScene(d);
     if (d > renderer.maxDegree()) {
-      std::printf("%-20s %4d  above this GL driver's limit (%d): surfcast render uses the CPU renderer\n", s.name.c_str(), d,
-                  renderer.maxDegree());
+      std::printf("%-20s %4d  above this GL driver's limit (%d): surfcast render uses the CPU renderer\n",
+                  s.name.c_str(), d, renderer.maxDegree());
       continue;
     }
     benchScene(renderer, s, o);

@@ -17,7 +17,9 @@ int runCli(int argc, char** argv) {
   app.require_subcommand(0, 1);
   // The command table: one entry per subcommand.
   std::vector<std::unique_ptr<Command>> commands;
-  for (auto make : {makeRenderCommand, makeViewCommand, makeBenchCommand, makeListCommand, makeExportCommand, makeDiffCommand}) commands.push_back(make(app));
+  for (auto make :
+       {makeRenderCommand, makeViewCommand, makeBenchCommand, makeListCommand, makeExportCommand, makeDiffCommand})
+    commands.push_back(make(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -30,7 +32,9 @@ int runCli(int argc, char** argv) {
   }
   if (version) {
     std::cout << "surfcast " SURFCAST_VERSION "\n";
-    if (verbose) std::cout << "build: " SURFCAST_BUILD_OPTIONS "\n" << "renderer: " << describeRenderer() << "\n";
+    if (verbose)
+      std::cout << "build: " SURFCAST_BUILD_OPTIONS "\n"
+                << "renderer: " << describeRenderer() << "\n";
     return kExitOk;
   }
   if (app.get_subcommands().empty()) {

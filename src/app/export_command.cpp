@@ -4,13 +4,13 @@
 // (surf-alggeo) or a POV-Ray scene with a `poly` object; both show the same surface, clip
 // sphere and image size, with each program's own orthographic-like camera looking down -z, so
 // those pictures agree in content, not in viewpoint.
-#include "io/atomic_file.h"
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/gallery.h"
 #include "app/scene_options.h"
 #include "core/expr/expand.h"
 #include "core/jsurf.h"
+#include "io/atomic_file.h"
 
 #include <cstdio>
 #include <iostream>
@@ -47,7 +47,9 @@ std::string povrayScene(const Scene& s, const CompiledScene& c) {
   const expr::ExpansionResult ex = expr::expandDegree(c.bound.folded);
   if (!ex.complete) throw UserError{kExitBadInput, "the formula is too large to expand into POV-Ray's poly form"};
   const int d = c.bound.degree;
-  if (d > 35) throw UserError{kExitBadInput, "POV-Ray's poly object stops at degree 35; this surface has degree " + std::to_string(d)};
+  if (d > 35)
+    throw UserError{kExitBadInput,
+                    "POV-Ray's poly object stops at degree 35; this surface has degree " + std::to_string(d)};
   std::ostringstream coeffs;
   bool first = true;
   for (int i = d; i >= 0; --i)

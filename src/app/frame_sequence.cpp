@@ -31,7 +31,8 @@ FrameSequence::FrameSequence(const SequenceOptions& o, const std::string& patter
   if (!o.animate.empty()) {
     const std::size_t eq = o.animate.find('='), colon = o.animate.find(':', eq == std::string::npos ? 0 : eq);
     if (eq == std::string::npos || eq == 0 || colon == std::string::npos ||
-        !parseDouble(o.animate.substr(eq + 1, colon - eq - 1), m_from) || !parseDouble(o.animate.substr(colon + 1), m_to))
+        !parseDouble(o.animate.substr(eq + 1, colon - eq - 1), m_from) ||
+        !parseDouble(o.animate.substr(colon + 1), m_to))
       throw UserError{kExitBadInput, "--animate '" + o.animate + "': expected PARAM=FROM:TO, e.g. a=0:2"};
     m_parameter = o.animate.substr(0, eq);
   }
@@ -39,10 +40,12 @@ FrameSequence::FrameSequence(const SequenceOptions& o, const std::string& patter
   if (!o.frames.empty()) {
     const std::size_t dash = o.frames.find('-');
     int a = 0, b = 0;
-    const bool ok = dash == std::string::npos ? parseInt(o.frames, a) && (b = a, true)
-                                              : parseInt(o.frames.substr(0, dash), a) && parseInt(o.frames.substr(dash + 1), b);
+    const bool ok = dash == std::string::npos
+                        ? parseInt(o.frames, a) && (b = a, true)
+                        : parseInt(o.frames.substr(0, dash), a) && parseInt(o.frames.substr(dash + 1), b);
     if (!ok || a > b || b >= m_total)
-      throw UserError{kExitBadInput, "--frames '" + o.frames + "': expected A-B with 0 <= A <= B < " + std::to_string(m_total)};
+      throw UserError{kExitBadInput,
+                      "--frames '" + o.frames + "': expected A-B with 0 <= A <= B < " + std::to_string(m_total)};
     m_first = a;
     m_last = b;
   }

@@ -19,7 +19,7 @@ struct SequenceOptions {
   int turntable = 0;
   std::string animate; // P=FROM:TO
   int count = 60;
-  std::string frames;  // A-B
+  std::string frames; // A-B
   bool overwrite = false;
 
   bool active() const { return turntable > 0 || !animate.empty(); }

@@ -50,7 +50,8 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 std::string nameOf(const std::string& path) {
   std::string stem = fs::path(path).stem().string();
   const std::size_t dash = stem.find('-');
-  if (dash != std::string::npos && dash > 0 && std::all_of(stem.begin(), stem.begin() + static_cast<long>(dash), ::isdigit))
+  if (dash != std::string::npos && dash > 0 &&
+      std::all_of(stem.begin(), stem.begin() + static_cast<long>(dash), ::isdigit))
     stem = stem.substr(dash + 1);
   return stem;
 }
@@ -60,7 +61,8 @@ std::string nameOf(const std::string& path) {
 Scene loadGallerySurface(const std::string& name) {
   const std::vector<std::string> files = galleryFiles();
   if (files.empty())
-    throw UserError{kExitIo, "no gallery found in " + assetDirectory() + "/surfaces: set SURFCAST_ASSETS to the assets folder"};
+    throw UserError{kExitIo,
+                    "no gallery found in " + assetDirectory() + "/surfaces: set SURFCAST_ASSETS to the assets folder"};
   std::vector<std::pair<std::size_t, std::string>> near;
   for (const std::string& f : files) {
     const std::string n = nameOf(f);
@@ -74,7 +76,8 @@ Scene loadGallerySurface(const std::string& name) {
   std::sort(near.begin(), near.end());
   std::string hint;
   for (std::size_t i = 0; i < std::min<std::size_t>(3, near.size()); ++i) hint += (i ? ", " : "") + near[i].second;
-  throw UserError{kExitBadInput, "no gallery surface named '" + name + "'; closest: " + hint + " (surfcast list shows all)"};
+  throw UserError{kExitBadInput,
+                  "no gallery surface named '" + name + "'; closest: " + hint + " (surfcast list shows all)"};
 }
 
 } // namespace sc::app

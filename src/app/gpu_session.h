@@ -16,7 +16,7 @@ struct RendererChoice {
   std::string renderer = "gpu"; // gpu | cpu (a GL-free build makes cpu the default)
   std::string gl = "auto";      // auto | egl | osmesa
   std::string precision = "auto";
-  bool glDebug = false;         // --gl-debug: the driver's KHR_debug messages on stderr
+  bool glDebug = false; // --gl-debug: the driver's KHR_debug messages on stderr
 };
 
 // Whether this build has the GPU renderer (SURFCAST_WITH_GL).
@@ -48,9 +48,9 @@ struct GpuBenchOptions {
   bool glDebug = false;
   std::string precision = "auto";
   int frames = 10;
-  std::vector<std::string> sizes;     // "WxH"
-  std::vector<std::string> surfaces;  // gallery names
-  std::vector<int> sweep;             // degrees of the compact formula
+  std::vector<std::string> sizes;    // "WxH"
+  std::vector<std::string> surfaces; // gallery names
+  std::vector<int> sweep;            // degrees of the compact formula
 };
 int runGpuBench(const GpuBenchOptions& options);
 

@@ -1,11 +1,11 @@
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/frame_sequence.h"
-#include "io/image_io.h"
 #include "app/render_session.h"
 #include "app/scene_options.h"
 #include "core/frustum.h"
 #include "core/timing.h"
+#include "io/image_io.h"
 
 #include <algorithm>
 #include <chrono>
@@ -27,10 +27,15 @@ public:
     m_scene.addTo(*m_sub);
     m_sub->add_option("-o,--output", m_output, "Output image (.png or .exr); default NAME.png");
     m_choice.renderer = defaultRenderer();
-    m_sub->add_option("--renderer", m_choice.renderer, "Renderer: gpu (GLSL, headless EGL or OSMesa) or cpu (double precision)")
+    m_sub
+        ->add_option("--renderer", m_choice.renderer,
+                     "Renderer: gpu (GLSL, headless EGL or OSMesa) or cpu (double precision)")
         ->check(CLI::IsMember({"cpu", "gpu"}))
         ->capture_default_str();
-    m_sub->add_option("--precision", m_choice.precision, "GPU shader precision: auto (certified: float, or double where fp64 is fast), float or double (plain, uncertified)")
+    m_sub
+        ->add_option("--precision", m_choice.precision,
+                     "GPU shader precision: auto (certified: float, or double where fp64 is fast), float or double "
+                     "(plain, uncertified)")
         ->check(CLI::IsMember({"auto", "float", "double"}))
         ->capture_default_str();
     m_sub->add_option("--gl", m_choice.gl, "GL context for the gpu renderer: auto (EGL, then OSMesa), egl or osmesa")
@@ -41,13 +46,15 @@ public:
         ->capture_default_str()
         ->each([this](const std::string&) { m_aaGiven = true; });
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
-    m_sub->add_option("--aov", m_aov, "Extra EXR channels: depth,position,normal (NaN where the ray misses)")->delimiter(',')
+    m_sub->add_option("--aov", m_aov, "Extra EXR channels: depth,position,normal (NaN where the ray misses)")
+        ->delimiter(',')
         ->check(CLI::IsMember({"depth", "position", "normal"}));
     m_sub->add_option("--turntable", m_sequence.turntable, "Render N frames of a full turn to numbered files")
         ->check(CLI::Range(1, 1000000));
     m_sub->add_option("--animate", m_sequence.animate, "Animate a parameter over the frames: PARAM=FROM:TO");
     m_sub->add_option("--count", m_sequence.count, "Frames of an --animate sequence without --turntable")
-        ->check(CLI::Range(1, 1000000))->capture_default_str();
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
     m_sub->add_option("--frames", m_sequence.frames, "Render only frames A-B (0-based, inclusive) of the sequence");
     m_sub->add_flag("--overwrite", m_sequence.overwrite, "Re-render frames whose files exist (default: keep them)");
     m_sub->add_flag("-v,--verbose", m_verbose, "Print the degree, timings and GL renderer");
@@ -115,21 +122,27 @@ private:
     req.threads = m_threads;
     req.surfaceBuffers = !m_aov.empty();
     const RenderResult result = session.render(req);
-    io::writeImage(output, m_aov.empty() ? result.color : withAovs(result), metadata(scene, compiled, width, height), channelNames());
+    io::writeImage(output, m_aov.empty() ? result.color : withAovs(result), metadata(scene, compiled, width, height),
+                   channelNames());
     if (result.stats.estimatedRelativeError > kAccuracyWarning)
       std::fprintf(stderr,
                    "surfcast: warning: at degree %d the frustum form is accurate only to ~%.0e relative here "
                    "(double precision limit); the image may show noise\n",
                    compiled.bound.degree, result.stats.estimatedRelativeError);
     if (m_verbose)
-      std::fprintf(stderr, "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, upload %.2f ms, GPU %.1f ms%s, rays %.1f ms (%s)\n",
-                   scene.name.c_str(), compiled.bound.degree, width, height, 1e3 * result.stats.sampleSeconds,
-                   1e3 * result.stats.coefficientSeconds, 1e3 * result.stats.uploadSeconds, 1e3 * result.stats.gpuSeconds,
-                   result.stats.gpuFirstUse ? " (first use: includes building the shader programs; surfcast bench gives steady frames)" : "",
-                   1e3 * result.stats.raySeconds, session.description().c_str());
+      std::fprintf(
+          stderr,
+          "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, upload %.2f ms, GPU %.1f ms%s, rays %.1f ms (%s)\n",
+          scene.name.c_str(), compiled.bound.degree, width, height, 1e3 * result.stats.sampleSeconds,
+          1e3 * result.stats.coefficientSeconds, 1e3 * result.stats.uploadSeconds, 1e3 * result.stats.gpuSeconds,
+          result.stats.gpuFirstUse
+              ? " (first use: includes building the shader programs; surfcast bench gives steady frames)"
+              : "",
+          1e3 * result.stats.raySeconds, session.description().c_str());
     if (m_verbose && result.stats.certified)
       std::fprintf(stderr, "surfcast: certified: %lld rays, %.4f%% repaired in higher precision, %.4f%% undecided\n",
-                   result.stats.rays, 100.0 * result.stats.repairedFraction(), 100.0 * result.stats.undecidedFraction());
+                   result.stats.rays, 100.0 * result.stats.repairedFraction(),
+                   100.0 * result.stats.undecidedFraction());
   }
 
   // RGBA followed by the requested AOVs, in the order depth, position, normal.

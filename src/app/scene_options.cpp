@@ -2,15 +2,15 @@
 
 #include "app/exit_codes.h"
 #include "app/gallery.h"
-#include "io/image_io.h"
 #include "core/expr/parser.h"
 #include "core/jsurf.h"
+#include "io/image_io.h"
 #include "render/cpu/cpu_renderer.h"
 
 #include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 namespace sc::app {
@@ -50,7 +50,9 @@ std::string metadataValue(const io::Metadata& m, const std::string& key) {
 Scene sceneFromImage(const std::string& path, const io::Metadata& metadata) {
   const std::string text = metadataValue(metadata, "surfcast:scene");
   if (text.empty())
-    throw UserError{kExitBadInput, path + " has no Surfcast metadata (surfcast:scene): --from needs an image written by surfcast render"};
+    throw UserError{kExitBadInput,
+                    path +
+                        " has no Surfcast metadata (surfcast:scene): --from needs an image written by surfcast render"};
   try {
     return parseScene(text, path + " (surfcast:scene)");
   } catch (const SceneError& e) {
@@ -66,15 +68,18 @@ std::string joined(const std::vector<std::string>& words) {
 
 Scene baseScene(const SceneOptions& o) {
   const int sources = !o.target.empty() + o.formulaGiven() + !o.sceneFile.empty() + !o.from.empty();
-  if (sources > 1) throw UserError{kExitBadInput, "give one of a gallery name, --formula, --scene or --from, not several"};
+  if (sources > 1)
+    throw UserError{kExitBadInput, "give one of a gallery name, --formula, --scene or --from, not several"};
   if (!o.from.empty()) return sceneFromImage(o.from, o.recordedMetadata());
-  const std::string file = !o.sceneFile.empty() ? o.sceneFile
-                           : (o.target.ends_with(".toml") || o.target.ends_with(".jsurf")) ? o.target : std::string();
+  const std::string file = !o.sceneFile.empty()                                            ? o.sceneFile
+                           : (o.target.ends_with(".toml") || o.target.ends_with(".jsurf")) ? o.target
+                                                                                           : std::string();
   if (!file.empty()) {
     std::vector<std::string> unsupported;
     Scene s = loadSceneFile(file, unsupported);
     if (!unsupported.empty())
-      std::fprintf(stderr, "surfcast: %s: jsurf keys not supported, ignored: %s\n", file.c_str(), joined(unsupported).c_str());
+      std::fprintf(stderr, "surfcast: %s: jsurf keys not supported, ignored: %s\n", file.c_str(),
+                   joined(unsupported).c_str());
     return s;
   }
   if (o.formulaGiven()) { // an explicitly empty one too: the compiler reports it
@@ -114,7 +119,9 @@ void SceneOptions::addTo(CLI::App& cmd) {
   formulaOption = cmd.add_option("--formula", formula, "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"");
   cmd.add_option("--scene", sceneFile, "Scene file (.toml) or SURFER file (.jsurf)");
   cmd.add_option("--param", params, "Parameter value NAME=VALUE (repeatable)");
-  cmd.add_option("--size", size, "Image size WxH")->capture_default_str()->each([this](const std::string&) { sizeGiven = true; });
+  cmd.add_option("--size", size, "Image size WxH")->capture_default_str()->each([this](const std::string&) {
+    sizeGiven = true;
+  });
   cmd.add_option("--eye", eye, "Camera position X,Y,Z");
   cmd.add_option("--target", lookAt, "Point looked at X,Y,Z");
   cmd.add_option("--up", up, "Camera up vector X,Y,Z");
@@ -239,7 +246,8 @@ Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupport
   } catch (const std::ios_base::failure&) {
     // The stream's own text ("iostream error") says nothing useful: say what is wrong.
     std::error_code ec;
-    if (!std::filesystem::exists(file, ec)) throw UserError{kExitIo, "scene file " + file + " does not exist: check the path"};
+    if (!std::filesystem::exists(file, ec))
+      throw UserError{kExitIo, "scene file " + file + " does not exist: check the path"};
     throw UserError{kExitIo, "cannot read scene file " + file + ": check its permissions"};
   }
 }

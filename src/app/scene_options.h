@@ -14,8 +14,8 @@
 namespace sc::app {
 
 struct SceneOptions {
-  std::string target;   // gallery name or scene file path (positional)
-  std::string formula;  // --formula
+  std::string target;                   // gallery name or scene file path (positional)
+  std::string formula;                  // --formula
   CLI::Option* formulaOption = nullptr; // whether --formula was given, even as ''
   bool formulaGiven() const { return !formula.empty() || (formulaOption && formulaOption->count() > 0); }
   std::string sceneFile;
@@ -24,8 +24,8 @@ struct SceneOptions {
   bool sizeGiven = false;
   std::string eye, lookAt, up; // X,Y,Z
   std::optional<double> fov, ortho;
-  std::string clip;     // sphere:R | box:R | none
-  std::string from;     // --from IMAGE: the scene and size recorded in an image's metadata
+  std::string clip; // sphere:R | box:R | none
+  std::string from; // --from IMAGE: the scene and size recorded in an image's metadata
   mutable std::optional<std::vector<std::pair<std::string, std::string>>> m_recorded;
 
   void addTo(CLI::App& cmd);

@@ -19,7 +19,10 @@ public:
   }
 
   int run() override {
-    const auto set = [](const char* name) { const char* v = std::getenv(name); return v && *v; };
+    const auto set = [](const char* name) {
+      const char* v = std::getenv(name);
+      return v && *v;
+    };
     if (!set("DISPLAY") && !set("WAYLAND_DISPLAY"))
       throw UserError{kExitNoRenderer, "no display (DISPLAY is not set): surfcast view needs a window; "
                                        "use surfcast render for headless images"};

@@ -20,7 +20,8 @@ std::unique_ptr<GpuSession> openGpuSession(const RendererChoice&) {
 }
 
 int runGpuBench(const GpuBenchOptions&) {
-  throw UserError{kExitNoRenderer, std::string(kNoGl) + ": use surfcast bench --stage cpu, or rebuild with SURFCAST_WITH_GL=ON"};
+  throw UserError{kExitNoRenderer,
+                  std::string(kNoGl) + ": use surfcast bench --stage cpu, or rebuild with SURFCAST_WITH_GL=ON"};
 }
 
 } // namespace sc::app

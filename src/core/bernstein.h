@@ -36,7 +36,10 @@ template <class Real> void bernsteinBasis(int d, Real t, Real* out) {
 
 // out[i] = d/dt B^d_i(t) = d (B^{d-1}_{i-1}(t) - B^{d-1}_i(t)).
 template <class Real> void bernsteinDerivativeBasis(int d, Real t, Real* out) {
-  if (d == 0) { out[0] = Real(0); return; }
+  if (d == 0) {
+    out[0] = Real(0);
+    return;
+  }
   std::array<Real, kMaxBernsteinDegree + 1> lower{};
   bernsteinBasis(d - 1, t, lower.data());
   for (int i = 0; i <= d; ++i) {
@@ -104,8 +107,8 @@ template <class Real> void deCasteljauSplit(const Real* c, int d, Real t, Real* 
 // The coefficients of r restricted to [a, b] within [0, 1] (two splits).
 template <class Real> void restrictBernstein(Real* c, int d, Real a, Real b) {
   std::array<Real, kMaxBernsteinDegree + 1> scratch{};
-  if (b < Real(1)) deCasteljauSplit(c, d, b, c, scratch.data());          // c now on [0, b]
-  if (a > Real(0)) deCasteljauSplit(c, d, a / b, scratch.data(), c);      // c now on [a, b]
+  if (b < Real(1)) deCasteljauSplit(c, d, b, c, scratch.data());     // c now on [0, b]
+  if (a > Real(0)) deCasteljauSplit(c, d, a / b, scratch.data(), c); // c now on [a, b]
 }
 
 // d+1 Chebyshev nodes on [0,1]: x_p = (1 - cos((2p+1)π / (2d+2))) / 2, increasing in p.

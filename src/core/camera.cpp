@@ -9,9 +9,7 @@
 
 namespace sc {
 
-double ClipVolume::boundingRadius() const {
-  return shape == ClipShape::Box ? glm::length(halfExtent) : radius;
-}
+double ClipVolume::boundingRadius() const { return shape == ClipShape::Box ? glm::length(halfExtent) : radius; }
 
 glm::dvec3 defaultViewDirection() { return glm::normalize(glm::dvec3(0.45, 0.35, 1.0)); }
 

@@ -12,8 +12,8 @@ struct Camera {
   glm::dvec3 eye{0.0, 0.0, 5.0};
   glm::dvec3 target{0.0, 0.0, 0.0};
   glm::dvec3 up{0.0, 1.0, 0.0};
-  double fovYDegrees = 30.0;  // perspective: vertical field of view
-  double orthoHeight = 2.0;   // orthographic: height of the view in world units
+  double fovYDegrees = 30.0; // perspective: vertical field of view
+  double orthoHeight = 2.0;  // orthographic: height of the view in world units
 };
 
 enum class ClipShape { Sphere, Box, None };
@@ -36,7 +36,8 @@ glm::dvec3 defaultViewDirection();
 
 // A camera that frames the clip volume's bounding sphere: it fills the view's height with a
 // small margin, looking at its center from defaultViewDirection().
-Camera defaultCamera(const ClipVolume& clip, Projection projection = Projection::Perspective, double fovYDegrees = 30.0);
+Camera defaultCamera(const ClipVolume& clip, Projection projection = Projection::Perspective,
+                     double fovYDegrees = 30.0);
 
 // The camera turned by turns * 360 degrees about the line through its target along its up
 // vector (turntables, the GPU benchmark's turning camera): the eye moves, target and up stay.

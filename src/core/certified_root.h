@@ -68,15 +68,15 @@ template <> struct WorkingPrecision<DoubleDouble> {
 enum class Certainty { Certain, Uncertain };
 
 struct CertifiedRoot {
-  bool found = false;       // the finder's answer (its best guess where uncertain)
-  double w = -1.0;          // the root in w where found
+  bool found = false; // the finder's answer (its best guess where uncertain)
+  double w = -1.0;    // the root in w where found
   Certainty certainty = Certainty::Certain;
   int steps = 0;
   bool certain() const { return certainty == Certainty::Certain; }
 };
 
 struct CertifiedOptions {
-  double tolerance = 1e-6;    // bracket width in w at which the subdivision stops
+  double tolerance = 1e-6;     // bracket width in w at which the subdivision stops
   double positionWidth = 1e-4; // δ: a certain root is within δ of the true first root (in w)
   int maxSteps = 64;
 };
@@ -120,7 +120,10 @@ template <class Real> int signChanges(const Real* c, int d, double bound, bool& 
   allCertain = last != 0;
   for (int k = 1; k <= d; ++k) {
     const int s = sign(P::value(c[k]), bound);
-    if (s == 0) { allCertain = false; continue; }
+    if (s == 0) {
+      allCertain = false;
+      continue;
+    }
     if (last != 0 && s != last) ++changes;
     last = s;
   }
@@ -157,7 +160,8 @@ template <class Real> double newtonBisection(const Real* c, int d, double t, dou
   for (int it = 0; it < limit && hi - lo > tol; ++it) {
     const double f = evaluate(c, d, t);
     if (f == 0.0) return t;
-    if ((f > 0.0) == increasing) hi = t; else lo = t;
+    if ((f > 0.0) == increasing) hi = t;
+    else lo = t;
     const double df = d * evaluate(diff.data(), d - 1, t);
     double next = df != 0.0 ? t - f / df : -1.0;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
@@ -211,7 +215,8 @@ CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, doub
     if (!restart) {
       if (t == 0.0) return uncertain(lo); // r(lo)'s sign is uncertain
       const bool bracket = sign(WorkingPrecision<Real>::value(c[0]), e) *
-                               sign(WorkingPrecision<Real>::value(c[static_cast<std::size_t>(d)]), e) < 0;
+                               sign(WorkingPrecision<Real>::value(c[static_cast<std::size_t>(d)]), e) <
+                           0;
       if (width <= opt.tolerance) {
         if (!bracket) return uncertain(lo + t * width); // a touching ray: no certain sign change
         result.found = true;
@@ -265,8 +270,10 @@ CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, doub
   const double evalBound = splitBound(e, d, unit, maxAbs(c.data(), d));
   const int s0 = sign(WorkingPrecision<Real>::value(c[0]), e);
   const double left0 = local - delta, right0 = local + delta;
-  const bool leftOk = left0 <= 0.0 || sign(evaluate(c.data(), d, WorkingPrecision<Real>::param(left0)), evalBound) == s0;
-  const bool rightOk = right0 >= 1.0 || sign(evaluate(c.data(), d, WorkingPrecision<Real>::param(right0)), evalBound) == -s0;
+  const bool leftOk =
+      left0 <= 0.0 || sign(evaluate(c.data(), d, WorkingPrecision<Real>::param(left0)), evalBound) == s0;
+  const bool rightOk =
+      right0 >= 1.0 || sign(evaluate(c.data(), d, WorkingPrecision<Real>::param(right0)), evalBound) == -s0;
   if (!(leftOk && rightOk)) return uncertain(result.w);
   return result;
 }

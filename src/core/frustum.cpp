@@ -104,7 +104,8 @@ Interval FrustumMap::clipInterval(double u, double v) const {
   if (m_clip.shape == ClipShape::Sphere) {
     // |p + w d - c|^2 = radius^2
     const glm::dvec3 pc = p - m_clip.center;
-    if (!solveQuadratic(glm::dot(d, d), 2.0 * glm::dot(d, pc), glm::dot(pc, pc) - m_clip.radius * m_clip.radius, r.lo, r.hi))
+    if (!solveQuadratic(glm::dot(d, d), 2.0 * glm::dot(d, pc), glm::dot(pc, pc) - m_clip.radius * m_clip.radius, r.lo,
+                        r.hi))
       return Interval{};
   } else {
     // Slabs: per axis, the w where p + w d crosses center ± halfExtent.

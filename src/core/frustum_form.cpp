@@ -95,8 +95,7 @@ void modeProduct(const Matrix& m, const Real* in, Real* out, int outer, int n, i
 }
 
 // Along the last index: out[a][k] = Σ_r m[k][r] in[a][r] (dot products, contiguous in r).
-template <class Real, class Matrix>
-void modeProductLast(const Matrix& m, const Real* in, Real* out, int outer, int n) {
+template <class Real, class Matrix> void modeProductLast(const Matrix& m, const Real* in, Real* out, int outer, int n) {
   for (int a = 0; a < outer; ++a) {
     const Real* src = in + static_cast<std::size_t>(a) * n;
     Real* o = out + static_cast<std::size_t>(a) * n;
@@ -114,7 +113,8 @@ const Collocation& collocation(int degree) {
   if (degree < 1 || degree > expr::kMaxDegree) throw std::out_of_range("collocation degree out of range");
   static std::array<Collocation, expr::kMaxDegree + 1> cache;
   static std::array<std::once_flag, expr::kMaxDegree + 1> once;
-  std::call_once(once[static_cast<std::size_t>(degree)], [&] { cache[static_cast<std::size_t>(degree)] = buildCollocation(degree); });
+  std::call_once(once[static_cast<std::size_t>(degree)],
+                 [&] { cache[static_cast<std::size_t>(degree)] = buildCollocation(degree); });
   return cache[static_cast<std::size_t>(degree)];
 }
 
@@ -124,10 +124,12 @@ void FrustumForm::compute(const expr::Tape& formula, const FrustumMap& map, int 
   const bool extended = extendedRequested || degree >= kExtendedPrecisionDegree;
   if (!extended) m_gExtended.clear();
   const auto t0 = Clock::now();
-  if (extended) sampleExtended(formula, map); else sampleDouble(formula, map);
+  if (extended) sampleExtended(formula, map);
+  else sampleDouble(formula, map);
   m_timing.sampleSeconds = secondsSince(t0);
   const auto t1 = Clock::now();
-  if (extended) coefficientsExtended(omega); else coefficientsDouble(omega);
+  if (extended) coefficientsExtended(omega);
+  else coefficientsDouble(omega);
   m_timing.coefficientSeconds = secondsSince(t1);
   double largest = 0.0;
   for (double g : m_g) largest = std::max(largest, std::fabs(g));

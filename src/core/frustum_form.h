@@ -21,7 +21,7 @@ struct Collocation {
   int degree = 0;
   std::vector<double> inverse;   // (d+1) x (d+1), row-major: inverse[i (d+1) + p]
   std::vector<double> inverseLo; // low parts: inverse + inverseLo is Ω^-1 in double-double
-  double condition = 0.0;      // ||Ω||_inf ||Ω^-1||_inf
+  double condition = 0.0;        // ||Ω||_inf ||Ω^-1||_inf
 };
 
 // Cached per degree (thread-safe); computed in binary128 (__float128) by Gauss-Jordan with
@@ -33,8 +33,8 @@ const Collocation& collocation(int degree);
 inline constexpr int kExtendedPrecisionDegree = 20;
 
 struct FrustumFormTiming {
-  double sampleSeconds = 0.0;       // F at the (d+1)^3 nodes
-  double coefficientSeconds = 0.0;  // G from F
+  double sampleSeconds = 0.0;      // F at the (d+1)^3 nodes
+  double coefficientSeconds = 0.0; // G from F
 };
 
 class FrustumForm {
@@ -63,8 +63,9 @@ public:
   // mode products; rounding G to the working precision is in the bound's unit): after an
   // extended compute, 2^-96 max|G|, an assumption for double-double; infinite otherwise. Why
   // extended at every degree: the double stage's error, measured against double-double, is far
-  // above any fixed ρ (Chmutov T_12: 6e-9 max|G| against the 2^-48 assumed before). The assumption is checked by the exact oracle (tests/degree_oracle_test.cpp)
-  // and holds there up to degree 36; at Chmutov's T_40 it does not (README, Tests).
+  // above any fixed ρ (Chmutov T_12: 6e-9 max|G| against the 2^-48 assumed before). The assumption is checked by the
+  // exact oracle (tests/degree_oracle_test.cpp) and holds there up to degree 36; at Chmutov's T_40 it does not (README,
+  // Tests).
   double stageError() const { return m_stageError; }
 
   // g(u, v, w) = Σ g_ijk B_i(u) B_j(v) B_k(w), directly (for tests).

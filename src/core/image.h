@@ -15,7 +15,8 @@ struct Image {
   std::vector<float> pixels; // row-major from the top row, interleaved channels
 
   Image() = default;
-  Image(int w, int h, int c = 4) : width(w), height(h), channels(c), pixels(static_cast<std::size_t>(w) * h * c, 0.0f) {}
+  Image(int w, int h, int c = 4)
+      : width(w), height(h), channels(c), pixels(static_cast<std::size_t>(w) * h * c, 0.0f) {}
   float* at(int x, int y) { return pixels.data() + (static_cast<std::size_t>(y) * width + x) * channels; }
   const float* at(int x, int y) const { return pixels.data() + (static_cast<std::size_t>(y) * width + x) * channels; }
 };

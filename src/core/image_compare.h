@@ -20,7 +20,7 @@ struct CompareResult {
   double maxDifference = 0.0; // largest channel difference anywhere
   int worstX = 0, worstY = 0; // where it is
   double meanDifference = 0.0;
-  long long failing = 0;      // pixels over `fail`
+  long long failing = 0; // pixels over `fail`
   double failingPercent = 0.0;
   bool passed = false;
 };

@@ -7,13 +7,13 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cstdio>
-#include <stdexcept>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace sc {
 namespace {
@@ -107,8 +107,9 @@ public:
       out.push_back(v);
     }
     if (out.size() != count)
-      throw SceneError(m_file, p.line, key + " needs " + std::to_string(count) + " number" + (count > 1 ? "s" : "") +
-                                           ", found " + std::to_string(out.size()));
+      throw SceneError(m_file, p.line,
+                       key + " needs " + std::to_string(count) + " number" + (count > 1 ? "s" : "") + ", found " +
+                           std::to_string(out.size()));
     return out;
   }
 
@@ -181,7 +182,8 @@ bool isSimilarity(const glm::dmat4& m, double& scale) {
   const double tol = 1e-9 * std::max(scale, 1e-300);
   return scale > 0.0 && std::fabs(glm::length(c1) - scale) <= tol && std::fabs(glm::length(c2) - scale) <= tol &&
          std::fabs(glm::dot(c0, c1)) <= tol * scale && std::fabs(glm::dot(c0, c2)) <= tol * scale &&
-         std::fabs(glm::dot(c1, c2)) <= tol * scale && m[0][3] == 0.0 && m[1][3] == 0.0 && m[2][3] == 0.0 && m[3][3] == 1.0;
+         std::fabs(glm::dot(c1, c2)) <= tol * scale && m[0][3] == 0.0 && m[1][3] == 0.0 && m[2][3] == 0.0 &&
+         m[3][3] == 1.0;
 }
 
 // jsurf's view (FileFormat.load, RayCreator): a camera-space point p (eye at the origin, looking
@@ -193,7 +195,8 @@ bool isSimilarity(const glm::dmat4& m, double& scale) {
 void readView(Reader& r, Scene& s) {
   const double scaleFactor = r.has("scale_factor") ? r.number("scale_factor") : 0.0;
   if (!(std::fabs(scaleFactor) < 300)) throw SceneError(r.file(), r.line("scale_factor"), "scale_factor out of range");
-  const glm::dmat4 surface = readMatrix(r, "surface_transform_matrix") * glm::dmat4(glm::dmat3(std::pow(10.0, scaleFactor)));
+  const glm::dmat4 surface =
+      readMatrix(r, "surface_transform_matrix") * glm::dmat4(glm::dmat3(std::pow(10.0, scaleFactor)));
   double radius = 0.0;
   if (!isSimilarity(surface, radius))
     throw SceneError(r.file(), r.has("surface_transform_matrix") ? r.line("surface_transform_matrix") : 1,
@@ -239,7 +242,8 @@ void readView(Reader& r, Scene& s) {
     cam.target = eye + std::max(along, 1e-3 * radius) * forward;
     if (r.has("camera_height")) r.use("camera_height");
   } else {
-    throw SceneError(r.file(), r.line(typeKey), typeKey + " '" + type + "': expected ORTHOGRAPHIC_CAMERA or PERSPECTIVE_CAMERA");
+    throw SceneError(r.file(), r.line(typeKey),
+                     typeKey + " '" + type + "': expected ORTHOGRAPHIC_CAMERA or PERSPECTIVE_CAMERA");
   }
   s.camera = cam;
 }
@@ -336,7 +340,8 @@ std::string sceneToJsurf(const Scene& scene) {
   std::ostringstream out;
   out << "# Written by Surfcast" << (scene.name.empty() ? std::string() : " from " + scene.name) << "\n"
       << "surface_equation=" << withoutComments(scene.formula) << "\n";
-  for (const ParameterRange& p : scene.parameters) out << "surface_parameter_" << p.name << "=" << number(p.value) << "\n";
+  for (const ParameterRange& p : scene.parameters)
+    out << "surface_parameter_" << p.name << "=" << number(p.value) << "\n";
   out << "scale_factor=" << number(std::log10(radius)) << "\n";
   if (scene.clip.center != glm::dvec3(0.0)) out << "surface_transform_matrix=" << matrixText(surface) << "\n";
   out << "rotation_matrix=" << matrixText(rotation) << "\n"

@@ -28,9 +28,9 @@
 namespace sc {
 
 template <class Real> struct RootFinderOptions {
-  Real tolerance = Real(1e-12);       // width in w at which a root counts as found
+  Real tolerance = Real(1e-12);                                        // width in w at which a root counts as found
   Real zeroRelative = Real(64) * std::numeric_limits<Real>::epsilon(); // |c| below this × scale is zero
-  int maxSteps = 200;                 // subdivision steps, all branches together
+  int maxSteps = 200;                                                  // subdivision steps, all branches together
 };
 
 template <class Real> struct RootResult {
@@ -90,7 +90,8 @@ template <class Real> Real newtonBisection(const Real* c, int d, Real t, Real to
   for (int it = 0; it < limit && hi - lo > tol; ++it) {
     const Real f = evaluateBernstein(c, d, t);
     if (f == Real(0)) return t;
-    if ((f > Real(0)) == increasing) hi = t; else lo = t;
+    if ((f > Real(0)) == increasing) hi = t;
+    else lo = t;
     const Real df = evaluateBernsteinDerivative(c, d, t);
     Real next = df != Real(0) ? t - f / df : Real(-1);
     if (!(next > lo && next < hi)) next = Real(0.5) * (lo + hi);
@@ -141,7 +142,8 @@ RootResult<Real> firstRoot(const Real* coefficients, int d, Real a, Real b, cons
       result.w = lo + t * width;
       return result;
     }
-    if (detail::signChanges(c.data(), d, zero) == 1 && detail::sign(c[0], zero) * detail::sign(c[static_cast<std::size_t>(d)], zero) < 0) {
+    if (detail::signChanges(c.data(), d, zero) == 1 &&
+        detail::sign(c[0], zero) * detail::sign(c[static_cast<std::size_t>(d)], zero) < 0) {
       result.found = true;
       result.w = lo + detail::newtonBisection(c.data(), d, t, opt.tolerance / width) * width;
       return result;
@@ -152,7 +154,8 @@ RootResult<Real> firstRoot(const Real* coefficients, int d, Real a, Real b, cons
     const Real mid = lo + split * width;
     const int s0 = detail::sign(left[0], zero);
     bool leftMayHoldRoot = false;
-    for (int k = 1; k <= d; ++k) leftMayHoldRoot = leftMayHoldRoot || detail::sign(left[static_cast<std::size_t>(k)], zero) != s0;
+    for (int k = 1; k <= d; ++k)
+      leftMayHoldRoot = leftMayHoldRoot || detail::sign(left[static_cast<std::size_t>(k)], zero) != s0;
     if (leftMayHoldRoot) {
       c = left;
       hi = mid;

@@ -31,7 +31,9 @@ public:
   explicit Reader(std::string file) : m_file(std::move(file)) {}
 
   int line(const toml::node& n) const { return static_cast<int>(n.source().begin.line); }
-  [[noreturn]] void fail(const toml::node& n, const std::string& what) const { throw SceneError(m_file, line(n), what); }
+  [[noreturn]] void fail(const toml::node& n, const std::string& what) const {
+    throw SceneError(m_file, line(n), what);
+  }
 
   void allowOnly(const toml::table& t, std::initializer_list<std::string_view> keys, const std::string& where) const {
     for (auto&& [key, node] : t) {
@@ -172,8 +174,9 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
     throw SceneError(fileName, static_cast<int>(e.source().begin.line), std::string(e.description()));
   }
   const Reader r(fileName);
-  r.allowOnly(root, {"name", "title", "formula", "description", "source", "parameters", "clip", "camera", "material",
-                     "light", "background"},
+  r.allowOnly(root,
+              {"name", "title", "formula", "description", "source", "parameters", "clip", "camera", "material", "light",
+               "background"},
               "the scene");
   Scene s;
   if (!root.contains("formula")) throw SceneError(fileName, 1, "scene has no formula: add formula = \"...\"");
@@ -188,8 +191,10 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
   if (const toml::node* n = root.get("material")) {
     const toml::table& mt = r.table(*n, "[material]");
     r.allowOnly(mt, {"front", "back"}, "[material]");
-    if (const toml::node* f = mt.get("front")) readMaterial(r, r.table(*f, "[material.front]"), s.shading.front, "[material.front]");
-    if (const toml::node* b = mt.get("back")) readMaterial(r, r.table(*b, "[material.back]"), s.shading.back, "[material.back]");
+    if (const toml::node* f = mt.get("front"))
+      readMaterial(r, r.table(*f, "[material.front]"), s.shading.front, "[material.front]");
+    if (const toml::node* b = mt.get("back"))
+      readMaterial(r, r.table(*b, "[material.back]"), s.shading.back, "[material.back]");
   }
   if (const toml::node* n = root.get("light")) readLights(r, *n, s);
   if (const toml::node* n = root.get("background")) s.shading.background = r.color4(*n, "background");
@@ -201,8 +206,11 @@ namespace {
 toml::array tomlVector(const glm::dvec3& v) { return toml::array{v.x, v.y, v.z}; }
 
 toml::table tomlMaterial(const Material& m) {
-  return toml::table{{"color", tomlVector(m.color)}, {"ambient", m.ambient}, {"diffuse", m.diffuse},
-                     {"specular", m.specular}, {"shininess", m.shininess}};
+  return toml::table{{"color", tomlVector(m.color)},
+                     {"ambient", m.ambient},
+                     {"diffuse", m.diffuse},
+                     {"specular", m.specular},
+                     {"shininess", m.shininess}};
 }
 
 } // namespace
@@ -217,15 +225,23 @@ std::string sceneToToml(const Scene& s) {
     params.insert(p.name, toml::table{{"value", p.value}, {"min", p.min}, {"max", p.max}});
   root.insert("parameters", params);
   const char* shape = s.clip.shape == ClipShape::Sphere ? "sphere" : s.clip.shape == ClipShape::Box ? "box" : "none";
-  root.insert("clip", toml::table{{"shape", shape}, {"radius", s.clip.radius}, {"center", tomlVector(s.clip.center)},
+  root.insert("clip", toml::table{{"shape", shape},
+                                  {"radius", s.clip.radius},
+                                  {"center", tomlVector(s.clip.center)},
                                   {"half_extent", tomlVector(s.clip.halfExtent)}});
   const Camera c = s.effectiveCamera();
-  root.insert("camera", toml::table{{"projection", c.projection == Projection::Perspective ? "perspective" : "orthographic"},
-                                    {"fov", c.fovYDegrees}, {"ortho_height", c.orthoHeight}, {"eye", tomlVector(c.eye)},
-                                    {"target", tomlVector(c.target)}, {"up", tomlVector(c.up)}});
-  root.insert("material", toml::table{{"front", tomlMaterial(s.shading.front)}, {"back", tomlMaterial(s.shading.back)}});
+  root.insert("camera",
+              toml::table{{"projection", c.projection == Projection::Perspective ? "perspective" : "orthographic"},
+                          {"fov", c.fovYDegrees},
+                          {"ortho_height", c.orthoHeight},
+                          {"eye", tomlVector(c.eye)},
+                          {"target", tomlVector(c.target)},
+                          {"up", tomlVector(c.up)}});
+  root.insert("material",
+              toml::table{{"front", tomlMaterial(s.shading.front)}, {"back", tomlMaterial(s.shading.back)}});
   toml::array lights;
-  for (const Light& l : s.shading.lights) lights.push_back(toml::table{{"direction", tomlVector(l.direction)}, {"color", tomlVector(l.color)}});
+  for (const Light& l : s.shading.lights)
+    lights.push_back(toml::table{{"direction", tomlVector(l.direction)}, {"color", tomlVector(l.color)}});
   root.insert("light", lights);
   const glm::dvec4& bg = s.shading.background;
   root.insert("background", toml::array{bg.r, bg.g, bg.b, bg.a});

@@ -21,8 +21,8 @@ struct ParameterRange {
 };
 
 struct Scene {
-  std::string name;         // command-line name, e.g. barth-sextic
-  std::string title;        // human title
+  std::string name;  // command-line name, e.g. barth-sextic
+  std::string title; // human title
   std::string formula;
   std::vector<ParameterRange> parameters;
   ClipVolume clip;

@@ -10,9 +10,9 @@ namespace sc {
 ShadingModel ShadingModel::standard() {
   ShadingModel m;
   m.lights = {
-      {{-0.4, 0.6, 1.0}, {0.75, 0.75, 0.75}},  // key: upper left, in front
-      {{0.8, 0.1, 0.6}, {0.35, 0.35, 0.38}},   // fill: right
-      {{0.0, -0.7, 0.4}, {0.18, 0.18, 0.2}},   // from below, for the undersides
+      {{-0.4, 0.6, 1.0}, {0.75, 0.75, 0.75}}, // key: upper left, in front
+      {{0.8, 0.1, 0.6}, {0.35, 0.35, 0.38}},  // fill: right
+      {{0.0, -0.7, 0.4}, {0.18, 0.18, 0.2}},  // from below, for the undersides
   };
   return m;
 }
@@ -29,7 +29,8 @@ glm::dvec3 facingNormal(glm::dvec3 gradient, const glm::dvec3& toEye, bool& back
 }
 
 glm::dvec3 worldLightDirection(const Light& light, const CameraFrame& frame) {
-  return glm::normalize(light.direction.x * frame.right + light.direction.y * frame.up - light.direction.z * frame.forward);
+  return glm::normalize(light.direction.x * frame.right + light.direction.y * frame.up -
+                        light.direction.z * frame.forward);
 }
 
 glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dvec3 gradient, const glm::dvec3& toEye) {

@@ -11,7 +11,7 @@ namespace {
 GetProcAddress g_getProcAddress = nullptr; // of the context loadGl loaded last
 
 void APIENTRY printDebugMessage(GLenum source, GLenum type, GLuint id, GLenum severity, GLsizei, const GLchar* message,
-                                  const void*) {
+                                const void*) {
   const char* level = severity == GL_DEBUG_SEVERITY_HIGH     ? "high"
                       : severity == GL_DEBUG_SEVERITY_MEDIUM ? "medium"
                       : severity == GL_DEBUG_SEVERITY_LOW    ? "low"
@@ -51,12 +51,12 @@ std::string loadGl(GetProcAddress getProcAddress) {
 std::string checkError(const char* step) {
   const GLenum e = gl.GetError();
   if (e == GL_NO_ERROR) return "";
-  const char* name = e == GL_INVALID_ENUM                  ? "GL_INVALID_ENUM"
-                     : e == GL_INVALID_VALUE               ? "GL_INVALID_VALUE"
-                     : e == GL_INVALID_OPERATION           ? "GL_INVALID_OPERATION"
-                     : e == GL_OUT_OF_MEMORY               ? "GL_OUT_OF_MEMORY"
+  const char* name = e == GL_INVALID_ENUM                    ? "GL_INVALID_ENUM"
+                     : e == GL_INVALID_VALUE                 ? "GL_INVALID_VALUE"
+                     : e == GL_INVALID_OPERATION             ? "GL_INVALID_OPERATION"
+                     : e == GL_OUT_OF_MEMORY                 ? "GL_OUT_OF_MEMORY"
                      : e == GL_INVALID_FRAMEBUFFER_OPERATION ? "GL_INVALID_FRAMEBUFFER_OPERATION"
-                                                           : "unknown";
+                                                             : "unknown";
   char buf[160];
   std::snprintf(buf, sizeof buf, "GL error 0x%04x (%s) after %s", e, name, step);
   while (gl.GetError() != GL_NO_ERROR) {}

@@ -50,7 +50,8 @@ Texture makeColorTexture(int width, int height) {
   Texture t = newTexture(GL_LINEAR);
   gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   const std::string err = checkError("allocating a color target");
-  if (!err.empty()) throw GlError(err + " (" + std::to_string(width) + "x" + std::to_string(height) + "): lower --size");
+  if (!err.empty())
+    throw GlError(err + " (" + std::to_string(width) + "x" + std::to_string(height) + "): lower --size");
   return t;
 }
 

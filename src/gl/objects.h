@@ -38,15 +38,27 @@ private:
 };
 
 struct TextureTraits {
-  static GLuint create() { GLuint id = 0; gl.GenTextures(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    gl.GenTextures(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl.DeleteTextures(1, &id); }
 };
 struct FramebufferTraits {
-  static GLuint create() { GLuint id = 0; gl.GenFramebuffers(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    gl.GenFramebuffers(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl.DeleteFramebuffers(1, &id); }
 };
 struct VertexArrayTraits {
-  static GLuint create() { GLuint id = 0; gl.GenVertexArrays(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    gl.GenVertexArrays(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl.DeleteVertexArrays(1, &id); }
 };
 struct ProgramTraits {
@@ -55,12 +67,20 @@ struct ProgramTraits {
 };
 
 struct BufferTraits {
-  static GLuint create() { GLuint id = 0; gl.GenBuffers(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    gl.GenBuffers(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl.DeleteBuffers(1, &id); }
 };
 
 struct QueryTraits {
-  static GLuint create() { GLuint id = 0; gl.GenQueries(1, &id); return id; }
+  static GLuint create() {
+    GLuint id = 0;
+    gl.GenQueries(1, &id);
+    return id;
+  }
   static void destroy(GLuint id) { gl.DeleteQueries(1, &id); }
 };
 
@@ -96,6 +116,5 @@ BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const 
 // Copies a color attachment (width x height texels) of the bound read framebuffer into the
 // buffer of a buffer texture of the same format, row after row, on the GPU (a pixel-pack copy).
 void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to);
-
 
 } // namespace sc::gl

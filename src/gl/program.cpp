@@ -37,8 +37,8 @@ const char* stageName(GLenum type) { return type == GL_VERTEX_SHADER ? "vertex" 
 
 } // namespace
 
-std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files, const Defines& defines,
-                              const char* stage, const char* version) {
+std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files,
+                              const Defines& defines, const char* stage, const char* version) {
   // Mesa: "3:41(7): error: ..."; NVIDIA: "3(41) : error C1008: ...".
   static const std::regex kLocation(R"(^\s*(\d+)[:(](\d+)\)?(?:\(\d+\))?\s*:?\s*(.*)$)");
   std::ostringstream out;
@@ -89,7 +89,8 @@ Program Program::build(const std::vector<StageSource>& stages, const Defines& de
     GLint ok = 0;
     gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
     if (!ok) {
-      const std::string report = describeShaderLog(infoLog(shader, false), files, defines, stageName(stage.type), version);
+      const std::string report =
+          describeShaderLog(infoLog(shader, false), files, defines, stageName(stage.type), version);
       gl.DeleteShader(shader);
       for (GLuint s : shaders) gl.DeleteShader(s);
       throw ShaderError("shader compile failed:\n" + report);

@@ -53,7 +53,7 @@ private:
 };
 
 // The report for a driver log (exposed for tests): file:line, message, context lines.
-std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files, const Defines& defines,
-                              const char* stage, const char* version = kGlslVersion);
+std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files,
+                              const Defines& defines, const char* stage, const char* version = kGlslVersion);
 
 } // namespace sc::gl

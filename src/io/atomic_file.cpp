@@ -1,6 +1,5 @@
 #include "io/atomic_file.h"
 
-
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -14,7 +13,7 @@ void checkFolderWritable(const std::string& path) {
     throw IoError("output folder " + dir.string() + " does not exist: create it or choose another output path");
   if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0)
     throw IoError("output folder " + (dir.empty() ? std::string(".") : dir.string()) +
-                                 " is not writable: choose another output path");
+                  " is not writable: choose another output path");
 }
 
 std::string temporaryPathFor(const std::string& path) {
@@ -41,14 +40,12 @@ void writeAtomically(const std::string& path, const std::function<std::string(co
 }
 
 void writeTextFile(const std::string& path, const std::string& text) {
-  writeAtomically(
-      path,
-      [&](const std::string& temp) {
-        std::ofstream out(temp, std::ios::binary);
-        out << text;
-        out.close();
-        return out ? std::string() : std::string("write failed (disk full?)");
-      });
+  writeAtomically(path, [&](const std::string& temp) {
+    std::ofstream out(temp, std::ios::binary);
+    out << text;
+    out.close();
+    return out ? std::string() : std::string("write failed (disk full?)");
+  });
 }
 
 } // namespace sc::io

@@ -55,7 +55,7 @@ const ImageCodec& codecFor(const std::string& path) {
 
 const ImageCodec* oiioCodec(std::string& why) {
   static std::string failure;
-  static const ImageCodec* const codec = [] () -> const ImageCodec* {
+  static const ImageCodec* const codec = []() -> const ImageCodec* {
     std::string tried;
     for (const fs::path& file : pluginCandidates()) {
       void* lib = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL); // kept loaded: its codec is static
@@ -63,11 +63,14 @@ const ImageCodec* oiioCodec(std::string& why) {
         if (fs::exists(file)) tried += std::string(tried.empty() ? "" : "; ") + dlerror();
         continue;
       }
-      if (auto entry = reinterpret_cast<decltype(&surfcast_oiio_codec)>(dlsym(lib, "surfcast_oiio_codec"))) return entry();
+      if (auto entry = reinterpret_cast<decltype(&surfcast_oiio_codec)>(dlsym(lib, "surfcast_oiio_codec")))
+        return entry();
       tried += std::string(tried.empty() ? "" : "; ") + file.string() + " has no surfcast_oiio_codec";
     }
-    failure = "formats other than PNG need the OpenImageIO plugin libsurfcast_oiio.so beside the surfcast executable or in ../lib/surfcast (" +
-              (tried.empty() ? std::string("not found") : tried) + "): rebuild Surfcast, or set SURFCAST_PLUGIN_DIR, or write .png";
+    failure = "formats other than PNG need the OpenImageIO plugin libsurfcast_oiio.so beside the surfcast executable "
+              "or in ../lib/surfcast (" +
+              (tried.empty() ? std::string("not found") : tried) +
+              "): rebuild Surfcast, or set SURFCAST_PLUGIN_DIR, or write .png";
     return nullptr;
   }();
   if (!codec) why = failure;

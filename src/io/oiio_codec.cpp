@@ -15,7 +15,8 @@ std::string writeOiio(const std::string& path, const std::string& ext, const Ima
                       const std::vector<std::string>& channelNames) {
   auto out = OIIO::ImageOutput::create(path);
   if (!out) return "no image writer for '" + ext + "'";
-  OIIO::ImageSpec spec(image.width, image.height, image.channels, isFloatFormat(ext) ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(image.width, image.height, image.channels,
+                       isFloatFormat(ext) ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
   if (image.channels >= 4) spec.alpha_channel = 3;
   if (static_cast<int>(channelNames.size()) == image.channels) spec.channelnames = channelNames;
   spec.attribute("Software", "Surfcast");

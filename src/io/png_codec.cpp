@@ -47,7 +47,8 @@ void onError(png_structp png, png_const_charp message) {
 void onWarning(png_structp, png_const_charp) {}
 
 // rows: height pointers to channels-byte-per-pixel rows. Returns false on a libpng error.
-bool encode(std::FILE* f, int width, int height, int colorType, png_bytep* rows, png_text* text, int texts, std::string* why) {
+bool encode(std::FILE* f, int width, int height, int colorType, png_bytep* rows, png_text* text, int texts,
+            std::string* why) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, why, onError, onWarning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -58,8 +59,8 @@ bool encode(std::FILE* f, int width, int height, int colorType, png_bytep* rows,
   png_init_io(png, f);
   png_set_compression_level(png, kCompressionLevel);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, colorType, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, colorType,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   if (texts > 0) png_set_text(png, info, text, texts);
   png_write_info(png, info);
   png_write_image(png, rows);
@@ -70,8 +71,10 @@ bool encode(std::FILE* f, int width, int height, int colorType, png_bytep* rows,
 
 std::string writePng(const std::string& path, const std::string&, const Image& image, const Metadata& metadata,
                      const std::vector<std::string>&) {
-  static const int kColorType[] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGBA};
-  if (image.channels < 1 || image.channels > 4) return "PNG holds 1 to 4 channels, not " + std::to_string(image.channels);
+  static const int kColorType[] = {0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
+                                   PNG_COLOR_TYPE_RGBA};
+  if (image.channels < 1 || image.channels > 4)
+    return "PNG holds 1 to 4 channels, not " + std::to_string(image.channels);
   // In memory color is associated with alpha (premultiplied), in PNG it is not: divided by
   // alpha where alpha > 0, as OpenImageIO writes it. Then clamp, scale and round.
   std::vector<png_byte> bytes(image.pixels.size());
@@ -82,7 +85,8 @@ std::string writePng(const std::string& path, const std::string&, const Image& i
     bytes[i] = static_cast<png_byte>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
   }
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
-  for (int y = 0; y < image.height; ++y) rows[static_cast<std::size_t>(y)] = bytes.data() + static_cast<std::size_t>(y) * image.width * image.channels;
+  for (int y = 0; y < image.height; ++y)
+    rows[static_cast<std::size_t>(y)] = bytes.data() + static_cast<std::size_t>(y) * image.width * image.channels;
   Metadata all{{"Software", "Surfcast"}};
   all.insert(all.end(), metadata.begin(), metadata.end());
   std::vector<png_text> text(all.size());
@@ -96,7 +100,8 @@ std::string writePng(const std::string& path, const std::string&, const Image& i
   File file{std::fopen(path.c_str(), "wb")};
   if (!file.f) return std::strerror(errno);
   std::string why;
-  if (!encode(file.f, image.width, image.height, kColorType[image.channels], rows.data(), text.data(), static_cast<int>(text.size()), &why))
+  if (!encode(file.f, image.width, image.height, kColorType[image.channels], rows.data(), text.data(),
+              static_cast<int>(text.size()), &why))
     return why.empty() ? "libpng could not write the image" : why;
   if (std::fclose(std::exchange(file.f, nullptr)) != 0) return std::strerror(errno);
   return {};
@@ -105,8 +110,8 @@ std::string writePng(const std::string& path, const std::string&, const Image& i
 // Reads the header and text; with rgba, also the pixels as 8- or 16-bit RGBA (16-bit
 // big-endian as libpng gives it). Returns false on a libpng error. Every object with a destructor
 // lives in the caller's frame, so a longjmp out of libpng skips none.
-bool decode(std::FILE* f, Metadata* metadata, std::vector<png_byte>* rgba, std::vector<png_bytep>* rows, int* width, int* height,
-            int* depth, std::string* why) {
+bool decode(std::FILE* f, Metadata* metadata, std::vector<png_byte>* rgba, std::vector<png_bytep>* rows, int* width,
+            int* height, int* depth, std::string* why) {
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, why, onError, onWarning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -122,7 +127,8 @@ bool decode(std::FILE* f, Metadata* metadata, std::vector<png_byte>* rgba, std::
   const int texts = png_get_text(png, info, &text, nullptr);
   for (int i = 0; i < texts; ++i) {
     const bool international = text[i].compression >= PNG_ITXT_COMPRESSION_NONE; // iTXt: UTF-8
-    metadata->emplace_back(metadataKey(text[i].key), std::string(text[i].text, international ? text[i].itxt_length : text[i].text_length));
+    metadata->emplace_back(metadataKey(text[i].key),
+                           std::string(text[i].text, international ? text[i].itxt_length : text[i].text_length));
   }
   if (rgba) {
     // Every color type to RGBA: palette and low bit depths expanded, gray to RGB, opaque alpha.
@@ -134,7 +140,8 @@ bool decode(std::FILE* f, Metadata* metadata, std::vector<png_byte>* rgba, std::
     const std::size_t rowBytes = png_get_rowbytes(png, info);
     rgba->resize(rowBytes * static_cast<std::size_t>(*height));
     rows->resize(static_cast<std::size_t>(*height));
-    for (int y = 0; y < *height; ++y) (*rows)[static_cast<std::size_t>(y)] = rgba->data() + rowBytes * static_cast<std::size_t>(y);
+    for (int y = 0; y < *height; ++y)
+      (*rows)[static_cast<std::size_t>(y)] = rgba->data() + rowBytes * static_cast<std::size_t>(y);
     png_read_image(png, rows->data());
   }
   png_destroy_read_struct(&png, &info, nullptr);
@@ -158,7 +165,9 @@ std::string readPng(const std::string& path, Image* pixels, Metadata& metadata) 
   // Color associated with alpha (see writePng) in integers, truncated, then times the
   // reciprocal of the largest value: as OpenImageIO reads PNG, to the same floats.
   const unsigned top = depth == 16 ? 65535u : 255u;
-  const auto sample = [&](std::size_t i) -> unsigned { return depth == 16 ? unsigned(rgba[2 * i] << 8 | rgba[2 * i + 1]) : rgba[i]; };
+  const auto sample = [&](std::size_t i) -> unsigned {
+    return depth == 16 ? unsigned(rgba[2 * i] << 8 | rgba[2 * i + 1]) : rgba[i];
+  };
   std::vector<float>& p = pixels->pixels;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const unsigned alpha = sample(i - i % 4 + 3);

@@ -69,8 +69,9 @@ std::unique_ptr<GlContext> contextOn(EGLDisplay dpy, const std::string& backend,
     eglTerminate(dpy);
     return nullptr;
   }
-  const EGLint ctxAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                               EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  const EGLint ctxAttribs[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   const EGLContext ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, ctxAttribs);
   if (ctx == EGL_NO_CONTEXT) {
     why = "no OpenGL 3.3 core context (0x" + std::to_string(eglGetError()) + ")";
@@ -95,7 +96,8 @@ std::unique_ptr<GlContext> contextOn(EGLDisplay dpy, const std::string& backend,
 // The EGL devices, NVIDIA's first.
 std::vector<EGLDeviceEXT> devices() {
   const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-  if (!hasExtension(clientExt, "EGL_EXT_device_enumeration") && !hasExtension(clientExt, "EGL_EXT_device_base")) return {};
+  if (!hasExtension(clientExt, "EGL_EXT_device_enumeration") && !hasExtension(clientExt, "EGL_EXT_device_base"))
+    return {};
   auto query = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
   auto queryString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
   if (!query) return {};
@@ -119,7 +121,8 @@ std::vector<EGLDeviceEXT> devices() {
 namespace detail {
 
 std::unique_ptr<GlContext> createEglContext(std::string& why) {
-  auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto getPlatformDisplay =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
   std::string reasons;
   const auto note = [&](const std::string& what, const std::string& r) {
     reasons += (reasons.empty() ? "" : ", ") + what + ": " + r;

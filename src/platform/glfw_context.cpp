@@ -15,8 +15,7 @@ gl::ProcAddress glfwProc(const char* name) { return reinterpret_cast<gl::ProcAdd
 
 GlfwWindow::GlfwWindow(int width, int height, const std::string& title) {
   glfwSetErrorCallback(onError);
-  if (!glfwInit())
-    throw ContextError("no display: " + g_lastError + "; use surfcast render for headless images");
+  if (!glfwInit()) throw ContextError("no display: " + g_lastError + "; use surfcast render for headless images");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);

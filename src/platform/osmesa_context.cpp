@@ -27,7 +27,8 @@ const OsMesaApi* osmesa(std::string& why) {
     OsMesaApi a;
     void* lib = dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_LOCAL);
     if (!lib) return a;
-    a.createContextAttribs = reinterpret_cast<decltype(a.createContextAttribs)>(dlsym(lib, "OSMesaCreateContextAttribs"));
+    a.createContextAttribs =
+        reinterpret_cast<decltype(a.createContextAttribs)>(dlsym(lib, "OSMesaCreateContextAttribs"));
     a.makeCurrent = reinterpret_cast<decltype(a.makeCurrent)>(dlsym(lib, "OSMesaMakeCurrent"));
     a.getProcAddress = reinterpret_cast<decltype(a.getProcAddress)>(dlsym(lib, "OSMesaGetProcAddress"));
     a.destroyContext = reinterpret_cast<decltype(a.destroyContext)>(dlsym(lib, "OSMesaDestroyContext"));
@@ -63,8 +64,15 @@ namespace detail {
 std::unique_ptr<GlContext> createOsMesaContext(std::string& why) {
   const OsMesaApi* api = osmesa(why);
   if (!api) return nullptr;
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                         OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   const OSMesaContext raw = api->createContextAttribs(attribs, nullptr);
   if (!raw) {
     why = "OSMesaCreateContextAttribs gave no 3.3 core context";

@@ -35,10 +35,12 @@ void checkRenderRequest(const RenderRequest& r) {
   if (r.width < 1 || r.height < 1 || r.width > kMaxImageSide || r.height > kMaxImageSide)
     throw std::invalid_argument("image size " + std::to_string(r.width) + "x" + std::to_string(r.height) +
                                 " out of range: each side must be 1.." + std::to_string(kMaxImageSide));
-  if (r.supersampling < 1 || r.supersampling > 8) throw std::invalid_argument("anti-aliasing must be 1..8 samples per axis");
+  if (r.supersampling < 1 || r.supersampling > 8)
+    throw std::invalid_argument("anti-aliasing must be 1..8 samples per axis");
   const long long samples = static_cast<long long>(r.width) * r.height * r.supersampling * r.supersampling;
   if (samples > kMaxImagePixels)
-    throw std::invalid_argument("image too large: " + std::to_string(samples) + " samples, limit " + std::to_string(kMaxImagePixels));
+    throw std::invalid_argument("image too large: " + std::to_string(samples) + " samples, limit " +
+                                std::to_string(kMaxImagePixels));
 }
 
 } // namespace sc

@@ -2,8 +2,8 @@
 #pragma once
 
 #include "core/camera.h"
-#include "core/frustum_form.h"
 #include "core/expr/tape.h"
+#include "core/frustum_form.h"
 #include "core/image.h"
 #include "core/shading.h"
 
@@ -24,15 +24,15 @@ struct RenderRequest {
 };
 
 struct RenderStats {
-  double sampleSeconds = 0.0;      // F at the nodes
-  double coefficientSeconds = 0.0; // G
-  double uploadSeconds = 0.0;      // GPU: G (and M, N when they change) to textures
-  double gpuSeconds = 0.0;         // GPU: the passes, wall time up to glFinish
-  bool gpuFirstUse = false;        // GPU: this render built programs, so gpuSeconds includes
-                                   // building them and the driver's first compile of its code
-  double readbackSeconds = 0.0;    // GPU: pixels back to memory
-  double repairSeconds = 0.0;      // GPU, certified: reading back the marks and redoing those rays
-  double raySeconds = 0.0;         // contraction, root finding and shading for all pixels
+  double sampleSeconds = 0.0;          // F at the nodes
+  double coefficientSeconds = 0.0;     // G
+  double uploadSeconds = 0.0;          // GPU: G (and M, N when they change) to textures
+  double gpuSeconds = 0.0;             // GPU: the passes, wall time up to glFinish
+  bool gpuFirstUse = false;            // GPU: this render built programs, so gpuSeconds includes
+                                       // building them and the driver's first compile of its code
+  double readbackSeconds = 0.0;        // GPU: pixels back to memory
+  double repairSeconds = 0.0;          // GPU, certified: reading back the marks and redoing those rays
+  double raySeconds = 0.0;             // contraction, root finding and shading for all pixels
   double estimatedRelativeError = 0.0; // of the frustum form (FrustumForm::estimatedRelativeError)
   long long hits = 0;
   long long rootSteps = 0;
@@ -44,7 +44,9 @@ struct RenderStats {
   long long undecided = 0;
   bool certified = false;
   double repairedFraction() const { return rays > 0 ? static_cast<double>(repaired) / static_cast<double>(rays) : 0.0; }
-  double undecidedFraction() const { return rays > 0 ? static_cast<double>(undecided) / static_cast<double>(rays) : 0.0; }
+  double undecidedFraction() const {
+    return rays > 0 ? static_cast<double>(undecided) / static_cast<double>(rays) : 0.0;
+  }
 };
 
 struct RenderResult {

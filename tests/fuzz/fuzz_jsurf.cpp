@@ -10,7 +10,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::string> unsupported;
   try {
     (void)sc::parseJsurf(text, "fuzz.jsurf", unsupported);
-  } catch (const sc::SceneError&) {
-  }
+  } catch (const sc::SceneError&) {}
   return 0;
 }

@@ -9,7 +9,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const sc::Scene s = sc::parseScene(text, "fuzz.toml");
     (void)sc::sceneToToml(s);
-  } catch (const sc::SceneError&) {
-  }
+  } catch (const sc::SceneError&) {}
   return 0;
 }

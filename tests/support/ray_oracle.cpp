@@ -22,7 +22,8 @@ long double choose(int n, int k) {
 // Solves A c = f for the Bernstein coefficients c, A_mi = C(d,i) s_m^i (1-s_m)^(d-i).
 Coeffs interpolate(const std::vector<long double>& s, const std::vector<long double>& f, int d) {
   const int n = d + 1;
-  std::vector<std::vector<long double>> a(static_cast<std::size_t>(n), std::vector<long double>(static_cast<std::size_t>(n + 1)));
+  std::vector<std::vector<long double>> a(static_cast<std::size_t>(n),
+                                          std::vector<long double>(static_cast<std::size_t>(n + 1)));
   for (int m = 0; m < n; ++m) {
     for (int i = 0; i < n; ++i) a[m][i] = choose(d, i) * std::pow(s[m], i) * std::pow(1 - s[m], d - i);
     a[m][n] = f[m];
@@ -111,7 +112,8 @@ struct Isolator {
     long double a = 0, b = 1;
     for (int i = 0; i < 80; ++i) {
       const long double m = 0.5L * (a + b);
-      if (signOf(valueAt(c, m), 0.0L) == s0) a = m; else b = m;
+      if (signOf(valueAt(c, m), 0.0L) == s0) a = m;
+      else b = m;
     }
     return lo + 0.5L * (a + b) * (hi - lo);
   }
@@ -119,7 +121,8 @@ struct Isolator {
 
 } // namespace
 
-RayOracle::RayOracle(const expr::Tree& folded, int degree, const Camera& camera, const ClipVolume& clip, int width, int height)
+RayOracle::RayOracle(const expr::Tree& folded, int degree, const Camera& camera, const ClipVolume& clip, int width,
+                     int height)
     : m_formula(folded), m_degree(degree), m_camera(camera), m_clip(clip), m_width(width), m_height(height) {
   m_forward = glm::normalize(camera.target - camera.eye);
   m_right = glm::normalize(glm::cross(m_forward, camera.up));

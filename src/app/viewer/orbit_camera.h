@@ -21,7 +21,7 @@ public:
   double clipRadius() const { return m_radius; }
 
 private:
-  Camera m_base;             // projection, field of view, up
+  Camera m_base; // projection, field of view, up
   glm::dvec3 m_target{0.0};
   double m_yaw = 0, m_pitch = 0;
   double m_distancePerRadius = 3.0;

@@ -1,16 +1,16 @@
 #include "app/viewer/viewer.h"
 
-#include "io/atomic_file.h"
 #include "app/exit_codes.h"
 #include "app/gallery.h"
-#include "io/image_io.h"
 #include "app/viewer/viewer_state.h"
 #include "gl/gl_api.h"
+#include "io/atomic_file.h"
+#include "io/image_io.h"
 
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <cmath>
@@ -127,7 +127,6 @@ void handleMouseAndKeys(State& s) {
   if (step != 0) stepGallery(s, step);
 }
 
-
 // The rendered image fills the view rectangle, under the panel and the overlay.
 void drawView(const State& s) {
   int x, y, w, h;
@@ -158,7 +157,8 @@ void saveWindow(State& s, int width, int height) {
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x)
       for (int c = 0; c < 4; ++c)
-        img.at(x, height - 1 - y)[c] = c == 3 ? 1.0f : bytes[(static_cast<std::size_t>(y) * width + x) * 4 + c] / 255.0f;
+        img.at(x, height - 1 - y)[c] =
+            c == 3 ? 1.0f : bytes[(static_cast<std::size_t>(y) * width + x) * 4 + c] / 255.0f;
   try {
     io::writeImage(s.pendingWindowShot, img, {});
     notify(s, "saved window " + s.pendingWindowShot);
@@ -185,9 +185,12 @@ void takeScreenshot(State& s, const std::string& path) {
     const RenderResult r = s.gpu->render(req);
     const Scene shown = currentScene(s);
     io::writeImage(path, r.color,
-               {{"surfcast:scene", sceneToToml(shown)}, {"surfcast:size", std::to_string(w) + "x" + std::to_string(h)},
-                {"surfcast:formula", shown.formula}, {"surfcast:degree", std::to_string(s.compiled->bound.degree)},
-                {"surfcast:aa", std::to_string(s.aa)}, {"surfcast:renderer", "gpu"}});
+                   {{"surfcast:scene", sceneToToml(shown)},
+                    {"surfcast:size", std::to_string(w) + "x" + std::to_string(h)},
+                    {"surfcast:formula", shown.formula},
+                    {"surfcast:degree", std::to_string(s.compiled->bound.degree)},
+                    {"surfcast:aa", std::to_string(s.aa)},
+                    {"surfcast:renderer", "gpu"}});
     s.refined = false; // the target was redrawn at full resolution: show the refined view again
     s.dirty = true;
     notify(s, "saved " + path);
@@ -199,7 +202,6 @@ void takeScreenshot(State& s, const std::string& path) {
     notify(s, std::string("screenshot failed: ") + e.what());
   }
 }
-
 
 // Dear ImGui's context and its GLFW and OpenGL 3 backends for the life of the loop: made on
 // the window's context, torn down in reverse order however the loop ends (an exception too).
@@ -276,9 +278,10 @@ int runViewer(const ViewerOptions& options) {
     if (!s.scripted && !s.dirty && s.refined && !s.animation.playing) glfwWaitEventsTimeout(0.1); // idle: no busy loop
   }
   if (s.scripted)
-    std::printf("viewer: %lld frames drawn, %lld renders, UI %.1f FPS, formula %s, degree %d, last render %.1f ms at %dx%d\n",
-                s.framesDrawn, s.rendersDone, ImGui::GetIO().Framerate, s.scene.formula.c_str(),
-                s.compiled ? s.compiled->bound.degree : 0, s.lastFrameMs, s.internalWidth, s.internalHeight);
+    std::printf(
+        "viewer: %lld frames drawn, %lld renders, UI %.1f FPS, formula %s, degree %d, last render %.1f ms at %dx%d\n",
+        s.framesDrawn, s.rendersDone, ImGui::GetIO().Framerate, s.scene.formula.c_str(),
+        s.compiled ? s.compiled->bound.degree : 0, s.lastFrameMs, s.internalWidth, s.internalHeight);
   return kExitOk;
 }
 

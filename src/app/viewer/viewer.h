@@ -22,7 +22,7 @@ namespace sc::app {
 
 struct ViewerOptions {
   Scene scene;
-  std::string script;  // replay timed events from this file (tests, demos), then quit
+  std::string script; // replay timed events from this file (tests, demos), then quit
   int width = 1280;
   int height = 800;
 };

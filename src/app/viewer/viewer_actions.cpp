@@ -121,7 +121,8 @@ void setParameter(State& s, const std::string& name, double value) {
   p->max = std::max(p->max, value);
   std::string error;
   if (!commitScene(s, candidate, error))
-    notify(s, "parameter " + name + " = " + number(value) + ": " + error + "; kept " + number(findParameter(s.scene, name)->value));
+    notify(s, "parameter " + name + " = " + number(value) + ": " + error + "; kept " +
+                  number(findParameter(s.scene, name)->value));
 }
 
 void setParameterRange(State& s, const std::string& name, double min, double max) {

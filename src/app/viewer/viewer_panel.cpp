@@ -2,8 +2,8 @@
 // help; and the frame-time overlay.
 #include "app/exit_codes.h"
 #include "app/gallery.h"
-#include "io/image_io.h"
 #include "app/viewer/viewer_state.h"
+#include "io/image_io.h"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -39,7 +39,8 @@ void parameterSection(State& s) {
     const ParameterRange p = s.scene.parameters[i]; // a copy: the edits below replace the scene
     ImGui::PushID(static_cast<int>(i));
     float v = static_cast<float>(p.value);
-    if (ImGui::SliderFloat(p.name.c_str(), &v, static_cast<float>(p.min), static_cast<float>(p.max))) setParameter(s, p.name, v);
+    if (ImGui::SliderFloat(p.name.c_str(), &v, static_cast<float>(p.min), static_cast<float>(p.max)))
+      setParameter(s, p.name, v);
     // Enter applies the range, so one typed digit by digit is checked once, when complete.
     float range[2] = {static_cast<float>(p.min), static_cast<float>(p.max)};
     if (ImGui::InputFloat2("range", range, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue))
@@ -160,7 +161,8 @@ void viewSection(State& s) {
     s.changed();
   }
   float radius = static_cast<float>(s.orbit.clipRadius());
-  if (ImGui::SliderFloat("clip radius (wheel)", &radius, 0.05f, 50.0f, "%.3f", ImGuiSliderFlags_Logarithmic) && radius > 0) {
+  if (ImGui::SliderFloat("clip radius (wheel)", &radius, 0.05f, 50.0f, "%.3f", ImGuiSliderFlags_Logarithmic) &&
+      radius > 0) {
     s.orbit.zoom(std::log(radius / s.orbit.clipRadius()) / std::log(0.9));
     s.changed();
   }
@@ -191,10 +193,9 @@ void fileSection(State& s) {
 
 void helpSection(State& s) {
   if (!ImGui::CollapsingHeader("Help", s.showHelp ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return;
-  ImGui::TextWrapped(
-      "Drag: rotate. Right or middle drag: pan. Wheel: zoom (the visible ball).\n"
-      "R reset view, S save screenshot (PNG with the scene in its metadata), F frame-time overlay, "
-      "Space animate, Page Up/Down previous/next gallery surface, Esc quit.");
+  ImGui::TextWrapped("Drag: rotate. Right or middle drag: pan. Wheel: zoom (the visible ball).\n"
+                     "R reset view, S save screenshot (PNG with the scene in its metadata), F frame-time overlay, "
+                     "Space animate, Page Up/Down previous/next gallery surface, Esc quit.");
 }
 
 } // namespace
@@ -227,7 +228,8 @@ void drawOverlay(const State& s) {
   if (s.pendingCompileDegree >= 0) ImGui::Text("compiling shaders for degree %d ...", s.pendingCompileDegree);
   if (s.overlay) {
     ImGui::Text("%.1f FPS  (UI)", ImGui::GetIO().Framerate);
-    ImGui::Text("render %.1f ms at %dx%d%s", s.lastFrameMs, s.internalWidth, s.internalHeight, s.refined ? " (refined)" : "");
+    ImGui::Text("render %.1f ms at %dx%d%s", s.lastFrameMs, s.internalWidth, s.internalHeight,
+                s.refined ? " (refined)" : "");
   }
   ImGui::End();
 }

@@ -18,7 +18,9 @@ namespace sc::app::viewer {
 namespace {
 
 double number(const ScriptEvent& e, std::size_t i) {
-  if (i >= e.args.size()) throw UserError{kExitBadInput, "script line " + std::to_string(e.line) + ": " + e.command + " needs more arguments"};
+  if (i >= e.args.size())
+    throw UserError{kExitBadInput,
+                    "script line " + std::to_string(e.line) + ": " + e.command + " needs more arguments"};
   char* end = nullptr;
   const double v = std::strtod(e.args[i].c_str(), &end);
   if (end == e.args[i].c_str() || *end != '\0')
@@ -37,8 +39,9 @@ std::string rest(const ScriptEvent& e, std::size_t from) {
 std::vector<ScriptEvent> loadScript(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw UserError{kExitIo, "cannot read script " + path};
-  static const std::set<std::string> kCommands{"wait", "drag", "pan", "wheel", "formula", "param", "range", "key", "size",
-                                                "screenshot", "windowshot", "load", "save", "gallery", "quit"};
+  static const std::set<std::string> kCommands{"wait",       "drag",  "pan",  "wheel",   "formula",
+                                               "param",      "range", "key",  "size",    "screenshot",
+                                               "windowshot", "load",  "save", "gallery", "quit"};
   std::vector<ScriptEvent> events;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {

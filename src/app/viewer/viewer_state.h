@@ -9,8 +9,8 @@
 #include "platform/glfw_context.h"
 #include "render/gpu/gpu_renderer.h"
 
-#include <map>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -29,23 +29,23 @@ struct ScriptEvent {
 
 struct Animation {
   bool playing = false;
-  int parameter = 0;    // index into the scene's parameters
-  double speed = 0.25;  // of the range per second
-  bool bounce = true;   // else loop
+  int parameter = 0;   // index into the scene's parameters
+  double speed = 0.25; // of the range per second
+  bool bounce = true;  // else loop
   double direction = 1.0;
 };
 
 struct State {
   std::unique_ptr<platform::GlfwWindow> window;
   std::unique_ptr<GpuRenderer> gpu;
-  int maxDegree = 40;           // the highest degree gpu draws (GpuRenderer::maxDegree)
+  int maxDegree = 40; // the highest degree gpu draws (GpuRenderer::maxDegree)
 
-  Scene scene;                  // the last good scene, on screen
+  Scene scene; // the last good scene, on screen
   std::optional<CompiledScene> compiled;
-  std::string formulaText;      // what the user types
+  std::string formulaText;                     // what the user types
   std::vector<ParameterRange> knownParameters; // every parameter seen, with its last value
-  std::string formulaError;     // shown under the editor; the last good surface stays
-  std::string message;          // last event worth telling (errors, saves, screenshots)
+  std::string formulaError;                    // shown under the editor; the last good surface stays
+  std::string message;                         // last event worth telling (errors, saves, screenshots)
   std::vector<std::string> gallery;
   int galleryIndex = -1;
   std::vector<gl::Texture> thumbnails; // per gallery entry; empty handle: none (yet)
@@ -54,17 +54,17 @@ struct State {
 
   OrbitCamera orbit;
   Animation animation;
-  int aa = 2;                   // anti-aliasing at rest
+  int aa = 2; // anti-aliasing at rest
   double targetFps = 30.0;
-  double scale = 1.0;           // internal resolution while interacting
+  double scale = 1.0; // internal resolution while interacting
   bool overlay = true;
   bool showHelp = false;
-  bool showGallery = false;   // open the gallery section (scripts)
+  bool showGallery = false; // open the gallery section (scripts)
   bool quit = false;
 
   // Rendering bookkeeping.
-  bool dirty = true;            // the scene or view changed since the last render
-  bool refined = false;         // the last render was full resolution with anti-aliasing
+  bool dirty = true;    // the scene or view changed since the last render
+  bool refined = false; // the last render was full resolution with anti-aliasing
   Clock::time_point lastChange = Clock::now();
   double lastFrameMs = 0.0;
   int internalWidth = 0, internalHeight = 0;
@@ -89,15 +89,15 @@ struct State {
 
 // viewer_actions.cpp (no window, no GL). Every edit below either takes effect or leaves the
 // scene on screen as it was, with the reason in the panel (and on stdout, for scripts and logs).
-void notify(State& s, const std::string& message);          // the panel's message line
-bool applyFormula(State& s, const std::string& text);        // false: error kept in formulaError
+void notify(State& s, const std::string& message);    // the panel's message line
+bool applyFormula(State& s, const std::string& text); // false: error kept in formulaError
 void setParameter(State& s, const std::string& name, double value);
 void setParameterRange(State& s, const std::string& name, double min, double max);
 bool loadSceneIntoViewer(State& s, const Scene& scene, const std::string& origin);
 void loadSceneFileIntoViewer(State& s, const std::string& path); // .toml or .jsurf
 void saveSceneFile(State& s, const std::string& path);
-Scene currentScene(const State& s); // camera and clip radius from the orbit
-void stepGallery(State& s, int step);                          // Page Up / Page Down
+Scene currentScene(const State& s);   // camera and clip radius from the orbit
+void stepGallery(State& s, int step); // Page Up / Page Down
 // The animated parameter moved on by dt seconds (bounce or loop); a value the formula refuses
 // pauses the animation, once, with the reason.
 void animateParameter(State& s, double dt);

@@ -86,7 +86,10 @@ std::vector<std::int64_t> degreeBounds(const Tree& t) {
     case NodeKind::Sub: d[i] = std::max(a, b); break;
     case NodeKind::Mul: d[i] = std::min<std::int64_t>(a + b, 1 << 30); break;
     case NodeKind::Div: d[i] = a; break;
-    case NodeKind::Pow: d[i] = std::min<std::int64_t>(a * static_cast<std::int64_t>(t.nodes[static_cast<std::size_t>(n.rhs)].value), 1 << 30); break;
+    case NodeKind::Pow:
+      d[i] = std::min<std::int64_t>(a * static_cast<std::int64_t>(t.nodes[static_cast<std::size_t>(n.rhs)].value),
+                                    1 << 30);
+      break;
     default: d[i] = 0; break;
     }
   }

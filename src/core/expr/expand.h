@@ -38,10 +38,10 @@ inline int monomialDegree(std::uint32_t key) {
 }
 
 struct ExpansionResult {
-  bool complete = false;       // false: over budget or a degree beyond 1023 per variable
+  bool complete = false; // false: over budget or a degree beyond 1023 per variable
   bool identicallyZero = false;
   int degree = 0;
-  Expansion terms;             // the non-cancelled monomials
+  Expansion terms; // the non-cancelled monomials
 };
 
 // Expands a folded tree (Number Variable Negate Add Sub Mul Div Pow only).

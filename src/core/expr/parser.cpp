@@ -116,8 +116,7 @@ private:
     const auto res = std::from_chars(t.text.data(), t.text.data() + t.text.size(), t.number);
     if (res.ec == std::errc::result_out_of_range || !std::isfinite(t.number))
       throw FormulaError("number out of range of double precision", t.column, static_cast<int>(t.text.size()));
-    if (res.ec != std::errc())
-      throw FormulaError("malformed number", t.column, static_cast<int>(t.text.size()));
+    if (res.ec != std::errc()) throw FormulaError("malformed number", t.column, static_cast<int>(t.text.size()));
     m_pos = end;
     return t;
   }
@@ -128,12 +127,14 @@ private:
 
 bool lookupFunction(std::string_view name, Function& f) {
   static constexpr std::pair<std::string_view, Function> kTable[] = {
-      {"sqrt", Function::Sqrt}, {"sin", Function::Sin}, {"cos", Function::Cos},
-      {"tan", Function::Tan},   {"exp", Function::Exp}, {"log", Function::Log},
-      {"abs", Function::Abs},
+      {"sqrt", Function::Sqrt}, {"sin", Function::Sin}, {"cos", Function::Cos}, {"tan", Function::Tan},
+      {"exp", Function::Exp},   {"log", Function::Log}, {"abs", Function::Abs},
   };
   for (const auto& [n, fn] : kTable)
-    if (n == name) { f = fn; return true; }
+    if (n == name) {
+      f = fn;
+      return true;
+    }
   return false;
 }
 
@@ -239,7 +240,8 @@ private:
   // An operand is required here: give the trailing-operator error at the missing spot.
   std::int32_t operand(std::int32_t (Parser::*rule)()) {
     if (m_tok.kind == TokenKind::End) throw FormulaError("missing operand at the end of the formula", m_tok.column);
-    if (m_tok.kind == TokenKind::Operator && (m_tok.text == ")" || m_tok.text == "*" || m_tok.text == "/" || m_tok.text == "^"))
+    if (m_tok.kind == TokenKind::Operator &&
+        (m_tok.text == ")" || m_tok.text == "*" || m_tok.text == "/" || m_tok.text == "^"))
       throw FormulaError("missing operand before '" + std::string(m_tok.text) + "'", m_tok.column);
     return (this->*rule)();
   }

@@ -24,8 +24,8 @@ namespace {
 struct Info {
   bool isConst = false;
   double value = 0.0;
-  std::int64_t degree = 0;     // syntactic degree bound, saturating
-  std::int32_t emitted = -1;   // index in the folded tree when not constant
+  std::int64_t degree = 0;   // syntactic degree bound, saturating
+  std::int32_t emitted = -1; // index in the folded tree when not constant
 };
 
 constexpr std::int64_t kDegreeSaturation = std::int64_t(1) << 40;
@@ -86,7 +86,10 @@ private:
       missing.push_back(name);
       if (!first)
         for (const Node& n : m_in.nodes)
-          if (n.kind == NodeKind::Parameter && n.name == name) { first = &n; break; }
+          if (n.kind == NodeKind::Parameter && n.name == name) {
+            first = &n;
+            break;
+          }
     }
     if (missing.empty()) return;
     std::string list;
@@ -139,22 +142,25 @@ private:
     }
     case NodeKind::Call:
       if (!a->isConst)
-        throw errorUnder(n, std::string(functionName(n.function)) +
-                                "() of an expression in x, y or z is not a polynomial: functions apply only to constants");
+        throw errorUnder(n,
+                         std::string(functionName(n.function)) +
+                             "() of an expression in x, y or z is not a polynomial: functions apply only to constants");
       return setConst(i, applyFunction(n.function, a->value));
     case NodeKind::Negate:
       if (a->isConst) return setConst(i, -a->value);
       return unaryOp(i, a->degree);
     case NodeKind::Add:
     case NodeKind::Sub:
-      if (a->isConst && b->isConst) return setConst(i, n.kind == NodeKind::Add ? a->value + b->value : a->value - b->value);
+      if (a->isConst && b->isConst)
+        return setConst(i, n.kind == NodeKind::Add ? a->value + b->value : a->value - b->value);
       return binaryOp(i, std::max(a->degree, b->degree));
     case NodeKind::Mul:
       if (a->isConst && b->isConst) return setConst(i, a->value * b->value);
       return binaryOp(i, std::min(a->degree + b->degree, kDegreeSaturation));
     case NodeKind::Div:
       if (!b->isConst)
-        throw errorUnder(m_in[n.rhs], "division by an expression in x, y or z is not a polynomial: divide only by constants");
+        throw errorUnder(m_in[n.rhs],
+                         "division by an expression in x, y or z is not a polynomial: divide only by constants");
       if (b->value == 0.0) throw errorUnder(m_in[n.rhs], "division by zero");
       if (a->isConst) return setConst(i, a->value / b->value);
       return binaryOp(i, a->degree);
@@ -194,10 +200,12 @@ private:
     if (base.isConst) return setConst(i, std::pow(base.value, exponent.value));
     const double e = exponent.value;
     if (e < 0 || e != std::floor(e))
-      throw errorUnder(expNode, "exponent " + formatNumber(e) +
-                                    " on an expression in x, y or z: only non-negative integer exponents make a polynomial");
+      throw errorUnder(expNode,
+                       "exponent " + formatNumber(e) +
+                           " on an expression in x, y or z: only non-negative integer exponents make a polynomial");
     if (e > kMaxExponent)
-      throw errorUnder(expNode, "exponent " + formatNumber(e) + " too large: the degree limit is " + std::to_string(kMaxDegree));
+      throw errorUnder(expNode,
+                       "exponent " + formatNumber(e) + " too large: the degree limit is " + std::to_string(kMaxDegree));
     binaryOp(i, std::min(base.degree * static_cast<std::int64_t>(e), kDegreeSaturation));
   }
 
@@ -213,8 +221,7 @@ private:
     if (ex.complete) {
       if (ex.identicallyZero)
         throw errorUnder(rootNode, "formula is identically zero: every point would be on the surface");
-      if (ex.degree == 0)
-        throw errorUnder(rootNode, "formula simplifies to a non-zero constant: the surface is empty");
+      if (ex.degree == 0) throw errorUnder(rootNode, "formula simplifies to a non-zero constant: the surface is empty");
       bound.degree = ex.degree;
       bound.degreeExact = true;
       if (bound.degree > kMaxDegree) throw tooHigh("degree ", bound.degree);

@@ -33,10 +33,10 @@ inline constexpr int kMaxExponent = 4096;
 std::vector<std::string> parameterNames(const Tree& tree);
 
 struct BoundFormula {
-  Tree folded;              // constants folded; only Number Variable Negate Add Sub Mul Div Pow
-  int syntacticDegree = 0;  // upper bound from the tree's shape
-  int degree = 0;           // exact total degree (or the bound if expansion was too large)
-  bool degreeExact = true;  // false when the expansion budget was exceeded
+  Tree folded;             // constants folded; only Number Variable Negate Add Sub Mul Div Pow
+  int syntacticDegree = 0; // upper bound from the tree's shape
+  int degree = 0;          // exact total degree (or the bound if expansion was too large)
+  bool degreeExact = true; // false when the expansion budget was exceeded
 };
 
 // Throws FormulaError for unbound parameters (listing all of them), non-polynomial constructs,

@@ -135,8 +135,7 @@ void Tape::evaluateBatch(const DoubleDouble* x, const DoubleDouble* y, const Dou
   run(x, y, z, out, count);
 }
 
-template <class Real>
-void Tape::run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t count) const {
+template <class Real> void Tape::run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t count) const {
   std::vector<Real> regs(m_slots * kBlock);
   for (std::size_t start = 0; start < count; start += kBlock) {
     const std::size_t len = std::min(kBlock, count - start);
@@ -145,15 +144,33 @@ void Tape::run(const Real* x, const Real* y, const Real* z, Real* out, std::size
       const Real* a = regs.data() + ins.a * kBlock;
       const Real* b = regs.data() + ins.b * kBlock;
       switch (ins.op) {
-      case Op::Const: for (std::size_t k = 0; k < len; ++k) r[k] = Real(ins.value); break;
-      case Op::X: for (std::size_t k = 0; k < len; ++k) r[k] = x[start + k]; break;
-      case Op::Y: for (std::size_t k = 0; k < len; ++k) r[k] = y[start + k]; break;
-      case Op::Z: for (std::size_t k = 0; k < len; ++k) r[k] = z[start + k]; break;
-      case Op::Neg: for (std::size_t k = 0; k < len; ++k) r[k] = -a[k]; break;
-      case Op::Add: for (std::size_t k = 0; k < len; ++k) r[k] = a[k] + b[k]; break;
-      case Op::Sub: for (std::size_t k = 0; k < len; ++k) r[k] = a[k] - b[k]; break;
-      case Op::Mul: for (std::size_t k = 0; k < len; ++k) r[k] = a[k] * b[k]; break;
-      case Op::Div: for (std::size_t k = 0; k < len; ++k) r[k] = a[k] / b[k]; break;
+      case Op::Const:
+        for (std::size_t k = 0; k < len; ++k) r[k] = Real(ins.value);
+        break;
+      case Op::X:
+        for (std::size_t k = 0; k < len; ++k) r[k] = x[start + k];
+        break;
+      case Op::Y:
+        for (std::size_t k = 0; k < len; ++k) r[k] = y[start + k];
+        break;
+      case Op::Z:
+        for (std::size_t k = 0; k < len; ++k) r[k] = z[start + k];
+        break;
+      case Op::Neg:
+        for (std::size_t k = 0; k < len; ++k) r[k] = -a[k];
+        break;
+      case Op::Add:
+        for (std::size_t k = 0; k < len; ++k) r[k] = a[k] + b[k];
+        break;
+      case Op::Sub:
+        for (std::size_t k = 0; k < len; ++k) r[k] = a[k] - b[k];
+        break;
+      case Op::Mul:
+        for (std::size_t k = 0; k < len; ++k) r[k] = a[k] * b[k];
+        break;
+      case Op::Div:
+        for (std::size_t k = 0; k < len; ++k) r[k] = a[k] / b[k];
+        break;
       }
     }
     const Real* res = regs.data() + m_result * kBlock;

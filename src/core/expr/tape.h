@@ -24,7 +24,7 @@ struct Instruction {
   std::uint32_t out; // slot written
   std::uint32_t a;   // operand slots
   std::uint32_t b;
-  double value;      // Const only
+  double value; // Const only
 };
 
 class Tape {
@@ -46,8 +46,7 @@ public:
   const std::vector<Instruction>& code() const { return m_code; }
 
 private:
-  template <class Real>
-  void run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t n) const;
+  template <class Real> void run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t n) const;
 
   std::vector<Instruction> m_code;
   std::size_t m_slots = 0;

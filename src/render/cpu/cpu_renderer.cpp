@@ -1,7 +1,7 @@
 #include "render/cpu/cpu_renderer.h"
 
-#include "core/frustum.h"
 #include "core/certified_root.h"
+#include "core/frustum.h"
 #include "core/timing.h"
 
 #include <glm/geometric.hpp>
@@ -10,8 +10,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <mutex>
 #include <chrono>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -41,8 +41,8 @@ struct TraceContext {
 };
 
 struct RowScratch {
-  std::vector<double> s, sDerivative; // S_ik and S'_ik, (d+1)^2
-  std::vector<double> bound;          // max_k Σ_j N_qj |g_ijk|, d+1: the certified bound's rows
+  std::vector<double> s, sDerivative;  // S_ik and S'_ik, (d+1)^2
+  std::vector<double> bound;           // max_k Σ_j N_qj |g_ijk|, d+1: the certified bound's rows
   std::vector<DoubleDouble> sExtended; // S_ik in double-double, filled on the row's first redo
   int q = -1;
 };
@@ -94,7 +94,8 @@ void contractRowExtended(const TraceContext& ctx, RowScratch& rs) {
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k)
-        rs.sExtended[static_cast<std::size_t>(i * n + k)] += nq[static_cast<std::size_t>(j)] * g[(static_cast<std::size_t>(i) * n + j) * n + k];
+        rs.sExtended[static_cast<std::size_t>(i * n + k)] +=
+            nq[static_cast<std::size_t>(j)] * g[(static_cast<std::size_t>(i) * n + j) * n + k];
 }
 
 // E_0 = (2d + 12) u Σ_i M_pi max_k Σ_j N_qj |g_ijk| + E_G, E_G the CPU stage's error
@@ -114,7 +115,8 @@ CertifiedRoot redoExtended(const TraceContext& ctx, RowScratch& rs, int p, const
   bernsteinBasis<DoubleDouble>(d, DoubleDouble(u), mp.data());
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < n; ++k)
-      c[static_cast<std::size_t>(k)] += mp[static_cast<std::size_t>(i)] * rs.sExtended[static_cast<std::size_t>(i * n + k)];
+      c[static_cast<std::size_t>(k)] +=
+          mp[static_cast<std::size_t>(i)] * rs.sExtended[static_cast<std::size_t>(i * n + k)];
   const double bound = rayBound(ctx, rs, ctx.columns.row(p), WorkingPrecision<DoubleDouble>::unit);
   return certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 400});
 }
@@ -140,7 +142,8 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
   ++counts.rays;
   // The double G is the double-double one rounded (within the unit's budget) when it is kept.
   const double bound = rayBound(ctx, rs, mp, WorkingPrecision<double>::unit);
-  CertifiedRoot root = certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 200});
+  CertifiedRoot root =
+      certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 200});
   counts.steps += root.steps;
   if (!root.certain() && !ctx.form.extendedCoefficients().empty()) {
     ++counts.repaired;
@@ -257,7 +260,8 @@ void traceRays(const FrustumForm& form, const FrustumMap& map, int width, int he
   const PixelBasis columns = makePixelBasis(width, form.degree()), rows = makePixelBasis(height, form.degree());
   const ShadingModel shading = ShadingModel::standard();
   const TraceContext ctx{form, map, columns, rows, shading, TraceTarget{width, height, nullptr, nullptr}};
-  std::sort(rays.begin(), rays.end(), [](const RayAnswer& a, const RayAnswer& b) { return a.q != b.q ? a.q < b.q : a.p < b.p; });
+  std::sort(rays.begin(), rays.end(),
+            [](const RayAnswer& a, const RayAnswer& b) { return a.q != b.q ? a.q < b.q : a.p < b.p; });
   // Work items: runs of rays in one row, shared out over the threads.
   std::vector<std::size_t> starts;
   for (std::size_t i = 0; i < rays.size(); ++i)
@@ -279,7 +283,8 @@ void traceRays(const FrustumForm& form, const FrustumMap& map, int width, int he
     stats.rootSteps += counts.steps;
   };
   std::vector<std::thread> pool;
-  const int threads = static_cast<int>(std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), starts.size() - 1));
+  const int threads =
+      static_cast<int>(std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), starts.size() - 1));
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
@@ -304,15 +309,17 @@ RenderResult CpuRenderer::render(const RenderRequest& req) {
   if (req.surfaceBuffers) result.surface.resize(req.width, req.height);
   {
     TraceTarget target{big.width, big.height, &big, s == 1 && req.surfaceBuffers ? &result.surface : nullptr};
-    const TraceContext ctx{m_form, map, basis(m_columns, big.width, req.degree), basis(m_rows, big.height, req.degree),
-                           req.shading, target};
+    const TraceContext ctx{
+        m_form,      map,   basis(m_columns, big.width, req.degree), basis(m_rows, big.height, req.degree),
+        req.shading, target};
     traceImage(ctx, threads, result.stats);
   }
   if (s > 1 && req.surfaceBuffers) {
     RenderStats ignored;
     TraceTarget target{req.width, req.height, nullptr, &result.surface};
-    const TraceContext ctx{m_form, map, basis(m_columns, req.width, req.degree), basis(m_rows, req.height, req.degree),
-                           req.shading, target};
+    const TraceContext ctx{
+        m_form,      map,   basis(m_columns, req.width, req.degree), basis(m_rows, req.height, req.degree),
+        req.shading, target};
     traceImage(ctx, threads, ignored);
   }
   result.color = s > 1 ? downsampleBox(big, s) : std::move(big);

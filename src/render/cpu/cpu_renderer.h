@@ -17,7 +17,7 @@ namespace sc {
 // One ray of a width x height image and its certified first root (w, ∇g in frustum
 // coordinates), from traceRays.
 struct RayAnswer {
-  int p = 0, q = 0;   // pixel column, and row counted from the top
+  int p = 0, q = 0; // pixel column, and row counted from the top
   bool found = false;
   bool certain = true;
   double w = -1.0, gu = 0.0, gv = 0.0, gw = 0.0;

@@ -105,9 +105,11 @@ void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int wi
     const bool inDouble = usesDouble(req.degree);
     stats.undecided += cpu.undecided;
     for (const RayAnswer& a : rays) {
-      float* texel = &m_rootValues[(static_cast<std::size_t>(height - 1 - a.q) * width + static_cast<std::size_t>(a.p)) * 4];
+      float* texel =
+          &m_rootValues[(static_cast<std::size_t>(height - 1 - a.q) * width + static_cast<std::size_t>(a.p)) * 4];
       texel[0] = a.found ? static_cast<float>(a.w) : -1.0f;
-      texel[1] = a.found && inDouble ? static_cast<float>(a.w - static_cast<double>(texel[0])) : 0.0f; // shade.frag's low part
+      texel[1] =
+          a.found && inDouble ? static_cast<float>(a.w - static_cast<double>(texel[0])) : 0.0f; // shade.frag's low part
       texel[2] = static_cast<float>(a.gw);
       texel[3] = static_cast<float>(a.gv);
     }

@@ -76,13 +76,9 @@ bool GpuRenderer::coefficientsInUniformBlock(int d) const {
   return static_cast<long long>(blockTexels(d)) * 16 <= m_maxUniformBlockSize;
 }
 
-int GpuRenderer::coefficientArraySize(int d) const {
-  return texelsPerRow(d) * pack(d);
-}
+int GpuRenderer::coefficientArraySize(int d) const { return texelsPerRow(d) * pack(d); }
 
-int GpuRenderer::maxDegree() const {
-  return m_maxDriverDegree;
-}
+int GpuRenderer::maxDegree() const { return m_maxDriverDegree; }
 
 bool GpuRenderer::usesDouble(int d) const {
   switch (m_precision) {
@@ -145,7 +141,8 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
   gl::gl.DepthFunc(GL_GREATER);
 }
 
-void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
+void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height,
+                             RenderStats& stats) {
   const int n = req.degree + 1;
   const int kp = texelsPerRow(req.degree);
   gl::gl.BindVertexArray(m_vao.id());
@@ -190,7 +187,8 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   bindTexture(1, m_n, shade.uniform("uN"));
   bindTexture(2, m_tPrimeRows, shade.uniform("uTPrime"));
   setSurfaceUniforms(shade, req, map, width, height);
-  if (certified()) gl::gl.Uniform4f(shade.uniform("uBackground"), background.r, background.g, background.b, background.a);
+  if (certified())
+    gl::gl.Uniform4f(shade.uniform("uBackground"), background.r, background.g, background.b, background.a);
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
   gl::gl.Disable(GL_DEPTH_TEST);
   gl::gl.DepthMask(GL_TRUE);
@@ -205,8 +203,9 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
   if (req.degree > maxDegree())
-    throw GpuLimitError("degree " + std::to_string(req.degree) + " exceeds what this GL driver renders correctly (up to " +
-                        std::to_string(maxDegree()) + " here)");
+    throw GpuLimitError("degree " + std::to_string(req.degree) +
+                        " exceeds what this GL driver renders correctly (up to " + std::to_string(maxDegree()) +
+                        " here)");
   const int s = req.supersampling;
   const int width = req.width * s, height = req.height * s;
   if (width > m_maxTextureSize || height > m_maxTextureSize)

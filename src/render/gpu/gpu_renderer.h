@@ -49,7 +49,6 @@ GpuPrecision parsePrecision(const std::string& name);
 
 class GpuRenderer {
 public:
-
   explicit GpuRenderer(GpuPrecision precision = GpuPrecision::Auto);
   // Throws gl::GlError (incl. gl::ShaderError) on GL failures, CameraError for a degenerate
   // camera, std::invalid_argument for sizes out of range.
@@ -75,11 +74,11 @@ private:
   struct Target {
     int width = 0, height = 0;
     bool surfaceBuffers = false;
-    gl::Framebuffer fbo;                  // color [, position, normal] + depth: shade.frag
+    gl::Framebuffer fbo; // color [, position, normal] + depth: shade.frag
     gl::Texture color, position, normal;
-    gl::Framebuffer rootFbo;              // roots + depth: root.frag
-    gl::Texture roots;                    // RGBA32F: root.frag's (w, low part of w or the mark 1, ∂g/∂w, ∂g/∂v)
-    gl::Texture depth;                    // root.frag's mask for shade.frag: 0 where there is a root
+    gl::Framebuffer rootFbo; // roots + depth: root.frag
+    gl::Texture roots;       // RGBA32F: root.frag's (w, low part of w or the mark 1, ∂g/∂w, ∂g/∂v)
+    gl::Texture depth;       // root.frag's mask for shade.frag: 0 where there is a root
   };
 
   gl::Program& program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers);
@@ -110,8 +109,8 @@ private:
   gl::Texture m_t, m_tPrime;                    // column pass: targets
   gl::BufferTexture m_n, m_tRows, m_tPrimeRows; // root, shade: N, and T, T' copied from the targets
   gl::Buffer m_gBlock;
-  gl::BufferTexture m_bound;  // certified: B_pj = max_k Σ_i M_pi |g_ijk| (root.frag's uBound)
-  PixelBasis m_boundBasis;    // M in double for B
+  gl::BufferTexture m_bound; // certified: B_pj = max_k Σ_i M_pi |g_ijk| (root.frag's uBound)
+  PixelBasis m_boundBasis;   // M in double for B
   std::size_t m_boundBytes = 0;
   std::vector<float> m_boundValues, m_rootValues;
   gl::Framebuffer m_columnFbo;
@@ -122,7 +121,7 @@ private:
   int m_maxDriverDegree = 40; // highest degree the driver draws right (32 on llvmpipe)
   Target m_target;
   int m_maxTextureSize = 0;
-  int m_maxBufferTexels = 0; // GL_MAX_TEXTURE_BUFFER_SIZE
+  int m_maxBufferTexels = 0;   // GL_MAX_TEXTURE_BUFFER_SIZE
   bool m_builtProgram = false; // since the last render() began
   int m_maxUniformBlockSize = 0;
 };

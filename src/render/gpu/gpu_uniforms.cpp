@@ -36,14 +36,18 @@ void setMaterial(gl::Program& p, const std::string& prefix, const Material& m) {
 
 } // namespace
 
-void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height) {
+void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width,
+                                     int height) {
   setVec3(p, "uEye", map.eye());
   setVec3(p, "uRight", map.right());
   setVec3(p, "uUp", map.up());
   setVec3(p, "uForward", map.forward());
-  gl::gl.Uniform2f(p.uniform("uNearFar"), static_cast<float>(map.nearDistance()), static_cast<float>(map.farDistance()));
-  gl::gl.Uniform2f(p.uniform("uNearHalf"), static_cast<float>(map.nearHalfWidth()), static_cast<float>(map.nearHalfHeight()));
-  gl::gl.Uniform2f(p.uniform("uFarHalf"), static_cast<float>(map.farHalfWidth()), static_cast<float>(map.farHalfHeight()));
+  gl::gl.Uniform2f(p.uniform("uNearFar"), static_cast<float>(map.nearDistance()),
+                   static_cast<float>(map.farDistance()));
+  gl::gl.Uniform2f(p.uniform("uNearHalf"), static_cast<float>(map.nearHalfWidth()),
+                   static_cast<float>(map.nearHalfHeight()));
+  gl::gl.Uniform2f(p.uniform("uFarHalf"), static_cast<float>(map.farHalfWidth()),
+                   static_cast<float>(map.farHalfHeight()));
   gl::gl.Uniform1i(p.uniform("uPerspective"), map.perspective() ? 1 : 0);
   const ClipVolume& clip = map.clip();
   gl::gl.Uniform1i(p.uniform("uClipShape"), clip.shape == ClipShape::Sphere ? 0 : clip.shape == ClipShape::Box ? 1 : 2);

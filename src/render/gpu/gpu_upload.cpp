@@ -83,7 +83,8 @@ void GpuRenderer::ensureTarget(int width, int height, bool surfaceBuffers) {
   const gl::Texture* textures[] = {&m_target.color, &m_target.position, &m_target.normal};
   const GLsizei count = surfaceBuffers ? 3 : 1;
   for (GLsizei i = 0; i < count; ++i)
-    gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, textures[i]->id(), 0);
+    gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D,
+                                textures[i]->id(), 0);
   gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, m_target.depth.id(), 0);
   const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
   gl::gl.DrawBuffers(count, buffers);
@@ -111,12 +112,14 @@ void GpuRenderer::uploadCoefficients(int degree) {
   if (coefficientsInUniformBlock(degree)) {
     g.resize(static_cast<std::size_t>(blockTexels(degree)) * 4, 0u);
     gl::gl.BindBuffer(GL_UNIFORM_BUFFER, m_gBlock.id());
-    gl::gl.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(std::uint32_t)), g.data(), GL_DYNAMIC_DRAW);
+    gl::gl.BufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(std::uint32_t)), g.data(),
+                      GL_DYNAMIC_DRAW);
     gl::gl.BindBuffer(GL_UNIFORM_BUFFER, 0);
     return;
   }
   gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_g.buffer.id());
-  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(std::uint32_t)), g.data(), GL_STREAM_DRAW);
+  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(std::uint32_t)), g.data(),
+                    GL_STREAM_DRAW);
   gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 

@@ -17,8 +17,8 @@ constexpr int kMaxOutline = std::max(kClipOutlineSides, 8);
 const PassFiles& passFiles(Pass pass) {
   static const PassFiles column{"fullscreen.vert", {"lib/precision.glsl", "column.frag"}};
   static const PassFiles root{"outline.vert",
-                              {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl", "lib/certified_root.glsl",
-                               "lib/frustum.glsl", "lib/contract.glsl", "root.frag"}};
+                              {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
+                               "lib/certified_root.glsl", "lib/frustum.glsl", "lib/contract.glsl", "root.frag"}};
   static const PassFiles marks{"fullscreen.vert", {"lib/precision.glsl", "marks.frag"}};
   static const PassFiles shade{"fullscreen.vert",
                                {"lib/precision.glsl", "lib/bernstein.glsl", "lib/frustum.glsl", "lib/shading.glsl",
@@ -36,16 +36,11 @@ const PassFiles& passFiles(Pass pass) {
 }
 
 gl::Defines passDefines(const ProgramConfig& c) {
-  return {{"MAX_DEGREE", std::to_string(c.degree)},
-          {"MAX_COEFFS", std::to_string(c.coefficients)},
-          {"KP", std::to_string(c.texelsPerRow)},
-          {"SURFACE_BUFFERS", c.surfaceBuffers ? "1" : "0"},
-          {"REAL_IS_DOUBLE", c.inDouble ? "1" : "0"},
-          {"CERTIFIED", c.certified ? "1" : "0"},
-          {"G_IN_BLOCK", c.gInBlock ? "1" : "0"},
-          {"G_TEXELS", std::to_string(c.blockTexels)},
-          {"MAX_OUTLINE", std::to_string(kMaxOutline)},
-          {"MAX_LIGHTS", std::to_string(kMaxLights)}};
+  return {{"MAX_DEGREE", std::to_string(c.degree)},     {"MAX_COEFFS", std::to_string(c.coefficients)},
+          {"KP", std::to_string(c.texelsPerRow)},       {"SURFACE_BUFFERS", c.surfaceBuffers ? "1" : "0"},
+          {"REAL_IS_DOUBLE", c.inDouble ? "1" : "0"},   {"CERTIFIED", c.certified ? "1" : "0"},
+          {"G_IN_BLOCK", c.gInBlock ? "1" : "0"},       {"G_TEXELS", std::to_string(c.blockTexels)},
+          {"MAX_OUTLINE", std::to_string(kMaxOutline)}, {"MAX_LIGHTS", std::to_string(kMaxLights)}};
 }
 
 gl::Program buildPass(Pass pass, const ProgramConfig& config) {

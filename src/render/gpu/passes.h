@@ -28,13 +28,13 @@ const PassFiles& passFiles(Pass pass);
 // What a program of a pass is compiled for (the defines of shaders/README.md).
 struct ProgramConfig {
   int degree = 0;
-  int coefficients = 0;     // MAX_COEFFS: array length, whole texels of coefficients
-  int texelsPerRow = 0;     // KP = ceil((d+1) / PACK)
-  int blockTexels = 0;      // G_TEXELS: vec4s of the G uniform block
+  int coefficients = 0; // MAX_COEFFS: array length, whole texels of coefficients
+  int texelsPerRow = 0; // KP = ceil((d+1) / PACK)
+  int blockTexels = 0;  // G_TEXELS: vec4s of the G uniform block
   bool surfaceBuffers = false;
-  bool inDouble = false;    // REAL_IS_DOUBLE
+  bool inDouble = false; // REAL_IS_DOUBLE
   bool certified = false;
-  bool gInBlock = false;    // G_IN_BLOCK
+  bool gInBlock = false; // G_IN_BLOCK
 };
 
 gl::Defines passDefines(const ProgramConfig& config);
