@@ -26,8 +26,8 @@
 namespace sc {
 namespace {
 
-constexpr float kTolerance = 1e-6f; // the root pass's (render/gpu/gpu_uniforms.cpp)
-constexpr int kMaxSteps = 64;
+constexpr float kTolerance = gpu::kRootTolerance; // the root pass's settings
+constexpr int kMaxSteps = gpu::kRootMaxSteps;
 
 struct Row {
   std::vector<double> c;

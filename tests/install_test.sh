@@ -7,51 +7,48 @@ set -u
 build=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-check() {
-  local name=$1; shift
-  if "$@" >"$tmp/out" 2>&1; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name: $(head -c 600 "$tmp/out")" >&2; fi
-}
+source "$(dirname "$0")/support/check.sh"
+# logged COMMAND...: runs it quietly; on failure its output goes to stderr under the FAIL line.
+logged() { "$@" >"$tmp/out" 2>&1 || { head -c 600 "$tmp/out" >&2; return 1; }; }
 
-check "cmake --install" cmake --install "$build" --prefix "$tmp/prefix"
+check "cmake --install" logged cmake --install "$build" --prefix "$tmp/prefix"
 mv "$tmp/prefix" "$tmp/moved"
 sc="$tmp/moved/bin/surfcast"
-check "bin/surfcast installed" test -x "$sc"
-check "the plugin in lib/surfcast" test -f "$tmp/moved/lib/surfcast/libsurfcast_oiio.so"
-check "the gallery in share/surfcast" test -f "$tmp/moved/share/surfcast/assets/surfaces/01-sphere.toml"
-check "the README and the help text" test -s "$tmp/moved/share/doc/surfcast/README.md" -a -s "$tmp/moved/share/doc/surfcast/surfcast-help.txt"
-check "nothing in the binary names the source tree" bash -c "! grep -qF '$(cd "$(dirname "$0")/.." && pwd)' '$sc'"
-check "nothing in the binary names the build tree" bash -c "! grep -qF '$build' '$sc'"
+check "bin/surfcast installed" logged test -x "$sc"
+check "the plugin in lib/surfcast" logged test -f "$tmp/moved/lib/surfcast/libsurfcast_oiio.so"
+check "the gallery in share/surfcast" logged test -f "$tmp/moved/share/surfcast/assets/surfaces/01-sphere.toml"
+check "the README and the help text" logged test -s "$tmp/moved/share/doc/surfcast/README.md" -a -s "$tmp/moved/share/doc/surfcast/surfcast-help.txt"
+check "nothing in the binary names the source tree" logged bash -c "! grep -qF '$(cd "$(dirname "$0")/.." && pwd)' '$sc'"
+check "nothing in the binary names the build tree" logged bash -c "! grep -qF '$build' '$sc'"
 # Run from elsewhere, with the build and source trees out of reach of the environment.
 cd "$tmp"
 unset SURFCAST_ASSETS SURFCAST_PLUGIN_DIR
-check "surfcast list from the moved prefix" bash -c "'$sc' list | grep -q barth-sextic"
-check "a PNG render from the moved prefix" "$sc" render barth-sextic --size 48x48 -o "$tmp/b.png"
-check "the PNG written" test -s "$tmp/b.png"
-check "an EXR render (plugin) from the moved prefix" "$sc" render sphere --size 16x16 -o "$tmp/s.exr"
-check "the EXR written" test -s "$tmp/s.exr"
+check "surfcast list from the moved prefix" logged bash -c "'$sc' list | grep -q barth-sextic"
+check "a PNG render from the moved prefix" logged "$sc" render barth-sextic --size 48x48 -o "$tmp/b.png"
+check "the PNG written" logged test -s "$tmp/b.png"
+check "an EXR render (plugin) from the moved prefix" logged "$sc" render sphere --size 16x16 -o "$tmp/s.exr"
+check "the EXR written" logged test -s "$tmp/s.exr"
 cd - >/dev/null
 
 # DESTDIR: the files land under DESTDIR/prefix.
-check "DESTDIR install" env DESTDIR="$tmp/dest" cmake --install "$build" --prefix /opt/surfcast
-check "DESTDIR honoured" test -x "$tmp/dest/opt/surfcast/bin/surfcast" -a -f "$tmp/dest/opt/surfcast/lib/surfcast/libsurfcast_oiio.so"
+check "DESTDIR install" logged env DESTDIR="$tmp/dest" cmake --install "$build" --prefix /opt/surfcast
+check "DESTDIR honoured" logged test -x "$tmp/dest/opt/surfcast/bin/surfcast" -a -f "$tmp/dest/opt/surfcast/lib/surfcast/libsurfcast_oiio.so"
 
 # The Debian package, with the dependencies dpkg-shlibdeps finds and the layout under /usr.
-check "cpack -G DEB" cpack -G DEB --config "$build/CPackConfig.cmake" -B "$tmp/deb"
+check "cpack -G DEB" logged cpack -G DEB --config "$build/CPackConfig.cmake" -B "$tmp/deb"
 deb=$(ls "$tmp"/deb/surfcast_*.deb 2>/dev/null | head -1)
-check "a .deb written" test -n "$deb"
+check "a .deb written" logged test -n "$deb"
 if [ -n "$deb" ]; then
   dpkg-deb -I "$deb" >"$tmp/info"
   dpkg-deb -c "$deb" >"$tmp/contents"
-  check "Depends names libpng" grep -q '^ Depends:.*libpng16' "$tmp/info"
-  check "Depends names libc" grep -q '^ Depends:.*libc6' "$tmp/info"
+  check "Depends names libpng" logged grep -q '^ Depends:.*libpng16' "$tmp/info"
+  check "Depends names libc" logged grep -q '^ Depends:.*libc6' "$tmp/info"
   if grep -q 'GL=ON' <("$build/surfcast" --version -v); then
-    check "Depends names Mesa's EGL and drivers" grep -q '^ Depends:.*libegl-mesa0.*libgl1-mesa-dri' "$tmp/info"
+    check "Depends names Mesa's EGL and drivers" logged grep -q '^ Depends:.*libegl-mesa0.*libgl1-mesa-dri' "$tmp/info"
   fi
-  check "the package holds usr/bin/surfcast" grep -q ' ./usr/bin/surfcast$' "$tmp/contents"
-  check "the package holds the plugin" grep -q ' ./usr/lib/surfcast/libsurfcast_oiio.so$' "$tmp/contents"
-  check "the package holds the gallery" grep -q ' ./usr/share/surfcast/assets/surfaces/' "$tmp/contents"
+  check "the package holds usr/bin/surfcast" logged grep -q ' ./usr/bin/surfcast$' "$tmp/contents"
+  check "the package holds the plugin" logged grep -q ' ./usr/lib/surfcast/libsurfcast_oiio.so$' "$tmp/contents"
+  check "the package holds the gallery" logged grep -q ' ./usr/share/surfcast/assets/surfaces/' "$tmp/contents"
 fi
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -78,9 +78,8 @@ NormalScore scoreNormals(const RenderResult& r, const expr::Tape& tape, const Re
   NormalScore s;
   s.hits = static_cast<int>(lengths.size());
   if (lengths.empty()) return s;
-  std::vector<double> sorted = lengths;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-  const double floor = kConditioned * sorted[sorted.size() / 2];
+  std::nth_element(lengths.begin(), lengths.begin() + static_cast<long>(lengths.size() / 2), lengths.end());
+  const double floor = kConditioned * lengths[lengths.size() / 2]; // of the median |∇f|
   for (std::size_t i = 0; i < grads.size(); ++i) {
     if (std::isnan(r.surface.depth[i]) || !(glm::length(grads[i]) >= floor)) continue;
     const glm::dvec3 p(r.surface.position[3 * i], r.surface.position[3 * i + 1], r.surface.position[3 * i + 2]);

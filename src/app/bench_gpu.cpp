@@ -12,6 +12,7 @@
 #include "app/exit_codes.h"
 #include "app/gallery.h"
 #include "app/gpu_session.h"
+#include "app/headless_context.h"
 #include "app/scene_options.h"
 #include "core/timing.h"
 #include "platform/context.h"
@@ -104,14 +105,7 @@ void benchAll(const GpuBenchOptions& o) {
 } // namespace
 
 int runGpuBench(const GpuBenchOptions& o) {
-  std::unique_ptr<platform::GlContext> context;
-  try {
-    context = platform::createHeadlessContext(platform::backendNamed(o.gl));
-    if (o.glDebug && !gl::enableDebugOutput())
-      std::fprintf(stderr, "surfcast: warning: --gl-debug: this GL context has no KHR_debug\n");
-  } catch (const platform::ContextError& e) {
-    throw UserError{kExitNoRenderer, e.what()};
-  }
+  const auto context = openHeadlessContext(o.gl, o.glDebug);
   std::printf("# surfcast bench --stage gpu: %s via %s; %d frames of a turning camera; times in ms per frame\n",
               platform::rendererString().c_str(), context->backend().c_str(), o.frames);
   printHeader();

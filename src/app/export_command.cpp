@@ -10,6 +10,7 @@
 #include "app/scene_options.h"
 #include "core/expr/expand.h"
 #include "core/jsurf.h"
+#include "core/number_text.h"
 #include "io/atomic_file.h"
 
 #include <cstdio>
@@ -20,22 +21,16 @@
 namespace sc::app {
 namespace {
 
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 // surf: `double NAME = VALUE;` per parameter, the formula as typed, its visible region is a
 // ball of radius 9 in screen units, scaled so that it shows the clip sphere.
 std::string surfScript(const Scene& s, int width, int height, const std::string& image) {
   std::ostringstream o;
   o << "width = " << width << ";\nheight = " << height << ";\n";
-  for (const ParameterRange& p : s.parameters) o << "double " << p.name << " = " << number(p.value) << ";\n";
+  for (const ParameterRange& p : s.parameters) o << "double " << p.name << " = " << exactDecimal(p.value) << ";\n";
   const double scale = s.clip.boundingRadius() / 9.0;
   o << "surface = " << s.formula << ";\n"
     << "clip = sphere;\nradius = 9.0;\n"
-    << "scale_x = " << number(scale) << ";\nscale_y = " << number(scale) << ";\nscale_z = " << number(scale) << ";\n"
+    << "scale_x = " << exactDecimal(scale) << ";\nscale_y = " << exactDecimal(scale) << ";\nscale_z = " << exactDecimal(scale) << ";\n"
     << "clear_screen;\ndraw_surface;\n"
     << "filename = \"" << image << "\";\ncolor_file_format = ppm;\nsave_color_image;\n";
   return o.str();
@@ -56,19 +51,19 @@ std::string povrayScene(const Scene& s, const CompiledScene& c) {
     for (int j = d - i; j >= 0; --j)
       for (int k = d - i - j; k >= 0; --k) {
         const auto it = ex.terms.find(expr::monomialKey(i, j, k));
-        coeffs << (first ? "" : ",") << number(it == ex.terms.end() ? 0.0 : it->second.coefficient);
+        coeffs << (first ? "" : ",") << exactDecimal(it == ex.terms.end() ? 0.0 : it->second.coefficient);
         first = false;
       }
   const double r = s.clip.boundingRadius();
   std::ostringstream o;
   o << "// " << (s.title.empty() ? s.name : s.title) << ", written by surfcast export\n"
     << "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\n"
-    << "camera { orthographic location <0, 0, " << number(3 * r) << "> look_at <0, 0, 0> right <" << number(2 * r)
-    << ", 0, 0> up <0, " << number(2 * r) << ", 0> }\n"
-    << "light_source { <" << number(-4 * r) << ", " << number(6 * r) << ", " << number(10 * r) << "> color rgb 1 }\n"
+    << "camera { orthographic location <0, 0, " << exactDecimal(3 * r) << "> look_at <0, 0, 0> right <" << exactDecimal(2 * r)
+    << ", 0, 0> up <0, " << exactDecimal(2 * r) << ", 0> }\n"
+    << "light_source { <" << exactDecimal(-4 * r) << ", " << exactDecimal(6 * r) << ", " << exactDecimal(10 * r) << "> color rgb 1 }\n"
     << "background { color rgb <0.13, 0.13, 0.15> }\n"
     << "poly { " << d << ", <" << coeffs.str() << "> sturm\n"
-    << "  clipped_by { sphere { <0, 0, 0>, " << number(r) << " } }\n"
+    << "  clipped_by { sphere { <0, 0, 0>, " << exactDecimal(r) << " } }\n"
     << "  pigment { color rgb <0.95, 0.62, 0.18> } finish { phong 0.4 }\n}\n";
   return o.str();
 }

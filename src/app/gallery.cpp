@@ -1,6 +1,7 @@
 #include "app/gallery.h"
 
 #include "app/exit_codes.h"
+#include "io/executable.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -12,7 +13,7 @@ namespace fs = std::filesystem;
 
 std::string shareDirectory() {
   std::error_code ec;
-  const fs::path bin = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  const fs::path bin = io::executableDirectory();
   const fs::path buildTree = bin / "share" / "surfcast"; // a link to the source tree (CMakeLists.txt)
   if (fs::is_directory(buildTree / "assets", ec)) return buildTree.string();
   return (bin / SURFCAST_SHAREDIR_FROM_BIN).lexically_normal().string();

@@ -2,6 +2,7 @@
 #include "app/gpu_session.h"
 
 #include "app/exit_codes.h"
+#include "app/headless_context.h"
 #include "platform/context.h"
 #include "render/gpu/gpu_renderer.h"
 
@@ -14,13 +15,9 @@ namespace {
 class HeadlessGpuSession : public GpuSession {
 public:
   explicit HeadlessGpuSession(const RendererChoice& choice) {
+    m_context = openHeadlessContext(choice.gl, choice.glDebug);
     try {
-      m_context = platform::createHeadlessContext(platform::backendNamed(choice.gl));
-      if (choice.glDebug && !gl::enableDebugOutput())
-        std::fprintf(stderr, "surfcast: warning: --gl-debug: this GL context has no KHR_debug\n");
       m_gpu.emplace(parsePrecision(choice.precision));
-    } catch (const platform::ContextError& e) {
-      throw UserError{kExitNoRenderer, e.what()};
     } catch (const gl::GlError& e) {
       throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
     }
@@ -44,6 +41,17 @@ private:
 };
 
 } // namespace
+
+std::unique_ptr<platform::GlContext> openHeadlessContext(const std::string& gl, bool glDebug) {
+  try {
+    auto context = platform::createHeadlessContext(platform::backendNamed(gl));
+    if (glDebug && !gl::enableDebugOutput())
+      std::fprintf(stderr, "surfcast: warning: --gl-debug: this GL context has no KHR_debug\n");
+    return context;
+  } catch (const platform::ContextError& e) {
+    throw UserError{kExitNoRenderer, e.what()};
+  }
+}
 
 bool gpuBuiltIn() { return true; }
 

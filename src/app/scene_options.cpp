@@ -4,6 +4,7 @@
 #include "app/gallery.h"
 #include "core/expr/parser.h"
 #include "core/jsurf.h"
+#include "core/number_text.h"
 #include "io/image_io.h"
 #include "render/cpu/cpu_renderer.h"
 
@@ -208,31 +209,26 @@ CompiledScene compileScene(const Scene& scene) {
 }
 
 namespace {
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-std::string vec(const glm::dvec3& v) { return num(v.x) + "," + num(v.y) + "," + num(v.z); }
+std::string vec(const glm::dvec3& v) { return exactDecimal(v.x) + "," + exactDecimal(v.y) + "," + exactDecimal(v.z); }
 } // namespace
 
 std::string describeParameters(const Scene& scene) {
   std::string out;
-  for (const ParameterRange& p : scene.parameters) out += (out.empty() ? "" : ";") + p.name + "=" + num(p.value);
+  for (const ParameterRange& p : scene.parameters) out += (out.empty() ? "" : ";") + p.name + "=" + exactDecimal(p.value);
   return out;
 }
 
 std::string describeCamera(const Camera& c) {
-  std::string out = c.projection == Projection::Perspective ? "perspective;fov=" + num(c.fovYDegrees)
-                                                            : "orthographic;height=" + num(c.orthoHeight);
+  std::string out = c.projection == Projection::Perspective ? "perspective;fov=" + exactDecimal(c.fovYDegrees)
+                                                            : "orthographic;height=" + exactDecimal(c.orthoHeight);
   return out + ";eye=" + vec(c.eye) + ";target=" + vec(c.target) + ";up=" + vec(c.up);
 }
 
 std::string describeClip(const ClipVolume& clip) {
   switch (clip.shape) {
-  case ClipShape::Sphere: return "sphere;center=" + vec(clip.center) + ";radius=" + num(clip.radius);
+  case ClipShape::Sphere: return "sphere;center=" + vec(clip.center) + ";radius=" + exactDecimal(clip.radius);
   case ClipShape::Box: return "box;center=" + vec(clip.center) + ";half_extent=" + vec(clip.halfExtent);
-  case ClipShape::None: return "none;bounding_radius=" + num(clip.radius);
+  case ClipShape::None: return "none;bounding_radius=" + exactDecimal(clip.radius);
   }
   return "";
 }

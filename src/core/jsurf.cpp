@@ -1,5 +1,7 @@
 #include "core/jsurf.h"
 
+#include "core/number_text.h"
+
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
@@ -11,6 +13,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -272,13 +275,6 @@ Scene parseJsurf(const std::string& text, const std::string& fileName, std::vect
 
 namespace {
 
-// Numbers as Java's Double.toString reads them back exactly: 17 significant digits.
-std::string number(double v) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
 // The formula without its /* comments */, which jsurf's parser does not take.
 std::string withoutComments(const std::string& formula) {
   std::string out;
@@ -296,22 +292,22 @@ std::string withoutComments(const std::string& formula) {
   return first == std::string::npos ? std::string() : out.substr(first, last - first + 1);
 }
 
-std::string vec3Text(const glm::dvec3& v) { return number(v.x) + " " + number(v.y) + " " + number(v.z); }
+std::string vec3Text(const glm::dvec3& v) { return exactDecimal(v.x) + " " + exactDecimal(v.y) + " " + exactDecimal(v.z); }
 
 // Row-major, as readMatrix reads it.
 std::string matrixText(const glm::dmat4& m) {
   std::string out;
   for (int row = 0; row < 4; ++row)
-    for (int col = 0; col < 4; ++col) out += (out.empty() ? "" : " ") + number(m[col][row]);
+    for (int col = 0; col < 4; ++col) out += (out.empty() ? "" : " ") + exactDecimal(m[col][row]);
   return out;
 }
 
 void writeMaterial(std::ostringstream& out, const std::string& side, const Material& m) {
   out << side << "_material_color=" << vec3Text(m.color) << "\n"
-      << side << "_material_ambient_intensity=" << number(m.ambient) << "\n"
-      << side << "_material_diffuse_intensity=" << number(m.diffuse) << "\n"
-      << side << "_material_specular_intensity=" << number(m.specular) << "\n"
-      << side << "_material_shininess=" << number(m.shininess) << "\n";
+      << side << "_material_ambient_intensity=" << exactDecimal(m.ambient) << "\n"
+      << side << "_material_diffuse_intensity=" << exactDecimal(m.diffuse) << "\n"
+      << side << "_material_specular_intensity=" << exactDecimal(m.specular) << "\n"
+      << side << "_material_shininess=" << exactDecimal(m.shininess) << "\n";
 }
 
 } // namespace
@@ -341,8 +337,8 @@ std::string sceneToJsurf(const Scene& scene) {
   out << "# Written by Surfcast" << (scene.name.empty() ? std::string() : " from " + scene.name) << "\n"
       << "surface_equation=" << withoutComments(scene.formula) << "\n";
   for (const ParameterRange& p : scene.parameters)
-    out << "surface_parameter_" << p.name << "=" << number(p.value) << "\n";
-  out << "scale_factor=" << number(std::log10(radius)) << "\n";
+    out << "surface_parameter_" << p.name << "=" << exactDecimal(p.value) << "\n";
+  out << "scale_factor=" << exactDecimal(std::log10(radius)) << "\n";
   if (scene.clip.center != glm::dvec3(0.0)) out << "surface_transform_matrix=" << matrixText(surface) << "\n";
   out << "rotation_matrix=" << matrixText(rotation) << "\n"
       << "camera_transform=" << matrixText(camera) << "\n";
@@ -353,10 +349,10 @@ std::string sceneToJsurf(const Scene& scene) {
   // at the target), and to Surfcast as itself, in keys SURFER ignores.
   double height = cam.orthoHeight;
   if (cam.projection == Projection::Perspective) {
-    height = 2.0 * glm::length(cam.eye - cam.target) * std::tan(0.5 * cam.fovYDegrees * 3.14159265358979323846 / 180.0);
-    out << "surfcast_camera_type=PERSPECTIVE_CAMERA\nsurfcast_camera_fov_y=" << number(cam.fovYDegrees) << "\n";
+    height = 2.0 * glm::length(cam.eye - cam.target) * std::tan(0.5 * cam.fovYDegrees * std::numbers::pi / 180.0);
+    out << "surfcast_camera_type=PERSPECTIVE_CAMERA\nsurfcast_camera_fov_y=" << exactDecimal(cam.fovYDegrees) << "\n";
   }
-  out << "camera_type=ORTHOGRAPHIC_CAMERA\ncamera_height=" << number(height / radius) << "\n";
+  out << "camera_type=ORTHOGRAPHIC_CAMERA\ncamera_height=" << exactDecimal(height / radius) << "\n";
   writeMaterial(out, "front", scene.shading.front);
   writeMaterial(out, "back", scene.shading.back);
   // Surfcast's lights are directions in camera space; jsurf's are points there, so each goes
@@ -368,7 +364,7 @@ std::string sceneToJsurf(const Scene& scene) {
     out << "light_status_" << i << "=ON\n"
         << "light_position_" << i << "=" << vec3Text(1000.0 * glm::normalize(l.direction)) << "\n"
         << "light_color_" << i << "=" << vec3Text(l.color / intensity) << "\n"
-        << "light_intensity_" << i << "=" << number(intensity) << "\n";
+        << "light_intensity_" << i << "=" << exactDecimal(intensity) << "\n";
   }
   out << "background_color=" << vec3Text(glm::dvec3(scene.shading.background)) << "\n";
   return out.str();

@@ -1,6 +1,7 @@
 #include "io/image_io.h"
 
 #include "io/atomic_file.h"
+#include "io/executable.h"
 #include "io/image_codec.h"
 
 #include <dlfcn.h>
@@ -32,11 +33,9 @@ void checkImageFormat(const std::string& path) {
 std::vector<fs::path> pluginCandidates() {
   std::vector<fs::path> dirs;
   if (const char* env = std::getenv("SURFCAST_PLUGIN_DIR"); env && *env) dirs.emplace_back(env);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    dirs.push_back(exe.parent_path());
-    dirs.push_back((exe.parent_path() / SURFCAST_PLUGIN_RELDIR).lexically_normal());
+  if (const fs::path bin = executableDirectory(); !bin.empty()) {
+    dirs.push_back(bin);
+    dirs.push_back((bin / SURFCAST_PLUGIN_RELDIR).lexically_normal());
   }
   std::vector<fs::path> files;
   for (const fs::path& d : dirs) files.push_back(d / "libsurfcast_oiio.so");

@@ -2,6 +2,7 @@
 
 #include "core/expr/expand.h"
 #include "core/expr/parser.h"
+#include "core/number_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,12 +42,6 @@ double applyFunction(Function f, double a) {
   case Function::Abs: return std::fabs(a);
   }
   return a;
-}
-
-std::string formatNumber(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
 }
 
 FormulaError errorUnder(const Node& n, const std::string& what) {
@@ -201,11 +196,11 @@ private:
     const double e = exponent.value;
     if (e < 0 || e != std::floor(e))
       throw errorUnder(expNode,
-                       "exponent " + formatNumber(e) +
+                       "exponent " + exactDecimal(e) +
                            " on an expression in x, y or z: only non-negative integer exponents make a polynomial");
     if (e > kMaxExponent)
       throw errorUnder(expNode,
-                       "exponent " + formatNumber(e) + " too large: the degree limit is " + std::to_string(kMaxDegree));
+                       "exponent " + exactDecimal(e) + " too large: the degree limit is " + std::to_string(kMaxDegree));
     binaryOp(i, std::min(base.degree * static_cast<std::int64_t>(e), kDegreeSaturation));
   }
 
@@ -281,7 +276,7 @@ std::string printFormula(const Tree& t) {
     const std::string a = n.lhs >= 0 ? s[static_cast<std::size_t>(n.lhs)] : "";
     const std::string b = n.rhs >= 0 ? s[static_cast<std::size_t>(n.rhs)] : "";
     switch (n.kind) {
-    case NodeKind::Number: s[i] = n.value < 0 ? "(" + formatNumber(n.value) + ")" : formatNumber(n.value); break;
+    case NodeKind::Number: s[i] = n.value < 0 ? "(" + exactDecimal(n.value) + ")" : exactDecimal(n.value); break;
     case NodeKind::Variable: s[i] = std::string(1, static_cast<char>('x' + n.variable)); break;
     case NodeKind::Parameter: s[i] = n.name; break;
     case NodeKind::Constant: s[i] = n.name; break;

@@ -3,6 +3,7 @@
 #include "render/gpu/gpu_renderer.h"
 
 #include "render/gpu/gpu_detail.h"
+#include "render/gpu/passes.h"
 
 #include <glm/geometric.hpp>
 
@@ -11,13 +12,6 @@
 namespace sc {
 namespace {
 
-// Root finding in float: w to 1e-6 (world error ~1e-6 of the depth range). Coefficients are
-// compared with exact zero only: in float the ray coefficients of a high-degree surface carry
-// noise of ~1e-6 of max|c|, and a zero band of that width turns every region where f merely
-// comes close to 0 into a hit (measured: 30% of Endraß's pixels), while exact signs keep the
-// hit/miss agreement with the double-precision CPU renderer at >= 99.4% on the gallery.
-constexpr float kTolerance = 1e-6f;
-constexpr int kMaxSteps = 64;
 // Certified float: δ, the width in w within which a certain root is pinned (1e-4 of the clip
 // depth range, ~2.6e-4 R for a clip sphere of radius R: well inside the 1e-3 R the tests ask).
 constexpr float kPositionWidth = 1e-4f;
@@ -55,9 +49,9 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
   gl::gl.Uniform1f(p.uniform("uClipRadius"), static_cast<float>(clip.radius));
   setVec3(p, "uClipHalfExtent", clip.halfExtent);
   gl::gl.Uniform2i(p.uniform("uImageSize"), width, height);
-  gl::gl.Uniform1f(p.uniform("uTolerance"), kTolerance);
+  gl::gl.Uniform1f(p.uniform("uTolerance"), gpu::kRootTolerance);
   gl::gl.Uniform1f(p.uniform("uZeroRelative"), 0.0f);
-  gl::gl.Uniform1i(p.uniform("uMaxSteps"), kMaxSteps);
+  gl::gl.Uniform1i(p.uniform("uMaxSteps"), gpu::kRootMaxSteps);
   setMaterial(p, "uFront", req.shading.front);
   setMaterial(p, "uBack", req.shading.back);
   const int lights = std::min<int>(kMaxLights, static_cast<int>(req.shading.lights.size()));
