@@ -13,11 +13,11 @@ uniform int uMaxSteps;
 #if CERTIFIED
 // The certified float path (lib/certified_root.glsl): B_pj = max_k Σ_i |M_pi g_ijk| per column,
 // four j per texel (texel p KB + m holds j = 4m .. 4m+3, KB = ceil((d+1)/4)), and the unit of
-// the ray's start bound E_0 = uBoundUnit Σ_j N_qj B_pj (shaders/README.md, "Certified float").
+// the ray's start bound E_0 = uBoundUnit Σ_j N_qj B_pj, the CPU stage's relative error in the
+// unit (shaders/README.md, "Certified float").
 uniform samplerBuffer uBound;
 uniform float uBoundUnit;
 uniform float uPositionWidth; // δ in w
-uniform float uStageBound;    // E_G: the CPU stage's error in every g_ijk (FrustumForm::stageError)
 
 float rayBound(int p, int q) {
   const int n = MAX_DEGREE + 1;
@@ -28,7 +28,7 @@ float rayBound(int p, int q) {
     for (int s = 0; s < 4; ++s)
       if (4 * m + s < n) sum += float(basisValue(texelFetch(uN, q * n + 4 * m + s))) * b[s];
   }
-  return uBoundUnit * sum + uStageBound; // Σ_ij M_pi N_qj = 1: E_G passes through unscaled
+  return uBoundUnit * sum;
 }
 #endif
 

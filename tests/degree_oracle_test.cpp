@@ -1,7 +1,7 @@
 // Every degree from 1 to 40, both renderers against the certified oracle (support/exact_oracle.h:
 // exact rational rays, real roots isolated on exact integers). Surfaces: a plane, the unit sphere, the
 // compact formula x^d + y^d + z^d + xyz - 1 (d = 3..40, clip sphere 1.5, the default camera),
-// and Chmutov's T_d(x) + T_d(y) + T_d(z) + 1 for d = 12..36 in steps of 4 (clip sphere 1.3, eye
+// and Chmutov's T_d(x) + T_d(y) + T_d(z) + 1 for d = 12..40 in steps of 4 (clip sphere 1.3, eye
 // (1.54, 1.12, 3.49), fov 40°: "Exact pictures without doubles"). Criterion on every case: at
 // most 0.1% of the unambiguous pixels wrong (hit/miss differs, or the hit is more than 1e-3 of
 // the clip radius from the oracle's). The GPU renderer runs on every degree its driver draws
@@ -74,11 +74,10 @@ std::vector<Case> cases() {
   Camera chCamera;
   chCamera.eye = {1.54, 1.12, 3.49};
   chCamera.fovYDegrees = 40.0;
-  // T_40 is not here: the CPU renderer draws 20.6% of its pixels wrong (32x32; 61% of its rays
-  // stay undecided even in double-double, and 21 that it calls certain are wrong: the assumed
-  // error of the double-double CPU stage, FrustumForm::stageError, does not hold at degree 40).
-  // An open defect, not a tolerance: see the closing note of "Exact pictures without doubles".
-  for (int d = 12; d <= 36; d += 4)
+  // T_40 included: the frustum form's rays are wrong by ~1e5 there (its samples reach 5e26 at
+  // the frustum's corners); the CPU renderer finds that in its measured stage error and traces
+  // those rays from the formula (core/ray_polynomial.h).
+  for (int d = 12; d <= 40; d += 4)
     out.push_back({"chmutov-" + std::to_string(d),
                    chebyshev(d, 'x') + "+" + chebyshev(d, 'y') + "+" + chebyshev(d, 'z') + "+1", chCamera, chClip});
   return out;

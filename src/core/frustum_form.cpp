@@ -2,6 +2,7 @@
 
 #include "core/bernstein.h"
 #include "core/expr/polynomial.h"
+#include "core/ray_polynomial.h"
 #include "core/timing.h"
 
 #include <array>
@@ -15,6 +16,33 @@ namespace sc {
 namespace {
 
 using Quad = __float128;
+
+// Pn(u,v) = E + n F + (2u-1) wn R + (1-2v) hn U (Pf likewise, far) in double-double, one
+// axis, from su = 2u - 1 and sv = 1 - 2v: L = Pn + w (Pf - Pn) as the extended stage samples it.
+DoubleDouble rectangleDD(const FrustumMap& map, bool far, DoubleDouble su, DoubleDouble sv, int axis) {
+  using DD = DoubleDouble;
+  const double depth = far ? map.farDistance() : map.nearDistance();
+  const double halfW = far ? map.farHalfWidth() : map.nearHalfWidth();
+  const double halfH = far ? map.farHalfHeight() : map.nearHalfHeight();
+  return DD(map.eye()[axis]) + DD(depth) * DD(map.forward()[axis]) + su * DD(halfW) * DD(map.right()[axis]) +
+         sv * DD(halfH) * DD(map.up()[axis]);
+}
+
+PointDD rectanglePointDD(const FrustumMap& map, bool far, double u, double v) {
+  const DoubleDouble su = DoubleDouble(2.0) * DoubleDouble(u) - DoubleDouble(1.0);
+  const DoubleDouble sv = DoubleDouble(1.0) - DoubleDouble(2.0) * DoubleDouble(v);
+  return {rectangleDD(map, far, su, sv, 0), rectangleDD(map, far, su, sv, 1), rectangleDD(map, far, su, sv, 2)};
+}
+
+} // namespace
+
+PointDD extendedFrustumPoint(const FrustumMap& map, double u, double v, double w) {
+  const PointDD n = rectanglePointDD(map, false, u, v), f = rectanglePointDD(map, true, u, v);
+  const DoubleDouble t(w);
+  return {n.x + t * (f.x - n.x), n.y + t * (f.y - n.y), n.z + t * (f.z - n.z)};
+}
+
+namespace {
 Quad absQ(Quad v) { return v < 0 ? -v : v; }
 
 // Ω^-1 by Gauss-Jordan elimination with partial pivoting in binary128: with cond(Ω) ~ 1e12 at
@@ -94,6 +122,22 @@ void modeProduct(const Matrix& m, const Real* in, Real* out, int outer, int n, i
     }
 }
 
+// Bernstein coefficients of degree m raised to degree d: c'_k = (k c_(k-1) + (m+1-k) c_k) / (m+1)
+// per step (convex weights).
+std::array<DoubleDouble, kMaxBernsteinDegree + 1> elevated(std::array<DoubleDouble, kMaxBernsteinDegree + 1> c, int m,
+                                                           int d) {
+  for (; m < d; ++m) {
+    std::array<DoubleDouble, kMaxBernsteinDegree + 1> up{};
+    for (int k = 0; k <= m + 1; ++k) {
+      const DoubleDouble left = k > 0 ? c[static_cast<std::size_t>(k - 1)] * DoubleDouble(k) : DoubleDouble();
+      const DoubleDouble right = k <= m ? c[static_cast<std::size_t>(k)] * DoubleDouble(m + 1 - k) : DoubleDouble();
+      up[static_cast<std::size_t>(k)] = (left + right) / DoubleDouble(m + 1);
+    }
+    c = up;
+  }
+  return c;
+}
+
 // Along the last index: out[a][k] = Σ_r m[k][r] in[a][r] (dot products, contiguous in r).
 template <class Real, class Matrix> void modeProductLast(const Matrix& m, const Real* in, Real* out, int outer, int n) {
   for (int a = 0; a < outer; ++a) {
@@ -134,12 +178,63 @@ void FrustumForm::compute(const expr::Tape& formula, const FrustumMap& map, int 
   double largest = 0.0;
   for (double g : m_g) largest = std::max(largest, std::fabs(g));
   m_spread = m_sampleScale > 0.0 ? largest / m_sampleScale : 0.0;
-  // Double-double's error, assumed 2^-96 max|G| (FrustumForm::stageError says why). Scaling the
-  // double stage's measured error by the ratio of units (2^-53) instead, as first-order error
-  // analysis suggests, overshoots by many orders from degree ~20 (Chmutov T_28: it predicts 8e8
-  // where the pictures, checked against the exact oracle, are right; T_20: 2e-4, leaving 67%
-  // of the rays undecided).
-  m_stageError = extended ? 0x1p-96 * largest : std::numeric_limits<double>::infinity();
+  m_stageError = extended ? measuredStageError(formula, map) : std::numeric_limits<double>::infinity();
+}
+
+// The double-double stage's error in the rays it gives, measured (docs/method.md §8), relative
+// to each ray's scale A(u, v) = max_k Σ_ij B_i(u) B_j(v) |g_ijk| (rayScale): on a
+// kStageProbes x kStageProbes grid of rays spanning the image, corners included, c_k from the
+// extended G against the same ray's polynomial on w ∈ [0, 1] by Bernstein arithmetic on the tape,
+// exact to its own rigorous bound (core/ray_polynomial.h). ρ = kStageMargin times the largest
+// (|ĉ_k − c_k| + that bound) / A, and never below 2^-104 (G's own rounding to double-double).
+// Why measured and not derived: a derivation has to go through Ω^-1 along three axes, a factor
+// up to ‖Ω^-1‖^3 ~ 10^36 at d = 40, and overshoots by many orders. Why relative: the error comes
+// from rounding the samples, so it scales with |f| where the ray runs (largest at the frustum's
+// corners); an absolute bound taken there leaves the rays through the surface undecided.
+// Why a margin of 16: the rays' errors vary smoothly with the pixel (G's error contracted with
+// weights that move slowly); over every ray of a 16 x 16 image, for Chmutov's T_12..T_40 and
+// x^d + y^d + z^d + xyz - 1, they stay within 0.25 of ρ A (tests/ray_polynomial_test.cpp,
+// FrustumForm.MeasuredStageErrorBoundsEveryRay, prints it), where a margin of 4 was exceeded.
+double FrustumForm::measuredStageError(const expr::Tape& formula, const FrustumMap& map) const {
+  const int n = size(), d = m_degree;
+  RayPolynomialBuilder exact(formula);
+  double worst = 0.0;
+  std::array<DoubleDouble, kMaxBernsteinDegree + 1> c{};
+  const int probes = d >= kExtendedPrecisionDegree ? kStageProbes : kStageProbesLowDegree;
+  for (int a = 0; a < probes; ++a)
+    for (int b = 0; b < probes; ++b) {
+      const double u = a / (probes - 1.0), v = b / (probes - 1.0);
+      // The line the stage sampled, in double-double (its ends rounded to double would move
+      // the ray by ~1e-16, which shows as ~1e-15 of the ray's size in c).
+      const RayPolynomial r = exact.build(extendedFrustumPoint(map, u, v, 0.0), extendedFrustumPoint(map, u, v, 1.0));
+      if (r.degree < 0 || r.degree > d) return std::numeric_limits<double>::infinity();
+      const std::array<DoubleDouble, kMaxBernsteinDegree + 1> rc = elevated(r.c, r.degree, d);
+      extendedRay(u, v, c.data());
+      double difference = 0.0;
+      for (int k = 0; k < n; ++k)
+        difference =
+            std::max(difference,
+                     std::fabs(static_cast<double>(c[static_cast<std::size_t>(k)] - rc[static_cast<std::size_t>(k)])));
+      const double scale = rayScale(u, v);
+      if (difference + r.bound == 0.0) continue;
+      if (!(scale > 0.0)) return std::numeric_limits<double>::infinity();
+      worst = std::max(worst, (difference + r.bound) / scale);
+    }
+  return std::max(0x1p-104, kStageMargin * worst);
+}
+
+double FrustumForm::rayScale(double u, double v) const {
+  const int n = size();
+  std::array<double, kMaxBernsteinDegree + 1> bu{}, bv{}, sum{};
+  bernsteinBasis(m_degree, u, bu.data());
+  bernsteinBasis(m_degree, v, bv.data());
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double w = bu[static_cast<std::size_t>(i)] * bv[static_cast<std::size_t>(j)];
+      const double* gij = m_g.data() + (static_cast<std::size_t>(i) * n + j) * n;
+      for (int k = 0; k < n; ++k) sum[static_cast<std::size_t>(k)] += w * std::fabs(gij[k]);
+    }
+  return *std::max_element(sum.begin(), sum.begin() + n);
 }
 
 // F at L(x_p, x_q, x_r). L is affine in w, so each (p, q) line is near + w (far - near).
@@ -177,11 +272,6 @@ void FrustumForm::sampleExtended(const expr::Tape& formula, const FrustumMap& ma
   m_yDD.resize(total);
   m_zDD.resize(total);
   m_samplesDD.resize(total);
-  // Pn(u,v) = E + n F + (2u-1) wn R + (1-2v) hn U, Pf likewise; L = Pn + w (Pf - Pn).
-  const auto rectangle = [&](double depth, double halfW, double halfH, DD su, DD sv, int axis) {
-    return DD(map.eye()[axis]) + DD(depth) * DD(map.forward()[axis]) + su * DD(halfW) * DD(map.right()[axis]) +
-           sv * DD(halfH) * DD(map.up()[axis]);
-  };
   std::size_t idx = 0;
   for (int p = 0; p < n; ++p)
     for (int q = 0; q < n; ++q) {
@@ -189,8 +279,8 @@ void FrustumForm::sampleExtended(const expr::Tape& formula, const FrustumMap& ma
       const DD sv = DD(1.0) - DD(2.0) * DD(chebyshevNode(m_degree, q));
       DD nearP[3], dir[3];
       for (int a = 0; a < 3; ++a) {
-        nearP[a] = rectangle(map.nearDistance(), map.nearHalfWidth(), map.nearHalfHeight(), su, sv, a);
-        dir[a] = rectangle(map.farDistance(), map.farHalfWidth(), map.farHalfHeight(), su, sv, a) - nearP[a];
+        nearP[a] = rectangleDD(map, false, su, sv, a);
+        dir[a] = rectangleDD(map, true, su, sv, a) - nearP[a];
       }
       for (int r = 0; r < n; ++r, ++idx) {
         const DD w(chebyshevNode(m_degree, r));
@@ -231,6 +321,20 @@ void FrustumForm::coefficientsExtended(const Collocation& omega) {
   m_g.resize(total);
   for (std::size_t i = 0; i < total; ++i) m_g[i] = static_cast<double>(m_scratchDD[i]);
   m_gExtended.swap(m_scratchDD);
+}
+
+void FrustumForm::extendedRay(double u, double v, DoubleDouble* c) const {
+  const int n = size();
+  std::array<DoubleDouble, kMaxBernsteinDegree + 1> bu{}, bv{};
+  bernsteinBasis<DoubleDouble>(m_degree, DoubleDouble(u), bu.data());
+  bernsteinBasis<DoubleDouble>(m_degree, DoubleDouble(v), bv.data());
+  for (int k = 0; k < n; ++k) c[k] = DoubleDouble();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const DoubleDouble w = bu[static_cast<std::size_t>(i)] * bv[static_cast<std::size_t>(j)];
+      const DoubleDouble* gij = m_gExtended.data() + (static_cast<std::size_t>(i) * n + j) * n;
+      for (int k = 0; k < n; ++k) c[k] += w * gij[k];
+    }
 }
 
 double FrustumForm::evaluate(double u, double v, double w) const {

@@ -11,6 +11,7 @@
 
 #include "core/expr/tape.h"
 #include "core/frustum.h"
+#include "core/ray_polynomial.h"
 
 #include <algorithm>
 #include <vector>
@@ -59,14 +60,19 @@ public:
   // Bernstein form is then about eps · spread.
   double coefficientSpread() const { return m_spread; }
   double estimatedRelativeError() const { return 2.2e-16 * std::max(1.0, m_spread); }
-  // The certified paths' bound on |δg_ijk|, the CPU stage's error in the G they get (F and the
-  // mode products; rounding G to the working precision is in the bound's unit): after an
-  // extended compute, 2^-96 max|G|, an assumption for double-double; infinite otherwise. Why
-  // extended at every degree: the double stage's error, measured against double-double, is far
-  // above any fixed ρ (Chmutov T_12: 6e-9 max|G| against the 2^-48 assumed before). The assumption is checked by the
-  // exact oracle (tests/degree_oracle_test.cpp) and holds there up to degree 36; at Chmutov's T_40 it does not (README,
-  // Tests).
+  // The certified paths' bound on the CPU stage's error in the rays it gives, relative to each
+  // ray's scale: |Σ_ij B_i(u) B_j(v) δg_ijk| <= ρ rayScale(u, v) for every k (rounding G to the
+  // working precision is in the bound's unit). After an extended compute, measured against
+  // rays by Bernstein arithmetic (measuredStageError, docs/method.md §8); infinite otherwise.
+  // Why extended at every degree: the double stage's error, measured against double-double, is
+  // far above any fixed ρ (Chmutov T_12: 6e-9 max|G|).
   double stageError() const { return m_stageError; }
+  // A(u, v) = max_k Σ_ij B_i(u) B_j(v) |g_ijk| (G in double), the scale of the ray (u, v).
+  double rayScale(double u, double v) const;
+
+  // c_k = Σ_ij B_i(u) B_j(v) g_ijk in double-double (d+1 values): the ray (u, v) from the
+  // extended G, O(d^3). Requires an extended compute.
+  void extendedRay(double u, double v, DoubleDouble* c) const;
 
   // g(u, v, w) = Σ g_ijk B_i(u) B_j(v) B_k(w), directly (for tests).
   double evaluate(double u, double v, double w) const;
@@ -76,6 +82,14 @@ private:
   void sampleExtended(const expr::Tape& formula, const FrustumMap& map);
   void coefficientsDouble(const Collocation& omega);
   void coefficientsExtended(const Collocation& omega);
+  double measuredStageError(const expr::Tape& formula, const FrustumMap& map) const;
+
+  // Rays per image axis. Below kExtendedPrecisionDegree the measured ρ stays under 1e-25 (the
+  // gallery: 9e-26 at most), 10^9 under double's unit, so a coarse grid, even if it missed the
+  // worst ray by a factor of 10^6, would change no decision; from there on ρ matters.
+  static constexpr int kStageProbes = 9;
+  static constexpr int kStageProbesLowDegree = 3;
+  static constexpr double kStageMargin = 16.0; // over the largest relative difference found
 
   int m_degree = 0;
   double m_sampleScale = 0.0;
@@ -98,5 +112,9 @@ struct PixelBasis {
 };
 
 PixelBasis makePixelBasis(int count, int degree);
+
+// L(u, v, w) in double-double, as the extended stage samples it: the ray the frustum form's
+// double-double G describes, for rays traced without it (core/ray_polynomial.h).
+PointDD extendedFrustumPoint(const FrustumMap& map, double u, double v, double w);
 
 } // namespace sc

@@ -3,6 +3,7 @@
 #include <flint/fmpq_poly.h>
 #include <flint/fmpz_poly.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -164,13 +165,13 @@ ExactHit firstRootOf(const fmpz_poly_t p, double lo, double hi) {
 ExactOracle::ExactOracle(const expr::Tree& folded, const FrustumMap& map, int width, int height)
     : m_formula(folded), m_map(map), m_width(width), m_height(height) {}
 
-ExactHit ExactOracle::trace(int p, int q) const {
-  const double u = (p + 0.5) / m_width, v = (q + 0.5) / m_height;
-  const Interval clip = m_map.clipInterval(u, v);
-  if (clip.empty()) return {};
-  const glm::dvec3 a = m_map.worldFromFrustum(u, v, 0.0), b = m_map.worldFromFrustum(u, v, 1.0);
-  // Each node's value as a polynomial in w, children before parents (the folded tree's order).
-  const std::vector<expr::Node>& nodes = m_formula.nodes;
+namespace {
+
+// f(a + w (b - a)) as an exact rational polynomial in w, from the folded tree (children before
+// parents); a and b as the exact rationals given by `set`.
+void rayPolynomial(const expr::Tree& formula, const glm::dvec3& a, const glm::dvec3& b, void (*set)(fmpq_t, double),
+                   fmpq_poly_t result) {
+  const std::vector<expr::Node>& nodes = formula.nodes;
   std::vector<RationalPoly> value(nodes.size());
   Rational c0, c1;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
@@ -183,8 +184,8 @@ ExactHit ExactOracle::trace(int p, int q) const {
       fmpq_poly_set_fmpq(out, c0.v);
       break;
     case expr::NodeKind::Variable:
-      setGrid(c0.v, a[nd.variable]);
-      setGrid(c1.v, b[nd.variable]);
+      set(c0.v, a[nd.variable]);
+      set(c1.v, b[nd.variable]);
       fmpq_sub(c1.v, c1.v, c0.v); // x(w) = a + (b - a) w
       fmpq_poly_zero(out);
       fmpq_poly_set_coeff_fmpq(out, 0, c0.v);
@@ -204,10 +205,52 @@ ExactHit ExactOracle::trace(int p, int q) const {
     default: throw std::invalid_argument("ExactOracle: not a folded polynomial tree");
     }
   }
+  fmpq_poly_set(result, value[static_cast<std::size_t>(formula.root)].v);
+}
+
+} // namespace
+
+ExactHit ExactOracle::trace(int p, int q) const {
+  const double u = (p + 0.5) / m_width, v = (q + 0.5) / m_height;
+  const Interval clip = m_map.clipInterval(u, v);
+  if (clip.empty()) return {};
+  const glm::dvec3 a = m_map.worldFromFrustum(u, v, 0.0), b = m_map.worldFromFrustum(u, v, 1.0);
+  RationalPoly ray;
+  rayPolynomial(m_formula, a, b, setGrid, ray.v);
   IntegerPoly numerator;
-  fmpq_poly_get_numerator(numerator.v, value[static_cast<std::size_t>(m_formula.root)].v);
+  fmpq_poly_get_numerator(numerator.v, ray.v);
   if (fmpz_poly_is_zero(numerator.v)) return {true, false, -1.0}; // the ray lies in the surface
   return firstRootOf(numerator.v, clip.lo, clip.hi);
+}
+
+double ExactOracle::bernsteinDistance(const expr::Tree& folded, const glm::dvec3& a, const glm::dvec3& b,
+                                      const std::vector<DoubleDouble>& coefficients) {
+  RationalPoly ray;
+  rayPolynomial(folded, a, b, setExact, ray.v);
+  const slong m = static_cast<slong>(coefficients.size()) - 1;
+  if (fmpq_poly_degree(ray.v) > m) return INFINITY;
+  // c_k = Σ_{i <= k} C(k, i) / C(m, i) a_i for p(s) = Σ a_i s^i (monomial to Bernstein).
+  Rational ai, term, ck, got, diff, weight;
+  double worst = 0.0;
+  for (slong k = 0; k <= m; ++k) {
+    fmpq_zero(ck.v);
+    for (slong i = 0; i <= k; ++i) {
+      fmpq_poly_get_coeff_fmpq(ai.v, ray.v, i);
+      fmpz_bin_uiui(fmpq_numref(weight.v), static_cast<ulong>(k), static_cast<ulong>(i));
+      fmpz_bin_uiui(fmpq_denref(weight.v), static_cast<ulong>(m), static_cast<ulong>(i));
+      fmpq_canonicalise(weight.v);
+      fmpq_mul(term.v, ai.v, weight.v);
+      fmpq_add(ck.v, ck.v, term.v);
+    }
+    const DoubleDouble& c = coefficients[static_cast<std::size_t>(k)];
+    setExact(got.v, c.hi);
+    setExact(term.v, c.lo);
+    fmpq_add(got.v, got.v, term.v);
+    fmpq_sub(diff.v, got.v, ck.v);
+    fmpq_abs(diff.v, diff.v);
+    worst = std::max(worst, fmpq_get_d(diff.v)); // rounded: a test's measure, not a bound
+  }
+  return worst;
 }
 
 ExactHit ExactOracle::firstRootOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi) {

@@ -18,6 +18,7 @@
 // that interval in float).
 #pragma once
 
+#include "core/double_double.h"
 #include "core/expr/ast.h"
 #include "core/frustum.h"
 
@@ -41,6 +42,12 @@ public:
   // The first root in [lo, hi] of Π (den_i w - num_i) over the given (num_i, den_i), by the
   // same isolation: the oracle's self-test.
   static ExactHit firstRootOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi);
+  // max_k |ĉ_k − c_k|, exactly up to its final rounding, where c are the degree-m Bernstein
+  // coefficients (m = coefficients.size() − 1) on s ∈ [0, 1] of f(a + s (b − a)), a and b
+  // the exact doubles: the check of core/ray_polynomial.h's bound. Infinite where f's
+  // degree along the segment is above m.
+  static double bernsteinDistance(const expr::Tree& folded, const glm::dvec3& a, const glm::dvec3& b,
+                                  const std::vector<DoubleDouble>& coefficients);
 
 private:
   const expr::Tree& m_formula;

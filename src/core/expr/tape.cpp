@@ -135,6 +135,54 @@ void Tape::evaluateBatch(const DoubleDouble* x, const DoubleDouble* y, const Dou
   run(x, y, z, out, count);
 }
 
+namespace {
+
+// A value with its three partial derivatives (forward mode), in double-double.
+struct Dual {
+  DoubleDouble v, d[3];
+  Dual() = default;
+  explicit Dual(double c) : v(c) {}
+};
+Dual operator-(const Dual& a) {
+  Dual r;
+  r.v = -a.v;
+  for (int i = 0; i < 3; ++i) r.d[i] = -a.d[i];
+  return r;
+}
+Dual operator+(const Dual& a, const Dual& b) {
+  Dual r;
+  r.v = a.v + b.v;
+  for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] + b.d[i];
+  return r;
+}
+Dual operator-(const Dual& a, const Dual& b) { return a + (-b); }
+Dual operator*(const Dual& a, const Dual& b) {
+  Dual r;
+  r.v = a.v * b.v;
+  for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] * b.v + a.v * b.d[i];
+  return r;
+}
+Dual operator/(const Dual& a, const Dual& b) {
+  Dual r;
+  r.v = a.v / b.v;
+  for (int i = 0; i < 3; ++i) r.d[i] = (a.d[i] - r.v * b.d[i]) / b.v;
+  return r;
+}
+
+} // namespace
+
+void Tape::evaluateWithGradient(const DoubleDouble point[3], DoubleDouble& value, DoubleDouble gradient[3]) const {
+  Dual in[3];
+  for (int a = 0; a < 3; ++a) {
+    in[a].v = point[a];
+    in[a].d[a] = DoubleDouble(1.0);
+  }
+  Dual out;
+  run(&in[0], &in[1], &in[2], &out, 1);
+  value = out.v;
+  for (int a = 0; a < 3; ++a) gradient[a] = out.d[a];
+}
+
 template <class Real> void Tape::run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t count) const {
   std::vector<Real> regs(m_slots * kBlock);
   for (std::size_t start = 0; start < count; start += kBlock) {

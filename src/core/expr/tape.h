@@ -41,9 +41,14 @@ public:
   void evaluateBatch(const DoubleDouble* x, const DoubleDouble* y, const DoubleDouble* z, DoubleDouble* out,
                      std::size_t n) const;
 
+  // f and ∇f at one point in double-double (forward-mode derivatives through the tape): the
+  // normal at a hit found on a ray polynomial (core/ray_polynomial.h).
+  void evaluateWithGradient(const DoubleDouble point[3], DoubleDouble& value, DoubleDouble gradient[3]) const;
+
   std::size_t size() const { return m_code.size(); }
   std::size_t slotCount() const { return m_slots; }
   const std::vector<Instruction>& code() const { return m_code; }
+  std::uint32_t resultSlot() const { return m_result; }
 
 private:
   template <class Real> void run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t n) const;

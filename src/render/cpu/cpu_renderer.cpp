@@ -2,6 +2,7 @@
 
 #include "core/certified_root.h"
 #include "core/frustum.h"
+#include "core/ray_polynomial.h"
 #include "core/timing.h"
 
 #include <glm/geometric.hpp>
@@ -12,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -33,6 +35,7 @@ struct RayCounts {
 
 struct TraceContext {
   const FrustumForm& form;
+  const expr::Tape& formula;
   const FrustumMap& map;
   const PixelBasis& columns;
   const PixelBasis& rows;
@@ -41,9 +44,10 @@ struct TraceContext {
 };
 
 struct RowScratch {
-  std::vector<double> s, sDerivative;  // S_ik and S'_ik, (d+1)^2
-  std::vector<double> bound;           // max_k Σ_j N_qj |g_ijk|, d+1: the certified bound's rows
-  std::vector<DoubleDouble> sExtended; // S_ik in double-double, filled on the row's first redo
+  std::vector<double> s, sDerivative;        // S_ik and S'_ik, (d+1)^2
+  std::vector<double> bound;                 // max_k Σ_j N_qj |g_ijk|, d+1: the certified bound's rows
+  std::vector<DoubleDouble> sExtended;       // S_ik in double-double, filled on the row's first redo
+  std::optional<RayPolynomialBuilder> exact; // the rays G cannot certify (created on first use)
   int q = -1;
 };
 
@@ -98,13 +102,13 @@ void contractRowExtended(const TraceContext& ctx, RowScratch& rs) {
             nq[static_cast<std::size_t>(j)] * g[(static_cast<std::size_t>(i) * n + j) * n + k];
 }
 
-// E_0 = (2d + 12) u Σ_i M_pi max_k Σ_j N_qj |g_ijk| + E_G, E_G the CPU stage's error
-// (core/certified_root.h, FrustumForm::stageError).
+// E_0 = ((2d + 12) u + ρ) Σ_i M_pi max_k Σ_j N_qj |g_ijk|, ρ the CPU stage's error relative to
+// the ray's scale (core/certified_root.h, FrustumForm::stageError).
 double rayBound(const TraceContext& ctx, const RowScratch& rs, const double* mp, double unit) {
   const int n = ctx.form.size();
   double sum = 0.0;
   for (int i = 0; i < n; ++i) sum += mp[i] * rs.bound[static_cast<std::size_t>(i)];
-  return ((2.0 * (n - 1) + 12.0) * unit * sum + ctx.form.stageError()) * (1.0 + 1e-6);
+  return ((2.0 * (n - 1) + 12.0) * unit + ctx.form.stageError()) * sum * (1.0 + 1e-6);
 }
 
 // The uncertain ray again: c in double-double from S in double-double and M_p in double-double.
@@ -119,6 +123,34 @@ CertifiedRoot redoExtended(const TraceContext& ctx, RowScratch& rs, int p, const
           mp[static_cast<std::size_t>(i)] * rs.sExtended[static_cast<std::size_t>(i * n + k)];
   const double bound = rayBound(ctx, rs, ctx.columns.row(p), WorkingPrecision<DoubleDouble>::unit);
   return certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 400});
+}
+
+// The ray the frustum form could not certify, without it: its polynomial on the clip interval by
+// Bernstein arithmetic on the tape (core/ray_polynomial.h, a rigorous bound), and ∇g at the root
+// from ∇f at the hit (forward derivatives on the tape), not from G.
+CertifiedRoot traceExact(const TraceContext& ctx, RowScratch& rs, double u, double v, const Interval& clip,
+                         RayAnswer& answer) {
+  if (!rs.exact) rs.exact.emplace(ctx.formula);
+  const PointDD a = extendedFrustumPoint(ctx.map, u, v, clip.lo), b = extendedFrustumPoint(ctx.map, u, v, clip.hi);
+  const RayPolynomial r = rs.exact->build(a, b);
+  CertifiedRoot root;
+  root.certainty = Certainty::Uncertain;
+  const double length = clip.hi - clip.lo;
+  if (r.degree < 0 || !(length > 0.0)) return root;
+  root = certifiedFirstRoot(r.c.data(), r.degree, 0.0, 1.0, r.bound,
+                            {kDoubleTolerance / length, kDoublePositionWidth / length, 400});
+  if (!root.found) return root;
+  const DoubleDouble s(root.w);
+  const DoubleDouble at[3] = {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.z + s * (b.z - a.z)};
+  DoubleDouble value, grad[3];
+  ctx.formula.evaluateWithGradient(at, value, grad);
+  root.w = clip.lo + root.w * length;
+  const glm::dvec3 gradient(static_cast<double>(grad[0]), static_cast<double>(grad[1]), static_cast<double>(grad[2]));
+  const glm::dmat3 jac = ctx.map.jacobian(u, v, root.w); // ∇g = J^T ∇f
+  answer.gu = glm::dot(jac[0], gradient);
+  answer.gv = glm::dot(jac[1], gradient);
+  answer.gw = glm::dot(jac[2], gradient);
+  return root;
 }
 
 // The first root of ray (p, q) in w and ∇g there (frustum coordinates), certified.
@@ -149,6 +181,17 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
     ++counts.repaired;
     root = redoExtended(ctx, rs, p, clip, u);
     counts.steps += root.steps;
+  }
+  if (!root.certain()) {
+    CertifiedRoot exact = traceExact(ctx, rs, u, v, clip, answer);
+    counts.steps += exact.steps;
+    if (exact.certain() || !root.found) {
+      answer.certain = exact.certain();
+      if (!exact.certain()) ++counts.undecided;
+      answer.found = exact.found;
+      answer.w = exact.w;
+      return exact.found;
+    }
   }
   answer.certain = root.certain();
   if (!root.certain()) ++counts.undecided;
@@ -254,12 +297,12 @@ void traceImage(const TraceContext& ctx, int threads, RenderStats& stats) {
 
 } // namespace
 
-void traceRays(const FrustumForm& form, const FrustumMap& map, int width, int height, std::vector<RayAnswer>& rays,
-               RenderStats& stats) {
+void traceRays(const FrustumForm& form, const expr::Tape& formula, const FrustumMap& map, int width, int height,
+               std::vector<RayAnswer>& rays, RenderStats& stats) {
   if (rays.empty()) return;
   const PixelBasis columns = makePixelBasis(width, form.degree()), rows = makePixelBasis(height, form.degree());
   const ShadingModel shading = ShadingModel::standard();
-  const TraceContext ctx{form, map, columns, rows, shading, TraceTarget{width, height, nullptr, nullptr}};
+  const TraceContext ctx{form, formula, map, columns, rows, shading, TraceTarget{width, height, nullptr, nullptr}};
   std::sort(rays.begin(), rays.end(),
             [](const RayAnswer& a, const RayAnswer& b) { return a.q != b.q ? a.q < b.q : a.p < b.p; });
   // Work items: runs of rays in one row, shared out over the threads.
@@ -310,7 +353,7 @@ RenderResult CpuRenderer::render(const RenderRequest& req) {
   {
     TraceTarget target{big.width, big.height, &big, s == 1 && req.surfaceBuffers ? &result.surface : nullptr};
     const TraceContext ctx{
-        m_form,      map,   basis(m_columns, big.width, req.degree), basis(m_rows, big.height, req.degree),
+        m_form,      *req.formula, map, basis(m_columns, big.width, req.degree), basis(m_rows, big.height, req.degree),
         req.shading, target};
     traceImage(ctx, threads, result.stats);
   }
@@ -318,7 +361,7 @@ RenderResult CpuRenderer::render(const RenderRequest& req) {
     RenderStats ignored;
     TraceTarget target{req.width, req.height, nullptr, &result.surface};
     const TraceContext ctx{
-        m_form,      map,   basis(m_columns, req.width, req.degree), basis(m_rows, req.height, req.degree),
+        m_form,      *req.formula, map, basis(m_columns, req.width, req.degree), basis(m_rows, req.height, req.degree),
         req.shading, target};
     traceImage(ctx, threads, ignored);
   }

@@ -2,8 +2,11 @@
 //
 // Per frame: G from the formula (core/frustum_form.h). Per row q: S_ik = Σ_j N_qj g_ijk (and
 // S'_ik with N'), (d+1)^3 once per row. Per pixel p: c_k = Σ_i M_pi S_ik, (d+1)^2; the first
-// root in the clip interval (core/root_finder.h); the exact normal from the Bernstein form;
-// two-sided Blinn-Phong (core/shading.h). Rows are shared out over threads.
+// root in the clip interval, certified (core/certified_root.h): in double, redone in
+// double-double, and, where G itself cannot decide (its measured error, FrustumForm::stageError),
+// from the ray's polynomial computed from the formula without G (core/ray_polynomial.h); the
+// exact normal from the Bernstein form (or ∇f there); two-sided Blinn-Phong (core/shading.h).
+// Rows are shared out over threads.
 // It is the fallback renderer and the oracle the GPU renderer is tested against.
 #pragma once
 
@@ -24,10 +27,11 @@ struct RayAnswer {
 };
 
 // The CPU renderer's certified trace (double, redone in double-double where double cannot
-// decide) of the listed rays only: the GPU renderer's repair of the rays its float pass marked.
-// form must hold G in double-double (FrustumForm::compute with extended). Counts into stats.
-void traceRays(const FrustumForm& form, const FrustumMap& map, int width, int height, std::vector<RayAnswer>& rays,
-               RenderStats& stats);
+// decide, and from the formula's ray polynomial where G cannot) of the listed rays only: the GPU
+// renderer's repair of the rays its float pass marked. form must hold G in double-double
+// (FrustumForm::compute with extended) computed from formula. Counts into stats.
+void traceRays(const FrustumForm& form, const expr::Tape& formula, const FrustumMap& map, int width, int height,
+               std::vector<RayAnswer>& rays, RenderStats& stats);
 
 class CpuRenderer {
 public:

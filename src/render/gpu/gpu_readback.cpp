@@ -101,7 +101,7 @@ void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int wi
   stats.repaired += static_cast<long long>(rays.size());
   if (!rays.empty()) {
     RenderStats cpu;
-    traceRays(m_form, map, width, height, rays, cpu);
+    traceRays(m_form, *req.formula, map, width, height, rays, cpu);
     const bool inDouble = usesDouble(req.degree);
     stats.undecided += cpu.undecided;
     for (const RayAnswer& a : rays) {

@@ -71,17 +71,16 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
   }
 }
 
-// root.frag's certified bound: B (uploadBound), the unit its sum is scaled by, the CPU
-// stage's error and the width a certain root is pinned to.
+// root.frag's certified bound: B (uploadBound), the unit its sum is scaled by (with the CPU
+// stage's error) and the width a certain root is pinned to.
 void GpuRenderer::setCertifiedUniforms(gl::Program& root, int degree) {
   gpu::bindTexture(2, m_bound, root.uniform("uBound"));
-  // E_0 = (2d + 12) u Σ_j N_qj B_pj + E_G, and 1e-5 for the float rounding of B and of the
-  // sum ((d + 1) u <= 2.5e-6): shaders/README.md, "Certified float". E_G: the CPU stage's
-  // error (FrustumForm::stageError), rounded up to float.
+  // E_0 = ((2d + 12) u + ρ) Σ_j N_qj B_pj (1 + 1e-5), 1e-5 for the float rounding of B and of
+  // the sum ((d + 1) u <= 2.5e-6): shaders/README.md, "Certified float". ρ: the CPU stage's
+  // error relative to the ray's scale (FrustumForm::stageError), which Σ_j N_qj B_pj bounds.
   const double u = usesDouble(degree) ? 0x1p-53 : 0x1p-24;
-  const double unit = (2.0 * degree + 12.0) * u * (1.0 + 1e-5);
+  const double unit = std::min(((2.0 * degree + 12.0) * u + m_form.stageError()) * (1.0 + 1e-5), 3e38);
   gl::gl.Uniform1f(root.uniform("uBoundUnit"), static_cast<float>(unit));
-  gl::gl.Uniform1f(root.uniform("uStageBound"), static_cast<float>(std::min(m_form.stageError() * (1.0 + 1e-5), 3e38)));
   gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
 }
 
