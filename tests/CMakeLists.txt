@@ -76,7 +76,8 @@ surfcast_test(degrees_against_exact_oracle_without_fp64 gl surfcast_degree_tests
 set_tests_properties(degrees_against_exact_oracle_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 
 # GL: the GPU renderer through a real headless context (EGL/llvmpipe in CI).
-surfcast_gtest(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp gpu_twin_test.cpp analytic_test.cpp normal_test.cpp)
+surfcast_gtest(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp gpu_twin_test.cpp analytic_test.cpp normal_test.cpp
+  loop_unroll_test.cpp)
 target_link_libraries(surfcast_gpu_tests PRIVATE surfcast_render_gpu surfcast_platform)
 gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 # The gallery agreement again on a GL without fp64 (llvmpipe then offers GL 3.3).

@@ -4,9 +4,8 @@
 // and Chmutov's T_d(x) + T_d(y) + T_d(z) + 1 for d = 12..40 in steps of 4 (clip sphere 1.3, eye
 // (1.54, 1.12, 3.49), fov 40°: "Exact pictures without doubles"). Criterion on every case: at
 // most 0.1% of the unambiguous pixels wrong (hit/miss differs, or the hit is more than 1e-3 of
-// the clip radius from the oracle's). The GPU renderer runs on every degree its driver draws
-// (GpuRenderer::maxDegree: 32 on llvmpipe, whose NIR mis-compiles longer loops; above that the
-// test asserts that render() refuses, as surfcast render then uses the CPU renderer). ctest runs
+// the clip radius from the oracle's). The GPU renderer draws every degree (llvmpipe too, since
+// lib/bernstein.glsl keeps its loops within NIR's unroll limit: tests/loop_unroll_test.cpp). ctest runs
 // it as is and with fp64 hidden (MESA_EXTENSION_OVERRIDE), so both the float and the double
 // certified programs are covered.
 #include "core/expr/polynomial.h"
@@ -159,8 +158,9 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
   std::unique_ptr<platform::GlContext> context;
   ASSERT_NO_THROW(context = platform::createHeadlessContext()) << "no GL context: the GPU tests must run";
   GpuRenderer gpu;
-  std::printf("GL: %s; GPU certified in %s up to degree %d\n", platform::rendererString().c_str(),
-              gpu.usesDouble(12) ? "double" : "float", gpu.maxDegree());
+  std::printf("GL: %s; GPU certified in %s\n", platform::rendererString().c_str(),
+              gpu.usesDouble(12) ? "double" : "float");
+  ASSERT_EQ(gpu.maxDegree(), 40) << "the GPU renderer must draw every degree to 40";
 #else
   std::printf("a build without GL: the CPU renderer only\n");
 #endif
@@ -186,11 +186,6 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
 #ifndef SURFCAST_TEST_GPU
     std::printf("\n");
 #else
-    if (bound.degree > gpu.maxDegree()) {
-      EXPECT_THROW(gpu.render(req), GpuLimitError) << c.name;
-      std::printf(" %9s\n", "(limit)");
-      continue;
-    }
     const RenderResult g = gpu.render(req);
     const Score onGpu = score(g.surface, truth, map, c.clip.radius);
     EXPECT_LE(onGpu.fraction(), kMaxWrong) << c.name << ": GPU renderer";

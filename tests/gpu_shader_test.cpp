@@ -39,12 +39,6 @@ TEST(GpuShaders, EveryDegreeBuildsAndRenders) {
     req.camera = defaultCamera(req.clip);
     req.width = req.height = 16;
     req.surfaceBuffers = true;
-    if (d > renderer.maxDegree()) {
-      // A documented driver limit (llvmpipe): refused with a clear error, never an empty image.
-      EXPECT_THROW(renderer.render(req), GpuLimitError) << "degree " << d;
-      std::printf("degree %2d: above this driver's limit (%d): refused\n", d, renderer.maxDegree());
-      continue;
-    }
     const auto t0 = std::chrono::steady_clock::now();
     const RenderResult r = renderer.render(req);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -20,7 +20,7 @@ class ViewerActions : public ::testing::Test {
 protected:
   void SetUp() override {
     setenv("SURFCAST_ASSETS", SURFCAST_ASSETS, 1);
-    s.maxDegree = 32; // llvmpipe's
+    s.maxDegree = 32; // a driver with a limit below the language's 40
     Scene sphere;
     sphere.name = "sphere";
     sphere.formula = "x^2+y^2+z^2-1";

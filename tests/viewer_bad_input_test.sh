@@ -27,7 +27,6 @@ formula 1/x+y^2
 formula
 formula 0*x
 formula x^41+y^2+z^2-1
-formula x^33+y^2+z^2-1
 param R nan
 param R 1e999
 range R 2 1
@@ -62,7 +61,6 @@ check "division by a variable" shows x "formula error: formula:1:3: division by 
 check "empty formula" shows x "formula error: formula:1:1: empty formula: type a polynomial in x, y, z"
 check "identically zero" shows x "formula error: formula:1:1: formula is identically zero"
 check "degree above 40" shows x "formula error: formula:1:1: degree 41 exceeds Surfcast's limit of 40"
-check "degree above this driver's limit" shows x "formula error: degree 33 is above what this GL driver draws"
 check "NaN parameter" shows x "parameter R = nan is not a finite number: kept 0.9"
 check "infinite parameter" shows x "parameter R = inf is not a finite number: kept 0.9"
 check "empty range" shows x "range of R [2, 1]: needs finite MIN < MAX; kept [0, 1.3]"

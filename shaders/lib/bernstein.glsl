@@ -39,6 +39,12 @@ REAL evaluateBernsteinDerivative(REAL c[MAX_COEFFS], REAL t) {
   return e == 0 ? REAL(d) * (c[1] - c[0]) : REAL(d) * (acc + power * t * (c[d] - c[d - 1]));
 }
 
+// Mesa's NIR unrolls loops of up to 32 iterations. From degree 33 the split's inner loops stayed
+// loops, and Mesa 22.3's llvmpipe then computed wrong coefficients (an empty image in double, a
+// shrunken blob in float; tests/loop_unroll_test.cpp is the minimal reproducer). Each is written
+// as two loops, [0, UNROLLED_END) and [UNROLLED_END, MAX_DEGREE), of at most 32 iterations each.
+const int UNROLLED_END = MAX_DEGREE < 32 ? MAX_DEGREE : 32;
+
 // Splits c at t: left on [0,t], right on [t,1].
 void deCasteljauSplit(REAL c[MAX_COEFFS], REAL t, out REAL left[MAX_COEFFS], out REAL right[MAX_COEFFS]) {
   REAL s = 1.0 - t;
@@ -50,9 +56,12 @@ void deCasteljauSplit(REAL c[MAX_COEFFS], REAL t, out REAL left[MAX_COEFFS], out
   // c_0 after `level` levels).
   left[MAX_DEGREE] = c[0];
   for (int level = 1; level <= MAX_DEGREE; ++level) {
-    for (int i = 0; i < MAX_DEGREE; ++i)
+    for (int i = 0; i < UNROLLED_END; ++i)
       if (i <= MAX_DEGREE - level) c[i] = s * c[i] + t * c[i + 1];
-    for (int i = 0; i < MAX_DEGREE; ++i) left[i] = left[i + 1];
+    for (int i = UNROLLED_END; i < MAX_DEGREE; ++i)
+      if (i <= MAX_DEGREE - level) c[i] = s * c[i] + t * c[i + 1];
+    for (int i = 0; i < UNROLLED_END; ++i) left[i] = left[i + 1];
+    for (int i = UNROLLED_END; i < MAX_DEGREE; ++i) left[i] = left[i + 1];
     left[MAX_DEGREE] = c[0];
   }
   right = c;

@@ -1,6 +1,7 @@
 #include "render/gpu/gpu_renderer.h"
 
 #include "core/clip_outline.h"
+#include "core/expr/polynomial.h"
 #include "core/frustum.h"
 #include "core/timing.h"
 #include "render/gpu/gpu_detail.h"
@@ -38,15 +39,6 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
   const GLubyte* renderer = gl::gl.GetString(GL_RENDERER);
   const std::string name = renderer ? reinterpret_cast<const char*>(renderer) : "";
   const bool llvmpipe = name.find("llvmpipe") != std::string::npos;
-  // Mesa 22.3's llvmpipe draws wrong images from degree 33 on, in float and in double: an
-  // empty image in double, a shrunken blob in float (x^34+y^34+z^34-1 at 64x64: 730 pixels
-  // covered against the CPU's 1354; degree 32: 1344 against 1344 in double). Not the array
-  // size (degree 32 and 33 both have 34-entry arrays in double): the loops over the
-  // coefficients then run 33+ times, past NIR's unroll limit of 32 iterations. Not that alone,
-  // though: a bare shader with 33..41-entry arrays filled, shifted and summed in such loops
-  // (through functions with out and inout arrays) computes the right values, so the trigger in
-  // the frustum-form programs is not isolated yet and there is no minimal reproducer.
-  if (llvmpipe) m_maxDriverDegree = 32;
   GLint major = 0;
   gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
   m_doubleAvailable = major >= 4;
@@ -78,7 +70,7 @@ bool GpuRenderer::coefficientsInUniformBlock(int d) const {
 
 int GpuRenderer::coefficientArraySize(int d) const { return texelsPerRow(d) * pack(d); }
 
-int GpuRenderer::maxDegree() const { return m_maxDriverDegree; }
+int GpuRenderer::maxDegree() const { return expr::kMaxDegree; }
 
 bool GpuRenderer::usesDouble(int d) const {
   switch (m_precision) {

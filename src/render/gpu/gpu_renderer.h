@@ -62,9 +62,9 @@ public:
   bool usesDouble(int d) const;
   // Whether frames are certified (GpuPrecision::Auto).
   bool certified() const { return m_precision == GpuPrecision::Auto; }
-  // The highest degree this driver renders correctly: 40, or 32 on llvmpipe (its shaders
-  // break once loops over the coefficients run more than 32 times). render() throws
-  // GpuLimitError above.
+  // The highest degree the renderer draws: the formula language's limit, 40 (Mesa 22.3's
+  // llvmpipe drew wrong images from 33 on until lib/bernstein.glsl split its loops at 32
+  // iterations: tests/loop_unroll_test.cpp). render() throws GpuLimitError above.
   int maxDegree() const;
   // Whether degree d's G goes to the column pass in a uniform block (while the block, sized
   // for d's program, fits GL_MAX_UNIFORM_BLOCK_SIZE), else in a buffer texture.
@@ -117,8 +117,7 @@ private:
   int m_basisWidth = 0, m_basisHeight = 0, m_basisDegree = -1;
   GpuPrecision m_precision;
   bool m_doubleAvailable = false;
-  bool m_fastDouble = false;  // fp64 as fast as float (software rasterizers): Auto certifies in double
-  int m_maxDriverDegree = 40; // highest degree the driver draws right (32 on llvmpipe)
+  bool m_fastDouble = false; // fp64 as fast as float (software rasterizers): Auto certifies in double
   Target m_target;
   int m_maxTextureSize = 0;
   int m_maxBufferTexels = 0;   // GL_MAX_TEXTURE_BUFFER_SIZE
