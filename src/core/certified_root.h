@@ -157,12 +157,17 @@ template <class Real> double newtonBisection(const Real* c, int d, double t, dou
   std::array<Real, kMaxBernsteinDegree + 1> diff{};
   for (int k = 0; k < d; ++k) diff[static_cast<std::size_t>(k)] = c[k + 1] - c[k];
   const int limit = newtonStepLimit(tol); // core/root_finder.h
+  // The iterates need no certificate (the caller checks the root's position with the bound),
+  // so r and r' are evaluated in O(d) (Volk–Schumaker, as the GLSL twin does), not by splits.
+  const auto value = [&](const Real* coefficients, int degree, double at) {
+    return P::value(evaluateBernstein(coefficients, degree, P::fromParam(at)));
+  };
   for (int it = 0; it < limit && hi - lo > tol; ++it) {
-    const double f = evaluate(c, d, t);
+    const double f = value(c, d, t);
     if (f == 0.0) return t;
     if ((f > 0.0) == increasing) hi = t;
     else lo = t;
-    const double df = d * evaluate(diff.data(), d - 1, t);
+    const double df = d * value(diff.data(), d - 1, t);
     double next = df != 0.0 ? t - f / df : -1.0;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     next = P::param(next);

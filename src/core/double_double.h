@@ -38,10 +38,21 @@ inline DoubleDouble quickTwoSum(double a, double b) {
   return {s, b - (s - a)};
 }
 
-// p + e = a * b exactly (FMA recovers the rounding error of the product).
+// p + e = a * b exactly: with a hardware FMA, which recovers the product's rounding error;
+// without one at compile time (the default x86-64 baseline), Dekker's product on Veltkamp
+// halves, since std::fma is then a call into libm (it was a third of the CPU renderer's time at
+// degree 40). Exact while |a|, |b| < 2^996.
 inline DoubleDouble twoProd(double a, double b) {
   const double p = a * b;
+#ifdef __FMA__
   return {p, std::fma(a, b, -p)};
+#else
+  constexpr double kSplit = 134217729.0; // 2^27 + 1
+  const double ca = kSplit * a, cb = kSplit * b;
+  const double aHi = ca - (ca - a), aLo = a - aHi;
+  const double bHi = cb - (cb - b), bLo = b - bHi;
+  return {p, ((aHi * bHi - p) + aHi * bLo + aLo * bHi) + aLo * bLo};
+#endif
 }
 
 } // namespace dd
