@@ -1,7 +1,7 @@
 // Pass 3, per pixel (p, q) whose ray has a root w (root.frag; its depth mask lets only those
 // through): the exact normal from the Bernstein form and two-sided shading. The other pixels
 // keep the values the targets were cleared to (background, a miss).
-uniform sampler2D uRoot;    // root.frag's output: (w, low part, ∂g/∂w, ∂g/∂v)
+uniform sampler2D uRoot;    // root.frag's output: (w, low part, ∂g/∂w, ∂g/∂v); repaired: (2 + w, ∂g/∂u, ..)
 uniform TEXEL_BUFFER uTPrime;  // from column.frag: texel p (d+1) KP + j KP + m = T'_pj(PACK m ..)
 
 #if CERTIFIED
@@ -31,18 +31,28 @@ void main() {
     return;
   }
 #endif
+#if CERTIFIED
+  // A ray the CPU repaired: REPAIRED_OFFSET + w, with the whole gradient from the CPU
+  // (GpuRenderer::repair), since T' comes from the G that could not decide the ray.
+  bool repaired = hit.x >= float(REPAIRED_OFFSET);
+#else
+  bool repaired = false;
+#endif
+  float w = repaired ? hit.x - float(REPAIRED_OFFSET) : hit.x;
 #if REAL_IS_DOUBLE
   REAL root = REAL(hit.x) + REAL(hit.y);
 #else
   REAL root = REAL(hit.x); // y: the certified path's status
 #endif
-  float w = hit.x;
 
   // ∇g: ∂/∂w and ∂/∂v from root.frag; ∂/∂u from the ray coefficients of the same contraction
-  // with M' in place of M (T'): cu_k = Σ_j N_qj T'_pjk.
-  REAL cu[MAX_COEFFS];
-  contract(uTPrime, p, q, cu);
-  float gu = float(evaluateBernstein(cu, root));
+  // with M' in place of M (T'): cu_k = Σ_j N_qj T'_pjk. A repaired ray brings its own.
+  float gu = hit.y;
+  if (!repaired) {
+    REAL cu[MAX_COEFFS];
+    contract(uTPrime, p, q, cu);
+    gu = float(evaluateBernstein(cu, root));
+  }
   vec3 gradient = inverse(transpose(frustumJacobian(u, v, w))) * vec3(gu, hit.w, hit.z);
 
   vec3 position = worldFromFrustum(u, v, w);

@@ -36,6 +36,11 @@ namespace {
 constexpr int kSize = 32;                   // 1024 rays: one wrong pixel is 0.1%
 constexpr double kMaxWrong = 0.001;         // of the unambiguous pixels
 constexpr double kPositionTolerance = 1e-3; // of the clip radius
+// GPU normals against the CPU's: float normals (no fp64) reach 1.5e-2 rad on the gallery
+// (tests/normal_test.cpp), so 0.05 rad; at most 1% of the pixels both hit, a near-singular
+// point (∇f ~ 0) may turn its normal by any angle in either renderer.
+constexpr double kNormalAngle = 0.05;
+constexpr double kMaxTurned = 0.01;
 
 // Chebyshev's T_d in x as formula text, from T_{k+1} = 2x T_k - T_{k-1} (integer coefficients).
 std::string chebyshev(int d, char x) {
@@ -124,6 +129,19 @@ Score score(const SurfaceBuffers& s, const std::vector<test::ExactHit>& truth, c
   return sc;
 }
 
+// The share of the pixels both renderers hit whose normals differ by more than kNormalAngle.
+double normalsTurned(const SurfaceBuffers& a, const SurfaceBuffers& b) {
+  int both = 0, turned = 0;
+  for (std::size_t i = 0; i < a.depth.size(); ++i) {
+    if (std::isnan(a.depth[i]) || std::isnan(b.depth[i])) continue;
+    ++both;
+    const glm::dvec3 na(a.normal[3 * i], a.normal[3 * i + 1], a.normal[3 * i + 2]);
+    const glm::dvec3 nb(b.normal[3 * i], b.normal[3 * i + 1], b.normal[3 * i + 2]);
+    turned += glm::dot(na, nb) < std::cos(kNormalAngle);
+  }
+  return both ? static_cast<double>(turned) / both : 0.0;
+}
+
 // The oracle itself at degree 40: Wilkinson-like products of (64 w - i), whose monomial form
 // double cannot even evaluate near its roots, with a cluster 2^-40 apart and a double root.
 TEST(ExactOracle, FindsTheFirstRootOfDegree40Products) {
@@ -165,7 +183,8 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
   std::printf("a build without GL: the CPU renderer only\n");
 #endif
   CpuRenderer cpu;
-  std::printf("%-12s %3s %6s %5s %9s %9s %9s\n", "case", "deg", "clear", "hits", "cpu wrong", "gpu wrong", "gpu rep.");
+  std::printf("%-12s %3s %6s %5s %9s %9s %9s %9s\n", "case", "deg", "clear", "hits", "cpu wrong", "gpu wrong",
+              "gpu rep.", "normals");
   for (const Case& c : cases()) {
     const expr::BoundFormula bound = expr::compileFormula(c.formula, {});
     const expr::Tape tape(bound.folded);
@@ -179,7 +198,8 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
     const FrustumMap map(req.camera, req.clip, 1.0);
     const test::ExactOracle oracle(bound.folded, map, kSize, kSize);
     const std::vector<test::ExactHit> truth = oracleImage(oracle);
-    const Score onCpu = score(cpu.render(req).surface, truth, map, c.clip.radius);
+    const RenderResult cpuResult = cpu.render(req);
+    const Score onCpu = score(cpuResult.surface, truth, map, c.clip.radius);
     EXPECT_LE(onCpu.fraction(), kMaxWrong) << c.name << ": CPU renderer";
     std::printf("%-12s %3d %6d %5d %8.3f%%", c.name.c_str(), bound.degree, onCpu.unambiguous, onCpu.hits,
                 100.0 * onCpu.fraction());
@@ -189,7 +209,10 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
     const RenderResult g = gpu.render(req);
     const Score onGpu = score(g.surface, truth, map, c.clip.radius);
     EXPECT_LE(onGpu.fraction(), kMaxWrong) << c.name << ": GPU renderer";
-    std::printf(" %8.3f%% %8.3f%%\n", 100.0 * onGpu.fraction(), 100.0 * g.stats.repairedFraction());
+    const double turned = normalsTurned(g.surface, cpuResult.surface);
+    EXPECT_LE(turned, kMaxTurned) << c.name << ": GPU normals against the CPU's";
+    std::printf(" %8.3f%% %8.3f%% %8.3f%%\n", 100.0 * onGpu.fraction(), 100.0 * g.stats.repairedFraction(),
+                100.0 * turned);
 #endif
     std::fflush(stdout);
   }

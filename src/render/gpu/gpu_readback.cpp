@@ -78,10 +78,13 @@ bool GpuRenderer::anyMarked(int degree) {
 }
 
 // The rays root.frag marked uncertain (roots.y = 1): read back, traced by the CPU's certified
-// path (double, then double-double; render/cpu/cpu_renderer.h, traceRays) and written back,
-// so that shade.frag (which runs where the depth is 0.25) shades the repaired roots.
-// roots.y becomes the root's low part (double programs) or 0; the rays even double-double
-// could not decide are counted in stats.undecided and drawn with its best guess.
+// path (double, double-double, then the ray polynomial; render/cpu/cpu_renderer.h, traceRays)
+// and written back, so that shade.frag (which runs where the depth is 0.25) shades the repaired
+// roots. A repaired hit is written as (kRepairedOffset + w, ∂g/∂u, ∂g/∂w, ∂g/∂v): the whole
+// gradient from the CPU, since shade.frag's own ∂g/∂u comes from G, which cannot be trusted
+// where its rays could not be (at degree 40 it drew noise for normals); w + 2 keeps w to ~2e-7,
+// 1e-7 R, in float. The rays none of the CPU's paths could decide are counted in
+// stats.undecided and drawn with the best guess.
 void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
   const auto t0 = Clock::now();
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
@@ -102,14 +105,12 @@ void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int wi
   if (!rays.empty()) {
     RenderStats cpu;
     traceRays(m_form, *req.formula, map, width, height, rays, cpu);
-    const bool inDouble = usesDouble(req.degree);
     stats.undecided += cpu.undecided;
     for (const RayAnswer& a : rays) {
       float* texel =
           &m_rootValues[(static_cast<std::size_t>(height - 1 - a.q) * width + static_cast<std::size_t>(a.p)) * 4];
-      texel[0] = a.found ? static_cast<float>(a.w) : -1.0f;
-      texel[1] =
-          a.found && inDouble ? static_cast<float>(a.w - static_cast<double>(texel[0])) : 0.0f; // shade.frag's low part
+      texel[0] = a.found ? static_cast<float>(gpu::kRepairedOffset + a.w) : -1.0f;
+      texel[1] = static_cast<float>(a.gu);
       texel[2] = static_cast<float>(a.gw);
       texel[3] = static_cast<float>(a.gv);
     }

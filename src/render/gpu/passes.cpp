@@ -36,11 +36,17 @@ const PassFiles& passFiles(Pass pass) {
 }
 
 gl::Defines passDefines(const ProgramConfig& c) {
-  return {{"MAX_DEGREE", std::to_string(c.degree)},     {"MAX_COEFFS", std::to_string(c.coefficients)},
-          {"KP", std::to_string(c.texelsPerRow)},       {"SURFACE_BUFFERS", c.surfaceBuffers ? "1" : "0"},
-          {"REAL_IS_DOUBLE", c.inDouble ? "1" : "0"},   {"CERTIFIED", c.certified ? "1" : "0"},
-          {"G_IN_BLOCK", c.gInBlock ? "1" : "0"},       {"G_TEXELS", std::to_string(c.blockTexels)},
-          {"MAX_OUTLINE", std::to_string(kMaxOutline)}, {"MAX_LIGHTS", std::to_string(kMaxLights)}};
+  return {{"MAX_DEGREE", std::to_string(c.degree)},
+          {"MAX_COEFFS", std::to_string(c.coefficients)},
+          {"KP", std::to_string(c.texelsPerRow)},
+          {"SURFACE_BUFFERS", c.surfaceBuffers ? "1" : "0"},
+          {"REAL_IS_DOUBLE", c.inDouble ? "1" : "0"},
+          {"CERTIFIED", c.certified ? "1" : "0"},
+          {"G_IN_BLOCK", c.gInBlock ? "1" : "0"},
+          {"G_TEXELS", std::to_string(c.blockTexels)},
+          {"MAX_OUTLINE", std::to_string(kMaxOutline)},
+          {"MAX_LIGHTS", std::to_string(kMaxLights)},
+          {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)}};
 }
 
 gl::Program buildPass(Pass pass, const ProgramConfig& config) {

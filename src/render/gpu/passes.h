@@ -18,6 +18,9 @@ namespace sc::gpu {
 // hit/miss agreement with the double-precision CPU renderer at >= 99.4% on the gallery.
 inline constexpr float kRootTolerance = 1e-6f;
 inline constexpr int kRootMaxSteps = 64;
+// A root the CPU repaired is written as kRepairedOffset + w with the CPU's ∂g/∂u beside it
+// (GpuRenderer::repair); shade.frag tells it by x >= REPAIRED_OFFSET (w <= 1 otherwise).
+inline constexpr double kRepairedOffset = 2.0;
 
 enum class Pass {
   Column, // column.frag: T_pjk = Σ_i M_pi g_ijk (and T') per image column
