@@ -129,6 +129,7 @@ Score score(const SurfaceBuffers& s, const std::vector<test::ExactHit>& truth, c
   return sc;
 }
 
+#ifdef SURFCAST_TEST_GPU
 // The share of the pixels both renderers hit whose normals differ by more than kNormalAngle.
 double normalsTurned(const SurfaceBuffers& a, const SurfaceBuffers& b) {
   int both = 0, turned = 0;
@@ -141,6 +142,7 @@ double normalsTurned(const SurfaceBuffers& a, const SurfaceBuffers& b) {
   }
   return both ? static_cast<double>(turned) / both : 0.0;
 }
+#endif
 
 // The oracle itself at degree 40: Wilkinson-like products of (64 w - i), whose monomial form
 // double cannot even evaluate near its roots, with a cluster 2^-40 apart and a double root.
