@@ -13,6 +13,7 @@
 #include "core/frustum.h"
 #include "core/scene.h"
 #include "render/cpu/cpu_renderer.h"
+#include "support/chebyshev.h"
 #include "support/exact_oracle.h"
 #ifdef SURFCAST_TEST_GPU // a build with GL (tests/CMakeLists.txt); the CPU renderer alone otherwise
 #include "gl/gl_api.h"
@@ -42,22 +43,6 @@ constexpr double kPositionTolerance = 1e-3; // of the clip radius
 constexpr double kNormalAngle = 0.05;
 constexpr double kMaxTurned = 0.01;
 
-// Chebyshev's T_d in x as formula text, from T_{k+1} = 2x T_k - T_{k-1} (integer coefficients).
-std::string chebyshev(int d, char x) {
-  std::vector<long long> t0{1}, t1{0, 1};
-  for (int k = 1; k < d; ++k) {
-    std::vector<long long> t2(t1.size() + 1, 0);
-    for (std::size_t i = 0; i < t1.size(); ++i) t2[i + 1] += 2 * t1[i];
-    for (std::size_t i = 0; i < t0.size(); ++i) t2[i] -= t0[i];
-    t0 = t1;
-    t1 = t2;
-  }
-  std::string s = "(0";
-  for (std::size_t i = 0; i < t1.size(); ++i)
-    if (t1[i] != 0) s += (t1[i] > 0 ? "+" : "") + std::to_string(t1[i]) + "*" + x + "^" + std::to_string(i);
-  return s + ")";
-}
-
 struct Case {
   std::string name, formula;
   Camera camera;
@@ -81,9 +66,7 @@ std::vector<Case> cases() {
   // T_40 included: the frustum form's rays are wrong by ~1e5 there (its samples reach 5e26 at
   // the frustum's corners); the CPU renderer finds that in its measured stage error and traces
   // those rays from the formula (core/ray_polynomial.h).
-  for (int d = 12; d <= 40; d += 4)
-    out.push_back({"chmutov-" + std::to_string(d),
-                   chebyshev(d, 'x') + "+" + chebyshev(d, 'y') + "+" + chebyshev(d, 'z') + "+1", chCamera, chClip});
+  for (int d = 12; d <= 40; d += 4) out.push_back({"chmutov-" + std::to_string(d), test::chmutov(d), chCamera, chClip});
   return out;
 }
 

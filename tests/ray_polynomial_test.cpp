@@ -7,6 +7,7 @@
 #include "core/frustum_form.h"
 #include "core/ray_polynomial.h"
 #include "core/scene.h"
+#include "support/chebyshev.h"
 #include "support/exact_oracle.h"
 
 #include <gtest/gtest.h>
@@ -20,23 +21,7 @@
 namespace sc {
 namespace {
 
-// Chebyshev's T_d(x) as monomials (the degree test's formula).
-std::string chebyshev(int d, char x) {
-  std::vector<long long> t0{1}, t1{0, 1};
-  for (int k = 1; k < d; ++k) {
-    std::vector<long long> t2(t1.size() + 1, 0);
-    for (std::size_t i = 0; i < t1.size(); ++i) t2[i + 1] += 2 * t1[i];
-    for (std::size_t i = 0; i < t0.size(); ++i) t2[i] -= t0[i];
-    t0 = t1;
-    t1 = t2;
-  }
-  std::string s = "(0";
-  for (std::size_t i = 0; i < t1.size(); ++i)
-    if (t1[i] != 0) s += (t1[i] > 0 ? "+" : "") + std::to_string(t1[i]) + "*" + x + "^" + std::to_string(i);
-  return s + ")";
-}
-
-std::string chmutov(int d) { return chebyshev(d, 'x') + "+" + chebyshev(d, 'y') + "+" + chebyshev(d, 'z') + "+1"; }
+using test::chmutov;
 
 std::vector<std::string> formulas() {
   std::vector<std::string> out = {
