@@ -10,6 +10,12 @@ uniform TEXEL_BUFFER uT;     // from column.frag: texel p (d+1) KP + j KP + m = 
 uniform float uTolerance;    // root width in w
 uniform float uZeroRelative; // |c| below this times max|c| counts as zero
 uniform int uMaxSteps;
+// The hierarchical frustum form (core/tile_ranges.h): per screen tile of uTileSize pixels,
+// texel (q / uTileSize) uTileColumns + p / uTileSize holds a w-interval that contains every
+// root of every ray of the tile ((2, -1) where there is none), so the search starts there.
+uniform samplerBuffer uTileRange;
+uniform int uTileSize;
+uniform int uTileColumns;
 #if CERTIFIED
 // The certified float path (lib/certified_root.glsl): B_pj = max_k Σ_i |M_pi g_ijk| per column,
 // four j per texel (texel p KB + m holds j = 4m .. 4m+3, KB = ceil((d+1)/4)), and the unit of
@@ -43,7 +49,9 @@ void main() {
   pixelOf(p, q, u, v);
   outRoot = vec4(-1.0, 0.0, 0.0, 0.0);
   gl_FragDepth = 1.0;
+  vec2 range = texelFetch(uTileRange, (q / uTileSize) * uTileColumns + p / uTileSize).xy;
   vec2 clip = clipInterval(u, v);
+  clip = vec2(max(clip.x, range.x), min(clip.y, range.y));
   if (!(clip.x < clip.y)) return;
 
   REAL c[MAX_COEFFS];

@@ -13,6 +13,7 @@ add_library(surfcast_core STATIC
   core/frustum.cpp
   core/clip_outline.cpp
   core/frustum_form.cpp
+  core/tile_ranges.cpp
   core/ray_polynomial.cpp
   core/shading.cpp
   core/scene.cpp

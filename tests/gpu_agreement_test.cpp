@@ -129,7 +129,8 @@ TEST(GpuAgreement, GpuMatchesCpuOnTheGallery) {
 
 // The root pass covers only the clip volume's outline (core/clip_outline.h): with every clip
 // shape, both projections, a wide image and the eye inside the clip sphere, no pixel the CPU
-// renderer hits is lost, in float (the torus) and in double (Sarti's dodecic).
+// renderer hits is lost, in float (the torus) and in double (Sarti's dodecic). And with the
+// hierarchical frustum form's tiles (core/tile_ranges.h), zoomed out so that some are empty.
 TEST(GpuAgreement, EveryClipShapeAndProjection) {
   const auto context = platform::createHeadlessContext();
   GpuRenderer gpu;
@@ -139,7 +140,7 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
     if (scene.name != "torus" && scene.name != "sarti-dodecic") continue;
     const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
     const expr::Tape tape(bound.folded);
-    for (const char* view : {"perspective", "orthographic", "box", "no clip", "eye inside"}) {
+    for (const char* view : {"perspective", "orthographic", "box", "no clip", "eye inside", "tiles"}) {
       RenderRequest req = test::galleryRequest(scene, tape, bound.degree, 96);
       req.width = 160; // wide: the outline's aspect
       const std::string v = view;
@@ -151,6 +152,13 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
       req.camera = defaultCamera(req.clip, v == "orthographic" ? Projection::Orthographic : Projection::Perspective);
       if (v == "eye inside")
         req.camera.eye = req.clip.center + 0.9 * req.clip.radius * glm::normalize(req.camera.eye - req.clip.center);
+      if (v == "tiles") {
+        req.tileSize = 8;
+        req.camera.eye = req.clip.center + 1.6 * (req.camera.eye - req.clip.center);
+        const RenderResult tiled = gpu.render(req);
+        EXPECT_EQ(tiled.stats.tileSize, 8);
+        EXPECT_GT(tiled.stats.emptyTiles, 0.0) << scene.name;
+      }
       const Agreement a = compare(gpu, cpu, req, scene.clip.radius, scene.name + " " + v);
       std::printf("%-14s %-13s %6d %6d %8.3f%% %9.3f%% %11.2e\n", scene.name.c_str(), view, a.gpuHits, a.cpuHits,
                   100 * a.hitMiss(), 100 * a.positions(), a.maxErr);
@@ -160,7 +168,7 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
       ++cases;
     }
   }
-  EXPECT_EQ(cases, 10);
+  EXPECT_EQ(cases, 12);
 }
 
 } // namespace

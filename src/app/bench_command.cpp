@@ -62,6 +62,11 @@ public:
                      "GPU: shader precision, auto (certified float), float or double (plain)")
         ->check(CLI::IsMember({"auto", "float", "double"}))
         ->capture_default_str();
+    m_sub
+        ->add_option("--tiles", m_tiles,
+                     "GPU: screen tiles of the hierarchical frustum form, on, off, or both (A/B: a row each)")
+        ->check(CLI::IsMember({"on", "off", "both"}))
+        ->capture_default_str();
     m_sub->add_option("--gl", m_gl, "GPU: GL context, auto, egl or osmesa")
         ->check(CLI::IsMember({"auto", "egl", "osmesa"}))
         ->capture_default_str();
@@ -84,6 +89,9 @@ public:
       o.gl = m_gl;
       o.glDebug = m_glDebug;
       o.precision = m_precision;
+      o.tileSizes.clear();
+      if (m_tiles != "off") o.tileSizes.push_back(0);
+      if (m_tiles != "on") o.tileSizes.push_back(-1);
       o.frames = m_frames;
       o.sizes = splitSizes(m_gpuSizes);
       o.surfaces = m_surfaces;
@@ -169,6 +177,7 @@ private:
   std::string m_gl = "auto";
   bool m_glDebug = false;
   std::string m_precision = "auto";
+  std::string m_tiles = "off";
   int m_frames = 10;
   std::string m_degrees = "2-40";
   std::string m_sweep;

@@ -8,7 +8,8 @@
 // what falls between), FPS = 1000 / wall. "repaired" and "undecided": the certified path's
 // shares of the image's rays (GpuRenderer::repair), over all frames; "repair": the ms of "GPU"
 // spent reading the marks back and redoing those rays; "-" where the precision does not
-// certify.
+// certify. "tile": the side in pixels of the hierarchical frustum form's screen tiles ("off":
+// none), "empty": the share of tiles with no surface, "tiles": the ms of "F+G" spent on them.
 #include "app/exit_codes.h"
 #include "app/gallery.h"
 #include "app/gpu_session.h"
@@ -25,11 +26,15 @@ namespace sc::app {
 namespace {
 
 struct Totals {
-  double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0, repair = 0, wall = 0;
+  double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0, repair = 0, wall = 0, tiles = 0, empty = 0;
+  int tileSize = 0;
   RenderStats certified;
 
   void add(const RenderStats& s, double seconds) {
-    fg += s.sampleSeconds + s.coefficientSeconds;
+    fg += s.sampleSeconds + s.coefficientSeconds + s.tileSeconds;
+    tiles += s.tileSeconds;
+    empty += s.emptyTiles;
+    tileSize = s.tileSize;
     upload += s.uploadSeconds;
     gpu += s.gpuSeconds;
     readback += s.readbackSeconds;
@@ -42,16 +47,19 @@ struct Totals {
 };
 
 void printHeader() {
-  std::printf("%-20s %4s %10s %8s %8s %8s %8s %8s %9s %8s %8s %9s %9s %8s\n", "surface", "deg", "size", "first", "F+G",
-              "upload", "GPU", "frame", "readback", "wall", "FPS", "repaired", "undecided", "repair");
+  std::printf("%-20s %4s %10s %5s %6s %8s %8s %8s %8s %8s %8s %9s %8s %8s %9s %9s %8s\n", "surface", "deg", "size",
+              "tile", "empty", "first", "F+G", "tiles", "upload", "GPU", "frame", "readback", "wall", "FPS", "repaired",
+              "undecided", "repair");
 }
 
 void printRow(const std::string& name, int degree, int w, int h, const Totals& t, int frames, bool certified) {
   const double n = frames;
   const double frame = (t.fg + t.upload + t.gpu) / n;
-  std::printf("%-20s %4d %10s %8.1f %8.3f %8.3f %8.1f %8.1f %9.1f %8.1f %8.1f", name.c_str(), degree,
-              (std::to_string(w) + "x" + std::to_string(h)).c_str(), 1e3 * t.first, 1e3 * t.fg / n, 1e3 * t.upload / n,
-              1e3 * t.gpu / n, 1e3 * frame, 1e3 * t.readback / n, 1e3 * t.wall / n, n / t.wall);
+  const std::string tile = t.tileSize > 0 ? std::to_string(t.tileSize) : "off";
+  std::printf("%-20s %4d %10s %5s %5.1f%% %8.1f %8.3f %8.3f %8.3f %8.1f %8.1f %9.1f %8.1f %8.1f", name.c_str(), degree,
+              (std::to_string(w) + "x" + std::to_string(h)).c_str(), tile.c_str(), 100.0 * t.empty / n, 1e3 * t.first,
+              1e3 * t.fg / n, 1e3 * t.tiles / n, 1e3 * t.upload / n, 1e3 * t.gpu / n, 1e3 * frame, 1e3 * t.readback / n,
+              1e3 * t.wall / n, n / t.wall);
   if (certified)
     std::printf(" %8.3f%% %8.4f%% %8.1f\n", 100.0 * t.certified.repairedFraction(),
                 100.0 * t.certified.undecidedFraction(), 1e3 * t.repair / n);
@@ -61,7 +69,8 @@ void printRow(const std::string& name, int degree, int w, int h, const Totals& t
 
 void benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions& o) {
   const CompiledScene c = compileScene(scene);
-  for (const std::string& size : o.sizes) {
+  for (const std::string& size : o.sizes)
+    for (int tileSize : o.tileSizes) {
     SceneOptions so;
     so.size = size;
     int w = 0, h = 0;
@@ -73,6 +82,7 @@ void benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions
     req.shading = scene.shading;
     req.width = w;
     req.height = h;
+    req.tileSize = tileSize;
     const Camera base = scene.effectiveCamera();
     Totals t;
     for (int f = 0; f <= o.frames; ++f) {
@@ -84,7 +94,7 @@ void benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions
       else t.add(r.stats, seconds);
     }
     printRow(scene.name, c.bound.degree, w, h, t, o.frames, renderer.certified());
-  }
+    }
 }
 
 // The gallery surfaces, then the compact formula at each sweep degree.

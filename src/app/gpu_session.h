@@ -47,6 +47,7 @@ struct GpuBenchOptions {
   std::string gl = "auto";
   bool glDebug = false;
   std::string precision = "auto";
+  std::vector<int> tileSizes{-1};    // RenderRequest::tileSize, a row each (0: by degree, -1: off)
   int frames = 10;
   std::vector<std::string> sizes;    // "WxH"
   std::vector<std::string> surfaces; // gallery names

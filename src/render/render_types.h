@@ -21,11 +21,21 @@ struct RenderRequest {
   int threads = 0;             // 0: one per hardware thread
   bool surfaceBuffers = false; // also fill depth/position/normal (one sample at each pixel center)
   bool readBack = true;        // GPU: false leaves the image in the renderer's target (GpuRenderer::blit)
+  // GPU: screen tiles of the hierarchical frustum form (core/tile_ranges.h) in pixels; 0 picks
+  // by degree (defaultTileSize), -1 (the default) turns them off: every ray is searched on its
+  // whole clip interval. Off because they did not pay on llvmpipe (surfcast bench --tiles both,
+  // Barth at 512: GPU 84 ms with or without, plus 5 ms of CPU for the tiles): the gallery views
+  // fill their clip spheres (0-3% empty tiles) and a root range of ~0.8 of the clip interval
+  // saves a fraction of one subdivision step.
+  int tileSize = -1;
 };
 
 struct RenderStats {
   double sampleSeconds = 0.0;          // F at the nodes
   double coefficientSeconds = 0.0;     // G
+  double tileSeconds = 0.0;            // GPU: the tile ranges (core/tile_ranges.h)
+  int tileSize = 0;                    // GPU: the tiles' side in pixels, 0 where off
+  double emptyTiles = 0.0;             // GPU: the fraction of tiles that hold no surface
   double uploadSeconds = 0.0;          // GPU: G (and M, N when they change) to textures
   double gpuSeconds = 0.0;             // GPU: the passes, wall time up to glFinish
   bool gpuFirstUse = false;            // GPU: this render built programs, so gpuSeconds includes

@@ -119,6 +119,9 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
   bindTexture(0, m_tRows, root.uniform("uT"));
   if (certified()) setCertifiedUniforms(root, req.degree);
   bindTexture(1, m_n, root.uniform("uN"));
+  bindTexture(3, m_tileRanges, root.uniform("uTileRange"));
+  gl::gl.Uniform1i(root.uniform("uTileSize"), m_tileSize);
+  gl::gl.Uniform1i(root.uniform("uTileColumns"), m_tileColumns);
   setSurfaceUniforms(root, req, map, width, height);
   std::vector<float> ndc;
   for (const glm::dvec2& uv : clipOutline(map)) {
@@ -220,6 +223,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   ensureTarget(width, height, surfaceHere);
   throwIfError("uploading G");
   result.stats.uploadSeconds = secondsSince(t0);
+  uploadTileRanges(req, width, height, result.stats);
 
   const auto t1 = Clock::now();
   drawPasses(req, map, width, height, result.stats);
@@ -237,6 +241,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
     uploadBases(req.width, req.height, req.degree);
     ensureTarget(req.width, req.height, true);
     RenderStats ignored;
+    uploadTileRanges(req, req.width, req.height, ignored);
     drawPasses(req, map, req.width, req.height, ignored);
     readBack(req.width, req.height, nullptr, &result.surface);
   }

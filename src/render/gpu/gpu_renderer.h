@@ -98,6 +98,7 @@ private:
   void setCertifiedUniforms(gl::Program& root, int degree);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
   void uploadBound(int width, int degree);
+  void uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats);
   bool anyMarked(int degree);
   void repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
 
@@ -113,6 +114,10 @@ private:
   PixelBasis m_boundBasis;   // M in double for B
   std::size_t m_boundBytes = 0;
   std::vector<float> m_boundValues, m_rootValues;
+  gl::BufferTexture m_tileRanges; // per tile (w0, w1): root.frag's uTileRange (uploadTileRanges)
+  std::size_t m_tileBytes = 0;
+  std::vector<float> m_tileValues;
+  int m_tileSize = 1, m_tileColumns = 1;
   gl::Framebuffer m_columnFbo;
   int m_basisWidth = 0, m_basisHeight = 0, m_basisDegree = -1;
   GpuPrecision m_precision;

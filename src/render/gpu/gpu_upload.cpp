@@ -4,8 +4,12 @@
 
 #include "render/gpu/gpu_detail.h"
 
+#include "core/tile_ranges.h"
+#include "core/timing.h"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sc {
 namespace {
@@ -155,6 +159,51 @@ void GpuRenderer::uploadBound(int width, int degree) {
   gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_bound.buffer.id());
   gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), m_boundValues.data(), GL_STREAM_DRAW);
   gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+}
+
+// Per screen tile, the w-interval that holds every root of its rays (core/tile_ranges.h), as
+// floats rounded outward (texel (q / size) columns + p / size of root.frag's uTileRange); an
+// empty tile as (2, -1). Off (tileSize -1): one tile [0, 1] over the image.
+void GpuRenderer::uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats) {
+  const auto t0 = Clock::now();
+  const int size = req.tileSize < 0 ? std::max(width, height)
+                                    : (req.tileSize > 0 ? req.tileSize : defaultTileSize(req.degree));
+  TileRanges tiles;
+  if (req.tileSize < 0) {
+    tiles.tileSize = size;
+    tiles.columns = tiles.rows = 1;
+    tiles.range.assign(1, TileRange{0.0, 1.0});
+  } else {
+    tiles = computeTileRanges(m_form, width, height, size, tileRangeError(m_form));
+  }
+  constexpr float kInfinity = std::numeric_limits<float>::infinity();
+  m_tileValues.resize(tiles.range.size() * 2);
+  for (std::size_t i = 0; i < tiles.range.size(); ++i) {
+    const TileRange& r = tiles.range[i];
+    float lo = 2.0f, hi = -1.0f;
+    if (!r.empty()) {
+      lo = static_cast<float>(r.lo);
+      hi = static_cast<float>(r.hi);
+      if (static_cast<double>(lo) > r.lo) lo = std::nextafter(lo, -kInfinity);
+      if (static_cast<double>(hi) < r.hi) hi = std::nextafter(hi, kInfinity);
+    }
+    m_tileValues[2 * i] = lo;
+    m_tileValues[2 * i + 1] = hi;
+  }
+  const std::size_t bytes = m_tileValues.size() * sizeof(float);
+  if (m_tileRanges.texture.id() == 0 || m_tileBytes != bytes) {
+    m_tileRanges = gl::makeBufferTexture(GL_RG32F, bytes, m_tileValues.data());
+    m_tileBytes = bytes;
+  } else {
+    gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_tileRanges.buffer.id());
+    gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), m_tileValues.data(), GL_STREAM_DRAW);
+    gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+  }
+  m_tileSize = tiles.tileSize;
+  m_tileColumns = tiles.columns;
+  stats.tileSeconds += secondsSince(t0);
+  stats.tileSize = req.tileSize < 0 ? 0 : tiles.tileSize;
+  stats.emptyTiles = tiles.emptyFraction();
 }
 
 } // namespace sc
