@@ -139,10 +139,16 @@ private:
               ? " (first use: includes building the shader programs; surfcast bench gives steady frames)"
               : "",
           1e3 * result.stats.raySeconds, session.description().c_str());
-    if (m_verbose && result.stats.certified)
-      std::fprintf(stderr, "surfcast: certified: %lld rays, %.4f%% repaired in higher precision, %.4f%% undecided\n",
+    if (m_verbose && result.stats.certified) {
+      std::fprintf(stderr, "surfcast: certified: %lld rays, %.4f%% repaired in higher precision, %.4f%% undecided",
                    result.stats.rays, 100.0 * result.stats.repairedFraction(),
                    100.0 * result.stats.undecidedFraction());
+      // Counted by the CPU renderer only.
+      if (result.stats.rootSteps > 0)
+        std::fprintf(stderr, ", %.2f subdivision steps a ray",
+                     static_cast<double>(result.stats.rootSteps) / static_cast<double>(result.stats.rays));
+      std::fprintf(stderr, "\n");
+    }
   }
 
   // RGBA followed by the requested AOVs, in the order depth, position, normal.

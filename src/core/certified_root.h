@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 namespace sc {
 
@@ -142,19 +143,21 @@ template <class Real> void split(Real* c, int d, double t, Real* left) {
 }
 
 // r(t) by de Casteljau (convex, so its rounding stays within d levels of the split's).
-template <class Real> double evaluate(const Real* c, int d, double t) {
-  std::array<Real, kMaxBernsteinDegree + 1> b{}, left{};
+// N: the arrays' capacity, > d (the degree-specialised finders use d + 1).
+template <class Real, int N = kMaxBernsteinDegree + 1> double evaluate(const Real* c, int d, double t) {
+  std::array<Real, N> b{}, left{};
   for (int k = 0; k <= d; ++k) b[static_cast<std::size_t>(k)] = c[k];
   split(b.data(), d, t, left.data());
   return WorkingPrecision<Real>::value(b[0]);
 }
 
 // Newton's method bracketed in [0, 1] (c_0, c_d of opposite signs), on the values in double.
-template <class Real> double newtonBisection(const Real* c, int d, double t, double tol) {
+template <class Real, int N = kMaxBernsteinDegree + 1>
+double newtonBisection(const Real* c, int d, double t, double tol) {
   using P = WorkingPrecision<Real>;
   double lo = 0.0, hi = 1.0;
   const bool increasing = P::value(c[d]) > P::value(c[0]);
-  std::array<Real, kMaxBernsteinDegree + 1> diff{};
+  std::array<Real, N> diff{};
   for (int k = 0; k < d; ++k) diff[static_cast<std::size_t>(k)] = c[k + 1] - c[k];
   const int limit = newtonStepLimit(tol); // core/root_finder.h
   // The iterates need no certificate (the caller checks the root's position with the bound),
@@ -179,11 +182,14 @@ template <class Real> double newtonBisection(const Real* c, int d, double t, dou
 
 } // namespace certified
 
-// The first root of r(w) = Σ c_k B_k(w) in [a, b], with |ĉ_k − c_k| <= bound for the given c.
-template <class Real>
-CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, double b, double bound,
-                                 const CertifiedOptions& opt = {}) {
-  using namespace certified;
+namespace certified {
+
+// The finder itself, on arrays of capacity N > d. Always inlined, so that the wrappers below
+// with a constant d get loops of constant length over arrays that fit in registers (as the
+// GLSL twin's MAX_DEGREE does): the CPU renderer's rays ran 2-3x faster so.
+template <class Real, int N>
+[[gnu::always_inline]] inline CertifiedRoot firstRoot(const Real* coefficients, int d, double a, double b,
+                                                      double bound, const CertifiedOptions& opt) {
   constexpr double unit = WorkingPrecision<Real>::unit;
   CertifiedRoot result;
   if (!(a < b)) return result;
@@ -194,7 +200,7 @@ CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, doub
     return result;
   };
   if (!std::isfinite(bound)) return uncertain(-1.0);
-  std::array<Real, kMaxBernsteinDegree + 1> base{}, c{}, left{};
+  std::array<Real, N> base{}, c{}, left{};
   for (int k = 0; k <= d; ++k) base[static_cast<std::size_t>(k)] = coefficients[k];
   // Convex hull on the whole ray: one certain sign, no root anywhere.
   if (firstPolygonZero(base.data(), d, bound) < 0.0) return result;
@@ -234,7 +240,7 @@ CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, doub
       }
     }
     // One split per step: of base at hi (restart on [hi, b]) or of c at the polygon's zero.
-    std::array<Real, kMaxBernsteinDegree + 1> source = restart ? base : c;
+    std::array<Real, N> source = restart ? base : c;
     const double sourceBound = restart ? baseBound : e;
     const double at = restart ? WorkingPrecision<Real>::param((hi - a) / (b - a))
                               : WorkingPrecision<Real>::param(std::clamp(t, 1.0 / 64.0, 63.0 / 64.0));
@@ -264,7 +270,7 @@ CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, doub
     return uncertain(t >= 0.0 ? lo + t * (hi - lo) : -1.0); // out of steps
   }
   const double width = hi - lo;
-  const double local = newtonBisection(c.data(), d, t, opt.tolerance / width);
+  const double local = newtonBisection<Real, N>(c.data(), d, t, opt.tolerance / width);
   result.found = true;
   result.w = lo + local * width;
   if (width <= 2.0 * opt.positionWidth) return result;
@@ -276,11 +282,45 @@ CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, doub
   const int s0 = sign(WorkingPrecision<Real>::value(c[0]), e);
   const double left0 = local - delta, right0 = local + delta;
   const bool leftOk =
-      left0 <= 0.0 || sign(evaluate(c.data(), d, WorkingPrecision<Real>::param(left0)), evalBound) == s0;
+      left0 <= 0.0 || sign(evaluate<Real, N>(c.data(), d, WorkingPrecision<Real>::param(left0)), evalBound) == s0;
   const bool rightOk =
-      right0 >= 1.0 || sign(evaluate(c.data(), d, WorkingPrecision<Real>::param(right0)), evalBound) == -s0;
+      right0 >= 1.0 || sign(evaluate<Real, N>(c.data(), d, WorkingPrecision<Real>::param(right0)), evalBound) == -s0;
   if (!(leftOk && rightOk)) return uncertain(result.w);
   return result;
+}
+
+template <class Real, int D>
+CertifiedRoot firstRootOfDegree(const Real* c, double a, double b, double bound, const CertifiedOptions& opt) {
+  return firstRoot<Real, D + 1>(c, D, a, b, bound, opt);
+}
+
+// Degrees with a specialised finder (the gallery's and a little beyond); above, one finder
+// with a runtime degree.
+inline constexpr int kSpecialisedDegrees = 16;
+
+template <class Real, int... D>
+CertifiedRoot dispatch(std::integer_sequence<int, D...>, const Real* c, int d, double a, double b, double bound,
+                       const CertifiedOptions& opt) {
+  using Finder = CertifiedRoot (*)(const Real*, double, double, double, const CertifiedOptions&);
+  static constexpr Finder finders[] = {&firstRootOfDegree<Real, D + 1>...};
+  return finders[d - 1](c, a, b, bound, opt);
+}
+
+template <class Real>
+CertifiedRoot firstRootAnyDegree(const Real* c, int d, double a, double b, double bound, const CertifiedOptions& opt) {
+  return firstRoot<Real, kMaxBernsteinDegree + 1>(c, d, a, b, bound, opt);
+}
+
+} // namespace certified
+
+// The first root of r(w) = Σ c_k B_k(w) in [a, b], with |ĉ_k − c_k| <= bound for the given c.
+template <class Real>
+CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, double b, double bound,
+                                 const CertifiedOptions& opt = {}) {
+  if (d >= 1 && d <= certified::kSpecialisedDegrees)
+    return certified::dispatch(std::make_integer_sequence<int, certified::kSpecialisedDegrees>{}, coefficients, d, a,
+                               b, bound, opt);
+  return certified::firstRootAnyDegree(coefficients, d, a, b, bound, opt);
 }
 
 } // namespace sc
