@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -16,6 +17,25 @@ using test::fromRoots;
 
 RootResult<double> first(const std::vector<double>& c, double a = 0, double b = 1) {
   return firstRoot(c.data(), static_cast<int>(c.size()) - 1, a, b);
+}
+
+// The Newton step limit read off the exponent equals the halvings it counts: the least h with
+// 2^-h <= tol, plus 4, at powers of two (the edge), just beside them and at random widths.
+TEST(RootFinder, NewtonStepLimitCountsHalvings) {
+  const auto halvings = [](double tol) {
+    int h = 0;
+    for (double width = 1.0; width > tol && h < 1100; width *= 0.5) ++h;
+    return h + 4;
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> exponent(-60.0, 0.5);
+  std::vector<double> tols{1.0, 2.0, 0.5, 1e-6, 1e-12, 1e-300, 5e-324, 0.75};
+  for (int e = 0; e <= 70; ++e) {
+    const double p = std::ldexp(1.0, -e);
+    tols.insert(tols.end(), {p, std::nextafter(p, 0.0), std::nextafter(p, 1.0)});
+  }
+  for (int i = 0; i < 2000; ++i) tols.push_back(std::pow(2.0, exponent(rng)));
+  for (double tol : tols) EXPECT_EQ(newtonStepLimit(tol), halvings(tol)) << tol;
 }
 
 TEST(RootFinder, SimpleRootsFirstOneWins) {

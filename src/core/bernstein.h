@@ -64,7 +64,9 @@ template <class Real> Real evaluateBernsteinDeCasteljau(const Real* c, int d, Re
 // r(t) = Σ c_i B^d_i(t) by the Volk–Schumaker scheme: Horner in s = 1 - t with t^k and C(d,k)
 // built up on the way, O(d). No division by t or s, so it is stable on all of [0,1] (its
 // error stays within a small multiple of de Casteljau's: tests/bernstein_test.cpp).
-template <class Real> Real evaluateBernstein(const Real* c, int d, Real t) {
+// Always inlined: where d is a constant (the degree-specialised finders, core/certified_root.h)
+// the loop unrolls and 1/k folds to constants; a division a step was most of a Newton step.
+template <class Real> [[gnu::always_inline]] inline Real evaluateBernstein(const Real* c, int d, Real t) {
   if (d == 0) return c[0];
   const Real s = Real(1) - t;
   Real power = Real(1); // t^k

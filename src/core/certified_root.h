@@ -86,7 +86,7 @@ namespace certified {
 
 inline int sign(double v, double bound) { return v > bound ? 1 : (v < -bound ? -1 : 0); }
 
-template <class Real> double maxAbs(const Real* c, int d) {
+template <class Real> [[gnu::always_inline]] inline double maxAbs(const Real* c, int d) {
   double m = 0.0;
   for (int k = 0; k <= d; ++k) m = std::max(m, std::fabs(WorkingPrecision<Real>::value(c[k])));
   return m;
@@ -99,7 +99,7 @@ inline double splitBound(double e, int d, double unit, double maxAbsC) {
 
 // The control polygon's first zero in [0,1] with signs certain beyond `bound`; -1 when all
 // coefficients have c_0's certain sign; 0 when c_0's sign is uncertain.
-template <class Real> double firstPolygonZero(const Real* c, int d, double bound) {
+template <class Real> [[gnu::always_inline]] inline double firstPolygonZero(const Real* c, int d, double bound) {
   using P = WorkingPrecision<Real>;
   const int s0 = sign(P::value(c[0]), bound);
   if (s0 == 0) return 0.0;
@@ -115,7 +115,7 @@ template <class Real> double firstPolygonZero(const Real* c, int d, double bound
 }
 
 // One sign change, counted over certain signs only; `allCertain` says whether every sign was.
-template <class Real> int signChanges(const Real* c, int d, double bound, bool& allCertain) {
+template <class Real> [[gnu::always_inline]] inline int signChanges(const Real* c, int d, double bound, bool& allCertain) {
   using P = WorkingPrecision<Real>;
   int changes = 0, last = sign(P::value(c[0]), bound);
   allCertain = last != 0;
@@ -132,7 +132,7 @@ template <class Real> int signChanges(const Real* c, int d, double bound, bool& 
 }
 
 // In place: c becomes the part on [t, 1], left the part on [0, t]. The GLSL twin's order.
-template <class Real> void split(Real* c, int d, double t, Real* left) {
+template <class Real> [[gnu::always_inline]] inline void split(Real* c, int d, double t, Real* left) {
   using P = WorkingPrecision<Real>;
   const Real tr = P::fromParam(t), s = P::oneMinus(t);
   left[0] = c[0];
@@ -144,7 +144,7 @@ template <class Real> void split(Real* c, int d, double t, Real* left) {
 
 // r(t) by de Casteljau (convex, so its rounding stays within d levels of the split's).
 // N: the arrays' capacity, > d (the degree-specialised finders use d + 1).
-template <class Real, int N = kMaxBernsteinDegree + 1> double evaluate(const Real* c, int d, double t) {
+template <class Real, int N = kMaxBernsteinDegree + 1> [[gnu::always_inline]] inline double evaluate(const Real* c, int d, double t) {
   std::array<Real, N> b{}, left{};
   for (int k = 0; k <= d; ++k) b[static_cast<std::size_t>(k)] = c[k];
   split(b.data(), d, t, left.data());
@@ -153,7 +153,7 @@ template <class Real, int N = kMaxBernsteinDegree + 1> double evaluate(const Rea
 
 // Newton's method bracketed in [0, 1] (c_0, c_d of opposite signs), on the values in double.
 template <class Real, int N = kMaxBernsteinDegree + 1>
-double newtonBisection(const Real* c, int d, double t, double tol) {
+[[gnu::always_inline]] inline double newtonBisection(const Real* c, int d, double t, double tol) {
   using P = WorkingPrecision<Real>;
   double lo = 0.0, hi = 1.0;
   const bool increasing = P::value(c[d]) > P::value(c[0]);
@@ -162,15 +162,12 @@ double newtonBisection(const Real* c, int d, double t, double tol) {
   const int limit = newtonStepLimit(tol); // core/root_finder.h
   // The iterates need no certificate (the caller checks the root's position with the bound),
   // so r and r' are evaluated in O(d) (Volk–Schumaker, as the GLSL twin does), not by splits.
-  const auto value = [&](const Real* coefficients, int degree, double at) {
-    return P::value(evaluateBernstein(coefficients, degree, P::fromParam(at)));
-  };
   for (int it = 0; it < limit && hi - lo > tol; ++it) {
-    const double f = value(c, d, t);
+    const double f = P::value(evaluateBernstein(c, d, P::fromParam(t)));
     if (f == 0.0) return t;
     if ((f > 0.0) == increasing) hi = t;
     else lo = t;
-    const double df = d * value(diff.data(), d - 1, t);
+    const double df = d * P::value(evaluateBernstein(diff.data(), d - 1, P::fromParam(t)));
     double next = df != 0.0 ? t - f / df : -1.0;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     next = P::param(next);

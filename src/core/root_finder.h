@@ -75,9 +75,13 @@ template <class Real> Real firstPolygonZero(const Real* c, int d, Real zero) {
 // bisection, so a root is pinned within the limit even where Newton converges only linearly
 // (a multiple root). Float's tolerance 1e-6: 24 steps; double's 1e-12: 44.
 inline int newtonStepLimit(double tol) {
-  int halvings = 0;
-  for (double width = 1.0; width > tol && halvings < 1100; width *= 0.5) ++halvings;
-  return halvings + 4;
+  // The least h with 2^-h <= tol (at most 1100): tol = m 2^e with m in [0.5, 1) gives h = 1 - e
+  // (exactly, also where m = 0.5), read off the exponent instead of halving 40 times a root.
+  if (!(tol > 0.0)) return 1100 + 4;
+  if (tol >= 1.0) return 4;
+  int e = 0;
+  std::frexp(tol, &e);
+  return std::min(1 - e, 1100) + 4;
 }
 
 namespace detail {
