@@ -22,6 +22,12 @@ cmake_dependent_option(SURFCAST_WITH_OSMESA "OSMesa as the headless fallback (he
 option(SURFCAST_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SURFCAST_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SURFCAST_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+# The Python package's module (src/python; pip install . builds it through scikit-build-core,
+# pyproject.toml): the same libraries as the command, built position-independent.
+cmake_dependent_option(SURFCAST_PYTHON "The Python module surfcast._surfcast (pybind11)" OFF "SURFCAST_WITH_GL" OFF)
+if(SURFCAST_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 if(SURFCAST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -70,4 +76,8 @@ if(SURFCAST_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
+if(SKBUILD)
+  # pip install .: the wheel holds the package (src/python/CMakeLists.txt), not the command.
+  return()
+endif()
 include(cmake/install.cmake)

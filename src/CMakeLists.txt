@@ -147,3 +147,7 @@ add_executable(coverage_iou ${PROJECT_SOURCE_DIR}/bench/coverage_iou.cpp)
 target_link_libraries(coverage_iou PRIVATE surfcast_io)
 set_target_properties(coverage_iou PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 surfcast_warnings(coverage_iou)
+
+if(SURFCAST_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -71,29 +71,29 @@ void benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions
   const CompiledScene c = compileScene(scene);
   for (const std::string& size : o.sizes)
     for (int tileSize : o.tileSizes) {
-    SceneOptions so;
-    so.size = size;
-    int w = 0, h = 0;
-    so.imageSize(w, h);
-    RenderRequest req;
-    req.formula = &c.tape;
-    req.degree = c.bound.degree;
-    req.clip = scene.clip;
-    req.shading = scene.shading;
-    req.width = w;
-    req.height = h;
-    req.tileSize = tileSize;
-    const Camera base = scene.effectiveCamera();
-    Totals t;
-    for (int f = 0; f <= o.frames; ++f) {
-      req.camera = turnedAboutUp(base, static_cast<double>(f) / o.frames);
-      const auto t0 = Clock::now();
-      const RenderResult r = renderer.render(req);
-      const double seconds = secondsSince(t0);
-      if (f == 0) t.first = seconds;
-      else t.add(r.stats, seconds);
-    }
-    printRow(scene.name, c.bound.degree, w, h, t, o.frames, renderer.certified());
+      SceneOptions so;
+      so.size = size;
+      int w = 0, h = 0;
+      so.imageSize(w, h);
+      RenderRequest req;
+      req.formula = &c.tape;
+      req.degree = c.bound.degree;
+      req.clip = scene.clip;
+      req.shading = scene.shading;
+      req.width = w;
+      req.height = h;
+      req.tileSize = tileSize;
+      const Camera base = scene.effectiveCamera();
+      Totals t;
+      for (int f = 0; f <= o.frames; ++f) {
+        req.camera = turnedAboutUp(base, static_cast<double>(f) / o.frames);
+        const auto t0 = Clock::now();
+        const RenderResult r = renderer.render(req);
+        const double seconds = secondsSince(t0);
+        if (f == 0) t.first = seconds;
+        else t.add(r.stats, seconds);
+      }
+      printRow(scene.name, c.bound.degree, w, h, t, o.frames, renderer.certified());
     }
 }
 

@@ -24,8 +24,14 @@ public:
     m_description = "gpu: " + m_context->backend() + ", " + platform::rendererString();
   }
 
+  ~HeadlessGpuSession() override {
+    m_context->makeCurrent(); // the renderer frees its GL objects in its own context
+    m_gpu.reset();
+  }
+
   RenderResult render(const RenderRequest& request) override {
     try {
+      m_context->makeCurrent();
       return m_gpu->render(request);
     } catch (const gl::GlError& e) {
       throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};

@@ -122,7 +122,8 @@ private:
     req.threads = m_threads;
     req.surfaceBuffers = !m_aov.empty();
     const RenderResult result = session.render(req);
-    io::writeImage(output, m_aov.empty() ? result.color : withAovs(result), metadata(scene, compiled, width, height),
+    io::writeImage(output, m_aov.empty() ? result.color : withAovs(result),
+                   renderMetadata(scene, compiled.bound.degree, width, height, m_aa, m_choice.renderer),
                    channelNames());
     if (result.stats.estimatedRelativeError > kAccuracyWarning)
       std::fprintf(stderr,
@@ -180,22 +181,6 @@ private:
           for (int a = 0; a < 3; ++a) o[k++] = static_cast<float>(sb.normal[3 * i + a]);
       }
     return out;
-  }
-
-  io::Metadata metadata(const Scene& scene, const CompiledScene& compiled, int width, int height) const {
-    return {
-        {"surfcast:scene", sceneToToml(scene)},
-        {"surfcast:size", std::to_string(width) + "x" + std::to_string(height)},
-        {"surfcast:aa", std::to_string(m_aa)},
-        {"ImageDescription", scene.title.empty() ? scene.formula : scene.title + ": " + scene.formula},
-        {"surfcast:name", scene.name},
-        {"surfcast:formula", scene.formula},
-        {"surfcast:parameters", describeParameters(scene)},
-        {"surfcast:degree", std::to_string(compiled.bound.degree)},
-        {"surfcast:camera", describeCamera(*scene.camera)},
-        {"surfcast:clip", describeClip(scene.clip)},
-        {"surfcast:renderer", m_choice.renderer},
-    };
   }
 
   SceneOptions m_scene;

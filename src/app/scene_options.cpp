@@ -214,7 +214,8 @@ std::string vec(const glm::dvec3& v) { return exactDecimal(v.x) + "," + exactDec
 
 std::string describeParameters(const Scene& scene) {
   std::string out;
-  for (const ParameterRange& p : scene.parameters) out += (out.empty() ? "" : ";") + p.name + "=" + exactDecimal(p.value);
+  for (const ParameterRange& p : scene.parameters)
+    out += (out.empty() ? "" : ";") + p.name + "=" + exactDecimal(p.value);
   return out;
 }
 
@@ -246,6 +247,23 @@ Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupport
       throw UserError{kExitIo, "scene file " + file + " does not exist: check the path"};
     throw UserError{kExitIo, "cannot read scene file " + file + ": check its permissions"};
   }
+}
+
+io::Metadata renderMetadata(const Scene& scene, int degree, int width, int height, int aa,
+                            const std::string& renderer) {
+  return {
+      {"surfcast:scene", sceneToToml(scene)},
+      {"surfcast:size", std::to_string(width) + "x" + std::to_string(height)},
+      {"surfcast:aa", std::to_string(aa)},
+      {"ImageDescription", scene.title.empty() ? scene.formula : scene.title + ": " + scene.formula},
+      {"surfcast:name", scene.name},
+      {"surfcast:formula", scene.formula},
+      {"surfcast:parameters", describeParameters(scene)},
+      {"surfcast:degree", std::to_string(degree)},
+      {"surfcast:camera", describeCamera(scene.effectiveCamera())},
+      {"surfcast:clip", describeClip(scene.clip)},
+      {"surfcast:renderer", renderer},
+  };
 }
 
 } // namespace sc::app

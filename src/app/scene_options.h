@@ -4,6 +4,7 @@
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "core/scene.h"
+#include "io/image_io.h"
 
 #include <CLI/CLI.hpp>
 
@@ -51,6 +52,12 @@ Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupport
 // Parses, binds and compiles the scene's formula. Throws UserError with the formula error
 // and a caret under its column.
 CompiledScene compileScene(const Scene& scene);
+
+// What an image records of its render (PNG text chunks, EXR attributes): the scene as a scene
+// file, so that `surfcast render --from IMAGE` reproduces it, its size and anti-aliasing, and
+// readable summaries. scene.camera is the camera used (effectiveCamera where unset).
+io::Metadata renderMetadata(const Scene& scene, int degree, int width, int height, int aa,
+                            const std::string& renderer);
 
 // name=value;... and similar strings recorded in image metadata to reproduce a render.
 std::string describeParameters(const Scene& scene);

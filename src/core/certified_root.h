@@ -115,7 +115,8 @@ template <class Real> [[gnu::always_inline]] inline double firstPolygonZero(cons
 }
 
 // One sign change, counted over certain signs only; `allCertain` says whether every sign was.
-template <class Real> [[gnu::always_inline]] inline int signChanges(const Real* c, int d, double bound, bool& allCertain) {
+template <class Real>
+[[gnu::always_inline]] inline int signChanges(const Real* c, int d, double bound, bool& allCertain) {
   using P = WorkingPrecision<Real>;
   int changes = 0, last = sign(P::value(c[0]), bound);
   allCertain = last != 0;
@@ -144,7 +145,8 @@ template <class Real> [[gnu::always_inline]] inline void split(Real* c, int d, d
 
 // r(t) by de Casteljau (convex, so its rounding stays within d levels of the split's).
 // N: the arrays' capacity, > d (the degree-specialised finders use d + 1).
-template <class Real, int N = kMaxBernsteinDegree + 1> [[gnu::always_inline]] inline double evaluate(const Real* c, int d, double t) {
+template <class Real, int N = kMaxBernsteinDegree + 1>
+[[gnu::always_inline]] inline double evaluate(const Real* c, int d, double t) {
   std::array<Real, N> b{}, left{};
   for (int k = 0; k <= d; ++k) b[static_cast<std::size_t>(k)] = c[k];
   split(b.data(), d, t, left.data());
@@ -185,8 +187,8 @@ namespace certified {
 // with a constant d get loops of constant length over arrays that fit in registers (as the
 // GLSL twin's MAX_DEGREE does): the CPU renderer's rays ran 2-3x faster so.
 template <class Real, int N>
-[[gnu::always_inline]] inline CertifiedRoot firstRoot(const Real* coefficients, int d, double a, double b,
-                                                      double bound, const CertifiedOptions& opt) {
+[[gnu::always_inline]] inline CertifiedRoot firstRoot(const Real* coefficients, int d, double a, double b, double bound,
+                                                      const CertifiedOptions& opt) {
   constexpr double unit = WorkingPrecision<Real>::unit;
   CertifiedRoot result;
   if (!(a < b)) return result;
@@ -315,8 +317,8 @@ template <class Real>
 CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, double b, double bound,
                                  const CertifiedOptions& opt = {}) {
   if (d >= 1 && d <= certified::kSpecialisedDegrees)
-    return certified::dispatch(std::make_integer_sequence<int, certified::kSpecialisedDegrees>{}, coefficients, d, a,
-                               b, bound, opt);
+    return certified::dispatch(std::make_integer_sequence<int, certified::kSpecialisedDegrees>{}, coefficients, d, a, b,
+                               bound, opt);
   return certified::firstRootAnyDegree(coefficients, d, a, b, bound, opt);
 }
 

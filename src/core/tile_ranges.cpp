@@ -115,7 +115,8 @@ TileRange leafRange(const TreeContext& ctx, Box box) {
     lo = lo + length * inner.lo;
     inner = hullRange(box, ctx.n, ctx.margin);
     if (inner.empty()) return inner;
-    r = TileRange{std::max(0.0, lo + (hi - lo) * inner.lo - kWidening), std::min(1.0, lo + (hi - lo) * inner.hi + kWidening)};
+    r = TileRange{std::max(0.0, lo + (hi - lo) * inner.lo - kWidening),
+                  std::min(1.0, lo + (hi - lo) * inner.hi + kWidening)};
   }
   return r;
 }

@@ -6,6 +6,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -104,6 +105,19 @@ Image readImage(const std::string& path, Metadata* metadata) {
   if (!why.empty()) throw IoError("cannot read image " + path + ": " + why);
   if (metadata) *metadata = std::move(m);
   return image;
+}
+
+std::vector<std::uint8_t> quantize8(const Image& image) {
+  // In memory color is associated with alpha (premultiplied), in PNG it is not: divided by
+  // alpha where alpha > 0, as OpenImageIO writes it. Then clamp, scale and round.
+  std::vector<std::uint8_t> bytes(image.pixels.size());
+  const std::size_t channels = static_cast<std::size_t>(image.channels);
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    float v = image.pixels[i];
+    if (channels == 4 && i % 4 != 3 && image.pixels[i - i % 4 + 3] > 0.0f) v /= image.pixels[i - i % 4 + 3];
+    bytes[i] = static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+  }
+  return bytes;
 }
 
 } // namespace sc::io

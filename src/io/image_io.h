@@ -5,6 +5,7 @@
 #include "core/image.h"
 #include "io/atomic_file.h"
 
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +26,10 @@ void writeImage(const std::string& path, const Image& image, const Metadata& met
 
 // Only the metadata of an image (no pixels decoded). Throws IoError.
 Metadata readMetadata(const std::string& path);
+
+// The 8-bit values a PNG of image holds: straight (not premultiplied) color, clamped to [0, 1],
+// scaled to 255 and rounded (the Python package's arrays are these bytes).
+std::vector<std::uint8_t> quantize8(const Image& image);
 
 // Reads an image as float RGBA (for tests and comparisons). Throws IoError.
 Image readImage(const std::string& path, Metadata* metadata = nullptr);

@@ -7,6 +7,7 @@
 // libpng reports errors by longjmp, so the functions that call it (encode, decode) hold only
 // plain pointers and values.
 #include "io/image_codec.h"
+#include "io/image_io.h"
 
 #include <png.h>
 
@@ -75,15 +76,7 @@ std::string writePng(const std::string& path, const std::string&, const Image& i
                                    PNG_COLOR_TYPE_RGBA};
   if (image.channels < 1 || image.channels > 4)
     return "PNG holds 1 to 4 channels, not " + std::to_string(image.channels);
-  // In memory color is associated with alpha (premultiplied), in PNG it is not: divided by
-  // alpha where alpha > 0, as OpenImageIO writes it. Then clamp, scale and round.
-  std::vector<png_byte> bytes(image.pixels.size());
-  const std::size_t channels = static_cast<std::size_t>(image.channels);
-  for (std::size_t i = 0; i < bytes.size(); ++i) {
-    float v = image.pixels[i];
-    if (channels == 4 && i % 4 != 3 && image.pixels[i - i % 4 + 3] > 0.0f) v /= image.pixels[i - i % 4 + 3];
-    bytes[i] = static_cast<png_byte>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
-  }
+  std::vector<png_byte> bytes = quantize8(image);
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
   for (int y = 0; y < image.height; ++y)
     rows[static_cast<std::size_t>(y)] = bytes.data() + static_cast<std::size_t>(y) * image.width * image.channels;

@@ -15,6 +15,9 @@ class GlContext {
 public:
   virtual ~GlContext() = default;
   virtual std::string backend() const = 0; // "EGL device", "EGL surfaceless", "OSMesa"
+  // Makes this context current on the calling thread: several contexts in one process (the
+  // Python package's renderers) each make theirs current before they draw or free GL objects.
+  virtual void makeCurrent() = 0;
 };
 
 enum class Backend { Auto, Egl, OsMesa };

@@ -8,21 +8,44 @@
 #include <EGL/eglext.h>
 
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <vector>
 
 namespace sc::platform {
 namespace {
+
+// Displays are per process and shared by the contexts made on them: eglTerminate frees every
+// context of the display, so it runs when the last context of a display goes (the Python
+// package may hold several renderers).
+std::mutex displayMutex;
+std::map<EGLDisplay, int> displayUsers;
+
+void useDisplay(EGLDisplay dpy) {
+  const std::lock_guard<std::mutex> lock(displayMutex);
+  ++displayUsers[dpy];
+}
+
+void releaseDisplay(EGLDisplay dpy) {
+  const std::lock_guard<std::mutex> lock(displayMutex);
+  if (--displayUsers[dpy] > 0) return;
+  displayUsers.erase(dpy);
+  eglTerminate(dpy);
+}
 
 class EglContext : public GlContext {
 public:
   EglContext(EGLDisplay display, EGLContext context, std::string backend)
       : m_display(display), m_context(context), m_backend(std::move(backend)) {}
   ~EglContext() override {
-    eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (eglGetCurrentContext() == m_context) eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(m_display, m_context);
-    eglTerminate(m_display);
+    releaseDisplay(m_display);
   }
   std::string backend() const override { return m_backend; }
+  void makeCurrent() override {
+    if (eglGetCurrentContext() != m_context) eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, m_context);
+  }
 
 private:
   EGLDisplay m_display;
@@ -47,9 +70,10 @@ std::unique_ptr<GlContext> contextOn(EGLDisplay dpy, const std::string& backend,
     why = "eglInitialize failed (0x" + std::to_string(eglGetError()) + ")";
     return nullptr;
   }
+  useDisplay(dpy);
   if (!hasExtension(eglQueryString(dpy, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context")) {
     why = "display lacks EGL_KHR_surfaceless_context";
-    eglTerminate(dpy);
+    releaseDisplay(dpy);
     return nullptr;
   }
   const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, 0, EGL_NONE};
@@ -60,13 +84,13 @@ std::unique_ptr<GlContext> contextOn(EGLDisplay dpy, const std::string& backend,
     const EGLint pbufferAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_NONE};
     if (!eglChooseConfig(dpy, pbufferAttribs, &config, 1, &count) || count == 0) {
       why = "no EGL config with desktop OpenGL";
-      eglTerminate(dpy);
+      releaseDisplay(dpy);
       return nullptr;
     }
   }
   if (!eglBindAPI(EGL_OPENGL_API)) {
     why = "eglBindAPI(EGL_OPENGL_API) failed";
-    eglTerminate(dpy);
+    releaseDisplay(dpy);
     return nullptr;
   }
   const EGLint ctxAttribs[] = {
@@ -75,13 +99,13 @@ std::unique_ptr<GlContext> contextOn(EGLDisplay dpy, const std::string& backend,
   const EGLContext ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, ctxAttribs);
   if (ctx == EGL_NO_CONTEXT) {
     why = "no OpenGL 3.3 core context (0x" + std::to_string(eglGetError()) + ")";
-    eglTerminate(dpy);
+    releaseDisplay(dpy);
     return nullptr;
   }
   if (!eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) {
     why = "eglMakeCurrent without a surface failed";
     eglDestroyContext(dpy, ctx);
-    eglTerminate(dpy);
+    releaseDisplay(dpy);
     return nullptr;
   }
   auto result = std::make_unique<EglContext>(dpy, ctx, backend);

@@ -41,4 +41,6 @@ GlfwWindow::~GlfwWindow() {
 
 void GlfwWindow::swapBuffers() { glfwSwapBuffers(m_window); }
 
+void GlfwWindow::makeCurrent() { glfwMakeContextCurrent(m_window); }
+
 } // namespace sc::platform

@@ -18,6 +18,7 @@ public:
   GlfwWindow& operator=(const GlfwWindow&) = delete;
 
   std::string backend() const override { return "GLFW window"; }
+  void makeCurrent() override;
   GLFWwindow* window() const { return m_window; }
   void swapBuffers();
 

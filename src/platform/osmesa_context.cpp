@@ -44,6 +44,7 @@ public:
   OsMesaContext(const OsMesaApi& api, OSMesaContext ctx) : m_api(api), m_ctx(ctx) {}
   ~OsMesaContext() override { m_api.destroyContext(m_ctx); }
   std::string backend() const override { return "OSMesa"; }
+  void makeCurrent() override { m_api.makeCurrent(m_ctx, buffer(), GL_UNSIGNED_BYTE, 1, 1); }
   void* buffer() { return m_pixel.data(); }
 
 private:

@@ -166,8 +166,8 @@ void GpuRenderer::uploadBound(int width, int degree) {
 // empty tile as (2, -1). Off (tileSize -1): one tile [0, 1] over the image.
 void GpuRenderer::uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats) {
   const auto t0 = Clock::now();
-  const int size = req.tileSize < 0 ? std::max(width, height)
-                                    : (req.tileSize > 0 ? req.tileSize : defaultTileSize(req.degree));
+  const int size =
+      req.tileSize < 0 ? std::max(width, height) : (req.tileSize > 0 ? req.tileSize : defaultTileSize(req.degree));
   TileRanges tiles;
   if (req.tileSize < 0) {
     tiles.tileSize = size;

@@ -1,0 +1,365 @@
+"""The Python package against the surfcast command and against itself (scripts/test runs it
+after ctest, in a venv of its own under build/, with the package installed by pip).
+
+SURFCAST_CLI names the command built from the same tree; SURFCAST_TESTS the tests folder.
+"""
+
+import os
+import resource
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import surfcast
+
+CLI = os.environ.get("SURFCAST_CLI", "surfcast")
+TESTS = os.environ.get("SURFCAST_TESTS", os.path.join(os.path.dirname(__file__), ".."))
+SIZE = (64, 48)
+
+
+@pytest.fixture(scope="module")
+def gpu():
+    return surfcast.Renderer()
+
+
+@pytest.fixture(scope="module")
+def cpu():
+    return surfcast.Renderer(backend="cpu")
+
+
+def cli_png(tmp_path, name, renderer, size, extra=()):
+    out = tmp_path / ("%s-%s.png" % (name, renderer))
+    subprocess.run([CLI, "render", name, "--renderer", renderer, "--size", "%dx%d" % size, "-o", str(out), *extra],
+                   check=True, capture_output=True)
+    return out
+
+
+def read_png(path):
+    """The RGBA bytes of a PNG the package wrote or the CLI wrote, through the package itself
+    would be circular: decoded here with zlib, as PNG's spec says (8-bit RGBA, no interlace)."""
+    import struct
+    import zlib
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, idat, width, height = 8, b"", 0, 0
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, color = struct.unpack(">IIBB", body[:10])
+            assert (depth, color) == (8, 6)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = zlib.decompress(idat)
+    stride = width * 4
+    rows, prev = [], bytearray(stride)
+    for y in range(height):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - 4] if i >= 4 else 0
+            b = prev[i]
+            c = prev[i - 4] if i >= 4 else 0
+            if f == 1:
+                line[i] = (line[i] + a) & 255
+            elif f == 2:
+                line[i] = (line[i] + b) & 255
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(line))
+        prev = line
+    return np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(height, width, 4)
+
+
+# --- gallery and scenes -------------------------------------------------------------------
+
+def test_gallery_lists_names_and_degrees():
+    entries = surfcast.gallery()
+    assert len(entries) == 49
+    by_name = {e.name: e for e in entries}
+    assert by_name["barth-sextic"].degree == 6
+    assert by_name["sarti-dodecic"].degree == 12
+    assert by_name["sphere"].degree == 2
+    assert all(e.title for e in entries)
+
+
+def test_scene_from_a_formula_with_params_clip_and_camera():
+    s = surfcast.Scene(formula="x^2+y^2+z^2-a", params={"a": 2.0}, clip=3.0,
+                       camera={"eye": (0, 0, 9), "fov": 25})
+    assert s.degree == 2
+    assert s.params["a"] == 2.0
+    assert s.clip.radius == 3.0 and s.clip.shape == "sphere"
+    assert s.camera.eye == (0.0, 0.0, 9.0) and s.camera.fov == 25.0
+    s.params["a"] = 1.5
+    assert dict(s.params) == {"a": 1.5}
+    s.camera.target = (0.1, 0.2, 0.3)
+    assert s.camera.target == (0.1, 0.2, 0.3)
+    s.camera.ortho_height = 4.0
+    assert s.camera.orthographic
+    s.clip = {"shape": "box", "half_extent": (1, 2, 3)}
+    assert s.clip.shape == "box" and s.clip.half_extent == (1.0, 2.0, 3.0)
+
+
+def test_materials_lights_background_change_the_picture(gpu):
+    s = surfcast.Scene.gallery("sphere")
+    before = gpu.render(s, size=SIZE)
+    s.materials["front"].color = (0.1, 0.9, 0.1)
+    s.background = (1, 1, 1)
+    s.lights = [surfcast.Light((0, 0, 1), (1, 1, 1))]
+    assert len(s.lights) == 1 and s.lights[0].direction == (0.0, 0.0, 1.0)
+    after = gpu.render(s, size=SIZE)
+    assert s.background == (1.0, 1.0, 1.0, 1.0)
+    assert (after[0, 0, :3] == 255).all()  # the corner is background
+    centre = after[SIZE[1] // 2, SIZE[0] // 2]
+    assert centre[1] > centre[0] and centre[1] > centre[2]  # green now
+    assert not np.array_equal(before, after)
+    with pytest.raises(ValueError):
+        s.lights = [surfcast.Light((0, 0, 1))] * 9
+
+
+def test_save_and_load_round_trip(tmp_path):
+    s = surfcast.Scene.gallery("barth-sextic")
+    s.params["a"] = 0.8
+    s.camera.eye = (1, 2, 7)
+    path = tmp_path / "b.toml"
+    s.save(path)
+    t = surfcast.Scene.load(path)
+    assert t.formula == s.formula and t.params["a"] == 0.8 and t.camera.eye == (1.0, 2.0, 7.0)
+    assert t.to_toml() == s.to_toml()
+
+
+def test_name_title_copy():
+    s = surfcast.Scene.gallery("barth-sextic")
+    assert s.name == "barth-sextic" and "Barth" in s.title
+    t = s.copy()
+    t.name, t.title = "mine", "My surface"
+    t.params["a"] = 0.7
+    assert (s.name, t.name, t.title) == ("barth-sextic", "mine", "My surface")
+    assert s.params["a"] != 0.7  # the copy is independent
+    assert repr(t) == "surfcast.Scene('mine', degree 6)"
+
+
+def test_jsurf_files_load():
+    s = surfcast.Scene.load(os.path.join(TESTS, "data", "barth.jsurf"))
+    assert s.degree == 6
+
+
+# --- rendering ----------------------------------------------------------------------------
+
+def test_render_returns_rgba_uint8(gpu):
+    image = gpu.render(surfcast.Scene.gallery("barth-sextic"), size=SIZE)
+    assert image.shape == (SIZE[1], SIZE[0], 4) and image.dtype == np.uint8
+    assert isinstance(image, np.ndarray) and isinstance(image, surfcast.Image)
+    assert (image[..., 3] == 255).all()
+    assert len(np.unique(image.reshape(-1, 4), axis=0)) > 50  # shaded, not flat
+    assert gpu.description.startswith("gpu: ")
+
+
+@pytest.mark.parametrize("name", ["sphere", "barth-sextic", "endrass-octic", "kummer-quartic", "sarti-dodecic"])
+@pytest.mark.parametrize("backend", ["gpu", "cpu"])
+def test_arrays_equal_the_cli_png_byte_for_byte(tmp_path, gpu, cpu, name, backend):
+    renderer = gpu if backend == "gpu" else cpu
+    array = renderer.render(surfcast.Scene.gallery(name), size=SIZE)
+    png = read_png(cli_png(tmp_path, name, backend, SIZE))
+    assert np.array_equal(array, png)
+
+
+def test_aovs_depth_position_normal(gpu, cpu):
+    s = surfcast.Scene.gallery("sphere")
+    for renderer in (gpu, cpu):
+        aov = renderer.render(s, size=SIZE, aov=("depth", "position", "normal"))
+        assert set(aov) == {"depth", "position", "normal"}
+        assert aov["depth"].shape == (SIZE[1], SIZE[0]) and aov["depth"].dtype == np.float32
+        assert aov["position"].shape == (SIZE[1], SIZE[0], 3) and aov["normal"].dtype == np.float32
+        hit = ~np.isnan(aov["depth"])
+        assert 0 < hit.sum() < hit.size
+        assert np.isnan(aov["position"][~hit]).all()
+        # The unit sphere: |position| = 1 and the normal is the position, where it is hit.
+        radius = np.linalg.norm(aov["position"][hit], axis=1)
+        assert np.abs(radius - 1).max() < 1e-3
+        assert np.abs(aov["normal"][hit] - aov["position"][hit]).max() < 2e-3
+    a = gpu.render(s, size=SIZE, aov="depth")["depth"]
+    b = cpu.render(s, size=SIZE, aov="depth")["depth"]
+    both = ~np.isnan(a) & ~np.isnan(b)
+    assert np.abs(a[both] - b[both]).max() < 1e-3
+
+
+def test_aovs_equal_the_cli_exr(tmp_path, gpu):
+    # scripts/test-python sets SURFCAST_TEST_EXR=1 (Debian's python3-openimageio): there it runs.
+    oiio = __import__("OpenImageIO") if os.environ.get("SURFCAST_TEST_EXR") == "1" else pytest.importorskip(
+        "OpenImageIO")
+    exr = tmp_path / "s.exr"
+    subprocess.run([CLI, "render", "barth-sextic", "--size", "%dx%d" % SIZE, "--aov", "depth,position,normal",
+                    "-o", str(exr)], check=True, capture_output=True)
+    buf = oiio.ImageBuf(str(exr))
+    pixels = buf.get_pixels(oiio.FLOAT)
+    names = list(buf.spec().channelnames)  # EXR keeps channels sorted by name: look them up
+
+    def channels(*wanted):
+        return pixels[..., [names.index(n) for n in wanted]]
+
+    aov = gpu.render(surfcast.Scene.gallery("barth-sextic"), size=SIZE, aov=("depth", "position", "normal"))
+    np.testing.assert_array_equal(channels("Z")[..., 0], aov["depth"])
+    np.testing.assert_array_equal(channels("P.x", "P.y", "P.z"), aov["position"])
+    np.testing.assert_array_equal(channels("N.x", "N.y", "N.z"), aov["normal"])
+
+
+def test_turntable_and_animate_yield_frames(gpu):
+    s = surfcast.Scene.gallery("barth-sextic")
+    frames = list(gpu.turntable(s, 4, size=(32, 32)))
+    assert len(frames) == 4 and all(f.shape == (32, 32, 4) for f in frames)
+    assert not np.array_equal(frames[0], frames[1])
+    assert s.camera.eye == surfcast.Scene.gallery("barth-sextic").camera.eye  # the scene is not turned
+    anim = list(gpu.animate(s, "a", 0.5, 1.0, 3, size=(32, 32)))
+    assert len(anim) == 3 and not np.array_equal(anim[0], anim[2])
+    assert np.array_equal(anim[2], gpu.render(s, size=(32, 32)))  # a = 1.0, the scene's value
+
+
+def test_write_png_records_the_scene_for_render_from(tmp_path, gpu):
+    s = surfcast.Scene.gallery("kummer-quartic")
+    s.params["mu"] = 1.5 if "mu" in s.params else 0
+    image = gpu.render(s, size=SIZE)
+    path = tmp_path / "k.png"
+    surfcast.write_png(path, image, scene=s)
+    assert np.array_equal(read_png(path), image)
+    meta = surfcast.read_metadata(path)
+    assert meta["surfcast:size"] == "%dx%d" % SIZE and "surfcast:scene" in meta
+    again = tmp_path / "again.png"
+    subprocess.run([CLI, "render", "--from", str(path), "-o", str(again)], check=True, capture_output=True)
+    assert np.array_equal(read_png(again), image)
+
+
+def test_repr_png_for_jupyter(gpu):
+    image = gpu.render(surfcast.Scene.gallery("sphere"), size=(16, 16))
+    assert image._repr_png_()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert surfcast.Scene.gallery("sphere")._repr_png_()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# --- errors -------------------------------------------------------------------------------
+
+def test_formula_error_has_column_message_and_caret():
+    with pytest.raises(surfcast.FormulaError) as info:
+        surfcast.Scene(formula="x^2 + y^2 + * z")
+    e = info.value
+    assert e.column == 13 and "missing operand" in e.message
+    lines = str(e).splitlines()
+    assert lines[1].strip() == "x^2 + y^2 + * z" and lines[2].rstrip().endswith("^")
+    assert isinstance(e, ValueError)
+    s = surfcast.Scene.gallery("sphere")
+    with pytest.raises(surfcast.FormulaError):
+        s.formula = "x^2 +"
+    assert s.formula == "x^2+y^2+z^2-1" or s.degree == 2  # the last good formula stays
+
+
+def test_scene_error_has_file_and_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('formula = "x^2+y^2+z^2-1"\n[clip]\nradius = "big"\n')
+    with pytest.raises(surfcast.SceneError) as info:
+        surfcast.Scene.load(bad)
+    assert info.value.file == str(bad) and info.value.line == 3
+    with pytest.raises(surfcast.SceneError):
+        surfcast.Scene.load(os.path.join(TESTS, "data", "malformed.jsurf"))
+    with pytest.raises(OSError):
+        surfcast.Scene.load(tmp_path / "missing.toml")
+    with pytest.raises(ValueError, match="no-such-surface"):
+        surfcast.Scene.gallery("no-such-surface")
+
+
+def test_no_context_error_lists_the_backends_tried():
+    code = textwrap.dedent("""
+        import surfcast
+        try:
+            surfcast.Renderer(gl="egl")
+        except surfcast.NoContextError as e:
+            print("BACKENDS", len(e.backends), e)
+    """)
+    env = dict(os.environ, __EGL_VENDOR_LIBRARY_FILENAMES="/nonexistent")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+    assert out.startswith("BACKENDS") and "EGL" in out
+
+
+def test_bad_sizes_cameras_and_names_are_value_errors(gpu):
+    s = surfcast.Scene.gallery("sphere")
+    for size in [(0, 10), (10, 20000), "big", (1, 2, 3)]:
+        with pytest.raises(ValueError):
+            gpu.render(s, size=size)
+    with pytest.raises(ValueError):
+        gpu.render(s, size=SIZE, aa=9)
+    with pytest.raises(ValueError):
+        gpu.render(s, size=SIZE, aov=("depth", "colour"))
+    with pytest.raises(ValueError):
+        surfcast.Renderer(backend="vulkan")
+    with pytest.raises(ValueError):
+        surfcast.Scene(formula="")
+    t = s.copy()
+    t.camera.eye = t.camera.target  # eye on the target: no view direction
+    with pytest.raises(ValueError, match="camera"):
+        gpu.render(t, size=SIZE)
+    with pytest.raises(ValueError):
+        s.camera = {"eye": (1, 2)}
+    with pytest.raises(ValueError):
+        s.clip = -1.0
+    with pytest.raises(TypeError):
+        gpu.render("sphere", size=SIZE)
+
+
+# --- two renderers, memory ----------------------------------------------------------------
+
+def test_two_renderers_in_one_thread_and_in_two(gpu):
+    import threading
+    s = surfcast.Scene.gallery("torus")
+    a = gpu.render(s, size=SIZE)
+    other = surfcast.Renderer()
+    b = other.render(s, size=SIZE)
+    c = gpu.render(s, size=SIZE)
+    assert np.array_equal(a, b) and np.array_equal(a, c)
+    del other  # its context goes; the first renderer's stays usable
+    assert np.array_equal(gpu.render(s, size=SIZE), a)
+    results = {}
+
+    def work(key):
+        results[key] = surfcast.Renderer().render(s, size=SIZE)
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(np.array_equal(results[k], a) for k in range(2))
+
+
+def test_memory_stays_flat_over_200_frames(gpu):
+    s = surfcast.Scene.gallery("barth-sextic")
+
+    def rss_mb():
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+    for _ in range(10):
+        gpu.render(s, size=(128, 128))
+    after10 = rss_mb()
+    for _ in range(190):
+        gpu.render(s, size=(128, 128))
+    after200 = rss_mb()
+    print("peak RSS after 10 frames %.1f MB, after 200 %.1f MB" % (after10, after200))
+    assert after200 - after10 < 8.0
+
+
+# --- the examples -------------------------------------------------------------------------
+
+@pytest.mark.parametrize("example, output", [("parameter_sweep.py", "sheet.png"),
+                                             ("depth_and_normals.py", "k")])
+def test_examples_run(tmp_path, example, output):
+    script = os.path.join(TESTS, "..", "examples", example)
+    done = subprocess.run([sys.executable, script, str(tmp_path / output)], capture_output=True, text=True,
+                          check=True)
+    written = [p for p in tmp_path.iterdir() if p.suffix == ".png"]
+    assert written, done.stdout
+    image = read_png(written[0])
+    assert image.shape[0] > 100 and len(np.unique(image.reshape(-1, 4), axis=0)) > 50
