@@ -1,7 +1,9 @@
 """The Python package against the surfcast command and against itself (scripts/test runs it
 after ctest, in a venv of its own under build/, with the package installed by pip).
 
-SURFCAST_CLI names the command built from the same tree; SURFCAST_TESTS the tests folder.
+SURFCAST_CLI names the command built from the same tree; SURFCAST_TESTS the tests folder;
+SURFCAST_TEST_ALL=1 (scripts/test-python) makes the tests that need Debian's
+python3-openimageio and nbclient fail, not skip, where those are missing.
 """
 
 import os
@@ -192,8 +194,8 @@ def test_aovs_depth_position_normal(gpu, cpu):
 
 
 def test_aovs_equal_the_cli_exr(tmp_path, gpu):
-    # scripts/test-python sets SURFCAST_TEST_EXR=1 (Debian's python3-openimageio): there it runs.
-    oiio = __import__("OpenImageIO") if os.environ.get("SURFCAST_TEST_EXR") == "1" else pytest.importorskip(
+    # scripts/test-python sets SURFCAST_TEST_ALL=1 (it installs python3-openimageio): there it runs, never skips.
+    oiio = __import__("OpenImageIO") if os.environ.get("SURFCAST_TEST_ALL") == "1" else pytest.importorskip(
         "OpenImageIO")
     exr = tmp_path / "s.exr"
     subprocess.run([CLI, "render", "barth-sextic", "--size", "%dx%d" % SIZE, "--aov", "depth,position,normal",
@@ -363,3 +365,23 @@ def test_examples_run(tmp_path, example, output):
     assert written, done.stdout
     image = read_png(written[0])
     assert image.shape[0] > 100 and len(np.unique(image.reshape(-1, 4), axis=0)) > 50
+
+
+def test_notebook_runs(tmp_path, monkeypatch):
+    """examples/surfcast.ipynb, every cell, on a kernel of this interpreter (nbclient: Debian's
+    python3-nbclient and python3-ipykernel, which scripts/test-python installs)."""
+    import json
+    nbformat = __import__("nbformat") if os.environ.get("SURFCAST_TEST_ALL") == "1" else pytest.importorskip("nbformat")
+    from nbclient import NotebookClient
+    # A kernel spec for this venv's interpreter (Debian's "python3" kernel is /usr/bin/python3).
+    spec = tmp_path / "kernels" / "surfcast-test"
+    spec.mkdir(parents=True)
+    (spec / "kernel.json").write_text(json.dumps({
+        "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+        "display_name": "surfcast test", "language": "python"}))
+    monkeypatch.setenv("JUPYTER_PATH", str(tmp_path))
+    nb = nbformat.read(os.path.join(TESTS, "..", "examples", "surfcast.ipynb"), as_version=4)
+    NotebookClient(nb, timeout=120, kernel_name="surfcast-test").execute()
+    outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.outputs]
+    assert any("image/png" in o.get("data", {}) for o in outputs)
+    assert any("missing operand" in o.get("text", "") for o in outputs)
