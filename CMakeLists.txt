@@ -25,9 +25,10 @@ option(SURFCAST_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 # The Python package's module (src/python; pip install . builds it through scikit-build-core,
 # pyproject.toml): the same libraries as the command, built position-independent.
 cmake_dependent_option(SURFCAST_PYTHON "The Python module surfcast._surfcast (pybind11)" OFF "SURFCAST_WITH_GL" OFF)
-if(SURFCAST_PYTHON)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
+# Position-independent everywhere, not only for the module: the command's build and pip's build
+# then compile the libraries with the same flags, and ccache serves pip's from the command's
+# (scripts/test-python after ctest). Debian's compiler makes PIE executables anyway.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 if(SURFCAST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

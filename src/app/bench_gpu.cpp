@@ -10,6 +10,8 @@
 // spent reading the marks back and redoing those rays; "-" where the precision does not
 // certify. "tile": the side in pixels of the hierarchical frustum form's screen tiles ("off":
 // none), "empty": the share of tiles with no surface, "tiles": the ms of "F+G" spent on them.
+// With --sweep (3 degrees or more), the exponent p of ms = a (d+1)^p fitted to the frame and to
+// the GPU passes.
 #include "app/exit_codes.h"
 #include "app/gallery.h"
 #include "app/gpu_session.h"
@@ -20,7 +22,10 @@
 #include "render/gpu/gpu_renderer.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 namespace sc::app {
 namespace {
@@ -67,8 +72,13 @@ void printRow(const std::string& name, int degree, int w, int h, const Totals& t
   std::fflush(stdout);
 }
 
-void benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions& o) {
+struct Timing {
+  double frame = 0.0, gpu = 0.0; // ms per steady frame, of the first size and tile setting
+};
+
+Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions& o) {
   const CompiledScene c = compileScene(scene);
+  Timing first;
   for (const std::string& size : o.sizes)
     for (int tileSize : o.tileSizes) {
       SceneOptions so;
@@ -94,13 +104,34 @@ void benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions
         else t.add(r.stats, seconds);
       }
       printRow(scene.name, c.bound.degree, w, h, t, o.frames, renderer.certified());
+      if (first.frame == 0.0) first = {1e3 * (t.fg + t.upload + t.gpu) / o.frames, 1e3 * t.gpu / o.frames};
     }
+  return first;
+}
+
+// The exponent p of ms ≈ a (d + 1)^p, least squares on the logarithms ("Speed", lever 4: the
+// contraction per pixel grows as (d+1)^2, the root finder's steps as d^2 each; the CPU stage as
+// (d+1)^4 once per frame).
+void printFit(const char* what, const std::vector<std::pair<int, double>>& points) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(points.size());
+  for (const auto& [d, ms] : points) {
+    const double x = std::log(d + 1.0), y = std::log(ms);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double p = (n * sxy - sx * sy) / (n * sxx - sx * sx), a = std::exp((sy - p * sx) / n);
+  std::printf("# sweep fit, %s: ms = %.3g (d+1)^%.2f over degrees %d-%d (%zu points)\n", what, a, p,
+              points.front().first, points.back().first, points.size());
 }
 
 // The gallery surfaces, then the compact formula at each sweep degree.
 void benchAll(const GpuBenchOptions& o) {
   GpuRenderer renderer(parsePrecision(o.precision));
   for (const std::string& name : o.surfaces) benchScene(renderer, loadGallerySurface(name), o);
+  std::vector<std::pair<int, double>> frames, gpu;
   for (int d : o.sweep) {
     const Scene s = compactTestScene(d);
     if (d > renderer.maxDegree()) {
@@ -108,7 +139,13 @@ void benchAll(const GpuBenchOptions& o) {
                   s.name.c_str(), d, renderer.maxDegree());
       continue;
     }
-    benchScene(renderer, s, o);
+    const Timing t = benchScene(renderer, s, o);
+    frames.emplace_back(d, t.frame);
+    gpu.emplace_back(d, t.gpu);
+  }
+  if (frames.size() >= 3) {
+    printFit("frame", frames);
+    printFit("GPU passes", gpu);
   }
 }
 

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -185,10 +186,16 @@ public:
     req.supersampling = aa;
     req.surfaceBuffers = surface;
     RenderResult result;
+    std::exception_ptr error;
     {
       py::gil_scoped_release release; // other Python threads run while this one renders
-      result = translated([&] { return m_session->render(req); });
+      try {
+        result = m_session->render(req);
+      } catch (...) {
+        error = std::current_exception(); // turned into a Python exception with the GIL held
+      }
     }
+    if (error) translated([&]() -> int { std::rethrow_exception(error); });
     if (!surface) return py::make_tuple(colorArray(result.color), py::none(), py::none(), py::none());
     const SurfaceBuffers& sb = result.surface;
     return py::make_tuple(colorArray(result.color), surfaceArray(sb, sb.depth, 1), surfaceArray(sb, sb.position, 3),
