@@ -193,13 +193,15 @@ def test_aovs_depth_position_normal(gpu, cpu):
     assert np.abs(a[both] - b[both]).max() < 1e-3
 
 
-def test_aovs_equal_the_cli_exr(tmp_path, gpu):
+@pytest.mark.parametrize("name", ["barth-sextic", "sarti-dodecic"])
+@pytest.mark.parametrize("backend", ["gpu", "cpu"])
+def test_aovs_equal_the_cli_exr(tmp_path, gpu, cpu, name, backend):
     # scripts/test-python sets SURFCAST_TEST_ALL=1 (it installs python3-openimageio): there it runs, never skips.
     oiio = __import__("OpenImageIO") if os.environ.get("SURFCAST_TEST_ALL") == "1" else pytest.importorskip(
         "OpenImageIO")
     exr = tmp_path / "s.exr"
-    subprocess.run([CLI, "render", "barth-sextic", "--size", "%dx%d" % SIZE, "--aov", "depth,position,normal",
-                    "-o", str(exr)], check=True, capture_output=True)
+    subprocess.run([CLI, "render", name, "--renderer", backend, "--size", "%dx%d" % SIZE, "--aov",
+                    "depth,position,normal", "-o", str(exr)], check=True, capture_output=True)
     buf = oiio.ImageBuf(str(exr))
     pixels = buf.get_pixels(oiio.FLOAT)
     names = list(buf.spec().channelnames)  # EXR keeps channels sorted by name: look them up
@@ -207,7 +209,8 @@ def test_aovs_equal_the_cli_exr(tmp_path, gpu):
     def channels(*wanted):
         return pixels[..., [names.index(n) for n in wanted]]
 
-    aov = gpu.render(surfcast.Scene.gallery("barth-sextic"), size=SIZE, aov=("depth", "position", "normal"))
+    renderer = gpu if backend == "gpu" else cpu
+    aov = renderer.render(surfcast.Scene.gallery(name), size=SIZE, aov=("depth", "position", "normal"))
     np.testing.assert_array_equal(channels("Z")[..., 0], aov["depth"])
     np.testing.assert_array_equal(channels("P.x", "P.y", "P.z"), aov["position"])
     np.testing.assert_array_equal(channels("N.x", "N.y", "N.z"), aov["normal"])
