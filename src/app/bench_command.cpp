@@ -156,13 +156,7 @@ private:
                 1e3 * median(f), 1e3 * median(g), 1e3 * median(fg));
     CpuRenderer renderer;
     for (int size : m_sizeList) {
-      RenderRequest req;
-      req.formula = &c.tape;
-      req.degree = d;
-      req.camera = cam;
-      req.clip = scene.clip;
-      req.shading = scene.shading;
-      req.width = req.height = size;
+      RenderRequest req = sceneRequest(scene, c, size, size);
       req.threads = m_threads;
       const auto t0 = Clock::now();
       renderer.render(req);

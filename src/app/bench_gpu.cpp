@@ -85,13 +85,7 @@ Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptio
       so.size = size;
       int w = 0, h = 0;
       so.imageSize(w, h);
-      RenderRequest req;
-      req.formula = &c.tape;
-      req.degree = c.bound.degree;
-      req.clip = scene.clip;
-      req.shading = scene.shading;
-      req.width = w;
-      req.height = h;
+      RenderRequest req = sceneRequest(scene, c, w, h);
       req.tileSize = tileSize;
       const Camera base = scene.effectiveCamera();
       Totals t;

@@ -110,14 +110,7 @@ private:
 
   void renderOne(RenderSession& session, const Scene& scene, const CompiledScene& compiled, int width, int height,
                  const std::string& output) {
-    RenderRequest req;
-    req.formula = &compiled.tape;
-    req.degree = compiled.bound.degree;
-    req.camera = scene.effectiveCamera();
-    req.clip = scene.clip;
-    req.shading = scene.shading;
-    req.width = width;
-    req.height = height;
+    RenderRequest req = sceneRequest(scene, compiled, width, height);
     req.supersampling = m_aa;
     req.threads = m_threads;
     req.surfaceBuffers = !m_aov.empty();

@@ -208,6 +208,18 @@ CompiledScene compileScene(const Scene& scene) {
   return c;
 }
 
+RenderRequest sceneRequest(const Scene& scene, const CompiledScene& compiled, int width, int height) {
+  RenderRequest req;
+  req.formula = &compiled.tape;
+  req.degree = compiled.bound.degree;
+  req.camera = scene.effectiveCamera();
+  req.clip = scene.clip;
+  req.shading = scene.shading;
+  req.width = width;
+  req.height = height;
+  return req;
+}
+
 namespace {
 std::string vec(const glm::dvec3& v) { return exactDecimal(v.x) + "," + exactDecimal(v.y) + "," + exactDecimal(v.z); }
 } // namespace

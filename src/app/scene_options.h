@@ -5,6 +5,7 @@
 #include "core/expr/tape.h"
 #include "core/scene.h"
 #include "io/image_io.h"
+#include "render/render_types.h"
 
 #include <CLI/CLI.hpp>
 
@@ -53,11 +54,14 @@ Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupport
 // and a caret under its column.
 CompiledScene compileScene(const Scene& scene);
 
+// The request that renders scene as it is (its camera, clip and shading) at width x height,
+// with compiled's formula: the command, the benchmarks and the Python package start from it.
+RenderRequest sceneRequest(const Scene& scene, const CompiledScene& compiled, int width, int height);
+
 // What an image records of its render (PNG text chunks, EXR attributes): the scene as a scene
 // file, so that `surfcast render --from IMAGE` reproduces it, its size and anti-aliasing, and
 // readable summaries. scene.camera is the camera used (effectiveCamera where unset).
-io::Metadata renderMetadata(const Scene& scene, int degree, int width, int height, int aa,
-                            const std::string& renderer);
+io::Metadata renderMetadata(const Scene& scene, int degree, int width, int height, int aa, const std::string& renderer);
 
 // name=value;... and similar strings recorded in image metadata to reproduce a render.
 std::string describeParameters(const Scene& scene);

@@ -97,7 +97,7 @@ TileRange hullRange(const Box& box, int n, double e) {
 }
 
 struct TreeContext {
-  int n = 0, width = 0, height = 0, tileSize = 0;
+  int n = 0, tileSize = 0;
   double margin = 0.0; // e: bound on |computed - exact| of every sub-box coefficient
   TileRanges* out = nullptr;
 };
@@ -184,8 +184,6 @@ TileRanges computeTileRanges(const FrustumForm& form, int width, int height, int
   const int splits = levels + 2 * kClipRounds;
   TreeContext ctx;
   ctx.n = n;
-  ctx.width = width;
-  ctx.height = height;
   ctx.tileSize = out.tileSize;
   ctx.margin = (relativeError + 4.0 * n * kUnit * splits) * maxAbs * (1.0 + 1e-9);
   ctx.out = &out;

@@ -18,7 +18,6 @@
 #include <array>
 #include <cstring>
 #include <exception>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -166,23 +165,17 @@ py::array_t<float> surfaceArray(const SurfaceBuffers& sb, const std::vector<doub
 class PyRenderer {
 public:
   PyRenderer(const std::string& backend, const std::string& gl, const std::string& precision) {
-    m_choice.renderer = backend;
-    m_choice.gl = gl;
-    m_choice.precision = precision;
-    m_session = translated([&] { return std::make_unique<app::RenderSession>(m_choice); });
+    app::RendererChoice choice;
+    choice.renderer = backend;
+    choice.gl = gl;
+    choice.precision = precision;
+    m_session = translated([&] { return std::make_unique<app::RenderSession>(choice); });
   }
 
   // (color, depth, position, normal): the last three None unless surface.
   py::tuple render(PyScene& s, int width, int height, int aa, bool surface) {
     const app::CompiledScene& compiled = s.compile();
-    RenderRequest req;
-    req.formula = &compiled.tape;
-    req.degree = compiled.bound.degree;
-    req.camera = s.scene.effectiveCamera();
-    req.clip = s.scene.clip;
-    req.shading = s.scene.shading;
-    req.width = width;
-    req.height = height;
+    RenderRequest req = app::sceneRequest(s.scene, compiled, width, height);
     req.supersampling = aa;
     req.surfaceBuffers = surface;
     RenderResult result;
@@ -203,10 +196,8 @@ public:
   }
 
   std::string description() const { return m_session->description(); }
-  const std::string& backend() const { return m_choice.renderer; }
 
 private:
-  app::RendererChoice m_choice;
   std::unique_ptr<app::RenderSession> m_session;
 };
 
@@ -364,13 +355,11 @@ PYBIND11_MODULE(_surfcast, m) {
   py::class_<PyRenderer>(m, "_Renderer")
       .def(py::init<const std::string&, const std::string&, const std::string&>())
       .def("render", &PyRenderer::render)
-      .def_property_readonly("description", &PyRenderer::description)
-      .def_property_readonly("backend", &PyRenderer::backend);
+      .def_property_readonly("description", &PyRenderer::description);
   m.def("gallery", &gallery);
   m.def("write_image", &writeImage, py::arg("path"), py::arg("pixels"), py::arg("scene").none(true), py::arg("aa"),
         py::arg("renderer"));
   m.def("read_metadata",
         [](const std::string& path) { return translated([&] { return sc::io::readMetadata(path); }); });
-  m.def("compact_test_formula", &sc::compactTestFormula);
   m.def("turned_camera", [](const sc::Camera& c, double turns) { return sc::turnedAboutUp(c, turns); });
 }

@@ -99,6 +99,7 @@ private:
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
   void uploadBound(int width, int degree);
   void uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats);
+  void uploadTileValues();
   bool anyMarked(int degree);
   void repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
 

@@ -163,19 +163,23 @@ void GpuRenderer::uploadBound(int width, int degree) {
 
 // Per screen tile, the w-interval that holds every root of its rays (core/tile_ranges.h), as
 // floats rounded outward (texel (q / size) columns + p / size of root.frag's uTileRange); an
-// empty tile as (2, -1). Off (tileSize -1): one tile [0, 1] over the image.
+// empty tile as (2, -1). Off (tileSize -1): one tile [0, 1] of unbounded size, uploaded once.
 void GpuRenderer::uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats) {
-  const auto t0 = Clock::now();
-  const int size =
-      req.tileSize < 0 ? std::max(width, height) : (req.tileSize > 0 ? req.tileSize : defaultTileSize(req.degree));
-  TileRanges tiles;
+  constexpr int kNoTiles = std::numeric_limits<int>::max(); // q / kNoTiles = 0 at every size
   if (req.tileSize < 0) {
-    tiles.tileSize = size;
-    tiles.columns = tiles.rows = 1;
-    tiles.range.assign(1, TileRange{0.0, 1.0});
-  } else {
-    tiles = computeTileRanges(m_form, width, height, size, tileRangeError(m_form));
+    if (m_tileSize != kNoTiles) {
+      m_tileValues.assign({0.0f, 1.0f});
+      uploadTileValues();
+      m_tileSize = kNoTiles;
+      m_tileColumns = 1;
+    }
+    stats.tileSize = 0;
+    stats.emptyTiles = 0.0;
+    return;
   }
+  const auto t0 = Clock::now();
+  const int size = req.tileSize > 0 ? req.tileSize : defaultTileSize(req.degree);
+  const TileRanges tiles = computeTileRanges(m_form, width, height, size, tileRangeError(m_form));
   constexpr float kInfinity = std::numeric_limits<float>::infinity();
   m_tileValues.resize(tiles.range.size() * 2);
   for (std::size_t i = 0; i < tiles.range.size(); ++i) {
@@ -190,20 +194,25 @@ void GpuRenderer::uploadTileRanges(const RenderRequest& req, int width, int heig
     m_tileValues[2 * i] = lo;
     m_tileValues[2 * i + 1] = hi;
   }
+  uploadTileValues();
+  m_tileSize = tiles.tileSize;
+  m_tileColumns = tiles.columns;
+  stats.tileSeconds += secondsSince(t0);
+  stats.tileSize = tiles.tileSize;
+  stats.emptyTiles = tiles.emptyFraction();
+}
+
+// m_tileValues into root.frag's uTileRange (made anew when its size changes).
+void GpuRenderer::uploadTileValues() {
   const std::size_t bytes = m_tileValues.size() * sizeof(float);
   if (m_tileRanges.texture.id() == 0 || m_tileBytes != bytes) {
     m_tileRanges = gl::makeBufferTexture(GL_RG32F, bytes, m_tileValues.data());
     m_tileBytes = bytes;
-  } else {
-    gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_tileRanges.buffer.id());
-    gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), m_tileValues.data(), GL_STREAM_DRAW);
-    gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+    return;
   }
-  m_tileSize = tiles.tileSize;
-  m_tileColumns = tiles.columns;
-  stats.tileSeconds += secondsSince(t0);
-  stats.tileSize = req.tileSize < 0 ? 0 : tiles.tileSize;
-  stats.emptyTiles = tiles.emptyFraction();
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_tileRanges.buffer.id());
+  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), m_tileValues.data(), GL_STREAM_DRAW);
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 
 } // namespace sc
