@@ -65,10 +65,22 @@ surfcast_gtest(surfcast_degree_tests degree_oracle_test.cpp ray_polynomial_test.
 target_include_directories(surfcast_degree_tests PRIVATE ${FLINT_INCLUDE_DIR})
 target_link_libraries(surfcast_degree_tests PRIVATE surfcast_render_cpu ${FLINT_LIBRARY} ${GMP_LIBRARY})
 
+# All crossings and compositing against closed forms and the all-roots oracle.
+surfcast_gtest(surfcast_layers_tests layers_test.cpp support/exact_oracle.cpp)
+target_include_directories(surfcast_layers_tests PRIVATE ${FLINT_INCLUDE_DIR})
+target_link_libraries(surfcast_layers_tests PRIVATE surfcast_render_cpu ${FLINT_LIBRARY} ${GMP_LIBRARY})
+
 if(NOT SURFCAST_WITH_GL)
   surfcast_test(degrees_against_exact_oracle unit surfcast_degree_tests)
+  surfcast_test(layers_against_closed_forms_and_oracle unit surfcast_layers_tests)
   return()
 endif()
+
+target_link_libraries(surfcast_layers_tests PRIVATE surfcast_render_gpu surfcast_platform)
+target_compile_definitions(surfcast_layers_tests PRIVATE SURFCAST_TEST_GPU=1)
+surfcast_test(layers_against_closed_forms_and_oracle gl surfcast_layers_tests)
+surfcast_test(layers_without_fp64 gl surfcast_layers_tests --gtest_filter=Layers.*:-Layers.AllCrossings*)
+set_tests_properties(layers_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 
 target_link_libraries(surfcast_degree_tests PRIVATE surfcast_render_gpu surfcast_platform)
 target_compile_definitions(surfcast_degree_tests PRIVATE SURFCAST_TEST_GPU=1)

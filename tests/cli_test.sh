@@ -58,7 +58,24 @@ expect 2 "see surfcast --help" render --no-such-flag
 expect 2 "see surfcast --help" frobnicate
 printf 'formula = "x^2+y^2+z^2-1"\ncolour = 3\n' >"$tmp/bad.toml"
 expect 2 "bad.toml:2: unknown key 'colour'" render --scene "$tmp/bad.toml" -o "$tmp/bad.png"
+# Several surfaces and opacity: 0 or more than 8 surfaces, an opacity outside 0..1, --layers 0
+# and a mismatched --opacity count, each one line and exit 2.
+f=(--formula "x^2+y^2+z^2-1")
+expect 2 "9 --formula options: a scene holds at most 8 surfaces" render "${f[@]}" "${f[@]}" "${f[@]}" "${f[@]}" \
+  "${f[@]}" "${f[@]}" "${f[@]}" "${f[@]}" "${f[@]}" -o "$tmp/bad.png"
+expect 2 "--opacity 1.5: must be in 0..1" render "${f[@]}" --opacity 1.5 -o "$tmp/bad.png"
+expect 2 "--opacity -0.25: must be in 0..1" render "${f[@]}" --opacity -0.25 -o "$tmp/bad.png"
+expect 2 "--layers: Value 0 not in range 1 to 16" render "${f[@]}" --layers 0 -o "$tmp/bad.png"
+expect 2 "3 --opacity values for 2 surfaces: give one for all or one per surface" render "${f[@]}" \
+  --formula "z" --opacity 0.5 --opacity 0.5 --opacity 0.5 -o "$tmp/bad.png"
+printf 'surface = []\n' >"$tmp/nosurface.toml"
+expect 2 "nosurface.toml:1: surface must be an array of tables" render --scene "$tmp/nosurface.toml" -o "$tmp/bad.png"
+expect 2 "surface 2: formula:1:3: " render "${f[@]}" --formula "z+" -o "$tmp/bad.png"
 check "no output after errors" test ! -e "$tmp/bad.png"
+# Two surfaces, translucent, with every crossing in the EXR.
+expect 0 "$tmp/two.exr" render "${f[@]}" --formula "x^2+y^2+z^2-0.25" --opacity 0.5 --layers 4 --aov roots,depth \
+  --size 32x32 -o "$tmp/two.exr"
+check "two-surface EXR written" test -s "$tmp/two.exr"
 
 # I/O: exit 3.
 expect 3 "does not exist" render --size 16x16 -o "$tmp/missing/dir/x.png"

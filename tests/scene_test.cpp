@@ -92,3 +92,69 @@ TEST(Scene, WrittenSceneReadsBackTheSame) {
 
 } // namespace
 } // namespace sc
+
+namespace sc {
+namespace {
+
+// [[surface]] tables: the first is the scene's own fields, the scene's [parameters] are shared
+// (each surface's own win), and the scene reads back the same from its TOML.
+TEST(Scene, SurfaceTablesParseAndReadBack) {
+  const Scene s = parseScene(R"(
+name = "pair"
+[parameters]
+a = 0.5
+[[surface]]
+formula = "x^2+y^2+z^2-a"
+opacity = 0.4
+[surface.material.front]
+color = [0.1, 0.2, 0.3]
+[[surface]]
+formula = "z-a*x"
+parameters = { a = 0.25 }
+visible = false
+)",
+                             "pair.toml");
+  ASSERT_EQ(s.surfaceCount(), 2);
+  EXPECT_EQ(s.formula, "x^2+y^2+z^2-a");
+  EXPECT_EQ(s.opacity, 0.4);
+  EXPECT_EQ(s.shading.front.color, glm::dvec3(0.1, 0.2, 0.3));
+  EXPECT_EQ(s.parameterValues().at("a"), 0.5);
+  const SceneSurface second = s.surface(1);
+  EXPECT_EQ(second.formula, "z-a*x");
+  EXPECT_EQ(second.parameterValues().at("a"), 0.25);
+  EXPECT_EQ(second.opacity, 1.0);
+  EXPECT_FALSE(second.visible);
+  EXPECT_TRUE(s.layered());
+  const Scene back = parseScene(sceneToToml(s), "written.toml");
+  ASSERT_EQ(back.surfaceCount(), 2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.surface(i).formula, s.surface(i).formula);
+    EXPECT_EQ(back.surface(i).parameterValues(), s.surface(i).parameterValues());
+    EXPECT_EQ(back.surface(i).opacity, s.surface(i).opacity);
+    EXPECT_EQ(back.surface(i).visible, s.surface(i).visible);
+    EXPECT_EQ(back.surface(i).front.color, s.surface(i).front.color);
+  }
+  // A one-surface file: unchanged, and opaque unless it says otherwise.
+  const Scene one = parseScene("formula = \"x\"\n", "one.toml");
+  EXPECT_EQ(one.surfaceCount(), 1);
+  EXPECT_FALSE(one.layered());
+  EXPECT_TRUE(parseScene("formula = \"x\"\nopacity = 0.5\n", "one.toml").layered());
+}
+
+TEST(Scene, SurfaceTableErrorsNameFileAndLine) {
+  EXPECT_NE(errorOf("surface = []\n").find("test.toml:1: surface must be an array of tables"), std::string::npos);
+  std::string nine;
+  for (int i = 0; i < 9; ++i) nine += "[[surface]]\nformula = \"x\"\n";
+  EXPECT_NE(errorOf(nine).find("test.toml:17: at most 8 [[surface]] tables"), std::string::npos);
+  EXPECT_NE(errorOf("[[surface]]\nformula = \"x\"\nopacity = 1.5\n").find("test.toml:3: opacity must be in 0..1"),
+            std::string::npos);
+  EXPECT_NE(errorOf("formula = \"x\"\n[[surface]]\nformula = \"y\"\n").find("test.toml:1: 'formula' belongs in the"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[[surface]]\nopacity = 1\n").find("test.toml:1: [[surface]] needs a formula"),
+            std::string::npos);
+  EXPECT_NE(errorOf("opacity = -0.1\nformula = \"x\"\n").find("test.toml:1: opacity must be in 0..1"),
+            std::string::npos);
+}
+
+} // namespace
+} // namespace sc

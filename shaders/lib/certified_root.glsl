@@ -54,8 +54,12 @@ bool pinnedByBase(REAL base[MAX_COEFFS], float baseBound, REAL a, REAL b, REAL l
 }
 
 // Returns the root in w, or -1; `certain` says whether the answer (root or none) is certain.
-REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, float bound, REAL tolerance, REAL delta,
-                        int maxSteps, out bool certain) {
+// next: where the search for the following root may start (composite.frag): the end of the
+// bracket or isolating interval that holds this root, or w + δ where the root was pinned by
+// certain signs at w ± δ (CPU twin: CertifiedRoot::next).
+REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, float bound, REAL tolerance, REAL delta,
+                            int maxSteps, out bool certain, out REAL next) {
+  next = b;
   const int d = MAX_DEGREE;
   certain = true;
   if (!(a < b)) return REAL(-1.0);
@@ -86,12 +90,14 @@ REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, float bound, 
     if (!restart) {
       if (t == REAL(0.0)) { // r(lo)'s sign is uncertain: a root at lo?
         certain = pinnedByBase(base, baseBound, a, b, lo, lo, delta);
+        next = lo + delta;
         return lo;
       }
       bool bracket = signOf(c[0], e) * signOf(c[d], e) < 0;
       if (width <= tolerance) {
         REAL w = lo + t * width;
         certain = bracket || pinnedByBase(base, baseBound, a, b, lo, w, delta);
+        next = bracket ? hi : max(hi, w + delta);
         return w;
       }
       if (bracket && signChanges(c, e) == 1) { isolated = true; break; }
@@ -120,6 +126,7 @@ REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, float bound, 
       lo = mid;
     }
   }
+  next = hi;
   if (!isolated) { // out of steps
     certain = false;
     t = firstPolygonZero(c, e);
@@ -133,12 +140,26 @@ REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, float bound, 
   // c_0's sign at w - δ and c_d's at w + δ, for certain. Volk–Schumaker evaluation: its
   // rounding is within (5d + 4) u max|c| (3d + 2 operations per term, C(d,k) built up by 2d
   // products); 6 d u leaves a margin.
-  if (!allSignsCertain(c, e)) { certain = pinnedByBase(base, baseBound, a, b, lo, w, delta); return w; }
+  if (!allSignsCertain(c, e)) {
+    certain = pinnedByBase(base, baseBound, a, b, lo, w, delta);
+    next = w + delta; // [lo, hi] may hold more roots: only w ± δ has certain signs
+    return w;
+  }
   float evalBound = (e * (1.0 + 2.0 * float(d) * kUnit) + 6.0 * float(d) * kUnit * maxAbsOf(c)) * kBoundRounding;
   int s0 = signOf(c[0], e);
   REAL l = local - delta / width, r = local + delta / width;
   bool leftOk = l <= REAL(0.0) || signOf(evaluateBernstein(c, l), evalBound) == s0;
   bool rightOk = r >= REAL(1.0) || signOf(evaluateBernstein(c, r), evalBound) == -s0;
-  certain = (leftOk && rightOk) || pinnedByBase(base, baseBound, a, b, lo, w, delta);
+  certain = leftOk && rightOk;
+  if (!certain) {
+    certain = pinnedByBase(base, baseBound, a, b, lo, w, delta);
+    next = w + delta;
+  }
   return w;
+}
+
+REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, float bound, REAL tolerance, REAL delta,
+                        int maxSteps, out bool certain) {
+  REAL next;
+  return certifiedFirstRootNext(original, a, b, bound, tolerance, delta, maxSteps, certain, next);
 }

@@ -4,12 +4,12 @@
 // texel p (d+1) KP + j KP + m of X holds k = PACK m .. PACK m + PACK - 1 of X_pj.
 uniform TEXEL_BUFFER uN;  // texel q (d+1) + j = B_j(v_q), B_j'(v_q)
 
-// c_k = Σ_j N_qj X_pjk.
-void contract(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS]) {
+// c_k = Σ_j N_qj X_pjk, X's texels from `offset` on (composite.frag: one surface's T of several).
+void contractFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out REAL c[MAX_COEFFS]) {
   for (int k = 0; k < MAX_COEFFS; ++k) c[k] = REAL(0.0);
   const int n = MAX_DEGREE + 1;
   const int kp = KP; // texels per row of d + 1 coefficients (from the renderer: texelsPerRow)
-  int row = p * n * kp;
+  int row = offset + p * n * kp;
   for (int j = 0; j < n; ++j) {
     TEXEL basis = texelFetch(uN, q * n + j);
     REAL b = basisValue(basis);
@@ -23,11 +23,12 @@ void contract(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS]) {
 // c with the weights N_qj and cv with N'_qj in one pass over the texels of X: in double (two
 // coefficients per texel) a second pass over T cost more than cv's multiply-adds on every ray
 // (Sarti's dodecic at 512x512 on llvmpipe: 144 -> 107 ms).
-void contractBoth(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {
+void contractBothFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out REAL c[MAX_COEFFS],
+                      out REAL cv[MAX_COEFFS]) {
   for (int k = 0; k < MAX_COEFFS; ++k) { c[k] = REAL(0.0); cv[k] = REAL(0.0); }
   const int n = MAX_DEGREE + 1;
   const int kp = KP; // texels per row of d + 1 coefficients (from the renderer: texelsPerRow)
-  int row = p * n * kp;
+  int row = offset + p * n * kp;
   for (int j = 0; j < n; ++j) {
     TEXEL basis = texelFetch(uN, q * n + j);
     REAL b = basisValue(basis), bv = basisDerivative(basis);
@@ -40,4 +41,10 @@ void contractBoth(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS
       }
     }
   }
+}
+
+void contract(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS]) { contractFrom(coefficients, 0, p, q, c); }
+
+void contractBoth(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {
+  contractBothFrom(coefficients, 0, p, q, c, cv);
 }

@@ -25,10 +25,11 @@ vec3 facingNormal(vec3 gradient, vec3 toEye, out bool backSide) {
   return backSide ? -n : n;
 }
 
-vec3 shadeHit(vec3 gradient, vec3 toEye) {
+// With the given materials (composite.frag: each surface its own).
+vec3 shadeHitWith(vec3 gradient, vec3 toEye, Material front, Material backMaterial) {
   bool back;
   vec3 n = facingNormal(gradient, toEye, back);
-  Material m = back ? uBack : uFront;
+  Material m = back ? backMaterial : front;
   vec3 color = m.ambient * m.color;
   for (int i = 0; i < uLightCount; ++i) {
     vec3 l = uLightDirection[i];
@@ -40,3 +41,5 @@ vec3 shadeHit(vec3 gradient, vec3 toEye) {
   }
   return clamp(color, 0.0, 1.0);
 }
+
+vec3 shadeHit(vec3 gradient, vec3 toEye) { return shadeHitWith(gradient, toEye, uFront, uBack); }

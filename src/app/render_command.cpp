@@ -46,9 +46,12 @@ public:
         ->capture_default_str()
         ->each([this](const std::string&) { m_aaGiven = true; });
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
-    m_sub->add_option("--aov", m_aov, "Extra EXR channels: depth,position,normal (NaN where the ray misses)")
+    m_sub
+        ->add_option("--aov", m_aov,
+                     "Extra EXR channels: depth,position,normal (NaN where the ray misses); roots: Zk, Sk for every "
+                     "crossing k < --layers (distance along the ray, surface index; NaN past the last)")
         ->delimiter(',')
-        ->check(CLI::IsMember({"depth", "position", "normal"}));
+        ->check(CLI::IsMember({"depth", "position", "normal", "roots"}));
     m_sub->add_option("--turntable", m_sequence.turntable, "Render N frames of a full turn to numbered files")
         ->check(CLI::Range(1, 1000000));
     m_sub->add_option("--animate", m_sequence.animate, "Animate a parameter over the frames: PARAM=FROM:TO");
@@ -71,7 +74,7 @@ public:
       throw UserError{kExitBadInput, "--aov writes extra channels that only EXR holds: use -o NAME.exr"};
     if (!m_scene.from.empty() && !m_aaGiven) m_aa = m_scene.recordedAntialiasing(m_aa);
     if (!m_sequence.active()) {
-      const CompiledScene compiled = compileScene(scene); // a bad formula fails before any GL context is made
+      const CompiledScene compiled = compileScene(scene, wants("roots")); // a bad formula fails before GL
       RenderSession session(m_choice);
       renderOne(session, scene, compiled, width, height, output);
       std::cout << output << "\n";
@@ -85,7 +88,8 @@ private:
   // --overwrite, so an interrupted run resumes where it stopped.
   int renderSequence(const Scene& scene, int width, int height, const std::string& output) {
     const FrameSequence seq(m_sequence, output);
-    std::optional<CompiledScene> first = compileScene(seq.frameScene(scene, seq.first())); // fails before GL
+    std::optional<CompiledScene> first =
+        compileScene(seq.frameScene(scene, seq.first()), wants("roots")); // fails before GL
     RenderSession session(m_choice);
     ProgressBar bar(seq.last() - seq.first() + 1);
     const auto t0 = Clock::now();
@@ -96,7 +100,8 @@ private:
         ++skipped;
       } else {
         const Scene frame = seq.frameScene(scene, f);
-        const CompiledScene compiled = f == seq.first() && first ? std::move(*first) : compileScene(frame);
+        const CompiledScene compiled =
+            f == seq.first() && first ? std::move(*first) : compileScene(frame, wants("roots"));
         renderOne(session, frame, compiled, width, height, path);
         ++rendered;
       }
@@ -114,20 +119,21 @@ private:
     req.supersampling = m_aa;
     req.threads = m_threads;
     req.surfaceBuffers = !m_aov.empty();
+    req.layers = m_scene.layers;
+    req.rootLayers = wants("roots");
     const RenderResult result = session.render(req);
     io::writeImage(output, m_aov.empty() ? result.color : withAovs(result),
-                   renderMetadata(scene, compiled.bound.degree, width, height, m_aa, m_choice.renderer),
-                   channelNames());
+                   renderMetadata(scene, compiled.degree, width, height, m_aa, m_choice.renderer), channelNames());
     if (result.stats.estimatedRelativeError > kAccuracyWarning)
       std::fprintf(stderr,
                    "surfcast: warning: at degree %d the frustum form is accurate only to ~%.0e relative here "
                    "(double precision limit); the image may show noise\n",
-                   compiled.bound.degree, result.stats.estimatedRelativeError);
+                   compiled.degree, result.stats.estimatedRelativeError);
     if (m_verbose)
       std::fprintf(
           stderr,
           "surfcast: %s degree %d, %dx%d, F %.3f ms, G %.3f ms, upload %.2f ms, GPU %.1f ms%s, rays %.1f ms (%s)\n",
-          scene.name.c_str(), compiled.bound.degree, width, height, 1e3 * result.stats.sampleSeconds,
+          scene.name.c_str(), compiled.degree, width, height, 1e3 * result.stats.sampleSeconds,
           1e3 * result.stats.coefficientSeconds, 1e3 * result.stats.uploadSeconds, 1e3 * result.stats.gpuSeconds,
           result.stats.gpuFirstUse
               ? " (first use: includes building the shader programs; surfcast bench gives steady frames)"
@@ -143,6 +149,13 @@ private:
                      static_cast<double>(result.stats.rootSteps) / static_cast<double>(result.stats.rays));
       std::fprintf(stderr, "\n");
     }
+    if (m_verbose && req.compositing() && result.stats.layersFound > 0) // counted by the CPU renderer
+      std::fprintf(stderr, "surfcast: %zu surface%s, up to %d layers: %.2f crossings a hit pixel, %lld touching\n",
+                   req.surfaces.size(), req.surfaces.size() == 1 ? "" : "s", req.layers,
+                   result.stats.hits > 0
+                       ? static_cast<double>(result.stats.layersFound) / static_cast<double>(result.stats.hits)
+                       : 0.0,
+                   result.stats.touching);
   }
 
   // RGBA followed by the requested AOVs, in the order depth, position, normal.
@@ -151,6 +164,10 @@ private:
     if (wants("depth")) names.push_back("Z");
     if (wants("position")) names.insert(names.end(), {"P.x", "P.y", "P.z"});
     if (wants("normal")) names.insert(names.end(), {"N.x", "N.y", "N.z"});
+    if (wants("roots")) {
+      for (int k = 0; k < m_scene.layers; ++k) names.push_back("Z" + std::to_string(k));
+      for (int k = 0; k < m_scene.layers; ++k) names.push_back("S" + std::to_string(k));
+    }
     return names;
   }
 
@@ -172,6 +189,10 @@ private:
           for (int a = 0; a < 3; ++a) o[k++] = static_cast<float>(sb.position[3 * i + a]);
         if (wants("normal"))
           for (int a = 0; a < 3; ++a) o[k++] = static_cast<float>(sb.normal[3 * i + a]);
+        if (!wants("roots")) continue;
+        const std::size_t layers = static_cast<std::size_t>(sb.layers);
+        for (std::size_t l = 0; l < layers; ++l) o[k++] = static_cast<float>(sb.layerDepth[i * layers + l]);
+        for (std::size_t l = 0; l < layers; ++l) o[k++] = static_cast<float>(sb.layerSurface[i * layers + l]);
       }
     return out;
   }

@@ -8,6 +8,8 @@
 #include "io/image_io.h"
 #include "render/cpu/cpu_renderer.h"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +20,10 @@ namespace sc::app {
 namespace {
 
 constexpr double kDefaultFormulaRadius = 2.0; // clip sphere for a typed --formula
+// Front colours of the second, third, ... --formula surface (the first keeps the standard
+// orange), so that surfaces tell apart: blue-green, red, violet, yellow-green.
+const std::array<glm::dvec3, 4> kMoreSurfaceColors{
+    glm::dvec3{0.30, 0.75, 0.70}, {0.85, 0.30, 0.30}, {0.60, 0.45, 0.85}, {0.70, 0.80, 0.30}};
 
 bool parseNumber(std::string_view s, double& out) {
   while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
@@ -84,9 +90,17 @@ Scene baseScene(const SceneOptions& o) {
     return s;
   }
   if (o.formulaGiven()) { // an explicitly empty one too: the compiler reports it
+    if (o.formulas.size() > static_cast<std::size_t>(kMaxSurfaces))
+      throw UserError{kExitBadInput, std::to_string(o.formulas.size()) + " --formula options: a scene holds at most " +
+                                         std::to_string(kMaxSurfaces) + " surfaces"};
     Scene s;
     s.name = "formula";
-    s.formula = o.formula;
+    s.formula = o.formulas.empty() ? std::string() : o.formulas.front();
+    for (std::size_t i = 1; i < o.formulas.size(); ++i) {
+      SceneSurface more{o.formulas[i], {}, s.shading.front, s.shading.back, 1.0, true};
+      more.front.color = kMoreSurfaceColors[(i - 1) % kMoreSurfaceColors.size()];
+      s.moreSurfaces.push_back(more);
+    }
     s.clip.radius = kDefaultFormulaRadius;
     s.clip.halfExtent = glm::dvec3(kDefaultFormulaRadius);
     return s;
@@ -95,6 +109,23 @@ Scene baseScene(const SceneOptions& o) {
     return loadGallerySurface(o.target.empty() ? kDefaultSurface : o.target);
   } catch (const SceneError& e) {
     throw UserError{kExitBadInput, e.what()};
+  }
+}
+
+// --opacity: one value for every surface, or one per surface in scene order.
+void applyOpacity(const std::vector<double>& opacities, Scene& s) {
+  if (opacities.empty()) return;
+  const std::size_t n = static_cast<std::size_t>(s.surfaceCount());
+  if (opacities.size() != 1 && opacities.size() != n)
+    throw UserError{kExitBadInput, std::to_string(opacities.size()) + " --opacity values for " + std::to_string(n) +
+                                       " surfaces: give one for all or one per surface"};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = opacities[opacities.size() == 1 ? 0 : i];
+    if (!(v >= 0.0 && v <= 1.0))
+      throw UserError{kExitBadInput, "--opacity " + exactDecimal(v) + ": must be in 0..1 (1: opaque)"};
+    SceneSurface f = s.surface(static_cast<int>(i));
+    f.opacity = v;
+    s.setSurface(static_cast<int>(i), f);
   }
 }
 
@@ -117,7 +148,16 @@ void applyClip(const std::string& spec, Scene& s) {
 
 void SceneOptions::addTo(CLI::App& cmd) {
   cmd.add_option("surface", target, "Gallery surface name (surfcast list), scene file (.toml) or SURFER file (.jsurf)");
-  formulaOption = cmd.add_option("--formula", formula, "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"");
+  formulaOption = cmd.add_option("--formula", formulas,
+                                 "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"; repeat for more surfaces (up to 8)")
+                      ->expected(1)
+                      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd.add_option("--opacity", opacities, "Surface opacity 0..1: once for all surfaces, or once per surface")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd.add_option("--layers", layers, "Crossings per ray composited for translucent surfaces (1..16)")
+      ->check(CLI::Range(1, kMaxLayers))
+      ->capture_default_str();
   cmd.add_option("--scene", sceneFile, "Scene file (.toml) or SURFER file (.jsurf)");
   cmd.add_option("--param", params, "Parameter value NAME=VALUE (repeatable)");
   cmd.add_option("--size", size, "Image size WxH")->capture_default_str()->each([this](const std::string&) {
@@ -141,6 +181,7 @@ Scene SceneOptions::resolve() const {
       throw UserError{kExitBadInput, "--param '" + p + "': expected NAME=VALUE with a finite number, e.g. a=0.5"};
     s.setParameter(p.substr(0, eq), v);
   }
+  applyOpacity(opacities, s);
   const bool hadCamera = s.camera.has_value();
   applyClip(clip, s);
   if (fov && ortho) throw UserError{kExitBadInput, "--fov and --ortho exclude each other: choose one projection"};
@@ -197,21 +238,50 @@ void SceneOptions::imageSize(int& width, int& height) const {
   height = static_cast<int>(h);
 }
 
-CompiledScene compileScene(const Scene& scene) {
-  CompiledScene c;
+namespace {
+
+expr::BoundFormula compileSurface(const Scene& scene, int i) {
+  const SceneSurface s = scene.surface(i);
   try {
-    c.bound = expr::compileFormula(scene.formula, scene.parameterValues());
+    return expr::compileFormula(s.formula, s.parameterValues());
   } catch (const expr::FormulaError& e) {
-    throw UserError{kExitBadInput, e.describe(scene.formula)};
+    const std::string which = scene.surfaceCount() > 1 ? "surface " + std::to_string(i + 1) + ": " : "";
+    throw UserError{kExitBadInput, which + e.describe(s.formula)};
   }
+}
+
+} // namespace
+
+CompiledScene compileScene(const Scene& scene, bool allCrossings) {
+  CompiledScene c;
+  c.bound = compileSurface(scene, 0);
   c.tape = expr::Tape(c.bound.folded);
+  c.degree = c.bound.degree;
+  if (!scene.layered() && !allCrossings) return c;
+  c.degree = 1;
+  for (int i = 0; i < scene.surfaceCount(); ++i) {
+    CompiledSurface cs;
+    cs.bound = i == 0 ? c.bound : compileSurface(scene, i);
+    if (!scene.surface(i).visible) continue;
+    cs.tape = expr::Tape(cs.bound.folded);
+    cs.index = i;
+    c.degree = std::max(c.degree, cs.bound.degree);
+    c.surfaces.push_back(std::move(cs));
+  }
   return c;
 }
 
 RenderRequest sceneRequest(const Scene& scene, const CompiledScene& compiled, int width, int height) {
   RenderRequest req;
   req.formula = &compiled.tape;
-  req.degree = compiled.bound.degree;
+  req.degree = compiled.degree;
+  for (const CompiledSurface& cs : compiled.surfaces) {
+    const SceneSurface s = scene.surface(cs.index);
+    req.surfaces.push_back(RenderSurface{&cs.tape, cs.index, s.front, s.back, s.opacity});
+  }
+  if (!compiled.surfaces.empty()) req.formula = req.surfaces.front().formula;
+  if (compiled.surfaces.empty() && (scene.layered() || !scene.visible)) // every surface hidden: none drawn
+    req.surfaces.push_back(RenderSurface{&compiled.tape, 0, scene.shading.front, scene.shading.back, 0.0});
   req.camera = scene.effectiveCamera();
   req.clip = scene.clip;
   req.shading = scene.shading;

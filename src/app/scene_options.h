@@ -17,9 +17,11 @@ namespace sc::app {
 
 struct SceneOptions {
   std::string target;                   // gallery name or scene file path (positional)
-  std::string formula;                  // --formula
+  std::vector<std::string> formulas;    // --formula, repeatable: one surface each
   CLI::Option* formulaOption = nullptr; // whether --formula was given, even as ''
-  bool formulaGiven() const { return !formula.empty() || (formulaOption && formulaOption->count() > 0); }
+  bool formulaGiven() const { return !formulas.empty() || (formulaOption && formulaOption->count() > 0); }
+  std::vector<double> opacities; // --opacity: once for all surfaces or once per surface
+  int layers = kDefaultLayers;   // --layers K: crossings per ray composited (and in --aov roots)
   std::string sceneFile;
   std::vector<std::string> params; // NAME=VALUE
   std::string size = "512x512";
@@ -41,18 +43,31 @@ struct SceneOptions {
   void imageSize(int& width, int& height) const;
 };
 
-struct CompiledScene {
+// One visible surface of a compositing scene, compiled.
+struct CompiledSurface {
   expr::BoundFormula bound;
   expr::Tape tape;
+  int index = 0; // in scene order
+};
+
+struct CompiledScene {
+  expr::BoundFormula bound; // the first surface
+  expr::Tape tape;
+  // The visible surfaces, where the scene is layered (Scene::layered) or all crossings are
+  // asked for (--aov roots): the compositing renderers' (RenderRequest::surfaces). Empty: the
+  // first surface alone, opaque, first root.
+  std::vector<CompiledSurface> surfaces;
+  int degree = 1; // the highest of the surfaces rendered
 };
 
 // A scene file: TOML (.toml) or SURFER (.jsurf); the .jsurf keys Surfcast ignores are added to
 // unsupported. Throws UserError (2: FILE:LINE: what; 3: unreadable).
 Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupported);
 
-// Parses, binds and compiles the scene's formula. Throws UserError with the formula error
-// and a caret under its column.
-CompiledScene compileScene(const Scene& scene);
+// Parses, binds and compiles the scene's formulas. Throws UserError with the formula error
+// and a caret under its column (and the surface's number where the scene has several).
+// allCrossings: compile for compositing even where the scene is one opaque surface.
+CompiledScene compileScene(const Scene& scene, bool allCrossings = false);
 
 // The request that renders scene as it is (its camera, clip and shading) at width x height,
 // with compiled's formula: the command, the benchmarks and the Python package start from it.

@@ -73,6 +73,14 @@ struct CertifiedRoot {
   double w = -1.0;    // the root in w where found
   Certainty certainty = Certainty::Certain;
   int steps = 0;
+  // Where the search for the next root may start (all crossings, core/ray_layers.h): the end of
+  // the bracket or isolating interval that holds this root, so that [w, next] holds no other
+  // root farther than the tolerance from w. Meaningful where found.
+  double next = -1.0;
+  // An uncertain answer from a bracket narrower than the tolerance without a certain sign
+  // change: the ray touches zero there (a root of even multiplicity) or passes within the
+  // bound of it.
+  bool touching = false;
   bool certain() const { return certainty == Certainty::Certain; }
 };
 
@@ -192,10 +200,12 @@ template <class Real, int N>
   constexpr double unit = WorkingPrecision<Real>::unit;
   CertifiedRoot result;
   if (!(a < b)) return result;
+  double lo = a, hi = b;
   const auto uncertain = [&](double w) {
     result.certainty = Certainty::Uncertain;
     result.found = w >= 0.0;
     result.w = w;
+    result.next = std::max(w, hi);
     return result;
   };
   if (!std::isfinite(bound)) return uncertain(-1.0);
@@ -215,7 +225,7 @@ template <class Real, int N>
     split(base.data(), d, WorkingPrecision<Real>::param(a / b), left.data()); // base: r on [a, b]
   }
   c = base;
-  double e = baseBound, lo = a, hi = b, t = -1.0;
+  double e = baseBound, t = -1.0;
   bool isolated = false, allCertain = false;
   for (; result.steps < opt.maxSteps; ++result.steps) {
     t = firstPolygonZero(c.data(), d, e);
@@ -228,9 +238,13 @@ template <class Real, int N>
                                sign(WorkingPrecision<Real>::value(c[static_cast<std::size_t>(d)]), e) <
                            0;
       if (width <= opt.tolerance) {
-        if (!bracket) return uncertain(lo + t * width); // a touching ray: no certain sign change
+        if (!bracket) { // a touching ray: no certain sign change
+          result.touching = true;
+          return uncertain(lo + t * width);
+        }
         result.found = true;
         result.w = lo + t * width;
+        result.next = hi;
         return result;
       }
       if (bracket && signChanges(c.data(), d, e, allCertain) == 1) {
@@ -272,6 +286,7 @@ template <class Real, int N>
   const double local = newtonBisection<Real, N>(c.data(), d, t, opt.tolerance / width);
   result.found = true;
   result.w = lo + local * width;
+  result.next = hi; // the only root of [lo, hi]
   if (width <= 2.0 * opt.positionWidth) return result;
   if (!allCertain) return uncertain(result.w);
   // The only root of [lo, hi] lies between w - δ and w + δ if r has c_0's sign at the left and

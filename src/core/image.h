@@ -29,15 +29,23 @@ struct SurfaceBuffers {
   std::vector<double> depth;    // distance along the ray from its origin (eye, or eye plane)
   std::vector<double> position; // world-space hit point
   std::vector<double> normal;   // world-space unit normal (∇f / |∇f|, facing the viewer)
+  // All crossings (RenderRequest::rootLayers): per pixel `layers` entries, k-th crossing's
+  // distance along the ray (as depth) and its surface's index in scene order; NaN past the last.
+  int layers = 0;
+  std::vector<double> layerDepth;
+  std::vector<double> layerSurface;
 
-  void resize(int w, int h) {
+  void resize(int w, int h, int crossings = 0) {
     width = w;
     height = h;
+    layers = crossings;
     const std::size_t n = static_cast<std::size_t>(w) * h;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     depth.assign(n, nan);
     position.assign(3 * n, nan);
     normal.assign(3 * n, nan);
+    layerDepth.assign(n * static_cast<std::size_t>(crossings), nan);
+    layerSurface.assign(n * static_cast<std::size_t>(crossings), nan);
   }
   bool hit(int x, int y) const { return !std::isnan(depth[static_cast<std::size_t>(y) * width + x]); }
 };

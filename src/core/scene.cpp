@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -9,19 +10,52 @@
 
 namespace sc {
 
+expr::ParameterMap SceneSurface::parameterValues() const {
+  expr::ParameterMap m;
+  for (const ParameterRange& p : parameters) m[p.name] = p.value;
+  return m;
+}
+
+SceneSurface Scene::surface(int i) const {
+  if (i > 0) return moreSurfaces.at(static_cast<std::size_t>(i - 1));
+  return SceneSurface{formula, parameters, shading.front, shading.back, opacity, visible};
+}
+
+void Scene::setSurface(int i, const SceneSurface& s) {
+  if (i > 0) {
+    moreSurfaces.at(static_cast<std::size_t>(i - 1)) = s;
+    return;
+  }
+  formula = s.formula;
+  parameters = s.parameters;
+  shading.front = s.front;
+  shading.back = s.back;
+  opacity = s.opacity;
+  visible = s.visible;
+}
+
 expr::ParameterMap Scene::parameterValues() const {
   expr::ParameterMap m;
   for (const ParameterRange& p : parameters) m[p.name] = p.value;
   return m;
 }
 
-void Scene::setParameter(const std::string& parameter, double value) {
+namespace {
+
+void setIn(std::vector<ParameterRange>& parameters, const std::string& parameter, double value) {
   for (ParameterRange& p : parameters)
     if (p.name == parameter) {
       p.value = value;
       return;
     }
   parameters.push_back({parameter, value, std::min(0.0, value), std::max(1.0, value)});
+}
+
+} // namespace
+
+void Scene::setParameter(const std::string& parameter, double value) {
+  setIn(parameters, parameter, value);
+  for (SceneSurface& s : moreSurfaces) setIn(s.parameters, parameter, value);
 }
 
 namespace {
@@ -81,7 +115,7 @@ private:
   std::string m_file;
 };
 
-void readParameters(const Reader& r, const toml::table& t, Scene& s) {
+void readParameters(const Reader& r, const toml::table& t, std::vector<ParameterRange>& into) {
   for (auto&& [key, node] : t) {
     ParameterRange p;
     p.name = std::string(key.str());
@@ -98,7 +132,7 @@ void readParameters(const Reader& r, const toml::table& t, Scene& s) {
       p.max = pt.contains("max") ? r.number(*pt.get("max"), "max") : std::max(1.0, 2.0 * p.value);
       if (!(p.min <= p.value && p.value <= p.max)) r.fail(node, "parameter " + p.name + ": need min <= value <= max");
     }
-    s.parameters.push_back(p);
+    into.push_back(p);
   }
 }
 
@@ -147,6 +181,56 @@ void readMaterial(const Reader& r, const toml::table& t, Material& m, const std:
   if (const toml::node* n = t.get("shininess")) m.shininess = r.number(*n, "shininess");
 }
 
+void readMaterials(const Reader& r, const toml::node& n, Material& front, Material& back) {
+  const toml::table& mt = r.table(n, "[material]");
+  r.allowOnly(mt, {"front", "back"}, "[material]");
+  if (const toml::node* f = mt.get("front"))
+    readMaterial(r, r.table(*f, "[material.front]"), front, "[material.front]");
+  if (const toml::node* b = mt.get("back")) readMaterial(r, r.table(*b, "[material.back]"), back, "[material.back]");
+}
+
+double readOpacity(const Reader& r, const toml::node& n) {
+  const double v = r.number(n, "opacity");
+  if (!(v >= 0.0 && v <= 1.0)) r.fail(n, "opacity must be in 0..1 (1: opaque, 0: invisible)");
+  return v;
+}
+
+// [[surface]] tables: each a formula with its own parameters (after the scene's shared
+// [parameters]), material and opacity. The first becomes the scene's own fields.
+void readSurfaces(const Reader& r, const toml::node& node, Scene& s) {
+  const toml::array* a = node.as_array();
+  if (!a || a->empty()) r.fail(node, "surface must be an array of tables: [[surface]] with a formula each");
+  if (a->size() > static_cast<std::size_t>(kMaxSurfaces))
+    r.fail(*a->get(kMaxSurfaces), "at most " + std::to_string(kMaxSurfaces) + " [[surface]] tables: remove some");
+  const std::vector<ParameterRange> shared = s.parameters;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& sn = *a->get(i);
+    const toml::table& st = r.table(sn, "[[surface]]");
+    r.allowOnly(st, {"formula", "parameters", "material", "opacity", "visible"}, "[[surface]]");
+    if (!st.contains("formula")) r.fail(sn, "[[surface]] needs a formula = \"...\"");
+    SceneSurface surface{"", shared, s.shading.front, s.shading.back, 1.0, true};
+    surface.formula = r.string(*st.get("formula"), "formula");
+    if (const toml::node* n = st.get("parameters")) {
+      std::vector<ParameterRange> own;
+      readParameters(r, r.table(*n, "[surface.parameters]"), own);
+      for (const ParameterRange& p : own) {
+        auto same = std::find_if(surface.parameters.begin(), surface.parameters.end(),
+                                 [&](const ParameterRange& q) { return q.name == p.name; });
+        if (same != surface.parameters.end()) *same = p;
+        else surface.parameters.push_back(p);
+      }
+    }
+    if (const toml::node* n = st.get("material")) readMaterials(r, *n, surface.front, surface.back);
+    if (const toml::node* n = st.get("opacity")) surface.opacity = readOpacity(r, *n);
+    if (const toml::node* n = st.get("visible")) {
+      if (!n->is_boolean()) r.fail(*n, "visible must be true or false");
+      surface.visible = n->as_boolean()->get();
+    }
+    if (i == 0) s.setSurface(0, surface);
+    else s.moreSurfaces.push_back(surface);
+  }
+}
+
 void readLights(const Reader& r, const toml::node& node, Scene& s) {
   const toml::array* a = node.as_array();
   if (!a) r.fail(node, "light must be an array of tables: [[light]]");
@@ -176,28 +260,31 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
   const Reader r(fileName);
   r.allowOnly(root,
               {"name", "title", "formula", "description", "source", "parameters", "clip", "camera", "material", "light",
-               "background"},
+               "background", "opacity", "surface"},
               "the scene");
   Scene s;
-  if (!root.contains("formula")) throw SceneError(fileName, 1, "scene has no formula: add formula = \"...\"");
-  s.formula = r.string(*root.get("formula"), "formula");
+  const toml::node* surfaces = root.get("surface");
+  if (surfaces) {
+    for (const char* key : {"formula", "material", "opacity"})
+      if (const toml::node* n = root.get(key))
+        r.fail(*n, std::string("'") + key + "' belongs in the [[surface]] tables when a scene has them");
+  } else if (!root.contains("formula")) {
+    throw SceneError(fileName, 1, "scene has no formula: add formula = \"...\" (or [[surface]] tables)");
+  } else {
+    s.formula = r.string(*root.get("formula"), "formula");
+  }
   if (const toml::node* n = root.get("name")) s.name = r.string(*n, "name");
   if (const toml::node* n = root.get("title")) s.title = r.string(*n, "title");
   if (const toml::node* n = root.get("description")) s.description = r.string(*n, "description");
   if (const toml::node* n = root.get("source")) s.source = r.string(*n, "source");
-  if (const toml::node* n = root.get("parameters")) readParameters(r, r.table(*n, "[parameters]"), s);
+  if (const toml::node* n = root.get("parameters")) readParameters(r, r.table(*n, "[parameters]"), s.parameters);
   if (const toml::node* n = root.get("clip")) readClip(r, r.table(*n, "[clip]"), s);
   if (const toml::node* n = root.get("camera")) readCamera(r, r.table(*n, "[camera]"), s);
-  if (const toml::node* n = root.get("material")) {
-    const toml::table& mt = r.table(*n, "[material]");
-    r.allowOnly(mt, {"front", "back"}, "[material]");
-    if (const toml::node* f = mt.get("front"))
-      readMaterial(r, r.table(*f, "[material.front]"), s.shading.front, "[material.front]");
-    if (const toml::node* b = mt.get("back"))
-      readMaterial(r, r.table(*b, "[material.back]"), s.shading.back, "[material.back]");
-  }
+  if (const toml::node* n = root.get("material")) readMaterials(r, *n, s.shading.front, s.shading.back);
+  if (const toml::node* n = root.get("opacity")) s.opacity = readOpacity(r, *n);
   if (const toml::node* n = root.get("light")) readLights(r, *n, s);
   if (const toml::node* n = root.get("background")) s.shading.background = r.color4(*n, "background");
+  if (surfaces) readSurfaces(r, *surfaces, s);
   return s;
 }
 
@@ -213,17 +300,41 @@ toml::table tomlMaterial(const Material& m) {
                      {"shininess", m.shininess}};
 }
 
+toml::table tomlParameters(const std::vector<ParameterRange>& parameters) {
+  toml::table params;
+  for (const ParameterRange& p : parameters)
+    params.insert(p.name, toml::table{{"value", p.value}, {"min", p.min}, {"max", p.max}});
+  return params;
+}
+
+toml::table tomlMaterials(const Material& front, const Material& back) {
+  return toml::table{{"front", tomlMaterial(front)}, {"back", tomlMaterial(back)}};
+}
+
 } // namespace
 
 std::string sceneToToml(const Scene& s) {
   toml::table root;
   if (!s.name.empty()) root.insert("name", s.name);
   if (!s.title.empty()) root.insert("title", s.title);
-  root.insert("formula", s.formula);
-  toml::table params;
-  for (const ParameterRange& p : s.parameters)
-    params.insert(p.name, toml::table{{"value", p.value}, {"min", p.min}, {"max", p.max}});
-  root.insert("parameters", params);
+  if (s.moreSurfaces.empty()) { // the one-surface form, as the gallery's files are written
+    root.insert("formula", s.formula);
+    root.insert("parameters", tomlParameters(s.parameters));
+    root.insert("material", tomlMaterials(s.shading.front, s.shading.back));
+    if (s.opacity < 1.0) root.insert("opacity", s.opacity);
+  } else {
+    toml::array surfaces;
+    for (int i = 0; i < s.surfaceCount(); ++i) {
+      const SceneSurface f = s.surface(i);
+      toml::table t{{"formula", f.formula},
+                    {"parameters", tomlParameters(f.parameters)},
+                    {"material", tomlMaterials(f.front, f.back)},
+                    {"opacity", f.opacity}};
+      if (!f.visible) t.insert("visible", false);
+      surfaces.push_back(std::move(t));
+    }
+    root.insert("surface", std::move(surfaces));
+  }
   const char* shape = s.clip.shape == ClipShape::Sphere ? "sphere" : s.clip.shape == ClipShape::Box ? "box" : "none";
   root.insert("clip", toml::table{{"shape", shape},
                                   {"radius", s.clip.radius},
@@ -237,8 +348,6 @@ std::string sceneToToml(const Scene& s) {
                           {"eye", tomlVector(c.eye)},
                           {"target", tomlVector(c.target)},
                           {"up", tomlVector(c.up)}});
-  root.insert("material",
-              toml::table{{"front", tomlMaterial(s.shading.front)}, {"back", tomlMaterial(s.shading.back)}});
   toml::array lights;
   for (const Light& l : s.shading.lights)
     lights.push_back(toml::table{{"direction", tomlVector(l.direction)}, {"color", tomlVector(l.color)}});

@@ -20,11 +20,30 @@ struct ParameterRange {
   double max = 1.0;
 };
 
+// A surface of a scene after the first: its own formula, parameter values, two-sided material
+// and opacity. The first surface is the scene's own formula, parameters, shading.front/back and
+// opacity, so that a one-surface scene reads as it always did.
+struct SceneSurface {
+  std::string formula;
+  std::vector<ParameterRange> parameters;
+  Material front, back;
+  double opacity = 1.0;
+  bool visible = true;
+
+  expr::ParameterMap parameterValues() const;
+};
+
+// The most surfaces a scene holds (scene files' [[surface]] tables, --formula repeated).
+inline constexpr int kMaxSurfaces = 8;
+
 struct Scene {
   std::string name;  // command-line name, e.g. barth-sextic
   std::string title; // human title
   std::string formula;
   std::vector<ParameterRange> parameters;
+  double opacity = 1.0;                   // of the first surface, 0..1
+  bool visible = true;                    // of the first surface (the viewer's hide)
+  std::vector<SceneSurface> moreSurfaces; // surfaces 2..kMaxSurfaces, in scene order
   ClipVolume clip;
   std::optional<Camera> camera; // default: defaultCamera(clip)
   ShadingModel shading = ShadingModel::standard();
@@ -32,9 +51,17 @@ struct Scene {
   std::string source;
 
   expr::ParameterMap parameterValues() const;
-  // Sets (or adds) a parameter value, keeping its range.
+  // Sets (or adds) a parameter value, keeping its range, in every surface.
   void setParameter(const std::string& name, double value);
   Camera effectiveCamera() const { return camera ? *camera : defaultCamera(clip); }
+
+  int surfaceCount() const { return 1 + static_cast<int>(moreSurfaces.size()); }
+  // Surface i in scene order (0: the scene's own fields), as a copy.
+  SceneSurface surface(int i) const;
+  // Writes surface i back (0: into the scene's own fields).
+  void setSurface(int i, const SceneSurface& surface);
+  // Whether the scene needs the compositing renderers: several surfaces or one not opaque.
+  bool layered() const { return !moreSurfaces.empty() || opacity < 1.0; }
 };
 
 // An error in a scene file, with file and line.

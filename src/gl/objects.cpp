@@ -67,11 +67,13 @@ BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const 
   return t;
 }
 
-void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to) {
+void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to,
+                    std::size_t offsetBytes) {
   gl.BindBuffer(GL_PIXEL_PACK_BUFFER, to.buffer.id());
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
   gl.ReadBuffer(attachment);
-  gl.ReadPixels(0, 0, width, height, formatOf(internalFormat), typeOf(internalFormat), nullptr);
+  gl.ReadPixels(0, 0, width, height, formatOf(internalFormat), typeOf(internalFormat),
+                reinterpret_cast<void*>(offsetBytes)); // NOLINT: an offset into the pack buffer
   gl.BindBuffer(GL_PIXEL_PACK_BUFFER, 0);
 }
 

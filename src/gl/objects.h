@@ -115,6 +115,7 @@ BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const 
 
 // Copies a color attachment (width x height texels) of the bound read framebuffer into the
 // buffer of a buffer texture of the same format, row after row, on the GPU (a pixel-pack copy).
-void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to);
+void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to,
+                    std::size_t offsetBytes = 0);
 
 } // namespace sc::gl

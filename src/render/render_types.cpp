@@ -1,17 +1,27 @@
 #include "render/render_types.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
 namespace sc {
 
 // Box filter of an s x s supersampled image.
-FrustumMap runCpuStage(const RenderRequest& req, FrustumForm& form, RenderStats& stats, bool extended) {
+FrustumMap runCpuStage(const RenderRequest& req, FrustumForm& form, RenderStats& stats, bool extended,
+                       const expr::Tape* formula) {
   const FrustumMap map(req.camera, req.clip, static_cast<double>(req.width) / req.height);
-  form.compute(*req.formula, map, req.degree, extended);
-  stats.sampleSeconds = form.timing().sampleSeconds;
-  stats.coefficientSeconds = form.timing().coefficientSeconds;
-  stats.estimatedRelativeError = form.estimatedRelativeError();
+  form.compute(formula ? *formula : *req.formula, map, req.degree, extended);
+  stats.sampleSeconds += form.timing().sampleSeconds;
+  stats.coefficientSeconds += form.timing().coefficientSeconds;
+  stats.estimatedRelativeError = std::max(stats.estimatedRelativeError, form.estimatedRelativeError());
+  return map;
+}
+
+FrustumMap runCpuStages(const RenderRequest& req, std::vector<FrustumForm>& forms, RenderStats& stats, bool extended) {
+  forms.resize(req.surfaces.size());
+  FrustumMap map(req.camera, req.clip, static_cast<double>(req.width) / req.height);
+  for (std::size_t s = 0; s < req.surfaces.size(); ++s)
+    map = runCpuStage(req, forms[s], stats, extended, req.surfaces[s].formula);
   return map;
 }
 
@@ -32,6 +42,13 @@ Image downsampleBox(const Image& big, int s) {
 
 void checkRenderRequest(const RenderRequest& r) {
   if (!r.formula) throw std::invalid_argument("no formula to render");
+  if (r.surfaces.size() > 8) throw std::invalid_argument("at most 8 surfaces in a scene");
+  for (const RenderSurface& s : r.surfaces) {
+    if (!s.formula) throw std::invalid_argument("a surface without a formula");
+    if (!(s.opacity >= 0.0 && s.opacity <= 1.0)) throw std::invalid_argument("opacity must be in 0..1");
+  }
+  if (r.layers < 1 || r.layers > kMaxLayers)
+    throw std::invalid_argument("layers must be 1.." + std::to_string(kMaxLayers));
   if (r.width < 1 || r.height < 1 || r.width > kMaxImageSide || r.height > kMaxImageSide)
     throw std::invalid_argument("image size " + std::to_string(r.width) + "x" + std::to_string(r.height) +
                                 " out of range: each side must be 1.." + std::to_string(kMaxImageSide));

@@ -7,7 +7,24 @@
 #include "core/image.h"
 #include "core/shading.h"
 
+#include <vector>
+
 namespace sc {
+
+// One surface of a compositing render (RenderRequest::surfaces).
+struct RenderSurface {
+  const expr::Tape* formula = nullptr;
+  int index = 0; // in scene order (hidden surfaces are left out of the request): the roots AOV's Sk
+  Material front, back;
+  double opacity = 1.0; // 0..1
+};
+
+// Crossings kept per ray: --layers, 1..16.
+inline constexpr int kMaxLayers = 16;
+inline constexpr int kDefaultLayers = 8;
+// Compositing stops once the accumulated opacity is above this: what lies behind changes the
+// 8-bit colour by at most 0.005 * 255 = 1.3 levels.
+inline constexpr double kOpaqueEnough = 0.995;
 
 struct RenderRequest {
   const expr::Tape* formula = nullptr;
@@ -28,6 +45,15 @@ struct RenderRequest {
   // fill their clip spheres (0-3% empty tiles) and a root range of ~0.8 of the clip interval
   // saves a fraction of one subdivision step.
   int tileSize = -1;
+  // Compositing: every crossing of each of these surfaces along the ray, in order, up to
+  // `layers`, shaded with its own surface's material and blended front to back (core/ray_layers.h).
+  // Used where not empty; formula and degree then are those of surfaces[0] and the highest degree
+  // of them all (each surface's G is computed at that degree, so that the surfaces share M, N and
+  // their texture layouts). Empty: the first root of formula, opaque (the fast path).
+  std::vector<RenderSurface> surfaces;
+  int layers = kDefaultLayers;
+  bool rootLayers = false; // also fill SurfaceBuffers' Zk, Sk for k < layers (--aov roots)
+  bool compositing() const { return !surfaces.empty(); }
 };
 
 struct RenderStats {
@@ -52,6 +78,8 @@ struct RenderStats {
   long long rays = 0;
   long long repaired = 0;
   long long undecided = 0;
+  long long touching = 0;    // compositing: crossings flagged as touching (even multiplicity, CertifiedRoot::touching)
+  long long layersFound = 0; // compositing: crossings found (with layers ≤ RenderRequest::layers per ray)
   bool certified = false;
   double repairedFraction() const { return rays > 0 ? static_cast<double>(repaired) / static_cast<double>(rays) : 0.0; }
   double undecidedFraction() const {
@@ -76,7 +104,13 @@ void checkRenderRequest(const RenderRequest& request);
 // The CPU stage both renderers share: the frustum map of the request, G into form, and its
 // timings and accuracy estimate into stats. `extended`: G also in double-double
 // (FrustumForm::compute).
-FrustumMap runCpuStage(const RenderRequest& request, FrustumForm& form, RenderStats& stats, bool extended = false);
+// formula: the request's own where null (compositing: each surface's, at the request's degree;
+// the stage's timings add up).
+FrustumMap runCpuStage(const RenderRequest& request, FrustumForm& form, RenderStats& stats, bool extended = false,
+                       const expr::Tape* formula = nullptr);
+// The CPU stage of every surface of a compositing request into forms (resized to match).
+FrustumMap runCpuStages(const RenderRequest& request, std::vector<FrustumForm>& forms, RenderStats& stats,
+                        bool extended);
 
 // Box filter of an s x s supersampled image.
 Image downsampleBox(const Image& big, int s);

@@ -116,29 +116,41 @@ bool firstInUnit(const fmpz_poly_t q, int depth, fmpz_t index, fmpz_t outIndex, 
   return found;
 }
 
+// q(s) = 2^(24 n) p(a + (b - a) s) on [a, b] = [lo - margin, hi + margin] rounded out to a
+// 2^-24 grid (returned in a, b as multiples of 2^-24).
+void toUnit(const fmpz_poly_t p, double lo, double hi, fmpz_poly_t q, double& a, double& b) {
+  const slong n = fmpz_poly_degree(p);
+  const int k = 24;
+  a = std::floor(std::ldexp(lo - kClipMargin, k));
+  b = std::ceil(std::ldexp(hi + kClipMargin, k));
+  fmpz_poly_set(q, p);
+  for (slong j = 0; j <= n; ++j) fmpz_mul_2exp(q->coeffs + j, q->coeffs + j, static_cast<ulong>(k * (n - j)));
+  fmpz_t c;
+  fmpz_init(c);
+  fmpz_set_si(c, static_cast<slong>(a));
+  fmpz_poly_taylor_shift(q, q, c); // q(x) = P(a + x), P(x) = 2^(kn) p(x / 2^k)
+  fmpz_set_si(c, static_cast<slong>(b - a));
+  fmpz_t power;
+  fmpz_init_set_ui(power, 1);
+  for (slong j = 0; j <= n; ++j) { // x = (b - a) s
+    fmpz_mul(q->coeffs + j, q->coeffs + j, power);
+    fmpz_mul(power, power, c);
+  }
+  fmpz_clear(power);
+  fmpz_clear(c);
+}
+
+constexpr int kUnitBits = 24; // toUnit's grid
+
 // The first root of p in [lo, hi] (ExactOracle::trace's rules); p is not zero.
 ExactHit firstRootOf(const fmpz_poly_t p, double lo, double hi) {
   ExactHit out;
   const slong n = fmpz_poly_degree(p);
   if (n < 1) return out;
-  // [a, b] = [lo - margin, hi + margin] on a 2^-24 grid, and q(s) = 2^(24 n) p(a + (b - a) s).
-  const int k = 24;
-  const double a = std::floor(std::ldexp(lo - kClipMargin, k)), b = std::ceil(std::ldexp(hi + kClipMargin, k));
+  double a = 0.0, b = 0.0;
   IntegerPoly q;
-  fmpz_poly_set(q.v, p);
-  for (slong j = 0; j <= n; ++j) fmpz_mul_2exp(q.v->coeffs + j, q.v->coeffs + j, static_cast<ulong>(k * (n - j)));
-  fmpz_t c;
-  fmpz_init(c);
-  fmpz_set_si(c, static_cast<slong>(a));
-  fmpz_poly_taylor_shift(q.v, q.v, c); // q(x) = P(a + x), P(x) = 2^(kn) p(x / 2^k)
-  fmpz_set_si(c, static_cast<slong>(b - a));
-  fmpz_t power;
-  fmpz_init_set_ui(power, 1);
-  for (slong j = 0; j <= n; ++j) { // x = (b - a) s
-    fmpz_mul(q.v->coeffs + j, q.v->coeffs + j, power);
-    fmpz_mul(power, power, c);
-  }
-  fmpz_clear(power);
+  toUnit(p, lo, hi, q.v, a, b);
+  const int k = kUnitBits;
   fmpz_t index, found;
   fmpz_init(index);
   fmpz_init(found);
@@ -156,8 +168,74 @@ ExactHit firstRootOf(const fmpz_poly_t p, double lo, double hi) {
   }
   fmpz_clear(index);
   fmpz_clear(found);
-  fmpz_clear(c);
   return out;
+}
+
+// The sign of q at s = m / 2^depth, exactly.
+int signAt(const fmpz_poly_t q, const fmpz_t m, int depth) {
+  Rational s;
+  fmpq_set_fmpz_frac(s.v, m, one());
+  fmpq_div_2exp(s.v, s.v, static_cast<flint_bitcnt_t>(depth));
+  Rational value;
+  fmpz_poly_evaluate_fmpq(value.v, q, s.v);
+  return fmpq_sgn(value.v);
+}
+
+// Every root of q in [0, 1) in order, up to `limit`: VCA bisection until each part holds one
+// sign variation (one simple root, with a sign change at its ends), then bisection by exact
+// signs to width 2^-kMaxDepth. A part still holding several variations at that width is a
+// multiple root or a cluster: one entry, marked multiple. Roots as s in [0, 1).
+void allInUnit(const fmpz_poly_t q, const fmpz_poly_t whole, int depth, fmpz_t index, std::size_t limit,
+               std::vector<std::pair<double, bool>>& roots) {
+  if (roots.size() >= limit) return;
+  if (fmpz_is_zero(q->coeffs)) { // a root at this part's left end, of multiplicity m; the rest of q is q / s^m
+    slong m = 0;
+    while (fmpz_is_zero(q->coeffs + m)) ++m;
+    roots.push_back({std::ldexp(fmpz_get_d(index), -depth), m > 1});
+    IntegerPoly rest;
+    fmpz_poly_shift_right(rest.v, q, m);
+    allInUnit(rest.v, whole, depth, index, limit, roots);
+    return;
+  }
+  const int v = rootsInUnitBound(q);
+  if (v == 0) return;
+  if (v == 1) {
+    // One simple root in (m, m + 1) / 2^depth: bisect on `whole`'s exact signs.
+    fmpz_t lo, mid;
+    fmpz_init_set(lo, index);
+    fmpz_init(mid);
+    const int sLo = signAt(whole, lo, depth);
+    double exact = -1.0;
+    int d = depth;
+    for (; d < kMaxDepth; ++d) {
+      fmpz_mul_2exp(lo, lo, 1);
+      fmpz_add_ui(mid, lo, 1);
+      const int sMid = signAt(whole, mid, d + 1);
+      if (sMid == 0) {
+        exact = std::ldexp(fmpz_get_d(mid), -(d + 1));
+        break;
+      }
+      if (sMid == sLo) fmpz_set(lo, mid);
+    }
+    roots.push_back({exact >= 0.0 ? exact : std::ldexp(fmpz_get_d(lo) + 0.5, -d), false});
+    fmpz_clear(lo);
+    fmpz_clear(mid);
+    return;
+  }
+  if (depth >= kMaxDepth) {
+    roots.push_back({std::ldexp(fmpz_get_d(index) + 0.5, -depth), true});
+    return;
+  }
+  IntegerPoly left, right;
+  halves(q, left.v, right.v);
+  fmpz_t child;
+  fmpz_init(child);
+  fmpz_mul_2exp(child, index, 1);
+  allInUnit(left.v, whole, depth + 1, child, limit, roots);
+  fmpz_add_ui(child, child, 1);
+  // The midpoint root, if any, was found as the right half's left end.
+  allInUnit(right.v, whole, depth + 1, child, limit, roots);
+  fmpz_clear(child);
 }
 
 } // namespace
@@ -251,6 +329,60 @@ double ExactOracle::bernsteinDistance(const expr::Tree& folded, const glm::dvec3
     worst = std::max(worst, fmpq_get_d(diff.v)); // rounded: a test's measure, not a bound
   }
   return worst;
+}
+
+ExactCrossings ExactOracle::traceAll(int p, int q, std::size_t limit) const {
+  ExactCrossings out;
+  const double u = (p + 0.5) / m_width, v = (q + 0.5) / m_height;
+  const Interval clip = m_map.clipInterval(u, v);
+  if (clip.empty()) return out;
+  const glm::dvec3 a = m_map.worldFromFrustum(u, v, 0.0), b = m_map.worldFromFrustum(u, v, 1.0);
+  RationalPoly ray;
+  rayPolynomial(m_formula, a, b, setGrid, ray.v);
+  IntegerPoly numerator;
+  fmpq_poly_get_numerator(numerator.v, ray.v);
+  if (fmpz_poly_is_zero(numerator.v)) {
+    out.ambiguous = true; // the ray lies in the surface
+    return out;
+  }
+  return allRootsOf(numerator.v, clip.lo, clip.hi, limit);
+}
+
+ExactCrossings ExactOracle::allRootsOf(const fmpz_poly_struct* p, double lo, double hi, std::size_t limit) {
+  ExactCrossings out;
+  if (fmpz_poly_degree(p) < 1) return out;
+  double a = 0.0, b = 0.0;
+  IntegerPoly q;
+  toUnit(p, lo, hi, q.v, a, b);
+  std::vector<std::pair<double, bool>> roots;
+  fmpz_t index;
+  fmpz_init(index);
+  allInUnit(q.v, q.v, 0, index, limit + 1, roots); // one more: is the last one within the margin of hi?
+  fmpz_clear(index);
+  double last = -1.0;
+  for (const auto& [s, multiple] : roots) {
+    const double w = std::ldexp(a + (b - a) * s, -kUnitBits);
+    if (w > hi + kClipMargin) break;
+    if (w < lo + kClipMargin || std::fabs(w - hi) <= kClipMargin || multiple) out.ambiguous = true;
+    if (last >= 0.0 && w - last < kCrossingSeparation) out.ambiguous = true;
+    if (w < lo - kClipMargin) continue;
+    last = w;
+    if (out.w.size() < limit) out.w.push_back(w);
+  }
+  return out;
+}
+
+ExactCrossings ExactOracle::allRootsOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi,
+                                              std::size_t limit) {
+  IntegerPoly p, factor;
+  fmpz_poly_one(p.v);
+  for (const auto& [num, den] : roots) {
+    fmpz_poly_zero(factor.v);
+    fmpz_poly_set_coeff_si(factor.v, 0, -num);
+    fmpz_poly_set_coeff_si(factor.v, 1, den);
+    fmpz_poly_mul(p.v, p.v, factor.v);
+  }
+  return allRootsOf(p.v, lo, hi, limit);
 }
 
 ExactHit ExactOracle::firstRootOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi) {

@@ -22,6 +22,9 @@
 #include "core/expr/ast.h"
 #include "core/frustum.h"
 
+#include <flint/fmpz_poly.h>
+
+#include <cstddef>
 #include <utility>
 #include <vector>
 
@@ -35,10 +38,25 @@ struct ExactHit {
 
 inline constexpr double kClipMargin = 1e-5; // in w
 
+// Every crossing of a ray in its clip interval, in order (ExactOracle::traceAll). Ambiguous,
+// besides the first root's rules: any multiple root or cluster, or two crossings closer than
+// kCrossingSeparation in w, which no renderer with a position width δ (the GPU's 1e-4) can
+// count the same way as the exact ray does.
+struct ExactCrossings {
+  bool ambiguous = false;
+  std::vector<double> w;
+};
+inline constexpr double kCrossingSeparation = 1e-3;
+
 class ExactOracle {
 public:
   ExactOracle(const expr::Tree& folded, const FrustumMap& map, int width, int height);
   ExactHit trace(int p, int q) const;
+  // The first `limit` crossings of pixel (p, q)'s ray.
+  ExactCrossings traceAll(int p, int q, std::size_t limit) const;
+  // The crossings in [lo, hi] of Π (den_i w - num_i): the all-roots oracle's self-test.
+  static ExactCrossings allRootsOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi,
+                                          std::size_t limit);
   // The first root in [lo, hi] of Π (den_i w - num_i) over the given (num_i, den_i), by the
   // same isolation: the oracle's self-test.
   static ExactHit firstRootOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi);
@@ -50,6 +68,8 @@ public:
                                   const std::vector<DoubleDouble>& coefficients);
 
 private:
+  static ExactCrossings allRootsOf(const fmpz_poly_struct* p, double lo, double hi, std::size_t limit);
+
   const expr::Tree& m_formula;
   const FrustumMap& m_map;
   int m_width, m_height;

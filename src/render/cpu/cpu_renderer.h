@@ -24,6 +24,8 @@ struct RayAnswer {
   bool found = false;
   bool certain = true;
   double w = -1.0, gu = 0.0, gv = 0.0, gw = 0.0;
+  double next = -1.0;    // where the search for the next root may start (CertifiedRoot::next)
+  bool touching = false; // CertifiedRoot::touching
 };
 
 // The CPU renderer's certified trace (double, redone in double-double where double cannot
@@ -40,8 +42,10 @@ public:
 
 private:
   const PixelBasis& basis(PixelBasis& cache, int count, int degree);
+  RenderResult renderLayers(const RenderRequest& request); // RenderRequest::surfaces (cpu_layers.h)
 
   FrustumForm m_form;
+  std::vector<FrustumForm> m_layerForms; // compositing: one G per surface
   PixelBasis m_columns; // M, M' (cached per width and degree)
   PixelBasis m_rows;    // N, N'
 };

@@ -123,17 +123,23 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
   gl::gl.Uniform1i(root.uniform("uTileSize"), m_tileSize);
   gl::gl.Uniform1i(root.uniform("uTileColumns"), m_tileColumns);
   setSurfaceUniforms(root, req, map, width, height);
+  drawClipOutline(root, map);
+  gl::gl.DepthMask(GL_FALSE);
+  gl::gl.DepthFunc(GL_GREATER);
+}
+
+// The clip volume's outline (core/clip_outline.h) as a triangle fan through outline.vert; the
+// whole viewport where there is none (clip none).
+void GpuRenderer::drawClipOutline(gl::Program& p, const FrustumMap& map) {
   std::vector<float> ndc;
   for (const glm::dvec2& uv : clipOutline(map)) {
     ndc.push_back(static_cast<float>(2.0 * uv.x - 1.0));
     ndc.push_back(static_cast<float>(1.0 - 2.0 * uv.y)); // v grows downward
   }
   const GLsizei count = static_cast<GLsizei>(ndc.size() / 2);
-  gl::gl.Uniform1i(root.uniform("uOutlineCount"), count);
-  if (count > 0) gl::gl.Uniform2fv(root.uniform("uOutline[0]"), count, ndc.data());
+  gl::gl.Uniform1i(p.uniform("uOutlineCount"), count);
+  if (count > 0) gl::gl.Uniform2fv(p.uniform("uOutline[0]"), count, ndc.data());
   gl::gl.DrawArrays(count > 0 ? GL_TRIANGLE_FAN : GL_TRIANGLES, 0, count > 0 ? count : 3);
-  gl::gl.DepthMask(GL_FALSE);
-  gl::gl.DepthFunc(GL_GREATER);
 }
 
 void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height,
@@ -211,6 +217,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
     throw std::invalid_argument("image width " + std::to_string(width) + " at degree " + std::to_string(req.degree) +
                                 " exceeds this GPU's texture buffer limit (" + std::to_string(m_maxBufferTexels) +
                                 " texels): lower --size or --aa");
+  if (req.compositing()) return renderComposite(req);
   RenderResult result;
   m_builtProgram = false;
   // Certified: G from double-double, with the stage's error measured (FrustumForm::stageError).
@@ -218,7 +225,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
 
   const auto t0 = Clock::now();
   uploadBases(width, height, req.degree);
-  uploadCoefficients(req.degree);
+  uploadCoefficients(m_form, req.degree);
   const bool surfaceHere = req.surfaceBuffers && s == 1;
   ensureTarget(width, height, surfaceHere);
   throwIfError("uploading G");

@@ -82,6 +82,7 @@ private:
   };
 
   gl::Program& program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers);
+  void drawClipOutline(gl::Program& p, const FrustumMap& map);
   void drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height);
   void uploadBases(int width, int height, int degree);
   int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
@@ -91,19 +92,47 @@ private:
   GLenum texelFormat(int degree) const { return usesDouble(degree) ? GL_RGBA32UI : GL_RGBA32F; }
   int coefficientArraySize(int degree) const;
   int blockTexels(int degree) const; // vec4s in the G block of degree's program
-  void uploadCoefficients(int degree);
+  void uploadCoefficients(const FrustumForm& form, int degree);
   void ensureTarget(int width, int height, bool surfaceBuffers);
   void drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
   void setCertifiedUniforms(gl::Program& root, int degree);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
   void uploadBound(int width, int degree);
+  void computeBound(const FrustumForm& form, int width, int degree, float* into);
+  void uploadBoundValues();
+  float boundUnit(const FrustumForm& form, int degree) const; // E_0's unit (setCertifiedUniforms)
+  // Compositing (RenderRequest::surfaces; gpu_composite.cpp): composite.frag over every
+  // surface's T, the pixels it marked redone by the CPU (cpu_layers.h).
+  RenderResult renderComposite(const RenderRequest& req);
+  void drawCompositePasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats,
+                           Image* color, SurfaceBuffers* surface);
+  void uploadCompositeColumns(const RenderRequest& req, int width);
+  void drawComposite(const RenderRequest& req, const FrustumMap& map, int width, int height, int layerGroup);
+  void ensureCompositeTarget(int width, int height, bool surfaceBuffers);
+  void readRootLayers(const RenderRequest& req, const FrustumMap& map, int width, int height, SurfaceBuffers& surface,
+                      std::vector<char>& marked);
+  void markFrom(GLenum attachment, int width, int height, std::vector<char>& marked);
+  void repairComposite(const RenderRequest& req, const FrustumMap& map, int width, int height,
+                       const std::vector<char>& marked, Image* color, SurfaceBuffers* surface, RenderStats& stats);
+  void uploadColor(const Image& color);
+  void setCompositeUniforms(gl::Program& p, const RenderRequest& req);
+  gl::Program& compositeProgram(int degree, int surfaces, bool surfaceBuffers, bool rootLayers);
   void uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats);
   void uploadTileValues();
   bool anyMarked(int degree);
   void repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
 
   FrustumForm m_form;
+  std::vector<FrustumForm> m_layerForms; // compositing: one G per surface
+  std::map<int, gl::Program> m_compositePrograms;
+  gl::BufferTexture m_tLayers, m_tPrimeLayers; // compositing: T, T' of every surface, one after another
+  std::size_t m_layerBytes = 0;
+  gl::Framebuffer m_compositeFbo;  // color [, position, normal], mark: composite.frag
+  gl::Framebuffer m_rootLayersFbo; // four crossing targets and the mark (ROOT_LAYERS)
+  gl::Texture m_mark, m_rootLayerTargets[4];
+  int m_compositeWidth = 0, m_compositeHeight = 0;
+  bool m_compositeSurfaceBuffers = false;
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_markPrograms, m_shadePrograms;
   gl::Query m_marksQuery; // certified: whether any ray was marked (marks.frag)
   gl::VertexArray m_vao;

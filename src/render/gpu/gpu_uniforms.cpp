@@ -78,10 +78,32 @@ void GpuRenderer::setCertifiedUniforms(gl::Program& root, int degree) {
   // E_0 = ((2d + 12) u + ρ) Σ_j N_qj B_pj (1 + 1e-5), 1e-5 for the float rounding of B and of
   // the sum ((d + 1) u <= 2.5e-6): shaders/README.md, "Certified float". ρ: the CPU stage's
   // error relative to the ray's scale (FrustumForm::stageError), which Σ_j N_qj B_pj bounds.
-  const double u = usesDouble(degree) ? 0x1p-53 : 0x1p-24;
-  const double unit = std::min(((2.0 * degree + 12.0) * u + m_form.stageError()) * (1.0 + 1e-5), 3e38);
-  gl::gl.Uniform1f(root.uniform("uBoundUnit"), static_cast<float>(unit));
+  gl::gl.Uniform1f(root.uniform("uBoundUnit"), boundUnit(m_form, degree));
   gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
+}
+
+float GpuRenderer::boundUnit(const FrustumForm& form, int degree) const {
+  const double u = usesDouble(degree) ? 0x1p-53 : 0x1p-24;
+  return static_cast<float>(std::min(((2.0 * degree + 12.0) * u + form.stageError()) * (1.0 + 1e-5), 3e38));
+}
+
+// composite.frag's per-surface uniforms: opacities and materials, the bound's units; and the
+// settings it shares with root.frag.
+void GpuRenderer::setCompositeUniforms(gl::Program& p, const RenderRequest& req) {
+  const int surfaces = static_cast<int>(req.surfaces.size());
+  for (int s = 0; s < surfaces; ++s) {
+    const RenderSurface& surface = req.surfaces[static_cast<std::size_t>(s)];
+    const std::string index = "[" + std::to_string(s) + "]";
+    gl::gl.Uniform1f(p.uniform(("uOpacity" + index).c_str()), static_cast<float>(surface.opacity));
+    gl::gl.Uniform1f(p.uniform(("uBoundUnit" + index).c_str()),
+                     boundUnit(m_layerForms[static_cast<std::size_t>(s)], req.degree));
+    setMaterial(p, "uFronts" + index, surface.front);
+    setMaterial(p, "uBacks" + index, surface.back);
+  }
+  gl::gl.Uniform1f(p.uniform("uPositionWidth"), kPositionWidth);
+  gl::gl.Uniform1i(p.uniform("uLayers"), req.layers);
+  const glm::vec4 bg(req.shading.background);
+  gl::gl.Uniform4f(p.uniform("uBackground"), bg.r, bg.g, bg.b, bg.a);
 }
 
 } // namespace sc

@@ -110,9 +110,9 @@ void GpuRenderer::ensureTarget(int width, int height, bool surfaceBuffers) {
 
 // G to the column pass: the uniform block (zero-padded to the size its program declares) or
 // the buffer texture.
-void GpuRenderer::uploadCoefficients(int degree) {
+void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
   const int n = degree + 1;
-  Words g = packCoefficients(m_form.coefficients(), n, pack(degree));
+  Words g = packCoefficients(form.coefficients(), n, pack(degree));
   if (coefficientsInUniformBlock(degree)) {
     g.resize(static_cast<std::size_t>(blockTexels(degree)) * 4, 0u);
     gl::gl.BindBuffer(GL_UNIFORM_BUFFER, m_gBlock.id());
@@ -131,11 +131,18 @@ void GpuRenderer::uploadCoefficients(int degree) {
 // (Sarti at 512 wide: ~1 ms), four j per texel (root.frag's uBound).
 void GpuRenderer::uploadBound(int width, int degree) {
   const int n = degree + 1, kb = (n + 3) / 4;
+  m_boundValues.assign(static_cast<std::size_t>(width) * kb * 4, 0.0f);
+  computeBound(m_form, width, degree, m_boundValues.data());
+  uploadBoundValues();
+}
+
+// B of one form into `into` (width ceil((d+1)/4) texels of four floats).
+void GpuRenderer::computeBound(const FrustumForm& form, int width, int degree, float* into) {
+  const int n = degree + 1, kb = (n + 3) / 4;
   if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
-  const std::vector<double>& g = m_form.coefficients();
+  const std::vector<double>& g = form.coefficients();
   std::vector<double> absG(g.size()), acc(static_cast<std::size_t>(n) * n);
   for (std::size_t i = 0; i < g.size(); ++i) absG[i] = std::fabs(g[i]);
-  m_boundValues.assign(static_cast<std::size_t>(width) * kb * 4, 0.0f);
   for (int p = 0; p < width; ++p) {
     std::fill(acc.begin(), acc.end(), 0.0);
     const double* mp = m_boundBasis.row(p);
@@ -147,9 +154,13 @@ void GpuRenderer::uploadBound(int width, int degree) {
       const double* row = acc.data() + static_cast<std::size_t>(j) * n;
       // Rounded up to float: the bound must not shrink.
       const double b = *std::max_element(row, row + n) * (1.0 + 0x1p-23);
-      m_boundValues[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] = static_cast<float>(b);
+      into[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] = static_cast<float>(b);
     }
   }
+}
+
+// m_boundValues into root.frag's (or composite.frag's) uBound.
+void GpuRenderer::uploadBoundValues() {
   const std::size_t bytes = m_boundValues.size() * sizeof(float);
   if (m_bound.texture.id() == 0 || m_boundBytes != bytes) {
     m_bound = gl::makeBufferTexture(GL_RGBA32F, bytes, m_boundValues.data());

@@ -2,6 +2,7 @@
 
 #include "core/clip_outline.h"
 #include "core/shading.h"
+#include "render/render_types.h"
 
 #include <algorithm>
 #include <string>
@@ -25,7 +26,12 @@ const PassFiles& passFiles(Pass pass) {
                                 "lib/contract.glsl", "shade.frag"}};
   static const PassFiles probe{"fullscreen.vert",
                                {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl", "probe.frag"}};
+  static const PassFiles composite{"outline.vert",
+                                   {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
+                                    "lib/certified_root.glsl", "lib/frustum.glsl", "lib/shading.glsl",
+                                    "lib/contract.glsl", "composite.frag"}};
   switch (pass) {
+  case Pass::Composite: return composite;
   case Pass::Probe: return probe;
   case Pass::Column: return column;
   case Pass::Root: return root;
@@ -46,7 +52,11 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"G_TEXELS", std::to_string(c.blockTexels)},
           {"MAX_OUTLINE", std::to_string(kMaxOutline)},
           {"MAX_LIGHTS", std::to_string(kMaxLights)},
-          {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)}};
+          {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)},
+          {"SURFACES", std::to_string(c.surfaces)},
+          {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
+          {"MAX_LAYERS", std::to_string(kMaxLayers)},
+          {"OPAQUE_ENOUGH", std::to_string(kOpaqueEnough)}};
 }
 
 gl::Program buildPass(Pass pass, const ProgramConfig& config) {

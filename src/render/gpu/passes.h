@@ -28,6 +28,7 @@ enum class Pass {
   Marks,  // marks.frag: whether root.frag marked any ray uncertain (an occlusion query)
   Shade,  // shade.frag: the normal and the shaded color where there is a root
   Probe,  // probe.frag, for the tests only: the root finder on rows of coefficients
+  Composite, // composite.frag over the clip outline: all crossings of several surfaces, blended
 };
 
 struct PassFiles {
@@ -47,6 +48,8 @@ struct ProgramConfig {
   bool inDouble = false; // REAL_IS_DOUBLE
   bool certified = false;
   bool gInBlock = false; // G_IN_BLOCK
+  int surfaces = 1;       // SURFACES (composite.frag)
+  bool rootLayers = false; // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
 };
 
 gl::Defines passDefines(const ProgramConfig& config);

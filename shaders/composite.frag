@@ -1,0 +1,158 @@
+// Compositing, per pixel (p, q) whose ray can meet the clip volume (drawn over its outline): all
+// crossings of SURFACES surfaces along the ray, in order, each shaded with its own surface's
+// material and exact normal, blended front to back (CPU twin: src/render/cpu/cpu_layers.cpp).
+// Each surface s keeps its next crossing w_s, found by the certified finder from where the
+// previous one's bracket ended (certifiedFirstRootNext's next), so the crossings of all
+// surfaces merge by w lazily (they share the frustum map, hence w along the ray): the nearest is
+// shaded and blended, then only its surface searches on. Blending, premultiplied:
+//   C += (1 − A) α c,  A += (1 − A) α,
+// exact order-independent transparency since the crossings come sorted; it stops after
+// uLayers crossings or once A > OPAQUE_ENOUGH (ROOT_LAYERS: runs on for the roots AOV).
+// A pixel any of whose decisions is not certain is marked (CERTIFIED), and the CPU's certified
+// trace redoes it whole (GpuRenderer::repairComposite).
+uniform TEXEL_BUFFER uT;      // column.frag's T of every surface, surface s from texel s uSurfaceTexels
+uniform TEXEL_BUFFER uTPrime; // T' likewise
+uniform int uSurfaceTexels;   // W (d+1) KP
+uniform float uTolerance;
+uniform float uPositionWidth; // δ in w
+uniform int uMaxSteps;
+uniform int uLayers;
+uniform float uOpacity[SURFACES];
+uniform Material uFronts[SURFACES];
+uniform Material uBacks[SURFACES];
+uniform vec4 uBackground;
+// The certified bound (root.frag): B_pj of surface s from texel s uBoundTexels on, and the
+// unit of its ray's start bound.
+uniform samplerBuffer uBound;
+uniform int uBoundTexels; // W ceil((d+1) / 4)
+uniform float uBoundUnit[SURFACES];
+#if ROOT_LAYERS
+uniform int uLayerGroup; // this pass writes crossings 8 g .. 8 g + 7
+layout(location = 0) out vec4 outRoots[4]; // (Z_k, S_k, Z_k+1, S_k+1): distance along the ray, surface; NaN past the last
+layout(location = 4) out vec4 outMark;
+#else
+layout(location = 0) out vec4 outColor;
+#if SURFACE_BUFFERS
+layout(location = 1) out vec4 outPosition; // the nearest crossing: world position, depth; depth < 0: miss
+layout(location = 2) out vec4 outNormal;
+layout(location = 3) out vec4 outMark; // x = 1 where a decision was not certain
+#else
+layout(location = 1) out vec4 outMark;
+#endif
+#endif
+
+float surfaceBound(int s, int p, int q) {
+  const int n = MAX_DEGREE + 1;
+  const int kb = (n + 3) / 4;
+  float sum = 0.0;
+  for (int m = 0; m < kb; ++m) {
+    vec4 b = texelFetch(uBound, s * uBoundTexels + p * kb + m);
+    for (int k = 0; k < 4; ++k)
+      if (4 * m + k < n) sum += float(basisValue(texelFetch(uN, q * n + 4 * m + k))) * b[k];
+  }
+  return uBoundUnit[s] * sum;
+}
+
+// Surface s's first crossing in [from, hi]: w (or -1) and where its next search starts.
+float nextCrossing(int s, int p, int q, float from, float hi, inout bool certain, out float next) {
+  REAL c[MAX_COEFFS];
+  contractFrom(uT, s * uSurfaceTexels, p, q, c);
+  bool sure;
+  REAL nextReal;
+  REAL w = certifiedFirstRootNext(c, REAL(from), REAL(hi), surfaceBound(s, p, q), REAL(uTolerance),
+                                  REAL(uPositionWidth), uMaxSteps, sure, nextReal);
+  certain = certain && sure;
+  next = max(float(nextReal), float(w) + uTolerance);
+  return float(w);
+}
+
+// ∇f at surface s's crossing w (world space), from its ray coefficients with M', N'.
+vec3 gradientAt(int s, int p, int q, float u, float v, float w) {
+  REAL c[MAX_COEFFS];
+  REAL cv[MAX_COEFFS];
+  REAL cu[MAX_COEFFS];
+  contractBothFrom(uT, s * uSurfaceTexels, p, q, c, cv);
+  contractFrom(uTPrime, s * uSurfaceTexels, p, q, cu);
+  REAL root = REAL(w);
+  vec3 g = vec3(float(evaluateBernstein(cu, root)), float(evaluateBernstein(cv, root)),
+                float(evaluateBernsteinDerivative(c, root)));
+  return inverse(transpose(frustumJacobian(u, v, w))) * g;
+}
+
+// One loop with one call of the finder (llvmpipe inlines every call, so each call site is a
+// copy of the finder to compile): its first SURFACES iterations find each surface's first
+// crossing, the others take the nearest crossing, blend it and search on in its surface.
+void main() {
+  int p, q;
+  float u, v;
+  pixelOf(p, q, u, v);
+  vec2 clip = clipInterval(u, v);
+  bool certain = true;
+  float w[SURFACES];
+  float next[SURFACES];
+  vec3 color = vec3(0.0);
+  float alpha = 0.0;
+#if ROOT_LAYERS
+  float roots[16];
+  for (int k = 0; k < 16; ++k) roots[k] = uintBitsToFloat(0x7fc00000u); // NaN
+#elif SURFACE_BUFFERS
+  outPosition = vec4(0.0, 0.0, 0.0, -1.0);
+  outNormal = vec4(0.0);
+#endif
+  int k = 0; // crossings taken
+  for (int step = 0; step < SURFACES + MAX_LAYERS; ++step) {
+    int s = step;
+    float from = clip.x;
+    if (step >= SURFACES) {
+      if (k >= uLayers) break;
+      int nearest = -1;
+      for (int i = 0; i < SURFACES; ++i)
+        if (w[i] >= 0.0 && (nearest < 0 || w[i] < w[nearest])) nearest = i;
+      if (nearest < 0) break;
+      float hit = w[nearest];
+      vec3 position = worldFromFrustum(u, v, hit);
+      float depth;
+      vec3 toEye;
+      if (uPerspective == 1) {
+        depth = length(position - uEye);
+        toEye = (uEye - position) / depth;
+      } else {
+        depth = dot(position - uEye, uForward);
+        toEye = -uForward;
+      }
+#if ROOT_LAYERS
+      int slot = k - 8 * uLayerGroup;
+      if (slot >= 0 && slot < 8) {
+        roots[2 * slot] = depth;
+        roots[2 * slot + 1] = float(nearest);
+      }
+      ++k;
+      if (k >= 8 * uLayerGroup + 8) break;
+#else
+      vec3 gradient = gradientAt(nearest, p, q, u, v, hit);
+      float opacity = uOpacity[nearest];
+      color += (1.0 - alpha) * opacity * shadeHitWith(gradient, toEye, uFronts[nearest], uBacks[nearest]);
+      alpha += (1.0 - alpha) * opacity;
+#if SURFACE_BUFFERS
+      if (k == 0) {
+        bool back;
+        outPosition = vec4(position, depth);
+        outNormal = vec4(facingNormal(gradient, toEye, back), 1.0);
+      }
+#endif
+      ++k;
+      if (alpha > OPAQUE_ENOUGH) break;
+#endif
+      s = nearest;
+      from = next[nearest];
+    }
+    w[s] = -1.0;
+    if (from < clip.y) w[s] = nextCrossing(s, p, q, from, clip.y, certain, next[s]);
+  }
+#if ROOT_LAYERS
+  for (int i = 0; i < 4; ++i) outRoots[i] = vec4(roots[4 * i], roots[4 * i + 1], roots[4 * i + 2], roots[4 * i + 3]);
+#else
+  outColor = vec4(color + (1.0 - alpha) * uBackground.rgb, alpha + (1.0 - alpha) * uBackground.a);
+#endif
+  outMark = vec4(certain ? 0.0 : 1.0, 0.0, 0.0, 0.0);
+}

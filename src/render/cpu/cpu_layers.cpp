@@ -1,0 +1,139 @@
+// Compositing on the CPU: every crossing of each surface along the ray, in order, blended front
+// to back (RenderRequest::surfaces; the GPU twin is shaders/composite.frag).
+//
+// Per ray, each surface keeps its next crossing, found by the certified trace from where the
+// previous one's bracket ended (CertifiedRoot::next: that bracket holds no other root farther
+// than the tolerance), so the crossings of all surfaces are merged by w lazily: the nearest is
+// shaded and blended, and only its surface searches on. All surfaces share the frustum map, so
+// w orders crossings of different surfaces too. Blending, premultiplied, front to back:
+//   C += (1 − A) α c,  A += (1 − A) α,
+// which is exact order-independent transparency since the crossings come sorted. It stops after
+// `layers` crossings, or once A > kOpaqueEnough where no roots AOV is asked for; the background
+// is blended last: C + (1 − A) bg. One opaque surface: C = c, A = 1, so the colour is bit for
+// bit the first-root image's.
+#include "render/cpu/cpu_layers.h"
+
+#include "core/scene.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+namespace sc::cpu {
+namespace {
+
+struct SurfaceFront {
+  RayAnswer answer;
+  bool live = false;
+};
+
+} // namespace
+
+LayerTracer::LayerTracer(const RenderRequest& req, const std::vector<FrustumForm>& forms, const FrustumMap& map,
+                         const PixelBasis& columns, const PixelBasis& rows, TraceTarget target)
+    : m_req(req) {
+  for (std::size_t s = 0; s < req.surfaces.size(); ++s) {
+    ShadingModel shading = req.shading;
+    shading.front = req.surfaces[s].front;
+    shading.back = req.surfaces[s].back;
+    m_shading.push_back(shading);
+  }
+  for (std::size_t s = 0; s < req.surfaces.size(); ++s)
+    m_contexts.push_back(TraceContext{forms[s], *req.surfaces[s].formula, map, columns, rows, m_shading[s], target});
+}
+
+void LayerTracer::beginRow(int q, std::vector<RowScratch>& rows) const {
+  rows.resize(m_contexts.size());
+  for (std::size_t s = 0; s < m_contexts.size(); ++s) contractRow(m_contexts[s], q, rows[s]);
+}
+
+LayeredPixel LayerTracer::trace(int p, int q, std::vector<RowScratch>& rows, RayCounts& counts,
+                                RayLayer* layers) const {
+  const std::size_t count = m_contexts.size();
+  std::array<SurfaceFront, kMaxSurfaces> front{};
+  for (std::size_t s = 0; s < count; ++s)
+    front[s].live = traceRay(m_contexts[s], rows[s], p, q, front[s].answer, counts);
+  const TraceContext& first = m_contexts[0];
+  const CameraFrame frame{first.map.right(), first.map.up(), first.map.forward()};
+  glm::dvec3 color(0.0);
+  double alpha = 0.0;
+  LayeredPixel out;
+  for (int k = 0; k < m_req.layers; ++k) {
+    std::size_t nearest = count;
+    for (std::size_t s = 0; s < count; ++s)
+      if (front[s].live && (nearest == count || front[s].answer.w < front[nearest].answer.w)) nearest = s;
+    if (nearest == count) break;
+    const RayAnswer& a = front[nearest].answer;
+    const PixelHit hit = worldHit(m_contexts[nearest], p, q, a);
+    if (k == 0) out.first = hit;
+    if (layers) layers[k] = RayLayer{hit.depth, m_req.surfaces[nearest].index, a.touching};
+    ++out.crossings;
+    if (a.touching) { // counted once, flagged; not undecided (traceRay counted it so)
+      ++counts.touching;
+      --counts.undecided;
+    }
+    if (alpha <= kOpaqueEnough) {
+      const double opacity = m_req.surfaces[nearest].opacity;
+      const glm::dvec3 rgb = shadeHit(m_shading[nearest], frame, hit.gradient, hit.toEye);
+      color += (1.0 - alpha) * opacity * rgb;
+      alpha += (1.0 - alpha) * opacity;
+    }
+    if (!m_req.rootLayers && alpha > kOpaqueEnough) break;
+    // The next crossing of that surface: from the end of this one's bracket, and past w.
+    const double from = std::max(a.next, std::nextafter(a.w, 2.0));
+    front[nearest].live = traceRay(m_contexts[nearest], rows[nearest], p, q, front[nearest].answer, counts, from);
+  }
+  const glm::dvec4 bg = first.shading.background;
+  out.color = glm::dvec4(color + (1.0 - alpha) * glm::dvec3(bg), alpha + (1.0 - alpha) * bg.a);
+  return out;
+}
+
+void traceLayeredImage(const LayerTracer& tracer, const TraceTarget& target, int threads, RenderStats& stats) {
+  std::atomic<int> nextRow{0};
+  std::mutex mutex;
+  RayCounts total;
+  const int layers = target.surface ? target.surface->layers : 0;
+  const auto worker = [&] {
+    std::vector<RowScratch> rows;
+    std::vector<RayLayer> crossings(static_cast<std::size_t>(kMaxLayers));
+    RayCounts counts;
+    for (int q; (q = nextRow.fetch_add(1)) < target.height;) {
+      tracer.beginRow(q, rows);
+      for (int p = 0; p < target.width; ++p) {
+        const LayeredPixel px = tracer.trace(p, q, rows, counts, crossings.data());
+        const std::size_t i = static_cast<std::size_t>(q) * target.width + p;
+        if (target.color) {
+          float* c = target.color->at(p, q);
+          for (int a = 0; a < 4; ++a) c[a] = static_cast<float>(px.color[a]);
+        }
+        counts.hits += px.crossings > 0;
+        counts.layers += px.crossings;
+        SurfaceBuffers* sb = target.surface;
+        if (!sb) continue;
+        for (int k = 0; k < std::min(px.crossings, layers); ++k) {
+          sb->layerDepth[i * layers + k] = crossings[static_cast<std::size_t>(k)].depth;
+          sb->layerSurface[i * layers + k] = crossings[static_cast<std::size_t>(k)].surface;
+        }
+        if (px.crossings == 0) continue;
+        bool back = false;
+        const glm::dvec3 nrm = facingNormal(px.first.gradient, px.first.toEye, back);
+        sb->depth[i] = px.first.depth;
+        for (int a = 0; a < 3; ++a) {
+          sb->position[3 * i + a] = px.first.position[a];
+          sb->normal[3 * i + a] = nrm[a];
+        }
+      }
+    }
+    const std::lock_guard<std::mutex> lock(mutex);
+    total.add(counts);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  total.addTo(stats);
+}
+
+} // namespace sc::cpu

@@ -1,0 +1,89 @@
+// The CPU renderer's per-ray trace, shared by the first-root image loop (cpu_renderer.cpp) and
+// the compositing of all crossings of several surfaces (cpu_layers.cpp). Internal to
+// render/cpu.
+#pragma once
+
+#include "core/expr/tape.h"
+#include "core/frustum_form.h"
+#include "core/image.h"
+#include "core/ray_polynomial.h"
+#include "core/shading.h"
+#include "render/cpu/cpu_renderer.h"
+
+#include <glm/vec3.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace sc::cpu {
+
+struct TraceTarget {
+  int width = 0;
+  int height = 0;
+  Image* color = nullptr;
+  SurfaceBuffers* surface = nullptr;
+};
+
+// Everything a row needs, shared read-only between threads.
+struct RayCounts {
+  long long hits = 0, steps = 0, rays = 0, repaired = 0, undecided = 0, touching = 0, layers = 0;
+  void add(const RayCounts& o) {
+    hits += o.hits;
+    steps += o.steps;
+    rays += o.rays;
+    repaired += o.repaired;
+    undecided += o.undecided;
+    touching += o.touching;
+    layers += o.layers;
+  }
+  void addTo(RenderStats& stats) const {
+    stats.hits += hits;
+    stats.rootSteps += steps;
+    stats.rays += rays;
+    stats.repaired += repaired;
+    stats.undecided += undecided;
+    stats.touching += touching;
+    stats.layersFound += layers;
+    stats.certified = true;
+  }
+};
+
+struct TraceContext {
+  const FrustumForm& form;
+  const expr::Tape& formula;
+  const FrustumMap& map;
+  const PixelBasis& columns;
+  const PixelBasis& rows;
+  const ShadingModel& shading;
+  TraceTarget target;
+};
+
+struct RowScratch {
+  std::vector<double> s, sDerivative;        // S_ik and S'_ik, (d+1)^2
+  std::vector<double> bound;                 // max_k Σ_j N_qj |g_ijk|, d+1: the certified bound's rows
+  std::vector<DoubleDouble> sExtended;       // S_ik in double-double, filled on the row's first redo
+  std::optional<RayPolynomialBuilder> exact; // the rays G cannot certify (created on first use)
+  int q = -1;
+};
+
+struct PixelHit {
+  glm::dvec3 position, gradient, toEye;
+  double depth;
+};
+
+// Certified root finding on the CPU: double, then double-double for the uncertain rays.
+inline constexpr double kDoubleTolerance = 1e-12;
+inline constexpr double kDoublePositionWidth = 1e-6; // δ in w: 1e-6 of the clip depth range, ~3e-6 R
+
+// S_ik = Σ_j N_qj g_ijk and S'_ik = Σ_j N'_qj g_ijk for row q, and the bound rows.
+void contractRow(const TraceContext& ctx, int q, RowScratch& rs);
+
+// The first root of ray (p, q) in w at or after `from` and ∇g there (frustum coordinates),
+// certified: double, double-double, then the formula's ray polynomial (cpu_renderer.h).
+bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& answer, RayCounts& counts,
+              double from = 0.0);
+
+// The world hit of a traced ray: position, ∇f, the unit vector to the eye and the depth.
+PixelHit worldHit(const TraceContext& ctx, int p, int q, const RayAnswer& answer);
+
+} // namespace sc::cpu

@@ -1,0 +1,397 @@
+// All crossings and compositing (RenderRequest::surfaces), both renderers:
+// - crossings of nested spheres (perspective) and of a torus seen along its axis (orthographic),
+//   whose distances along the ray are known in closed form: every Zk within 1e-6 R on the CPU and
+//   1e-3 R on the GPU, on every pixel away from a silhouette;
+// - the count and the positions of all crossings against the exact all-roots oracle
+//   (support/exact_oracle.h) on 10 gallery surfaces at 128², on >= 99.9% of unambiguous pixels;
+// - compositing: an opaque scene drawn by the compositing path is bit for bit the first-root
+//   image (but for 8-bit rounding at the repaired pixels where the GPU certifies in float), and two identical surfaces
+//   at opacity a are one at 1 - (1 - a)^2 (the closed form of the blend: a c + (1 - a) a c), the pixel values checked
+//   against that blend too.
+#include "core/expr/polynomial.h"
+#include "core/expr/tape.h"
+#include "core/frustum.h"
+#include "core/scene.h"
+#include "render/cpu/cpu_renderer.h"
+#include "support/exact_oracle.h"
+#include "support/gallery.h"
+#ifdef SURFCAST_TEST_GPU
+#include "platform/context.h"
+#include "render/gpu/gpu_renderer.h"
+#endif
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace sc {
+namespace {
+
+constexpr double kCpuTolerance = 1e-6; // of R, the clip radius
+constexpr double kGpuTolerance = 1e-3;
+constexpr double kMaxWrong = 1e-3;         // of the unambiguous pixels, against the oracle
+constexpr double kSilhouetteMargin = 0.02; // in world units, for the closed forms' "away from a silhouette"
+
+struct Compiled {
+  expr::BoundFormula bound;
+  expr::Tape tape;
+};
+
+std::unique_ptr<Compiled> compile(const std::string& formula) {
+  auto c = std::make_unique<Compiled>();
+  c->bound = expr::compileFormula(formula, {});
+  c->tape = expr::Tape(c->bound.folded);
+  return c;
+}
+
+RenderRequest layeredRequest(const std::vector<const Compiled*>& surfaces, double opacity, const Camera& camera,
+                             const ClipVolume& clip, int size) {
+  RenderRequest req;
+  req.camera = camera;
+  req.clip = clip;
+  req.width = req.height = size;
+  req.surfaceBuffers = true;
+  req.rootLayers = true;
+  req.layers = kDefaultLayers;
+  req.degree = 1;
+  for (std::size_t s = 0; s < surfaces.size(); ++s) {
+    req.surfaces.push_back(
+        RenderSurface{&surfaces[s]->tape, static_cast<int>(s), req.shading.front, req.shading.back, opacity});
+    req.degree = std::max(req.degree, surfaces[s]->bound.degree);
+  }
+  req.formula = req.surfaces.front().formula;
+  return req;
+}
+
+// The renderers under test: the CPU one, and with GL the GPU one.
+struct Renderers {
+  CpuRenderer cpu;
+#ifdef SURFCAST_TEST_GPU
+  std::unique_ptr<platform::GlContext> context = platform::createHeadlessContext();
+  GpuRenderer gpu;
+#endif
+  // f(name, render, tolerance in R) for each renderer.
+  void
+  each(const std::function<void(const char*, const std::function<RenderResult(const RenderRequest&)>&, double)>& f) {
+    f(
+        "cpu", [this](const RenderRequest& r) { return cpu.render(r); }, kCpuTolerance);
+#ifdef SURFCAST_TEST_GPU
+    context->makeCurrent();
+    f(
+        "gpu", [this](const RenderRequest& r) { return gpu.render(r); }, kGpuTolerance);
+#endif
+  }
+};
+
+Renderers& renderers() {
+  static Renderers r;
+  return r;
+}
+
+bool usesDoubleOnGpu() {
+#ifdef SURFCAST_TEST_GPU
+  return renderers().gpu.usesDouble(6);
+#else
+  return false;
+#endif
+}
+
+struct Crossing {
+  double depth;
+  int surface;
+};
+
+// Compares a pixel's crossings with the expected ones; returns the largest depth error, or
+// infinity where the counts or the surfaces differ.
+double crossingError(const SurfaceBuffers& sb, std::size_t i, const std::vector<Crossing>& expected) {
+  const std::size_t layers = static_cast<std::size_t>(sb.layers);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < layers; ++k) {
+    const double z = sb.layerDepth[i * layers + k], s = sb.layerSurface[i * layers + k];
+    if (k >= expected.size()) {
+      if (!std::isnan(z)) return INFINITY;
+      continue;
+    }
+    if (std::isnan(z) || s != expected[k].surface) return INFINITY;
+    worst = std::max(worst, std::fabs(z - expected[k].depth));
+  }
+  return worst;
+}
+
+TEST(Layers, NestedSpheresCrossingsInClosedForm) {
+  const double radii[] = {1.0, 0.6, 0.3};
+  std::vector<std::unique_ptr<Compiled>> owned;
+  std::vector<const Compiled*> surfaces;
+  for (double r : radii) {
+    owned.push_back(compile("x^2+y^2+z^2-" + std::to_string(r * r)));
+    surfaces.push_back(owned.back().get());
+  }
+  ClipVolume clip;
+  clip.radius = 1.3;
+  const Camera camera = defaultCamera(clip);
+  const int size = 64;
+  const RenderRequest req = layeredRequest(surfaces, 0.5, camera, clip, size);
+  const FrustumMap map(camera, clip, 1.0);
+  renderers().each([&](const char* name, const auto& render, double tolerance) {
+    const RenderResult r = render(req);
+    int checked = 0, wrong = 0;
+    double worst = 0.0;
+    for (int q = 0; q < size; ++q)
+      for (int p = 0; p < size; ++p) {
+        const double u = (p + 0.5) / size, v = (q + 0.5) / size;
+        const glm::dvec3 e = map.eye();
+        const glm::dvec3 d = glm::normalize(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
+        const double b = glm::dot(e, d), closest = std::sqrt(std::max(0.0, glm::dot(e, e) - b * b));
+        bool nearSilhouette = false;
+        std::vector<Crossing> front, back;
+        for (int s = 0; s < 3; ++s) {
+          nearSilhouette = nearSilhouette || std::fabs(closest - radii[s]) < kSilhouetteMargin;
+          if (closest >= radii[s]) continue;
+          const double h = std::sqrt(radii[s] * radii[s] - closest * closest);
+          front.push_back({-b - h, s});
+          back.insert(back.begin(), Crossing{-b + h, s});
+        }
+        if (nearSilhouette) continue;
+        front.insert(front.end(), back.begin(), back.end());
+        ++checked;
+        const double err = crossingError(r.surface, static_cast<std::size_t>(q) * size + p, front);
+        wrong += !(err <= tolerance * clip.radius);
+        if (std::isfinite(err)) worst = std::max(worst, err);
+      }
+    std::printf("%s: nested spheres, %d pixels, %d wrong, largest Zk error %.2e R\n", name, checked, wrong,
+                worst / clip.radius);
+    EXPECT_GT(checked, size * size / 2);
+    EXPECT_EQ(wrong, 0) << name;
+  });
+}
+
+TEST(Layers, TorusAlongItsAxisInClosedForm) {
+  // Seen along z, orthographic: the ray through (x, y) with ρ = |(x, y)| crosses at
+  // z = ±sqrt(r² − (ρ − R)²), from (x² + y² + z² + R² − r²)² = 4 R² (x² + y²).
+  const double bigR = 0.8, r = 0.35;
+  const auto torus = compile("(x^2+y^2+z^2+0.64-0.1225)^2-4*0.64*(x^2+y^2)");
+  ClipVolume clip;
+  clip.radius = 1.3;
+  Camera camera = defaultCamera(clip, Projection::Orthographic, 30.0);
+  camera.eye = {0.0, 0.0, 5.0};
+  camera.target = {0.0, 0.0, 0.0};
+  camera.up = {0.0, 1.0, 0.0};
+  const int size = 64;
+  const RenderRequest req = layeredRequest({torus.get()}, 1.0, camera, clip, size);
+  const FrustumMap map(camera, clip, 1.0);
+  renderers().each([&](const char* name, const auto& render, double tolerance) {
+    const RenderResult res = render(req);
+    int checked = 0, wrong = 0;
+    double worst = 0.0;
+    for (int q = 0; q < size; ++q)
+      for (int p = 0; p < size; ++p) {
+        const glm::dvec3 at = map.worldFromFrustum((p + 0.5) / size, (q + 0.5) / size, 0.0);
+        const double rho = std::hypot(at.x, at.y);
+        if (std::fabs(std::fabs(rho - bigR) - r) < kSilhouetteMargin) continue;
+        std::vector<Crossing> expected;
+        if (std::fabs(rho - bigR) < r) {
+          const double h = std::sqrt(r * r - (rho - bigR) * (rho - bigR));
+          expected = {{camera.eye.z - h, 0}, {camera.eye.z + h, 0}};
+        }
+        ++checked;
+        const double err = crossingError(res.surface, static_cast<std::size_t>(q) * size + p, expected);
+        wrong += !(err <= tolerance * clip.radius);
+        if (std::isfinite(err)) worst = std::max(worst, err);
+      }
+    std::printf("%s: torus, %d pixels, %d wrong, largest Zk error %.2e R\n", name, checked, wrong, worst / clip.radius);
+    EXPECT_GT(checked, size * size / 2);
+    EXPECT_EQ(wrong, 0) << name;
+  });
+}
+
+TEST(Layers, OpaqueSceneIsTheFirstRootImage) {
+  for (const Scene& scene : test::loadGallery()) {
+    if (scene.name != "barth-sextic" && scene.name != "kummer-quartic" && scene.name != "clebsch-cubic") continue;
+    const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+    const expr::Tape tape(bound.folded);
+    RenderRequest plain = test::galleryRequest(scene, tape, bound.degree, 96);
+    plain.surfaceBuffers = false;
+    plain.shading = scene.shading;
+    RenderRequest layered = plain;
+    layered.surfaces.push_back(RenderSurface{&tape, 0, scene.shading.front, scene.shading.back, 1.0});
+    renderers().each([&](const char* name, const auto& render, double) {
+      const RenderResult a = render(plain), b = render(layered);
+      // Bit for bit, but where the GPU certifies in float: the rays its pass cannot decide are
+      // shaded by the GPU in float on the first-root path and by the CPU in double on the
+      // compositing path (which redoes such pixels whole), so those pixels, and only as many as
+      // were repaired, may differ by the 8-bit rounding.
+      long long differing = 0;
+      double worst = 0.0;
+      for (std::size_t i = 0; i < a.color.pixels.size(); i += 4) {
+        double d = 0.0;
+        for (std::size_t c = 0; c < 4; ++c)
+          d = std::max(d, static_cast<double>(std::fabs(a.color.pixels[i + c] - b.color.pixels[i + c])));
+        differing += d > 0.0;
+        worst = std::max(worst, d);
+      }
+      if (differing > 0)
+        std::printf("%s on the %s renderer: %lld pixels differ by up to %.4f (%lld repaired)\n", scene.name.c_str(),
+                    name, differing, worst, b.stats.repaired);
+      if (std::string(name) == "cpu" || usesDoubleOnGpu()) {
+        EXPECT_EQ(differing, 0) << scene.name << " on the " << name << " renderer";
+      } else {
+        EXPECT_LE(differing, b.stats.repaired) << scene.name;
+        EXPECT_LE(worst, 1.0 / 255.0 + 1e-6) << scene.name;
+      }
+    });
+  }
+}
+
+TEST(Layers, TwoIdenticalTranslucentSurfacesBlendInClosedForm) {
+  const auto sphere = compile("x^2+y^2+z^2-1");
+  ClipVolume clip;
+  clip.radius = 1.3;
+  const Camera camera = defaultCamera(clip);
+  const double a = 0.4, combined = 1.0 - (1.0 - a) * (1.0 - a);
+  const int size = 48;
+  const RenderRequest two = layeredRequest({sphere.get(), sphere.get()}, a, camera, clip, size);
+  const RenderRequest one = layeredRequest({sphere.get()}, combined, camera, clip, size);
+  const FrustumMap map(camera, clip, 1.0);
+  const CameraFrame frame{map.right(), map.up(), map.forward()};
+  renderers().each([&](const char* name, const auto& render, double tolerance) {
+    // Rounding only: CPU colours are doubles rounded to float once; GPU targets are 8-bit.
+    const double colorTolerance = tolerance == kCpuTolerance ? 1e-6 : 1.0 / 255.0 + 1e-6;
+    const RenderResult r2 = render(two), r1 = render(one);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < r2.color.pixels.size(); ++i)
+      worst = std::max(worst, static_cast<double>(std::fabs(r2.color.pixels[i] - r1.color.pixels[i])));
+    EXPECT_LE(worst, colorTolerance) << name << ": two surfaces at a against one at 1 - (1 - a)^2";
+    // Each pixel through the sphere: front and back crossings of both copies at the same w, so
+    // C = combined c_front + (1 - combined) combined c_back + (1 - combined)^2 background, with
+    // c = shadeHit at the crossing (∇f = 2 P).
+    double worstBlend = 0.0;
+    int pixels = 0;
+    for (int q = 0; q < size; ++q)
+      for (int p = 0; p < size; ++p) {
+        const double u = (p + 0.5) / size, v = (q + 0.5) / size;
+        const glm::dvec3 e = map.eye();
+        const glm::dvec3 d = glm::normalize(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
+        const double b = glm::dot(e, d), closest2 = glm::dot(e, e) - b * b;
+        if (closest2 > 0.9) continue; // near the silhouette or off the sphere
+        const double h = std::sqrt(1.0 - closest2);
+        const glm::dvec3 front = e + (-b - h) * d, back = e + (-b + h) * d;
+        const glm::dvec3 cf = shadeHit(two.shading, frame, 2.0 * front, -d);
+        const glm::dvec3 cb = shadeHit(two.shading, frame, 2.0 * back, -d);
+        const glm::dvec3 bg(two.shading.background);
+        const glm::dvec3 expected = combined * cf + (1.0 - combined) * combined * cb + std::pow(1.0 - combined, 2) * bg;
+        for (int c = 0; c < 3; ++c) worstBlend = std::max(worstBlend, std::fabs(r2.color.at(p, q)[c] - expected[c]));
+        ++pixels;
+      }
+    std::printf("%s: two spheres at %.2f = one at %.2f within %.1e; closed-form blend within %.1e on %d pixels\n", name,
+                a, combined, worst, worstBlend, pixels);
+    EXPECT_GT(pixels, 100);
+    // The renderers' normals come from G (CPU: double, ~1e-12; GPU: float, ~1e-6) and 8-bit
+    // targets on the GPU.
+    EXPECT_LE(worstBlend, tolerance == kCpuTolerance ? 1e-6 : 2.0 / 255.0) << name;
+  });
+}
+
+// The first `limit` exact crossings of every pixel, on the renderers' rays, as depths.
+struct OracleImage {
+  std::vector<test::ExactCrossings> crossings;
+};
+
+OracleImage oracleImage(const test::ExactOracle& oracle, int size, std::size_t limit) {
+  OracleImage out;
+  out.crossings.resize(static_cast<std::size_t>(size) * size);
+  std::atomic<int> next{0};
+  const auto worker = [&] {
+    for (int q; (q = next.fetch_add(1)) < size;)
+      for (int p = 0; p < size; ++p)
+        out.crossings[static_cast<std::size_t>(q) * size + p] = oracle.traceAll(p, q, limit);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < std::max(1u, std::thread::hardware_concurrency()); ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  return out;
+}
+
+TEST(Layers, AllCrossingsAgreeWithTheExactOracleOnTheGallery) {
+  const std::vector<std::string> names{"sphere",     "cayley-cubic",      "clebsch-cubic", "kummer-quartic",
+                                       "torus",      "togliatti-quintic", "barth-sextic",  "heart",
+                                       "tanglecube", "chmutov-octic"};
+  const int size = 128;
+  int tested = 0;
+  std::printf("%-18s %6s %8s %10s %10s\n", "surface", "clear", "crossings", "cpu wrong", "gpu wrong");
+  for (const Scene& scene : test::loadGallery()) {
+    if (std::find(names.begin(), names.end(), scene.name) == names.end()) continue;
+    ++tested;
+    const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+    const expr::Tape tape(bound.folded);
+    RenderRequest req = test::galleryRequest(scene, tape, bound.degree, size);
+    req.rootLayers = true;
+    req.surfaces.push_back(RenderSurface{&tape, 0, scene.shading.front, scene.shading.back, 1.0});
+    const FrustumMap map(req.camera, req.clip, 1.0);
+    const test::ExactOracle oracle(bound.folded, map, size, size);
+    const OracleImage truth = oracleImage(oracle, size, static_cast<std::size_t>(req.layers));
+    std::printf("%-18s", scene.name.c_str());
+    bool first = true;
+    renderers().each([&](const char* name, const auto& render, double) {
+      const RenderResult r = render(req);
+      int clear = 0, wrong = 0;
+      long long crossings = 0;
+      for (int q = 0; q < size; ++q)
+        for (int p = 0; p < size; ++p) {
+          const std::size_t i = static_cast<std::size_t>(q) * size + p;
+          const test::ExactCrossings& t = truth.crossings[i];
+          if (t.ambiguous) continue;
+          ++clear;
+          crossings += static_cast<long long>(t.w.size());
+          std::vector<Crossing> expected;
+          for (double w : t.w) {
+            const glm::dvec3 at = map.worldFromFrustum((p + 0.5) / size, (q + 0.5) / size, w);
+            const double depth =
+                map.perspective() ? glm::length(at - map.eye()) : glm::dot(at - map.eye(), map.forward());
+            expected.push_back({depth, 0});
+          }
+          wrong += !(crossingError(r.surface, i, expected) <= kGpuTolerance * scene.clip.boundingRadius());
+        }
+      if (first) std::printf(" %6d %8lld", clear, crossings);
+      first = false;
+      const double fraction = clear ? static_cast<double>(wrong) / clear : 0.0;
+      std::printf(" %9.3f%%", 100.0 * fraction);
+      EXPECT_LE(fraction, kMaxWrong) << scene.name << " on the " << name << " renderer";
+      EXPECT_GT(clear, size * size / 2) << scene.name;
+    });
+    std::printf("\n");
+  }
+  EXPECT_EQ(tested, static_cast<int>(names.size())) << "a listed gallery surface is missing";
+}
+
+TEST(ExactOracle, FindsEveryRootOfProducts) {
+  // Degree 40: i / 64 for i = 1..40; in [0.1, 0.5]: 7/64 .. 32/64, the first 8 of them.
+  std::vector<std::pair<long, long>> roots;
+  for (long i = 1; i <= 40; ++i) roots.push_back({i, 64});
+  test::ExactCrossings c = test::ExactOracle::allRootsOfProduct(roots, 0.1, 0.5, 8);
+  EXPECT_FALSE(c.ambiguous);
+  ASSERT_EQ(c.w.size(), 8u);
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_NEAR(c.w[k], (7.0 + static_cast<double>(k)) / 64.0, 1e-11);
+  // A double root: one entry, ambiguous.
+  c = test::ExactOracle::allRootsOfProduct({{1, 4}, {1, 2}, {1, 2}, {3, 4}}, 0.0, 1.0, 8);
+  EXPECT_TRUE(c.ambiguous);
+  ASSERT_EQ(c.w.size(), 3u);
+  EXPECT_NEAR(c.w[1], 0.5, 1e-11);
+  // Two roots 2^-12 apart (below kCrossingSeparation): found, but ambiguous to count.
+  c = test::ExactOracle::allRootsOfProduct({{1024, 4096}, {1025, 4096}}, 0.0, 1.0, 8);
+  EXPECT_EQ(c.w.size(), 2u);
+  EXPECT_TRUE(c.ambiguous);
+  c = test::ExactOracle::allRootsOfProduct({{1, 3}, {2, 3}}, 0.4, 0.6, 8);
+  EXPECT_TRUE(c.w.empty() && !c.ambiguous);
+}
+
+} // namespace
+} // namespace sc
