@@ -107,7 +107,7 @@ void main() {
       if (k >= uLayers) break;
       int nearest = -1;
       for (int i = 0; i < SURFACES; ++i)
-        if (w[i] >= 0.0 && (nearest < 0 || w[i] < w[nearest])) nearest = i;
+        if (w[i] >= 0.0 && (nearest < 0 || w[i] < w[nearest] - CROSSING_TIE)) nearest = i; // ties: scene order
       if (nearest < 0) break;
       float hit = w[nearest];
       vec3 position = worldFromFrustum(u, v, hit);

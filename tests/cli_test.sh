@@ -76,6 +76,8 @@ check "no output after errors" test ! -e "$tmp/bad.png"
 expect 0 "$tmp/two.exr" render "${f[@]}" --formula "x^2+y^2+z^2-0.25" --opacity 0.5 --layers 4 --aov roots,depth \
   --size 32x32 -o "$tmp/two.exr"
 check "two-surface EXR written" test -s "$tmp/two.exr"
+expect 2 "the export writes one opaque surface" export torus-villarceau-plane --format jsurf -o "$tmp/bad.jsurf"
+check "no jsurf for a two-surface scene" test ! -e "$tmp/bad.jsurf"
 
 # I/O: exit 3.
 expect 3 "does not exist" render --size 16x16 -o "$tmp/missing/dir/x.png"

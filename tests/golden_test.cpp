@@ -1,5 +1,6 @@
 // Reference images: every gallery surface rendered headless by the GPU renderer (EGL, llvmpipe
-// in CI) at 256x256 and compared with tests/golden/NAME.png.
+// in CI) at 256x256 and compared with tests/golden/NAME.png; the scenes with several or
+// translucent surfaces (compositing) also by the CPU renderer, against tests/golden/cpu/NAME.png.
 //
 // Tolerances, with idiff's names (reproduce a failure with the idiff line it prints). The
 // default (certified) renderer decides every hit exactly, so the images are deterministic:
@@ -21,6 +22,7 @@
 #include "core/image_compare.h"
 #include "io/image_io.h"
 #include "platform/context.h"
+#include "render/cpu/cpu_renderer.h"
 #include "render/gpu/gpu_renderer.h"
 #include "support/gallery.h"
 
@@ -55,41 +57,53 @@ TEST(Golden, GalleryMatchesTheReferenceImages) {
   const std::filesystem::path out = std::filesystem::path(SURFCAST_TEST_OUTPUT) / "golden-out";
   std::filesystem::create_directories(out);
   GpuRenderer gpu;
-  std::size_t checked = 0, updated = 0;
+  CpuRenderer cpu;
+  std::size_t checked = 0, updated = 0, layered = 0;
   const std::vector<Scene> gallery = test::loadGallery();
+  const auto check = [&](const Scene& scene, const Image& actual, const std::filesystem::path& dir,
+                         const std::string& label) {
+    const std::string reference = (dir / (scene.name + ".png")).string();
+    if (update) {
+      std::filesystem::create_directories(dir);
+      io::writeImage(reference, actual, {{"surfcast:reference", label}});
+      ++updated;
+      return;
+    }
+    ASSERT_TRUE(std::filesystem::exists(reference)) << reference << " missing: run scripts/update-references";
+    // Through the same 8-bit PNG round trip as the reference.
+    const std::string stem = scene.name + (dir == refs ? "" : ".cpu");
+    const std::string actualPath = (out / (stem + ".actual.png")).string();
+    io::writeImage(actualPath, actual, {});
+    const Image got = io::readImage(actualPath);
+    const Image want = io::readImage(reference);
+    const CompareResult r = compareImages(got, want, {kFail, kFailPercent, kHardFail});
+    ++checked;
+    std::printf("%-26s %-4s %7.3f%% over %.4f, max %.4f\n", scene.name.c_str(), dir == refs ? "gpu" : "cpu",
+                r.failingPercent, kFail, r.maxDifference);
+    if (r.passed) {
+      std::filesystem::remove(actualPath);
+      return;
+    }
+    const std::string diffPath = (out / (stem + ".diff.png")).string();
+    io::writeImage(diffPath, differenceImage(got, want), {});
+    ADD_FAILURE() << scene.name << ": " << r.failingPercent << "% of pixels differ by more than " << kFail
+                  << " (allowed " << kFailPercent << "%); worst " << r.maxDifference << " at (" << r.worstX << ", "
+                  << r.worstY << ") (cap " << kHardFail << "); renderer: " << label << "\n  actual " << actualPath
+                  << "\n  diff   " << diffPath << "\n  reproduce: idiff -fail " << kFail << " -failpercent "
+                  << kFailPercent << " -hardfail " << kHardFail << " " << actualPath << " " << reference;
+  };
   for (const Scene& scene : gallery) {
     const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
     const expr::Tape tape(bound.folded);
     RenderRequest req = test::galleryRequest(scene, tape, bound.degree, kSize);
     req.surfaceBuffers = false;
     req.shading = scene.shading;
-    const Image actual = gpu.render(req).color;
-    const std::string reference = (refs / (scene.name + ".png")).string();
-    if (update) {
-      io::writeImage(reference, actual, {{"surfcast:reference", renderer}});
-      ++updated;
-      continue;
-    }
-    ASSERT_TRUE(std::filesystem::exists(reference)) << reference << " missing: run scripts/update-references";
-    // Through the same 8-bit PNG round trip as the reference.
-    const std::string actualPath = (out / (scene.name + ".actual.png")).string();
-    io::writeImage(actualPath, actual, {});
-    const Image got = io::readImage(actualPath);
-    const Image want = io::readImage(reference);
-    const CompareResult r = compareImages(got, want, {kFail, kFailPercent, kHardFail});
-    ++checked;
-    std::printf("%-26s %7.3f%% over %.4f, max %.4f\n", scene.name.c_str(), r.failingPercent, kFail, r.maxDifference);
-    if (r.passed) {
-      std::filesystem::remove(actualPath);
-      continue;
-    }
-    const std::string diffPath = (out / (scene.name + ".diff.png")).string();
-    io::writeImage(diffPath, differenceImage(got, want), {});
-    ADD_FAILURE() << scene.name << ": " << r.failingPercent << "% of pixels differ by more than " << kFail
-                  << " (allowed " << kFailPercent << "%); worst " << r.maxDifference << " at (" << r.worstX << ", "
-                  << r.worstY << ") (cap " << kHardFail << "); GL: " << renderer << "\n  actual " << actualPath
-                  << "\n  diff   " << diffPath << "\n  reproduce: idiff -fail " << kFail << " -failpercent "
-                  << kFailPercent << " -hardfail " << kHardFail << " " << actualPath << " " << reference;
+    test::LayeredSurfaces surfaces;
+    surfaces.addTo(scene, req);
+    check(scene, gpu.render(req).color, refs, renderer);
+    if (!scene.layered()) continue;
+    ++layered;
+    check(scene, cpu.render(req).color, refs / "cpu", "CPU renderer");
   }
   // Update mode never passes: a run with SURFCAST_UPDATE_REFERENCES set compared nothing.
   if (update)
@@ -98,9 +112,12 @@ TEST(Golden, GalleryMatchesTheReferenceImages) {
               "without it";
   // The whole gallery, every reference, nothing else.
   EXPECT_EQ(gallery.size(), filesIn(std::filesystem::path(SURFCAST_ASSETS) / "surfaces", ".toml"));
-  EXPECT_EQ(checked, gallery.size());
+  EXPECT_EQ(checked, gallery.size() + layered);
+  EXPECT_GE(layered, 6u) << "the gallery's compositing scenes";
   EXPECT_EQ(filesIn(refs, ".png"), gallery.size())
       << "a reference image without a gallery surface in " << refs.string();
+  EXPECT_EQ(filesIn(refs / "cpu", ".png"), layered)
+      << "a CPU reference image without a compositing gallery scene in " << (refs / "cpu").string();
   std::printf("%zu reference images compared (fail %.4f, failpercent %.2f, hardfail %.2f); GL: %s\n", checked, kFail,
               kFailPercent, kHardFail, renderer.c_str());
 }

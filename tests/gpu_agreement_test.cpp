@@ -94,6 +94,9 @@ Agreement compare(GpuRenderer& gpu, CpuRenderer& cpu, const Scene& scene, int& d
   const expr::Tape tape(bound.folded);
   RenderRequest req = test::galleryRequest(scene, tape, bound.degree, kSize);
   req.shading = scene.shading; // the scene's lights and materials, as the images show them
+  test::LayeredSurfaces surfaces; // several or translucent surfaces: the compositing paths, first crossings
+  surfaces.addTo(scene, req);
+  degree = req.degree;
   return compare(gpu, cpu, req, scene.clip.radius, scene.name);
 }
 
@@ -124,7 +127,7 @@ TEST(GpuAgreement, GpuMatchesCpuOnTheGallery) {
     EXPECT_GT(a.cpuHits, 0) << scene.name;
     ++surfaces;
   }
-  EXPECT_EQ(surfaces, 49);
+  EXPECT_EQ(surfaces, 55);
 }
 
 // The root pass covers only the clip volume's outline (core/clip_outline.h): with every clip

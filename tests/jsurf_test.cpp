@@ -100,13 +100,14 @@ TEST(Jsurf, ScaleFactorCameraHeightAndParameters) {
                SceneError);
 }
 
-// Export, then import: the same scene, on the whole gallery (the lights' distance aside:
-// jsurf's lights are points, Surfcast's directions).
+// Export, then import: the same scene, on the whole gallery's one-surface opaque scenes (the
+// lights' distance aside: jsurf's lights are points, Surfcast's directions).
 TEST(Jsurf, ExportThenImportIsTheIdentityOnTheGallery) {
   int checked = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::string(SURFCAST_ASSETS) + "/surfaces")) {
     if (e.path().extension() != ".toml") continue;
     const Scene a = loadScene(e.path().string());
+    if (a.layered()) continue; // `surfcast export` refuses those (tests/cli_test.sh)
     std::vector<std::string> unsupported;
     const Scene b = parseJsurf(sceneToJsurf(a), "export.jsurf", unsupported);
     EXPECT_TRUE(unsupported.empty()) << a.name;
@@ -147,7 +148,7 @@ TEST(Jsurf, ExportThenImportIsTheIdentityOnTheGallery) {
     EXPECT_EQ(glm::dvec3(b.shading.background), glm::dvec3(a.shading.background)) << a.name;
     ++checked;
   }
-  EXPECT_EQ(checked, 49);
+  EXPECT_EQ(checked, 49); // the one-surface opaque scenes: jsurf holds one opaque surface
 }
 
 TEST(Jsurf, MalformedValuesNameTheLine) {

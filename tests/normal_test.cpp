@@ -119,7 +119,7 @@ TEST(Normals, BothRenderersMatchTheGradientOnTheGallery) {
                 c.compared, c.hits, c.worst, g.compared, g.hits, g.worst);
     ++surfaces;
   }
-  EXPECT_EQ(surfaces, 49);
+  EXPECT_EQ(surfaces, 55); // the first surface of each scene
 }
 
 } // namespace

@@ -18,13 +18,17 @@ std::string errorOf(const std::string& text) {
 
 TEST(Scene, WholeGalleryLoadsAndCompiles) {
   const std::vector<Scene> gallery = test::loadGallery();
-  EXPECT_EQ(gallery.size(), 49u);
+  EXPECT_EQ(gallery.size(), 55u);
+  int layered = 0;
   for (const Scene& s : gallery) {
     EXPECT_FALSE(s.name.empty());
     EXPECT_FALSE(s.source.empty()) << s.name;
     EXPECT_GT(s.clip.radius, 0.0) << s.name;
-    EXPECT_NO_THROW(expr::compileFormula(s.formula, s.parameterValues())) << s.name;
+    for (int i = 0; i < s.surfaceCount(); ++i)
+      EXPECT_NO_THROW(expr::compileFormula(s.surface(i).formula, s.surface(i).parameterValues())) << s.name;
+    layered += s.layered();
   }
+  EXPECT_EQ(layered, 6) << "the gallery's compositing scenes (several or translucent surfaces)";
 }
 
 TEST(Scene, FullSceneParses) {

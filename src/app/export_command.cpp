@@ -85,6 +85,12 @@ public:
     int width = 0, height = 0;
     m_scene.imageSize(width, height);
     const CompiledScene compiled = compileScene(scene); // a bad formula is refused in every format
+    // SURFER and jsurf draw one opaque surface; the surf and POV-Ray exports write one too.
+    if (scene.layered())
+      throw UserError{kExitBadInput, "export --format " + m_format + ": scene '" + scene.name + "' has " +
+                                         std::to_string(scene.surfaceCount()) +
+                                         " surface(s), translucent or several; the export writes one opaque "
+                                         "surface: export a one-surface scene (or --formula)"};
     std::string text;
     if (m_format == "jsurf") {
       try {

@@ -20,7 +20,7 @@ public:
       const Scene s = loadScene(file);
       std::string degree = "?";
       try {
-        degree = std::to_string(compileScene(s).bound.degree);
+        degree = std::to_string(compileScene(s).degree);
       } catch (const UserError&) {
         degree = "error";
       }

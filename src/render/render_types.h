@@ -25,6 +25,10 @@ inline constexpr int kDefaultLayers = 8;
 // Compositing stops once the accumulated opacity is above this: what lies behind changes the
 // 8-bit colour by at most 0.005 * 255 = 1.3 levels.
 inline constexpr double kOpaqueEnough = 0.995;
+// Crossings of different surfaces closer than this in w are blended in scene order: the GPU's
+// certified position width δ (1e-4 of the clip depth range, ~2.6e-4 R), below which their order
+// is rounding.
+inline constexpr double kCrossingTie = 1e-4;
 
 struct RenderRequest {
   const expr::Tape* formula = nullptr;

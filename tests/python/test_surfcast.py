@@ -84,7 +84,7 @@ def read_png(path):
 
 def test_gallery_lists_names_and_degrees():
     entries = surfcast.gallery()
-    assert len(entries) == 49
+    assert len(entries) == 55
     by_name = {e.name: e for e in entries}
     assert by_name["barth-sextic"].degree == 6
     assert by_name["sarti-dodecic"].degree == 12

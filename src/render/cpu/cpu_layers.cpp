@@ -9,7 +9,9 @@
 //   C += (1 − A) α c,  A += (1 − A) α,
 // which is exact order-independent transparency since the crossings come sorted. It stops after
 // `layers` crossings, or once A > kOpaqueEnough where no roots AOV is asked for; the background
-// is blended last: C + (1 − A) bg. One opaque surface: C = c, A = 1, so the colour is bit for
+// is blended last: C + (1 − A) bg. Crossings of two surfaces closer than kCrossingTie in w count
+// as one point and go in scene order, so that both renderers blend coincident crossings (a family
+// of surfaces through a common curve) alike. One opaque surface: C = c, A = 1, so the colour is bit for
 // bit the first-root image's.
 #include "render/cpu/cpu_layers.h"
 
@@ -63,7 +65,7 @@ LayeredPixel LayerTracer::trace(int p, int q, std::vector<RowScratch>& rows, Ray
   for (int k = 0; k < m_req.layers; ++k) {
     std::size_t nearest = count;
     for (std::size_t s = 0; s < count; ++s)
-      if (front[s].live && (nearest == count || front[s].answer.w < front[nearest].answer.w)) nearest = s;
+      if (front[s].live && (nearest == count || front[s].answer.w < front[nearest].answer.w - kCrossingTie)) nearest = s;
     if (nearest == count) break;
     const RayAnswer& a = front[nearest].answer;
     const PixelHit hit = worldHit(m_contexts[nearest], p, q, a);

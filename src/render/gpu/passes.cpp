@@ -56,7 +56,8 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"SURFACES", std::to_string(c.surfaces)},
           {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
           {"MAX_LAYERS", std::to_string(kMaxLayers)},
-          {"OPAQUE_ENOUGH", std::to_string(kOpaqueEnough)}};
+          {"OPAQUE_ENOUGH", std::to_string(kOpaqueEnough)},
+          {"CROSSING_TIE", std::to_string(kCrossingTie)}};
 }
 
 gl::Program buildPass(Pass pass, const ProgramConfig& config) {
