@@ -79,9 +79,12 @@ vec3 gradientAt(int s, int p, int q, float u, float v, float w) {
   return inverse(transpose(frustumJacobian(u, v, w))) * g;
 }
 
-// One loop with one call of the finder (llvmpipe inlines every call, so each call site is a
-// copy of the finder to compile): its first SURFACES iterations find each surface's first
-// crossing, the others take the nearest crossing, blend it and search on in its surface.
+// llvmpipe inlines every call (each call site is a copy of the finder to compile), and runs
+// code in a loop body far slower than outside loops: measured, Barth at 512 with one layer, 174
+// ms with all finder calls in one loop against 106 with each surface's first crossing found
+// before it. (Taking the first crossing outside the loop as well, through a function on the
+// merge state, was slower again: 143 ms.) The loop takes the nearest crossing, blends it and
+// searches on in its surface.
 void main() {
   int p, q;
   float u, v;
@@ -99,53 +102,63 @@ void main() {
   outPosition = vec4(0.0, 0.0, 0.0, -1.0);
   outNormal = vec4(0.0);
 #endif
+  // Each surface's first crossing, in a loop of constant length: unrolled, a copy of the finder
+  // per surface, outside the loop below (see above).
+  // Behind an opaque surface's first crossing nothing is drawn, so the later surfaces search only
+  // up to it (the colour pass; the crossings pass wants them all): Barth with a sphere inside it,
+  // 198 -> ? ms.
+  float limit = clip.y;
+  for (int s = 0; s < SURFACES; ++s) {
+    w[s] = -1.0;
+    next[s] = clip.y;
+    if (clip.x < limit) w[s] = nextCrossing(s, p, q, clip.x, limit, certain, next[s]);
+#if !ROOT_LAYERS
+    if (w[s] >= 0.0 && uOpacity[s] >= 1.0) limit = min(limit, w[s]);
+#endif
+  }
   int k = 0; // crossings taken
-  for (int step = 0; step < SURFACES + MAX_LAYERS; ++step) {
-    int s = step;
-    float from = clip.x;
-    if (step >= SURFACES) {
-      if (k >= uLayers) break;
-      int nearest = -1;
-      for (int i = 0; i < SURFACES; ++i)
-        if (w[i] >= 0.0 && (nearest < 0 || w[i] < w[nearest] - CROSSING_TIE)) nearest = i; // ties: scene order
-      if (nearest < 0) break;
-      float hit = w[nearest];
-      vec3 position = worldFromFrustum(u, v, hit);
-      float depth;
-      vec3 toEye;
-      if (uPerspective == 1) {
-        depth = length(position - uEye);
-        toEye = (uEye - position) / depth;
-      } else {
-        depth = dot(position - uEye, uForward);
-        toEye = -uForward;
-      }
-#if ROOT_LAYERS
-      int slot = k - 8 * uLayerGroup;
-      if (slot >= 0 && slot < 8) {
-        roots[2 * slot] = depth;
-        roots[2 * slot + 1] = float(nearest);
-      }
-      ++k;
-      if (k >= 8 * uLayerGroup + 8) break;
-#else
-      vec3 gradient = gradientAt(nearest, p, q, u, v, hit);
-      float opacity = uOpacity[nearest];
-      color += (1.0 - alpha) * opacity * shadeHitWith(gradient, toEye, uFronts[nearest], uBacks[nearest]);
-      alpha += (1.0 - alpha) * opacity;
-#if SURFACE_BUFFERS
-      if (k == 0) {
-        bool back;
-        outPosition = vec4(position, depth);
-        outNormal = vec4(facingNormal(gradient, toEye, back), 1.0);
-      }
-#endif
-      ++k;
-      if (alpha > OPAQUE_ENOUGH) break;
-#endif
-      s = nearest;
-      from = next[nearest];
+  for (int step = 0; step < MAX_LAYERS; ++step) {
+    if (k >= uLayers) break;
+    int nearest = -1;
+    for (int i = 0; i < SURFACES; ++i)
+      if (w[i] >= 0.0 && (nearest < 0 || w[i] < w[nearest] - CROSSING_TIE)) nearest = i; // ties: scene order
+    if (nearest < 0) break;
+    float hit = w[nearest];
+    vec3 position = worldFromFrustum(u, v, hit);
+    float depth;
+    vec3 toEye;
+    if (uPerspective == 1) {
+      depth = length(position - uEye);
+      toEye = (uEye - position) / depth;
+    } else {
+      depth = dot(position - uEye, uForward);
+      toEye = -uForward;
     }
+#if ROOT_LAYERS
+    int slot = k - 8 * uLayerGroup;
+    if (slot >= 0 && slot < 8) {
+      roots[2 * slot] = depth;
+      roots[2 * slot + 1] = float(nearest);
+    }
+    ++k;
+    if (k >= 8 * uLayerGroup + 8 || k >= uLayers) break;
+#else
+    vec3 gradient = gradientAt(nearest, p, q, u, v, hit);
+    float opacity = uOpacity[nearest];
+    color += (1.0 - alpha) * opacity * shadeHitWith(gradient, toEye, uFronts[nearest], uBacks[nearest]);
+    alpha += (1.0 - alpha) * opacity;
+#if SURFACE_BUFFERS
+    if (k == 0) {
+      bool back;
+      outPosition = vec4(position, depth);
+      outNormal = vec4(facingNormal(gradient, toEye, back), 1.0);
+    }
+#endif
+    ++k;
+    if (alpha > OPAQUE_ENOUGH || k >= uLayers) break; // no search for a crossing that is not drawn
+#endif
+    int s = nearest;
+    float from = next[s];
     w[s] = -1.0;
     if (from < clip.y) w[s] = nextCrossing(s, p, q, from, clip.y, certain, next[s]);
   }

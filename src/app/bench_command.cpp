@@ -81,6 +81,8 @@ public:
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
+    m_sub->add_flag("--compositing", m_compositing,
+                    "GPU: Barth's sextic opaque, at opacity 0.5 with 1-8 layers, and with a sphere (the ratios)");
   }
 
   int run() override {
@@ -95,6 +97,7 @@ public:
       o.frames = m_frames;
       o.sizes = splitSizes(m_gpuSizes);
       o.surfaces = m_surfaces;
+      o.compositing = m_compositing;
       if (!m_sweep.empty()) o.sweep = parseList(m_sweep);
       for (int d : o.sweep)
         if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--sweep: each degree must be 1..40"};
@@ -180,6 +183,7 @@ private:
   std::vector<int> m_sizeList;
   int m_repeat = 50;
   int m_threads = 0;
+  bool m_compositing = false;
 };
 
 } // namespace

@@ -76,7 +76,8 @@ struct Timing {
   double frame = 0.0, gpu = 0.0; // ms per steady frame, of the first size and tile setting
 };
 
-Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions& o) {
+Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions& o, int layers = kDefaultLayers,
+                  const std::string& label = "") {
   const CompiledScene c = compileScene(scene);
   Timing first;
   for (const std::string& size : o.sizes)
@@ -87,6 +88,7 @@ Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptio
       so.imageSize(w, h);
       RenderRequest req = sceneRequest(scene, c, w, h);
       req.tileSize = tileSize;
+      req.layers = layers;
       const Camera base = scene.effectiveCamera();
       Totals t;
       for (int f = 0; f <= o.frames; ++f) {
@@ -97,7 +99,7 @@ Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptio
         if (f == 0) t.first = seconds;
         else t.add(r.stats, seconds);
       }
-      printRow(scene.name, c.bound.degree, w, h, t, o.frames, renderer.certified());
+      printRow(label.empty() ? scene.name : label, c.degree, w, h, t, o.frames, renderer.certified());
       if (first.frame == 0.0) first = {1e3 * (t.fg + t.upload + t.gpu) / o.frames, 1e3 * t.gpu / o.frames};
     }
   return first;
@@ -121,9 +123,33 @@ void printFit(const char* what, const std::vector<std::pair<int, double>>& point
               points.front().first, points.back().first, points.size());
 }
 
+// Transparency and several surfaces ("--compositing"): Barth's sextic opaque (the first-root
+// path), at opacity 0.5 with K = 1, 2, 4, 8 layers (compositing), and with the unit sphere
+// (two opaque surfaces); the ratios the issue sets targets for, and the cost per extra layer.
+void benchCompositing(GpuRenderer& renderer, const GpuBenchOptions& o) {
+  const Scene barth = loadGallerySurface("barth-sextic");
+  const double opaque = benchScene(renderer, barth, o, 1, "barth opaque").frame;
+  Scene translucent = barth;
+  translucent.opacity = 0.5;
+  std::vector<std::pair<int, double>> layered;
+  for (int k : {1, 2, 4, 8})
+    layered.emplace_back(k, benchScene(renderer, translucent, o, k, "barth a=0.5 K=" + std::to_string(k)).frame);
+  Scene pair = barth;
+  pair.moreSurfaces.push_back(SceneSurface{"x^2+y^2+z^2-1", {}, barth.shading.back, barth.shading.front, 1.0, true});
+  const double two = benchScene(renderer, pair, o, kDefaultLayers, "barth + sphere").frame;
+  std::printf("# compositing: barth a=0.5 K=8 / opaque = %.2f (target <= 3); barth + sphere / barth = %.2f (target <= "
+              "2.2); per extra layer %.1f ms (K=1 -> 8: %.1f -> %.1f ms)\n",
+              layered.back().second / opaque, two / opaque, (layered.back().second - layered.front().second) / 7.0,
+              layered.front().second, layered.back().second);
+}
+
 // The gallery surfaces, then the compact formula at each sweep degree.
 void benchAll(const GpuBenchOptions& o) {
   GpuRenderer renderer(parsePrecision(o.precision));
+  if (o.compositing) {
+    benchCompositing(renderer, o);
+    return;
+  }
   for (const std::string& name : o.surfaces) benchScene(renderer, loadGallerySurface(name), o);
   std::vector<std::pair<int, double>> frames, gpu;
   for (int d : o.sweep) {

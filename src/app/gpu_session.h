@@ -52,6 +52,7 @@ struct GpuBenchOptions {
   std::vector<std::string> sizes;    // "WxH"
   std::vector<std::string> surfaces; // gallery names
   std::vector<int> sweep;            // degrees of the compact formula
+  bool compositing = false;          // the transparency and several-surfaces rows instead
 };
 int runGpuBench(const GpuBenchOptions& options);
 
