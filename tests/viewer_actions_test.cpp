@@ -47,6 +47,61 @@ TEST_F(ViewerActions, AFormulaTakesEffectAndATypoKeepsTheLastGoodSurface) {
   EXPECT_EQ(s.scene.formula, "x^2+y^2+z^2-a");
 }
 
+// The list of surfaces: add, select, edit the selected one (formula, parameters, colours),
+// hide, set the opacity, remove; bad values keep the scene with the reason.
+TEST_F(ViewerActions, SurfacesAreAddedEditedHiddenAndRemoved) {
+  addSurface(s);
+  ASSERT_EQ(s.scene.surfaceCount(), 2);
+  EXPECT_EQ(s.selected, 1);
+  EXPECT_EQ(s.formulaText, "x^2+y^2+z^2-1");
+  EXPECT_EQ(s.scene.surface(1).opacity, 0.5);
+  ASSERT_EQ(s.compiled->surfaces.size(), 2u); // both drawn, composited
+  // The editor edits the selected surface only; its parameters are its own.
+  ASSERT_TRUE(applyFormula(s, "z-b*x"));
+  EXPECT_EQ(s.scene.formula, "x^2+y^2+z^2-1");
+  EXPECT_EQ(s.scene.surface(1).formula, "z-b*x");
+  setParameter(s, "b", 0.25);
+  EXPECT_EQ(s.scene.surface(1).parameterValues().at("b"), 0.25);
+  EXPECT_TRUE(s.scene.parameters.empty());
+  EXPECT_FALSE(applyFormula(s, "z-"));
+  EXPECT_EQ(s.scene.surface(1).formula, "z-b*x"); // the typo kept the last good surface
+  setSurfaceColors(s, 1, {0.1, 0.2, 0.3}, {0.3, 0.2, 0.1});
+  EXPECT_EQ(s.scene.surface(1).front.color, glm::dvec3(0.1, 0.2, 0.3));
+  EXPECT_EQ(s.scene.shading.front.color, ShadingModel{}.front.color);
+  setSurfaceOpacity(s, 1, 1.5);
+  EXPECT_TRUE(contains(s.message, "opacity 1.5: must be in 0..1")) << s.message;
+  EXPECT_EQ(s.scene.surface(1).opacity, 0.5);
+  setSurfaceOpacity(s, 0, 0.3);
+  EXPECT_EQ(s.scene.opacity, 0.3);
+  setSurfaceVisible(s, 0, false);
+  ASSERT_EQ(s.compiled->surfaces.size(), 1u); // hidden: not drawn, still in the scene
+  EXPECT_EQ(s.compiled->surfaces[0].index, 1);
+  EXPECT_EQ(s.scene.surfaceCount(), 2);
+  selectSurface(s, 0);
+  EXPECT_EQ(s.formulaText, "x^2+y^2+z^2-1");
+  selectSurface(s, 5);
+  EXPECT_TRUE(contains(s.message, "no surface 6 (the scene has 2)")) << s.message;
+  EXPECT_EQ(s.selected, 0);
+  // Removing the first: the second takes its place.
+  removeSurface(s, 0);
+  ASSERT_EQ(s.scene.surfaceCount(), 1);
+  EXPECT_EQ(s.scene.formula, "z-b*x");
+  EXPECT_EQ(s.selected, 0);
+  EXPECT_EQ(s.formulaText, "z-b*x");
+  removeSurface(s, 0);
+  EXPECT_TRUE(contains(s.message, "only surface stays")) << s.message;
+  EXPECT_EQ(s.scene.surfaceCount(), 1);
+  for (int i = 1; i < kMaxSurfaces; ++i) addSurface(s);
+  EXPECT_EQ(s.scene.surfaceCount(), kMaxSurfaces);
+  addSurface(s);
+  EXPECT_TRUE(contains(s.message, "at most 8 surfaces")) << s.message;
+  EXPECT_EQ(s.scene.surfaceCount(), kMaxSurfaces);
+  // The view's request composites what the scene shows.
+  const RenderRequest req = viewRequest(s, 64, 48, 1);
+  EXPECT_EQ(req.surfaces.size(), static_cast<std::size_t>(kMaxSurfaces));
+  EXPECT_FALSE(req.readBack);
+}
+
 TEST_F(ViewerActions, ADegreeTheDriverCannotDrawIsRefused) {
   EXPECT_FALSE(applyFormula(s, "x^34+y^34+z^34-1"));
   EXPECT_TRUE(contains(s.formulaError, "degree 34 is above what this GL driver draws (32)")) << s.formulaError;

@@ -34,6 +34,12 @@ void Scene::setSurface(int i, const SceneSurface& s) {
   visible = s.visible;
 }
 
+void Scene::removeSurface(int i) {
+  if (moreSurfaces.empty() || i < 0 || i >= surfaceCount()) return;
+  if (i == 0) setSurface(0, moreSurfaces.front());
+  moreSurfaces.erase(moreSurfaces.begin() + (i == 0 ? 0 : i - 1));
+}
+
 expr::ParameterMap Scene::parameterValues() const {
   expr::ParameterMap m;
   for (const ParameterRange& p : parameters) m[p.name] = p.value;

@@ -60,6 +60,16 @@ struct Scene {
   SceneSurface surface(int i) const;
   // Writes surface i back (0: into the scene's own fields).
   void setSurface(int i, const SceneSurface& surface);
+  // Surface i's formula and parameters in place (0: the scene's own).
+  std::string& formulaOf(int i) { return i == 0 ? formula : moreSurfaces.at(static_cast<std::size_t>(i - 1)).formula; }
+  std::vector<ParameterRange>& parametersOf(int i) {
+    return i == 0 ? parameters : moreSurfaces.at(static_cast<std::size_t>(i - 1)).parameters;
+  }
+  const std::vector<ParameterRange>& parametersOf(int i) const {
+    return i == 0 ? parameters : moreSurfaces.at(static_cast<std::size_t>(i - 1)).parameters;
+  }
+  // Removes surface i (the next one becomes the first where i is 0); the last one stays.
+  void removeSurface(int i);
   // Whether the scene needs the compositing renderers: several surfaces or one not opaque.
   bool layered() const { return !moreSurfaces.empty() || opacity < 1.0; }
 };

@@ -32,22 +32,6 @@ void viewRect(const State& s, int& x, int& y, int& width, int& height) {
 
 namespace {
 
-RenderRequest requestFor(const State& s, int width, int height, int aa) {
-  RenderRequest req;
-  req.formula = &s.compiled->tape;
-  req.degree = s.compiled->bound.degree;
-  req.camera = s.orbit.camera();
-  req.clip = s.scene.clip;
-  req.clip.radius = s.orbit.clipRadius();
-  req.clip.halfExtent = glm::dvec3(req.clip.radius);
-  req.shading = s.scene.shading;
-  req.width = width;
-  req.height = height;
-  req.supersampling = aa;
-  req.readBack = false;
-  return req;
-}
-
 bool interacting(const State& s) {
   const double sinceChange = std::chrono::duration<double>(Clock::now() - s.lastChange).count();
   return s.animation.playing || ImGui::IsMouseDragging(0) || ImGui::IsMouseDragging(1) || ImGui::IsMouseDragging(2) ||
@@ -72,7 +56,7 @@ void renderIfNeeded(State& s) {
   const int iw = std::max(1, static_cast<int>(w * scale)), ih = std::max(1, static_cast<int>(h * scale));
   const auto t0 = Clock::now();
   try {
-    s.gpu->render(requestFor(s, iw, ih, full ? s.aa : 1));
+    s.gpu->render(viewRequest(s, iw, ih, full ? s.aa : 1));
   } catch (const std::exception& e) {
     notify(s, std::string("render failed: ") + e.what() + " (showing the last image)");
     s.dirty = false;
@@ -121,7 +105,8 @@ void handleMouseAndKeys(State& s) {
     takeScreenshot(s, "surfcast-view-" + std::to_string(n) + ".png");
   }
   if (ImGui::IsKeyPressed(GLFW_KEY_F)) s.overlay = !s.overlay;
-  if (ImGui::IsKeyPressed(GLFW_KEY_SPACE)) s.animation.playing = !s.animation.playing && !s.scene.parameters.empty();
+  if (ImGui::IsKeyPressed(GLFW_KEY_SPACE))
+    s.animation.playing = !s.animation.playing && !s.scene.parametersOf(s.selected).empty();
   if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) s.quit = true;
   const int step = ImGui::IsKeyPressed(GLFW_KEY_PAGE_DOWN) ? 1 : ImGui::IsKeyPressed(GLFW_KEY_PAGE_UP) ? -1 : 0;
   if (step != 0) stepGallery(s, step);
@@ -180,7 +165,7 @@ void takeScreenshot(State& s, const std::string& path) {
     return;
   }
   try {
-    RenderRequest req = requestFor(s, w, h, s.aa);
+    RenderRequest req = viewRequest(s, w, h, s.aa);
     req.readBack = true;
     const RenderResult r = s.gpu->render(req);
     const Scene shown = currentScene(s);
@@ -188,7 +173,7 @@ void takeScreenshot(State& s, const std::string& path) {
                    {{"surfcast:scene", sceneToToml(shown)},
                     {"surfcast:size", std::to_string(w) + "x" + std::to_string(h)},
                     {"surfcast:formula", shown.formula},
-                    {"surfcast:degree", std::to_string(s.compiled->bound.degree)},
+                    {"surfcast:degree", std::to_string(s.compiled->degree)},
                     {"surfcast:aa", std::to_string(s.aa)},
                     {"surfcast:renderer", "gpu"}});
     s.refined = false; // the target was redrawn at full resolution: show the refined view again
@@ -281,7 +266,7 @@ int runViewer(const ViewerOptions& options) {
     std::printf(
         "viewer: %lld frames drawn, %lld renders, UI %.1f FPS, formula %s, degree %d, last render %.1f ms at %dx%d\n",
         s.framesDrawn, s.rendersDone, ImGui::GetIO().Framerate, s.scene.formula.c_str(),
-        s.compiled ? s.compiled->bound.degree : 0, s.lastFrameMs, s.internalWidth, s.internalHeight);
+        s.compiled ? s.compiled->degree : 0, s.lastFrameMs, s.internalWidth, s.internalHeight);
   return kExitOk;
 }
 

@@ -39,35 +39,37 @@ namespace {
 bool commitScene(State& s, const Scene& candidate, std::string& error) {
   try {
     CompiledScene compiled = compileScene(candidate);
-    const int degree = compiled.bound.degree;
+    const int degree = compiled.degree;
     if (degree > s.maxDegree) {
       error = "degree " + std::to_string(degree) + " is above what this GL driver draws (" +
               std::to_string(s.maxDegree) + "): `surfcast render` draws it with the CPU renderer";
       return false;
     }
     s.scene = candidate;
-    for (const ParameterRange& p : candidate.parameters) rememberParameter(s, p);
+    s.selected = std::clamp(s.selected, 0, candidate.surfaceCount() - 1);
+    for (const ParameterRange& p : candidate.parametersOf(s.selected)) rememberParameter(s, p);
     s.compiled = std::move(compiled);
     if (!s.compiledDegrees.count(degree)) s.pendingCompileDegree = degree;
     s.changed();
     return true;
   } catch (const expr::FormulaError& e) {
-    error = e.describe(candidate.formula);
+    error = e.describe(candidate.surface(std::min(s.selected, candidate.surfaceCount() - 1)).formula);
   } catch (const UserError& e) {
     error = e.message;
   }
   return false;
 }
 
-ParameterRange* findParameter(Scene& scene, const std::string& name) {
-  for (ParameterRange& p : scene.parameters)
+// A parameter of the surface being edited.
+ParameterRange* findParameter(Scene& scene, int surface, const std::string& name) {
+  for (ParameterRange& p : scene.parametersOf(surface))
     if (p.name == name) return &p;
   return nullptr;
 }
 
-std::string parameterList(const Scene& scene) {
+std::string parameterList(const Scene& scene, int surface) {
   std::string names;
-  for (const ParameterRange& p : scene.parameters) names += (names.empty() ? "" : ", ") + p.name;
+  for (const ParameterRange& p : scene.parametersOf(surface)) names += (names.empty() ? "" : ", ") + p.name;
   return names.empty() ? "none" : names;
 }
 
@@ -81,17 +83,18 @@ std::string number(double v) {
 
 bool applyFormula(State& s, const std::string& text) {
   Scene candidate = s.scene;
-  candidate.formula = text;
+  candidate.formulaOf(s.selected) = text;
   std::string error;
   try {
     // One slider per identifier of the formula: known ones keep their value and range (also
     // across an edit that passed through a typo), new ones start at 1 in [0, 2].
-    candidate.parameters.clear();
+    std::vector<ParameterRange>& parameters = candidate.parametersOf(s.selected);
+    parameters.clear();
     for (const std::string& name : expr::parameterNames(expr::parse(text))) {
       ParameterRange range{name, 1.0, 0.0, 2.0};
       for (const ParameterRange& p : s.knownParameters)
         if (p.name == name) range = p;
-      candidate.parameters.push_back(range);
+      parameters.push_back(range);
     }
     if (commitScene(s, candidate, error)) {
       s.formulaError.clear();
@@ -107,9 +110,9 @@ bool applyFormula(State& s, const std::string& text) {
 
 void setParameter(State& s, const std::string& name, double value) {
   Scene candidate = s.scene;
-  ParameterRange* p = findParameter(candidate, name);
+  ParameterRange* p = findParameter(candidate, s.selected, name);
   if (!p) {
-    notify(s, "no parameter '" + name + "' in this formula (it has: " + parameterList(s.scene) + ")");
+    notify(s, "no parameter '" + name + "' in this formula (it has: " + parameterList(s.scene, s.selected) + ")");
     return;
   }
   if (!std::isfinite(value)) {
@@ -122,13 +125,13 @@ void setParameter(State& s, const std::string& name, double value) {
   std::string error;
   if (!commitScene(s, candidate, error))
     notify(s, "parameter " + name + " = " + number(value) + ": " + error + "; kept " +
-                  number(findParameter(s.scene, name)->value));
+                  number(findParameter(s.scene, s.selected, name)->value));
 }
 
 void setParameterRange(State& s, const std::string& name, double min, double max) {
-  ParameterRange* p = findParameter(s.scene, name);
+  ParameterRange* p = findParameter(s.scene, s.selected, name);
   if (!p) {
-    notify(s, "no parameter '" + name + "' in this formula (it has: " + parameterList(s.scene) + ")");
+    notify(s, "no parameter '" + name + "' in this formula (it has: " + parameterList(s.scene, s.selected) + ")");
     return;
   }
   if (!(std::isfinite(min) && std::isfinite(max) && min < max)) {
@@ -144,7 +147,10 @@ void setParameterRange(State& s, const std::string& name, double min, double max
 
 bool loadSceneIntoViewer(State& s, const Scene& scene, const std::string& origin) {
   std::string error;
+  const int selected = s.selected;
+  s.selected = 0;
   if (!commitScene(s, scene, error)) {
+    s.selected = selected;
     notify(s, "kept the last good surface: " + origin + ": " + error);
     return false;
   }
@@ -191,9 +197,10 @@ Scene currentScene(const State& s) {
 
 void animateParameter(State& s, double dt) {
   Animation& a = s.animation;
-  if (!a.playing || s.scene.parameters.empty()) return;
-  a.parameter = std::clamp(a.parameter, 0, static_cast<int>(s.scene.parameters.size()) - 1);
-  ParameterRange& p = s.scene.parameters[static_cast<std::size_t>(a.parameter)];
+  std::vector<ParameterRange>& parameters = s.scene.parametersOf(s.selected);
+  if (!a.playing || parameters.empty()) return;
+  a.parameter = std::clamp(a.parameter, 0, static_cast<int>(parameters.size()) - 1);
+  ParameterRange& p = parameters[static_cast<std::size_t>(a.parameter)];
   double v = p.value + a.direction * a.speed * (p.max - p.min) * dt;
   if (v > p.max || v < p.min) {
     if (a.bounce) {
@@ -205,7 +212,7 @@ void animateParameter(State& s, double dt) {
   }
   const std::string name = p.name; // setParameter replaces the scene p lives in
   setParameter(s, name, v);
-  const ParameterRange* now = findParameter(s.scene, name);
+  const ParameterRange* now = findParameter(s.scene, s.selected, name);
   if (now && now->value != v) {
     // Refused (setParameter said why, e.g. the formula vanishes identically there): playing on
     // would retry the same value every frame and repeat the message.
@@ -214,10 +221,105 @@ void animateParameter(State& s, double dt) {
   }
 }
 
+void selectSurface(State& s, int surface) {
+  if (surface < 0 || surface >= s.scene.surfaceCount()) {
+    notify(s, "no surface " + std::to_string(surface + 1) + " (the scene has " +
+                  std::to_string(s.scene.surfaceCount()) + ")");
+    return;
+  }
+  s.selected = surface;
+  s.formulaText = s.scene.formulaOf(surface);
+  s.formulaError.clear();
+  s.animation = Animation{};
+  for (const ParameterRange& p : s.scene.parametersOf(surface)) rememberParameter(s, p);
+}
+
+namespace {
+
+// Commits candidate, or keeps the scene on screen and says why.
+void commitOrSay(State& s, const Scene& candidate, const std::string& what) {
+  std::string error;
+  if (!commitScene(s, candidate, error)) notify(s, what + ": " + error + "; kept the last good scene");
+}
+
+// The front colours of added surfaces, in turn (as --formula's second, third, ...).
+const glm::dvec3 kAddedColors[] = {{0.30, 0.75, 0.70}, {0.85, 0.30, 0.30}, {0.60, 0.45, 0.85}, {0.70, 0.80, 0.30}};
+
+} // namespace
+
+void addSurface(State& s) {
+  if (s.scene.surfaceCount() >= kMaxSurfaces) {
+    notify(s, "a scene holds at most " + std::to_string(kMaxSurfaces) + " surfaces: remove one first");
+    return;
+  }
+  Scene candidate = s.scene;
+  SceneSurface added{"x^2+y^2+z^2-1", {}, candidate.shading.front, candidate.shading.back, 0.5, true};
+  added.front.color = kAddedColors[candidate.moreSurfaces.size() % std::size(kAddedColors)];
+  candidate.moreSurfaces.push_back(added);
+  commitOrSay(s, candidate, "adding a surface");
+  if (s.scene.surfaceCount() == candidate.surfaceCount()) selectSurface(s, s.scene.surfaceCount() - 1);
+}
+
+void removeSurface(State& s, int surface) {
+  if (s.scene.surfaceCount() == 1) {
+    notify(s, "the scene's only surface stays: edit its formula instead");
+    return;
+  }
+  if (surface < 0 || surface >= s.scene.surfaceCount()) return;
+  Scene candidate = s.scene;
+  candidate.removeSurface(surface);
+  commitOrSay(s, candidate, "removing surface " + std::to_string(surface + 1));
+  selectSurface(s, std::min(s.selected, s.scene.surfaceCount() - 1));
+}
+
+void setSurfaceVisible(State& s, int surface, bool visible) {
+  if (surface < 0 || surface >= s.scene.surfaceCount()) return;
+  Scene candidate = s.scene;
+  SceneSurface f = candidate.surface(surface);
+  f.visible = visible;
+  candidate.setSurface(surface, f);
+  commitOrSay(s, candidate, visible ? "showing a surface" : "hiding a surface");
+}
+
+void setSurfaceOpacity(State& s, int surface, double opacity) {
+  if (surface < 0 || surface >= s.scene.surfaceCount()) return;
+  if (!(opacity >= 0.0 && opacity <= 1.0)) {
+    notify(s, "opacity " + number(opacity) + ": must be in 0..1 (1: opaque); kept " +
+                  number(s.scene.surface(surface).opacity));
+    return;
+  }
+  Scene candidate = s.scene;
+  SceneSurface f = candidate.surface(surface);
+  f.opacity = opacity;
+  candidate.setSurface(surface, f);
+  commitOrSay(s, candidate, "opacity");
+}
+
+void setSurfaceColors(State& s, int surface, const glm::dvec3& front, const glm::dvec3& back) {
+  if (surface < 0 || surface >= s.scene.surfaceCount()) return;
+  SceneSurface f = s.scene.surface(surface);
+  f.front.color = front;
+  f.back.color = back;
+  s.scene.setSurface(surface, f); // colours need no new compile
+  s.changed();
+}
+
+RenderRequest viewRequest(const State& s, int width, int height, int aa) {
+  RenderRequest req = sceneRequest(currentScene(s), *s.compiled, width, height);
+  req.supersampling = aa;
+  req.readBack = false;
+  return req;
+}
+
 // By the extension: .jsurf for SURFER (core/jsurf.h), else a Surfcast scene file (TOML).
 void saveSceneFile(State& s, const std::string& path) {
   try {
     const bool jsurf = path.size() >= 6 && path.compare(path.size() - 6, 6, ".jsurf") == 0;
+    if (jsurf && s.scene.layered()) {
+      notify(s, "not saved: " + path + ": SURFER's .jsurf holds one opaque surface, this scene has " +
+                    std::to_string(s.scene.surfaceCount()) + " (or a translucent one): save it as .toml");
+      return;
+    }
     io::writeTextFile(path, jsurf ? sceneToJsurf(currentScene(s)) : sceneToToml(currentScene(s)));
     notify(s, "saved " + path);
   } catch (const io::IoError& e) {

@@ -19,6 +19,32 @@
 namespace sc::app::viewer {
 namespace {
 
+// The scene's surfaces: select one to edit (formula, parameters, colours below), hide, remove,
+// set its opacity; add a translucent sphere to start a new one from.
+void surfaceSection(State& s) {
+  if (!ImGui::CollapsingHeader("Surfaces", s.scene.surfaceCount() > 1 ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return;
+  int remove = -1;
+  for (int i = 0; i < s.scene.surfaceCount(); ++i) {
+    const SceneSurface f = s.scene.surface(i);
+    ImGui::PushID(1000 + i);
+    bool visible = f.visible;
+    if (ImGui::Checkbox("##visible", &visible)) setSurfaceVisible(s, i, visible);
+    ImGui::SameLine();
+    std::string label = std::to_string(i + 1) + ": " + f.formula.substr(0, 28) + (f.formula.size() > 28 ? "..." : "");
+    if (ImGui::Selectable(label.c_str(), i == s.selected, 0, ImVec2(220, 0))) selectSurface(s, i);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("x")) remove = i;
+    float opacity = static_cast<float>(f.opacity);
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::SliderFloat("##opacity", &opacity, 0.0f, 1.0f, "opacity %.2f")) setSurfaceOpacity(s, i, opacity);
+    ImGui::PopID();
+  }
+  if (remove >= 0) removeSurface(s, remove);
+  if (ImGui::Button("Add surface")) addSurface(s);
+  ImGui::SameLine();
+  ImGui::TextDisabled("the editor below edits surface %d", s.selected + 1);
+}
+
 void formulaSection(State& s) {
   ImGui::TextUnformatted("Formula  f(x,y,z) = 0");
   ImGui::PushItemWidth(-1);
@@ -30,13 +56,17 @@ void formulaSection(State& s) {
     ImGui::PopStyleColor();
     ImGui::TextDisabled("(showing the last good surface)");
   }
-  if (s.compiled) ImGui::Text("degree %d%s", s.compiled->bound.degree, s.compiled->bound.degreeExact ? "" : " (bound)");
+  if (s.compiled && s.scene.surfaceCount() == 1)
+    ImGui::Text("degree %d%s", s.compiled->degree, s.compiled->bound.degreeExact ? "" : " (bound)");
+  else if (s.compiled)
+    ImGui::Text("highest degree of the surfaces %d (each surface's G is computed at it)", s.compiled->degree);
 }
 
 void parameterSection(State& s) {
-  if (s.scene.parameters.empty() || !ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  for (std::size_t i = 0; i < s.scene.parameters.size(); ++i) {
-    const ParameterRange p = s.scene.parameters[i]; // a copy: the edits below replace the scene
+  const std::vector<ParameterRange>& parameters = s.scene.parametersOf(s.selected);
+  if (parameters.empty() || !ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  for (std::size_t i = 0; i < s.scene.parametersOf(s.selected).size(); ++i) {
+    const ParameterRange p = s.scene.parametersOf(s.selected)[i]; // a copy: the edits below replace the scene
     ImGui::PushID(static_cast<int>(i));
     float v = static_cast<float>(p.value);
     if (ImGui::SliderFloat(p.name.c_str(), &v, static_cast<float>(p.min), static_cast<float>(p.max)))
@@ -49,11 +79,11 @@ void parameterSection(State& s) {
   }
   Animation& a = s.animation;
   ImGui::Checkbox("animate (Space)", &a.playing);
-  if (s.scene.parameters.size() > 1) {
+  if (s.scene.parametersOf(s.selected).size() > 1) {
     ImGui::SameLine();
     ImGui::SetNextItemWidth(100);
     std::vector<const char*> names;
-    for (const ParameterRange& p : s.scene.parameters) names.push_back(p.name.c_str());
+    for (const ParameterRange& p : s.scene.parametersOf(s.selected)) names.push_back(p.name.c_str());
     ImGui::Combo("##animated", &a.parameter, names.data(), static_cast<int>(names.size()));
   }
   float speed = static_cast<float>(a.speed);
@@ -125,8 +155,11 @@ bool color3(const char* label, glm::dvec3& c) {
 void lookSection(State& s) {
   if (!ImGui::CollapsingHeader("Look")) return;
   ShadingModel& m = s.scene.shading;
-  bool changed = color3("front", m.front.color);
-  changed |= color3("back", m.back.color);
+  const SceneSurface selected = s.scene.surface(s.selected);
+  glm::dvec3 front = selected.front.color, back = selected.back.color;
+  const bool colors = color3("front", front) | color3("back", back);
+  if (colors) setSurfaceColors(s, s.selected, front, back);
+  bool changed = false;
   glm::dvec3 bg(m.background);
   if (color3("background", bg)) {
     m.background = glm::dvec4(bg, m.background.a);
@@ -207,6 +240,7 @@ void drawPanel(State& s) {
   ImGui::SetNextWindowSize(ImVec2(static_cast<float>(kPanelWidth), static_cast<float>(std::max(fbh, 1))));
   ImGui::Begin("Surfcast", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   ImGui::Text("%s", s.scene.title.empty() ? s.scene.name.c_str() : s.scene.title.c_str());
+  surfaceSection(s);
   formulaSection(s);
   parameterSection(s);
   gallerySection(s);

@@ -39,9 +39,9 @@ std::string rest(const ScriptEvent& e, std::size_t from) {
 std::vector<ScriptEvent> loadScript(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw UserError{kExitIo, "cannot read script " + path};
-  static const std::set<std::string> kCommands{"wait",       "drag",  "pan",  "wheel",   "formula",
-                                               "param",      "range", "key",  "size",    "screenshot",
-                                               "windowshot", "load",  "save", "gallery", "quit"};
+  static const std::set<std::string> kCommands{"wait",  "drag",    "pan",  "wheel",      "formula",    "param",
+                                               "range", "key",     "size", "screenshot", "windowshot", "load",
+                                               "save",  "gallery", "quit", "surface"};
   std::vector<ScriptEvent> events;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
@@ -98,7 +98,7 @@ void runScript(State& s) {
     } else if (k == "F") {
       s.overlay = !s.overlay;
     } else if (k == "SPACE") {
-      s.animation.playing = !s.animation.playing && !s.scene.parameters.empty();
+      s.animation.playing = !s.animation.playing && !s.scene.parametersOf(s.selected).empty();
     } else if (k == "S") {
       takeScreenshot(s, "surfcast-view-script.png");
     } else if (k == "PAGEDOWN" || k == "PAGEUP") {
@@ -113,6 +113,16 @@ void runScript(State& s) {
     s.showGallery = true;
   } else if (e.command == "windowshot") {
     s.pendingWindowShot = e.args.empty() ? "surfcast-window.png" : e.args[0];
+  } else if (e.command == "surface") { // surface add | remove N | select N | hide N | show N | opacity N A
+    const std::string what = e.args.empty() ? "" : e.args[0];
+    const int n = e.args.size() > 1 ? static_cast<int>(number(e, 1)) - 1 : s.selected;
+    if (what == "add") addSurface(s);
+    else if (what == "remove") removeSurface(s, n);
+    else if (what == "select") selectSurface(s, n);
+    else if (what == "hide" || what == "show") setSurfaceVisible(s, n, what == "show");
+    else if (what == "opacity") setSurfaceOpacity(s, n, number(e, 2));
+    else
+      notify(s, "script line " + std::to_string(e.line) + ": surface add|remove N|select N|hide N|show N|opacity N A");
   } else if (e.command == "quit") {
     s.quit = true;
   }

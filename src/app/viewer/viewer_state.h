@@ -42,6 +42,7 @@ struct State {
 
   Scene scene; // the last good scene, on screen
   std::optional<CompiledScene> compiled;
+  int selected = 0;                            // the surface the formula editor, parameters and colours edit
   std::string formulaText;                     // what the user types
   std::vector<ParameterRange> knownParameters; // every parameter seen, with its last value
   std::string formulaError;                    // shown under the editor; the last good surface stays
@@ -98,6 +99,16 @@ void loadSceneFileIntoViewer(State& s, const std::string& path); // .toml or .js
 void saveSceneFile(State& s, const std::string& path);
 Scene currentScene(const State& s);   // camera and clip radius from the orbit
 void stepGallery(State& s, int step); // Page Up / Page Down
+// The scene's surfaces (1..kMaxSurfaces): the formula editor, the parameters and the colours
+// edit the selected one.
+void selectSurface(State& s, int surface);
+void addSurface(State& s);                 // a translucent unit sphere, selected
+void removeSurface(State& s, int surface); // the last one stays
+void setSurfaceVisible(State& s, int surface, bool visible);
+void setSurfaceOpacity(State& s, int surface, double opacity);
+void setSurfaceColors(State& s, int surface, const glm::dvec3& front, const glm::dvec3& back);
+// The request that draws the scene on screen from the orbit camera.
+RenderRequest viewRequest(const State& s, int width, int height, int aa);
 // The animated parameter moved on by dt seconds (bounce or loop); a value the formula refuses
 // pauses the animation, once, with the reason.
 void animateParameter(State& s, double dt);
