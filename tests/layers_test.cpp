@@ -173,6 +173,42 @@ TEST(Layers, NestedSpheresCrossingsInClosedForm) {
   });
 }
 
+// Roots of even multiplicity: (x²+y²+z²−1)² touches zero where the sphere is, without a sign
+// change. Each counts once (two per ray through the sphere) and is flagged; its position is
+// that of a double root, ~sqrt(rounding) (1e-4 R here).
+TEST(Layers, TouchingRootsCountOnceAndAreFlagged) {
+  const auto squared = compile("(x^2+y^2+z^2-1)^2");
+  ClipVolume clip;
+  clip.radius = 1.3;
+  const Camera camera = defaultCamera(clip);
+  const int size = 48;
+  const RenderRequest req = layeredRequest({squared.get()}, 0.5, camera, clip, size);
+  const FrustumMap map(camera, clip, 1.0);
+  renderers().each([&](const char* name, const auto& render, double) {
+    const RenderResult r = render(req);
+    int checked = 0, wrong = 0;
+    for (int q = 0; q < size; ++q)
+      for (int p = 0; p < size; ++p) {
+        const double u = (p + 0.5) / size, v = (q + 0.5) / size;
+        const glm::dvec3 e = map.eye();
+        const glm::dvec3 d = glm::normalize(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
+        const double b = glm::dot(e, d), closest = std::sqrt(std::max(0.0, glm::dot(e, e) - b * b));
+        if (std::fabs(closest - 1.0) < 0.05) continue;
+        std::vector<Crossing> expected;
+        if (closest < 1.0) {
+          const double h = std::sqrt(1.0 - closest * closest);
+          expected = {{-b - h, 0}, {-b + h, 0}};
+        }
+        ++checked;
+        wrong += !(crossingError(r.surface, static_cast<std::size_t>(q) * size + p, expected) <= 1e-4 * clip.radius);
+      }
+    std::printf("%s: squared sphere, %d pixels, %d wrong, %lld touching, %lld undecided\n", name, checked, wrong,
+                r.stats.touching, r.stats.undecided);
+    EXPECT_EQ(wrong, 0) << name;
+    EXPECT_GT(r.stats.touching, 0) << name << ": touching roots are flagged";
+  });
+}
+
 TEST(Layers, TorusAlongItsAxisInClosedForm) {
   // Seen along z, orthographic: the ray through (x, y) with ρ = |(x, y)| crosses at
   // z = ±sqrt(r² − (ρ − R)²), from (x² + y² + z² + R² − r²)² = 4 R² (x² + y²).

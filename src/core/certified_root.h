@@ -205,7 +205,7 @@ template <class Real, int N>
     result.certainty = Certainty::Uncertain;
     result.found = w >= 0.0;
     result.w = w;
-    result.next = std::max(w, hi);
+    result.next = w >= 0.0 ? w : hi; // no bracket to go past: the caller steps past w
     return result;
   };
   if (!std::isfinite(bound)) return uncertain(-1.0);

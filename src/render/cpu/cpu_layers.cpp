@@ -26,6 +26,11 @@
 namespace sc::cpu {
 namespace {
 
+// The band in w around a touching (or undecided) root within which another root found is that root again:
+// the GPU's position width δ (kCrossingTie), far wider than sqrt(2^-106)-sized bands of the
+// double-double redo and far below a pixel.
+constexpr double kTouchingBand = kCrossingTie;
+
 struct SurfaceFront {
   RayAnswer answer;
   bool live = false;
@@ -65,7 +70,8 @@ LayeredPixel LayerTracer::trace(int p, int q, std::vector<RowScratch>& rows, Ray
   for (int k = 0; k < m_req.layers; ++k) {
     std::size_t nearest = count;
     for (std::size_t s = 0; s < count; ++s)
-      if (front[s].live && (nearest == count || front[s].answer.w < front[nearest].answer.w - kCrossingTie)) nearest = s;
+      if (front[s].live && (nearest == count || front[s].answer.w < front[nearest].answer.w - kCrossingTie))
+        nearest = s;
     if (nearest == count) break;
     const RayAnswer& a = front[nearest].answer;
     const PixelHit hit = worldHit(m_contexts[nearest], p, q, a);
@@ -83,8 +89,12 @@ LayeredPixel LayerTracer::trace(int p, int q, std::vector<RowScratch>& rows, Ray
       alpha += (1.0 - alpha) * opacity;
     }
     if (!m_req.rootLayers && alpha > kOpaqueEnough) break;
-    // The next crossing of that surface: from the end of this one's bracket, and past w.
-    const double from = std::max(a.next, std::nextafter(a.w, 2.0));
+    // The next crossing of that surface: from the end of this one's bracket, and past w. Around
+    // a touching root r stays within its bound on a band of width ~sqrt(bound) (r ≈ a (w − w0)²),
+    // wider than the bracket, where a search would find the same root again: it goes on past
+    // the band (so past any root it could not decide).
+    const bool band = a.touching || !a.certain;
+    const double from = std::max({a.next, std::nextafter(a.w, 2.0), band ? a.w + kTouchingBand : 0.0});
     front[nearest].live = traceRay(m_contexts[nearest], rows[nearest], p, q, front[nearest].answer, counts, from);
   }
   const glm::dvec4 bg = first.shading.background;
