@@ -73,7 +73,7 @@ void printRow(const std::string& name, int degree, int w, int h, const Totals& t
 }
 
 struct Timing {
-  double frame = 0.0, gpu = 0.0; // ms per steady frame, of the first size and tile setting
+  double frame = 0.0, gpu = 0.0, wall = 0.0; // ms per steady frame, of the first size and tile setting
 };
 
 Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptions& o, int layers = kDefaultLayers,
@@ -100,7 +100,8 @@ Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptio
         else t.add(r.stats, seconds);
       }
       printRow(label.empty() ? scene.name : label, c.degree, w, h, t, o.frames, renderer.certified());
-      if (first.frame == 0.0) first = {1e3 * (t.fg + t.upload + t.gpu) / o.frames, 1e3 * t.gpu / o.frames};
+      if (first.frame == 0.0)
+        first = {1e3 * (t.fg + t.upload + t.gpu) / o.frames, 1e3 * t.gpu / o.frames, 1e3 * t.wall / o.frames};
     }
   return first;
 }
@@ -128,17 +129,18 @@ void printFit(const char* what, const std::vector<std::pair<int, double>>& point
 // (two opaque surfaces); the ratios the issue sets targets for, and the cost per extra layer.
 void benchCompositing(GpuRenderer& renderer, const GpuBenchOptions& o) {
   const Scene barth = loadGallerySurface("barth-sextic");
-  const double opaque = benchScene(renderer, barth, o, 1, "barth opaque").frame;
+  const double opaque = benchScene(renderer, barth, o, 1, "barth opaque").wall;
   Scene translucent = barth;
   translucent.opacity = 0.5;
   std::vector<std::pair<int, double>> layered;
   for (int k : {1, 2, 4, 8})
-    layered.emplace_back(k, benchScene(renderer, translucent, o, k, "barth a=0.5 K=" + std::to_string(k)).frame);
+    layered.emplace_back(k, benchScene(renderer, translucent, o, k, "barth a=0.5 K=" + std::to_string(k)).wall);
   Scene pair = barth;
   pair.moreSurfaces.push_back(SceneSurface{"x^2+y^2+z^2-1", {}, barth.shading.back, barth.shading.front, 1.0, true});
-  const double two = benchScene(renderer, pair, o, kDefaultLayers, "barth + sphere").frame;
-  std::printf("# compositing: barth a=0.5 K=8 / opaque = %.2f (target <= 3); barth + sphere / barth = %.2f (target <= "
-              "2.2); per extra layer %.1f ms (K=1 -> 8: %.1f -> %.1f ms)\n",
+  const double two = benchScene(renderer, pair, o, kDefaultLayers, "barth + sphere").wall;
+  std::printf("# compositing, wall ms per frame (readback and repair included): barth a=0.5 K=8 / opaque = %.2f "
+              "(target <= 3); barth + sphere / barth = %.2f (target <= 2.2); per extra layer %.1f ms (K=1 -> 8: %.1f "
+              "-> %.1f ms)\n",
               layered.back().second / opaque, two / opaque, (layered.back().second - layered.front().second) / 7.0,
               layered.front().second, layered.back().second);
 }

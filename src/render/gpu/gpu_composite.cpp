@@ -272,6 +272,7 @@ void GpuRenderer::drawCompositePasses(const RenderRequest& req, const FrustumMap
   stats.gpuSeconds += secondsSince(t0);
   stats.gpuFirstUse = stats.gpuFirstUse || m_builtProgram;
   throwIfError("drawing the compositing pass");
+  const auto t1 = Clock::now();
   std::vector<char> marked(static_cast<std::size_t>(width) * height, 0);
   if (certified()) {
     gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_compositeFbo.id());
@@ -288,6 +289,7 @@ void GpuRenderer::drawCompositePasses(const RenderRequest& req, const FrustumMap
   }
   if (color || surface) readBack(width, height, color, surface);
   if (surface && req.rootLayers) readRootLayers(req, map, width, height, *surface, marked);
+  stats.readbackSeconds += secondsSince(t1);
   if (std::find(marked.begin(), marked.end(), 1) != marked.end())
     repairComposite(req, map, width, height, marked, color, surface, stats);
   if (color == &local) uploadColor(local);
