@@ -21,6 +21,7 @@ uniform float uOpacity[SURFACES];
 uniform Material uFronts[SURFACES];
 uniform Material uBacks[SURFACES];
 uniform vec4 uBackground;
+uniform int uLines; // 1: intersection lines (ink where another surface's crossing is within a pixel)
 // The certified bound (root.frag): B_pj of surface s from texel s uBoundTexels on, and the
 // unit of its ray's start bound.
 uniform samplerBuffer uBound;
@@ -79,6 +80,12 @@ vec3 gradientAt(int s, int p, int q, float u, float v, float w) {
   return inverse(transpose(frustumJacobian(u, v, w))) * g;
 }
 
+// A pixel's footprint along the ray, in w, at depth `depth`: kLinePixels pixels (LINE_PIXELS).
+float lineWidthInW(float u, float v, float depth) {
+  float pixel = 2.0 * uNearHalf.y / float(uImageSize.y) * (uPerspective == 1 ? depth / uNearFar.x : 1.0);
+  return LINE_PIXELS * pixel / length(farPoint(u, v) - nearPoint(u, v));
+}
+
 // llvmpipe inlines every call (each call site is a copy of the finder to compile), and runs
 // code in a loop body far slower than outside loops: measured, Barth at 512 with one layer, 174
 // ms with all finder calls in one loop against 106 with each surface's first crossing found
@@ -113,7 +120,9 @@ void main() {
     next[s] = clip.y;
     if (clip.x < limit) w[s] = nextCrossing(s, p, q, clip.x, limit, certain, next[s]);
 #if !ROOT_LAYERS
-    if (w[s] >= 0.0 && uOpacity[s] >= 1.0) limit = min(limit, w[s]);
+    // (With lines, a pixel further: a crossing just behind still draws the line in front.)
+    float margin = uLines == 1 && w[s] >= 0.0 ? 2.0 * lineWidthInW(u, v, length(worldFromFrustum(u, v, w[s]) - uEye)) : 0.0;
+    if (w[s] >= 0.0 && uOpacity[s] >= 1.0) limit = min(limit, w[s] + margin);
 #endif
   }
   int k = 0; // crossings taken
@@ -143,6 +152,12 @@ void main() {
     ++k;
     if (k >= 8 * uLayerGroup + 8 || k >= uLayers) break;
 #else
+    if (uLines == 1 && alpha <= OPAQUE_ENOUGH) {
+      float width = lineWidthInW(u, v, depth);
+      bool meets = false;
+      for (int i = 0; i < SURFACES; ++i) meets = meets || (i != nearest && w[i] >= 0.0 && w[i] - hit < width);
+      if (meets) alpha += (1.0 - alpha) * LINE_INK; // ink (black) in front of the crossing
+    }
     vec3 gradient = gradientAt(nearest, p, q, u, v, hit);
     float opacity = uOpacity[nearest];
     color += (1.0 - alpha) * opacity * shadeHitWith(gradient, toEye, uFronts[nearest], uBacks[nearest]);

@@ -335,6 +335,50 @@ TEST(Layers, TwoIdenticalTranslucentSurfacesBlendInClosedForm) {
   });
 }
 
+// Intersection lines: a torus and its bitangent plane. With lines, the pixels that change are
+// darker (ink in front), a thin set (the two Villarceau circles, a pixel wide, and the two
+// tangency points), and the two renderers draw the same ones.
+TEST(Layers, IntersectionLinesAreThinDarkAndAgree) {
+  const auto torus = compile("(x^2+y^2+z^2+0.81-0.1225)^2-4*0.81*(x^2+y^2)");
+  const auto plane = compile("z-0.42211*x");
+  ClipVolume clip;
+  clip.radius = 1.31;
+  Camera camera = defaultCamera(clip);
+  camera.eye = {2.2, -5.0, 3.3};
+  camera.up = {0.0, 0.0, 1.0};
+  RenderRequest off = layeredRequest({torus.get(), plane.get()}, 0.6, camera, clip, 128);
+  off.surfaceBuffers = false;
+  off.rootLayers = false;
+  RenderRequest on = off;
+  on.intersectionLines = true;
+  std::vector<Image> inked;
+  renderers().each([&](const char* name, const auto& render, double) {
+    const Image a = render(off).color, b = render(on).color;
+    int changed = 0, lighter = 0;
+    for (int y = 0; y < a.height; ++y)
+      for (int x = 0; x < a.width; ++x) {
+        bool differs = false;
+        for (int c = 0; c < 3; ++c) {
+          differs = differs || a.at(x, y)[c] != b.at(x, y)[c];
+          lighter += b.at(x, y)[c] > a.at(x, y)[c] + 1e-6f;
+        }
+        changed += differs;
+      }
+    std::printf("%s: intersection lines ink %d of %d pixels (%.2f%%), %d channels lighter\n", name, changed,
+                a.width * a.height, 100.0 * changed / (a.width * a.height), lighter);
+    EXPECT_GT(changed, 128) << name << ": two circles across a 128-pixel image";
+    EXPECT_LT(changed, a.width * a.height / 20) << name << ": lines, not areas";
+    EXPECT_EQ(lighter, 0) << name << ": ink only darkens";
+    inked.push_back(b);
+  });
+  if (inked.size() == 2) {
+    int apart = 0;
+    for (std::size_t i = 0; i < inked[0].pixels.size(); ++i)
+      apart += std::fabs(inked[0].pixels[i] - inked[1].pixels[i]) > 1.0f / 255.0f + 1e-6f;
+    EXPECT_LE(apart, 16) << "GPU and CPU lines differ on more than a few channels";
+  }
+}
+
 // The first `limit` exact crossings of every pixel, on the renderers' rays, as depths.
 struct OracleImage {
   std::vector<test::ExactCrossings> crossings;

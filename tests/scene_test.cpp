@@ -138,6 +138,12 @@ visible = false
     EXPECT_EQ(back.surface(i).visible, s.surface(i).visible);
     EXPECT_EQ(back.surface(i).front.color, s.surface(i).front.color);
   }
+  EXPECT_FALSE(back.intersectionLines);
+  EXPECT_TRUE(parseScene(sceneToToml(parseScene("intersection_lines = true\n[[surface]]\nformula = \"x\"\n", "l.toml")),
+                         "written.toml")
+                  .intersectionLines);
+  EXPECT_NE(errorOf("intersection_lines = 1\nformula = \"x\"\n").find("test.toml:1: intersection_lines must be true"),
+            std::string::npos);
   // A one-surface file: unchanged, and opaque unless it says otherwise.
   const Scene one = parseScene("formula = \"x\"\n", "one.toml");
   EXPECT_EQ(one.surfaceCount(), 1);
@@ -154,8 +160,7 @@ TEST(Scene, SurfaceTableErrorsNameFileAndLine) {
             std::string::npos);
   EXPECT_NE(errorOf("formula = \"x\"\n[[surface]]\nformula = \"y\"\n").find("test.toml:1: 'formula' belongs in the"),
             std::string::npos);
-  EXPECT_NE(errorOf("[[surface]]\nopacity = 1\n").find("test.toml:1: [[surface]] needs a formula"),
-            std::string::npos);
+  EXPECT_NE(errorOf("[[surface]]\nopacity = 1\n").find("test.toml:1: [[surface]] needs a formula"), std::string::npos);
   EXPECT_NE(errorOf("opacity = -0.1\nformula = \"x\"\n").find("test.toml:1: opacity must be in 0..1"),
             std::string::npos);
 }

@@ -155,6 +155,7 @@ void SceneOptions::addTo(CLI::App& cmd) {
   cmd.add_option("--opacity", opacities, "Surface opacity 0..1: once for all surfaces, or once per surface")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd.add_flag("--lines", lines, "Draw a thin dark line where two surfaces meet");
   cmd.add_option("--layers", layers, "Crossings per ray composited for translucent surfaces (1..16)")
       ->check(CLI::Range(1, kMaxLayers))
       ->capture_default_str();
@@ -182,6 +183,7 @@ Scene SceneOptions::resolve() const {
     s.setParameter(p.substr(0, eq), v);
   }
   applyOpacity(opacities, s);
+  if (lines) s.intersectionLines = true;
   const bool hadCamera = s.camera.has_value();
   applyClip(clip, s);
   if (fov && ortho) throw UserError{kExitBadInput, "--fov and --ortho exclude each other: choose one projection"};
@@ -280,6 +282,7 @@ RenderRequest sceneRequest(const Scene& scene, const CompiledScene& compiled, in
     req.surfaces.push_back(RenderSurface{&cs.tape, cs.index, s.front, s.back, s.opacity});
   }
   if (!compiled.surfaces.empty()) req.formula = req.surfaces.front().formula;
+  req.intersectionLines = scene.intersectionLines;
   if (compiled.surfaces.empty() && (scene.layered() || !scene.visible)) // every surface hidden: none drawn
     req.surfaces.push_back(RenderSurface{&compiled.tape, 0, scene.shading.front, scene.shading.back, 0.0});
   req.camera = scene.effectiveCamera();

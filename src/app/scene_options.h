@@ -22,6 +22,7 @@ struct SceneOptions {
   bool formulaGiven() const { return !formulas.empty() || (formulaOption && formulaOption->count() > 0); }
   std::vector<double> opacities; // --opacity: once for all surfaces or once per surface
   int layers = kDefaultLayers;   // --layers K: crossings per ray composited (and in --aov roots)
+  bool lines = false;            // --lines: intersection lines (Scene::intersectionLines)
   std::string sceneFile;
   std::vector<std::string> params; // NAME=VALUE
   std::string size = "512x512";

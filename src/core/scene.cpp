@@ -266,7 +266,7 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
   const Reader r(fileName);
   r.allowOnly(root,
               {"name", "title", "formula", "description", "source", "parameters", "clip", "camera", "material", "light",
-               "background", "opacity", "surface"},
+               "background", "opacity", "surface", "intersection_lines"},
               "the scene");
   Scene s;
   const toml::node* surfaces = root.get("surface");
@@ -291,6 +291,10 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
   if (const toml::node* n = root.get("light")) readLights(r, *n, s);
   if (const toml::node* n = root.get("background")) s.shading.background = r.color4(*n, "background");
   if (surfaces) readSurfaces(r, *surfaces, s);
+  if (const toml::node* n = root.get("intersection_lines")) {
+    if (!n->is_boolean()) r.fail(*n, "intersection_lines must be true or false");
+    s.intersectionLines = n->as_boolean()->get();
+  }
   return s;
 }
 
@@ -341,6 +345,7 @@ std::string sceneToToml(const Scene& s) {
     }
     root.insert("surface", std::move(surfaces));
   }
+  if (s.intersectionLines) root.insert("intersection_lines", true);
   const char* shape = s.clip.shape == ClipShape::Sphere ? "sphere" : s.clip.shape == ClipShape::Box ? "box" : "none";
   root.insert("clip", toml::table{{"shape", shape},
                                   {"radius", s.clip.radius},

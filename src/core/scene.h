@@ -44,6 +44,7 @@ struct Scene {
   double opacity = 1.0;                   // of the first surface, 0..1
   bool visible = true;                    // of the first surface (the viewer's hide)
   std::vector<SceneSurface> moreSurfaces; // surfaces 2..kMaxSurfaces, in scene order
+  bool intersectionLines = false;         // a thin dark line where two surfaces meet
   ClipVolume clip;
   std::optional<Camera> camera; // default: defaultCamera(clip)
   ShadingModel shading = ShadingModel::standard();

@@ -29,6 +29,10 @@ inline constexpr double kOpaqueEnough = 0.995;
 // certified position width δ (1e-4 of the clip depth range, ~2.6e-4 R), below which their order
 // is rounding.
 inline constexpr double kCrossingTie = 1e-4;
+// Intersection lines: the ink's opacity, and its width in pixels (crossings of two surfaces
+// closer than this many pixel footprints along the ray).
+inline constexpr double kLineInk = 0.85;
+inline constexpr double kLinePixels = 1.0;
 
 struct RenderRequest {
   const expr::Tape* formula = nullptr;
@@ -57,6 +61,9 @@ struct RenderRequest {
   std::vector<RenderSurface> surfaces;
   int layers = kDefaultLayers;
   bool rootLayers = false; // also fill SurfaceBuffers' Zk, Sk for k < layers (--aov roots)
+  // A thin dark line where two surfaces meet: a crossing with another surface's crossing within
+  // a pixel's width along the ray gets ink in front of it (cpu_layers.cpp, composite.frag).
+  bool intersectionLines = false;
   bool compositing() const { return !surfaces.empty(); }
 };
 
@@ -84,6 +91,7 @@ struct RenderStats {
   long long undecided = 0;
   long long touching = 0;    // compositing: crossings flagged as touching (even multiplicity, CertifiedRoot::touching)
   long long layersFound = 0; // compositing: crossings found (with layers ≤ RenderRequest::layers per ray)
+  long long linePixels = 0;  // compositing, CPU: inked intersection-line crossings (RenderRequest::intersectionLines)
   bool certified = false;
   double repairedFraction() const { return rays > 0 ? static_cast<double>(repaired) / static_cast<double>(rays) : 0.0; }
   double undecidedFraction() const {

@@ -52,6 +52,7 @@ struct LayeredSurfaces {
       req.degree = std::max(req.degree, bound.degree);
     }
     req.formula = req.surfaces.front().formula;
+    req.intersectionLines = scene.intersectionLines;
   }
 };
 

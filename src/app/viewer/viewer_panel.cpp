@@ -40,6 +40,7 @@ void surfaceSection(State& s) {
     ImGui::PopID();
   }
   if (remove >= 0) removeSurface(s, remove);
+  if (s.scene.surfaceCount() > 1 && ImGui::Checkbox("intersection lines", &s.scene.intersectionLines)) s.changed();
   if (ImGui::Button("Add surface")) addSurface(s);
   ImGui::SameLine();
   ImGui::TextDisabled("the editor below edits surface %d", s.selected + 1);

@@ -113,7 +113,8 @@ void runScript(State& s) {
     s.showGallery = true;
   } else if (e.command == "windowshot") {
     s.pendingWindowShot = e.args.empty() ? "surfcast-window.png" : e.args[0];
-  } else if (e.command == "surface") { // surface add | remove N | select N | hide N | show N | opacity N A
+  } else if (e.command ==
+             "surface") { // surface add | remove N | select N | hide N | show N | opacity N A | lines on|off
     const std::string what = e.args.empty() ? "" : e.args[0];
     const int n = e.args.size() > 1 ? static_cast<int>(number(e, 1)) - 1 : s.selected;
     if (what == "add") addSurface(s);
@@ -121,8 +122,12 @@ void runScript(State& s) {
     else if (what == "select") selectSurface(s, n);
     else if (what == "hide" || what == "show") setSurfaceVisible(s, n, what == "show");
     else if (what == "opacity") setSurfaceOpacity(s, n, number(e, 2));
-    else
-      notify(s, "script line " + std::to_string(e.line) + ": surface add|remove N|select N|hide N|show N|opacity N A");
+    else if (what == "lines") {
+      s.scene.intersectionLines = e.args.size() > 1 && e.args[1] == "on";
+      s.changed();
+    } else
+      notify(s, "script line " + std::to_string(e.line) +
+                    ": surface add|remove N|select N|hide N|show N|opacity N A|lines on|off");
   } else if (e.command == "quit") {
     s.quit = true;
   }

@@ -24,19 +24,10 @@
 #include <thread>
 
 namespace sc::cpu {
-namespace {
-
 // The band in w around a touching (or undecided) root within which another root found is that root again:
 // the GPU's position width δ (kCrossingTie), far wider than sqrt(2^-106)-sized bands of the
 // double-double redo and far below a pixel.
 constexpr double kTouchingBand = kCrossingTie;
-
-struct SurfaceFront {
-  RayAnswer answer;
-  bool live = false;
-};
-
-} // namespace
 
 LayerTracer::LayerTracer(const RenderRequest& req, const std::vector<FrustumForm>& forms, const FrustumMap& map,
                          const PixelBasis& columns, const PixelBasis& rows, TraceTarget target)
@@ -49,6 +40,21 @@ LayerTracer::LayerTracer(const RenderRequest& req, const std::vector<FrustumForm
   }
   for (std::size_t s = 0; s < req.surfaces.size(); ++s)
     m_contexts.push_back(TraceContext{forms[s], *req.surfaces[s].formula, map, columns, rows, m_shading[s], target});
+}
+
+// Whether another surface's next crossing lies within kLinePixels pixel footprints of this one
+// along the ray (in w: the footprint at the crossing's depth over the ray's length per unit w).
+bool LayerTracer::meetsAnother(const SurfaceFront* front, std::size_t count, std::size_t taken, int p, int q,
+                               double depth) const {
+  const FrustumMap& map = m_contexts[0].map;
+  const int height = m_contexts[0].target.height, width = m_contexts[0].target.width;
+  const double u = (p + 0.5) / width, v = (q + 0.5) / height;
+  const double pixel = 2.0 * map.nearHalfHeight() / height * (map.perspective() ? depth / map.nearDistance() : 1.0);
+  const double perW = glm::length(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
+  const double width_w = kLinePixels * pixel / perW;
+  for (std::size_t s = 0; s < count; ++s)
+    if (s != taken && front[s].live && front[s].answer.w - front[taken].answer.w < width_w) return true;
+  return false;
 }
 
 void LayerTracer::beginRow(int q, std::vector<RowScratch>& rows) const {
@@ -81,6 +87,11 @@ LayeredPixel LayerTracer::trace(int p, int q, std::vector<RowScratch>& rows, Ray
     if (a.touching) { // counted once, flagged; not undecided (traceRay counted it so)
       ++counts.touching;
       --counts.undecided;
+    }
+    if (alpha <= kOpaqueEnough && m_req.intersectionLines &&
+        meetsAnother(front.data(), count, nearest, p, q, hit.depth)) {
+      alpha += (1.0 - alpha) * kLineInk; // ink (black) in front of the crossing
+      ++counts.lines;
     }
     if (alpha <= kOpaqueEnough) {
       const double opacity = m_req.surfaces[nearest].opacity;

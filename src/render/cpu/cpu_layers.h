@@ -27,6 +27,11 @@ struct LayeredPixel {
   PixelHit first{};      // the nearest crossing, where crossings > 0
 };
 
+struct SurfaceFront { // a surface's next crossing on the ray being traced
+  RayAnswer answer;
+  bool live = false;
+};
+
 class LayerTracer {
 public:
   // forms[s]: G of req.surfaces[s] at req.degree, in double-double too (FrustumForm::compute
@@ -41,6 +46,8 @@ public:
   LayeredPixel trace(int p, int q, std::vector<RowScratch>& rows, RayCounts& counts, RayLayer* layers) const;
 
 private:
+  bool meetsAnother(const SurfaceFront* front, std::size_t count, std::size_t taken, int p, int q, double depth) const;
+
   const RenderRequest& m_req;
   std::vector<ShadingModel> m_shading; // the request's, with each surface's materials
   std::vector<TraceContext> m_contexts;

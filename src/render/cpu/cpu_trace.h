@@ -26,7 +26,7 @@ struct TraceTarget {
 
 // Everything a row needs, shared read-only between threads.
 struct RayCounts {
-  long long hits = 0, steps = 0, rays = 0, repaired = 0, undecided = 0, touching = 0, layers = 0;
+  long long hits = 0, steps = 0, rays = 0, repaired = 0, undecided = 0, touching = 0, layers = 0, lines = 0;
   void add(const RayCounts& o) {
     hits += o.hits;
     steps += o.steps;
@@ -35,6 +35,7 @@ struct RayCounts {
     undecided += o.undecided;
     touching += o.touching;
     layers += o.layers;
+    lines += o.lines;
   }
   void addTo(RenderStats& stats) const {
     stats.hits += hits;
@@ -44,6 +45,7 @@ struct RayCounts {
     stats.undecided += undecided;
     stats.touching += touching;
     stats.layersFound += layers;
+    stats.linePixels += lines;
     stats.certified = true;
   }
 };

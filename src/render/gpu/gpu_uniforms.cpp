@@ -102,6 +102,7 @@ void GpuRenderer::setCompositeUniforms(gl::Program& p, const RenderRequest& req)
   }
   gl::gl.Uniform1f(p.uniform("uPositionWidth"), kPositionWidth);
   gl::gl.Uniform1i(p.uniform("uLayers"), req.layers);
+  gl::gl.Uniform1i(p.uniform("uLines"), req.intersectionLines ? 1 : 0);
   const glm::vec4 bg(req.shading.background);
   gl::gl.Uniform4f(p.uniform("uBackground"), bg.r, bg.g, bg.b, bg.a);
 }

@@ -57,7 +57,9 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
           {"MAX_LAYERS", std::to_string(kMaxLayers)},
           {"OPAQUE_ENOUGH", std::to_string(kOpaqueEnough)},
-          {"CROSSING_TIE", std::to_string(kCrossingTie)}};
+          {"CROSSING_TIE", std::to_string(kCrossingTie)},
+          {"LINE_INK", std::to_string(kLineInk)},
+          {"LINE_PIXELS", std::to_string(kLinePixels)}};
 }
 
 gl::Program buildPass(Pass pass, const ProgramConfig& config) {
