@@ -82,16 +82,24 @@ struct PyScene {
   std::shared_ptr<app::CompiledScene> compiled;
   std::string compiledFor; // formula + parameters the compiled tape belongs to
 
-  std::string key() const { return scene.formula + "\n" + app::describeParameters(scene); }
+  // Every surface's formula, parameters and visibility: what the compiled scene depends on.
+  std::string key() const {
+    std::string k;
+    for (int i = 0; i < scene.surfaceCount(); ++i) {
+      const SceneSurface f = scene.surface(i);
+      k += f.formula + "\n" + std::to_string(f.visible) + std::to_string(f.opacity < 1.0);
+      for (const ParameterRange& p : f.parameters) k += ";" + p.name + "=" + std::to_string(p.value);
+      k += "\n";
+    }
+    return k;
+  }
   const app::CompiledScene& compile() {
     const std::string k = key();
     if (!compiled || compiledFor != k) {
-      // As app::compileScene, but with the FormulaError itself (its column) for Python.
-      auto c = std::make_shared<app::CompiledScene>();
-      c->bound =
-          translated([&] { return expr::compileFormula(scene.formula, scene.parameterValues()); }, scene.formula);
-      c->tape = expr::Tape(c->bound.folded);
-      compiled = std::move(c);
+      // The first surface's formula error as the FormulaError itself (its column) for Python;
+      // then all surfaces as app::compileScene does (a later surface's error: ValueError).
+      translated([&] { return expr::compileFormula(scene.formula, scene.parameterValues()); }, scene.formula);
+      compiled = std::make_shared<app::CompiledScene>(translated([&] { return app::compileScene(scene); }));
       compiledFor = k;
     }
     return *compiled;
@@ -129,7 +137,7 @@ std::vector<std::tuple<std::string, int, std::string>> gallery() {
   std::vector<std::tuple<std::string, int, std::string>> out;
   for (const std::string& file : app::galleryFiles()) {
     PyScene s = loadScene(file);
-    out.emplace_back(s.scene.name, s.compile().bound.degree, s.scene.title);
+    out.emplace_back(s.scene.name, s.compile().degree, s.scene.title);
   }
   return out;
 }
@@ -216,7 +224,7 @@ void writeImage(const std::string& path, py::array_t<std::uint8_t, py::array::c_
     image.pixels[i + 3] = alpha;
   }
   io::Metadata metadata;
-  if (scene) metadata = app::renderMetadata(scene->scene, scene->compile().bound.degree, width, height, aa, renderer);
+  if (scene) metadata = app::renderMetadata(scene->scene, scene->compile().degree, width, height, aa, renderer);
   translated([&] {
     io::writeImage(path, image, metadata, {"R", "G", "B", "A"});
     return 0;
@@ -339,7 +347,7 @@ void bindScene(py::module_& m) {
           [](PyScene& s, const std::array<double, 4>& v) {
             s.scene.shading.background = {v[0], v[1], v[2], v[3]};
           })
-      .def_property_readonly("degree", [](PyScene& s) { return s.compile().bound.degree; })
+      .def_property_readonly("degree", [](PyScene& s) { return s.compile().degree; })
       .def("to_toml", [](const PyScene& s) { return sceneToToml(s.scene); })
       .def("check", [](PyScene& s) { s.compile(); });
 }

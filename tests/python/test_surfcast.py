@@ -89,6 +89,7 @@ def test_gallery_lists_names_and_degrees():
     assert by_name["barth-sextic"].degree == 6
     assert by_name["sarti-dodecic"].degree == 12
     assert by_name["sphere"].degree == 2
+    assert by_name["barth-unit-sphere"].degree == 6  # the highest of its two surfaces
     assert all(e.title for e in entries)
 
 
@@ -164,7 +165,8 @@ def test_render_returns_rgba_uint8(gpu):
     assert gpu.description.startswith("gpu: ")
 
 
-@pytest.mark.parametrize("name", ["sphere", "barth-sextic", "endrass-octic", "kummer-quartic", "sarti-dodecic"])
+@pytest.mark.parametrize("name", ["sphere", "barth-sextic", "endrass-octic", "kummer-quartic", "sarti-dodecic",
+                                  "torus-villarceau-plane"])
 @pytest.mark.parametrize("backend", ["gpu", "cpu"])
 def test_arrays_equal_the_cli_png_byte_for_byte(tmp_path, gpu, cpu, name, backend):
     renderer = gpu if backend == "gpu" else cpu
