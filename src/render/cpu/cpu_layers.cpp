@@ -11,8 +11,8 @@
 // `layers` crossings, or once A > kOpaqueEnough where no roots AOV is asked for; the background
 // is blended last: C + (1 − A) bg. Crossings of two surfaces closer than kCrossingTie in w count
 // as one point and go in scene order, so that both renderers blend coincident crossings (a family
-// of surfaces through a common curve) alike. One opaque surface: C = c, A = 1, so the colour is bit for
-// bit the first-root image's.
+// of surfaces through a common curve) alike. One opaque surface: C = c, A = 1, so the colour is
+// bit for bit the first-root image's.
 #include "render/cpu/cpu_layers.h"
 
 #include "core/scene.h"
@@ -24,9 +24,10 @@
 #include <thread>
 
 namespace sc::cpu {
-// The band in w around a touching (or undecided) root within which another root found is that root again:
-// the GPU's position width δ (kCrossingTie), far wider than sqrt(2^-106)-sized bands of the
-// double-double redo and far below a pixel.
+
+// The band in w around a touching (or undecided) root within which another root found is that
+// root again: the GPU's position width δ (kCrossingTie), far wider than sqrt(2^-106)-sized bands
+// of the double-double redo and far below a pixel.
 constexpr double kTouchingBand = kCrossingTie;
 
 LayerTracer::LayerTracer(const RenderRequest& req, const std::vector<FrustumForm>& forms, const FrustumMap& map,

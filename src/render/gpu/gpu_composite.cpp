@@ -11,8 +11,11 @@
 #include "render/gpu/gpu_detail.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 namespace sc {
 namespace {
@@ -199,8 +202,8 @@ void GpuRenderer::markFrom(GLenum attachment, int width, int height, std::vector
     if (marks[i] != 0.0f) marked[imageIndex(i, width, height)] = 1;
 }
 
-// The marked pixels, redone whole by the CPU's certified compositing; rows in order, so that each
-// row's contraction is made once.
+// The marked pixels, redone whole by the CPU's certified compositing, on every core: rows with
+// marks shared out, each row's contraction made once (without fp64, 20% of Barth's pixels).
 void GpuRenderer::repairComposite(const RenderRequest& req, const FrustumMap& map, int width, int height,
                                   const std::vector<char>& marked, Image* color, SurfaceBuffers* surface,
                                   RenderStats& stats) {
@@ -208,43 +211,61 @@ void GpuRenderer::repairComposite(const RenderRequest& req, const FrustumMap& ma
   const PixelBasis columns = makePixelBasis(width, req.degree), rows = makePixelBasis(height, req.degree);
   const cpu::LayerTracer tracer(req, m_layerForms, map, columns, rows,
                                 cpu::TraceTarget{width, height, nullptr, nullptr});
-  std::vector<cpu::RowScratch> scratch;
-  std::vector<cpu::RayLayer> crossings(static_cast<std::size_t>(kMaxLayers));
-  cpu::RayCounts counts;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<int> markedRows;
   for (int q = 0; q < height; ++q) {
     const char* row = marked.data() + static_cast<std::size_t>(q) * width;
-    if (std::find(row, row + width, 1) == row + width) continue;
-    tracer.beginRow(q, scratch);
-    for (int p = 0; p < width; ++p) {
-      if (!row[p]) continue;
-      ++stats.repaired;
-      const cpu::LayeredPixel px = tracer.trace(p, q, scratch, counts, crossings.data());
-      // As the target would hold it: 8 bits a channel unless the targets are float (surface buffers).
-      const double levels = m_compositeSurfaceBuffers ? 0.0 : 255.0;
-      if (color)
-        for (int c = 0; c < 4; ++c)
-          color->at(p, q)[c] = static_cast<float>(
-              levels > 0.0 ? std::round(std::clamp(px.color[c], 0.0, 1.0) * levels) / levels : px.color[c]);
-      if (!surface) continue;
-      const std::size_t i = static_cast<std::size_t>(q) * width + static_cast<std::size_t>(p);
-      bool back = false;
-      const glm::dvec3 normal = facingNormal(px.first.gradient, px.first.toEye, back);
-      surface->depth[i] = px.crossings > 0 ? px.first.depth : nan;
-      for (int a = 0; a < 3; ++a) {
-        surface->position[3 * i + a] = px.crossings > 0 ? px.first.position[a] : nan;
-        surface->normal[3 * i + a] = px.crossings > 0 ? normal[a] : nan;
-      }
-      const std::size_t layers = static_cast<std::size_t>(surface->layers);
-      for (std::size_t k = 0; k < layers; ++k) {
-        const bool found = static_cast<int>(k) < px.crossings;
-        surface->layerDepth[i * layers + k] = found ? crossings[k].depth : nan;
-        surface->layerSurface[i * layers + k] = found ? crossings[k].surface : nan;
+    if (std::find(row, row + width, 1) != row + width) markedRows.push_back(q);
+  }
+  // As the target would hold it: 8 bits a channel unless the targets are float (surface buffers).
+  const double levels = m_compositeSurfaceBuffers ? 0.0 : 255.0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  const auto worker = [&] {
+    std::vector<cpu::RowScratch> scratch;
+    std::vector<cpu::RayLayer> crossings(static_cast<std::size_t>(kMaxLayers));
+    cpu::RayCounts counts;
+    long long repaired = 0;
+    for (std::size_t r; (r = next.fetch_add(1)) < markedRows.size();) {
+      const int q = markedRows[r];
+      const char* row = marked.data() + static_cast<std::size_t>(q) * width;
+      tracer.beginRow(q, scratch);
+      for (int p = 0; p < width; ++p) {
+        if (!row[p]) continue;
+        ++repaired;
+        const cpu::LayeredPixel px = tracer.trace(p, q, scratch, counts, crossings.data());
+        if (color)
+          for (int c = 0; c < 4; ++c)
+            color->at(p, q)[c] = static_cast<float>(
+                levels > 0.0 ? std::round(std::clamp(px.color[c], 0.0, 1.0) * levels) / levels : px.color[c]);
+        if (!surface) continue;
+        const std::size_t i = static_cast<std::size_t>(q) * width + static_cast<std::size_t>(p);
+        bool back = false;
+        const glm::dvec3 normal = facingNormal(px.first.gradient, px.first.toEye, back);
+        surface->depth[i] = px.crossings > 0 ? px.first.depth : nan;
+        for (int a = 0; a < 3; ++a) {
+          surface->position[3 * i + a] = px.crossings > 0 ? px.first.position[a] : nan;
+          surface->normal[3 * i + a] = px.crossings > 0 ? normal[a] : nan;
+        }
+        const std::size_t layers = static_cast<std::size_t>(surface->layers);
+        for (std::size_t k = 0; k < layers; ++k) {
+          const bool found = static_cast<int>(k) < px.crossings;
+          surface->layerDepth[i * layers + k] = found ? crossings[k].depth : nan;
+          surface->layerSurface[i * layers + k] = found ? crossings[k].surface : nan;
+        }
       }
     }
-  }
-  stats.undecided += counts.undecided;
-  stats.touching += counts.touching;
+    const std::lock_guard<std::mutex> lock(mutex);
+    stats.repaired += repaired;
+    stats.undecided += counts.undecided;
+    stats.touching += counts.touching;
+  };
+  std::vector<std::thread> pool;
+  const unsigned threads = std::min<unsigned>(std::max(1u, std::thread::hardware_concurrency()),
+                                              static_cast<unsigned>(std::max<std::size_t>(1, markedRows.size())));
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
   stats.repairSeconds += secondsSince(t0);
 }
 
