@@ -291,7 +291,7 @@ TEST(Layers, TwoIdenticalTranslucentSurfacesBlendInClosedForm) {
   ClipVolume clip;
   clip.radius = 1.3;
   const Camera camera = defaultCamera(clip);
-  const double a = 0.4, combined = 1.0 - (1.0 - a) * (1.0 - a);
+  const double a = 0.5, combined = 1.0 - (1.0 - a) * (1.0 - a); // half opacity each: 0.75 together
   const int size = 48;
   const RenderRequest two = layeredRequest({sphere.get(), sphere.get()}, a, camera, clip, size);
   const RenderRequest one = layeredRequest({sphere.get()}, combined, camera, clip, size);
