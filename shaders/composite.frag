@@ -126,9 +126,7 @@ void main() {
 #endif
   }
   int k = 0; // crossings taken
-  // OPAQUE (every surface opaque, colour pass): only the nearest crossing shows, so the loop has
-  // one iteration, which the compiler unrolls out of it (Barth with a sphere: ~2.2 -> ? x Barth).
-  for (int step = 0; step < (OPAQUE == 1 ? 1 : MAX_LAYERS); ++step) {
+  for (int step = 0; step < MAX_LAYERS; ++step) {
     if (k >= uLayers) break;
     int nearest = -1;
     for (int i = 0; i < SURFACES; ++i)

@@ -39,13 +39,10 @@ std::vector<float> readAttachment(GLenum attachment, GLenum format, int channels
 
 } // namespace
 
-gl::Program& GpuRenderer::compositeProgram(int degree, int surfaces, bool surfaceBuffers, bool rootLayers,
-                                           bool opaque) {
+gl::Program& GpuRenderer::compositeProgram(int degree, int surfaces, bool surfaceBuffers, bool rootLayers) {
   const bool useDouble = usesDouble(degree);
   const int key =
-      ((((degree * 16 + surfaces) * 2 + (surfaceBuffers ? 1 : 0)) * 2 + (rootLayers ? 1 : 0)) * 2 + (opaque ? 1 : 0)) *
-          2 +
-      (useDouble ? 1 : 0);
+      (((degree * 16 + surfaces) * 2 + (surfaceBuffers ? 1 : 0)) * 2 + (rootLayers ? 1 : 0)) * 2 + (useDouble ? 1 : 0);
   auto it = m_compositePrograms.find(key);
   if (it != m_compositePrograms.end()) return it->second;
   gpu::ProgramConfig config;
@@ -58,7 +55,6 @@ gl::Program& GpuRenderer::compositeProgram(int degree, int surfaces, bool surfac
   config.certified = true;
   config.surfaces = surfaces;
   config.rootLayers = rootLayers;
-  config.opaque = opaque;
   m_builtProgram = true;
   return m_compositePrograms.emplace(key, gpu::buildPass(gpu::Pass::Composite, config)).first->second;
 }
@@ -155,9 +151,7 @@ void GpuRenderer::drawComposite(const RenderRequest& req, const FrustumMap& map,
     gl::gl.ClearBufferfv(GL_COLOR, surfaceBuffers ? 3 : 1, zero);
   }
   const int surfaces = static_cast<int>(req.surfaces.size());
-  const bool opaque = !rootLayers && std::all_of(req.surfaces.begin(), req.surfaces.end(),
-                                                 [](const RenderSurface& f) { return f.opacity >= 1.0; });
-  gl::Program& p = compositeProgram(req.degree, surfaces, surfaceBuffers, rootLayers, opaque);
+  gl::Program& p = compositeProgram(req.degree, surfaces, surfaceBuffers, rootLayers);
   p.use();
   bindTexture(0, m_tLayers, p.uniform("uT"));
   bindTexture(1, m_n, p.uniform("uN"));

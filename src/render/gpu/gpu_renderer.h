@@ -117,7 +117,7 @@ private:
                        const std::vector<char>& marked, Image* color, SurfaceBuffers* surface, RenderStats& stats);
   void uploadColor(const Image& color);
   void setCompositeUniforms(gl::Program& p, const RenderRequest& req);
-  gl::Program& compositeProgram(int degree, int surfaces, bool surfaceBuffers, bool rootLayers, bool opaque);
+  gl::Program& compositeProgram(int degree, int surfaces, bool surfaceBuffers, bool rootLayers);
   void uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats);
   void uploadTileValues();
   bool anyMarked(int degree);

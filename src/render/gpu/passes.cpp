@@ -55,7 +55,6 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)},
           {"SURFACES", std::to_string(c.surfaces)},
           {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
-          {"OPAQUE", c.opaque ? "1" : "0"},
           {"MAX_LAYERS", std::to_string(kMaxLayers)},
           {"OPAQUE_ENOUGH", std::to_string(kOpaqueEnough)},
           {"CROSSING_TIE", std::to_string(kCrossingTie)},

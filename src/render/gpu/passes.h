@@ -50,7 +50,6 @@ struct ProgramConfig {
   bool gInBlock = false; // G_IN_BLOCK
   int surfaces = 1;       // SURFACES (composite.frag)
   bool rootLayers = false; // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
-  bool opaque = false;     // OPAQUE (composite.frag: every surface opaque, one crossing shows)
 };
 
 gl::Defines passDefines(const ProgramConfig& config);
