@@ -104,6 +104,21 @@ bool usesDoubleOnGpu() {
 #endif
 }
 
+// The ray of pixel (p, q) of a size x size image: from the eye along the unit direction, with
+// b = eye · direction and its closest distance to the origin (for spheres about the origin).
+struct PixelRay {
+  glm::dvec3 eye, direction;
+  double b, closest;
+};
+
+PixelRay pixelRay(const FrustumMap& map, int p, int q, int size) {
+  const double u = (p + 0.5) / size, v = (q + 0.5) / size;
+  const glm::dvec3 e = map.eye();
+  const glm::dvec3 d = glm::normalize(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
+  const double b = glm::dot(e, d);
+  return {e, d, b, std::sqrt(std::max(0.0, glm::dot(e, e) - b * b))};
+}
+
 struct Crossing {
   double depth;
   int surface;
@@ -146,10 +161,8 @@ TEST(Layers, NestedSpheresCrossingsInClosedForm) {
     double worst = 0.0;
     for (int q = 0; q < size; ++q)
       for (int p = 0; p < size; ++p) {
-        const double u = (p + 0.5) / size, v = (q + 0.5) / size;
-        const glm::dvec3 e = map.eye();
-        const glm::dvec3 d = glm::normalize(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
-        const double b = glm::dot(e, d), closest = std::sqrt(std::max(0.0, glm::dot(e, e) - b * b));
+        const PixelRay ray = pixelRay(map, p, q, size);
+        const double b = ray.b, closest = ray.closest;
         bool nearSilhouette = false;
         std::vector<Crossing> front, back;
         for (int s = 0; s < 3; ++s) {
@@ -189,10 +202,8 @@ TEST(Layers, TouchingRootsCountOnceAndAreFlagged) {
     int checked = 0, wrong = 0;
     for (int q = 0; q < size; ++q)
       for (int p = 0; p < size; ++p) {
-        const double u = (p + 0.5) / size, v = (q + 0.5) / size;
-        const glm::dvec3 e = map.eye();
-        const glm::dvec3 d = glm::normalize(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
-        const double b = glm::dot(e, d), closest = std::sqrt(std::max(0.0, glm::dot(e, e) - b * b));
+        const PixelRay ray = pixelRay(map, p, q, size);
+        const double b = ray.b, closest = ray.closest;
         if (std::fabs(closest - 1.0) < 0.05) continue;
         std::vector<Crossing> expected;
         if (closest < 1.0) {
@@ -312,12 +323,11 @@ TEST(Layers, TwoIdenticalTranslucentSurfacesBlendInClosedForm) {
     int pixels = 0;
     for (int q = 0; q < size; ++q)
       for (int p = 0; p < size; ++p) {
-        const double u = (p + 0.5) / size, v = (q + 0.5) / size;
-        const glm::dvec3 e = map.eye();
-        const glm::dvec3 d = glm::normalize(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
-        const double b = glm::dot(e, d), closest2 = glm::dot(e, e) - b * b;
-        if (closest2 > 0.9) continue; // near the silhouette or off the sphere
-        const double h = std::sqrt(1.0 - closest2);
+        const PixelRay ray = pixelRay(map, p, q, size);
+        const glm::dvec3 e = ray.eye, d = ray.direction;
+        const double b = ray.b;
+        if (ray.closest * ray.closest > 0.9) continue; // near the silhouette or off the sphere
+        const double h = std::sqrt(1.0 - ray.closest * ray.closest);
         const glm::dvec3 front = e + (-b - h) * d, back = e + (-b + h) * d;
         const glm::dvec3 cf = shadeHit(two.shading, frame, 2.0 * front, -d);
         const glm::dvec3 cb = shadeHit(two.shading, frame, 2.0 * back, -d);

@@ -10,11 +10,17 @@
 
 namespace sc {
 
-expr::ParameterMap SceneSurface::parameterValues() const {
+namespace {
+
+expr::ParameterMap valuesOf(const std::vector<ParameterRange>& parameters) {
   expr::ParameterMap m;
   for (const ParameterRange& p : parameters) m[p.name] = p.value;
   return m;
 }
+
+} // namespace
+
+expr::ParameterMap SceneSurface::parameterValues() const { return valuesOf(parameters); }
 
 SceneSurface Scene::surface(int i) const {
   if (i > 0) return moreSurfaces.at(static_cast<std::size_t>(i - 1));
@@ -40,11 +46,7 @@ void Scene::removeSurface(int i) {
   moreSurfaces.erase(moreSurfaces.begin() + (i == 0 ? 0 : i - 1));
 }
 
-expr::ParameterMap Scene::parameterValues() const {
-  expr::ParameterMap m;
-  for (const ParameterRange& p : parameters) m[p.name] = p.value;
-  return m;
-}
+expr::ParameterMap Scene::parameterValues() const { return valuesOf(parameters); }
 
 namespace {
 

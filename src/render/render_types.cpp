@@ -7,21 +7,34 @@
 namespace sc {
 
 // Box filter of an s x s supersampled image.
-FrustumMap runCpuStage(const RenderRequest& req, FrustumForm& form, RenderStats& stats, bool extended,
-                       const expr::Tape* formula) {
-  const FrustumMap map(req.camera, req.clip, static_cast<double>(req.width) / req.height);
-  form.compute(formula ? *formula : *req.formula, map, req.degree, extended);
+namespace {
+
+// G of formula on map into form, its timings added to stats.
+void computeForm(const RenderRequest& req, const expr::Tape& formula, const FrustumMap& map, FrustumForm& form,
+                 RenderStats& stats, bool extended) {
+  form.compute(formula, map, req.degree, extended);
   stats.sampleSeconds += form.timing().sampleSeconds;
   stats.coefficientSeconds += form.timing().coefficientSeconds;
   stats.estimatedRelativeError = std::max(stats.estimatedRelativeError, form.estimatedRelativeError());
+}
+
+FrustumMap requestMap(const RenderRequest& req) {
+  return FrustumMap(req.camera, req.clip, static_cast<double>(req.width) / req.height);
+}
+
+} // namespace
+
+FrustumMap runCpuStage(const RenderRequest& req, FrustumForm& form, RenderStats& stats, bool extended) {
+  const FrustumMap map = requestMap(req);
+  computeForm(req, *req.formula, map, form, stats, extended);
   return map;
 }
 
 FrustumMap runCpuStages(const RenderRequest& req, std::vector<FrustumForm>& forms, RenderStats& stats, bool extended) {
   forms.resize(req.surfaces.size());
-  FrustumMap map(req.camera, req.clip, static_cast<double>(req.width) / req.height);
+  const FrustumMap map = requestMap(req);
   for (std::size_t s = 0; s < req.surfaces.size(); ++s)
-    map = runCpuStage(req, forms[s], stats, extended, req.surfaces[s].formula);
+    computeForm(req, *req.surfaces[s].formula, map, forms[s], stats, extended);
   return map;
 }
 

@@ -116,11 +116,9 @@ void checkRenderRequest(const RenderRequest& request);
 // The CPU stage both renderers share: the frustum map of the request, G into form, and its
 // timings and accuracy estimate into stats. `extended`: G also in double-double
 // (FrustumForm::compute).
-// formula: the request's own where null (compositing: each surface's, at the request's degree;
-// the stage's timings add up).
-FrustumMap runCpuStage(const RenderRequest& request, FrustumForm& form, RenderStats& stats, bool extended = false,
-                       const expr::Tape* formula = nullptr);
-// The CPU stage of every surface of a compositing request into forms (resized to match).
+FrustumMap runCpuStage(const RenderRequest& request, FrustumForm& form, RenderStats& stats, bool extended = false);
+// The same for every surface of a compositing request, each G at the request's degree, into forms
+// (resized to match); the stage's timings add up.
 FrustumMap runCpuStages(const RenderRequest& request, std::vector<FrustumForm>& forms, RenderStats& stats,
                         bool extended);
 

@@ -153,10 +153,7 @@ void traceLayeredImage(const LayerTracer& tracer, const TraceTarget& target, int
     const std::lock_guard<std::mutex> lock(mutex);
     total.add(counts);
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  runOnThreads(threads, worker);
   total.addTo(stats);
 }
 

@@ -1,11 +1,11 @@
 #include "render/cpu/cpu_renderer.h"
 
 #include "core/certified_root.h"
-#include "render/cpu/cpu_layers.h"
-#include "render/cpu/cpu_trace.h"
 #include "core/frustum.h"
 #include "core/ray_polynomial.h"
 #include "core/timing.h"
+#include "render/cpu/cpu_layers.h"
+#include "render/cpu/cpu_trace.h"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -78,10 +79,7 @@ void traceImage(const TraceContext& ctx, int threads, RenderStats& stats) {
     total.repaired += counts.repaired;
     total.undecided += counts.undecided;
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  runOnThreads(threads, worker);
   stats.hits += total.hits;
   stats.rootSteps += total.steps;
   stats.rays += total.rays;
@@ -120,12 +118,7 @@ void traceRays(const FrustumForm& form, const expr::Tape& formula, const Frustum
     stats.undecided += counts.undecided;
     stats.rootSteps += counts.steps;
   };
-  std::vector<std::thread> pool;
-  const int threads =
-      static_cast<int>(std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), starts.size() - 1));
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  runOnThreads(threadsFor(starts.size() - 1), worker);
 }
 
 const PixelBasis& CpuRenderer::basis(PixelBasis& cache, int count, int degree) {
@@ -133,63 +126,61 @@ const PixelBasis& CpuRenderer::basis(PixelBasis& cache, int count, int degree) {
   return cache;
 }
 
-RenderResult CpuRenderer::renderLayers(const RenderRequest& req) {
-  RenderResult result;
-  const int threads = req.threads > 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency());
+namespace {
+
+// The colour pass at s x s samples per pixel (with the surface buffers where s = 1), then the
+// surface buffers at one sample per pixel centre where s > 1. trace(target, stats) draws one
+// target, with the bases of its size. result holds the CPU stage's statistics.
+RenderResult drawTargets(const RenderRequest& req, RenderResult result, int crossings,
+                         const std::function<void(const TraceTarget&, RenderStats&)>& trace) {
   const int s = req.supersampling;
-  const FrustumMap map = runCpuStages(req, m_layerForms, result.stats, true);
   const auto t0 = Clock::now();
   Image big(req.width * s, req.height * s);
-  if (req.surfaceBuffers) result.surface.resize(req.width, req.height, req.rootLayers ? req.layers : 0);
-  {
-    const TraceTarget target{big.width, big.height, &big, s == 1 && req.surfaceBuffers ? &result.surface : nullptr};
-    const cpu::LayerTracer tracer(req, m_layerForms, map, basis(m_columns, big.width, req.degree),
-                                  basis(m_rows, big.height, req.degree), target);
-    cpu::traceLayeredImage(tracer, target, threads, result.stats);
-  }
+  if (req.surfaceBuffers) result.surface.resize(req.width, req.height, crossings);
+  trace(TraceTarget{big.width, big.height, &big, s == 1 && req.surfaceBuffers ? &result.surface : nullptr},
+        result.stats);
   if (s > 1 && req.surfaceBuffers) {
     RenderStats ignored;
-    const TraceTarget target{req.width, req.height, nullptr, &result.surface};
-    const cpu::LayerTracer tracer(req, m_layerForms, map, basis(m_columns, req.width, req.degree),
-                                  basis(m_rows, req.height, req.degree), target);
-    cpu::traceLayeredImage(tracer, target, threads, ignored);
+    trace(TraceTarget{req.width, req.height, nullptr, &result.surface}, ignored);
   }
   result.color = s > 1 ? downsampleBox(big, s) : std::move(big);
   result.stats.raySeconds = secondsSince(t0);
   return result;
 }
 
+int renderThreads(const RenderRequest& req) {
+  return req.threads > 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency());
+}
+
+} // namespace
+
+RenderResult CpuRenderer::renderLayers(const RenderRequest& req) {
+  RenderResult result;
+  const FrustumMap map = runCpuStages(req, m_layerForms, result.stats, true);
+  return drawTargets(req, std::move(result), req.rootLayers ? req.layers : 0,
+                     [&](const TraceTarget& target, RenderStats& stats) {
+                       const cpu::LayerTracer tracer(req, m_layerForms, map, basis(m_columns, target.width, req.degree),
+                                                     basis(m_rows, target.height, req.degree), target);
+                       cpu::traceLayeredImage(tracer, target, renderThreads(req), stats);
+                     });
+}
+
 RenderResult CpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
   if (req.compositing()) return renderLayers(req);
   RenderResult result;
-  const int threads = req.threads > 0 ? req.threads : std::max(1u, std::thread::hardware_concurrency());
-  const int s = req.supersampling;
   // G in double-double too: the redo of the rays that double cannot decide.
   const FrustumMap map = runCpuStage(req, m_form, result.stats, true);
-
-  const auto t0 = Clock::now();
-  // The color pass at s x s samples per pixel; one sample per pixel for the surface buffers.
-  Image big(req.width * s, req.height * s);
-  if (req.surfaceBuffers) result.surface.resize(req.width, req.height);
-  {
-    TraceTarget target{big.width, big.height, &big, s == 1 && req.surfaceBuffers ? &result.surface : nullptr};
-    const TraceContext ctx{
-        m_form,      *req.formula, map, basis(m_columns, big.width, req.degree), basis(m_rows, big.height, req.degree),
-        req.shading, target};
-    traceImage(ctx, threads, result.stats);
-  }
-  if (s > 1 && req.surfaceBuffers) {
-    RenderStats ignored;
-    TraceTarget target{req.width, req.height, nullptr, &result.surface};
-    const TraceContext ctx{
-        m_form,      *req.formula, map, basis(m_columns, req.width, req.degree), basis(m_rows, req.height, req.degree),
-        req.shading, target};
-    traceImage(ctx, threads, ignored);
-  }
-  result.color = s > 1 ? downsampleBox(big, s) : std::move(big);
-  result.stats.raySeconds = secondsSince(t0);
-  return result;
+  return drawTargets(req, std::move(result), 0, [&](const TraceTarget& target, RenderStats& stats) {
+    const TraceContext ctx{m_form,
+                           *req.formula,
+                           map,
+                           basis(m_columns, target.width, req.degree),
+                           basis(m_rows, target.height, req.degree),
+                           req.shading,
+                           target};
+    traceImage(ctx, renderThreads(req), stats);
+  });
 }
 
 } // namespace sc

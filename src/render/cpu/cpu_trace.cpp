@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <thread>
 
 namespace sc::cpu {
 
@@ -179,6 +180,17 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
   answer.gv = evaluateBernstein(cv.data(), d, w);
   answer.gw = evaluateBernsteinDerivative(c.data(), d, w);
   return true;
+}
+
+void runOnThreads(int threads, const std::function<void()>& worker) {
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+}
+
+int threadsFor(std::size_t work) {
+  return static_cast<int>(std::clamp<std::size_t>(work, 1, std::max(1u, std::thread::hardware_concurrency())));
 }
 
 PixelHit worldHit(const TraceContext& ctx, int p, int q, const RayAnswer& a) {

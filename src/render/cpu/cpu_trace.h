@@ -12,6 +12,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -84,6 +85,12 @@ void contractRow(const TraceContext& ctx, int q, RowScratch& rs);
 // certified: double, double-double, then the formula's ray polynomial (cpu_renderer.h).
 bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& answer, RayCounts& counts,
               double from = 0.0);
+
+// Runs worker on `threads` threads (this one among them) and waits for all; the workers share
+// out their work themselves (an atomic counter of rows).
+void runOnThreads(int threads, const std::function<void()>& worker);
+// Threads for `work` items: one per hardware thread, no more than there are items, at least one.
+int threadsFor(std::size_t work);
 
 // The world hit of a traced ray: position, ∇f, the unit vector to the eye and the depth.
 PixelHit worldHit(const TraceContext& ctx, int p, int q, const RayAnswer& answer);

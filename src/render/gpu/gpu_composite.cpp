@@ -15,7 +15,6 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <thread>
 
 namespace sc {
 namespace {
@@ -196,10 +195,14 @@ void GpuRenderer::readRootLayers(const RenderRequest& req, const FrustumMap& map
   }
 }
 
+// Read every frame: as bytes (the mark is 0 or 1), a quarter of the float target's size.
 void GpuRenderer::markFrom(GLenum attachment, int width, int height, std::vector<char>& marked) {
-  const std::vector<float> marks = readAttachment(attachment, GL_RED, 1, width, height);
+  std::vector<unsigned char> marks(static_cast<std::size_t>(width) * height);
+  gl::gl.ReadBuffer(attachment);
+  gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl::gl.ReadPixels(0, 0, width, height, GL_RED, GL_UNSIGNED_BYTE, marks.data());
   for (std::size_t i = 0; i < marks.size(); ++i)
-    if (marks[i] != 0.0f) marked[imageIndex(i, width, height)] = 1;
+    if (marks[i] != 0) marked[imageIndex(i, width, height)] = 1;
 }
 
 // The marked pixels, redone whole by the CPU's certified compositing, on every core: rows with
@@ -260,12 +263,7 @@ void GpuRenderer::repairComposite(const RenderRequest& req, const FrustumMap& ma
     stats.undecided += counts.undecided;
     stats.touching += counts.touching;
   };
-  std::vector<std::thread> pool;
-  const unsigned threads = std::min<unsigned>(std::max(1u, std::thread::hardware_concurrency()),
-                                              static_cast<unsigned>(std::max<std::size_t>(1, markedRows.size())));
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  cpu::runOnThreads(cpu::threadsFor(markedRows.size()), worker);
   stats.repairSeconds += secondsSince(t0);
 }
 
