@@ -42,17 +42,7 @@ layout(location = 1) out vec4 outMark;
 #endif
 #endif
 
-float surfaceBound(int s, int p, int q) {
-  const int n = MAX_DEGREE + 1;
-  const int kb = (n + 3) / 4;
-  float sum = 0.0;
-  for (int m = 0; m < kb; ++m) {
-    vec4 b = texelFetch(uBound, s * uBoundTexels + p * kb + m);
-    for (int k = 0; k < 4; ++k)
-      if (4 * m + k < n) sum += float(basisValue(texelFetch(uN, q * n + 4 * m + k))) * b[k];
-  }
-  return uBoundUnit[s] * sum;
-}
+float surfaceBound(int s, int p, int q) { return uBoundUnit[s] * boundSum(uBound, s * uBoundTexels, p, q); }
 
 // Surface s's first crossing in [from, hi]: w (or -1) and where its next search starts.
 float nextCrossing(int s, int p, int q, float from, float hi, inout bool certain, out float next) {
@@ -112,8 +102,8 @@ void main() {
   // Each surface's first crossing, in a loop of constant length: unrolled, a copy of the finder
   // per surface, outside the loop below (see above).
   // Behind an opaque surface's first crossing nothing is drawn, so the later surfaces search only
-  // up to it (the colour pass; the crossings pass wants them all): Barth with a sphere inside it,
-  // 198 -> ? ms.
+  // up to it (the colour pass; the crossings pass wants them all). (Scenes whose surfaces are
+  // all opaque, without lines, take nearest.frag's passes instead.)
   float limit = clip.y;
   for (int s = 0; s < SURFACES; ++s) {
     w[s] = -1.0;

@@ -25,17 +25,7 @@ uniform samplerBuffer uBound;
 uniform float uBoundUnit;
 uniform float uPositionWidth; // δ in w
 
-float rayBound(int p, int q) {
-  const int n = MAX_DEGREE + 1;
-  const int kb = (n + 3) / 4;
-  float sum = 0.0;
-  for (int m = 0; m < kb; ++m) {
-    vec4 b = texelFetch(uBound, p * kb + m);
-    for (int s = 0; s < 4; ++s)
-      if (4 * m + s < n) sum += float(basisValue(texelFetch(uN, q * n + 4 * m + s))) * b[s];
-  }
-  return uBoundUnit * sum;
-}
+float rayBound(int p, int q) { return uBoundUnit * boundSum(uBound, 0, p, q); }
 #endif
 
 // (w, its low part in double, ∂g/∂w, ∂g/∂v) at the root; (-1, 0, 0, 0) where the ray has none.

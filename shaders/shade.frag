@@ -7,6 +7,13 @@ uniform TEXEL_BUFFER uTPrime;  // from column.frag: texel p (d+1) KP + j KP + m 
 #if CERTIFIED
 uniform vec4 uBackground; // the colour target's clear value
 #endif
+#if NEAREST
+// Several opaque surfaces (nearest.frag): the nearest root's surface picks its T' and material.
+uniform sampler2D uWho;     // nearest.frag's (surface, mark)
+uniform int uSurfaceTexels; // surface s's T' from texel s uSurfaceTexels
+uniform Material uFronts[SURFACES];
+uniform Material uBacks[SURFACES];
+#endif
 layout(location = 0) out vec4 outColor;
 #if SURFACE_BUFFERS
 layout(location = 1) out vec4 outPosition; // world position, depth along the ray; depth < 0: miss
@@ -31,7 +38,13 @@ void main() {
     return;
   }
 #endif
-#if CERTIFIED
+#if NEAREST
+  int surface = int(texelFetch(uWho, ivec2(gl_FragCoord.xy), 0).x);
+  int offset = surface * uSurfaceTexels;
+#else
+  int offset = 0;
+#endif
+#if CERTIFIED && !NEAREST
   // A ray the CPU repaired: REPAIRED_OFFSET + w, with the whole gradient from the CPU
   // (GpuRenderer::repair), since T' comes from the G that could not decide the ray.
   bool repaired = hit.x >= float(REPAIRED_OFFSET);
@@ -50,7 +63,7 @@ void main() {
   float gu = hit.y;
   if (!repaired) {
     REAL cu[MAX_COEFFS];
-    contract(uTPrime, p, q, cu);
+    contractFrom(uTPrime, offset, p, q, cu);
     gu = float(evaluateBernstein(cu, root));
   }
   vec3 gradient = inverse(transpose(frustumJacobian(u, v, w))) * vec3(gu, hit.w, hit.z);
@@ -65,7 +78,11 @@ void main() {
     depth = dot(position - uEye, uForward);
     toEye = -uForward;
   }
+#if NEAREST
+  outColor = vec4(shadeHitWith(gradient, toEye, uFronts[surface], uBacks[surface]), 1.0);
+#else
   outColor = vec4(shadeHit(gradient, toEye), 1.0);
+#endif
 #if SURFACE_BUFFERS
   bool back;
   outPosition = vec4(position, depth);

@@ -68,7 +68,8 @@ set(app_libraries surfcast_render_cpu surfcast_io CLI11::CLI11)
 if(SURFCAST_WITH_GL)
   # gl: GL entry points, RAII objects, programs from the embedded shader files.
   set(SURFCAST_SHADER_FILES
-    fullscreen.vert outline.vert column.frag root.frag marks.frag shade.frag probe.frag composite.frag lib/precision.glsl lib/contract.glsl
+    fullscreen.vert outline.vert column.frag root.frag marks.frag shade.frag probe.frag composite.frag nearest.frag
+    lib/precision.glsl lib/contract.glsl
     lib/bernstein.glsl lib/root_finder.glsl lib/certified_root.glsl lib/frustum.glsl
     lib/shading.glsl)
   set(shader_paths "")
@@ -89,7 +90,8 @@ if(SURFCAST_WITH_GL)
   surfcast_warnings(surfcast_gl)
 
   add_library(surfcast_render_gpu STATIC render/gpu/gpu_renderer.cpp render/gpu/gpu_upload.cpp render/gpu/gpu_uniforms.cpp
-    render/gpu/gpu_readback.cpp render/gpu/gpu_composite.cpp render/gpu/passes.cpp)
+    render/gpu/gpu_readback.cpp render/gpu/gpu_composite.cpp render/gpu/gpu_nearest.cpp
+    render/gpu/passes.cpp)
   # render_cpu: the certified path redoes the rays the shaders cannot decide on the CPU.
   target_link_libraries(surfcast_render_gpu PUBLIC surfcast_render surfcast_render_cpu surfcast_gl)
   surfcast_warnings(surfcast_render_gpu)

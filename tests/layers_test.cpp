@@ -345,6 +345,61 @@ TEST(Layers, TwoIdenticalTranslucentSurfacesBlendInClosedForm) {
   });
 }
 
+// Several opaque surfaces (on the GPU the nearest-root passes, nearest.frag): two overlapping
+// spheres of different colours, opaque. Where a pixel's two front crossings are apart, it
+// shows the nearer one, with its own material: the depth in closed form and the colour as
+// shadeHit of that sphere's material at that point.
+TEST(Layers, SeveralOpaqueSurfacesShowTheNearestInClosedForm) {
+  const auto left = compile("(x+0.4)^2+y^2+z^2-0.49");
+  const auto right = compile("(x-0.4)^2+y^2+z^2-0.49");
+  ClipVolume clip;
+  clip.radius = 1.3;
+  Camera camera = defaultCamera(clip);
+  camera.eye = {1.5, 0.8, 3.6}; // the right sphere partly in front of the left one
+  const int size = 64;
+  RenderRequest req = layeredRequest({left.get(), right.get()}, 1.0, camera, clip, size);
+  req.rootLayers = false;
+  Material blue = req.shading.front;
+  blue.color = {0.2, 0.4, 0.9};
+  req.surfaces[1].front = req.surfaces[1].back = blue;
+  const FrustumMap map(camera, clip, 1.0);
+  const CameraFrame frame{map.right(), map.up(), map.forward()};
+  renderers().each([&](const char* name, const auto& render, double tolerance) {
+    const RenderResult r = render(req);
+    double worstDepth = 0.0, worstColor = 0.0;
+    int pixels[2] = {0, 0};
+    for (int q = 0; q < size; ++q)
+      for (int p = 0; p < size; ++p) {
+        const PixelRay ray = pixelRay(map, p, q, size);
+        double hit[2] = {INFINITY, INFINITY};
+        for (int s = 0; s < 2; ++s) {
+          const glm::dvec3 e = ray.eye - glm::dvec3(s == 0 ? -0.4 : 0.4, 0.0, 0.0);
+          const double b = glm::dot(e, ray.direction), c = glm::dot(e, e) - 0.49, disc = b * b - c;
+          if (disc > 0.02) hit[s] = -b - std::sqrt(disc); // away from the silhouette
+          else if (disc > -0.02) hit[0] = hit[1] = NAN;   // near it: ambiguous
+        }
+        if (std::isnan(hit[0]) || std::fabs(hit[0] - hit[1]) < 0.02 || std::isinf(std::min(hit[0], hit[1]))) continue;
+        const int s = hit[1] < hit[0] ? 1 : 0;
+        const glm::dvec3 at = ray.eye + hit[s] * ray.direction;
+        const std::size_t i = static_cast<std::size_t>(q) * size + static_cast<std::size_t>(p);
+        worstDepth = std::max(worstDepth, std::fabs(r.surface.depth[i] - hit[s]));
+        ShadingModel model = req.shading;
+        model.front = req.surfaces[static_cast<std::size_t>(s)].front;
+        model.back = req.surfaces[static_cast<std::size_t>(s)].back;
+        const glm::dvec3 expected = shadeHit(model, frame, 2.0 * (at - glm::dvec3(s == 0 ? -0.4 : 0.4, 0.0, 0.0)), -ray.direction);
+        for (int c = 0; c < 3; ++c) worstColor = std::max(worstColor, std::fabs(r.color.at(p, q)[c] - expected[c]));
+        ++pixels[s];
+      }
+    std::printf("%s: two opaque spheres, %d + %d pixels: depth within %.1e R, colour within %.1e\n", name, pixels[0],
+                pixels[1], worstDepth / clip.radius, worstColor);
+    EXPECT_GT(pixels[0], 200) << name;
+    EXPECT_GT(pixels[1], 200) << name;
+    EXPECT_LE(worstDepth, tolerance * clip.radius) << name;
+    // As in the blend test: normals from G (CPU double, GPU float) and the GPU's float targets.
+    EXPECT_LE(worstColor, tolerance == kCpuTolerance ? 1e-6 : 2.0 / 255.0) << name;
+  });
+}
+
 // Intersection lines: a torus and its bitangent plane. With lines, the pixels that change are
 // darker (ink in front), a thin set (the two Villarceau circles, a pixel wide, and the two
 // tangency points), and the two renderers draw the same ones.

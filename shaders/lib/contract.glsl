@@ -43,6 +43,21 @@ void contractBothFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out R
   }
 }
 
+// Σ_j N_qj B_pj, the sum the certified bound scales (root.frag, nearest.frag, composite.frag):
+// one surface's B from texel `offset` on, four j per texel (texel offset + p KB + m holds
+// j = 4m .. 4m+3, KB = ceil((d+1)/4)).
+float boundSum(samplerBuffer bound, int offset, int p, int q) {
+  const int n = MAX_DEGREE + 1;
+  const int kb = (n + 3) / 4;
+  float sum = 0.0;
+  for (int m = 0; m < kb; ++m) {
+    vec4 b = texelFetch(bound, offset + p * kb + m);
+    for (int s = 0; s < 4; ++s)
+      if (4 * m + s < n) sum += float(basisValue(texelFetch(uN, q * n + 4 * m + s))) * b[s];
+  }
+  return sum;
+}
+
 void contract(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS]) { contractFrom(coefficients, 0, p, q, c); }
 
 void contractBoth(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {

@@ -7,7 +7,8 @@ namespace {
 
 GLenum formatOf(GLenum internalFormat) {
   switch (internalFormat) {
-  case GL_R32F: return GL_RED;
+  case GL_R32F:
+  case GL_R8: return GL_RED;
   case GL_RG32F: return GL_RG;
   case GL_RGBA32UI: return GL_RGBA_INTEGER;
   case GL_DEPTH_COMPONENT32F: return GL_DEPTH_COMPONENT;
@@ -15,7 +16,10 @@ GLenum formatOf(GLenum internalFormat) {
   }
 }
 
-GLenum typeOf(GLenum internalFormat) { return internalFormat == GL_RGBA32UI ? GL_UNSIGNED_INT : GL_FLOAT; }
+GLenum typeOf(GLenum internalFormat) {
+  if (internalFormat == GL_R8) return GL_UNSIGNED_BYTE;
+  return internalFormat == GL_RGBA32UI ? GL_UNSIGNED_INT : GL_FLOAT;
+}
 
 // A new texture, bound, with one filter for both directions and edges clamped.
 Texture newTexture(GLint filter) {

@@ -38,10 +38,12 @@ std::vector<float> readAttachment(GLenum attachment, GLenum format, int channels
 
 } // namespace
 
-gl::Program& GpuRenderer::compositeProgram(int degree, int surfaces, bool surfaceBuffers, bool rootLayers) {
+gl::Program& GpuRenderer::layeredProgram(gpu::Pass pass, int degree, int surfaces, bool surfaceBuffers,
+                                         bool rootLayers) {
   const bool useDouble = usesDouble(degree);
-  const int key =
-      (((degree * 16 + surfaces) * 2 + (surfaceBuffers ? 1 : 0)) * 2 + (rootLayers ? 1 : 0)) * 2 + (useDouble ? 1 : 0);
+  const int key = ((((static_cast<int>(pass) * 64 + degree) * 16 + surfaces) * 2 + (surfaceBuffers ? 1 : 0)) * 2 +
+                   (rootLayers ? 1 : 0)) * 2 +
+                  (useDouble ? 1 : 0);
   auto it = m_compositePrograms.find(key);
   if (it != m_compositePrograms.end()) return it->second;
   gpu::ProgramConfig config;
@@ -54,17 +56,20 @@ gl::Program& GpuRenderer::compositeProgram(int degree, int surfaces, bool surfac
   config.certified = true;
   config.surfaces = surfaces;
   config.rootLayers = rootLayers;
+  config.nearest = pass == gpu::Pass::Shade;
   m_builtProgram = true;
-  return m_compositePrograms.emplace(key, gpu::buildPass(gpu::Pass::Composite, config)).first->second;
+  return m_compositePrograms.emplace(key, gpu::buildPass(pass, config)).first->second;
 }
 
 // composite.frag's targets: the shared colour (and position, normal) textures of m_target, a
 // mark; for the roots AOV four RGBA32F targets of crossings (two per texel) and the mark.
 void GpuRenderer::ensureCompositeTarget(int width, int height, bool surfaceBuffers) {
   if (m_compositeWidth == width && m_compositeHeight == height && m_compositeSurfaceBuffers == surfaceBuffers &&
-      m_compositeFbo.id() != 0 && m_mark.id() != 0)
+      m_compositeGeneration == m_targetGeneration)
     return;
-  m_mark = gl::makeFloatTexture(GL_R32F, width, height, nullptr);
+  // R8: read back every frame as bytes with no conversion (as R32F read into bytes: 8 ms of
+  // Barth's 10 ms readback at 512² on llvmpipe).
+  m_mark = gl::makeWordTexture(GL_R8, width, height, nullptr);
   m_compositeFbo = gl::Framebuffer::create();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_compositeFbo.id());
   std::vector<const gl::Texture*> targets{&m_target.color};
@@ -93,6 +98,7 @@ void GpuRenderer::ensureCompositeTarget(int width, int height, bool surfaceBuffe
   m_compositeWidth = width;
   m_compositeHeight = height;
   m_compositeSurfaceBuffers = surfaceBuffers;
+  m_compositeGeneration = m_targetGeneration;
 }
 
 // Pass 1 for every surface: its G uploaded, T and T' into the buffers at surface s's offset;
@@ -150,7 +156,7 @@ void GpuRenderer::drawComposite(const RenderRequest& req, const FrustumMap& map,
     gl::gl.ClearBufferfv(GL_COLOR, surfaceBuffers ? 3 : 1, zero);
   }
   const int surfaces = static_cast<int>(req.surfaces.size());
-  gl::Program& p = compositeProgram(req.degree, surfaces, surfaceBuffers, rootLayers);
+  gl::Program& p = layeredProgram(gpu::Pass::Composite, req.degree, surfaces, surfaceBuffers, rootLayers);
   p.use();
   bindTexture(0, m_tLayers, p.uniform("uT"));
   bindTexture(1, m_n, p.uniform("uN"));
@@ -220,7 +226,7 @@ void GpuRenderer::repairComposite(const RenderRequest& req, const FrustumMap& ma
     if (std::find(row, row + width, 1) != row + width) markedRows.push_back(q);
   }
   // As the target would hold it: 8 bits a channel unless the targets are float (surface buffers).
-  const double levels = m_compositeSurfaceBuffers ? 0.0 : 255.0;
+  const double levels = m_target.surfaceBuffers ? 0.0 : 255.0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
@@ -286,20 +292,25 @@ void GpuRenderer::drawCompositePasses(const RenderRequest& req, const FrustumMap
   gl::gl.BindVertexArray(m_vao.id());
   const auto t0 = Clock::now();
   uploadCompositeColumns(req, width);
-  drawComposite(req, map, width, height, -1);
+  std::vector<char> marked(static_cast<std::size_t>(width) * height, 0);
+  const bool nearest = nearestOnly(req);
+  bool anyMarked = false;
+  if (nearest) anyMarked = drawNearestPasses(req, map, width, height, marked);
+  else drawComposite(req, map, width, height, -1);
   gl::gl.Finish();
   stats.gpuSeconds += secondsSince(t0);
   stats.gpuFirstUse = stats.gpuFirstUse || m_builtProgram;
   throwIfError("drawing the compositing pass");
   const auto t1 = Clock::now();
-  std::vector<char> marked(static_cast<std::size_t>(width) * height, 0);
   if (certified()) {
-    gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_compositeFbo.id());
-    markFrom(static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + (m_compositeSurfaceBuffers ? 3 : 1)), width, height, marked);
     stats.certified = true;
     stats.rays += static_cast<long long>(width) * height;
   }
-  const bool anyMarked = std::find(marked.begin(), marked.end(), 1) != marked.end();
+  if (certified() && !nearest) {
+    gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_compositeFbo.id());
+    markFrom(static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + (m_compositeSurfaceBuffers ? 3 : 1)), width, height, marked);
+    anyMarked = std::find(marked.begin(), marked.end(), 1) != marked.end();
+  }
   // The viewer leaves the image on the GPU; a marked pixel has to be patched in memory first.
   Image local;
   if (!color && anyMarked && !surface) {

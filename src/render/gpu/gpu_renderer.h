@@ -117,7 +117,16 @@ private:
                        const std::vector<char>& marked, Image* color, SurfaceBuffers* surface, RenderStats& stats);
   void uploadColor(const Image& color);
   void setCompositeUniforms(gl::Program& p, const RenderRequest& req);
-  gl::Program& compositeProgram(int degree, int surfaces, bool surfaceBuffers, bool rootLayers);
+  // composite.frag's, nearest.frag's and shade.frag's (NEAREST) programs for several surfaces.
+  gl::Program& layeredProgram(gpu::Pass pass, int degree, int surfaces, bool surfaceBuffers, bool rootLayers);
+  // Several opaque surfaces without intersection lines (gpu_nearest.cpp): nearest.frag once per
+  // surface, then shade.frag (NEAREST) where there is a root. Returns whether any ray was
+  // marked uncertain, and adds those to `marked`.
+  static bool nearestOnly(const RenderRequest& req);
+  void ensureNearestTarget(int width, int height);
+  bool drawNearestPasses(const RenderRequest& req, const FrustumMap& map, int width, int height,
+                         std::vector<char>& marked);
+  void drawNearestShade(const RenderRequest& req, const FrustumMap& map, int width, int height, int last);
   void uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats);
   void uploadTileValues();
   bool anyMarked(int degree);
@@ -131,6 +140,13 @@ private:
   gl::Framebuffer m_compositeFbo;  // color [, position, normal], mark: composite.frag
   gl::Framebuffer m_rootLayersFbo; // four crossing targets and the mark (ROOT_LAYERS)
   gl::Texture m_mark, m_rootLayerTargets[4];
+  struct NearestTarget {
+    gl::Framebuffer fbo;   // roots, who + m_target's depth: nearest.frag
+    gl::Texture roots, who; // RGBA32F: root.frag's roots; RG32F: (surface, mark)
+  };
+  NearestTarget m_nearest[2]; // ping-pong: pass s writes m_nearest[s % 2], reads the other
+  int m_targetGeneration = 0; // counts m_target's rebuilds: the targets that attach its textures follow it
+  int m_compositeGeneration = -1, m_nearestGeneration = -1;
   int m_compositeWidth = 0, m_compositeHeight = 0;
   bool m_compositeSurfaceBuffers = false;
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_markPrograms, m_shadePrograms;

@@ -74,6 +74,7 @@ void GpuRenderer::uploadBases(int width, int height, int degree) {
 void GpuRenderer::ensureTarget(int width, int height, bool surfaceBuffers) {
   if (m_target.width == width && m_target.height == height && m_target.surfaceBuffers == surfaceBuffers) return;
   m_target = Target{};
+  ++m_targetGeneration;
   m_target.fbo = gl::Framebuffer::create();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
   if (surfaceBuffers) {

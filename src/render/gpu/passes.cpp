@@ -20,6 +20,9 @@ const PassFiles& passFiles(Pass pass) {
   static const PassFiles root{"outline.vert",
                               {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
                                "lib/certified_root.glsl", "lib/frustum.glsl", "lib/contract.glsl", "root.frag"}};
+  static const PassFiles nearest{"outline.vert",
+                                 {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
+                                  "lib/certified_root.glsl", "lib/frustum.glsl", "lib/contract.glsl", "nearest.frag"}};
   static const PassFiles marks{"fullscreen.vert", {"lib/precision.glsl", "marks.frag"}};
   static const PassFiles shade{"fullscreen.vert",
                                {"lib/precision.glsl", "lib/bernstein.glsl", "lib/frustum.glsl", "lib/shading.glsl",
@@ -32,6 +35,7 @@ const PassFiles& passFiles(Pass pass) {
                                     "lib/contract.glsl", "composite.frag"}};
   switch (pass) {
   case Pass::Composite: return composite;
+  case Pass::Nearest: return nearest;
   case Pass::Probe: return probe;
   case Pass::Column: return column;
   case Pass::Root: return root;
@@ -55,6 +59,7 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)},
           {"SURFACES", std::to_string(c.surfaces)},
           {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
+          {"NEAREST", c.nearest ? "1" : "0"},
           {"MAX_LAYERS", std::to_string(kMaxLayers)},
           {"OPAQUE_ENOUGH", std::to_string(kOpaqueEnough)},
           {"CROSSING_TIE", std::to_string(kCrossingTie)},

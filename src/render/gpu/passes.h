@@ -29,6 +29,7 @@ enum class Pass {
   Shade,  // shade.frag: the normal and the shaded color where there is a root
   Probe,  // probe.frag, for the tests only: the root finder on rows of coefficients
   Composite, // composite.frag over the clip outline: all crossings of several surfaces, blended
+  Nearest,   // nearest.frag, once per surface: the nearest root of several opaque surfaces
 };
 
 struct PassFiles {
@@ -50,6 +51,7 @@ struct ProgramConfig {
   bool gInBlock = false; // G_IN_BLOCK
   int surfaces = 1;       // SURFACES (composite.frag)
   bool rootLayers = false; // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
+  bool nearest = false;    // NEAREST (shade.frag: the surface and material of nearest.frag's root)
 };
 
 gl::Defines passDefines(const ProgramConfig& config);

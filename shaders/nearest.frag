@@ -1,0 +1,58 @@
+// Several opaque surfaces (RenderRequest::surfaces, every opacity 1, no intersection lines):
+// only the nearest crossing is drawn, so this pass is root.frag once per surface s = 0, 1, ..,
+// each pass over the clip outline reading the nearest root of surfaces 0..s-1 (the previous
+// pass's targets, ping-pong) and searching surface s only in front of it. shade.frag (NEAREST)
+// then shades the winner with its own surface's T' and material. CPU twin: the same merge in
+// render/cpu/cpu_layers.cpp, where every surface is opaque.
+// Why passes and not composite.frag's one: llvmpipe runs a fragment shader on 8 pixels at once
+// and executes every instruction any of them needs, so in one pass every pixel paid for the
+// shading; here the depth mask skips the pixels without a root, as on the first-root path
+// (Barth's sextic with the unit sphere at 512² on llvmpipe, wall per frame: 205 -> 139 ms,
+// against Barth alone 84 ms).
+// Ties: surface s wins only where it is nearer by more than CROSSING_TIE, so crossings closer
+// than that go to scene order, as in composite.frag. Depth: 0.25 where any pass was not
+// certain (marks.frag's query; the CPU's certified compositing redoes the pixel whole), else 0
+// where there is a root (shade.frag's mask), 1 elsewhere (the clear value).
+uniform TEXEL_BUFFER uT;        // column.frag's T of every surface, surface s from texel s uSurfaceTexels
+uniform int uSurfaceTexels;     // W (d+1) KP
+uniform int uSurface;           // s
+uniform sampler2D uPrevious;    // the previous pass's outRoot (before pass 0: no root)
+uniform sampler2D uPreviousWho; // the previous pass's outWho
+uniform float uTolerance;
+uniform float uPositionWidth; // δ in w
+uniform int uMaxSteps;
+uniform samplerBuffer uBound; // surface s's B from texel s uBoundTexels on (root.frag's uBound)
+uniform int uBoundTexels;     // W ceil((d+1) / 4)
+uniform float uBoundUnit;     // surface s's unit of the start bound
+
+layout(location = 0) out vec4 outRoot; // as root.frag's: (w, low part of w, ∂g/∂w, ∂g/∂v); w = -1: none
+layout(location = 1) out vec4 outWho;  // (the nearest root's surface, 1 where any pass was not certain)
+
+void main() {
+  int p, q;
+  float u, v;
+  pixelOf(p, q, u, v);
+  ivec2 here = ivec2(gl_FragCoord.xy);
+  vec4 previous = texelFetch(uPrevious, here, 0);
+  outRoot = previous;
+  outWho = texelFetch(uPreviousWho, here, 0);
+  bool before = previous.x >= 0.0;
+  vec2 clip = clipInterval(u, v);
+  if (before) clip.y = min(clip.y, previous.x); // behind an opaque crossing nothing is drawn
+  if (clip.x < clip.y) {
+    REAL c[MAX_COEFFS];
+    REAL cv[MAX_COEFFS];
+    contractBothFrom(uT, uSurface * uSurfaceTexels, p, q, c, cv);
+    bool certain;
+    REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), uBoundUnit * boundSum(uBound, uSurface * uBoundTexels, p, q),
+                                   REAL(uTolerance), REAL(uPositionWidth), uMaxSteps, certain);
+    if (!certain) outWho.y = 1.0;
+    if (root >= REAL(0.0) && (!before || float(root) < previous.x - CROSSING_TIE)) {
+      float high = float(root);
+      outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(root - REAL(high)) : 0.0,
+                     float(evaluateBernsteinDerivative(c, root)), float(evaluateBernstein(cv, root)));
+      outWho.x = float(uSurface);
+    }
+  }
+  gl_FragDepth = outWho.y > 0.0 ? 0.25 : outRoot.x >= 0.0 ? 0.0 : 1.0;
+}
