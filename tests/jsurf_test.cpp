@@ -1,5 +1,6 @@
 // .jsurf import: every supported key mapped, unsupported keys reported, errors with file:line.
 #include "core/expr/polynomial.h"
+#include "core/frustum.h"
 #include "core/jsurf.h"
 
 #include <glm/geometric.hpp>
@@ -121,6 +122,7 @@ TEST(Jsurf, ExportThenImportIsTheIdentityOnTheGallery) {
     EXPECT_NEAR(glm::length(b.clip.center - a.clip.center), 0.0, 1e-12) << a.name;
     const Camera ca = a.effectiveCamera(), cb = b.effectiveCamera();
     EXPECT_EQ(cb.projection, ca.projection) << a.name;
+    EXPECT_EQ(cb.pixelGrid, ca.pixelGrid) << a.name; // surfcast_pixel_grid=centers
     const double scale = a.clip.radius;
     EXPECT_NEAR(glm::length(cb.target - ca.target), 0.0, 1e-9 * scale) << a.name;
     EXPECT_NEAR(glm::length(glm::normalize(cb.eye - cb.target) - glm::normalize(ca.eye - ca.target)), 0.0, 1e-9)
@@ -149,6 +151,50 @@ TEST(Jsurf, ExportThenImportIsTheIdentityOnTheGallery) {
     ++checked;
   }
   EXPECT_EQ(checked, 49); // the one-surface opaque scenes: jsurf holds one opaque surface
+}
+
+// jsurf samples pixel x of a W-wide image at x / (W - 1) across its view: SURFER's files open
+// on that grid (PixelGrid::Corners), which imageView turns into a wider centre-sampled view, so
+// that the first and last pixels' rays run along the view's edges; a file Surfcast wrote
+// keeps its scene's grid.
+TEST(Jsurf, FilesFromSurferSampleJsurfsPixelGrid) {
+  std::vector<std::string> unsupported;
+  const Scene s = loadJsurf(kData + "barth.jsurf", unsupported);
+  ASSERT_TRUE(s.camera);
+  EXPECT_EQ(s.camera->pixelGrid, PixelGrid::Corners);
+  for (const Projection projection : {Projection::Orthographic, Projection::Perspective}) {
+    Camera cam = *s.camera;
+    cam.projection = projection;
+    cam.fovYDegrees = 40.0;
+    const int width = 7, height = 5;
+    const ImageView view = imageView(cam, width, height);
+    EXPECT_EQ(view.camera.pixelGrid, PixelGrid::Centers);
+    const FrustumMap corners(cam, s.clip, static_cast<double>(width) / height); // the view on its edges
+    const FrustumMap centres(view.camera, s.clip, view.aspect);
+    // Pixel (x, y)'s centre on `centres` is the point x / (W - 1), y / (H - 1) of `corners`,
+    // compared as ray directions from the eye in perspective, as points on the near plane
+    // (the same for both: it depends on the clip volume only) in orthographic views.
+    for (const auto& [x, y] : {std::pair{0, 0}, std::pair{6, 4}, std::pair{3, 1}}) {
+      const auto direction = [](const FrustumMap& m, double u, double v) {
+        return glm::normalize(m.nearPoint(u, v) - m.eye());
+      };
+      const double u = (x + 0.5) / width, v = (y + 0.5) / height;
+      const double uc = x / (width - 1.0), vc = y / (height - 1.0);
+      if (projection == Projection::Perspective) {
+        EXPECT_NEAR(glm::length(direction(centres, u, v) - direction(corners, uc, vc)), 0.0, 1e-12) << x << "," << y;
+      } else {
+        EXPECT_NEAR(glm::length(centres.nearPoint(u, v) - corners.nearPoint(uc, vc)), 0.0, 1e-12 * s.clip.radius)
+            << x << "," << y;
+      }
+    }
+  }
+  // Surfcast's own scenes go out with their grid and come back with it.
+  Scene ours = s;
+  ours.camera->pixelGrid = PixelGrid::Centers;
+  const std::string text = sceneToJsurf(ours);
+  EXPECT_NE(text.find("surfcast_pixel_grid=centers"), std::string::npos);
+  EXPECT_EQ(parseJsurf(text, "ours.jsurf", unsupported).camera->pixelGrid, PixelGrid::Centers);
+  EXPECT_EQ(parseJsurf(sceneToJsurf(s), "again.jsurf", unsupported).camera->pixelGrid, PixelGrid::Corners);
 }
 
 TEST(Jsurf, MalformedValuesNameTheLine) {

@@ -68,6 +68,9 @@ TEST(Scene, ErrorsNameFileAndLine) {
             std::string::npos);
   EXPECT_NE(errorOf("formula = \"x\n").find("test.toml:1:"), std::string::npos);
   EXPECT_NE(errorOf("name = \"x\"\n").find("no formula"), std::string::npos);
+  EXPECT_NE(errorOf("formula = \"x\"\n[camera]\npixel_grid = \"middle\"\n")
+                .find("test.toml:3: camera pixel_grid must be \"centers\" or \"corners\""),
+            std::string::npos);
 }
 
 } // namespace
@@ -81,6 +84,7 @@ TEST(Scene, WrittenSceneReadsBackTheSame) {
     Scene s = original;
     s.camera = s.effectiveCamera();
     s.camera->eye += glm::dvec3(0.125, -0.25, 0.0);
+    s.camera->pixelGrid = s.name.size() % 2 ? PixelGrid::Corners : PixelGrid::Centers; // both, over the gallery
     const Scene back = parseScene(sceneToToml(s), "written.toml");
     EXPECT_EQ(back.formula, s.formula);
     EXPECT_EQ(back.name, s.name);
@@ -89,6 +93,7 @@ TEST(Scene, WrittenSceneReadsBackTheSame) {
     ASSERT_TRUE(back.camera);
     EXPECT_EQ(back.camera->eye, s.camera->eye);
     EXPECT_EQ(back.camera->fovYDegrees, s.camera->fovYDegrees);
+    EXPECT_EQ(back.camera->pixelGrid, s.camera->pixelGrid);
     EXPECT_EQ(back.shading.lights.size(), s.shading.lights.size());
     EXPECT_EQ(back.shading.front.color, s.shading.front.color);
   }

@@ -36,4 +36,19 @@ Camera turnedAboutUp(const Camera& camera, double turns) {
   return turned;
 }
 
+ImageView imageView(const Camera& camera, int width, int height) {
+  ImageView view{camera, static_cast<double>(width) / height};
+  view.camera.pixelGrid = PixelGrid::Centers;
+  if (camera.pixelGrid != PixelGrid::Corners || width < 2 || height < 2) return view;
+  const double across = width / (width - 1.0), up = height / (height - 1.0);
+  if (camera.projection == Projection::Perspective) {
+    const double halfAngle = 0.5 * camera.fovYDegrees * std::numbers::pi / 180.0;
+    view.camera.fovYDegrees = 2.0 * std::atan(std::tan(halfAngle) * up) * 180.0 / std::numbers::pi;
+  } else {
+    view.camera.orthoHeight *= up;
+  }
+  view.aspect *= across / up;
+  return view;
+}
+
 } // namespace sc

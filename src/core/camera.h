@@ -7,6 +7,13 @@ namespace sc {
 
 enum class Projection { Perspective, Orthographic };
 
+// Where the pixels of an image sample the view. Centers: pixel x of a W-wide image at
+// (x + 0.5) / W across it (Surfcast, OpenGL). Corners: at x / (W - 1), the border pixels on
+// the view's edges (jsurf, hence SURFER; .jsurf files open with it, so that they show the
+// picture jsurf draws to the pixel: a ring one or two pixels wide moved by half a pixel at
+// the border matched jsurf's with coverage IoU 0.74, and 1.0 on its grid).
+enum class PixelGrid { Centers, Corners };
+
 struct Camera {
   Projection projection = Projection::Perspective;
   glm::dvec3 eye{0.0, 0.0, 5.0};
@@ -14,7 +21,19 @@ struct Camera {
   glm::dvec3 up{0.0, 1.0, 0.0};
   double fovYDegrees = 30.0; // perspective: vertical field of view
   double orthoHeight = 2.0;  // orthographic: height of the view in world units
+  PixelGrid pixelGrid = PixelGrid::Centers;
 };
+
+// The camera (on Centers) and the aspect ratio whose view of a width x height image is
+// `camera`'s on its pixel grid. For Corners the view widens by W / (W - 1) across and
+// H / (H - 1) up: pixel x lies x - (W - 1) / 2 pixels from the middle on both grids, so the
+// two agree where a pixel spans V / (W - 1) of a view V, i.e. a centre-sampled view of
+// V W / (W - 1). (Images one pixel wide or high stay as they are.)
+struct ImageView {
+  Camera camera;
+  double aspect = 1.0;
+};
+ImageView imageView(const Camera& camera, int width, int height);
 
 enum class ClipShape { Sphere, Box, None };
 

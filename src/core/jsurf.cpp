@@ -220,6 +220,17 @@ void readView(Reader& r, Scene& s) {
   const glm::dvec3 up(world * glm::dvec4(0.0, 1.0, 0.0, 0.0));
   Camera cam;
   cam.up = glm::normalize(up);
+  // jsurf's pixel grid (pixel x at x / (W - 1) of the view), but where Surfcast wrote the file
+  // from a scene on its own (surfcast_pixel_grid, a key SURFER ignores), so that its exports
+  // come back as they were.
+  cam.pixelGrid = PixelGrid::Corners;
+  if (r.has("surfcast_pixel_grid")) {
+    const std::string grid = r.text("surfcast_pixel_grid");
+    if (grid == "centers") cam.pixelGrid = PixelGrid::Centers;
+    else if (grid != "corners")
+      throw SceneError(r.file(), r.line("surfcast_pixel_grid"),
+                       "surfcast_pixel_grid '" + grid + "': expected centers or corners");
+  }
   // Surfcast's own exports keep a perspective camera in surfcast_camera_* (sceneToJsurf).
   const bool ours = r.has("surfcast_camera_type");
   const std::string typeKey = ours ? "surfcast_camera_type" : "camera_type";
@@ -353,6 +364,9 @@ std::string sceneToJsurf(const Scene& scene) {
     out << "surfcast_camera_type=PERSPECTIVE_CAMERA\nsurfcast_camera_fov_y=" << exactDecimal(cam.fovYDegrees) << "\n";
   }
   out << "camera_type=ORTHOGRAPHIC_CAMERA\ncamera_height=" << exactDecimal(height / radius) << "\n";
+  // SURFER samples the view on its own grid (pixel corners: PixelGrid), half a pixel from
+  // Surfcast's at the border; Surfcast keeps the scene's.
+  if (cam.pixelGrid == PixelGrid::Centers) out << "surfcast_pixel_grid=centers\n";
   writeMaterial(out, "front", scene.shading.front);
   writeMaterial(out, "back", scene.shading.back);
   // Surfcast's lights are directions in camera space; jsurf's are points there, so each goes

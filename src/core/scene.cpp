@@ -163,7 +163,7 @@ void readClip(const Reader& r, const toml::table& t, Scene& s) {
 }
 
 void readCamera(const Reader& r, const toml::table& t, Scene& s) {
-  r.allowOnly(t, {"projection", "fov", "ortho_height", "eye", "target", "up"}, "[camera]");
+  r.allowOnly(t, {"projection", "fov", "ortho_height", "eye", "target", "up", "pixel_grid"}, "[camera]");
   Projection projection = Projection::Perspective;
   if (const toml::node* n = t.get("projection")) {
     const std::string p = r.string(*n, "camera projection");
@@ -177,6 +177,11 @@ void readCamera(const Reader& r, const toml::table& t, Scene& s) {
   if (const toml::node* n = t.get("target")) cam.target = r.vec3(*n, "camera target");
   if (const toml::node* n = t.get("eye")) cam.eye = r.vec3(*n, "camera eye");
   if (const toml::node* n = t.get("up")) cam.up = r.vec3(*n, "camera up");
+  if (const toml::node* n = t.get("pixel_grid")) {
+    const std::string grid = r.string(*n, "camera pixel_grid");
+    if (grid == "corners") cam.pixelGrid = PixelGrid::Corners;
+    else if (grid != "centers") r.fail(*n, "camera pixel_grid must be \"centers\" or \"corners\" (jsurf's)");
+  }
   s.camera = cam;
 }
 
@@ -361,6 +366,7 @@ std::string sceneToToml(const Scene& s) {
                           {"eye", tomlVector(c.eye)},
                           {"target", tomlVector(c.target)},
                           {"up", tomlVector(c.up)}});
+  if (c.pixelGrid == PixelGrid::Corners) root["camera"].as_table()->insert("pixel_grid", "corners");
   toml::array lights;
   for (const Light& l : s.shading.lights)
     lights.push_back(toml::table{{"direction", tomlVector(l.direction)}, {"color", tomlVector(l.color)}});

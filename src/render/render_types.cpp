@@ -19,7 +19,8 @@ void computeForm(const RenderRequest& req, const expr::Tape& formula, const Frus
 }
 
 FrustumMap requestMap(const RenderRequest& req) {
-  return FrustumMap(req.camera, req.clip, static_cast<double>(req.width) / req.height);
+  const ImageView view = imageView(req.camera, req.width, req.height); // the camera's pixel grid
+  return FrustumMap(view.camera, req.clip, view.aspect);
 }
 
 } // namespace
