@@ -40,6 +40,11 @@ constexpr double kGpuTolerance = 1e-3;
 constexpr double kMaxWrong = 1e-3;         // of the unambiguous pixels, against the oracle
 constexpr double kSilhouetteMargin = 0.02; // in world units, for the closed forms' "away from a silhouette"
 
+// A shaded colour against its closed form, for the renderer of depth tolerance `tolerance`:
+// the renderers' normals come from G (CPU: double, ~1e-12; GPU: float, ~1e-6) and the GPU's
+// targets may be 8-bit (2/255: one level of rounding each way).
+double shadedTolerance(double tolerance) { return tolerance == kCpuTolerance ? 1e-6 : 2.0 / 255.0; }
+
 struct Compiled {
   expr::BoundFormula bound;
   expr::Tape tape;
@@ -339,9 +344,7 @@ TEST(Layers, TwoIdenticalTranslucentSurfacesBlendInClosedForm) {
     std::printf("%s: two spheres at %.2f = one at %.2f within %.1e; closed-form blend within %.1e on %d pixels\n", name,
                 a, combined, worst, worstBlend, pixels);
     EXPECT_GT(pixels, 100);
-    // The renderers' normals come from G (CPU: double, ~1e-12; GPU: float, ~1e-6) and 8-bit
-    // targets on the GPU.
-    EXPECT_LE(worstBlend, tolerance == kCpuTolerance ? 1e-6 : 2.0 / 255.0) << name;
+    EXPECT_LE(worstBlend, shadedTolerance(tolerance)) << name;
   });
 }
 
@@ -386,7 +389,8 @@ TEST(Layers, SeveralOpaqueSurfacesShowTheNearestInClosedForm) {
         ShadingModel model = req.shading;
         model.front = req.surfaces[static_cast<std::size_t>(s)].front;
         model.back = req.surfaces[static_cast<std::size_t>(s)].back;
-        const glm::dvec3 expected = shadeHit(model, frame, 2.0 * (at - glm::dvec3(s == 0 ? -0.4 : 0.4, 0.0, 0.0)), -ray.direction);
+        const glm::dvec3 expected =
+            shadeHit(model, frame, 2.0 * (at - glm::dvec3(s == 0 ? -0.4 : 0.4, 0.0, 0.0)), -ray.direction);
         for (int c = 0; c < 3; ++c) worstColor = std::max(worstColor, std::fabs(r.color.at(p, q)[c] - expected[c]));
         ++pixels[s];
       }
@@ -395,8 +399,7 @@ TEST(Layers, SeveralOpaqueSurfacesShowTheNearestInClosedForm) {
     EXPECT_GT(pixels[0], 200) << name;
     EXPECT_GT(pixels[1], 200) << name;
     EXPECT_LE(worstDepth, tolerance * clip.radius) << name;
-    // As in the blend test: normals from G (CPU double, GPU float) and the GPU's float targets.
-    EXPECT_LE(worstColor, tolerance == kCpuTolerance ? 1e-6 : 2.0 / 255.0) << name;
+    EXPECT_LE(worstColor, shadedTolerance(tolerance)) << name;
   });
 }
 

@@ -303,7 +303,9 @@ std::string withoutComments(const std::string& formula) {
   return first == std::string::npos ? std::string() : out.substr(first, last - first + 1);
 }
 
-std::string vec3Text(const glm::dvec3& v) { return exactDecimal(v.x) + " " + exactDecimal(v.y) + " " + exactDecimal(v.z); }
+std::string vec3Text(const glm::dvec3& v) {
+  return exactDecimal(v.x) + " " + exactDecimal(v.y) + " " + exactDecimal(v.z);
+}
 
 // Row-major, as readMatrix reads it.
 std::string matrixText(const glm::dmat4& m) {

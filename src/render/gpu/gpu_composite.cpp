@@ -42,7 +42,8 @@ gl::Program& GpuRenderer::layeredProgram(gpu::Pass pass, int degree, int surface
                                          bool rootLayers) {
   const bool useDouble = usesDouble(degree);
   const int key = ((((static_cast<int>(pass) * 64 + degree) * 16 + surfaces) * 2 + (surfaceBuffers ? 1 : 0)) * 2 +
-                   (rootLayers ? 1 : 0)) * 2 +
+                   (rootLayers ? 1 : 0)) *
+                      2 +
                   (useDouble ? 1 : 0);
   auto it = m_compositePrograms.find(key);
   if (it != m_compositePrograms.end()) return it->second;

@@ -10,8 +10,6 @@
 
 #include "render/gpu/gpu_detail.h"
 
-#include <glm/vec4.hpp>
-
 namespace sc {
 
 using gpu::bindTexture;
@@ -99,14 +97,7 @@ bool GpuRenderer::drawNearestPasses(const RenderRequest& req, const FrustumMap& 
 
 // shade.frag (NEAREST) at depth 0.5 with GL_GREATER: where a pass found a root or marked the ray.
 void GpuRenderer::drawNearestShade(const RenderRequest& req, const FrustumMap& map, int width, int height, int last) {
-  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
-  const glm::vec4 background(req.shading.background);
-  const float miss[] = {0.0f, 0.0f, 0.0f, -1.0f}, zero[] = {0.0f, 0.0f, 0.0f, 0.0f};
-  gl::gl.ClearBufferfv(GL_COLOR, 0, &background.x);
-  if (m_target.surfaceBuffers) {
-    gl::gl.ClearBufferfv(GL_COLOR, 1, miss);
-    gl::gl.ClearBufferfv(GL_COLOR, 2, zero);
-  }
+  bindClearedShadeTarget(req);
   const int surfaces = static_cast<int>(req.surfaces.size()), n = req.degree + 1;
   gl::Program& shade = layeredProgram(gpu::Pass::Shade, req.degree, surfaces, m_target.surfaceBuffers, false);
   shade.use();

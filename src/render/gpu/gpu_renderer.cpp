@@ -142,6 +142,20 @@ void GpuRenderer::drawClipOutline(gl::Program& p, const FrustumMap& map) {
   gl::gl.DrawArrays(count > 0 ? GL_TRIANGLE_FAN : GL_TRIANGLES, 0, count > 0 ? count : 3);
 }
 
+// shade.frag's targets, bound and cleared to what a pixel without a root shows: the
+// background, and with surface buffers a miss (depth -1) and no normal.
+glm::vec4 GpuRenderer::bindClearedShadeTarget(const RenderRequest& req) {
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
+  const glm::vec4 background(req.shading.background);
+  const float miss[] = {0.0f, 0.0f, 0.0f, -1.0f}, zero[] = {0.0f, 0.0f, 0.0f, 0.0f};
+  gl::gl.ClearBufferfv(GL_COLOR, 0, &background.x);
+  if (m_target.surfaceBuffers) {
+    gl::gl.ClearBufferfv(GL_COLOR, 1, miss);
+    gl::gl.ClearBufferfv(GL_COLOR, 2, zero);
+  }
+  return background;
+}
+
 void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height,
                              RenderStats& stats) {
   const int n = req.degree + 1;
@@ -174,14 +188,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   }
 
   // Pass 3: normal and shading where there is a root; the rest keeps the cleared values.
-  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id());
-  const glm::vec4 background(req.shading.background);
-  const float miss[] = {0.0f, 0.0f, 0.0f, -1.0f}, zero[] = {0.0f, 0.0f, 0.0f, 0.0f};
-  gl::gl.ClearBufferfv(GL_COLOR, 0, &background.x);
-  if (m_target.surfaceBuffers) {
-    gl::gl.ClearBufferfv(GL_COLOR, 1, miss);
-    gl::gl.ClearBufferfv(GL_COLOR, 2, zero);
-  }
+  const glm::vec4 background = bindClearedShadeTarget(req);
   gl::Program& shade = program(m_shadePrograms, gpu::Pass::Shade, req.degree, m_target.surfaceBuffers);
   shade.use();
   bindTexture(0, m_target.roots, shade.uniform("uRoot"));

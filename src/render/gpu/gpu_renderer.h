@@ -94,6 +94,7 @@ private:
   int blockTexels(int degree) const; // vec4s in the G block of degree's program
   void uploadCoefficients(const FrustumForm& form, int degree);
   void ensureTarget(int width, int height, bool surfaceBuffers);
+  glm::vec4 bindClearedShadeTarget(const RenderRequest& req); // returns the background
   void drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
   void setCertifiedUniforms(gl::Program& root, int degree);
@@ -141,7 +142,7 @@ private:
   gl::Framebuffer m_rootLayersFbo; // four crossing targets and the mark (ROOT_LAYERS)
   gl::Texture m_mark, m_rootLayerTargets[4];
   struct NearestTarget {
-    gl::Framebuffer fbo;   // roots, who + m_target's depth: nearest.frag
+    gl::Framebuffer fbo;    // roots, who + m_target's depth: nearest.frag
     gl::Texture roots, who; // RGBA32F: root.frag's roots; RG32F: (surface, mark)
   };
   NearestTarget m_nearest[2]; // ping-pong: pass s writes m_nearest[s % 2], reads the other

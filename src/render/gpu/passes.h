@@ -23,11 +23,11 @@ inline constexpr int kRootMaxSteps = 64;
 inline constexpr double kRepairedOffset = 2.0;
 
 enum class Pass {
-  Column, // column.frag: T_pjk = Σ_i M_pi g_ijk (and T') per image column
-  Root,   // root.frag over the clip outline: c_k per pixel, the first root, certified or not
-  Marks,  // marks.frag: whether root.frag marked any ray uncertain (an occlusion query)
-  Shade,  // shade.frag: the normal and the shaded color where there is a root
-  Probe,  // probe.frag, for the tests only: the root finder on rows of coefficients
+  Column,    // column.frag: T_pjk = Σ_i M_pi g_ijk (and T') per image column
+  Root,      // root.frag over the clip outline: c_k per pixel, the first root, certified or not
+  Marks,     // marks.frag: whether root.frag marked any ray uncertain (an occlusion query)
+  Shade,     // shade.frag: the normal and the shaded color where there is a root
+  Probe,     // probe.frag, for the tests only: the root finder on rows of coefficients
   Composite, // composite.frag over the clip outline: all crossings of several surfaces, blended
   Nearest,   // nearest.frag, once per surface: the nearest root of several opaque surfaces
 };
@@ -48,8 +48,8 @@ struct ProgramConfig {
   bool surfaceBuffers = false;
   bool inDouble = false; // REAL_IS_DOUBLE
   bool certified = false;
-  bool gInBlock = false; // G_IN_BLOCK
-  int surfaces = 1;       // SURFACES (composite.frag)
+  bool gInBlock = false;   // G_IN_BLOCK
+  int surfaces = 1;        // SURFACES (composite.frag)
   bool rootLayers = false; // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
   bool nearest = false;    // NEAREST (shade.frag: the surface and material of nearest.frag's root)
 };
