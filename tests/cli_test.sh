@@ -90,6 +90,12 @@ if [ "$(id -u)" -ne 0 ]; then expect 3 "not writable" render --size 16x16 -o "$t
 expect 0 "$tmp/t.png" render torus --size 48x32 --param R=0.8 -o "$tmp/t.png"
 expect 0 "$tmp/t2.png" render --from "$tmp/t.png" -o "$tmp/t2.png"
 check "--from reproduces the image" cmp -s "$tmp/t.png" "$tmp/t2.png"
+# --layers is recorded too: a translucent Kummer at one layer comes back at one layer, not 8.
+expect 0 "$tmp/k1.png" render kummer-translucent --size 32x32 --layers 1 -o "$tmp/k1.png"
+expect 0 "$tmp/k8.png" render kummer-translucent --size 32x32 -o "$tmp/k8.png"
+check "one layer draws another image than eight" bash -c "! cmp -s '$tmp/k1.png' '$tmp/k8.png'"
+expect 0 "$tmp/k1again.png" render --from "$tmp/k1.png" -o "$tmp/k1again.png"
+check "--from keeps the recorded --layers" cmp -s "$tmp/k1.png" "$tmp/k1again.png"
 expect 0 "$tmp/a.exr" render sphere --size 24x24 --aov depth,position,normal -o "$tmp/a.exr"
 expect 2 "only EXR holds" render sphere --size 24x24 --aov depth -o "$tmp/a.png"
 printf 'not an image' >"$tmp/junk.png"

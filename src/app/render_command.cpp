@@ -73,6 +73,7 @@ public:
     if (!m_aov.empty() && !output.ends_with(".exr"))
       throw UserError{kExitBadInput, "--aov writes extra channels that only EXR holds: use -o NAME.exr"};
     if (!m_scene.from.empty() && !m_aaGiven) m_aa = m_scene.recordedAntialiasing(m_aa);
+    if (!m_scene.from.empty()) m_scene.applyRecordedLayers();
     if (!m_sequence.active()) {
       const CompiledScene compiled = compileScene(scene, wants("roots")); // a bad formula fails before GL
       RenderSession session(m_choice);
@@ -123,7 +124,8 @@ private:
     req.rootLayers = wants("roots");
     const RenderResult result = session.render(req);
     io::writeImage(output, m_aov.empty() ? result.color : withAovs(result),
-                   renderMetadata(scene, compiled.degree, width, height, m_aa, m_choice.renderer), channelNames());
+                   renderMetadata(scene, compiled.degree, width, height, m_aa, m_choice.renderer, m_scene.layers),
+                   channelNames());
     if (result.stats.estimatedRelativeError > kAccuracyWarning)
       std::fprintf(stderr,
                    "surfcast: warning: at degree %d the frustum form is accurate only to ~%.0e relative here "

@@ -156,9 +156,9 @@ void SceneOptions::addTo(CLI::App& cmd) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd.add_flag("--lines", lines, "Draw a thin dark line where two surfaces meet");
-  cmd.add_option("--layers", layers, "Crossings per ray composited for translucent surfaces (1..16)")
-      ->check(CLI::Range(1, kMaxLayers))
-      ->capture_default_str();
+  layersOption = cmd.add_option("--layers", layers, "Crossings per ray composited for translucent surfaces (1..16)")
+                     ->check(CLI::Range(1, kMaxLayers))
+                     ->capture_default_str();
   cmd.add_option("--scene", sceneFile, "Scene file (.toml) or SURFER file (.jsurf)");
   cmd.add_option("--param", params, "Parameter value NAME=VALUE (repeatable)");
   cmd.add_option("--size", size, "Image size WxH")->capture_default_str()->each([this](const std::string&) {
@@ -215,11 +215,18 @@ const io::Metadata& SceneOptions::recordedMetadata() const {
   return *m_recorded;
 }
 
-int SceneOptions::recordedAntialiasing(int fallback) const {
+int SceneOptions::recordedSetting(const std::string& key, int lo, int hi, int fallback) const {
   if (from.empty()) return fallback;
-  const std::string aa = metadataValue(recordedMetadata(), "surfcast:aa");
   double v = 0;
-  return parseNumber(aa, v) && v >= 1 && v <= 8 ? static_cast<int>(v) : fallback;
+  return parseNumber(metadataValue(recordedMetadata(), key), v) && v >= lo && v <= hi && v == std::floor(v)
+             ? static_cast<int>(v)
+             : fallback;
+}
+
+int SceneOptions::recordedAntialiasing(int fallback) const { return recordedSetting("surfcast:aa", 1, 8, fallback); }
+
+void SceneOptions::applyRecordedLayers() {
+  if (!layersOption || layersOption->count() == 0) layers = recordedSetting("surfcast:layers", 1, kMaxLayers, layers);
 }
 
 void SceneOptions::imageSize(int& width, int& height) const {
@@ -334,12 +341,13 @@ Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupport
   }
 }
 
-io::Metadata renderMetadata(const Scene& scene, int degree, int width, int height, int aa,
-                            const std::string& renderer) {
+io::Metadata renderMetadata(const Scene& scene, int degree, int width, int height, int aa, const std::string& renderer,
+                            int layers) {
   return {
       {"surfcast:scene", sceneToToml(scene)},
       {"surfcast:size", std::to_string(width) + "x" + std::to_string(height)},
       {"surfcast:aa", std::to_string(aa)},
+      {"surfcast:layers", std::to_string(layers)},
       {"ImageDescription", scene.title.empty() ? scene.formula : scene.title + ": " + scene.formula},
       {"surfcast:name", scene.name},
       {"surfcast:formula", scene.formula},

@@ -22,7 +22,8 @@ struct SceneOptions {
   bool formulaGiven() const { return !formulas.empty() || (formulaOption && formulaOption->count() > 0); }
   std::vector<double> opacities; // --opacity: once for all surfaces or once per surface
   int layers = kDefaultLayers;   // --layers K: crossings per ray composited (and in --aov roots)
-  bool lines = false;            // --lines: intersection lines (Scene::intersectionLines)
+  CLI::Option* layersOption = nullptr;
+  bool lines = false; // --lines: intersection lines (Scene::intersectionLines)
   std::string sceneFile;
   std::vector<std::string> params; // NAME=VALUE
   std::string size = "512x512";
@@ -38,6 +39,10 @@ struct SceneOptions {
   Scene resolve() const;
   // The anti-aliasing recorded in the --from image (surfcast:aa), or fallback.
   int recordedAntialiasing(int fallback) const;
+  // With --from and no --layers: the layers recorded in the image (surfcast:layers).
+  void applyRecordedLayers();
+  // The integer setting KEY recorded in the --from image when it lies in lo..hi, else fallback.
+  int recordedSetting(const std::string& key, int lo, int hi, int fallback) const;
   // The --from image's metadata, read once (scene, size and anti-aliasing all come from it).
   const std::vector<std::pair<std::string, std::string>>& recordedMetadata() const;
   // Parses --size (checked against the renderer's limits). Throws UserError.
@@ -77,7 +82,8 @@ RenderRequest sceneRequest(const Scene& scene, const CompiledScene& compiled, in
 // What an image records of its render (PNG text chunks, EXR attributes): the scene as a scene
 // file, so that `surfcast render --from IMAGE` reproduces it, its size and anti-aliasing, and
 // readable summaries. scene.camera is the camera used (effectiveCamera where unset).
-io::Metadata renderMetadata(const Scene& scene, int degree, int width, int height, int aa, const std::string& renderer);
+io::Metadata renderMetadata(const Scene& scene, int degree, int width, int height, int aa, const std::string& renderer,
+                            int layers = kDefaultLayers);
 
 // name=value;... and similar strings recorded in image metadata to reproduce a render.
 std::string describeParameters(const Scene& scene);
