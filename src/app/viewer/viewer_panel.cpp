@@ -203,6 +203,7 @@ void viewSection(State& s) {
   if (changed) {
     // The projection belongs to the scene's camera: the view restarts from its default framing.
     Camera cam = defaultCamera(s.scene.clip, projection == 0 ? Projection::Perspective : Projection::Orthographic, fov);
+    cam.pixelGrid = base.pixelGrid; // a SURFER file stays on jsurf's grid
     s.scene.camera = cam;
     s.orbit.reset(cam, s.scene.clip.radius);
     s.changed();
