@@ -403,6 +403,39 @@ TEST(Layers, SeveralOpaqueSurfacesShowTheNearestInClosedForm) {
   });
 }
 
+#ifdef SURFCAST_TEST_GPU
+// The GPU's compositing and nearest-root targets attach the shared targets' textures; those are
+// rebuilt on a size change (the viewer's previews, the first-root path at another size). A
+// scene drawn at size A, then another at size B, then the first at A again gives the first
+// image again, on both the nearest-root (opaque) and the compositing (translucent) paths.
+// (Checked by turning the rebuild off: the compositing path then fails here. The nearest-root
+// path still draws the right image on llvmpipe, whose fresh depth texture reads 0, so its
+// shading runs on every pixel; only slower.)
+TEST(Layers, GpuTargetsFollowSizeChangesBetweenPaths) {
+  const auto sphere = compile("x^2+y^2+z^2-1");
+  const auto plane = compile("z-0.3*x");
+  ClipVolume clip;
+  clip.radius = 1.3;
+  const Camera camera = defaultCamera(clip);
+  for (const double opacity : {1.0, 0.5}) {
+    RenderRequest two = layeredRequest({sphere.get(), plane.get()}, opacity, camera, clip, 40);
+    two.surfaceBuffers = two.rootLayers = false;
+    RenderRequest single = layeredRequest({sphere.get()}, 1.0, camera, clip, 24);
+    single.surfaces.clear(); // the first-root path
+    single.surfaceBuffers = single.rootLayers = false;
+    renderers().context->makeCurrent();
+    GpuRenderer& gpu = renderers().gpu;
+    const Image before = gpu.render(two).color;
+    gpu.render(single);
+    const Image after = gpu.render(two).color;
+    ASSERT_EQ(before.pixels.size(), after.pixels.size());
+    int differing = 0;
+    for (std::size_t i = 0; i < before.pixels.size(); ++i) differing += before.pixels[i] != after.pixels[i];
+    EXPECT_EQ(differing, 0) << "opacity " << opacity;
+  }
+}
+#endif
+
 // Intersection lines: a torus and its bitangent plane. With lines, the pixels that change are
 // darker (ink in front), a thin set (the two Villarceau circles, a pixel wide, and the two
 // tangency points), and the two renderers draw the same ones.
