@@ -152,6 +152,18 @@ def test_name_title_copy():
 def test_jsurf_files_load():
     s = surfcast.Scene.load(os.path.join(TESTS, "data", "barth.jsurf"))
     assert s.degree == 6
+    assert s.camera.pixel_grid == "corners"  # jsurf's: pixel x at x / (W - 1) of the view
+
+
+def test_pixel_grid_changes_the_picture(gpu):
+    s = surfcast.Scene.load(os.path.join(TESTS, "data", "barth.jsurf"))
+    corners = gpu.render(s, size=SIZE)
+    s.camera = {"pixel_grid": "centers"}
+    assert s.camera.pixel_grid == "centers"
+    centers = gpu.render(s, size=SIZE)
+    assert (corners != centers).any()  # the view widened by W / (W - 1) on jsurf's grid
+    with pytest.raises(ValueError, match="pixel_grid 'middle'"):
+        s.camera = {"pixel_grid": "middle"}
 
 
 # --- rendering ----------------------------------------------------------------------------

@@ -167,8 +167,10 @@ class Scene:
                 if not float(v) > 0:
                     raise ValueError("camera.%s must be positive, not %r" % (key, v))
                 setattr(cam, key, float(v))
+            elif key == "pixel_grid":
+                cam.pixel_grid = str(v)
             else:
-                raise ValueError("camera has eye, target, up, fov and ortho_height, not %r" % key)
+                raise ValueError("camera has eye, target, up, fov, ortho_height and pixel_grid, not %r" % key)
 
     @property
     def clip(self):
