@@ -63,18 +63,18 @@ gl::Program& GpuRenderer::layeredProgram(gpu::Pass pass, int degree, int surface
 }
 
 // composite.frag's targets: the shared colour (and position, normal) textures of m_target, a
-// mark; for the roots AOV four RGBA32F targets of crossings (two per texel) and the mark.
-void GpuRenderer::ensureCompositeTarget(int width, int height, bool surfaceBuffers) {
-  if (m_compositeWidth == width && m_compositeHeight == height && m_compositeSurfaceBuffers == surfaceBuffers &&
-      m_compositeGeneration == m_targetGeneration)
-    return;
+// mark; for the roots AOV four RGBA32F targets of crossings (two per texel) and the mark. Of
+// m_target's size, rebuilt with it (its generation).
+void GpuRenderer::ensureCompositeTarget() {
+  if (m_compositeGeneration == m_targetGeneration) return;
+  const int width = m_target.width, height = m_target.height;
   // R8: read back every frame as bytes with no conversion (as R32F read into bytes: 8 ms of
   // Barth's 10 ms readback at 512² on llvmpipe).
   m_mark = gl::makeWordTexture(GL_R8, width, height, nullptr);
   m_compositeFbo = gl::Framebuffer::create();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_compositeFbo.id());
   std::vector<const gl::Texture*> targets{&m_target.color};
-  if (surfaceBuffers) targets.insert(targets.end(), {&m_target.position, &m_target.normal});
+  if (m_target.surfaceBuffers) targets.insert(targets.end(), {&m_target.position, &m_target.normal});
   targets.push_back(&m_mark);
   std::vector<GLenum> buffers;
   for (std::size_t i = 0; i < targets.size(); ++i) {
@@ -83,7 +83,7 @@ void GpuRenderer::ensureCompositeTarget(int width, int height, bool surfaceBuffe
   }
   gl::gl.DrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
   if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw gl::GlError("the compositing framebuffer is incomplete (R32F targets unsupported?)");
+    throw gl::GlError("the compositing framebuffer is incomplete (R8 targets unsupported?)");
   m_rootLayersFbo = gl::Framebuffer::create();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_rootLayersFbo.id());
   buffers.clear();
@@ -96,9 +96,6 @@ void GpuRenderer::ensureCompositeTarget(int width, int height, bool surfaceBuffe
   gl::gl.DrawBuffers(5, buffers.data());
   if (gl::gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw gl::GlError("the crossings framebuffer is incomplete (five RGBA32F targets unsupported?)");
-  m_compositeWidth = width;
-  m_compositeHeight = height;
-  m_compositeSurfaceBuffers = surfaceBuffers;
   m_compositeGeneration = m_targetGeneration;
 }
 
@@ -138,7 +135,7 @@ void GpuRenderer::uploadCompositeColumns(const RenderRequest& req, int width) {
 void GpuRenderer::drawComposite(const RenderRequest& req, const FrustumMap& map, int width, int height,
                                 int layerGroup) {
   const bool rootLayers = layerGroup >= 0;
-  const bool surfaceBuffers = !rootLayers && m_compositeSurfaceBuffers;
+  const bool surfaceBuffers = !rootLayers && m_target.surfaceBuffers;
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, rootLayers ? m_rootLayersFbo.id() : m_compositeFbo.id());
   gl::gl.Viewport(0, 0, width, height);
   gl::gl.Disable(GL_DEPTH_TEST);
@@ -309,7 +306,7 @@ void GpuRenderer::drawCompositePasses(const RenderRequest& req, const FrustumMap
   }
   if (certified() && !nearest) {
     gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_compositeFbo.id());
-    markFrom(static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + (m_compositeSurfaceBuffers ? 3 : 1)), width, height, marked);
+    markFrom(static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + (m_target.surfaceBuffers ? 3 : 1)), width, height, marked);
     anyMarked = std::find(marked.begin(), marked.end(), 1) != marked.end();
   }
   // The viewer leaves the image on the GPU; a marked pixel has to be patched in memory first.
@@ -337,7 +334,7 @@ RenderResult GpuRenderer::renderComposite(const RenderRequest& req) {
   const auto t0 = Clock::now();
   uploadBases(width, height, req.degree);
   ensureTarget(width, height, surfaceHere);
-  ensureCompositeTarget(width, height, surfaceHere);
+  ensureCompositeTarget();
   throwIfError("preparing the compositing targets");
   result.stats.uploadSeconds = secondsSince(t0);
   const auto t1 = Clock::now();
@@ -347,7 +344,7 @@ RenderResult GpuRenderer::renderComposite(const RenderRequest& req) {
   if (req.readBack && req.surfaceBuffers && s > 1) {
     uploadBases(req.width, req.height, req.degree);
     ensureTarget(req.width, req.height, true);
-    ensureCompositeTarget(req.width, req.height, true);
+    ensureCompositeTarget();
     RenderStats ignored;
     drawCompositePasses(req, map, req.width, req.height, ignored, nullptr, &result.surface);
   }

@@ -21,8 +21,9 @@ bool GpuRenderer::nearestOnly(const RenderRequest& req) {
   return true;
 }
 
-void GpuRenderer::ensureNearestTarget(int width, int height) {
+void GpuRenderer::ensureNearestTarget() {
   if (m_nearestGeneration == m_targetGeneration) return; // m_target's size, rebuilt with it
+  const int width = m_target.width, height = m_target.height;
   for (NearestTarget& t : m_nearest) {
     t.roots = gl::makeFloatTexture(GL_RGBA32F, width, height, nullptr);
     t.who = gl::makeFloatTexture(GL_RG32F, width, height, nullptr);
@@ -41,7 +42,7 @@ void GpuRenderer::ensureNearestTarget(int width, int height) {
 
 bool GpuRenderer::drawNearestPasses(const RenderRequest& req, const FrustumMap& map, int width, int height,
                                     std::vector<char>& marked) {
-  ensureNearestTarget(width, height);
+  ensureNearestTarget();
   const float noRoot[] = {-1.0f, 0.0f, 0.0f, 0.0f}, nobody[] = {0.0f, 0.0f, 0.0f, 0.0f}, far = 1.0f;
   for (NearestTarget& t : m_nearest) {
     gl::gl.BindFramebuffer(GL_FRAMEBUFFER, t.fbo.id());

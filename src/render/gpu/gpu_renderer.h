@@ -110,7 +110,7 @@ private:
                            Image* color, SurfaceBuffers* surface);
   void uploadCompositeColumns(const RenderRequest& req, int width);
   void drawComposite(const RenderRequest& req, const FrustumMap& map, int width, int height, int layerGroup);
-  void ensureCompositeTarget(int width, int height, bool surfaceBuffers);
+  void ensureCompositeTarget(); // after ensureTarget: follows m_target
   void readRootLayers(const RenderRequest& req, const FrustumMap& map, int width, int height, SurfaceBuffers& surface,
                       std::vector<char>& marked);
   void markFrom(GLenum attachment, int width, int height, std::vector<char>& marked);
@@ -124,7 +124,7 @@ private:
   // surface, then shade.frag (NEAREST) where there is a root. Returns whether any ray was
   // marked uncertain, and adds those to `marked`.
   static bool nearestOnly(const RenderRequest& req);
-  void ensureNearestTarget(int width, int height);
+  void ensureNearestTarget(); // likewise
   bool drawNearestPasses(const RenderRequest& req, const FrustumMap& map, int width, int height,
                          std::vector<char>& marked);
   void drawNearestShade(const RenderRequest& req, const FrustumMap& map, int width, int height, int last);
@@ -148,8 +148,6 @@ private:
   NearestTarget m_nearest[2]; // ping-pong: pass s writes m_nearest[s % 2], reads the other
   int m_targetGeneration = 0; // counts m_target's rebuilds: the targets that attach its textures follow it
   int m_compositeGeneration = -1, m_nearestGeneration = -1;
-  int m_compositeWidth = 0, m_compositeHeight = 0;
-  bool m_compositeSurfaceBuffers = false;
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_markPrograms, m_shadePrograms;
   gl::Query m_marksQuery; // certified: whether any ray was marked (marks.frag)
   gl::VertexArray m_vao;
