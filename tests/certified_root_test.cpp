@@ -46,7 +46,9 @@ TEST(FloatFloat, MultiplyAddWithinItsUnit) {
 }
 
 // ĉ_k = fl(Σ_j N_qj fl(Σ_i M_pi ĝ_ijk)) in float, as column.frag and contract.glsl compute it,
-// against c_k in double: |ĉ_k − c_k| <= E_0 = (2d + 12) u Σ_j N_qj max_k Σ_i M_pi |g_ijk|.
+// against c_k in double: |ĉ_k − c_k| <= E_k = (2d + 12) u (1 + 1e-5) a_k, with
+// a_k = fl(Σ_j N_qj B_pjk) summed in float as boundContract (lib/contract.glsl) sums it, and
+// B_pjk = Σ_i M_pi |g_ijk| rounded up to float (GpuRenderer::computeBound).
 TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> unit(0.0, 1.0), exponent(-6.0, 6.0);
@@ -59,18 +61,15 @@ TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
       std::vector<double> m(static_cast<std::size_t>(n)), nq(static_cast<std::size_t>(n));
       bernsteinBasis(d, unit(rng), m.data());
       bernsteinBasis(d, unit(rng), nq.data());
-      double s = 0.0;
-      for (int j = 0; j < n; ++j) {
-        double mx = 0.0;
+      std::vector<float> a(static_cast<std::size_t>(n), 0.0f);
+      for (int j = 0; j < n; ++j)
         for (int k = 0; k < n; ++k) {
-          double a = 0.0;
+          double b = 0.0;
           for (int i = 0; i < n; ++i)
-            a += m[static_cast<std::size_t>(i)] * std::fabs(g[static_cast<std::size_t>((i * n + j) * n + k)]);
-          mx = std::max(mx, a);
+            b += m[static_cast<std::size_t>(i)] * std::fabs(g[static_cast<std::size_t>((i * n + j) * n + k)]);
+          a[static_cast<std::size_t>(k)] +=
+              static_cast<float>(nq[static_cast<std::size_t>(j)]) * static_cast<float>(b * (1.0 + 0x1p-23));
         }
-        s += nq[static_cast<std::size_t>(j)] * mx;
-      }
-      const double bound = (2.0 * d + 12.0) * kFloatUnit * s;
       for (int k = 0; k < n; ++k) {
         float cf = 0.0f;
         double c = 0.0;
@@ -86,6 +85,7 @@ TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
           c += nq[static_cast<std::size_t>(j)] * td;
         }
         const double err = std::fabs(static_cast<double>(cf) - c);
+        const double bound = (2.0 * d + 12.0) * kFloatUnit * (1.0 + 1e-5) * a[static_cast<std::size_t>(k)];
         worst = std::max(worst, err / bound);
         ASSERT_LE(err, bound) << "degree " << d << " k " << k;
       }
@@ -111,18 +111,28 @@ std::vector<double> fromRoots(const std::vector<double>& roots, double scale) {
   return c;
 }
 
-TEST(CertifiedRoot, CertainAnswersAreExact) {
+// Polynomials with known first roots (simple, clustered, nearly double, near-touching, and
+// ones whose coefficients grow over decades, as a ray's do toward the frustum's far end: six
+// roots at -1/30 scale c_k by up to 31^6), rounded to float, through the float finder with the
+// bound `bounds` gives them. Wherever it says certain, its answer is the exact one.
+struct Certified {
+  int certain = 0, total = 0;
+};
+
+template <class Finder> Certified certainAnswersAreExact(const Finder& finder) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   CertifiedOptions opt;
-  int certain = 0, total = 0;
-  for (int trial = 0; trial < 4000; ++trial) {
+  Certified count;
+  for (int trial = 0; trial < 5000; ++trial) {
     const int d = 2 + trial % 30;
     std::vector<double> roots;
-    const int kind = trial % 4;
-    for (int i = 0; i < d; ++i) roots.push_back(unit(rng) * 3.0 - 1.0); // many outside [0, 1]
-    if (kind == 1) roots[1] = roots[0] + 1e-5 * unit(rng);              // a cluster
-    if (kind == 2) roots[1] = roots[0] + 1e-7;                          // nearly a double root
+    const int kind = trial % 5;
+    if (kind == 4 && d < 8) continue;
+    for (int i = 0; i < d - (kind == 4 ? 6 : 0); ++i) roots.push_back(unit(rng) * 3.0 - 1.0); // many outside [0, 1]
+    if (kind == 1) roots[1] = roots[0] + 1e-5 * unit(rng);                                    // a cluster
+    if (kind == 2) roots[1] = roots[0] + 1e-7;                                                // nearly a double root
+    if (kind == 4) roots.insert(roots.end(), 6, -1.0 / 30.0);
     std::vector<double> c = fromRoots(roots, 1.0);
     if (kind == 3) c[0] += 1e-4 * std::fabs(c[0]) + 1e-6; // lifted: near-touching
     // The exact first root in [0, 1]: the smallest given root there; for the lifted polynomial,
@@ -147,20 +157,48 @@ TEST(CertifiedRoot, CertainAnswersAreExact) {
       prev = v;
     }
     std::vector<float> cf(c.begin(), c.end());
-    double maxAbs = 0.0;
-    for (double v : c) maxAbs = std::max(maxAbs, std::fabs(v));
-    const double bound = kFloatUnit * maxAbs; // rounding c to float
-    const CertifiedRoot r = certifiedFirstRoot(cf.data(), d, 0.0, 1.0, bound, opt);
-    ++total;
+    const CertifiedRoot r = finder(cf, c, d, opt);
+    ++count.total;
     if (!r.certain()) continue;
-    ++certain;
-    ASSERT_EQ(r.found, exact >= 0.0) << "trial " << trial << " degree " << d << " kind " << kind;
+    ++count.certain;
+    EXPECT_EQ(r.found, exact >= 0.0) << "trial " << trial << " degree " << d << " kind " << kind;
     if (r.found) {
-      ASSERT_NEAR(r.w, exact, opt.positionWidth + 1e-4) << "trial " << trial << " degree " << d;
+      EXPECT_NEAR(r.w, exact, opt.positionWidth + 1e-4) << "trial " << trial << " degree " << d;
     }
   }
-  std::printf("%d of %d rays certain in float\n", certain, total);
-  EXPECT_GT(certain, total / 2);
+  return count;
+}
+
+// One bound for all coefficients: float's rounding of the largest.
+TEST(CertifiedRoot, CertainAnswersAreExact) {
+  const Certified n = certainAnswersAreExact(
+      [](const std::vector<float>& cf, const std::vector<double>& c, int d, const CertifiedOptions& opt) {
+        double maxAbs = 0.0;
+        for (double v : c) maxAbs = std::max(maxAbs, std::fabs(v));
+        return certifiedFirstRoot(cf.data(), d, 0.0, 1.0, kFloatUnit * maxAbs, opt);
+      });
+  std::printf("uniform bound: %d of %d rays certain in float\n", n.certain, n.total);
+  EXPECT_GT(n.certain, n.total / 2);
+}
+
+// A bound per coefficient (the shaders' LocalBound): float's rounding of each. It decides
+// more rays, and what it decides is as exact.
+TEST(CertifiedRoot, PerCoefficientBoundsAreExactAndDecideMore) {
+  const auto uniform = certainAnswersAreExact(
+      [](const std::vector<float>& cf, const std::vector<double>& c, int d, const CertifiedOptions& opt) {
+        double maxAbs = 0.0;
+        for (double v : c) maxAbs = std::max(maxAbs, std::fabs(v));
+        return certifiedFirstRoot(cf.data(), d, 0.0, 1.0, kFloatUnit * maxAbs, opt);
+      });
+  const auto local = certainAnswersAreExact(
+      [](const std::vector<float>& cf, const std::vector<double>& c, int d, const CertifiedOptions& opt) {
+        std::vector<double> bounds(c.size());
+        for (std::size_t k = 0; k < c.size(); ++k) bounds[k] = kFloatUnit * std::fabs(c[k]);
+        return certifiedFirstRoot(cf.data(), d, 0.0, 1.0, bounds.data(), opt);
+      });
+  std::printf("per-coefficient bounds: %d of %d rays certain in float (one bound: %d)\n", local.certain, local.total,
+              uniform.certain);
+  EXPECT_GT(local.certain, uniform.certain);
 }
 
 } // namespace

@@ -107,12 +107,13 @@ inline double splitBound(double e, int d, double unit, double maxAbsC) {
 
 // The control polygon's first zero in [0,1] with signs certain beyond `bound`; -1 when all
 // coefficients have c_0's certain sign; 0 when c_0's sign is uncertain.
-template <class Real> [[gnu::always_inline]] inline double firstPolygonZero(const Real* c, int d, double bound) {
+template <class Real, class Bound>
+[[gnu::always_inline]] inline double firstPolygonZero(const Real* c, int d, const Bound& bound) {
   using P = WorkingPrecision<Real>;
-  const int s0 = sign(P::value(c[0]), bound);
+  const int s0 = sign(P::value(c[0]), bound.at(0));
   if (s0 == 0) return 0.0;
   for (int k = 0; k < d; ++k) {
-    const int s1 = sign(P::value(c[k + 1]), bound);
+    const int s1 = sign(P::value(c[k + 1]), bound.at(k + 1));
     if (s1 == 0) return static_cast<double>(k + 1) / d;
     if (s1 != s0) {
       const double here = P::value(c[k]), next = P::value(c[k + 1]);
@@ -123,13 +124,13 @@ template <class Real> [[gnu::always_inline]] inline double firstPolygonZero(cons
 }
 
 // One sign change, counted over certain signs only; `allCertain` says whether every sign was.
-template <class Real>
-[[gnu::always_inline]] inline int signChanges(const Real* c, int d, double bound, bool& allCertain) {
+template <class Real, class Bound>
+[[gnu::always_inline]] inline int signChanges(const Real* c, int d, const Bound& bound, bool& allCertain) {
   using P = WorkingPrecision<Real>;
-  int changes = 0, last = sign(P::value(c[0]), bound);
+  int changes = 0, last = sign(P::value(c[0]), bound.at(0));
   allCertain = last != 0;
   for (int k = 1; k <= d; ++k) {
-    const int s = sign(P::value(c[k]), bound);
+    const int s = sign(P::value(c[k]), bound.at(k));
     if (s == 0) {
       allCertain = false;
       continue;
@@ -147,6 +148,16 @@ template <class Real> [[gnu::always_inline]] inline void split(Real* c, int d, d
   left[0] = c[0];
   for (int level = 1; level <= d; ++level) {
     for (int i = 0; i <= d - level; ++i) c[i] = s * c[i] + tr * c[i + 1];
+    left[level] = c[0];
+  }
+}
+
+// The same split of a bound array (non-negative, in double; LocalBound).
+[[gnu::always_inline]] inline void splitDouble(double* c, int d, double t, double* left) {
+  const double s = 1.0 - t;
+  left[0] = c[0];
+  for (int level = 1; level <= d; ++level) {
+    for (int i = 0; i <= d - level; ++i) c[i] = s * c[i] + t * c[i + 1];
     left[level] = c[0];
   }
 }
@@ -191,13 +202,68 @@ template <class Real, int N = kMaxBernsteinDegree + 1>
 
 namespace certified {
 
+// The bound the finder carries, in two kinds with one interface (`at(k)`: the bound on
+// coefficient k; `split`: the parts' bounds after a de Casteljau split of c at t, computed
+// before c is split; `evaluation`: the bound on r(t) computed by `evaluate`).
+//
+// UniformBound: one E for all coefficients (the CPU renderer's double path, cheapest):
+//   E' = E (1 + 2 d u) + 4 d u max|c|.
+// LocalBound: one E_k per coefficient (the shaders' float path, shaders/lib/certified_root.glsl).
+//   A de Casteljau level s a + t b rounds by at most 2 u (s|a| + t|b|) beside the weights'
+//   rounding, and the later levels carry each level's values to coefficient k by the same
+//   convex weights as the absolute triangle, so
+//   E'_k = split((1 + 2 d u) E + 4 d u |c|)_k:   one more split, of a non-negative array.
+//   Where a ray's coefficients span decades (the frustum's far end grows like depth^d), the
+//   coefficients near the surface keep the small bound of their own size, not max|c|'s.
+template <class Real> struct UniformBound {
+  double e = 0.0;
+  double at(int) const { return e; }
+  bool finite() const { return std::isfinite(e); }
+  void split(const Real* c, int d, double, UniformBound& left, UniformBound& right) const {
+    left.e = right.e = splitBound(e, d, WorkingPrecision<Real>::unit, maxAbs(c, d));
+  }
+  double evaluation(const Real* c, int d, double) const {
+    return splitBound(e, d, WorkingPrecision<Real>::unit, maxAbs(c, d));
+  }
+};
+
+template <class Real, int N> struct LocalBound {
+  std::array<double, N> e{};
+  double at(int k) const { return e[static_cast<std::size_t>(k)]; }
+  bool finite() const {
+    for (double v : e)
+      if (!std::isfinite(v)) return false;
+    return true;
+  }
+  // (1 + 2 d u) E + 4 d u |c|, with the bound's own rounding in double (relative (2d + 8) 2^-53).
+  std::array<double, N> carried(const Real* c, int d) const {
+    constexpr double u = WorkingPrecision<Real>::unit;
+    const double margin = 1.0 + (2.0 * d + 8.0) * 0x1p-53;
+    std::array<double, N> f{};
+    for (int k = 0; k <= d; ++k)
+      f[static_cast<std::size_t>(k)] = (e[static_cast<std::size_t>(k)] * (1.0 + 2.0 * d * u) +
+                                        4.0 * d * u * std::fabs(WorkingPrecision<Real>::value(c[k]))) *
+                                       margin;
+    return f;
+  }
+  void split(const Real* c, int d, double t, LocalBound& left, LocalBound& right) const {
+    right.e = carried(c, d);
+    certified::splitDouble(right.e.data(), d, t, left.e.data());
+  }
+  double evaluation(const Real* c, int d, double t) const {
+    std::array<double, N> f = carried(c, d), unused{};
+    certified::splitDouble(f.data(), d, t, unused.data());
+    return f[0];
+  }
+};
+
 // The finder itself, on arrays of capacity N > d. Always inlined, so that the wrappers below
 // with a constant d get loops of constant length over arrays that fit in registers (as the
 // GLSL twin's MAX_DEGREE does): the CPU renderer's rays ran 2-3x faster so.
-template <class Real, int N>
-[[gnu::always_inline]] inline CertifiedRoot firstRoot(const Real* coefficients, int d, double a, double b, double bound,
-                                                      const CertifiedOptions& opt) {
-  constexpr double unit = WorkingPrecision<Real>::unit;
+template <class Real, int N, class Bound>
+[[gnu::always_inline]] inline CertifiedRoot firstRoot(const Real* coefficients, int d, double a, double b,
+                                                      const Bound& bound, const CertifiedOptions& opt) {
+  using P = WorkingPrecision<Real>;
   CertifiedRoot result;
   if (!(a < b)) return result;
   double lo = a, hi = b;
@@ -208,24 +274,25 @@ template <class Real, int N>
     result.next = w >= 0.0 ? w : hi; // no bracket to go past: the caller steps past w
     return result;
   };
-  if (!std::isfinite(bound)) return uncertain(-1.0);
+  if (!bound.finite()) return uncertain(-1.0);
   std::array<Real, N> base{}, c{}, left{};
   for (int k = 0; k <= d; ++k) base[static_cast<std::size_t>(k)] = coefficients[k];
   // Convex hull on the whole ray: one certain sign, no root anywhere.
   if (firstPolygonZero(base.data(), d, bound) < 0.0) return result;
   // base: r on [a, b], and its bound.
-  double baseBound = bound;
+  Bound baseBound = bound, unused;
   if (b < 1.0) {
-    baseBound = splitBound(baseBound, d, unit, maxAbs(base.data(), d));
-    split(base.data(), d, WorkingPrecision<Real>::param(b), left.data()); // left: r on [0, b]
+    baseBound.split(base.data(), d, P::param(b), baseBound, unused);
+    split(base.data(), d, P::param(b), left.data()); // left: r on [0, b]
     base = left;
   }
   if (a > 0.0) {
-    baseBound = splitBound(baseBound, d, unit, maxAbs(base.data(), d));
-    split(base.data(), d, WorkingPrecision<Real>::param(a / b), left.data()); // base: r on [a, b]
+    baseBound.split(base.data(), d, P::param(a / b), unused, baseBound);
+    split(base.data(), d, P::param(a / b), left.data()); // base: r on [a, b]
   }
   c = base;
-  double e = baseBound, t = -1.0;
+  Bound e = baseBound, leftBound;
+  double t = -1.0;
   bool isolated = false, allCertain = false;
   for (; result.steps < opt.maxSteps; ++result.steps) {
     t = firstPolygonZero(c.data(), d, e);
@@ -234,9 +301,7 @@ template <class Real, int N>
     const double width = hi - lo;
     if (!restart) {
       if (t == 0.0) return uncertain(lo); // r(lo)'s sign is uncertain
-      const bool bracket = sign(WorkingPrecision<Real>::value(c[0]), e) *
-                               sign(WorkingPrecision<Real>::value(c[static_cast<std::size_t>(d)]), e) <
-                           0;
+      const bool bracket = sign(P::value(c[0]), e.at(0)) * sign(P::value(c[static_cast<std::size_t>(d)]), e.at(d)) < 0;
       if (width <= opt.tolerance) {
         if (!bracket) { // a touching ray: no certain sign change
           result.touching = true;
@@ -254,27 +319,28 @@ template <class Real, int N>
     }
     // One split per step: of base at hi (restart on [hi, b]) or of c at the polygon's zero.
     std::array<Real, N> source = restart ? base : c;
-    const double sourceBound = restart ? baseBound : e;
-    const double at = restart ? WorkingPrecision<Real>::param((hi - a) / (b - a))
-                              : WorkingPrecision<Real>::param(std::clamp(t, 1.0 / 64.0, 63.0 / 64.0));
-    const double newBound = splitBound(sourceBound, d, unit, maxAbs(source.data(), d));
+    const double at = restart ? P::param((hi - a) / (b - a)) : P::param(std::clamp(t, 1.0 / 64.0, 63.0 / 64.0));
+    Bound rightBound;
+    (restart ? baseBound : e).split(source.data(), d, at, leftBound, rightBound);
     split(source.data(), d, at, left.data()); // source: the right part
     const double mid = restart ? hi : lo + at * width;
     // The left part is skipped only when it holds no root for certain.
-    const int s0 = sign(WorkingPrecision<Real>::value(left[0]), newBound);
+    const int s0 = sign(P::value(left[0]), leftBound.at(0));
     bool leftExcluded = !restart && s0 != 0;
     for (int k = 1; k <= d && leftExcluded; ++k)
-      leftExcluded = sign(WorkingPrecision<Real>::value(left[static_cast<std::size_t>(k)]), newBound) == s0;
-    e = newBound;
+      leftExcluded = sign(P::value(left[static_cast<std::size_t>(k)]), leftBound.at(k)) == s0;
     if (restart) {
       c = source;
+      e = rightBound;
       lo = hi;
       hi = b;
     } else if (!leftExcluded) {
       c = left;
+      e = leftBound;
       hi = mid;
     } else {
       c = source;
+      e = rightBound;
       lo = mid;
     }
   }
@@ -292,20 +358,19 @@ template <class Real, int N>
   // The only root of [lo, hi] lies between w - δ and w + δ if r has c_0's sign at the left and
   // c_d's at the right, for certain (evaluation by de Casteljau: the split's bound).
   const double delta = opt.positionWidth / width;
-  const double evalBound = splitBound(e, d, unit, maxAbs(c.data(), d));
-  const int s0 = sign(WorkingPrecision<Real>::value(c[0]), e);
-  const double left0 = local - delta, right0 = local + delta;
+  const int s0 = sign(P::value(c[0]), e.at(0));
+  const double left0 = P::param(local - delta), right0 = P::param(local + delta);
   const bool leftOk =
-      left0 <= 0.0 || sign(evaluate<Real, N>(c.data(), d, WorkingPrecision<Real>::param(left0)), evalBound) == s0;
+      left0 <= 0.0 || sign(evaluate<Real, N>(c.data(), d, left0), e.evaluation(c.data(), d, left0)) == s0;
   const bool rightOk =
-      right0 >= 1.0 || sign(evaluate<Real, N>(c.data(), d, WorkingPrecision<Real>::param(right0)), evalBound) == -s0;
+      right0 >= 1.0 || sign(evaluate<Real, N>(c.data(), d, right0), e.evaluation(c.data(), d, right0)) == -s0;
   if (!(leftOk && rightOk)) return uncertain(result.w);
   return result;
 }
 
 template <class Real, int D>
 CertifiedRoot firstRootOfDegree(const Real* c, double a, double b, double bound, const CertifiedOptions& opt) {
-  return firstRoot<Real, D + 1>(c, D, a, b, bound, opt);
+  return firstRoot<Real, D + 1>(c, D, a, b, UniformBound<Real>{bound}, opt);
 }
 
 // Degrees with a specialised finder (the gallery's and a little beyond); above, one finder
@@ -322,7 +387,7 @@ CertifiedRoot dispatch(std::integer_sequence<int, D...>, const Real* c, int d, d
 
 template <class Real>
 CertifiedRoot firstRootAnyDegree(const Real* c, int d, double a, double b, double bound, const CertifiedOptions& opt) {
-  return firstRoot<Real, kMaxBernsteinDegree + 1>(c, d, a, b, bound, opt);
+  return firstRoot<Real, kMaxBernsteinDegree + 1>(c, d, a, b, UniformBound<Real>{bound}, opt);
 }
 
 } // namespace certified
@@ -335,6 +400,16 @@ CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, doub
     return certified::dispatch(std::make_integer_sequence<int, certified::kSpecialisedDegrees>{}, coefficients, d, a, b,
                                bound, opt);
   return certified::firstRootAnyDegree(coefficients, d, a, b, bound, opt);
+}
+
+// The same with a bound per coefficient, |ĉ_k − c_k| <= bounds[k] (LocalBound): the shaders'
+// finder, for the tests (one finder for every degree: not on a hot path).
+template <class Real>
+CertifiedRoot certifiedFirstRoot(const Real* coefficients, int d, double a, double b, const double* bounds,
+                                 const CertifiedOptions& opt = {}) {
+  certified::LocalBound<Real, kMaxBernsteinDegree + 1> bound;
+  for (int k = 0; k <= d; ++k) bound.e[static_cast<std::size_t>(k)] = bounds[k];
+  return certified::firstRoot<Real, kMaxBernsteinDegree + 1>(coefficients, d, a, b, bound, opt);
 }
 
 } // namespace sc
