@@ -22,11 +22,11 @@ uniform Material uFronts[SURFACES];
 uniform Material uBacks[SURFACES];
 uniform vec4 uBackground;
 uniform int uLines; // 1: intersection lines (ink where another surface's crossing is within a pixel)
-// The certified bound (root.frag): B_pj of surface s from texel s uBoundTexels on, and the
-// unit of its ray's start bound.
+// The certified bounds (root.frag): B_pjk of surface s from texel s uBoundTexels on, and the
+// units of its ray's start bounds.
 uniform samplerBuffer uBound;
-uniform int uBoundTexels; // W ceil((d+1) / 4)
-uniform float uBoundUnit[SURFACES];
+uniform int uBoundTexels; // W (d+1) ceil((d+1) / 4)
+uniform vec2 uBoundUnit[SURFACES];
 #if ROOT_LAYERS
 uniform int uLayerGroup; // this pass writes crossings 8 g .. 8 g + 7
 layout(location = 0) out vec4 outRoots[4]; // (Z_k, S_k, Z_k+1, S_k+1): distance along the ray, surface; NaN past the last
@@ -42,15 +42,15 @@ layout(location = 1) out vec4 outMark;
 #endif
 #endif
 
-float surfaceBound(int s, int p, int q) { return uBoundUnit[s] * boundSum(uBound, s * uBoundTexels, p, q); }
-
 // Surface s's first crossing in [from, hi]: w (or -1) and where its next search starts.
 float nextCrossing(int s, int p, int q, float from, float hi, inout bool certain, out float next) {
   REAL c[MAX_COEFFS];
   contractFrom(uT, s * uSurfaceTexels, p, q, c);
   bool sure;
   REAL nextReal;
-  REAL w = certifiedFirstRootNext(c, REAL(from), REAL(hi), surfaceBound(s, p, q), REAL(uTolerance),
+  BOUND(bound);
+  boundContract(uBound, s * uBoundTexels, p, q, uBoundUnit[s], bound);
+  REAL w = certifiedFirstRootNext(c, REAL(from), REAL(hi), bound, REAL(uTolerance),
                                   REAL(uPositionWidth), uMaxSteps, sure, nextReal);
   certain = certain && sure;
   next = max(float(nextReal), float(w) + uTolerance);

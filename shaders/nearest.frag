@@ -22,8 +22,8 @@ uniform float uTolerance;
 uniform float uPositionWidth; // δ in w
 uniform int uMaxSteps;
 uniform samplerBuffer uBound; // surface s's B from texel s uBoundTexels on (root.frag's uBound)
-uniform int uBoundTexels;     // W ceil((d+1) / 4)
-uniform float uBoundUnit;     // surface s's unit of the start bound
+uniform int uBoundTexels;     // W (d+1) ceil((d+1) / 4)
+uniform vec2 uBoundUnit;      // surface s's units of the start bounds (root.frag's)
 
 layout(location = 0) out vec4 outRoot; // as root.frag's: (w, low part of w, ∂g/∂w, ∂g/∂v); w = -1: none
 layout(location = 1) out vec4 outWho;  // (the nearest root's surface, 1 where any pass was not certain)
@@ -44,8 +44,10 @@ void main() {
     REAL cv[MAX_COEFFS];
     contractBothFrom(uT, uSurface * uSurfaceTexels, p, q, c, cv);
     bool certain;
-    REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), uBoundUnit * boundSum(uBound, uSurface * uBoundTexels, p, q),
-                                   REAL(uTolerance), REAL(uPositionWidth), uMaxSteps, certain);
+    BOUND(bound);
+    boundContract(uBound, uSurface * uBoundTexels, p, q, uBoundUnit, bound);
+    REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(uPositionWidth),
+                                   uMaxSteps, certain);
     if (!certain) outWho.y = 1.0;
     if (root >= REAL(0.0) && (!before || float(root) < previous.x - CROSSING_TIE)) {
       float high = float(root);

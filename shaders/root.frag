@@ -17,15 +17,13 @@ uniform samplerBuffer uTileRange;
 uniform int uTileSize;
 uniform int uTileColumns;
 #if CERTIFIED
-// The certified float path (lib/certified_root.glsl): B_pj = max_k Σ_i |M_pi g_ijk| per column,
-// four j per texel (texel p KB + m holds j = 4m .. 4m+3, KB = ceil((d+1)/4)), and the unit of
-// the ray's start bound E_0 = uBoundUnit Σ_j N_qj B_pj, the CPU stage's relative error in the
-// unit (shaders/README.md, "Certified float").
+// The certified float path (lib/certified_root.glsl): B_pjk = Σ_i M_pi |g_ijk| per column
+// (lib/contract.glsl's boundContract has the layout) and the units of the ray's start bounds
+// E_k (x: the contraction's rounding, y: the CPU stage's relative error; shaders/README.md,
+// "Certified float").
 uniform samplerBuffer uBound;
-uniform float uBoundUnit;
+uniform vec2 uBoundUnit;
 uniform float uPositionWidth; // δ in w
-
-float rayBound(int p, int q) { return uBoundUnit * boundSum(uBound, 0, p, q); }
 #endif
 
 // (w, its low part in double, ∂g/∂w, ∂g/∂v) at the root; (-1, 0, 0, 0) where the ray has none.
@@ -49,7 +47,9 @@ void main() {
   contractBoth(uT, p, q, c, cv);
 #if CERTIFIED
   bool certain;
-  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), rayBound(p, q), REAL(uTolerance), REAL(uPositionWidth),
+  BOUND(bound);
+  boundContract(uBound, 0, p, q, uBoundUnit, bound);
+  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(uPositionWidth),
                                  uMaxSteps, certain);
   if (!certain) {
     outRoot = vec4(-1.0, 1.0, 0.0, 0.0);

@@ -1,41 +1,132 @@
 // The certified first root in the working precision (float, or double where the GL's fp64 is
-// as fast as float: GpuRenderer::usesDouble): GPU twin of src/core/certified_root.h (same steps, same
-// bound updates; see that header and shaders/README.md "Certified float" for the bound).
-// Every decision is checked against E, a bound on |ĉ_k − c_k| for the coefficients held:
-// a sign is certain where |c_k| > E; a part is excluded only when all its coefficients have
-// one certain sign; a hit is certain only when its bracket has certain, opposite end signs,
-// everything before it was excluded, and its position is pinned to within δ. Otherwise the
-// pixel is marked uncertain and redone in higher precision (GpuRenderer::repair).
-// Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, firstPolygonZero, newtonBisection).
+// as fast as float: GpuRenderer::usesDouble): GPU twin of src/core/certified_root.h with its
+// LocalBound (same steps, same bound updates; see that header and shaders/README.md
+// "Certified float" for the bound). Every decision is checked against E_k, a bound on
+// |ĉ_k − c_k| for each coefficient held: a sign is certain where |c_k| > E_k; a part is
+// excluded only when all its coefficients have one certain sign; a hit is certain only when
+// its bracket has certain, opposite end signs, everything before it was excluded, and its
+// position is pinned to within δ. Otherwise the pixel is marked uncertain and redone in higher
+// precision (GpuRenderer::repair).
+// Why one bound per coefficient: a ray's coefficients span decades (toward the frustum's far
+// end f grows like depth^d), and one bound for all, max|c|'s rounding, swamped the small
+// coefficients near the surface that decide the root (Barth at 512² without fp64: ~20% of
+// the rays uncertain; shaders/README.md has the figures).
+// Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, newtonBisection).
+//
+// LOCAL_BOUNDS (lib/precision.glsl): 1 in float up to degree 31, one bound per coefficient
+// (BOUND(e) is an array, AT(e, k) its entry k); else one bound for all (a scalar), the CPU
+// renderer's UniformBound. Why not in double: almost no ray is uncertain there either way
+// (Sarti at 512²: 0.04%), and the second split per step would cost every ray. Why not from
+// degree 32: the arrays then hold 36 entries, Mesa's NIR leaves the loops over them rolled
+// (it unrolls up to 32 iterations), and llvmpipe's compile of a program with the bound arrays
+// took minutes (degree 32: 317 s in double, over 270 s in float, against ~7 s; degree 31:
+// 3.4 s).
 
-// u: the working precision's unit roundoff. The bounds themselves are floats in either
-// precision (E is far above float's smallest normal, 1.2e-38, wherever it decides anything);
-// kBoundRounding covers the float rounding of the bound's own arithmetic (at most three
-// operations of relative 2^-24 each, rounded up), which 2 d u no longer covers in double.
+// u: the working precision's unit roundoff. The bounds are REAL too, computed with their own
+// rounding: kBoundRounding (1 + 8u) covers the few operations of an update, kSplitRounding the
+// d levels of a split of a non-negative array, kEvalRounding a Volk–Schumaker evaluation of
+// one (3d + 2 operations a term).
 #if REAL_IS_DOUBLE
-const float kUnit = 1.0 / 9007199254740992.0; // 2^-53
+const REAL kUnit = 1.0LF / 9007199254740992.0LF; // 2^-53
 #else
-const float kUnit = 1.0 / 16777216.0; // 2^-24
+const REAL kUnit = 1.0 / 16777216.0; // 2^-24
 #endif
-const float kBoundRounding = 1.0 + 1.0 / 2097152.0; // 1 + 2^-21
+const REAL kBoundRounding = REAL(1.0) + REAL(8.0) * kUnit;
+const REAL kSplitRounding = REAL(1.0) + REAL(2 * MAX_DEGREE + 8) * kUnit;
+const REAL kEvalRounding = REAL(1.0) + REAL(3 * MAX_DEGREE + 8) * kUnit;
 
-// E after one de Casteljau split of coefficients bounded by maxAbs: the old errors pass
-// through d convex levels (relative 2 d u), and each level adds at most 4 u max|c|.
-float splitBound(float e, float maxAbsC) {
-  const float d = float(MAX_DEGREE);
-  return (e * (1.0 + 2.0 * d * kUnit) + 4.0 * d * kUnit * maxAbsC) * kBoundRounding;
+#if LOCAL_BOUNDS
+// (1 + 2 d u) E + r d u |c|: what a split (r = 4: each level's s a + t b) or an evaluation
+// (r = 6) carries to its results, before the convex weights (core/certified_root.h).
+void carried(REAL c[MAX_COEFFS], BOUND(e), REAL r, out REAL f[MAX_COEFFS]) {
+  const REAL d = REAL(MAX_DEGREE);
+  for (int k = 0; k < MAX_COEFFS; ++k) f[k] = (e[k] * (REAL(1.0) + REAL(2.0) * d * kUnit) + r * d * kUnit * abs(c[k])) * kBoundRounding;
 }
 
-float maxAbsOf(REAL c[MAX_COEFFS]) {
-  float m = 0.0;
-  for (int k = 0; k <= MAX_DEGREE; ++k) m = max(m, abs(float(c[k])));
+// The bounds of the parts of c split at t: E'_k = split((1 + 2du) E + 4du |c|)_k.
+void splitBounds(REAL c[MAX_COEFFS], BOUND(e), REAL t, out BOUND(left), out BOUND(right)) {
+  REAL f[MAX_COEFFS];
+  carried(c, e, REAL(4.0), f);
+  deCasteljauSplit(f, t, left, right);
+  for (int k = 0; k < MAX_COEFFS; ++k) { left[k] *= kSplitRounding; right[k] *= kSplitRounding; }
+}
+
+// The bound on r(t) from evaluateBernstein (Volk–Schumaker: within (5d + 4) u Σ |c_k| B_k(t)
+// of the exact value of the ĉ it is given; 6 d u leaves a margin): Σ B_k(t) ((1 + 2du) E_k + 6du |c_k|).
+REAL evaluationBound(REAL c[MAX_COEFFS], BOUND(e), REAL t) {
+  REAL f[MAX_COEFFS];
+  carried(c, e, REAL(6.0), f);
+  return evaluateBernstein(f, t) * kEvalRounding;
+}
+
+bool boundFinite(BOUND(e)) {
+  bool finite = true;
+  for (int k = 0; k <= MAX_DEGREE; ++k) finite = finite && e[k] < REAL(1e37);
+  return finite;
+}
+#else
+REAL maxAbsOf(REAL c[MAX_COEFFS]) {
+  REAL m = REAL(0.0);
+  for (int k = 0; k <= MAX_DEGREE; ++k) m = max(m, abs(c[k]));
   return m;
 }
 
-bool allSignsCertain(REAL c[MAX_COEFFS], float bound) {
+// One bound for all: E' = E (1 + 2du) + 4du max|c| for both parts.
+void splitBounds(REAL c[MAX_COEFFS], BOUND(e), REAL t, out BOUND(left), out BOUND(right)) {
+  const REAL d = REAL(MAX_DEGREE);
+  left = (e * (REAL(1.0) + REAL(2.0) * d * kUnit) + REAL(4.0) * d * kUnit * maxAbsOf(c)) * kBoundRounding;
+  right = left;
+}
+
+// Volk–Schumaker evaluation: E (1 + 2du) + 6du max|c|.
+REAL evaluationBound(REAL c[MAX_COEFFS], BOUND(e), REAL t) {
+  const REAL d = REAL(MAX_DEGREE);
+  return (e * (REAL(1.0) + REAL(2.0) * d * kUnit) + REAL(6.0) * d * kUnit * maxAbsOf(c)) * kBoundRounding;
+}
+
+bool boundFinite(BOUND(e)) { return e < REAL(1e37); }
+#endif
+
+bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
   bool all = true;
-  for (int k = 0; k <= MAX_DEGREE; ++k) all = all && abs(c[k]) > REAL(bound);
+  for (int k = 0; k <= MAX_DEGREE; ++k) all = all && abs(c[k]) > AT(e, k);
   return all;
+}
+
+int certainSignChanges(REAL c[MAX_COEFFS], BOUND(e)) {
+  int changes = 0;
+  int last = signOf(c[0], AT(e, 0));
+  for (int k = 1; k <= MAX_DEGREE; ++k) {
+    int s = signOf(c[k], AT(e, k));
+    if (s != 0) {
+      if (last != 0 && s != last) ++changes;
+      last = s;
+    }
+  }
+  return changes;
+}
+
+// root_finder.glsl's firstPolygonZero with a bound per coefficient: the position in [0, 1] of
+// the control polygon's first zero over certain signs; -1 when every sign is c_0's, certain;
+// 0 when c_0's sign is not certain.
+REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) {
+  const int d = MAX_DEGREE;
+  int s0 = signOf(c[0], AT(e, 0));
+  if (s0 == 0) return REAL(0.0);
+  int found = -1;
+  bool onZero = false;
+  REAL here = REAL(0.0), next = REAL(0.0);
+  for (int k = 0; k < d; ++k) {
+    int s1 = signOf(c[k + 1], AT(e, k + 1));
+    if (found < 0 && s1 != s0) {
+      found = k;
+      onZero = s1 == 0;
+      here = c[k];
+      next = c[k + 1];
+    }
+  }
+  if (found < 0) return REAL(-1.0);
+  return onZero ? REAL(found + 1) / REAL(d) : (REAL(found) + here / (here - next)) / REAL(d);
 }
 
 // Whether the first root lies within δ of w, checked on base (r on [a, b]) when every part
@@ -43,13 +134,12 @@ bool allSignsCertain(REAL c[MAX_COEFFS], float bound) {
 // signs of r at w - δ and w + δ put a root between them. Where the subdivision converges onto
 // a root, one end of its interval sits on the root and has no certain sign: this is what
 // certifies those rays (most hits).
-bool pinnedByBase(REAL base[MAX_COEFFS], float baseBound, REAL a, REAL b, REAL lo, REAL w, REAL delta) {
+bool pinnedByBase(REAL base[MAX_COEFFS], BOUND(baseBound), REAL a, REAL b, REAL lo, REAL w, REAL delta) {
   if (w - delta > lo) return false;
   const int d = MAX_DEGREE;
-  float evalBound = (baseBound * (1.0 + 2.0 * float(d) * kUnit) + 6.0 * float(d) * kUnit * maxAbsOf(base)) * kBoundRounding;
   REAL l = (w - delta - a) / (b - a), r = (w + delta - a) / (b - a);
-  int sl = l <= REAL(0.0) ? signOf(base[0], baseBound) : signOf(evaluateBernstein(base, l), evalBound);
-  int sr = r >= REAL(1.0) ? signOf(base[d], baseBound) : signOf(evaluateBernstein(base, r), evalBound);
+  int sl = l <= REAL(0.0) ? signOf(base[0], AT(baseBound, 0)) : signOf(evaluateBernstein(base, l), evaluationBound(base, baseBound, l));
+  int sr = r >= REAL(1.0) ? signOf(base[d], AT(baseBound, d)) : signOf(evaluateBernstein(base, r), evaluationBound(base, baseBound, r));
   return sl * sr < 0;
 }
 
@@ -57,33 +147,36 @@ bool pinnedByBase(REAL base[MAX_COEFFS], float baseBound, REAL a, REAL b, REAL l
 // next: where the search for the following root may start (composite.frag): the end of the
 // bracket or isolating interval that holds this root, or w + δ where the root was pinned by
 // certain signs at w ± δ (CPU twin: CertifiedRoot::next).
-REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, float bound, REAL tolerance, REAL delta,
+REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bound), REAL tolerance, REAL delta,
                             int maxSteps, out bool certain, out REAL next) {
   next = b;
   const int d = MAX_DEGREE;
   certain = true;
   if (!(a < b)) return REAL(-1.0);
-  if (!(bound < 1e37)) { certain = false; return REAL(-1.0); } // overflow or NaN
-  if (firstPolygonZero(original, bound) < REAL(0.0)) return REAL(-1.0);
+  if (!boundFinite(bound)) { certain = false; return REAL(-1.0); } // overflow or NaN
+  if (certainPolygonZero(original, bound) < REAL(0.0)) return REAL(-1.0);
   REAL base[MAX_COEFFS] = original;
+  BOUND(baseBound) = bound;
   REAL scratch[MAX_COEFFS];
-  float baseBound = bound;
+  BOUND(scratchBound);
   if (b < REAL(1.0)) {
-    baseBound = splitBound(baseBound, maxAbsOf(base));
+    splitBounds(base, baseBound, b, baseBound, scratchBound);
     deCasteljauSplit(base, b, base, scratch);
   }
   if (a > REAL(0.0)) {
-    baseBound = splitBound(baseBound, maxAbsOf(base));
+    splitBounds(base, baseBound, a / b, scratchBound, baseBound);
     deCasteljauSplit(base, a / b, scratch, base);
   }
   REAL c[MAX_COEFFS] = base;
+  BOUND(e) = baseBound;
   REAL left[MAX_COEFFS];
   REAL right[MAX_COEFFS];
-  float e = baseBound;
+  BOUND(leftBound);
+  BOUND(rightBound);
   REAL lo = a, hi = b, t = REAL(-1.0);
   bool isolated = false;
   for (int step = 0; step < maxSteps; ++step) {
-    t = firstPolygonZero(c, e);
+    t = certainPolygonZero(c, e);
     bool restart = t < REAL(0.0);
     if (restart && hi >= b) return REAL(-1.0); // all of [a, b] excluded for certain
     REAL width = hi - lo;
@@ -93,43 +186,46 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, float bou
         next = lo + delta;
         return lo;
       }
-      bool bracket = signOf(c[0], e) * signOf(c[d], e) < 0;
+      bool bracket = signOf(c[0], AT(e, 0)) * signOf(c[d], AT(e, d)) < 0;
       if (width <= tolerance) {
         REAL w = lo + t * width;
         certain = bracket || pinnedByBase(base, baseBound, a, b, lo, w, delta);
         next = bracket ? hi : max(hi, w + delta);
         return w;
       }
-      if (bracket && signChanges(c, e) == 1) { isolated = true; break; }
+      if (bracket && certainSignChanges(c, e) == 1) { isolated = true; break; }
     }
-    // One split per step, of base (restart on [hi, b]) or of c at its polygon's zero.
+    // One split per step, of base (restart on [hi, b]) or of c at its polygon's zero, and of
+    // its bounds.
     REAL source[MAX_COEFFS];
     for (int k = 0; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
-    float sourceBound = restart ? baseBound : e;
+    BOUND(sourceBound) = restart ? baseBound : e;
     REAL split = restart ? (hi - a) / (b - a) : clamp(t, REAL(1.0 / 64.0), REAL(63.0 / 64.0));
-    float newBound = splitBound(sourceBound, maxAbsOf(source));
+    splitBounds(source, sourceBound, split, leftBound, rightBound);
     deCasteljauSplit(source, split, left, right);
     REAL mid = restart ? hi : lo + split * width;
-    int s0 = signOf(left[0], newBound);
+    int s0 = signOf(left[0], AT(leftBound, 0));
     bool leftExcluded = !restart && s0 != 0;
-    for (int k = 1; k <= d; ++k) leftExcluded = leftExcluded && signOf(left[k], newBound) == s0;
-    e = newBound;
+    for (int k = 1; k <= d; ++k) leftExcluded = leftExcluded && signOf(left[k], AT(leftBound, k)) == s0;
     if (restart) {
       c = right;
+      e = rightBound;
       lo = hi;
       hi = b;
     } else if (!leftExcluded) {
       c = left;
+      e = leftBound;
       hi = mid;
     } else {
       c = right;
+      e = rightBound;
       lo = mid;
     }
   }
   next = hi;
   if (!isolated) { // out of steps
     certain = false;
-    t = firstPolygonZero(c, e);
+    t = certainPolygonZero(c, e);
     return t >= REAL(0.0) ? lo + t * (hi - lo) : REAL(-1.0);
   }
   REAL width = hi - lo;
@@ -137,19 +233,16 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, float bou
   REAL w = lo + local * width;
   if (width <= 2.0 * delta) return w;
   // The only root of [lo, hi] (all signs certain, one change) lies within δ of w if r has
-  // c_0's sign at w - δ and c_d's at w + δ, for certain. Volk–Schumaker evaluation: its
-  // rounding is within (5d + 4) u max|c| (3d + 2 operations per term, C(d,k) built up by 2d
-  // products); 6 d u leaves a margin.
+  // c_0's sign at w - δ and c_d's at w + δ, for certain.
   if (!allSignsCertain(c, e)) {
     certain = pinnedByBase(base, baseBound, a, b, lo, w, delta);
     next = w + delta; // [lo, hi] may hold more roots: only w ± δ has certain signs
     return w;
   }
-  float evalBound = (e * (1.0 + 2.0 * float(d) * kUnit) + 6.0 * float(d) * kUnit * maxAbsOf(c)) * kBoundRounding;
-  int s0 = signOf(c[0], e);
+  int s0 = signOf(c[0], AT(e, 0));
   REAL l = local - delta / width, r = local + delta / width;
-  bool leftOk = l <= REAL(0.0) || signOf(evaluateBernstein(c, l), evalBound) == s0;
-  bool rightOk = r >= REAL(1.0) || signOf(evaluateBernstein(c, r), evalBound) == -s0;
+  bool leftOk = l <= REAL(0.0) || signOf(evaluateBernstein(c, l), evaluationBound(c, e, l)) == s0;
+  bool rightOk = r >= REAL(1.0) || signOf(evaluateBernstein(c, r), evaluationBound(c, e, r)) == -s0;
   certain = leftOk && rightOk;
   if (!certain) {
     certain = pinnedByBase(base, baseBound, a, b, lo, w, delta);
@@ -158,7 +251,7 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, float bou
   return w;
 }
 
-REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, float bound, REAL tolerance, REAL delta,
+REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bound), REAL tolerance, REAL delta,
                         int maxSteps, out bool certain) {
   REAL next;
   return certifiedFirstRootNext(original, a, b, bound, tolerance, delta, maxSteps, certain, next);

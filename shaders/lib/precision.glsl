@@ -32,6 +32,18 @@ REAL basisValue(vec4 texel) { return texel.x; }
 REAL basisDerivative(vec4 texel) { return texel.z; }
 #endif
 
+// The certified finder's bounds (lib/certified_root.glsl says why): one per coefficient
+// (LOCAL_BOUNDS 1: BOUND(e) an array, AT(e, k) its entry k) in float up to degree 31, else one
+// for all (a scalar).
+#define LOCAL_BOUNDS (REAL_IS_DOUBLE == 0 && MAX_DEGREE <= 31)
+#if LOCAL_BOUNDS
+#define BOUND(name) REAL name[MAX_COEFFS]
+#define AT(e, k) e[k]
+#else
+#define BOUND(name) REAL name
+#define AT(e, k) e
+#endif
+
 // 1/k for k = 0..40 (entry 0 unused), folded by the compiler in the working precision: the
 // O(d) Bernstein evaluation builds C(d,k) with multiplications only (a division per term in
 // double costs more than the rest of the term on llvmpipe).

@@ -5,14 +5,16 @@
 // (float-float): same steps, same bound updates. Used by the CPU renderer in double (with a
 // double-double redo) and by the tests as the oracle of the shaders' decisions.
 //
-// The bound (shaders/README.md, "Certified float", has the derivation):
-//   |ĉ_k − c_k| <= E  for every coefficient the finder holds, where the ray's start value
-//   E_0 = (2d + 12) u Σ_j N_qj max_k Σ_i M_pi |g_ijk|  (+ the CPU stage's error of G)
-//   covers the contraction c_k = Σ_ij M_pi N_qj g_ijk in working precision (weights >= 0,
-//   Σ = 1, two sums of d+1 terms, inputs rounded once each: γ_{2d+5}, rounded up), and each
-//   de Casteljau split (convex, d levels of s c_i + t c_{i+1}) maps E to
-//   E (1 + 2 d u) + 4 d u max|c|.
-// Decisions and what makes them certain:
+// The bound (shaders/README.md, "Certified float", has the derivation), in one of two kinds:
+//   UniformBound (the CPU renderer): |ĉ_k − c_k| <= E for every coefficient the finder holds,
+//     the ray's start value E_0 = (2d + 12) u Σ_j N_qj max_k Σ_i M_pi |g_ijk| (+ the CPU stage's
+//     error of G) covering the contraction c_k = Σ_ij M_pi N_qj g_ijk in working precision
+//     (weights >= 0, Σ = 1, two sums of d+1 terms, inputs rounded once each: γ_{2d+5},
+//     rounded up); each de Casteljau split (convex, d levels of s c_i + t c_{i+1}) maps E to
+//     E (1 + 2 d u) + 4 d u max|c|.
+//   LocalBound (the shaders' float path): |ĉ_k − c_k| <= E_k, from E_k = (2d + 12) u
+//     Σ_ij M_pi N_qj |g_ijk|, each split mapping E to split((1 + 2du) E + 4du |c|).
+// Decisions and what makes them certain (E: E_k for LocalBound):
 //   sign of c_k: |c_k| > E;
 //   "no root in [lo, hi]": every c_k > E, or every c_k < −E (convex hull of the exact c);
 //   a root in [lo, hi]: c_0 and c_d certain and of opposite signs (r(lo) = c_0, r(hi) = c_d);

@@ -102,7 +102,7 @@ void GpuRenderer::ensureCompositeTarget() {
 // Pass 1 for every surface: its G uploaded, T and T' into the buffers at surface s's offset;
 // and the certified bounds B of every surface, one after another.
 void GpuRenderer::uploadCompositeColumns(const RenderRequest& req, int width) {
-  const int n = req.degree + 1, kp = texelsPerRow(req.degree), kb = (n + 3) / 4;
+  const int n = req.degree + 1, kp = texelsPerRow(req.degree);
   const std::size_t surfaces = req.surfaces.size();
   const std::size_t tBytes = static_cast<std::size_t>(n) * kp * width * 16;
   if (m_tLayers.texture.id() == 0 || m_layerBytes != tBytes * surfaces) {
@@ -124,10 +124,10 @@ void GpuRenderer::uploadCompositeColumns(const RenderRequest& req, int width) {
     gl::copyAttachment(GL_COLOR_ATTACHMENT0, n * kp, width, texelFormat(req.degree), m_tLayers, s * tBytes);
     gl::copyAttachment(GL_COLOR_ATTACHMENT1, n * kp, width, texelFormat(req.degree), m_tPrimeLayers, s * tBytes);
   }
-  const std::size_t boundFloats = static_cast<std::size_t>(width) * kb * 4;
-  m_boundValues.assign(boundFloats * surfaces, 0.0f);
+  const std::size_t floats = boundFloats(width, req.degree);
+  m_boundValues.assign(floats * surfaces, 0.0f);
   for (std::size_t s = 0; s < surfaces; ++s)
-    computeBound(m_layerForms[s], width, req.degree, m_boundValues.data() + s * boundFloats);
+    computeBound(m_layerForms[s], width, req.degree, m_boundValues.data() + s * floats);
   uploadBoundValues();
 }
 
@@ -162,7 +162,7 @@ void GpuRenderer::drawComposite(const RenderRequest& req, const FrustumMap& map,
   bindTexture(3, m_tPrimeLayers, p.uniform("uTPrime"));
   const int n = req.degree + 1;
   gl::gl.Uniform1i(p.uniform("uSurfaceTexels"), width * n * texelsPerRow(req.degree));
-  gl::gl.Uniform1i(p.uniform("uBoundTexels"), width * ((n + 3) / 4));
+  gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
   if (rootLayers) gl::gl.Uniform1i(p.uniform("uLayerGroup"), layerGroup);
   setSurfaceUniforms(p, req, map, width, height);
   setCompositeUniforms(p, req);

@@ -61,7 +61,7 @@ bool GpuRenderer::drawNearestPasses(const RenderRequest& req, const FrustumMap& 
   bindTexture(1, m_n, p.uniform("uN"));
   bindTexture(2, m_bound, p.uniform("uBound"));
   gl::gl.Uniform1i(p.uniform("uSurfaceTexels"), width * n * texelsPerRow(req.degree));
-  gl::gl.Uniform1i(p.uniform("uBoundTexels"), width * ((n + 3) / 4));
+  gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
   setSurfaceUniforms(p, req, map, width, height);
   setCompositeUniforms(p, req);
   for (int s = 0; s < surfaces; ++s) {
@@ -71,7 +71,7 @@ bool GpuRenderer::drawNearestPasses(const RenderRequest& req, const FrustumMap& 
     bindTexture(3, from.roots, p.uniform("uPrevious"));
     bindTexture(4, from.who, p.uniform("uPreviousWho"));
     gl::gl.Uniform1i(p.uniform("uSurface"), s);
-    gl::gl.Uniform1f(p.uniform("uBoundUnit"), boundUnit(m_layerForms[static_cast<std::size_t>(s)], req.degree));
+    setBoundUnit(p, "uBoundUnit", m_layerForms[static_cast<std::size_t>(s)], req.degree);
     drawClipOutline(p, map);
   }
   const int last = (surfaces - 1) % 2;

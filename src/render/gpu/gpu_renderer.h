@@ -102,7 +102,9 @@ private:
   void uploadBound(int width, int degree);
   void computeBound(const FrustumForm& form, int width, int degree, float* into);
   void uploadBoundValues();
-  float boundUnit(const FrustumForm& form, int degree) const; // E_0's unit (setCertifiedUniforms)
+  // The units of E_k (setCertifiedUniforms): the contraction's rounding, the CPU stage's error.
+  void setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree) const;
+  static std::size_t boundFloats(int width, int degree); // the size of one form's B
   // Compositing (RenderRequest::surfaces; gpu_composite.cpp): composite.frag over every
   // surface's T, the pixels it marked redone by the CPU (cpu_layers.h).
   RenderResult renderComposite(const RenderRequest& req);
@@ -155,7 +157,7 @@ private:
   gl::Texture m_t, m_tPrime;                    // column pass: targets
   gl::BufferTexture m_n, m_tRows, m_tPrimeRows; // root, shade: N, and T, T' copied from the targets
   gl::Buffer m_gBlock;
-  gl::BufferTexture m_bound; // certified: B_pj = max_k Σ_i M_pi |g_ijk| (root.frag's uBound)
+  gl::BufferTexture m_bound; // certified: B_pjk = Σ_i M_pi |g_ijk| (root.frag's uBound)
   PixelBasis m_boundBasis;   // M in double for B
   std::size_t m_boundBytes = 0;
   std::vector<float> m_boundValues, m_rootValues;

@@ -71,20 +71,23 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
   }
 }
 
-// root.frag's certified bound: B (uploadBound), the unit its sum is scaled by (with the CPU
-// stage's error) and the width a certain root is pinned to.
+// root.frag's certified bounds: B (uploadBound), the units its contraction is scaled by and
+// the width a certain root is pinned to.
 void GpuRenderer::setCertifiedUniforms(gl::Program& root, int degree) {
   gpu::bindTexture(2, m_bound, root.uniform("uBound"));
-  // E_0 = ((2d + 12) u + ρ) Σ_j N_qj B_pj (1 + 1e-5), 1e-5 for the float rounding of B and of
-  // the sum ((d + 1) u <= 2.5e-6): shaders/README.md, "Certified float". ρ: the CPU stage's
-  // error relative to the ray's scale (FrustumForm::stageError), which Σ_j N_qj B_pj bounds.
-  gl::gl.Uniform1f(root.uniform("uBoundUnit"), boundUnit(m_form, degree));
+  setBoundUnit(root, "uBoundUnit", m_form, degree);
   gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
 }
 
-float GpuRenderer::boundUnit(const FrustumForm& form, int degree) const {
+// E_k = x a_k + y max_k a_k, a_k = Σ_j N_qj B_pjk (lib/contract.glsl's boundContract):
+// x = (2d + 12) u (1 + 1e-5), 1e-5 for the float rounding of B and of the sum over j
+// ((d + 1) 2^-24 <= 2.5e-6); y = ρ (1 + 1e-5), the CPU stage's error relative to the ray's scale
+// (FrustumForm::stageError), which max_k a_k bounds. shaders/README.md, "Certified float".
+void GpuRenderer::setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree) const {
   const double u = usesDouble(degree) ? 0x1p-53 : 0x1p-24;
-  return static_cast<float>(std::min(((2.0 * degree + 12.0) * u + form.stageError()) * (1.0 + 1e-5), 3e38));
+  const double contraction = (2.0 * degree + 12.0) * u * (1.0 + 1e-5);
+  const double stage = std::min(form.stageError() * (1.0 + 1e-5), 3e38);
+  gl::gl.Uniform2f(p.uniform(name), static_cast<float>(contraction), static_cast<float>(stage));
 }
 
 // composite.frag's per-surface uniforms: opacities and materials, the bound's units; and the
@@ -95,8 +98,7 @@ void GpuRenderer::setCompositeUniforms(gl::Program& p, const RenderRequest& req)
     const RenderSurface& surface = req.surfaces[static_cast<std::size_t>(s)];
     const std::string index = "[" + std::to_string(s) + "]";
     gl::gl.Uniform1f(p.uniform(("uOpacity" + index).c_str()), static_cast<float>(surface.opacity));
-    gl::gl.Uniform1f(p.uniform(("uBoundUnit" + index).c_str()),
-                     boundUnit(m_layerForms[static_cast<std::size_t>(s)], req.degree));
+    setBoundUnit(p, ("uBoundUnit" + index).c_str(), m_layerForms[static_cast<std::size_t>(s)], req.degree);
     setMaterial(p, "uFronts" + index, surface.front);
     setMaterial(p, "uBacks" + index, surface.back);
   }

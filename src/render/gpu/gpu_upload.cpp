@@ -128,16 +128,21 @@ void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
   gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 
-// B_pj = max_k Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds
-// (Sarti at 512 wide: ~1 ms), four j per texel (root.frag's uBound).
+// B_pjk = Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds
+// (Sarti at 512 wide: ~1 ms); texel (p (d+1) + j) KB + m holds k = 4m .. 4m+3, KB = ceil((d+1)/4)
+// (root.frag's uBound, lib/contract.glsl's boundContract).
 void GpuRenderer::uploadBound(int width, int degree) {
-  const int n = degree + 1, kb = (n + 3) / 4;
-  m_boundValues.assign(static_cast<std::size_t>(width) * kb * 4, 0.0f);
+  m_boundValues.assign(boundFloats(width, degree), 0.0f);
   computeBound(m_form, width, degree, m_boundValues.data());
   uploadBoundValues();
 }
 
-// B of one form into `into` (width ceil((d+1)/4) texels of four floats).
+std::size_t GpuRenderer::boundFloats(int width, int degree) {
+  const int n = degree + 1, kb = (n + 3) / 4;
+  return static_cast<std::size_t>(width) * n * kb * 4;
+}
+
+// B of one form into `into` (boundFloats(width, degree) floats).
 void GpuRenderer::computeBound(const FrustumForm& form, int width, int degree, float* into) {
   const int n = degree + 1, kb = (n + 3) / 4;
   if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
@@ -152,10 +157,11 @@ void GpuRenderer::computeBound(const FrustumForm& form, int width, int degree, f
       for (std::size_t jk = 0; jk < acc.size(); ++jk) acc[jk] += mp[i] * a[jk];
     }
     for (int j = 0; j < n; ++j) {
-      const double* row = acc.data() + static_cast<std::size_t>(j) * n;
+      float* row = into + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
       // Rounded up to float: the bound must not shrink.
-      const double b = *std::max_element(row, row + n) * (1.0 + 0x1p-23);
-      into[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] = static_cast<float>(b);
+      for (int k = 0; k < n; ++k)
+        row[k] =
+            static_cast<float>(acc[static_cast<std::size_t>(j) * n + static_cast<std::size_t>(k)] * (1.0 + 0x1p-23));
     }
   }
 }
