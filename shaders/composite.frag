@@ -25,7 +25,7 @@ uniform int uLines; // 1: intersection lines (ink where another surface's crossi
 // The certified bounds (root.frag): B_pjk of surface s from texel s uBoundTexels on, and the
 // units of its ray's start bounds.
 uniform samplerBuffer uBound;
-uniform int uBoundTexels; // W (d+1) ceil((d+1) / 4)
+uniform int uBoundTexels; // texels of one surface's B (GpuRenderer::boundFloats / 4)
 uniform vec2 uBoundUnit[SURFACES];
 #if ROOT_LAYERS
 uniform int uLayerGroup; // this pass writes crossings 8 g .. 8 g + 7

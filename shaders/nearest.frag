@@ -22,7 +22,7 @@ uniform float uTolerance;
 uniform float uPositionWidth; // δ in w
 uniform int uMaxSteps;
 uniform samplerBuffer uBound; // surface s's B from texel s uBoundTexels on (root.frag's uBound)
-uniform int uBoundTexels;     // W (d+1) ceil((d+1) / 4)
+uniform int uBoundTexels;     // texels of one surface's B (GpuRenderer::boundFloats / 4)
 uniform vec2 uBoundUnit;      // surface s's units of the start bounds (root.frag's)
 
 layout(location = 0) out vec4 outRoot; // as root.frag's: (w, low part of w, ∂g/∂w, ∂g/∂v); w = -1: none

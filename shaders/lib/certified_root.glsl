@@ -13,7 +13,7 @@
 // the rays uncertain; shaders/README.md has the figures).
 // Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, newtonBisection).
 //
-// LOCAL_BOUNDS (lib/precision.glsl): 1 in float up to degree 31, one bound per coefficient
+// LOCAL_BOUNDS (GpuRenderer::localBounds): 1 in float up to degree 31, one bound per coefficient
 // (BOUND(e) is an array, AT(e, k) its entry k); else one bound for all (a scalar), the CPU
 // renderer's UniformBound. Why not in double: almost no ray is uncertain there either way
 // (Sarti at 512²: 0.04%), and the second split per step would cost every ray. Why not from
@@ -22,82 +22,86 @@
 // took minutes (degree 32: 317 s in double, over 270 s in float, against ~7 s; degree 31:
 // 3.4 s).
 
-// u: the working precision's unit roundoff. The bounds are REAL too, computed with their own
-// rounding: kBoundRounding (1 + 8u) covers the few operations of an update, kSplitRounding the
-// d levels of a split of a non-negative array, kEvalRounding a Volk–Schumaker evaluation of
-// one (3d + 2 operations a term).
+// u: the working precision's unit roundoff. The bounds are floats in either precision (E is
+// far above float's smallest normal, 1.2e-38, wherever it decides anything; boundContract
+// keeps it at least 1e-30), so each update is rounded up for float's own arithmetic:
+// kBoundRounding (1 + 2^-21) covers the few operations of an update, kSplitRounding the d
+// levels of a split of a non-negative array, kEvalRounding a Volk–Schumaker evaluation of one
+// (3d + 2 operations a term).
 #if REAL_IS_DOUBLE
-const REAL kUnit = 1.0LF / 9007199254740992.0LF; // 2^-53
+const float kUnit = 1.0 / 9007199254740992.0; // 2^-53
 #else
-const REAL kUnit = 1.0 / 16777216.0; // 2^-24
+const float kUnit = 1.0 / 16777216.0; // 2^-24
 #endif
-const REAL kBoundRounding = REAL(1.0) + REAL(8.0) * kUnit;
-const REAL kSplitRounding = REAL(1.0) + REAL(2 * MAX_DEGREE + 8) * kUnit;
-const REAL kEvalRounding = REAL(1.0) + REAL(3 * MAX_DEGREE + 8) * kUnit;
+const float kBoundUnit = 1.0 / 16777216.0; // 2^-24: the bounds' arithmetic
+const float kBoundRounding = 1.0 + 8.0 * kBoundUnit;
+const float kSplitRounding = 1.0 + float(2 * MAX_DEGREE + 8) * kBoundUnit;
+const float kEvalRounding = 1.0 + float(3 * MAX_DEGREE + 8) * kBoundUnit;
 
 #if LOCAL_BOUNDS
 // (1 + 2 d u) E + r d u |c|: what a split (r = 4: each level's s a + t b) or an evaluation
 // (r = 6) carries to its results, before the convex weights (core/certified_root.h).
-void carried(REAL c[MAX_COEFFS], BOUND(e), REAL r, out REAL f[MAX_COEFFS]) {
-  const REAL d = REAL(MAX_DEGREE);
-  for (int k = 0; k < MAX_COEFFS; ++k) f[k] = (e[k] * (REAL(1.0) + REAL(2.0) * d * kUnit) + r * d * kUnit * abs(c[k])) * kBoundRounding;
+void carried(REAL c[MAX_COEFFS], BOUND(e), float r, out float f[MAX_COEFFS]) {
+  const float d = float(MAX_DEGREE);
+  for (int k = 0; k < MAX_COEFFS; ++k) f[k] = (e[k] * (1.0 + 2.0 * d * kUnit) + r * d * kUnit * abs(float(c[k]))) * kBoundRounding;
 }
 
-// The bounds of the parts of c split at t: E'_k = split((1 + 2du) E + 4du |c|)_k.
+// The bounds of the parts of c split at t: E'_k = split((1 + 2du) E + 4du |c|)_k. (LOCAL_BOUNDS
+// is float only: REAL is float here, and deCasteljauSplit takes the float arrays.)
 void splitBounds(REAL c[MAX_COEFFS], BOUND(e), REAL t, out BOUND(left), out BOUND(right)) {
-  REAL f[MAX_COEFFS];
-  carried(c, e, REAL(4.0), f);
+  float f[MAX_COEFFS];
+  carried(c, e, 4.0, f);
   deCasteljauSplit(f, t, left, right);
   for (int k = 0; k < MAX_COEFFS; ++k) { left[k] *= kSplitRounding; right[k] *= kSplitRounding; }
 }
 
 // The bound on r(t) from evaluateBernstein (Volk–Schumaker: within (5d + 4) u Σ |c_k| B_k(t)
 // of the exact value of the ĉ it is given; 6 d u leaves a margin): Σ B_k(t) ((1 + 2du) E_k + 6du |c_k|).
-REAL evaluationBound(REAL c[MAX_COEFFS], BOUND(e), REAL t) {
-  REAL f[MAX_COEFFS];
-  carried(c, e, REAL(6.0), f);
+float evaluationBound(REAL c[MAX_COEFFS], BOUND(e), REAL t) {
+  float f[MAX_COEFFS];
+  carried(c, e, 6.0, f);
   return evaluateBernstein(f, t) * kEvalRounding;
 }
 
 bool boundFinite(BOUND(e)) {
   bool finite = true;
-  for (int k = 0; k <= MAX_DEGREE; ++k) finite = finite && e[k] < REAL(1e37);
+  for (int k = 0; k <= MAX_DEGREE; ++k) finite = finite && e[k] < 1e37;
   return finite;
 }
 #else
-REAL maxAbsOf(REAL c[MAX_COEFFS]) {
-  REAL m = REAL(0.0);
-  for (int k = 0; k <= MAX_DEGREE; ++k) m = max(m, abs(c[k]));
+float maxAbsOf(REAL c[MAX_COEFFS]) {
+  float m = 0.0;
+  for (int k = 0; k <= MAX_DEGREE; ++k) m = max(m, abs(float(c[k])));
   return m;
 }
 
 // One bound for all: E' = E (1 + 2du) + 4du max|c| for both parts.
 void splitBounds(REAL c[MAX_COEFFS], BOUND(e), REAL t, out BOUND(left), out BOUND(right)) {
-  const REAL d = REAL(MAX_DEGREE);
-  left = (e * (REAL(1.0) + REAL(2.0) * d * kUnit) + REAL(4.0) * d * kUnit * maxAbsOf(c)) * kBoundRounding;
+  const float d = float(MAX_DEGREE);
+  left = (e * (1.0 + 2.0 * d * kUnit) + 4.0 * d * kUnit * maxAbsOf(c)) * kBoundRounding;
   right = left;
 }
 
 // Volk–Schumaker evaluation: E (1 + 2du) + 6du max|c|.
-REAL evaluationBound(REAL c[MAX_COEFFS], BOUND(e), REAL t) {
-  const REAL d = REAL(MAX_DEGREE);
-  return (e * (REAL(1.0) + REAL(2.0) * d * kUnit) + REAL(6.0) * d * kUnit * maxAbsOf(c)) * kBoundRounding;
+float evaluationBound(REAL c[MAX_COEFFS], BOUND(e), REAL t) {
+  const float d = float(MAX_DEGREE);
+  return (e * (1.0 + 2.0 * d * kUnit) + 6.0 * d * kUnit * maxAbsOf(c)) * kBoundRounding;
 }
 
-bool boundFinite(BOUND(e)) { return e < REAL(1e37); }
+bool boundFinite(BOUND(e)) { return e < 1e37; }
 #endif
 
 bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
   bool all = true;
-  for (int k = 0; k <= MAX_DEGREE; ++k) all = all && abs(c[k]) > AT(e, k);
+  for (int k = 0; k <= MAX_DEGREE; ++k) all = all && abs(c[k]) > REAL(AT(e, k));
   return all;
 }
 
 int certainSignChanges(REAL c[MAX_COEFFS], BOUND(e)) {
   int changes = 0;
-  int last = signOf(c[0], AT(e, 0));
+  int last = signOf(c[0], REAL(AT(e, 0)));
   for (int k = 1; k <= MAX_DEGREE; ++k) {
-    int s = signOf(c[k], AT(e, k));
+    int s = signOf(c[k], REAL(AT(e, k)));
     if (s != 0) {
       if (last != 0 && s != last) ++changes;
       last = s;
@@ -111,13 +115,13 @@ int certainSignChanges(REAL c[MAX_COEFFS], BOUND(e)) {
 // 0 when c_0's sign is not certain.
 REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) {
   const int d = MAX_DEGREE;
-  int s0 = signOf(c[0], AT(e, 0));
+  int s0 = signOf(c[0], REAL(AT(e, 0)));
   if (s0 == 0) return REAL(0.0);
   int found = -1;
   bool onZero = false;
   REAL here = REAL(0.0), next = REAL(0.0);
   for (int k = 0; k < d; ++k) {
-    int s1 = signOf(c[k + 1], AT(e, k + 1));
+    int s1 = signOf(c[k + 1], REAL(AT(e, k + 1)));
     if (found < 0 && s1 != s0) {
       found = k;
       onZero = s1 == 0;
@@ -138,8 +142,8 @@ bool pinnedByBase(REAL base[MAX_COEFFS], BOUND(baseBound), REAL a, REAL b, REAL 
   if (w - delta > lo) return false;
   const int d = MAX_DEGREE;
   REAL l = (w - delta - a) / (b - a), r = (w + delta - a) / (b - a);
-  int sl = l <= REAL(0.0) ? signOf(base[0], AT(baseBound, 0)) : signOf(evaluateBernstein(base, l), evaluationBound(base, baseBound, l));
-  int sr = r >= REAL(1.0) ? signOf(base[d], AT(baseBound, d)) : signOf(evaluateBernstein(base, r), evaluationBound(base, baseBound, r));
+  int sl = l <= REAL(0.0) ? signOf(base[0], REAL(AT(baseBound, 0))) : signOf(evaluateBernstein(base, l), REAL(evaluationBound(base, baseBound, l)));
+  int sr = r >= REAL(1.0) ? signOf(base[d], REAL(AT(baseBound, d))) : signOf(evaluateBernstein(base, r), REAL(evaluationBound(base, baseBound, r)));
   return sl * sr < 0;
 }
 
@@ -186,7 +190,7 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
         next = lo + delta;
         return lo;
       }
-      bool bracket = signOf(c[0], AT(e, 0)) * signOf(c[d], AT(e, d)) < 0;
+      bool bracket = signOf(c[0], REAL(AT(e, 0))) * signOf(c[d], AT(e, d)) < 0;
       if (width <= tolerance) {
         REAL w = lo + t * width;
         certain = bracket || pinnedByBase(base, baseBound, a, b, lo, w, delta);
@@ -204,9 +208,9 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
     splitBounds(source, sourceBound, split, leftBound, rightBound);
     deCasteljauSplit(source, split, left, right);
     REAL mid = restart ? hi : lo + split * width;
-    int s0 = signOf(left[0], AT(leftBound, 0));
+    int s0 = signOf(left[0], REAL(AT(leftBound, 0)));
     bool leftExcluded = !restart && s0 != 0;
-    for (int k = 1; k <= d; ++k) leftExcluded = leftExcluded && signOf(left[k], AT(leftBound, k)) == s0;
+    for (int k = 1; k <= d; ++k) leftExcluded = leftExcluded && signOf(left[k], REAL(AT(leftBound, k))) == s0;
     if (restart) {
       c = right;
       e = rightBound;
@@ -239,10 +243,10 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
     next = w + delta; // [lo, hi] may hold more roots: only w ± δ has certain signs
     return w;
   }
-  int s0 = signOf(c[0], AT(e, 0));
+  int s0 = signOf(c[0], REAL(AT(e, 0)));
   REAL l = local - delta / width, r = local + delta / width;
-  bool leftOk = l <= REAL(0.0) || signOf(evaluateBernstein(c, l), evaluationBound(c, e, l)) == s0;
-  bool rightOk = r >= REAL(1.0) || signOf(evaluateBernstein(c, r), evaluationBound(c, e, r)) == -s0;
+  bool leftOk = l <= REAL(0.0) || signOf(evaluateBernstein(c, l), REAL(evaluationBound(c, e, l))) == s0;
+  bool rightOk = r >= REAL(1.0) || signOf(evaluateBernstein(c, r), REAL(evaluationBound(c, e, r))) == -s0;
   certain = leftOk && rightOk;
   if (!certain) {
     certain = pinnedByBase(base, baseBound, a, b, lo, w, delta);

@@ -45,13 +45,14 @@ void contractBothFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out R
 
 // The certified finder's start bounds (root.frag, nearest.frag, composite.frag; the bound
 // kinds: lib/certified_root.glsl): E_k = unit.x a_k + unit.y max_k a_k with
-// a_k = Σ_j N_qj B_pjk, B_pjk = Σ_i M_pi |g_ijk| (one surface's B from texel `offset` on: texel
-// offset + (p (d+1) + j) KB + m holds k = 4m .. 4m+3, KB = ceil((d+1)/4)); unit.x: the
-// contraction's rounding (2d + 12) u, unit.y: the CPU stage's error ρ relative to the ray's
-// scale max_k a_k (shaders/README.md, "Certified float"). Summed in float in both precisions
-// (relative (d + 1) 2^-24, inside the unit's 1e-5 margin); at least 1e-30, where float
-// underflows. One bound for all: (unit.x + unit.y) Σ_j N_qj max_k B_pjk, at least max_k E_k.
-
+// a_k = Σ_j N_qj B_pjk, B_pjk = Σ_i M_pi |g_ijk|; unit.x: the contraction's rounding
+// (2d + 12) u, unit.y: the CPU stage's error ρ relative to the ray's scale max_k a_k
+// (shaders/README.md, "Certified float"). Summed in float in both precisions (relative
+// (d + 1) 2^-24, inside the unit's 1e-5 margin); at least 1e-30, where float underflows.
+// One surface's B from texel `offset` on (GpuRenderer::computeBound): LOCAL_BOUNDS 1, texel
+// offset + (p (d+1) + j) KB + m holds B_pjk for k = 4m .. 4m+3, KB = ceil((d+1)/4); else one
+// bound for all, (unit.x + unit.y) Σ_j N_qj max_k B_pjk (at least max_k E_k), texel
+// offset + p KB + m holds max_k B_pjk for j = 4m .. 4m+3.
 void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out BOUND(e)) {
   const int n = MAX_DEGREE + 1;
   const int kb = (n + 3) / 4;
@@ -67,16 +68,15 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
   }
   float scale = 0.0;
   for (int k = 0; k <= MAX_DEGREE; ++k) scale = max(scale, a[k]);
-  for (int k = 0; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? REAL(max(unit.x * a[k] + unit.y * scale, 1e-30)) : REAL(0.0);
+  for (int k = 0; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
 #else
   float sum = 0.0;
-  for (int j = 0; j < n; ++j) {
-    float b = float(basisValue(texelFetch(uN, q * n + j)));
-    vec4 m4 = vec4(0.0);
-    for (int m = 0; m < kb; ++m) m4 = max(m4, texelFetch(bound, offset + (p * n + j) * kb + m));
-    sum += b * max(max(m4.x, m4.y), max(m4.z, m4.w));
+  for (int m = 0; m < kb; ++m) {
+    vec4 b = texelFetch(bound, offset + p * kb + m);
+    for (int s = 0; s < 4; ++s)
+      if (4 * m + s < n) sum += float(basisValue(texelFetch(uN, q * n + 4 * m + s))) * b[s];
   }
-  e = REAL(max((unit.x + unit.y) * sum, 1e-30));
+  e = max((unit.x + unit.y) * sum, 1e-30);
 #endif
 }
 

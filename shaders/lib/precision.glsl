@@ -33,14 +33,13 @@ REAL basisDerivative(vec4 texel) { return texel.z; }
 #endif
 
 // The certified finder's bounds (lib/certified_root.glsl says why): one per coefficient
-// (LOCAL_BOUNDS 1: BOUND(e) an array, AT(e, k) its entry k) in float up to degree 31, else one
-// for all (a scalar).
-#define LOCAL_BOUNDS (REAL_IS_DOUBLE == 0 && MAX_DEGREE <= 31)
+// (LOCAL_BOUNDS 1, set by GpuRenderer::localBounds: in float up to degree 31; BOUND(e) an
+// array, AT(e, k) its entry k), else one for all (a scalar).
 #if LOCAL_BOUNDS
-#define BOUND(name) REAL name[MAX_COEFFS]
+#define BOUND(name) float name[MAX_COEFFS]
 #define AT(e, k) e[k]
 #else
-#define BOUND(name) REAL name
+#define BOUND(name) float name
 #define AT(e, k) e
 #endif
 

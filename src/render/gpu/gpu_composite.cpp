@@ -55,6 +55,7 @@ gl::Program& GpuRenderer::layeredProgram(gpu::Pass pass, int degree, int surface
   config.surfaceBuffers = surfaceBuffers;
   config.inDouble = useDouble;
   config.certified = true;
+  config.localBounds = localBounds(degree);
   config.surfaces = surfaces;
   config.rootLayers = rootLayers;
   config.nearest = pass == gpu::Pass::Shade;

@@ -82,6 +82,9 @@ bool GpuRenderer::usesDouble(int d) const {
   return m_fastDouble; // certified in double where fp64 costs no more than float
 }
 
+// lib/certified_root.glsl says why not in double and not from degree 32.
+bool GpuRenderer::localBounds(int d) const { return !usesDouble(d) && d <= kLocalBoundsMaxDegree; }
+
 gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers) {
   const bool useDouble = usesDouble(degree);
   const int key = 4 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0);
@@ -95,6 +98,7 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass p
   config.surfaceBuffers = surfaceBuffers;
   config.inDouble = useDouble;
   config.certified = certified();
+  config.localBounds = localBounds(degree);
   config.gInBlock = coefficientsInUniformBlock(degree);
   m_builtProgram = true;
   gl::Program p = gpu::buildPass(pass, config);

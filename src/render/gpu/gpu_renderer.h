@@ -60,6 +60,9 @@ public:
 
   // Whether degree d renders in double precision.
   bool usesDouble(int d) const;
+  // Whether the certified programs of degree d carry a bound per coefficient (LOCAL_BOUNDS).
+  bool localBounds(int d) const;
+  static constexpr int kLocalBoundsMaxDegree = 31;
   // Whether frames are certified (GpuPrecision::Auto).
   bool certified() const { return m_precision == GpuPrecision::Auto; }
   // The highest degree the renderer draws: the formula language's limit, 40 (Mesa 22.3's
@@ -104,7 +107,7 @@ private:
   void uploadBoundValues();
   // The units of E_k (setCertifiedUniforms): the contraction's rounding, the CPU stage's error.
   void setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree) const;
-  static std::size_t boundFloats(int width, int degree); // the size of one form's B
+  std::size_t boundFloats(int width, int degree) const; // the size of one form's B
   // Compositing (RenderRequest::surfaces; gpu_composite.cpp): composite.frag over every
   // surface's T, the pixels it marked redone by the CPU (cpu_layers.h).
   RenderResult renderComposite(const RenderRequest& req);

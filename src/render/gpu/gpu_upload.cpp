@@ -129,26 +129,29 @@ void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
 }
 
 // B_pjk = Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds
-// (Sarti at 512 wide: ~1 ms); texel (p (d+1) + j) KB + m holds k = 4m .. 4m+3, KB = ceil((d+1)/4)
-// (root.frag's uBound, lib/contract.glsl's boundContract).
+// (Sarti at 512 wide: ~1 ms); with a bound per coefficient (localBounds) texel
+// (p (d+1) + j) KB + m holds k = 4m .. 4m+3, KB = ceil((d+1)/4), else texel p KB + m holds
+// max_k B_pjk for j = 4m .. 4m+3 (lib/contract.glsl's boundContract).
 void GpuRenderer::uploadBound(int width, int degree) {
   m_boundValues.assign(boundFloats(width, degree), 0.0f);
   computeBound(m_form, width, degree, m_boundValues.data());
   uploadBoundValues();
 }
 
-std::size_t GpuRenderer::boundFloats(int width, int degree) {
+std::size_t GpuRenderer::boundFloats(int width, int degree) const {
   const int n = degree + 1, kb = (n + 3) / 4;
-  return static_cast<std::size_t>(width) * n * kb * 4;
+  return static_cast<std::size_t>(width) * (localBounds(degree) ? n : 1) * kb * 4;
 }
 
 // B of one form into `into` (boundFloats(width, degree) floats).
 void GpuRenderer::computeBound(const FrustumForm& form, int width, int degree, float* into) {
   const int n = degree + 1, kb = (n + 3) / 4;
+  const bool perCoefficient = localBounds(degree);
   if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
   const std::vector<double>& g = form.coefficients();
   std::vector<double> absG(g.size()), acc(static_cast<std::size_t>(n) * n);
   for (std::size_t i = 0; i < g.size(); ++i) absG[i] = std::fabs(g[i]);
+  constexpr double kUp = 1.0 + 0x1p-23; // rounded up to float: the bound must not shrink
   for (int p = 0; p < width; ++p) {
     std::fill(acc.begin(), acc.end(), 0.0);
     const double* mp = m_boundBasis.row(p);
@@ -157,11 +160,14 @@ void GpuRenderer::computeBound(const FrustumForm& form, int width, int degree, f
       for (std::size_t jk = 0; jk < acc.size(); ++jk) acc[jk] += mp[i] * a[jk];
     }
     for (int j = 0; j < n; ++j) {
-      float* row = into + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
-      // Rounded up to float: the bound must not shrink.
-      for (int k = 0; k < n; ++k)
-        row[k] =
-            static_cast<float>(acc[static_cast<std::size_t>(j) * n + static_cast<std::size_t>(k)] * (1.0 + 0x1p-23));
+      const double* row = acc.data() + static_cast<std::size_t>(j) * n;
+      if (!perCoefficient) {
+        into[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] =
+            static_cast<float>(*std::max_element(row, row + n) * kUp);
+        continue;
+      }
+      float* out = into + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
+      for (int k = 0; k < n; ++k) out[k] = static_cast<float>(row[k] * kUp);
     }
   }
 }

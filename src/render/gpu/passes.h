@@ -48,10 +48,11 @@ struct ProgramConfig {
   bool surfaceBuffers = false;
   bool inDouble = false; // REAL_IS_DOUBLE
   bool certified = false;
-  bool gInBlock = false;   // G_IN_BLOCK
-  int surfaces = 1;        // SURFACES (composite.frag)
-  bool rootLayers = false; // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
-  bool nearest = false;    // NEAREST (shade.frag: the surface and material of nearest.frag's root)
+  bool localBounds = false; // LOCAL_BOUNDS (certified: a bound per coefficient; GpuRenderer::localBounds)
+  bool gInBlock = false;    // G_IN_BLOCK
+  int surfaces = 1;         // SURFACES (composite.frag)
+  bool rootLayers = false;  // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
+  bool nearest = false;     // NEAREST (shade.frag: the surface and material of nearest.frag's root)
 };
 
 gl::Defines passDefines(const ProgramConfig& config);
