@@ -169,14 +169,19 @@ template <class Finder> Certified certainAnswersAreExact(const Finder& finder) {
   return count;
 }
 
-// One bound for all coefficients: float's rounding of the largest.
-TEST(CertifiedRoot, CertainAnswersAreExact) {
-  const Certified n = certainAnswersAreExact(
+// One bound for all coefficients: float's rounding of the largest. Its count, once.
+const Certified& uniformBoundCount() {
+  static const Certified count = certainAnswersAreExact(
       [](const std::vector<float>& cf, const std::vector<double>& c, int d, const CertifiedOptions& opt) {
         double maxAbs = 0.0;
         for (double v : c) maxAbs = std::max(maxAbs, std::fabs(v));
         return certifiedFirstRoot(cf.data(), d, 0.0, 1.0, kFloatUnit * maxAbs, opt);
       });
+  return count;
+}
+
+TEST(CertifiedRoot, CertainAnswersAreExact) {
+  const Certified& n = uniformBoundCount();
   std::printf("uniform bound: %d of %d rays certain in float\n", n.certain, n.total);
   EXPECT_GT(n.certain, n.total / 2);
 }
@@ -184,18 +189,13 @@ TEST(CertifiedRoot, CertainAnswersAreExact) {
 // A bound per coefficient (the shaders' LocalBound): float's rounding of each. It decides
 // more rays, and what it decides is as exact.
 TEST(CertifiedRoot, PerCoefficientBoundsAreExactAndDecideMore) {
-  const auto uniform = certainAnswersAreExact(
-      [](const std::vector<float>& cf, const std::vector<double>& c, int d, const CertifiedOptions& opt) {
-        double maxAbs = 0.0;
-        for (double v : c) maxAbs = std::max(maxAbs, std::fabs(v));
-        return certifiedFirstRoot(cf.data(), d, 0.0, 1.0, kFloatUnit * maxAbs, opt);
-      });
-  const auto local = certainAnswersAreExact(
+  const Certified local = certainAnswersAreExact(
       [](const std::vector<float>& cf, const std::vector<double>& c, int d, const CertifiedOptions& opt) {
         std::vector<double> bounds(c.size());
         for (std::size_t k = 0; k < c.size(); ++k) bounds[k] = kFloatUnit * std::fabs(c[k]);
         return certifiedFirstRoot(cf.data(), d, 0.0, 1.0, bounds.data(), opt);
       });
+  const Certified& uniform = uniformBoundCount();
   std::printf("per-coefficient bounds: %d of %d rays certain in float (one bound: %d)\n", local.certain, local.total,
               uniform.certain);
   EXPECT_GT(local.certain, uniform.certain);

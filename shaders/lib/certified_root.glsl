@@ -11,7 +11,8 @@
 // end f grows like depth^d), and one bound for all, max|c|'s rounding, swamped the small
 // coefficients near the surface that decide the root (Barth at 512² without fp64: ~20% of
 // the rays uncertain; shaders/README.md has the figures).
-// Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, newtonBisection).
+// Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, signChanges, firstPolygonZero,
+// newtonBisection).
 //
 // LOCAL_BOUNDS (GpuRenderer::localBounds): 1 in float up to degree 31, one bound per coefficient
 // (BOUND(e) is an array, AT(e, k) its entry k); else one bound for all (a scalar), the CPU
@@ -97,11 +98,16 @@ bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
   return all;
 }
 
+#if LOCAL_BOUNDS
+// root_finder.glsl's signChanges and firstPolygonZero with a threshold per coefficient (GLSL
+// has no generic functions, and an array of one threshold would cost the plain finder's arrays
+// registers): sign changes over certain signs; the position in [0, 1] of the control
+// polygon's first zero over them, -1 when every sign is c_0's, certain, 0 when c_0's is not.
 int certainSignChanges(REAL c[MAX_COEFFS], BOUND(e)) {
   int changes = 0;
-  int last = signOf(c[0], REAL(AT(e, 0)));
+  int last = signOf(c[0], REAL(e[0]));
   for (int k = 1; k <= MAX_DEGREE; ++k) {
-    int s = signOf(c[k], REAL(AT(e, k)));
+    int s = signOf(c[k], REAL(e[k]));
     if (s != 0) {
       if (last != 0 && s != last) ++changes;
       last = s;
@@ -110,18 +116,15 @@ int certainSignChanges(REAL c[MAX_COEFFS], BOUND(e)) {
   return changes;
 }
 
-// root_finder.glsl's firstPolygonZero with a bound per coefficient: the position in [0, 1] of
-// the control polygon's first zero over certain signs; -1 when every sign is c_0's, certain;
-// 0 when c_0's sign is not certain.
 REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) {
   const int d = MAX_DEGREE;
-  int s0 = signOf(c[0], REAL(AT(e, 0)));
+  int s0 = signOf(c[0], REAL(e[0]));
   if (s0 == 0) return REAL(0.0);
   int found = -1;
   bool onZero = false;
   REAL here = REAL(0.0), next = REAL(0.0);
   for (int k = 0; k < d; ++k) {
-    int s1 = signOf(c[k + 1], REAL(AT(e, k + 1)));
+    int s1 = signOf(c[k + 1], REAL(e[k + 1]));
     if (found < 0 && s1 != s0) {
       found = k;
       onZero = s1 == 0;
@@ -132,6 +135,10 @@ REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) {
   if (found < 0) return REAL(-1.0);
   return onZero ? REAL(found + 1) / REAL(d) : (REAL(found) + here / (here - next)) / REAL(d);
 }
+#else
+int certainSignChanges(REAL c[MAX_COEFFS], BOUND(e)) { return signChanges(c, REAL(e)); }
+REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) { return firstPolygonZero(c, REAL(e)); }
+#endif
 
 // Whether the first root lies within δ of w, checked on base (r on [a, b]) when every part
 // before lo is excluded and w - δ <= lo: then [w - δ, lo) holds no root, and certain, opposite

@@ -36,6 +36,17 @@ Camera turnedAboutUp(const Camera& camera, double turns) {
   return turned;
 }
 
+const char* pixelGridName(PixelGrid grid) { return grid == PixelGrid::Corners ? "corners" : "centers"; }
+
+bool parsePixelGrid(const std::string& name, PixelGrid& grid) {
+  for (PixelGrid g : {PixelGrid::Centers, PixelGrid::Corners})
+    if (name == pixelGridName(g)) {
+      grid = g;
+      return true;
+    }
+  return false;
+}
+
 ImageView imageView(const Camera& camera, int width, int height) {
   ImageView view{camera, static_cast<double>(width) / height};
   view.camera.pixelGrid = PixelGrid::Centers;

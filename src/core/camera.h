@@ -3,6 +3,8 @@
 
 #include <glm/vec3.hpp>
 
+#include <string>
+
 namespace sc {
 
 enum class Projection { Perspective, Orthographic };
@@ -13,6 +15,11 @@ enum class Projection { Perspective, Orthographic };
 // picture jsurf draws to the pixel: a ring one or two pixels wide moved by half a pixel at
 // the border matched jsurf's with coverage IoU 0.74, and 1.0 on its grid).
 enum class PixelGrid { Centers, Corners };
+
+// "centers" or "corners": the name scene files, SURFER files (surfcast_pixel_grid) and the
+// Python package give a grid; parsePixelGrid returns false for any other name.
+const char* pixelGridName(PixelGrid grid);
+bool parsePixelGrid(const std::string& name, PixelGrid& grid);
 
 struct Camera {
   Projection projection = Projection::Perspective;

@@ -154,16 +154,6 @@ template <class Real> [[gnu::always_inline]] inline void split(Real* c, int d, d
   }
 }
 
-// The same split of a bound array (non-negative, in double; LocalBound).
-[[gnu::always_inline]] inline void splitDouble(double* c, int d, double t, double* left) {
-  const double s = 1.0 - t;
-  left[0] = c[0];
-  for (int level = 1; level <= d; ++level) {
-    for (int i = 0; i <= d - level; ++i) c[i] = s * c[i] + t * c[i + 1];
-    left[level] = c[0];
-  }
-}
-
 // r(t) by de Casteljau (convex, so its rounding stays within d levels of the split's).
 // N: the arrays' capacity, > d (the degree-specialised finders use d + 1).
 template <class Real, int N = kMaxBernsteinDegree + 1>
@@ -250,11 +240,11 @@ template <class Real, int N> struct LocalBound {
   }
   void split(const Real* c, int d, double t, LocalBound& left, LocalBound& right) const {
     right.e = carried(c, d);
-    certified::splitDouble(right.e.data(), d, t, left.e.data());
+    certified::split(right.e.data(), d, t, left.e.data()); // split<double>: the bounds are doubles
   }
   double evaluation(const Real* c, int d, double t) const {
     std::array<double, N> f = carried(c, d), unused{};
-    certified::splitDouble(f.data(), d, t, unused.data());
+    certified::split(f.data(), d, t, unused.data());
     return f[0];
   }
 };

@@ -226,8 +226,7 @@ void readView(Reader& r, Scene& s) {
   cam.pixelGrid = PixelGrid::Corners;
   if (r.has("surfcast_pixel_grid")) {
     const std::string grid = r.text("surfcast_pixel_grid");
-    if (grid == "centers") cam.pixelGrid = PixelGrid::Centers;
-    else if (grid != "corners")
+    if (!parsePixelGrid(grid, cam.pixelGrid))
       throw SceneError(r.file(), r.line("surfcast_pixel_grid"),
                        "surfcast_pixel_grid '" + grid + "': expected centers or corners");
   }
@@ -368,7 +367,7 @@ std::string sceneToJsurf(const Scene& scene) {
   out << "camera_type=ORTHOGRAPHIC_CAMERA\ncamera_height=" << exactDecimal(height / radius) << "\n";
   // SURFER samples the view on its own grid (pixel corners: PixelGrid), half a pixel from
   // Surfcast's at the border; Surfcast keeps the scene's.
-  if (cam.pixelGrid == PixelGrid::Centers) out << "surfcast_pixel_grid=centers\n";
+  if (cam.pixelGrid != PixelGrid::Corners) out << "surfcast_pixel_grid=" << pixelGridName(cam.pixelGrid) << "\n";
   writeMaterial(out, "front", scene.shading.front);
   writeMaterial(out, "back", scene.shading.back);
   // Surfcast's lights are directions in camera space; jsurf's are points there, so each goes

@@ -178,9 +178,8 @@ void readCamera(const Reader& r, const toml::table& t, Scene& s) {
   if (const toml::node* n = t.get("eye")) cam.eye = r.vec3(*n, "camera eye");
   if (const toml::node* n = t.get("up")) cam.up = r.vec3(*n, "camera up");
   if (const toml::node* n = t.get("pixel_grid")) {
-    const std::string grid = r.string(*n, "camera pixel_grid");
-    if (grid == "corners") cam.pixelGrid = PixelGrid::Corners;
-    else if (grid != "centers") r.fail(*n, "camera pixel_grid must be \"centers\" or \"corners\" (jsurf's)");
+    if (!parsePixelGrid(r.string(*n, "camera pixel_grid"), cam.pixelGrid))
+      r.fail(*n, "camera pixel_grid must be \"centers\" or \"corners\" (jsurf's)");
   }
   s.camera = cam;
 }
@@ -366,7 +365,7 @@ std::string sceneToToml(const Scene& s) {
                           {"eye", tomlVector(c.eye)},
                           {"target", tomlVector(c.target)},
                           {"up", tomlVector(c.up)}});
-  if (c.pixelGrid == PixelGrid::Corners) root["camera"].as_table()->insert("pixel_grid", "corners");
+  if (c.pixelGrid != PixelGrid::Centers) root["camera"].as_table()->insert("pixel_grid", pixelGridName(c.pixelGrid));
   toml::array lights;
   for (const Light& l : s.shading.lights)
     lights.push_back(toml::table{{"direction", tomlVector(l.direction)}, {"color", tomlVector(l.color)}});

@@ -256,11 +256,10 @@ void bindValues(py::module_& m) {
           "Height of the view in world units; setting it makes the camera orthographic.")
       .def_property_readonly("orthographic", [](const Camera& c) { return c.projection == Projection::Orthographic; })
       .def_property(
-          "pixel_grid", [](const Camera& c) { return c.pixelGrid == PixelGrid::Corners ? "corners" : "centers"; },
+          "pixel_grid", [](const Camera& c) { return pixelGridName(c.pixelGrid); },
           [](Camera& c, const std::string& grid) {
-            if (grid != "centers" && grid != "corners")
+            if (!parsePixelGrid(grid, c.pixelGrid))
               throw py::value_error("pixel_grid '" + grid + "': expected 'centers' or 'corners' (jsurf's)");
-            c.pixelGrid = grid == "corners" ? PixelGrid::Corners : PixelGrid::Centers;
           },
           "Where pixels sample the view: 'centers' (pixel x at (x + 0.5) / W) or 'corners' (at x / (W - 1), as "
           "jsurf and SURFER do; .jsurf files open so).");
