@@ -59,6 +59,7 @@ set(app_sources
   app/export_command.cpp
   app/diff_command.cpp
   app/render_session.cpp
+  app/renderer_choice.cpp
   app/frame_sequence.cpp
   app/view_command.cpp
   app/viewer/orbit_camera.cpp

@@ -34,6 +34,8 @@ surfcast_gtest(surfcast_unit_tests
   scene_test.cpp
   image_compare_test.cpp
   jsurf_test.cpp
+  renderer_choice_test.cpp
+  ${PROJECT_SOURCE_DIR}/src/app/renderer_choice.cpp
 )
 target_link_libraries(surfcast_unit_tests PRIVATE surfcast_render_cpu)
 gtest_discover_tests(surfcast_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

@@ -61,6 +61,8 @@ std::unique_ptr<platform::GlContext> openHeadlessContext(const std::string& gl, 
 
 bool gpuBuiltIn() { return true; }
 
+bool hardwareGpuPresent() { return platform::hasHardwareEglDevice(); }
+
 std::string describeRenderer() {
   try {
     const auto context = platform::createHeadlessContext();

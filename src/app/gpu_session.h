@@ -13,16 +13,21 @@
 namespace sc::app {
 
 struct RendererChoice {
-  std::string renderer = "gpu"; // gpu | cpu (a GL-free build makes cpu the default)
-  std::string gl = "auto";      // auto | egl | osmesa
+  std::string renderer = "auto"; // auto | gpu | cpu (app/render_session.h says what auto picks)
+  std::string gl = "auto";       // auto | egl | osmesa
   std::string precision = "auto";
-  bool glDebug = false; // --gl-debug: the driver's KHR_debug messages on stderr
+  bool glDebug = false;        // --gl-debug: the driver's KHR_debug messages on stderr
+  bool glOptionsGiven = false; // --gl, --precision or --gl-debug given: auto means the GPU
+  int frames = 1;              // frames the command will render (auto weighs GL's start-up by them)
 };
 
 // Whether this build has the GPU renderer (SURFCAST_WITH_GL).
 bool gpuBuiltIn();
-// The renderer --renderer defaults to: "gpu" where it is built in, else "cpu".
-inline std::string defaultRenderer() { return gpuBuiltIn() ? "gpu" : "cpu"; }
+// The renderer --renderer defaults to: "auto" where the GPU renderer is built in, else "cpu".
+inline std::string defaultRenderer() { return gpuBuiltIn() ? "auto" : "cpu"; }
+// Whether a hardware GPU is there (an EGL device that is not a software rasterizer); false in a
+// build without GL.
+bool hardwareGpuPresent();
 
 // A headless GL context and the GPU renderer, made once for the life of a command.
 class GpuSession {
@@ -47,7 +52,7 @@ struct GpuBenchOptions {
   std::string gl = "auto";
   bool glDebug = false;
   std::string precision = "auto";
-  std::vector<int> tileSizes{-1};    // RenderRequest::tileSize, a row each (0: by degree, -1: off)
+  std::vector<int> tileSizes{-1}; // RenderRequest::tileSize, a row each (0: by degree, -1: off)
   int frames = 10;
   std::vector<std::string> sizes;    // "WxH"
   std::vector<std::string> surfaces; // gallery names

@@ -29,8 +29,9 @@ public:
     m_choice.renderer = defaultRenderer();
     m_sub
         ->add_option("--renderer", m_choice.renderer,
-                     "Renderer: gpu (GLSL, headless EGL or OSMesa) or cpu (double precision)")
-        ->check(CLI::IsMember({"cpu", "gpu"}))
+                     "Renderer: auto (the GPU where there is one; with only a software GL, whichever is "
+                     "estimated faster for the image), gpu (GLSL, headless EGL or OSMesa) or cpu (certified double)")
+        ->check(CLI::IsMember({"auto", "cpu", "gpu"}))
         ->capture_default_str();
     m_sub
         ->add_option("--precision", m_choice.precision,
@@ -65,6 +66,8 @@ public:
   }
 
   int run() override {
+    // Options that only the GPU renderer reads: given, auto means the GPU.
+    m_choice.glOptionsGiven = m_sub->count("--gl") + m_sub->count("--precision") + m_sub->count("--gl-debug") > 0;
     const Scene scene = m_scene.resolve();
     int width = 0, height = 0;
     m_scene.imageSize(width, height);
@@ -91,6 +94,7 @@ private:
     const FrameSequence seq(m_sequence, output);
     std::optional<CompiledScene> first =
         compileScene(seq.frameScene(scene, seq.first()), wants("roots")); // fails before GL
+    m_choice.frames = seq.last() - seq.first() + 1;
     RenderSession session(m_choice);
     ProgressBar bar(seq.last() - seq.first() + 1);
     const auto t0 = Clock::now();
@@ -123,9 +127,9 @@ private:
     req.layers = m_scene.layers;
     req.rootLayers = wants("roots");
     const RenderResult result = session.render(req);
-    io::writeImage(output, m_aov.empty() ? result.color : withAovs(result),
-                   renderMetadata(scene, compiled.degree, width, height, m_aa, m_choice.renderer, m_scene.layers),
-                   channelNames());
+    io::Metadata metadata = renderMetadata(scene, compiled.degree, width, height, m_aa, session.used(), m_scene.layers);
+    if (!session.autoChoice().empty()) metadata.emplace_back("surfcast:renderer-choice", session.autoChoice());
+    io::writeImage(output, m_aov.empty() ? result.color : withAovs(result), metadata, channelNames());
     if (result.stats.estimatedRelativeError > kAccuracyWarning)
       std::fprintf(stderr,
                    "surfcast: warning: at degree %d the frustum form is accurate only to ~%.0e relative here "
@@ -141,6 +145,8 @@ private:
               ? " (first use: includes building the shader programs; surfcast bench gives steady frames)"
               : "",
           1e3 * result.stats.raySeconds, session.description().c_str());
+    if (m_verbose && !session.autoChoice().empty())
+      std::fprintf(stderr, "surfcast: renderer %s\n", session.autoChoice().c_str());
     if (m_verbose && result.stats.certified) {
       std::fprintf(stderr, "surfcast: certified: %lld rays, %.4f%% repaired in higher precision, %.4f%% undecided",
                    result.stats.rays, 100.0 * result.stats.repairedFraction(),

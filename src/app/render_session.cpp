@@ -1,6 +1,7 @@
 #include "app/render_session.h"
 
 #include "app/exit_codes.h"
+#include "app/renderer_choice.h"
 #include "core/frustum.h"
 
 #include <cstdio>
@@ -8,12 +9,27 @@
 
 namespace sc::app {
 
-RenderSession::RenderSession(const RendererChoice& choice) {
-  if (choice.renderer == "gpu") m_gpu = openGpuSession(choice);
+RenderSession::RenderSession(const RendererChoice& choice) : m_choice(choice) {
+  bool gpu = choice.renderer == "gpu";
+  if (choice.renderer == "auto" && gpuBuiltIn()) {
+    gpu = choice.glOptionsGiven || hardwareGpuPresent();
+    m_undecided = !gpu;
+  }
+  if (gpu) m_gpu = openGpuSession(choice);
+}
+
+void RenderSession::decide(const RenderRequest& req) {
+  m_undecided = false;
+  const double samples = static_cast<double>(req.width) * req.height * req.supersampling * req.supersampling;
+  const RendererEstimate e = estimateOnSoftwareGl(req.degree, samples, m_choice.frames);
+  m_autoChoice = describeAutoChoice(e);
+  if (!e.cpuFaster()) m_gpu = openGpuSession(m_choice);
 }
 
 RenderResult RenderSession::render(const RenderRequest& req) {
   try {
+    if (m_undecided) decide(req);
+    m_used = "cpu";
     if (!m_gpu) return m_cpu.render(req);
     if (req.degree > m_gpu->maxDegree()) {
       if (!m_warned)
@@ -22,6 +38,7 @@ RenderResult RenderSession::render(const RenderRequest& req) {
       m_warned = true;
       return m_cpu.render(req);
     }
+    m_used = "gpu";
     return m_gpu->render(req);
   } catch (const CameraError& e) {
     throw UserError{kExitBadInput, std::string("camera: ") + e.what()};

@@ -13,6 +13,8 @@ const char* const kNoGl = "this surfcast was built without GL (SURFCAST_WITH_GL=
 
 bool gpuBuiltIn() { return false; }
 
+bool hardwareGpuPresent() { return false; }
+
 std::string describeRenderer() { return std::string("cpu only: ") + kNoGl; }
 
 std::unique_ptr<GpuSession> openGpuSession(const RendererChoice&) {

@@ -33,6 +33,24 @@ glm::dvec3 worldLightDirection(const Light& light, const CameraFrame& frame) {
                         light.direction.z * frame.forward);
 }
 
+namespace {
+
+// x^s for the specular term: by repeated squaring where s is a whole number up to 1024 (the
+// materials of our gallery and of SURFER files are), else std::pow. pow was 4.4% of a CPU render
+// of Barth's sextic; six to ten multiplications are a tenth of that. Both round within a few
+// ulps of x^s, far below the 1/255 of a colour step.
+double specularPower(double x, double s) {
+  if (!(s >= 0.0 && s <= 1024.0 && s == std::floor(s))) return std::pow(x, s);
+  double result = 1.0;
+  for (auto n = static_cast<unsigned>(s); n > 0; n >>= 1) {
+    if (n & 1u) result *= x;
+    x *= x;
+  }
+  return result;
+}
+
+} // namespace
+
 glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dvec3 gradient, const glm::dvec3& toEye) {
   bool back = false;
   const glm::dvec3 n = facingNormal(gradient, toEye, back);
@@ -43,7 +61,7 @@ glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dv
     const double diffuse = std::max(glm::dot(n, l), 0.0);
     if (diffuse <= 0.0) continue;
     const glm::dvec3 h = glm::normalize(l + toEye);
-    const double specular = std::pow(std::max(glm::dot(n, h), 0.0), mat.shininess);
+    const double specular = specularPower(std::max(glm::dot(n, h), 0.0), mat.shininess);
     color += light.color * (mat.diffuse * diffuse * mat.color + mat.specular * specular);
   }
   return glm::clamp(color, 0.0, 1.0);

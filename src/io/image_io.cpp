@@ -112,10 +112,13 @@ std::vector<std::uint8_t> quantize8(const Image& image) {
   // alpha where alpha > 0, as OpenImageIO writes it. Then clamp, scale and round.
   std::vector<std::uint8_t> bytes(image.pixels.size());
   const std::size_t channels = static_cast<std::size_t>(image.channels);
-  for (std::size_t i = 0; i < bytes.size(); ++i) {
-    float v = image.pixels[i];
-    if (channels == 4 && i % 4 != 3 && image.pixels[i - i % 4 + 3] > 0.0f) v /= image.pixels[i - i % 4 + 3];
-    bytes[i] = static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+  const auto byteOf = [](float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
+  for (std::size_t p = 0; p < bytes.size(); p += channels) {
+    const float* in = image.pixels.data() + p;
+    // Opaque pixels (most of an image) skip the division: x / 1 is x.
+    const float alpha = channels == 4 ? in[3] : 1.0f;
+    const bool divide = channels == 4 && alpha > 0.0f && alpha != 1.0f;
+    for (std::size_t c = 0; c < channels; ++c) bytes[p + c] = byteOf(divide && c != 3 ? in[c] / alpha : in[c]);
   }
   return bytes;
 }

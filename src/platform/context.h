@@ -35,6 +35,10 @@ public:
 // points. Auto tries EGL (device, then surfaceless, then the default display), then OSMesa.
 std::unique_ptr<GlContext> createHeadlessContext(Backend backend = Backend::Auto);
 
+// Whether EGL lists a device that is not Mesa's software rasterizer (EGL_MESA_device_software):
+// a hardware GPU. Needs no display or context (a few ms), so `--renderer auto` can ask it first.
+bool hasHardwareEglDevice();
+
 // "GL_RENDERER / GL_VERSION" of the current context.
 std::string rendererString();
 

@@ -142,6 +142,8 @@ std::vector<EGLDeviceEXT> devices() {
 
 } // namespace
 
+bool hasHardwareEglDevice() { return !devices().empty(); }
+
 namespace detail {
 
 std::unique_ptr<GlContext> createEglContext(std::string& why) {
