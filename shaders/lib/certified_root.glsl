@@ -186,6 +186,11 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
   BOUND(rightBound);
   REAL lo = a, hi = b, t = REAL(-1.0);
   bool isolated = false;
+  // A root at w whose certainty rests on pinnedByBase at [pinLo, w] (its one call site is after
+  // the loop: llvmpipe runs the body of an `if` for the whole group of 8 pixels, whatever the
+  // mask, so a check written in the loop cost every pixel two evaluations a step).
+  bool pin = false;
+  REAL pinLo = a, pinW = a, pinNext = b;
   for (int step = 0; step < maxSteps; ++step) {
     t = certainPolygonZero(c, e);
     bool restart = t < REAL(0.0);
@@ -193,16 +198,24 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
     REAL width = hi - lo;
     if (!restart) {
       if (t == REAL(0.0)) { // r(lo)'s sign is uncertain: a root at lo?
-        certain = pinnedByBase(base, baseBound, a, b, lo, lo, delta);
-        next = lo + delta;
-        return lo;
+        pin = true;
+        pinLo = lo;
+        pinW = lo;
+        pinNext = lo + delta;
+        break;
       }
       bool bracket = signOf(c[0], REAL(AT(e, 0))) * signOf(c[d], AT(e, d)) < 0;
       if (width <= tolerance) {
         REAL w = lo + t * width;
-        certain = bracket || pinnedByBase(base, baseBound, a, b, lo, w, delta);
-        next = bracket ? hi : max(hi, w + delta);
-        return w;
+        if (bracket) {
+          next = hi;
+          return w;
+        }
+        pin = true;
+        pinLo = lo;
+        pinW = w;
+        pinNext = max(hi, w + delta);
+        break;
       }
       if (bracket && certainSignChanges(c, e) == 1) { isolated = true; break; }
     }
@@ -233,33 +246,36 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
       lo = mid;
     }
   }
-  next = hi;
-  if (!isolated) { // out of steps
-    certain = false;
-    t = certainPolygonZero(c, e);
-    return t >= REAL(0.0) ? lo + t * (hi - lo) : REAL(-1.0);
+  if (!pin) {
+    next = hi;
+    if (!isolated) { // out of steps
+      certain = false;
+      t = certainPolygonZero(c, e);
+      return t >= REAL(0.0) ? lo + t * (hi - lo) : REAL(-1.0);
+    }
+    REAL width = hi - lo;
+    REAL local = newtonBisection(c, t, tolerance / width);
+    REAL w = lo + local * width;
+    if (width <= 2.0 * delta) return w;
+    // The only root of [lo, hi] (all signs certain, one change) lies within δ of w if r has
+    // c_0's sign at w - δ and c_d's at w + δ, for certain; else pinnedByBase may certify it,
+    // and [lo, hi] may then hold more roots: only w ± δ has certain signs.
+    bool pinned = allSignsCertain(c, e);
+    if (pinned) {
+      int s0 = signOf(c[0], REAL(AT(e, 0)));
+      REAL l = local - delta / width, r = local + delta / width;
+      bool leftOk = l <= REAL(0.0) || signOf(evaluateBernstein(c, l), REAL(evaluationBound(c, e, l))) == s0;
+      bool rightOk = r >= REAL(1.0) || signOf(evaluateBernstein(c, r), REAL(evaluationBound(c, e, r))) == -s0;
+      pinned = leftOk && rightOk;
+    }
+    if (pinned) return w;
+    pinLo = lo;
+    pinW = w;
+    pinNext = w + delta;
   }
-  REAL width = hi - lo;
-  REAL local = newtonBisection(c, t, tolerance / width);
-  REAL w = lo + local * width;
-  if (width <= 2.0 * delta) return w;
-  // The only root of [lo, hi] (all signs certain, one change) lies within δ of w if r has
-  // c_0's sign at w - δ and c_d's at w + δ, for certain.
-  if (!allSignsCertain(c, e)) {
-    certain = pinnedByBase(base, baseBound, a, b, lo, w, delta);
-    next = w + delta; // [lo, hi] may hold more roots: only w ± δ has certain signs
-    return w;
-  }
-  int s0 = signOf(c[0], REAL(AT(e, 0)));
-  REAL l = local - delta / width, r = local + delta / width;
-  bool leftOk = l <= REAL(0.0) || signOf(evaluateBernstein(c, l), REAL(evaluationBound(c, e, l))) == s0;
-  bool rightOk = r >= REAL(1.0) || signOf(evaluateBernstein(c, r), REAL(evaluationBound(c, e, r))) == -s0;
-  certain = leftOk && rightOk;
-  if (!certain) {
-    certain = pinnedByBase(base, baseBound, a, b, lo, w, delta);
-    next = w + delta;
-  }
-  return w;
+  certain = pinnedByBase(base, baseBound, a, b, pinLo, pinW, delta);
+  next = pinNext;
+  return pinW;
 }
 
 REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bound), REAL tolerance, REAL delta,
