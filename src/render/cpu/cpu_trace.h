@@ -75,7 +75,11 @@ struct PixelHit {
 };
 
 // Certified root finding on the CPU: double, then double-double for the uncertain rays.
-inline constexpr double kDoubleTolerance = 1e-12;
+// The tolerance: the bracket width in w at which subdivision and Newton stop, 1e-9 of the depth
+// range (~3e-9 R; the certificate is δ below, the agreement tests ask 1e-3 R). At 1e-12 Newton
+// took 9.0 steps a hit on Endraß's octic, most of them halvings below the noise of r in double;
+// at 1e-9 3.2, for the same image (surfcast diff: 0 pixels differ).
+inline constexpr double kDoubleTolerance = 1e-9;
 inline constexpr double kDoublePositionWidth = 1e-6; // δ in w: 1e-6 of the clip depth range, ~3e-6 R
 
 // S_ik = Σ_j N_qj g_ijk and S'_ik = Σ_j N'_qj g_ijk for row q, and the bound rows.
