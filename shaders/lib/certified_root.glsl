@@ -186,9 +186,10 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
   BOUND(rightBound);
   REAL lo = a, hi = b, t = REAL(-1.0);
   bool isolated = false;
-  // A root at w whose certainty rests on pinnedByBase at [pinLo, w] (its one call site is after
+  // A root at w whose certainty rests on pinnedByBase at [pinLo, w]. Its one call site is after
   // the loop: llvmpipe runs the body of an `if` for the whole group of 8 pixels, whatever the
-  // mask, so a check written in the loop cost every pixel two evaluations a step).
+  // mask, so the two calls written in the loop cost every pixel four evaluations (and their
+  // bounds) a step; Sarti's dodecic at 512x512: 191-193 -> 161-174 ms.
   bool pin = false;
   REAL pinLo = a, pinW = a, pinNext = b;
   for (int step = 0; step < maxSteps; ++step) {

@@ -5,9 +5,10 @@
 // On a software rasterizer both renderers run on the same CPU cores, so what decides is the
 // work per sample of each at the request's degree, and the GL start-up that only the GPU
 // renderer pays: the EGL display, the context, the programs from Mesa's shader cache, and a
-// first frame that costs about two steady ones (first-touch of its targets). A one-shot render
-// of Barth's sextic at 512x512 is so 0.16 s on the CPU against 0.22-0.34 s through llvmpipe; a
-// turntable's later frames cost only the steady frame, where llvmpipe is ~1.6x faster.
+// first frame that costs 1.4-2 steady ones (the programs' first use, first-touch of its
+// targets). A one-shot render of Barth's sextic at 512x512 is so 0.16 s on the CPU against
+// 0.22-0.34 s through llvmpipe; a turntable's later frames cost only the steady frame, where
+// llvmpipe is ~1.6x faster.
 #pragma once
 
 #include <string>
