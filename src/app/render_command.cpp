@@ -96,7 +96,7 @@ private:
         compileScene(seq.frameScene(scene, seq.first()), wants("roots")); // fails before GL
     m_choice.frames = seq.last() - seq.first() + 1;
     RenderSession session(m_choice);
-    ProgressBar bar(seq.last() - seq.first() + 1);
+    ProgressBar bar(m_choice.frames);
     const auto t0 = Clock::now();
     int rendered = 0, skipped = 0;
     for (int f = seq.first(); f <= seq.last(); ++f) {

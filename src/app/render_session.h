@@ -23,20 +23,21 @@ public:
   // above the GPU driver's limit use the CPU renderer, with a one-line warning.
   RenderResult render(const RenderRequest& request);
   // "cpu", or "gpu: EGL surfaceless, llvmpipe ... / 4.5 ..." once a context exists.
-  const std::string& description() const { return m_gpu ? m_gpu->description() : m_cpuDescription; }
+  const std::string& description() const { return m_gpu ? m_gpu->description() : kCpuDescription; }
   // The renderer that drew the last request: "cpu" or "gpu" (surfcast:renderer in the metadata).
   const std::string& used() const { return m_used; }
   // How auto decided ("" unless --renderer auto decided by estimate): surfcast:renderer-choice.
   const std::string& autoChoice() const { return m_autoChoice; }
 
 private:
+  inline static const std::string kCpuDescription = "cpu";
+
   void decide(const RenderRequest& request);
 
   RendererChoice m_choice;
   bool m_undecided = false; // auto on a software rasterizer: decided by the first request
   std::unique_ptr<GpuSession> m_gpu;
   CpuRenderer m_cpu;
-  std::string m_cpuDescription = "cpu";
   std::string m_used;
   std::string m_autoChoice;
   bool m_warned = false;
