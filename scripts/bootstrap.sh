@@ -8,14 +8,15 @@ SURFCAST_BUILD=${SURFCAST_BUILD:-$SURFCAST_ROOT/build}
 # Build tools; the libraries of core and the CPU renderer; GL headers, EGL and OSMesa, and
 # Mesa's drivers (llvmpipe) so the GPU renderer runs headless on a machine without a GPU;
 # GLFW for windows, and Xvfb so the window tests run without a display; FLINT (exact integers)
-# for the tests' certified root oracle. ccache: the GL-free build (scripts/test-without-gl)
+# for the tests' certified root oracle; Highway's headers (the CPU renderer's SIMD root finder;
+# headers only, nothing of it at run time). ccache: the GL-free build (scripts/test-without-gl)
 # and rebuilds reuse the objects that do not change.
 SURFCAST_PACKAGES=(
   build-essential cmake ninja-build pkg-config ccache
   libglm-dev libcli11-dev libtomlplusplus-dev libopenimageio-dev libpng-dev libgtest-dev
   libgl-dev libegl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
   libglfw3-dev xvfb xauth libimgui-dev libstb-dev
-  libflint-dev
+  libflint-dev libhwy-dev
 )
 
 surfcast_install_packages() {

@@ -26,21 +26,16 @@ namespace {
 
 using namespace cpu;
 
-// The first hit of pixel (p, q) and its world gradient, if any.
-bool tracePixel(const TraceContext& ctx, RowScratch& rs, int p, int q, PixelHit& hit, RayCounts& counts) {
-  RayAnswer a;
-  if (!traceRay(ctx, rs, p, q, a, counts)) return false;
-  hit = worldHit(ctx, p, q, a);
-  return true;
-}
-
-void traceRow(const TraceContext& ctx, int q, RowScratch& rs, RayCounts& counts) {
+void traceRow(const TraceContext& ctx, int q, RowScratch& rs, std::vector<RayAnswer>& answers, RayCounts& counts) {
   contractRow(ctx, q, rs);
+  answers.resize(static_cast<std::size_t>(ctx.target.width));
+  traceRowRays(ctx, rs, q, answers.data(), counts);
   const CameraFrame frame{ctx.map.right(), ctx.map.up(), ctx.map.forward()};
   const glm::dvec4 bg = ctx.shading.background;
   for (int p = 0; p < ctx.target.width; ++p) {
+    const bool found = answers[static_cast<std::size_t>(p)].found;
     PixelHit hit;
-    const bool found = tracePixel(ctx, rs, p, q, hit, counts);
+    if (found) hit = worldHit(ctx, p, q, answers[static_cast<std::size_t>(p)]);
     if (ctx.target.color) {
       float* px = ctx.target.color->at(p, q);
       const glm::dvec3 rgb = found ? shadeHit(ctx.shading, frame, hit.gradient, hit.toEye) : glm::dvec3(bg);
@@ -71,7 +66,8 @@ void traceImage(const TraceContext& ctx, int threads, RenderStats& stats) {
   const auto worker = [&] {
     RowScratch rs;
     RayCounts counts;
-    for (int q; (q = nextRow.fetch_add(1)) < ctx.target.height;) traceRow(ctx, q, rs, counts);
+    std::vector<RayAnswer> answers;
+    for (int q; (q = nextRow.fetch_add(1)) < ctx.target.height;) traceRow(ctx, q, rs, answers, counts);
     const std::lock_guard<std::mutex> lock(mutex);
     total.hits += counts.hits;
     total.steps += counts.steps;

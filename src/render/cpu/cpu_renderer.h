@@ -2,7 +2,8 @@
 //
 // Per frame: G from the formula (core/frustum_form.h). Per row q: S_ik = Σ_j N_qj g_ijk (and
 // S'_ik with N'), (d+1)^3 once per row. Per pixel p: c_k = Σ_i M_pi S_ik, (d+1)^2; the first
-// root in the clip interval, certified (core/certified_root.h): in double, redone in
+// root in the clip interval, certified (core/certified_root.h, run over a row's rays in the
+// lanes of SIMD vectors: batch_root.h, the same answers bit for bit): in double, redone in
 // double-double, and, where G itself cannot decide (its measured error, FrustumForm::stageError),
 // from the ray's polynomial computed from the formula without G (core/ray_polynomial.h); the
 // exact normal from the Bernstein form (or ∇f there); two-sided Blinn-Phong (core/shading.h).

@@ -2,6 +2,7 @@
 
 #include "core/certified_root.h"
 #include "core/frustum.h"
+#include "render/cpu/batch_root.h"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -112,31 +113,36 @@ CertifiedRoot traceExact(const TraceContext& ctx, RowScratch& rs, double u, doub
 
 } // namespace
 
-bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& answer, RayCounts& counts,
-              double from) {
+double contractRay(const TraceContext& ctx, const RowScratch& rs, int p, double* c, std::size_t stride) {
+  const int n = ctx.form.size();
+  const double* mp = ctx.columns.row(p);
+  // Summed in a local array (registers), stored once: c may be a strided column of a batch.
+  std::array<double, kMaxBernsteinDegree + 1> sum{};
+  for (int i = 0; i < n; ++i) {
+    const double* s = rs.s.data() + i * n;
+    for (int k = 0; k < n; ++k) sum[static_cast<std::size_t>(k)] += mp[i] * s[k];
+  }
+  for (int k = 0; k < n; ++k) c[static_cast<std::size_t>(k) * stride] = sum[static_cast<std::size_t>(k)];
+  // The double G is the double-double one rounded (within the unit's budget) when it is kept.
+  return rayBound(ctx, rs, mp, WorkingPrecision<double>::unit);
+}
+
+namespace {
+
+Interval rayInterval(const TraceContext& ctx, int p, int q, double from) {
+  Interval clip = ctx.map.clipInterval((p + 0.5) / ctx.target.width, (q + 0.5) / ctx.target.height);
+  clip.lo = std::max(clip.lo, from);
+  return clip;
+}
+
+// After the double finder's answer on ray (p, q) (clip, coefficients c): the redo of an
+// uncertain one (double-double, then the formula's ray polynomial), and ∇g at the root.
+bool resolveRay(const TraceContext& ctx, RowScratch& rs, int p, int q, const Interval& clip, const double* c,
+                CertifiedRoot root, RayAnswer& answer, RayCounts& counts) {
   const int d = ctx.form.degree();
   const int n = d + 1;
   const double u = (p + 0.5) / ctx.target.width;
   const double v = (q + 0.5) / ctx.target.height;
-  Interval clip = ctx.map.clipInterval(u, v);
-  clip.lo = std::max(clip.lo, from);
-  answer.found = false;
-  answer.certain = true;
-  answer.touching = false;
-  if (clip.empty()) return false;
-
-  // c_k = Σ_i M_pi S_ik: the ray polynomial r(w) = Σ c_k B_k(w).
-  std::array<double, kMaxBernsteinDegree + 1> c{};
-  const double* mp = ctx.columns.row(p);
-  for (int i = 0; i < n; ++i) {
-    const double* s = rs.s.data() + i * n;
-    for (int k = 0; k < n; ++k) c[static_cast<std::size_t>(k)] += mp[i] * s[k];
-  }
-  ++counts.rays;
-  // The double G is the double-double one rounded (within the unit's budget) when it is kept.
-  const double bound = rayBound(ctx, rs, mp, WorkingPrecision<double>::unit);
-  CertifiedRoot root =
-      certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 200});
   counts.steps += root.steps;
   if (!root.certain() && !ctx.form.extendedCoefficients().empty()) {
     ++counts.repaired;
@@ -165,6 +171,7 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
 
   // ∇g: ∂/∂w from c; ∂/∂u, ∂/∂v from the same contraction with M' and N'.
   std::array<double, kMaxBernsteinDegree + 1> cu{}, cv{};
+  const double* mp = ctx.columns.row(p);
   const double* dmp = ctx.columns.derivativeRow(p);
   for (int i = 0; i < n; ++i) {
     const double* s = rs.s.data() + i * n;
@@ -178,8 +185,64 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
   answer.w = w;
   answer.gu = evaluateBernstein(cu.data(), d, w);
   answer.gv = evaluateBernstein(cv.data(), d, w);
-  answer.gw = evaluateBernsteinDerivative(c.data(), d, w);
+  answer.gw = evaluateBernsteinDerivative(c, d, w);
   return true;
+}
+
+void clearAnswer(RayAnswer& answer) {
+  answer.found = false;
+  answer.certain = true;
+  answer.touching = false;
+}
+
+} // namespace
+
+bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& answer, RayCounts& counts,
+              double from) {
+  const int d = ctx.form.degree();
+  const Interval clip = rayInterval(ctx, p, q, from);
+  clearAnswer(answer);
+  if (clip.empty()) return false;
+  std::array<double, kMaxBernsteinDegree + 1> c{};
+  const double bound = contractRay(ctx, rs, p, c.data(), 1);
+  ++counts.rays;
+  const CertifiedRoot root =
+      certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 200});
+  return resolveRay(ctx, rs, p, q, clip, c.data(), root, answer, counts);
+}
+
+void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* answers, RayCounts& counts) {
+  const int width = ctx.target.width, n = ctx.form.size();
+  RowBatch& b = rs.batch;
+  const std::size_t stride = static_cast<std::size_t>(width);
+  b.c.resize(stride * n);
+  b.a.resize(stride);
+  b.b.resize(stride);
+  b.bound.resize(stride);
+  b.clip.resize(stride);
+  b.roots.resize(stride);
+  for (int p = 0; p < width; ++p) {
+    const Interval clip = rayInterval(ctx, p, q, 0.0);
+    b.clip[static_cast<std::size_t>(p)] = clip;
+    // An empty clip interval: a < b fails, the lanes report no root.
+    b.a[static_cast<std::size_t>(p)] = clip.empty() ? 0.0 : clip.lo;
+    b.b[static_cast<std::size_t>(p)] = clip.empty() ? 0.0 : clip.hi;
+    b.bound[static_cast<std::size_t>(p)] = contractRay(ctx, rs, p, b.c.data() + p, stride);
+  }
+  cpu::firstRootsBatch({n - 1, width, width, b.c.data(), b.a.data(), b.b.data(), b.bound.data()},
+                       {kDoubleTolerance, kDoublePositionWidth, 200}, b.roots.data());
+  std::array<double, kMaxBernsteinDegree + 1> c{};
+  for (int p = 0; p < width; ++p) {
+    RayAnswer& answer = answers[p];
+    answer.p = p;
+    answer.q = q;
+    clearAnswer(answer);
+    const Interval& clip = b.clip[static_cast<std::size_t>(p)];
+    if (clip.empty()) continue;
+    ++counts.rays;
+    for (int k = 0; k < n; ++k) c[static_cast<std::size_t>(k)] = b.c[static_cast<std::size_t>(k) * stride + p];
+    resolveRay(ctx, rs, p, q, clip, c.data(), b.roots[static_cast<std::size_t>(p)], answer, counts);
+  }
 }
 
 void runOnThreads(int threads, const std::function<void()>& worker) {

@@ -3,6 +3,7 @@
 // render/cpu.
 #pragma once
 
+#include "core/certified_root.h"
 #include "core/expr/tape.h"
 #include "core/frustum_form.h"
 #include "core/image.h"
@@ -61,11 +62,19 @@ struct TraceContext {
   TraceTarget target;
 };
 
+// One row's rays for the lockstep finder (traceRowRays): c in structure-of-arrays form.
+struct RowBatch {
+  std::vector<double> c, a, b, bound;
+  std::vector<Interval> clip;
+  std::vector<CertifiedRoot> roots;
+};
+
 struct RowScratch {
   std::vector<double> s, sDerivative;        // S_ik and S'_ik, (d+1)^2
   std::vector<double> bound;                 // max_k Σ_j N_qj |g_ijk|, d+1: the certified bound's rows
   std::vector<DoubleDouble> sExtended;       // S_ik in double-double, filled on the row's first redo
   std::optional<RayPolynomialBuilder> exact; // the rays G cannot certify (created on first use)
+  RowBatch batch;
   int q = -1;
 };
 
@@ -89,6 +98,13 @@ void contractRow(const TraceContext& ctx, int q, RowScratch& rs);
 // certified: double, double-double, then the formula's ray polynomial (cpu_renderer.h).
 bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& answer, RayCounts& counts,
               double from = 0.0);
+
+// The same for every ray of row q from w = 0 (contractRow done): answers[p] for p < width, the
+// double finder run over SIMD lanes (batch_root.h: the same answers as traceRay's).
+void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* answers, RayCounts& counts);
+
+// c_k = Σ_i M_pi S_ik of ray p of row rs.q into c[k * stride]; returns its bound E_0.
+double contractRay(const TraceContext& ctx, const RowScratch& rs, int p, double* c, std::size_t stride);
 
 // Runs worker on `threads` threads (this one among them) and waits for all; the workers share
 // out their work themselves (an atomic counter of rows).
