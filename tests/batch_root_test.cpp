@@ -4,6 +4,7 @@
 // The rays: polynomials of degree 1..40 with known roots (simple, clustered, nearly double,
 // touching, coefficients over decades, none in the interval), on sub-intervals of [0, 1] and
 // bounds from 0 to a certain sign nowhere, in batches whose length is no multiple of a vector.
+#include "core/frustum_form.h"
 #include "render/cpu/batch_root.h"
 #include "support/bernstein_cases.h"
 
@@ -115,6 +116,38 @@ TEST(BatchRoot, EveryTargetGivesTheScalarFindersAnswersBitForBit) {
   EXPECT_GT(found, total / 4);
   EXPECT_GT(uncertain, 40);
   EXPECT_LT(uncertain, total / 3);
+}
+
+// The row contraction on every target against cpu::contractRay's loop (the same sums in the
+// same order), bit for bit, at widths that are no multiple of a vector.
+TEST(BatchRoot, EveryTargetContractsARowAsTheScalarLoopDoes) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> x(-1.0, 1.0);
+  for (int d : {1, 6, 12, 23, 40}) {
+    const int n = d + 1, width = 37 + d;
+    const PixelBasis m = makePixelBasis(width, d);
+    std::vector<double> s(static_cast<std::size_t>(n * n)), beta(static_cast<std::size_t>(n));
+    for (double& v : s) v = x(rng) * std::pow(10.0, 6.0 * x(rng));
+    for (double& v : beta) v = std::fabs(x(rng));
+    const double factor = 3e-15;
+    const std::size_t stride = static_cast<std::size_t>(m.stride);
+    for (std::int64_t target : cpu::batchTargets()) {
+      std::vector<double> c(stride * n, -7.0), bound(stride, -7.0);
+      cpu::contractRaysOn(
+          target, {n, width, stride, s.data(), m.transposed.data(), beta.data(), factor, c.data(), bound.data()});
+      for (int p = 0; p < width; ++p) {
+        const double* mp = m.row(p);
+        double sum = 0.0;
+        for (int i = 0; i < n; ++i) sum += mp[i] * beta[static_cast<std::size_t>(i)];
+        EXPECT_EQ(bound[static_cast<std::size_t>(p)], factor * sum * (1.0 + 1e-6)) << cpu::batchTargetName(target);
+        for (int k = 0; k < n; ++k) {
+          double ck = 0.0;
+          for (int i = 0; i < n; ++i) ck += mp[i] * s[static_cast<std::size_t>(i * n + k)];
+          EXPECT_EQ(c[k * stride + p], ck) << cpu::batchTargetName(target) << " degree " << d << " pixel " << p;
+        }
+      }
+    }
+  }
 }
 
 } // namespace

@@ -365,6 +365,10 @@ PixelBasis makePixelBasis(int count, int degree) {
     bernsteinBasis(degree, t, b.value.data() + p * n);
     bernsteinDerivativeBasis(degree, t, b.derivative.data() + p * n);
   }
+  b.stride = (count + 15) / 16 * 16;
+  b.transposed.assign(n * b.stride, 0.0);
+  for (int p = 0; p < count; ++p)
+    for (std::size_t i = 0; i < n; ++i) b.transposed[i * b.stride + p] = b.value[p * n + i];
   return b;
 }
 

@@ -107,6 +107,11 @@ struct PixelBasis {
   int degree = 0;
   std::vector<double> value;
   std::vector<double> derivative;
+  // M_pi again, i-major (value i of pixel p at transposed[i * stride + p]), stride the count
+  // rounded up to a multiple of 16 and the rest zeros: pixels in the lanes of SIMD vectors
+  // (the CPU renderer's row contraction, render/cpu/batch_root.h).
+  std::vector<double> transposed;
+  int stride = 0;
   const double* row(int p) const { return value.data() + static_cast<std::size_t>(p) * (degree + 1); }
   const double* derivativeRow(int p) const { return derivative.data() + static_cast<std::size_t>(p) * (degree + 1); }
 };

@@ -429,6 +429,26 @@ void FirstRoots(const RayBatch& rays, const CertifiedOptions& opt, CertifiedRoot
   else firstRootsOfDegree<0>(rays, opt, out);
 }
 
+// Lanes over pixels: each lane sums its own pixel's terms in cpu::contractRay's order.
+// Unaligned loads and stores: the rows are std::vectors.
+void ContractRays(const RowContraction& row) {
+  const D d;
+  const int step = lanes();
+  const V grow = hn::Set(d, 1.0 + 1e-6), factor = hn::Set(d, row.factor);
+  for (int p = 0; p < row.width; p += step) {
+    V sum = hn::Zero(d);
+    for (int i = 0; i < row.n; ++i)
+      sum = hn::Add(sum, hn::Mul(hn::LoadU(d, row.mt + i * row.stride + p), hn::Set(d, row.beta[i])));
+    hn::StoreU(hn::Mul(hn::Mul(factor, sum), grow), d, row.bound + p);
+    for (int k = 0; k < row.n; ++k) {
+      V acc = hn::Zero(d);
+      for (int i = 0; i < row.n; ++i)
+        acc = hn::Add(acc, hn::Mul(hn::LoadU(d, row.mt + i * row.stride + p), hn::Set(d, row.s[i * row.n + k])));
+      hn::StoreU(acc, d, row.c + k * row.stride + p);
+    }
+  }
+}
+
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 
 } // namespace sc::cpu::HWY_NAMESPACE
@@ -444,10 +464,12 @@ namespace {
 // features each x86 target is compiled for are HWY_TARGET_STR_* (hwy/ops/set_macros-inl.h);
 // __builtin_cpu_supports also checks that the OS saves the AVX and AVX-512 registers.
 using Finder = void (*)(const RayBatch&, const CertifiedOptions&, CertifiedRoot*);
+using Contraction = void (*)(const RowContraction&);
 using Name = const char* (*)();
 struct Target {
   std::int64_t id;
   Finder finder;
+  Contraction contract;
   Name name;
   bool supported;
 };
@@ -473,15 +495,17 @@ bool hasAvx3() {
 std::vector<Target> compiledTargets() {
   std::vector<Target> all;
 #if HWY_ARCH_X86
-  const auto add = [&](std::int64_t id, Finder f, Name n, bool supported) {
-    if (f != nullptr) all.push_back({id, f, n, supported});
+  const auto add = [&](std::int64_t id, Finder f, Contraction c, Name n, bool supported) {
+    if (f != nullptr) all.push_back({id, f, c, n, supported});
   };
-  add(HWY_AVX3, HWY_CHOOSE_AVX3(FirstRoots), HWY_CHOOSE_AVX3(TargetName), hasAvx3());
-  add(HWY_AVX2, HWY_CHOOSE_AVX2(FirstRoots), HWY_CHOOSE_AVX2(TargetName), hasAvx2());
-  add(HWY_SSE4, HWY_CHOOSE_SSE4(FirstRoots), HWY_CHOOSE_SSE4(TargetName), hasSse4());
-  add(HWY_SSSE3, HWY_CHOOSE_SSSE3(FirstRoots), HWY_CHOOSE_SSSE3(TargetName), hasSsse3());
+  add(HWY_AVX3, HWY_CHOOSE_AVX3(FirstRoots), HWY_CHOOSE_AVX3(ContractRays), HWY_CHOOSE_AVX3(TargetName), hasAvx3());
+  add(HWY_AVX2, HWY_CHOOSE_AVX2(FirstRoots), HWY_CHOOSE_AVX2(ContractRays), HWY_CHOOSE_AVX2(TargetName), hasAvx2());
+  add(HWY_SSE4, HWY_CHOOSE_SSE4(FirstRoots), HWY_CHOOSE_SSE4(ContractRays), HWY_CHOOSE_SSE4(TargetName), hasSse4());
+  add(HWY_SSSE3, HWY_CHOOSE_SSSE3(FirstRoots), HWY_CHOOSE_SSSE3(ContractRays), HWY_CHOOSE_SSSE3(TargetName),
+      hasSsse3());
 #endif
-  all.push_back({0, HWY_CHOOSE_FALLBACK(FirstRoots), HWY_CHOOSE_FALLBACK(TargetName), true});
+  all.push_back(
+      {0, HWY_CHOOSE_FALLBACK(FirstRoots), HWY_CHOOSE_FALLBACK(ContractRays), HWY_CHOOSE_FALLBACK(TargetName), true});
   return all;
 }
 
@@ -501,6 +525,8 @@ const Target& best() {
 void firstRootsBatch(const RayBatch& rays, const CertifiedOptions& options, CertifiedRoot* out) {
   best().finder(rays, options, out);
 }
+
+void contractRays(const RowContraction& row) { best().contract(row); }
 
 std::string batchTargetName() { return best().name(); }
 
@@ -525,6 +551,8 @@ std::string firstRootsBatchOn(std::int64_t id, const RayBatch& rays, const Certi
   t.finder(rays, options, out);
   return t.name();
 }
+
+void contractRaysOn(std::int64_t id, const RowContraction& row) { target(id).contract(row); }
 
 } // namespace sc::cpu
 #endif

@@ -16,6 +16,7 @@
 
 #include "core/certified_root.h"
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -35,6 +36,24 @@ struct RayBatch {
   const double* bound = nullptr;
 };
 
+// One row's rays from the frustum form: c_k(p) = Σ_i M_pi S_ik and E_0(p) = factor Σ_i M_pi
+// β_i (1 + 1e-6), in the order and operations of cpu::contractRay, for the pixels p < width.
+// s: S_ik at s[i * n + k]; mt: M_pi at mt[i * stride + p] (PixelBasis::transposed, zeros past
+// the count, stride a multiple of 16); beta: the bound rows β_i. Out: c[k * stride + p],
+// bound[p], up to the stride.
+struct RowContraction {
+  int n = 0;
+  int width = 0;
+  std::size_t stride = 0;
+  const double* s = nullptr;
+  const double* mt = nullptr;
+  const double* beta = nullptr;
+  double factor = 0.0;
+  double* c = nullptr;
+  double* bound = nullptr;
+};
+void contractRays(const RowContraction& row);
+
 // out[r] = certifiedFirstRoot(ray r) for r < count, on the best target the CPU has.
 void firstRootsBatch(const RayBatch& rays, const CertifiedOptions& options, CertifiedRoot* out);
 
@@ -47,5 +66,6 @@ std::vector<std::int64_t> batchTargets();
 std::string batchTargetName(std::int64_t target);
 std::string firstRootsBatchOn(std::int64_t target, const RayBatch& rays, const CertifiedOptions& options,
                               CertifiedRoot* out);
+void contractRaysOn(std::int64_t target, const RowContraction& row);
 
 } // namespace sc::cpu

@@ -61,11 +61,14 @@ void contractRowExtended(const TraceContext& ctx, RowScratch& rs) {
 
 // E_0 = ((2d + 12) u + ρ) Σ_i M_pi max_k Σ_j N_qj |g_ijk|, ρ the CPU stage's error relative to
 // the ray's scale (core/certified_root.h, FrustumForm::stageError).
+double boundFactor(const TraceContext& ctx, double unit) {
+  return (2.0 * (ctx.form.size() - 1) + 12.0) * unit + ctx.form.stageError();
+}
 double rayBound(const TraceContext& ctx, const RowScratch& rs, const double* mp, double unit) {
   const int n = ctx.form.size();
   double sum = 0.0;
   for (int i = 0; i < n; ++i) sum += mp[i] * rs.bound[static_cast<std::size_t>(i)];
-  return ((2.0 * (n - 1) + 12.0) * unit + ctx.form.stageError()) * sum * (1.0 + 1e-6);
+  return boundFactor(ctx, unit) * sum * (1.0 + 1e-6); // batch_root.cpp's ContractRays: the same
 }
 
 // The uncertain ray again: c in double-double from S in double-double and M_p in double-double.
@@ -214,22 +217,23 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
 void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* answers, RayCounts& counts) {
   const int width = ctx.target.width, n = ctx.form.size();
   RowBatch& b = rs.batch;
-  const std::size_t stride = static_cast<std::size_t>(width);
+  const std::size_t stride = static_cast<std::size_t>(ctx.columns.stride);
   b.c.resize(stride * n);
   b.a.resize(stride);
   b.b.resize(stride);
   b.bound.resize(stride);
   b.clip.resize(stride);
   b.roots.resize(stride);
+  cpu::contractRays({n, width, stride, rs.s.data(), ctx.columns.transposed.data(), rs.bound.data(),
+                     boundFactor(ctx, WorkingPrecision<double>::unit), b.c.data(), b.bound.data()});
   for (int p = 0; p < width; ++p) {
     const Interval clip = rayInterval(ctx, p, q, 0.0);
     b.clip[static_cast<std::size_t>(p)] = clip;
     // An empty clip interval: a < b fails, the lanes report no root.
     b.a[static_cast<std::size_t>(p)] = clip.empty() ? 0.0 : clip.lo;
     b.b[static_cast<std::size_t>(p)] = clip.empty() ? 0.0 : clip.hi;
-    b.bound[static_cast<std::size_t>(p)] = contractRay(ctx, rs, p, b.c.data() + p, stride);
   }
-  cpu::firstRootsBatch({n - 1, width, width, b.c.data(), b.a.data(), b.b.data(), b.bound.data()},
+  cpu::firstRootsBatch({n - 1, width, static_cast<int>(stride), b.c.data(), b.a.data(), b.b.data(), b.bound.data()},
                        {kDoubleTolerance, kDoublePositionWidth, 200}, b.roots.data());
   std::array<double, kMaxBernsteinDegree + 1> c{};
   for (int p = 0; p < width; ++p) {
