@@ -11,20 +11,22 @@ namespace {
 constexpr double kPixels512 = 512.0 * 512.0;
 
 TEST(RendererChoice, OneShotRendersOfTheGalleryDegreesGoToTheCpu) {
-  // Barth's sextic, Endraß's octic at 512x512: the CPU renderer draws them before llvmpipe has
-  // its context and programs (0.16 s and 0.25 s against 0.22-0.34 s and 0.29-0.31 s measured).
-  EXPECT_TRUE(estimateOnSoftwareGl(6, kPixels512, 1).cpuFaster());
-  EXPECT_TRUE(estimateOnSoftwareGl(8, kPixels512, 1).cpuFaster());
+  // Barth's sextic, Endraß's octic, Sarti's dodecic at 512x512: the CPU renderer draws them
+  // before llvmpipe has its context and programs (bench/peers 512, 2026-12-17: CPU frames 62,
+  // 91, 184 ms; processes through llvmpipe 87 (on the CPU), 141, 346 ms).
+  for (int d = 1; d <= 24; ++d) EXPECT_TRUE(estimateOnSoftwareGl(d, kPixels512, 1).cpuFaster()) << d;
   // Small images at any degree: GL's start-up is most of their time.
   for (int d = 1; d <= 40; ++d) EXPECT_TRUE(estimateOnSoftwareGl(d, 16.0 * 16.0, 1).cpuFaster()) << d;
 }
 
-TEST(RendererChoice, SartiAndHighDegreesAndTurntablesGoToGl) {
-  // Sarti's dodecic at 512x512: 0.38-0.49 s through llvmpipe against 0.49-0.61 s on the CPU.
-  EXPECT_FALSE(estimateOnSoftwareGl(12, kPixels512, 1).cpuFaster());
-  for (int d = 12; d <= 40; ++d) EXPECT_FALSE(estimateOnSoftwareGl(d, kPixels512, 1).cpuFaster()) << d;
-  // A turntable's steady frames are ~1.6x faster through llvmpipe.
+TEST(RendererChoice, TurntablesAndDegree28GoToGl) {
+  // Around degree 28 the CPU renderer's rays need the formula's ray polynomial more and more
+  // (5347 ns a sample against 1521 at 24); from 32 the shaders mark so many that GL is slower.
+  EXPECT_FALSE(estimateOnSoftwareGl(28, kPixels512, 1).cpuFaster());
+  EXPECT_TRUE(estimateOnSoftwareGl(36, kPixels512, 1).cpuFaster());
+  // A turntable's steady frames are ~1.3x faster through llvmpipe (Barth 48 against 62 ms).
   EXPECT_FALSE(estimateOnSoftwareGl(6, kPixels512, 36).cpuFaster());
+  EXPECT_FALSE(estimateOnSoftwareGl(12, kPixels512, 36).cpuFaster());
   EXPECT_FALSE(estimateOnSoftwareGl(2, 256.0 * 256.0, 100).cpuFaster());
 }
 
@@ -46,7 +48,7 @@ TEST(RendererChoice, TheDescriptionNamesTheChoiceAndBothEstimates) {
   const std::string text = describeAutoChoice(estimateOnSoftwareGl(6, kPixels512, 1));
   EXPECT_EQ(text.rfind("cpu (auto: software GL only; estimated ", 0), 0u) << text;
   EXPECT_NE(text.find(" s on the CPU, "), std::string::npos) << text;
-  EXPECT_EQ(describeAutoChoice(estimateOnSoftwareGl(30, kPixels512, 1)).rfind("gpu (auto:", 0), 0u);
+  EXPECT_EQ(describeAutoChoice(estimateOnSoftwareGl(28, kPixels512, 1)).rfind("gpu (auto:", 0), 0u);
 }
 
 } // namespace

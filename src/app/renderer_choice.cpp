@@ -8,36 +8,41 @@ namespace sc::app {
 namespace {
 
 // Nanoseconds per sample of each renderer, measured on the CI machine (2 cores, Mesa 22.3.6
-// llvmpipe, LLVM 15, 256 bits): the compact test formula at 256x256 (`surfcast bench --stage
-// cpu --degrees D --sizes 256 --repeat 1` and `surfcast bench --sweep D --gpu-sizes 256`, the
-// steady "wall" of the certified default), degrees 36 and 40 on the CPU at 64x64; degrees 8
-// and 12 are Endraß's octic and Sarti's dodecic at 512x512, whose rays cost the CPU more than
-// the compact formula's (1.9x and 2.2x llvmpipe's, against 1.6x), and the CPU figures above 12
-// carry Sarti's factor over the compact formula at 12 (kGalleryCpu). Both renderers run on the
-// same cores, so their ratio carries over to other machines better than either figure.
+// llvmpipe, LLVM 15, 256 bits) on 2026-12-17, after the CPU renderer's SIMD lanes
+// (render/cpu/batch_root.h): the compact test formula at 256x256 (`surfcast bench --stage cpu
+// --degrees D --sizes 256 --repeat 1` and `surfcast bench --frames 3 --sweep D --gpu-sizes 256`,
+// the steady "wall" of the certified default), degrees 32-40 at 64x64 (through GL with the CPU's
+// repair of the 7-60% of rays the shaders mark). Degrees 4
+// and 6 measured 17.9 and 15.7 ms through GL, within the noise: both carry their mean. The CPU
+// figures carry kGalleryCpu: on the gallery the CPU renderer's rays cost more, relative to
+// llvmpipe's, than on the compact formula (its cpu/gpu ratio over the compact formula's at the
+// same degree, bench/peers 512 of the same day: Barth 1.03, Endraß 1.21, Sarti 1.47, Kummer 1.81,
+// Chmutov's octic 1.61, Togliatti 1.45; their mean). Both renderers run on the same cores, so
+// their ratio carries over to other machines better than either figure.
 struct Cost {
   int degree;
   double cpuNs, gpuNs;
 };
-constexpr double kGalleryCpu = 1900.0 / 1300.0; // Sarti's CPU cost over the compact formula's at 12
-constexpr std::array<Cost, 14> kCosts{{{2, 340, 221},
-                                       {4, 504, 325},
-                                       {6, 662, 385},
-                                       {8, 905, 470},
-                                       {10, 1180, 630},
-                                       {12, 1900, 860},
-                                       {14, 1730 * kGalleryCpu, 1256},
-                                       {16, 1933 * kGalleryCpu, 1454},
-                                       {20, 3380 * kGalleryCpu, 2450},
-                                       {24, 4690 * kGalleryCpu, 3580},
-                                       {28, 17150 * kGalleryCpu, 5940},
-                                       {32, 60500 * kGalleryCpu, 25000},
-                                       {36, 278000 * kGalleryCpu, 108000},
-                                       {40, 543000 * kGalleryCpu, 270000}}};
+constexpr double kGalleryCpu = 1.43;
+constexpr std::array<Cost, 14> kCosts{{{2, 192 * kGalleryCpu, 145},
+                                       {4, 261 * kGalleryCpu, 256},
+                                       {6, 300 * kGalleryCpu, 256},
+                                       {8, 356 * kGalleryCpu, 323},
+                                       {10, 421 * kGalleryCpu, 418},
+                                       {12, 497 * kGalleryCpu, 560},
+                                       {14, 613 * kGalleryCpu, 737},
+                                       {16, 677 * kGalleryCpu, 1027},
+                                       {20, 1112 * kGalleryCpu, 1526},
+                                       {24, 1521 * kGalleryCpu, 2226},
+                                       {28, 5347 * kGalleryCpu, 4105},
+                                       {32, 32861 * kGalleryCpu, 55176},
+                                       {36, 60010 * kGalleryCpu, 94360},
+                                       {40, 116187 * kGalleryCpu, 188110}}};
 
 // The GL start-up on that machine: a 16x16 render through llvmpipe less the same on the CPU
-// (EGL display and context, the programs from Mesa's shader cache): 114 ms.
-constexpr double kGlStartSeconds = 0.114;
+// (EGL display and context, the programs from Mesa's shader cache): 95 ms (5 runs each, 102-148
+// against 10-12 ms).
+constexpr double kGlStartSeconds = 0.095;
 // The GPU renderer's first frame costs more than a steady one (first-touch of its targets;
 // measured at 512x512: Barth 2.0x, Endraß 2.0x, Sarti 1.4x): half a frame more, so that the
 // choice leans to the GPU where the two are close.
