@@ -8,8 +8,10 @@
 #include <EGL/eglext.h>
 
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <mutex>
+#include <system_error>
 #include <vector>
 
 namespace sc::platform {
@@ -142,7 +144,24 @@ std::vector<EGLDeviceEXT> devices() {
 
 } // namespace
 
-bool hasHardwareEglDevice() { return !devices().empty(); }
+namespace {
+
+// Whether this machine has a device node a hardware EGL device needs: a DRM render node (Mesa's
+// hardware drivers) or NVIDIA's control device. Without one, asking EGL is skipped: its first
+// query loads the vendor libraries (Mesa's libEGL_mesa, gbm, drm, ...), 3-5 ms of a 85 ms
+// process on the CPU renderer (perf stat, Barth at 512x512: --renderer cpu 81-85 ms against
+// auto 86-91 ms).
+bool mayHaveGpuDevice() {
+  std::error_code ec;
+  if (std::filesystem::exists("/dev/nvidiactl", ec)) return true;
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/dri", ec))
+    if (entry.path().filename().string().rfind("renderD", 0) == 0) return true;
+  return false;
+}
+
+} // namespace
+
+bool hasHardwareEglDevice() { return mayHaveGpuDevice() && !devices().empty(); }
 
 namespace detail {
 

@@ -117,8 +117,11 @@ template <class R> HWY_INLINE V signChanges(const R& c, int deg, V e, M& allCert
 template <class R> HWY_INLINE void split(R& c, int deg, V t, R& left) {
   const V s = hn::Sub(hn::Set(D(), 1.0), t);
   left.put(0, c.at(0));
+  // Unrolled where deg is a constant (the specialised degrees): the rows stay in registers.
+#pragma GCC unroll 16
   for (int level = 1; level <= deg; ++level) {
     V here = c.at(0);
+#pragma GCC unroll 16
     for (int i = 0; i <= deg - level; ++i) {
       const V next = c.at(i + 1);
       c.put(i, hn::Add(hn::Mul(s, here), hn::Mul(t, next)));
@@ -250,6 +253,8 @@ private:
   // Ends the lanes in m: their answer (found, w, next), certain or not.
   void finish(M m, M found, V w, V next, bool uncertain, bool touching = false) {
     const D d;
+    if (hn::AllFalse(d, m)) return; // most steps end no lane; masked stores are slow
+
     const V one = hn::Set(d, 1.0);
     hn::BlendedStore(hn::IfThenElseZero(found, one), m, d, m_out.found);
     hn::BlendedStore(w, m, d, m_out.w);
