@@ -107,18 +107,33 @@ Image readImage(const std::string& path, Metadata* metadata) {
   return image;
 }
 
+namespace {
+
+std::uint8_t byteOf(float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); }
+
+// One loop per channel count, branch-free: colour over alpha where 0 < alpha != 1, over 1
+// (exact: x / 1 is x) elsewhere. Written so for a constant count it unrolls and vectorises: it
+// was 5 ms of a 512x512 render with a loop over the count and a branch per value.
+template <int kChannels> void quantizeRows(const float* in, std::uint8_t* out, std::size_t values) {
+  for (std::size_t p = 0; p < values; p += kChannels) {
+    const float alpha = kChannels == 4 ? in[p + 3] : 1.0f;
+    const float over = kChannels == 4 && alpha > 0.0f && alpha != 1.0f ? alpha : 1.0f;
+    for (int c = 0; c < kChannels; ++c) out[p + c] = byteOf(c == 3 ? in[p + c] : in[p + c] / over);
+  }
+}
+
+} // namespace
+
 std::vector<std::uint8_t> quantize8(const Image& image) {
   // In memory color is associated with alpha (premultiplied), in PNG it is not: divided by
   // alpha where alpha > 0, as OpenImageIO writes it. Then clamp, scale and round.
   std::vector<std::uint8_t> bytes(image.pixels.size());
-  const std::size_t channels = static_cast<std::size_t>(image.channels);
-  const auto byteOf = [](float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
-  for (std::size_t p = 0; p < bytes.size(); p += channels) {
-    const float* in = image.pixels.data() + p;
-    // Opaque pixels (most of an image) skip the division: x / 1 is x.
-    const float alpha = channels == 4 ? in[3] : 1.0f;
-    const bool divide = channels == 4 && alpha > 0.0f && alpha != 1.0f;
-    for (std::size_t c = 0; c < channels; ++c) bytes[p + c] = byteOf(divide && c != 3 ? in[c] / alpha : in[c]);
+  const float* in = image.pixels.data();
+  switch (image.channels) {
+  case 4: quantizeRows<4>(in, bytes.data(), bytes.size()); break;
+  case 3: quantizeRows<3>(in, bytes.data(), bytes.size()); break;
+  case 2: quantizeRows<2>(in, bytes.data(), bytes.size()); break;
+  default: quantizeRows<1>(in, bytes.data(), bytes.size()); break;
   }
   return bytes;
 }

@@ -20,10 +20,13 @@
 namespace sc::io {
 namespace {
 
-// zlib level 3 with the "up" filter on every row: a 512x512 render of Sarti's dodecic in
-// 12.6 ms and 236 KB, against 41-51 ms and 209 KB with libpng's defaults (level 6, the filter
-// chosen per row), which were a third of a whole `surfcast render` process.
-constexpr int kCompressionLevel = 3;
+// The "up" filter on every row, and zlib's level by size: libpng's defaults (level 6, the filter
+// chosen per row) took 41-51 ms for a 512x512 render of Sarti's dodecic, a third of a whole
+// `surfcast render` process. Deflating the up-filtered rows of 512x512 renders (2026-12-17, best
+// of 5): Barth level 1 7.4 ms 122 KB, level 3 10.0 ms 112 KB; Sarti 12.7 ms 252 KB against 20.1
+// ms 231 KB (Z_RLE: no faster than level 1, 7-10% larger). From 512x512 up, where the deflate is
+// a tenth of the process, level 1; below, where it costs little, level 3's smaller files.
+int compressionLevel(int width, int height) { return static_cast<long long>(width) * height >= 512 * 512 ? 1 : 3; }
 
 const char* pngKey(const std::string& key) { return key == "ImageDescription" ? "Description" : key.c_str(); }
 std::string metadataKey(const char* key) { return std::strcmp(key, "Description") == 0 ? "ImageDescription" : key; }
@@ -58,7 +61,7 @@ bool encode(std::FILE* f, int width, int height, int colorType, png_bytep* rows,
     return false;
   }
   png_init_io(png, f);
-  png_set_compression_level(png, kCompressionLevel);
+  png_set_compression_level(png, compressionLevel(width, height));
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, colorType,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
