@@ -120,7 +120,8 @@ double contractRay(const TraceContext& ctx, const RowScratch& rs, int p, double*
   const int n = ctx.form.size();
   const double* mp = ctx.columns.row(p);
   // Summed in a local array (registers), stored once: c may be a strided column of a batch.
-  std::array<double, kMaxBernsteinDegree + 1> sum{};
+  std::array<double, kMaxBernsteinDegree + 1> sum; // n entries used: zeroing all 65 cost a tenth of a ray
+  std::fill_n(sum.begin(), n, 0.0);
   for (int i = 0; i < n; ++i) {
     const double* s = rs.s.data() + i * n;
     for (int k = 0; k < n; ++k) sum[static_cast<std::size_t>(k)] += mp[i] * s[k];
@@ -173,7 +174,9 @@ bool resolveRay(const TraceContext& ctx, RowScratch& rs, int p, int q, const Int
   const double w = root.w;
 
   // ∇g: ∂/∂w from c; ∂/∂u, ∂/∂v from the same contraction with M' and N'.
-  std::array<double, kMaxBernsteinDegree + 1> cu{}, cv{};
+  std::array<double, kMaxBernsteinDegree + 1> cu, cv; // n entries used
+  std::fill_n(cu.begin(), n, 0.0);
+  std::fill_n(cv.begin(), n, 0.0);
   const double* mp = ctx.columns.row(p);
   const double* dmp = ctx.columns.derivativeRow(p);
   for (int i = 0; i < n; ++i) {
@@ -206,7 +209,7 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
   const Interval clip = rayInterval(ctx, p, q, from);
   clearAnswer(answer);
   if (clip.empty()) return false;
-  std::array<double, kMaxBernsteinDegree + 1> c{};
+  std::array<double, kMaxBernsteinDegree + 1> c; // contractRay writes the n used
   const double bound = contractRay(ctx, rs, p, c.data(), 1);
   ++counts.rays;
   const CertifiedRoot root =
@@ -235,7 +238,7 @@ void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* ans
   }
   cpu::firstRootsBatch({n - 1, width, static_cast<int>(stride), b.c.data(), b.a.data(), b.b.data(), b.bound.data()},
                        {kDoubleTolerance, kDoublePositionWidth, 200}, b.roots.data());
-  std::array<double, kMaxBernsteinDegree + 1> c{};
+  std::array<double, kMaxBernsteinDegree + 1> c; // n entries copied per ray
   for (int p = 0; p < width; ++p) {
     RayAnswer& answer = answers[p];
     answer.p = p;
