@@ -45,8 +45,9 @@ surfcast_warnings(surfcast_render_cpu)
 # io: PNG through libpng here; every other image format through OpenImageIO in the plugin
 # libsurfcast_oiio.so, loaded on first use (why: io/image_codec.h).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
-add_library(surfcast_io STATIC io/atomic_file.cpp io/image_io.cpp io/png_codec.cpp)
-target_link_libraries(surfcast_io PUBLIC surfcast_core PRIVATE PkgConfig::PNG ${CMAKE_DL_LIBS})
+# ZLIB (top level): png_idat.cpp deflates the image data itself, in parts on threads.
+add_library(surfcast_io STATIC io/atomic_file.cpp io/image_io.cpp io/png_codec.cpp io/png_idat.cpp)
+target_link_libraries(surfcast_io PUBLIC surfcast_core PRIVATE PkgConfig::PNG ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(surfcast_io PRIVATE SURFCAST_PLUGIN_RELDIR="${SURFCAST_INSTALL_PLUGINDIR_FROM_BIN}")
 surfcast_warnings(surfcast_io)
 # Debian 12's OpenImageIOConfig.cmake points at OpenCV and PyImath files that its -dev

@@ -48,7 +48,7 @@ surfcast_test(cpu_renderer_agrees_with_oracle unit surfcast_agreement_tests)
 
 # PNG (libpng) and the OpenImageIO plugin, each checked against the other.
 surfcast_gtest(surfcast_image_tests image_codec_test.cpp)
-target_link_libraries(surfcast_image_tests PRIVATE surfcast_io)
+target_link_libraries(surfcast_image_tests PRIVATE surfcast_io ZLIB::ZLIB)
 surfcast_test(image_codecs unit surfcast_image_tests)
 set_tests_properties(image_codecs PROPERTIES ENVIRONMENT "SURFCAST_PLUGIN_DIR=${PROJECT_BINARY_DIR}")
 

@@ -3,10 +3,13 @@
 // the same file, so libpng and OpenImageIO must agree on pixels and metadata.
 #include "io/image_codec.h"
 #include "io/image_io.h"
+#include "io/png_idat.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
@@ -68,6 +71,49 @@ TEST(ImageCodecs, PngRoundTripKeepsPixelsAndMetadata) {
   for (std::size_t i = 0; i < back.pixels.size(); ++i) ASSERT_EQ(viaOiio.pixels[i], back.pixels[i]) << i;
   EXPECT_EQ(value(mo, "surfcast:scene"), scene);
   EXPECT_EQ(value(mo, "ImageDescription"), "a torus");
+  fs::remove(path);
+}
+
+// The image data deflated in parts on threads (io/png_idat.h) is one valid zlib stream (its
+// Adler-32 checked by inflate) of the up-filtered rows, for any number of parts.
+TEST(ImageCodecs, PngImageDataInPartsInflatesToTheFilteredRows) {
+  const int w = 33, h = 29, channels = 3;
+  std::vector<std::uint8_t> rows(static_cast<std::size_t>(w * h * channels));
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = static_cast<std::uint8_t>((i * 7919) % 251);
+  std::vector<std::uint8_t> filtered;
+  for (int y = 0; y < h; ++y) {
+    filtered.push_back(2);
+    for (int x = 0; x < w * channels; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y * w * channels + x);
+      filtered.push_back(static_cast<std::uint8_t>(rows[i] - (y > 0 ? rows[i - w * channels] : 0)));
+    }
+  }
+  for (int parts : {1, 2, 3, 7, 29, 40})
+    for (int level : {1, 3}) {
+      const std::vector<std::uint8_t> z = pngImageData(rows.data(), w, h, channels, level, parts);
+      std::vector<std::uint8_t> out(filtered.size() + 16);
+      uLongf size = static_cast<uLongf>(out.size());
+      ASSERT_EQ(uncompress(out.data(), &size, z.data(), static_cast<uLong>(z.size())), Z_OK) << parts;
+      out.resize(size);
+      EXPECT_EQ(out, filtered) << parts << " parts, level " << level;
+    }
+}
+
+// A render-sized image (deflated in parts where there are cores): libpng and OpenImageIO read
+// back the same pixels.
+TEST(ImageCodecs, LargePngReadsTheSameBothWays) {
+  const std::string path = (fs::temp_directory_path() / "surfcast-codec-large.png").string();
+  const Image img = gradient(600, 520);
+  io::writeImage(path, img, {{"surfcast:degree", "6"}});
+  const Image back = io::readImage(path);
+  ASSERT_EQ(back.pixels.size(), img.pixels.size());
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) ASSERT_NEAR(back.pixels[i], img.pixels[i], 1.0 / 255.0) << i;
+  Image viaOiio;
+  Metadata mo;
+  ASSERT_EQ(oiio().read(path, &viaOiio, mo), "");
+  ASSERT_EQ(viaOiio.pixels.size(), back.pixels.size());
+  for (std::size_t i = 0; i < back.pixels.size(); ++i) ASSERT_EQ(viaOiio.pixels[i], back.pixels[i]) << i;
+  EXPECT_EQ(value(mo, "surfcast:degree"), "6");
   fs::remove(path);
 }
 

@@ -8,6 +8,7 @@
 // plain pointers and values.
 #include "io/image_codec.h"
 #include "io/image_io.h"
+#include "io/png_idat.h"
 
 #include <png.h>
 
@@ -16,11 +17,12 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 
 namespace sc::io {
 namespace {
 
-// The "up" filter on every row, and zlib's level by size: libpng's defaults (level 6, the filter
+// The "up" filter on every row (io/png_idat.h), and zlib's level by size: libpng's defaults (level 6, the filter
 // chosen per row) took 41-51 ms for a 512x512 render of Sarti's dodecic, a third of a whole
 // `surfcast render` process. Deflating the up-filtered rows of 512x512 renders (2026-12-17, best
 // of 5): Barth level 1 7.4 ms 122 KB, level 3 10.0 ms 112 KB; Sarti 12.7 ms 252 KB against 20.1
@@ -50,9 +52,17 @@ void onError(png_structp png, png_const_charp message) {
 
 void onWarning(png_structp, png_const_charp) {}
 
-// rows: height pointers to channels-byte-per-pixel rows. Returns false on a libpng error.
-bool encode(std::FILE* f, int width, int height, int colorType, png_bytep* rows, png_text* text, int texts,
-            std::string* why) {
+// Deflate threads for an image: from 512x512 up, where deflating is a tenth of the process
+// (io/png_idat.h), as many as there are cores, at most 4; one below.
+int deflateParts(int width, int height) {
+  if (static_cast<long long>(width) * height < 512 * 512) return 1;
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 4u));
+}
+
+// imageData: the IDAT chunk's zlib stream (io/png_idat.h); libpng writes the header and the
+// text chunks. Returns false on a libpng error.
+bool encode(std::FILE* f, int width, int height, int colorType, const std::vector<std::uint8_t>& imageData,
+            png_text* text, int texts, std::string* why) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, why, onError, onWarning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -61,14 +71,12 @@ bool encode(std::FILE* f, int width, int height, int colorType, png_bytep* rows,
     return false;
   }
   png_init_io(png, f);
-  png_set_compression_level(png, compressionLevel(width, height));
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, colorType,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   if (texts > 0) png_set_text(png, info, text, texts);
   png_write_info(png, info);
-  png_write_image(png, rows);
-  png_write_end(png, info);
+  png_write_chunk(png, reinterpret_cast<png_const_bytep>("IDAT"), imageData.data(), imageData.size());
+  png_write_chunk(png, reinterpret_cast<png_const_bytep>("IEND"), nullptr, 0);
   png_destroy_write_struct(&png, &info);
   return true;
 }
@@ -79,10 +87,9 @@ std::string writePng(const std::string& path, const std::string&, const Image& i
                                    PNG_COLOR_TYPE_RGBA};
   if (image.channels < 1 || image.channels > 4)
     return "PNG holds 1 to 4 channels, not " + std::to_string(image.channels);
-  std::vector<png_byte> bytes = quantize8(image);
-  std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
-  for (int y = 0; y < image.height; ++y)
-    rows[static_cast<std::size_t>(y)] = bytes.data() + static_cast<std::size_t>(y) * image.width * image.channels;
+  const std::vector<std::uint8_t> imageData =
+      pngImageData(quantize8(image).data(), image.width, image.height, image.channels,
+                   compressionLevel(image.width, image.height), deflateParts(image.width, image.height));
   Metadata all{{"Software", "Surfcast"}};
   all.insert(all.end(), metadata.begin(), metadata.end());
   std::vector<png_text> text(all.size());
@@ -96,7 +103,7 @@ std::string writePng(const std::string& path, const std::string&, const Image& i
   File file{std::fopen(path.c_str(), "wb")};
   if (!file.f) return std::strerror(errno);
   std::string why;
-  if (!encode(file.f, image.width, image.height, kColorType[image.channels], rows.data(), text.data(),
+  if (!encode(file.f, image.width, image.height, kColorType[image.channels], imageData, text.data(),
               static_cast<int>(text.size()), &why))
     return why.empty() ? "libpng could not write the image" : why;
   if (std::fclose(std::exchange(file.f, nullptr)) != 0) return std::strerror(errno);
