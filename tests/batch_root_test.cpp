@@ -118,9 +118,10 @@ TEST(BatchRoot, EveryTargetGivesTheScalarFindersAnswersBitForBit) {
   EXPECT_LT(uncertain, total / 3);
 }
 
-// The row contraction on every target against cpu::contractRay's loop (the same sums in the
-// same order), bit for bit, at widths that are no multiple of a vector.
-TEST(BatchRoot, EveryTargetContractsARowAsTheScalarLoopDoes) {
+// The row contraction and a hit's gradient coefficients on every target against the scalar
+// loops they replace (the same sums in the same order), bit for bit, at widths and degrees that
+// are no multiple of a vector.
+TEST(BatchRoot, EveryTargetContractsAsTheScalarLoopsDo) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> x(-1.0, 1.0);
   for (int d : {1, 6, 12, 23, 40}) {
@@ -137,6 +138,18 @@ TEST(BatchRoot, EveryTargetContractsARowAsTheScalarLoopDoes) {
           target, {n, width, stride, s.data(), m.transposed.data(), beta.data(), factor, c.data(), bound.data()});
       for (int p = 0; p < width; ++p) {
         const double* mp = m.row(p);
+        // The gradient's coefficients of this pixel (S' = S reversed, for a second matrix).
+        std::vector<double> ds(s.rbegin(), s.rend()), cu(static_cast<std::size_t>(n)), cv(cu);
+        cpu::contractGradientOn(target, n, mp, m.derivativeRow(p), s.data(), ds.data(), cu.data(), cv.data());
+        for (int k = 0; k < n; ++k) {
+          double u = 0.0, v = 0.0;
+          for (int i = 0; i < n; ++i) {
+            u += m.derivativeRow(p)[i] * s[static_cast<std::size_t>(i * n + k)];
+            v += mp[i] * ds[static_cast<std::size_t>(i * n + k)];
+          }
+          EXPECT_EQ(cu[static_cast<std::size_t>(k)], u) << cpu::batchTargetName(target) << " degree " << d;
+          EXPECT_EQ(cv[static_cast<std::size_t>(k)], v) << cpu::batchTargetName(target) << " degree " << d;
+        }
         double sum = 0.0;
         for (int i = 0; i < n; ++i) sum += mp[i] * beta[static_cast<std::size_t>(i)];
         EXPECT_EQ(bound[static_cast<std::size_t>(p)], factor * sum * (1.0 + 1e-6)) << cpu::batchTargetName(target);

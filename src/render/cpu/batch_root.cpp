@@ -454,6 +454,32 @@ void ContractRays(const RowContraction& row) {
   }
 }
 
+// Coefficients k in the lanes, the last n mod lanes one by one (the rows are n long).
+void ContractGradient(int n, const double* mp, const double* dmp, const double* s, const double* ds, double* cu,
+                      double* cv) {
+  const D d;
+  const int step = lanes();
+  const int vectorEnd = n - n % step;
+  for (int k = 0; k < vectorEnd; k += step) {
+    V u = hn::Zero(d), v = hn::Zero(d);
+    for (int i = 0; i < n; ++i) {
+      u = hn::Add(u, hn::Mul(hn::Set(d, dmp[i]), hn::LoadU(d, s + i * n + k)));
+      v = hn::Add(v, hn::Mul(hn::Set(d, mp[i]), hn::LoadU(d, ds + i * n + k)));
+    }
+    hn::StoreU(u, d, cu + k);
+    hn::StoreU(v, d, cv + k);
+  }
+  for (int k = vectorEnd; k < n; ++k) {
+    double u = 0.0, v = 0.0;
+    for (int i = 0; i < n; ++i) {
+      u += dmp[i] * s[i * n + k];
+      v += mp[i] * ds[i * n + k];
+    }
+    cu[k] = u;
+    cv[k] = v;
+  }
+}
+
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 
 } // namespace sc::cpu::HWY_NAMESPACE
@@ -470,11 +496,13 @@ namespace {
 // __builtin_cpu_supports also checks that the OS saves the AVX and AVX-512 registers.
 using Finder = void (*)(const RayBatch&, const CertifiedOptions&, CertifiedRoot*);
 using Contraction = void (*)(const RowContraction&);
+using Gradient = void (*)(int, const double*, const double*, const double*, const double*, double*, double*);
 using Name = const char* (*)();
 struct Target {
   std::int64_t id;
   Finder finder;
   Contraction contract;
+  Gradient gradient;
   Name name;
   bool supported;
 };
@@ -499,18 +527,19 @@ bool hasAvx3() {
 // Best first; the fallback (Highway's scalar emulation) last, always there.
 std::vector<Target> compiledTargets() {
   std::vector<Target> all;
+  // One entry per target built (HWY_CHOOSE_X gives nullptr for one that was not).
+#define SC_TARGET(ID, CHOOSE, SUPPORTED)                                                                               \
+  if (CHOOSE(FirstRoots) != nullptr)                                                                                   \
+    all.push_back(                                                                                                     \
+        {ID, CHOOSE(FirstRoots), CHOOSE(ContractRays), CHOOSE(ContractGradient), CHOOSE(TargetName), SUPPORTED});
 #if HWY_ARCH_X86
-  const auto add = [&](std::int64_t id, Finder f, Contraction c, Name n, bool supported) {
-    if (f != nullptr) all.push_back({id, f, c, n, supported});
-  };
-  add(HWY_AVX3, HWY_CHOOSE_AVX3(FirstRoots), HWY_CHOOSE_AVX3(ContractRays), HWY_CHOOSE_AVX3(TargetName), hasAvx3());
-  add(HWY_AVX2, HWY_CHOOSE_AVX2(FirstRoots), HWY_CHOOSE_AVX2(ContractRays), HWY_CHOOSE_AVX2(TargetName), hasAvx2());
-  add(HWY_SSE4, HWY_CHOOSE_SSE4(FirstRoots), HWY_CHOOSE_SSE4(ContractRays), HWY_CHOOSE_SSE4(TargetName), hasSse4());
-  add(HWY_SSSE3, HWY_CHOOSE_SSSE3(FirstRoots), HWY_CHOOSE_SSSE3(ContractRays), HWY_CHOOSE_SSSE3(TargetName),
-      hasSsse3());
+  SC_TARGET(HWY_AVX3, HWY_CHOOSE_AVX3, hasAvx3())
+  SC_TARGET(HWY_AVX2, HWY_CHOOSE_AVX2, hasAvx2())
+  SC_TARGET(HWY_SSE4, HWY_CHOOSE_SSE4, hasSse4())
+  SC_TARGET(HWY_SSSE3, HWY_CHOOSE_SSSE3, hasSsse3())
 #endif
-  all.push_back(
-      {0, HWY_CHOOSE_FALLBACK(FirstRoots), HWY_CHOOSE_FALLBACK(ContractRays), HWY_CHOOSE_FALLBACK(TargetName), true});
+  SC_TARGET(0, HWY_CHOOSE_FALLBACK, true)
+#undef SC_TARGET
   return all;
 }
 
@@ -532,6 +561,11 @@ void firstRootsBatch(const RayBatch& rays, const CertifiedOptions& options, Cert
 }
 
 void contractRays(const RowContraction& row) { best().contract(row); }
+
+void contractGradient(int n, const double* mp, const double* dmp, const double* s, const double* ds, double* cu,
+                      double* cv) {
+  best().gradient(n, mp, dmp, s, ds, cu, cv);
+}
 
 std::string batchTargetName() { return best().name(); }
 
@@ -558,6 +592,11 @@ std::string firstRootsBatchOn(std::int64_t id, const RayBatch& rays, const Certi
 }
 
 void contractRaysOn(std::int64_t id, const RowContraction& row) { target(id).contract(row); }
+
+void contractGradientOn(std::int64_t id, int n, const double* mp, const double* dmp, const double* s, const double* ds,
+                        double* cu, double* cv) {
+  target(id).gradient(n, mp, dmp, s, ds, cu, cv);
+}
 
 } // namespace sc::cpu
 #endif

@@ -54,6 +54,12 @@ struct RowContraction {
 };
 void contractRays(const RowContraction& row);
 
+// One hit's coefficients of ∂g/∂u and ∂g/∂v: cu_k = Σ_i M'_pi S_ik, cv_k = Σ_i M_pi S'_ik
+// (S, S' row-major, n x n), coefficients k in the lanes, each summed over i in order as the
+// scalar loop did.
+void contractGradient(int n, const double* mp, const double* dmp, const double* s, const double* ds, double* cu,
+                      double* cv);
+
 // out[r] = certifiedFirstRoot(ray r) for r < count, on the best target the CPU has.
 void firstRootsBatch(const RayBatch& rays, const CertifiedOptions& options, CertifiedRoot* out);
 
@@ -67,5 +73,7 @@ std::string batchTargetName(std::int64_t target);
 std::string firstRootsBatchOn(std::int64_t target, const RayBatch& rays, const CertifiedOptions& options,
                               CertifiedRoot* out);
 void contractRaysOn(std::int64_t target, const RowContraction& row);
+void contractGradientOn(std::int64_t target, int n, const double* mp, const double* dmp, const double* s,
+                        const double* ds, double* cu, double* cv);
 
 } // namespace sc::cpu

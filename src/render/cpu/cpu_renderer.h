@@ -47,8 +47,8 @@ private:
 
   FrustumForm m_form;
   std::vector<FrustumForm> m_layerForms; // compositing: one G per surface
-  PixelBasis m_columns; // M, M' (cached per width and degree)
-  PixelBasis m_rows;    // N, N'
+  PixelBasis m_columns;                  // M, M' (cached per width and degree)
+  PixelBasis m_rows;                     // N, N'
 };
 
 } // namespace sc

@@ -175,18 +175,8 @@ bool resolveRay(const TraceContext& ctx, RowScratch& rs, int p, int q, const Int
 
   // ∇g: ∂/∂w from c; ∂/∂u, ∂/∂v from the same contraction with M' and N'.
   std::array<double, kMaxBernsteinDegree + 1> cu, cv; // n entries used
-  std::fill_n(cu.begin(), n, 0.0);
-  std::fill_n(cv.begin(), n, 0.0);
-  const double* mp = ctx.columns.row(p);
-  const double* dmp = ctx.columns.derivativeRow(p);
-  for (int i = 0; i < n; ++i) {
-    const double* s = rs.s.data() + i * n;
-    const double* ds = rs.sDerivative.data() + i * n;
-    for (int k = 0; k < n; ++k) {
-      cu[static_cast<std::size_t>(k)] += dmp[i] * s[k];
-      cv[static_cast<std::size_t>(k)] += mp[i] * ds[k];
-    }
-  }
+  cpu::contractGradient(n, ctx.columns.row(p), ctx.columns.derivativeRow(p), rs.s.data(), rs.sDerivative.data(),
+                        cu.data(), cv.data());
   answer.found = true;
   answer.w = w;
   answer.gu = evaluateBernstein(cu.data(), d, w);
