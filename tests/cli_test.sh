@@ -120,13 +120,14 @@ if "$sc" --version -v | grep -q 'GL=ON'; then
   check "OSMesa context used" grep -q "gpu: OSMesa" "$tmp/err"
   same_a="$tmp/egl.png" same_b="$tmp/osm.png"
   # --renderer auto (the default) on llvmpipe, a software rasterizer: a one-shot Barth at 64x48
-  # goes to the CPU renderer, a 40-frame turntable of it at 128x128 through GL (its steady
-  # frames are faster there); -v and the metadata say which and why. A GL option means the GPU.
+  # goes to the CPU renderer, a 40-frame turntable of it at 256x256 through GL (its steady
+  # frames are faster there, by enough to pay the start-up from ~40 frames of 256x256 on);
+  # -v and the metadata say which and why. A GL option means the GPU.
   expect 0 "renderer cpu (auto: software GL only; estimated" render barth-sextic --size 64x48 -v -o "$tmp/auto.png"
   check "auto drew on the CPU" grep -q "(cpu)" "$tmp/err"
   check "auto's metadata: the renderer used" grep -aq "surfcast:renderer.cpu" "$tmp/auto.png"
   check "auto's metadata: why" grep -aq "surfcast:renderer-choice.cpu (auto: software GL only" "$tmp/auto.png"
-  expect 0 "renderer gpu (auto: software GL only; estimated" render barth-sextic --turntable 40 --size 128x128 -v \
+  expect 0 "renderer gpu (auto: software GL only; estimated" render barth-sextic --turntable 40 --size 256x256 -v \
     -o "$tmp/auto_##.png"
   check "auto drew the turntable through GL" grep -q "gpu: EGL" "$tmp/err"
   check "auto's turntable metadata" grep -aq "surfcast:renderer.gpu" "$tmp/auto_00.png"

@@ -12,8 +12,8 @@ constexpr double kPixels512 = 512.0 * 512.0;
 
 TEST(RendererChoice, OneShotRendersOfTheGalleryDegreesGoToTheCpu) {
   // Barth's sextic, Endraß's octic, Sarti's dodecic at 512x512: the CPU renderer draws them
-  // before llvmpipe has its context and programs (bench/peers 512, 2026-12-17: CPU frames 62,
-  // 91, 184 ms; processes through llvmpipe 87 (on the CPU), 141, 346 ms).
+  // before llvmpipe has its context and programs (bench/peers 512, 2026-12-17: processes of 82,
+  // 116, 194 ms on the CPU; 0.20, 0.25, 0.31-0.33 s through llvmpipe).
   for (int d = 1; d <= 24; ++d) EXPECT_TRUE(estimateOnSoftwareGl(d, kPixels512, 1).cpuFaster()) << d;
   // Small images at any degree: GL's start-up is most of their time.
   for (int d = 1; d <= 40; ++d) EXPECT_TRUE(estimateOnSoftwareGl(d, 16.0 * 16.0, 1).cpuFaster()) << d;
@@ -21,12 +21,14 @@ TEST(RendererChoice, OneShotRendersOfTheGalleryDegreesGoToTheCpu) {
 
 TEST(RendererChoice, TurntablesAndDegree28GoToGl) {
   // Around degree 28 the CPU renderer's rays need the formula's ray polynomial more and more
-  // (5347 ns a sample against 1521 at 24); from 32 the shaders mark so many that GL is slower.
+  // (5400 ns a sample against 1560 at 24); from 32 the shaders mark so many that GL is slower.
   EXPECT_FALSE(estimateOnSoftwareGl(28, kPixels512, 1).cpuFaster());
   EXPECT_TRUE(estimateOnSoftwareGl(36, kPixels512, 1).cpuFaster());
-  // A turntable's steady frames are ~1.3x faster through llvmpipe (Barth 48 against 62 ms).
+  // A turntable's steady frames up to degree 12 are ~1.1-1.3x faster through llvmpipe on the
+  // gallery (kGalleryCpu); from 14 the CPU renderer's are faster.
   EXPECT_FALSE(estimateOnSoftwareGl(6, kPixels512, 36).cpuFaster());
   EXPECT_FALSE(estimateOnSoftwareGl(12, kPixels512, 36).cpuFaster());
+  EXPECT_TRUE(estimateOnSoftwareGl(16, kPixels512, 36).cpuFaster());
   EXPECT_FALSE(estimateOnSoftwareGl(2, 256.0 * 256.0, 100).cpuFaster());
 }
 

@@ -9,35 +9,35 @@ namespace {
 
 // Nanoseconds per sample of each renderer, measured on the CI machine (2 cores, Mesa 22.3.6
 // llvmpipe, LLVM 15, 256 bits) on 2026-12-17, after the CPU renderer's SIMD lanes
-// (render/cpu/batch_root.h): the compact test formula at 256x256 (`surfcast bench --stage cpu
-// --degrees D --sizes 256 --repeat 1` and `surfcast bench --frames 3 --sweep D --gpu-sizes 256`,
-// the steady "wall" of the certified default), degrees 32-40 at 64x64 (through GL with the CPU's
-// repair of the 7-60% of rays the shaders mark). Degrees 4
-// and 6 measured 17.9 and 15.7 ms through GL, within the noise: both carry their mean. The CPU
-// figures carry kGalleryCpu: on the gallery the CPU renderer's rays cost more, relative to
-// llvmpipe's, than on the compact formula (its cpu/gpu ratio over the compact formula's at the
-// same degree, bench/peers 512 of the same day: Barth 1.03, Endraß 1.21, Sarti 1.47, Kummer 1.81,
-// Chmutov's octic 1.61, Togliatti 1.45; their mean). Both renderers run on the same cores, so
+// (render/cpu/batch_root.h), both renderers within minutes: the compact test formula at 256x256
+// (`surfcast bench --stage cpu --degrees D --sizes 256 --repeat 1` and `surfcast bench --frames 3
+// --sweep D --gpu-sizes 256`, the steady "wall" of the certified default), degrees 32-40 at 64x64
+// (through GL with the CPU's repair of the 7-60% of rays the shaders mark). Degrees 4 and 6
+// measured 230 and 228 ns through GL, within the noise: both carry their mean. The CPU figures
+// carry kGalleryCpu: on the gallery the CPU renderer's rays cost more, relative to llvmpipe's,
+// than on the compact formula (its cpu/gpu frame ratio over the compact formula's at the same
+// degree, bench/peers 512 of the same hour: Barth 0.88, Endraß 1.12, Sarti 1.40, Kummer 1.58,
+// Chmutov's octic 1.07, Togliatti 1.42; their mean). Both renderers run on the same cores, so
 // their ratio carries over to other machines better than either figure.
 struct Cost {
   int degree;
   double cpuNs, gpuNs;
 };
-constexpr double kGalleryCpu = 1.43;
-constexpr std::array<Cost, 14> kCosts{{{2, 192 * kGalleryCpu, 145},
-                                       {4, 261 * kGalleryCpu, 256},
-                                       {6, 300 * kGalleryCpu, 256},
-                                       {8, 356 * kGalleryCpu, 323},
-                                       {10, 421 * kGalleryCpu, 418},
-                                       {12, 497 * kGalleryCpu, 560},
-                                       {14, 613 * kGalleryCpu, 737},
-                                       {16, 677 * kGalleryCpu, 1027},
-                                       {20, 1112 * kGalleryCpu, 1526},
-                                       {24, 1521 * kGalleryCpu, 2226},
-                                       {28, 5347 * kGalleryCpu, 4105},
-                                       {32, 32861 * kGalleryCpu, 55176},
-                                       {36, 60010 * kGalleryCpu, 94360},
-                                       {40, 116187 * kGalleryCpu, 188110}}};
+constexpr double kGalleryCpu = 1.24;
+constexpr std::array<Cost, 14> kCosts{{{2, 152 * kGalleryCpu, 135},
+                                       {4, 215 * kGalleryCpu, 229},
+                                       {6, 233 * kGalleryCpu, 229},
+                                       {8, 335 * kGalleryCpu, 338},
+                                       {10, 382 * kGalleryCpu, 398},
+                                       {12, 424 * kGalleryCpu, 488},
+                                       {14, 526 * kGalleryCpu, 785},
+                                       {16, 595 * kGalleryCpu, 1284},
+                                       {20, 1066 * kGalleryCpu, 1664},
+                                       {24, 1560 * kGalleryCpu, 2490},
+                                       {28, 5400 * kGalleryCpu, 4162},
+                                       {32, 40014 * kGalleryCpu, 54101},
+                                       {36, 67968 * kGalleryCpu, 106250},
+                                       {40, 144360 * kGalleryCpu, 211254}}};
 
 // The GL start-up on that machine: a 16x16 render through llvmpipe less the same on the CPU
 // (EGL display and context, the programs from Mesa's shader cache): 95 ms (5 runs each, 102-148
