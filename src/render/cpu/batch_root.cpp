@@ -355,8 +355,10 @@ private:
   // One split per lane: of base at hi (restart on [hi, b]) or of c at the polygon's zero.
   void step(M restart, V t, V width) {
     const D d;
-    R source, left;
-    for (int k = 0; k <= m_deg; ++k) source.put(k, select(restart, m_base.at(k), m_c.at(k)));
+    // Split in place: c itself, or (where some lane restarts) c with base in those lanes.
+    R& source = m_c;
+    R left;
+    if (!hn::AllFalse(d, restart)) blend(restart, m_base, source);
     const V at = select(restart, hn::Div(hn::Sub(m_hi, m_a), hn::Sub(m_b, m_a)),
                         hn::Min(hn::Max(t, hn::Set(d, 1.0 / 64.0)), hn::Set(d, 63.0 / 64.0)));
     const V e = splitBound(select(restart, m_baseE, m_e), m_deg, maxAbs(source, m_deg));
@@ -368,7 +370,7 @@ private:
     for (int k = 1; k <= m_deg && !hn::AllFalse(d, excluded); ++k)
       excluded = hn::And(excluded, hn::Eq(signOf(left.at(k), e), s0));
     const M takeLeft = hn::AndNot(excluded, hn::Not(restart));
-    for (int k = 0; k <= m_deg; ++k) m_c.put(k, select(takeLeft, left.at(k), source.at(k)));
+    if (!hn::AllFalse(d, takeLeft)) blend(takeLeft, left, m_c);
     m_e = e;
     const V lo = select(restart, m_hi, select(takeLeft, m_lo, mid));
     m_hi = select(restart, m_b, select(takeLeft, mid, m_hi));
