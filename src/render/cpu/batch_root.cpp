@@ -1,5 +1,6 @@
-// The lockstep certified finder (batch_root.h). Each function here is the lane-wise form of
-// the scalar one of the same name in core/certified_root.h; read them side by side. A lane's
+// The lockstep certified finder and the contractions around it (batch_root.h). Each finder
+// function here is the lane-wise form of the scalar one of the same name in
+// core/certified_root.h; read them side by side. A lane's
 // state lives in rows of kLanes doubles (coefficient k of all lanes in one row), so that a
 // vector is one aligned load; decisions are masks, and a lane that is done only stops
 // changing its answer. Built once per target by Highway's foreach_target.
@@ -117,11 +118,8 @@ template <class R> HWY_INLINE V signChanges(const R& c, int deg, V e, M& allCert
 template <class R> HWY_INLINE void split(R& c, int deg, V t, R& left) {
   const V s = hn::Sub(hn::Set(D(), 1.0), t);
   left.put(0, c.at(0));
-  // Unrolled where deg is a constant (the specialised degrees): the rows stay in registers.
-#pragma GCC unroll 16
   for (int level = 1; level <= deg; ++level) {
     V here = c.at(0);
-#pragma GCC unroll 16
     for (int i = 0; i <= deg - level; ++i) {
       const V next = c.at(i + 1);
       c.put(i, hn::Add(hn::Mul(s, here), hn::Mul(t, next)));
@@ -134,7 +132,9 @@ template <class R> HWY_INLINE void split(R& c, int deg, V t, R& left) {
 // certified::evaluate: r(t) by de Casteljau. Only rows 0..deg of b are written and read (GCC
 // cannot see that on its scalar target and warns).
 #pragma GCC diagnostic push
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 template <class R> HWY_INLINE V evaluateSplit(const R& c, int deg, V t) {
   R b, unused;
   for (int k = 0; k <= deg; ++k) b.put(k, c.at(k));
@@ -488,6 +488,10 @@ const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#if HWY_ARCH_X86
+#include <cpuid.h>
+#endif
+
 namespace sc::cpu {
 namespace {
 
@@ -515,10 +519,15 @@ bool hasSse4() {
   return hasSsse3() && __builtin_cpu_supports("sse4.1") && __builtin_cpu_supports("sse4.2") &&
          __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("aes");
 }
+// F16C from CPUID leaf 1 (ECX bit 29): clang 14's __builtin_cpu_supports does not know "f16c".
+bool hasF16c() {
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  return __get_cpuid(1, &a, &b, &c, &d) != 0 && (c & bit_F16C) != 0;
+}
 bool hasAvx2() {
   return hasSse4() && __builtin_cpu_supports("avx") && __builtin_cpu_supports("avx2") &&
          __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("fma") &&
-         __builtin_cpu_supports("f16c");
+         hasF16c();
 }
 bool hasAvx3() {
   return hasAvx2() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
