@@ -21,23 +21,23 @@ namespace {
 // their ratio carries over to other machines better than either figure.
 struct Cost {
   int degree;
-  double cpuNs, gpuNs;
+  double cpuNs, gpuNs; // cpuNs: the compact formula's, before kGalleryCpu
 };
 constexpr double kGalleryCpu = 1.24;
-constexpr std::array<Cost, 14> kCosts{{{2, 152 * kGalleryCpu, 135},
-                                       {4, 215 * kGalleryCpu, 229},
-                                       {6, 233 * kGalleryCpu, 229},
-                                       {8, 335 * kGalleryCpu, 338},
-                                       {10, 382 * kGalleryCpu, 398},
-                                       {12, 424 * kGalleryCpu, 488},
-                                       {14, 526 * kGalleryCpu, 785},
-                                       {16, 595 * kGalleryCpu, 1284},
-                                       {20, 1066 * kGalleryCpu, 1664},
-                                       {24, 1560 * kGalleryCpu, 2490},
-                                       {28, 5400 * kGalleryCpu, 4162},
-                                       {32, 40014 * kGalleryCpu, 54101},
-                                       {36, 67968 * kGalleryCpu, 106250},
-                                       {40, 144360 * kGalleryCpu, 211254}}};
+constexpr std::array<Cost, 14> kCosts{{{2, 152, 135},
+                                       {4, 215, 229},
+                                       {6, 233, 229},
+                                       {8, 335, 338},
+                                       {10, 382, 398},
+                                       {12, 424, 488},
+                                       {14, 526, 785},
+                                       {16, 595, 1284},
+                                       {20, 1066, 1664},
+                                       {24, 1560, 2490},
+                                       {28, 5400, 4162},
+                                       {32, 40014, 54101},
+                                       {36, 67968, 106250},
+                                       {40, 144360, 211254}}};
 
 // The GL start-up on that machine: a 16x16 render through llvmpipe less the same on the CPU
 // (EGL display and context, the programs from Mesa's shader cache): 95 ms (5 runs each, 102-148
@@ -65,7 +65,7 @@ Cost costAt(int degree) {
 RendererEstimate estimateOnSoftwareGl(int degree, double samples, int frames) {
   const Cost c = costAt(degree);
   RendererEstimate e;
-  e.cpuSeconds = 1e-9 * c.cpuNs * samples * frames;
+  e.cpuSeconds = 1e-9 * c.cpuNs * kGalleryCpu * samples * frames;
   e.gpuSeconds = kGlStartSeconds + 1e-9 * c.gpuNs * samples * (frames + kFirstFrameExtra);
   return e;
 }

@@ -385,6 +385,7 @@ private:
     const V width = hn::Sub(m_isoHi, m_isoLo);
     const V local = newtonBisection(m_iso, m_deg, m_isoT, hn::Div(hn::Set(d, m_opt.tolerance), width), m_isolated);
     const V w = hn::Add(m_isoLo, hn::Mul(local, width));
+    // finish() records m_step; these lanes keep the step they left the loop at (isolate()).
     const V steps = hn::Load(d, m_out.steps);
     m_hi = m_isoHi;
     const M narrow = hn::Le(width, hn::Set(d, 2.0 * m_opt.positionWidth));
@@ -436,7 +437,7 @@ void FirstRoots(const RayBatch& rays, const CertifiedOptions& opt, CertifiedRoot
   else firstRootsOfDegree<0>(rays, opt, out);
 }
 
-// Lanes over pixels: each lane sums its own pixel's terms in cpu::contractRay's order.
+// Lanes over pixels: each lane sums its own pixel's terms in contractRay in cpu_trace.cpp's order.
 // Unaligned loads and stores: the rows are std::vectors.
 void ContractRays(const RowContraction& row) {
   const D d;
@@ -526,8 +527,7 @@ bool hasF16c() {
 }
 bool hasAvx2() {
   return hasSse4() && __builtin_cpu_supports("avx") && __builtin_cpu_supports("avx2") &&
-         __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("fma") &&
-         hasF16c();
+         __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") && __builtin_cpu_supports("fma") && hasF16c();
 }
 bool hasAvx3() {
   return hasAvx2() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&

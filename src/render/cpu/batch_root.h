@@ -37,7 +37,7 @@ struct RayBatch {
 };
 
 // One row's rays from the frustum form: c_k(p) = Σ_i M_pi S_ik and E_0(p) = factor Σ_i M_pi
-// β_i (1 + 1e-6), in the order and operations of cpu::contractRay, for the pixels p < width.
+// β_i (1 + 1e-6), in the order and operations of contractRay in cpu_trace.cpp, for the pixels p < width.
 // s: S_ik at s[i * n + k]; mt: M_pi at mt[i * stride + p] (PixelBasis::transposed, zeros past
 // the count, stride a multiple of 16); beta: the bound rows β_i. Out: c[k * stride + p],
 // bound[p], up to the stride.

@@ -114,24 +114,22 @@ CertifiedRoot traceExact(const TraceContext& ctx, RowScratch& rs, double u, doub
   return root;
 }
 
-} // namespace
-
-double contractRay(const TraceContext& ctx, const RowScratch& rs, int p, double* c, std::size_t stride) {
+// c_k = Σ_i M_pi S_ik of ray p of row rs.q into c; returns its bound E_0. Summed in a local
+// array, stored once (c and S could alias for all the compiler knows). The row's rays together:
+// batch_root.h's contractRays, the same sums.
+double contractRay(const TraceContext& ctx, const RowScratch& rs, int p, double* c) {
   const int n = ctx.form.size();
   const double* mp = ctx.columns.row(p);
-  // Summed in a local array (registers), stored once: c may be a strided column of a batch.
   std::array<double, kMaxBernsteinDegree + 1> sum; // n entries used: zeroing all 65 cost a tenth of a ray
   std::fill_n(sum.begin(), n, 0.0);
   for (int i = 0; i < n; ++i) {
     const double* s = rs.s.data() + i * n;
     for (int k = 0; k < n; ++k) sum[static_cast<std::size_t>(k)] += mp[i] * s[k];
   }
-  for (int k = 0; k < n; ++k) c[static_cast<std::size_t>(k) * stride] = sum[static_cast<std::size_t>(k)];
+  std::copy_n(sum.begin(), n, c);
   // The double G is the double-double one rounded (within the unit's budget) when it is kept.
   return rayBound(ctx, rs, mp, WorkingPrecision<double>::unit);
 }
-
-namespace {
 
 Interval rayInterval(const TraceContext& ctx, int p, int q, double from) {
   Interval clip = ctx.map.clipInterval((p + 0.5) / ctx.target.width, (q + 0.5) / ctx.target.height);
@@ -200,7 +198,7 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
   clearAnswer(answer);
   if (clip.empty()) return false;
   std::array<double, kMaxBernsteinDegree + 1> c; // contractRay writes the n used
-  const double bound = contractRay(ctx, rs, p, c.data(), 1);
+  const double bound = contractRay(ctx, rs, p, c.data());
   ++counts.rays;
   const CertifiedRoot root =
       certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 200});

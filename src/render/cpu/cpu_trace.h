@@ -103,9 +103,6 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
 // double finder run over SIMD lanes (batch_root.h: the same answers as traceRay's).
 void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* answers, RayCounts& counts);
 
-// c_k = Σ_i M_pi S_ik of ray p of row rs.q into c[k * stride]; returns its bound E_0.
-double contractRay(const TraceContext& ctx, const RowScratch& rs, int p, double* c, std::size_t stride);
-
 // Runs worker on `threads` threads (this one among them) and waits for all; the workers share
 // out their work themselves (an atomic counter of rows).
 void runOnThreads(int threads, const std::function<void()>& worker);
