@@ -17,10 +17,11 @@ uniform samplerBuffer uTileRange;
 uniform int uTileSize;
 uniform int uTileColumns;
 #if CERTIFIED
-// The certified float path (lib/certified_root.glsl): B_pjk = Σ_i M_pi |g_ijk| per column
-// (lib/contract.glsl's boundContract has the layout) and the units of the ray's start bounds
-// E_k (x: the contraction's rounding, y: the CPU stage's relative error; shaders/README.md,
-// "Certified float").
+// The certified path (lib/certified_root.glsl): in float, T comes from the CPU in double and
+// uBound holds max_k B_pjk, B_pjk = Σ_i M_pi |g_ijk| (lib/contract.glsl's contractCertified);
+// in double, uBound holds B for boundContract. uBoundUnit: the units of the ray's start bounds
+// E_k (x: the contraction's rounding, y: the CPU stages' error; shaders/README.md, "Certified
+// float").
 uniform samplerBuffer uBound;
 uniform vec2 uBoundUnit;
 uniform float uPositionWidth; // δ in w
@@ -44,11 +45,15 @@ void main() {
 
   REAL c[MAX_COEFFS];
   REAL cv[MAX_COEFFS];
-  contractBoth(uT, p, q, c, cv);
 #if CERTIFIED
   bool certain;
   BOUND(bound);
+#if REAL_IS_DOUBLE
+  contractBoth(uT, p, q, c, cv);
   boundContract(uBound, 0, p, q, uBoundUnit, bound);
+#else
+  contractCertified(uT, uBound, 0, 0, p, q, uBoundUnit, c, cv, bound);
+#endif
   REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(uPositionWidth),
                                  uMaxSteps, certain);
   if (!certain) {
@@ -57,6 +62,7 @@ void main() {
     return;
   }
 #else
+  contractBoth(uT, p, q, c, cv);
   REAL root = firstRoot(c, REAL(clip.x), REAL(clip.y), REAL(uTolerance), REAL(uZeroRelative), uMaxSteps);
 #endif
   if (root < REAL(0.0)) return;

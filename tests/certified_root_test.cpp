@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -92,6 +93,64 @@ TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
     }
   }
   std::printf("worst float contraction error: %.3f of the bound\n", worst);
+}
+
+// The same for the float path's column stage on the CPU (GpuRenderer::computeColumns):
+// T_pjk = Σ_i M_pi g_ijk in double rounded to float, ĉ_k = Σ_j N_qj T_pjk and
+// A_k = Σ_j N_qj |T_pjk| in float (lib/contract.glsl's contractCertified), S = Σ_j N_qj max_k B_pjk;
+// |ĉ_k − c_k| <= E_k = (d + 4) u (1 + 1e-5) A_k + (d + 3) 2^-53 (1 + 1e-5) S, against c_k in
+// long double (64-bit significand: its own error is far below the second term).
+TEST(CertifiedBound, CpuColumnsThenFloatContractionStayWithinTheBound) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), exponent(-6.0, 6.0);
+  double worst = 0.0;
+  for (int d = 1; d <= 40; ++d) {
+    const int n = d + 1;
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<double> g(static_cast<std::size_t>(n * n * n));
+      for (double& v : g) v = (unit(rng) - 0.5) * std::pow(10.0, exponent(rng));
+      std::vector<double> m(static_cast<std::size_t>(n)), nq(static_cast<std::size_t>(n));
+      bernsteinBasis(d, unit(rng), m.data());
+      bernsteinBasis(d, unit(rng), nq.data());
+      std::vector<float> t(static_cast<std::size_t>(n * n));
+      std::vector<long double> exact(static_cast<std::size_t>(n * n));
+      float scale = 0.0f;
+      for (int j = 0; j < n; ++j) {
+        double top = 0.0;
+        for (int k = 0; k < n; ++k) {
+          double td = 0.0, b = 0.0;
+          long double te = 0.0L;
+          for (int i = 0; i < n; ++i) {
+            const double gv = g[static_cast<std::size_t>((i * n + j) * n + k)];
+            td += m[static_cast<std::size_t>(i)] * gv;
+            b += m[static_cast<std::size_t>(i)] * std::fabs(gv);
+            te += static_cast<long double>(m[static_cast<std::size_t>(i)]) * gv;
+          }
+          t[static_cast<std::size_t>(j * n + k)] = static_cast<float>(td);
+          exact[static_cast<std::size_t>(j * n + k)] = te;
+          top = std::max(top, b);
+        }
+        scale += static_cast<float>(nq[static_cast<std::size_t>(j)]) * static_cast<float>(top * (1.0 + 0x1p-23));
+      }
+      for (int k = 0; k < n; ++k) {
+        float cf = 0.0f, a = 0.0f;
+        long double c = 0.0L;
+        for (int j = 0; j < n; ++j) {
+          const float b = static_cast<float>(nq[static_cast<std::size_t>(j)]);
+          const float x = t[static_cast<std::size_t>(j * n + k)];
+          cf += b * x;
+          a += b * std::fabs(x);
+          c += static_cast<long double>(nq[static_cast<std::size_t>(j)]) * exact[static_cast<std::size_t>(j * n + k)];
+        }
+        const double err = static_cast<double>(std::fabs(static_cast<long double>(cf) - c));
+        const double bound =
+            (d + 4.0) * kFloatUnit * (1.0 + 1e-5) * a + (d + 3.0) * 0x1p-53 * (1.0 + 1e-5) * scale;
+        worst = std::max(worst, err / bound);
+        ASSERT_LE(err, bound) << "degree " << d << " k " << k;
+      }
+    }
+  }
+  std::printf("worst error after the CPU column stage: %.3f of the bound\n", worst);
 }
 
 // Bernstein coefficients on [0, 1] of scale * Π (t - r_i).
@@ -199,6 +258,59 @@ TEST(CertifiedRoot, PerCoefficientBoundsAreExactAndDecideMore) {
   std::printf("per-coefficient bounds: %d of %d rays certain in float (one bound: %d)\n", local.certain, local.total,
               uniform.certain);
   EXPECT_GT(local.certain, uniform.certain);
+}
+
+// mostSignChanges against every assignment of +, - and 0 to the uncertain coefficients
+// (|c_k| <= E_k), on all 3^8 sign patterns of degree 7 (a certain +, a certain -, uncertain).
+TEST(CertifiedRoot, MostSignChangesIsTheWorstCaseOverTheUncertainSigns) {
+  constexpr int d = 7, n = d + 1;
+  certified::LocalBound<float, kMaxBernsteinDegree + 1> bound;
+  for (int k = 0; k < n; ++k) bound.e[static_cast<std::size_t>(k)] = 0.5;
+  int patterns = 0;
+  for (int code = 0; code < 2187; ++code) { // the kinds of c_0 .. c_6 in base 3; high: c_7's
+    for (int high = 0; high < 3; ++high) {
+      int kinds[n], rest = code;
+      for (int k = 0; k < d; ++k, rest /= 3) kinds[k] = rest % 3;
+      kinds[d] = high;
+      float c[n];
+      for (int k = 0; k < n; ++k) c[k] = kinds[k] == 0 ? 1.0f : kinds[k] == 1 ? -1.0f : 0.25f; // 2: uncertain
+      int worst = 0;
+      for (int pick = 0; pick < 6561; ++pick) { // every sign of the uncertain ones: -1, 0, +1
+        int last = 0, changes = 0, r = pick;
+        for (int k = 0; k < n; ++k, r /= 3) {
+          const int s = kinds[k] == 0 ? 1 : kinds[k] == 1 ? -1 : r % 3 - 1;
+          if (s != 0 && last != 0 && s != last) ++changes;
+          if (s != 0) last = s;
+        }
+        worst = std::max(worst, changes);
+      }
+      ASSERT_EQ(certified::mostSignChanges(c, d, bound), worst) << "pattern " << code << " " << high;
+      ++patterns;
+    }
+  }
+  EXPECT_EQ(patterns, 6561);
+}
+
+// A ray whose polygon crosses zero at a coefficient within its bound (an Endraß octic ray at
+// 512², restricted to its clip interval; c_1 = 8.8e-6 after two splits, bound 2.7e-5): one root
+// for every exact c within the bounds, so the float finder certifies it, at the root double
+// finds.
+TEST(CertifiedRoot, AnUncertainCoefficientBesideTheSignChangeStillIsolates) {
+  const double c[] = {7.67898, -30.8385, -39.5249, -29.0434, -4.53151, 37.2543, 91.1916, 111.269, 94.0243};
+  float cf[9];
+  double bounds[9], zero[9];
+  for (int k = 0; k < 9; ++k) {
+    cf[k] = static_cast<float>(c[k]);
+    bounds[k] = 2.0 * kFloatUnit * std::fabs(c[k]);
+    zero[k] = 0.0;
+  }
+  const CertifiedOptions opt{4e-6, 4e-4, 64};
+  const CertifiedRoot f = certifiedFirstRoot(cf, 8, 0.0, 1.0, bounds, opt);
+  const CertifiedRoot exact = certifiedFirstRoot(c, 8, 0.0, 1.0, zero, {1e-12, 1e-10, 200});
+  ASSERT_TRUE(exact.certain() && exact.found);
+  EXPECT_TRUE(f.certain());
+  EXPECT_TRUE(f.found);
+  EXPECT_NEAR(f.w, exact.w, opt.positionWidth);
 }
 
 } // namespace

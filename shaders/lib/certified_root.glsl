@@ -99,23 +99,27 @@ bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
 }
 
 #if LOCAL_BOUNDS
-// root_finder.glsl's signChanges and firstPolygonZero with a threshold per coefficient (GLSL
-// has no generic functions, and an array of one threshold would cost the plain finder's arrays
-// registers): sign changes over certain signs; the position in [0, 1] of the control
-// polygon's first zero over them, -1 when every sign is c_0's, certain, 0 when c_0's is not.
-int certainSignChanges(REAL c[MAX_COEFFS], BOUND(e)) {
-  int changes = 0;
-  int last = signOf(c[0], REAL(e[0]));
-  for (int k = 1; k <= MAX_DEGREE; ++k) {
+// The most sign changes any exact coefficients within the bounds can have (core/certified_root.h's
+// mostSignChanges: an uncertain coefficient may be positive, negative or zero). A bracket with 1
+// holds exactly one root (Descartes' rule for Bernstein coefficients), also where the
+// coefficient next to the change is within its bound of zero, as it is near most roots.
+int mostSignChanges(REAL c[MAX_COEFFS], BOUND(e)) {
+  const int none = -4 * MAX_COEFFS; // unreachable
+  int plus = none, minus = none, start = 0;
+  for (int k = 0; k <= MAX_DEGREE; ++k) {
     int s = signOf(c[k], REAL(e[k]));
-    if (s != 0) {
-      if (last != 0 && s != last) ++changes;
-      last = s;
-    }
+    int toPlus = max(max(plus, minus + 1), start), toMinus = max(max(minus, plus + 1), start);
+    plus = s >= 0 ? toPlus : none;
+    minus = s <= 0 ? toMinus : none;
+    start = s != 0 ? none : start;
   }
-  return changes;
+  return max(max(plus, minus), start);
 }
 
+// root_finder.glsl's firstPolygonZero with a threshold per coefficient (GLSL has no generic
+// functions, and an array of one threshold would cost the plain finder's arrays registers): the
+// position in [0, 1] of the control polygon's first zero over certain signs, -1 when every sign
+// is c_0's, certain, 0 when c_0's is not.
 REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) {
   const int d = MAX_DEGREE;
   int s0 = signOf(c[0], REAL(e[0]));
@@ -218,7 +222,11 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
         pinNext = max(hi, w + delta);
         break;
       }
+#if LOCAL_BOUNDS
+      if (bracket && mostSignChanges(c, e) == 1) { isolated = true; break; }
+#else
       if (bracket && certainSignChanges(c, e) == 1) { isolated = true; break; }
+#endif
     }
     // One split per step, of base (restart on [hi, b]) or of c at its polygon's zero, and of
     // its bounds.
@@ -258,10 +266,15 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
     REAL local = newtonBisection(c, t, tolerance / width);
     REAL w = lo + local * width;
     if (width <= 2.0 * delta) return w;
-    // The only root of [lo, hi] (all signs certain, one change) lies within δ of w if r has
-    // c_0's sign at w - δ and c_d's at w + δ, for certain; else pinnedByBase may certify it,
-    // and [lo, hi] may then hold more roots: only w ± δ has certain signs.
+    // The only root of [lo, hi] (LOCAL_BOUNDS: at most one change for any exact c; else all
+    // signs certain, one change) lies within δ of w if r has c_0's sign at w - δ and c_d's at
+    // w + δ, for certain; else pinnedByBase may certify it, and [lo, hi] may then hold more
+    // roots: only w ± δ has certain signs.
+#if LOCAL_BOUNDS
+    bool pinned = true;
+#else
     bool pinned = allSignsCertain(c, e);
+#endif
     if (pinned) {
       int s0 = signOf(c[0], REAL(AT(e, 0)));
       REAL l = local - delta / width, r = local + delta / width;

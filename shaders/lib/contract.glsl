@@ -80,6 +80,43 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
 #endif
 }
 
+#if CERTIFIED && !REAL_IS_DOUBLE
+// Certified float: T comes from the CPU in double, rounded to float (GpuRenderer::computeColumns),
+// so the u-direction's cancellation is not in the bound. c, cv as contractBothFrom, and
+// E_k = unit.x A_k + unit.y S with A_k = Σ_j N_qj |T_pjk| (summed here, from the same texels)
+// and S = Σ_j N_qj max_k B_pjk (texel offsetB + p KB + j / 4 of `bound`).
+void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, int offset, int offsetB, int p, int q, vec2 unit,
+                       out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS], out BOUND(e)) {
+  float a[MAX_COEFFS];
+  for (int k = 0; k < MAX_COEFFS; ++k) { c[k] = 0.0; cv[k] = 0.0; a[k] = 0.0; }
+  const int n = MAX_DEGREE + 1;
+  const int kp = KP;
+  int row = offset + p * n * kp;
+  float scale = 0.0;
+  for (int j = 0; j < n; ++j) {
+    vec4 basis = texelFetch(uN, q * n + j);
+    float b = basis.x, bv = basis.z;
+    scale += b * texelFetch(bound, offsetB + p * kp + j / 4)[j & 3];
+    for (int m = 0; m < kp; ++m) {
+      vec4 t = texelFetch(coefficients, row + j * kp + m);
+      for (int s = 0; s < 4; ++s) {
+        float x = t[s];
+        c[4 * m + s] += b * x;
+        cv[4 * m + s] += bv * x;
+        a[4 * m + s] += b * abs(x);
+      }
+    }
+  }
+#if LOCAL_BOUNDS
+  for (int k = 0; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
+#else
+  float top = 0.0;
+  for (int k = 0; k <= MAX_DEGREE; ++k) top = max(top, a[k]);
+  e = max(unit.x * top + unit.y * scale, 1e-30);
+#endif
+}
+#endif
+
 void contract(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS]) { contractFrom(coefficients, 0, p, q, c); }
 
 void contractBoth(TEXEL_BUFFER coefficients, int p, int q, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS]) {

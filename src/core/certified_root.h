@@ -143,6 +143,27 @@ template <class Real, class Bound>
   return changes;
 }
 
+// The most sign changes that any exact coefficients within the bounds can have: each uncertain
+// coefficient may be positive, negative or zero (a two-state walk over the last nonzero sign).
+// By Descartes' rule for Bernstein coefficients (variation diminishing) the roots in (0, 1) are
+// at most this many, so a bracket whose count is 1 holds exactly one root, even where a
+// coefficient next to the sign change is within its bound of zero, which is where the polygon
+// crosses zero near a root: LocalBound's float path left most of its rays uncertain there.
+template <class Real, class Bound>
+[[gnu::always_inline]] inline int mostSignChanges(const Real* c, int d, const Bound& bound) {
+  using P = WorkingPrecision<Real>;
+  constexpr int kNone = -4 * (kMaxBernsteinDegree + 1); // unreachable state
+  int plus = kNone, minus = kNone, none = 0; // most changes so far, by the last nonzero sign
+  for (int k = 0; k <= d; ++k) {
+    const int s = sign(P::value(c[k]), bound.at(k));
+    const int toPlus = std::max({plus, minus + 1, none}), toMinus = std::max({minus, plus + 1, none});
+    plus = s >= 0 ? toPlus : kNone;   // s == 0: this one may be positive, or zero (plus stays)
+    minus = s <= 0 ? toMinus : kNone; // likewise
+    if (s != 0) none = kNone;
+  }
+  return std::max({plus, minus, none});
+}
+
 // In place: c becomes the part on [t, 1], left the part on [0, t]. The GLSL twin's order.
 template <class Real> [[gnu::always_inline]] inline void split(Real* c, int d, double t, Real* left) {
   using P = WorkingPrecision<Real>;
@@ -208,6 +229,9 @@ namespace certified {
 //   Where a ray's coefficients span decades (the frustum's far end grows like depth^d), the
 //   coefficients near the surface keep the small bound of their own size, not max|c|'s.
 template <class Real> struct UniformBound {
+  // Isolation by certain signs only (the CPU's double path, twinned lane by lane in
+  // render/cpu/batch_root.cpp; in double a coefficient within E of zero is rare).
+  static constexpr bool kMostSignChanges = false;
   double e = 0.0;
   double at(int) const { return e; }
   bool finite() const { return std::isfinite(e); }
@@ -220,6 +244,7 @@ template <class Real> struct UniformBound {
 };
 
 template <class Real, int N> struct LocalBound {
+  static constexpr bool kMostSignChanges = true; // isolation by mostSignChanges
   std::array<double, N> e{};
   double at(int k) const { return e[static_cast<std::size_t>(k)]; }
   bool finite() const {
@@ -304,7 +329,13 @@ template <class Real, int N, class Bound>
         result.next = hi;
         return result;
       }
-      if (bracket && signChanges(c.data(), d, e, allCertain) == 1) {
+      if constexpr (Bound::kMostSignChanges) {
+        allCertain = true; // the bracket's one root is alone in it: all that the pinning needs
+        if (bracket && mostSignChanges(c.data(), d, e) == 1) {
+          isolated = true;
+          break;
+        }
+      } else if (bracket && signChanges(c.data(), d, e, allCertain) == 1) {
         isolated = true;
         break;
       }

@@ -176,9 +176,11 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   bindTexture(1, m_m, column.uniform("uM"));
   const auto t0 = Clock::now();
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
-  // T and T' into buffer textures, row p after row p, for the per-pixel passes.
+  // T and T' into buffer textures, row p after row p, for the per-pixel passes (certified
+  // float: T' only; uploadBound puts the CPU's T into m_tRows).
   gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_columnFbo.id());
-  gl::copyAttachment(GL_COLOR_ATTACHMENT0, n * kp, width, texelFormat(req.degree), m_tRows);
+  if (!columnsOnCpu(req.degree))
+    gl::copyAttachment(GL_COLOR_ATTACHMENT0, n * kp, width, texelFormat(req.degree), m_tRows);
   gl::copyAttachment(GL_COLOR_ATTACHMENT1, n * kp, width, texelFormat(req.degree), m_tPrimeRows);
 
   // Pass 2: the first root per pixel whose ray can meet the clip volume; certified: the rays

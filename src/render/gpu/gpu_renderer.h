@@ -104,6 +104,10 @@ private:
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
   void uploadBound(int width, int degree);
   void computeBound(const FrustumForm& form, int width, int degree, float* into);
+  // Certified float: root.frag's T from the CPU in double, rounded to float, so that the bound
+  // holds no cancellation over i (shaders/README.md, "Certified float"), and max_k B_pjk.
+  bool columnsOnCpu(int degree) const { return certified() && !usesDouble(degree); }
+  void computeColumns(const FrustumForm& form, int width, int degree, float* t, float* maxBound);
   void uploadBoundValues();
   // The units of E_k (setCertifiedUniforms): the contraction's rounding, the CPU stage's error.
   void setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree) const;
@@ -163,7 +167,7 @@ private:
   gl::BufferTexture m_bound; // certified: B_pjk = Σ_i M_pi |g_ijk| (root.frag's uBound)
   PixelBasis m_boundBasis;   // M in double for B
   std::size_t m_boundBytes = 0;
-  std::vector<float> m_boundValues, m_rootValues;
+  std::vector<float> m_boundValues, m_rootValues, m_columnValues;
   gl::BufferTexture m_tileRanges; // per tile (w0, w1): root.frag's uTileRange (uploadTileRanges)
   std::size_t m_tileBytes = 0;
   std::vector<float> m_tileValues;

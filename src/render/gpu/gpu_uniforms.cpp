@@ -79,12 +79,22 @@ void GpuRenderer::setCertifiedUniforms(gl::Program& root, int degree) {
   gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
 }
 
-// E_k = x a_k + y max_k a_k, a_k = Σ_j N_qj B_pjk (lib/contract.glsl's boundContract):
-// x = (2d + 12) u (1 + 1e-5), 1e-5 for the float rounding of B and of the sum over j
-// ((d + 1) 2^-24 <= 2.5e-6); y = ρ (1 + 1e-5), the CPU stage's error relative to the ray's scale
-// (FrustumForm::stageError), which max_k a_k bounds. shaders/README.md, "Certified float".
+// Certified float with the CPU's column stage (columnsOnCpu; lib/contract.glsl's
+// contractCertified): E_k = x A_k + y S, A_k = Σ_j N_qj |T_pjk|, S = Σ_j N_qj max_k B_pjk,
+// x = (d + 4) u (1 + 1e-5): T's, N's and the float sum's rounding, (d + 3) u, and the float sums of
+// A_k and S; y = ((d + 3) 2^-53 + ρ)(1 + 1e-5): T's double sum, and ρ, the CPU stage's error
+// relative to the ray's scale (FrustumForm::stageError), which S bounds.
+// Else E_k = x a_k + y max_k a_k, a_k = Σ_j N_qj B_pjk (boundContract): x = (2d + 12) u (1 + 1e-5),
+// 1e-5 for the float rounding of B and of the sum over j ((d + 1) 2^-24 <= 2.5e-6); y = ρ (1 + 1e-5),
+// which max_k a_k bounds. shaders/README.md, "Certified float".
 void GpuRenderer::setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree) const {
   const double u = usesDouble(degree) ? 0x1p-53 : 0x1p-24;
+  if (columnsOnCpu(degree)) {
+    const double contraction = (degree + 4.0) * u * (1.0 + 1e-5);
+    const double stage = std::min((form.stageError() + (degree + 3.0) * 0x1p-53) * (1.0 + 1e-5), 3e38);
+    gl::gl.Uniform2f(p.uniform(name), static_cast<float>(contraction), static_cast<float>(stage));
+    return;
+  }
   const double contraction = (2.0 * degree + 12.0) * u * (1.0 + 1e-5);
   const double stage = std::min(form.stageError() * (1.0 + 1e-5), 3e38);
   gl::gl.Uniform2f(p.uniform(name), static_cast<float>(contraction), static_cast<float>(stage));

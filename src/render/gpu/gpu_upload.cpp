@@ -41,6 +41,16 @@ Words packCoefficients(const std::vector<double>& g, int n, int packing) {
   return out;
 }
 
+// sum_jk = Σ_i m_i x_ijk over one column's weights m (the (d+1)^2 entries of sum, j-major).
+void columnSums(const double* m, const double* x, int n, double* sum) {
+  const std::size_t nn = static_cast<std::size_t>(n) * n;
+  std::fill_n(sum, nn, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double* xi = x + static_cast<std::size_t>(i) * nn;
+    for (std::size_t jk = 0; jk < nn; ++jk) sum[jk] += m[i] * xi[jk];
+  }
+}
+
 } // namespace
 
 void GpuRenderer::uploadBases(int width, int height, int degree) {
@@ -132,10 +142,47 @@ void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
 // (Sarti at 512 wide: ~1 ms); with a bound per coefficient (localBounds) texel
 // (p (d+1) + j) KB + m holds k = 4m .. 4m+3, KB = ceil((d+1)/4), else texel p KB + m holds
 // max_k B_pjk for j = 4m .. 4m+3 (lib/contract.glsl's boundContract).
+// Certified float (columnsOnCpu): T into m_tRows, max_k B_pjk into uBound (computeColumns).
 void GpuRenderer::uploadBound(int width, int degree) {
+  if (columnsOnCpu(degree)) {
+    const int n = degree + 1, kb = (n + 3) / 4;
+    m_boundValues.assign(static_cast<std::size_t>(width) * kb * 4, 0.0f);
+    m_columnValues.assign(static_cast<std::size_t>(width) * n * kb * 4, 0.0f);
+    computeColumns(m_form, width, degree, m_columnValues.data(), m_boundValues.data());
+    gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_tRows.buffer.id());
+    gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(m_columnValues.size() * sizeof(float)),
+                      m_columnValues.data(), GL_STREAM_DRAW);
+    gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+    uploadBoundValues();
+    return;
+  }
   m_boundValues.assign(boundFloats(width, degree), 0.0f);
   computeBound(m_form, width, degree, m_boundValues.data());
   uploadBoundValues();
+}
+
+// T_pjk = Σ_i M_pi g_ijk in double, rounded to float (texel (p (d+1) + j) KP + m of uT holds
+// k = 4m .. 4m+3), and max_k B_pjk with B_pjk = Σ_i M_pi |g_ijk| (texel p KB + m holds
+// j = 4m .. 4m+3), rounded up: W (d+1)^3 multiply-adds of each.
+void GpuRenderer::computeColumns(const FrustumForm& form, int width, int degree, float* t, float* maxBound) {
+  const int n = degree + 1, kb = (n + 3) / 4;
+  if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
+  const std::vector<double>& g = form.coefficients();
+  const std::size_t nn = static_cast<std::size_t>(n) * n;
+  std::vector<double> absG(g.size()), acc(nn), accAbs(nn);
+  for (std::size_t i = 0; i < g.size(); ++i) absG[i] = std::fabs(g[i]);
+  constexpr double kUp = 1.0 + 0x1p-23;
+  for (int p = 0; p < width; ++p) {
+    columnSums(m_boundBasis.row(p), g.data(), n, acc.data());
+    columnSums(m_boundBasis.row(p), absG.data(), n, accAbs.data());
+    for (int j = 0; j < n; ++j) {
+      const double* row = accAbs.data() + static_cast<std::size_t>(j) * n;
+      maxBound[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] =
+          static_cast<float>(*std::max_element(row, row + n) * kUp);
+      float* out = t + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
+      for (int k = 0; k < n; ++k) out[k] = static_cast<float>(acc[static_cast<std::size_t>(j) * n + k]);
+    }
+  }
 }
 
 std::size_t GpuRenderer::boundFloats(int width, int degree) const {
@@ -153,12 +200,7 @@ void GpuRenderer::computeBound(const FrustumForm& form, int width, int degree, f
   for (std::size_t i = 0; i < g.size(); ++i) absG[i] = std::fabs(g[i]);
   constexpr double kUp = 1.0 + 0x1p-23; // rounded up to float: the bound must not shrink
   for (int p = 0; p < width; ++p) {
-    std::fill(acc.begin(), acc.end(), 0.0);
-    const double* mp = m_boundBasis.row(p);
-    for (int i = 0; i < n; ++i) {
-      const double* a = absG.data() + static_cast<std::size_t>(i) * n * n;
-      for (std::size_t jk = 0; jk < acc.size(); ++jk) acc[jk] += mp[i] * a[jk];
-    }
+    columnSums(m_boundBasis.row(p), absG.data(), n, acc.data());
     for (int j = 0; j < n; ++j) {
       const double* row = acc.data() + static_cast<std::size_t>(j) * n;
       if (!perCoefficient) {
