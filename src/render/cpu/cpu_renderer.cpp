@@ -106,7 +106,7 @@ void traceRays(const FrustumForm& form, const expr::Tape& formula, const Frustum
     RayCounts counts;
     for (std::size_t r; (r = next.fetch_add(1)) + 1 < starts.size();) {
       contractRow(ctx, rays[starts[r]].q, rs);
-      for (std::size_t i = starts[r]; i < starts[r + 1]; ++i) traceRay(ctx, rs, rays[i].p, rays[i].q, rays[i], counts);
+      traceRaysOfRow(ctx, rs, rays[starts[r]].q, &rays[starts[r]], starts[r + 1] - starts[r], counts);
     }
     const std::lock_guard<std::mutex> lock(mutex);
     stats.rays += counts.rays;

@@ -240,6 +240,41 @@ void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* ans
   }
 }
 
+void traceRaysOfRow(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* rays, std::size_t count,
+                    RayCounts& counts) {
+  const int n = ctx.form.size();
+  RowBatch& b = rs.batch;
+  const std::size_t stride = (count + 15) / 16 * 16; // whole vectors: the lanes past count have no interval
+  b.c.assign(stride * n, 0.0);
+  b.a.assign(stride, 0.0);
+  b.b.assign(stride, 0.0);
+  b.bound.assign(stride, 0.0);
+  b.clip.resize(stride);
+  b.roots.resize(stride);
+  std::array<double, kMaxBernsteinDegree + 1> c; // n entries used per ray
+  for (std::size_t r = 0; r < count; ++r) {
+    const Interval clip = rayInterval(ctx, rays[r].p, q, 0.0);
+    b.clip[r] = clip;
+    if (clip.empty()) continue;
+    b.bound[r] = contractRay(ctx, rs, rays[r].p, c.data());
+    for (int k = 0; k < n; ++k) b.c[static_cast<std::size_t>(k) * stride + r] = c[static_cast<std::size_t>(k)];
+    b.a[r] = clip.lo;
+    b.b[r] = clip.hi;
+  }
+  cpu::firstRootsBatch({n - 1, static_cast<int>(count), static_cast<int>(stride), b.c.data(), b.a.data(), b.b.data(),
+                        b.bound.data()},
+                       {kDoubleTolerance, kDoublePositionWidth, 200}, b.roots.data());
+  for (std::size_t r = 0; r < count; ++r) {
+    RayAnswer& answer = rays[r];
+    clearAnswer(answer);
+    const Interval& clip = b.clip[r];
+    if (clip.empty()) continue;
+    ++counts.rays;
+    for (int k = 0; k < n; ++k) c[static_cast<std::size_t>(k)] = b.c[static_cast<std::size_t>(k) * stride + r];
+    resolveRay(ctx, rs, answer.p, q, clip, c.data(), b.roots[r], answer, counts);
+  }
+}
+
 void runOnThreads(int threads, const std::function<void()>& worker) {
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);

@@ -103,6 +103,11 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
 // double finder run over SIMD lanes (batch_root.h: the same answers as traceRay's).
 void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* answers, RayCounts& counts);
 
+// The same for `count` rays of row q, rays[r].p their columns (the GPU's repair; contractRow
+// done): each contracted as traceRay does, the finder over SIMD lanes.
+void traceRaysOfRow(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* rays, std::size_t count,
+                    RayCounts& counts);
+
 // Runs worker on `threads` threads (this one among them) and waits for all; the workers share
 // out their work themselves (an atomic counter of rows).
 void runOnThreads(int threads, const std::function<void()>& worker);
