@@ -97,7 +97,8 @@ surfcast_gtest(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp gpu
 target_link_libraries(surfcast_gpu_tests PRIVATE surfcast_render_gpu surfcast_platform)
 gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gl)
 # The gallery agreement again on a GL without fp64 (llvmpipe then offers GL 3.3).
-surfcast_test(GpuAgreement.GalleryWithoutFp64 gl surfcast_gpu_tests --gtest_filter=GpuAgreement.GpuMatchesCpuOnTheGallery)
+surfcast_test(GpuAgreement.GalleryWithoutFp64 gl surfcast_gpu_tests
+              --gtest_filter=GpuAgreement.GpuMatchesCpuOnTheGallery:GpuAgreement.AutoCertifiesInFloatWhereFloatDecidesTheRays)
 set_tests_properties(GpuAgreement.GalleryWithoutFp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 surfcast_test(Normals.GalleryWithoutFp64 gl surfcast_gpu_tests --gtest_filter=Normals.*)
 set_tests_properties(Normals.GalleryWithoutFp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")

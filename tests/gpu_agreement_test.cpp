@@ -6,6 +6,7 @@
 // positions within 1e-3 of the clip radius. ctest runs it twice: as is, and with fp64 hidden
 // (MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64: GL 3.3 on llvmpipe).
 // No context is a failure, never a skip: a GL test that does not run is not a passing test.
+#include "core/camera.h"
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "gl/gl_api.h"
@@ -172,6 +173,45 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
     }
   }
   EXPECT_EQ(cases, 12);
+}
+
+// Auto's precision per frame (GpuRenderer::chooseCertifiedPrecision): where fp64 is as fast as
+// float (llvmpipe), a scene's first frame is certified in double and the next in float, which
+// stays where float redoes at most 5% of the rays (Barth's sextic: ~2%) and gives way to double
+// where it redoes more (Endraß's octic: ~20-30%); a new formula starts in double again. Every
+// frame, in either precision, agrees with the CPU renderer as the gallery test asks. Elsewhere
+// (no fp64, or a GPU's slow fp64) every frame is float.
+TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
+  const auto context = platform::createHeadlessContext();
+  GpuRenderer gpu;
+  CpuRenderer cpu;
+  const auto frames = [&](const std::string& name) {
+    std::string precisions;
+    for (const Scene& scene : test::loadGallery()) {
+      if (scene.name != name) continue;
+      const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+      const expr::Tape tape(bound.folded);
+      for (int f = 0; f < 3; ++f) {
+        RenderRequest req = test::galleryRequest(scene, tape, bound.degree, 128);
+        req.camera = turnedAboutUp(req.camera, 0.02 * f);
+        const Agreement a = compare(gpu, cpu, req, scene.clip.radius, name);
+        precisions += gpu.usesDouble(bound.degree) ? 'd' : 'f';
+        EXPECT_GE(a.hitMiss(), kMinHitAgreement) << name << " frame " << f;
+        EXPECT_GE(a.positions(), kMinPositionAgreement) << name << " frame " << f;
+      }
+    }
+    return precisions;
+  };
+  const std::string barth = frames("barth-sextic"), endrass = frames("endrass-octic"), again = frames("barth-sextic");
+  std::printf("frames in double (d) or float (f): barth %s, endrass %s, barth again %s\n", barth.c_str(),
+              endrass.c_str(), again.c_str());
+  if (barth[0] == 'd') { // fp64 as fast as float
+    EXPECT_EQ(barth, "dff");
+    EXPECT_EQ(endrass, "dfd");
+    EXPECT_EQ(again, "dff");
+  } else {
+    EXPECT_EQ(barth + endrass + again, "fffffffff");
+  }
 }
 
 } // namespace

@@ -2,13 +2,15 @@
 // headless context (SURFCAST_WITH_GL=ON).
 //
 // Columns, in ms per frame over the steady frames (the first frame, which compiles the program
-// and builds M and N, is reported apart as "first"): F+G (CPU stage), upload, GPU (the passes
+// and builds M and N, is reported apart as "first", with any later frame that built programs,
+// which is then rendered again): F+G (CPU stage), upload, GPU (the passes
 // to a finished image, the certified repair included), frame = F+G + upload + GPU, readback
 // (pixels to memory), wall (the clock around the whole render call: everything above plus
 // what falls between), FPS = 1000 / wall. "repaired" and "undecided": the certified path's
 // shares of the image's rays (GpuRenderer::repair), over all frames; "repair": the ms of "GPU"
 // spent reading the marks back and redoing those rays; "-" where the precision does not
-// certify. "tile": the side in pixels of the hierarchical frustum form's screen tiles ("off":
+// certify; "double": the share of frames certified in double (auto with fast fp64: a scene's
+// first frame, and the frames where float redid too many rays). "tile": the side in pixels of the hierarchical frustum form's screen tiles ("off":
 // none), "empty": the share of tiles with no surface, "tiles": the ms of "F+G" spent on them.
 // With --sweep (3 degrees or more), the exponent p of ms = a (d+1)^p fitted to the frame and to
 // the GPU passes.
@@ -33,6 +35,7 @@ namespace {
 struct Totals {
   double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0, repair = 0, wall = 0, tiles = 0, empty = 0;
   int tileSize = 0;
+  int doubleFrames = 0; // certified in double (GpuRenderer::chooseCertifiedPrecision)
   RenderStats certified;
 
   void add(const RenderStats& s, double seconds) {
@@ -48,13 +51,14 @@ struct Totals {
     certified.rays += s.rays;
     certified.repaired += s.repaired;
     certified.undecided += s.undecided;
+    doubleFrames += s.certifiedInDouble ? 1 : 0;
   }
 };
 
 void printHeader() {
-  std::printf("%-20s %4s %10s %5s %6s %8s %8s %8s %8s %8s %8s %9s %8s %8s %9s %9s %8s\n", "surface", "deg", "size",
-              "tile", "empty", "first", "F+G", "tiles", "upload", "GPU", "frame", "readback", "wall", "FPS", "repaired",
-              "undecided", "repair");
+  std::printf("%-20s %4s %10s %5s %6s %8s %8s %8s %8s %8s %8s %9s %8s %8s %9s %9s %8s %7s\n", "surface", "deg",
+              "size", "tile", "empty", "first", "F+G", "tiles", "upload", "GPU", "frame", "readback", "wall", "FPS",
+              "repaired", "undecided", "repair", "double");
 }
 
 void printRow(const std::string& name, int degree, int w, int h, const Totals& t, int frames, bool certified) {
@@ -66,9 +70,9 @@ void printRow(const std::string& name, int degree, int w, int h, const Totals& t
               1e3 * t.fg / n, 1e3 * t.tiles / n, 1e3 * t.upload / n, 1e3 * t.gpu / n, 1e3 * frame, 1e3 * t.readback / n,
               1e3 * t.wall / n, n / t.wall);
   if (certified)
-    std::printf(" %8.3f%% %8.4f%% %8.1f\n", 100.0 * t.certified.repairedFraction(),
-                100.0 * t.certified.undecidedFraction(), 1e3 * t.repair / n);
-  else std::printf(" %9s %9s %8s\n", "-", "-", "-");
+    std::printf(" %8.3f%% %8.4f%% %8.1f %6.0f%%\n", 100.0 * t.certified.repairedFraction(),
+                100.0 * t.certified.undecidedFraction(), 1e3 * t.repair / n, 100.0 * t.doubleFrames / n);
+  else std::printf(" %9s %9s %8s %7s\n", "-", "-", "-", "-");
   std::fflush(stdout);
 }
 
@@ -93,10 +97,16 @@ Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptio
       Totals t;
       for (int f = 0; f <= o.frames; ++f) {
         req.camera = turnedAboutUp(base, static_cast<double>(f) / o.frames);
-        const auto t0 = Clock::now();
-        const RenderResult r = renderer.render(req);
-        const double seconds = secondsSince(t0);
-        if (f == 0) t.first = seconds;
+        auto t0 = Clock::now();
+        RenderResult r = renderer.render(req);
+        double seconds = secondsSince(t0);
+        if (f > 0 && r.stats.gpuFirstUse) { // a later frame that built programs (auto's switch to
+          t.first += seconds;               // float, GpuRenderer::chooseCertifiedPrecision): again
+          t0 = Clock::now();
+          r = renderer.render(req);
+          seconds = secondsSince(t0);
+        }
+        if (f == 0) t.first += seconds;
         else t.add(r.stats, seconds);
       }
       printRow(label.empty() ? scene.name : label, c.degree, w, h, t, o.frames, renderer.certified());

@@ -148,7 +148,8 @@ private:
     if (m_verbose && !session.autoChoice().empty())
       std::fprintf(stderr, "surfcast: renderer %s\n", session.autoChoice().c_str());
     if (m_verbose && result.stats.certified) {
-      std::fprintf(stderr, "surfcast: certified: %lld rays, %.4f%% repaired in higher precision, %.4f%% undecided",
+      std::fprintf(stderr, "surfcast: certified%s: %lld rays, %.4f%% repaired in higher precision, %.4f%% undecided",
+                   session.used() == "gpu" ? (result.stats.certifiedInDouble ? " in double" : " in float") : "",
                    result.stats.rays, 100.0 * result.stats.repairedFraction(),
                    100.0 * result.stats.undecidedFraction());
       // Counted by the CPU renderer only.

@@ -93,6 +93,7 @@ struct RenderStats {
   long long layersFound = 0; // compositing: crossings found (with layers ≤ RenderRequest::layers per ray)
   long long linePixels = 0;  // compositing, CPU: inked intersection-line crossings (RenderRequest::intersectionLines)
   bool certified = false;
+  bool certifiedInDouble = false; // GPU, certified: this frame's programs ran in double (else float)
   double repairedFraction() const { return rays > 0 ? static_cast<double>(repaired) / static_cast<double>(rays) : 0.0; }
   double undecidedFraction() const {
     return rays > 0 ? static_cast<double>(undecided) / static_cast<double>(rays) : 0.0;

@@ -79,7 +79,42 @@ bool GpuRenderer::usesDouble(int d) const {
   case GpuPrecision::Auto: break;
   }
   (void)d;
-  return m_fastDouble; // certified in double where fp64 costs no more than float
+  return m_fastDouble && m_frameDouble; // certified in double where fp64 is fast and float needs it
+}
+
+// Auto with fast fp64 (llvmpipe): which precision certifies this frame. Double decides almost
+// every ray but its root pass costs 1.7x float's on llvmpipe (half the lanes); float is cheaper
+// where it decides nearly every ray, and far dearer where the CPU must redo a quarter of them
+// (2026-12-20, 512², turntable frames: Barth in float 45-52 ms at 1.9% redone against 54-61 in
+// double; Endraß 1.9-2.2x plain float in float at 19%, 1.7-2.0x in double; Sarti 3.0x at 25%
+// against 2.1-2.4x). So a scene's first frame (a one-shot render) is double, the next float,
+// and float stays while it redoes at most kFloatEnough of the rays; above, double for
+// kDoubleFrames frames, then float is tried again (the view may have moved). Both are
+// certified: only the time differs; a one-shot render and every scene's first frame draw
+// exactly what they drew before.
+void GpuRenderer::chooseCertifiedPrecision(const RenderRequest& req) {
+  // The scene by what it draws: the formula's values at two points (a pointer may be reused by
+  // the next formula), the degree and the sizes.
+  const SceneKey key{req.formula->evaluate(0.1234, -0.5678, 0.9101), req.formula->evaluate(-0.7071, 0.3183, 0.4472),
+                     req.degree, req.width, req.height, req.supersampling};
+  if (!(key == m_scene)) {
+    m_scene = key;
+    m_sceneFrames = 0;
+    m_doubleFrames = 0;
+  }
+  m_frameDouble = m_sceneFrames == 0 || m_doubleFrames > 0;
+}
+
+void GpuRenderer::noteCertifiedFrame(const RenderStats& stats, int width, int height) {
+  constexpr double kFloatEnough = 0.05;
+  constexpr int kDoubleFrames = 32;
+  ++m_sceneFrames;
+  if (m_frameDouble) {
+    if (m_doubleFrames > 0) --m_doubleFrames;
+    return;
+  }
+  const double redone = static_cast<double>(stats.repaired) / (static_cast<double>(width) * height);
+  if (redone > kFloatEnough) m_doubleFrames = kDoubleFrames;
 }
 
 // lib/certified_root.glsl says why not in double and not from degree 32.
@@ -189,6 +224,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   drawRootPass(req, map, width, height);
   if (certified()) {
     stats.certified = true;
+    stats.certifiedInDouble = usesDouble(req.degree);
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
   }
@@ -216,6 +252,8 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 
 RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
+  if (req.compositing() || !certified() || !m_fastDouble) m_frameDouble = true; // several surfaces: as before
+  else chooseCertifiedPrecision(req);
   if (req.degree > maxDegree())
     throw GpuLimitError("degree " + std::to_string(req.degree) +
                         " exceeds what this GL driver renders correctly (up to " + std::to_string(maxDegree()) +
@@ -247,6 +285,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
 
   const auto t1 = Clock::now();
   drawPasses(req, map, width, height, result.stats);
+  if (certified() && m_fastDouble) noteCertifiedFrame(result.stats, width, height);
   if (!req.readBack) {
     gl::gl.BindFramebuffer(GL_FRAMEBUFFER, 0); // leave the caller's default framebuffer bound
     result.stats.raySeconds = secondsSince(t1);

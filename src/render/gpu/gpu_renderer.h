@@ -58,7 +58,7 @@ public:
   // the first render. The viewer draws it as an image in its window.
   GLuint colorTexture() const { return m_target.color.id(); }
 
-  // Whether degree d renders in double precision.
+  // Whether degree d renders in double precision (Auto: this frame's choice, chooseCertifiedPrecision).
   bool usesDouble(int d) const;
   // Whether the certified programs of degree d carry a bound per coefficient (LOCAL_BOUNDS).
   bool localBounds(int d) const;
@@ -174,9 +174,22 @@ private:
   int m_tileSize = 1, m_tileColumns = 1;
   gl::Framebuffer m_columnFbo;
   int m_basisWidth = 0, m_basisHeight = 0, m_basisDegree = -1;
+  bool m_basisDouble = false;
   GpuPrecision m_precision;
   bool m_doubleAvailable = false;
   bool m_fastDouble = false; // fp64 as fast as float (software rasterizers): Auto certifies in double
+  // Auto with fast fp64: a scene's first frame is certified in double, later frames in float while
+  // float decides all but kFloatEnough of the rays (chooseCertifiedPrecision).
+  void chooseCertifiedPrecision(const RenderRequest& req);
+  void noteCertifiedFrame(const RenderStats& stats, int width, int height);
+  bool m_frameDouble = true;
+  struct SceneKey {
+    double probe0 = 0.0, probe1 = 0.0;
+    int degree = -1, width = 0, height = 0, supersampling = 0;
+    bool operator==(const SceneKey&) const = default;
+  } m_scene;
+  int m_sceneFrames = 0;  // frames of m_scene so far
+  int m_doubleFrames = 0; // frames left in double before float is tried again
   Target m_target;
   int m_maxTextureSize = 0;
   int m_maxBufferTexels = 0;   // GL_MAX_TEXTURE_BUFFER_SIZE

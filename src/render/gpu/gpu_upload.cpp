@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace sc {
 namespace {
@@ -54,7 +55,9 @@ void columnSums(const double* m, const double* x, int n, double* sum) {
 } // namespace
 
 void GpuRenderer::uploadBases(int width, int height, int degree) {
-  if (width == m_basisWidth && height == m_basisHeight && degree == m_basisDegree) return;
+  if (width == m_basisWidth && height == m_basisHeight && degree == m_basisDegree &&
+      usesDouble(degree) == m_basisDouble)
+    return;
   const int n = degree + 1;
   const GLenum format = texelFormat(degree);
   const Words m = interleave(makePixelBasis(width, degree), usesDouble(degree));
@@ -78,6 +81,7 @@ void GpuRenderer::uploadBases(int width, int height, int degree) {
   m_basisWidth = width;
   m_basisHeight = height;
   m_basisDegree = degree;
+  m_basisDouble = usesDouble(degree);
 }
 
 // Color only: one RGBA8 target. With surface buffers: color, position and normal in RGBA32F.
@@ -169,20 +173,31 @@ void GpuRenderer::computeColumns(const FrustumForm& form, int width, int degree,
   if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
   const std::vector<double>& g = form.coefficients();
   const std::size_t nn = static_cast<std::size_t>(n) * n;
-  std::vector<double> absG(g.size()), acc(nn), accAbs(nn);
+  std::vector<double> absG(g.size());
   for (std::size_t i = 0; i < g.size(); ++i) absG[i] = std::fabs(g[i]);
-  constexpr double kUp = 1.0 + 0x1p-23;
-  for (int p = 0; p < width; ++p) {
-    columnSums(m_boundBasis.row(p), g.data(), n, acc.data());
-    columnSums(m_boundBasis.row(p), absG.data(), n, accAbs.data());
-    for (int j = 0; j < n; ++j) {
-      const double* row = accAbs.data() + static_cast<std::size_t>(j) * n;
-      maxBound[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] =
-          static_cast<float>(*std::max_element(row, row + n) * kUp);
-      float* out = t + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
-      for (int k = 0; k < n; ++k) out[k] = static_cast<float>(acc[static_cast<std::size_t>(j) * n + k]);
+  constexpr double kUp = 1.0 + 0x1p-23; // rounded up to float: the bound must not shrink
+  const auto columns = [&](int from, int to) {
+    std::vector<double> acc(nn), accAbs(nn);
+    for (int p = from; p < to; ++p) {
+      columnSums(m_boundBasis.row(p), g.data(), n, acc.data());
+      columnSums(m_boundBasis.row(p), absG.data(), n, accAbs.data());
+      for (int j = 0; j < n; ++j) {
+        const double* row = accAbs.data() + static_cast<std::size_t>(j) * n;
+        maxBound[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] =
+            static_cast<float>(*std::max_element(row, row + n) * kUp);
+        float* out = t + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
+        for (int k = 0; k < n; ++k) out[k] = static_cast<float>(acc[static_cast<std::size_t>(j) * n + k]);
+      }
     }
-  }
+  };
+  // 2 W (d+1)^3 multiply-adds: 1.2 ms at degree 12 and 512 wide, ~20 ms at degree 31; on
+  // threads from a million columns' worth of work (a thread's start costs ~50 µs).
+  const double work = 2.0 * width * static_cast<double>(nn) * n;
+  const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(columns, width * i / threads, width * (i + 1) / threads);
+  columns(0, width / threads);
+  for (std::thread& th : pool) th.join();
 }
 
 std::size_t GpuRenderer::boundFloats(int width, int degree) const {
