@@ -12,15 +12,18 @@
 //     (weights >= 0, Σ = 1, two sums of d+1 terms, inputs rounded once each: γ_{2d+5},
 //     rounded up); each de Casteljau split (convex, d levels of s c_i + t c_{i+1}) maps E to
 //     E (1 + 2 d u) + 4 d u max|c|.
-//   LocalBound (the shaders' float path): |ĉ_k − c_k| <= E_k, from E_k = (2d + 12) u
-//     Σ_ij M_pi N_qj |g_ijk|, each split mapping E to split((1 + 2du) E + 4du |c|).
+//   LocalBound (the shaders' float path): |ĉ_k − c_k| <= E_k, from E_k = (d + 4) u
+//     Σ_j N_qj |T_pjk| + ((d + 3) 2^-53 + ρ) S where the CPU computes T = Σ_i M g in double
+//     (root.frag), else (2d + 12) u Σ_ij M_pi N_qj |g_ijk|; each split maps E to
+//     split((1 + 2du) E + 4du |c|).
 // Decisions and what makes them certain (E: E_k for LocalBound):
 //   sign of c_k: |c_k| > E;
 //   "no root in [lo, hi]": every c_k > E, or every c_k < −E (convex hull of the exact c);
 //   a root in [lo, hi]: c_0 and c_d certain and of opposite signs (r(lo) = c_0, r(hi) = c_d);
 //   that it is the first: every part before lo was excluded with certainty;
 //   its position within δ: the bracket is narrower than 2δ, or the root is the only one in it
-//   (all c_k certain, one sign change) and r(w ± δ) have certain, opposite signs.
+//   (UniformBound: all c_k certain, one sign change; LocalBound: at most one sign change for
+//   any exact c within the bounds, mostSignChanges) and r(w ± δ) have certain, opposite signs.
 // Anything else (a coefficient within E of 0 where it matters, a touching ray with no sign
 // change, steps exhausted) is uncertain.
 #pragma once
