@@ -46,22 +46,35 @@ TEST(FloatFloat, MultiplyAddWithinItsUnit) {
   }
 }
 
+// A random frustum form of degree d (coefficients over 12 decades, both signs) and the weights
+// M_pi, N_qj of one pixel: what the contraction bounds below are tested on.
+struct RandomRay {
+  std::vector<double> g, m, nq;
+};
+RandomRay randomRay(int d, std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0), exponent(-6.0, 6.0);
+  const std::size_t n = static_cast<std::size_t>(d) + 1;
+  RandomRay r{std::vector<double>(n * n * n), std::vector<double>(n), std::vector<double>(n)};
+  for (double& v : r.g) v = (unit(rng) - 0.5) * std::pow(10.0, exponent(rng));
+  bernsteinBasis(d, unit(rng), r.m.data());
+  bernsteinBasis(d, unit(rng), r.nq.data());
+  return r;
+}
+
 // ĉ_k = fl(Σ_j N_qj fl(Σ_i M_pi ĝ_ijk)) in float, as column.frag and contract.glsl compute it,
 // against c_k in double: |ĉ_k − c_k| <= E_k = (2d + 12) u (1 + 1e-5) a_k, with
 // a_k = fl(Σ_j N_qj B_pjk) summed in float as boundContract (lib/contract.glsl) sums it, and
 // B_pjk = Σ_i M_pi |g_ijk| rounded up to float (GpuRenderer::computeBound).
 TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> unit(0.0, 1.0), exponent(-6.0, 6.0);
   double worst = 0.0;
   for (int d = 1; d <= 40; ++d) {
     const int n = d + 1;
     for (int trial = 0; trial < 20; ++trial) {
-      std::vector<double> g(static_cast<std::size_t>(n * n * n));
-      for (double& v : g) v = (unit(rng) - 0.5) * std::pow(10.0, exponent(rng));
-      std::vector<double> m(static_cast<std::size_t>(n)), nq(static_cast<std::size_t>(n));
-      bernsteinBasis(d, unit(rng), m.data());
-      bernsteinBasis(d, unit(rng), nq.data());
+      const RandomRay ray = randomRay(d, rng);
+      const std::vector<double>& g = ray.g;
+      const std::vector<double>& m = ray.m;
+      const std::vector<double>& nq = ray.nq;
       std::vector<float> a(static_cast<std::size_t>(n), 0.0f);
       for (int j = 0; j < n; ++j)
         for (int k = 0; k < n; ++k) {
@@ -102,16 +115,14 @@ TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
 // long double (64-bit significand: its own error is far below the second term).
 TEST(CertifiedBound, CpuColumnsThenFloatContractionStayWithinTheBound) {
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> unit(0.0, 1.0), exponent(-6.0, 6.0);
   double worst = 0.0;
   for (int d = 1; d <= 40; ++d) {
     const int n = d + 1;
     for (int trial = 0; trial < 20; ++trial) {
-      std::vector<double> g(static_cast<std::size_t>(n * n * n));
-      for (double& v : g) v = (unit(rng) - 0.5) * std::pow(10.0, exponent(rng));
-      std::vector<double> m(static_cast<std::size_t>(n)), nq(static_cast<std::size_t>(n));
-      bernsteinBasis(d, unit(rng), m.data());
-      bernsteinBasis(d, unit(rng), nq.data());
+      const RandomRay ray = randomRay(d, rng);
+      const std::vector<double>& g = ray.g;
+      const std::vector<double>& m = ray.m;
+      const std::vector<double>& nq = ray.nq;
       std::vector<float> t(static_cast<std::size_t>(n * n));
       std::vector<long double> exact(static_cast<std::size_t>(n * n));
       float scale = 0.0f;

@@ -189,6 +189,25 @@ void clearAnswer(RayAnswer& answer) {
   answer.touching = false;
 }
 
+// After firstRootsBatch on rs.batch: the answer of each of the `count` rays (entry r of the
+// batch: column answers[r].p of row q), redone where uncertain and with ∇g where found
+// (resolveRay).
+void resolveBatch(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* answers, std::size_t count,
+                  std::size_t stride, RayCounts& counts) {
+  const int n = ctx.form.size();
+  const RowBatch& b = rs.batch;
+  std::array<double, kMaxBernsteinDegree + 1> c; // n entries copied per ray
+  for (std::size_t r = 0; r < count; ++r) {
+    RayAnswer& answer = answers[r];
+    clearAnswer(answer);
+    const Interval& clip = b.clip[r];
+    if (clip.empty()) continue;
+    ++counts.rays;
+    for (int k = 0; k < n; ++k) c[static_cast<std::size_t>(k)] = b.c[static_cast<std::size_t>(k) * stride + r];
+    resolveRay(ctx, rs, answer.p, q, clip, c.data(), b.roots[r], answer, counts);
+  }
+}
+
 } // namespace
 
 bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& answer, RayCounts& counts,
@@ -226,18 +245,11 @@ void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* ans
   }
   cpu::firstRootsBatch({n - 1, width, static_cast<int>(stride), b.c.data(), b.a.data(), b.b.data(), b.bound.data()},
                        {kDoubleTolerance, kDoublePositionWidth, 200}, b.roots.data());
-  std::array<double, kMaxBernsteinDegree + 1> c; // n entries copied per ray
   for (int p = 0; p < width; ++p) {
-    RayAnswer& answer = answers[p];
-    answer.p = p;
-    answer.q = q;
-    clearAnswer(answer);
-    const Interval& clip = b.clip[static_cast<std::size_t>(p)];
-    if (clip.empty()) continue;
-    ++counts.rays;
-    for (int k = 0; k < n; ++k) c[static_cast<std::size_t>(k)] = b.c[static_cast<std::size_t>(k) * stride + p];
-    resolveRay(ctx, rs, p, q, clip, c.data(), b.roots[static_cast<std::size_t>(p)], answer, counts);
+    answers[p].p = p;
+    answers[p].q = q;
   }
+  resolveBatch(ctx, rs, q, answers, static_cast<std::size_t>(width), stride, counts);
 }
 
 void traceRaysOfRow(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* rays, std::size_t count,
@@ -264,15 +276,7 @@ void traceRaysOfRow(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* r
   cpu::firstRootsBatch({n - 1, static_cast<int>(count), static_cast<int>(stride), b.c.data(), b.a.data(), b.b.data(),
                         b.bound.data()},
                        {kDoubleTolerance, kDoublePositionWidth, 200}, b.roots.data());
-  for (std::size_t r = 0; r < count; ++r) {
-    RayAnswer& answer = rays[r];
-    clearAnswer(answer);
-    const Interval& clip = b.clip[r];
-    if (clip.empty()) continue;
-    ++counts.rays;
-    for (int k = 0; k < n; ++k) c[static_cast<std::size_t>(k)] = b.c[static_cast<std::size_t>(k) * stride + r];
-    resolveRay(ctx, rs, answer.p, q, clip, c.data(), b.roots[r], answer, counts);
-  }
+  resolveBatch(ctx, rs, q, rays, count, stride, counts);
 }
 
 void runOnThreads(int threads, const std::function<void()>& worker) {

@@ -52,6 +52,31 @@ void columnSums(const double* m, const double* x, int n, double* sum) {
   }
 }
 
+constexpr double kUp = 1.0 + 0x1p-23; // rounded up to float: the bound must not shrink
+
+std::vector<double> absolute(const std::vector<double>& g) {
+  std::vector<double> out(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) out[i] = std::fabs(g[i]);
+  return out;
+}
+
+// Column p's bound texels from its sums B_pjk = b[j n + k], rounded up to float
+// (lib/contract.glsl's layouts, KB = ceil(n / 4)): per coefficient, texel (p n + j) KB + m holds
+// k = 4m .. 4m+3; else texel p KB + m holds max_k B_pjk for j = 4m .. 4m+3.
+void storeBoundColumn(const double* b, int n, int p, bool perCoefficient, float* into) {
+  const std::size_t kb = static_cast<std::size_t>(n + 3) / 4;
+  for (int j = 0; j < n; ++j) {
+    const double* row = b + static_cast<std::size_t>(j) * n;
+    if (!perCoefficient) {
+      into[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] =
+          static_cast<float>(*std::max_element(row, row + n) * kUp);
+      continue;
+    }
+    float* out = into + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
+    for (int k = 0; k < n; ++k) out[k] = static_cast<float>(row[k] * kUp);
+  }
+}
+
 } // namespace
 
 void GpuRenderer::uploadBases(int width, int height, int degree) {
@@ -173,18 +198,14 @@ void GpuRenderer::computeColumns(const FrustumForm& form, int width, int degree,
   if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
   const std::vector<double>& g = form.coefficients();
   const std::size_t nn = static_cast<std::size_t>(n) * n;
-  std::vector<double> absG(g.size());
-  for (std::size_t i = 0; i < g.size(); ++i) absG[i] = std::fabs(g[i]);
-  constexpr double kUp = 1.0 + 0x1p-23; // rounded up to float: the bound must not shrink
+  const std::vector<double> absG = absolute(g);
   const auto columns = [&](int from, int to) {
     std::vector<double> acc(nn), accAbs(nn);
     for (int p = from; p < to; ++p) {
       columnSums(m_boundBasis.row(p), g.data(), n, acc.data());
       columnSums(m_boundBasis.row(p), absG.data(), n, accAbs.data());
+      storeBoundColumn(accAbs.data(), n, p, false, maxBound);
       for (int j = 0; j < n; ++j) {
-        const double* row = accAbs.data() + static_cast<std::size_t>(j) * n;
-        maxBound[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] =
-            static_cast<float>(*std::max_element(row, row + n) * kUp);
         float* out = t + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
         for (int k = 0; k < n; ++k) out[k] = static_cast<float>(acc[static_cast<std::size_t>(j) * n + k]);
       }
@@ -207,25 +228,13 @@ std::size_t GpuRenderer::boundFloats(int width, int degree) const {
 
 // B of one form into `into` (boundFloats(width, degree) floats).
 void GpuRenderer::computeBound(const FrustumForm& form, int width, int degree, float* into) {
-  const int n = degree + 1, kb = (n + 3) / 4;
-  const bool perCoefficient = localBounds(degree);
+  const int n = degree + 1;
   if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
-  const std::vector<double>& g = form.coefficients();
-  std::vector<double> absG(g.size()), acc(static_cast<std::size_t>(n) * n);
-  for (std::size_t i = 0; i < g.size(); ++i) absG[i] = std::fabs(g[i]);
-  constexpr double kUp = 1.0 + 0x1p-23; // rounded up to float: the bound must not shrink
+  const std::vector<double> absG = absolute(form.coefficients());
+  std::vector<double> acc(static_cast<std::size_t>(n) * n);
   for (int p = 0; p < width; ++p) {
     columnSums(m_boundBasis.row(p), absG.data(), n, acc.data());
-    for (int j = 0; j < n; ++j) {
-      const double* row = acc.data() + static_cast<std::size_t>(j) * n;
-      if (!perCoefficient) {
-        into[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] =
-            static_cast<float>(*std::max_element(row, row + n) * kUp);
-        continue;
-      }
-      float* out = into + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
-      for (int k = 0; k < n; ++k) out[k] = static_cast<float>(row[k] * kUp);
-    }
+    storeBoundColumn(acc.data(), n, p, localBounds(degree), into);
   }
 }
 
