@@ -25,6 +25,17 @@ uniform int uTileColumns;
 uniform samplerBuffer uBound;
 uniform vec2 uBoundUnit;
 uniform float uPositionWidth; // δ in w
+// Every pixel's clip interval from the CPU in double, rounded to float: texel q W + p
+// (core/column_bands.h's computeClipIntervals: float's own quadratic errs by 1e-6 and more).
+uniform samplerBuffer uClip;
+#if !REAL_IS_DOUBLE
+// The banded columns (core/column_bands.h): band b = q / uBandRows of column p is texel
+// b W + p of uBandWindow, (w0, w1), the window in w its T is restricted to ((2, -1) where no
+// ray of the band meets the clip volume); row q's local basis is uBandN's texel q (d+1) + j.
+uniform samplerBuffer uBandN;
+uniform samplerBuffer uBandWindow;
+uniform int uBandRows;
+#endif
 #endif
 
 // (w, its low part in double, ∂g/∂w, ∂g/∂v) at the root; (-1, 0, 0, 0) where the ray has none.
@@ -39,12 +50,19 @@ void main() {
   outRoot = vec4(-1.0, 0.0, 0.0, 0.0);
   gl_FragDepth = 1.0;
   vec2 range = texelFetch(uTileRange, (q / uTileSize) * uTileColumns + p / uTileSize).xy;
+#if CERTIFIED
+  vec2 clip = texelFetch(uClip, q * uImageSize.x + p).xy;
+#else
   vec2 clip = clipInterval(u, v);
+#endif
   clip = vec2(max(clip.x, range.x), min(clip.y, range.y));
   if (!(clip.x < clip.y)) return;
 
   REAL c[MAX_COEFFS];
   REAL cv[MAX_COEFFS];
+  // The search runs on w' = (w - w0) / (w1 - w0) over a window [w0, w1]: [0, 1], or in
+  // certified float the window the ray's band of rows is restricted to.
+  vec2 window = vec2(0.0, 1.0);
 #if CERTIFIED
   bool certain;
   BOUND(bound);
@@ -52,24 +70,32 @@ void main() {
   contractBoth(uT, p, q, c, cv);
   boundContract(uBound, 0, p, q, uBoundUnit, bound);
 #else
-  contractCertified(uT, uBound, 0, 0, p, q, uBoundUnit, c, cv, bound);
+  int column = (q / uBandRows) * uImageSize.x + p;
+  window = texelFetch(uBandWindow, column).xy;
+  if (!(window.x < window.y)) return;
+  clip = clamp((clip - window.x) / (window.y - window.x), 0.0, 1.0);
+  if (!(clip.x < clip.y)) return;
+  contractCertified(uT, uBound, uBandN, 0, 0, column, q, uBoundUnit, c, cv, bound);
 #endif
-  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(uPositionWidth),
-                                 uMaxSteps, certain);
+  float span = window.y - window.x; // a width in w is span times the width in w'
+  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance / span),
+                                 REAL(uPositionWidth / span), uMaxSteps, certain);
   if (!certain) {
     outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
     gl_FragDepth = 0.25;
     return;
   }
 #else
+  const float span = 1.0;
   contractBoth(uT, p, q, c, cv);
   REAL root = firstRoot(c, REAL(clip.x), REAL(clip.y), REAL(uTolerance), REAL(uZeroRelative), uMaxSteps);
 #endif
   if (root < REAL(0.0)) return;
-  float high = float(root);
+  REAL w = REAL(window.x) + root * REAL(span); // exact on [0, 1]
+  float high = float(w);
   // ∂g/∂w and ∂g/∂v for the normal: cv_k = Σ_j N'_qj T_pjk comes with c from the same texels
-  // of T, so shade.frag needs only T' (∂g/∂u).
-  outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(root - REAL(high)) : 0.0, float(evaluateBernsteinDerivative(c, root)),
-                 float(evaluateBernstein(cv, root)));
+  // of T, so shade.frag needs only T' (∂g/∂u). dw' / dw = 1 / span.
+  outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(w - REAL(high)) : 0.0,
+                 float(evaluateBernsteinDerivative(c, root)) / span, float(evaluateBernstein(cv, root)));
   gl_FragDepth = 0.0;
 }

@@ -14,6 +14,7 @@ add_library(surfcast_core STATIC
   core/clip_outline.cpp
   core/frustum_form.cpp
   core/tile_ranges.cpp
+  core/column_bands.cpp
   core/ray_polynomial.cpp
   core/shading.cpp
   core/scene.cpp
@@ -21,6 +22,10 @@ add_library(surfcast_core STATIC
   core/jsurf.cpp
 )
 target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Its loops have an AVX2 clone beside the portable one (column_bands.cpp): no contraction into
+# FMA, so that both give the same doubles; sqrt without errno and branches of the clip intervals
+# as selects (no traps), so that those run over lanes too. None of it changes a result.
+set_source_files_properties(core/column_bands.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
 target_link_libraries(surfcast_core PUBLIC glm::glm PRIVATE PkgConfig::TOMLPP)
 surfcast_warnings(surfcast_core)
 

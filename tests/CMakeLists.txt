@@ -31,6 +31,7 @@ surfcast_gtest(surfcast_unit_tests
   clip_outline_test.cpp
   frustum_form_test.cpp
   tile_ranges_test.cpp
+  column_bands_test.cpp
   scene_test.cpp
   image_compare_test.cpp
   jsurf_test.cpp

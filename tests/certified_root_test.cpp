@@ -108,61 +108,7 @@ TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
   std::printf("worst float contraction error: %.3f of the bound\n", worst);
 }
 
-// The same for the float path's column stage on the CPU (GpuRenderer::computeColumns):
-// T_pjk = Σ_i M_pi g_ijk in double rounded to float, ĉ_k = Σ_j N_qj T_pjk and
-// A_k = Σ_j N_qj |T_pjk| in float (lib/contract.glsl's contractCertified), S = Σ_j N_qj max_k B_pjk;
-// |ĉ_k − c_k| <= E_k = (d + 4) u (1 + 1e-5) A_k + (d + 3) 2^-53 (1 + 1e-5) S, against c_k in
-// long double (64-bit significand: its own error is far below the second term).
-TEST(CertifiedBound, CpuColumnsThenFloatContractionStayWithinTheBound) {
-  std::mt19937 rng(5);
-  double worst = 0.0;
-  for (int d = 1; d <= 40; ++d) {
-    const int n = d + 1;
-    for (int trial = 0; trial < 20; ++trial) {
-      const RandomRay ray = randomRay(d, rng);
-      const std::vector<double>& g = ray.g;
-      const std::vector<double>& m = ray.m;
-      const std::vector<double>& nq = ray.nq;
-      std::vector<float> t(static_cast<std::size_t>(n * n));
-      std::vector<long double> exact(static_cast<std::size_t>(n * n));
-      float scale = 0.0f;
-      for (int j = 0; j < n; ++j) {
-        double top = 0.0;
-        for (int k = 0; k < n; ++k) {
-          double td = 0.0, b = 0.0;
-          long double te = 0.0L;
-          for (int i = 0; i < n; ++i) {
-            const double gv = g[static_cast<std::size_t>((i * n + j) * n + k)];
-            td += m[static_cast<std::size_t>(i)] * gv;
-            b += m[static_cast<std::size_t>(i)] * std::fabs(gv);
-            te += static_cast<long double>(m[static_cast<std::size_t>(i)]) * gv;
-          }
-          t[static_cast<std::size_t>(j * n + k)] = static_cast<float>(td);
-          exact[static_cast<std::size_t>(j * n + k)] = te;
-          top = std::max(top, b);
-        }
-        scale += static_cast<float>(nq[static_cast<std::size_t>(j)]) * static_cast<float>(top * (1.0 + 0x1p-23));
-      }
-      for (int k = 0; k < n; ++k) {
-        float cf = 0.0f, a = 0.0f;
-        long double c = 0.0L;
-        for (int j = 0; j < n; ++j) {
-          const float b = static_cast<float>(nq[static_cast<std::size_t>(j)]);
-          const float x = t[static_cast<std::size_t>(j * n + k)];
-          cf += b * x;
-          a += b * std::fabs(x);
-          c += static_cast<long double>(nq[static_cast<std::size_t>(j)]) * exact[static_cast<std::size_t>(j * n + k)];
-        }
-        const double err = static_cast<double>(std::fabs(static_cast<long double>(cf) - c));
-        const double bound =
-            (d + 4.0) * kFloatUnit * (1.0 + 1e-5) * a + (d + 3.0) * 0x1p-53 * (1.0 + 1e-5) * scale;
-        worst = std::max(worst, err / bound);
-        ASSERT_LE(err, bound) << "degree " << d << " k " << k;
-      }
-    }
-  }
-  std::printf("worst error after the CPU column stage: %.3f of the bound\n", worst);
-}
+// The float path's start from the CPU's banded columns: tests/column_bands_test.cpp.
 
 // Bernstein coefficients on [0, 1] of scale * Π (t - r_i).
 std::vector<double> fromRoots(const std::vector<double>& roots, double scale) {

@@ -81,22 +81,25 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
 }
 
 #if CERTIFIED && !REAL_IS_DOUBLE
-// Certified float: T comes from the CPU in double, rounded to float (GpuRenderer::computeColumns),
-// so the u-direction's cancellation is not in the bound. c, cv as contractBothFrom, and
-// E_k = unit.x A_k + unit.y S with A_k = Σ_j N_qj |T_pjk| (summed here, from the same texels)
-// and S = Σ_j N_qj max_k B_pjk (texel offsetB + p KB + j / 4 of `bound`).
-void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, int offset, int offsetB, int p, int q, vec2 unit,
-                       out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS], out BOUND(e)) {
+// Certified float: T comes from the CPU in double, by column and band of rows, restricted to
+// the band in v and to the band's window in w, rounded to float (core/column_bands.h), so the
+// u direction's cancellation is not in the bound and little of v's. c, cv as contractBothFrom
+// with the band's local basis N^b (`basis`, uN's layout), and E_k = unit.x A_k + unit.y S with
+// A_k = Σ_j N^b_qj |T_pbjk| (summed here, from the same texels) and S = Σ_j N^b_qj m^b_j
+// (texel offsetB + column KB + j / 4 of `bound`); column = b W + p.
+void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBuffer basisTexture, int offset,
+                       int offsetB, int column, int q, vec2 unit, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS],
+                       out BOUND(e)) {
   float a[MAX_COEFFS];
   for (int k = 0; k < MAX_COEFFS; ++k) { c[k] = 0.0; cv[k] = 0.0; a[k] = 0.0; }
   const int n = MAX_DEGREE + 1;
   const int kp = KP;
-  int row = offset + p * n * kp;
+  int row = offset + column * n * kp;
   float scale = 0.0;
   for (int j = 0; j < n; ++j) {
-    vec4 basis = texelFetch(uN, q * n + j);
+    vec4 basis = texelFetch(basisTexture, q * n + j);
     float b = basis.x, bv = basis.z;
-    scale += b * texelFetch(bound, offsetB + p * kp + j / 4)[j & 3];
+    scale += b * texelFetch(bound, offsetB + column * kp + j / 4)[j & 3];
     for (int m = 0; m < kp; ++m) {
       vec4 t = texelFetch(coefficients, row + j * kp + m);
       for (int s = 0; s < 4; ++s) {

@@ -71,7 +71,7 @@ bool GpuRenderer::drawNearestPasses(const RenderRequest& req, const FrustumMap& 
     bindTexture(3, from.roots, p.uniform("uPrevious"));
     bindTexture(4, from.who, p.uniform("uPreviousWho"));
     gl::gl.Uniform1i(p.uniform("uSurface"), s);
-    setBoundUnit(p, "uBoundUnit", m_layerForms[static_cast<std::size_t>(s)], req.degree);
+    setBoundUnit(p, "uBoundUnit", m_layerForms[static_cast<std::size_t>(s)], req.degree, false);
     drawClipOutline(p, map);
   }
   const int last = (surfaces - 1) % 2;

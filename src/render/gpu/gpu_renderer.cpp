@@ -88,7 +88,10 @@ bool GpuRenderer::usesDouble(int d) const {
 // (2026-12-20, 512², turntable frames: Barth in float 45-52 ms at 1.9% redone against 54-61 in
 // double; Endraß 1.9-2.2x plain float in float at 19%, 1.7-2.0x in double; Sarti 3.0x at 25%
 // against 2.1-2.4x). So a scene's first frame (a one-shot render) is double, the next float,
-// and float stays while it redoes at most kFloatEnough of the rays; above, double for
+// and float stays while it redoes at most kFloatEnough of the rays (10%: since the banded
+// columns, core/column_bands.h, float redoes 6.9% of the compact formula's rays at degree 20,
+// and a turntable of it ran 261-300 ms a frame against 282-351 in double, 3 interleaved runs
+// of 8 frames; Endraß at 15.7% and Sarti at 20% stay double); above, double for
 // kDoubleFrames frames, then float is tried again (the view may have moved). Both are
 // certified: only the time differs; a one-shot render and every scene's first frame draw
 // exactly what they drew before.
@@ -106,7 +109,7 @@ void GpuRenderer::chooseCertifiedPrecision(const RenderRequest& req) {
 }
 
 void GpuRenderer::noteCertifiedFrame(const RenderStats& stats, int width, int height) {
-  constexpr double kFloatEnough = 0.05;
+  constexpr double kFloatEnough = 0.10;
   constexpr int kDoubleFrames = 32;
   ++m_sceneFrames;
   if (m_frameDouble) {
@@ -220,7 +223,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 
   // Pass 2: the first root per pixel whose ray can meet the clip volume; certified: the rays
   // it could not decide, redone on the CPU.
-  if (certified()) uploadBound(width, req.degree);
+  if (certified()) uploadBound(map, width, height, req.degree);
   drawRootPass(req, map, width, height);
   if (certified()) {
     stats.certified = true;

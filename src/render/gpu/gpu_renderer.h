@@ -20,6 +20,7 @@
 // Needs a current GL 3.3 core context with the entry points loaded (platform/context.h).
 #pragma once
 
+#include "core/column_bands.h"
 #include "core/frustum_form.h"
 #include "gl/objects.h"
 #include "gl/program.h"
@@ -102,15 +103,17 @@ private:
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
   void setCertifiedUniforms(gl::Program& root, int degree);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
-  void uploadBound(int width, int degree);
+  void uploadBound(const FrustumMap& map, int width, int height, int degree);
   void computeBound(const FrustumForm& form, int width, int degree, float* into);
-  // Certified float: root.frag's T from the CPU in double, rounded to float, so that the bound
-  // holds no cancellation over i (shaders/README.md, "Certified float"), and max_k B_pjk.
+  // Certified float: root.frag's T from the CPU in double, restricted to bands of rows in v and
+  // to the bands' windows in w, rounded to float (core/column_bands.h), so that the bound holds
+  // no cancellation over i and little over j (shaders/README.md, "Certified float").
   bool columnsOnCpu(int degree) const { return certified() && !usesDouble(degree); }
-  void computeColumns(const FrustumForm& form, int width, int degree, float* t, float* maxBound);
+  void uploadColumnBands(int width, int height, int degree);
   void uploadBoundValues();
-  // The units of E_k (setCertifiedUniforms): the contraction's rounding, the CPU stage's error.
-  void setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree) const;
+  // The units of E_k (setCertifiedUniforms): the contraction's rounding, the CPU stage's error;
+  // `banded`: for contractCertified's start from the banded columns, else boundContract's.
+  void setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree, bool banded) const;
   std::size_t boundFloats(int width, int degree) const; // the size of one form's B
   // Compositing (RenderRequest::surfaces; gpu_composite.cpp): composite.frag over every
   // surface's T, the pixels it marked redone by the CPU (cpu_layers.h).
@@ -167,7 +170,11 @@ private:
   gl::BufferTexture m_bound; // certified: B_pjk = Σ_i M_pi |g_ijk| (root.frag's uBound)
   PixelBasis m_boundBasis;   // M in double for B
   std::size_t m_boundBytes = 0;
-  std::vector<float> m_boundValues, m_rootValues, m_columnValues;
+  std::vector<float> m_boundValues, m_rootValues;
+  ColumnBands m_columnBands;                   // certified float: T by column and band (columnsOnCpu)
+  gl::BufferTexture m_bandBasis, m_bandWindow; // its rows' local N and its windows in w (root.frag)
+  std::vector<float> m_clipValues;             // certified: every pixel's clip interval from the CPU
+  gl::BufferTexture m_clip;                    // (computeClipIntervals), root.frag's uClip
   gl::BufferTexture m_tileRanges; // per tile (w0, w1): root.frag's uTileRange (uploadTileRanges)
   std::size_t m_tileBytes = 0;
   std::vector<float> m_tileValues;

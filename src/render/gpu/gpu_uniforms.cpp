@@ -71,27 +71,37 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
   }
 }
 
-// root.frag's certified bounds: B (uploadBound), the units its contraction is scaled by and
-// the width a certain root is pinned to.
+// root.frag's certified bounds: B (uploadBound) or, in float, the banded columns' scales,
+// windows and local basis (uploadColumnBands); the units its contraction is scaled by and the
+// width a certain root is pinned to.
 void GpuRenderer::setCertifiedUniforms(gl::Program& root, int degree) {
   gpu::bindTexture(2, m_bound, root.uniform("uBound"));
-  setBoundUnit(root, "uBoundUnit", m_form, degree);
+  gpu::bindTexture(6, m_clip, root.uniform("uClip"));
+  const bool banded = columnsOnCpu(degree);
+  setBoundUnit(root, "uBoundUnit", m_form, degree, banded);
   gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
+  if (!banded) return;
+  gpu::bindTexture(4, m_bandBasis, root.uniform("uBandN"));
+  gpu::bindTexture(5, m_bandWindow, root.uniform("uBandWindow"));
+  gl::gl.Uniform1i(root.uniform("uBandRows"), m_columnBands.bandRows);
 }
 
-// Certified float with the CPU's column stage (columnsOnCpu; lib/contract.glsl's
-// contractCertified): E_k = x A_k + y S, A_k = Σ_j N_qj |T_pjk|, S = Σ_j N_qj max_k B_pjk,
-// x = (d + 4) u (1 + 1e-5): T's, N's and the float sum's rounding, (d + 3) u, and the float sums of
-// A_k and S; y = ((d + 3) 2^-53 + ρ)(1 + 1e-5): T's double sum, and ρ, the CPU stage's error
-// relative to the ray's scale (FrustumForm::stageError), which S bounds.
-// Else E_k = x a_k + y max_k a_k, a_k = Σ_j N_qj B_pjk (boundContract): x = (2d + 12) u (1 + 1e-5),
-// 1e-5 for the float rounding of B and of the sum over j ((d + 1) 2^-24 <= 2.5e-6); y = ρ (1 + 1e-5),
-// which max_k a_k bounds. shaders/README.md, "Certified float".
-void GpuRenderer::setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree) const {
+// Certified float from the banded columns (root.frag; core/column_bands.h, lib/contract.glsl's
+// contractCertified): E_k = x A_k + y S, A_k = Σ_j N^b_qj |T_pbjk|, S = Σ_j N^b_qj m^b_j,
+// x = (d + 4) u (1 + 1e-5): T's, N's and the float sum's rounding, (d + 3) u, and the float sums
+// of A_k and S; y = ((12 d + 3) 2^-53 + ρ)(1 + 1e-5): the double restrictions and sums of T,
+// and ρ, the CPU stage's error relative to the ray's scale (FrustumForm::stageError), which S
+// bounds.
+// Else (double, and composite.frag, nearest.frag) E_k = x a_k + y max_k a_k,
+// a_k = Σ_j N_qj B_pjk (boundContract): x = (2d + 12) u (1 + 1e-5), 1e-5 for the float rounding
+// of B and of the sum over j ((d + 1) 2^-24 <= 2.5e-6); y = ρ (1 + 1e-5), which max_k a_k
+// bounds. shaders/README.md, "Certified float".
+void GpuRenderer::setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree,
+                               bool banded) const {
   const double u = usesDouble(degree) ? 0x1p-53 : 0x1p-24;
-  if (columnsOnCpu(degree)) {
+  if (banded) {
     const double contraction = (degree + 4.0) * u * (1.0 + 1e-5);
-    const double stage = std::min((form.stageError() + (degree + 3.0) * 0x1p-53) * (1.0 + 1e-5), 3e38);
+    const double stage = std::min(m_columnBands.stageUnit(form.stageError()) * (1.0 + 1e-5), 3e38);
     gl::gl.Uniform2f(p.uniform(name), static_cast<float>(contraction), static_cast<float>(stage));
     return;
   }
@@ -108,7 +118,7 @@ void GpuRenderer::setCompositeUniforms(gl::Program& p, const RenderRequest& req)
     const RenderSurface& surface = req.surfaces[static_cast<std::size_t>(s)];
     const std::string index = "[" + std::to_string(s) + "]";
     gl::gl.Uniform1f(p.uniform(("uOpacity" + index).c_str()), static_cast<float>(surface.opacity));
-    setBoundUnit(p, ("uBoundUnit" + index).c_str(), m_layerForms[static_cast<std::size_t>(s)], req.degree);
+    setBoundUnit(p, ("uBoundUnit" + index).c_str(), m_layerForms[static_cast<std::size_t>(s)], req.degree, false);
     setMaterial(p, "uFronts" + index, surface.front);
     setMaterial(p, "uBacks" + index, surface.back);
   }

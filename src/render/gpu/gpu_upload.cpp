@@ -4,6 +4,7 @@
 
 #include "render/gpu/gpu_detail.h"
 
+#include "core/column_bands.h"
 #include "core/tile_ranges.h"
 #include "core/timing.h"
 
@@ -75,6 +76,18 @@ void storeBoundColumn(const double* b, int n, int p, bool perCoefficient, float*
     float* out = into + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
     for (int k = 0; k < n; ++k) out[k] = static_cast<float>(row[k] * kUp);
   }
+}
+
+// values into the buffer texture `to`, made with `format` where it has none yet.
+void uploadFloats(gl::BufferTexture& to, GLenum format, const std::vector<float>& values) {
+  const std::size_t bytes = values.size() * sizeof(float);
+  if (to.texture.id() == 0) {
+    to = gl::makeBufferTexture(format, bytes, values.data());
+    return;
+  }
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, to.buffer.id());
+  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), values.data(), GL_STREAM_DRAW);
+  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 
 } // namespace
@@ -171,18 +184,13 @@ void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
 // (Sarti at 512 wide: ~1 ms); with a bound per coefficient (localBounds) texel
 // (p (d+1) + j) KB + m holds k = 4m .. 4m+3, KB = ceil((d+1)/4), else texel p KB + m holds
 // max_k B_pjk for j = 4m .. 4m+3 (lib/contract.glsl's boundContract).
-// Certified float (columnsOnCpu): T into m_tRows, max_k B_pjk into uBound (computeColumns).
-void GpuRenderer::uploadBound(int width, int degree) {
+// Certified float (columnsOnCpu): the banded columns instead (uploadColumnBands). Both: every
+// pixel's clip interval in double, rounded to float (uClip; core/column_bands.h says why).
+void GpuRenderer::uploadBound(const FrustumMap& map, int width, int height, int degree) {
+  computeClipIntervals(map, width, height, m_clipValues);
+  uploadFloats(m_clip, GL_RG32F, m_clipValues);
   if (columnsOnCpu(degree)) {
-    const int n = degree + 1, kb = (n + 3) / 4;
-    m_boundValues.assign(static_cast<std::size_t>(width) * kb * 4, 0.0f);
-    m_columnValues.assign(static_cast<std::size_t>(width) * n * kb * 4, 0.0f);
-    computeColumns(m_form, width, degree, m_columnValues.data(), m_boundValues.data());
-    gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_tRows.buffer.id());
-    gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(m_columnValues.size() * sizeof(float)),
-                      m_columnValues.data(), GL_STREAM_DRAW);
-    gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
-    uploadBoundValues();
+    uploadColumnBands(width, height, degree);
     return;
   }
   m_boundValues.assign(boundFloats(width, degree), 0.0f);
@@ -190,35 +198,20 @@ void GpuRenderer::uploadBound(int width, int degree) {
   uploadBoundValues();
 }
 
-// T_pjk = Σ_i M_pi g_ijk in double, rounded to float (texel (p (d+1) + j) KP + m of uT holds
-// k = 4m .. 4m+3), and max_k B_pjk with B_pjk = Σ_i M_pi |g_ijk| (texel p KB + m holds
-// j = 4m .. 4m+3), rounded up: W (d+1)^3 multiply-adds of each.
-void GpuRenderer::computeColumns(const FrustumForm& form, int width, int degree, float* t, float* maxBound) {
-  const int n = degree + 1, kb = (n + 3) / 4;
-  if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
-  const std::vector<double>& g = form.coefficients();
-  const std::size_t nn = static_cast<std::size_t>(n) * n;
-  const std::vector<double> absG = absolute(g);
-  const auto columns = [&](int from, int to) {
-    std::vector<double> acc(nn), accAbs(nn);
-    for (int p = from; p < to; ++p) {
-      columnSums(m_boundBasis.row(p), g.data(), n, acc.data());
-      columnSums(m_boundBasis.row(p), absG.data(), n, accAbs.data());
-      storeBoundColumn(accAbs.data(), n, p, false, maxBound);
-      for (int j = 0; j < n; ++j) {
-        float* out = t + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
-        for (int k = 0; k < n; ++k) out[k] = static_cast<float>(acc[static_cast<std::size_t>(j) * n + k]);
-      }
-    }
-  };
-  // 2 W (d+1)^3 multiply-adds: 1.2 ms at degree 12 and 512 wide, ~20 ms at degree 31; on
-  // threads from a million columns' worth of work (a thread's start costs ~50 µs).
-  const double work = 2.0 * width * static_cast<double>(nn) * n;
+// Certified float: T by column and band of rows into m_tRows, the bands' scales m^b into uBound,
+// their windows and their rows' local basis into uBandWindow and uBandN (core/column_bands.h).
+// (2 bands + 1) W (d+1)^3 multiply-adds: ~8 ms at degree 12 and 512², on threads from a
+// million (a thread's start costs ~50 µs).
+void GpuRenderer::uploadColumnBands(int width, int height, int degree) {
+  const int n = degree + 1, bands = defaultColumnBands(height);
+  const double work = (2.0 * bands + 1.0) * width * static_cast<double>(n) * n * n;
   const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(columns, width * i / threads, width * (i + 1) / threads);
-  columns(0, width / threads);
-  for (std::thread& th : pool) th.join();
+  computeColumnBands(m_form.coefficients(), degree, m_clipValues, width, height, bands, threads, m_columnBands);
+  uploadFloats(m_tRows, GL_RGBA32F, m_columnBands.t);
+  uploadFloats(m_bandWindow, GL_RGBA32F, m_columnBands.window);
+  uploadFloats(m_bandBasis, GL_RGBA32F, m_columnBands.basis);
+  m_boundValues = m_columnBands.scale;
+  uploadBoundValues();
 }
 
 std::size_t GpuRenderer::boundFloats(int width, int degree) const {

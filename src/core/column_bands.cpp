@@ -1,0 +1,262 @@
+#include "core/column_bands.h"
+
+#include "core/bernstein.h"
+#include "core/frustum_form.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+// The loops below over AVX2 where the CPU has it (x86-64-v3; ~2x on the 512² frames of degree
+// 12-20), chosen once at load time. The file is built with -ffp-contract=off, so both clones
+// give the same doubles.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SC_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define SC_SIMD_CLONES
+#endif
+
+namespace sc {
+namespace {
+
+constexpr double kUp = 1.0 + 0x1p-23; // times this, rounded to nearest float: not below
+
+struct Band {
+  int first = 0, last = 0; // image rows
+  double v0 = 0.0, v1 = 1.0; // the exact interval of the restriction
+  double split = 0.0;        // the v0 restrictBernstein was given (its a)
+  std::vector<double> g;     // G restricted in v, laid out (i (d+1) + k) (d+1) + j
+};
+
+// G restricted to [v0, v1] in v, transposed so that j runs fastest (the w restriction's lanes).
+Band restrictInV(const std::vector<double>& g, int n, int first, int last, int height) {
+  Band band;
+  band.first = first;
+  band.last = last;
+  const double v0 = static_cast<double>(first) / height, v1 = static_cast<double>(last + 1) / height;
+  band.split = v0;
+  std::vector<double> gi(static_cast<std::size_t>(n) * n);
+  band.g.resize(g.size());
+  for (int i = 0; i < n; ++i) {
+    std::copy_n(g.begin() + static_cast<std::ptrdiff_t>(i) * n * n, n * n, gi.begin());
+    band.v0 = restrictBernstein(gi.data(), n, n, n, v0, v1); // index j at stride n, lanes k
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        band.g[(static_cast<std::size_t>(i) * n + k) * n + j] = gi[static_cast<std::size_t>(j) * n + k];
+  }
+  band.v1 = v1;
+  return band;
+}
+
+// The union of the clip intervals of column p's rays in rows first..last; empty where none
+// meets the clip volume.
+Interval bandWindow(const std::vector<float>& clip, int width, int p, int first, int last) {
+  double lo = 2.0, hi = -1.0;
+  for (int q = first; q <= last; ++q) {
+    const float* c = clip.data() + 2 * (static_cast<std::size_t>(q) * width + p);
+    if (!(c[0] < c[1])) continue;
+    lo = std::min<double>(lo, c[0]);
+    hi = std::max<double>(hi, c[1]);
+  }
+  return lo < hi ? Interval{lo, hi} : Interval{};
+}
+
+} // namespace
+
+SC_SIMD_CLONES double restrictBernstein(double* x, int n, int s, int count, double a, double b) {
+  const int d = n - 1;
+  if (b < 1.0) { // the left part of the split at b: x_k <- (1 − b) x_{k−1} + b x_k, from the top
+    const double o = 1.0 - b;
+    for (int r = 1; r <= d; ++r)
+      for (int k = d; k >= r; --k) {
+        double* to = x + static_cast<std::ptrdiff_t>(k) * s;
+        const double* below = to - s;
+        for (int l = 0; l < count; ++l) to[l] = o * below[l] + b * to[l];
+      }
+  }
+  if (!(a > 0.0)) return 0.0;
+  const double t = a / b, o = 1.0 - t; // the right part of [0, b] split at a / b
+  for (int r = 1; r <= d; ++r)
+    for (int k = 0; k <= d - r; ++k) {
+      double* to = x + static_cast<std::ptrdiff_t>(k) * s;
+      const double* above = to + s;
+      for (int l = 0; l < count; ++l) to[l] = o * to[l] + t * above[l];
+    }
+  return t * b;
+}
+
+namespace {
+
+// Rows first..last of computeClipIntervals: for a clip sphere, FrustumMap::clipInterval's
+// arithmetic in the same order (so the same doubles), branch-free over a row so that it runs
+// over SIMD lanes (512² in ~2 ms); else the call per pixel.
+SC_SIMD_CLONES void clipIntervalsOfRows(const FrustumMap& map, int width, int height, int first, int last, float* out) {
+  const ClipVolume& clip = map.clip();
+  if (clip.shape != ClipShape::Sphere) {
+    for (int q = first; q <= last; ++q)
+      for (int p = 0; p < width; ++p) {
+        const Interval w = map.clipInterval((p + 0.5) / width, (q + 0.5) / height);
+        float* to = out + 2 * (static_cast<std::size_t>(q) * width + p);
+        to[0] = w.empty() ? 2.0f : static_cast<float>(w.lo);
+        to[1] = w.empty() ? -1.0f : static_cast<float>(w.hi);
+      }
+    return;
+  }
+  const glm::dvec3 e = map.eye(), f = map.forward(), r = map.right(), up = map.up(), c = clip.center;
+  const glm::dvec3 nearBase = e + map.nearDistance() * f, farBase = e + map.farDistance() * f;
+  const double nw = map.nearHalfWidth(), nh = map.nearHalfHeight(), fw = map.farHalfWidth(), fh = map.farHalfHeight();
+  const double r2 = clip.radius * clip.radius;
+  for (int q = first; q <= last; ++q) {
+    const double v = (q + 0.5) / height;
+    const glm::dvec3 nearUp = (1.0 - 2.0 * v) * nh * up, farUp = (1.0 - 2.0 * v) * fh * up;
+    float* row = out + 2 * static_cast<std::size_t>(q) * width;
+    for (int p = 0; p < width; ++p) {
+      const double s = 2.0 * ((p + 0.5) / width) - 1.0, sn = s * nw, sf = s * fw;
+      double a = 0.0, b = 0.0, k = 0.0;
+      for (int x = 0; x < 3; ++x) { // glm::dot's order: x, y, z
+        const double pn = nearBase[x] + sn * r[x] + nearUp[x], pf = farBase[x] + sf * r[x] + farUp[x];
+        const double d = pf - pn, pc = pn - c[x];
+        a += d * d;
+        b += d * pc;
+        k += pc * pc;
+      }
+      b *= 2.0;
+      k -= r2;
+      const double disc = b * b - 4.0 * a * k;
+      const double h = -0.5 * (b + std::copysign(std::sqrt(std::max(disc, 0.0)), b));
+      const double r0 = h / a, r1 = k / (h != 0.0 ? h : a); // h = 0: r0 = 0 = k / a
+      const double lo = std::max(std::min(r0, r1), 0.0), hi = std::min(std::max(r0, r1), 1.0);
+      const bool miss = (disc < 0.0) | (a == 0.0) | !(lo <= hi); // | : no branches
+      row[2 * p] = miss ? 2.0f : static_cast<float>(lo);
+      row[2 * p + 1] = miss ? -1.0f : static_cast<float>(hi);
+    }
+  }
+}
+
+std::vector<double> absolute(const std::vector<double>& g) {
+  std::vector<double> out(g.size());
+  std::transform(g.begin(), g.end(), out.begin(), [](double v) { return std::fabs(v); });
+  return out;
+}
+
+struct Columns {
+  int degree, width;
+  std::vector<double> absG;
+  const std::vector<Band>& bands;
+  PixelBasis m;
+  const std::vector<float>& clip;
+  ColumnBands& out;
+};
+
+// Columns from..to − 1 of every band: 2 (d+1)^3 multiply-adds a column and band, (d+1)^3 more
+// a column.
+SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
+  const int n = job.degree + 1, kp = (n + 3) / 4, width = job.width;
+  const std::size_t nn = static_cast<std::size_t>(n) * n;
+  ColumnBands& out = job.out;
+  std::vector<double> t(nn), top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
+  for (int p = from; p < to; ++p) {
+    const double* mp = job.m.row(p);
+    // max_k B_pjk, B_pjk = Σ_i M_pi |g_ijk| (g's layout: j n + k within i).
+    std::fill(t.begin(), t.end(), 0.0);
+    for (int i = 0; i < n; ++i) {
+      const double* gi = job.absG.data() + i * nn;
+      for (std::size_t jk = 0; jk < nn; ++jk) t[jk] += mp[i] * gi[jk];
+    }
+    for (int j = 0; j < n; ++j)
+      top[static_cast<std::size_t>(j)] = *std::max_element(t.begin() + j * n, t.begin() + (j + 1) * n);
+    for (int b = 0; b < out.bands; ++b) {
+      const Band& rows = job.bands[static_cast<std::size_t>(b)];
+      const std::size_t c = static_cast<std::size_t>(b) * width + p;
+      float* window = out.window.data() + c * 4;
+      const Interval w = bandWindow(job.clip, width, p, rows.first, rows.last);
+      if (w.empty()) {
+        window[0] = 2.0f;
+        window[1] = -1.0f;
+        continue;
+      }
+      window[0] = static_cast<float>(w.lo);
+      window[1] = static_cast<float>(w.hi);
+      // T_kj = Σ_i M_pi g^b_ikj, then restricted in w (index k, lanes j).
+      std::fill(t.begin(), t.end(), 0.0);
+      for (int i = 0; i < n; ++i) {
+        const double* gi = rows.g.data() + i * nn;
+        for (std::size_t kj = 0; kj < nn; ++kj) t[kj] += mp[i] * gi[kj];
+      }
+      restrictBernstein(t.data(), n, n, n, w.lo, w.hi);
+      float* tc = out.t.data() + c * n * kp * 4;
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k)
+          tc[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(t[static_cast<std::size_t>(k) * n + j]);
+      // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
+      band = top;
+      restrictBernstein(band.data(), n, 1, 1, rows.split, rows.v1);
+      float* sc = out.scale.data() + c * kp * 4;
+      for (int j = 0; j < n; ++j) sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kUp);
+    }
+  }
+}
+
+} // namespace
+
+void computeClipIntervals(const FrustumMap& map, int width, int height, std::vector<float>& out) {
+  out.resize(2 * static_cast<std::size_t>(width) * height);
+  const int threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, std::min(8, height));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i)
+    pool.emplace_back(clipIntervalsOfRows, std::cref(map), width, height, height * i / threads,
+                      height * (i + 1) / threads - 1, out.data());
+  clipIntervalsOfRows(map, width, height, 0, height / threads - 1, out.data());
+  for (std::thread& th : pool) th.join();
+}
+
+double ColumnBands::stageUnit(double stageError) const { return (12.0 * degree + 3.0) * 0x1p-53 + stageError; }
+
+int defaultColumnBands(int height) { return std::clamp(height / 128, 1, 4); }
+
+void computeColumnBands(const std::vector<double>& g, int degree, const std::vector<float>& clip, int width, int height,
+                        int bands, int threads, ColumnBands& out) {
+  const int d = degree, n = d + 1, kp = (n + 3) / 4;
+  out.width = width;
+  out.height = height;
+  out.degree = d;
+  out.bandRows = (height + bands - 1) / bands;
+  out.bands = (height + out.bandRows - 1) / out.bandRows;
+  out.texelsPerRow = kp;
+  const std::size_t columns = static_cast<std::size_t>(out.bands) * width;
+  out.t.assign(columns * n * kp * 4, 0.0f);
+  out.scale.assign(columns * kp * 4, 0.0f);
+  out.window.assign(columns * 4, 0.0f);
+  out.basis.assign(static_cast<std::size_t>(height) * n * 4, 0.0f);
+
+  std::vector<Band> rowBands;
+  std::vector<double> value(static_cast<std::size_t>(n)), slope(static_cast<std::size_t>(n));
+  for (int b = 0; b < out.bands; ++b) {
+    const int first = b * out.bandRows, last = std::min(height, first + out.bandRows) - 1;
+    rowBands.push_back(restrictInV(g, n, first, last, height));
+    const Band& band = rowBands.back();
+    const double length = band.v1 - band.v0;
+    for (int q = first; q <= last; ++q) {
+      const double local = ((q + 0.5) / height - band.v0) / length;
+      bernsteinBasis(d, local, value.data());
+      bernsteinDerivativeBasis(d, local, slope.data());
+      for (int j = 0; j < n; ++j) {
+        float* texel = out.basis.data() + (static_cast<std::size_t>(q) * n + j) * 4;
+        texel[0] = static_cast<float>(value[static_cast<std::size_t>(j)]);
+        texel[2] = static_cast<float>(slope[static_cast<std::size_t>(j)] / length);
+      }
+    }
+  }
+
+  const Columns job{d, width, absolute(g), rowBands, makePixelBasis(width, d), clip, out};
+  const auto run = [&job](int from, int to) { bandsOfColumns(job, from, to); };
+  std::vector<std::thread> pool;
+  threads = std::clamp(threads, 1, width);
+  for (int i = 1; i < threads; ++i) pool.emplace_back(run, width * i / threads, width * (i + 1) / threads);
+  run(0, width / threads);
+  for (std::thread& th : pool) th.join();
+}
+
+} // namespace sc

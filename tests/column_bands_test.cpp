@@ -1,0 +1,159 @@
+// The banded columns of the certified float path (core/column_bands.h): restricted in v to
+// the band and in w to the window on the CPU in double, then contracted in float as root.frag
+// does, every ray's coefficients stay within E_k = (d + 4) u A_k + (12 d + 3) 2^-53 S of the
+// exact ones, and the windows hold every ray's clip interval (from the CPU, rounded to float).
+#include "core/bernstein.h"
+#include "core/column_bands.h"
+#include "core/float_float.h"
+#include "core/frustum_form.h"
+#include "core/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace sc {
+namespace {
+
+using Long = long double; // 64-bit significand: its own error is far below the bound's terms
+
+// Restricts Bernstein coefficients c to [a, b] in long double (left part at b, then the right
+// part of that at a / b, the same split points restrictBernstein takes).
+void restrictExactly(std::vector<Long>& c, double a, double b) {
+  const int d = static_cast<int>(c.size()) - 1;
+  if (b < 1.0)
+    for (int r = 1; r <= d; ++r)
+      for (int k = d; k >= r; --k) c[static_cast<std::size_t>(k)] = (1 - Long(b)) * c[k - 1] + Long(b) * c[k];
+  if (!(a > 0.0)) return;
+  const Long t = a / b; // restrictBernstein's t: fl(a / b)
+  for (int r = 1; r <= d; ++r)
+    for (int k = 0; k <= d - r; ++k) c[static_cast<std::size_t>(k)] = (1 - t) * c[k] + t * c[k + 1];
+}
+
+TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), exponent(-6.0, 6.0);
+  constexpr int kSize = 12, kBands = 3;
+  const Scene scene = compactTestScene(4);
+  const FrustumMap map(scene.effectiveCamera(), scene.clip, 1.0);
+  double worst = 0.0;
+  long long checked = 0;
+  for (int trial = 0; trial < 2 * 22; ++trial) {
+    const int d = std::min(40, trial / 2 < 12 ? trial / 2 + 1 : 12 + 3 * (trial / 2 - 11));
+    const int n = d + 1;
+    std::vector<double> g(static_cast<std::size_t>(n) * n * n);
+    for (double& v : g) v = (unit(rng) - 0.5) * std::pow(10.0, exponent(rng));
+    // Every other form 1e-9 of that plus 1e3 (u − u_5), which vanishes on column 5: there T
+    // cancels in double, float sees only what is left, and the bound's S term covers the rest.
+    if (trial % 2 == 1)
+      for (int i = 0; i < n; ++i)
+        for (int jk = 0; jk < n * n; ++jk) {
+          double& v = g[static_cast<std::size_t>(i * n * n + jk)];
+          v = 1e-9 * v + 1e3 * (double(i) / d - 5.5 / kSize);
+        }
+    std::vector<float> clips;
+    computeClipIntervals(map, kSize, kSize, clips);
+    ColumnBands bands;
+    computeColumnBands(g, d, clips, kSize, kSize, kBands, 2, bands);
+    ASSERT_EQ(bands.bands, kBands);
+    const PixelBasis m = makePixelBasis(kSize, d);
+    const double x = (d + 4.0) * kFloatUnit * (1.0 + 1e-5), y = bands.stageUnit(0.0) * (1.0 + 1e-5);
+    for (int q = 0; q < kSize; ++q)
+      for (int p = 0; p < kSize; ++p) {
+        const int b = q / bands.bandRows;
+        const std::size_t c = static_cast<std::size_t>(b) * kSize + p;
+        const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
+        const Interval clip = map.clipInterval((p + 0.5) / kSize, (q + 0.5) / kSize);
+        const float* clipF = clips.data() + 2 * (static_cast<std::size_t>(q) * kSize + p);
+        if (clip.empty()) {
+          ASSERT_FALSE(clipF[0] < clipF[1]);
+          continue;
+        }
+        ASSERT_EQ(clipF[0], static_cast<float>(clip.lo));
+        ASSERT_EQ(clipF[1], static_cast<float>(clip.hi));
+        ASSERT_LE(w0, clipF[0]) << "p " << p << " q " << q;
+        ASSERT_GE(w1, clipF[1]) << "p " << p << " q " << q;
+        // The exact ray the band describes: at v* = v0 + local (v1 − v0) for the local parameter
+        // the basis was computed at (within an ulp of v_q), restricted to the window.
+        const int first = b * bands.bandRows, last = std::min(kSize, first + bands.bandRows) - 1;
+        const double v1 = static_cast<double>(last + 1) / kSize, t = static_cast<double>(first) / kSize / v1;
+        const Long v0 = Long(t) * v1;
+        const double local = static_cast<double>(((q + 0.5) / kSize - static_cast<double>(v0)) / (v1 - static_cast<double>(v0)));
+        const Long vStar = v0 + Long(local) * (v1 - v0);
+        std::vector<Long> nv(static_cast<std::size_t>(n)), exact(static_cast<std::size_t>(n), 0);
+        bernsteinBasis<Long>(d, vStar, nv.data());
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k)
+              exact[static_cast<std::size_t>(k)] +=
+                  Long(m.row(p)[i]) * nv[static_cast<std::size_t>(j)] * g[static_cast<std::size_t>((i * n + j) * n + k)];
+        restrictExactly(exact, w0, w1);
+        // root.frag's contractCertified, in float.
+        std::vector<float> cf(static_cast<std::size_t>(n), 0.0f), a(cf);
+        float s = 0.0f;
+        for (int j = 0; j < n; ++j) {
+          const float nb = bands.basis[(static_cast<std::size_t>(q) * n + j) * 4];
+          s += nb * bands.scale[c * bands.texelsPerRow * 4 + j];
+          for (int k = 0; k < n; ++k) {
+            const float tv = bands.t[(c * n + j) * bands.texelsPerRow * 4 + k];
+            cf[static_cast<std::size_t>(k)] += nb * tv;
+            a[static_cast<std::size_t>(k)] += nb * std::fabs(tv);
+          }
+        }
+        for (int k = 0; k < n; ++k) {
+          const double err = static_cast<double>(std::fabs(Long(cf[k]) - exact[static_cast<std::size_t>(k)]));
+          const double bound = x * a[static_cast<std::size_t>(k)] + y * s;
+          worst = std::max(worst, err / bound);
+          ++checked;
+          ASSERT_LE(err, bound) << "degree " << d << " p " << p << " q " << q << " k " << k;
+        }
+      }
+  }
+  std::printf("%lld coefficients, worst error %.3f of the bound\n", checked, worst);
+  EXPECT_GT(checked, 1000);
+}
+
+// A band's local basis is the global one moved: Σ_j N^b_qj T_pbjk at w' equals g at (u_p, v_q, w)
+// for w = w0 + w' (w1 − w0) (to float's rounding), and its v derivative is the global v's.
+TEST(ColumnBands, TheBandsDescribeTheSamePolynomial) {
+  const Scene scene = compactTestScene(4);
+  const FrustumMap map(scene.effectiveCamera(), scene.clip, 1.0);
+  constexpr int d = 3, n = d + 1, kSize = 16;
+  // g = v w (Bernstein coefficients of v in v: j / d; of w in w: k / d), independent of u.
+  std::vector<double> g(static_cast<std::size_t>(n) * n * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) g[static_cast<std::size_t>((i * n + j) * n + k)] = (j / 3.0) * (k / 3.0);
+  std::vector<float> clips;
+  computeClipIntervals(map, kSize, kSize, clips);
+  ColumnBands bands;
+  computeColumnBands(g, d, clips, kSize, kSize, 4, 1, bands);
+  int rays = 0;
+  for (int q = 0; q < kSize; ++q)
+    for (int p = 0; p < kSize; ++p) {
+      const std::size_t c = static_cast<std::size_t>(q / bands.bandRows) * kSize + p;
+      const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
+      if (!(w0 < w1)) continue;
+      ++rays;
+      std::array<double, n> coefficients{}, slope{};
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) {
+          const float tv = bands.t[(c * n + j) * bands.texelsPerRow * 4 + k];
+          coefficients[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4] * tv;
+          slope[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4 + 2] * tv;
+        }
+      const double v = (q + 0.5) / kSize;
+      for (double local : {0.0, 0.3, 1.0}) {
+        const double w = w0 + local * (w1 - w0);
+        EXPECT_NEAR(evaluateBernstein(coefficients.data(), d, local), v * w, 1e-6) << p << " " << q;
+        EXPECT_NEAR(evaluateBernstein(slope.data(), d, local), w, 1e-5) << p << " " << q;
+      }
+    }
+  EXPECT_GT(rays, kSize * kSize / 2);
+}
+
+} // namespace
+} // namespace sc
