@@ -86,7 +86,7 @@ void main() {
   int p, q;
   float u, v;
   pixelOf(p, q, u, v);
-  vec2 clip = clipInterval(u, v);
+  vec2 clip = pixelClipInterval(p, q, u, v);
   bool certain = true;
   float w[SURFACES];
   float next[SURFACES];

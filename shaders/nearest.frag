@@ -37,7 +37,7 @@ void main() {
   outRoot = previous;
   outWho = texelFetch(uPreviousWho, here, 0);
   bool before = previous.x >= 0.0;
-  vec2 clip = clipInterval(u, v);
+  vec2 clip = pixelClipInterval(p, q, u, v);
   if (before) clip.y = min(clip.y, previous.x); // behind an opaque crossing nothing is drawn
   if (clip.x < clip.y) {
     REAL c[MAX_COEFFS];

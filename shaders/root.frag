@@ -25,9 +25,6 @@ uniform int uTileColumns;
 uniform samplerBuffer uBound;
 uniform vec2 uBoundUnit;
 uniform float uPositionWidth; // δ in w
-// Every pixel's clip interval from the CPU in double, rounded to float: texel q W + p
-// (core/column_bands.h's computeClipIntervals: float's own quadratic errs by 1e-6 and more).
-uniform samplerBuffer uClip;
 #if !REAL_IS_DOUBLE
 // The banded columns (core/column_bands.h): band b = q / uBandRows of column p is texel
 // b W + p of uBandWindow, (w0, w1), the window in w its T is restricted to ((2, -1) where no
@@ -50,11 +47,7 @@ void main() {
   outRoot = vec4(-1.0, 0.0, 0.0, 0.0);
   gl_FragDepth = 1.0;
   vec2 range = texelFetch(uTileRange, (q / uTileSize) * uTileColumns + p / uTileSize).xy;
-#if CERTIFIED
-  vec2 clip = texelFetch(uClip, q * uImageSize.x + p).xy;
-#else
-  vec2 clip = clipInterval(u, v);
-#endif
+  vec2 clip = pixelClipInterval(p, q, u, v);
   clip = vec2(max(clip.x, range.x), min(clip.y, range.y));
   if (!(clip.x < clip.y)) return;
 

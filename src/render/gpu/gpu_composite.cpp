@@ -161,6 +161,7 @@ void GpuRenderer::drawComposite(const RenderRequest& req, const FrustumMap& map,
   bindTexture(1, m_n, p.uniform("uN"));
   bindTexture(2, m_bound, p.uniform("uBound"));
   bindTexture(3, m_tPrimeLayers, p.uniform("uTPrime"));
+  if (certified()) bindTexture(6, m_clip, p.uniform("uClip"));
   const int n = req.degree + 1;
   gl::gl.Uniform1i(p.uniform("uSurfaceTexels"), width * n * texelsPerRow(req.degree));
   gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
@@ -291,6 +292,7 @@ void GpuRenderer::drawCompositePasses(const RenderRequest& req, const FrustumMap
   gl::gl.BindVertexArray(m_vao.id());
   const auto t0 = Clock::now();
   uploadCompositeColumns(req, width);
+  if (certified()) uploadClipIntervals(map, width, height);
   std::vector<char> marked(static_cast<std::size_t>(width) * height, 0);
   const bool nearest = nearestOnly(req);
   bool anyMarked = false;

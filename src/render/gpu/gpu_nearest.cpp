@@ -60,6 +60,7 @@ bool GpuRenderer::drawNearestPasses(const RenderRequest& req, const FrustumMap& 
   bindTexture(0, m_tLayers, p.uniform("uT"));
   bindTexture(1, m_n, p.uniform("uN"));
   bindTexture(2, m_bound, p.uniform("uBound"));
+  if (certified()) bindTexture(6, m_clip, p.uniform("uClip"));
   gl::gl.Uniform1i(p.uniform("uSurfaceTexels"), width * n * texelsPerRow(req.degree));
   gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
   setSurfaceUniforms(p, req, map, width, height);

@@ -110,6 +110,7 @@ private:
   // no cancellation over i and little over j (shaders/README.md, "Certified float").
   bool columnsOnCpu(int degree) const { return certified() && !usesDouble(degree); }
   void uploadColumnBands(int width, int height, int degree);
+  void uploadClipIntervals(const FrustumMap& map, int width, int height);
   void uploadBoundValues();
   // The units of E_k (setCertifiedUniforms): the contraction's rounding, the CPU stage's error;
   // `banded`: for contractCertified's start from the banded columns, else boundContract's.
@@ -174,7 +175,7 @@ private:
   ColumnBands m_columnBands;                   // certified float: T by column and band (columnsOnCpu)
   gl::BufferTexture m_bandBasis, m_bandWindow; // its rows' local N and its windows in w (root.frag)
   std::vector<float> m_clipValues;             // certified: every pixel's clip interval from the CPU
-  gl::BufferTexture m_clip;                    // (computeClipIntervals), root.frag's uClip
+  gl::BufferTexture m_clip;                    // (computeClipIntervals), the certified passes' uClip
   gl::BufferTexture m_tileRanges; // per tile (w0, w1): root.frag's uTileRange (uploadTileRanges)
   std::size_t m_tileBytes = 0;
   std::vector<float> m_tileValues;

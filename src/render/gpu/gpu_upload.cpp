@@ -185,10 +185,9 @@ void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
 // (p (d+1) + j) KB + m holds k = 4m .. 4m+3, KB = ceil((d+1)/4), else texel p KB + m holds
 // max_k B_pjk for j = 4m .. 4m+3 (lib/contract.glsl's boundContract).
 // Certified float (columnsOnCpu): the banded columns instead (uploadColumnBands). Both: every
-// pixel's clip interval in double, rounded to float (uClip; core/column_bands.h says why).
+// pixel's clip interval (uploadClipIntervals).
 void GpuRenderer::uploadBound(const FrustumMap& map, int width, int height, int degree) {
-  computeClipIntervals(map, width, height, m_clipValues);
-  uploadFloats(m_clip, GL_RG32F, m_clipValues);
+  uploadClipIntervals(map, width, height);
   if (columnsOnCpu(degree)) {
     uploadColumnBands(width, height, degree);
     return;
@@ -196,6 +195,13 @@ void GpuRenderer::uploadBound(const FrustumMap& map, int width, int height, int 
   m_boundValues.assign(boundFloats(width, degree), 0.0f);
   computeBound(m_form, width, degree, m_boundValues.data());
   uploadBoundValues();
+}
+
+// The certified passes' uClip: every pixel's clip interval in double, rounded to float
+// (lib/frustum.glsl's pixelClipInterval; core/column_bands.h says why).
+void GpuRenderer::uploadClipIntervals(const FrustumMap& map, int width, int height) {
+  computeClipIntervals(map, width, height, m_clipValues);
+  uploadFloats(m_clip, GL_RG32F, m_clipValues);
 }
 
 // Certified float: T by column and band of rows into m_tRows, the bands' scales m^b into uBound,
