@@ -117,16 +117,18 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
 }
 
 // A band's local basis is the global one moved: Σ_j N^b_qj T_pbjk at w' equals g at (u_p, v_q, w)
-// for w = w0 + w' (w1 − w0) (to float's rounding), and its v derivative is the global v's.
+// for w = w0 + w' (w1 − w0) (to float's rounding), and its v derivative is the global v's; T'
+// with the global basis gives the u derivative.
 TEST(ColumnBands, TheBandsDescribeTheSamePolynomial) {
   const Scene scene = compactTestScene(4);
   const FrustumMap map(scene.effectiveCamera(), scene.clip, 1.0);
   constexpr int d = 3, n = d + 1, kSize = 16;
-  // g = v w (Bernstein coefficients of v in v: j / d; of w in w: k / d), independent of u.
+  // g = (1 + u) v w (the Bernstein coefficients of u in u are i / d, of v in v j / d, ...).
   std::vector<double> g(static_cast<std::size_t>(n) * n * n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) g[static_cast<std::size_t>((i * n + j) * n + k)] = (j / 3.0) * (k / 3.0);
+      for (int k = 0; k < n; ++k) g[static_cast<std::size_t>((i * n + j) * n + k)] = (1.0 + i / 3.0) * (j / 3.0) * (k / 3.0);
+  const PixelBasis rowsBasis = makePixelBasis(kSize, d);
   std::vector<float> clips;
   computeClipIntervals(map, kSize, kSize, clips);
   ColumnBands bands;
@@ -138,18 +140,21 @@ TEST(ColumnBands, TheBandsDescribeTheSamePolynomial) {
       const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
       if (!(w0 < w1)) continue;
       ++rays;
-      std::array<double, n> coefficients{}, slope{};
+      std::array<double, n> coefficients{}, slope{}, across{};
       for (int j = 0; j < n; ++j)
         for (int k = 0; k < n; ++k) {
           const float tv = bands.t[(c * n + j) * bands.texelsPerRow * 4 + k];
           coefficients[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4] * tv;
           slope[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4 + 2] * tv;
+          across[static_cast<std::size_t>(k)] += rowsBasis.row(q)[j] *
+                                                 bands.tPrime[(static_cast<std::size_t>(p) * n + j) * bands.texelsPerRow * 4 + k];
         }
-      const double v = (q + 0.5) / kSize;
+      const double u = (p + 0.5) / kSize, v = (q + 0.5) / kSize;
       for (double local : {0.0, 0.3, 1.0}) {
         const double w = w0 + local * (w1 - w0);
-        EXPECT_NEAR(evaluateBernstein(coefficients.data(), d, local), v * w, 1e-6) << p << " " << q;
-        EXPECT_NEAR(evaluateBernstein(slope.data(), d, local), w, 1e-5) << p << " " << q;
+        EXPECT_NEAR(evaluateBernstein(coefficients.data(), d, local), (1.0 + u) * v * w, 1e-6) << p << " " << q;
+        EXPECT_NEAR(evaluateBernstein(slope.data(), d, local), (1.0 + u) * w, 1e-5) << p << " " << q;
+        EXPECT_NEAR(evaluateBernstein(across.data(), d, w), v * w, 1e-6) << p << " " << q;
       }
     }
   EXPECT_GT(rays, kSize * kSize / 2);

@@ -143,6 +143,7 @@ std::vector<double> absolute(const std::vector<double>& g) {
 
 struct Columns {
   int degree, width;
+  const std::vector<double>& g;
   std::vector<double> absG;
   const std::vector<Band>& bands;
   PixelBasis m;
@@ -150,8 +151,8 @@ struct Columns {
   ColumnBands& out;
 };
 
-// Columns from..to − 1 of every band: 2 (d+1)^3 multiply-adds a column and band, (d+1)^3 more
-// a column.
+// Columns from..to − 1 of every band: 2 (d+1)^3 multiply-adds a column and band, 2 (d+1)^3
+// more a column.
 SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
   const int n = job.degree + 1, kp = (n + 3) / 4, width = job.width;
   const std::size_t nn = static_cast<std::size_t>(n) * n;
@@ -167,6 +168,17 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
     }
     for (int j = 0; j < n; ++j)
       top[static_cast<std::size_t>(j)] = *std::max_element(t.begin() + j * n, t.begin() + (j + 1) * n);
+    // T'_pjk = Σ_i M'_pi g_ijk.
+    const double* slope = job.m.derivativeRow(p);
+    std::fill(t.begin(), t.end(), 0.0);
+    for (int i = 0; i < n; ++i) {
+      const double* gi = job.g.data() + i * nn;
+      for (std::size_t jk = 0; jk < nn; ++jk) t[jk] += slope[i] * gi[jk];
+    }
+    float* tp = out.tPrime.data() + static_cast<std::size_t>(p) * n * kp * 4;
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        tp[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(t[static_cast<std::size_t>(j) * n + k]);
     for (int b = 0; b < out.bands; ++b) {
       const Band& rows = job.bands[static_cast<std::size_t>(b)];
       const std::size_t c = static_cast<std::size_t>(b) * width + p;
@@ -229,6 +241,7 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   out.t.assign(columns * n * kp * 4, 0.0f);
   out.scale.assign(columns * kp * 4, 0.0f);
   out.window.assign(columns * 4, 0.0f);
+  out.tPrime.assign(static_cast<std::size_t>(width) * n * kp * 4, 0.0f);
   out.basis.assign(static_cast<std::size_t>(height) * n * 4, 0.0f);
 
   std::vector<Band> rowBands;
@@ -250,7 +263,7 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
     }
   }
 
-  const Columns job{d, width, absolute(g), rowBands, makePixelBasis(width, d), clip, out};
+  const Columns job{d, width, g, absolute(g), rowBands, makePixelBasis(width, d), clip, out};
   const auto run = [&job](int from, int to) { bandsOfColumns(job, from, to); };
   std::vector<std::thread> pool;
   threads = std::clamp(threads, 1, width);

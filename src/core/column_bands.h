@@ -41,6 +41,9 @@ struct ColumnBands {
   // (w0, w1) of column-band c at floats 4c, 4c + 1: the union of its rays' clip intervals (the
   // restriction is to these values); (2, −1) where no ray of the band meets the clip volume.
   std::vector<float> window;
+  // T'_pjk = Σ_i M'_pi g_ijk (∂/∂u, unrestricted, for the normal) rounded to float: float
+  // ((p (d + 1) + j) KP) 4 + k (shade.frag's uTPrime): the column pass has nothing left to do.
+  std::vector<float> tPrime;
   // Row q's local basis: float 4 (q (d + 1) + j) = N^b_qj, + 2 = d/dv N^b_qj (the global v's
   // derivative, for the normal), as the texels of uN.
   std::vector<float> basis;
@@ -49,7 +52,7 @@ struct ColumnBands {
 };
 
 // Bands of about a height/8 rows each: finer bands decided little more (Sarti at 256²: 27.4%
-// uncertain at 16 rows, 27.7% at 32) and cost the CPU (2 bands + 1) W (d + 1)^3 multiply-adds.
+// uncertain at 16 rows, 27.7% at 32) and cost the CPU (2 bands + 2) W (d + 1)^3 multiply-adds.
 int defaultColumnBands(int height);
 
 // Every pixel's clip interval (FrustumMap::clipInterval, in double) rounded to floats: floats

@@ -204,22 +204,24 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   const int kp = texelsPerRow(req.degree);
   gl::gl.BindVertexArray(m_vao.id());
 
-  // Pass 1: T for every image column.
-  gl::Program& column = program(m_columnPrograms, gpu::Pass::Column, req.degree, false);
-  column.use();
-  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
-  gl::gl.Viewport(0, 0, n * kp, width);
-  if (coefficientsInUniformBlock(req.degree)) gl::gl.BindBufferBase(GL_UNIFORM_BUFFER, kGBlockBinding, m_gBlock.id());
-  else bindTexture(0, m_g, column.uniform("uG"));
-  bindTexture(1, m_m, column.uniform("uM"));
+  // Pass 1: T and T' for every image column, into buffer textures, row p after row p, for
+  // the per-pixel passes. Certified float: none; uploadBound puts the CPU's banded T into m_tRows
+  // and its T' into m_tPrimeRows (core/column_bands.h).
   const auto t0 = Clock::now();
-  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
-  // T and T' into buffer textures, row p after row p, for the per-pixel passes (certified
-  // float: T' only; uploadBound puts the CPU's T into m_tRows).
-  gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_columnFbo.id());
-  if (!columnsOnCpu(req.degree))
+  if (!columnsOnCpu(req.degree)) {
+    gl::Program& column = program(m_columnPrograms, gpu::Pass::Column, req.degree, false);
+    column.use();
+    gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_columnFbo.id());
+    gl::gl.Viewport(0, 0, n * kp, width);
+    if (coefficientsInUniformBlock(req.degree))
+      gl::gl.BindBufferBase(GL_UNIFORM_BUFFER, kGBlockBinding, m_gBlock.id());
+    else bindTexture(0, m_g, column.uniform("uG"));
+    bindTexture(1, m_m, column.uniform("uM"));
+    gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+    gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_columnFbo.id());
     gl::copyAttachment(GL_COLOR_ATTACHMENT0, n * kp, width, texelFormat(req.degree), m_tRows);
-  gl::copyAttachment(GL_COLOR_ATTACHMENT1, n * kp, width, texelFormat(req.degree), m_tPrimeRows);
+    gl::copyAttachment(GL_COLOR_ATTACHMENT1, n * kp, width, texelFormat(req.degree), m_tPrimeRows);
+  }
 
   // Pass 2: the first root per pixel whose ray can meet the clip volume; certified: the rays
   // it could not decide, redone on the CPU.

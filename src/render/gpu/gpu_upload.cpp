@@ -204,16 +204,18 @@ void GpuRenderer::uploadClipIntervals(const FrustumMap& map, int width, int heig
   uploadFloats(m_clip, GL_RG32F, m_clipValues);
 }
 
-// Certified float: T by column and band of rows into m_tRows, the bands' scales m^b into uBound,
-// their windows and their rows' local basis into uBandWindow and uBandN (core/column_bands.h).
-// (2 bands + 1) W (d+1)^3 multiply-adds: ~8 ms at degree 12 and 512², on threads from a
+// Certified float: T by column and band of rows into m_tRows, T' into m_tPrimeRows, the bands'
+// scales m^b into uBound, their windows and their rows' local basis into uBandWindow and uBandN
+// (core/column_bands.h).
+// (2 bands + 2) W (d+1)^3 multiply-adds: ~6-9 ms at degree 12 and 512², on threads from a
 // million (a thread's start costs ~50 µs).
 void GpuRenderer::uploadColumnBands(int width, int height, int degree) {
   const int n = degree + 1, bands = defaultColumnBands(height);
-  const double work = (2.0 * bands + 1.0) * width * static_cast<double>(n) * n * n;
+  const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;
   const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
   computeColumnBands(m_form.coefficients(), degree, m_clipValues, width, height, bands, threads, m_columnBands);
   uploadFloats(m_tRows, GL_RGBA32F, m_columnBands.t);
+  uploadFloats(m_tPrimeRows, GL_RGBA32F, m_columnBands.tPrime);
   uploadFloats(m_bandWindow, GL_RGBA32F, m_columnBands.window);
   uploadFloats(m_bandBasis, GL_RGBA32F, m_columnBands.basis);
   m_boundValues = m_columnBands.scale;
