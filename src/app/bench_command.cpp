@@ -59,8 +59,13 @@ public:
     m_sub->add_option("--gpu-sizes", m_gpuSizes, "GPU: image sizes, e.g. 512,1920x1080")->capture_default_str();
     m_sub
         ->add_option("--precision", m_precision,
-                     "GPU: shader precision, auto (certified float), float or double (plain)")
+                     "GPU: shader precision, auto (certified), float or double (plain); several, e.g. float,auto: "
+                     "each scene on each in turn (an A/B in one run)")
+        ->delimiter(',')
         ->check(CLI::IsMember({"auto", "float", "double"}))
+        ->capture_default_str();
+    m_sub->add_option("--rounds", m_rounds, "GPU: turns per scene over the precisions (min and median wall ms)")
+        ->check(CLI::Range(1, 1000))
         ->capture_default_str();
     m_sub
         ->add_option("--tiles", m_tiles,
@@ -90,7 +95,8 @@ public:
       GpuBenchOptions o;
       o.gl = m_gl;
       o.glDebug = m_glDebug;
-      o.precision = m_precision;
+      o.precisions = m_precision;
+      o.rounds = m_rounds;
       o.tileSizes.clear();
       if (m_tiles != "off") o.tileSizes.push_back(0);
       if (m_tiles != "on") o.tileSizes.push_back(-1);
@@ -173,7 +179,8 @@ private:
   std::string m_gpuSizes = "512";
   std::string m_gl = "auto";
   bool m_glDebug = false;
-  std::string m_precision = "auto";
+  std::vector<std::string> m_precision{"auto"};
+  int m_rounds = 1;
   std::string m_tiles = "off";
   int m_frames = 10;
   std::string m_degrees = "2-40";

@@ -13,7 +13,8 @@
 // first frame, and the frames where float redid too many rays). "tile": the side in pixels of the hierarchical frustum form's screen tiles ("off":
 // none), "empty": the share of tiles with no surface, "tiles": the ms of "F+G" spent on them.
 // With --sweep (3 degrees or more), the exponent p of ms = a (d+1)^p fitted to the frame and to
-// the GPU passes.
+// the GPU passes. With --precision a,b (an A/B in one run) or --rounds N, each scene runs on
+// each precision in turn, N times, a row each, then a "#" line with min and median wall ms.
 #include "app/exit_codes.h"
 #include "app/gallery.h"
 #include "app/gpu_session.h"
@@ -23,9 +24,11 @@
 #include "platform/context.h"
 #include "render/gpu/gpu_renderer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -155,14 +158,51 @@ void benchCompositing(GpuRenderer& renderer, const GpuBenchOptions& o) {
               layered.front().second, layered.back().second);
 }
 
+// One scene on every renderer (--precision a,b,..), --rounds times in turn, so that the machine's
+// drift falls on all alike; with more than one row per scene, each row's label names its
+// precision and a summary line gives min and median wall ms and their ratios to the first
+// precision's. Returns the first precision's first timing.
+Timing benchInTurn(std::vector<std::unique_ptr<GpuRenderer>>& renderers, const Scene& scene,
+                   const GpuBenchOptions& o) {
+  const bool labelled = renderers.size() > 1 || o.rounds > 1;
+  std::vector<std::vector<double>> walls(renderers.size());
+  Timing first;
+  for (int round = 0; round < o.rounds; ++round)
+    for (std::size_t i = 0; i < renderers.size(); ++i) {
+      const std::string label = labelled ? scene.name + "@" + o.precisions[i] : "";
+      const Timing t = benchScene(*renderers[i], scene, o, kDefaultLayers, label);
+      walls[i].push_back(t.wall);
+      if (round == 0 && i == 0) first = t;
+    }
+  if (!labelled) return first;
+  const auto minMedian = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return std::pair{v.front(), v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m])};
+  };
+  const auto [min0, median0] = minMedian(walls.front());
+  std::printf("# %s, wall ms min / median of %d rounds:", scene.name.c_str(), o.rounds);
+  for (std::size_t i = 0; i < renderers.size(); ++i) {
+    const auto [lo, mid] = minMedian(walls[i]);
+    std::printf(" %s %.1f / %.1f", o.precisions[i].c_str(), lo, mid);
+    if (i > 0) std::printf(" (x%.2f / x%.2f)", lo / min0, mid / median0);
+    std::printf(i + 1 < renderers.size() ? ";" : "\n");
+  }
+  std::fflush(stdout);
+  return first;
+}
+
 // The gallery surfaces, then the compact formula at each sweep degree.
 void benchAll(const GpuBenchOptions& o) {
-  GpuRenderer renderer(parsePrecision(o.precision));
+  std::vector<std::unique_ptr<GpuRenderer>> renderers;
+  for (const std::string& precision : o.precisions)
+    renderers.push_back(std::make_unique<GpuRenderer>(parsePrecision(precision)));
+  GpuRenderer& renderer = *renderers.front();
   if (o.compositing) {
     benchCompositing(renderer, o);
     return;
   }
-  for (const std::string& name : o.surfaces) benchScene(renderer, loadGallerySurface(name), o);
+  for (const std::string& name : o.surfaces) benchInTurn(renderers, loadGallerySurface(name), o);
   std::vector<std::pair<int, double>> frames, gpu;
   for (int d : o.sweep) {
     const Scene s = compactTestScene(d);
@@ -171,7 +211,7 @@ void benchAll(const GpuBenchOptions& o) {
                   s.name.c_str(), d, renderer.maxDegree());
       continue;
     }
-    const Timing t = benchScene(renderer, s, o);
+    const Timing t = benchInTurn(renderers, s, o);
     frames.emplace_back(d, t.frame);
     gpu.emplace_back(d, t.gpu);
   }

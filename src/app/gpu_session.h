@@ -51,7 +51,8 @@ std::unique_ptr<GpuSession> openGpuSession(const RendererChoice& choice);
 struct GpuBenchOptions {
   std::string gl = "auto";
   bool glDebug = false;
-  std::string precision = "auto";
+  std::vector<std::string> precisions{"auto"}; // each scene on each, in turn (an A/B in one run)
+  int rounds = 1;                             // turns per scene
   std::vector<int> tileSizes{-1}; // RenderRequest::tileSize, a row each (0: by degree, -1: off)
   int frames = 10;
   std::vector<std::string> sizes;    // "WxH"
