@@ -132,6 +132,12 @@ if "$sc" --version -v | grep -q 'GL=ON'; then
   check "auto drew the turntable through GL" grep -q "gpu: EGL" "$tmp/err"
   check "auto's turntable metadata" grep -aq "surfcast:renderer.gpu" "$tmp/auto_00.png"
   expect 0 "gpu: EGL" render barth-sextic --size 64x48 --precision auto -v -o "$tmp/auto-gl.png"
+  # An A/B in one run: each scene on each precision in turn, a row each, then min and median.
+  expect 0 "# sphere, wall ms min / median of 2 rounds: float" bench --precision float,auto --rounds 2 --frames 1 \
+    --surfaces sphere --gpu-sizes 32
+  check "four rows: two rounds of two precisions" test "$(grep -c '^sphere@' "$tmp/out")" -eq 4
+  check "the ratio to the first precision" grep -q "; auto .* (x" "$tmp/out"
+  expect 2 "--precision: fast not in" bench --precision float,fast
   check "a GL option: no estimate" bash -c "! grep -q 'auto: software' '$tmp/err'"
 else
   with_gl=0
