@@ -88,14 +88,15 @@ bool GpuRenderer::anyMarked(int degree) {
 void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
   const auto t0 = Clock::now();
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  m_rootValues.resize(pixels * 4);
+  // The marks only (roots.y): a quarter of the texture's bytes.
+  m_rootValues.resize(pixels);
   gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_target.rootFbo.id());
   gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
   gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
-  gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, m_rootValues.data());
+  gl::gl.ReadPixels(0, 0, width, height, GL_GREEN, GL_FLOAT, m_rootValues.data());
   std::vector<RayAnswer> rays;
   for (std::size_t i = 0; i < pixels; ++i)
-    if (m_rootValues[4 * i + 1] == 1.0f) {
+    if (m_rootValues[i] == 1.0f) {
       RayAnswer a;
       a.p = static_cast<int>(i % static_cast<std::size_t>(width));
       a.q = height - 1 - static_cast<int>(i / static_cast<std::size_t>(width)); // rows bottom-up in GL
@@ -106,20 +107,31 @@ void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int wi
     RenderStats cpu;
     traceRays(m_form, *req.formula, map, width, height, rays, cpu);
     stats.undecided += cpu.undecided;
-    for (const RayAnswer& a : rays) {
-      float* texel =
-          &m_rootValues[(static_cast<std::size_t>(height - 1 - a.q) * width + static_cast<std::size_t>(a.p)) * 4];
-      texel[0] = a.found ? static_cast<float>(gpu::kRepairedOffset + a.w) : -1.0f;
-      texel[1] = static_cast<float>(a.gu);
-      texel[2] = static_cast<float>(a.gw);
-      texel[3] = static_cast<float>(a.gv);
-    }
-    gl::gl.BindTexture(GL_TEXTURE_2D, m_target.roots.id());
-    gl::gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    gl::gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, height, GL_RGBA, GL_FLOAT, m_rootValues.data());
-    gl::gl.BindTexture(GL_TEXTURE_2D, 0);
+    writeRepairedRoots(rays, height);
   }
   stats.repairSeconds += secondsSince(t0);
+}
+
+// The repaired rays into the roots texture, each run of neighbours in a GL row (rays come in
+// row order) with one glTexSubImage2D: the texels between runs keep root.frag's answers.
+void GpuRenderer::writeRepairedRoots(const std::vector<RayAnswer>& rays, int height) {
+  gl::gl.BindTexture(GL_TEXTURE_2D, m_target.roots.id());
+  gl::gl.PixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  std::vector<float> run;
+  for (std::size_t i = 0; i < rays.size();) {
+    std::size_t end = i + 1;
+    while (end < rays.size() && rays[end].q == rays[i].q && rays[end].p == rays[end - 1].p + 1) ++end;
+    run.clear();
+    for (std::size_t r = i; r < end; ++r) {
+      const RayAnswer& a = rays[r];
+      run.insert(run.end(), {a.found ? static_cast<float>(gpu::kRepairedOffset + a.w) : -1.0f, static_cast<float>(a.gu),
+                             static_cast<float>(a.gw), static_cast<float>(a.gv)});
+    }
+    gl::gl.TexSubImage2D(GL_TEXTURE_2D, 0, rays[i].p, height - 1 - rays[i].q, static_cast<GLsizei>(end - i), 1,
+                         GL_RGBA, GL_FLOAT, run.data());
+    i = end;
+  }
+  gl::gl.BindTexture(GL_TEXTURE_2D, 0);
 }
 
 } // namespace sc

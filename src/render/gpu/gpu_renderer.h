@@ -145,6 +145,7 @@ private:
   void uploadTileValues();
   bool anyMarked(int degree);
   void repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
+  void writeRepairedRoots(const std::vector<RayAnswer>& rays, int height);
 
   FrustumForm m_form;
   std::vector<FrustumForm> m_layerForms; // compositing: one G per surface
