@@ -111,8 +111,10 @@ void main() {
     if (clip.x < limit) w[s] = nextCrossing(s, p, q, clip.x, limit, certain, next[s]);
 #if !ROOT_LAYERS
     // (With lines, a pixel further: a crossing just behind still draws the line in front.)
+    // (And 2δ further: each certain crossing is within δ of the true one, so one found up to 2δ
+    // behind may truly be in front; the tie test below marks those.)
     float margin = uLines == 1 && w[s] >= 0.0 ? 2.0 * lineWidthInW(u, v, length(worldFromFrustum(u, v, w[s]) - uEye)) : 0.0;
-    if (w[s] >= 0.0 && uOpacity[s] >= 1.0) limit = min(limit, w[s] + margin);
+    if (w[s] >= 0.0 && uOpacity[s] >= 1.0) limit = min(limit, w[s] + margin + 2.0 * uPositionWidth);
 #endif
   }
   int k = 0; // crossings taken
@@ -122,6 +124,11 @@ void main() {
     for (int i = 0; i < SURFACES; ++i)
       if (w[i] >= 0.0 && (nearest < 0 || w[i] < w[nearest] - CROSSING_TIE)) nearest = i; // ties: scene order
     if (nearest < 0) break;
+    // Which crossing is nearer, by more than the tie, is decided on certain crossings, each
+    // within δ of the true one: a gap within 2δ of CROSSING_TIE could go either way.
+    for (int i = 0; i < SURFACES; ++i)
+      if (i != nearest && w[i] >= 0.0 && abs(abs(w[i] - w[nearest]) - CROSSING_TIE) <= 2.0 * uPositionWidth)
+        certain = false;
     float hit = w[nearest];
     vec3 position = worldFromFrustum(u, v, hit);
     float depth;
@@ -145,7 +152,11 @@ void main() {
     if (uLines == 1 && alpha <= OPAQUE_ENOUGH) {
       float width = lineWidthInW(u, v, depth);
       bool meets = false;
-      for (int i = 0; i < SURFACES; ++i) meets = meets || (i != nearest && w[i] >= 0.0 && w[i] - hit < width);
+      for (int i = 0; i < SURFACES; ++i) {
+        meets = meets || (i != nearest && w[i] >= 0.0 && w[i] - hit < width);
+        // Likewise the line's edge: a gap within 2δ of its width.
+        if (i != nearest && w[i] >= 0.0 && abs(w[i] - hit - width) <= 2.0 * uPositionWidth) certain = false;
+      }
       if (meets) alpha += (1.0 - alpha) * LINE_INK; // ink (black) in front of the crossing
     }
     vec3 gradient = gradientAt(nearest, p, q, u, v, hit);

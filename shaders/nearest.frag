@@ -38,7 +38,9 @@ void main() {
   outWho = texelFetch(uPreviousWho, here, 0);
   bool before = previous.x >= 0.0;
   vec2 clip = pixelClipInterval(p, q, u, v);
-  if (before) clip.y = min(clip.y, previous.x); // behind an opaque crossing nothing is drawn
+  // Behind an opaque crossing nothing is drawn; 2δ further, as a crossing found there may truly be
+  // in front (both are certain within δ; the tie test below marks those).
+  if (before) clip.y = min(clip.y, previous.x + 2.0 * uPositionWidth);
   if (clip.x < clip.y) {
     REAL c[MAX_COEFFS];
     REAL cv[MAX_COEFFS];
@@ -49,6 +51,10 @@ void main() {
     REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(uPositionWidth),
                                    uMaxSteps, certain);
     if (!certain) outWho.y = 1.0;
+    // The tie rule on certain crossings, each within δ of the true one: a gap within 2δ of
+    // CROSSING_TIE could go either way.
+    if (root >= REAL(0.0) && before && abs(previous.x - float(root) - CROSSING_TIE) <= 2.0 * uPositionWidth)
+      outWho.y = 1.0;
     if (root >= REAL(0.0) && (!before || float(root) < previous.x - CROSSING_TIE)) {
       float high = float(root);
       outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(root - REAL(high)) : 0.0,

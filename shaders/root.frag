@@ -24,7 +24,7 @@ uniform int uTileColumns;
 // float").
 uniform samplerBuffer uBound;
 uniform vec2 uBoundUnit;
-uniform float uPositionWidth; // δ in w
+uniform float uPositionWorld; // δ in world units: the ray's δ in w is this over its length
 #if !REAL_IS_DOUBLE
 // The banded columns (core/column_bands.h): band b = q / uBandRows of column p is texel
 // b W + p of uBandWindow, (w0, w1), the window in w its T is restricted to ((2, -1) where no
@@ -71,8 +71,9 @@ void main() {
   contractCertified(uT, uBound, uBandN, 0, 0, column, q, uBoundUnit, c, cv, bound);
 #endif
   float span = window.y - window.x; // a width in w is span times the width in w'
-  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance / span),
-                                 REAL(uPositionWidth / span), uMaxSteps, certain);
+  float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
+  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance / span), REAL(delta / span),
+                                 uMaxSteps, certain);
   if (!certain) {
     outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
     gl_FragDepth = 0.25;

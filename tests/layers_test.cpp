@@ -279,7 +279,10 @@ TEST(Layers, OpaqueSceneIsTheFirstRootImage) {
       // Bit for bit, but where the GPU certifies in float: the rays its pass cannot decide are
       // shaded by the GPU in float on the first-root path and by the CPU in double on the
       // compositing path (which redoes such pixels whole), so those pixels, and only as many as
-      // were repaired, may differ by the 8-bit rounding.
+      // were repaired, may differ; and the first-root path pins a certain root within 5e-4 R,
+      // the compositing path within 1e-4 in w (~2.5e-4 R), so near tangency their roots may
+      // differ by ~7.5e-4 R: that moved Kummer's shade by 2/255 at 4 of its 9216 pixels
+      // (measured 2026-12-20), the bound below.
       long long differing = 0;
       double worst = 0.0;
       for (std::size_t i = 0; i < a.color.pixels.size(); i += 4) {
@@ -296,7 +299,7 @@ TEST(Layers, OpaqueSceneIsTheFirstRootImage) {
         EXPECT_EQ(differing, 0) << scene.name << " on the " << name << " renderer";
       } else {
         EXPECT_LE(differing, b.stats.repaired) << scene.name;
-        EXPECT_LE(worst, 1.0 / 255.0 + 1e-6) << scene.name;
+        EXPECT_LE(worst, 2.0 / 255.0 + 1e-6) << scene.name;
       }
     });
   }

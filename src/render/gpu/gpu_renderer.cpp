@@ -159,7 +159,7 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
   gl::Program& root = program(m_rootPrograms, gpu::Pass::Root, req.degree, false);
   root.use();
   bindTexture(0, m_tRows, root.uniform("uT"));
-  if (certified()) setCertifiedUniforms(root, req.degree);
+  if (certified()) setCertifiedUniforms(root, map, req.degree);
   bindTexture(1, m_n, root.uniform("uN"));
   bindTexture(3, m_tileRanges, root.uniform("uTileRange"));
   gl::gl.Uniform1i(root.uniform("uTileSize"), m_tileSize);

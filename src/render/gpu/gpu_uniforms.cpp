@@ -12,9 +12,15 @@
 namespace sc {
 namespace {
 
-// Certified float: δ, the width in w within which a certain root is pinned (1e-4 of the clip
-// depth range, ~2.6e-4 R for a clip sphere of radius R: well inside the 1e-3 R the tests ask).
+// The certified passes' δ: a certain root lies within δ of the true first root. composite.frag
+// and nearest.frag: 1e-4 in w (~2-3e-4 R for a clip sphere of radius R, 1e-4 of the depth range
+// a ray spans). root.frag: 5e-4 R in world units, half the 1e-3 R the agreement tests allow (the
+// ray's δ in w is that over its length, ~2.5e-4 on the central ray); pinning the root within
+// 2.5x the width let float certify more of the rays near tangency, where r(w ± δ) is small
+// (CPU twin at 256², share uncertain with δ = 1e-4 -> 3e-4 in w: the compact formula at degree
+// 20 8.4% -> 0.9%, Sarti 28.1% -> 21.9%, Endraß 36.7% -> 34.5%).
 constexpr float kPositionWidth = 1e-4f;
+constexpr double kPositionWorld = 5e-4;
 
 void setVec3(gl::Program& p, const char* name, const glm::dvec3& v) {
   gl::gl.Uniform3f(p.uniform(name), static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
@@ -74,12 +80,12 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
 // root.frag's certified bounds: B (uploadBound) or, in float, the banded columns' scales,
 // windows and local basis (uploadColumnBands); the units its contraction is scaled by and the
 // width a certain root is pinned to.
-void GpuRenderer::setCertifiedUniforms(gl::Program& root, int degree) {
+void GpuRenderer::setCertifiedUniforms(gl::Program& root, const FrustumMap& map, int degree) {
   gpu::bindTexture(2, m_bound, root.uniform("uBound"));
   gpu::bindTexture(6, m_clip, root.uniform("uClip"));
   const bool banded = columnsOnCpu(degree);
   setBoundUnit(root, "uBoundUnit", m_form, degree, banded);
-  gl::gl.Uniform1f(root.uniform("uPositionWidth"), kPositionWidth);
+  gl::gl.Uniform1f(root.uniform("uPositionWorld"), static_cast<float>(kPositionWorld * map.clip().boundingRadius()));
   if (!banded) return;
   gpu::bindTexture(4, m_bandBasis, root.uniform("uBandN"));
   gpu::bindTexture(5, m_bandWindow, root.uniform("uBandWindow"));
