@@ -194,6 +194,7 @@ TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
       for (int f = 0; f < 3; ++f) {
         RenderRequest req = test::galleryRequest(scene, tape, bound.degree, 128);
         req.camera = turnedAboutUp(req.camera, 0.02 * f);
+        req.frameOfSequence = true;
         const Agreement a = compare(gpu, cpu, req, scene.clip.radius, name);
         precisions += gpu.usesDouble(bound.degree) ? 'd' : 'f';
         EXPECT_GE(a.hitMiss(), kMinHitAgreement) << name << " frame " << f;

@@ -96,6 +96,7 @@ Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptio
       RenderRequest req = sceneRequest(scene, c, w, h);
       req.tileSize = tileSize;
       req.layers = layers;
+      req.frameOfSequence = true; // a turntable
       const Camera base = scene.effectiveCamera();
       Totals t;
       for (int f = 0; f <= o.frames; ++f) {

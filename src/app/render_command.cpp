@@ -107,7 +107,7 @@ private:
         const Scene frame = seq.frameScene(scene, f);
         const CompiledScene compiled =
             f == seq.first() && first ? std::move(*first) : compileScene(frame, wants("roots"));
-        renderOne(session, frame, compiled, width, height, path);
+        renderOne(session, frame, compiled, width, height, path, seq.last() > seq.first());
         ++rendered;
       }
       const double elapsed = secondsSince(t0);
@@ -119,8 +119,9 @@ private:
   }
 
   void renderOne(RenderSession& session, const Scene& scene, const CompiledScene& compiled, int width, int height,
-                 const std::string& output) {
+                 const std::string& output, bool frameOfSequence = false) {
     RenderRequest req = sceneRequest(scene, compiled, width, height);
+    req.frameOfSequence = frameOfSequence;
     req.supersampling = m_aa;
     req.threads = m_threads;
     req.surfaceBuffers = !m_aov.empty();

@@ -9,9 +9,9 @@
 #include <cmath>
 #include <thread>
 
-// The loops below over AVX2 where the CPU has it (x86-64-v3; ~2x on the 512² frames of degree
-// 12-20), chosen once at load time. The file is built with -ffp-contract=off, so both clones
-// give the same doubles.
+// The loops below over AVX2 where the CPU has it (x86-64-v3), chosen once at load time: the
+// clip intervals of 512² took ~5 ms a frame on 2 threads before they ran over lanes, ~1-2 ms
+// after. The file is built with -ffp-contract=off, so both clones give the same doubles.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SC_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else

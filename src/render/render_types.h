@@ -64,6 +64,12 @@ struct RenderRequest {
   // A thin dark line where two surfaces meet: a crossing with another surface's crossing within
   // a pixel's width along the ray gets ink in front of it (cpu_layers.cpp, composite.frag).
   bool intersectionLines = false;
+  // A frame of a sequence (a turntable, an animation, the viewer, the benchmark): on the GPU,
+  // auto with fast fp64 may certify it in float where float decided the scene's earlier frames
+  // (GpuRenderer::chooseCertifiedPrecision). Else, as for every one-shot render, in double:
+  // both are certified, but a root pinned within δ may shade a pixel one 8-bit step apart, and
+  // the same request must give the same image whatever was rendered before it.
+  bool frameOfSequence = false;
   bool compositing() const { return !surfaces.empty(); }
 };
 

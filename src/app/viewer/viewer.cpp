@@ -56,7 +56,9 @@ void renderIfNeeded(State& s) {
   const int iw = std::max(1, static_cast<int>(w * scale)), ih = std::max(1, static_cast<int>(h * scale));
   const auto t0 = Clock::now();
   try {
-    s.gpu->render(viewRequest(s, iw, ih, full ? s.aa : 1));
+    RenderRequest req = viewRequest(s, iw, ih, full ? s.aa : 1);
+    req.frameOfSequence = true; // the viewer's frames: auto's precision may adapt (a screenshot does not)
+    s.gpu->render(req);
   } catch (const std::exception& e) {
     notify(s, std::string("render failed: ") + e.what() + " (showing the last image)");
     s.dirty = false;

@@ -93,8 +93,9 @@ bool GpuRenderer::usesDouble(int d) const {
 // and a turntable of it ran 261-300 ms a frame against 282-351 in double, 3 interleaved runs
 // of 8 frames; Endraß at 15.7% and Sarti at 20% stay double); above, double for
 // kDoubleFrames frames, then float is tried again (the view may have moved). Both are
-// certified: only the time differs; a one-shot render and every scene's first frame draw
-// exactly what they drew before.
+// certified; a one-shot render (RenderRequest::frameOfSequence false) is always double, so the
+// same request gives the same image whatever came before it (a pinned root may shade a pixel
+// one 8-bit step apart in the two precisions).
 void GpuRenderer::chooseCertifiedPrecision(const RenderRequest& req) {
   // The scene by what it draws: the formula's values at two points (a pointer may be reused by
   // the next formula), the degree and the sizes.
@@ -257,7 +258,8 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 
 RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
-  if (req.compositing() || !certified() || !m_fastDouble) m_frameDouble = true; // several surfaces: as before
+  if (req.compositing() || !certified() || !m_fastDouble || !req.frameOfSequence)
+    m_frameDouble = true; // several surfaces, and one-shot renders: as before
   else chooseCertifiedPrecision(req);
   if (req.degree > maxDegree())
     throw GpuLimitError("degree " + std::to_string(req.degree) +
