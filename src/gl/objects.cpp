@@ -71,6 +71,16 @@ BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const 
   return t;
 }
 
+void uploadBufferTexture(BufferTexture& to, GLenum internalFormat, std::size_t bytes, const void* data) {
+  if (to.texture.id() == 0) {
+    to = makeBufferTexture(internalFormat, bytes, data);
+    return;
+  }
+  gl.BindBuffer(GL_TEXTURE_BUFFER, to.buffer.id());
+  gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), data, GL_STREAM_DRAW);
+  gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+}
+
 void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to,
                     std::size_t offsetBytes) {
   gl.BindBuffer(GL_PIXEL_PACK_BUFFER, to.buffer.id());

@@ -112,6 +112,9 @@ struct BufferTexture {
   Texture texture;
 };
 BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const void* data);
+// `bytes` from data into `to`, made with internalFormat where it has none yet; else its buffer's
+// store is specified again, of any size (the texture reads the buffer's current store).
+void uploadBufferTexture(BufferTexture& to, GLenum internalFormat, std::size_t bytes, const void* data);
 
 // Copies a color attachment (width x height texels) of the bound read framebuffer into the
 // buffer of a buffer texture of the same format, row after row, on the GPU (a pixel-pack copy).

@@ -283,7 +283,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
 
   const auto t0 = Clock::now();
   uploadBases(width, height, req.degree);
-  uploadCoefficients(m_form, req.degree);
+  if (!columnsOnCpu(req.degree)) uploadCoefficients(m_form, req.degree); // else no column pass reads G
   const bool surfaceHere = req.surfaceBuffers && s == 1;
   ensureTarget(width, height, surfaceHere);
   throwIfError("uploading G");
@@ -292,7 +292,8 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
 
   const auto t1 = Clock::now();
   drawPasses(req, map, width, height, result.stats);
-  if (certified() && m_fastDouble) noteCertifiedFrame(result.stats, width, height);
+  if (certified() && m_fastDouble && req.frameOfSequence && !req.compositing())
+    noteCertifiedFrame(result.stats, width, height); // what chooseCertifiedPrecision chose
   if (!req.readBack) {
     gl::gl.BindFramebuffer(GL_FRAMEBUFFER, 0); // leave the caller's default framebuffer bound
     result.stats.raySeconds = secondsSince(t1);

@@ -171,14 +171,12 @@ private:
   gl::Buffer m_gBlock;
   gl::BufferTexture m_bound; // certified: B_pjk = Σ_i M_pi |g_ijk| (root.frag's uBound)
   PixelBasis m_boundBasis;   // M in double for B
-  std::size_t m_boundBytes = 0;
   std::vector<float> m_boundValues, m_rootValues;
   ColumnBands m_columnBands;                   // certified float: T by column and band (columnsOnCpu)
   gl::BufferTexture m_bandBasis, m_bandWindow; // its rows' local N and its windows in w (root.frag)
   std::vector<float> m_clipValues;             // certified: every pixel's clip interval from the CPU
   gl::BufferTexture m_clip;                    // (computeClipIntervals), the certified passes' uClip
   gl::BufferTexture m_tileRanges; // per tile (w0, w1): root.frag's uTileRange (uploadTileRanges)
-  std::size_t m_tileBytes = 0;
   std::vector<float> m_tileValues;
   int m_tileSize = 1, m_tileColumns = 1;
   gl::Framebuffer m_columnFbo;

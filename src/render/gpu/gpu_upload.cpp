@@ -78,16 +78,8 @@ void storeBoundColumn(const double* b, int n, int p, bool perCoefficient, float*
   }
 }
 
-// values into the buffer texture `to`, made with `format` where it has none yet.
 void uploadFloats(gl::BufferTexture& to, GLenum format, const std::vector<float>& values) {
-  const std::size_t bytes = values.size() * sizeof(float);
-  if (to.texture.id() == 0) {
-    to = gl::makeBufferTexture(format, bytes, values.data());
-    return;
-  }
-  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, to.buffer.id());
-  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), values.data(), GL_STREAM_DRAW);
-  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+  gl::uploadBufferTexture(to, format, values.size() * sizeof(float), values.data());
 }
 
 } // namespace
@@ -240,17 +232,7 @@ void GpuRenderer::computeBound(const FrustumForm& form, int width, int degree, f
 }
 
 // m_boundValues into root.frag's (or composite.frag's) uBound.
-void GpuRenderer::uploadBoundValues() {
-  const std::size_t bytes = m_boundValues.size() * sizeof(float);
-  if (m_bound.texture.id() == 0 || m_boundBytes != bytes) {
-    m_bound = gl::makeBufferTexture(GL_RGBA32F, bytes, m_boundValues.data());
-    m_boundBytes = bytes;
-    return;
-  }
-  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_bound.buffer.id());
-  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), m_boundValues.data(), GL_STREAM_DRAW);
-  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
-}
+void GpuRenderer::uploadBoundValues() { uploadFloats(m_bound, GL_RGBA32F, m_boundValues); }
 
 // Per screen tile, the w-interval that holds every root of its rays (core/tile_ranges.h), as
 // floats rounded outward (texel (q / size) columns + p / size of root.frag's uTileRange); an
@@ -294,16 +276,6 @@ void GpuRenderer::uploadTileRanges(const RenderRequest& req, int width, int heig
 }
 
 // m_tileValues into root.frag's uTileRange (made anew when its size changes).
-void GpuRenderer::uploadTileValues() {
-  const std::size_t bytes = m_tileValues.size() * sizeof(float);
-  if (m_tileRanges.texture.id() == 0 || m_tileBytes != bytes) {
-    m_tileRanges = gl::makeBufferTexture(GL_RG32F, bytes, m_tileValues.data());
-    m_tileBytes = bytes;
-    return;
-  }
-  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_tileRanges.buffer.id());
-  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), m_tileValues.data(), GL_STREAM_DRAW);
-  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
-}
+void GpuRenderer::uploadTileValues() { uploadFloats(m_tileRanges, GL_RG32F, m_tileValues); }
 
 } // namespace sc
