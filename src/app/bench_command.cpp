@@ -86,6 +86,9 @@ public:
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
+    m_sub->add_flag("--passes", m_passes,
+                    "GPU: a line per row with each pass's ms: column, the CPU's certified start, root, repair, "
+                    "shade (each GL pass finished before the next)");
     m_sub->add_flag("--compositing", m_compositing,
                     "GPU: Barth's sextic opaque, at opacity 0.5 with 1-8 layers, and with a sphere (the ratios)");
   }
@@ -104,6 +107,7 @@ public:
       o.sizes = splitSizes(m_gpuSizes);
       o.surfaces = m_surfaces;
       o.compositing = m_compositing;
+      o.passes = m_passes;
       if (!m_sweep.empty()) o.sweep = parseList(m_sweep);
       for (int d : o.sweep)
         if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--sweep: each degree must be 1..40"};
@@ -181,6 +185,7 @@ private:
   bool m_glDebug = false;
   std::vector<std::string> m_precision{"auto"};
   int m_rounds = 1;
+  bool m_passes = false;
   std::string m_tiles = "off";
   int m_frames = 10;
   std::string m_degrees = "2-40";

@@ -15,6 +15,10 @@
 // With --sweep (3 degrees or more), the exponent p of ms = a (d+1)^p fitted to the frame and to
 // the GPU passes. With --precision a,b (an A/B in one run) or --rounds N, each scene runs on
 // each precision in turn, N times, a row each, then a "#" line with min and median wall ms.
+// With --passes, after each row a "#" line splits "GPU" by pass (GpuRenderer::setPassTiming):
+// the column pass, the CPU's certified start ("start": clip intervals, banded columns or
+// bounds, uploaded), the root pass, the repair (marks read back, rays redone on the CPU) and
+// the shading pass; "other" is what is left of "GPU" (the marks query, state changes).
 #include "app/exit_codes.h"
 #include "app/gallery.h"
 #include "app/gpu_session.h"
@@ -37,6 +41,7 @@ namespace {
 
 struct Totals {
   double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0, repair = 0, wall = 0, tiles = 0, empty = 0;
+  double column = 0, start = 0, root = 0, shade = 0; // --passes
   int tileSize = 0;
   int doubleFrames = 0; // certified in double (GpuRenderer::chooseCertifiedPrecision)
   RenderStats certified;
@@ -50,6 +55,10 @@ struct Totals {
     gpu += s.gpuSeconds;
     readback += s.readbackSeconds;
     repair += s.repairSeconds;
+    column += s.columnPassSeconds;
+    start += s.boundSeconds;
+    root += s.rootPassSeconds;
+    shade += s.shadePassSeconds;
     wall += seconds;
     certified.rays += s.rays;
     certified.repaired += s.repaired;
@@ -76,6 +85,15 @@ void printRow(const std::string& name, int degree, int w, int h, const Totals& t
     std::printf(" %8.3f%% %8.4f%% %8.1f %6.0f%%\n", 100.0 * t.certified.repairedFraction(),
                 100.0 * t.certified.undecidedFraction(), 1e3 * t.repair / n, 100.0 * t.doubleFrames / n);
   else std::printf(" %9s %9s %8s %7s\n", "-", "-", "-", "-");
+  std::fflush(stdout);
+}
+
+// --passes: "GPU" of the row above, by pass.
+void printPasses(const std::string& name, const Totals& t, int frames) {
+  const double k = 1e3 / frames;
+  const double other = t.gpu - t.column - t.start - t.root - t.repair - t.shade;
+  std::printf("#   passes of %s, ms per frame: column %.2f, start %.2f, root %.2f, repair %.2f, shade %.2f, other %.2f\n",
+              name.c_str(), k * t.column, k * t.start, k * t.root, k * t.repair, k * t.shade, k * other);
   std::fflush(stdout);
 }
 
@@ -114,6 +132,7 @@ Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptio
         else t.add(r.stats, seconds);
       }
       printRow(label.empty() ? scene.name : label, c.degree, w, h, t, o.frames, renderer.certified());
+      if (o.passes) printPasses(label.empty() ? scene.name : label, t, o.frames);
       if (first.frame == 0.0)
         first = {1e3 * (t.fg + t.upload + t.gpu) / o.frames, 1e3 * t.gpu / o.frames, 1e3 * t.wall / o.frames};
     }
@@ -198,6 +217,7 @@ void benchAll(const GpuBenchOptions& o) {
   std::vector<std::unique_ptr<GpuRenderer>> renderers;
   for (const std::string& precision : o.precisions)
     renderers.push_back(std::make_unique<GpuRenderer>(parsePrecision(precision)));
+  for (auto& r : renderers) r->setPassTiming(o.passes);
   GpuRenderer& renderer = *renderers.front();
   if (o.compositing) {
     benchCompositing(renderer, o);

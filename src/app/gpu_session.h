@@ -59,6 +59,7 @@ struct GpuBenchOptions {
   std::vector<std::string> surfaces; // gallery names
   std::vector<int> sweep;            // degrees of the compact formula
   bool compositing = false;          // the transparency and several-surfaces rows instead
+  bool passes = false;               // a line per row with each pass's ms (GpuRenderer::setPassTiming)
 };
 int runGpuBench(const GpuBenchOptions& options);
 

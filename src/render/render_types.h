@@ -85,6 +85,13 @@ struct RenderStats {
                                        // building them and the driver's first compile of its code
   double readbackSeconds = 0.0;        // GPU: pixels back to memory
   double repairSeconds = 0.0;          // GPU, certified: reading back the marks and redoing those rays
+  // GPU, first-root path: the share of gpuSeconds each pass took. The CPU's certified start
+  // (clip intervals, banded columns or bounds, and their upload) is always timed; the GL passes
+  // only with GpuRenderer::setPassTiming, which finishes each pass before the next begins.
+  double columnPassSeconds = 0.0;
+  double boundSeconds = 0.0;
+  double rootPassSeconds = 0.0;
+  double shadePassSeconds = 0.0;
   double raySeconds = 0.0;             // contraction, root finding and shading for all pixels
   double estimatedRelativeError = 0.0; // of the frustum form (FrustumForm::estimatedRelativeError)
   long long hits = 0;

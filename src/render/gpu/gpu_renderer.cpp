@@ -209,6 +209,14 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   // the per-pixel passes. Certified float: none; uploadBound puts the CPU's banded T into m_tRows
   // and its T' into m_tPrimeRows (core/column_bands.h).
   const auto t0 = Clock::now();
+  // The GL passes run asynchronously: with pass timing, each is finished before the clock is read.
+  auto lap = t0;
+  const auto passDone = [&](double& seconds, bool gl) {
+    if (gl && m_passTiming) gl::gl.Finish();
+    if (gl && !m_passTiming) return;
+    seconds += secondsSince(lap);
+    lap = Clock::now();
+  };
   if (!columnsOnCpu(req.degree)) {
     gl::Program& column = program(m_columnPrograms, gpu::Pass::Column, req.degree, false);
     column.use();
@@ -223,17 +231,22 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
     gl::copyAttachment(GL_COLOR_ATTACHMENT0, n * kp, width, texelFormat(req.degree), m_tRows);
     gl::copyAttachment(GL_COLOR_ATTACHMENT1, n * kp, width, texelFormat(req.degree), m_tPrimeRows);
   }
+  passDone(stats.columnPassSeconds, true);
 
   // Pass 2: the first root per pixel whose ray can meet the clip volume; certified: the rays
   // it could not decide, redone on the CPU.
+  lap = Clock::now();
   if (certified()) uploadBound(map, width, height, req.degree);
+  passDone(stats.boundSeconds, false);
   drawRootPass(req, map, width, height);
+  passDone(stats.rootPassSeconds, true);
   if (certified()) {
     stats.certified = true;
     stats.certifiedInDouble = usesDouble(req.degree);
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
   }
+  lap = Clock::now();
 
   // Pass 3: normal and shading where there is a root; the rest keeps the cleared values.
   const glm::vec4 background = bindClearedShadeTarget(req);
@@ -251,6 +264,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   // GL_TIME_ELAPSED queries return garbage on Mesa 22.3 llvmpipe (~1e15 ns for a 200 ms
   // frame), so the GPU time is the wall time of the passes up to glFinish.
   gl::gl.Finish();
+  passDone(stats.shadePassSeconds, true);
   stats.gpuSeconds += secondsSince(t0);
   stats.gpuFirstUse = stats.gpuFirstUse || m_builtProgram;
   throwIfError("drawing the frustum-form passes");

@@ -64,6 +64,10 @@ public:
   // Whether the certified programs of degree d carry a bound per coefficient (LOCAL_BOUNDS).
   bool localBounds(int d) const;
   static constexpr int kLocalBoundsMaxDegree = 31;
+  // Time each GL pass (RenderStats::columnPassSeconds, ..): glFinish after each, which keeps a
+  // pass from overlapping the next (on llvmpipe they do not overlap anyway: surfcast bench
+  // --passes).
+  void setPassTiming(bool on) { m_passTiming = on; }
   // Whether frames are certified (GpuPrecision::Auto).
   bool certified() const { return m_precision == GpuPrecision::Auto; }
   // The highest degree the renderer draws: the formula language's limit, 40 (Mesa 22.3's
@@ -201,6 +205,7 @@ private:
   int m_maxTextureSize = 0;
   int m_maxBufferTexels = 0;   // GL_MAX_TEXTURE_BUFFER_SIZE
   bool m_builtProgram = false; // since the last render() began
+  bool m_passTiming = false;
   int m_maxUniformBlockSize = 0;
 };
 

@@ -53,14 +53,6 @@ void columnSums(const double* m, const double* x, int n, double* sum) {
   }
 }
 
-constexpr double kUp = 1.0 + 0x1p-23; // rounded up to float: the bound must not shrink
-
-std::vector<double> absolute(const std::vector<double>& g) {
-  std::vector<double> out(g.size());
-  for (std::size_t i = 0; i < g.size(); ++i) out[i] = std::fabs(g[i]);
-  return out;
-}
-
 // Column p's bound texels from its sums B_pjk = b[j n + k], rounded up to float
 // (lib/contract.glsl's layouts, KB = ceil(n / 4)): per coefficient, texel (p n + j) KB + m holds
 // k = 4m .. 4m+3; else texel p KB + m holds max_k B_pjk for j = 4m .. 4m+3.
@@ -70,11 +62,11 @@ void storeBoundColumn(const double* b, int n, int p, bool perCoefficient, float*
     const double* row = b + static_cast<std::size_t>(j) * n;
     if (!perCoefficient) {
       into[static_cast<std::size_t>(p) * kb * 4 + static_cast<std::size_t>(j)] =
-          static_cast<float>(*std::max_element(row, row + n) * kUp);
+          static_cast<float>(*std::max_element(row, row + n) * kFloatRoundUp);
       continue;
     }
     float* out = into + (static_cast<std::size_t>(p) * n + static_cast<std::size_t>(j)) * kb * 4;
-    for (int k = 0; k < n; ++k) out[k] = static_cast<float>(row[k] * kUp);
+    for (int k = 0; k < n; ++k) out[k] = static_cast<float>(row[k] * kFloatRoundUp);
   }
 }
 
@@ -223,7 +215,7 @@ std::size_t GpuRenderer::boundFloats(int width, int degree) const {
 void GpuRenderer::computeBound(const FrustumForm& form, int width, int degree, float* into) {
   const int n = degree + 1;
   if (m_boundBasis.count != width || m_boundBasis.degree != degree) m_boundBasis = makePixelBasis(width, degree);
-  const std::vector<double> absG = absolute(form.coefficients());
+  const std::vector<double> absG = absoluteValues(form.coefficients());
   std::vector<double> acc(static_cast<std::size_t>(n) * n);
   for (int p = 0; p < width; ++p) {
     columnSums(m_boundBasis.row(p), absG.data(), n, acc.data());
