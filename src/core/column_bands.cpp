@@ -21,8 +21,6 @@
 namespace sc {
 namespace {
 
-constexpr double kUp = 1.0 + 0x1p-23; // times this, rounded to nearest float: not below
-
 struct Band {
   int first = 0, last = 0; // image rows
   double v0 = 0.0, v1 = 1.0; // the exact interval of the restriction
@@ -135,12 +133,6 @@ SC_SIMD_CLONES void clipIntervalsOfRows(const FrustumMap& map, int width, int he
   }
 }
 
-std::vector<double> absolute(const std::vector<double>& g) {
-  std::vector<double> out(g.size());
-  std::transform(g.begin(), g.end(), out.begin(), [](double v) { return std::fabs(v); });
-  return out;
-}
-
 struct Columns {
   int degree, width;
   const std::vector<double>& g;
@@ -206,12 +198,18 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       band = top;
       restrictBernstein(band.data(), n, 1, 1, rows.split, rows.v1);
       float* sc = out.scale.data() + c * kp * 4;
-      for (int j = 0; j < n; ++j) sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kUp);
+      for (int j = 0; j < n; ++j) sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kFloatRoundUp);
     }
   }
 }
 
 } // namespace
+
+std::vector<double> absoluteValues(const std::vector<double>& g) {
+  std::vector<double> out(g.size());
+  std::transform(g.begin(), g.end(), out.begin(), [](double v) { return std::fabs(v); });
+  return out;
+}
 
 void computeClipIntervals(const FrustumMap& map, int width, int height, std::vector<float>& out) {
   out.resize(2 * static_cast<std::size_t>(width) * height);
@@ -263,7 +261,7 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
     }
   }
 
-  const Columns job{d, width, g, absolute(g), rowBands, makePixelBasis(width, d), clip, out};
+  const Columns job{d, width, g, absoluteValues(g), rowBands, makePixelBasis(width, d), clip, out};
   const auto run = [&job](int from, int to) { bandsOfColumns(job, from, to); };
   std::vector<std::thread> pool;
   threads = std::clamp(threads, 1, width);

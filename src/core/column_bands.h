@@ -69,6 +69,14 @@ void computeClipIntervals(const FrustumMap& map, int width, int height, std::vec
 void computeColumnBands(const std::vector<double>& g, int degree, const std::vector<float>& clip, int width, int height,
                         int bands, int threads, ColumnBands& out);
 
+// |g| element-wise: the tensor whose contractions bound those of g's rounding (here and in
+// GpuRenderer's unbanded bounds).
+std::vector<double> absoluteValues(const std::vector<double>& g);
+
+// A non-negative double times this, rounded to the nearest float, is not below the double
+// (rounding is within 2^-24 relative): a bound rounded to float stays a bound.
+inline constexpr double kFloatRoundUp = 1.0 + 0x1p-23;
+
 // Restricts the degree n − 1 Bernstein polynomial with coefficients x[0], x[s], .., x[(n−1) s]
 // to [a, b] ⊆ [0, 1], in place; `count` such polynomials at x + r (r < count) side by side (SIMD
 // lanes). Returns the left end the result is exact for, fl(a / b) b (within an ulp of a).
