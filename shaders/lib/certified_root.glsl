@@ -144,20 +144,6 @@ int certainSignChanges(REAL c[MAX_COEFFS], BOUND(e)) { return signChanges(c, REA
 REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) { return firstPolygonZero(c, REAL(e)); }
 #endif
 
-// Whether the first root lies within δ of w, checked on base (r on [a, b]) when every part
-// before lo is excluded and w - δ <= lo: then [w - δ, lo) holds no root, and certain, opposite
-// signs of r at w - δ and w + δ put a root between them. Where the subdivision converges onto
-// a root, one end of its interval sits on the root and has no certain sign: this is what
-// certifies those rays (most hits).
-bool pinnedByBase(REAL base[MAX_COEFFS], BOUND(baseBound), REAL a, REAL b, REAL lo, REAL w, REAL delta) {
-  if (w - delta > lo) return false;
-  const int d = MAX_DEGREE;
-  REAL l = (w - delta - a) / (b - a), r = (w + delta - a) / (b - a);
-  int sl = l <= REAL(0.0) ? signOf(base[0], REAL(AT(baseBound, 0))) : signOf(evaluateBernstein(base, l), REAL(evaluationBound(base, baseBound, l)));
-  int sr = r >= REAL(1.0) ? signOf(base[d], REAL(AT(baseBound, d))) : signOf(evaluateBernstein(base, r), REAL(evaluationBound(base, baseBound, r)));
-  return sl * sr < 0;
-}
-
 // Returns the root in w, or -1; `certain` says whether the answer (root or none) is certain.
 // next: where the search for the following root may start (composite.frag): the end of the
 // bracket or isolating interval that holds this root, or w + δ where the root was pinned by
@@ -170,30 +156,32 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
   if (!(a < b)) return REAL(-1.0);
   if (!boundFinite(bound)) { certain = false; return REAL(-1.0); } // overflow or NaN
   if (certainPolygonZero(original, bound) < REAL(0.0)) return REAL(-1.0);
+  // base: r on [a, b] and its bounds, by a split at b (the left part) then at a / b (the right
+  // part), as core/certified_root.h does. One loop over the splits a ray needs, not one copy of
+  // the code per split: its trip count is the ray's, so Mesa does not unroll it, and llvmpipe's
+  // code for a group of 8 pixels shrank by ~13 KB under the 32 KB instruction cache that it
+  // missed on every group (README, "Benchmarks").
   REAL base[MAX_COEFFS] = original;
   BOUND(baseBound) = bound;
-  REAL scratch[MAX_COEFFS];
-  BOUND(scratchBound);
-  if (b < REAL(1.0)) {
-    splitBounds(base, baseBound, b, baseBound, scratchBound);
-    deCasteljauSplit(base, b, base, scratch);
-  }
-  if (a > REAL(0.0)) {
-    splitBounds(base, baseBound, a / b, scratchBound, baseBound);
-    deCasteljauSplit(base, a / b, scratch, base);
-  }
-  REAL c[MAX_COEFFS] = base;
-  BOUND(e) = baseBound;
   REAL left[MAX_COEFFS];
   REAL right[MAX_COEFFS];
   BOUND(leftBound);
   BOUND(rightBound);
+  for (int i = b < REAL(1.0) ? 0 : 1; i < (a > REAL(0.0) ? 2 : 1); ++i) {
+    REAL at = i == 0 ? b : a / b;
+    splitBounds(base, baseBound, at, leftBound, rightBound);
+    deCasteljauSplit(base, at, left, right);
+    for (int k = 0; k < MAX_COEFFS; ++k) base[k] = i == 0 ? left[k] : right[k];
+    baseBound = i == 0 ? leftBound : rightBound;
+  }
+  REAL c[MAX_COEFFS] = base;
+  BOUND(e) = baseBound;
   REAL lo = a, hi = b, t = REAL(-1.0);
   bool isolated = false;
-  // A root at w whose certainty rests on pinnedByBase at [pinLo, w]. Its one call site is after
-  // the loop: llvmpipe runs the body of an `if` for the whole group of 8 pixels, whatever the
-  // mask, so the two calls written in the loop cost every pixel four evaluations (and their
-  // bounds) a step; Sarti's dodecic at 512x512: 191-193 -> 161-174 ms.
+  // A root at w whose certainty rests on base's signs at w ± δ with [a, pinLo) excluded: the
+  // check after the loop. Not in it: llvmpipe runs the body of an `if` for the whole group of 8
+  // pixels, whatever the mask, so checks written in the loop cost every pixel four evaluations
+  // (and their bounds) a step; Sarti's dodecic at 512x512: 191-193 -> 161-174 ms.
   bool pin = false;
   REAL pinLo = a, pinW = a, pinNext = b;
   for (int step = 0; step < maxSteps; ++step) {
@@ -255,9 +243,10 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
       lo = mid;
     }
   }
+  bool onC = false; // the check below evaluates c on [lo, hi] (isolated), else base on [a, b]
   if (!pin) {
-    next = hi;
     if (!isolated) { // out of steps
+      next = hi;
       certain = false;
       t = certainPolygonZero(c, e);
       return t >= REAL(0.0) ? lo + t * (hi - lo) : REAL(-1.0);
@@ -265,29 +254,42 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
     REAL width = hi - lo;
     REAL local = newtonBisection(c, t, tolerance / width);
     REAL w = lo + local * width;
-    if (width <= 2.0 * delta) return w;
+    if (width <= 2.0 * delta) {
+      next = hi;
+      return w;
+    }
     // The only root of [lo, hi] (LOCAL_BOUNDS: at most one change for any exact c; else all
     // signs certain, one change) lies within δ of w if r has c_0's sign at w - δ and c_d's at
-    // w + δ, for certain; else pinnedByBase may certify it, and [lo, hi] may then hold more
-    // roots: only w ± δ has certain signs.
+    // w + δ, for certain. Without LOCAL_BOUNDS and with an uncertain sign, [lo, hi] may hold
+    // more roots: then base's signs at w ± δ, with [a, lo) excluded, as for a pinned root.
 #if LOCAL_BOUNDS
-    bool pinned = true;
+    onC = true;
 #else
-    bool pinned = allSignsCertain(c, e);
+    onC = allSignsCertain(c, e);
 #endif
-    if (pinned) {
-      int s0 = signOf(c[0], REAL(AT(e, 0)));
-      REAL l = local - delta / width, r = local + delta / width;
-      bool leftOk = l <= REAL(0.0) || signOf(evaluateBernstein(c, l), REAL(evaluationBound(c, e, l))) == s0;
-      bool rightOk = r >= REAL(1.0) || signOf(evaluateBernstein(c, r), REAL(evaluationBound(c, e, r))) == -s0;
-      pinned = leftOk && rightOk;
-    }
-    if (pinned) return w;
     pinLo = lo;
     pinW = w;
-    pinNext = w + delta;
+    pinNext = onC ? hi : w + delta;
   }
-  certain = pinnedByBase(base, baseBound, a, b, pinLo, pinW, delta);
+  // A pinned root (the loop's breaks, and the case above): where every part before pinLo is
+  // excluded and w - δ <= pinLo, [w - δ, pinLo) holds no root, and certain, opposite signs of r
+  // at w - δ and w + δ put one between them. Where the subdivision converges onto a root, one
+  // end of its interval sits on the root and has no certain sign: this certifies those rays
+  // (most hits). One evaluation of r and its bound at w - δ and at w + δ, of c or of base,
+  // written once: llvmpipe runs every branch for the whole group of 8 pixels, and it paid for
+  // two such checks in code: the certified program outgrew the 32 KB instruction cache (README,
+  // "Benchmarks").
+  REAL x0 = onC ? lo : a, x1 = onC ? hi : b;
+  REAL poly[MAX_COEFFS];
+  for (int k = 0; k < MAX_COEFFS; ++k) poly[k] = onC ? c[k] : base[k];
+  BOUND(polyBound) = onC ? e : baseBound;
+  REAL l = (pinW - delta - x0) / (x1 - x0), r = (pinW + delta - x0) / (x1 - x0);
+  int sl = l <= REAL(0.0) ? signOf(poly[0], REAL(AT(polyBound, 0)))
+                          : signOf(evaluateBernstein(poly, l), REAL(evaluationBound(poly, polyBound, l)));
+  int sr = r >= REAL(1.0) ? signOf(poly[d], REAL(AT(polyBound, d)))
+                          : signOf(evaluateBernstein(poly, r), REAL(evaluationBound(poly, polyBound, r)));
+  int s0 = signOf(c[0], REAL(AT(e, 0)));
+  certain = onC ? sl == s0 && sr == -s0 : pinW - delta <= pinLo && sl * sr < 0;
   next = pinNext;
   return pinW;
 }
