@@ -158,9 +158,10 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
   if (certainPolygonZero(original, bound) < REAL(0.0)) return REAL(-1.0);
   // base: r on [a, b] and its bounds, by a split at b (the left part) then at a / b (the right
   // part), as core/certified_root.h does. One loop over the splits a ray needs, not one copy of
-  // the code per split: its trip count is the ray's, so Mesa does not unroll it, and llvmpipe's
-  // code for a group of 8 pixels shrank by ~13 KB under the 32 KB instruction cache that it
-  // missed on every group (README, "Benchmarks").
+  // the code per split: its trip count is the ray's, so Mesa does not unroll it. With the one
+  // check after the loop, llvmpipe's code for the program (degree 12) went from 42 to 38.5 KB,
+  // toward the 32 KB instruction cache it missed on every group of 8 pixels (README,
+  // "Benchmarks").
   REAL base[MAX_COEFFS] = original;
   BOUND(baseBound) = bound;
   REAL left[MAX_COEFFS];
