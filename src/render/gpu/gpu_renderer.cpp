@@ -209,12 +209,12 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   // the per-pixel passes. Certified float: none; uploadBound puts the CPU's banded T into m_tRows
   // and its T' into m_tPrimeRows (core/column_bands.h).
   const auto t0 = Clock::now();
-  // The GL passes run asynchronously: with pass timing, each is finished before the clock is read.
+  // The time since the last lap into `seconds`. A GL pass runs asynchronously, so it is timed
+  // only with pass timing, which finishes it first.
   auto lap = t0;
-  const auto passDone = [&](double& seconds, bool gl) {
-    if (gl && m_passTiming) gl::gl.Finish();
-    if (gl && !m_passTiming) return;
-    seconds += secondsSince(lap);
+  const auto passDone = [&](double& seconds, bool glPass) {
+    if (glPass && m_passTiming) gl::gl.Finish();
+    if (!glPass || m_passTiming) seconds += secondsSince(lap);
     lap = Clock::now();
   };
   if (!columnsOnCpu(req.degree)) {
@@ -235,7 +235,6 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 
   // Pass 2: the first root per pixel whose ray can meet the clip volume; certified: the rays
   // it could not decide, redone on the CPU.
-  lap = Clock::now();
   if (certified()) uploadBound(map, width, height, req.degree);
   passDone(stats.boundSeconds, false);
   drawRootPass(req, map, width, height);
@@ -246,7 +245,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
   }
-  lap = Clock::now();
+  lap = Clock::now(); // the repair times itself (repairSeconds)
 
   // Pass 3: normal and shading where there is a root; the rest keeps the cleared values.
   const glm::vec4 background = bindClearedShadeTarget(req);
