@@ -116,6 +116,46 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
   EXPECT_GT(checked, 1000);
 }
 
+// The CPU renderer's rays take their clip intervals a row at a time (clipIntervalsOfRow, over
+// SIMD lanes for a sphere): the same doubles as FrustumMap::clipInterval, pixel by pixel, for
+// both projections and every clip shape, with the sphere's silhouette inside the image.
+TEST(ColumnBands, ARowsClipIntervalsAreThePixelsOwnBitForBit) {
+  constexpr int kWidth = 61, kHeight = 37;
+  int hits = 0, misses = 0;
+  for (const Projection projection : {Projection::Perspective, Projection::Orthographic})
+    for (const ClipShape shape : {ClipShape::Sphere, ClipShape::Box, ClipShape::None}) {
+      Camera camera;
+      camera.projection = projection;
+      camera.eye = {1.3, -0.7, 3.1};
+      camera.target = {0.1, 0.2, -0.3};
+      camera.orthoHeight = 3.0;
+      ClipVolume clip;
+      clip.shape = shape;
+      clip.center = {0.2, -0.1, 0.05};
+      clip.radius = 0.9;
+      clip.halfExtent = {0.8, 0.6, 0.7};
+      const FrustumMap map(camera, clip, double(kWidth) / kHeight);
+      std::vector<Interval> row(kWidth);
+      for (int q = 0; q < kHeight; ++q) {
+        clipIntervalsOfRow(map, kWidth, kHeight, q, row.data());
+        for (int p = 0; p < kWidth; ++p) {
+          const Interval want = map.clipInterval((p + 0.5) / kWidth, (q + 0.5) / kHeight);
+          const Interval& got = row[static_cast<std::size_t>(p)];
+          ASSERT_EQ(got.empty(), want.empty()) << "p " << p << " q " << q;
+          if (want.empty()) {
+            ++misses;
+            continue;
+          }
+          ++hits;
+          ASSERT_EQ(got.lo, want.lo) << "p " << p << " q " << q;
+          ASSERT_EQ(got.hi, want.hi) << "p " << p << " q " << q;
+        }
+      }
+    }
+  EXPECT_GT(hits, 1000);
+  EXPECT_GT(misses, 100); // the sphere's and the box's outside
+}
+
 // A band's local basis is the global one moved: Σ_j N^b_qj T_pbjk at w' equals g at (u_p, v_q, w)
 // for w = w0 + w' (w1 − w0) (to float's rounding), and its v derivative is the global v's; T'
 // with the global basis gives the u derivative.

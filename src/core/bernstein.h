@@ -80,12 +80,23 @@ template <class Real> [[gnu::always_inline]] inline Real evaluateBernstein(const
   return acc + power * t * c[d];
 }
 
-// r'(t) = d Σ (c_{i+1} - c_i) B^{d-1}_i(t).
+// r'(t) = d Σ (c_{i+1} - c_i) B^{d-1}_i(t): evaluateBernstein's scheme on the differences, taken
+// as it goes (the same operations as on an array of them; zeroing such an array of 65 cost
+// more than the sum: 3% of a 512² Barth render on the CPU, once per hit).
 template <class Real> Real evaluateBernsteinDerivative(const Real* c, int d, Real t) {
   if (d == 0) return Real(0);
-  std::array<Real, kMaxBernsteinDegree + 1> diff{};
-  for (int i = 0; i < d; ++i) diff[static_cast<std::size_t>(i)] = c[i + 1] - c[i];
-  return static_cast<Real>(d) * evaluateBernstein(diff.data(), d - 1, t);
+  const int e = d - 1;
+  if (e == 0) return static_cast<Real>(d) * (c[1] - c[0]);
+  const Real s = Real(1) - t;
+  Real power = Real(1); // t^k
+  Real binom = Real(1); // C(e, k)
+  Real acc = (c[1] - c[0]) * s;
+  for (int k = 1; k < e; ++k) {
+    power *= t;
+    binom = binom * static_cast<Real>(e - k + 1) * (Real(1) / static_cast<Real>(k));
+    acc = (acc + power * binom * (c[k + 1] - c[k])) * s;
+  }
+  return static_cast<Real>(d) * (acc + power * t * (c[d] - c[e]));
 }
 
 // Splits r at t: left holds the coefficients of r on [0,t], right those on [t,1] (each

@@ -62,6 +62,11 @@ int defaultColumnBands(int height);
 // inside the clip volume.
 void computeClipIntervals(const FrustumMap& map, int width, int height, std::vector<float>& out);
 
+// Row q's clip intervals in double, out[p] = map.clipInterval((p + 0.5) / width, (q + 0.5) / height)
+// bit for bit (empty where that is), over SIMD lanes for a clip sphere: the CPU renderer's rays
+// (one call per pixel was 6% of a 512² Barth render).
+void clipIntervalsOfRow(const FrustumMap& map, int width, int height, int q, Interval* out);
+
 // The banded columns of a frustum form's G (FrustumForm::coefficients, degree d) for a width x
 // height image with `bands` row bands, pixel p's u = (p + 0.5) / width, row q's
 // v = (q + 0.5) / height, each window the union of its band's `clip` (computeClipIntervals);

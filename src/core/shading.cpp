@@ -51,20 +51,29 @@ double specularPower(double x, double s) {
 
 } // namespace
 
-glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dvec3 gradient, const glm::dvec3& toEye) {
+HitShader::HitShader(const ShadingModel& model, const CameraFrame& frame) : m_model(model) {
+  m_directions.reserve(model.lights.size());
+  for (const Light& light : model.lights) m_directions.push_back(worldLightDirection(light, frame));
+}
+
+glm::dvec3 HitShader::operator()(glm::dvec3 gradient, const glm::dvec3& toEye) const {
   bool back = false;
   const glm::dvec3 n = facingNormal(gradient, toEye, back);
-  const Material& mat = back ? model.back : model.front;
+  const Material& mat = back ? m_model.back : m_model.front;
   glm::dvec3 color = mat.ambient * mat.color;
-  for (const Light& light : model.lights) {
-    const glm::dvec3 l = worldLightDirection(light, frame);
+  for (std::size_t i = 0; i < m_directions.size(); ++i) {
+    const glm::dvec3& l = m_directions[i];
     const double diffuse = std::max(glm::dot(n, l), 0.0);
     if (diffuse <= 0.0) continue;
     const glm::dvec3 h = glm::normalize(l + toEye);
     const double specular = specularPower(std::max(glm::dot(n, h), 0.0), mat.shininess);
-    color += light.color * (mat.diffuse * diffuse * mat.color + mat.specular * specular);
+    color += m_model.lights[i].color * (mat.diffuse * diffuse * mat.color + mat.specular * specular);
   }
   return glm::clamp(color, 0.0, 1.0);
+}
+
+glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dvec3 gradient, const glm::dvec3& toEye) {
+  return HitShader(model, frame)(gradient, toEye);
 }
 
 } // namespace sc

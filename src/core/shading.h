@@ -52,6 +52,18 @@ glm::dvec3 worldLightDirection(const Light& light, const CameraFrame& frame);
 // toEye: unit vector from the hit toward the viewer.
 glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dvec3 gradient, const glm::dvec3& toEye);
 
+// shadeHit for many hits of one view: the lights' world directions once, not per hit (their
+// normalisation per hit was 2% of a 512² CPU render). The same colours, bit for bit.
+class HitShader {
+public:
+  HitShader(const ShadingModel& model, const CameraFrame& frame);
+  glm::dvec3 operator()(glm::dvec3 gradient, const glm::dvec3& toEye) const;
+
+private:
+  const ShadingModel& m_model;
+  std::vector<glm::dvec3> m_directions; // worldLightDirection of each of m_model.lights
+};
+
 // The unit normal facing the viewer used by shadeHit, and whether the back side is seen.
 // A zero or non-finite gradient (a singular point) gets the normal toward the eye.
 glm::dvec3 facingNormal(glm::dvec3 gradient, const glm::dvec3& toEye, bool& backSide);

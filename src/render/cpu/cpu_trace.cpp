@@ -1,6 +1,7 @@
 #include "render/cpu/cpu_trace.h"
 
 #include "core/certified_root.h"
+#include "core/column_bands.h"
 #include "core/frustum.h"
 #include "render/cpu/batch_root.h"
 
@@ -236,9 +237,9 @@ void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* ans
   b.roots.resize(stride);
   cpu::contractRays({n, width, stride, rs.s.data(), ctx.columns.transposed.data(), rs.bound.data(),
                      boundFactor(ctx, WorkingPrecision<double>::unit), b.c.data(), b.bound.data()});
+  clipIntervalsOfRow(ctx.map, width, ctx.target.height, q, b.clip.data()); // rayInterval's, over SIMD lanes
   for (int p = 0; p < width; ++p) {
-    const Interval clip = rayInterval(ctx, p, q, 0.0);
-    b.clip[static_cast<std::size_t>(p)] = clip;
+    const Interval& clip = b.clip[static_cast<std::size_t>(p)];
     // An empty clip interval: a < b fails, the lanes report no root.
     b.a[static_cast<std::size_t>(p)] = clip.empty() ? 0.0 : clip.lo;
     b.b[static_cast<std::size_t>(p)] = clip.empty() ? 0.0 : clip.hi;
