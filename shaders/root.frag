@@ -62,18 +62,33 @@ void main() {
 #if REAL_IS_DOUBLE
   contractBoth(uT, p, q, c, cv);
   boundContract(uBound, 0, p, q, uBoundUnit, bound);
-#else
-  int column = (q / uBandRows) * uImageSize.x + p;
-  window = texelFetch(uBandWindow, column).xy;
-  if (!(window.x < window.y)) return;
-  clip = clamp((clip - window.x) / (window.y - window.x), 0.0, 1.0);
-  if (!(clip.x < clip.y)) return;
-  contractCertified(uT, uBound, uBandN, 0, 0, column, q, uBoundUnit, c, cv, bound);
-#endif
-  float span = window.y - window.x; // a width in w is span times the width in w'
+  float span = 1.0; // a width in w is span times the width in w'
   float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
-  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance / span), REAL(delta / span),
-                                 uMaxSteps, certain);
+  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(delta), uMaxSteps, certain);
+#else
+  // The band's windows (core/column_bands.h, kBandWindows): the whole, then, only where that
+  // leaves the ray uncertain, its halves in order (a root of the left half is the first).
+  // One loop, so that the contraction and the finder are in the program once.
+  float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
+  float span = 1.0;
+  REAL root = REAL(-1.0);
+  for (int i = 0; i < 3; ++i) {
+    int column = ((q / uBandRows) * 3 + i) * uImageSize.x + p;
+    vec2 here = texelFetch(uBandWindow, column).xy;
+    vec2 local = clamp((clip - here.x) / (here.y - here.x), 0.0, 1.0);
+    if (!(here.x < here.y && local.x < local.y)) {
+      if (i == 0) return; // no ray of the band, or not this one, meets the clip volume
+      continue;           // not in this half: the other decides
+    }
+    contractCertified(uT, uBound, uBandN, 0, 0, column, q, uBoundUnit, c, cv, bound);
+    window = here;
+    span = here.y - here.x;
+    root = certifiedFirstRoot(c, REAL(local.x), REAL(local.y), bound, REAL(uTolerance / span), REAL(delta / span),
+                              uMaxSteps, certain);
+    if (i == 0 ? certain : !certain || root >= REAL(0.0)) break; // decided, or a half could not
+    // Here the whole window left the ray uncertain, or the left half holds no root, for certain.
+  }
+#endif
   if (!certain) {
     outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
     gl_FragDepth = 0.25;

@@ -64,51 +64,62 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
     for (int q = 0; q < kSize; ++q)
       for (int p = 0; p < kSize; ++p) {
         const int b = q / bands.bandRows;
-        const std::size_t c = static_cast<std::size_t>(b) * kSize + p;
-        const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
-        const Interval clip = map.clipInterval((p + 0.5) / kSize, (q + 0.5) / kSize);
-        const float* clipF = clips.data() + 2 * (static_cast<std::size_t>(q) * kSize + p);
-        if (clip.empty()) {
-          ASSERT_FALSE(clipF[0] < clipF[1]);
-          continue;
-        }
-        ASSERT_EQ(clipF[0], static_cast<float>(clip.lo));
-        ASSERT_EQ(clipF[1], static_cast<float>(clip.hi));
-        ASSERT_LE(w0, clipF[0]) << "p " << p << " q " << q;
-        ASSERT_GE(w1, clipF[1]) << "p " << p << " q " << q;
-        // The exact ray the band describes: at v* = v0 + local (v1 − v0) for the local parameter
-        // the basis was computed at (within an ulp of v_q), restricted to the window.
-        const int first = b * bands.bandRows, last = std::min(kSize, first + bands.bandRows) - 1;
-        const double v1 = static_cast<double>(last + 1) / kSize, t = static_cast<double>(first) / kSize / v1;
-        const Long v0 = Long(t) * v1;
-        const double local = static_cast<double>(((q + 0.5) / kSize - static_cast<double>(v0)) / (v1 - static_cast<double>(v0)));
-        const Long vStar = v0 + Long(local) * (v1 - v0);
-        std::vector<Long> nv(static_cast<std::size_t>(n)), exact(static_cast<std::size_t>(n), 0);
-        bernsteinBasis<Long>(d, vStar, nv.data());
-        for (int i = 0; i < n; ++i)
-          for (int j = 0; j < n; ++j)
-            for (int k = 0; k < n; ++k)
-              exact[static_cast<std::size_t>(k)] +=
-                  Long(m.row(p)[i]) * nv[static_cast<std::size_t>(j)] * g[static_cast<std::size_t>((i * n + j) * n + k)];
-        restrictExactly(exact, w0, w1);
-        // root.frag's contractCertified, in float.
-        std::vector<float> cf(static_cast<std::size_t>(n), 0.0f), a(cf);
-        float s = 0.0f;
-        for (int j = 0; j < n; ++j) {
-          const float nb = bands.basis[(static_cast<std::size_t>(q) * n + j) * 4];
-          s += nb * bands.scale[c * bands.texelsPerRow * 4 + j];
-          for (int k = 0; k < n; ++k) {
-            const float tv = bands.t[(c * n + j) * bands.texelsPerRow * 4 + k];
-            cf[static_cast<std::size_t>(k)] += nb * tv;
-            a[static_cast<std::size_t>(k)] += nb * std::fabs(tv);
+        for (int i = 0; i < kBandWindows; ++i) { // the band's whole window, then its halves
+          const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * kSize + p;
+          const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
+          if (i > 0) {
+            const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
+            const float middle = bands.window[4 * (whole + 2 * static_cast<std::size_t>(kSize))];
+            if (!(w0 < w1)) continue; // an empty half
+            ASSERT_EQ(i == 1 ? w0 : w1, bands.window[4 * whole + (i == 1 ? 0 : 1)]);
+            ASSERT_EQ(i == 1 ? w1 : w0, middle);
           }
-        }
-        for (int k = 0; k < n; ++k) {
-          const double err = static_cast<double>(std::fabs(Long(cf[k]) - exact[static_cast<std::size_t>(k)]));
-          const double bound = x * a[static_cast<std::size_t>(k)] + y * s;
-          worst = std::max(worst, err / bound);
-          ++checked;
-          ASSERT_LE(err, bound) << "degree " << d << " p " << p << " q " << q << " k " << k;
+          const Interval clip = map.clipInterval((p + 0.5) / kSize, (q + 0.5) / kSize);
+          const float* clipF = clips.data() + 2 * (static_cast<std::size_t>(q) * kSize + p);
+          if (clip.empty()) {
+            ASSERT_FALSE(clipF[0] < clipF[1]);
+            continue;
+          }
+          ASSERT_EQ(clipF[0], static_cast<float>(clip.lo));
+          ASSERT_EQ(clipF[1], static_cast<float>(clip.hi));
+          if (i == 0) {
+            ASSERT_LE(w0, clipF[0]) << "p " << p << " q " << q;
+            ASSERT_GE(w1, clipF[1]) << "p " << p << " q " << q;
+          }
+          // The exact ray the band describes: at v* = v0 + local (v1 − v0) for the local parameter
+          // the basis was computed at (within an ulp of v_q), restricted to the window.
+          const int first = b * bands.bandRows, last = std::min(kSize, first + bands.bandRows) - 1;
+          const double v1 = static_cast<double>(last + 1) / kSize, t = static_cast<double>(first) / kSize / v1;
+          const Long v0 = Long(t) * v1;
+          const double local = static_cast<double>(((q + 0.5) / kSize - static_cast<double>(v0)) / (v1 - static_cast<double>(v0)));
+          const Long vStar = v0 + Long(local) * (v1 - v0);
+          std::vector<Long> nv(static_cast<std::size_t>(n)), exact(static_cast<std::size_t>(n), 0);
+          bernsteinBasis<Long>(d, vStar, nv.data());
+          for (int l = 0; l < n; ++l)
+            for (int j = 0; j < n; ++j)
+              for (int k = 0; k < n; ++k)
+                exact[static_cast<std::size_t>(k)] +=
+                    Long(m.row(p)[l]) * nv[static_cast<std::size_t>(j)] * g[static_cast<std::size_t>((l * n + j) * n + k)];
+          restrictExactly(exact, w0, w1);
+          // root.frag's contractCertified, in float.
+          std::vector<float> cf(static_cast<std::size_t>(n), 0.0f), a(cf);
+          float s = 0.0f;
+          for (int j = 0; j < n; ++j) {
+            const float nb = bands.basis[(static_cast<std::size_t>(q) * n + j) * 4];
+            s += nb * bands.scale[c * bands.texelsPerRow * 4 + j];
+            for (int k = 0; k < n; ++k) {
+              const float tv = bands.t[(c * n + j) * bands.texelsPerRow * 4 + k];
+              cf[static_cast<std::size_t>(k)] += nb * tv;
+              a[static_cast<std::size_t>(k)] += nb * std::fabs(tv);
+            }
+          }
+          for (int k = 0; k < n; ++k) {
+            const double err = static_cast<double>(std::fabs(Long(cf[k]) - exact[static_cast<std::size_t>(k)]));
+            const double bound = x * a[static_cast<std::size_t>(k)] + y * s;
+            worst = std::max(worst, err / bound);
+            ++checked;
+            ASSERT_LE(err, bound) << "degree " << d << " p " << p << " q " << q << " k " << k << " window " << i;
+          }
         }
       }
   }
@@ -176,25 +187,27 @@ TEST(ColumnBands, TheBandsDescribeTheSamePolynomial) {
   int rays = 0;
   for (int q = 0; q < kSize; ++q)
     for (int p = 0; p < kSize; ++p) {
-      const std::size_t c = static_cast<std::size_t>(q / bands.bandRows) * kSize + p;
-      const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
-      if (!(w0 < w1)) continue;
-      ++rays;
-      std::array<double, n> coefficients{}, slope{}, across{};
-      for (int j = 0; j < n; ++j)
-        for (int k = 0; k < n; ++k) {
-          const float tv = bands.t[(c * n + j) * bands.texelsPerRow * 4 + k];
-          coefficients[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4] * tv;
-          slope[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4 + 2] * tv;
-          across[static_cast<std::size_t>(k)] += rowsBasis.row(q)[j] *
-                                                 bands.tPrime[(static_cast<std::size_t>(p) * n + j) * bands.texelsPerRow * 4 + k];
-        }
-      const double u = (p + 0.5) / kSize, v = (q + 0.5) / kSize;
-      for (double local : {0.0, 0.3, 1.0}) {
-        const double w = w0 + local * (w1 - w0);
-        EXPECT_NEAR(evaluateBernstein(coefficients.data(), d, local), (1.0 + u) * v * w, 1e-6) << p << " " << q;
-        EXPECT_NEAR(evaluateBernstein(slope.data(), d, local), (1.0 + u) * w, 1e-5) << p << " " << q;
-        EXPECT_NEAR(evaluateBernstein(across.data(), d, w), v * w, 1e-6) << p << " " << q;
+      for (int i = 0; i < kBandWindows; ++i) {
+        const std::size_t c = static_cast<std::size_t>((q / bands.bandRows) * kBandWindows + i) * kSize + p;
+        const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
+        if (!(w0 < w1)) continue;
+        rays += i == 0;
+        std::array<double, n> coefficients{}, slope{}, across{};
+        for (int j = 0; j < n; ++j)
+          for (int k = 0; k < n; ++k) {
+            const float tv = bands.t[(c * n + j) * bands.texelsPerRow * 4 + k];
+            coefficients[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4] * tv;
+            slope[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4 + 2] * tv;
+            across[static_cast<std::size_t>(k)] += rowsBasis.row(q)[j] *
+                                                   bands.tPrime[(static_cast<std::size_t>(p) * n + j) * bands.texelsPerRow * 4 + k];
+          }
+        const double u = (p + 0.5) / kSize, v = (q + 0.5) / kSize;
+        for (double local : {0.0, 0.3, 1.0}) {
+          const double w = w0 + local * (w1 - w0);
+          EXPECT_NEAR(evaluateBernstein(coefficients.data(), d, local), (1.0 + u) * v * w, 1e-6) << p << " " << q;
+          EXPECT_NEAR(evaluateBernstein(slope.data(), d, local), (1.0 + u) * w, 1e-5) << p << " " << q;
+          EXPECT_NEAR(evaluateBernstein(across.data(), d, w), v * w, 1e-6) << p << " " << q;
+      }
       }
     }
   EXPECT_GT(rays, kSize * kSize / 2);

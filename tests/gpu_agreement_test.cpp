@@ -177,41 +177,47 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
 
 // Auto's precision per frame (GpuRenderer::chooseCertifiedPrecision): where fp64 is as fast as
 // float (llvmpipe), a scene's first frame is certified in double and the next in float, which
-// stays where float redoes at most 5% of the rays (Barth's sextic: ~2%) and gives way to double
-// where it redoes more (Endraß's octic: ~20-30%); a new formula starts in double again. Every
-// frame, in either precision, agrees with the CPU renderer as the gallery test asks. Elsewhere
-// (no fp64, or a GPU's slow fp64) every frame is float.
+// stays where float redoes at most 10% of the rays (Barth's sextic and, since the band
+// windows' halves, Endraß's octic: under 0.2% at 128²) and gives way to double where it redoes
+// more (the compact formula at degree 32, one bound for all coefficients: ~40%); a new formula
+// starts in double again. Every frame, in either precision, agrees with the CPU renderer as the
+// gallery test asks. Elsewhere (no fp64, or a GPU's slow fp64) every frame is float.
 TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
   const auto context = platform::createHeadlessContext();
   GpuRenderer gpu;
   CpuRenderer cpu;
-  const auto frames = [&](const std::string& name) {
+  const auto framesOf = [&](const Scene& scene) {
     std::string precisions;
-    for (const Scene& scene : test::loadGallery()) {
-      if (scene.name != name) continue;
-      const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
-      const expr::Tape tape(bound.folded);
-      for (int f = 0; f < 3; ++f) {
-        RenderRequest req = test::galleryRequest(scene, tape, bound.degree, 128);
-        req.camera = turnedAboutUp(req.camera, 0.02 * f);
-        req.frameOfSequence = true;
-        const Agreement a = compare(gpu, cpu, req, scene.clip.radius, name);
-        precisions += gpu.usesDouble(bound.degree) ? 'd' : 'f';
-        EXPECT_GE(a.hitMiss(), kMinHitAgreement) << name << " frame " << f;
-        EXPECT_GE(a.positions(), kMinPositionAgreement) << name << " frame " << f;
-      }
+    const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+    const expr::Tape tape(bound.folded);
+    for (int f = 0; f < 3; ++f) {
+      RenderRequest req = test::galleryRequest(scene, tape, bound.degree, 128);
+      req.camera = turnedAboutUp(req.camera, 0.02 * f);
+      req.frameOfSequence = true;
+      const Agreement a = compare(gpu, cpu, req, scene.clip.radius, scene.name);
+      precisions += gpu.usesDouble(bound.degree) ? 'd' : 'f';
+      EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name << " frame " << f;
+      EXPECT_GE(a.positions(), kMinPositionAgreement) << scene.name << " frame " << f;
     }
     return precisions;
   };
-  const std::string barth = frames("barth-sextic"), endrass = frames("endrass-octic"), again = frames("barth-sextic");
-  std::printf("frames in double (d) or float (f): barth %s, endrass %s, barth again %s\n", barth.c_str(),
-              endrass.c_str(), again.c_str());
+  const auto frames = [&](const std::string& name) {
+    for (const Scene& scene : test::loadGallery())
+      if (scene.name == name) return framesOf(scene);
+    ADD_FAILURE() << name << " is not in the gallery";
+    return std::string();
+  };
+  const std::string barth = frames("barth-sextic"), endrass = frames("endrass-octic");
+  const std::string compact = framesOf(compactTestScene(32)), again = frames("barth-sextic");
+  std::printf("frames in double (d) or float (f): barth %s, endrass %s, compact 32 %s, barth again %s\n",
+              barth.c_str(), endrass.c_str(), compact.c_str(), again.c_str());
   if (barth[0] == 'd') { // fp64 as fast as float
     EXPECT_EQ(barth, "dff");
-    EXPECT_EQ(endrass, "dfd");
+    EXPECT_EQ(endrass, "dff");
+    EXPECT_EQ(compact, "dfd");
     EXPECT_EQ(again, "dff");
   } else {
-    EXPECT_EQ(barth + endrass + again, "fffffffff");
+    EXPECT_EQ(barth + endrass + compact + again, "ffffffffffff");
   }
 }
 

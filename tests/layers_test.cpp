@@ -281,8 +281,10 @@ TEST(Layers, OpaqueSceneIsTheFirstRootImage) {
       // compositing path (which redoes such pixels whole), so those pixels, and only as many as
       // were repaired, may differ; and the first-root path pins a certain root within 5e-4 R,
       // the compositing path within 1e-4 in w (~2.5e-4 R), so near tangency their roots may
-      // differ by ~7.5e-4 R: that moved Kummer's shade by 2/255 at 4 of its 9216 pixels
-      // (measured 2026-12-20), the bound below.
+      // differ by ~7.5e-4 R. Near Barth's nodes, where the normal turns fast, that moved the
+      // shade by up to 9/255 at 13 of its 9216 pixels, Kummer's by 5/255 at 6 (measured
+      // 2026-12-20, once the first-root path certified in float the rays its band windows'
+      // halves decide, core/column_bands.h; 2/255 at 4 before): the bound below.
       long long differing = 0;
       double worst = 0.0;
       for (std::size_t i = 0; i < a.color.pixels.size(); i += 4) {
@@ -299,7 +301,7 @@ TEST(Layers, OpaqueSceneIsTheFirstRootImage) {
         EXPECT_EQ(differing, 0) << scene.name << " on the " << name << " renderer";
       } else {
         EXPECT_LE(differing, b.stats.repaired) << scene.name;
-        EXPECT_LE(worst, 2.0 / 255.0 + 1e-6) << scene.name;
+        EXPECT_LE(worst, 9.0 / 255.0 + 1e-6) << scene.name;
       }
     });
   }

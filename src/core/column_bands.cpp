@@ -148,12 +148,12 @@ struct Columns {
 };
 
 // Columns from..to − 1 of every band: 2 (d+1)^3 multiply-adds a column and band, 2 (d+1)^3
-// more a column.
+// more a column, and each window's restriction in w, (d+1) d² lerps.
 SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
   const int n = job.degree + 1, kp = (n + 3) / 4, width = job.width;
   const std::size_t nn = static_cast<std::size_t>(n) * n;
   ColumnBands& out = job.out;
-  std::vector<double> t(nn), top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
+  std::vector<double> t(nn), column(nn), top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
   for (int p = from; p < to; ++p) {
     const double* mp = job.m.row(p);
     // max_k B_pjk, B_pjk = Σ_i M_pi |g_ijk| (g's layout: j n + k within i).
@@ -177,32 +177,39 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
         tp[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(t[static_cast<std::size_t>(j) * n + k]);
     for (int b = 0; b < out.bands; ++b) {
       const Band& rows = job.bands[static_cast<std::size_t>(b)];
-      const std::size_t c = static_cast<std::size_t>(b) * width + p;
-      float* window = out.window.data() + c * 4;
-      const Interval w = bandWindow(job.clip, width, p, rows.first, rows.last);
-      if (w.empty()) {
-        window[0] = 2.0f;
-        window[1] = -1.0f;
-        continue;
-      }
-      window[0] = static_cast<float>(w.lo);
-      window[1] = static_cast<float>(w.hi);
-      // T_kj = Σ_i M_pi g^b_ikj, then restricted in w (index k, lanes j).
-      std::fill(t.begin(), t.end(), 0.0);
-      for (int i = 0; i < n; ++i) {
-        const double* gi = rows.g.data() + i * nn;
-        for (std::size_t kj = 0; kj < nn; ++kj) t[kj] += mp[i] * gi[kj];
-      }
-      restrictBernstein(t.data(), n, n, n, w.lo, w.hi);
-      float* tc = out.t.data() + c * n * kp * 4;
-      for (int j = 0; j < n; ++j)
-        for (int k = 0; k < n; ++k)
-          tc[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(t[static_cast<std::size_t>(k) * n + j]);
+      const Interval whole = bandWindow(job.clip, width, p, rows.first, rows.last);
       // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
       band = top;
       restrictBernstein(band.data(), n, 1, 1, rows.split, rows.v1);
-      float* sc = out.scale.data() + c * kp * 4;
-      for (int j = 0; j < n; ++j) sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kFloatRoundUp);
+      // T_kj = Σ_i M_pi g^b_ikj, restricted in w (index k, lanes j) to each window below.
+      std::fill(column.begin(), column.end(), 0.0);
+      for (int i = 0; i < n; ++i) {
+        const double* gi = rows.g.data() + i * nn;
+        for (std::size_t kj = 0; kj < nn; ++kj) column[kj] += mp[i] * gi[kj];
+      }
+      // The halves meet at a float, so that root.frag's windows are the restriction's own.
+      const double middle = static_cast<float>(0.5 * (whole.lo + whole.hi));
+      const Interval windows[kBandWindows] = {whole, {whole.lo, middle}, {middle, whole.hi}};
+      for (int i = 0; i < kBandWindows; ++i) {
+        const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * width + p;
+        float* window = out.window.data() + c * 4;
+        const Interval w = windows[i];
+        if (whole.empty() || !(w.lo < w.hi)) {
+          window[0] = 2.0f;
+          window[1] = -1.0f;
+          continue;
+        }
+        window[0] = static_cast<float>(w.lo);
+        window[1] = static_cast<float>(w.hi);
+        t = column;
+        restrictBernstein(t.data(), n, n, n, w.lo, w.hi);
+        float* tc = out.t.data() + c * n * kp * 4;
+        for (int j = 0; j < n; ++j)
+          for (int k = 0; k < n; ++k)
+            tc[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(t[static_cast<std::size_t>(k) * n + j]);
+        float* sc = out.scale.data() + c * kp * 4;
+        for (int j = 0; j < n; ++j) sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kFloatRoundUp);
+      }
     }
   }
 }
@@ -228,7 +235,7 @@ void computeClipIntervals(const FrustumMap& map, int width, int height, std::vec
 
 double ColumnBands::stageUnit(double stageError) const { return (12.0 * degree + 3.0) * 0x1p-53 + stageError; }
 
-int defaultColumnBands(int height) { return std::clamp(height / 128, 1, 4); }
+int defaultColumnBands(int height) { return std::clamp(height / 32, 1, 4); }
 
 void computeColumnBands(const std::vector<double>& g, int degree, const std::vector<float>& clip, int width, int height,
                         int bands, int threads, ColumnBands& out) {
@@ -239,7 +246,7 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   out.bandRows = (height + bands - 1) / bands;
   out.bands = (height + out.bandRows - 1) / out.bandRows;
   out.texelsPerRow = kp;
-  const std::size_t columns = static_cast<std::size_t>(out.bands) * width;
+  const std::size_t columns = static_cast<std::size_t>(out.bands) * kBandWindows * width;
   out.t.assign(columns * n * kp * 4, 0.0f);
   out.scale.assign(columns * kp * 4, 0.0f);
   out.window.assign(columns * 4, 0.0f);

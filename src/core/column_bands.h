@@ -29,17 +29,30 @@
 
 namespace sc {
 
+// Each column and band has kBandWindows windows in w: 0 the whole [w0, w1], 1 and 2 its halves
+// [w0, wm] and [wm, w1] (wm a float). Why the halves: where the float finder cannot decide a
+// ray on the whole window, it is almost always float's conditioning, not the ray: near the
+// clip sphere f is large (Endraß's octic: |f| ~ 1e4 at the ends of a central ray, 0.1 near its
+// first root), and over the whole window the rounding of a split or an evaluation, ~4 d u
+// Σ_k B_k(t)|c_k|, exceeds |r(w ± δ)|. Restricted in double to a half, the coefficients near
+// the root are of the root's own size. The CPU twin (LocalBound<float>) at 256² on rays
+// restricted in long double: uncertain 35.6% -> 0.77% of Endraß's rays with two halves, Sarti's
+// 24.9% -> 0.33% (the start bound E itself barely matters: with E = 0, 38.0% and 28.5%).
+// root.frag tries the halves only where the whole window leaves a ray uncertain.
+inline constexpr int kBandWindows = 3;
+
 struct ColumnBands {
   int width = 0, height = 0, degree = 0;
   int bands = 0, bandRows = 0; // band b holds the image rows b bandRows .. (b + 1) bandRows − 1
   int texelsPerRow = 0;        // KP = ceil((d + 1) / 4): texels of four floats per row of T
-  // T_pbjk rounded to float: float ((c (d + 1) + j) KP) 4 + k, c = b width + p (texel layout of
-  // root.frag's uT); zeros where the window is empty.
+  // T_pbjk rounded to float: float ((c (d + 1) + j) KP) 4 + k, c = (b kBandWindows + i) width + p
+  // for window i (texel layout of root.frag's uT); zeros where the window is empty.
   std::vector<float> t;
-  // m^b_j rounded up: float (c KP) 4 + j (root.frag's uBound).
+  // m^b_j rounded up: float (c KP) 4 + j (root.frag's uBound), the same for a band's windows (a
+  // restriction in w is convex and positive, so the band's S bounds each window's).
   std::vector<float> scale;
-  // (w0, w1) of column-band c at floats 4c, 4c + 1: the union of its rays' clip intervals (the
-  // restriction is to these values); (2, −1) where no ray of the band meets the clip volume.
+  // (w0, w1) of window c at floats 4c, 4c + 1: window 0 the union of the band's clip intervals
+  // (the restriction is to these values); (2, −1) where no ray of the band meets the clip volume.
   std::vector<float> window;
   // T'_pjk = Σ_i M'_pi g_ijk (∂/∂u, unrestricted, for the normal) rounded to float: float
   // ((p (d + 1) + j) KP) 4 + k (shade.frag's uTPrime): the column pass has nothing left to do.
@@ -51,8 +64,10 @@ struct ColumnBands {
   double stageUnit(double stageError) const;
 };
 
-// Bands of about a height/8 rows each: finer bands decided little more (Sarti at 256²: 27.4%
-// uncertain at 16 rows, 27.7% at 32) and cost the CPU (2 bands + 2) W (d + 1)^3 multiply-adds.
+// Four bands from 128 rows on (at least 32 rows each; one band below 64 rows): with the windows'
+// halves the v restriction counts too (128² without fp64, one band of 128 rows -> four of 32:
+// Sarti 9.4% -> 0.012% of the rays uncertain, Endraß's real octic 13.2% -> 0.043%). The CPU's
+// work is (2 bands + 2) W (d + 1)^3 multiply-adds, and 3 bands W (d + 1) d² for the windows.
 int defaultColumnBands(int height);
 
 // Every pixel's clip interval (FrustumMap::clipInterval, in double) rounded to floats: floats
