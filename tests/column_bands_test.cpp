@@ -1,6 +1,6 @@
 // The banded columns of the certified float path (core/column_bands.h): restricted in v to
 // the band and in w to the window on the CPU in double, then contracted in float as root.frag
-// does, every ray's coefficients stay within E_k = (d + 4) u A_k + (12 d + 3) 2^-53 S of the
+// does, every ray's coefficients stay within E_k = (d + 4) u A_k + (15 d + 3) 2^-53 S of the
 // exact ones, and the windows hold every ray's clip interval (from the CPU, rounded to float).
 #include "core/bernstein.h"
 #include "core/column_bands.h"
@@ -100,7 +100,15 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
               for (int k = 0; k < n; ++k)
                 exact[static_cast<std::size_t>(k)] +=
                     Long(m.row(p)[l]) * nv[static_cast<std::size_t>(j)] * g[static_cast<std::size_t>((l * n + j) * n + k)];
-          restrictExactly(exact, w0, w1);
+          // The whole window by two splits; a half by one more, of that, at bandHalves' point.
+          const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
+          restrictExactly(exact, bands.window[4 * whole], bands.window[4 * whole + 1]);
+          if (i > 0) {
+            const BandHalves halves = bandHalves({bands.window[4 * whole], bands.window[4 * whole + 1]});
+            ASSERT_TRUE(halves.split);
+            if (i == 1) restrictExactly(exact, 0.0, halves.at);
+            else restrictExactly(exact, halves.at, 1.0);
+          }
           // root.frag's contractCertified, in float.
           std::vector<float> cf(static_cast<std::size_t>(n), 0.0f), a(cf);
           float s = 0.0f;

@@ -13,7 +13,7 @@
 //     rounded up); each de Casteljau split (convex, d levels of s c_i + t c_{i+1}) maps E to
 //     E (1 + 2 d u) + 4 d u max|c|.
 //   LocalBound (the shaders' float path): |ĉ_k − c_k| <= E_k, from E_k = (d + 4) u
-//     Σ_j N^b_qj |T_pbjk| + ((12d + 3) 2^-53 + ρ) S where the CPU computes T in double, by
+//     Σ_j N^b_qj |T_pbjk| + ((15d + 3) 2^-53 + ρ) S where the CPU computes T in double, by
 //     column and band of rows, restricted to the band and its window in w (root.frag;
 //     core/column_bands.h), else (2d + 12) u Σ_ij M_pi N_qj |g_ijk|; each split maps E to
 //     split((1 + 2du) E + 4du |c|).

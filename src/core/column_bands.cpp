@@ -121,6 +121,20 @@ SC_SIMD_CLONES void clipIntervalsOfRow(const FrustumMap& map, int width, int hei
   }
 }
 
+SC_SIMD_CLONES void splitBernstein(double* x, double* left, int n, int s, int count, double t) {
+  const int d = n - 1;
+  const double o = 1.0 - t;
+  std::copy_n(x, count, left);
+  for (int r = 1; r <= d; ++r) { // in place: x_k <- o x_k + t x_{k+1}, so x ends as the right part
+    for (int k = 0; k <= d - r; ++k) {
+      double* to = x + static_cast<std::ptrdiff_t>(k) * s;
+      const double* above = to + s;
+      for (int l = 0; l < count; ++l) to[l] = o * to[l] + t * above[l];
+    }
+    std::copy_n(x, count, left + static_cast<std::ptrdiff_t>(r) * s); // the left part's coefficient r
+  }
+}
+
 namespace {
 
 // Rows first..last of computeClipIntervals.
@@ -153,7 +167,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
   const int n = job.degree + 1, kp = (n + 3) / 4, width = job.width;
   const std::size_t nn = static_cast<std::size_t>(n) * n;
   ColumnBands& out = job.out;
-  std::vector<double> t(nn), column(nn), top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
+  std::vector<double> t(nn), column(nn), left(nn), right(nn), top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
   for (int p = from; p < to; ++p) {
     const double* mp = job.m.row(p);
     // max_k B_pjk, B_pjk = Σ_i M_pi |g_ijk| (g's layout: j n + k within i).
@@ -187,26 +201,34 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
         const double* gi = rows.g.data() + i * nn;
         for (std::size_t kj = 0; kj < nn; ++kj) column[kj] += mp[i] * gi[kj];
       }
-      // The halves meet at a float, so that root.frag's windows are the restriction's own.
-      const double middle = static_cast<float>(0.5 * (whole.lo + whole.hi));
-      const Interval windows[kBandWindows] = {whole, {whole.lo, middle}, {middle, whole.hi}};
+      // The whole window by two splits; its halves by one more, of that, at the float wm
+      // (bandHalves), both parts of one de Casteljau triangle.
+      const BandHalves halves = bandHalves(whole);
+      const Interval windows[kBandWindows] = {whole, {whole.lo, halves.middle}, {halves.middle, whole.hi}};
       for (int i = 0; i < kBandWindows; ++i) {
         const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * width + p;
         float* window = out.window.data() + c * 4;
         const Interval w = windows[i];
-        if (whole.empty() || !(w.lo < w.hi)) {
+        if (whole.empty() || !(w.lo < w.hi) || (i > 0 && !halves.split)) {
           window[0] = 2.0f;
           window[1] = -1.0f;
           continue;
         }
         window[0] = static_cast<float>(w.lo);
         window[1] = static_cast<float>(w.hi);
-        t = column;
-        restrictBernstein(t.data(), n, n, n, w.lo, w.hi);
+        if (i == 0) {
+          t = column;
+          restrictBernstein(t.data(), n, n, n, w.lo, w.hi);
+          if (halves.split) {
+            right = t;
+            splitBernstein(right.data(), left.data(), n, n, n, halves.at);
+          }
+        }
+        const std::vector<double>& x = i == 0 ? t : i == 1 ? left : right;
         float* tc = out.t.data() + c * n * kp * 4;
         for (int j = 0; j < n; ++j)
           for (int k = 0; k < n; ++k)
-            tc[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(t[static_cast<std::size_t>(k) * n + j]);
+            tc[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(x[static_cast<std::size_t>(k) * n + j]);
         float* sc = out.scale.data() + c * kp * 4;
         for (int j = 0; j < n; ++j) sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kFloatRoundUp);
       }
@@ -233,7 +255,15 @@ void computeClipIntervals(const FrustumMap& map, int width, int height, std::vec
   for (std::thread& th : pool) th.join();
 }
 
-double ColumnBands::stageUnit(double stageError) const { return (12.0 * degree + 3.0) * 0x1p-53 + stageError; }
+double ColumnBands::stageUnit(double stageError) const { return (15.0 * degree + 3.0) * 0x1p-53 + stageError; }
+
+BandHalves bandHalves(const Interval& whole) {
+  BandHalves h;
+  h.middle = static_cast<float>(0.5 * (whole.lo + whole.hi));
+  h.split = whole.lo < h.middle && h.middle < whole.hi;
+  h.at = h.split ? (h.middle - whole.lo) / (whole.hi - whole.lo) : 0.0;
+  return h;
+}
 
 int defaultColumnBands(int height) { return std::clamp(height / 32, 1, 4); }
 

@@ -17,10 +17,10 @@
 // The bound on the double arithmetic here, beside the float contraction's (d + 4) u A_k: each
 // split is d levels of (1 − t) a + t b, within 3 2^-53 of the same convex combination of |a|,
 // |b| a level; two splits in v, the contraction with M ((d + 3) 2^-53, as before) and two in w
-// give |T̂ − T| <= (12 d + 3) 2^-53 R_w R_v (Σ_i M_pi |g_ijk|), and, R being convex in k and
-// positive, Σ_j N^b_qj of that is at most S = Σ_j N^b_qj m^b_j, m^b = R_v(max_k B_pjk): the
+// (three for the windows' halves, below) give |T̂ − T| <= (15 d + 3) 2^-53 R_w R_v (Σ_i M_pi
+// |g_ijk|), and, R being convex in k and positive, Σ_j N^b_qj of that is at most S = Σ_j N^b_qj m^b_j, m^b = R_v(max_k B_pjk): the
 // scale texels below. The same S bounds the ray's scale, so it carries the CPU stage's error ρ
-// too (FrustumForm::stageError): E_k = (d + 4) u A_k + ((12 d + 3) 2^-53 + ρ) S.
+// too (FrustumForm::stageError): E_k = (d + 4) u A_k + ((15 d + 3) 2^-53 + ρ) S.
 #pragma once
 
 #include "core/frustum.h"
@@ -60,7 +60,8 @@ struct ColumnBands {
   // Row q's local basis: float 4 (q (d + 1) + j) = N^b_qj, + 2 = d/dv N^b_qj (the global v's
   // derivative, for the normal), as the texels of uN.
   std::vector<float> basis;
-  // ((12 d + 3) 2^-53 + ρ): the factor of S in E_k, before the caller's margin.
+  // ((15 d + 3) 2^-53 + ρ): the factor of S in E_k, before the caller's margin (the halves' three
+  // splits in w; the whole window has two).
   double stageUnit(double stageError) const;
 };
 
@@ -101,5 +102,19 @@ inline constexpr double kFloatRoundUp = 1.0 + 0x1p-23;
 // to [a, b] ⊆ [0, 1], in place; `count` such polynomials at x + r (r < count) side by side (SIMD
 // lanes). Returns the left end the result is exact for, fl(a / b) b (within an ulp of a).
 double restrictBernstein(double* x, int n, int s, int count, double a, double b);
+
+// Splits x as restrictBernstein lays it out at t: x becomes the part on [t, 1], `left` (same
+// layout) the part on [0, t]. One triangle for both.
+void splitBernstein(double* x, double* left, int n, int s, int count, double t);
+
+// A band window's halves: [lo, middle] and [middle, hi], middle a float (root.frag's windows are
+// floats), split from the whole window's T at `at` = (middle − lo) / (hi − lo) in double (so they
+// describe r on [lo, lo + at (hi − lo)] and the rest: within an ulp of a double of the windows).
+// split: false where the window is too narrow to halve.
+struct BandHalves {
+  double middle = 0.0, at = 0.0;
+  bool split = false;
+};
+BandHalves bandHalves(const Interval& whole);
 
 } // namespace sc

@@ -95,7 +95,7 @@ void GpuRenderer::setCertifiedUniforms(gl::Program& root, const FrustumMap& map,
 // Certified float from the banded columns (root.frag; core/column_bands.h, lib/contract.glsl's
 // contractCertified): E_k = x A_k + y S, A_k = Σ_j N^b_qj |T_pbjk|, S = Σ_j N^b_qj m^b_j,
 // x = (d + 4) u (1 + 1e-5): T's, N's and the float sum's rounding, (d + 3) u, and the float sums
-// of A_k and S; y = ((12 d + 3) 2^-53 + ρ)(1 + 1e-5): the double restrictions and sums of T,
+// of A_k and S; y = ((15 d + 3) 2^-53 + ρ)(1 + 1e-5): the double restrictions and sums of T,
 // and ρ, the CPU stage's error relative to the ray's scale (FrustumForm::stageError), which S
 // bounds.
 // Else (double, and composite.frag, nearest.frag) E_k = x a_k + y max_k a_k,
