@@ -1,7 +1,8 @@
 // Pass 2, per pixel (p, q) whose ray can meet the clip volume (drawn over its outline,
 // outline.vert): the ray polynomial r(w) = Σ c_k B_k(w) with c_k = Σ_j N_qj T_pjk, and its
 // first root in the clip interval. The shader never sees f: everything comes from G through T
-// (column.frag). Its depth is the mask for shade.frag: 0 where there is a root, 1 elsewhere.
+// (column.frag). Its depth is the mask for shade.frag: 0 where there is a root, 1 elsewhere
+// (certified: 0.25 where uncertain, 0.125 / 0.875 where the band window's halves decided).
 // Why a mask: llvmpipe runs a fragment shader on 8 pixels at once and executes every
 // instruction any of them needs (its branches skip nothing), so in one pass a pixel without a
 // root paid for its neighbours' normal and shading; its early depth test skips a group of 8
@@ -53,6 +54,7 @@ void main() {
 
   REAL c[MAX_COEFFS];
   REAL cv[MAX_COEFFS];
+  float rootDepth = 0.0, missDepth = 1.0; // gl_FragDepth with and without a root
   // The search runs on w' = (w - w0) / (w1 - w0) over a window [w0, w1]: [0, 1], or in
   // certified float the window the ray's band of rows is restricted to.
   vec2 window = vec2(0.0, 1.0);
@@ -87,6 +89,12 @@ void main() {
                               uMaxSteps, certain);
     if (i == 0 ? certain : !certain || root >= REAL(0.0)) break; // decided, or a half could not
     // Here the whole window left the ray uncertain, or the left half holds no root, for certain.
+    // Such rays keep depths of their own, 0.125 with a root and 0.875 without (shade.frag's test
+    // passes below 0.5), which GpuRenderer::countHalves counts: they cost the GPU a second or
+    // third contraction and search, and where fp64 is as fast as float, auto weighs them as it
+    // weighs the CPU's repairs (noteCertifiedFrame).
+    rootDepth = 0.125;
+    missDepth = 0.875;
   }
 #endif
   if (!certain) {
@@ -99,12 +107,15 @@ void main() {
   contractBoth(uT, p, q, c, cv);
   REAL root = firstRoot(c, REAL(clip.x), REAL(clip.y), REAL(uTolerance), REAL(uZeroRelative), uMaxSteps);
 #endif
-  if (root < REAL(0.0)) return;
+  if (root < REAL(0.0)) {
+    gl_FragDepth = missDepth;
+    return;
+  }
   REAL w = REAL(window.x) + root * REAL(span); // exact on [0, 1]
   float high = float(w);
   // ∂g/∂w and ∂g/∂v for the normal: cv_k = Σ_j N'_qj T_pjk comes with c from the same texels
   // of T, so shade.frag needs only T' (∂g/∂u). dw' / dw = 1 / span.
   outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(w - REAL(high)) : 0.0,
                  float(evaluateBernsteinDerivative(c, root)) / span, float(evaluateBernstein(cv, root)));
-  gl_FragDepth = 0.0;
+  gl_FragDepth = rootDepth;
 }

@@ -177,10 +177,10 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
 
 // Auto's precision per frame (GpuRenderer::chooseCertifiedPrecision): where fp64 is as fast as
 // float (llvmpipe), a scene's first frame is certified in double and the next in float, which
-// stays where float redoes at most 10% of the rays (Barth's sextic and, since the band
-// windows' halves, Endraß's octic: under 0.2% at 128²) and gives way to double where it redoes
-// more (the compact formula at degree 32, one bound for all coefficients: ~40%); a new formula
-// starts in double again. Every frame, in either precision, agrees with the CPU renderer as the
+// stays where float redoes at most 10% of the rays, on the CPU or on the halves of their band
+// windows (Barth's sextic: ~0.6%), and gives way to double where it redoes more (Endraß's
+// octic: ~25% on the halves, nearly none on the CPU; the compact formula at degree 32, one bound
+// for all coefficients: ~40% on the CPU); a new formula starts in double again. Every frame, in either precision, agrees with the CPU renderer as the
 // gallery test asks. Elsewhere (no fp64, or a GPU's slow fp64) every frame is float.
 TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
   const auto context = platform::createHeadlessContext();
@@ -213,7 +213,7 @@ TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
               barth.c_str(), endrass.c_str(), compact.c_str(), again.c_str());
   if (barth[0] == 'd') { // fp64 as fast as float
     EXPECT_EQ(barth, "dff");
-    EXPECT_EQ(endrass, "dff");
+    EXPECT_EQ(endrass, "dfd");
     EXPECT_EQ(compact, "dfd");
     EXPECT_EQ(again, "dff");
   } else {

@@ -102,6 +102,9 @@ struct RenderStats {
   long long rays = 0;
   long long repaired = 0;
   long long undecided = 0;
+  // Certified float, where auto weighs float against double (GpuRenderer::countHalves): the rays
+  // its whole band window left uncertain and its halves decided.
+  long long halves = 0;
   long long touching = 0;    // compositing: crossings flagged as touching (even multiplicity, CertifiedRoot::touching)
   long long layersFound = 0; // compositing: crossings found (with layers ≤ RenderRequest::layers per ray)
   long long linePixels = 0;  // compositing, CPU: inked intersection-line crossings (RenderRequest::intersectionLines)

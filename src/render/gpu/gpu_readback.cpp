@@ -77,6 +77,28 @@ bool GpuRenderer::anyMarked(int degree) {
   return any != 0;
 }
 
+// The rays root.frag decided on the halves of their band window (window depths 0.125 with a
+// root, 0.875 without), counted as marks.frag's pass counts the marked ones but with
+// GL_SAMPLES_PASSED: two constant-depth triangles with GL_EQUAL in one query.
+long long GpuRenderer::countHalves(int degree) {
+  gl::Program& marks = program(m_markPrograms, gpu::Pass::Marks, degree, false);
+  marks.use();
+  gl::gl.DepthFunc(GL_EQUAL);
+  gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  if (m_halvesQuery.id() == 0) m_halvesQuery = gl::Query::create();
+  gl::gl.BeginQuery(GL_SAMPLES_PASSED, m_halvesQuery.id());
+  for (const float ndc : {-0.75f, 0.75f}) { // window depths 0.125, 0.875
+    gl::gl.Uniform1f(marks.uniform("uNdcDepth"), ndc);
+    gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  gl::gl.EndQuery(GL_SAMPLES_PASSED);
+  gl::gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  gl::gl.DepthFunc(GL_GREATER);
+  GLuint samples = 0;
+  gl::gl.GetQueryObjectuiv(m_halvesQuery.id(), GL_QUERY_RESULT, &samples);
+  return samples;
+}
+
 // The rays root.frag marked uncertain (roots.y = 1): read back, traced by the CPU's certified
 // path (double, double-double, then the ray polynomial; render/cpu/cpu_renderer.h, traceRays)
 // and written back, so that shade.frag (which runs where the depth is 0.25) shades the repaired

@@ -117,7 +117,9 @@ void GpuRenderer::noteCertifiedFrame(const RenderStats& stats, int width, int he
     if (m_doubleFrames > 0) --m_doubleFrames;
     return;
   }
-  const double redone = static_cast<double>(stats.repaired) / (static_cast<double>(width) * height);
+  // Redone: on the CPU, and on the GPU over the halves of their band window (a second or third
+  // contraction and search each; with those, Sarti's float frames took 1.1-1.2x its double ones).
+  const double redone = static_cast<double>(stats.repaired + stats.halves) / (static_cast<double>(width) * height);
   if (redone > kFloatEnough) m_doubleFrames = kDoubleFrames;
 }
 
@@ -244,6 +246,8 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
     stats.certifiedInDouble = usesDouble(req.degree);
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
+    if (!usesDouble(req.degree) && m_fastDouble && req.frameOfSequence && !req.compositing())
+      stats.halves = countHalves(req.degree); // noteCertifiedFrame weighs them
   }
   lap = Clock::now(); // the repair times itself (repairSeconds)
 

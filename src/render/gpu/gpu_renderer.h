@@ -148,6 +148,7 @@ private:
   void uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats);
   void uploadTileValues();
   bool anyMarked(int degree);
+  long long countHalves(int degree);
   void repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void writeRepairedRoots(const std::vector<RayAnswer>& rays, int height);
 
@@ -168,6 +169,7 @@ private:
   int m_compositeGeneration = -1, m_nearestGeneration = -1;
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_markPrograms, m_shadePrograms;
   gl::Query m_marksQuery; // certified: whether any ray was marked (marks.frag)
+  gl::Query m_halvesQuery; // certified float: how many rays the band windows' halves decided
   gl::VertexArray m_vao;
   gl::BufferTexture m_g, m_m;                   // column pass: G (beyond the uniform block), M
   gl::Texture m_t, m_tPrime;                    // column pass: targets
