@@ -70,11 +70,15 @@ void main() {
 #else
   // The band's windows (core/column_bands.h, kBandWindows): the whole, then, only where that
   // leaves the ray uncertain, its halves in order (a root of the left half is the first).
-  // One loop, so that the contraction and the finder are in the program once.
+  // One loop, so that the contraction and the finder are in the program once. Not with one
+  // bound for all (LOCAL_BOUNDS 0, degree 32 and up): there the halves decided too little for
+  // what they cost (the compact formula at 512² without fp64, one frame: degree 32 59% of the
+  // rays to the CPU, 11.9 s, without them, 41%, 13.9 s, with; degree 36 61%, 16.6 s, and
+  // 53%, 21.4 s).
   float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
   float span = 1.0;
   REAL root = REAL(-1.0);
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < (LOCAL_BOUNDS == 1 ? 3 : 1); ++i) {
     int column = ((q / uBandRows) * 3 + i) * uImageSize.x + p;
     vec2 here = texelFetch(uBandWindow, column).xy;
     vec2 local = clamp((clip - here.x) / (here.y - here.x), 0.0, 1.0);
