@@ -66,7 +66,8 @@ void main() {
   boundContract(uBound, 0, p, q, uBoundUnit, bound);
   float span = 1.0; // a width in w is span times the width in w'
   float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
-  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(delta), uMaxSteps, certain);
+  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(delta), uMaxSteps,
+                                 certain);
 #else
   // The band's windows (core/column_bands.h, kBandWindows): the whole, then, only where that
   // leaves the ray uncertain, its halves in order (a root of the left half is the first).

@@ -91,15 +91,16 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
           const int first = b * bands.bandRows, last = std::min(kSize, first + bands.bandRows) - 1;
           const double v1 = static_cast<double>(last + 1) / kSize, t = static_cast<double>(first) / kSize / v1;
           const Long v0 = Long(t) * v1;
-          const double local = static_cast<double>(((q + 0.5) / kSize - static_cast<double>(v0)) / (v1 - static_cast<double>(v0)));
+          const double local =
+              static_cast<double>(((q + 0.5) / kSize - static_cast<double>(v0)) / (v1 - static_cast<double>(v0)));
           const Long vStar = v0 + Long(local) * (v1 - v0);
           std::vector<Long> nv(static_cast<std::size_t>(n)), exact(static_cast<std::size_t>(n), 0);
           bernsteinBasis<Long>(d, vStar, nv.data());
           for (int l = 0; l < n; ++l)
             for (int j = 0; j < n; ++j)
               for (int k = 0; k < n; ++k)
-                exact[static_cast<std::size_t>(k)] +=
-                    Long(m.row(p)[l]) * nv[static_cast<std::size_t>(j)] * g[static_cast<std::size_t>((l * n + j) * n + k)];
+                exact[static_cast<std::size_t>(k)] += Long(m.row(p)[l]) * nv[static_cast<std::size_t>(j)] *
+                                                      g[static_cast<std::size_t>((l * n + j) * n + k)];
           // The whole window by two splits; a half by one more, of that, at bandHalves' point.
           const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
           restrictExactly(exact, bands.window[4 * whole], bands.window[4 * whole + 1]);
@@ -206,8 +207,8 @@ TEST(ColumnBands, TheBandsDescribeTheSamePolynomial) {
             const float tv = bands.t[(c * n + j) * bands.texelsPerRow * 4 + k];
             coefficients[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4] * tv;
             slope[static_cast<std::size_t>(k)] += bands.basis[(static_cast<std::size_t>(q) * n + j) * 4 + 2] * tv;
-            across[static_cast<std::size_t>(k)] += rowsBasis.row(q)[j] *
-                                                   bands.tPrime[(static_cast<std::size_t>(p) * n + j) * bands.texelsPerRow * 4 + k];
+            const float tu = bands.tPrime[(static_cast<std::size_t>(p) * n + j) * bands.texelsPerRow * 4 + k];
+            across[static_cast<std::size_t>(k)] += rowsBasis.row(q)[j] * tu;
           }
         const double u = (p + 0.5) / kSize, v = (q + 0.5) / kSize;
         for (double local : {0.0, 0.3, 1.0}) {

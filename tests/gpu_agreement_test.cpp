@@ -178,10 +178,10 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
 // Auto's precision per frame (GpuRenderer::chooseCertifiedPrecision): where fp64 is as fast as
 // float (llvmpipe), a scene's first frame is certified in double and the next in float, which
 // stays where float redoes at most 10% of the rays, on the CPU or on the halves of their band
-// windows (Barth's sextic: ~0.6%), and gives way to double where it redoes more (Endraß's
-// octic: ~25% on the halves, nearly none on the CPU; the compact formula at degree 32, one bound
-// for all coefficients: ~40% on the CPU); a new formula starts in double again. Every frame, in either precision, agrees with the CPU renderer as the
-// gallery test asks. Elsewhere (no fp64, or a GPU's slow fp64) every frame is float.
+// windows (Barth's sextic), and gives way to double where it redoes more (Endraß's octic: ~25%
+// on the halves, nearly none on the CPU; the compact formula at degree 32, one bound for all
+// coefficients and no halves: ~60% on the CPU); a new formula starts in double again. Every
+// frame, in either precision, agrees with the CPU renderer as the gallery test asks. Elsewhere (no fp64, or a GPU's slow fp64) every frame is float.
 TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
   const auto context = platform::createHeadlessContext();
   GpuRenderer gpu;

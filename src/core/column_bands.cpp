@@ -167,7 +167,8 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
   const int n = job.degree + 1, kp = (n + 3) / 4, width = job.width;
   const std::size_t nn = static_cast<std::size_t>(n) * n;
   ColumnBands& out = job.out;
-  std::vector<double> t(nn), column(nn), left(nn), right(nn), top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
+  std::vector<double> t(nn), left(nn), right(nn);
+  std::vector<double> top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
   for (int p = from; p < to; ++p) {
     const double* mp = job.m.row(p);
     // max_k B_pjk, B_pjk = Σ_i M_pi |g_ijk| (g's layout: j n + k within i).
@@ -192,16 +193,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
     for (int b = 0; b < out.bands; ++b) {
       const Band& rows = job.bands[static_cast<std::size_t>(b)];
       const Interval whole = bandWindow(job.clip, width, p, rows.first, rows.last);
-      // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
-      band = top;
-      restrictBernstein(band.data(), n, 1, 1, rows.split, rows.v1);
-      // T_kj = Σ_i M_pi g^b_ikj, restricted in w (index k, lanes j) to each window below.
-      std::fill(column.begin(), column.end(), 0.0);
-      for (int i = 0; i < n; ++i) {
-        const double* gi = rows.g.data() + i * nn;
-        for (std::size_t kj = 0; kj < nn; ++kj) column[kj] += mp[i] * gi[kj];
-      }
-      // The whole window by two splits; its halves by one more, of that, at the float wm
+      // The whole window by two splits in w; its halves by one more, of that, at the float wm
       // (bandHalves), both parts of one de Casteljau triangle.
       const BandHalves halves = bandHalves(whole);
       const Interval windows[kBandWindows] = {whole, {whole.lo, halves.middle}, {halves.middle, whole.hi}};
@@ -217,7 +209,15 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
         window[0] = static_cast<float>(w.lo);
         window[1] = static_cast<float>(w.hi);
         if (i == 0) {
-          t = column;
+          // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
+          band = top;
+          restrictBernstein(band.data(), n, 1, 1, rows.split, rows.v1);
+          // T_kj = Σ_i M_pi g^b_ikj (index k, lanes j), restricted in w.
+          std::fill(t.begin(), t.end(), 0.0);
+          for (int l = 0; l < n; ++l) {
+            const double* gl = rows.g.data() + l * nn;
+            for (std::size_t kj = 0; kj < nn; ++kj) t[kj] += mp[l] * gl[kj];
+          }
           restrictBernstein(t.data(), n, n, n, w.lo, w.hi);
           if (halves.split) {
             right = t;
@@ -230,7 +230,8 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
           for (int k = 0; k < n; ++k)
             tc[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(x[static_cast<std::size_t>(k) * n + j]);
         float* sc = out.scale.data() + c * kp * 4;
-        for (int j = 0; j < n; ++j) sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kFloatRoundUp);
+        for (int j = 0; j < n; ++j)
+          sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kFloatRoundUp);
       }
     }
   }
