@@ -86,7 +86,7 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
 // u direction's cancellation is not in the bound and little of v's. c, cv as contractBothFrom
 // with the band's local basis N^b (`basis`, uN's layout), and E_k = unit.x A_k + unit.y S with
 // A_k = Σ_j N^b_qj |T_pbjk| (summed here, from the same texels) and S = Σ_j N^b_qj m^b_j
-// (texel offsetB + column KB + j / 4 of `bound`); column = b W + p.
+// (texel offsetB + column KB + j / 4 of `bound`); column = (3 b + i) W + p for window i of band b.
 void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBuffer basisTexture, int offset,
                        int offsetB, int column, int q, vec2 unit, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS],
                        out BOUND(e)) {
