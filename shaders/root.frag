@@ -80,8 +80,8 @@ void main() {
   float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
   float span = 1.0;
   REAL root = REAL(-1.0);
-  for (int i = 0; i < (LOCAL_BOUNDS == 1 ? 3 : 1); ++i) {
-    int column = ((q / uBandRows) * 3 + i) * uImageSize.x + p;
+  for (int i = 0; i < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++i) {
+    int column = ((q / uBandRows) * BAND_WINDOWS + i) * uImageSize.x + p;
     vec2 here = texelFetch(uBandWindow, column).xy;
     vec2 local = clamp((clip - here.x) / (here.y - here.x), 0.0, 1.0);
     if (!(here.x < here.y && local.x < local.y)) {

@@ -196,35 +196,33 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       // The whole window by two splits in w; its halves by one more, of that, at the float wm
       // (bandHalves), both parts of one de Casteljau triangle.
       const BandHalves halves = bandHalves(whole);
+      const bool rays = whole.lo < whole.hi; // some ray of the band meets the clip volume
+      if (rays) {
+        // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
+        band = top;
+        restrictBernstein(band.data(), n, 1, 1, rows.split, rows.v1);
+        // T_kj = Σ_i M_pi g^b_ikj (index k, lanes j), restricted in w to the whole window.
+        std::fill(t.begin(), t.end(), 0.0);
+        for (int l = 0; l < n; ++l) {
+          const double* gl = rows.g.data() + l * nn;
+          for (std::size_t kj = 0; kj < nn; ++kj) t[kj] += mp[l] * gl[kj];
+        }
+        restrictBernstein(t.data(), n, n, n, whole.lo, whole.hi);
+        if (halves.split) {
+          right = t;
+          splitBernstein(right.data(), left.data(), n, n, n, halves.at);
+        }
+      }
       const Interval windows[kBandWindows] = {whole, {whole.lo, halves.middle}, {halves.middle, whole.hi}};
+      const std::vector<double>* parts[kBandWindows] = {&t, &left, &right};
       for (int i = 0; i < kBandWindows; ++i) {
         const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * width + p;
         float* window = out.window.data() + c * 4;
-        const Interval w = windows[i];
-        if (whole.empty() || !(w.lo < w.hi) || (i > 0 && !halves.split)) {
-          window[0] = 2.0f;
-          window[1] = -1.0f;
-          continue;
-        }
-        window[0] = static_cast<float>(w.lo);
-        window[1] = static_cast<float>(w.hi);
-        if (i == 0) {
-          // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
-          band = top;
-          restrictBernstein(band.data(), n, 1, 1, rows.split, rows.v1);
-          // T_kj = Σ_i M_pi g^b_ikj (index k, lanes j), restricted in w.
-          std::fill(t.begin(), t.end(), 0.0);
-          for (int l = 0; l < n; ++l) {
-            const double* gl = rows.g.data() + l * nn;
-            for (std::size_t kj = 0; kj < nn; ++kj) t[kj] += mp[l] * gl[kj];
-          }
-          restrictBernstein(t.data(), n, n, n, w.lo, w.hi);
-          if (halves.split) {
-            right = t;
-            splitBernstein(right.data(), left.data(), n, n, n, halves.at);
-          }
-        }
-        const std::vector<double>& x = i == 0 ? t : i == 1 ? left : right;
+        const bool used = rays && (i == 0 || halves.split);
+        window[0] = used ? static_cast<float>(windows[i].lo) : 2.0f;
+        window[1] = used ? static_cast<float>(windows[i].hi) : -1.0f;
+        if (!used) continue;
+        const std::vector<double>& x = *parts[i];
         float* tc = out.t.data() + c * n * kp * 4;
         for (int j = 0; j < n; ++j)
           for (int k = 0; k < n; ++k)

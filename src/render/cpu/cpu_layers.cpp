@@ -39,8 +39,10 @@ LayerTracer::LayerTracer(const RenderRequest& req, const std::vector<FrustumForm
     shading.back = req.surfaces[s].back;
     m_shading.push_back(shading);
   }
-  for (std::size_t s = 0; s < req.surfaces.size(); ++s)
+  for (std::size_t s = 0; s < req.surfaces.size(); ++s) {
     m_contexts.push_back(TraceContext{forms[s], *req.surfaces[s].formula, map, columns, rows, m_shading[s], target});
+    m_shaders.emplace_back(m_shading[s], CameraFrame{map.right(), map.up(), map.forward()});
+  }
 }
 
 // Whether another surface's next crossing lies within kLinePixels pixel footprints of this one
@@ -69,8 +71,6 @@ LayeredPixel LayerTracer::trace(int p, int q, std::vector<RowScratch>& rows, Ray
   std::array<SurfaceFront, kMaxSurfaces> front{};
   for (std::size_t s = 0; s < count; ++s)
     front[s].live = traceRay(m_contexts[s], rows[s], p, q, front[s].answer, counts);
-  const TraceContext& first = m_contexts[0];
-  const CameraFrame frame{first.map.right(), first.map.up(), first.map.forward()};
   glm::dvec3 color(0.0);
   double alpha = 0.0;
   LayeredPixel out;
@@ -96,7 +96,7 @@ LayeredPixel LayerTracer::trace(int p, int q, std::vector<RowScratch>& rows, Ray
     }
     if (alpha <= kOpaqueEnough) {
       const double opacity = m_req.surfaces[nearest].opacity;
-      const glm::dvec3 rgb = shadeHit(m_shading[nearest], frame, hit.gradient, hit.toEye);
+      const glm::dvec3 rgb = m_shaders[nearest](hit.gradient, hit.toEye);
       color += (1.0 - alpha) * opacity * rgb;
       alpha += (1.0 - alpha) * opacity;
     }
@@ -109,7 +109,7 @@ LayeredPixel LayerTracer::trace(int p, int q, std::vector<RowScratch>& rows, Ray
     const double from = std::max({a.next, std::nextafter(a.w, 2.0), band ? a.w + kTouchingBand : 0.0});
     front[nearest].live = traceRay(m_contexts[nearest], rows[nearest], p, q, front[nearest].answer, counts, from);
   }
-  const glm::dvec4 bg = first.shading.background;
+  const glm::dvec4 bg = m_contexts[0].shading.background;
   out.color = glm::dvec4(color + (1.0 - alpha) * glm::dvec3(bg), alpha + (1.0 - alpha) * bg.a);
   return out;
 }

@@ -38,7 +38,7 @@ public:
   // with extended). All references must outlive the tracer.
   LayerTracer(const RenderRequest& req, const std::vector<FrustumForm>& forms, const FrustumMap& map,
               const PixelBasis& columns, const PixelBasis& rows, TraceTarget target);
-  LayerTracer(const LayerTracer&) = delete; // m_contexts refer to m_shading
+  LayerTracer(const LayerTracer&) = delete; // m_contexts and m_shaders refer to m_shading
   LayerTracer& operator=(const LayerTracer&) = delete;
   // Once per row q before trace() on it; rows: one scratch per surface, per thread.
   void beginRow(int q, std::vector<RowScratch>& rows) const;
@@ -51,6 +51,7 @@ private:
   const RenderRequest& m_req;
   std::vector<ShadingModel> m_shading; // the request's, with each surface's materials
   std::vector<TraceContext> m_contexts;
+  std::vector<HitShader> m_shaders; // m_shading's, for the view (lights' directions once)
 };
 
 // Every pixel of target (colour, surface buffers and crossings where given), rows shared out

@@ -59,44 +59,37 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
   gpu::throwIfError("reading back the image");
 }
 
-// Whether root.frag marked any ray uncertain (marks.frag). Leaves the root pass's depth state.
-bool GpuRenderer::anyMarked(int degree) {
-  gl::Program& marks = program(m_markPrograms, gpu::Pass::Marks, degree, false);
-  marks.use();
-  gl::gl.Uniform1f(marks.uniform("uNdcDepth"), -0.5f); // window depth 0.25
-  gl::gl.DepthFunc(GL_EQUAL);
-  gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  if (m_marksQuery.id() == 0) m_marksQuery = gl::Query::create();
-  gl::gl.BeginQuery(GL_ANY_SAMPLES_PASSED, m_marksQuery.id());
-  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
-  gl::gl.EndQuery(GL_ANY_SAMPLES_PASSED);
-  gl::gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  gl::gl.DepthFunc(GL_GREATER);
-  GLuint any = 0;
-  gl::gl.GetQueryObjectuiv(m_marksQuery.id(), GL_QUERY_RESULT, &any);
-  return any != 0;
-}
-
-// The rays root.frag decided on the halves of their band window (window depths 0.125 with a
-// root, 0.875 without), counted as marks.frag's pass counts the marked ones but with
-// GL_SAMPLES_PASSED: two constant-depth triangles with GL_EQUAL in one query.
-long long GpuRenderer::countHalves(int degree) {
+// Samples of the root pass's depth at the given window depths (ndc: 2 depth − 1): marks.frag's
+// constant-depth triangle drawn at each with GL_EQUAL and no colour writes, inside one query of
+// `target`. Leaves the root pass's depth state.
+GLuint GpuRenderer::samplesAtDepths(int degree, GLenum target, std::initializer_list<float> ndcDepths, gl::Query& query) {
   gl::Program& marks = program(m_markPrograms, gpu::Pass::Marks, degree, false);
   marks.use();
   gl::gl.DepthFunc(GL_EQUAL);
   gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  if (m_halvesQuery.id() == 0) m_halvesQuery = gl::Query::create();
-  gl::gl.BeginQuery(GL_SAMPLES_PASSED, m_halvesQuery.id());
-  for (const float ndc : {-0.75f, 0.75f}) { // window depths 0.125, 0.875
+  if (query.id() == 0) query = gl::Query::create();
+  gl::gl.BeginQuery(target, query.id());
+  for (const float ndc : ndcDepths) {
     gl::gl.Uniform1f(marks.uniform("uNdcDepth"), ndc);
     gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
   }
-  gl::gl.EndQuery(GL_SAMPLES_PASSED);
+  gl::gl.EndQuery(target);
   gl::gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   gl::gl.DepthFunc(GL_GREATER);
-  GLuint samples = 0;
-  gl::gl.GetQueryObjectuiv(m_halvesQuery.id(), GL_QUERY_RESULT, &samples);
-  return samples;
+  GLuint result = 0;
+  gl::gl.GetQueryObjectuiv(query.id(), GL_QUERY_RESULT, &result);
+  return result;
+}
+
+// Whether root.frag marked any ray uncertain (window depth 0.25).
+bool GpuRenderer::anyMarked(int degree) {
+  return samplesAtDepths(degree, GL_ANY_SAMPLES_PASSED, {-0.5f}, m_marksQuery) != 0;
+}
+
+// The rays root.frag decided on the halves of their band window (window depths 0.125 with a
+// root, 0.875 without).
+long long GpuRenderer::countHalves(int degree) {
+  return samplesAtDepths(degree, GL_SAMPLES_PASSED, {-0.75f, 0.75f}, m_halvesQuery);
 }
 
 // The rays root.frag marked uncertain (roots.y = 1): read back, traced by the CPU's certified

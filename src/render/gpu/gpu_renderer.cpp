@@ -96,6 +96,10 @@ bool GpuRenderer::usesDouble(int d) const {
 // certified; a one-shot render (RenderRequest::frameOfSequence false) is always double, so the
 // same request gives the same image whatever came before it (a pinned root may shade a pixel
 // one 8-bit step apart in the two precisions).
+bool GpuRenderer::weighsPrecision(const RenderRequest& req) const {
+  return certified() && m_fastDouble && req.frameOfSequence && !req.compositing();
+}
+
 void GpuRenderer::chooseCertifiedPrecision(const RenderRequest& req) {
   // The scene by what it draws: the formula's values at two points (a pointer may be reused by
   // the next formula), the degree and the sizes.
@@ -246,7 +250,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
     stats.certifiedInDouble = usesDouble(req.degree);
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
-    if (!usesDouble(req.degree) && m_fastDouble && req.frameOfSequence && !req.compositing())
+    if (weighsPrecision(req) && !usesDouble(req.degree))
       stats.halves = countHalves(req.degree); // noteCertifiedFrame weighs them
   }
   lap = Clock::now(); // the repair times itself (repairSeconds)
@@ -275,8 +279,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 
 RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
-  if (req.compositing() || !certified() || !m_fastDouble || !req.frameOfSequence)
-    m_frameDouble = true; // several surfaces, and one-shot renders: as before
+  if (!weighsPrecision(req)) m_frameDouble = true; // several surfaces, and one-shot renders: as before
   else chooseCertifiedPrecision(req);
   if (req.degree > maxDegree())
     throw GpuLimitError("degree " + std::to_string(req.degree) +
@@ -309,8 +312,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
 
   const auto t1 = Clock::now();
   drawPasses(req, map, width, height, result.stats);
-  if (certified() && m_fastDouble && req.frameOfSequence && !req.compositing())
-    noteCertifiedFrame(result.stats, width, height); // what chooseCertifiedPrecision chose
+  if (weighsPrecision(req)) noteCertifiedFrame(result.stats, width, height); // what chooseCertifiedPrecision chose
   if (!req.readBack) {
     gl::gl.BindFramebuffer(GL_FRAMEBUFFER, 0); // leave the caller's default framebuffer bound
     result.stats.raySeconds = secondsSince(t1);

@@ -28,6 +28,7 @@
 #include "render/gpu/passes.h"
 #include "render/render_types.h"
 
+#include <initializer_list>
 #include <map>
 
 namespace sc {
@@ -147,6 +148,7 @@ private:
   void drawNearestShade(const RenderRequest& req, const FrustumMap& map, int width, int height, int last);
   void uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats);
   void uploadTileValues();
+  GLuint samplesAtDepths(int degree, GLenum target, std::initializer_list<float> ndcDepths, gl::Query& query);
   bool anyMarked(int degree);
   long long countHalves(int degree);
   void repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
@@ -193,6 +195,9 @@ private:
   bool m_fastDouble = false; // fp64 as fast as float (software rasterizers): Auto certifies in double
   // Auto with fast fp64: a scene's first frame is certified in double, later frames in float while
   // float decides all but kFloatEnough of the rays (chooseCertifiedPrecision).
+  // weighsPrecision: whether that choice applies (certified, fast fp64, one surface, a frame of a
+  // sequence); elsewhere a frame is in double where the GL has fast fp64.
+  bool weighsPrecision(const RenderRequest& req) const;
   void chooseCertifiedPrecision(const RenderRequest& req);
   void noteCertifiedFrame(const RenderStats& stats, int width, int height);
   bool m_frameDouble = true;

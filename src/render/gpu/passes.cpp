@@ -1,6 +1,7 @@
 #include "render/gpu/passes.h"
 
 #include "core/clip_outline.h"
+#include "core/column_bands.h"
 #include "core/shading.h"
 #include "render/render_types.h"
 
@@ -57,6 +58,7 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"G_TEXELS", std::to_string(c.blockTexels)},
           {"MAX_OUTLINE", std::to_string(kMaxOutline)},
           {"MAX_LIGHTS", std::to_string(kMaxLights)},
+          {"BAND_WINDOWS", std::to_string(kBandWindows)},
           {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)},
           {"SURFACES", std::to_string(c.surfaces)},
           {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
