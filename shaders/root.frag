@@ -42,6 +42,18 @@ uniform int uBandRows;
 // repair's mask; shade.frag runs there too, on the repaired root).
 layout(location = 0) out vec4 outRoot;
 
+#if CONTRACTION_ONLY
+// surfcast bench --passes (gpu::Pass::Contraction): the pass up to its first contraction, with
+// no root finder, to split the root pass's time. It writes a sum over every coefficient (and
+// bound), so that the compiler keeps all of the contraction, and depth 1: no root, no shading.
+void contractionOnly(REAL c[MAX_COEFFS], REAL cv[MAX_COEFFS], float bound) {
+  REAL sum = REAL(0.0);
+  for (int k = 0; k < MAX_COEFFS; ++k) sum += c[k] + cv[k];
+  outRoot = vec4(-1.0, float(sum), bound, 0.0);
+  gl_FragDepth = 1.0;
+}
+#endif
+
 void main() {
   int p, q;
   float u, v;
@@ -65,6 +77,12 @@ void main() {
 #if REAL_IS_DOUBLE
   contractBoth(uT, p, q, c, cv);
   boundContract(uBound, 0, p, q, uBoundUnit, bound);
+#if CONTRACTION_ONLY
+  float boundSum = 0.0;
+  for (int k = 0; k < MAX_COEFFS; ++k) boundSum += AT(bound, k);
+  contractionOnly(c, cv, boundSum);
+  return;
+#endif
   float span = 1.0; // a width in w is span times the width in w'
   float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
   REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(delta), uMaxSteps,
@@ -89,6 +107,12 @@ void main() {
       continue;           // not in this half: the other decides
     }
     contractCertified(uT, uBound, uBandN, 0, 0, column, q, uBoundUnit, c, cv, bound);
+#if CONTRACTION_ONLY
+    float boundSum = 0.0;
+    for (int k = 0; k < MAX_COEFFS; ++k) boundSum += AT(bound, k);
+    contractionOnly(c, cv, boundSum);
+    return;
+#endif
     window = here;
     span = here.y - here.x;
     root = certifiedFirstRoot(c, REAL(local.x), REAL(local.y), bound, REAL(uTolerance / span), REAL(delta / span),
@@ -111,6 +135,10 @@ void main() {
 #else
   const float span = 1.0;
   contractBoth(uT, p, q, c, cv);
+#if CONTRACTION_ONLY
+  contractionOnly(c, cv, 0.0);
+  return;
+#endif
   REAL root = firstRoot(c, REAL(clip.x), REAL(clip.y), REAL(uTolerance), REAL(uZeroRelative), uMaxSteps);
 #endif
   if (root < REAL(0.0)) {

@@ -140,7 +140,7 @@ if "$sc" --version -v | grep -q 'GL=ON'; then
   expect 2 "--precision: fast not in" bench --precision float,fast
   # --passes: "GPU" by pass. Plain float has a column pass and no certified start; certified float
   # (fp64 hidden: no first frame in double) the CPU's start and no column pass; both a root pass.
-  pass_field() { sed -n "s/^#   passes of $1, ms per frame: .*$2 \([0-9.]*\),.*/\1/p" "$tmp/out"; }
+  pass_field() { sed -n "s/^#   passes of $1, ms per frame: .*$2 \([0-9.]*\)[,)]* .*/\1/p" "$tmp/out"; }
   MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64 \
     expect 0 "#   passes of barth-sextic@auto, ms per frame: column" bench --passes --precision float,auto \
     --frames 2 --surfaces barth-sextic --gpu-sizes 96
@@ -149,6 +149,9 @@ if "$sc" --version -v | grep -q 'GL=ON'; then
   check "auto: the CPU's start" awk "BEGIN { exit !($(pass_field barth-sextic@auto start) > 0) }"
   check "auto: no column pass" test "$(pass_field barth-sextic@auto column)" = 0.00
   check "auto: a root pass" awk "BEGIN { exit !($(pass_field barth-sextic@auto root) > 0) }"
+  # The root pass split in two: up to its contraction, and the finder (the rest).
+  check "auto: a contraction" awk "BEGIN { exit !($(pass_field barth-sextic@auto contraction) > 0) }"
+  check "float: a contraction" awk "BEGIN { exit !($(pass_field barth-sextic@float contraction) > 0) }"
   check "a GL option: no estimate" bash -c "! grep -q 'auto: software' '$tmp/err'"
 else
   with_gl=0

@@ -91,6 +91,26 @@ TEST(GpuShaders, LogParsingHandlesMesaAndNvidiaFormats) {
   EXPECT_NE(nv.find("  > 3 | line three"), std::string::npos) << nv;
 }
 
+// Mesa 22.3 reports some errors found after parsing in source string 0 (the preamble), at the
+// right line of an unknown file: the report then names the file whose line names the
+// identifier the message quotes (else the first line that names it anywhere).
+TEST(GpuShaders, LogInNoFilePointsAtTheLineNamingItsIdentifier) {
+  const gl::ShaderFile a{"shaders/a.glsl", "uniform float uScale;\n// kHalf below\n"};
+  const gl::ShaderFile b{"shaders/b.glsl", "void f() {}\nconst float kHalf = uScale * 0.5;\nvoid main() {}\n"};
+  const std::string message = "error: initializer of const variable `kHalf' must be a constant expression";
+  const std::string mesa = gl::describeShaderLog("0:2(19): " + message, {&a, &b}, {}, "fragment");
+  EXPECT_NE(mesa.find("shaders/b.glsl:2: " + message + " (the driver named no file: the line that names it)"),
+            std::string::npos)
+      << mesa;
+  EXPECT_NE(mesa.find("  > 2 | const float kHalf = uScale * 0.5;"), std::string::npos) << mesa;
+  const std::string noLine = gl::describeShaderLog("0:0(0): " + message, {&b, &a}, {}, "fragment");
+  EXPECT_NE(noLine.find("shaders/b.glsl:2: " + message), std::string::npos) << noLine;
+  const std::string unnamed = gl::describeShaderLog("0:0(0): error: too many uniforms", {&a, &b}, {}, "fragment");
+  EXPECT_NE(unnamed.find("(fragment shader preamble: #version and the defines below) error: too many uniforms"),
+            std::string::npos)
+      << unnamed;
+}
+
 } // namespace
 } // namespace sc
 

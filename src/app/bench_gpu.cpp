@@ -10,15 +10,23 @@
 // shares of the image's rays (GpuRenderer::repair), over all frames; "repair": the ms of "GPU"
 // spent reading the marks back and redoing those rays; "-" where the precision does not
 // certify; "double": the share of frames certified in double (auto with fast fp64: a scene's
-// first frame, and the frames where float redid too many rays). "tile": the side in pixels of the hierarchical frustum form's screen tiles ("off":
-// none), "empty": the share of tiles with no surface, "tiles": the ms of "F+G" spent on them.
+// first frame, and the frames where float redid too many rays); "halves": the share of rays
+// certified float decided only on the halves of their band window (a second or third
+// contraction and search on the GPU; GpuRenderer::countHalves). "tile": the side in pixels of
+// the hierarchical frustum form's screen tiles ("off": none), "empty": the share of tiles with
+// no surface, "tiles": the ms of "F+G" spent on them.
 // With --sweep (3 degrees or more), the exponent p of ms = a (d+1)^p fitted to the frame and to
 // the GPU passes. With --precision a,b (an A/B in one run) or --rounds N, each scene runs on
 // each precision in turn, N times, a row each, then a "#" line with min and median wall ms.
 // With --passes, after each row a "#" line splits "GPU" by pass (GpuRenderer::setPassTiming):
 // the column pass, the CPU's certified start ("start": clip intervals, banded columns or
 // bounds, uploaded), the root pass, the repair (marks read back, rays redone on the CPU) and
-// the shading pass; "other" is what is left of "GPU" (the marks query, state changes).
+// the shading pass; "other" is what is left of "GPU" (the marks query, state changes). The
+// root pass is split in two by drawing it once more, first, only up to its (first)
+// contraction (gpu::Pass::Contraction; not in "GPU"): "contraction" is that pass (the pixel's
+// clip interval, tile range, band window and the contraction with its bound), "finder" the
+// rest of the root pass (the root finder, the halves' second and third contraction, the
+// output).
 #include "app/exit_codes.h"
 #include "app/gallery.h"
 #include "app/gpu_session.h"
@@ -41,7 +49,7 @@ namespace {
 
 struct Totals {
   double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0, repair = 0, wall = 0, tiles = 0, empty = 0;
-  double column = 0, start = 0, root = 0, shade = 0; // --passes
+  double column = 0, start = 0, root = 0, contraction = 0, shade = 0; // --passes
   int tileSize = 0;
   int doubleFrames = 0; // certified in double (GpuRenderer::chooseCertifiedPrecision)
   RenderStats certified;
@@ -58,19 +66,21 @@ struct Totals {
     column += s.columnPassSeconds;
     start += s.boundSeconds;
     root += s.rootPassSeconds;
+    contraction += s.contractionPassSeconds;
     shade += s.shadePassSeconds;
     wall += seconds;
     certified.rays += s.rays;
     certified.repaired += s.repaired;
     certified.undecided += s.undecided;
+    certified.halves += s.halves;
     doubleFrames += s.certifiedInDouble ? 1 : 0;
   }
 };
 
 void printHeader() {
-  std::printf("%-20s %4s %10s %5s %6s %8s %8s %8s %8s %8s %8s %9s %8s %8s %9s %9s %8s %7s\n", "surface", "deg",
+  std::printf("%-20s %4s %10s %5s %6s %8s %8s %8s %8s %8s %8s %9s %8s %8s %9s %9s %8s %7s %9s\n", "surface", "deg",
               "size", "tile", "empty", "first", "F+G", "tiles", "upload", "GPU", "frame", "readback", "wall", "FPS",
-              "repaired", "undecided", "repair", "double");
+              "repaired", "undecided", "repair", "double", "halves");
 }
 
 void printRow(const std::string& name, int degree, int w, int h, const Totals& t, int frames, bool certified) {
@@ -82,9 +92,10 @@ void printRow(const std::string& name, int degree, int w, int h, const Totals& t
               1e3 * t.fg / n, 1e3 * t.tiles / n, 1e3 * t.upload / n, 1e3 * t.gpu / n, 1e3 * frame, 1e3 * t.readback / n,
               1e3 * t.wall / n, n / t.wall);
   if (certified)
-    std::printf(" %8.3f%% %8.4f%% %8.1f %6.0f%%\n", 100.0 * t.certified.repairedFraction(),
-                100.0 * t.certified.undecidedFraction(), 1e3 * t.repair / n, 100.0 * t.doubleFrames / n);
-  else std::printf(" %9s %9s %8s %7s\n", "-", "-", "-", "-");
+    std::printf(" %8.3f%% %8.4f%% %8.1f %6.0f%% %8.3f%%\n", 100.0 * t.certified.repairedFraction(),
+                100.0 * t.certified.undecidedFraction(), 1e3 * t.repair / n, 100.0 * t.doubleFrames / n,
+                100.0 * t.certified.halvesFraction());
+  else std::printf(" %9s %9s %8s %7s %9s\n", "-", "-", "-", "-", "-");
   std::fflush(stdout);
 }
 
@@ -92,8 +103,10 @@ void printRow(const std::string& name, int degree, int w, int h, const Totals& t
 void printPasses(const std::string& name, const Totals& t, int frames) {
   const double k = 1e3 / frames;
   const double other = t.gpu - t.column - t.start - t.root - t.repair - t.shade;
-  std::printf("#   passes of %s, ms per frame: column %.2f, start %.2f, root %.2f, repair %.2f, shade %.2f, other %.2f\n",
-              name.c_str(), k * t.column, k * t.start, k * t.root, k * t.repair, k * t.shade, k * other);
+  std::printf("#   passes of %s, ms per frame: column %.2f, start %.2f, root %.2f (contraction %.2f, finder %.2f), "
+              "repair %.2f, shade %.2f, other %.2f\n",
+              name.c_str(), k * t.column, k * t.start, k * t.root, k * t.contraction, k * (t.root - t.contraction),
+              k * t.repair, k * t.shade, k * other);
   std::fflush(stdout);
 }
 
@@ -217,7 +230,10 @@ void benchAll(const GpuBenchOptions& o) {
   std::vector<std::unique_ptr<GpuRenderer>> renderers;
   for (const std::string& precision : o.precisions)
     renderers.push_back(std::make_unique<GpuRenderer>(parsePrecision(precision)));
-  for (auto& r : renderers) r->setPassTiming(o.passes);
+  for (auto& r : renderers) {
+    r->setPassTiming(o.passes);
+    r->setCountHalves(true); // the "halves" column
+  }
   GpuRenderer& renderer = *renderers.front();
   if (o.compositing) {
     benchCompositing(renderer, o);

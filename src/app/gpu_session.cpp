@@ -18,6 +18,7 @@ public:
     m_context = openHeadlessContext(choice.gl, choice.glDebug);
     try {
       m_gpu.emplace(parsePrecision(choice.precision));
+      m_gpu->setCountHalves(choice.countHalves);
     } catch (const gl::GlError& e) {
       throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
     }

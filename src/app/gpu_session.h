@@ -18,6 +18,7 @@ struct RendererChoice {
   std::string precision = "auto";
   bool glDebug = false;        // --gl-debug: the driver's KHR_debug messages on stderr
   bool glOptionsGiven = false; // --gl, --precision or --gl-debug given: auto means the GPU
+  bool countHalves = false;    // -v: RenderStats::halves in every frame (GpuRenderer::setCountHalves)
   int frames = 1;              // frames the command will render (auto weighs GL's start-up by them)
 };
 

@@ -66,6 +66,7 @@ public:
   }
 
   int run() override {
+    m_choice.countHalves = m_verbose;
     // Options that only the GPU renderer reads: given, auto means the GPU.
     m_choice.glOptionsGiven = m_sub->count("--gl") + m_sub->count("--precision") + m_sub->count("--gl-debug") > 0;
     const Scene scene = m_scene.resolve();
@@ -153,6 +154,8 @@ private:
                    session.used() == "gpu" ? (result.stats.certifiedInDouble ? " in double" : " in float") : "",
                    result.stats.rays, 100.0 * result.stats.repairedFraction(),
                    100.0 * result.stats.undecidedFraction());
+      if (result.stats.halves > 0)
+        std::fprintf(stderr, ", %.4f%% decided on the halves of their band window", 100.0 * result.stats.halvesFraction());
       // Counted by the CPU renderer only.
       if (result.stats.rootSteps > 0)
         std::fprintf(stderr, ", %.2f subdivision steps a ray",

@@ -1,8 +1,10 @@
 #include "gl/program.h"
 
+#include <ostream>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace sc::gl {
 
@@ -35,6 +37,38 @@ std::string infoLog(GLuint object, bool program) {
 
 const char* stageName(GLenum type) { return type == GL_VERTEX_SHADER ? "vertex" : "fragment"; }
 
+// The offending line with two lines of context either side.
+void printContext(std::ostream& out, const ShaderFile& f, int lineNo) {
+  for (int l = std::max(1, lineNo - 2); l <= lineNo + 2; ++l) {
+    const std::string text = lineOf(f.text, l);
+    if (text.empty() && l > lineNo) break;
+    out << (l == lineNo ? "  > " : "    ") << l << " | " << text << "\n";
+  }
+}
+
+// Where a message the driver placed in no file (source string 0, the preamble) names an
+// identifier: Mesa 22.3 reports "initializer of const variable `k' must be a constant
+// expression" at 0:LINE, the right line of an unknown file. The file whose line `lineNo` has
+// that identifier as a whole word, else the first line of any file that has it, as (file
+// index, line); (-1, lineNo) when the message quotes none or no file has it. Line comments
+// do not count.
+std::pair<int, int> lineNaming(const std::string& message, int lineNo, const std::vector<const ShaderFile*>& files) {
+  static const std::regex kQuoted(R"([`'"]([A-Za-z_][A-Za-z0-9_]*)')");
+  std::smatch q;
+  if (!std::regex_search(message, q, kQuoted)) return {-1, lineNo};
+  const std::regex word("\\b" + q[1].str() + "\\b");
+  const auto names = [&](const std::string& text) { return std::regex_search(text.substr(0, text.find("//")), word); };
+  for (std::size_t i = 0; i < files.size(); ++i)
+    if (names(lineOf(files[i]->text, lineNo))) return {static_cast<int>(i), lineNo};
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::istringstream in(files[i]->text);
+    std::string text;
+    for (int l = 1; std::getline(in, text); ++l)
+      if (names(text)) return {static_cast<int>(i), l};
+  }
+  return {-1, lineNo};
+}
+
 } // namespace
 
 std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files,
@@ -50,19 +84,21 @@ std::string describeShaderLog(const std::string& log, const std::vector<const Sh
       out << line << "\n";
       continue;
     }
-    const int fileIndex = std::stoi(m[1]) - 1;
-    const int lineNo = std::stoi(m[2]);
+    int fileIndex = std::stoi(m[1]) - 1;
+    int lineNo = std::stoi(m[2]);
+    const std::string message = m[3];
+    std::string note;
+    if (fileIndex < 0) { // in no file: the line that names what it quotes
+      std::tie(fileIndex, lineNo) = lineNaming(message, lineNo, files);
+      note = " (the driver named no file: the line that names it)";
+    }
     if (fileIndex < 0 || fileIndex >= static_cast<int>(files.size())) {
-      out << "(" << stage << " shader preamble) " << m[3] << "\n";
+      out << "(" << stage << " shader preamble: #version and the defines below) " << message << "\n";
       continue;
     }
     const ShaderFile& f = *files[static_cast<std::size_t>(fileIndex)];
-    out << f.name << ":" << lineNo << ": " << m[3] << "\n";
-    for (int l = std::max(1, lineNo - 2); l <= lineNo + 2; ++l) {
-      const std::string text = lineOf(f.text, l);
-      if (text.empty() && l > lineNo) break;
-      out << (l == lineNo ? "  > " : "    ") << l << " | " << text << "\n";
-    }
+    out << f.name << ":" << lineNo << ": " << message << note << "\n";
+    printContext(out, f, lineNo);
   }
   out << "GLSL " << version << ", " << stage << " shader; defines:";
   for (const auto& [k, v] : defines) out << " " << k << "=" << v;

@@ -91,6 +91,7 @@ struct RenderStats {
   double columnPassSeconds = 0.0;
   double boundSeconds = 0.0;
   double rootPassSeconds = 0.0;
+  double contractionPassSeconds = 0.0; // root.frag up to its contraction alone (not in gpuSeconds)
   double shadePassSeconds = 0.0;
   double raySeconds = 0.0;             // contraction, root finding and shading for all pixels
   double estimatedRelativeError = 0.0; // of the frustum form (FrustumForm::estimatedRelativeError)
@@ -111,6 +112,7 @@ struct RenderStats {
   bool certified = false;
   bool certifiedInDouble = false; // GPU, certified: this frame's programs ran in double (else float)
   double repairedFraction() const { return rays > 0 ? static_cast<double>(repaired) / static_cast<double>(rays) : 0.0; }
+  double halvesFraction() const { return rays > 0 ? static_cast<double>(halves) / static_cast<double>(rays) : 0.0; }
   double undecidedFraction() const {
     return rays > 0 ? static_cast<double>(undecided) / static_cast<double>(rays) : 0.0;
   }

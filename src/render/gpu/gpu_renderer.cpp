@@ -154,7 +154,7 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass p
 // root.frag over the clip volume's outline (core/clip_outline.h), into roots cleared to "no
 // root" and depth cleared to 1; root.frag writes depth 0 where it finds a root. Then the depth
 // test for shade.frag, drawn at depth 0.5 (fullscreen.vert): GL_GREATER, no writes.
-void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height) {
+void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height, gpu::Pass pass) {
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.rootFbo.id());
   gl::gl.Viewport(0, 0, width, height);
   const float noRoot[] = {-1.0f, 0.0f, 0.0f, 0.0f}, far = 1.0f;
@@ -163,7 +163,8 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
   gl::gl.DepthMask(GL_TRUE);
   gl::gl.ClearBufferfv(GL_DEPTH, 0, &far);
   gl::gl.DepthFunc(GL_ALWAYS);
-  gl::Program& root = program(m_rootPrograms, gpu::Pass::Root, req.degree, false);
+  gl::Program& root =
+      program(pass == gpu::Pass::Contraction ? m_contractionPrograms : m_rootPrograms, pass, req.degree, false);
   root.use();
   bindTexture(0, m_tRows, root.uniform("uT"));
   if (certified()) setCertifiedUniforms(root, map, req.degree);
@@ -243,14 +244,20 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   // it could not decide, redone on the CPU.
   if (certified()) uploadBound(map, width, height, req.degree);
   passDone(stats.boundSeconds, false);
-  drawRootPass(req, map, width, height);
+  double contraction = 0.0; // the root pass up to its contraction, timed apart and left out of gpuSeconds
+  if (m_passTiming) {
+    drawRootPass(req, map, width, height, gpu::Pass::Contraction);
+    passDone(contraction, true);
+    stats.contractionPassSeconds += contraction;
+  }
+  drawRootPass(req, map, width, height, gpu::Pass::Root);
   passDone(stats.rootPassSeconds, true);
   if (certified()) {
     stats.certified = true;
     stats.certifiedInDouble = usesDouble(req.degree);
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
-    if (weighsPrecision(req) && !usesDouble(req.degree))
+    if ((weighsPrecision(req) || m_countHalves) && localBounds(req.degree))
       stats.halves = countHalves(req.degree); // noteCertifiedFrame weighs them
   }
   lap = Clock::now(); // the repair times itself (repairSeconds)
@@ -272,7 +279,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   // frame), so the GPU time is the wall time of the passes up to glFinish.
   gl::gl.Finish();
   passDone(stats.shadePassSeconds, true);
-  stats.gpuSeconds += secondsSince(t0);
+  stats.gpuSeconds += secondsSince(t0) - contraction;
   stats.gpuFirstUse = stats.gpuFirstUse || m_builtProgram;
   throwIfError("drawing the frustum-form passes");
 }

@@ -69,6 +69,10 @@ public:
   // pass from overlapping the next (on llvmpipe they do not overlap anyway: surfcast bench
   // --passes).
   void setPassTiming(bool on) { m_passTiming = on; }
+  // Count the rays certified float decided on the halves of their band window
+  // (RenderStats::halves) in every frame, not only where auto weighs them: one more depth query
+  // a frame (surfcast render -v, surfcast bench).
+  void setCountHalves(bool on) { m_countHalves = on; }
   // Whether frames are certified (GpuPrecision::Auto).
   bool certified() const { return m_precision == GpuPrecision::Auto; }
   // The highest degree the renderer draws: the formula language's limit, 40 (Mesa 22.3's
@@ -92,7 +96,8 @@ private:
 
   gl::Program& program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers);
   void drawClipOutline(gl::Program& p, const FrustumMap& map);
-  void drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height);
+  // pass: Root, or Contraction (root.frag up to its contraction: setPassTiming's split).
+  void drawRootPass(const RenderRequest& req, const FrustumMap& map, int width, int height, gpu::Pass pass);
   void uploadBases(int width, int height, int degree);
   int pack(int degree) const { return usesDouble(degree) ? 2 : 4; }
   // KP: texels per row of (d+1) coefficients, ceil((d+1) / PACK).
@@ -170,6 +175,7 @@ private:
   int m_targetGeneration = 0; // counts m_target's rebuilds: the targets that attach its textures follow it
   int m_compositeGeneration = -1, m_nearestGeneration = -1;
   std::map<int, gl::Program> m_columnPrograms, m_rootPrograms, m_markPrograms, m_shadePrograms;
+  std::map<int, gl::Program> m_contractionPrograms; // gpu::Pass::Contraction, with pass timing only
   gl::Query m_marksQuery; // certified: whether any ray was marked (marks.frag)
   gl::Query m_halvesQuery; // certified float: how many rays the band windows' halves decided
   gl::VertexArray m_vao;
@@ -213,6 +219,7 @@ private:
   int m_maxBufferTexels = 0;   // GL_MAX_TEXTURE_BUFFER_SIZE
   bool m_builtProgram = false; // since the last render() began
   bool m_passTiming = false;
+  bool m_countHalves = false;
   int m_maxUniformBlockSize = 0;
 };
 

@@ -39,7 +39,8 @@ const PassFiles& passFiles(Pass pass) {
   case Pass::Nearest: return nearest;
   case Pass::Probe: return probe;
   case Pass::Column: return column;
-  case Pass::Root: return root;
+  case Pass::Root:
+  case Pass::Contraction: return root;
   case Pass::Marks: return marks;
   case Pass::Shade: break;
   }
@@ -63,6 +64,7 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"SURFACES", std::to_string(c.surfaces)},
           {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
           {"NEAREST", c.nearest ? "1" : "0"},
+          {"CONTRACTION_ONLY", c.contractionOnly ? "1" : "0"},
           {"MAX_LAYERS", std::to_string(kMaxLayers)},
           {"OPAQUE_ENOUGH", std::to_string(kOpaqueEnough)},
           {"CROSSING_TIE", std::to_string(kCrossingTie)},
@@ -73,8 +75,10 @@ gl::Defines passDefines(const ProgramConfig& c) {
 gl::Program buildPass(Pass pass, const ProgramConfig& config) {
   const PassFiles& files = passFiles(pass);
   std::vector<std::string> fragment(files.fragment.begin(), files.fragment.end());
-  return gl::Program::build({{GL_VERTEX_SHADER, {files.vertex}}, {GL_FRAGMENT_SHADER, fragment}}, passDefines(config),
-                            config.inDouble ? gl::kGlslVersionDouble : gl::kGlslVersion);
+  ProgramConfig c = config;
+  c.contractionOnly = pass == Pass::Contraction;
+  return gl::Program::build({{GL_VERTEX_SHADER, {files.vertex}}, {GL_FRAGMENT_SHADER, fragment}}, passDefines(c),
+                            c.inDouble ? gl::kGlslVersionDouble : gl::kGlslVersion);
 }
 
 } // namespace sc::gpu

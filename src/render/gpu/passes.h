@@ -30,6 +30,9 @@ enum class Pass {
   Probe,     // probe.frag, for the tests only: the root finder on rows of coefficients
   Composite, // composite.frag over the clip outline: all crossings of several surfaces, blended
   Nearest,   // nearest.frag, once per surface: the nearest root of several opaque surfaces
+  // root.frag with CONTRACTION_ONLY 1: up to its first contraction, no finder (surfcast bench
+  // --passes: the root pass's time split into contraction and root finding)
+  Contraction,
 };
 
 struct PassFiles {
@@ -53,6 +56,7 @@ struct ProgramConfig {
   int surfaces = 1;         // SURFACES (composite.frag)
   bool rootLayers = false;  // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
   bool nearest = false;     // NEAREST (shade.frag: the surface and material of nearest.frag's root)
+  bool contractionOnly = false; // CONTRACTION_ONLY (root.frag; buildPass sets it for Pass::Contraction)
 };
 
 gl::Defines passDefines(const ProgramConfig& config);
