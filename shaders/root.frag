@@ -95,17 +95,23 @@ void main() {
   // what they cost (the compact formula at 512² without fp64, one frame: degree 32 59% of the
   // rays to the CPU, 11.9 s, without them, 41%, 13.9 s, with; degree 36 61%, 16.6 s, and
   // 53%, 21.4 s).
+  // HALVES_FIRST (GpuRenderer::halvesFirst): from degree 13 the halves alone, left then right,
+  // without the whole: there the search on the whole window took so many more steps than on a
+  // half that two halves cost less than one whole (wall ms a frame, 512² without fp64: the
+  // compact formula at degree 16 195 -> 124, 20 326 -> 239, 28 653 -> 347), where at degree 6
+  // and below most rays would pay for both (Barth: 44 -> 77 ms, 56% of its rays on the right).
   float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
   float span = 1.0;
   REAL root = REAL(-1.0);
-  for (int i = 0; i < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++i) {
-    int column = ((q / uBandRows) * BAND_WINDOWS + i) * uImageSize.x + p;
+  certain = true;
+  int band = (q / uBandRows) * BAND_WINDOWS;
+  vec2 whole = texelFetch(uBandWindow, band * uImageSize.x + p).xy;
+  if (!(whole.x < whole.y && clip.x < whole.y && whole.x < clip.y)) return; // the ray misses the band's window
+  for (int i = HALVES_FIRST; i < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++i) {
+    int column = (band + i) * uImageSize.x + p;
     vec2 here = texelFetch(uBandWindow, column).xy;
     vec2 local = clamp((clip - here.x) / (here.y - here.x), 0.0, 1.0);
-    if (!(here.x < here.y && local.x < local.y)) {
-      if (i == 0) return; // no ray of the band, or not this one, meets the clip volume
-      continue;           // not in this half: the other decides
-    }
+    if (!(here.x < here.y && local.x < local.y)) continue; // not in this half: the other decides
     contractCertified(uT, uBound, uBandN, 0, 0, column, q, uBoundUnit, c, cv, bound);
 #if CONTRACTION_ONLY
     float boundSum = 0.0;
@@ -119,12 +125,15 @@ void main() {
                               uMaxSteps, certain);
     if (i == 0 ? certain : !certain || root >= REAL(0.0)) break; // decided, or a half could not
     // Here the whole window left the ray uncertain, or the left half holds no root, for certain.
-    // Such rays keep depths of their own, 0.125 with a root and 0.875 without (shade.frag's test
-    // passes below 0.5), which GpuRenderer::countHalves counts: they cost the GPU a second or
-    // third contraction and search, and where fp64 is as fast as float, auto weighs them as it
-    // weighs the CPU's repairs (noteCertifiedFrame).
-    rootDepth = 0.125;
-    missDepth = 0.875;
+    // After the whole, such rays keep depths of their own, 0.125 with a root and 0.875 without
+    // (shade.frag's test passes below 0.5), which GpuRenderer::countHalves counts: they cost the
+    // GPU a second or third contraction and search, and where fp64 is as fast as float, auto
+    // weighs them as it weighs the CPU's repairs (noteCertifiedFrame). With HALVES_FIRST the
+    // right half is the ordinary cost, and no ray keeps those depths.
+    if (HALVES_FIRST == 0) {
+      rootDepth = 0.125;
+      missDepth = 0.875;
+    }
   }
 #endif
   if (!certain) {

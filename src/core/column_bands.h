@@ -38,7 +38,9 @@ namespace sc {
 // the root are of the root's own size. The CPU twin (LocalBound<float>) at 256² on rays
 // restricted in long double: uncertain 35.6% -> 0.77% of Endraß's rays with two halves, Sarti's
 // 24.9% -> 0.33% (the start bound E itself barely matters: with E = 0, 38.0% and 28.5%).
-// root.frag tries the halves only where the whole window leaves a ray uncertain.
+// root.frag tries the halves only where the whole window leaves a ray uncertain, and from
+// degree 13 the halves alone (HALVES_FIRST: there the whole window's search took more steps
+// than both halves').
 inline constexpr int kBandWindows = 3;
 
 struct ColumnBands {

@@ -130,6 +130,9 @@ void GpuRenderer::noteCertifiedFrame(const RenderStats& stats, int width, int he
 // lib/certified_root.glsl says why not in double and not from degree 32.
 bool GpuRenderer::localBounds(int d) const { return !usesDouble(d) && d <= kLocalBoundsMaxDegree; }
 
+// root.frag says why from degree 13.
+bool GpuRenderer::halvesFirst(int d) const { return localBounds(d) && d >= kHalvesFirstMinDegree; }
+
 gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers) {
   const bool useDouble = usesDouble(degree);
   const int key = 4 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0);
@@ -144,6 +147,7 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass p
   config.inDouble = useDouble;
   config.certified = certified();
   config.localBounds = localBounds(degree);
+  config.halvesFirst = halvesFirst(degree);
   config.gInBlock = coefficientsInUniformBlock(degree);
   m_builtProgram = true;
   gl::Program p = gpu::buildPass(pass, config);

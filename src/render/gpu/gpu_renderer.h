@@ -65,6 +65,9 @@ public:
   // Whether the certified programs of degree d carry a bound per coefficient (LOCAL_BOUNDS).
   bool localBounds(int d) const;
   static constexpr int kLocalBoundsMaxDegree = 31;
+  // Whether root.frag searches the band windows' halves without trying the whole (HALVES_FIRST).
+  bool halvesFirst(int d) const;
+  static constexpr int kHalvesFirstMinDegree = 13;
   // Time each GL pass (RenderStats::columnPassSeconds, ..): glFinish after each, which keeps a
   // pass from overlapping the next (on llvmpipe they do not overlap anyway: surfcast bench
   // --passes).

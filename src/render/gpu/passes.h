@@ -52,6 +52,7 @@ struct ProgramConfig {
   bool inDouble = false; // REAL_IS_DOUBLE
   bool certified = false;
   bool localBounds = false; // LOCAL_BOUNDS (certified: a bound per coefficient; GpuRenderer::localBounds)
+  bool halvesFirst = false; // HALVES_FIRST (certified float: the band windows' halves without the whole)
   bool gInBlock = false;    // G_IN_BLOCK
   int surfaces = 1;         // SURFACES (composite.frag)
   bool rootLayers = false;  // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
