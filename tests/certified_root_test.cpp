@@ -218,12 +218,13 @@ TEST(CertifiedRoot, PerCoefficientBoundsAreExactAndDecideMore) {
 }
 
 // mostSignChanges against every assignment of +, - and 0 to the uncertain coefficients
-// (|c_k| <= E_k), on all 3^8 sign patterns of degree 7 (a certain +, a certain -, uncertain).
+// (|c_k| <= E_k), on all 3^8 sign patterns of degree 7 (a certain +, a certain -, uncertain);
+// and isolatedBySigns, the finders' test, against a bracket whose worst case is one change.
 TEST(CertifiedRoot, MostSignChangesIsTheWorstCaseOverTheUncertainSigns) {
   constexpr int d = 7, n = d + 1;
   certified::LocalBound<float, kMaxBernsteinDegree + 1> bound;
   for (int k = 0; k < n; ++k) bound.e[static_cast<std::size_t>(k)] = 0.5;
-  int patterns = 0;
+  int patterns = 0, isolating = 0;
   for (int code = 0; code < 2187; ++code) { // the kinds of c_0 .. c_6 in base 3; high: c_7's
     for (int high = 0; high < 3; ++high) {
       int kinds[n], rest = code;
@@ -242,10 +243,17 @@ TEST(CertifiedRoot, MostSignChangesIsTheWorstCaseOverTheUncertainSigns) {
         worst = std::max(worst, changes);
       }
       ASSERT_EQ(certified::mostSignChanges(c, d, bound), worst) << "pattern " << code << " " << high;
+      // What the finders test for isolation: a bracket (c_0, c_d certain, opposite) whose worst is 1.
+      const bool bracket = kinds[0] != 2 && kinds[d] != 2 && kinds[0] != kinds[d];
+      ASSERT_EQ(certified::isolatedBySigns(c, d, bound), bracket && worst == 1) << "pattern " << code << " " << high;
+      isolating += bracket && worst == 1 ? 1 : 0;
       ++patterns;
     }
   }
   EXPECT_EQ(patterns, 6561);
+  // c_0's sign, then the change: between two certain neighbours (7 places) or across one uncertain
+  // coefficient (6).
+  EXPECT_EQ(isolating, 2 * (7 + 6));
 }
 
 // A ray whose polygon crosses zero at a coefficient within its bound (an Endraß octic ray at

@@ -99,21 +99,24 @@ bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
 }
 
 #if LOCAL_BOUNDS
-// The most sign changes any exact coefficients within the bounds can have (core/certified_root.h's
-// mostSignChanges: an uncertain coefficient may be positive, negative or zero). A bracket with 1
-// holds exactly one root (Descartes' rule for Bernstein coefficients), also where the
-// coefficient next to the change is within its bound of zero, as it is near most roots.
-int mostSignChanges(REAL c[MAX_COEFFS], BOUND(e)) {
-  const int none = -4 * MAX_COEFFS; // unreachable
-  int plus = none, minus = none, start = 0;
-  for (int k = 0; k <= MAX_DEGREE; ++k) {
-    int s = signOf(c[k], REAL(e[k]));
-    int toPlus = max(max(plus, minus + 1), start), toMinus = max(max(minus, plus + 1), start);
-    plus = s >= 0 ? toPlus : none;
-    minus = s <= 0 ? toMinus : none;
-    start = s != 0 ? none : start;
+// Whether c, a bracket, holds exactly one root for any exact coefficients within the bounds
+// (core/certified_root.h's isolatedBySigns: c_0, c_d of certain, opposite signs and at most one
+// sign change over every choice of the uncertain ones, Descartes' rule for Bernstein
+// coefficients), also where the coefficient next to the change is within its bound of zero, as
+// it is near most roots. The pattern: t_k = s_k s_0 non-increasing with at most one 0 (s_k the
+// certain sign, 0 where uncertain). Written so rather than as the two-state walk over the
+// signs (mostSignChanges): about half its operations a step.
+bool isolatedBySigns(REAL c[MAX_COEFFS], BOUND(e)) {
+  int s0 = signOf(c[0], REAL(e[0]));
+  bool isolated = s0 != 0 && signOf(c[MAX_DEGREE], REAL(e[MAX_DEGREE])) == -s0;
+  int zeros = 0, last = 1;
+  for (int k = 1; k <= MAX_DEGREE; ++k) {
+    int t = signOf(c[k], REAL(e[k])) * s0;
+    isolated = isolated && t <= last;
+    zeros += t == 0 ? 1 : 0;
+    last = t;
   }
-  return max(max(plus, minus), start);
+  return isolated && zeros <= 1;
 }
 
 // root_finder.glsl's firstPolygonZero with a threshold per coefficient (GLSL has no generic
@@ -212,7 +215,7 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
         break;
       }
 #if LOCAL_BOUNDS
-      if (bracket && mostSignChanges(c, e) == 1) { isolated = true; break; }
+      if (isolatedBySigns(c, e)) { isolated = true; break; } // a bracket, one change at most
 #else
       if (bracket && certainSignChanges(c, e) == 1) { isolated = true; break; }
 #endif

@@ -168,6 +168,28 @@ template <class Real, class Bound>
   return std::max({plus, minus, none});
 }
 
+// Whether c, a bracket, isolates one root for any exact coefficients within the bounds: c_0 and
+// c_d of certain, opposite signs and mostSignChanges 1, in the pattern that amounts to (what the
+// finders test: fewer operations a step than the two-state walk; the test checks the two agree
+// on every pattern). With t_k = s_k s_0 (s_k the certain sign, 0 where uncertain): t runs
+// 1 .. 1, at most one 0, then −1 .. −1 (non-increasing, t_d = −1). Any other pattern lets
+// exact coefficients change sign three times: two uncertain ones between the runs (+ ? ? −
+// can be + − + −), one inside a run (+ ? + −), or a run that comes back (+ − + −).
+template <class Real, class Bound>
+[[gnu::always_inline]] inline bool isolatedBySigns(const Real* c, int d, const Bound& bound) {
+  using P = WorkingPrecision<Real>;
+  const int s0 = sign(P::value(c[0]), bound.at(0));
+  bool isolated = s0 != 0 && sign(P::value(c[d]), bound.at(d)) == -s0;
+  int zeros = 0, last = 1;
+  for (int k = 1; k <= d; ++k) {
+    const int t = sign(P::value(c[k]), bound.at(k)) * s0;
+    isolated = isolated && t <= last;
+    zeros += t == 0 ? 1 : 0;
+    last = t;
+  }
+  return isolated && zeros <= 1;
+}
+
 // In place: c becomes the part on [t, 1], left the part on [0, t]. The GLSL twin's order.
 template <class Real> [[gnu::always_inline]] inline void split(Real* c, int d, double t, Real* left) {
   using P = WorkingPrecision<Real>;
@@ -335,7 +357,7 @@ template <class Real, int N, class Bound>
       }
       if constexpr (Bound::kMostSignChanges) {
         allCertain = true; // the bracket's one root is alone in it: all that the pinning needs
-        if (bracket && mostSignChanges(c.data(), d, e) == 1) {
+        if (isolatedBySigns(c.data(), d, e)) { // bracket && mostSignChanges == 1
           isolated = true;
           break;
         }
