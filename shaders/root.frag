@@ -97,9 +97,10 @@ void main() {
   // 53%, 21.4 s).
   // HALVES_FIRST (GpuRenderer::halvesFirst): from degree 13 the halves alone, left then right,
   // without the whole: there the search on the whole window took so many more steps than on a
-  // half that two halves cost less than one whole (wall ms a frame, 512² without fp64: the
-  // compact formula at degree 16 195 -> 124, 20 326 -> 239, 28 653 -> 347), where at degree 6
-  // and below most rays would pay for both (Barth: 44 -> 77 ms, 56% of its rays on the right).
+  // half that two halves cost less than one whole (the compact formula at degree 20 without
+  // fp64: 327-353 -> 224-237 ms a frame at 512²), where at degree 6 most rays would pay for
+  // both (Barth: 44 -> 70-83 ms, 56% of its rays on the right); shaders/README.md, "The
+  // windows' halves", has the A/B.
   float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
   float span = 1.0;
   REAL root = REAL(-1.0);

@@ -44,7 +44,8 @@ const float kEvalRounding = 1.0 + float(3 * MAX_DEGREE + 8) * kBoundUnit;
 // (r = 6) carries to its results, before the convex weights (core/certified_root.h).
 void carried(REAL c[MAX_COEFFS], BOUND(e), float r, out float f[MAX_COEFFS]) {
   const float d = float(MAX_DEGREE);
-  for (int k = 0; k < MAX_COEFFS; ++k) f[k] = (e[k] * (1.0 + 2.0 * d * kUnit) + r * d * kUnit * abs(float(c[k]))) * kBoundRounding;
+  for (int k = 0; k < MAX_COEFFS; ++k)
+    f[k] = (e[k] * (1.0 + 2.0 * d * kUnit) + r * d * kUnit * abs(float(c[k]))) * kBoundRounding;
 }
 
 // The bounds of the parts of c split at t: E'_k = split((1 + 2du) E + 4du |c|)_k. (LOCAL_BOUNDS
@@ -105,7 +106,8 @@ bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
 // coefficients), also where the coefficient next to the change is within its bound of zero, as
 // it is near most roots. The pattern: t_k = s_k s_0 non-increasing with at most one 0 (s_k the
 // certain sign, 0 where uncertain). Written so rather than as the two-state walk over the
-// signs (mostSignChanges): about half its operations a step.
+// signs (mostSignChanges): the root program of the compact formula at degree 12 ran 2.5% fewer
+// instructions (callgrind, 256²).
 bool isolatedBySigns(REAL c[MAX_COEFFS], BOUND(e)) {
   int s0 = signOf(c[0], REAL(e[0]));
   bool isolated = s0 != 0 && signOf(c[MAX_DEGREE], REAL(e[MAX_DEGREE])) == -s0;

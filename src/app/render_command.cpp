@@ -155,7 +155,8 @@ private:
                    result.stats.rays, 100.0 * result.stats.repairedFraction(),
                    100.0 * result.stats.undecidedFraction());
       if (result.stats.halves > 0)
-        std::fprintf(stderr, ", %.4f%% decided on the halves of their band window", 100.0 * result.stats.halvesFraction());
+        std::fprintf(stderr, ", %.4f%% decided on the halves of their band window",
+                     100.0 * result.stats.halvesFraction());
       // Counted by the CPU renderer only.
       if (result.stats.rootSteps > 0)
         std::fprintf(stderr, ", %.2f subdivision steps a ray",

@@ -62,7 +62,8 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
 // Samples of the root pass's depth at the given window depths (ndc: 2 depth − 1): marks.frag's
 // constant-depth triangle drawn at each with GL_EQUAL and no colour writes, inside one query of
 // `target`. Leaves the root pass's depth state.
-GLuint GpuRenderer::samplesAtDepths(int degree, GLenum target, std::initializer_list<float> ndcDepths, gl::Query& query) {
+GLuint GpuRenderer::samplesAtDepths(int degree, GLenum target, std::initializer_list<float> ndcDepths,
+                                    gl::Query& query) {
   gl::Program& marks = program(m_markPrograms, gpu::Pass::Marks, degree, false);
   marks.use();
   gl::gl.DepthFunc(GL_EQUAL);
