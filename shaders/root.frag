@@ -29,8 +29,9 @@ uniform float uPositionWorld; // δ in world units: the ray's δ in w is this ov
 #if !REAL_IS_DOUBLE
 // The banded columns (core/column_bands.h): window i of band b = q / uBandRows of column p
 // (0 the whole, 1 and 2 its halves) is texel (3 b + i) W + p of uBandWindow, (w0, w1), the
-// window in w its T is restricted to ((2, -1) where no ray of the band meets the clip volume,
-// or the half is empty); row q's local basis is uBandN's texel q (d+1) + j.
+// window in w its T is restricted to ((2, -1) where no ray of the band meets the clip volume;
+// a window too narrow to halve at a float is its own left half, with an empty right one); row
+// q's local basis is uBandN's texel q (d+1) + j.
 uniform samplerBuffer uBandN;
 uniform samplerBuffer uBandWindow;
 uniform int uBandRows;

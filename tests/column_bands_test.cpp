@@ -71,6 +71,8 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
             const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
             const float middle = bands.window[4 * (whole + 2 * static_cast<std::size_t>(kSize))];
             if (!(w0 < w1)) continue; // an empty half
+            // Too narrow to halve: window 1 is the whole (AWindowTooNarrowToHalveIsItsOwnLeftHalf).
+            if (!bandHalves({bands.window[4 * whole], bands.window[4 * whole + 1]}).split) continue;
             ASSERT_EQ(i == 1 ? w0 : w1, bands.window[4 * whole + (i == 1 ? 0 : 1)]);
             ASSERT_EQ(i == 1 ? w1 : w0, middle);
           }
@@ -174,6 +176,39 @@ TEST(ColumnBands, ARowsClipIntervalsAreThePixelsOwnBitForBit) {
     }
   EXPECT_GT(hits, 1000);
   EXPECT_GT(misses, 100); // the sphere's and the box's outside
+}
+
+// A band window too narrow to halve at a float (one ulp wide) is its own left half, with its T,
+// and has no right half: root.frag from degree 13 searches the halves alone (HALVES_FIRST), and
+// an empty left half would have dropped such a band's rays as misses, for certain.
+TEST(ColumnBands, AWindowTooNarrowToHalveIsItsOwnLeftHalf) {
+  constexpr int d = 3, n = d + 1, kSize = 8;
+  std::vector<double> g(static_cast<std::size_t>(n) * n * n);
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = std::sin(1.0 + static_cast<double>(i));
+  const float lo = 0.5f, hi = std::nextafter(lo, 1.0f);
+  ASSERT_FALSE(bandHalves({lo, hi}).split);
+  std::vector<float> clips;
+  for (int r = 0; r < kSize * kSize; ++r) clips.insert(clips.end(), {lo, hi});
+  ColumnBands bands;
+  computeColumnBands(g, d, clips, kSize, kSize, 1, 1, bands);
+  const std::size_t texels = static_cast<std::size_t>(n) * bands.texelsPerRow * 4;
+  const std::size_t scales = static_cast<std::size_t>(bands.texelsPerRow) * 4;
+  for (int p = 0; p < kSize; ++p) {
+    const std::size_t whole = static_cast<std::size_t>(p), left = whole + kSize, right = left + kSize;
+    EXPECT_EQ(bands.window[4 * whole], lo);
+    EXPECT_EQ(bands.window[4 * whole + 1], hi);
+    EXPECT_EQ(bands.window[4 * left], lo) << p;
+    EXPECT_EQ(bands.window[4 * left + 1], hi) << p;
+    EXPECT_FALSE(bands.window[4 * right] < bands.window[4 * right + 1]) << p;
+    int nonzero = 0;
+    for (std::size_t k = 0; k < texels; ++k) {
+      EXPECT_EQ(bands.t[left * texels + k], bands.t[whole * texels + k]) << p << " " << k;
+      nonzero += bands.t[whole * texels + k] != 0.0f ? 1 : 0;
+    }
+    EXPECT_GT(nonzero, 0) << p;
+    for (std::size_t k = 0; k < scales; ++k)
+      EXPECT_EQ(bands.scale[left * scales + k], bands.scale[whole * scales + k]) << p << " " << k;
+  }
 }
 
 // A band's local basis is the global one moved: Σ_j N^b_qj T_pbjk at w' equals g at (u_p, v_q, w)

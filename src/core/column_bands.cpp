@@ -213,12 +213,15 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
           splitBernstein(right.data(), left.data(), n, n, n, halves.at);
         }
       }
-      const Interval windows[kBandWindows] = {whole, {whole.lo, halves.middle}, {halves.middle, whole.hi}};
-      const std::vector<double>* parts[kBandWindows] = {&t, &left, &right};
+      // A window too narrow to halve at a float is its own left half, with no right half: root.frag
+      // searches the halves alone from degree 13, and an empty left half would drop its rays.
+      const Interval windows[kBandWindows] = {whole, halves.split ? Interval{whole.lo, halves.middle} : whole,
+                                              {halves.middle, whole.hi}};
+      const std::vector<double>* parts[kBandWindows] = {&t, halves.split ? &left : &t, &right};
       for (int i = 0; i < kBandWindows; ++i) {
         const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * width + p;
         float* window = out.window.data() + c * 4;
-        const bool used = rays && (i == 0 || halves.split);
+        const bool used = rays && (i < 2 || halves.split);
         window[0] = used ? static_cast<float>(windows[i].lo) : 2.0f;
         window[1] = used ? static_cast<float>(windows[i].hi) : -1.0f;
         if (!used) continue;

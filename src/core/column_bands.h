@@ -55,6 +55,8 @@ struct ColumnBands {
   std::vector<float> scale;
   // (w0, w1) of window c at floats 4c, 4c + 1: window 0 the union of the band's clip intervals
   // (the restriction is to these values); (2, −1) where no ray of the band meets the clip volume.
+  // Window 0 too narrow to halve at a float (bandHalves' split false): window 1 is window 0, with
+  // its T, and window 2 is (2, −1).
   std::vector<float> window;
   // T'_pjk = Σ_i M'_pi g_ijk (∂/∂u, unrestricted, for the normal) rounded to float: float
   // ((p (d + 1) + j) KP) 4 + k (shade.frag's uTPrime): the column pass has nothing left to do.
