@@ -53,6 +53,14 @@ void contractionOnly(REAL c[MAX_COEFFS], REAL cv[MAX_COEFFS], float bound) {
   outRoot = vec4(-1.0, float(sum), bound, 0.0);
   gl_FragDepth = 1.0;
 }
+
+#if CERTIFIED
+float sumOf(BOUND(e)) {
+  float sum = 0.0;
+  for (int k = 0; k < MAX_COEFFS; ++k) sum += AT(e, k);
+  return sum;
+}
+#endif
 #endif
 
 void main() {
@@ -79,9 +87,7 @@ void main() {
   contractBoth(uT, p, q, c, cv);
   boundContract(uBound, 0, p, q, uBoundUnit, bound);
 #if CONTRACTION_ONLY
-  float boundSum = 0.0;
-  for (int k = 0; k < MAX_COEFFS; ++k) boundSum += AT(bound, k);
-  contractionOnly(c, cv, boundSum);
+  contractionOnly(c, cv, sumOf(bound));
   return;
 #endif
   float span = 1.0; // a width in w is span times the width in w'
@@ -116,9 +122,7 @@ void main() {
     if (!(here.x < here.y && local.x < local.y)) continue; // not in this half: the other decides
     contractCertified(uT, uBound, uBandN, 0, 0, column, q, uBoundUnit, c, cv, bound);
 #if CONTRACTION_ONLY
-    float boundSum = 0.0;
-    for (int k = 0; k < MAX_COEFFS; ++k) boundSum += AT(bound, k);
-    contractionOnly(c, cv, boundSum);
+    contractionOnly(c, cv, sumOf(bound));
     return;
 #endif
     window = here;

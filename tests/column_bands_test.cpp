@@ -222,7 +222,8 @@ TEST(ColumnBands, TheBandsDescribeTheSamePolynomial) {
   std::vector<double> g(static_cast<std::size_t>(n) * n * n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) g[static_cast<std::size_t>((i * n + j) * n + k)] = (1.0 + i / 3.0) * (j / 3.0) * (k / 3.0);
+      for (int k = 0; k < n; ++k)
+        g[static_cast<std::size_t>((i * n + j) * n + k)] = (1.0 + i / 3.0) * (j / 3.0) * (k / 3.0);
   const PixelBasis rowsBasis = makePixelBasis(kSize, d);
   std::vector<float> clips;
   computeClipIntervals(map, kSize, kSize, clips);

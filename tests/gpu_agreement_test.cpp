@@ -181,7 +181,8 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
 // windows (Barth's sextic), and gives way to double where it redoes more (Endraß's octic: ~25%
 // on the halves, nearly none on the CPU; the compact formula at degree 32, one bound for all
 // coefficients and no halves: ~60% on the CPU); a new formula starts in double again. Every
-// frame, in either precision, agrees with the CPU renderer as the gallery test asks. Elsewhere (no fp64, or a GPU's slow fp64) every frame is float.
+// frame, in either precision, agrees with the CPU renderer as the gallery test asks. Elsewhere
+// (no fp64, or a GPU's slow fp64) every frame is float.
 TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
   const auto context = platform::createHeadlessContext();
   GpuRenderer gpu;

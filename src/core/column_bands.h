@@ -19,8 +19,9 @@
 // |b| a level; two splits in v, the contraction with M ((d + 3) 2^-53, as before) and two in w
 // (three for the windows' halves, below) give |T̂ − T| <= (15 d + 3) 2^-53 R_w R_v (Σ_i M_pi
 // |g_ijk|), and, R being convex in k and positive, Σ_j N^b_qj of that is at most
-// S = Σ_j N^b_qj m^b_j, m^b = R_v(max_k B_pjk): the scale texels below. The same S bounds the ray's scale, so it carries the CPU stage's error ρ
-// too (FrustumForm::stageError): E_k = (d + 4) u A_k + ((15 d + 3) 2^-53 + ρ) S.
+// S = Σ_j N^b_qj m^b_j, m^b = R_v(max_k B_pjk): the scale texels below. The same S bounds the
+// ray's scale, so it carries the CPU stage's error ρ too (FrustumForm::stageError):
+// E_k = (d + 4) u A_k + ((15 d + 3) 2^-53 + ρ) S.
 #pragma once
 
 #include "core/frustum.h"

@@ -82,6 +82,12 @@ bool GpuRenderer::usesDouble(int d) const {
   return m_fastDouble && m_frameDouble; // certified in double where fp64 is fast and float needs it
 }
 
+// Whether chooseCertifiedPrecision (below) applies to req; elsewhere a frame is in double where
+// the GL has fast fp64.
+bool GpuRenderer::weighsPrecision(const RenderRequest& req) const {
+  return certified() && m_fastDouble && req.frameOfSequence && !req.compositing();
+}
+
 // Auto with fast fp64 (llvmpipe): which precision certifies this frame. Double decides almost
 // every ray but its root pass costs 1.7x float's on llvmpipe (half the lanes); float is cheaper
 // where it decides nearly every ray, and far dearer where the CPU must redo a quarter of them
@@ -96,10 +102,6 @@ bool GpuRenderer::usesDouble(int d) const {
 // certified; a one-shot render (RenderRequest::frameOfSequence false) is always double, so the
 // same request gives the same image whatever came before it (a pinned root may shade a pixel
 // one 8-bit step apart in the two precisions).
-bool GpuRenderer::weighsPrecision(const RenderRequest& req) const {
-  return certified() && m_fastDouble && req.frameOfSequence && !req.compositing();
-}
-
 void GpuRenderer::chooseCertifiedPrecision(const RenderRequest& req) {
   // The scene by what it draws: the formula's values at two points (a pointer may be reused by
   // the next formula), the degree and the sizes.
@@ -261,7 +263,8 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
     stats.certifiedInDouble = usesDouble(req.degree);
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
-    if ((weighsPrecision(req) || m_countHalves) && localBounds(req.degree))
+    // Only where root.frag gives such rays depths of their own: after the whole window.
+    if ((weighsPrecision(req) || m_countHalves) && localBounds(req.degree) && !halvesFirst(req.degree))
       stats.halves = countHalves(req.degree); // noteCertifiedFrame weighs them
   }
   lap = Clock::now(); // the repair times itself (repairSeconds)
