@@ -26,9 +26,9 @@
 // u: the working precision's unit roundoff. The bounds are floats in either precision (E is
 // far above float's smallest normal, 1.2e-38, wherever it decides anything; boundContract
 // keeps it at least 1e-30), so each update is rounded up for float's own arithmetic:
-// kBoundRounding (1 + 2^-21) covers the few operations of an update, kSplitRounding the d
-// levels of a split of a non-negative array, kEvalRounding a Volk–Schumaker evaluation of one
-// (3d + 2 operations a term).
+// kBoundRounding (1 + 2^-21) covers the few operations of an update, 1 + (2d + 8) 2^-24 the d
+// levels of a split of a non-negative array, 1 + (3d + 8) 2^-24 a Volk–Schumaker evaluation of
+// one (3d + 2 operations a term).
 #if REAL_IS_DOUBLE
 const float kUnit = 1.0 / 9007199254740992.0; // 2^-53
 #else
@@ -36,33 +36,40 @@ const float kUnit = 1.0 / 16777216.0; // 2^-24
 #endif
 const float kBoundUnit = 1.0 / 16777216.0; // 2^-24: the bounds' arithmetic
 const float kBoundRounding = 1.0 + 8.0 * kBoundUnit;
-const float kSplitRounding = 1.0 + float(2 * MAX_DEGREE + 8) * kBoundUnit;
-const float kEvalRounding = 1.0 + float(3 * MAX_DEGREE + 8) * kBoundUnit;
 
 #if LOCAL_BOUNDS
 // (1 + 2 d u) E + r d u |c|: what a split (r = 4: each level's s a + t b) or an evaluation
-// (r = 6) carries to its results, before the convex weights (core/certified_root.h).
-void carried(REAL c[MAX_COEFFS], BOUND(e), float r, out float f[MAX_COEFFS]) {
-  const float d = float(MAX_DEGREE);
-  for (int k = 0; k < MAX_COEFFS; ++k)
-    f[k] = (e[k] * (1.0 + 2.0 * d * kUnit) + r * d * kUnit * abs(float(c[k]))) * kBoundRounding;
+// (r = 6) carries to its results, before the convex weights (core/certified_root.h); here with
+// the rounding factors of the update (kBoundRounding) and of the split or evaluation that
+// follows folded in. Both are linear and positive in the carried array, so scaling it first
+// bounds as scaling their results does, for one multiply-add a coefficient and no pass over
+// both parts of a split (the root program of the compact formula at degree 12, 256², under
+// callgrind: 375.8 M -> 368.4 M instructions). Each factor is at least the product it stands
+// for (1 + (4d + 16) 2^-24 and 1 + (5d + 16) 2^-24, with terms in 2^-48 that the margin
+// covers); the compiler folds those of |c| in float, within 2^-25 of them, inside the margin.
+const float kCarrySplitE = 1.0 + float(4 * MAX_DEGREE + 20) * kBoundUnit;
+const float kCarrySplitC = 4.0 * float(MAX_DEGREE) * kUnit * (1.0 + float(2 * MAX_DEGREE + 20) * kBoundUnit);
+const float kCarryEvalE = 1.0 + float(6 * MAX_DEGREE + 20) * kBoundUnit;
+const float kCarryEvalC = 6.0 * float(MAX_DEGREE) * kUnit * (1.0 + float(4 * MAX_DEGREE + 20) * kBoundUnit);
+
+void carried(REAL c[MAX_COEFFS], BOUND(e), float factorE, float factorC, out float f[MAX_COEFFS]) {
+  for (int k = 0; k < MAX_COEFFS; ++k) f[k] = e[k] * factorE + abs(float(c[k])) * factorC;
 }
 
 // The bounds of the parts of c split at t: E'_k = split((1 + 2du) E + 4du |c|)_k. (LOCAL_BOUNDS
 // is float only: REAL is float here, and deCasteljauSplit takes the float arrays.)
 void splitBounds(REAL c[MAX_COEFFS], BOUND(e), REAL t, out BOUND(left), out BOUND(right)) {
   float f[MAX_COEFFS];
-  carried(c, e, 4.0, f);
+  carried(c, e, kCarrySplitE, kCarrySplitC, f);
   deCasteljauSplit(f, t, left, right);
-  for (int k = 0; k < MAX_COEFFS; ++k) { left[k] *= kSplitRounding; right[k] *= kSplitRounding; }
 }
 
 // The bound on r(t) from evaluateBernstein (Volk–Schumaker: within (5d + 4) u Σ |c_k| B_k(t)
 // of the exact value of the ĉ it is given; 6 d u leaves a margin): Σ B_k(t) ((1 + 2du) E_k + 6du |c_k|).
 float evaluationBound(REAL c[MAX_COEFFS], BOUND(e), REAL t) {
   float f[MAX_COEFFS];
-  carried(c, e, 6.0, f);
-  return evaluateBernstein(f, t) * kEvalRounding;
+  carried(c, e, kCarryEvalE, kCarryEvalC, f);
+  return evaluateBernstein(f, t);
 }
 
 bool boundFinite(BOUND(e)) {
