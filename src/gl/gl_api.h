@@ -79,6 +79,7 @@ public:
   X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                                                             \
   X(PFNGLBINDBUFFERPROC, BindBuffer)                                                                                   \
   X(PFNGLBUFFERDATAPROC, BufferData)                                                                                   \
+  X(PFNGLBUFFERSUBDATAPROC, BufferSubData)                                                                             \
   X(PFNGLBINDBUFFERBASEPROC, BindBufferBase)                                                                           \
   X(PFNGLTEXBUFFERPROC, TexBuffer)                                                                                     \
   X(PFNGLGETUNIFORMBLOCKINDEXPROC, GetUniformBlockIndex)                                                               \

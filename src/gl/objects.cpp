@@ -60,7 +60,7 @@ Texture makeColorTexture(int width, int height) {
 }
 
 BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const void* data) {
-  BufferTexture t{Buffer::create(), Texture::create()};
+  BufferTexture t{Buffer::create(), Texture::create(), bytes};
   gl.BindBuffer(GL_TEXTURE_BUFFER, t.buffer.id());
   gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), data, data ? GL_STATIC_DRAW : GL_STREAM_COPY);
   gl.BindTexture(GL_TEXTURE_BUFFER, t.texture.id());
@@ -77,7 +77,12 @@ void uploadBufferTexture(BufferTexture& to, GLenum internalFormat, std::size_t b
     return;
   }
   gl.BindBuffer(GL_TEXTURE_BUFFER, to.buffer.id());
-  gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), data, GL_STREAM_DRAW);
+  if (bytes == to.bytes && data) {
+    gl.BufferSubData(GL_TEXTURE_BUFFER, 0, static_cast<GLsizeiptr>(bytes), data);
+  } else {
+    gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(bytes), data, GL_STREAM_DRAW);
+    to.bytes = bytes;
+  }
   gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 

@@ -110,10 +110,13 @@ Texture makeWordTexture(GLenum internalFormat, int width, int height, const void
 struct BufferTexture {
   Buffer buffer;
   Texture texture;
+  std::size_t bytes = 0; // the buffer's store
 };
 BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const void* data);
-// `bytes` from data into `to`, made with internalFormat where it has none yet; else its buffer's
-// store is specified again, of any size (the texture reads the buffer's current store).
+// `bytes` from data into `to`, made with internalFormat where it has none yet. A store of that
+// size is written in place; else it is specified again, of the new size (the texture reads the
+// buffer's current store). Why in place: a new store is fresh memory that the driver's copy
+// faults in page by page (a CPU-only GL: certified float's ~8 MB a frame at degree 12, 512²).
 void uploadBufferTexture(BufferTexture& to, GLenum internalFormat, std::size_t bytes, const void* data);
 
 // Copies a color attachment (width x height texels) of the bound read framebuffer into the
