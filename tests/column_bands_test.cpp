@@ -211,6 +211,35 @@ TEST(ColumnBands, AWindowTooNarrowToHalveIsItsOwnLeftHalf) {
   }
 }
 
+// Where a row of T leaves padding in its last texel, its first float is the row's scale m^b_j,
+// which root.frag's contraction sums as S (SCALE_IN_T); the rest of the padding stays zero.
+TEST(ColumnBands, ARowsPaddingCarriesItsScale) {
+  EXPECT_FALSE(scaleInPadding(7)); // 8 coefficients fill two texels
+  EXPECT_FALSE(scaleInPadding(11));
+  EXPECT_TRUE(scaleInPadding(12));
+  constexpr int d = 5, n = d + 1, kSize = 8;
+  ASSERT_TRUE(scaleInPadding(d));
+  std::vector<double> g(static_cast<std::size_t>(n) * n * n);
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = std::sin(2.0 + static_cast<double>(i));
+  std::vector<float> clips;
+  for (int r = 0; r < kSize * kSize; ++r) clips.insert(clips.end(), {0.25f, 0.75f});
+  ColumnBands bands;
+  computeColumnBands(g, d, clips, kSize, kSize, 1, 1, bands);
+  const int kp = bands.texelsPerRow;
+  ASSERT_EQ(kp, 2);
+  int checked = 0;
+  for (int c = 0; c < kBandWindows * kSize; ++c)
+    for (int j = 0; j < n; ++j) {
+      const float* row = bands.t.data() + (static_cast<std::size_t>(c) * n + j) * kp * 4;
+      const float scale = bands.scale[static_cast<std::size_t>(c) * kp * 4 + j];
+      EXPECT_GT(scale, 0.0f) << c << " " << j;
+      EXPECT_EQ(row[n], scale) << c << " " << j;
+      for (int k = n + 1; k < 4 * kp; ++k) EXPECT_EQ(row[k], 0.0f) << c << " " << j << " " << k;
+      ++checked;
+    }
+  EXPECT_EQ(checked, kBandWindows * kSize * n);
+}
+
 // A band's local basis is the global one moved: Σ_j N^b_qj T_pbjk at w' equals g at (u_p, v_q, w)
 // for w = w0 + w' (w1 − w0) (to float's rounding), and its v derivative is the global v's; T'
 // with the global basis gives the u derivative.

@@ -87,6 +87,10 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
 // with the band's local basis N^b (`basis`, uN's layout), and E_k = unit.x A_k + unit.y S with
 // A_k = Σ_j N^b_qj |T_pbjk| (summed here, from the same texels) and S = Σ_j N^b_qj m^b_j
 // (texel offsetB + column KB + j / 4 of `bound`); column = (3 b + i) W + p for window i of band b.
+// SCALE_IN_T, where d + 1 is not a multiple of 4: m^b_j is also the first float of row j's
+// padding in T (core/column_bands.h, scaleInPadding), so S comes with c as its entry d + 1
+// instead of from a fetch a row (13 of the 78 fetches a ray at degree 12).
+#define SCALE_IN_T ((MAX_DEGREE + 1) % 4 != 0)
 void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBuffer basisTexture, int offset,
                        int offsetB, int column, int q, vec2 unit, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS],
                        out BOUND(e)) {
@@ -99,7 +103,9 @@ void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBu
   for (int j = 0; j < n; ++j) {
     vec4 basis = texelFetch(basisTexture, q * n + j);
     float b = basis.x, bv = basis.z;
+#if !SCALE_IN_T
     scale += b * texelFetch(bound, offsetB + column * kp + j / 4)[j & 3];
+#endif
     for (int m = 0; m < kp; ++m) {
       vec4 t = texelFetch(coefficients, row + j * kp + m);
       for (int s = 0; s < 4; ++s) {
@@ -110,6 +116,12 @@ void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBu
       }
     }
   }
+#if SCALE_IN_T
+  // S summed as the coefficient after c_d, the same multiply-adds as a fetch of m^b_j a row.
+  scale = c[MAX_DEGREE + 1];
+  c[MAX_DEGREE + 1] = 0.0;
+  cv[MAX_DEGREE + 1] = 0.0;
+#endif
 #if LOCAL_BOUNDS
   for (int k = 0; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
 #else

@@ -48,17 +48,25 @@ Band restrictInV(const std::vector<double>& g, int n, int first, int last, int h
   return band;
 }
 
-// The union of the clip intervals of column p's rays in rows first..last; empty where none
-// meets the clip volume.
-Interval bandWindow(const std::vector<float>& clip, int width, int p, int first, int last) {
-  double lo = 2.0, hi = -1.0;
+// The union of the clip intervals of each column's rays in rows first..last, into
+// windows[0 .. width): empty where none meets the clip volume. Row by row, so that the clip
+// intervals are read in order: column by column, each row's read was a cache line of its own
+// (a stride of the image's width), ~1 ms a frame at 512² on 2 threads.
+void bandWindows(const std::vector<float>& clip, int width, int first, int last, Interval* windows) {
+  std::vector<double> lo(static_cast<std::size_t>(width), 2.0), hi(static_cast<std::size_t>(width), -1.0);
   for (int q = first; q <= last; ++q) {
-    const float* c = clip.data() + 2 * (static_cast<std::size_t>(q) * width + p);
-    if (!(c[0] < c[1])) continue;
-    lo = std::min<double>(lo, c[0]);
-    hi = std::max<double>(hi, c[1]);
+    const float* row = clip.data() + 2 * static_cast<std::size_t>(q) * width;
+    for (int p = 0; p < width; ++p) {
+      const float a = row[2 * p], b = row[2 * p + 1];
+      if (!(a < b)) continue;
+      lo[static_cast<std::size_t>(p)] = std::min<double>(lo[static_cast<std::size_t>(p)], a);
+      hi[static_cast<std::size_t>(p)] = std::max<double>(hi[static_cast<std::size_t>(p)], b);
+    }
   }
-  return lo < hi ? Interval{lo, hi} : Interval{};
+  for (int p = 0; p < width; ++p) {
+    const double a = lo[static_cast<std::size_t>(p)], b = hi[static_cast<std::size_t>(p)];
+    windows[p] = a < b ? Interval{a, b} : Interval{};
+  }
 }
 
 } // namespace
@@ -157,7 +165,7 @@ struct Columns {
   std::vector<double> absG;
   const std::vector<Band>& bands;
   PixelBasis m;
-  const std::vector<float>& clip;
+  std::vector<Interval> windows; // band b's window of column p at b width + p (bandWindows)
   ColumnBands& out;
 };
 
@@ -192,7 +200,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
         tp[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(t[static_cast<std::size_t>(j) * n + k]);
     for (int b = 0; b < out.bands; ++b) {
       const Band& rows = job.bands[static_cast<std::size_t>(b)];
-      const Interval whole = bandWindow(job.clip, width, p, rows.first, rows.last);
+      const Interval whole = job.windows[static_cast<std::size_t>(b) * width + p];
       // The whole window by two splits in w; its halves by one more, of that, at the float wm
       // (bandHalves), both parts of one de Casteljau triangle.
       const BandHalves halves = bandHalves(whole);
@@ -227,12 +235,13 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
         if (!used) continue;
         const std::vector<double>& x = *parts[i];
         float* tc = out.t.data() + c * n * kp * 4;
-        for (int j = 0; j < n; ++j)
-          for (int k = 0; k < n; ++k)
-            tc[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(x[static_cast<std::size_t>(k) * n + j]);
         float* sc = out.scale.data() + c * kp * 4;
-        for (int j = 0; j < n; ++j)
+        for (int j = 0; j < n; ++j) {
+          float* row = tc + static_cast<std::size_t>(j) * kp * 4;
+          for (int k = 0; k < n; ++k) row[k] = static_cast<float>(x[static_cast<std::size_t>(k) * n + j]);
           sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kFloatRoundUp);
+          if (scaleInPadding(job.degree)) row[n] = sc[j];
+        }
       }
     }
   }
@@ -304,7 +313,12 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
     }
   }
 
-  const Columns job{d, width, g, absoluteValues(g), rowBands, makePixelBasis(width, d), clip, out};
+  std::vector<Interval> windows(static_cast<std::size_t>(out.bands) * width);
+  for (int b = 0; b < out.bands; ++b) {
+    const Band& rows = rowBands[static_cast<std::size_t>(b)];
+    bandWindows(clip, width, rows.first, rows.last, windows.data() + static_cast<std::size_t>(b) * width);
+  }
+  const Columns job{d, width, g, absoluteValues(g), rowBands, makePixelBasis(width, d), std::move(windows), out};
   const auto run = [&job](int from, int to) { bandsOfColumns(job, from, to); };
   std::vector<std::thread> pool;
   threads = std::clamp(threads, 1, width);

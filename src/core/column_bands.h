@@ -49,7 +49,9 @@ struct ColumnBands {
   int bands = 0, bandRows = 0; // band b holds the image rows b bandRows .. (b + 1) bandRows − 1
   int texelsPerRow = 0;        // KP = ceil((d + 1) / 4): texels of four floats per row of T
   // T_pbjk rounded to float: float ((c (d + 1) + j) KP) 4 + k, c = (b kBandWindows + i) width + p
-  // for window i (texel layout of root.frag's uT); zeros where the window is empty.
+  // for window i (texel layout of root.frag's uT); zeros where the window is empty. Where
+  // scaleInPadding(d), float ((c (d + 1) + j) KP) 4 + d + 1, the row's first padding, is m^b_j
+  // (as `scale` holds it), so that root.frag's contraction sums S with the coefficients.
   std::vector<float> t;
   // m^b_j rounded up: float (c KP) 4 + j (root.frag's uBound), the same for a band's windows (a
   // restriction in w is convex and positive, so the band's S bounds each window's).
@@ -75,6 +77,10 @@ struct ColumnBands {
 // Sarti 9.4% -> 0.012% of the rays uncertain, Endraß's real octic 13.2% -> 0.043%). The CPU's
 // work is (2 bands + 2) W (d + 1)^3 multiply-adds, and 3 bands W (d + 1) d² for the windows.
 int defaultColumnBands(int height);
+
+// Whether a row of d + 1 coefficients leaves a float of padding in its last texel of four
+// (lib/contract.glsl's SCALE_IN_T): there T carries the row's scale m^b_j.
+inline bool scaleInPadding(int degree) { return (degree + 1) % 4 != 0; }
 
 // Every pixel's clip interval (FrustumMap::clipInterval, in double) rounded to floats: floats
 // 2 (q W + p) and 2 (q W + p) + 1, (2, −1) where the ray misses the clip volume. The certified
