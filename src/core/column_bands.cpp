@@ -51,7 +51,7 @@ Band restrictInV(const std::vector<double>& g, int n, int first, int last, int h
 // The union of the clip intervals of each column's rays in rows first..last, into
 // windows[0 .. width): empty where none meets the clip volume. Row by row, so that the clip
 // intervals are read in order: column by column, each row's read was a cache line of its own
-// (a stride of the image's width), ~1 ms a frame at 512² on 2 threads.
+// (a stride of the image's width; the banded columns at degree 12, 512²: ~5.7 -> ~5.2 ms).
 void bandWindows(const std::vector<float>& clip, int width, int first, int last, Interval* windows) {
   std::vector<double> lo(static_cast<std::size_t>(width), 2.0), hi(static_cast<std::size_t>(width), -1.0);
   for (int q = first; q <= last; ++q) {
