@@ -153,6 +153,8 @@ template <class Real, class Bound>
 // at most this many, so a bracket whose count is 1 holds exactly one root, even where a
 // coefficient next to the sign change is within its bound of zero, which is where the polygon
 // crosses zero near a root: LocalBound's float path left most of its rays uncertain there.
+// The finders test the pattern this amounts to (isolatedBySigns, below); this walk is its
+// reference (tests/certified_root_test.cpp checks the two on every pattern).
 template <class Real, class Bound>
 [[gnu::always_inline]] inline int mostSignChanges(const Real* c, int d, const Bound& bound) {
   using P = WorkingPrecision<Real>;
@@ -257,7 +259,7 @@ namespace certified {
 template <class Real> struct UniformBound {
   // Isolation by certain signs only (the CPU's double path, twinned lane by lane in
   // render/cpu/batch_root.cpp; in double a coefficient within E of zero is rare).
-  static constexpr bool kMostSignChanges = false;
+  static constexpr bool kIsolatedBySigns = false;
   double e = 0.0;
   double at(int) const { return e; }
   bool finite() const { return std::isfinite(e); }
@@ -270,7 +272,7 @@ template <class Real> struct UniformBound {
 };
 
 template <class Real, int N> struct LocalBound {
-  static constexpr bool kMostSignChanges = true; // isolation by mostSignChanges
+  static constexpr bool kIsolatedBySigns = true; // isolation by isolatedBySigns
   std::array<double, N> e{};
   double at(int k) const { return e[static_cast<std::size_t>(k)]; }
   bool finite() const {
@@ -355,7 +357,7 @@ template <class Real, int N, class Bound>
         result.next = hi;
         return result;
       }
-      if constexpr (Bound::kMostSignChanges) {
+      if constexpr (Bound::kIsolatedBySigns) {
         allCertain = true; // the bracket's one root is alone in it: all that the pinning needs
         if (isolatedBySigns(c.data(), d, e)) { // bracket && mostSignChanges == 1
           isolated = true;

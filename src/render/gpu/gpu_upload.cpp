@@ -189,7 +189,7 @@ void GpuRenderer::uploadClipIntervals(const FrustumMap& map, int width, int heig
 }
 
 // Certified float: T by column and band of rows into m_tRows, T' into m_tPrimeRows, the bands'
-// scales m^b into uBound, their windows and their rows' local basis into uBandWindow and uBandN
+// scales m^b into uBound (or T's padding), their windows and their rows' local basis into uBandWindow and uBandN
 // (core/column_bands.h).
 // (2 bands + 2) W (d+1)^3 multiply-adds: ~6-9 ms at degree 12 and 512², on threads from a
 // million (a thread's start costs ~50 µs).
@@ -202,8 +202,8 @@ void GpuRenderer::uploadColumnBands(int width, int height, int degree) {
   uploadFloats(m_tPrimeRows, GL_RGBA32F, m_columnBands.tPrime);
   uploadFloats(m_bandWindow, GL_RGBA32F, m_columnBands.window);
   uploadFloats(m_bandBasis, GL_RGBA32F, m_columnBands.basis);
-  m_boundValues = m_columnBands.scale;
-  uploadBoundValues();
+  // The scales as texels of their own only where T has no padding to carry them (SCALE_IN_T).
+  if (!scaleInPadding(degree)) uploadFloats(m_bound, GL_RGBA32F, m_columnBands.scale);
 }
 
 std::size_t GpuRenderer::boundFloats(int width, int degree) const {
