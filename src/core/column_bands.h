@@ -49,7 +49,8 @@ struct ColumnBands {
   int bands = 0, bandRows = 0; // band b holds the image rows b bandRows .. (b + 1) bandRows − 1
   int texelsPerRow = 0;        // KP = ceil((d + 1) / 4): texels of four floats per row of T
   // T_pbjk rounded to float: float ((c (d + 1) + j) KP) 4 + k, c = (b kBandWindows + i) width + p
-  // for window i (texel layout of root.frag's uT); zeros where the window is empty. Where
+  // for window i (texel layout of root.frag's uT), its padding 0; where the window is empty,
+  // whatever an earlier call left there (root.frag does not read it). Where
   // scaleInPadding(d), float ((c (d + 1) + j) KP) 4 + d + 1, the row's first padding, is m^b_j
   // (as `scale` holds it), so that root.frag's contraction sums S with the coefficients.
   std::vector<float> t;
