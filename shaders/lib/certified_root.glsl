@@ -115,38 +115,48 @@ bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
 // certain sign, 0 where uncertain). Written so rather than as the two-state walk over the
 // signs (mostSignChanges): the root program of the compact formula at degree 12 ran 2.5% fewer
 // instructions (callgrind, 256²).
+// In masks rather than integer signs: with c_0's sign flipped to +, "same" is t_k = 1, "opposite"
+// t_k = -1, neither t_k = 0; t non-increasing is no "same" after a "not same" and nothing but
+// "opposite" after one, and (the 0s being then contiguous) at most one 0 is no two in a row.
+// llvmpipe's code for the integer form multiplied and packed every sign. With the two rewrites
+// below, the root program of the compact formula at degree 12 (256², callgrind) ran 359.4 M ->
+// 355.7 M instructions, and Sarti's program shrank 40.6 -> 39.9 KB (still above the 32 KB
+// instruction cache: README, "Benchmarks").
 bool isolatedBySigns(REAL c[MAX_COEFFS], BOUND(e)) {
-  int s0 = signOf(c[0], REAL(e[0]));
-  bool isolated = s0 != 0 && signOf(c[MAX_DEGREE], REAL(e[MAX_DEGREE])) == -s0;
-  int zeros = 0, last = 1;
+  REAL flip = c[0] > REAL(0.0) ? REAL(1.0) : REAL(-1.0); // exact
+  bool isolated = c[0] * flip > REAL(e[0]) && c[MAX_DEGREE] * flip < -REAL(e[MAX_DEGREE]);
+  bool sawNotSame = false, sawOpposite = false, lastZero = false;
   for (int k = 1; k <= MAX_DEGREE; ++k) {
-    int t = signOf(c[k], REAL(e[k])) * s0;
-    isolated = isolated && t <= last;
-    zeros += t == 0 ? 1 : 0;
-    last = t;
+    REAL v = c[k] * flip;
+    bool same = v > REAL(e[k]), opposite = v < -REAL(e[k]);
+    bool zero = !same && !opposite;
+    isolated = isolated && !(sawNotSame && same) && !(sawOpposite && !opposite) && !(lastZero && zero);
+    sawNotSame = sawNotSame || !same;
+    sawOpposite = sawOpposite || opposite;
+    lastZero = zero;
   }
-  return isolated && zeros <= 1;
+  return isolated;
 }
 
 // root_finder.glsl's firstPolygonZero with a threshold per coefficient (GLSL has no generic
 // functions, and an array of one threshold would cost the plain finder's arrays registers): the
 // position in [0, 1] of the control polygon's first zero over certain signs, -1 when every sign
 // is c_0's, certain, 0 when c_0's is not.
+// Walked from the top with plain selects, so that the last write is the first k where the
+// polygon leaves c_0's certain sign, and in masks as isolatedBySigns.
 REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) {
   const int d = MAX_DEGREE;
-  int s0 = signOf(c[0], REAL(e[0]));
-  if (s0 == 0) return REAL(0.0);
+  if (!(abs(c[0]) > REAL(e[0]))) return REAL(0.0);
+  REAL flip = c[0] > REAL(0.0) ? REAL(1.0) : REAL(-1.0);
   int found = -1;
   bool onZero = false;
   REAL here = REAL(0.0), next = REAL(0.0);
-  for (int k = 0; k < d; ++k) {
-    int s1 = signOf(c[k + 1], REAL(e[k + 1]));
-    if (found < 0 && s1 != s0) {
-      found = k;
-      onZero = s1 == 0;
-      here = c[k];
-      next = c[k + 1];
-    }
+  for (int k = d - 1; k >= 0; --k) {
+    bool leaves = !(c[k + 1] * flip > REAL(e[k + 1]));
+    found = leaves ? k : found;
+    onZero = leaves ? !(abs(c[k + 1]) > REAL(e[k + 1])) : onZero;
+    here = leaves ? c[k] : here;
+    next = leaves ? c[k + 1] : next;
   }
   if (found < 0) return REAL(-1.0);
   return onZero ? REAL(found + 1) / REAL(d) : (REAL(found) + here / (here - next)) / REAL(d);
@@ -238,23 +248,19 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
     splitBounds(source, sourceBound, split, leftBound, rightBound);
     deCasteljauSplit(source, split, left, right);
     REAL mid = restart ? hi : lo + split * width;
-    int s0 = signOf(left[0], REAL(AT(leftBound, 0)));
-    bool leftExcluded = !restart && s0 != 0;
-    for (int k = 1; k <= d; ++k) leftExcluded = leftExcluded && signOf(left[k], REAL(AT(leftBound, k))) == s0;
-    if (restart) {
-      c = right;
-      e = rightBound;
-      lo = hi;
-      hi = b;
-    } else if (!leftExcluded) {
-      c = left;
-      e = leftBound;
-      hi = mid;
-    } else {
-      c = right;
-      e = rightBound;
-      lo = mid;
+    // Excluded: every coefficient of one certain sign. The part kept is chosen by selects, not
+    // by assignments in branches: llvmpipe blends every assignment under a branch's mask.
+    bool allPositive = true, allNegative = true;
+    for (int k = 0; k <= d; ++k) {
+      allPositive = allPositive && left[k] > REAL(AT(leftBound, k));
+      allNegative = allNegative && left[k] < -REAL(AT(leftBound, k));
     }
+    bool keepLeft = !restart && !(allPositive || allNegative);
+    for (int k = 0; k < MAX_COEFFS; ++k) c[k] = keepLeft ? left[k] : right[k];
+    e = keepLeft ? leftBound : rightBound;
+    REAL newLo = restart ? hi : keepLeft ? lo : mid;
+    hi = restart ? b : keepLeft ? mid : hi;
+    lo = newLo;
   }
   bool onC = false; // the check below evaluates c on [lo, hi] (isolated), else base on [a, b]
   if (!pin) {
