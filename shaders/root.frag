@@ -102,7 +102,8 @@ void main() {
   // what they cost (the compact formula at 512² without fp64, one frame: degree 32 59% of the
   // rays to the CPU, 11.9 s, without them, 41%, 13.9 s, with; degree 36 61%, 16.6 s, and
   // 53%, 21.4 s).
-  // HALVES_FIRST (GpuRenderer::halvesFirst): from degree 13 the halves alone, left then right,
+  // HALVES_FIRST (GpuRenderer::halvesFirst; below degree 13 chosen per frame, chooseHalvesFirst):
+  // from degree 13 the halves alone, left then right,
   // without the whole: there the search on the whole window took so many more steps than on a
   // half that two halves cost less than one whole (the compact formula at degree 20 without
   // fp64: 327-353 -> 224-237 ms a frame at 512²), where at degree 6 most rays would pay for

@@ -196,7 +196,9 @@ TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
       req.camera = turnedAboutUp(req.camera, 0.02 * f);
       req.frameOfSequence = true;
       const Agreement a = compare(gpu, cpu, req, scene.clip.radius, scene.name);
-      precisions += gpu.usesDouble(bound.degree) ? 'd' : 'f';
+      // d: certified in double; f: in float, the band window whole first; h: in float, its halves
+      // alone (GpuRenderer::chooseHalvesFirst).
+      precisions += gpu.usesDouble(bound.degree) ? 'd' : gpu.halvesFirst(bound.degree) ? 'h' : 'f';
       EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name << " frame " << f;
       EXPECT_GE(a.positions(), kMinPositionAgreement) << scene.name << " frame " << f;
     }
@@ -210,16 +212,33 @@ TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
   };
   const std::string barth = frames("barth-sextic"), endrass = frames("endrass-octic");
   const std::string compact = framesOf(compactTestScene(32)), again = frames("barth-sextic");
-  std::printf("frames in double (d) or float (f): barth %s, endrass %s, compact 32 %s, barth again %s\n",
+  std::printf("frames in double (d), float (f) or float on the halves (h): barth %s, endrass %s, compact 32 %s, barth "
+              "again %s\n",
               barth.c_str(), endrass.c_str(), compact.c_str(), again.c_str());
+  // Endraß's octic leaves more than 2% of its rays to the halves on the whole window: its later
+  // frames search the halves alone, in float (before, double took over); Barth's, and the
+  // compact formula at degree 32 (one bound for all: no halves), keep the whole first.
   if (barth[0] == 'd') { // fp64 as fast as float
     EXPECT_EQ(barth, "dff");
-    EXPECT_EQ(endrass, "dfd");
+    EXPECT_EQ(endrass, "dfh");
     EXPECT_EQ(compact, "dfd");
     EXPECT_EQ(again, "dff");
   } else {
-    EXPECT_EQ(barth + endrass + compact + again, "ffffffffffff");
+    EXPECT_EQ(barth + endrass + compact + again, "ffffhhffffff");
   }
+  // A one-shot render searches the whole window first whatever came before it.
+  for (const Scene& scene : test::loadGallery())
+    if (scene.name == "endrass-octic") {
+      const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+      const expr::Tape tape(bound.folded);
+      RenderRequest req = test::galleryRequest(scene, tape, bound.degree, 128);
+      req.frameOfSequence = true;
+      (void)gpu.render(req);
+      (void)gpu.render(req); // the halves alone from here
+      req.frameOfSequence = false;
+      (void)gpu.render(req);
+      EXPECT_FALSE(gpu.halvesFirst(bound.degree));
+    }
 }
 
 } // namespace

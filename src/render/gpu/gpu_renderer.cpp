@@ -115,7 +115,7 @@ void GpuRenderer::chooseCertifiedPrecision(const RenderRequest& req) {
   m_frameDouble = m_sceneFrames == 0 || m_doubleFrames > 0;
 }
 
-void GpuRenderer::noteCertifiedFrame(const RenderStats& stats, int width, int height) {
+void GpuRenderer::noteCertifiedFrame(const RenderRequest& req, const RenderStats& stats, int width, int height) {
   constexpr double kFloatEnough = 0.10;
   constexpr int kDoubleFrames = 32;
   ++m_sceneFrames;
@@ -123,9 +123,12 @@ void GpuRenderer::noteCertifiedFrame(const RenderStats& stats, int width, int he
     if (m_doubleFrames > 0) --m_doubleFrames;
     return;
   }
-  // Redone: on the CPU, and on the GPU over the halves of their band window (a second or third
-  // contraction and search each; with those, Sarti's float frames took 1.1-1.2x its double ones).
-  const double redone = static_cast<double>(stats.repaired + stats.halves) / (static_cast<double>(width) * height);
+  // Redone: on the CPU, and, searching the whole window first, on the GPU over the halves of
+  // their band window (a second or third contraction and search each; so Sarti's float frames
+  // took 1.1-1.2x its double ones). Where the halves decide many rays the next frames search
+  // them alone instead (chooseHalvesFirst): those are not redone.
+  const long long halves = adaptsHalves(req) ? 0 : stats.halves;
+  const double redone = static_cast<double>(stats.repaired + halves) / (static_cast<double>(width) * height);
   if (redone > kFloatEnough) m_doubleFrames = kDoubleFrames;
 }
 
@@ -133,11 +136,56 @@ void GpuRenderer::noteCertifiedFrame(const RenderStats& stats, int width, int he
 bool GpuRenderer::localBounds(int d) const { return !usesDouble(d) && d <= kLocalBoundsMaxDegree; }
 
 // root.frag says why from degree 13.
-bool GpuRenderer::halvesFirst(int d) const { return localBounds(d) && d >= kHalvesFirstMinDegree; }
+bool GpuRenderer::halvesFirst(int d) const {
+  return localBounds(d) && (d >= kHalvesFirstMinDegree || m_frameHalvesFirst);
+}
+
+bool GpuRenderer::adaptsHalves(const RenderRequest& req) const {
+  return certified() && req.frameOfSequence && !req.compositing() && localBounds(req.degree) &&
+         req.degree < kHalvesFirstMinDegree;
+}
+
+// Below degree 13, a frame of a sequence in certified float: the whole window first, then the
+// halves where it leaves a ray uncertain (root.frag), as most rays are decided on the whole;
+// but after a frame where more than kHalvesFirstShare of the rays needed the halves, the next
+// kHalvesFirstFrames frames search the halves alone (then the whole is tried again: the view
+// may have moved). The root program under callgrind (256², 2 frames, fp64 hidden), whole first
+// -> halves alone: Sarti's dodecic (16.7% of its rays on the halves) 536 -> 378 M instructions,
+// Endraß's octic (13.6%) 363 -> 235 M; where almost no ray needs them the halves alone cost
+// more (the compact formula at degree 8 202 -> 219 M, at 12 356 -> 360 M; Barth's sextic,
+// 0.4%, 44 -> 70-83 ms a frame in 2026-12-20's A/B). A one-shot render searches the whole
+// first, so that the same request gives the same image whatever came before it.
+void GpuRenderer::chooseHalvesFirst(const RenderRequest& req) {
+  if (!adaptsHalves(req)) {
+    m_frameHalvesFirst = false;
+    return;
+  }
+  const SceneKey key{req.formula->evaluate(0.1234, -0.5678, 0.9101), req.formula->evaluate(-0.7071, 0.3183, 0.4472),
+                     req.degree, req.width, req.height, req.supersampling};
+  if (!(key == m_halvesScene)) {
+    m_halvesScene = key;
+    m_halvesFirstFrames = 0;
+  }
+  m_frameHalvesFirst = m_halvesFirstFrames > 0;
+}
+
+void GpuRenderer::noteHalvesFrame(const RenderRequest& req, const RenderStats& stats, int width, int height) {
+  constexpr double kHalvesFirstShare = 0.02;
+  constexpr int kHalvesFirstFrames = 32;
+  if (!adaptsHalves(req)) return;
+  if (m_frameHalvesFirst) {
+    --m_halvesFirstFrames;
+    return;
+  }
+  if (static_cast<double>(stats.halves) > kHalvesFirstShare * static_cast<double>(width) * height)
+    m_halvesFirstFrames = kHalvesFirstFrames;
+}
 
 gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers) {
   const bool useDouble = usesDouble(degree);
-  const int key = 4 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0);
+  // HALVES_FIRST is the root pass's alone (chooseHalvesFirst may change it between frames).
+  const bool halves = (pass == gpu::Pass::Root || pass == gpu::Pass::Contraction) && halvesFirst(degree);
+  const int key = 8 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0) + (halves ? 4 : 0);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   gpu::ProgramConfig config;
@@ -149,7 +197,7 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass p
   config.inDouble = useDouble;
   config.certified = certified();
   config.localBounds = localBounds(degree);
-  config.halvesFirst = halvesFirst(degree);
+  config.halvesFirst = halves;
   config.gInBlock = coefficientsInUniformBlock(degree);
   m_builtProgram = true;
   gl::Program p = gpu::buildPass(pass, config);
@@ -264,8 +312,9 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
     // Only where root.frag gives such rays depths of their own: after the whole window.
-    if ((weighsPrecision(req) || m_countHalves) && localBounds(req.degree) && !halvesFirst(req.degree))
-      stats.halves = countHalves(req.degree); // noteCertifiedFrame weighs them
+    if ((weighsPrecision(req) || m_countHalves || adaptsHalves(req)) && localBounds(req.degree) &&
+        !halvesFirst(req.degree))
+      stats.halves = countHalves(req.degree); // noteCertifiedFrame and noteHalvesFrame weigh them
   }
   lap = Clock::now(); // the repair times itself (repairSeconds)
 
@@ -295,6 +344,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
   if (!weighsPrecision(req)) m_frameDouble = true; // several surfaces, and one-shot renders: as before
   else chooseCertifiedPrecision(req);
+  chooseHalvesFirst(req);
   if (req.degree > maxDegree())
     throw GpuLimitError("degree " + std::to_string(req.degree) +
                         " exceeds what this GL driver renders correctly (up to " + std::to_string(maxDegree()) +
@@ -326,7 +376,8 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
 
   const auto t1 = Clock::now();
   drawPasses(req, map, width, height, result.stats);
-  if (weighsPrecision(req)) noteCertifiedFrame(result.stats, width, height); // what chooseCertifiedPrecision chose
+  if (weighsPrecision(req)) noteCertifiedFrame(req, result.stats, width, height); // what chooseCertifiedPrecision chose
+  noteHalvesFrame(req, result.stats, width, height);
   if (!req.readBack) {
     gl::gl.BindFramebuffer(GL_FRAMEBUFFER, 0); // leave the caller's default framebuffer bound
     result.stats.raySeconds = secondsSince(t1);

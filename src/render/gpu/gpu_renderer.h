@@ -65,7 +65,8 @@ public:
   // Whether the certified programs of degree d carry a bound per coefficient (LOCAL_BOUNDS).
   bool localBounds(int d) const;
   static constexpr int kLocalBoundsMaxDegree = 31;
-  // Whether root.frag searches the band windows' halves without trying the whole (HALVES_FIRST).
+  // Whether root.frag searches the band windows' halves without trying the whole (HALVES_FIRST):
+  // from degree 13 always, below it in the frames chooseHalvesFirst picks.
   bool halvesFirst(int d) const;
   static constexpr int kHalvesFirstMinDegree = 13;
   // Time each GL pass (RenderStats::columnPassSeconds, ..): glFinish after each, which keeps a
@@ -208,13 +209,21 @@ private:
   // sequence); elsewhere a frame is in double where the GL has fast fp64.
   bool weighsPrecision(const RenderRequest& req) const;
   void chooseCertifiedPrecision(const RenderRequest& req);
-  void noteCertifiedFrame(const RenderStats& stats, int width, int height);
+  void noteCertifiedFrame(const RenderRequest& req, const RenderStats& stats, int width, int height);
   bool m_frameDouble = true;
+  // Certified float below kHalvesFirstMinDegree, a frame of a sequence: whether this frame
+  // searches the halves alone (chooseHalvesFirst, noteHalvesFrame); adaptsHalves: whether that
+  // choice applies to req.
+  bool adaptsHalves(const RenderRequest& req) const;
+  void chooseHalvesFirst(const RenderRequest& req);
+  void noteHalvesFrame(const RenderRequest& req, const RenderStats& stats, int width, int height);
+  bool m_frameHalvesFirst = false;
+  int m_halvesFirstFrames = 0; // frames left on the halves alone before the whole is tried again
   struct SceneKey {
     double probe0 = 0.0, probe1 = 0.0;
     int degree = -1, width = 0, height = 0, supersampling = 0;
     bool operator==(const SceneKey&) const = default;
-  } m_scene;
+  } m_scene, m_halvesScene;
   int m_sceneFrames = 0;  // frames of m_scene so far
   int m_doubleFrames = 0; // frames left in double before float is tried again
   Target m_target;
