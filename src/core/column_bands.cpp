@@ -78,9 +78,6 @@ void bandWindows(const std::vector<float>& clip, int width, int first, int last,
   }
 }
 
-// The restriction and the split over `count` lanes at stride s. With L > 0 the lanes are a
-// constant, L = s = count (the banded columns' padded lanes, laneStride), so that each row
-// update compiles to whole AVX2 vectors with no remainder loop or runtime checks.
 // to_l <- w to_l + v from_l over one row of lanes (the same doubles as v from_l + w to_l: IEEE
 // addition commutes); restrict, so that the compiler vectorizes it as it stands.
 template <int L>
@@ -90,6 +87,9 @@ template <int L>
   for (int l = 0; l < count; ++l) to[l] = w * to[l] + v * from[l];
 }
 
+// The restriction and the split over `count` lanes at stride s. With L > 0 the lanes are a
+// constant, L = s = count (the banded columns' padded lanes, laneStride), so that each row
+// update compiles to whole AVX2 vectors with no remainder loop or runtime checks.
 template <int L>
 [[gnu::always_inline]] inline double restrictKernel(double* x, int n, int s, int count, double a, double b) {
   if constexpr (L > 0) s = count = L;

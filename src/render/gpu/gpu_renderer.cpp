@@ -102,11 +102,15 @@ bool GpuRenderer::weighsPrecision(const RenderRequest& req) const {
 // certified; a one-shot render (RenderRequest::frameOfSequence false) is always double, so the
 // same request gives the same image whatever came before it (a pinned root may shade a pixel
 // one 8-bit step apart in the two precisions).
+// The scene by what it draws: the formula's values at two points (a pointer may be reused by the
+// next formula), the degree and the sizes.
+GpuRenderer::SceneKey GpuRenderer::sceneKeyOf(const RenderRequest& req) {
+  return {req.formula->evaluate(0.1234, -0.5678, 0.9101), req.formula->evaluate(-0.7071, 0.3183, 0.4472), req.degree,
+          req.width, req.height, req.supersampling};
+}
+
 void GpuRenderer::chooseCertifiedPrecision(const RenderRequest& req) {
-  // The scene by what it draws: the formula's values at two points (a pointer may be reused by
-  // the next formula), the degree and the sizes.
-  const SceneKey key{req.formula->evaluate(0.1234, -0.5678, 0.9101), req.formula->evaluate(-0.7071, 0.3183, 0.4472),
-                     req.degree, req.width, req.height, req.supersampling};
+  const SceneKey key = sceneKeyOf(req);
   if (!(key == m_scene)) {
     m_scene = key;
     m_sceneFrames = 0;
@@ -160,8 +164,7 @@ void GpuRenderer::chooseHalvesFirst(const RenderRequest& req) {
     m_frameHalvesFirst = false;
     return;
   }
-  const SceneKey key{req.formula->evaluate(0.1234, -0.5678, 0.9101), req.formula->evaluate(-0.7071, 0.3183, 0.4472),
-                     req.degree, req.width, req.height, req.supersampling};
+  const SceneKey key = sceneKeyOf(req);
   if (!(key == m_halvesScene)) {
     m_halvesScene = key;
     m_halvesFirstFrames = 0;

@@ -224,6 +224,7 @@ private:
     int degree = -1, width = 0, height = 0, supersampling = 0;
     bool operator==(const SceneKey&) const = default;
   } m_scene, m_halvesScene;
+  static SceneKey sceneKeyOf(const RenderRequest& req);
   int m_sceneFrames = 0;  // frames of m_scene so far
   int m_doubleFrames = 0; // frames left in double before float is tried again
   Target m_target;
