@@ -22,11 +22,11 @@ namespace sc {
 namespace {
 
 // The lanes of the banded columns' w restrictions: index j, padded to a multiple of 4 with
-// zeros, so that every row update runs over whole AVX2 vectors (restrictKernel): at degree
-// 12, 13 lanes left a scalar remainder a row. With the padded lanes, their kernels and T not
-// zero-filled first, the banded columns of 512² at degree 12 ran 12% fewer instructions
-// (callgrind, one thread: 59.7 -> 52.6 M a frame; wall time within this machine's noise, 3-7
-// ms on two threads either way). The padding lanes stay 0 and are never read out.
+// zeros, so that every row update runs over whole AVX2 vectors (at degree 12, 13 lanes left a
+// scalar remainder a row). With the padded lanes, lerpRow and T not zero-filled first, the
+// banded columns of 512² at degree 12 ran 12% fewer instructions (callgrind, one thread: 59.7
+// -> 52.8 M a frame; kernels of a constant lane count took 0.4% more off, not worth their
+// dispatch). The padding lanes stay 0 and are never read out.
 int laneStride(int n) { return (n + 3) & ~3; }
 
 struct Band {
@@ -79,27 +79,22 @@ void bandWindows(const std::vector<float>& clip, int width, int first, int last,
 }
 
 // to_l <- w to_l + v from_l over one row of lanes (the same doubles as v from_l + w to_l: IEEE
-// addition commutes); restrict, so that the compiler vectorizes it as it stands.
-template <int L>
+// addition commutes); restrict, so that the compiler vectorizes it without runtime overlap checks.
 [[gnu::always_inline]] inline void lerpRow(double* __restrict to, const double* __restrict from, int count, double w,
                                            double v) {
-  if constexpr (L > 0) count = L;
   for (int l = 0; l < count; ++l) to[l] = w * to[l] + v * from[l];
 }
 
-// The restriction and the split over `count` lanes at stride s. With L > 0 the lanes are a
-// constant, L = s = count (the banded columns' padded lanes, laneStride), so that each row
-// update compiles to whole AVX2 vectors with no remainder loop or runtime checks.
-template <int L>
-[[gnu::always_inline]] inline double restrictKernel(double* x, int n, int s, int count, double a, double b) {
-  if constexpr (L > 0) s = count = L;
+} // namespace
+
+SC_SIMD_CLONES double restrictBernstein(double* x, int n, int s, int count, double a, double b) {
   const int d = n - 1;
   if (b < 1.0) { // the left part of the split at b: x_k <- (1 − b) x_{k−1} + b x_k, from the top
     const double o = 1.0 - b;
     for (int r = 1; r <= d; ++r)
       for (int k = d; k >= r; --k) {
         double* to = x + static_cast<std::ptrdiff_t>(k) * s;
-        lerpRow<L>(to, to - s, count, b, o);
+        lerpRow(to, to - s, count, b, o);
       }
   }
   if (!(a > 0.0)) return 0.0;
@@ -107,63 +102,22 @@ template <int L>
   for (int r = 1; r <= d; ++r)
     for (int k = 0; k <= d - r; ++k) {
       double* to = x + static_cast<std::ptrdiff_t>(k) * s;
-      lerpRow<L>(to, to + s, count, o, t);
+      lerpRow(to, to + s, count, o, t);
     }
   return t * b;
 }
 
-template <int L>
-[[gnu::always_inline]] inline void splitKernel(double* x, double* left, int n, int s, int count, double t) {
-  if constexpr (L > 0) s = count = L;
+SC_SIMD_CLONES void splitBernstein(double* x, double* left, int n, int s, int count, double t) {
   const int d = n - 1;
   const double o = 1.0 - t;
   std::copy_n(x, count, left);
   for (int r = 1; r <= d; ++r) { // in place: x_k <- o x_k + t x_{k+1}, so x ends as the right part
     for (int k = 0; k <= d - r; ++k) {
       double* to = x + static_cast<std::ptrdiff_t>(k) * s;
-      lerpRow<L>(to, to + s, count, o, t);
+      lerpRow(to, to + s, count, o, t);
     }
     std::copy_n(x, count, left + static_cast<std::ptrdiff_t>(r) * s); // the left part's coefficient r
   }
-}
-
-} // namespace
-
-// Both dispatch the padded lane counts of degrees 1..40 (4, 8, .., 44) to their kernels.
-SC_SIMD_CLONES double restrictBernstein(double* x, int n, int s, int count, double a, double b) {
-  if (s == count) switch (count) {
-    case 4: return restrictKernel<4>(x, n, s, count, a, b);
-    case 8: return restrictKernel<8>(x, n, s, count, a, b);
-    case 12: return restrictKernel<12>(x, n, s, count, a, b);
-    case 16: return restrictKernel<16>(x, n, s, count, a, b);
-    case 20: return restrictKernel<20>(x, n, s, count, a, b);
-    case 24: return restrictKernel<24>(x, n, s, count, a, b);
-    case 28: return restrictKernel<28>(x, n, s, count, a, b);
-    case 32: return restrictKernel<32>(x, n, s, count, a, b);
-    case 36: return restrictKernel<36>(x, n, s, count, a, b);
-    case 40: return restrictKernel<40>(x, n, s, count, a, b);
-    case 44: return restrictKernel<44>(x, n, s, count, a, b);
-    default: break;
-    }
-  return restrictKernel<0>(x, n, s, count, a, b);
-}
-
-SC_SIMD_CLONES void splitBernstein(double* x, double* left, int n, int s, int count, double t) {
-  if (s == count) switch (count) {
-    case 4: return splitKernel<4>(x, left, n, s, count, t);
-    case 8: return splitKernel<8>(x, left, n, s, count, t);
-    case 12: return splitKernel<12>(x, left, n, s, count, t);
-    case 16: return splitKernel<16>(x, left, n, s, count, t);
-    case 20: return splitKernel<20>(x, left, n, s, count, t);
-    case 24: return splitKernel<24>(x, left, n, s, count, t);
-    case 28: return splitKernel<28>(x, left, n, s, count, t);
-    case 32: return splitKernel<32>(x, left, n, s, count, t);
-    case 36: return splitKernel<36>(x, left, n, s, count, t);
-    case 40: return splitKernel<40>(x, left, n, s, count, t);
-    case 44: return splitKernel<44>(x, left, n, s, count, t);
-    default: break;
-    }
-  splitKernel<0>(x, left, n, s, count, t);
 }
 
 // For a clip sphere, FrustumMap::clipInterval's arithmetic in the same order (so the same

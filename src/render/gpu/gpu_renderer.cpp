@@ -102,21 +102,20 @@ bool GpuRenderer::weighsPrecision(const RenderRequest& req) const {
 // certified; a one-shot render (RenderRequest::frameOfSequence false) is always double, so the
 // same request gives the same image whatever came before it (a pinned root may shade a pixel
 // one 8-bit step apart in the two precisions).
-// The scene by what it draws: the formula's values at two points (a pointer may be reused by the
-// next formula), the degree and the sizes.
-GpuRenderer::SceneKey GpuRenderer::sceneKeyOf(const RenderRequest& req) {
-  return {req.formula->evaluate(0.1234, -0.5678, 0.9101), req.formula->evaluate(-0.7071, 0.3183, 0.4472), req.degree,
-          req.width, req.height, req.supersampling};
-}
+void GpuRenderer::chooseCertifiedPrecision() { m_frameDouble = m_sceneFrames == 0 || m_doubleFrames > 0; }
 
-void GpuRenderer::chooseCertifiedPrecision(const RenderRequest& req) {
-  const SceneKey key = sceneKeyOf(req);
-  if (!(key == m_scene)) {
-    m_scene = key;
-    m_sceneFrames = 0;
-    m_doubleFrames = 0;
-  }
-  m_frameDouble = m_sceneFrames == 0 || m_doubleFrames > 0;
+// A frame of a sequence of one surface: a new scene, by what it draws (the formula's values at
+// two points: a pointer may be reused by the next formula; the degree and the sizes), starts
+// the precision's and the halves' choices afresh.
+void GpuRenderer::enterScene(const RenderRequest& req) {
+  if (!certified() || !req.frameOfSequence || req.compositing()) return;
+  const SceneKey key{req.formula->evaluate(0.1234, -0.5678, 0.9101), req.formula->evaluate(-0.7071, 0.3183, 0.4472),
+                     req.degree, req.width, req.height, req.supersampling};
+  if (key == m_scene) return;
+  m_scene = key;
+  m_sceneFrames = 0;
+  m_doubleFrames = 0;
+  m_halvesFirstFrames = 0;
 }
 
 void GpuRenderer::noteCertifiedFrame(const RenderRequest& req, const RenderStats& stats, int width, int height) {
@@ -160,16 +159,7 @@ bool GpuRenderer::adaptsHalves(const RenderRequest& req) const {
 // 0.4%, 44 -> 70-83 ms a frame in 2026-12-20's A/B). A one-shot render searches the whole
 // first, so that the same request gives the same image whatever came before it.
 void GpuRenderer::chooseHalvesFirst(const RenderRequest& req) {
-  if (!adaptsHalves(req)) {
-    m_frameHalvesFirst = false;
-    return;
-  }
-  const SceneKey key = sceneKeyOf(req);
-  if (!(key == m_halvesScene)) {
-    m_halvesScene = key;
-    m_halvesFirstFrames = 0;
-  }
-  m_frameHalvesFirst = m_halvesFirstFrames > 0;
+  m_frameHalvesFirst = adaptsHalves(req) && m_halvesFirstFrames > 0;
 }
 
 void GpuRenderer::noteHalvesFrame(const RenderRequest& req, const RenderStats& stats, int width, int height) {
@@ -345,8 +335,9 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 
 RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
+  enterScene(req);
   if (!weighsPrecision(req)) m_frameDouble = true; // several surfaces, and one-shot renders: as before
-  else chooseCertifiedPrecision(req);
+  else chooseCertifiedPrecision();
   chooseHalvesFirst(req);
   if (req.degree > maxDegree())
     throw GpuLimitError("degree " + std::to_string(req.degree) +

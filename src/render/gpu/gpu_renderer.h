@@ -208,7 +208,8 @@ private:
   // weighsPrecision: whether that choice applies (certified, fast fp64, one surface, a frame of a
   // sequence); elsewhere a frame is in double where the GL has fast fp64.
   bool weighsPrecision(const RenderRequest& req) const;
-  void chooseCertifiedPrecision(const RenderRequest& req);
+  void chooseCertifiedPrecision();
+  void enterScene(const RenderRequest& req);
   void noteCertifiedFrame(const RenderRequest& req, const RenderStats& stats, int width, int height);
   bool m_frameDouble = true;
   // Certified float below kHalvesFirstMinDegree, a frame of a sequence: whether this frame
@@ -223,8 +224,7 @@ private:
     double probe0 = 0.0, probe1 = 0.0;
     int degree = -1, width = 0, height = 0, supersampling = 0;
     bool operator==(const SceneKey&) const = default;
-  } m_scene, m_halvesScene;
-  static SceneKey sceneKeyOf(const RenderRequest& req);
+  } m_scene;
   int m_sceneFrames = 0;  // frames of m_scene so far
   int m_doubleFrames = 0; // frames left in double before float is tried again
   Target m_target;

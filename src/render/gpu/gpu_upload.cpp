@@ -189,8 +189,8 @@ void GpuRenderer::uploadClipIntervals(const FrustumMap& map, int width, int heig
 }
 
 // Certified float: T by column and band of rows into m_tRows, T' into m_tPrimeRows, the bands'
-// scales m^b into uBound (or T's padding), their windows and their rows' local basis into uBandWindow and uBandN
-// (core/column_bands.h).
+// scales m^b into uBound (or T's padding), their windows and their rows' local basis into
+// uBandWindow and uBandN (core/column_bands.h).
 // (2 bands + 2) W (d+1)^3 multiply-adds: ~6-9 ms at degree 12 and 512², on threads from a
 // million (a thread's start costs ~50 µs).
 void GpuRenderer::uploadColumnBands(int width, int height, int degree) {
