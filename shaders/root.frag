@@ -26,6 +26,10 @@ uniform int uTileColumns;
 uniform samplerBuffer uBound;
 uniform vec2 uBoundUnit;
 uniform float uPositionWorld; // δ in world units: the ray's δ in w is this over its length
+// Certified double: bounds on the errors of ∂g/∂u (shade.frag's, from T') and ∂g/∂v at a root
+// (GpuRenderer::setNormalBound): a certain root whose normal is not certain
+// (lib/normal_bound.glsl) is marked, and the CPU's repair brings a normal from the formula.
+uniform vec3 uGradientError;
 #if !REAL_IS_DOUBLE
 // The banded columns (core/column_bands.h): window i of band b = q / uBandRows of column p
 // (0 the whole, 1 and 2 its halves) is texel (3 b + i) W + p of uBandWindow, (w0, w1), the
@@ -61,6 +65,23 @@ float sumOf(BOUND(e)) {
   return sum;
 }
 #endif
+#endif
+
+#if CERTIFIED && REAL_IS_DOUBLE
+// Bounds on the errors of ∂g/∂u, ∂g/∂v, ∂g/∂w at the root (lib/normal_bound.glsl): ∂g/∂u and
+// ∂g/∂v from the frame's bound (uGradientError: GpuRenderer::setNormalBound); ∂g/∂w from the
+// ray's own coefficient bounds E_k through d Σ |ΔB| ≤ 2d, with the evaluation's rounding,
+// (3d + 8) u max|c|.
+vec3 gradientError(REAL c[MAX_COEFFS], BOUND(bound)) {
+  float largestE = 0.0, largestC = 0.0;
+  for (int k = 0; k < MAX_COEFFS; ++k) {
+    if (k > MAX_DEGREE) break;
+    largestE = max(largestE, AT(bound, k));
+    largestC = max(largestC, abs(float(c[k])));
+  }
+  float d = float(MAX_DEGREE);
+  return vec3(uGradientError.xy, 2.0 * d * (largestE + (3.0 * d + 8.0) * 1.1102230e-16 * largestC) * 1.001);
+}
 #endif
 
 void main() {
@@ -165,7 +186,17 @@ void main() {
   float high = float(w);
   // ∂g/∂w and ∂g/∂v for the normal: cv_k = Σ_j N'_qj T_pjk comes with c from the same texels
   // of T, so shade.frag needs only T' (∂g/∂u). dw' / dw = 1 / span.
-  outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(w - REAL(high)) : 0.0,
-                 float(evaluateBernsteinDerivative(c, root)) / span, float(evaluateBernstein(cv, root)));
+  float gw = float(evaluateBernsteinDerivative(c, root)) / span, gv = float(evaluateBernstein(cv, root));
+#if CERTIFIED && REAL_IS_DOUBLE
+  // In double only: in certified float the bound of shade.frag's ∂g/∂u, from T' over the whole
+  // depth (max |T'| of the column), left 28-47% of Endraß's and Sarti's default views to the CPU
+  // (256², against 0.04-0.1%): float's normals stay uncertified until T' is local too.
+  if (!normalCertainWithoutU(frustumJacobian(u, v, high), gv, gw, gradientError(c, bound))) {
+    outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
+    gl_FragDepth = 0.25;
+    return;
+  }
+#endif
+  outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(w - REAL(high)) : 0.0, gw, gv);
   gl_FragDepth = rootDepth;
 }

@@ -11,6 +11,7 @@ add_library(surfcast_core STATIC
   core/bernstein.cpp
   core/camera.cpp
   core/frustum.cpp
+  core/normal_bound.cpp
   core/clip_outline.cpp
   core/frustum_form.cpp
   core/tile_ranges.cpp
@@ -87,7 +88,7 @@ if(SURFCAST_WITH_GL)
   set(SURFCAST_SHADER_FILES
     fullscreen.vert outline.vert column.frag root.frag marks.frag shade.frag probe.frag composite.frag nearest.frag
     lib/precision.glsl lib/contract.glsl
-    lib/bernstein.glsl lib/root_finder.glsl lib/certified_root.glsl lib/frustum.glsl
+    lib/bernstein.glsl lib/root_finder.glsl lib/certified_root.glsl lib/frustum.glsl lib/normal_bound.glsl
     lib/shading.glsl)
   set(shader_paths "")
   foreach(f IN LISTS SURFCAST_SHADER_FILES)

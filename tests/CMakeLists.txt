@@ -29,6 +29,7 @@ surfcast_gtest(surfcast_unit_tests
   certified_root_test.cpp
   frustum_test.cpp
   clip_outline_test.cpp
+  normal_bound_test.cpp
   frustum_form_test.cpp
   tile_ranges_test.cpp
   column_bands_test.cpp
@@ -69,6 +70,11 @@ surfcast_gtest(surfcast_degree_tests degree_oracle_test.cpp ray_polynomial_test.
 target_include_directories(surfcast_degree_tests PRIVATE ${FLINT_INCLUDE_DIR})
 target_link_libraries(surfcast_degree_tests PRIVATE surfcast_render_cpu ${FLINT_LIBRARY} ${GMP_LIBRARY})
 
+# Zoomed in 10^2..10^8 onto nodes and a cusp, against the same oracle with the rays' exact ends.
+surfcast_gtest(surfcast_deep_zoom_tests deep_zoom_test.cpp support/exact_oracle.cpp)
+target_include_directories(surfcast_deep_zoom_tests PRIVATE ${FLINT_INCLUDE_DIR})
+target_link_libraries(surfcast_deep_zoom_tests PRIVATE surfcast_render_cpu ${FLINT_LIBRARY} ${GMP_LIBRARY})
+
 # All crossings and compositing against closed forms and the all-roots oracle.
 surfcast_gtest(surfcast_layers_tests layers_test.cpp support/exact_oracle.cpp)
 target_include_directories(surfcast_layers_tests PRIVATE ${FLINT_INCLUDE_DIR})
@@ -76,6 +82,7 @@ target_link_libraries(surfcast_layers_tests PRIVATE surfcast_render_cpu ${FLINT_
 
 if(NOT SURFCAST_WITH_GL)
   surfcast_test(degrees_against_exact_oracle unit surfcast_degree_tests)
+  surfcast_test(deep_zoom_against_exact_oracle unit surfcast_deep_zoom_tests)
   surfcast_test(layers_against_closed_forms_and_oracle unit surfcast_layers_tests)
   return()
 endif()
@@ -91,6 +98,12 @@ target_compile_definitions(surfcast_degree_tests PRIVATE SURFCAST_TEST_GPU=1)
 surfcast_test(degrees_against_exact_oracle gl surfcast_degree_tests)
 surfcast_test(degrees_against_exact_oracle_without_fp64 gl surfcast_degree_tests --gtest_filter=DegreeOracle.*)
 set_tests_properties(degrees_against_exact_oracle_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
+
+target_link_libraries(surfcast_deep_zoom_tests PRIVATE surfcast_render_gpu surfcast_platform)
+target_compile_definitions(surfcast_deep_zoom_tests PRIVATE SURFCAST_TEST_GPU=1)
+surfcast_test(deep_zoom_against_exact_oracle gl surfcast_deep_zoom_tests)
+surfcast_test(deep_zoom_against_exact_oracle_without_fp64 gl surfcast_deep_zoom_tests)
+set_tests_properties(deep_zoom_against_exact_oracle_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 
 # GL: the GPU renderer through a real headless context (EGL/llvmpipe in CI).
 surfcast_gtest(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp gpu_twin_test.cpp analytic_test.cpp normal_test.cpp

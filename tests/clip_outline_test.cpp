@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 namespace sc {
@@ -26,13 +27,13 @@ struct Coverage {
 // Pixel centers of an n x n image: in the clip volume, in the outline, in the clip volume but
 // not in the outline (must be none).
 Coverage cover(const FrustumMap& map, int n) {
-  const std::vector<glm::dvec2> outline = clipOutline(map);
+  const ClipOutline outline = clipOutline(map);
   Coverage c;
   for (int q = 0; q < n; ++q)
     for (int p = 0; p < n; ++p) {
       const glm::dvec2 uv((p + 0.5) / n, (q + 0.5) / n);
       const bool clip = !map.clipInterval(uv.x, uv.y).empty();
-      const bool in = outline.empty() || inside(outline, uv);
+      const bool in = outline.wholeImage || inside(outline.vertices, uv);
       c.inClip += clip;
       c.inOutline += in;
       c.missed += clip && !in;
@@ -64,7 +65,7 @@ TEST(ClipOutline, HoldsEveryPixelWhoseRayMeetsTheClipVolume) {
                                    " zoom " + std::to_string(zoom) + " aspect " + std::to_string(aspect);
           EXPECT_GT(c.inClip, 1000) << what;
           EXPECT_EQ(c.missed, 0) << what;
-          EXPECT_FALSE(clipOutline(map).empty()) << what;
+          EXPECT_FALSE(clipOutline(map).wholeImage) << what;
           ++cases;
         }
       }
@@ -88,11 +89,78 @@ TEST(ClipOutline, IsTheWholeImageWithoutAPolygon) {
   ClipVolume clip;
   Camera inside;
   inside.eye = {0.2, 0.1, 0.3}; // in the clip sphere
-  EXPECT_TRUE(clipOutline(FrustumMap(inside, clip, 1.0)).empty());
+  EXPECT_TRUE(clipOutline(FrustumMap(inside, clip, 1.0)).wholeImage);
   EXPECT_EQ(cover(FrustumMap(inside, clip, 1.0), 50).missed, 0);
   ClipVolume none;
   none.shape = ClipShape::None;
-  EXPECT_TRUE(clipOutline(FrustumMap(defaultCamera(none), none, 1.0)).empty());
+  EXPECT_TRUE(clipOutline(FrustumMap(defaultCamera(none), none, 1.0)).wholeImage);
+}
+
+// Zoomed in 10^2 .. 10^8 on a point inside the clip volume (the view then sees only its inside),
+// and on points near its rim (its edge crosses the image): the outline still holds every pixel
+// whose ray meets the volume, and its vertices stay within the widened image, where a
+// rasterizer takes them exactly (they reached 10^8 image widths before they were clipped).
+TEST(ClipOutline, StaysWithinTheImageZoomedIn) {
+  ClipVolume sphere;
+  sphere.radius = 3.479;
+  ClipVolume box;
+  box.shape = ClipShape::Box;
+  box.halfExtent = {1.5, 1.2, 2.0};
+  int cases = 0;
+  for (const ClipVolume& clip : {sphere, box})
+    for (Projection projection : {Projection::Perspective, Projection::Orthographic})
+      for (double zoom : {1e-2, 1e-5, 1e-8})
+        for (const glm::dvec3& target : {glm::dvec3(1.0, 1.0, -1.0), glm::dvec3(1.4999, 0.2, 0.1)}) {
+          Camera cam;
+          cam.projection = projection;
+          cam.eye = {3.4, 3.8, 0.6};
+          cam.target = target;
+          cam.fovYDegrees = 30.0 * zoom;
+          cam.orthoHeight = 4.0 * zoom;
+          const FrustumMap map(cam, clip, 1.0);
+          const ClipOutline outline = clipOutline(map);
+          const std::string what = std::string(clip.shape == ClipShape::Sphere ? "sphere" : "box") +
+                                   (projection == Projection::Perspective ? " perspective" : " orthographic") +
+                                   " zoom " + std::to_string(zoom) + " target x " + std::to_string(target.x);
+          const Coverage c = cover(map, 64);
+          EXPECT_EQ(c.missed, 0) << what;
+          EXPECT_GT(c.inClip, 0) << what;
+          if (outline.wholeImage) continue;
+          for (const glm::dvec2& v : outline.vertices) {
+            EXPECT_GE(std::min(v.x, v.y), -kClipOutlineImageMargin) << what;
+            EXPECT_LE(std::max(v.x, v.y), 1.0 + kClipOutlineImageMargin) << what;
+          }
+          ++cases;
+        }
+  EXPECT_GE(cases, 20);
+}
+
+TEST(ClipOutline, IsEmptyWhereTheVolumeMissesTheImage) {
+  ClipVolume clip;
+  Camera cam;
+  cam.eye = {0.0, 0.0, 10.0};
+  cam.target = {4.0, 0.0, 0.0}; // the unit sphere well to the left of a 10° view
+  cam.fovYDegrees = 10.0;
+  const FrustumMap map(cam, clip, 1.0);
+  const ClipOutline outline = clipOutline(map);
+  EXPECT_FALSE(outline.wholeImage);
+  EXPECT_TRUE(outline.vertices.empty());
+  EXPECT_EQ(cover(map, 50).inClip, 0);
+}
+
+TEST(ClipOutline, ClipsAConvexPolygonToTheSquare) {
+  // A diamond reaching 10^9 out on each axis: the square itself is left.
+  const std::vector<glm::dvec2> diamond{{0.5, -1e9}, {1e9, 0.5}, {0.5, 1e9}, {-1e9, 0.5}};
+  const std::vector<glm::dvec2> square = clipToSquare(diamond, 0.0, 1.0);
+  ASSERT_EQ(square.size(), 4u);
+  for (const glm::dvec2& v : square) {
+    EXPECT_TRUE(v.x == 0.0 || v.x == 1.0) << v.x;
+    EXPECT_TRUE(v.y == 0.0 || v.y == 1.0) << v.y;
+  }
+  // A triangle across one corner: the corner's part, a quadrilateral.
+  const std::vector<glm::dvec2> corner = clipToSquare({{0.5, -0.5}, {1.5, 0.5}, {0.5, 0.5}}, 0.0, 1.0);
+  EXPECT_EQ(corner.size(), 4u);
+  EXPECT_TRUE(clipToSquare({{2.0, 2.0}, {3.0, 2.0}, {2.0, 3.0}}, 0.0, 1.0).empty());
 }
 
 } // namespace

@@ -157,6 +157,9 @@ private:
       if (result.stats.halves > 0)
         std::fprintf(stderr, ", %.4f%% decided on the halves of their band window",
                      100.0 * result.stats.halvesFraction());
+      if (result.stats.formulaNormals > 0)
+        std::fprintf(stderr, ", %lld normals from the formula (the frustum form's were not certain)",
+                     result.stats.formulaNormals);
       // Counted by the CPU renderer only.
       if (result.stats.rootSteps > 0)
         std::fprintf(stderr, ", %.2f subdivision steps a ray",

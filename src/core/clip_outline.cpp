@@ -98,15 +98,45 @@ std::vector<glm::dvec2> boxOutline(const FrustumMap& map) {
   return convexHull(corners);
 }
 
+// The part of `polygon` where s p[axis] <= s c (s = ±1), by walking its edges: keep the inside
+// vertices and add the crossing of each edge that changes side, its coordinate on `axis` set to
+// c exactly (the other one is off by ~2^-53 of the edge's coordinates, 1e-7 at 10^9: far
+// inside the image margin).
+std::vector<glm::dvec2> clipToHalfPlane(const std::vector<glm::dvec2>& polygon, int axis, double s, double c) {
+  std::vector<glm::dvec2> out;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const glm::dvec2& a = polygon[i];
+    const glm::dvec2& b = polygon[(i + 1) % polygon.size()];
+    const double da = s * (a[axis] - c), db = s * (b[axis] - c);
+    if (da <= 0.0) out.push_back(a);
+    if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) {
+      glm::dvec2 x = a + (b - a) * (da / (da - db));
+      x[axis] = c;
+      out.push_back(x);
+    }
+  }
+  return out;
+}
+
 } // namespace
 
-std::vector<glm::dvec2> clipOutline(const FrustumMap& map) {
+std::vector<glm::dvec2> clipToSquare(const std::vector<glm::dvec2>& polygon, double lo, double hi) {
+  std::vector<glm::dvec2> out = clipToHalfPlane(polygon, 0, 1.0, hi);
+  out = clipToHalfPlane(out, 0, -1.0, lo);
+  out = clipToHalfPlane(out, 1, 1.0, hi);
+  out = clipToHalfPlane(out, 1, -1.0, lo);
+  return out.size() >= 3 ? out : std::vector<glm::dvec2>{};
+}
+
+ClipOutline clipOutline(const FrustumMap& map) {
+  std::vector<glm::dvec2> polygon;
   switch (map.clip().shape) {
-  case ClipShape::Sphere: return sphereOutline(map);
-  case ClipShape::Box: return boxOutline(map);
+  case ClipShape::Sphere: polygon = sphereOutline(map); break;
+  case ClipShape::Box: polygon = boxOutline(map); break;
   case ClipShape::None: break;
   }
-  return {};
+  if (polygon.empty()) return {};
+  return {false, clipToSquare(polygon, -kClipOutlineImageMargin, 1.0 + kClipOutlineImageMargin)};
 }
 
 } // namespace sc

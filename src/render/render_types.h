@@ -103,6 +103,9 @@ struct RenderStats {
   long long rays = 0;
   long long repaired = 0;
   long long undecided = 0;
+  // Hits whose normal the frustum form could not certify (core/normal_bound.h), taken from the
+  // formula's gradient on the CPU: near singular points zoomed in.
+  long long formulaNormals = 0;
   // Certified float, where auto weighs float against double (GpuRenderer::countHalves): the rays
   // its whole band window left uncertain and its halves decided.
   long long halves = 0;

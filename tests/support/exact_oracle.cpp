@@ -240,8 +240,8 @@ void allInUnit(const fmpz_poly_t q, const fmpz_poly_t whole, int depth, fmpz_t i
 
 } // namespace
 
-ExactOracle::ExactOracle(const expr::Tree& folded, const FrustumMap& map, int width, int height)
-    : m_formula(folded), m_map(map), m_width(width), m_height(height) {}
+ExactOracle::ExactOracle(const expr::Tree& folded, const FrustumMap& map, int width, int height, RayEnds ends)
+    : m_formula(folded), m_map(map), m_width(width), m_height(height), m_ends(ends) {}
 
 namespace {
 
@@ -294,7 +294,7 @@ ExactHit ExactOracle::trace(int p, int q) const {
   if (clip.empty()) return {};
   const glm::dvec3 a = m_map.worldFromFrustum(u, v, 0.0), b = m_map.worldFromFrustum(u, v, 1.0);
   RationalPoly ray;
-  rayPolynomial(m_formula, a, b, setGrid, ray.v);
+  rayPolynomial(m_formula, a, b, m_ends == RayEnds::Grid ? setGrid : setExact, ray.v);
   IntegerPoly numerator;
   fmpq_poly_get_numerator(numerator.v, ray.v);
   if (fmpz_poly_is_zero(numerator.v)) return {true, false, -1.0}; // the ray lies in the surface
@@ -338,7 +338,7 @@ ExactCrossings ExactOracle::traceAll(int p, int q, std::size_t limit) const {
   if (clip.empty()) return out;
   const glm::dvec3 a = m_map.worldFromFrustum(u, v, 0.0), b = m_map.worldFromFrustum(u, v, 1.0);
   RationalPoly ray;
-  rayPolynomial(m_formula, a, b, setGrid, ray.v);
+  rayPolynomial(m_formula, a, b, m_ends == RayEnds::Grid ? setGrid : setExact, ray.v);
   IntegerPoly numerator;
   fmpq_poly_get_numerator(numerator.v, ray.v);
   if (fmpz_poly_is_zero(numerator.v)) {

@@ -48,9 +48,14 @@ struct ExactCrossings {
 };
 inline constexpr double kCrossingSeparation = 1e-3;
 
+// How the oracle takes a pixel's ray: its ends on the 2^-20 grid (small integers, fast; the ray
+// moves by ~1e-6, below a pixel of a view wider than ~1e-3), or the exact doubles the frustum
+// map gives (what a zoomed-in view needs: its pixels are 1e-10 wide and less).
+enum class RayEnds { Grid, Exact };
+
 class ExactOracle {
 public:
-  ExactOracle(const expr::Tree& folded, const FrustumMap& map, int width, int height);
+  ExactOracle(const expr::Tree& folded, const FrustumMap& map, int width, int height, RayEnds ends = RayEnds::Grid);
   ExactHit trace(int p, int q) const;
   // The first `limit` crossings of pixel (p, q)'s ray.
   ExactCrossings traceAll(int p, int q, std::size_t limit) const;
@@ -73,6 +78,7 @@ private:
   const expr::Tree& m_formula;
   const FrustumMap& m_map;
   int m_width, m_height;
+  RayEnds m_ends;
 };
 
 } // namespace sc::test

@@ -74,6 +74,7 @@ void traceImage(const TraceContext& ctx, int threads, RenderStats& stats) {
     total.rays += counts.rays;
     total.repaired += counts.repaired;
     total.undecided += counts.undecided;
+    total.normals += counts.normals;
   };
   runOnThreads(threads, worker);
   stats.hits += total.hits;
@@ -81,6 +82,7 @@ void traceImage(const TraceContext& ctx, int threads, RenderStats& stats) {
   stats.rays += total.rays;
   stats.repaired += total.repaired;
   stats.undecided += total.undecided;
+  stats.formulaNormals += total.normals;
   stats.certified = true;
 }
 
@@ -112,6 +114,7 @@ void traceRays(const FrustumForm& form, const expr::Tape& formula, const Frustum
     stats.rays += counts.rays;
     stats.repaired += counts.repaired;
     stats.undecided += counts.undecided;
+    stats.formulaNormals += counts.normals;
     stats.rootSteps += counts.steps;
   };
   runOnThreads(threadsFor(starts.size() - 1), worker);

@@ -3,6 +3,7 @@
 #include "core/certified_root.h"
 #include "core/column_bands.h"
 #include "core/frustum.h"
+#include "core/normal_bound.h"
 #include "render/cpu/batch_root.h"
 
 #include <glm/geometric.hpp>
@@ -27,9 +28,11 @@ void contractRow(const TraceContext& ctx, int q, RowScratch& rs) {
   rs.s.assign(static_cast<std::size_t>(n * n), 0.0);
   rs.sDerivative.assign(static_cast<std::size_t>(n * n), 0.0);
   rs.bound.assign(static_cast<std::size_t>(n), 0.0);
-  std::vector<double> absSum(static_cast<std::size_t>(n));
+  rs.boundDerivative.assign(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> absSum(static_cast<std::size_t>(n)), absDerivative(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     std::fill(absSum.begin(), absSum.end(), 0.0);
+    std::fill(absDerivative.begin(), absDerivative.end(), 0.0);
     for (int j = 0; j < n; ++j) {
       const double* gij = g + (static_cast<std::size_t>(i) * n + j) * n;
       double* s = rs.s.data() + i * n;
@@ -38,9 +41,11 @@ void contractRow(const TraceContext& ctx, int q, RowScratch& rs) {
         s[k] += nq[j] * gij[k];
         ds[k] += dnq[j] * gij[k];
         absSum[static_cast<std::size_t>(k)] += nq[j] * std::fabs(gij[k]);
+        absDerivative[static_cast<std::size_t>(k)] += std::fabs(dnq[j]) * std::fabs(gij[k]);
       }
     }
     rs.bound[static_cast<std::size_t>(i)] = *std::max_element(absSum.begin(), absSum.end());
+    rs.boundDerivative[static_cast<std::size_t>(i)] = *std::max_element(absDerivative.begin(), absDerivative.end());
   }
 }
 
@@ -138,6 +143,39 @@ Interval rayInterval(const TraceContext& ctx, int p, int q, double from) {
   return clip;
 }
 
+// Bounds on the errors of ∂g/∂u, ∂g/∂v, ∂g/∂w at a root from the double frustum form: each comes
+// from G by non-negative weights (M', N' and the ray derivative's differences: Σ_i |M'_pi| and
+// d Σ |Δ B| at most 2d), so its error is the coefficients' unit, boundFactor (the contraction's
+// rounding and ρ), times the same weights on |G|, plus the evaluation's rounding, (3d + 8) u of
+// the same sums (core/normal_bound.h).
+glm::dvec3 gradientError(const TraceContext& ctx, const RowScratch& rs, int p) {
+  const int n = ctx.form.size(), d = n - 1;
+  const double unit = (boundFactor(ctx, WorkingPrecision<double>::unit) + (3.0 * d + 8.0) * 0x1p-53) * (1.0 + 1e-6);
+  const double* mp = ctx.columns.row(p);
+  const double* dmp = ctx.columns.derivativeRow(p);
+  double su = 0.0, sv = 0.0, sw = 0.0;
+  for (int i = 0; i < n; ++i) {
+    su += std::fabs(dmp[i]) * rs.bound[static_cast<std::size_t>(i)];
+    sv += mp[i] * rs.boundDerivative[static_cast<std::size_t>(i)];
+    sw += mp[i] * rs.bound[static_cast<std::size_t>(i)];
+  }
+  return unit * glm::dvec3(su, sv, 2.0 * d * sw);
+}
+
+// ∇g at the hit from ∇f of the formula (forward derivatives on the tape, double-double): where
+// the frustum form's normal is not certain (core/normal_bound.h), near a singular point zoomed in.
+void gradientFromFormula(const TraceContext& ctx, double u, double v, double w, RayAnswer& answer) {
+  const PointDD x = extendedFrustumPoint(ctx.map, u, v, w);
+  const DoubleDouble at[3] = {x.x, x.y, x.z};
+  DoubleDouble value, grad[3];
+  ctx.formula.evaluateWithGradient(at, value, grad);
+  const glm::dvec3 gradient(static_cast<double>(grad[0]), static_cast<double>(grad[1]), static_cast<double>(grad[2]));
+  const glm::dmat3 jac = ctx.map.jacobian(u, v, w);
+  answer.gu = glm::dot(jac[0], gradient);
+  answer.gv = glm::dot(jac[1], gradient);
+  answer.gw = glm::dot(jac[2], gradient);
+}
+
 // After the double finder's answer on ray (p, q) (clip, coefficients c): the redo of an
 // uncertain one (double-double, then the formula's ray polynomial), and ∇g at the root.
 bool resolveRay(const TraceContext& ctx, RowScratch& rs, int p, int q, const Interval& clip, const double* c,
@@ -181,6 +219,10 @@ bool resolveRay(const TraceContext& ctx, RowScratch& rs, int p, int q, const Int
   answer.gu = evaluateBernstein(cu.data(), d, w);
   answer.gv = evaluateBernstein(cv.data(), d, w);
   answer.gw = evaluateBernsteinDerivative(c, d, w);
+  if (!normalCertain(ctx.map.jacobian(u, v, w), {answer.gu, answer.gv, answer.gw}, gradientError(ctx, rs, p))) {
+    ++counts.normals;
+    gradientFromFormula(ctx, u, v, w, answer);
+  }
   return true;
 }
 

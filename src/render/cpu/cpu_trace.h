@@ -29,7 +29,9 @@ struct TraceTarget {
 // Everything a row needs, shared read-only between threads.
 struct RayCounts {
   long long hits = 0, steps = 0, rays = 0, repaired = 0, undecided = 0, touching = 0, layers = 0, lines = 0;
+  long long normals = 0; // hits whose normal came from the formula, not G (core/normal_bound.h)
   void add(const RayCounts& o) {
+    normals += o.normals;
     hits += o.hits;
     steps += o.steps;
     rays += o.rays;
@@ -72,6 +74,7 @@ struct RowBatch {
 struct RowScratch {
   std::vector<double> s, sDerivative;        // S_ik and S'_ik, (d+1)^2
   std::vector<double> bound;                 // max_k Σ_j N_qj |g_ijk|, d+1: the certified bound's rows
+  std::vector<double> boundDerivative;       // max_k Σ_j |N'_qj| |g_ijk|, d+1: ∂g/∂v's bound
   std::vector<DoubleDouble> sExtended;       // S_ik in double-double, filled on the row's first redo
   std::optional<RayPolynomialBuilder> exact; // the rays G cannot certify (created on first use)
   RowBatch batch;

@@ -226,10 +226,12 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
 }
 
 // The clip volume's outline (core/clip_outline.h) as a triangle fan through outline.vert; the
-// whole viewport where there is none (clip none).
+// whole viewport where there is none (clip none), nothing where it misses the image.
 void GpuRenderer::drawClipOutline(gl::Program& p, const FrustumMap& map) {
+  const ClipOutline outline = clipOutline(map);
+  if (!outline.wholeImage && outline.vertices.empty()) return;
   std::vector<float> ndc;
-  for (const glm::dvec2& uv : clipOutline(map)) {
+  for (const glm::dvec2& uv : outline.vertices) {
     ndc.push_back(static_cast<float>(2.0 * uv.x - 1.0));
     ndc.push_back(static_cast<float>(1.0 - 2.0 * uv.y)); // v grows downward
   }

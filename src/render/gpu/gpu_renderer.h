@@ -116,6 +116,7 @@ private:
   void drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
   void setCertifiedUniforms(gl::Program& root, const FrustumMap& map, int degree);
+  void setNormalBound(gl::Program& root, int degree);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
   void uploadBound(const FrustumMap& map, int width, int height, int degree);
   void computeBound(const FrustumForm& form, int width, int degree, float* into);

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace sc {
 namespace {
@@ -86,10 +87,25 @@ void GpuRenderer::setCertifiedUniforms(gl::Program& root, const FrustumMap& map,
   const bool banded = columnsOnCpu(degree);
   setBoundUnit(root, "uBoundUnit", m_form, degree, banded);
   gl::gl.Uniform1f(root.uniform("uPositionWorld"), static_cast<float>(kPositionWorld * map.clip().boundingRadius()));
+  if (usesDouble(degree)) setNormalBound(root, degree);
   if (!banded) return;
   gpu::bindTexture(4, m_bandBasis, root.uniform("uBandN"));
   gpu::bindTexture(5, m_bandWindow, root.uniform("uBandWindow"));
   gl::gl.Uniform1i(root.uniform("uBandRows"), m_columnBands.bandRows);
+}
+
+// root.frag's uGradientError in certified double (lib/normal_bound.glsl, root.frag's
+// gradientError): bounds on the errors of ∂g/∂u and ∂g/∂v at a root, each 2d ε max|G|. Every
+// coefficient the shaders hold of g, T or T' is within ε max|G| of the exact one, ε = ((5d + 20)
+// u + ρ): the contraction's rounding and its bound's terms (setBoundUnit's (2d + 12) u; the
+// stage's ρ, relative to a ray's scale, which max|G| bounds) and the evaluation's, (3d + 8) u;
+// the derivatives take them through weights whose absolute values sum to at most 2d (M', N').
+void GpuRenderer::setNormalBound(gl::Program& root, int degree) {
+  double largest = 0.0;
+  for (const double g : m_form.coefficients()) largest = std::max(largest, std::fabs(g));
+  const double eps = ((5.0 * degree + 20.0) * 0x1p-53 + m_form.stageError()) * largest;
+  const float e = static_cast<float>(std::min(2.0 * degree * eps * (1.0 + 1e-4), 3e38));
+  gl::gl.Uniform3f(root.uniform("uGradientError"), e, e, 0.0f);
 }
 
 // Certified float from the banded columns (root.frag; core/column_bands.h, lib/contract.glsl's

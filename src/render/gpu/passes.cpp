@@ -11,8 +11,9 @@
 namespace sc::gpu {
 namespace {
 
-// Vertices of the clip outline (core/clip_outline.h): a sphere's polygon, a box's hull (<= 8).
-constexpr int kMaxOutline = std::max(kClipOutlineSides, 8);
+// Vertices of the clip outline (core/clip_outline.h): a sphere's polygon or a box's hull (<= 8),
+// each cut by the image's four sides (one more vertex per side at most: the polygon is convex).
+constexpr int kMaxOutline = std::max(kClipOutlineSides, 8) + 4;
 
 } // namespace
 
@@ -20,7 +21,8 @@ const PassFiles& passFiles(Pass pass) {
   static const PassFiles column{"fullscreen.vert", {"lib/precision.glsl", "column.frag"}};
   static const PassFiles root{"outline.vert",
                               {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
-                               "lib/certified_root.glsl", "lib/frustum.glsl", "lib/contract.glsl", "root.frag"}};
+                               "lib/certified_root.glsl", "lib/frustum.glsl", "lib/contract.glsl",
+                               "lib/normal_bound.glsl", "root.frag"}};
   static const PassFiles nearest{"outline.vert",
                                  {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
                                   "lib/certified_root.glsl", "lib/frustum.glsl", "lib/contract.glsl", "nearest.frag"}};
