@@ -27,12 +27,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace sc {
@@ -94,20 +92,6 @@ struct Score {
   int wrongHits() const { return missed + extra + misplaced; }
 };
 
-std::vector<test::ExactHit> oracleImage(const test::ExactOracle& oracle) {
-  std::vector<test::ExactHit> out(static_cast<std::size_t>(kSize) * kSize);
-  std::atomic<int> next{0};
-  const auto worker = [&] {
-    for (int q; (q = next.fetch_add(1)) < kSize;)
-      for (int p = 0; p < kSize; ++p) out[static_cast<std::size_t>(q) * kSize + p] = oracle.trace(p, q);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1u, std::thread::hardware_concurrency()); ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  return out;
-}
-
 // ∇f at p, unit length (zero where it vanishes).
 glm::dvec3 unitGradient(const expr::Tape& tape, const glm::dvec3& p) {
   const DoubleDouble point[3] = {p.x, p.y, p.z};
@@ -141,7 +125,7 @@ Score score(const SurfaceBuffers& s, const std::vector<test::ExactHit>& truth, c
       sc.misplaced += off > kPositionTolerance;
       const glm::dvec3 normal(s.normal[3 * i], s.normal[3 * i + 1], s.normal[3 * i + 2]);
       const double cosine = std::min(1.0, std::fabs(glm::dot(normal, unitGradient(tape, exact))));
-      const double angle = std::acos(cosine) ;
+      const double angle = std::acos(cosine);
       sc.worstAngle = std::max(sc.worstAngle, angle);
       sc.turned += angle > kNormalAngle;
     }
@@ -196,7 +180,7 @@ TEST(DeepZoom, ExactAtEveryZoomBothRenderers) {
       req.surfaceBuffers = true;
       const FrustumMap map(req.camera, req.clip, 1.0);
       const test::ExactOracle oracle(bound.folded, map, kSize, kSize, test::RayEnds::Exact);
-      const std::vector<test::ExactHit> truth = oracleImage(oracle);
+      const std::vector<test::ExactHit> truth = oracle.traceImage();
       const std::string what = s.name + (set.projection == Projection::Perspective ? " perspective" : " orthographic") +
                                " zoom " + std::to_string(set.zoom) + " " + placementName(set.placement);
       const RenderResult c = cpu.render(req);

@@ -25,10 +25,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace sc {
@@ -74,21 +72,6 @@ struct Score {
   int unambiguous = 0, wrong = 0, hits = 0;
   double fraction() const { return unambiguous ? static_cast<double>(wrong) / unambiguous : 0.0; }
 };
-
-// The oracle's answer for every pixel, rows shared out over the cores (~5 ms a ray at d = 40).
-std::vector<test::ExactHit> oracleImage(const test::ExactOracle& oracle) {
-  std::vector<test::ExactHit> out(static_cast<std::size_t>(kSize) * kSize);
-  std::atomic<int> next{0};
-  const auto worker = [&] {
-    for (int q; (q = next.fetch_add(1)) < kSize;)
-      for (int p = 0; p < kSize; ++p) out[static_cast<std::size_t>(q) * kSize + p] = oracle.trace(p, q);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1u, std::thread::hardware_concurrency()); ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  return out;
-}
 
 Score score(const SurfaceBuffers& s, const std::vector<test::ExactHit>& truth, const FrustumMap& map, double radius) {
   Score sc;
@@ -182,7 +165,7 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
     req.surfaceBuffers = true;
     const FrustumMap map(req.camera, req.clip, 1.0);
     const test::ExactOracle oracle(bound.folded, map, kSize, kSize);
-    const std::vector<test::ExactHit> truth = oracleImage(oracle);
+    const std::vector<test::ExactHit> truth = oracle.traceImage();
     const RenderResult cpuResult = cpu.render(req);
     const Score onCpu = score(cpuResult.surface, truth, map, c.clip.radius);
     EXPECT_LE(onCpu.fraction(), kMaxWrong) << c.name << ": CPU renderer";

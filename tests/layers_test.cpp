@@ -23,13 +23,11 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace sc {
@@ -490,21 +488,7 @@ struct OracleImage {
   std::vector<test::ExactCrossings> crossings;
 };
 
-OracleImage oracleImage(const test::ExactOracle& oracle, int size, std::size_t limit) {
-  OracleImage out;
-  out.crossings.resize(static_cast<std::size_t>(size) * size);
-  std::atomic<int> next{0};
-  const auto worker = [&] {
-    for (int q; (q = next.fetch_add(1)) < size;)
-      for (int p = 0; p < size; ++p)
-        out.crossings[static_cast<std::size_t>(q) * size + p] = oracle.traceAll(p, q, limit);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1u, std::thread::hardware_concurrency()); ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  return out;
-}
+OracleImage oracleImage(const test::ExactOracle& oracle, std::size_t limit) { return {oracle.traceAllImage(limit)}; }
 
 TEST(Layers, AllCrossingsAgreeWithTheExactOracleOnTheGallery) {
   const std::vector<std::string> names{"sphere",     "cayley-cubic",      "clebsch-cubic", "kummer-quartic",
@@ -523,7 +507,7 @@ TEST(Layers, AllCrossingsAgreeWithTheExactOracleOnTheGallery) {
     req.surfaces.push_back(RenderSurface{&tape, 0, scene.shading.front, scene.shading.back, 1.0});
     const FrustumMap map(req.camera, req.clip, 1.0);
     const test::ExactOracle oracle(bound.folded, map, size, size);
-    const OracleImage truth = oracleImage(oracle, size, static_cast<std::size_t>(req.layers));
+    const OracleImage truth = oracleImage(oracle, static_cast<std::size_t>(req.layers));
     std::printf("%-18s", scene.name.c_str());
     bool first = true;
     renderers().each([&](const char* name, const auto& render, double) {

@@ -1,11 +1,11 @@
 // Whether the normal at a certain root is certain too (core/normal_bound.h, its CPU twin
-// normalCertainWithoutU; root.frag in certified double): the frustum form's ∇g carries errors of the size of g over the whole
-// frustum, while ∇f vanishes at a singular point; zoomed in, its normals turned by up to 90°
-// with every root certain. root.frag has ∂g/∂v and ∂g/∂w but not ∂g/∂u (shade.frag's, from T'),
+// normalCertainWithoutU; root.frag in certified double): the frustum form's ∇g carries errors
+// of the size of g over the whole frustum, while ∇f vanishes at a singular point; zoomed in,
+// its normals turned by up to 90° with every root certain. root.frag has ∂g/∂v and ∂g/∂w but not ∂g/∂u (shade.frag's, from T'),
 // so the lower bound on |∇f| is the computed gradient's part across a_u (J^-T's first column),
 // which ∂g/∂u cannot change; E = Σ_i |a_i| e_i bounds the error J^-T δg. Certain where
-// E ≤ sin(0.01) (L − E); E is widened by 1e-3 for float's own rounding of J^-T and the sums.
-const float kCertainNormalSine = 0.0099998; // sin(kCertainNormalAngle), 0.01 rad
+// E ≤ sin(kCertainNormalAngle) (L − E) (CERTAIN_NORMAL_SINE, from core/normal_bound.h); E is
+// widened by 1e-3 for float's own rounding of J^-T and the sums.
 
 bool normalCertainWithoutU(mat3 jacobian, float gv, float gw, vec3 error) {
   mat3 a = inverse(transpose(jacobian));
@@ -13,5 +13,5 @@ bool normalCertainWithoutU(mat3 jacobian, float gv, float gw, vec3 error) {
   vec3 across = normalize(a[0]);
   float lower = length(part - dot(part, across) * across);
   float e = (length(a[0]) * error.x + length(a[1]) * error.y + length(a[2]) * error.z) * 1.001;
-  return !isinf(e) && !isnan(e) && !isnan(lower) && e <= kCertainNormalSine * (lower - e);
+  return !isinf(e) && !isnan(e) && !isnan(lower) && e <= float(CERTAIN_NORMAL_SINE) * (lower - e);
 }

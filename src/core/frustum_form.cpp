@@ -175,9 +175,9 @@ void FrustumForm::compute(const expr::Tape& formula, const FrustumMap& map, int 
   if (extended) coefficientsExtended(omega);
   else coefficientsDouble(omega);
   m_timing.coefficientSeconds = secondsSince(t1);
-  double largest = 0.0;
-  for (double g : m_g) largest = std::max(largest, std::fabs(g));
-  m_spread = m_sampleScale > 0.0 ? largest / m_sampleScale : 0.0;
+  m_largest = 0.0;
+  for (double g : m_g) m_largest = std::max(m_largest, std::fabs(g));
+  m_spread = m_sampleScale > 0.0 ? m_largest / m_sampleScale : 0.0;
   m_stageError = extended ? measuredStageError(formula, map) : std::numeric_limits<double>::infinity();
 }
 

@@ -54,6 +54,7 @@ public:
   double coefficient(int i, int j, int k) const { return m_g[static_cast<std::size_t>((i * size() + j) * size() + k)]; }
   // The largest |F| sampled: the scale for relative errors and zero tests.
   double sampleScale() const { return m_sampleScale; }
+  double largestCoefficient() const { return m_largest; } // max_ijk |g_ijk|
   const FrustumFormTiming& timing() const { return m_timing; }
   // max|G| / max|F|: O(1) when G is accurate. Rounding noise amplified by Ω^-1 (high degrees,
   // see tests/frustum_form_test.cpp) shows as a large spread; the relative error of the
@@ -94,6 +95,7 @@ private:
   int m_degree = 0;
   double m_sampleScale = 0.0;
   double m_spread = 0.0;
+  double m_largest = 0.0;
   std::vector<double> m_g;
   double m_stageError = 0.0;
   std::vector<double> m_samples, m_scratch, m_x, m_y, m_z;

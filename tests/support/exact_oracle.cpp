@@ -4,8 +4,10 @@
 #include <flint/fmpz_poly.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace sc::test {
@@ -239,6 +241,34 @@ void allInUnit(const fmpz_poly_t q, const fmpz_poly_t whole, int depth, fmpz_t i
 }
 
 } // namespace
+
+namespace {
+
+// out[q width + p] = trace(p, q) for every pixel, rows taken in turn by one worker a core.
+template <class Result, class Trace>
+std::vector<Result> everyPixel(int width, int height, const Trace& trace) {
+  std::vector<Result> out(static_cast<std::size_t>(width) * height);
+  std::atomic<int> next{0};
+  const auto worker = [&] {
+    for (int q; (q = next.fetch_add(1)) < height;)
+      for (int p = 0; p < width; ++p) out[static_cast<std::size_t>(q) * width + p] = trace(p, q);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < std::max(1u, std::thread::hardware_concurrency()); ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  return out;
+}
+
+} // namespace
+
+std::vector<ExactHit> ExactOracle::traceImage() const {
+  return everyPixel<ExactHit>(m_width, m_height, [this](int p, int q) { return trace(p, q); });
+}
+
+std::vector<ExactCrossings> ExactOracle::traceAllImage(std::size_t limit) const {
+  return everyPixel<ExactCrossings>(m_width, m_height, [this, limit](int p, int q) { return traceAll(p, q, limit); });
+}
 
 ExactOracle::ExactOracle(const expr::Tree& folded, const FrustumMap& map, int width, int height, RayEnds ends)
     : m_formula(folded), m_map(map), m_width(width), m_height(height), m_ends(ends) {}

@@ -59,6 +59,10 @@ public:
   ExactHit trace(int p, int q) const;
   // The first `limit` crossings of pixel (p, q)'s ray.
   ExactCrossings traceAll(int p, int q, std::size_t limit) const;
+  // trace and traceAll for every pixel, row by row (index q width + p), the rows shared out over
+  // the cores (a ray costs up to ~5 ms at degree 40).
+  std::vector<ExactHit> traceImage() const;
+  std::vector<ExactCrossings> traceAllImage(std::size_t limit) const;
   // The crossings in [lo, hi] of Π (den_i w - num_i): the all-roots oracle's self-test.
   static ExactCrossings allRootsOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi,
                                           std::size_t limit);

@@ -69,21 +69,10 @@ void traceImage(const TraceContext& ctx, int threads, RenderStats& stats) {
     std::vector<RayAnswer> answers;
     for (int q; (q = nextRow.fetch_add(1)) < ctx.target.height;) traceRow(ctx, q, rs, answers, counts);
     const std::lock_guard<std::mutex> lock(mutex);
-    total.hits += counts.hits;
-    total.steps += counts.steps;
-    total.rays += counts.rays;
-    total.repaired += counts.repaired;
-    total.undecided += counts.undecided;
-    total.normals += counts.normals;
+    total.add(counts);
   };
   runOnThreads(threads, worker);
-  stats.hits += total.hits;
-  stats.rootSteps += total.steps;
-  stats.rays += total.rays;
-  stats.repaired += total.repaired;
-  stats.undecided += total.undecided;
-  stats.formulaNormals += total.normals;
-  stats.certified = true;
+  total.addTo(stats);
 }
 
 } // namespace

@@ -91,6 +91,20 @@ CertifiedRoot redoExtended(const TraceContext& ctx, RowScratch& rs, int p, const
   return certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 400});
 }
 
+// ∇g = J^T ∇f at the hit x = L(u, v, w), ∇f from the formula (forward derivatives on the tape,
+// double-double), not from G: for the rays G cannot certify (traceExact) and the normals it cannot
+// (core/normal_bound.h: near a singular point zoomed in).
+void gradientFromFormula(const TraceContext& ctx, const PointDD& x, double u, double v, double w, RayAnswer& answer) {
+  const DoubleDouble at[3] = {x.x, x.y, x.z};
+  DoubleDouble value, grad[3];
+  ctx.formula.evaluateWithGradient(at, value, grad);
+  const glm::dvec3 gradient(static_cast<double>(grad[0]), static_cast<double>(grad[1]), static_cast<double>(grad[2]));
+  const glm::dmat3 jac = ctx.map.jacobian(u, v, w);
+  answer.gu = glm::dot(jac[0], gradient);
+  answer.gv = glm::dot(jac[1], gradient);
+  answer.gw = glm::dot(jac[2], gradient);
+}
+
 // The ray the frustum form could not certify, without it: its polynomial on the clip interval by
 // Bernstein arithmetic on the tape (core/ray_polynomial.h, a rigorous bound), and ∇g at the root
 // from ∇f at the hit (forward derivatives on the tape), not from G.
@@ -107,16 +121,10 @@ CertifiedRoot traceExact(const TraceContext& ctx, RowScratch& rs, double u, doub
                             {kDoubleTolerance / length, kDoublePositionWidth / length, 400});
   if (!root.found) return root;
   const DoubleDouble s(root.w);
-  const DoubleDouble at[3] = {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.z + s * (b.z - a.z)};
-  DoubleDouble value, grad[3];
-  ctx.formula.evaluateWithGradient(at, value, grad);
+  const PointDD at{a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.z + s * (b.z - a.z)};
   root.w = clip.lo + root.w * length;
   root.next = clip.lo + root.next * length;
-  const glm::dvec3 gradient(static_cast<double>(grad[0]), static_cast<double>(grad[1]), static_cast<double>(grad[2]));
-  const glm::dmat3 jac = ctx.map.jacobian(u, v, root.w); // ∇g = J^T ∇f
-  answer.gu = glm::dot(jac[0], gradient);
-  answer.gv = glm::dot(jac[1], gradient);
-  answer.gw = glm::dot(jac[2], gradient);
+  gradientFromFormula(ctx, at, u, v, root.w, answer);
   return root;
 }
 
@@ -160,20 +168,6 @@ glm::dvec3 gradientError(const TraceContext& ctx, const RowScratch& rs, int p) {
     sw += mp[i] * rs.bound[static_cast<std::size_t>(i)];
   }
   return unit * glm::dvec3(su, sv, 2.0 * d * sw);
-}
-
-// ∇g at the hit from ∇f of the formula (forward derivatives on the tape, double-double): where
-// the frustum form's normal is not certain (core/normal_bound.h), near a singular point zoomed in.
-void gradientFromFormula(const TraceContext& ctx, double u, double v, double w, RayAnswer& answer) {
-  const PointDD x = extendedFrustumPoint(ctx.map, u, v, w);
-  const DoubleDouble at[3] = {x.x, x.y, x.z};
-  DoubleDouble value, grad[3];
-  ctx.formula.evaluateWithGradient(at, value, grad);
-  const glm::dvec3 gradient(static_cast<double>(grad[0]), static_cast<double>(grad[1]), static_cast<double>(grad[2]));
-  const glm::dmat3 jac = ctx.map.jacobian(u, v, w);
-  answer.gu = glm::dot(jac[0], gradient);
-  answer.gv = glm::dot(jac[1], gradient);
-  answer.gw = glm::dot(jac[2], gradient);
 }
 
 // After the double finder's answer on ray (p, q) (clip, coefficients c): the redo of an
@@ -221,7 +215,7 @@ bool resolveRay(const TraceContext& ctx, RowScratch& rs, int p, int q, const Int
   answer.gw = evaluateBernsteinDerivative(c, d, w);
   if (!normalCertain(ctx.map.jacobian(u, v, w), {answer.gu, answer.gv, answer.gw}, gradientError(ctx, rs, p))) {
     ++counts.normals;
-    gradientFromFormula(ctx, u, v, w, answer);
+    gradientFromFormula(ctx, extendedFrustumPoint(ctx.map, u, v, w), u, v, w, answer);
   }
   return true;
 }

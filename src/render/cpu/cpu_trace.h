@@ -31,7 +31,6 @@ struct RayCounts {
   long long hits = 0, steps = 0, rays = 0, repaired = 0, undecided = 0, touching = 0, layers = 0, lines = 0;
   long long normals = 0; // hits whose normal came from the formula, not G (core/normal_bound.h)
   void add(const RayCounts& o) {
-    normals += o.normals;
     hits += o.hits;
     steps += o.steps;
     rays += o.rays;
@@ -40,6 +39,7 @@ struct RayCounts {
     touching += o.touching;
     layers += o.layers;
     lines += o.lines;
+    normals += o.normals;
   }
   void addTo(RenderStats& stats) const {
     stats.hits += hits;
@@ -50,6 +50,7 @@ struct RayCounts {
     stats.touching += touching;
     stats.layersFound += layers;
     stats.linePixels += lines;
+    stats.formulaNormals += normals;
     stats.certified = true;
   }
 };

@@ -8,7 +8,6 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
-#include <cmath>
 
 namespace sc {
 namespace {
@@ -101,9 +100,7 @@ void GpuRenderer::setCertifiedUniforms(gl::Program& root, const FrustumMap& map,
 // stage's ρ, relative to a ray's scale, which max|G| bounds) and the evaluation's, (3d + 8) u;
 // the derivatives take them through weights whose absolute values sum to at most 2d (M', N').
 void GpuRenderer::setNormalBound(gl::Program& root, int degree) {
-  double largest = 0.0;
-  for (const double g : m_form.coefficients()) largest = std::max(largest, std::fabs(g));
-  const double eps = ((5.0 * degree + 20.0) * 0x1p-53 + m_form.stageError()) * largest;
+  const double eps = ((5.0 * degree + 20.0) * 0x1p-53 + m_form.stageError()) * m_form.largestCoefficient();
   const float e = static_cast<float>(std::min(2.0 * degree * eps * (1.0 + 1e-4), 3e38));
   gl::gl.Uniform3f(root.uniform("uGradientError"), e, e, 0.0f);
 }

@@ -2,10 +2,13 @@
 
 #include "core/clip_outline.h"
 #include "core/column_bands.h"
+#include "core/normal_bound.h"
 #include "core/shading.h"
 #include "render/render_types.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace sc::gpu {
@@ -14,6 +17,14 @@ namespace {
 // Vertices of the clip outline (core/clip_outline.h): a sphere's polygon or a box's hull (<= 8),
 // each cut by the image's four sides (one more vertex per side at most: the polygon is convex).
 constexpr int kMaxOutline = std::max(kClipOutlineSides, 8) + 4;
+
+// sin(kCertainNormalAngle) for lib/normal_bound.glsl, rounded down (a bound's side) and
+// written with all the digits a float holds.
+std::string certainNormalSine() {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", std::sin(kCertainNormalAngle) * (1.0 - 1e-6));
+  return text;
+}
 
 } // namespace
 
@@ -61,6 +72,7 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"G_IN_BLOCK", c.gInBlock ? "1" : "0"},
           {"G_TEXELS", std::to_string(c.blockTexels)},
           {"MAX_OUTLINE", std::to_string(kMaxOutline)},
+          {"CERTAIN_NORMAL_SINE", certainNormalSine()},
           {"MAX_LIGHTS", std::to_string(kMaxLights)},
           {"BAND_WINDOWS", std::to_string(kBandWindows)},
           {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)},
