@@ -33,6 +33,22 @@ void restrictExactly(std::vector<Long>& c, double a, double b) {
     for (int k = 0; k <= d - r; ++k) c[static_cast<std::size_t>(k)] = (1 - t) * c[k] + t * c[k + 1];
 }
 
+// Whether the Bernstein polynomial c on [0, 1] changes sign at 257 points of [a, b] (long
+// double de Casteljau): the deep bands' dropped pieces must show none.
+bool changesSign(const std::vector<Long>& c, double a, double b) {
+  int first = 0;
+  for (int s = 0; s <= 256; ++s) {
+    std::vector<Long> x = c;
+    const Long t = a + (b - a) * (s / 256.0L);
+    for (std::size_t r = 1; r < x.size(); ++r)
+      for (std::size_t k = 0; k + r < x.size(); ++k) x[k] = (1 - t) * x[k] + t * x[k + 1];
+    const int sign = x[0] > 0 ? 1 : x[0] < 0 ? -1 : 0;
+    if (sign != 0 && first != 0 && sign != first) return true;
+    if (first == 0) first = sign;
+  }
+  return false;
+}
+
 TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0), exponent(-6.0, 6.0);
@@ -40,7 +56,7 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
   const Scene scene = compactTestScene(4);
   const FrustumMap map(scene.effectiveCamera(), scene.clip, 1.0);
   double worst = 0.0;
-  long long checked = 0;
+  long long checked = 0, dropped = 0, skipped = 0;
   for (int trial = 0; trial < 2 * 22; ++trial) {
     const int d = std::min(40, trial / 2 < 12 ? trial / 2 + 1 : 12 + 3 * (trial / 2 - 11));
     const int n = d + 1;
@@ -57,7 +73,10 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
     std::vector<float> clips;
     computeClipIntervals(map, kSize, kSize, clips);
     ColumnBands bands;
-    computeColumnBands(g, d, clips, kSize, kSize, kBands, 2, bands);
+    // Every fourth trial as a deep band (BandDepthSearch): pieces of 2^-20 of the window, so
+    // that the halves are the first run of the search's pieces, restricted by two more splits.
+    const BandDepthSearch search{0.0, trial % 4 >= 2 ? 0x1p-20 : 0.0};
+    computeColumnBands(g, d, clips, kSize, kSize, kBands, 2, bands, search);
     ASSERT_EQ(bands.bands, kBands);
     const PixelBasis m = makePixelBasis(kSize, d);
     const double x = (d + 4.0) * kFloatUnit * (1.0 + 1e-5), y = bands.stageUnit(0.0) * (1.0 + 1e-5);
@@ -67,13 +86,16 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
         for (int i = 0; i < kBandWindows; ++i) { // the band's whole window, then its halves
           const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * kSize + p;
           const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
+          const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
+          const float middle = bands.window[4 * (whole + 2 * static_cast<std::size_t>(kSize))];
           if (i > 0) {
-            const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
-            const float middle = bands.window[4 * (whole + 2 * static_cast<std::size_t>(kSize))];
             if (!(w0 < w1)) continue; // an empty half
             // Too narrow to halve: window 1 is the whole (AWindowTooNarrowToHalveIsItsOwnLeftHalf).
             if (!bandHalves({bands.window[4 * whole], bands.window[4 * whole + 1]}).split) continue;
-            ASSERT_EQ(i == 1 ? w0 : w1, bands.window[4 * whole + (i == 1 ? 0 : 1)]);
+            // The left half starts at the whole's start, or past it in a deep band; the halves meet.
+            if (search.leafWidth == 0.0) ASSERT_EQ(i == 1 ? w0 : w1, bands.window[4 * whole + (i == 1 ? 0 : 1)]);
+            else if (i == 1) ASSERT_GE(w0, bands.window[4 * whole]);
+            else ASSERT_EQ(w1, bands.window[4 * whole + 1]);
             ASSERT_EQ(i == 1 ? w1 : w0, middle);
           }
           const Interval clip = map.clipInterval((p + 0.5) / kSize, (q + 0.5) / kSize);
@@ -84,10 +106,6 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
           }
           ASSERT_EQ(clipF[0], static_cast<float>(clip.lo));
           ASSERT_EQ(clipF[1], static_cast<float>(clip.hi));
-          if (i == 0) {
-            ASSERT_LE(w0, clipF[0]) << "p " << p << " q " << q;
-            ASSERT_GE(w1, clipF[1]) << "p " << p << " q " << q;
-          }
           // The exact ray the band describes: at v* = v0 + local (v1 − v0) for the local parameter
           // the basis was computed at (within an ulp of v_q), restricted to the window.
           const int first = b * bands.bandRows, last = std::min(kSize, first + bands.bandRows) - 1;
@@ -103,14 +121,34 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
               for (int k = 0; k < n; ++k)
                 exact[static_cast<std::size_t>(k)] += Long(m.row(p)[l]) * nv[static_cast<std::size_t>(j)] *
                                                       g[static_cast<std::size_t>((l * n + j) * n + k)];
-          // The whole window by two splits; a half by one more, of that, at bandHalves' point.
-          const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
-          restrictExactly(exact, bands.window[4 * whole], bands.window[4 * whole + 1]);
+          // A deep band whose every piece was dropped has empty windows: its rays have no root.
+          // Else window 0 holds the ray's clip interval, and a deep band's left half starts
+          // past no root of it.
+          if (i == 0 && !(w0 < w1)) {
+            ASSERT_GT(search.leafWidth, 0.0) << "p " << p << " q " << q;
+            ASSERT_FALSE(changesSign(exact, clipF[0], clipF[1])) << "p " << p << " q " << q;
+            ++dropped;
+            continue;
+          }
+          if (i == 0) {
+            ASSERT_LE(w0, clipF[0]) << "p " << p << " q " << q;
+            ASSERT_GE(w1, clipF[1]) << "p " << p << " q " << q;
+          }
+          if (i == 1 && w0 > clipF[0]) {
+            ASSERT_FALSE(changesSign(exact, clipF[0], std::min<double>(w0, clipF[1]))) << "p " << p << " q " << q;
+            ++skipped;
+          }
+          // The whole window by two splits; a half by one more, of that, at bandHalves' point,
+          // or in a deep band by two more, to [from, at] and [at, 1] of the whole.
+          const double lo = bands.window[4 * whole], hi = bands.window[4 * whole + 1];
+          restrictExactly(exact, lo, hi);
           if (i > 0) {
-            const BandHalves halves = bandHalves({bands.window[4 * whole], bands.window[4 * whole + 1]});
+            const BandHalves halves = bandHalves({lo, hi});
             ASSERT_TRUE(halves.split);
-            if (i == 1) restrictExactly(exact, 0.0, halves.at);
-            else restrictExactly(exact, halves.at, 1.0);
+            const double from = (bands.window[4 * (whole + kSize)] - lo) / (hi - lo), at = (middle - lo) / (hi - lo);
+            if (search.leafWidth == 0.0) { ASSERT_EQ(at, halves.at); } // the middle split
+            if (i == 1) restrictExactly(exact, from, at);
+            else restrictExactly(exact, at, 1.0);
           }
           // root.frag's contractCertified, in float.
           std::vector<float> cf(static_cast<std::size_t>(n), 0.0f), a(cf);
@@ -134,8 +172,11 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
         }
       }
   }
-  std::printf("%lld coefficients, worst error %.3f of the bound\n", checked, worst);
+  std::printf("%lld coefficients, worst error %.3f of the bound; deep bands: %lld rays dropped, %lld started past "
+              "their clip interval's start\n",
+              checked, worst, dropped, skipped);
   EXPECT_GT(checked, 1000);
+  EXPECT_GT(dropped + skipped, 10); // the deep bands' search ran
 }
 
 // The CPU renderer's rays take their clip intervals a row at a time (clipIntervalsOfRow, over

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 // The loops below over AVX2 where the CPU has it (x86-64-v3), chosen once at load time: the
@@ -172,8 +173,89 @@ void clipIntervalsOfRows(const FrustumMap& map, int width, int height, int first
   }
 }
 
+// Deep bands (BandDepthSearch): below this window-relative piece width a band's halves follow
+// its surface. At the gallery's default views a band's piece is 1/16-1/64 of its window, and the
+// halves stay the middle split's; from about 10x zoom onto a point they follow the surface.
+constexpr double kDeepPiece = 1.0 / 128.0;
+// A run longer than this many pieces ends there (the left half's end): past a few band heights
+// the first roots of a band's rays are not one cluster, and the search would cost more than the
+// rays.
+constexpr int kRunPieces = 32;
+
+// Whether every coefficient of the bivariate x (index k at stride s, lanes j < n) has one sign
+// beyond e: then neither x nor any polynomial within e of it has a zero on its box.
+bool oneSign(const double* x, int n, int s, double e) {
+  bool positive = true, negative = true;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j) {
+      const double v = x[static_cast<std::ptrdiff_t>(k) * s + j];
+      positive = positive && v > e;
+      negative = negative && v < -e;
+    }
+  return positive || negative;
+}
+
+// The first run of pieces [a, b] of [0, 1] (x's own w) where x may vanish: bisection from the
+// left, each piece by one split at 1/2 of its parent (exact parameters, so the pieces are the
+// dyadic intervals they are named), dropped where oneSign with e0 + de depth (its rounding grows
+// by 3d 2^-53 S a split), kept as a piece of the run at `piece` wide. The run ends at the first
+// dropped piece after it, or after kRunPieces. found false: every piece dropped.
+struct FirstRun {
+  bool found = false;
+  double a = 0.0, b = 0.0;
+};
+FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, double piece, std::vector<double>& stack) {
+  const std::size_t nl = static_cast<std::size_t>(n) * lanes;
+  const int maxDepth = std::clamp(static_cast<int>(std::ceil(-std::log2(piece))), 1, 60);
+  stack.resize(nl * (maxDepth + 2));
+  std::copy_n(x, nl, stack.begin());
+  struct Node {
+    double lo, hi;
+    int depth;
+  };
+  std::vector<Node> nodes{{0.0, 1.0, 0}}; // nodes[i]'s coefficients at stack[i nl]
+  FirstRun run;
+  int pieces = 0;
+  while (!nodes.empty()) {
+    const Node node = nodes.back();
+    double* here = stack.data() + (nodes.size() - 1) * nl;
+    if (oneSign(here, n, lanes, e0 + de * node.depth)) {
+      if (run.found) return run; // the run ends where its surface does
+      nodes.pop_back();
+      continue;
+    }
+    if (node.depth >= maxDepth) {
+      if (!run.found) run.a = node.lo;
+      run.found = true;
+      run.b = node.hi;
+      if (++pieces >= kRunPieces) return run;
+      nodes.pop_back();
+      continue;
+    }
+    // here becomes the right half, the left goes on top: the next popped.
+    const double middle = 0.5 * (node.lo + node.hi);
+    splitBernstein(here, here + nl, n, lanes, lanes, 0.5);
+    nodes.back() = {middle, node.hi, node.depth + 1};
+    nodes.push_back({node.lo, middle, node.depth + 1});
+  }
+  return run;
+}
+
+// A float at most x, and one ulp of float below it (more than a double's rounding of x).
+float floatBelow(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return std::nextafter(f, -std::numeric_limits<float>::infinity());
+}
+float floatAbove(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return std::nextafter(f, std::numeric_limits<float>::infinity());
+}
+
 struct Columns {
   int degree, width;
+  BandDepthSearch search;
   const std::vector<double>& g;
   std::vector<double> absG;
   const std::vector<Band>& bands;
@@ -188,8 +270,9 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
   const int n = job.degree + 1, kp = (n + 3) / 4, width = job.width, lanes = laneStride(n);
   const std::size_t nn = static_cast<std::size_t>(n) * n, nl = static_cast<std::size_t>(n) * lanes;
   ColumnBands& out = job.out;
-  std::vector<double> t(nl), left(nl), right(nl);
+  std::vector<double> t(nl), left(nl), right(nl), stack;
   std::vector<double> top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
+  const bool searched = job.search.leafWidth > 0.0 && std::isfinite(job.search.stageError);
   for (int p = from; p < to; ++p) {
     const double* mp = job.m.row(p);
     // max_k B_pjk, B_pjk = Σ_i M_pi |g_ijk| (g's layout: j n + k within i).
@@ -215,9 +298,12 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       const Band& rows = job.bands[static_cast<std::size_t>(b)];
       const Interval whole = job.windows[static_cast<std::size_t>(b) * width + p];
       // The whole window by two splits in w; its halves by one more, of that, at the float wm
-      // (bandHalves), both parts of one de Casteljau triangle.
+      // (bandHalves), both parts of one de Casteljau triangle; or, in a deep band, at the run
+      // that holds its surface (BandDepthSearch), by two more.
       const BandHalves halves = bandHalves(whole);
-      const bool rays = whole.lo < whole.hi; // some ray of the band meets the clip volume
+      bool rays = whole.lo < whole.hi; // some ray of the band meets the clip volume
+      bool split = halves.split;
+      Interval lower{whole.lo, halves.middle}, upper{halves.middle, whole.hi};
       if (rays) {
         // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
         band = top;
@@ -229,20 +315,41 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
           for (std::size_t kj = 0; kj < nl; ++kj) t[kj] += mp[l] * gl[kj];
         }
         restrictBernstein(t.data(), n, lanes, lanes, whole.lo, whole.hi);
-        if (halves.split) {
+        const double length = whole.hi - whole.lo, piece = job.search.leafWidth / length;
+        bool deep = false;
+        if (searched && piece < kDeepPiece) {
+          // T's error, and 3d 2^-53 S more a split of the search (S <= max_j m^b_j: N is convex).
+          const double s = *std::max_element(band.begin(), band.end()) * (1.0 + 1e-12);
+          const double e0 = ((18.0 * job.degree + 3.0) * 0x1p-53 + job.search.stageError) * s;
+          const FirstRun run = firstRun(t.data(), n, lanes, e0, 3.0 * job.degree * 0x1p-53 * s, piece, stack);
+          rays = run.found; // else no ray of the band has a root in its window, for certain
+          const float a = std::max(static_cast<float>(whole.lo), floatBelow(whole.lo + run.a * length));
+          const float c = floatAbove(whole.lo + run.b * length);
+          deep = run.found && a < c && c < whole.hi;
+          if (deep) {
+            lower = {a, c};
+            upper = {c, whole.hi};
+            split = true;
+            const double at = (lower.lo - whole.lo) / length, until = (lower.hi - whole.lo) / length;
+            left = t;
+            restrictBernstein(left.data(), n, lanes, lanes, at, until);
+            right = t;
+            restrictBernstein(right.data(), n, lanes, lanes, until, 1.0);
+          }
+        }
+        if (!deep && halves.split) {
           right = t;
           splitBernstein(right.data(), left.data(), n, lanes, lanes, halves.at);
         }
       }
       // A window too narrow to halve at a float is its own left half, with no right half: root.frag
       // searches the halves alone from degree 13, and an empty left half would drop its rays.
-      const Interval windows[kBandWindows] = {whole, halves.split ? Interval{whole.lo, halves.middle} : whole,
-                                              {halves.middle, whole.hi}};
-      const std::vector<double>* parts[kBandWindows] = {&t, halves.split ? &left : &t, &right};
+      const Interval windows[kBandWindows] = {whole, split ? lower : whole, upper};
+      const std::vector<double>* parts[kBandWindows] = {&t, split ? &left : &t, &right};
       for (int i = 0; i < kBandWindows; ++i) {
         const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * width + p;
         float* window = out.window.data() + c * 4;
-        const bool used = rays && (i < 2 || halves.split);
+        const bool used = rays && (i < 2 || split);
         window[0] = used ? static_cast<float>(windows[i].lo) : 2.0f;
         window[1] = used ? static_cast<float>(windows[i].hi) : -1.0f;
         if (!used) continue;
@@ -280,7 +387,12 @@ void computeClipIntervals(const FrustumMap& map, int width, int height, std::vec
   for (std::thread& th : pool) th.join();
 }
 
-double ColumnBands::stageUnit(double stageError) const { return (15.0 * degree + 3.0) * 0x1p-53 + stageError; }
+double ColumnBands::stageUnit(double stageError) const { return (18.0 * degree + 3.0) * 0x1p-53 + stageError; }
+
+double bandLeafWidth(const FrustumMap& map, int height, int bandRows) {
+  const double pixel = (map.nearHalfHeight() + map.farHalfHeight()) / height; // at the middle depth
+  return 0.25 * bandRows * pixel / (map.farDistance() - map.nearDistance());
+}
 
 BandHalves bandHalves(const Interval& whole) {
   BandHalves h;
@@ -293,7 +405,7 @@ BandHalves bandHalves(const Interval& whole) {
 int defaultColumnBands(int height) { return std::clamp(height / 32, 1, 4); }
 
 void computeColumnBands(const std::vector<double>& g, int degree, const std::vector<float>& clip, int width, int height,
-                        int bands, int threads, ColumnBands& out) {
+                        int bands, int threads, ColumnBands& out, const BandDepthSearch& search) {
   const int d = degree, n = d + 1, kp = (n + 3) / 4;
   out.width = width;
   out.height = height;
@@ -334,7 +446,7 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
     const Band& rows = rowBands[static_cast<std::size_t>(b)];
     bandWindows(clip, width, rows.first, rows.last, windows.data() + static_cast<std::size_t>(b) * width);
   }
-  const Columns job{d, width, g, absoluteValues(g), rowBands, makePixelBasis(width, d), std::move(windows), out};
+  const Columns job{d, width, search, g, absoluteValues(g), rowBands, makePixelBasis(width, d), std::move(windows), out};
   const auto run = [&job](int from, int to) { bandsOfColumns(job, from, to); };
   std::vector<std::thread> pool;
   threads = std::clamp(threads, 1, width);

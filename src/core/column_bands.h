@@ -17,11 +17,11 @@
 // The bound on the double arithmetic here, beside the float contraction's (d + 4) u A_k: each
 // split is d levels of (1 − t) a + t b, within 3 2^-53 of the same convex combination of |a|,
 // |b| a level; two splits in v, the contraction with M ((d + 3) 2^-53, as before) and two in w
-// (three for the windows' halves, below) give |T̂ − T| <= (15 d + 3) 2^-53 R_w R_v (Σ_i M_pi
-// |g_ijk|), and, R being convex in k and positive, Σ_j N^b_qj of that is at most
+// (up to four for the windows' halves, below) give |T̂ − T| <= (18 d + 3) 2^-53 R_w R_v (Σ_i
+// M_pi |g_ijk|), and, R being convex in k and positive, Σ_j N^b_qj of that is at most
 // S = Σ_j N^b_qj m^b_j, m^b = R_v(max_k B_pjk): the scale texels below. The same S bounds the
 // ray's scale, so it carries the CPU stage's error ρ too (FrustumForm::stageError):
-// E_k = (d + 4) u A_k + ((15 d + 3) 2^-53 + ρ) S.
+// E_k = (d + 4) u A_k + ((18 d + 3) 2^-53 + ρ) S.
 #pragma once
 
 #include "core/frustum.h"
@@ -68,8 +68,8 @@ struct ColumnBands {
   // Row q's local basis: float 4 (q (d + 1) + j) = N^b_qj, + 2 = d/dv N^b_qj (the global v's
   // derivative, for the normal), as the texels of uN.
   std::vector<float> basis;
-  // ((15 d + 3) 2^-53 + ρ): the factor of S in E_k, before the caller's margin (the halves' three
-  // splits in w; the whole window has two).
+  // ((18 d + 3) 2^-53 + ρ): the factor of S in E_k, before the caller's margin (a deep band's
+  // left half takes four splits in w, the middle split's halves three, the whole window two).
   double stageUnit(double stageError) const;
 };
 
@@ -95,12 +95,32 @@ void computeClipIntervals(const FrustumMap& map, int width, int height, std::vec
 // (one call per pixel was 6% of a 512² Barth render).
 void clipIntervalsOfRow(const FrustumMap& map, int width, int height, int q, Interval* out);
 
+// Deep bands (zoomed in: a band's window many times longer than the band is high). There f's
+// scale over the window dwarfs its scale near the surface, and halves at the middle leave the
+// roots in float's rounding of the far end's values. So the halves are chosen by the surface:
+// the band's T is bisected in w on the CPU in double, pieces whose coefficients all have one
+// sign beyond their error bound dropped (certainly no root of any ray of the band there), down
+// to pieces of `leafWidth` (in w); the first run of pieces that may hold a root, [A, B] (floats,
+// outward), is the left half, [B, w1] the right, and [w0, A) holds no root of any ray of the
+// band, for certain. A band whose every piece is dropped has no root: its windows are empty.
+// Each half is T restricted in w in double, as the middle split's are, so they carry the same
+// kind of bound (with one split more: stageUnit). leafWidth 0: never (the middle split only).
+struct BandDepthSearch {
+  double stageError = 0.0; // ρ (FrustumForm::stageError): the bound on G's own error, relative to S
+  double leafWidth = 0.0;  // the pieces' width in w (bandLeafWidth)
+};
+
+// A band's height in the world over 4, in w: the scale at which the surface's first roots
+// across a band differ in depth (a cone's two sheets at a node, seen through the band), so that
+// a run of a few pieces holds them.
+double bandLeafWidth(const FrustumMap& map, int height, int bandRows);
+
 // The banded columns of a frustum form's G (FrustumForm::coefficients, degree d) for a width x
 // height image with `bands` row bands, pixel p's u = (p + 0.5) / width, row q's
 // v = (q + 0.5) / height, each window the union of its band's `clip` (computeClipIntervals);
 // on up to `threads` threads.
 void computeColumnBands(const std::vector<double>& g, int degree, const std::vector<float>& clip, int width, int height,
-                        int bands, int threads, ColumnBands& out);
+                        int bands, int threads, ColumnBands& out, const BandDepthSearch& search = {});
 
 // |g| element-wise: the tensor whose contractions bound those of g's rounding (here and in
 // GpuRenderer's unbanded bounds).

@@ -16,6 +16,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace sc {
@@ -46,6 +47,16 @@ public:
 
   // The part of the ray (u, v, w in [0,1]) inside the clip volume, as an interval of w.
   Interval clipInterval(double u, double v) const;
+
+  // A pixel's height in the world at the middle depth, for an image `height` pixels high.
+  double pixelHeight(int height) const { return (m_nearHalfH + m_farHalfH) / height; }
+  // A width in the world, at most `pixels` of pixelHeight(height) wide. Why: a certain root's
+  // position (δ) and the finder's tolerance are set in the clip volume's units, which zoomed in
+  // are many images wide (at 10^6 zoom, 5e-4 R is 140 images): there a root within δ of the
+  // first could be the cone's second sheet. Capped, they stay a fraction of a pixel.
+  double pixelCapped(double world, int height, double pixels) const {
+    return std::min(world, pixels * pixelHeight(height));
+  }
 
   double nearDistance() const { return m_near; }
   double farDistance() const { return m_far; }

@@ -88,7 +88,7 @@ CertifiedRoot redoExtended(const TraceContext& ctx, RowScratch& rs, int p, const
       c[static_cast<std::size_t>(k)] +=
           mp[static_cast<std::size_t>(i)] * rs.sExtended[static_cast<std::size_t>(i * n + k)];
   const double bound = rayBound(ctx, rs, ctx.columns.row(p), WorkingPrecision<DoubleDouble>::unit);
-  return certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 400});
+  return certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {ctx.tolerance, ctx.positionWidth, 400});
 }
 
 // ∇g = J^T ∇f at the hit x = L(u, v, w), ∇f from the formula (forward derivatives on the tape,
@@ -118,7 +118,7 @@ CertifiedRoot traceExact(const TraceContext& ctx, RowScratch& rs, double u, doub
   const double length = clip.hi - clip.lo;
   if (r.degree < 0 || !(length > 0.0)) return root;
   root = certifiedFirstRoot(r.c.data(), r.degree, 0.0, 1.0, r.bound,
-                            {kDoubleTolerance / length, kDoublePositionWidth / length, 400});
+                            {ctx.tolerance / length, ctx.positionWidth / length, 400});
   if (!root.found) return root;
   const DoubleDouble s(root.w);
   const PointDD at{a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.z + s * (b.z - a.z)};
@@ -257,7 +257,7 @@ bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& 
   const double bound = contractRay(ctx, rs, p, c.data());
   ++counts.rays;
   const CertifiedRoot root =
-      certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {kDoubleTolerance, kDoublePositionWidth, 200});
+      certifiedFirstRoot(c.data(), d, clip.lo, clip.hi, bound, {ctx.tolerance, ctx.positionWidth, 200});
   return resolveRay(ctx, rs, p, q, clip, c.data(), root, answer, counts);
 }
 
@@ -281,7 +281,7 @@ void traceRowRays(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* ans
     b.b[static_cast<std::size_t>(p)] = clip.empty() ? 0.0 : clip.hi;
   }
   cpu::firstRootsBatch({n - 1, width, static_cast<int>(stride), b.c.data(), b.a.data(), b.b.data(), b.bound.data()},
-                       {kDoubleTolerance, kDoublePositionWidth, 200}, b.roots.data());
+                       {ctx.tolerance, ctx.positionWidth, 200}, b.roots.data());
   for (int p = 0; p < width; ++p) {
     answers[p].p = p;
     answers[p].q = q;
@@ -312,7 +312,7 @@ void traceRaysOfRow(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* r
   }
   cpu::firstRootsBatch({n - 1, static_cast<int>(count), static_cast<int>(stride), b.c.data(), b.a.data(), b.b.data(),
                         b.bound.data()},
-                       {kDoubleTolerance, kDoublePositionWidth, 200}, b.roots.data());
+                       {ctx.tolerance, ctx.positionWidth, 200}, b.roots.data());
   resolveBatch(ctx, rs, q, rays, count, stride, counts);
 }
 

@@ -55,6 +55,22 @@ struct RayCounts {
   }
 };
 
+// Certified root finding on the CPU: double, then double-double for the uncertain rays.
+// The tolerance: the bracket width in w at which subdivision and Newton stop, 1e-9 of the depth
+// range (~3e-9 R; the certificate is δ below, the agreement tests ask 1e-3 R). At 1e-12 Newton
+// took 9.0 steps a hit on Endraß's octic, most of them halvings below the noise of r in double;
+// at 1e-9 3.2, for the same image (surfcast diff: 0 pixels differ).
+inline constexpr double kDoubleTolerance = 1e-9;
+inline constexpr double kDoublePositionWidth = 1e-6; // δ in w: 1e-6 of the clip depth range, ~3e-6 R
+// Zoomed in, each is capped to a fraction of a pixel (FrustumMap::pixelCapped says why): the
+// tolerance at 1e-6 of one, δ at 1e-3 (about what 1e-6 of the depth range is at the gallery's
+// views), so that the default views keep theirs.
+inline constexpr double kTolerancePixels = 1e-6, kPositionPixels = 1e-3;
+inline double cappedInW(const FrustumMap& map, int height, double inW, double pixels) {
+  const double depth = map.farDistance() - map.nearDistance();
+  return map.pixelCapped(inW * depth, height, pixels) / depth;
+}
+
 struct TraceContext {
   const FrustumForm& form;
   const expr::Tape& formula;
@@ -63,6 +79,8 @@ struct TraceContext {
   const PixelBasis& rows;
   const ShadingModel& shading;
   TraceTarget target;
+  double tolerance = cappedInW(map, rows.count, kDoubleTolerance, kTolerancePixels);
+  double positionWidth = cappedInW(map, rows.count, kDoublePositionWidth, kPositionPixels);
 };
 
 // One row's rays for the lockstep finder (traceRowRays): c in structure-of-arrays form.
@@ -87,13 +105,6 @@ struct PixelHit {
   double depth;
 };
 
-// Certified root finding on the CPU: double, then double-double for the uncertain rays.
-// The tolerance: the bracket width in w at which subdivision and Newton stop, 1e-9 of the depth
-// range (~3e-9 R; the certificate is δ below, the agreement tests ask 1e-3 R). At 1e-12 Newton
-// took 9.0 steps a hit on Endraß's octic, most of them halvings below the noise of r in double;
-// at 1e-9 3.2, for the same image (surfcast diff: 0 pixels differ).
-inline constexpr double kDoubleTolerance = 1e-9;
-inline constexpr double kDoublePositionWidth = 1e-6; // δ in w: 1e-6 of the clip depth range, ~3e-6 R
 
 // S_ik = Σ_j N_qj g_ijk and S'_ik = Σ_j N'_qj g_ijk for row q, and the bound rows.
 void contractRow(const TraceContext& ctx, int q, RowScratch& rs);

@@ -214,7 +214,7 @@ void GpuRenderer::drawRootPass(const RenderRequest& req, const FrustumMap& map, 
       program(pass == gpu::Pass::Contraction ? m_contractionPrograms : m_rootPrograms, pass, req.degree, false);
   root.use();
   bindTexture(0, m_tRows, root.uniform("uT"));
-  if (certified()) setCertifiedUniforms(root, map, req.degree);
+  if (certified()) setCertifiedUniforms(root, map, req.degree, height);
   bindTexture(1, m_n, root.uniform("uN"));
   bindTexture(3, m_tileRanges, root.uniform("uTileRange"));
   gl::gl.Uniform1i(root.uniform("uTileSize"), m_tileSize);

@@ -115,7 +115,7 @@ private:
   glm::vec4 bindClearedShadeTarget(const RenderRequest& req); // returns the background
   void drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
-  void setCertifiedUniforms(gl::Program& root, const FrustumMap& map, int degree);
+  void setCertifiedUniforms(gl::Program& root, const FrustumMap& map, int degree, int height);
   void setNormalBound(gl::Program& root, int degree);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
   void uploadBound(const FrustumMap& map, int width, int height, int degree);
@@ -124,7 +124,7 @@ private:
   // to the bands' windows in w, rounded to float (core/column_bands.h), so that the bound holds
   // no cancellation over i and little over j (shaders/README.md, "Certified float").
   bool columnsOnCpu(int degree) const { return certified() && !usesDouble(degree); }
-  void uploadColumnBands(int width, int height, int degree);
+  void uploadColumnBands(const FrustumMap& map, int width, int height, int degree);
   void uploadClipIntervals(const FrustumMap& map, int width, int height);
   void uploadBoundValues();
   // The units of E_k (setCertifiedUniforms): the contraction's rounding, the CPU stage's error;

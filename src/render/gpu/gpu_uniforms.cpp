@@ -19,8 +19,11 @@ namespace {
 // 2.5x the width let float certify more of the rays near tangency, where r(w ± δ) is small
 // (CPU twin at 256², share uncertain with δ = 1e-4 -> 3e-4 in w: the compact formula at degree
 // 20 8.4% -> 0.9%, Sarti 28.1% -> 21.9%, Endraß 36.7% -> 34.5%).
+// Zoomed in, both are capped to a fraction of a pixel (FrustumMap::pixelCapped): δ at a quarter,
+// the finder's tolerance at a thousandth.
 constexpr float kPositionWidth = 1e-4f;
 constexpr double kPositionWorld = 5e-4;
+constexpr double kPositionPixels = 0.25, kTolerancePixels = 1e-3;
 
 void setVec3(gl::Program& p, const char* name, const glm::dvec3& v) {
   gl::gl.Uniform3f(p.uniform(name), static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z));
@@ -55,7 +58,9 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
   gl::gl.Uniform1f(p.uniform("uClipRadius"), static_cast<float>(clip.radius));
   setVec3(p, "uClipHalfExtent", clip.halfExtent);
   gl::gl.Uniform2i(p.uniform("uImageSize"), width, height);
-  gl::gl.Uniform1f(p.uniform("uTolerance"), gpu::kRootTolerance);
+  const double depth = map.farDistance() - map.nearDistance(); // w's length in the world, on the axis
+  const double tolerance = map.pixelCapped(gpu::kRootTolerance * depth, height, kTolerancePixels) / depth;
+  gl::gl.Uniform1f(p.uniform("uTolerance"), static_cast<float>(tolerance));
   gl::gl.Uniform1f(p.uniform("uZeroRelative"), 0.0f);
   gl::gl.Uniform1i(p.uniform("uMaxSteps"), gpu::kRootMaxSteps);
   setMaterial(p, "uFront", req.shading.front);
@@ -80,12 +85,13 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
 // root.frag's certified bounds: B (uploadBound) or, in float, the banded columns' scales,
 // windows and local basis (uploadColumnBands); the units its contraction is scaled by and the
 // width a certain root is pinned to.
-void GpuRenderer::setCertifiedUniforms(gl::Program& root, const FrustumMap& map, int degree) {
+void GpuRenderer::setCertifiedUniforms(gl::Program& root, const FrustumMap& map, int degree, int height) {
   gpu::bindTexture(2, m_bound, root.uniform("uBound"));
   gpu::bindTexture(6, m_clip, root.uniform("uClip"));
   const bool banded = columnsOnCpu(degree);
   setBoundUnit(root, "uBoundUnit", m_form, degree, banded);
-  gl::gl.Uniform1f(root.uniform("uPositionWorld"), static_cast<float>(kPositionWorld * map.clip().boundingRadius()));
+  const double position = map.pixelCapped(kPositionWorld * map.clip().boundingRadius(), height, kPositionPixels);
+  gl::gl.Uniform1f(root.uniform("uPositionWorld"), static_cast<float>(position));
   if (usesDouble(degree)) setNormalBound(root, degree);
   if (!banded) return;
   gpu::bindTexture(4, m_bandBasis, root.uniform("uBandN"));

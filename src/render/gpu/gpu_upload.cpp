@@ -173,7 +173,7 @@ void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
 void GpuRenderer::uploadBound(const FrustumMap& map, int width, int height, int degree) {
   uploadClipIntervals(map, width, height);
   if (columnsOnCpu(degree)) {
-    uploadColumnBands(width, height, degree);
+    uploadColumnBands(map, width, height, degree);
     return;
   }
   m_boundValues.assign(boundFloats(width, degree), 0.0f);
@@ -193,11 +193,13 @@ void GpuRenderer::uploadClipIntervals(const FrustumMap& map, int width, int heig
 // uBandWindow and uBandN (core/column_bands.h).
 // (2 bands + 2) W (d+1)^3 multiply-adds: ~6-9 ms at degree 12 and 512², on threads from a
 // million (a thread's start costs ~50 µs).
-void GpuRenderer::uploadColumnBands(int width, int height, int degree) {
+void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height, int degree) {
   const int n = degree + 1, bands = defaultColumnBands(height);
   const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;
   const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
-  computeColumnBands(m_form.coefficients(), degree, m_clipValues, width, height, bands, threads, m_columnBands);
+  const int bandRows = (height + bands - 1) / bands;
+  const BandDepthSearch search{m_form.stageError(), bandLeafWidth(map, height, bandRows)};
+  computeColumnBands(m_form.coefficients(), degree, m_clipValues, width, height, bands, threads, m_columnBands, search);
   uploadFloats(m_tRows, GL_RGBA32F, m_columnBands.t);
   uploadFloats(m_tPrimeRows, GL_RGBA32F, m_columnBands.tPrime);
   uploadFloats(m_bandWindow, GL_RGBA32F, m_columnBands.window);
