@@ -39,6 +39,8 @@ uniform vec3 uGradientError;
 uniform samplerBuffer uBandN;
 uniform samplerBuffer uBandWindow;
 uniform int uBandRows;
+// A deep band's windows (z, w of uBandWindow: e' and 1) have T' of their own, in uT's layout.
+uniform samplerBuffer uBandTPrime;
 #endif
 #endif
 
@@ -81,6 +83,69 @@ vec3 gradientError(REAL c[MAX_COEFFS], BOUND(bound)) {
   }
   float d = float(MAX_DEGREE);
   return vec3(uGradientError.xy, 2.0 * d * (largestE + (3.0 * d + 8.0) * 1.1102230e-16 * largestC) * 1.001);
+}
+#endif
+
+#if CERTIFIED && !REAL_IS_DOUBLE
+// A deep band's root (core/column_bands.h, tPrimeBands): ∇g from its window alone, ∂g/∂u from
+// its T', ∂g/∂v from its T with N' (the band's), ∂g/∂w from c, each with its bound, and whether
+// the normal they give is certain (lib/normal_bound.glsl). Why: zoomed in, the column's T' spans
+// the whole depth, and its float rounding is many times ∂g/∂u near the surface. The bounds:
+// E'_k = unit.x A'_k + e' for T', E^v_k = unit.x Σ_j |N'_qj| |T_jk| + unit.y Σ_j |N'_qj| m_j for
+// T with N', each through an evaluation (evaluationBound); ∂g/∂w's as in certified double's
+// gradientError, over the window's span. One bound per coefficient only (LOCAL_BOUNDS): from
+// degree 32 such a root is marked.
+bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span, REAL c[MAX_COEFFS],
+                       BOUND(bound), float primeError, out vec3 g) {
+  g = vec3(0.0);
+#if LOCAL_BOUNDS
+  const int n = MAX_DEGREE + 1;
+  const int kp = KP;
+  REAL cu[MAX_COEFFS];
+  REAL cv[MAX_COEFFS];
+  float au[MAX_COEFFS], av[MAX_COEFFS];
+  for (int k = 0; k < MAX_COEFFS; ++k) { cu[k] = 0.0; cv[k] = 0.0; au[k] = 0.0; av[k] = 0.0; }
+  float scaleV = 0.0;
+  int row = column * n * kp;
+  for (int j = 0; j < n; ++j) {
+    vec4 basis = texelFetch(uBandN, q * n + j);
+    float b = basis.x, bv = basis.z;
+#if !SCALE_IN_T
+    scaleV += abs(bv) * texelFetch(uBound, column * kp + j / 4)[j & 3];
+#endif
+    for (int m = 0; m < kp; ++m) {
+      vec4 t = texelFetch(uT, row + j * kp + m);
+      vec4 tp = texelFetch(uBandTPrime, row + j * kp + m);
+      for (int s = 0; s < 4; ++s) {
+        cu[4 * m + s] += b * tp[s];
+        au[4 * m + s] += b * abs(tp[s]);
+        cv[4 * m + s] += bv * t[s];
+        av[4 * m + s] += abs(bv) * abs(t[s]);
+      }
+    }
+  }
+#if SCALE_IN_T
+  scaleV = av[MAX_DEGREE + 1]; // T's padding holds m_j (contractCertified)
+#endif
+  float eu[MAX_COEFFS], ev[MAX_COEFFS];
+  float largestE = 0.0, largestC = 0.0;
+  for (int k = 0; k < MAX_COEFFS; ++k) {
+    bool used = k <= MAX_DEGREE;
+    if (!used) { cu[k] = 0.0; cv[k] = 0.0; }
+    eu[k] = used ? uBoundUnit.x * au[k] + primeError : 0.0;
+    ev[k] = used ? uBoundUnit.x * av[k] + uBoundUnit.y * scaleV : 0.0;
+    largestE = used ? max(largestE, bound[k]) : largestE;
+    largestC = used ? max(largestC, abs(c[k])) : largestC;
+  }
+  float d = float(MAX_DEGREE);
+  float errorW = 2.0 * d * (largestE + (3.0 * d + 8.0) * kUnit * largestC) * 1.001 / span;
+  g = vec3(float(evaluateBernstein(cu, root)), float(evaluateBernstein(cv, root)),
+           float(evaluateBernsteinDerivative(c, root)) / span);
+  vec3 error = vec3(evaluationBound(cu, eu, root), evaluationBound(cv, ev, root), errorW);
+  return normalCertain(frustumJacobian(jacobianOf.x, jacobianOf.y, jacobianOf.z), g, error);
+#else
+  return false;
+#endif
 }
 #endif
 
@@ -136,10 +201,13 @@ void main() {
   certain = true;
   int band = (q / uBandRows) * BAND_WINDOWS;
   vec2 whole = texelFetch(uBandWindow, band * uImageSize.x + p).xy;
+  int decided = 0;        // the window that decided the ray (uBandWindow's texel)
+  vec4 decidedTexel = vec4(0.0);
   if (!(whole.x < whole.y && clip.x < whole.y && whole.x < clip.y)) return; // the ray misses the band's window
   for (int i = HALVES_FIRST; i < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++i) {
     int column = (band + i) * uImageSize.x + p;
-    vec2 here = texelFetch(uBandWindow, column).xy;
+    vec4 texel = texelFetch(uBandWindow, column);
+    vec2 here = texel.xy;
     vec2 local = clamp((clip - here.x) / (here.y - here.x), 0.0, 1.0);
     if (!(here.x < here.y && local.x < local.y)) continue; // not in this half: the other decides
     contractCertified(uT, uBound, uBandN, 0, 0, column, q, uBoundUnit, c, cv, bound);
@@ -149,6 +217,8 @@ void main() {
 #endif
     window = here;
     span = here.y - here.x;
+    decided = column;
+    decidedTexel = texel;
     root = certifiedFirstRoot(c, REAL(local.x), REAL(local.y), bound, REAL(uTolerance / span), REAL(delta / span),
                               uMaxSteps, certain);
     if (i == 0 ? certain : !certain || root >= REAL(0.0)) break; // decided, or a half could not
@@ -194,6 +264,22 @@ void main() {
   if (!normalCertainWithoutU(frustumJacobian(u, v, high), gv, gw, gradientError(c, bound))) {
     outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
     gl_FragDepth = 0.25;
+    return;
+  }
+#endif
+#if CERTIFIED && !REAL_IS_DOUBLE
+  if (decidedTexel.w > 0.5) {
+    // A deep band's window: its own ∇g, certain or marked, written as a repaired ray's is
+    // (REPAIRED_OFFSET + w, ∂g/∂u, ∂g/∂w, ∂g/∂v), so that shade.frag takes it as it stands. ∂g/∂u
+    // is never 1.0 there: GpuRenderer::repair reads y = 1 as the mark.
+    vec3 g;
+    if (!deepNormalCertain(decided, q, vec3(u, v, high), root, span, c, bound, decidedTexel.z, g)) {
+      outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
+      gl_FragDepth = 0.25;
+      return;
+    }
+    outRoot = vec4(float(REPAIRED_OFFSET) + high, g.x == 1.0 ? 1.0000001 : g.x, g.z, g.y);
+    gl_FragDepth = rootDepth;
     return;
   }
 #endif

@@ -37,7 +37,15 @@ namespace sc {
 namespace {
 
 constexpr int kSize = 40;
-constexpr double kPositionTolerance = 1e-3; // of the clip radius, as tests/degree_oracle_test.cpp
+// A hit's position: within 1e-3 R (R the clip radius, as tests/degree_oracle_test.cpp) and, zoomed
+// in, within half a pixel (δ is a fraction of one: FrustumMap::pixelCapped). The GPU's roots
+// come back as floats of w in [2, 3] (kRepairedOffset + w, an ulp 2^-22 of the depth range):
+// its positions, not its pictures, are held to two of those.
+constexpr double kPositionTolerance = 1e-3;
+double positionTolerance(const FrustumMap& map, double radius, bool floatW) {
+  const double depth = map.farDistance() - map.nearDistance();
+  return std::min(kPositionTolerance * radius, std::max(0.5 * map.pixelHeight(kSize), floatW ? 0x1p-21 * depth : 0.0));
+}
 // The normal against ∇f at the exact hit (double-double through the tape; the hit is within
 // ~1e-15 of the ray's true root, the singular point at least a pixel, 1e-10, away): what the
 // user sees of a hit. 0.05 rad as tests/degree_oracle_test.cpp allows between the renderers.
@@ -103,7 +111,7 @@ glm::dvec3 unitGradient(const expr::Tape& tape, const glm::dvec3& p) {
 }
 
 Score score(const SurfaceBuffers& s, const std::vector<test::ExactHit>& truth, const FrustumMap& map, double radius,
-            const expr::Tape& tape) {
+            double tolerance, const expr::Tape& tape) {
   Score sc;
   for (int q = 0; q < kSize; ++q)
     for (int p = 0; p < kSize; ++p) {
@@ -122,7 +130,7 @@ Score score(const SurfaceBuffers& s, const std::vector<test::ExactHit>& truth, c
       const glm::dvec3 got(s.position[3 * i], s.position[3 * i + 1], s.position[3 * i + 2]);
       const double off = glm::length(got - exact) / radius;
       sc.worstPosition = std::max(sc.worstPosition, off);
-      sc.misplaced += off > kPositionTolerance;
+      sc.misplaced += off * radius > tolerance;
       const glm::dvec3 normal(s.normal[3 * i], s.normal[3 * i + 1], s.normal[3 * i + 2]);
       const double cosine = std::min(1.0, std::fabs(glm::dot(normal, unitGradient(tape, exact))));
       const double angle = std::acos(cosine);
@@ -184,7 +192,7 @@ TEST(DeepZoom, ExactAtEveryZoomBothRenderers) {
       const std::string what = s.name + (set.projection == Projection::Perspective ? " perspective" : " orthographic") +
                                " zoom " + std::to_string(set.zoom) + " " + placementName(set.placement);
       const RenderResult c = cpu.render(req);
-      const Score onCpu = score(c.surface, truth, map, s.clipRadius, tape);
+      const Score onCpu = score(c.surface, truth, map, s.clipRadius, positionTolerance(map, s.clipRadius, false), tape);
       EXPECT_GT(onCpu.unambiguous, kSize * kSize / 2) << what;
       EXPECT_GT(onCpu.hits, 0) << what;
       EXPECT_EQ(onCpu.wrongHits(), 0) << what << ": CPU renderer";
@@ -196,14 +204,12 @@ TEST(DeepZoom, ExactAtEveryZoomBothRenderers) {
                   onCpu.misplaced, onCpu.turned, onCpu.worstPosition, onCpu.worstAngle);
 #ifdef SURFCAST_TEST_GPU
       const RenderResult g = gpu.render(req);
-      const Score onGpu = score(g.surface, truth, map, s.clipRadius, tape);
+      const Score onGpu = score(g.surface, truth, map, s.clipRadius, positionTolerance(map, s.clipRadius, true), tape);
       EXPECT_EQ(onGpu.wrongHits(), 0) << what << ": GPU renderer";
-      // Normals: certified in double (root.frag marks a root whose normal is not certain, and
-      // the CPU brings it from the formula). Certified float does not certify them yet (issue
-      // 35: its T' spans the whole depth); counted and printed, the known gap.
-      if (gpu.usesDouble(bound.degree)) {
-        EXPECT_EQ(onGpu.turned, 0) << what << ": GPU renderer's normals";
-      }
+      // Normals: certified in double, and in certified float in a deep band's windows (from
+      // their own T'; every band of these views is deep): root.frag marks a root whose normal is
+      // not certain, and the CPU brings it from the formula.
+      EXPECT_EQ(onGpu.turned, 0) << what << ": GPU renderer's normals";
       EXPECT_EQ(g.stats.undecided, 0) << what << ": GPU renderer";
       std::printf(" %4d %4d %4d %4d %7.1e %6.3f %6.2f%% %7lld", onGpu.missed, onGpu.extra, onGpu.misplaced,
                   onGpu.turned, onGpu.worstPosition, onGpu.worstAngle, 100.0 * g.stats.repairedFraction(),

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -258,10 +259,12 @@ struct Columns {
   BandDepthSearch search;
   const std::vector<double>& g;
   std::vector<double> absG;
+  double largestG; // max|G|
   const std::vector<Band>& bands;
   PixelBasis m;
   std::vector<Interval> windows; // band b's window of column p at b width + p (bandWindows)
   ColumnBands& out;
+  std::atomic<int>& deepBands;
 };
 
 // Columns from..to − 1 of every band: 2 (d+1)^3 multiply-adds a column and band, 2 (d+1)^3
@@ -270,9 +273,11 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
   const int n = job.degree + 1, kp = (n + 3) / 4, width = job.width, lanes = laneStride(n);
   const std::size_t nn = static_cast<std::size_t>(n) * n, nl = static_cast<std::size_t>(n) * lanes;
   ColumnBands& out = job.out;
-  std::vector<double> t(nl), left(nl), right(nl), stack;
+  std::vector<double> t(nl), left(nl), right(nl), stack, prime(nl), primeLeft(nl), primeRight(nl);
   std::vector<double> top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
+  std::vector<double> topPrime(static_cast<std::size_t>(n)), bandPrime(static_cast<std::size_t>(n));
   const bool searched = job.search.leafWidth > 0.0 && std::isfinite(job.search.stageError);
+  int deepBands = 0;
   for (int p = from; p < to; ++p) {
     const double* mp = job.m.row(p);
     // max_k B_pjk, B_pjk = Σ_i M_pi |g_ijk| (g's layout: j n + k within i).
@@ -294,6 +299,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k)
         tp[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(t[static_cast<std::size_t>(j) * n + k]);
+    bool primeTop = false; // topPrime holds this column's (at its first deep band)
     for (int b = 0; b < out.bands; ++b) {
       const Band& rows = job.bands[static_cast<std::size_t>(b)];
       const Interval whole = job.windows[static_cast<std::size_t>(b) * width + p];
@@ -304,6 +310,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       bool rays = whole.lo < whole.hi; // some ray of the band meets the clip volume
       bool split = halves.split;
       Interval lower{whole.lo, halves.middle}, upper{halves.middle, whole.hi};
+      float primeError = -1.0f; // a deep band's e' (else no T' of its own)
       if (rays) {
         // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
         band = top;
@@ -335,6 +342,35 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
             restrictBernstein(left.data(), n, lanes, lanes, at, until);
             right = t;
             restrictBernstein(right.data(), n, lanes, lanes, until, 1.0);
+            // T' by the same restrictions, and its bound e' from max_k Σ_i |M'_pi| |g_ijk|.
+            if (!primeTop) {
+              std::fill(prime.begin(), prime.end(), 0.0);
+              for (int i = 0; i < n; ++i) {
+                const double* gi = job.absG.data() + i * nn;
+                for (std::size_t jk = 0; jk < nn; ++jk) prime[jk] += std::fabs(slope[i]) * gi[jk];
+              }
+              for (int j = 0; j < n; ++j)
+                topPrime[static_cast<std::size_t>(j)] =
+                    *std::max_element(prime.begin() + j * n, prime.begin() + (j + 1) * n);
+              primeTop = true;
+            }
+            std::fill(prime.begin(), prime.end(), 0.0);
+            for (int l = 0; l < n; ++l) {
+              const double* gl = rows.g.data() + l * nl;
+              for (std::size_t kj = 0; kj < nl; ++kj) prime[kj] += slope[l] * gl[kj];
+            }
+            restrictBernstein(prime.data(), n, lanes, lanes, whole.lo, whole.hi);
+            primeLeft = prime;
+            restrictBernstein(primeLeft.data(), n, lanes, lanes, at, until);
+            primeRight = prime;
+            restrictBernstein(primeRight.data(), n, lanes, lanes, until, 1.0);
+            bandPrime = topPrime;
+            restrictBernstein(bandPrime.data(), n, 1, 1, rows.split, rows.v1);
+            const double sPrime = *std::max_element(bandPrime.begin(), bandPrime.end());
+            primeError = static_cast<float>(((18.0 * job.degree + 3.0) * 0x1p-53 * sPrime +
+                                             2.0 * job.degree * job.search.stageError * job.largestG) *
+                                            (1.0 + 1e-5) * kFloatRoundUp);
+            ++deepBands;
           }
         }
         if (!deep && halves.split) {
@@ -352,7 +388,18 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
         const bool used = rays && (i < 2 || split);
         window[0] = used ? static_cast<float>(windows[i].lo) : 2.0f;
         window[1] = used ? static_cast<float>(windows[i].hi) : -1.0f;
+        window[2] = primeError >= 0.0f ? primeError : 0.0f;
+        window[3] = primeError >= 0.0f ? 1.0f : 0.0f;
         if (!used) continue;
+        if (primeError >= 0.0f) {
+          const std::vector<double>& x = i == 0 ? prime : i == 1 ? primeLeft : primeRight;
+          float* tc = out.tPrimeBands.data() + c * n * kp * 4;
+          for (int j = 0; j < n; ++j) {
+            float* row = tc + static_cast<std::size_t>(j) * kp * 4;
+            for (int k = 0; k < n; ++k) row[k] = static_cast<float>(x[static_cast<std::size_t>(k) * lanes + j]);
+            std::fill(row + n, row + kp * 4, 0.0f);
+          }
+        }
         const std::vector<double>& x = *parts[i];
         float* tc = out.t.data() + c * n * kp * 4;
         float* sc = out.scale.data() + c * kp * 4;
@@ -366,6 +413,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       }
     }
   }
+  job.deepBands.fetch_add(deepBands);
 }
 
 } // namespace
@@ -446,13 +494,19 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
     const Band& rows = rowBands[static_cast<std::size_t>(b)];
     bandWindows(clip, width, rows.first, rows.last, windows.data() + static_cast<std::size_t>(b) * width);
   }
-  const Columns job{d, width, search, g, absoluteValues(g), rowBands, makePixelBasis(width, d), std::move(windows), out};
+  double largest = 0.0;
+  for (double v : g) largest = std::max(largest, std::fabs(v));
+  if (search.leafWidth > 0.0) out.tPrimeBands.resize(out.t.size());
+  std::atomic<int> deepBands{0};
+  const Columns job{d,     width, search, g, absoluteValues(g), largest, rowBands, makePixelBasis(width, d),
+                    std::move(windows), out, deepBands};
   const auto run = [&job](int from, int to) { bandsOfColumns(job, from, to); };
   std::vector<std::thread> pool;
   threads = std::clamp(threads, 1, width);
   for (int i = 1; i < threads; ++i) pool.emplace_back(run, width * i / threads, width * (i + 1) / threads);
   run(0, width / threads);
   for (std::thread& th : pool) th.join();
+  out.deepBands = deepBands.load();
 }
 
 } // namespace sc

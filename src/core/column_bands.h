@@ -60,8 +60,17 @@ struct ColumnBands {
   // (w0, w1) of window c at floats 4c, 4c + 1: window 0 the union of the band's clip intervals
   // (the restriction is to these values); (2, −1) where no ray of the band meets the clip volume.
   // Window 0 too narrow to halve at a float (bandHalves' split false): window 1 is window 0, with
-  // its T, and window 2 is (2, −1).
+  // its T, and window 2 is (2, −1). Floats 4c + 2, 4c + 3: in a deep band's windows, e' (below)
+  // and 1; else 0 and 0.
   std::vector<float> window;
+  // A deep band's normals: T'_pbjk = R_w R_v (Σ_i M'_pi g_ijk) (∂/∂u, restricted as T is) in T's
+  // layout, for the windows of deep bands only (root.frag's uBandTPrime; elsewhere whatever an
+  // earlier call left). Why: the column's T' spans the whole depth, and zoomed in its float
+  // rounding is many times ∂g/∂u near the surface. Its bound, beside the float contraction's
+  // (d + 4) u A'_k: e' = (18 d + 3) 2^-53 max_j R_v(max_k Σ_i |M'_pi| |g_ijk|) + 2d ρ max|G|
+  // (G's error through M', Σ_i |M'_pi| <= 2d), rounded up.
+  std::vector<float> tPrimeBands;
+  int deepBands = 0; // (column, band) pairs whose halves follow the surface
   // T'_pjk = Σ_i M'_pi g_ijk (∂/∂u, unrestricted, for the normal) rounded to float: float
   // ((p (d + 1) + j) KP) 4 + k (shade.frag's uTPrime): the column pass has nothing left to do.
   std::vector<float> tPrime;

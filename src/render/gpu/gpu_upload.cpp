@@ -203,6 +203,9 @@ void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height
   uploadFloats(m_tRows, GL_RGBA32F, m_columnBands.t);
   uploadFloats(m_tPrimeRows, GL_RGBA32F, m_columnBands.tPrime);
   uploadFloats(m_bandWindow, GL_RGBA32F, m_columnBands.window);
+  // The deep bands' T' only where there are some (else it would be T's megabytes again a frame).
+  if (m_columnBands.deepBands > 0) uploadFloats(m_bandTPrime, GL_RGBA32F, m_columnBands.tPrimeBands);
+  else if (m_bandTPrime.texture.id() == 0) uploadFloats(m_bandTPrime, GL_RGBA32F, std::vector<float>(4, 0.0f));
   uploadFloats(m_bandBasis, GL_RGBA32F, m_columnBands.basis);
   // The scales as texels of their own only where T has no padding to carry them (SCALE_IN_T).
   if (!scaleInPadding(degree)) uploadFloats(m_bound, GL_RGBA32F, m_columnBands.scale);
