@@ -39,8 +39,10 @@ uniform vec3 uGradientError;
 uniform samplerBuffer uBandN;
 uniform samplerBuffer uBandWindow;
 uniform int uBandRows;
-// A deep band's windows (z, w of uBandWindow: e' and 1) have T' of their own, in uT's layout.
+// A deep band's windows (z, w of uBandWindow: e' and e^v, both > 0) have T' and T^v of their
+// own, in uT's layout.
 uniform samplerBuffer uBandTPrime;
+uniform samplerBuffer uBandTV;
 #endif
 #endif
 
@@ -87,16 +89,18 @@ vec3 gradientError(REAL c[MAX_COEFFS], BOUND(bound)) {
 #endif
 
 #if CERTIFIED && !REAL_IS_DOUBLE
-// A deep band's root (core/column_bands.h, tPrimeBands): ∇g from its window alone, ∂g/∂u from
-// its T', ∂g/∂v from its T with N' (the band's), ∂g/∂w from c, each with its bound, and whether
-// the normal they give is certain (lib/normal_bound.glsl). Why: zoomed in, the column's T' spans
-// the whole depth, and its float rounding is many times ∂g/∂u near the surface. The bounds:
-// E'_k = unit.x A'_k + e' for T', E^v_k = unit.x Σ_j |N'_qj| |T_jk| + unit.y Σ_j |N'_qj| m_j for
-// T with N', each through an evaluation (evaluationBound); ∂g/∂w's as in certified double's
-// gradientError, over the window's span. One bound per coefficient only (LOCAL_BOUNDS): from
-// degree 32 such a root is marked.
-bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span, REAL c[MAX_COEFFS],
-                       BOUND(bound), float primeError, out vec3 g) {
+// A deep band's root (core/column_bands.h, tPrimeBands, tVBands): ∇g from its window alone,
+// ∂g/∂u from its T', ∂g/∂v from its T^v, both with the band's N, ∂g/∂w from c, each with its
+// bound, and whether the normal they give is certain (lib/normal_bound.glsl). Why: zoomed in,
+// the column's T' spans the whole depth, and its float rounding is many times ∂g/∂u near the
+// surface; T with N' multiplies T's rounding by up to 2d over the band's height. The bounds:
+// E'_k = unit.x A'_k + e', E^v_k = unit.x A^v_k + e^v, each through an evaluation
+// (evaluationBound); ∂g/∂w's as in certified double's gradientError, over the window's span. The root is within `width` (w') of the true one, so
+// each bound also takes the derivative's change over it: |r'| <= 2d max|c| for ∂g/∂u and ∂g/∂v,
+// |r''| <= 4d(d - 1) max|c| for ∂g/∂w (c within its bounds). One bound per coefficient only
+// (LOCAL_BOUNDS): from degree 32 such a root is marked.
+bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span, float width, REAL c[MAX_COEFFS],
+                       BOUND(bound), float primeError, float vError, out vec3 g) {
   g = vec3(0.0);
 #if LOCAL_BOUNDS
   const int n = MAX_DEGREE + 1;
@@ -105,43 +109,39 @@ bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span
   REAL cv[MAX_COEFFS];
   float au[MAX_COEFFS], av[MAX_COEFFS];
   for (int k = 0; k < MAX_COEFFS; ++k) { cu[k] = 0.0; cv[k] = 0.0; au[k] = 0.0; av[k] = 0.0; }
-  float scaleV = 0.0;
   int row = column * n * kp;
   for (int j = 0; j < n; ++j) {
-    vec4 basis = texelFetch(uBandN, q * n + j);
-    float b = basis.x, bv = basis.z;
-#if !SCALE_IN_T
-    scaleV += abs(bv) * texelFetch(uBound, column * kp + j / 4)[j & 3];
-#endif
+    float b = texelFetch(uBandN, q * n + j).x;
     for (int m = 0; m < kp; ++m) {
-      vec4 t = texelFetch(uT, row + j * kp + m);
       vec4 tp = texelFetch(uBandTPrime, row + j * kp + m);
+      vec4 tv = texelFetch(uBandTV, row + j * kp + m);
       for (int s = 0; s < 4; ++s) {
         cu[4 * m + s] += b * tp[s];
         au[4 * m + s] += b * abs(tp[s]);
-        cv[4 * m + s] += bv * t[s];
-        av[4 * m + s] += abs(bv) * abs(t[s]);
+        cv[4 * m + s] += b * tv[s];
+        av[4 * m + s] += b * abs(tv[s]);
       }
     }
   }
-#if SCALE_IN_T
-  scaleV = av[MAX_DEGREE + 1]; // T's padding holds m_j (contractCertified)
-#endif
   float eu[MAX_COEFFS], ev[MAX_COEFFS];
-  float largestE = 0.0, largestC = 0.0;
+  float largestE = 0.0, largestC = 0.0, largestU = 0.0, largestV = 0.0;
   for (int k = 0; k < MAX_COEFFS; ++k) {
     bool used = k <= MAX_DEGREE;
     if (!used) { cu[k] = 0.0; cv[k] = 0.0; }
     eu[k] = used ? uBoundUnit.x * au[k] + primeError : 0.0;
-    ev[k] = used ? uBoundUnit.x * av[k] + uBoundUnit.y * scaleV : 0.0;
+    ev[k] = used ? uBoundUnit.x * av[k] + vError : 0.0;
     largestE = used ? max(largestE, bound[k]) : largestE;
     largestC = used ? max(largestC, abs(c[k])) : largestC;
+    largestU = used ? max(largestU, abs(cu[k]) + eu[k]) : largestU;
+    largestV = used ? max(largestV, abs(cv[k]) + ev[k]) : largestV;
   }
   float d = float(MAX_DEGREE);
-  float errorW = 2.0 * d * (largestE + (3.0 * d + 8.0) * kUnit * largestC) * 1.001 / span;
+  float errorW = (2.0 * d * (largestE + (3.0 * d + 8.0) * kUnit * largestC) +
+                  4.0 * d * (d - 1.0) * width * (largestC + largestE)) * 1.001 / span;
   g = vec3(float(evaluateBernstein(cu, root)), float(evaluateBernstein(cv, root)),
            float(evaluateBernsteinDerivative(c, root)) / span);
-  vec3 error = vec3(evaluationBound(cu, eu, root), evaluationBound(cv, ev, root), errorW);
+  vec3 error = vec3(evaluationBound(cu, eu, root) + 2.0 * d * width * largestU * 1.001,
+                    evaluationBound(cv, ev, root) + 2.0 * d * width * largestV * 1.001, errorW);
   return normalCertain(frustumJacobian(jacobianOf.x, jacobianOf.y, jacobianOf.z), g, error);
 #else
   return false;
@@ -203,6 +203,7 @@ void main() {
   vec2 whole = texelFetch(uBandWindow, band * uImageSize.x + p).xy;
   int decided = 0;        // the window that decided the ray (uBandWindow's texel)
   vec4 decidedTexel = vec4(0.0);
+  float isolatedDelta = 0.0; // how far its root may be from the true one, in w'
   if (!(whole.x < whole.y && clip.x < whole.y && whole.x < clip.y)) return; // the ray misses the band's window
   for (int i = HALVES_FIRST; i < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++i) {
     int column = (band + i) * uImageSize.x + p;
@@ -219,8 +220,15 @@ void main() {
     span = here.y - here.x;
     decided = column;
     decidedTexel = texel;
-    root = certifiedFirstRoot(c, REAL(local.x), REAL(local.y), bound, REAL(uTolerance / span), REAL(delta / span),
-                              uMaxSteps, certain);
+    // In a deep band's window an isolated root is pinned to ISOLATED_SHARE of the window: float
+    // resolves its position to ~1e-7 of the window, which zoomed in can be more or less than a
+    // quarter pixel. Isolated, it is the first root for certain; deepNormalCertain takes its
+    // normal's bound over the width the root is known to (within).
+    REAL next, within;
+    root = certifiedFirstRootWidths(c, REAL(local.x), REAL(local.y), bound, REAL(uTolerance / span),
+                                    REAL(delta / span), REAL(texel.w > 0.0 ? ISOLATED_SHARE : delta / span),
+                                    uMaxSteps, certain, next, within);
+    isolatedDelta = float(within);
     if (i == 0 ? certain : !certain || root >= REAL(0.0)) break; // decided, or a half could not
     // Here the whole window left the ray uncertain, or the left half holds no root, for certain.
     // After the whole, such rays keep depths of their own, 0.125 with a root and 0.875 without
@@ -268,12 +276,13 @@ void main() {
   }
 #endif
 #if CERTIFIED && !REAL_IS_DOUBLE
-  if (decidedTexel.w > 0.5) {
+  if (decidedTexel.w > 0.0) {
     // A deep band's window: its own ∇g, certain or marked, written as a repaired ray's is
     // (REPAIRED_OFFSET + w, ∂g/∂u, ∂g/∂w, ∂g/∂v), so that shade.frag takes it as it stands. ∂g/∂u
     // is never 1.0 there: GpuRenderer::repair reads y = 1 as the mark.
     vec3 g;
-    if (!deepNormalCertain(decided, q, vec3(u, v, high), root, span, c, bound, decidedTexel.z, g)) {
+    if (!deepNormalCertain(decided, q, vec3(u, v, high), root, span, isolatedDelta, c, bound, decidedTexel.z,
+                           decidedTexel.w, g)) {
       outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
       gl_FragDepth = 0.25;
       return;

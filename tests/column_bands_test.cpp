@@ -55,8 +55,8 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
   constexpr int kSize = 12, kBands = 3;
   const Scene scene = compactTestScene(4);
   const FrustumMap map(scene.effectiveCamera(), scene.clip, 1.0);
-  double worst = 0.0;
-  long long checked = 0, dropped = 0, skipped = 0;
+  double worst = 0.0, worstNormal = 0.0;
+  long long checked = 0, dropped = 0, skipped = 0, checkedNormal = 0;
   for (int trial = 0; trial < 2 * 22; ++trial) {
     const int d = std::min(40, trial / 2 < 12 ? trial / 2 + 1 : 12 + 3 * (trial / 2 - 11));
     const int n = d + 1;
@@ -64,12 +64,23 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
     for (double& v : g) v = (unit(rng) - 0.5) * std::pow(10.0, exponent(rng));
     // Every other form 1e-9 of that plus 1e3 (u − u_5), which vanishes on column 5: there T
     // cancels in double, float sees only what is left, and the bound's S term covers the rest.
-    if (trial % 2 == 1)
+    // In the deep trials the other form is 1e3 times a form constant in v (or u) plus 1e-9 of
+    // that: T^v (or T', the deep bands' ∂g/∂v and ∂g/∂u) is 1e-12 of T, and the terms of their
+    // bounds for T's double arithmetic count.
+    if (trial % 4 == 1)
       for (int i = 0; i < n; ++i)
         for (int jk = 0; jk < n * n; ++jk) {
           double& v = g[static_cast<std::size_t>(i * n * n + jk)];
           v = 1e-9 * v + 1e3 * (double(i) / d - 5.5 / kSize);
         }
+    if (trial % 4 == 3)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          for (int k = 0; k < n; ++k) {
+            const int other = trial % 8 == 3 ? i : j; // the index the large part keeps
+            double& v = g[static_cast<std::size_t>((i * n + j) * n + k)];
+            v = 1e-9 * v + 1e3 * (1.0 + std::sin(1.7 * other + 0.9 * k));
+          }
     std::vector<float> clips;
     computeClipIntervals(map, kSize, kSize, clips);
     ColumnBands bands;
@@ -121,6 +132,17 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
               for (int k = 0; k < n; ++k)
                 exact[static_cast<std::size_t>(k)] += Long(m.row(p)[l]) * nv[static_cast<std::size_t>(j)] *
                                                       g[static_cast<std::size_t>((l * n + j) * n + k)];
+          // A deep band's normals: ∂g/∂u (M') and ∂g/∂v (the global v's basis' derivative at v*).
+          const bool deep = bands.window[4 * c + 3] > 0.0f;
+          std::vector<Long> exactU(static_cast<std::size_t>(n), 0), exactV(exactU), dv(exactU);
+          bernsteinDerivativeBasis<Long>(d, vStar, dv.data());
+          for (int l = 0; deep && l < n; ++l)
+            for (int j = 0; j < n; ++j)
+              for (int k = 0; k < n; ++k) {
+                const Long gl = g[static_cast<std::size_t>((l * n + j) * n + k)];
+                exactU[static_cast<std::size_t>(k)] += Long(m.derivativeRow(p)[l]) * nv[static_cast<std::size_t>(j)] * gl;
+                exactV[static_cast<std::size_t>(k)] += Long(m.row(p)[l]) * dv[static_cast<std::size_t>(j)] * gl;
+              }
           // A deep band whose every piece was dropped has empty windows: its rays have no root.
           // Else window 0 holds the ray's clip interval, and a deep band's left half starts
           // past no root of it.
@@ -141,14 +163,40 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
           // The whole window by two splits; a half by one more, of that, at bandHalves' point,
           // or in a deep band by two more, to [from, at] and [at, 1] of the whole.
           const double lo = bands.window[4 * whole], hi = bands.window[4 * whole + 1];
-          restrictExactly(exact, lo, hi);
+          for (std::vector<Long>* r : {&exact, &exactU, &exactV}) restrictExactly(*r, lo, hi);
           if (i > 0) {
             const BandHalves halves = bandHalves({lo, hi});
             ASSERT_TRUE(halves.split);
             const double from = (bands.window[4 * (whole + kSize)] - lo) / (hi - lo), at = (middle - lo) / (hi - lo);
             if (search.leafWidth == 0.0) { ASSERT_EQ(at, halves.at); } // the middle split
-            if (i == 1) restrictExactly(exact, from, at);
-            else restrictExactly(exact, at, 1.0);
+            for (std::vector<Long>* r : {&exact, &exactU, &exactV}) {
+              if (i == 1) restrictExactly(*r, from, at);
+              else restrictExactly(*r, at, 1.0);
+            }
+          }
+          // root.frag's deepNormalCertain: T' and T^v with the band's N, in float, within
+          // x A_k + e' and x A_k + e^v.
+          for (int which = 0; deep && which < 2; ++which) {
+            const std::vector<float>& from = which == 0 ? bands.tPrimeBands : bands.tVBands;
+            const std::vector<Long>& want = which == 0 ? exactU : exactV;
+            const double e = bands.window[4 * c + 2 + which];
+            std::vector<float> cd(static_cast<std::size_t>(n), 0.0f), ad(cd);
+            for (int j = 0; j < n; ++j) {
+              const float nb = bands.basis[(static_cast<std::size_t>(q) * n + j) * 4];
+              for (int k = 0; k < n; ++k) {
+                const float tv = from[(c * n + j) * bands.texelsPerRow * 4 + k];
+                cd[static_cast<std::size_t>(k)] += nb * tv;
+                ad[static_cast<std::size_t>(k)] += nb * std::fabs(tv);
+              }
+            }
+            for (int k = 0; k < n; ++k) {
+              const double err = static_cast<double>(std::fabs(Long(cd[k]) - want[static_cast<std::size_t>(k)]));
+              const double bound = x * ad[static_cast<std::size_t>(k)] + e;
+              worstNormal = std::max(worstNormal, err / bound);
+              ++checkedNormal;
+              ASSERT_LE(err, bound) << (which == 0 ? "T' " : "T^v ") << "degree " << d << " p " << p << " q " << q
+                                    << " k " << k << " window " << i;
+            }
           }
           // root.frag's contractCertified, in float.
           std::vector<float> cf(static_cast<std::size_t>(n), 0.0f), a(cf);
@@ -173,9 +221,10 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
       }
   }
   std::printf("%lld coefficients, worst error %.3f of the bound; deep bands: %lld rays dropped, %lld started past "
-              "their clip interval's start\n",
-              checked, worst, dropped, skipped);
+              "their clip interval's start, %lld coefficients of T' and T^v, worst %.3f of their bounds\n",
+              checked, worst, dropped, skipped, checkedNormal, worstNormal);
   EXPECT_GT(checked, 1000);
+  EXPECT_GT(checkedNormal, 1000);
   EXPECT_GT(dropped + skipped, 10); // the deep bands' search ran
 }
 

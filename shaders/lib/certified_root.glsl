@@ -170,9 +170,14 @@ REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) { return firstPolygonZero(
 // next: where the search for the following root may start (composite.frag): the end of the
 // bracket or isolating interval that holds this root, or w + δ where the root was pinned by
 // certain signs at w ± δ (CPU twin: CertifiedRoot::next).
-REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bound), REAL tolerance, REAL delta,
-                            int maxSteps, out bool certain, out REAL next) {
+// isolatedDelta: the width an isolated root (the only one of its interval, for certain) is
+// pinned to; a pinned root that is not isolated keeps δ, which says that no other sheet lies
+// nearer (CPU twin: CertifiedOptions::isolatedPositionWidth). within: how far the root returned
+// may be from the true one (its bracket's width, δ, or isolatedDelta).
+REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bound), REAL tolerance, REAL delta,
+                              REAL isolatedDelta, int maxSteps, out bool certain, out REAL next, out REAL within) {
   next = b;
+  within = delta;
   const int d = MAX_DEGREE;
   certain = true;
   if (!(a < b)) return REAL(-1.0);
@@ -225,6 +230,7 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
         REAL w = lo + t * width;
         if (bracket) {
           next = hi;
+          within = width;
           return w;
         }
         pin = true;
@@ -273,8 +279,9 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
     REAL width = hi - lo;
     REAL local = newtonBisection(c, t, tolerance / width);
     REAL w = lo + local * width;
-    if (width <= 2.0 * delta) {
+    if (width <= 2.0 * isolatedDelta) {
       next = hi;
+      within = width;
       return w;
     }
     // The only root of [lo, hi] (LOCAL_BOUNDS: at most one change for any exact c; else all
@@ -302,7 +309,9 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
   REAL poly[MAX_COEFFS];
   for (int k = 0; k < MAX_COEFFS; ++k) poly[k] = onC ? c[k] : base[k];
   BOUND(polyBound) = onC ? e : baseBound;
-  REAL l = (pinW - delta - x0) / (x1 - x0), r = (pinW + delta - x0) / (x1 - x0);
+  REAL width = onC ? isolatedDelta : delta;
+  within = width;
+  REAL l = (pinW - width - x0) / (x1 - x0), r = (pinW + width - x0) / (x1 - x0);
   int sl = l <= REAL(0.0) ? signOf(poly[0], REAL(AT(polyBound, 0)))
                           : signOf(evaluateBernstein(poly, l), REAL(evaluationBound(poly, polyBound, l)));
   int sr = r >= REAL(1.0) ? signOf(poly[d], REAL(AT(polyBound, d)))
@@ -313,8 +322,14 @@ REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bou
   return pinW;
 }
 
+REAL certifiedFirstRootNext(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bound), REAL tolerance, REAL delta,
+                            int maxSteps, out bool certain, out REAL next) {
+  REAL within;
+  return certifiedFirstRootWidths(original, a, b, bound, tolerance, delta, delta, maxSteps, certain, next, within);
+}
+
 REAL certifiedFirstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bound), REAL tolerance, REAL delta,
                         int maxSteps, out bool certain) {
-  REAL next;
-  return certifiedFirstRootNext(original, a, b, bound, tolerance, delta, maxSteps, certain, next);
+  REAL next, within;
+  return certifiedFirstRootWidths(original, a, b, bound, tolerance, delta, delta, maxSteps, certain, next, within);
 }

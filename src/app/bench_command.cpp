@@ -91,6 +91,12 @@ public:
                     "shade (each GL pass finished before the next)");
     m_sub->add_flag("--compositing", m_compositing,
                     "GPU: Barth's sextic opaque, at opacity 0.5 with 1-8 layers, and with a sphere (the ratios)");
+    m_sub
+        ->add_option("--zoom", m_zooms,
+                     "GPU: also surfaces of degree 3-12 zoomed onto one of their nodes by these factors, e.g. "
+                     "1e3,1e5,1e7, each beside its default view (the rays to the CPU and the frame's ratio)")
+        ->delimiter(',')
+        ->check(CLI::Range(1.0, 1e9));
   }
 
   int run() override {
@@ -108,6 +114,7 @@ public:
       o.surfaces = m_surfaces;
       o.compositing = m_compositing;
       o.passes = m_passes;
+      o.zooms = m_zooms;
       if (!m_sweep.empty()) o.sweep = parseList(m_sweep);
       for (int d : o.sweep)
         if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--sweep: each degree must be 1..40"};
@@ -196,6 +203,7 @@ private:
   int m_repeat = 50;
   int m_threads = 0;
   bool m_compositing = false;
+  std::vector<double> m_zooms;
 };
 
 } // namespace

@@ -225,6 +225,51 @@ Timing benchInTurn(std::vector<std::unique_ptr<GpuRenderer>>& renderers, const S
   return first;
 }
 
+// --zoom: surfaces of degree 3 to 12, each zoomed onto one of its nodes (found by Newton's
+// method on ∇f from the gallery's formulas, within ~1e-12 of the node: far below a pixel at
+// 10^7), the camera at the default view's offset from the node, the field of view (or the
+// orthographic height) divided by the factor; each turns about the node as the default views
+// do. The issue's targets (issue 35): at most 1% of the rays to the CPU, a frame at most twice
+// the default view's.
+struct ZoomScene {
+  const char* surface;
+  glm::dvec3 node;
+};
+const ZoomScene kZoomScenes[] = {
+    {"cayley-cubic", {1.0, 1.0, -1.0}},
+    {"togliatti-quintic", {-0.53799880957116597, 0.39087901516970908, -0.53799880957116597}},
+    {"barth-sextic", {0.5, -0.80901699437494745, -0.3090169943749474}},
+    {"endrass-octic", {-1.0, 1.0, -1.5}},
+    {"sarti-dodecic", {1.3090169943749475, -2.1180339887498949, -0.80901699437494745}},
+};
+
+Scene zoomedOnto(const Scene& scene, const glm::dvec3& node, double zoom) {
+  Scene zoomed = scene;
+  Camera c = scene.effectiveCamera();
+  c.eye = node + (c.eye - c.target);
+  c.target = node;
+  c.fovYDegrees /= zoom;
+  c.orthoHeight /= zoom;
+  zoomed.camera = c;
+  char label[64];
+  std::snprintf(label, sizeof label, "%s@%.0e", scene.name.c_str(), zoom);
+  zoomed.name = label;
+  return zoomed;
+}
+
+void benchZoom(std::vector<std::unique_ptr<GpuRenderer>>& renderers, const GpuBenchOptions& o) {
+  for (const ZoomScene& z : kZoomScenes) {
+    const Scene scene = loadGallerySurface(z.surface);
+    const double wall = benchInTurn(renderers, scene, o).wall;
+    std::vector<double> ratios;
+    for (double zoom : o.zooms) ratios.push_back(benchInTurn(renderers, zoomedOnto(scene, z.node, zoom), o).wall / wall);
+    std::printf("# %s zoomed onto its node at (%.6g, %.6g, %.6g), wall ms over the default view's:", z.surface,
+                z.node.x, z.node.y, z.node.z);
+    for (std::size_t i = 0; i < ratios.size(); ++i) std::printf(" %.0e %.2fx", o.zooms[i], ratios[i]);
+    std::printf("\n");
+  }
+}
+
 // The gallery surfaces, then the compact formula at each sweep degree.
 void benchAll(const GpuBenchOptions& o) {
   std::vector<std::unique_ptr<GpuRenderer>> renderers;
@@ -240,6 +285,7 @@ void benchAll(const GpuBenchOptions& o) {
     return;
   }
   for (const std::string& name : o.surfaces) benchInTurn(renderers, loadGallerySurface(name), o);
+  if (!o.zooms.empty()) benchZoom(renderers, o);
   std::vector<std::pair<int, double>> frames, gpu;
   for (int d : o.sweep) {
     const Scene s = compactTestScene(d);

@@ -61,6 +61,7 @@ struct GpuBenchOptions {
   std::vector<int> sweep;            // degrees of the compact formula
   bool compositing = false;          // the transparency and several-surfaces rows instead
   bool passes = false;               // a line per row with each pass's ms (GpuRenderer::setPassTiming)
+  std::vector<double> zooms;         // the zoomed views onto nodes (benchZoom), by these factors
 };
 int runGpuBench(const GpuBenchOptions& options);
 

@@ -94,6 +94,10 @@ struct CertifiedOptions {
   double tolerance = 1e-6;     // bracket width in w at which the subdivision stops
   double positionWidth = 1e-4; // δ: a certain root is within δ of the true first root (in w)
   int maxSteps = 64;
+  // The width an isolated root (the only one of its interval, for certain) is pinned to; below 0,
+  // δ. A root pinned without isolation keeps δ: that no other sheet lies nearer. (GLSL twin:
+  // certifiedFirstRootWidths' isolatedDelta, in a deep band's windows.)
+  double isolatedPositionWidth = -1.0;
 };
 
 namespace certified {
@@ -404,11 +408,12 @@ template <class Real, int N, class Bound>
   result.found = true;
   result.w = lo + local * width;
   result.next = hi; // the only root of [lo, hi]
-  if (width <= 2.0 * opt.positionWidth) return result;
+  const double isolatedWidth = opt.isolatedPositionWidth >= 0.0 ? opt.isolatedPositionWidth : opt.positionWidth;
+  if (width <= 2.0 * isolatedWidth) return result;
   if (!allCertain) return uncertain(result.w);
   // The only root of [lo, hi] lies between w - δ and w + δ if r has c_0's sign at the left and
   // c_d's at the right, for certain (evaluation by de Casteljau: the split's bound).
-  const double delta = opt.positionWidth / width;
+  const double delta = isolatedWidth / width;
   const int s0 = sign(P::value(c[0]), e.at(0));
   const double left0 = P::param(local - delta), right0 = P::param(local + delta);
   const bool leftOk =

@@ -36,10 +36,34 @@ struct Band {
   double v0 = 0.0, v1 = 1.0; // the exact interval of the restriction
   double split = 0.0;        // the v0 restrictBernstein was given (its a)
   std::vector<double> g;     // G restricted in v, laid out (i (d+1) + k) L + j, L = laneStride
+  std::vector<DoubleDouble> gExtended; // the same from G in double-double (deep bands), or empty
 };
 
-// G restricted to [v0, v1] in v, transposed so that j runs fastest (the w restriction's lanes).
-Band restrictInV(const std::vector<double>& g, int n, int first, int last, int height) {
+// restrictBernstein in double-double, the same splits (the left part at b, then the right part
+// of that at fl(a / b)), each level's weights (1 − t, t) exact as a double-double pair.
+void restrictExtended(DoubleDouble* x, int n, int s, int count, double a, double b) {
+  const int d = n - 1;
+  if (b < 1.0) {
+    const DoubleDouble t(b), o = DoubleDouble(1.0) - t;
+    for (int r = 1; r <= d; ++r)
+      for (int k = d; k >= r; --k) {
+        DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
+        for (int l = 0; l < count; ++l) to[l] = t * to[l] + o * to[l - s];
+      }
+  }
+  if (!(a > 0.0)) return;
+  const DoubleDouble t(a / b), o = DoubleDouble(1.0) - t;
+  for (int r = 1; r <= d; ++r)
+    for (int k = 0; k <= d - r; ++k) {
+      DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
+      for (int l = 0; l < count; ++l) to[l] = o * to[l] + t * to[l + s];
+    }
+}
+
+// G restricted to [v0, v1] in v, transposed so that j runs fastest (the w restriction's lanes);
+// and from `extended` too, where given.
+Band restrictInV(const std::vector<double>& g, const std::vector<DoubleDouble>* extended, int n, int first, int last,
+                 int height) {
   Band band;
   band.first = first;
   band.last = last;
@@ -56,7 +80,27 @@ Band restrictInV(const std::vector<double>& g, int n, int first, int last, int h
         band.g[(static_cast<std::size_t>(i) * n + k) * lanes + j] = gi[static_cast<std::size_t>(j) * n + k];
   }
   band.v1 = v1;
+  if (!extended) return band;
+  std::vector<DoubleDouble> ge(static_cast<std::size_t>(n) * n);
+  band.gExtended.assign(static_cast<std::size_t>(n) * n * lanes, DoubleDouble(0.0));
+  for (int i = 0; i < n; ++i) {
+    std::copy_n(extended->begin() + static_cast<std::ptrdiff_t>(i) * n * n, n * n, ge.begin());
+    restrictExtended(ge.data(), n, n, n, v0, v1);
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        band.gExtended[(static_cast<std::size_t>(i) * n + k) * lanes + j] = ge[static_cast<std::size_t>(j) * n + k];
+  }
   return band;
+}
+
+// Σ_l m_l x_l over the bands' layout (l-major blocks of nl), in double-double.
+void contractExtended(const std::vector<DoubleDouble>& x, const DoubleDouble* m, int n, std::size_t nl,
+                      std::vector<DoubleDouble>& out) {
+  out.assign(nl, DoubleDouble(0.0));
+  for (int l = 0; l < n; ++l) {
+    const DoubleDouble* xl = x.data() + static_cast<std::size_t>(l) * nl;
+    for (std::size_t kj = 0; kj < nl; ++kj) out[kj] += m[l] * xl[kj];
+  }
 }
 
 // The union of the clip intervals of each column's rays in rows first..last, into
@@ -178,9 +222,10 @@ void clipIntervalsOfRows(const FrustumMap& map, int width, int height, int first
 // its surface. At the gallery's default views a band's piece is 1/16-1/64 of its window, and the
 // halves stay the middle split's; from about 10x zoom onto a point they follow the surface.
 constexpr double kDeepPiece = 1.0 / 128.0;
-// A run longer than this many pieces ends there (the left half's end): past a few band heights
-// the first roots of a band's rays are not one cluster, and the search would cost more than the
-// rays.
+// The run spans at most this many pieces from its first (the left half's end): within it the
+// first roots of a band's rays are one cluster (a cone's two sheets at a node, with the pieces
+// between them that hold no root of any ray of the band); past it they are not, and the search
+// would cost more than the rays.
 constexpr int kRunPieces = 32;
 
 // Whether every coefficient of the bivariate x (index k at stride s, lanes j < n) has one sign
@@ -196,11 +241,11 @@ bool oneSign(const double* x, int n, int s, double e) {
   return positive || negative;
 }
 
-// The first run of pieces [a, b] of [0, 1] (x's own w) where x may vanish: bisection from the
-// left, each piece by one split at 1/2 of its parent (exact parameters, so the pieces are the
-// dyadic intervals they are named), dropped where oneSign with e0 + de depth (its rounding grows
-// by 3d 2^-53 S a split), kept as a piece of the run at `piece` wide. The run ends at the first
-// dropped piece after it, or after kRunPieces. found false: every piece dropped.
+// The first run [a, b] of [0, 1] (x's own w) where x may vanish: bisection from the left, each
+// piece by one split at 1/2 of its parent (exact parameters, so the pieces are the dyadic
+// intervals they are named), dropped where oneSign with e0 + de depth (its rounding grows by
+// 3d 2^-53 S a split), kept at `piece` wide; a from the first piece kept, b the end of the last
+// kept within kRunPieces pieces of a. found false: every piece dropped.
 struct FirstRun {
   bool found = false;
   double a = 0.0, b = 0.0;
@@ -216,20 +261,22 @@ FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, doubl
   };
   std::vector<Node> nodes{{0.0, 1.0, 0}}; // nodes[i]'s coefficients at stack[i nl]
   FirstRun run;
-  int pieces = 0;
+  double limit = 2.0; // a + kRunPieces pieces, once a is found
   while (!nodes.empty()) {
     const Node node = nodes.back();
+    if (node.lo >= limit) return run;
     double* here = stack.data() + (nodes.size() - 1) * nl;
     if (oneSign(here, n, lanes, e0 + de * node.depth)) {
-      if (run.found) return run; // the run ends where its surface does
       nodes.pop_back();
       continue;
     }
     if (node.depth >= maxDepth) {
-      if (!run.found) run.a = node.lo;
+      if (!run.found) {
+        run.a = node.lo;
+        limit = node.lo + kRunPieces * (node.hi - node.lo);
+      }
       run.found = true;
       run.b = node.hi;
-      if (++pieces >= kRunPieces) return run;
       nodes.pop_back();
       continue;
     }
@@ -240,6 +287,35 @@ FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, doubl
     nodes.push_back({node.lo, middle, node.depth + 1});
   }
   return run;
+}
+
+// A deep band's T^v (∂g/∂v over the band, the global v, degree-raised back to d so that it takes
+// the band's N as T does) from its window's T in double (index k at stride s, lanes j), into `to`
+// (T's texel layout, kp texels a row). Why: ∂g/∂v from T with N' in float multiplies T's float
+// rounding by Σ_j |N'_qj| <= 2d / (v1 − v0); zoomed in, g changes across a band by less than
+// that (Cayley's cubic at ~1e6: a far sheet's T ~ 2.3, its change over the band ~1e-7), and
+// every such normal was uncertain. In double the differences keep ~1e-8 of it. Returns its bound
+// e^v on each coefficient: the differences take T's, e S (`error`), and its rounding to double,
+// 2^-52 |T|, through d / (v1 − v0) twice; their own rounding 2^-50 |T^v| at most.
+float derivativeInV(const std::vector<double>& x, int n, int s, double length, double error, float* to, int kp) {
+  const int d = n - 1;
+  std::vector<double> slope(static_cast<std::size_t>(d));
+  double largestT = 0.0, largest = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double* row = x.data() + static_cast<std::ptrdiff_t>(k) * s;
+    for (int j = 0; j < n; ++j) largestT = std::max(largestT, std::fabs(row[j]));
+    for (int j = 0; j < d; ++j) slope[static_cast<std::size_t>(j)] = d * (row[j + 1] - row[j]) / length;
+    for (int j = 0; j <= d; ++j) { // degree d - 1 -> d: (j / d) D_{j-1} + (1 - j / d) D_j
+      const double lower = j > 0 ? slope[static_cast<std::size_t>(j - 1)] : 0.0;
+      const double upper = j < d ? slope[static_cast<std::size_t>(j)] : 0.0;
+      const double e = (j * lower + (d - j) * upper) / d;
+      largest = std::max(largest, std::fabs(e));
+      to[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(e);
+    }
+  }
+  for (int j = 0; j < n; ++j) std::fill(to + static_cast<std::size_t>(j) * kp * 4 + n, to + (j + 1) * kp * 4, 0.0f);
+  const double bound = 2.0 * d / length * (error * (1.0 + 1e-12) + 0x1p-52 * largestT) + 0x1p-50 * largest;
+  return std::max(static_cast<float>(bound * (1.0 + 1e-5) * kFloatRoundUp), 1e-37f);
 }
 
 // A float at most x, and one ulp of float below it (more than a double's rounding of x).
@@ -276,6 +352,13 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
   std::vector<double> t(nl), left(nl), right(nl), stack, prime(nl), primeLeft(nl), primeRight(nl);
   std::vector<double> top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
   std::vector<double> topPrime(static_cast<std::size_t>(n)), bandPrime(static_cast<std::size_t>(n));
+  std::vector<DoubleDouble> mExtended(static_cast<std::size_t>(n)), slopeExtended(static_cast<std::size_t>(n));
+  std::vector<DoubleDouble> xWhole, xLeft, xRight; // a deep band's T or T' in double-double
+  // A deep band's windows take two splits more than the middle split's halves (18d for 15d), or
+  // come from G in double-double: their scales carry the ratio of their bound to stageUnit's.
+  const double stage = (15.0 * job.degree + 3.0) * 0x1p-53 + job.search.stageError;
+  const double deepFactor = ((18.0 * job.degree + 3.0) * 0x1p-53 + job.search.stageError) / stage * (1.0 + 1e-12);
+  const double extendedFactor = extendedStageUnit(job.degree, job.search.stageError) / stage * (1.0 + 1e-12);
   const bool searched = job.search.leafWidth > 0.0 && std::isfinite(job.search.stageError);
   int deepBands = 0;
   for (int p = from; p < to; ++p) {
@@ -299,7 +382,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k)
         tp[static_cast<std::size_t>(j) * kp * 4 + k] = static_cast<float>(t[static_cast<std::size_t>(j) * n + k]);
-    bool primeTop = false; // topPrime holds this column's (at its first deep band)
+    bool primeTop = false; // topPrime and the double-double M_p, M'_p hold this column's (at its first deep band)
     for (int b = 0; b < out.bands; ++b) {
       const Band& rows = job.bands[static_cast<std::size_t>(b)];
       const Interval whole = job.windows[static_cast<std::size_t>(b) * width + p];
@@ -311,6 +394,8 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       bool split = halves.split;
       Interval lower{whole.lo, halves.middle}, upper{halves.middle, whole.hi};
       float primeError = -1.0f; // a deep band's e' (else no T' of its own)
+      double tUnit = 0.0;        // and the factor of S in its T's bound (T^v's from it)
+      double scaleFactor = 1.0;  // its m^b_j's, where its T comes from G in double-double
       if (rays) {
         // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
         band = top;
@@ -352,6 +437,9 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
               for (int j = 0; j < n; ++j)
                 topPrime[static_cast<std::size_t>(j)] =
                     *std::max_element(prime.begin() + j * n, prime.begin() + (j + 1) * n);
+              const DoubleDouble u((p + 0.5) / width);
+              bernsteinBasis<DoubleDouble>(job.degree, u, mExtended.data());
+              bernsteinDerivativeBasis<DoubleDouble>(job.degree, u, slopeExtended.data());
               primeTop = true;
             }
             std::fill(prime.begin(), prime.end(), 0.0);
@@ -367,9 +455,31 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
             bandPrime = topPrime;
             restrictBernstein(bandPrime.data(), n, 1, 1, rows.split, rows.v1);
             const double sPrime = *std::max_element(bandPrime.begin(), bandPrime.end());
-            primeError = static_cast<float>(((18.0 * job.degree + 3.0) * 0x1p-53 * sPrime +
-                                             2.0 * job.degree * job.search.stageError * job.largestG) *
+            double splits = (18.0 * job.degree + 3.0) * 0x1p-53;
+            scaleFactor = deepFactor;
+            if (!rows.gExtended.empty()) { // T and T' of the three windows again, from G in double-double
+              const auto windowsOf = [&](const DoubleDouble* m, std::vector<double>& whole0, std::vector<double>& lower0,
+                                         std::vector<double>& upper0) {
+                contractExtended(rows.gExtended, m, n, nl, xWhole);
+                restrictExtended(xWhole.data(), n, lanes, lanes, whole.lo, whole.hi);
+                xLeft = xWhole;
+                restrictExtended(xLeft.data(), n, lanes, lanes, at, until);
+                xRight = xWhole;
+                restrictExtended(xRight.data(), n, lanes, lanes, until, 1.0);
+                for (std::size_t kj = 0; kj < nl; ++kj) {
+                  whole0[kj] = static_cast<double>(xWhole[kj]);
+                  lower0[kj] = static_cast<double>(xLeft[kj]);
+                  upper0[kj] = static_cast<double>(xRight[kj]);
+                }
+              };
+              windowsOf(mExtended.data(), t, left, right);
+              windowsOf(slopeExtended.data(), prime, primeLeft, primeRight);
+              scaleFactor = extendedFactor;
+              splits = (18.0 * job.degree + 3.0) * 0x1p-100;
+            }
+            primeError = static_cast<float>((splits * sPrime + 2.0 * job.degree * job.search.stageError * job.largestG) *
                                             (1.0 + 1e-5) * kFloatRoundUp);
+            tUnit = splits + job.search.stageError;
             ++deepBands;
           }
         }
@@ -389,7 +499,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
         window[0] = used ? static_cast<float>(windows[i].lo) : 2.0f;
         window[1] = used ? static_cast<float>(windows[i].hi) : -1.0f;
         window[2] = primeError >= 0.0f ? primeError : 0.0f;
-        window[3] = primeError >= 0.0f ? 1.0f : 0.0f;
+        window[3] = 0.0f;
         if (!used) continue;
         if (primeError >= 0.0f) {
           const std::vector<double>& x = i == 0 ? prime : i == 1 ? primeLeft : primeRight;
@@ -399,6 +509,9 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
             for (int k = 0; k < n; ++k) row[k] = static_cast<float>(x[static_cast<std::size_t>(k) * lanes + j]);
             std::fill(row + n, row + kp * 4, 0.0f);
           }
+          window[3] = derivativeInV(*parts[i], n, lanes, rows.v1 - rows.v0,
+                                    tUnit * *std::max_element(band.begin(), band.end()),
+                                    out.tVBands.data() + c * n * kp * 4, kp);
         }
         const std::vector<double>& x = *parts[i];
         float* tc = out.t.data() + c * n * kp * 4;
@@ -407,7 +520,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
           float* row = tc + static_cast<std::size_t>(j) * kp * 4;
           for (int k = 0; k < n; ++k) row[k] = static_cast<float>(x[static_cast<std::size_t>(k) * lanes + j]);
           std::fill(row + n, row + kp * 4, 0.0f); // the padding (computeColumnBands leaves T unfilled)
-          sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * (1.0 + 1e-12) * kFloatRoundUp);
+          sc[j] = static_cast<float>(band[static_cast<std::size_t>(j)] * scaleFactor * (1.0 + 1e-12) * kFloatRoundUp);
           if (scaleInPadding(job.degree)) row[n] = sc[j];
         }
       }
@@ -435,7 +548,9 @@ void computeClipIntervals(const FrustumMap& map, int width, int height, std::vec
   for (std::thread& th : pool) th.join();
 }
 
-double ColumnBands::stageUnit(double stageError) const { return (18.0 * degree + 3.0) * 0x1p-53 + stageError; }
+double ColumnBands::stageUnit(double stageError) const { return (15.0 * degree + 3.0) * 0x1p-53 + stageError; }
+
+double extendedStageUnit(int degree, double stageError) { return (18.0 * degree + 3.0) * 0x1p-100 + stageError; }
 
 double bandLeafWidth(const FrustumMap& map, int height, int bandRows) {
   const double pixel = (map.nearHalfHeight() + map.farHalfHeight()) / height; // at the middle depth
@@ -474,7 +589,7 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   std::vector<double> value(static_cast<std::size_t>(n)), slope(static_cast<std::size_t>(n));
   for (int b = 0; b < out.bands; ++b) {
     const int first = b * out.bandRows, last = std::min(height, first + out.bandRows) - 1;
-    rowBands.push_back(restrictInV(g, n, first, last, height));
+    rowBands.push_back(restrictInV(g, search.leafWidth > 0.0 ? search.extended : nullptr, n, first, last, height));
     const Band& band = rowBands.back();
     const double length = band.v1 - band.v0;
     for (int q = first; q <= last; ++q) {
@@ -496,7 +611,10 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   }
   double largest = 0.0;
   for (double v : g) largest = std::max(largest, std::fabs(v));
-  if (search.leafWidth > 0.0) out.tPrimeBands.resize(out.t.size());
+  if (search.leafWidth > 0.0) {
+    out.tPrimeBands.resize(out.t.size());
+    out.tVBands.resize(out.t.size());
+  }
   std::atomic<int> deepBands{0};
   const Columns job{d,     width, search, g, absoluteValues(g), largest, rowBands, makePixelBasis(width, d),
                     std::move(windows), out, deepBands};

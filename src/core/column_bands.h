@@ -17,13 +17,14 @@
 // The bound on the double arithmetic here, beside the float contraction's (d + 4) u A_k: each
 // split is d levels of (1 − t) a + t b, within 3 2^-53 of the same convex combination of |a|,
 // |b| a level; two splits in v, the contraction with M ((d + 3) 2^-53, as before) and two in w
-// (up to four for the windows' halves, below) give |T̂ − T| <= (18 d + 3) 2^-53 R_w R_v (Σ_i
-// M_pi |g_ijk|), and, R being convex in k and positive, Σ_j N^b_qj of that is at most
+// (three for the windows' halves, below) give |T̂ − T| <= (15 d + 3) 2^-53 R_w R_v (Σ_i M_pi
+// |g_ijk|), and, R being convex in k and positive, Σ_j N^b_qj of that is at most
 // S = Σ_j N^b_qj m^b_j, m^b = R_v(max_k B_pjk): the scale texels below. The same S bounds the
 // ray's scale, so it carries the CPU stage's error ρ too (FrustumForm::stageError):
-// E_k = (d + 4) u A_k + ((18 d + 3) 2^-53 + ρ) S.
+// E_k = (d + 4) u A_k + ((15 d + 3) 2^-53 + ρ) S (a deep band's windows: stageUnit).
 #pragma once
 
+#include "core/double_double.h"
 #include "core/frustum.h"
 
 #include <vector>
@@ -70,6 +71,9 @@ struct ColumnBands {
   // (d + 4) u A'_k: e' = (18 d + 3) 2^-53 max_j R_v(max_k Σ_i |M'_pi| |g_ijk|) + 2d ρ max|G|
   // (G's error through M', Σ_i |M'_pi| <= 2d), rounded up.
   std::vector<float> tPrimeBands;
+  // And T^v (∂g/∂v, derivativeInV in column_bands.cpp), the same layout (root.frag's uBandTV); its
+  // bound e^v in float 4c + 3 of `window` (0 outside deep bands).
+  std::vector<float> tVBands;
   int deepBands = 0; // (column, band) pairs whose halves follow the surface
   // T'_pjk = Σ_i M'_pi g_ijk (∂/∂u, unrestricted, for the normal) rounded to float: float
   // ((p (d + 1) + j) KP) 4 + k (shade.frag's uTPrime): the column pass has nothing left to do.
@@ -77,8 +81,10 @@ struct ColumnBands {
   // Row q's local basis: float 4 (q (d + 1) + j) = N^b_qj, + 2 = d/dv N^b_qj (the global v's
   // derivative, for the normal), as the texels of uN.
   std::vector<float> basis;
-  // ((18 d + 3) 2^-53 + ρ): the factor of S in E_k, before the caller's margin (a deep band's
-  // left half takes four splits in w, the middle split's halves three, the whole window two).
+  // ((15 d + 3) 2^-53 + ρ): the factor of S in E_k, before the caller's margin (the middle
+  // split's halves take three splits in w, the whole window two). A deep band's windows take up
+  // to four, (18 d + 3), or come from G in double-double (extendedStageUnit): their m^b_j come
+  // multiplied by the ratio of their factor to this one.
   double stageUnit(double stageError) const;
 };
 
@@ -114,10 +120,20 @@ void clipIntervalsOfRow(const FrustumMap& map, int width, int height, int q, Int
 // band, for certain. A band whose every piece is dropped has no root: its windows are empty.
 // Each half is T restricted in w in double, as the middle split's are, so they carry the same
 // kind of bound (with one split more: stageUnit). leafWidth 0: never (the middle split only).
+// Where G comes in double-double too (`extended`, FrustumForm::extendedCoefficients), a deep
+// band's windows restrict it in double-double: G rounded to double and the double splits put
+// 3 2^-53 S a level into T, and zoomed in 10^6 that is the size of the values near a node
+// (Cayley's cubic: ~1e-13 against ~1e-12); in double-double the level is within 2^-100 S, and
+// G's own error ρ S (~1e-26 S on the gallery) is the floor. The search still runs in double.
 struct BandDepthSearch {
   double stageError = 0.0; // ρ (FrustumForm::stageError): the bound on G's own error, relative to S
   double leafWidth = 0.0;  // the pieces' width in w (bandLeafWidth)
+  const std::vector<DoubleDouble>* extended = nullptr; // G in double-double, or none
 };
+
+// The factor of S in a deep band's E_k where its windows come from G in double-double (root.frag
+// takes the same stageUnit for every window, so their scales m^b_j come multiplied by this over it).
+double extendedStageUnit(int degree, double stageError);
 
 // A band's height in the world over 4, in w: the scale at which the surface's first roots
 // across a band differ in depth (a cone's two sheets at a node, seen through the band), so that

@@ -97,6 +97,7 @@ void GpuRenderer::setCertifiedUniforms(gl::Program& root, const FrustumMap& map,
   gpu::bindTexture(4, m_bandBasis, root.uniform("uBandN"));
   gpu::bindTexture(5, m_bandWindow, root.uniform("uBandWindow"));
   gpu::bindTexture(7, m_bandTPrime, root.uniform("uBandTPrime"));
+  gpu::bindTexture(8, m_bandTV, root.uniform("uBandTV"));
   gl::gl.Uniform1i(root.uniform("uBandRows"), m_columnBands.bandRows);
 }
 

@@ -198,14 +198,21 @@ void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height
   const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;
   const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
   const int bandRows = (height + bands - 1) / bands;
-  const BandDepthSearch search{m_form.stageError(), bandLeafWidth(map, height, bandRows)};
+  const std::vector<DoubleDouble>& extended = m_form.extendedCoefficients();
+  const BandDepthSearch search{m_form.stageError(), bandLeafWidth(map, height, bandRows),
+                               extended.empty() ? nullptr : &extended};
   computeColumnBands(m_form.coefficients(), degree, m_clipValues, width, height, bands, threads, m_columnBands, search);
   uploadFloats(m_tRows, GL_RGBA32F, m_columnBands.t);
   uploadFloats(m_tPrimeRows, GL_RGBA32F, m_columnBands.tPrime);
   uploadFloats(m_bandWindow, GL_RGBA32F, m_columnBands.window);
   // The deep bands' T' only where there are some (else it would be T's megabytes again a frame).
-  if (m_columnBands.deepBands > 0) uploadFloats(m_bandTPrime, GL_RGBA32F, m_columnBands.tPrimeBands);
-  else if (m_bandTPrime.texture.id() == 0) uploadFloats(m_bandTPrime, GL_RGBA32F, std::vector<float>(4, 0.0f));
+  if (m_columnBands.deepBands > 0) {
+    uploadFloats(m_bandTPrime, GL_RGBA32F, m_columnBands.tPrimeBands);
+    uploadFloats(m_bandTV, GL_RGBA32F, m_columnBands.tVBands);
+  } else if (m_bandTPrime.texture.id() == 0) {
+    uploadFloats(m_bandTPrime, GL_RGBA32F, std::vector<float>(4, 0.0f));
+    uploadFloats(m_bandTV, GL_RGBA32F, std::vector<float>(4, 0.0f));
+  }
   uploadFloats(m_bandBasis, GL_RGBA32F, m_columnBands.basis);
   // The scales as texels of their own only where T has no padding to carry them (SCALE_IN_T).
   if (!scaleInPadding(degree)) uploadFloats(m_bound, GL_RGBA32F, m_columnBands.scale);

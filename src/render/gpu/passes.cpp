@@ -26,6 +26,12 @@ std::string certainNormalSine() {
   return text;
 }
 
+std::string isolatedShare() {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", kIsolatedShare);
+  return text;
+}
+
 } // namespace
 
 const PassFiles& passFiles(Pass pass) {
@@ -76,6 +82,7 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"MAX_LIGHTS", std::to_string(kMaxLights)},
           {"BAND_WINDOWS", std::to_string(kBandWindows)},
           {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)},
+          {"ISOLATED_SHARE", isolatedShare()},
           {"SURFACES", std::to_string(c.surfaces)},
           {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
           {"NEAREST", c.nearest ? "1" : "0"},

@@ -21,6 +21,12 @@ inline constexpr int kRootMaxSteps = 64;
 // A root the CPU repaired is written as kRepairedOffset + w with the CPU's ∂g/∂u beside it
 // (GpuRenderer::repair); shade.frag tells it by x >= REPAIRED_OFFSET (w <= 1 otherwise).
 inline constexpr double kRepairedOffset = 2.0;
+// root.frag, a deep band's window (core/column_bands.h): an isolated root is pinned to this share
+// of its window where that is more than δ (a quarter pixel). Float resolves a root's position to
+// ~1e-7 of its window (Cayley's cubic at ~1e6 zoom: a far sheet's root in a window of 4 R, where
+// a pixel is 7e-9 of it, was isolated at once and then left uncertain by the pin at w ± δ); 1e-5
+// leaves r's float noise a hundredfold margin.
+inline constexpr double kIsolatedShare = 1e-5;
 
 enum class Pass {
   Column,    // column.frag: T_pjk = Σ_i M_pi g_ijk (and T') per image column
