@@ -224,10 +224,12 @@ void main() {
     // resolves its position to ~1e-7 of the window, which zoomed in can be more or less than a
     // quarter pixel. Isolated, it is the first root for certain; deepNormalCertain takes its
     // normal's bound over the width the root is known to (within).
+    // Its tolerance at most a quarter of that, so that the root the finder stops at is within it.
     REAL next, within;
-    root = certifiedFirstRootWidths(c, REAL(local.x), REAL(local.y), bound, REAL(uTolerance / span),
-                                    REAL(delta / span), REAL(texel.w > 0.0 ? ISOLATED_SHARE : delta / span),
-                                    uMaxSteps, certain, next, within);
+    bool deep = texel.w > 0.0;
+    float tolerance = deep ? min(uTolerance / span, 0.25 * ISOLATED_SHARE) : uTolerance / span;
+    root = certifiedFirstRootWidths(c, REAL(local.x), REAL(local.y), bound, REAL(tolerance), REAL(delta / span),
+                                    REAL(deep ? ISOLATED_SHARE : delta / span), uMaxSteps, certain, next, within);
     isolatedDelta = float(within);
     if (i == 0 ? certain : !certain || root >= REAL(0.0)) break; // decided, or a half could not
     // Here the whole window left the ray uncertain, or the left half holds no root, for certain.

@@ -225,8 +225,10 @@ constexpr double kDeepPiece = 1.0 / 128.0;
 // The run spans at most this many pieces from its first (the left half's end): within it the
 // first roots of a band's rays are one cluster (a cone's two sheets at a node, with the pieces
 // between them that hold no root of any ray of the band); past it they are not, and the search
-// would cost more than the rays.
-constexpr int kRunPieces = 32;
+// would cost more than the rays. With 32, at 10^7 the cluster outgrew the run (the first roots
+// just past it, in the right half at the far end's scale: 128², no fp64, Barth's sextic 24% of
+// the rays to the CPU, Togliatti's quintic 35%; with 128, 4.2% and 6.5%).
+constexpr int kRunPieces = 128;
 
 // Whether every coefficient of the bivariate x (index k at stride s, lanes j < n) has one sign
 // beyond e: then neither x nor any polynomial within e of it has a zero on its box.
