@@ -88,7 +88,7 @@ vec3 gradientError(REAL c[MAX_COEFFS], BOUND(bound)) {
 }
 #endif
 
-#if CERTIFIED && !REAL_IS_DOUBLE
+#if CERTIFIED && !REAL_IS_DOUBLE && DEEP_BANDS
 // A deep band's root (core/column_bands.h, tPrimeBands, tVBands): ∇g from its window alone,
 // ∂g/∂u from its T', ∂g/∂v from its T^v, both with the band's N, ∂g/∂w from c, each with its
 // bound, and whether the normal they give is certain (lib/normal_bound.glsl). Why: zoomed in,
@@ -226,7 +226,7 @@ void main() {
     // normal's bound over the width the root is known to (within).
     // Its tolerance at most a quarter of that, so that the root the finder stops at is within it.
     REAL next, within;
-    bool deep = texel.w > 0.0;
+    bool deep = DEEP_BANDS == 1 && texel.w > 0.0;
     float tolerance = deep ? min(uTolerance / span, 0.25 * ISOLATED_SHARE) : uTolerance / span;
     root = certifiedFirstRootWidths(c, REAL(local.x), REAL(local.y), bound, REAL(tolerance), REAL(delta / span),
                                     REAL(deep ? ISOLATED_SHARE : delta / span), uMaxSteps, certain, next, within);
@@ -277,7 +277,7 @@ void main() {
     return;
   }
 #endif
-#if CERTIFIED && !REAL_IS_DOUBLE
+#if CERTIFIED && !REAL_IS_DOUBLE && DEEP_BANDS
   if (decidedTexel.w > 0.0) {
     // A deep band's window: its own ∇g, certain or marked, written as a repaired ray's is
     // (REPAIRED_OFFSET + w, ∂g/∂u, ∂g/∂w, ∂g/∂v), so that shade.frag takes it as it stands. ∂g/∂u

@@ -17,6 +17,7 @@ add_library(surfcast_core STATIC
   core/tile_ranges.cpp
   core/column_bands.cpp
   core/ray_polynomial.cpp
+  core/pick.cpp
   core/shading.cpp
   core/scene.cpp
   core/image_compare.cpp

@@ -138,5 +138,7 @@ target_link_libraries(surfcast_window_tests PRIVATE surfcast_render_gpu surfcast
 surfcast_test(glfw_window_under_xvfb viewer xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:surfcast_window_tests>)
 # The viewer in a real window under Xvfb, driven by a script.
 surfcast_test(viewer_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.sh $<TARGET_FILE:surfcast>)
+# The wheel toward the surface under the cursor, 10^-7 of the clip radius into a node and back.
+surfcast_test(viewer_zoom_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_zoom_test.sh $<TARGET_FILE:surfcast>)
 # Every bad input the viewer can receive: shown, survived, the last good surface kept.
 surfcast_test(viewer_bad_input_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_bad_input_test.sh $<TARGET_FILE:surfcast>)

@@ -187,3 +187,48 @@ TEST_F(ViewerActions, TheGalleryStepsAndWraps) {
 
 } // namespace
 } // namespace sc::app::viewer
+
+namespace sc::app {
+namespace {
+
+// Where a point is on the screen: its direction from the eye in the camera's frame, divided by
+// its depth (the same for both projections' u and v up to their scale, which zoomAbout scales
+// with the view for an orthographic camera).
+glm::dvec2 screenOf(const Camera& c, const glm::dvec3& p) {
+  const glm::dvec3 f = glm::normalize(c.target - c.eye), r = glm::normalize(glm::cross(f, c.up)), u = glm::cross(r, f);
+  const glm::dvec3 d = p - c.eye;
+  if (c.projection == Projection::Orthographic) return glm::dvec2(glm::dot(d, r), glm::dot(d, u)) / c.orthoHeight;
+  return glm::dvec2(glm::dot(d, r), glm::dot(d, u)) / glm::dot(d, f);
+}
+
+// The wheel toward a point keeps it where it is on the screen, down to 10^-7 of the ball and back
+// (the viewer's zoom toward the surface under the cursor), for both projections; the ball and
+// the view shrink about it, and the way back out restores the first view.
+TEST(OrbitCamera, ZoomAboutAPointKeepsItWhereItIs) {
+  for (const Projection projection : {Projection::Perspective, Projection::Orthographic}) {
+    Camera start;
+    start.projection = projection;
+    start.eye = {1.9, 1.3, 2.6};
+    start.target = {0.3, 0.2, 0.1};
+    start.orthoHeight = 3.0;
+    OrbitCamera orbit;
+    orbit.reset(start, 1.4, {0.0, 0.0, 0.0});
+    const glm::dvec3 point(-0.21, 0.05, 0.17);
+    const glm::dvec2 before = screenOf(orbit.camera(), point);
+    for (int i = 0; i < 16; ++i) orbit.zoomAbout(point, 10.0);
+    EXPECT_NEAR(orbit.clipRadius(), 1.4 * std::pow(0.9, 160), 1e-18);
+    EXPECT_LT(glm::length(orbit.clipCenter() - point), 1e-7 * 1.4);
+    const glm::dvec2 deep = screenOf(orbit.camera(), point);
+    EXPECT_NEAR(deep.x, before.x, 1e-9);
+    EXPECT_NEAR(deep.y, before.y, 1e-9);
+    // Back out: the same view, within what double holds of the offsets at the bottom (~3e-8
+    // from the point, to ~1e-16: times 2e7 on the way back, ~1e-9; measured 4e-10).
+    for (int i = 0; i < 16; ++i) orbit.zoomAbout(point, -10.0);
+    EXPECT_NEAR(orbit.clipRadius(), 1.4, 1e-12);
+    EXPECT_LT(glm::length(orbit.camera().eye - start.eye), 1e-8);
+    EXPECT_LT(glm::length(orbit.clipCenter()), 1e-8);
+  }
+}
+
+} // namespace
+} // namespace sc::app

@@ -8,9 +8,10 @@
 
 namespace sc::app {
 
-void OrbitCamera::reset(const Camera& camera, double clipRadius) {
+void OrbitCamera::reset(const Camera& camera, double clipRadius, const glm::dvec3& clipCenter) {
   m_base = camera;
   m_target = camera.target;
+  m_clipCenter = clipCenter;
   m_radius = clipRadius;
   const glm::dvec3 offset = camera.eye - camera.target;
   const double distance = std::max(glm::length(offset), 1e-9);
@@ -37,6 +38,18 @@ void OrbitCamera::pan(double dx, double dy, int viewHeight) {
 }
 
 void OrbitCamera::zoom(double steps) { m_radius *= std::pow(0.9, steps); }
+
+void OrbitCamera::zoomAbout(const glm::dvec3& point, double steps) {
+  const double factor = std::pow(0.9, steps);
+  m_target = point + (m_target - point) * factor;
+  m_clipCenter = point + (m_clipCenter - point) * factor;
+  m_radius *= factor;
+}
+
+void OrbitCamera::recentre(const glm::dvec3& point) {
+  m_target = point;
+  m_clipCenter = point;
+}
 
 Camera OrbitCamera::camera() const {
   Camera c = m_base;

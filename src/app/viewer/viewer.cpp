@@ -58,7 +58,7 @@ void renderIfNeeded(State& s) {
   try {
     RenderRequest req = viewRequest(s, iw, ih, full ? s.aa : 1);
     req.frameOfSequence = true; // the viewer's frames: auto's precision may adapt (a screenshot does not)
-    s.gpu->render(req);
+    s.lastCpuShare = s.gpu->render(req).stats.repairedFraction();
   } catch (const std::exception& e) {
     notify(s, std::string("render failed: ") + e.what() + " (showing the last image)");
     s.dirty = false;
@@ -91,14 +91,16 @@ void handleMouseAndKeys(State& s) {
       s.orbit.pan(io.MouseDelta.x, io.MouseDelta.y, h);
       s.changed();
     }
-    if (io.MouseWheel != 0) {
-      s.orbit.zoom(io.MouseWheel);
-      s.changed();
-    }
+    // The wheel (and a touchpad's pinch, which GLFW reports as it) zooms toward the surface
+    // under the cursor; a double click centres the view and the ball on it.
+    const double u = (static_cast<double>(io.MousePos.x) - x) / std::max(1, w);
+    const double v = (static_cast<double>(io.MousePos.y) - y) / std::max(1, h);
+    if (io.MouseWheel != 0) zoomToward(s, u, v, io.MouseWheel);
+    if (ImGui::IsMouseDoubleClicked(0)) recentreOn(s, u, v);
   }
   if (io.WantCaptureKeyboard) return;
   if (ImGui::IsKeyPressed(GLFW_KEY_R)) {
-    s.orbit.reset(s.scene.effectiveCamera(), s.scene.clip.radius);
+    s.orbit.reset(s.scene.effectiveCamera(), s.scene.clip.radius, s.scene.clip.center);
     s.changed();
   }
   if (ImGui::IsKeyPressed(GLFW_KEY_S)) {
@@ -266,9 +268,11 @@ int runViewer(const ViewerOptions& options) {
   }
   if (s.scripted)
     std::printf(
-        "viewer: %lld frames drawn, %lld renders, UI %.1f FPS, formula %s, degree %d, last render %.1f ms at %dx%d\n",
+        "viewer: %lld frames drawn, %lld renders, UI %.1f FPS, formula %s, degree %d, last render %.1f ms at %dx%d, "
+        "%.2f%% of its rays redone on the CPU, clip radius %.3g\n",
         s.framesDrawn, s.rendersDone, ImGui::GetIO().Framerate, s.scene.formula.c_str(),
-        s.compiled ? s.compiled->degree : 0, s.lastFrameMs, s.internalWidth, s.internalHeight);
+        s.compiled ? s.compiled->degree : 0, s.lastFrameMs, s.internalWidth, s.internalHeight, 100.0 * s.lastCpuShare,
+        s.orbit.clipRadius());
   return kExitOk;
 }
 

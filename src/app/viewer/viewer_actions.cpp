@@ -7,6 +7,7 @@
 #include "app/viewer/viewer_state.h"
 #include "core/expr/parser.h"
 #include "core/jsurf.h"
+#include "core/pick.h"
 #include "io/atomic_file.h"
 
 #include <algorithm>
@@ -157,7 +158,7 @@ bool loadSceneIntoViewer(State& s, const Scene& scene, const std::string& origin
   s.knownParameters = scene.parameters;
   s.formulaText = scene.formula;
   s.formulaError.clear();
-  s.orbit.reset(scene.effectiveCamera(), scene.clip.radius);
+  s.orbit.reset(scene.effectiveCamera(), scene.clip.radius, scene.clip.center);
   s.animation = Animation{};
   return true;
 }
@@ -191,6 +192,7 @@ Scene currentScene(const State& s) {
   Scene out = s.scene;
   out.camera = s.orbit.camera();
   out.clip.radius = s.orbit.clipRadius();
+  out.clip.center = s.orbit.clipCenter();
   out.clip.halfExtent = glm::dvec3(out.clip.radius);
   return out;
 }
@@ -301,6 +303,36 @@ void setSurfaceColors(State& s, int surface, const glm::dvec3& front, const glm:
   f.front.color = front;
   f.back.color = back;
   s.scene.setSurface(surface, f); // colours need no new compile
+  s.changed();
+}
+
+std::optional<glm::dvec3> surfaceUnder(const State& s, double u, double v) {
+  if (!s.compiled || !(u >= 0.0 && u <= 1.0 && v >= 0.0 && v <= 1.0)) return std::nullopt;
+  int x, y, w, h;
+  viewRect(s, x, y, w, h);
+  const Scene scene = currentScene(s);
+  try {
+    const FrustumMap map(scene.effectiveCamera(), scene.clip, static_cast<double>(std::max(w, 1)) / std::max(h, 1));
+    return surfacePointAt(s.compiled->tape, map, u, v);
+  } catch (const CameraError&) {
+    return std::nullopt;
+  }
+}
+
+void zoomToward(State& s, double u, double v, double steps) {
+  const std::optional<glm::dvec3> point = surfaceUnder(s, u, v);
+  if (point) s.orbit.zoomAbout(*point, steps);
+  else s.orbit.zoom(steps); // no surface under the cursor: about the ball's centre, as before
+  s.changed();
+}
+
+void recentreOn(State& s, double u, double v) {
+  const std::optional<glm::dvec3> point = surfaceUnder(s, u, v);
+  if (!point) {
+    notify(s, "no surface under the cursor to centre on");
+    return;
+  }
+  s.orbit.recentre(*point);
   s.changed();
 }
 

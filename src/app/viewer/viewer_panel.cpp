@@ -195,7 +195,7 @@ void viewSection(State& s) {
     s.changed();
   }
   float radius = static_cast<float>(s.orbit.clipRadius());
-  if (ImGui::SliderFloat("clip radius (wheel)", &radius, 0.05f, 50.0f, "%.3f", ImGuiSliderFlags_Logarithmic) &&
+  if (ImGui::SliderFloat("clip radius (wheel)", &radius, 1e-9f, 50.0f, "%.3g", ImGuiSliderFlags_Logarithmic) &&
       radius > 0) {
     s.orbit.zoom(std::log(radius / s.orbit.clipRadius()) / std::log(0.9));
     s.changed();
@@ -205,14 +205,14 @@ void viewSection(State& s) {
     Camera cam = defaultCamera(s.scene.clip, projection == 0 ? Projection::Perspective : Projection::Orthographic, fov);
     cam.pixelGrid = base.pixelGrid; // a SURFER file stays on jsurf's grid
     s.scene.camera = cam;
-    s.orbit.reset(cam, s.scene.clip.radius);
+    s.orbit.reset(cam, s.scene.clip.radius, s.scene.clip.center);
     s.changed();
   }
   if (ImGui::SliderInt("anti-aliasing at rest", &s.aa, 1, 4, "%d per axis")) s.changed();
   float fps = static_cast<float>(s.targetFps);
   if (ImGui::SliderFloat("target FPS while moving", &fps, 5.0f, 60.0f, "%.0f")) s.targetFps = fps;
   if (ImGui::Button("Reset view (R)")) {
-    s.orbit.reset(s.scene.effectiveCamera(), s.scene.clip.radius);
+    s.orbit.reset(s.scene.effectiveCamera(), s.scene.clip.radius, s.scene.clip.center);
     s.changed();
   }
 }
@@ -228,7 +228,8 @@ void fileSection(State& s) {
 
 void helpSection(State& s) {
   if (!ImGui::CollapsingHeader("Help", s.showHelp ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return;
-  ImGui::TextWrapped("Drag: rotate. Right or middle drag: pan. Wheel: zoom (the visible ball).\n"
+  ImGui::TextWrapped("Drag: rotate. Right or middle drag: pan. Wheel: zoom toward the surface under the cursor "
+                     "(the visible ball). Double click: centre on it.\n"
                      "R reset view, S save screenshot (PNG with the scene in its metadata), F frame-time overlay, "
                      "Space animate, Page Up/Down previous/next gallery surface, Esc quit.");
 }
@@ -266,6 +267,7 @@ void drawOverlay(const State& s) {
     ImGui::Text("%.1f FPS  (UI)", ImGui::GetIO().Framerate);
     ImGui::Text("render %.1f ms at %dx%d%s", s.lastFrameMs, s.internalWidth, s.internalHeight,
                 s.refined ? " (refined)" : "");
+    ImGui::Text("rays redone on the CPU %.2f%%", 100.0 * s.lastCpuShare);
   }
   ImGui::End();
 }

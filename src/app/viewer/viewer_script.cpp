@@ -1,5 +1,6 @@
 // Timed event scripts for the viewer (surfcast view --script FILE): one command per line,
-//   wait SECONDS | drag DX DY | pan DX DY | wheel STEPS | formula TEXT | param NAME VALUE
+//   wait SECONDS | drag DX DY | pan DX DY | wheel STEPS [X Y] | doubleclick X Y | formula TEXT
+//   | param NAME VALUE
 //   range NAME MIN MAX | key R|S|F|SPACE|PAGEUP|PAGEDOWN | size W H | screenshot PATH
 //   | windowshot PATH | load SCENE.toml|.jsurf | save SCENE.toml | gallery (opens the gallery
 //   section) | quit
@@ -41,7 +42,7 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
   if (!in) throw UserError{kExitIo, "cannot read script " + path};
   static const std::set<std::string> kCommands{"wait",  "drag",    "pan",  "wheel",      "formula",    "param",
                                                "range", "key",     "size", "screenshot", "windowshot", "load",
-                                               "save",  "gallery", "quit", "surface"};
+                                               "save",  "gallery", "quit", "surface", "doubleclick"};
   std::vector<ScriptEvent> events;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
@@ -76,9 +77,14 @@ void runScript(State& s) {
   } else if (e.command == "pan") {
     s.orbit.pan(number(e, 0), number(e, 1), h);
     s.changed();
-  } else if (e.command == "wheel") {
-    s.orbit.zoom(number(e, 0));
-    s.changed();
+  } else if (e.command == "wheel") { // wheel STEPS [X Y]: toward the surface at view pixel (X, Y)
+    if (e.args.size() >= 3) zoomToward(s, number(e, 1) / std::max(1, w), number(e, 2) / std::max(1, h), number(e, 0));
+    else {
+      s.orbit.zoom(number(e, 0));
+      s.changed();
+    }
+  } else if (e.command == "doubleclick") { // doubleclick X Y: centre on the surface there
+    recentreOn(s, number(e, 0) / std::max(1, w), number(e, 1) / std::max(1, h));
   } else if (e.command == "formula") {
     s.formulaText = rest(e, 0);
     applyFormula(s, s.formulaText);
@@ -93,7 +99,7 @@ void runScript(State& s) {
   } else if (e.command == "key") {
     const std::string k = e.args.empty() ? "" : e.args[0];
     if (k == "R") {
-      s.orbit.reset(s.scene.effectiveCamera(), s.scene.clip.radius);
+      s.orbit.reset(s.scene.effectiveCamera(), s.scene.clip.radius, s.scene.clip.center);
       s.changed();
     } else if (k == "F") {
       s.overlay = !s.overlay;

@@ -68,6 +68,7 @@ struct State {
   bool refined = false; // the last render was full resolution with anti-aliasing
   Clock::time_point lastChange = Clock::now();
   double lastFrameMs = 0.0;
+  double lastCpuShare = 0.0; // the share of the last frame's rays redone on the CPU
   int internalWidth = 0, internalHeight = 0;
   long long framesDrawn = 0, rendersDone = 0;
   std::set<int> compiledDegrees;
@@ -97,7 +98,14 @@ void setParameterRange(State& s, const std::string& name, double min, double max
 bool loadSceneIntoViewer(State& s, const Scene& scene, const std::string& origin);
 void loadSceneFileIntoViewer(State& s, const std::string& path); // .toml or .jsurf
 void saveSceneFile(State& s, const std::string& path);
-Scene currentScene(const State& s);   // camera and clip radius from the orbit
+Scene currentScene(const State& s);   // camera and clip ball from the orbit
+// The first surface point under (u, v) of the view (0..1 from its top-left corner), traced on the
+// CPU from the formula (core/pick.h); none where the ray meets no surface.
+std::optional<glm::dvec3> surfaceUnder(const State& s, double u, double v);
+// Wheel steps toward the surface under (u, v), which stays there (about the ball's centre where
+// there is none); a double click's re-centring of the view and the ball on it.
+void zoomToward(State& s, double u, double v, double steps);
+void recentreOn(State& s, double u, double v);
 void stepGallery(State& s, int step); // Page Up / Page Down
 // The scene's surfaces (1..kMaxSurfaces): the formula editor, the parameters and the colours
 // edit the selected one.

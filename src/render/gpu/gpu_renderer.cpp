@@ -177,8 +177,13 @@ void GpuRenderer::noteHalvesFrame(const RenderRequest& req, const RenderStats& s
 gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers) {
   const bool useDouble = usesDouble(degree);
   // HALVES_FIRST is the root pass's alone (chooseHalvesFirst may change it between frames).
-  const bool halves = (pass == gpu::Pass::Root || pass == gpu::Pass::Contraction) && halvesFirst(degree);
-  const int key = 8 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0) + (halves ? 4 : 0);
+  const bool rootPass = pass == gpu::Pass::Root || pass == gpu::Pass::Contraction;
+  const bool halves = rootPass && halvesFirst(degree);
+  // DEEP_BANDS only in frames that have deep bands (uploadColumnBands): llvmpipe runs a branch's
+  // body for every group of 8 pixels whatever its mask, and the deep normal check in every
+  // program cost the default views (Barth's sextic at 512² without fp64 29 -> 38 ms a frame).
+  const bool deep = rootPass && columnsOnCpu(degree) && m_frameDeepBands;
+  const int key = 16 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0) + (halves ? 4 : 0) + (deep ? 8 : 0);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   gpu::ProgramConfig config;
@@ -191,6 +196,7 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass p
   config.certified = certified();
   config.localBounds = localBounds(degree);
   config.halvesFirst = halves;
+  config.deepBands = deep;
   config.gInBlock = coefficientsInUniformBlock(degree);
   m_builtProgram = true;
   gl::Program p = gpu::buildPass(pass, config);

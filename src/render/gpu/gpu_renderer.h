@@ -194,6 +194,7 @@ private:
   ColumnBands m_columnBands;                   // certified float: T by column and band (columnsOnCpu)
   gl::BufferTexture m_bandBasis, m_bandWindow; // its rows' local N and its windows in w (root.frag)
   gl::BufferTexture m_bandTPrime, m_bandTV;    // its deep bands' T' and T^v (root.frag's normals there)
+  bool m_frameDeepBands = false;               // this frame has deep bands: root.frag's DEEP_BANDS
   std::vector<float> m_clipValues;             // certified: every pixel's clip interval from the CPU
   gl::BufferTexture m_clip;                    // (computeClipIntervals), the certified passes' uClip
   gl::BufferTexture m_tileRanges; // per tile (w0, w1): root.frag's uTileRange (uploadTileRanges)

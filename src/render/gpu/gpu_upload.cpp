@@ -198,15 +198,18 @@ void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height
   const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;
   const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
   const int bandRows = (height + bands - 1) / bands;
+  // Deep bands only with a bound per coefficient (to degree 31): with one bound for all, root.frag
+  // searches the whole window alone and cannot certify a deep band's normals (it would mark them all).
   const std::vector<DoubleDouble>& extended = m_form.extendedCoefficients();
-  const BandDepthSearch search{m_form.stageError(), bandLeafWidth(map, height, bandRows),
+  const BandDepthSearch search{m_form.stageError(), localBounds(degree) ? bandLeafWidth(map, height, bandRows) : 0.0,
                                extended.empty() ? nullptr : &extended};
   computeColumnBands(m_form.coefficients(), degree, m_clipValues, width, height, bands, threads, m_columnBands, search);
   uploadFloats(m_tRows, GL_RGBA32F, m_columnBands.t);
   uploadFloats(m_tPrimeRows, GL_RGBA32F, m_columnBands.tPrime);
   uploadFloats(m_bandWindow, GL_RGBA32F, m_columnBands.window);
   // The deep bands' T' only where there are some (else it would be T's megabytes again a frame).
-  if (m_columnBands.deepBands > 0) {
+  m_frameDeepBands = m_columnBands.deepBands > 0;
+  if (m_frameDeepBands) {
     uploadFloats(m_bandTPrime, GL_RGBA32F, m_columnBands.tPrimeBands);
     uploadFloats(m_bandTV, GL_RGBA32F, m_columnBands.tVBands);
   } else if (m_bandTPrime.texture.id() == 0) {

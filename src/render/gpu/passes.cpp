@@ -75,6 +75,7 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"CERTIFIED", c.certified ? "1" : "0"},
           {"LOCAL_BOUNDS", c.localBounds ? "1" : "0"},
           {"HALVES_FIRST", c.halvesFirst ? "1" : "0"},
+          {"DEEP_BANDS", c.deepBands ? "1" : "0"},
           {"G_IN_BLOCK", c.gInBlock ? "1" : "0"},
           {"G_TEXELS", std::to_string(c.blockTexels)},
           {"MAX_OUTLINE", std::to_string(kMaxOutline)},
