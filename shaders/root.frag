@@ -124,7 +124,7 @@ bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span
     }
   }
   float eu[MAX_COEFFS], ev[MAX_COEFFS];
-  float largestE = 0.0, largestC = 0.0, largestU = 0.0, largestV = 0.0;
+  float largestE = 0.0, largestC = 0.0, largestU = 0.0, largestV = 0.0, largestEu = 0.0, largestEv = 0.0;
   for (int k = 0; k < MAX_COEFFS; ++k) {
     bool used = k <= MAX_DEGREE;
     if (!used) { cu[k] = 0.0; cv[k] = 0.0; }
@@ -134,14 +134,35 @@ bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span
     largestC = used ? max(largestC, abs(c[k])) : largestC;
     largestU = used ? max(largestU, abs(cu[k]) + eu[k]) : largestU;
     largestV = used ? max(largestV, abs(cv[k]) + ev[k]) : largestV;
+    largestEu = max(largestEu, eu[k]);
+    largestEv = max(largestEv, ev[k]);
   }
   float d = float(MAX_DEGREE);
+  // ∂g/∂w over the width: r'' at the root, from r' degree-raised back to d (exact), to its float
+  // error (2d max E through each derivative, and the evaluations'), plus the width times
+  // |r'''| <= 8d(d - 1)(d - 2) max|c|.
+  REAL slope[MAX_COEFFS];
+  for (int k = 0; k < MAX_COEFFS; ++k) {
+    float lower = k > 0 && k <= MAX_DEGREE ? d * float(c[k] - c[k - 1]) : 0.0;
+    float upper = k < MAX_DEGREE ? d * float(c[k + 1] - c[k]) : 0.0;
+    slope[k] = k <= MAX_DEGREE ? (float(k) * lower + (d - float(k)) * upper) / d : 0.0;
+  }
+  float bend = abs(float(evaluateBernsteinDerivative(slope, root))) +
+               4.0 * d * d * (largestE + (3.0 * d + 8.0) * kUnit * largestC);
   float errorW = (2.0 * d * (largestE + (3.0 * d + 8.0) * kUnit * largestC) +
-                  4.0 * d * (d - 1.0) * width * (largestC + largestE)) * 1.001 / span;
+                  width * (bend + 8.0 * d * (d - 1.0) * (d - 2.0) * width * (largestC + largestE))) * 1.001 / span;
   g = vec3(float(evaluateBernstein(cu, root)), float(evaluateBernstein(cv, root)),
            float(evaluateBernsteinDerivative(c, root)) / span);
-  vec3 error = vec3(evaluationBound(cu, eu, root) + 2.0 * d * width * largestU * 1.001,
-                    evaluationBound(cv, ev, root) + 2.0 * d * width * largestV * 1.001, errorW);
+  // ∂g/∂u and ∂g/∂v over the width: their slope at the root (to its float error, 2d max E +
+  // the evaluation's) plus the width times |r''| <= 4d(d - 1) max|c|: a far window's largest
+  // coefficients, at its other end, kept Togliatti's normals near a window's start uncertain.
+  float slopeU = abs(float(evaluateBernsteinDerivative(cu, root))) +
+                 2.0 * d * (largestEu + (3.0 * d + 8.0) * kUnit * largestU);
+  float slopeV = abs(float(evaluateBernsteinDerivative(cv, root))) +
+                 2.0 * d * (largestEv + (3.0 * d + 8.0) * kUnit * largestV);
+  float curve = 4.0 * d * (d - 1.0) * width;
+  vec3 error = vec3(evaluationBound(cu, eu, root) + width * (slopeU + curve * largestU) * 1.001,
+                    evaluationBound(cv, ev, root) + width * (slopeV + curve * largestV) * 1.001, errorW);
   return normalCertain(frustumJacobian(jacobianOf.x, jacobianOf.y, jacobianOf.z), g, error);
 #else
   return false;
@@ -200,12 +221,17 @@ void main() {
   REAL root = REAL(-1.0);
   certain = true;
   int band = (q / uBandRows) * BAND_WINDOWS;
-  vec2 whole = texelFetch(uBandWindow, band * uImageSize.x + p).xy;
+  vec4 wholeTexel = texelFetch(uBandWindow, band * uImageSize.x + p);
+  vec2 whole = wholeTexel.xy;
   int decided = 0;        // the window that decided the ray (uBandWindow's texel)
   vec4 decidedTexel = vec4(0.0);
   float isolatedDelta = 0.0; // how far its root may be from the true one, in w'
-  if (!(whole.x < whole.y && clip.x < whole.y && whole.x < clip.y)) return; // the ray misses the band's window
-  for (int i = HALVES_FIRST; i < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++i) {
+  // A deep band (core/column_bands.h): windows 1, 2, 0 in turn, the run that holds its surface
+  // and the rest's halves, each searched where the ones before hold no root, for certain.
+  bool deepBand = DEEP_BANDS == 1 && wholeTexel.w > 0.0;
+  if (!deepBand && !(whole.x < whole.y && clip.x < whole.y && whole.x < clip.y)) return; // the ray misses the band's window
+  for (int step = deepBand ? 0 : HALVES_FIRST; step < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++step) {
+    int i = deepBand ? (step == BAND_WINDOWS - 1 ? 0 : step + 1) : step;
     int column = (band + i) * uImageSize.x + p;
     vec4 texel = texelFetch(uBandWindow, column);
     vec2 here = texel.xy;
@@ -231,7 +257,7 @@ void main() {
     root = certifiedFirstRootWidths(c, REAL(local.x), REAL(local.y), bound, REAL(tolerance), REAL(delta / span),
                                     REAL(deep ? ISOLATED_SHARE : delta / span), uMaxSteps, certain, next, within);
     isolatedDelta = float(within);
-    if (i == 0 ? certain : !certain || root >= REAL(0.0)) break; // decided, or a half could not
+    if (!deepBand && i == 0 ? certain : !certain || root >= REAL(0.0)) break; // decided, or a part could not
     // Here the whole window left the ray uncertain, or the left half holds no root, for certain.
     // After the whole, such rays keep depths of their own, 0.125 with a root and 0.875 without
     // (shade.frag's test passes below 0.5), which GpuRenderer::countHalves counts: they cost the

@@ -94,19 +94,41 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
     for (int q = 0; q < kSize; ++q)
       for (int p = 0; p < kSize; ++p) {
         const int b = q / bands.bandRows;
+        // The band's window as computeColumnBands takes it: the union of its rows' clip intervals.
+        const int first = b * bands.bandRows, last = std::min(kSize, first + bands.bandRows) - 1;
+        float lo = 2.0f, hi = -1.0f;
+        for (int r = first; r <= last; ++r) {
+          const float* cr = clips.data() + 2 * (static_cast<std::size_t>(r) * kSize + p);
+          if (!(cr[0] < cr[1])) continue;
+          lo = std::min(lo, cr[0]);
+          hi = std::max(hi, cr[1]);
+        }
+        const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
+        // A deep band: window 1 the run from A >= w0, 2 from its end, 0 from the middle of the
+        // rest to w1 (or empty, 2 then ending at w1); its texels' w > 0.
+        const bool deepBand = bands.window[4 * whole + 3] > 0.0f;
         for (int i = 0; i < kBandWindows; ++i) { // the band's whole window, then its halves
           const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * kSize + p;
           const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
-          const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
           const float middle = bands.window[4 * (whole + 2 * static_cast<std::size_t>(kSize))];
-          if (i > 0) {
+          ASSERT_EQ(bands.window[4 * c + 3] > 0.0f, deepBand);
+          if (deepBand) {
+            const float end1 = bands.window[4 * (whole + kSize) + 1], start0 = bands.window[4 * whole];
+            const bool far = start0 < bands.window[4 * whole + 1];
+            if (i == 1) {
+              ASSERT_GE(w0, lo);
+            } else if (i == 2) {
+              ASSERT_EQ(w0, end1);
+              ASSERT_EQ(w1, far ? start0 : hi);
+            } else if (far) {
+              ASSERT_EQ(w1, hi);
+            }
+            if (!(w0 < w1)) continue; // window 0, the rest too narrow to halve
+          } else if (i > 0) {
             if (!(w0 < w1)) continue; // an empty half
             // Too narrow to halve: window 1 is the whole (AWindowTooNarrowToHalveIsItsOwnLeftHalf).
-            if (!bandHalves({bands.window[4 * whole], bands.window[4 * whole + 1]}).split) continue;
-            // The left half starts at the whole's start, or past it in a deep band; the halves meet.
-            if (search.leafWidth == 0.0) ASSERT_EQ(i == 1 ? w0 : w1, bands.window[4 * whole + (i == 1 ? 0 : 1)]);
-            else if (i == 1) ASSERT_GE(w0, bands.window[4 * whole]);
-            else ASSERT_EQ(w1, bands.window[4 * whole + 1]);
+            if (!bandHalves({lo, hi}).split) continue;
+            ASSERT_EQ(i == 1 ? w0 : w1, i == 1 ? lo : hi);
             ASSERT_EQ(i == 1 ? w1 : w0, middle);
           }
           const Interval clip = map.clipInterval((p + 0.5) / kSize, (q + 0.5) / kSize);
@@ -119,7 +141,6 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
           ASSERT_EQ(clipF[1], static_cast<float>(clip.hi));
           // The exact ray the band describes: at v* = v0 + local (v1 − v0) for the local parameter
           // the basis was computed at (within an ulp of v_q), restricted to the window.
-          const int first = b * bands.bandRows, last = std::min(kSize, first + bands.bandRows) - 1;
           const double v1 = static_cast<double>(last + 1) / kSize, t = static_cast<double>(first) / kSize / v1;
           const Long v0 = Long(t) * v1;
           const double local =
@@ -144,35 +165,32 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
                 exactV[static_cast<std::size_t>(k)] += Long(m.row(p)[l]) * dv[static_cast<std::size_t>(j)] * gl;
               }
           // A deep band whose every piece was dropped has empty windows: its rays have no root.
-          // Else window 0 holds the ray's clip interval, and a deep band's left half starts
-          // past no root of it.
-          if (i == 0 && !(w0 < w1)) {
+          // Else window 0 holds the ray's clip interval (not in a deep band), and a deep band's
+          // left half starts past no root of it.
+          if (i == 0 && !deepBand && !(w0 < w1)) {
             ASSERT_GT(search.leafWidth, 0.0) << "p " << p << " q " << q;
             ASSERT_FALSE(changesSign(exact, clipF[0], clipF[1])) << "p " << p << " q " << q;
             ++dropped;
             continue;
           }
-          if (i == 0) {
+          if (i == 0 && !deepBand) {
+            ASSERT_EQ(w0, lo) << "p " << p << " q " << q;
+            ASSERT_EQ(w1, hi) << "p " << p << " q " << q;
             ASSERT_LE(w0, clipF[0]) << "p " << p << " q " << q;
             ASSERT_GE(w1, clipF[1]) << "p " << p << " q " << q;
           }
-          if (i == 1 && w0 > clipF[0]) {
+          if (deepBand && i == 1 && w0 > clipF[0]) {
             ASSERT_FALSE(changesSign(exact, clipF[0], std::min<double>(w0, clipF[1]))) << "p " << p << " q " << q;
             ++skipped;
           }
-          // The whole window by two splits; a half by one more, of that, at bandHalves' point,
-          // or in a deep band by two more, to [from, at] and [at, 1] of the whole.
-          const double lo = bands.window[4 * whole], hi = bands.window[4 * whole + 1];
+          // The whole window by two splits; a half by one more, of that, at bandHalves' point;
+          // a deep band's windows by two more, to their share [from, to] of the whole.
           for (std::vector<Long>* r : {&exact, &exactU, &exactV}) restrictExactly(*r, lo, hi);
-          if (i > 0) {
+          if (i > 0 || deepBand) {
             const BandHalves halves = bandHalves({lo, hi});
-            ASSERT_TRUE(halves.split);
-            const double from = (bands.window[4 * (whole + kSize)] - lo) / (hi - lo), at = (middle - lo) / (hi - lo);
-            if (search.leafWidth == 0.0) { ASSERT_EQ(at, halves.at); } // the middle split
-            for (std::vector<Long>* r : {&exact, &exactU, &exactV}) {
-              if (i == 1) restrictExactly(*r, from, at);
-              else restrictExactly(*r, at, 1.0);
-            }
+            const double from = (w0 - double(lo)) / (double(hi) - lo), to = (w1 - double(lo)) / (double(hi) - lo);
+            if (!deepBand) { ASSERT_EQ(i == 1 ? to : from, halves.at); } // the middle split
+            for (std::vector<Long>* r : {&exact, &exactU, &exactV}) restrictExactly(*r, from, to);
           }
           // root.frag's deepNormalCertain: T' and T^v with the band's N, in float, within
           // x A_k + e' and x A_k + e^v.

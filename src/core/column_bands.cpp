@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <thread>
+#include <utility>
 
 // The loops below over AVX2 where the CPU has it (x86-64-v3), chosen once at load time: the
 // clip intervals of 512² took ~5 ms a frame on 2 threads before they ran over lanes, ~1-2 ms
@@ -351,11 +352,12 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
   const int n = job.degree + 1, kp = (n + 3) / 4, width = job.width, lanes = laneStride(n);
   const std::size_t nn = static_cast<std::size_t>(n) * n, nl = static_cast<std::size_t>(n) * lanes;
   ColumnBands& out = job.out;
-  std::vector<double> t(nl), left(nl), right(nl), stack, prime(nl), primeLeft(nl), primeRight(nl);
+  std::vector<double> t(nl), left(nl), right(nl), far(nl), stack, prime(nl), primeLeft(nl), primeRight(nl),
+      primeFar(nl);
   std::vector<double> top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n));
   std::vector<double> topPrime(static_cast<std::size_t>(n)), bandPrime(static_cast<std::size_t>(n));
   std::vector<DoubleDouble> mExtended(static_cast<std::size_t>(n)), slopeExtended(static_cast<std::size_t>(n));
-  std::vector<DoubleDouble> xWhole, xLeft, xRight; // a deep band's T or T' in double-double
+  std::vector<DoubleDouble> xWhole, xPart; // a deep band's T or T' in double-double
   // A deep band's windows take two splits more than the middle split's halves (18d for 15d), or
   // come from G in double-double: their scales carry the ratio of their bound to stageUnit's.
   const double stage = (15.0 * job.degree + 3.0) * 0x1p-53 + job.search.stageError;
@@ -394,7 +396,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       const BandHalves halves = bandHalves(whole);
       bool rays = whole.lo < whole.hi; // some ray of the band meets the clip volume
       bool split = halves.split;
-      Interval lower{whole.lo, halves.middle}, upper{halves.middle, whole.hi};
+      Interval lower{whole.lo, halves.middle}, upper{halves.middle, whole.hi}, beyond; // beyond: a deep band's window 0
       float primeError = -1.0f; // a deep band's e' (else no T' of its own)
       double tUnit = 0.0;        // and the factor of S in its T's bound (T^v's from it)
       double scaleFactor = 1.0;  // its m^b_j's, where its T comes from G in double-double
@@ -421,14 +423,25 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
           const float c = floatAbove(whole.lo + run.b * length);
           deep = run.found && a < c && c < whole.hi;
           if (deep) {
+            // The run, then the rest in two at its middle (a far sheet behind the node is rarely
+            // decided in float on one window of most of the depth): windows 1, 2 and 0, searched
+            // in that order (root.frag), [w0, a) holding no root.
+            const BandHalves rest = bandHalves({c, whole.hi});
+            const double m = rest.split ? rest.middle : whole.hi;
             lower = {a, c};
-            upper = {c, whole.hi};
+            upper = {c, m};
+            beyond = rest.split ? Interval{m, whole.hi} : Interval{};
             split = true;
             const double at = (lower.lo - whole.lo) / length, until = (lower.hi - whole.lo) / length;
-            left = t;
-            restrictBernstein(left.data(), n, lanes, lanes, at, until);
-            right = t;
-            restrictBernstein(right.data(), n, lanes, lanes, until, 1.0);
+            const double middle = rest.split ? (m - whole.lo) / length : 1.0;
+            const auto restrictTo = [&](const std::vector<double>& source, std::vector<double>& part, double x0,
+                                        double x1) {
+              part = source;
+              restrictBernstein(part.data(), n, lanes, lanes, x0, x1);
+            };
+            restrictTo(t, left, at, until);
+            restrictTo(t, right, until, middle);
+            restrictTo(t, far, middle, 1.0);
             // T' by the same restrictions, and its bound e' from max_k Σ_i |M'_pi| |g_ijk|.
             if (!primeTop) {
               std::fill(prime.begin(), prime.end(), 0.0);
@@ -450,32 +463,29 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
               for (std::size_t kj = 0; kj < nl; ++kj) prime[kj] += slope[l] * gl[kj];
             }
             restrictBernstein(prime.data(), n, lanes, lanes, whole.lo, whole.hi);
-            primeLeft = prime;
-            restrictBernstein(primeLeft.data(), n, lanes, lanes, at, until);
-            primeRight = prime;
-            restrictBernstein(primeRight.data(), n, lanes, lanes, until, 1.0);
+            restrictTo(prime, primeLeft, at, until);
+            restrictTo(prime, primeRight, until, middle);
+            restrictTo(prime, primeFar, middle, 1.0);
             bandPrime = topPrime;
             restrictBernstein(bandPrime.data(), n, 1, 1, rows.split, rows.v1);
             const double sPrime = *std::max_element(bandPrime.begin(), bandPrime.end());
             double splits = (18.0 * job.degree + 3.0) * 0x1p-53;
             scaleFactor = deepFactor;
             if (!rows.gExtended.empty()) { // T and T' of the three windows again, from G in double-double
-              const auto windowsOf = [&](const DoubleDouble* m, std::vector<double>& whole0, std::vector<double>& lower0,
-                                         std::vector<double>& upper0) {
-                contractExtended(rows.gExtended, m, n, nl, xWhole);
+              const auto windowsOf = [&](const DoubleDouble* basis, std::vector<double>& lower0,
+                                         std::vector<double>& upper0, std::vector<double>& far0) {
+                contractExtended(rows.gExtended, basis, n, nl, xWhole);
                 restrictExtended(xWhole.data(), n, lanes, lanes, whole.lo, whole.hi);
-                xLeft = xWhole;
-                restrictExtended(xLeft.data(), n, lanes, lanes, at, until);
-                xRight = xWhole;
-                restrictExtended(xRight.data(), n, lanes, lanes, until, 1.0);
-                for (std::size_t kj = 0; kj < nl; ++kj) {
-                  whole0[kj] = static_cast<double>(xWhole[kj]);
-                  lower0[kj] = static_cast<double>(xLeft[kj]);
-                  upper0[kj] = static_cast<double>(xRight[kj]);
+                const std::pair<double, double> parts[] = {{at, until}, {until, middle}, {middle, 1.0}};
+                std::vector<double>* into[] = {&lower0, &upper0, &far0};
+                for (int w = 0; w < 3; ++w) {
+                  xPart = xWhole;
+                  restrictExtended(xPart.data(), n, lanes, lanes, parts[w].first, parts[w].second);
+                  for (std::size_t kj = 0; kj < nl; ++kj) (*into[w])[kj] = static_cast<double>(xPart[kj]);
                 }
               };
-              windowsOf(mExtended.data(), t, left, right);
-              windowsOf(slopeExtended.data(), prime, primeLeft, primeRight);
+              windowsOf(mExtended.data(), left, right, far);
+              windowsOf(slopeExtended.data(), primeLeft, primeRight, primeFar);
               scaleFactor = extendedFactor;
               splits = (18.0 * job.degree + 3.0) * 0x1p-100;
             }
@@ -492,19 +502,22 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       }
       // A window too narrow to halve at a float is its own left half, with no right half: root.frag
       // searches the halves alone from degree 13, and an empty left half would drop its rays.
-      const Interval windows[kBandWindows] = {whole, split ? lower : whole, upper};
-      const std::vector<double>* parts[kBandWindows] = {&t, split ? &left : &t, &right};
+      // A deep band (primeError >= 0): windows 1, 2, 0 are the run, the rest's halves; its window
+      // 0's texel says so (w > 0) even where that window is empty.
+      const bool deepBand = primeError >= 0.0f;
+      const Interval windows[kBandWindows] = {deepBand ? beyond : whole, split ? lower : whole, upper};
+      const std::vector<double>* parts[kBandWindows] = {deepBand ? &far : &t, split ? &left : &t, &right};
       for (int i = 0; i < kBandWindows; ++i) {
         const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * width + p;
         float* window = out.window.data() + c * 4;
-        const bool used = rays && (i < 2 || split);
+        const bool used = rays && (deepBand ? !windows[i].empty() : i < 2 || split);
         window[0] = used ? static_cast<float>(windows[i].lo) : 2.0f;
         window[1] = used ? static_cast<float>(windows[i].hi) : -1.0f;
-        window[2] = primeError >= 0.0f ? primeError : 0.0f;
-        window[3] = 0.0f;
+        window[2] = deepBand ? primeError : 0.0f;
+        window[3] = deepBand ? 1e-37f : 0.0f;
         if (!used) continue;
-        if (primeError >= 0.0f) {
-          const std::vector<double>& x = i == 0 ? prime : i == 1 ? primeLeft : primeRight;
+        if (deepBand) {
+          const std::vector<double>& x = i == 0 ? primeFar : i == 1 ? primeLeft : primeRight;
           float* tc = out.tPrimeBands.data() + c * n * kp * 4;
           for (int j = 0; j < n; ++j) {
             float* row = tc + static_cast<std::size_t>(j) * kp * 4;
