@@ -1,0 +1,50 @@
+// Deep bands (core/column_bands.h, BandDepthSearch): the search for a band's surface in w, the
+// restrictions in double-double and the derivative in v that a deep band's windows take. What
+// each does and its bound is with it; shaders/README.md, "Deep bands", puts them together.
+#pragma once
+
+#include "core/double_double.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace sc {
+
+// Below this window-relative piece width a band's halves follow
+// its surface. At the gallery's default views a band's piece is 1/16-1/64 of its window, and the
+// halves stay the middle split's; from about 10x zoom onto a point they follow the surface.
+inline constexpr double kDeepPiece = 1.0 / 128.0;
+
+// The first run [a, b] of [0, 1] (x's own w) where x, a band's T on its window (index k at stride
+// `lanes`, lanes j < n), may vanish: bisection from the left, each piece by one split at 1/2 of
+// its parent (exact parameters, so the pieces are the dyadic intervals they are named), dropped
+// where every coefficient has one sign beyond e0 + de depth (the rounding grows by 3d 2^-53 S a
+// split), kept at `piece` wide; a from the first piece kept, b the end of the last kept within
+// kRunPieces pieces of a. found false: every piece dropped. `stack`: scratch.
+struct FirstRun {
+  bool found = false;
+  double a = 0.0, b = 0.0;
+};
+FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, double piece, std::vector<double>& stack);
+
+// restrictBernstein (core/column_bands.h) in double-double, the same splits (the left part at b,
+// then the right part of that at fl(a / b)), each level's weights (1 − t, t) an exact pair: a
+// level is within 2^-100 of the convex combination of |·| (3 2^-53 in double).
+void restrictExtended(DoubleDouble* x, int n, int s, int count, double a, double b);
+
+// out = Σ_l m_l x_l over the bands' layout (l-major blocks of nl), in double-double.
+void contractExtended(const std::vector<DoubleDouble>& x, const DoubleDouble* m, int n, std::size_t nl,
+                      std::vector<DoubleDouble>& out);
+
+// A deep band's T^v (∂g/∂v over the band, the global v, degree-raised back to d so that it takes
+// the band's N as T does) from its window's T in double (index k at stride s, lanes j), into `to`
+// (T's texel layout, kp texels a row); `length` the band's v1 − v0, `error` T's bound e S.
+// Returns e^v, its bound on each coefficient (column_bands.cpp has the terms).
+float derivativeInV(const std::vector<double>& x, int n, int s, double length, double error, float* to, int kp);
+
+// A float at most x, and one ulp of float below it (more than a double's rounding of x); and
+// the same above.
+float floatBelow(double x);
+float floatAbove(double x);
+
+} // namespace sc
