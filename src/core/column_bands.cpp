@@ -295,9 +295,13 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
               part = source;
               restrictBernstein(part.data(), n, lanes, lanes, x0, x1);
             };
-            restrictTo(t, left, at, until);
-            restrictTo(t, right, until, middle);
-            restrictTo(t, far, middle, 1.0);
+            // From G in double-double where there is one (below); else T's and T''s parts in double.
+            const bool extended = !rows.gExtended.empty();
+            if (!extended) {
+              restrictTo(t, left, at, until);
+              restrictTo(t, right, until, middle);
+              restrictTo(t, far, middle, 1.0);
+            }
             // T' by the same restrictions, and its bound e' from max_k Σ_i |M'_pi| |g_ijk|.
             if (!primeTop) {
               std::fill(prime.begin(), prime.end(), 0.0);
@@ -313,28 +317,29 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
               bernsteinDerivativeBasis<DoubleDouble>(job.degree, u, slopeExtended.data());
               primeTop = true;
             }
-            std::fill(prime.begin(), prime.end(), 0.0);
-            for (int l = 0; l < n; ++l) {
-              const double* gl = rows.g.data() + l * nl;
-              for (std::size_t kj = 0; kj < nl; ++kj) prime[kj] += slope[l] * gl[kj];
+            if (!extended) {
+              std::fill(prime.begin(), prime.end(), 0.0);
+              for (int l = 0; l < n; ++l) {
+                const double* gl = rows.g.data() + l * nl;
+                for (std::size_t kj = 0; kj < nl; ++kj) prime[kj] += slope[l] * gl[kj];
+              }
+              restrictBernstein(prime.data(), n, lanes, lanes, whole.lo, whole.hi);
+              restrictTo(prime, primeLeft, at, until);
+              restrictTo(prime, primeRight, until, middle);
+              restrictTo(prime, primeFar, middle, 1.0);
             }
-            restrictBernstein(prime.data(), n, lanes, lanes, whole.lo, whole.hi);
-            restrictTo(prime, primeLeft, at, until);
-            restrictTo(prime, primeRight, until, middle);
-            restrictTo(prime, primeFar, middle, 1.0);
             bandPrime = topPrime;
             restrictBernstein(bandPrime.data(), n, 1, 1, rows.split, rows.v1);
             const double sPrime = *std::max_element(bandPrime.begin(), bandPrime.end());
             double splits = (18.0 * job.degree + 3.0) * 0x1p-53;
             scaleFactor = deepFactor;
-            if (!rows.gExtended.empty()) { // T and T' of the three windows again, from G in double-double
+            if (extended) { // T and T' of the three windows from G in double-double, each from w in [0, 1]
               const auto windowsOf = [&](const DoubleDouble* basis, std::vector<double>& lower0,
                                          std::vector<double>& upper0, std::vector<double>& far0) {
                 contractExtended(rows.gExtended, basis, n, nl, xWhole);
-                restrictExtended(xWhole.data(), n, lanes, lanes, whole.lo, whole.hi);
-                const std::pair<double, double> parts[] = {{at, until}, {until, middle}, {middle, 1.0}};
+                const std::pair<double, double> parts[] = {{lower.lo, lower.hi}, {upper.lo, upper.hi}, {m, whole.hi}};
                 std::vector<double>* into[] = {&lower0, &upper0, &far0};
-                for (int w = 0; w < 3; ++w) {
+                for (int w = 0; w < (rest.split ? 3 : 2); ++w) {
                   xPart = xWhole;
                   restrictExtended(xPart.data(), n, lanes, lanes, parts[w].first, parts[w].second);
                   for (std::size_t kj = 0; kj < nl; ++kj) (*into[w])[kj] = static_cast<double>(xPart[kj]);
