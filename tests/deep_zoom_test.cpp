@@ -167,8 +167,10 @@ TEST(DeepZoom, ExactAtEveryZoomBothRenderers) {
   std::unique_ptr<platform::GlContext> context;
   ASSERT_NO_THROW(context = platform::createHeadlessContext()) << "no GL context: the GPU tests must run";
   GpuRenderer gpu;
-  std::printf("GL: %s; GPU certified in %s\n", platform::rendererString().c_str(),
-              gpu.usesDouble(3) ? "double" : "float");
+  // Auto: certified double where fp64 is fast, but these views are zoomed in: certified float
+  // with the deep bands (GpuRenderer::prefersFloat).
+  std::printf("GL: %s; fp64 %s; the GPU certifies these views in float\n", platform::rendererString().c_str(),
+              gpu.usesDouble(3) ? "fast" : "not offered");
 #endif
   CpuRenderer cpu;
   std::printf("%-13s %-5s %6s %-6s %5s %5s | %-32s | %-32s %7s %7s\n", "case", "proj", "zoom", "where", "clear",

@@ -1,6 +1,8 @@
 #include "render/gpu/gpu_renderer.h"
 
 #include "core/clip_outline.h"
+#include "core/column_bands.h"
+#include "core/deep_bands.h"
 #include "core/expr/polynomial.h"
 #include "core/frustum.h"
 #include "core/timing.h"
@@ -103,6 +105,18 @@ bool GpuRenderer::weighsPrecision(const RenderRequest& req) const {
 // same request gives the same image whatever came before it (a pinned root may shade a pixel
 // one 8-bit step apart in the two precisions).
 void GpuRenderer::chooseCertifiedPrecision() { m_frameDouble = m_sceneFrames == 0 || m_doubleFrames > 0; }
+
+// Auto, zoomed in (a view whose bands are deep even on half the depth: core/column_bands.h):
+// certified float with the deep bands, whatever fp64 offers. The double path has no local form,
+// and there it redoes more rays than float does (surfcast bench --zoom, 256², with fp64 and its
+// auto: Endraß's octic at 1e5 36% of the rays in double frames against 6% in float ones,
+// Togliatti's quintic at 1e7 50% against 17%; the deep-zoom test's Cayley views at 1e6: 61-68%
+// in double, 0.1-0.3% in float).
+bool GpuRenderer::prefersFloat(const RenderRequest& req, const FrustumMap& map, int height) const {
+  if (m_precision != GpuPrecision::Auto || !certified() || req.degree > kLocalBoundsMaxDegree) return false;
+  const int bands = defaultColumnBands(height), bandRows = (height + bands - 1) / bands;
+  return bandLeafWidth(map, height, bandRows) < 0.5 * kDeepPiece;
+}
 
 // A frame of a sequence of one surface: a new scene, by what it draws (the formula's values at
 // two points: a pointer may be reused by the next formula; the degree and the sizes), starts
@@ -366,6 +380,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   m_builtProgram = false;
   // Certified: G from double-double, with the stage's error measured (FrustumForm::stageError).
   const FrustumMap map = runCpuStage(req, m_form, result.stats, certified());
+  if (prefersFloat(req, map, height)) m_frameDouble = false;
 
   const auto t0 = Clock::now();
   uploadBases(width, height, req.degree);

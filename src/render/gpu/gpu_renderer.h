@@ -68,6 +68,8 @@ public:
   // Whether root.frag searches the band windows' halves without trying the whole (HALVES_FIRST):
   // from degree 13 always, below it in the frames chooseHalvesFirst picks.
   bool halvesFirst(int d) const;
+  // Auto, zoomed in: this frame in certified float (with deep bands) even where fp64 is fast.
+  bool prefersFloat(const RenderRequest& req, const FrustumMap& map, int height) const;
   static constexpr int kHalvesFirstMinDegree = 13;
   // Time each GL pass (RenderStats::columnPassSeconds, ..): glFinish after each, which keeps a
   // pass from overlapping the next (on llvmpipe they do not overlap anyway: surfcast bench
