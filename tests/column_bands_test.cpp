@@ -86,7 +86,7 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
     ColumnBands bands;
     // Every fourth trial as a deep band (BandDepthSearch): pieces of 2^-20 of the window, so
     // that the halves are the first run of the search's pieces, restricted by two more splits.
-    const BandDepthSearch search{0.0, trial % 4 >= 2 ? 0x1p-20 : 0.0};
+    const BandDepthSearch search{0.0, trial % 4 >= 2 ? 0x1p-20 : 0.0, 0.0}; // ρ 0: G exact, max|G| unused
     computeColumnBands(g, d, clips, kSize, kSize, kBands, 2, bands, search);
     ASSERT_EQ(bands.bands, kBands);
     const PixelBasis m = makePixelBasis(kSize, d);

@@ -17,6 +17,7 @@
 #include "core/scene.h"
 #include "render/cpu/cpu_renderer.h"
 #include "support/exact_oracle.h"
+#include "support/oracle_pixels.h"
 #ifdef SURFCAST_TEST_GPU
 #include "gl/gl_api.h"
 #include "platform/context.h"
@@ -113,30 +114,22 @@ glm::dvec3 unitGradient(const expr::Tape& tape, const glm::dvec3& p) {
 Score score(const SurfaceBuffers& s, const std::vector<test::ExactHit>& truth, const FrustumMap& map, double radius,
             double tolerance, const expr::Tape& tape) {
   Score sc;
-  for (int q = 0; q < kSize; ++q)
-    for (int p = 0; p < kSize; ++p) {
-      const std::size_t i = static_cast<std::size_t>(q) * kSize + p;
-      const test::ExactHit& t = truth[i];
-      if (t.ambiguous) continue;
-      ++sc.unambiguous;
-      sc.hits += t.hit;
-      const bool hit = !std::isnan(s.depth[i]);
-      if (hit != t.hit) {
-        (t.hit ? sc.missed : sc.extra) += 1;
-        continue;
-      }
-      if (!hit) continue;
-      const glm::dvec3 exact = map.worldFromFrustum((p + 0.5) / kSize, (q + 0.5) / kSize, t.w);
-      const glm::dvec3 got(s.position[3 * i], s.position[3 * i + 1], s.position[3 * i + 2]);
-      const double off = glm::length(got - exact) / radius;
-      sc.worstPosition = std::max(sc.worstPosition, off);
-      sc.misplaced += off * radius > tolerance;
-      const glm::dvec3 normal(s.normal[3 * i], s.normal[3 * i + 1], s.normal[3 * i + 2]);
-      const double cosine = std::min(1.0, std::fabs(glm::dot(normal, unitGradient(tape, exact))));
-      const double angle = std::acos(cosine);
-      sc.worstAngle = std::max(sc.worstAngle, angle);
-      sc.turned += angle > kNormalAngle;
+  test::forEachUnambiguous(s, truth, map, kSize, kSize, [&](const test::OraclePixel& px) {
+    ++sc.unambiguous;
+    sc.hits += px.truth;
+    if (px.hit != px.truth) {
+      (px.truth ? sc.missed : sc.extra) += 1;
+      return;
     }
+    if (!px.hit) return;
+    const double off = glm::length(px.got - px.exact) / radius;
+    sc.worstPosition = std::max(sc.worstPosition, off);
+    sc.misplaced += off * radius > tolerance;
+    const glm::dvec3 normal(s.normal[3 * px.i], s.normal[3 * px.i + 1], s.normal[3 * px.i + 2]);
+    const double angle = std::acos(std::min(1.0, std::fabs(glm::dot(normal, unitGradient(tape, px.exact)))));
+    sc.worstAngle = std::max(sc.worstAngle, angle);
+    sc.turned += angle > kNormalAngle;
+  });
   return sc;
 }
 

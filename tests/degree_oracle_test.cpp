@@ -15,6 +15,7 @@
 #include "render/cpu/cpu_renderer.h"
 #include "support/chebyshev.h"
 #include "support/exact_oracle.h"
+#include "support/oracle_pixels.h"
 #ifdef SURFCAST_TEST_GPU // a build with GL (tests/CMakeLists.txt); the CPU renderer alone otherwise
 #include "gl/gl_api.h"
 #include "platform/context.h"
@@ -75,23 +76,12 @@ struct Score {
 
 Score score(const SurfaceBuffers& s, const std::vector<test::ExactHit>& truth, const FrustumMap& map, double radius) {
   Score sc;
-  for (int q = 0; q < kSize; ++q)
-    for (int p = 0; p < kSize; ++p) {
-      const std::size_t i = static_cast<std::size_t>(q) * kSize + p;
-      const test::ExactHit& t = truth[i];
-      if (t.ambiguous) continue;
-      ++sc.unambiguous;
-      sc.hits += t.hit;
-      const bool hit = !std::isnan(s.depth[i]);
-      if (hit != t.hit) {
-        ++sc.wrong;
-        continue;
-      }
-      if (!hit) continue;
-      const glm::dvec3 exact = map.worldFromFrustum((p + 0.5) / kSize, (q + 0.5) / kSize, t.w);
-      const glm::dvec3 got(s.position[3 * i], s.position[3 * i + 1], s.position[3 * i + 2]);
-      sc.wrong += glm::length(got - exact) / radius > kPositionTolerance;
-    }
+  test::forEachUnambiguous(s, truth, map, kSize, kSize, [&](const test::OraclePixel& px) {
+    ++sc.unambiguous;
+    sc.hits += px.truth;
+    if (px.hit != px.truth) ++sc.wrong;
+    else if (px.hit) sc.wrong += glm::length(px.got - px.exact) / radius > kPositionTolerance;
+  });
   return sc;
 }
 

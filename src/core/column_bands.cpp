@@ -194,7 +194,6 @@ struct Columns {
   BandDepthSearch search;
   const std::vector<double>& g;
   std::vector<double> absG;
-  double largestG; // max|G|
   const std::vector<Band>& bands;
   PixelBasis m;
   std::vector<Interval> windows; // band b's window of column p at b width + p (bandWindows)
@@ -255,6 +254,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       Interval lower{whole.lo, halves.middle}, upper{halves.middle, whole.hi}, beyond; // beyond: a deep band's window 0
       float primeError = -1.0f; // a deep band's e' (else no T' of its own)
       double tUnit = 0.0;        // and the factor of S in its T's bound (T^v's from it)
+      double bandScale = 0.0;    // max_j m^b_j (a deep band's)
       double scaleFactor = 1.0;  // its m^b_j's, where its T comes from G in double-double
       if (rays) {
         // m^b = R_v(max_k B_pjk) (the double restriction's own rounding, 6d 2^-53, in the 1e-12).
@@ -271,7 +271,8 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
         bool deep = false;
         if (searched && piece < kDeepPiece) {
           // T's error, and 3d 2^-53 S more a split of the search (S <= max_j m^b_j: N is convex).
-          const double s = *std::max_element(band.begin(), band.end()) * (1.0 + 1e-12);
+          bandScale = *std::max_element(band.begin(), band.end());
+          const double s = bandScale * (1.0 + 1e-12);
           const double e0 = ((18.0 * job.degree + 3.0) * 0x1p-53 + job.search.stageError) * s;
           const FirstRun run = firstRun(t.data(), n, lanes, e0, 3.0 * job.degree * 0x1p-53 * s, piece, stack);
           rays = run.found; // else no ray of the band has a root in its window, for certain
@@ -350,7 +351,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
               scaleFactor = extendedFactor;
               splits = (18.0 * job.degree + 3.0) * 0x1p-100;
             }
-            primeError = static_cast<float>((splits * sPrime + 2.0 * job.degree * job.search.stageError * job.largestG) *
+            primeError = static_cast<float>((splits * sPrime + 2.0 * job.degree * job.search.stageError * job.search.largestCoefficient) *
                                             (1.0 + 1e-5) * kFloatRoundUp);
             tUnit = splits + job.search.stageError;
             ++deepBands;
@@ -386,7 +387,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
             std::fill(row + n, row + kp * 4, 0.0f);
           }
           window[3] = derivativeInV(*parts[i], n, lanes, rows.v1 - rows.v0,
-                                    tUnit * *std::max_element(band.begin(), band.end()),
+                                    tUnit * bandScale,
                                     out.tVBands.data() + c * n * kp * 4, kp);
         }
         const std::vector<double>& x = *parts[i];
@@ -449,7 +450,7 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   out.width = width;
   out.height = height;
   out.degree = d;
-  out.bandRows = (height + bands - 1) / bands;
+  out.bandRows = bandRowsOf(height, bands);
   out.bands = (height + out.bandRows - 1) / out.bandRows;
   out.texelsPerRow = kp;
   const std::size_t columns = static_cast<std::size_t>(out.bands) * kBandWindows * width;
@@ -485,14 +486,12 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
     const Band& rows = rowBands[static_cast<std::size_t>(b)];
     bandWindows(clip, width, rows.first, rows.last, windows.data() + static_cast<std::size_t>(b) * width);
   }
-  double largest = 0.0;
-  for (double v : g) largest = std::max(largest, std::fabs(v));
   if (search.leafWidth > 0.0) {
     out.tPrimeBands.resize(out.t.size());
     out.tVBands.resize(out.t.size());
   }
   std::atomic<int> deepBands{0};
-  const Columns job{d,     width, search, g, absoluteValues(g), largest, rowBands, makePixelBasis(width, d),
+  const Columns job{d,     width, search, g, absoluteValues(g), rowBands, makePixelBasis(width, d),
                     std::move(windows), out, deepBands};
   const auto run = [&job](int from, int to) { bandsOfColumns(job, from, to); };
   std::vector<std::thread> pool;

@@ -93,6 +93,8 @@ struct ColumnBands {
 // Sarti 9.4% -> 0.012% of the rays uncertain, Endraß's real octic 13.2% -> 0.043%). The CPU's
 // work is (2 bands + 2) W (d + 1)^3 multiply-adds, and 3 bands W (d + 1) d² for the windows.
 int defaultColumnBands(int height);
+// The rows of each of `bands` bands of an image `height` rows high (the last may have fewer).
+inline int bandRowsOf(int height, int bands) { return (height + bands - 1) / bands; }
 
 // Whether a row of d + 1 coefficients leaves a float of padding in its last texel of four
 // (lib/contract.glsl's SCALE_IN_T): there T carries the row's scale m^b_j.
@@ -128,6 +130,7 @@ void clipIntervalsOfRow(const FrustumMap& map, int width, int height, int q, Int
 struct BandDepthSearch {
   double stageError = 0.0; // ρ (FrustumForm::stageError): the bound on G's own error, relative to S
   double leafWidth = 0.0;  // the pieces' width in w (bandLeafWidth)
+  double largestCoefficient = 0.0; // max|G| (FrustumForm::largestCoefficient): G's error in e'
   const std::vector<DoubleDouble>* extended = nullptr; // G in double-double, or none
 };
 

@@ -114,8 +114,7 @@ void GpuRenderer::chooseCertifiedPrecision() { m_frameDouble = m_sceneFrames == 
 // in double, 0.1-0.3% in float).
 bool GpuRenderer::prefersFloat(const RenderRequest& req, const FrustumMap& map, int height) const {
   if (m_precision != GpuPrecision::Auto || !certified() || req.degree > kLocalBoundsMaxDegree) return false;
-  const int bands = defaultColumnBands(height), bandRows = (height + bands - 1) / bands;
-  return bandLeafWidth(map, height, bandRows) < 0.5 * kDeepPiece;
+  return bandLeafWidth(map, height, bandRowsOf(height, defaultColumnBands(height))) < 0.5 * kDeepPiece;
 }
 
 // A frame of a sequence of one surface: a new scene, by what it draws (the formula's values at

@@ -18,17 +18,10 @@ namespace {
 // each cut by the image's four sides (one more vertex per side at most: the polygon is convex).
 constexpr int kMaxOutline = std::max(kClipOutlineSides, 8) + 4;
 
-// sin(kCertainNormalAngle) for lib/normal_bound.glsl, rounded down (a bound's side) and
-// written with all the digits a float holds.
-std::string certainNormalSine() {
+// A double as a GLSL float literal, with all the digits a float holds.
+std::string floatLiteral(double v) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.9g", std::sin(kCertainNormalAngle) * (1.0 - 1e-6));
-  return text;
-}
-
-std::string isolatedShare() {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.9g", kIsolatedShare);
+  std::snprintf(text, sizeof text, "%.9g", v);
   return text;
 }
 
@@ -79,11 +72,12 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"G_IN_BLOCK", c.gInBlock ? "1" : "0"},
           {"G_TEXELS", std::to_string(c.blockTexels)},
           {"MAX_OUTLINE", std::to_string(kMaxOutline)},
-          {"CERTAIN_NORMAL_SINE", certainNormalSine()},
+          // sin(kCertainNormalAngle) for lib/normal_bound.glsl, rounded down (a bound's side).
+          {"CERTAIN_NORMAL_SINE", floatLiteral(std::sin(kCertainNormalAngle) * (1.0 - 1e-6))},
           {"MAX_LIGHTS", std::to_string(kMaxLights)},
           {"BAND_WINDOWS", std::to_string(kBandWindows)},
           {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)},
-          {"ISOLATED_SHARE", isolatedShare()},
+          {"ISOLATED_SHARE", floatLiteral(kIsolatedShare)},
           {"SURFACES", std::to_string(c.surfaces)},
           {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
           {"NEAREST", c.nearest ? "1" : "0"},
