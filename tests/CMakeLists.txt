@@ -56,6 +56,8 @@ set_tests_properties(image_codecs PROPERTIES ENVIRONMENT "SURFCAST_PLUGIN_DIR=${
 
 # The command line: exit codes, messages, output files.
 surfcast_test(cli cli bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:surfcast>)
+# Hostile input: output paths, standard output, untrusted names, unknown names, messages.
+surfcast_test(hostile_input cli bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh $<TARGET_FILE:surfcast>)
 
 # cmake --install into a prefix that is then moved; DESTDIR; the .deb (cpack).
 surfcast_test(install_and_move install bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})

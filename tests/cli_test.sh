@@ -70,7 +70,7 @@ expect 2 "3 --opacity values for 2 surfaces: give one for all or one per surface
   --formula "z" --opacity 0.5 --opacity 0.5 --opacity 0.5 -o "$tmp/bad.png"
 printf 'surface = []\n' >"$tmp/nosurface.toml"
 expect 2 "nosurface.toml:1: surface must be an array of tables" render --scene "$tmp/nosurface.toml" -o "$tmp/bad.png"
-expect 2 "surface 2: formula:1:3: " render "${f[@]}" --formula "z+" -o "$tmp/bad.png"
+expect 2 "surface 1 (the second): formula:1:3: " render "${f[@]}" --formula "z+" -o "$tmp/bad.png"
 check "no output after errors" test ! -e "$tmp/bad.png"
 # Two surfaces, translucent, with every crossing in the EXR.
 expect 0 "$tmp/two.exr" render "${f[@]}" --formula "x^2+y^2+z^2-0.25" --opacity 0.5 --layers 4 --aov roots,depth \

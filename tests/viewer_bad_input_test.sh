@@ -69,7 +69,7 @@ check "missing scene file" shows x "kept the last good surface: scene file missi
 check "scene syntax error with line" shows x "kept the last good surface: syntax.toml:2: "
 check "scene type error with line" shows x "kept the last good surface: type.toml:2: formula must be a string"
 check "scene unknown key with line" shows x "kept the last good surface: key.toml:3: unknown key 'colour'"
-check "scene degree above the limit" shows x "kept the last good surface: degree.toml: formula:1:1: degree 41 exceeds"
+check "scene degree above the limit" shows x "kept the last good surface: degree.toml:2: formula:1:1: degree 41 exceeds"
 check "malformed jsurf with line" shows x "kept the last good surface: $data/malformed.jsurf:3: rotation_matrix needs 16 numbers"
 check "unknown parameter" shows x "no parameter 'nosuch' in this formula (it has: R, r)"
 check "missing folder for the scene" shows x "output folder nosuchfolder does not exist: create it"

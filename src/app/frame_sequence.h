@@ -35,6 +35,8 @@ public:
   int last() const { return m_last; }
   std::string path(int frame) const;
   Scene frameScene(const Scene& base, int frame) const;
+  // The parameter --animate names ("" without --animate).
+  const std::string& parameter() const { return m_parameter; }
 
 private:
   SequenceOptions m_options;

@@ -25,7 +25,9 @@ public:
   explicit RenderCommand(CLI::App& parent) {
     m_sub = parent.add_subcommand("render", "Render a surface to an image file (headless)");
     m_scene.addTo(*m_sub);
-    m_sub->add_option("-o,--output", m_output, "Output image (.png or .exr); default NAME.png");
+    m_sub->add_option("-o,--output", m_output, "Output image (.png, .exr, .tif or .jpg; - for standard output, as PNG); default NAME.png in the "
+                    "current folder, NAME the scene's name as a plain file name (separators, control characters "
+                    "and a leading dot replaced by _)");
     m_choice.renderer = defaultRenderer();
     m_sub
         ->add_option("--renderer", m_choice.renderer,
@@ -72,8 +74,16 @@ public:
     const Scene scene = m_scene.resolve();
     int width = 0, height = 0;
     m_scene.imageSize(width, height);
-    const std::string output = m_output.empty() ? scene.name + ".png" : m_output;
+    const std::string output = m_output.empty() ? plainFileName(scene.name) + ".png" : m_output;
     io::checkWritable(output);
+    const bool toStandardOutput = output == io::kStandardOutput;
+    if (!m_sequence.active())
+      for (const char* option : {"--frames", "--count", "--overwrite"})
+        if (m_sub->count(option) > 0)
+          throw UserError{kExitBadInput, std::string(option) +
+                                             " applies to a sequence of frames: add --turntable N or --animate P=A:B"};
+    if (toStandardOutput && m_sequence.active())
+      throw UserError{kExitBadInput, "-o -: a sequence of frames needs a file name pattern, e.g. -o frame-####.png"};
     if (!m_aov.empty() && !output.ends_with(".exr"))
       throw UserError{kExitBadInput, "--aov writes extra channels that only EXR holds: use -o NAME.exr"};
     if (!m_scene.from.empty() && !m_aaGiven) m_aa = m_scene.recordedAntialiasing(m_aa);
@@ -82,7 +92,7 @@ public:
       const CompiledScene compiled = compileScene(scene, wants("roots")); // a bad formula fails before GL
       RenderSession session(m_choice);
       renderOne(session, scene, compiled, width, height, output);
-      std::cout << output << "\n";
+      if (!toStandardOutput) std::cout << output << "\n"; // the image is on standard output otherwise
       return kExitOk;
     }
     return renderSequence(scene, width, height, output);
@@ -93,6 +103,7 @@ private:
   // --overwrite, so an interrupted run resumes where it stopped.
   int renderSequence(const Scene& scene, int width, int height, const std::string& output) {
     const FrameSequence seq(m_sequence, output);
+    if (!seq.parameter().empty()) checkParameterName(scene, seq.parameter(), "--animate '" + m_sequence.animate + "'");
     std::optional<CompiledScene> first =
         compileScene(seq.frameScene(scene, seq.first()), wants("roots")); // fails before GL
     m_choice.frames = seq.last() - seq.first() + 1;

@@ -180,6 +180,7 @@ Scene SceneOptions::resolve() const {
     double v = 0.0;
     if (eq == std::string::npos || eq == 0 || !parseNumber(p.substr(eq + 1), v))
       throw UserError{kExitBadInput, "--param '" + p + "': expected NAME=VALUE with a finite number, e.g. a=0.5"};
+    checkParameterName(s, p.substr(0, eq), "--param '" + p + "'");
     s.setParameter(p.substr(0, eq), v);
   }
   applyOpacity(opacities, s);
@@ -217,10 +218,14 @@ const io::Metadata& SceneOptions::recordedMetadata() const {
 
 int SceneOptions::recordedSetting(const std::string& key, int lo, int hi, int fallback) const {
   if (from.empty()) return fallback;
+  const std::string text = metadataValue(recordedMetadata(), key);
+  if (text.empty()) return fallback; // an older image, or one another tool wrote
   double v = 0;
-  return parseNumber(metadataValue(recordedMetadata(), key), v) && v >= lo && v <= hi && v == std::floor(v)
-             ? static_cast<int>(v)
-             : fallback;
+  if (!(parseNumber(text, v) && v >= lo && v <= hi && v == std::floor(v)))
+    throw UserError{kExitBadInput, from + ": its " + key + " '" + text + "' is not a whole number in " +
+                                       std::to_string(lo) + ".." + std::to_string(hi) +
+                                       ": give the setting on the command line, or re-render the image"};
+  return static_cast<int>(v);
 }
 
 int SceneOptions::recordedAntialiasing(int fallback) const { return recordedSetting("surfcast:aa", 1, 8, fallback); }
@@ -249,13 +254,21 @@ void SceneOptions::imageSize(int& width, int& height) const {
 
 namespace {
 
+// "surface 1 (the second): " where the scene has several: numbered from 0, as the EXR's S
+// channels and the Python package count them.
+std::string surfaceLabel(const Scene& scene, int i) {
+  static const char* const kOrdinals[] = {"first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth"};
+  if (scene.surfaceCount() < 2) return "";
+  return "surface " + std::to_string(i) + " (the " + (i < 8 ? kOrdinals[i] : "next") + "): ";
+}
+
 expr::BoundFormula compileSurface(const Scene& scene, int i) {
   const SceneSurface s = scene.surface(i);
   try {
     return expr::compileFormula(s.formula, s.parameterValues());
   } catch (const expr::FormulaError& e) {
-    const std::string which = scene.surfaceCount() > 1 ? "surface " + std::to_string(i + 1) + ": " : "";
-    throw UserError{kExitBadInput, which + e.describe(s.formula)};
+    const std::string origin = scene.formulaOrigin(i);
+    throw UserError{kExitBadInput, (origin.empty() ? "" : origin + ": ") + surfaceLabel(scene, i) + e.describe(s.formula)};
   }
 }
 
@@ -303,6 +316,24 @@ RenderRequest sceneRequest(const Scene& scene, const CompiledScene& compiled, in
 namespace {
 std::string vec(const glm::dvec3& v) { return exactDecimal(v.x) + "," + exactDecimal(v.y) + "," + exactDecimal(v.z); }
 } // namespace
+
+void checkParameterName(const Scene& scene, const std::string& name, const std::string& what) {
+  const std::vector<std::string> names = scene.parameterNames();
+  if (std::find(names.begin(), names.end(), name) != names.end()) return;
+  std::string known;
+  for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+  throw UserError{kExitBadInput, what + ": '" + scene.name + "' has no parameter " + name +
+                                     (known.empty() ? std::string(" (it has none)") : "; its parameters: " + known)};
+}
+
+std::string plainFileName(const std::string& name) {
+  std::string out = name.empty() ? std::string("surface") : name;
+  for (char& c : out)
+    if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';
+  if (out[0] == '.') out[0] = '_';
+  if (out.size() > 200) out.resize(200); // with ".png", within a file name's 255 bytes
+  return out;
+}
 
 std::string describeParameters(const Scene& scene) {
   std::string out;

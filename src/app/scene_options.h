@@ -85,6 +85,15 @@ RenderRequest sceneRequest(const Scene& scene, const CompiledScene& compiled, in
 io::Metadata renderMetadata(const Scene& scene, int degree, int width, int height, int aa, const std::string& renderer,
                             int layers = kDefaultLayers);
 
+// Throws UserError (2) where scene has no parameter called name (Scene::parameterNames), naming
+// those it has; what is the option that gave it (--param 'RR=5').
+void checkParameterName(const Scene& scene, const std::string& name, const std::string& what);
+
+// name as a plain file name in the current folder: '/', '\\' and control characters become '_',
+// and so does a leading dot (no hidden file, no "..": a scene's name may come from an image's
+// metadata or a file someone else wrote); "surface" where it is empty; at most 200 bytes.
+std::string plainFileName(const std::string& name);
+
 // name=value;... and similar strings recorded in image metadata to reproduce a render.
 std::string describeParameters(const Scene& scene);
 std::string describeCamera(const Camera& camera);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -121,6 +122,26 @@ public:
     const auto v = numbers(key, 3);
     return {v[0], v[1], v[2]};
   }
+  // A shading value, which must lie in [lo, hi] (SURFER's sliders give nothing outside): a value
+  // outside is refused, not drawn as an unlit or negative colour.
+  double number(const std::string& key, double lo, double hi) {
+    const double v = number(key);
+    if (!(v >= lo && v <= hi)) failRange(key, lo, hi);
+    return v;
+  }
+  glm::dvec3 colour(const std::string& key) {
+    const glm::dvec3 c = vec3(key);
+    for (int i = 0; i < 3; ++i)
+      if (!(c[i] >= 0.0 && c[i] <= 1.0)) failRange(key, 0.0, 1.0);
+    return c;
+  }
+  [[noreturn]] void failRange(const std::string& key, double lo, double hi) const {
+    const Property& p = m_props.at(key);
+    throw SceneError(m_file, p.line,
+                     key + " '" + p.value + "' is out of range: " +
+                         (std::isinf(hi) ? "each value must be at least " + exactDecimal(lo)
+                                         : "each value must be in " + exactDecimal(lo) + ".." + exactDecimal(hi)));
+  }
   std::string text(const std::string& key) {
     use(key);
     return m_props.at(key).value;
@@ -144,12 +165,13 @@ private:
 
 void readMaterial(Reader& r, const std::string& side, Material& m) {
   const std::string p = side + "_material_";
-  if (r.has(p + "color")) m.color = r.vec3(p + "color");
-  if (r.has(p + "ambient_intensity")) m.ambient = r.number(p + "ambient_intensity");
-  if (r.has(p + "diffuse_intensity")) m.diffuse = r.number(p + "diffuse_intensity");
+  constexpr double kAny = std::numeric_limits<double>::infinity();
+  if (r.has(p + "color")) m.color = r.colour(p + "color");
+  if (r.has(p + "ambient_intensity")) m.ambient = r.number(p + "ambient_intensity", 0.0, kAny);
+  if (r.has(p + "diffuse_intensity")) m.diffuse = r.number(p + "diffuse_intensity", 0.0, kAny);
   for (const char* spelling : {"specular_intensity", "specular_iIntensity"})
-    if (r.has(p + spelling)) m.specular = r.number(p + spelling);
-  if (r.has(p + "shininess")) m.shininess = r.number(p + "shininess");
+    if (r.has(p + spelling)) m.specular = r.number(p + spelling, 0.0, kAny);
+  if (r.has(p + "shininess")) m.shininess = r.number(p + "shininess", 0.0, kAny);
 }
 
 void readLights(Reader& r, Scene& s) {
@@ -158,9 +180,15 @@ void readLights(Reader& r, Scene& s) {
     const std::string n = std::to_string(i);
     if (!r.has("light_position_" + n)) continue;
     const glm::dvec3 position = r.vec3("light_position_" + n);
-    const glm::dvec3 color = r.has("light_color_" + n) ? r.vec3("light_color_" + n) : glm::dvec3(1.0);
-    const double intensity = r.has("light_intensity_" + n) ? r.number("light_intensity_" + n) : 1.0;
-    const bool on = !r.has("light_status_" + n) || r.text("light_status_" + n) == "ON";
+    const glm::dvec3 color = r.has("light_color_" + n) ? r.colour("light_color_" + n) : glm::dvec3(1.0);
+    const double intensity =
+        r.has("light_intensity_" + n) ? r.number("light_intensity_" + n, 0.0, std::numeric_limits<double>::infinity())
+                                      : 1.0;
+    const std::string status = r.has("light_status_" + n) ? r.text("light_status_" + n) : "ON";
+    if (status != "ON" && status != "OFF")
+      throw SceneError(r.file(), r.line("light_status_" + n),
+                       "light_status_" + n + " '" + status + "': expected ON or OFF");
+    const bool on = status == "ON";
     if (on && glm::length(position) > 0.0) lights.push_back({position, intensity * color});
   }
   if (!lights.empty()) s.shading.lights = lights;
@@ -206,6 +234,12 @@ void readView(Reader& r, Scene& s) {
                      "surface_transform_matrix must be a rotation, uniform scale and translation: Surfcast's clip "
                      "sphere cannot become an ellipsoid");
   const glm::dmat4 transform = readMatrix(r, "transform_matrix") * readMatrix(r, "rotation_matrix");
+  // A singular T collapses the view (its eye, direction or up would be 0): say which key.
+  for (const char* key : {"rotation_matrix", "transform_matrix"})
+    if (r.has(key) && !(std::fabs(glm::determinant(glm::dmat3(readMatrix(r, key)))) > 1e-12))
+      throw SceneError(r.file(), r.line(key),
+                       std::string(key) + " is singular (its 3x3 part has determinant 0): SURFER writes a rotation "
+                                          "here; fix or remove the key");
   const glm::dmat4 camera = readMatrix(r, "camera_transform");
   if (std::fabs(glm::determinant(camera)) < 1e-300)
     throw SceneError(r.file(), r.line("camera_transform"), "camera_transform is not invertible");
@@ -269,6 +303,7 @@ Scene parseJsurf(const std::string& text, const std::string& fileName, std::vect
   if (!r.has("surface_equation")) throw SceneError(fileName, 1, "no surface_equation: not a jsurf surface description");
   Scene s;
   s.formula = r.text("surface_equation");
+  s.formulaOrigins = {fileName + ":" + std::to_string(r.line("surface_equation"))};
   for (const auto& [key, p] : props)
     if (key.rfind("surface_parameter_", 0) == 0) {
       const std::string name = key.substr(std::string("surface_parameter_").size());
@@ -278,7 +313,7 @@ Scene parseJsurf(const std::string& text, const std::string& fileName, std::vect
   readMaterial(r, "front", s.shading.front);
   readMaterial(r, "back", s.shading.back);
   readLights(r, s);
-  if (r.has("background_color")) s.shading.background = glm::dvec4(r.vec3("background_color"), 1.0);
+  if (r.has("background_color")) s.shading.background = glm::dvec4(r.colour("background_color"), 1.0);
   unsupported = r.unused();
   return s;
 }

@@ -1,5 +1,8 @@
 #include "core/scene.h"
 
+#include "core/expr/parser.h"
+#include "core/expr/polynomial.h"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -44,6 +47,7 @@ void Scene::removeSurface(int i) {
   if (moreSurfaces.empty() || i < 0 || i >= surfaceCount()) return;
   if (i == 0) setSurface(0, moreSurfaces.front());
   moreSurfaces.erase(moreSurfaces.begin() + (i == 0 ? 0 : i - 1));
+  if (i < static_cast<int>(formulaOrigins.size())) formulaOrigins.erase(formulaOrigins.begin() + i);
 }
 
 expr::ParameterMap Scene::parameterValues() const { return valuesOf(parameters); }
@@ -61,6 +65,21 @@ void setIn(std::vector<ParameterRange>& parameters, const std::string& parameter
 
 } // namespace
 
+std::vector<std::string> Scene::parameterNames() const {
+  std::vector<std::string> names;
+  for (int i = 0; i < surfaceCount(); ++i) {
+    for (const ParameterRange& p : parametersOf(i)) names.push_back(p.name);
+    try {
+      const std::vector<std::string> free = expr::parameterNames(expr::parse(surface(i).formula));
+      names.insert(names.end(), free.begin(), free.end());
+    } catch (const expr::FormulaError&) {
+    }
+  }
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  return names;
+}
+
 void Scene::setParameter(const std::string& parameter, double value) {
   setIn(parameters, parameter, value);
   for (SceneSurface& s : moreSurfaces) setIn(s.parameters, parameter, value);
@@ -73,6 +92,7 @@ public:
   explicit Reader(std::string file) : m_file(std::move(file)) {}
 
   int line(const toml::node& n) const { return static_cast<int>(n.source().begin.line); }
+  std::string where(const toml::node& n) const { return m_file + ":" + std::to_string(line(n)); }
   [[noreturn]] void fail(const toml::node& n, const std::string& what) const {
     throw SceneError(m_file, line(n), what);
   }
@@ -222,6 +242,7 @@ void readSurfaces(const Reader& r, const toml::node& node, Scene& s) {
     if (!st.contains("formula")) r.fail(sn, "[[surface]] needs a formula = \"...\"");
     SceneSurface surface{"", shared, s.shading.front, s.shading.back, 1.0, true};
     surface.formula = r.string(*st.get("formula"), "formula");
+    s.formulaOrigins.push_back(r.where(*st.get("formula")));
     if (const toml::node* n = st.get("parameters")) {
       std::vector<ParameterRange> own;
       readParameters(r, r.table(*n, "[surface.parameters]"), own);
@@ -284,6 +305,7 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
     throw SceneError(fileName, 1, "scene has no formula: add formula = \"...\" (or [[surface]] tables)");
   } else {
     s.formula = r.string(*root.get("formula"), "formula");
+    s.formulaOrigins = {r.where(*root.get("formula"))};
   }
   if (const toml::node* n = root.get("name")) s.name = r.string(*n, "name");
   if (const toml::node* n = root.get("title")) s.title = r.string(*n, "title");

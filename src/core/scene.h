@@ -50,8 +50,15 @@ struct Scene {
   ShadingModel shading = ShadingModel::standard();
   std::string description;
   std::string source;
+  // Where surface i's formula was read ("FILE:LINE"), so that its errors say where; empty (or
+  // missing) for one typed on the command line or in the viewer.
+  std::vector<std::string> formulaOrigins;
 
   expr::ParameterMap parameterValues() const;
+  // The names a parameter value may be given for: those the scene declares and the free names of
+  // its formulas (x, y, z, constants and functions aside), sorted, once each. A formula that does
+  // not parse adds none (its error comes when it is compiled).
+  std::vector<std::string> parameterNames() const;
   // Sets (or adds) a parameter value, keeping its range, in every surface.
   void setParameter(const std::string& name, double value);
   Camera effectiveCamera() const { return camera ? *camera : defaultCamera(clip); }
@@ -68,6 +75,9 @@ struct Scene {
   }
   const std::vector<ParameterRange>& parametersOf(int i) const {
     return i == 0 ? parameters : moreSurfaces.at(static_cast<std::size_t>(i - 1)).parameters;
+  }
+  std::string formulaOrigin(int i) const {
+    return i >= 0 && i < static_cast<int>(formulaOrigins.size()) ? formulaOrigins[static_cast<std::size_t>(i)] : "";
   }
   // Removes surface i (the next one becomes the first where i is 0); the last one stays.
   void removeSurface(int i);

@@ -1,5 +1,9 @@
-// Whole-file writes that never leave a truncated file: the bytes go to a hidden temporary file
-// in the target's folder and are renamed over the target (rename is atomic within a folder).
+// Whole-file writes that never leave a truncated file and never destroy what is at the path.
+// A plain file (or none) is written to a hidden temporary file in the target's folder and renamed
+// over it (rename is atomic within a folder). A symbolic link is followed: its target is replaced
+// that way, the link stays. A character device or FIFO (/dev/null, a pipe) and "-" (standard
+// output) are written through: the bytes go to a temporary file first (a codec may need to seek),
+// then are copied into it, every write checked. A folder, a block device or a socket is refused.
 #pragma once
 
 #include <functional>
@@ -14,17 +18,32 @@ struct IoError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Throws IoError when path's folder is missing or not writable.
-void checkFolderWritable(const std::string& path);
+// The path that names standard output in -o.
+inline constexpr const char* kStandardOutput = "-";
 
-// The temporary name used for path: same folder, hidden, same extension (OpenImageIO picks the
-// format by it).
+// How an output path is written (above).
+enum class OutputKind { File, Stream };
+
+// Resolves links and checks what is at path: Stream for "-", a character device or a FIFO;
+// File for a plain file or nothing (then its folder must exist and be writable). Throws IoError
+// for a folder, a block device, a socket, a dangling or looping link, or a missing or read-only
+// folder, saying what to do.
+OutputKind checkOutputPath(const std::string& path);
+
+// The file a write to path replaces: path with its symbolic links followed (path itself where
+// it is none; "-" stays "-").
+std::string outputTarget(const std::string& path);
+
+// The temporary name used for a plain file path: same folder, hidden, same extension
+// (OpenImageIO picks the format by it).
 std::string temporaryPathFor(const std::string& path);
 
-// Checks the folder, runs write(temporaryPath) (it returns an error text, empty on success) and
-// renames the result over path. On any failure the temporary file is removed and IoError
-// thrown; path is untouched.
-void writeAtomically(const std::string& path, const std::function<std::string(const std::string&)>& write);
+// Checks path (checkOutputPath), runs write(temporaryPath) (it returns an error text, empty on
+// success), and puts the result at path as above. On any failure the temporary file is removed
+// and IoError thrown; a plain file at path is untouched. ext is the temporary file's extension
+// where path is a stream (it has none of its own to give the format).
+void writeAtomically(const std::string& path, const std::function<std::string(const std::string&)>& write,
+                     const std::string& ext = "");
 
 // writeAtomically for a text.
 void writeTextFile(const std::string& path, const std::string& text);

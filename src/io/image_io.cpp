@@ -21,10 +21,18 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-void checkImageFormat(const std::string& path) {
+// The format an output path is written in, by its extension; a stream without one (standard
+// output, /dev/null, a pipe) gets PNG.
+std::string outputExtension(const std::string& path) {
   const std::string ext = lowerExtension(path);
+  return ext.empty() && checkOutputPath(path) == OutputKind::Stream ? ".png" : ext;
+}
+
+std::string checkImageFormat(const std::string& path) {
+  const std::string ext = outputExtension(path);
   if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
     throw IoError("output " + path + ": unknown image format '" + ext + "': use .png or .exr");
+  return ext;
 }
 
 // Where libsurfcast_oiio.so may be: $SURFCAST_PLUGIN_DIR (the tests, whose executables live in
@@ -43,8 +51,8 @@ std::vector<fs::path> pluginCandidates() {
   return files;
 }
 
-const ImageCodec& codecFor(const std::string& path) {
-  if (lowerExtension(path) == ".png") return pngCodec();
+const ImageCodec& codecFor(const std::string& path, const std::string& ext) {
+  if (ext == ".png") return pngCodec();
   std::string why;
   const ImageCodec* codec = oiioCodec(why);
   if (!codec) throw IoError(path + ": " + why);
@@ -78,22 +86,21 @@ const ImageCodec* oiioCodec(std::string& why) {
 }
 
 void checkWritable(const std::string& path) {
-  checkImageFormat(path);
-  codecFor(path); // a missing plugin is found before any rendering work is spent
-  checkFolderWritable(path);
+  checkOutputPath(path);
+  codecFor(path, checkImageFormat(path)); // a missing plugin is found before any rendering work is spent
 }
 
 void writeImage(const std::string& path, const Image& image, const Metadata& metadata,
                 const std::vector<std::string>& channelNames) {
-  checkImageFormat(path); // the folder is checked by writeAtomically
-  const ImageCodec& codec = codecFor(path);
-  const std::string ext = lowerExtension(path);
-  writeAtomically(path, [&](const std::string& temp) { return codec.write(temp, ext, image, metadata, channelNames); });
+  const std::string ext = checkImageFormat(path); // the folder is checked by writeAtomically
+  const ImageCodec& codec = codecFor(path, ext);
+  writeAtomically(
+      path, [&](const std::string& temp) { return codec.write(temp, ext, image, metadata, channelNames); }, ext);
 }
 
 Metadata readMetadata(const std::string& path) {
   Metadata metadata;
-  const std::string why = codecFor(path).read(path, nullptr, metadata);
+  const std::string why = codecFor(path, lowerExtension(path)).read(path, nullptr, metadata);
   if (!why.empty()) throw IoError("cannot read image " + path + ": " + why);
   return metadata;
 }
@@ -101,7 +108,7 @@ Metadata readMetadata(const std::string& path) {
 Image readImage(const std::string& path, Metadata* metadata) {
   Image image;
   Metadata m;
-  const std::string why = codecFor(path).read(path, &image, m);
+  const std::string why = codecFor(path, lowerExtension(path)).read(path, &image, m);
   if (!why.empty()) throw IoError("cannot read image " + path + ": " + why);
   if (metadata) *metadata = std::move(m);
   return image;

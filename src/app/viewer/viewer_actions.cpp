@@ -85,6 +85,8 @@ std::string number(double v) {
 bool applyFormula(State& s, const std::string& text) {
   Scene candidate = s.scene;
   candidate.formulaOf(s.selected) = text;
+  if (s.selected < static_cast<int>(candidate.formulaOrigins.size()))
+    candidate.formulaOrigins[static_cast<std::size_t>(s.selected)].clear(); // typed here, not read from the file
   std::string error;
   try {
     // One slider per identifier of the formula: known ones keep their value and range (also
@@ -152,7 +154,8 @@ bool loadSceneIntoViewer(State& s, const Scene& scene, const std::string& origin
   s.selected = 0;
   if (!commitScene(s, scene, error)) {
     s.selected = selected;
-    notify(s, "kept the last good surface: " + origin + ": " + error);
+    const bool placed = error.rfind(origin + ":", 0) == 0; // the formula's FILE:LINE is there already
+    notify(s, "kept the last good surface: " + (placed ? error : origin + ": " + error));
     return false;
   }
   s.knownParameters = scene.parameters;

@@ -1,5 +1,7 @@
 #include "core/expr/parser.h"
 
+#include <algorithm>
+
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -22,10 +24,25 @@ const char* functionName(Function f) {
 
 std::string FormulaError::describe(const std::string& source) const {
   std::string out = "formula:1:" + std::to_string(m_column) + ": " + what() + "\n  ";
-  // Tabs and newlines would shift the caret; show them as spaces.
-  for (char c : source) out += (c == '\t' || c == '\n' || c == '\r') ? ' ' : c;
-  out += "\n  " + std::string(static_cast<std::size_t>(m_column - 1), ' ');
-  out += std::string(static_cast<std::size_t>(m_length), '^');
+  // A long formula is shown around the column, cut with "…" (a 1 MB formula is not echoed).
+  constexpr std::size_t kBefore = 60, kAfter = 60;
+  const std::size_t at = static_cast<std::size_t>(m_column - 1);
+  const std::size_t begin = at > kBefore ? at - kBefore : 0;
+  const std::size_t end = std::min(source.size(), at + static_cast<std::size_t>(m_length) + kAfter);
+  std::size_t caret = at - begin + 2;
+  if (begin > 0) {
+    out += "… ";
+    caret += 2; // "…" is one column wide
+  }
+  // One column a character: tabs and newlines as spaces, other control characters as '?'.
+  for (std::size_t i = begin; i < end; ++i) {
+    const auto c = static_cast<unsigned char>(source[i]);
+    out += c == '\t' || c == '\n' || c == '\r' ? ' ' : (c < 0x20 || c == 0x7f ? '?' : static_cast<char>(c));
+  }
+  if (end < source.size()) out += " …";
+  out += "\n" + std::string(caret, ' ');
+  const std::size_t shown = std::min(static_cast<std::size_t>(m_length), end > at ? end - at : 1);
+  out += std::string(std::max<std::size_t>(shown, 1), '^');
   return out;
 }
 
@@ -180,7 +197,8 @@ private:
   struct DepthGuard {
     explicit DepthGuard(Parser& p) : m_p(p) {
       if (++m_p.m_depth > kMaxNesting)
-        throw FormulaError("formula nested too deeply (more than " + std::to_string(kMaxNesting) + " levels)",
+        throw FormulaError("formula nested too deeply: parentheses and signs more than " +
+                               std::to_string(kMaxNesting) + " levels deep (a parenthesis counts 2): simplify it",
                            m_p.m_tok.column);
     }
     ~DepthGuard() { --m_p.m_depth; }
