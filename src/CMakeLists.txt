@@ -32,7 +32,7 @@ set_source_files_properties(core/column_bands.cpp core/deep_bands.cpp PROPERTIES
 target_link_libraries(surfcast_core PUBLIC glm::glm PRIVATE PkgConfig::TOMLPP)
 surfcast_warnings(surfcast_core)
 
-add_library(surfcast_render STATIC render/render_types.cpp)
+add_library(surfcast_render STATIC render/render_types.cpp render/memory_estimate.cpp)
 target_link_libraries(surfcast_render PUBLIC surfcast_core)
 surfcast_warnings(surfcast_render)
 
@@ -70,6 +70,7 @@ add_dependencies(surfcast_io surfcast_oiio) # whatever writes images may write E
 
 set(app_sources
   app/cli.cpp
+  app/memory_limit.cpp
   app/gallery.cpp
   app/scene_options.cpp
   app/render_command.cpp

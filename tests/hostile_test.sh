@@ -149,6 +149,22 @@ for edit in 's/^light_status_0=.*/light_status_0=MAYBE/|light_status_0 '"'"'MAYB
 done
 check "no image from a bad .jsurf" test ! -e j2.png
 
+# Memory: a render over the limit is refused before it allocates, with its estimate; bad_alloc
+# past the estimate (a tight ulimit -v) is a clear exit 2, not "internal error".
+big=(kummer-translucent --size 8192x8192 --aov depth,position,normal,roots --layers 16 -o big.exr)
+expect 2 "this render needs about 55.1 GiB (8192x8192, --aa 1, --layers 16, 43 channels), over the limit of" \
+  render "${big[@]}" --memory-limit 16
+expect 2 "over the limit of 0.5 GiB (--memory-limit): choose a smaller --size" render sphere --size 4096x4096 \
+  --memory-limit 0.5 -o big.png
+(
+  ulimit -v 1500000
+  expect 2 "out of memory: the render needs more memory than there is" render "${big[@]}" --memory-limit 100 \
+    --renderer cpu
+  echo "$pass $fail" >counts
+)
+read -r pass fail <counts
+check "nothing written by a refused render" test ! -e big.exr -a ! -e big.png
+
 # 5. Messages: where, escaped, cut.
 expect 2 "formula nested too deeply: parentheses and signs more than 256 levels deep (a parenthesis counts 2)" \
   render --formula "$(printf '(%.0s' {1..128})x$(printf ')%.0s' {1..128})" -o m.png

@@ -1,6 +1,7 @@
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/frame_sequence.h"
+#include "app/memory_limit.h"
 #include "app/render_session.h"
 #include "app/scene_options.h"
 #include "core/frustum.h"
@@ -50,6 +51,11 @@ public:
         ->each([this](const std::string&) { m_aaGiven = true; });
     m_sub->add_option("--threads", m_threads, "CPU renderer threads (0: all cores)")->check(CLI::Range(0, 256));
     m_sub
+        ->add_option("--memory-limit", m_memoryLimit,
+                     "Refuse a render estimated to need more than this many GiB (default: 3/4 of the machine's "
+                     "memory, or less in a container or under ulimit -v)")
+        ->check(CLI::PositiveNumber);
+    m_sub
         ->add_option("--aov", m_aov,
                      "Extra EXR channels: depth,position,normal (NaN where the ray misses); roots: Zk, Sk for every "
                      "crossing k < --layers (distance along the ray, surface index; NaN past the last)")
@@ -90,6 +96,7 @@ public:
     if (!m_scene.from.empty()) m_scene.applyRecordedLayers();
     if (!m_sequence.active()) {
       const CompiledScene compiled = compileScene(scene, wants("roots")); // a bad formula fails before GL
+      checkMemoryFor(scene, compiled, width, height);
       RenderSession session(m_choice);
       renderOne(session, scene, compiled, width, height, output);
       if (!toStandardOutput) std::cout << output << "\n"; // the image is on standard output otherwise
@@ -106,6 +113,7 @@ private:
     if (!seq.parameter().empty()) checkParameterName(scene, seq.parameter(), "--animate '" + m_sequence.animate + "'");
     std::optional<CompiledScene> first =
         compileScene(seq.frameScene(scene, seq.first()), wants("roots")); // fails before GL
+    checkMemoryFor(scene, *first, width, height);
     m_choice.frames = seq.last() - seq.first() + 1;
     RenderSession session(m_choice);
     ProgressBar bar(m_choice.frames);
@@ -128,6 +136,16 @@ private:
     std::cout << seq.path(seq.first()) << " .. " << seq.path(seq.last()) << " (" << rendered << " rendered, " << skipped
               << " existing kept)\n";
     return kExitOk;
+  }
+
+  // Before any GL context or buffer: the render's estimate against the memory limit.
+  void checkMemoryFor(const Scene& scene, const CompiledScene& compiled, int width, int height) const {
+    RenderRequest req = sceneRequest(scene, compiled, width, height);
+    req.supersampling = m_aa;
+    req.surfaceBuffers = !m_aov.empty();
+    req.layers = m_scene.layers;
+    req.rootLayers = wants("roots");
+    checkMemory(req, m_choice.renderer != "cpu", static_cast<int>(channelNames().size()), m_memoryLimit);
   }
 
   void renderOne(RenderSession& session, const Scene& scene, const CompiledScene& compiled, int width, int height,
@@ -233,6 +251,7 @@ private:
   int m_aa = 1;
   bool m_aaGiven = false;
   int m_threads = 0;
+  double m_memoryLimit = 0.0; // GiB; 0: memoryLimit()'s default
   bool m_verbose = false;
 };
 
