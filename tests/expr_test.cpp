@@ -86,16 +86,39 @@ TEST(Expr, DegreeLimitIsReported) {
   // Far above the limit: rejected by its bound, without an expansion (a fuzzer found this one
   // taking 10 s under AddressSanitizer, and the expansion then called it identically zero).
   const std::string far = errorOf("(x^2+y^2+1)^210*(x^2+y^2)").what();
-  EXPECT_NE(far.find("degree (upper bound) 422 exceeds"), std::string::npos) << far;
+  EXPECT_NE(far.find("degree bound 422 exceeds"), std::string::npos) << far;
+  EXPECT_NE(far.find("too large to expand for its exact degree"), std::string::npos) << far;
+}
+
+TEST(Expr, ExactZerosAddNoMagnitude) {
+  // Issue 36: the second factor is exactly 1, but its cancelled terms kept magnitudes ~1e11,
+  // and the product's x^39 (coefficient 40) was taken for rounding: degree 38, an empty picture.
+  EXPECT_EQ(degree("((x+y+z+1)^40-(x+y+z)^40)*((x+y)^10-(y+x)^10+1)"), 39);
+  EXPECT_EQ(degree("(x+y+z+1)^40-(x+y+z)^40"), 39);
+  // An exact coefficient counts however small next to the others.
+  EXPECT_EQ(degree("1e20*x^2+y^30-1"), 30);
+  // Rounding cancellations still cancel (the coefficients are inexact there).
+  EXPECT_EQ(degree("(sqrt(2)*x)^2-2*x^2+y"), 1);
+  // 0.1*3 is folded to the double 0.30000000000000004: the x^3 coefficient is 2^-54 exactly,
+  // and counts (a smaller degree than the formula's is the unsafe side).
+  EXPECT_EQ(degree("0.1*3*x^3-0.3*x^3+y"), 3);
+  EXPECT_EQ(degree("x/3*3*y^2-x*y^2+z"), 1);
 }
 
 TEST(Expr, ExpansionGivesUpWithinItsBudget) {
   // (x+y+z+1)^60 has 39,711 terms: squaring its ^32 part alone exceeds the budget, so the
   // expansion reports itself incomplete instead of running on.
   const std::string over = errorOf("(x+y+z+1)^60-(x+y+z+1)^60+x").what();
-  EXPECT_NE(over.find("degree (upper bound) 60 exceeds"), std::string::npos) << over;
+  EXPECT_NE(over.find("degree bound 60 exceeds"), std::string::npos) << over;
   // A dense degree-40 polynomial still fits.
   EXPECT_TRUE(sc::expr::expandDegree(compileFormula("(x+y+z+1)^40", {}).folded).complete);
+  // Issue 36: bound 80, degree 39, ~10 million products: over the viewer's budget, within the
+  // batch one (a render, the Python package), where it is drawn and not refused.
+  const char* twice = "((x+y+z+1)^40-(x+y+z)^40)*((x+y+z+1)^40-(1+x+y+z)^40+1)";
+  EXPECT_NE(std::string(errorOf(twice).what()).find("degree bound 80 exceeds"), std::string::npos);
+  const sc::expr::BoundFormula b = compileFormula(twice, {}, sc::expr::kBatchExpansionBudget);
+  EXPECT_EQ(b.degree, 39);
+  EXPECT_TRUE(b.degreeExact);
 }
 
 struct ErrorCase {

@@ -23,19 +23,28 @@ public:
       throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
     }
     m_description = "gpu: " + m_context->backend() + ", " + platform::rendererString();
+    m_context->release(); // each render takes it, from whichever thread calls
   }
 
   ~HeadlessGpuSession() override {
-    m_context->makeCurrent(); // the renderer frees its GL objects in its own context
-    m_gpu.reset();
+    try {
+      const platform::CurrentContext current(*m_context); // the renderer frees its GL objects in its own context
+      m_gpu.reset();
+    } catch (const platform::ContextError&) {
+      // Current in another thread: the context's destruction frees its objects with it.
+    }
   }
 
+  // Current for the render only, then released: the next render may come from another thread
+  // (the Python package), which can take a context only where no thread holds it.
   RenderResult render(const RenderRequest& request) override {
     try {
-      m_context->makeCurrent();
+      const platform::CurrentContext current(*m_context);
       return m_gpu->render(request);
     } catch (const gl::GlError& e) {
       throw UserError{kExitNoRenderer, std::string("GPU renderer: ") + e.what()};
+    } catch (const platform::ContextError& e) {
+      throw UserError{kExitNoRenderer, e.what()};
     }
   }
   int maxDegree() const override { return m_gpu->maxDegree(); }

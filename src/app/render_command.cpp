@@ -95,7 +95,8 @@ public:
     if (!m_scene.from.empty() && !m_aaGiven) m_aa = m_scene.recordedAntialiasing(m_aa);
     if (!m_scene.from.empty()) m_scene.applyRecordedLayers();
     if (!m_sequence.active()) {
-      const CompiledScene compiled = compileScene(scene, wants("roots")); // a bad formula fails before GL
+      // A bad formula fails before GL.
+      const CompiledScene compiled = compileScene(scene, wants("roots"), expr::kBatchExpansionBudget);
       checkMemoryFor(scene, compiled, width, height);
       RenderSession session(m_choice);
       renderOne(session, scene, compiled, width, height, output);
@@ -112,7 +113,7 @@ private:
     const FrameSequence seq(m_sequence, output);
     if (!seq.parameter().empty()) checkParameterName(scene, seq.parameter(), "--animate '" + m_sequence.animate + "'");
     std::optional<CompiledScene> first =
-        compileScene(seq.frameScene(scene, seq.first()), wants("roots")); // fails before GL
+        compileScene(seq.frameScene(scene, seq.first()), wants("roots"), expr::kBatchExpansionBudget); // before GL
     checkMemoryFor(scene, *first, width, height);
     m_choice.frames = seq.last() - seq.first() + 1;
     RenderSession session(m_choice);
@@ -126,7 +127,8 @@ private:
       } else {
         const Scene frame = seq.frameScene(scene, f);
         const CompiledScene compiled =
-            f == seq.first() && first ? std::move(*first) : compileScene(frame, wants("roots"));
+            f == seq.first() && first ? std::move(*first)
+                                      : compileScene(frame, wants("roots"), expr::kBatchExpansionBudget);
         renderOne(session, frame, compiled, width, height, path, seq.last() > seq.first());
         ++rendered;
       }
@@ -210,7 +212,7 @@ private:
     if (wants("depth")) names.push_back("Z");
     if (wants("position")) names.insert(names.end(), {"P.x", "P.y", "P.z"});
     if (wants("normal")) names.insert(names.end(), {"N.x", "N.y", "N.z"});
-    if (wants("roots")) {
+    if (wants("roots"), expr::kBatchExpansionBudget) {
       for (int k = 0; k < m_scene.layers; ++k) names.push_back("Z" + std::to_string(k));
       for (int k = 0; k < m_scene.layers; ++k) names.push_back("S" + std::to_string(k));
     }
@@ -235,7 +237,7 @@ private:
           for (int a = 0; a < 3; ++a) o[k++] = static_cast<float>(sb.position[3 * i + a]);
         if (wants("normal"))
           for (int a = 0; a < 3; ++a) o[k++] = static_cast<float>(sb.normal[3 * i + a]);
-        if (!wants("roots")) continue;
+        if (!wants("roots"), expr::kBatchExpansionBudget) continue;
         const std::size_t layers = static_cast<std::size_t>(sb.layers);
         for (std::size_t l = 0; l < layers; ++l) o[k++] = static_cast<float>(sb.layerDepth[i * layers + l]);
         for (std::size_t l = 0; l < layers; ++l) o[k++] = static_cast<float>(sb.layerSurface[i * layers + l]);

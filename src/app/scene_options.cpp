@@ -262,10 +262,10 @@ std::string surfaceLabel(const Scene& scene, int i) {
   return "surface " + std::to_string(i) + " (the " + (i < 8 ? kOrdinals[i] : "next") + "): ";
 }
 
-expr::BoundFormula compileSurface(const Scene& scene, int i) {
+expr::BoundFormula compileSurface(const Scene& scene, int i, std::int64_t budget) {
   const SceneSurface s = scene.surface(i);
   try {
-    return expr::compileFormula(s.formula, s.parameterValues());
+    return expr::compileFormula(s.formula, s.parameterValues(), budget);
   } catch (const expr::FormulaError& e) {
     const std::string origin = scene.formulaOrigin(i);
     throw UserError{kExitBadInput, (origin.empty() ? "" : origin + ": ") + surfaceLabel(scene, i) + e.describe(s.formula)};
@@ -274,16 +274,16 @@ expr::BoundFormula compileSurface(const Scene& scene, int i) {
 
 } // namespace
 
-CompiledScene compileScene(const Scene& scene, bool allCrossings) {
+CompiledScene compileScene(const Scene& scene, bool allCrossings, std::int64_t expansionBudget) {
   CompiledScene c;
-  c.bound = compileSurface(scene, 0);
+  c.bound = compileSurface(scene, 0, expansionBudget);
   c.tape = expr::Tape(c.bound.folded);
   c.degree = c.bound.degree;
   if (!scene.layered() && !allCrossings) return c;
   c.degree = 1;
   for (int i = 0; i < scene.surfaceCount(); ++i) {
     CompiledSurface cs;
-    cs.bound = i == 0 ? c.bound : compileSurface(scene, i);
+    cs.bound = i == 0 ? c.bound : compileSurface(scene, i, expansionBudget);
     if (!scene.surface(i).visible) continue;
     cs.tape = expr::Tape(cs.bound.folded);
     cs.index = i;

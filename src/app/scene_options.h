@@ -73,7 +73,9 @@ Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupport
 // Parses, binds and compiles the scene's formulas. Throws UserError with the formula error
 // and a caret under its column (and the surface's number where the scene has several).
 // allCrossings: compile for compositing even where the scene is one opaque surface.
-CompiledScene compileScene(const Scene& scene, bool allCrossings = false);
+// expansionBudget: what the exact degree may cost (expr::kBatchExpansionBudget where no one types).
+CompiledScene compileScene(const Scene& scene, bool allCrossings = false,
+                           std::int64_t expansionBudget = expr::kExpansionBudget);
 
 // The request that renders scene as it is (its camera, clip and shading) at width x height,
 // with compiled's formula: the command, the benchmarks and the Python package start from it.

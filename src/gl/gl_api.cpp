@@ -4,7 +4,7 @@
 
 namespace sc::gl {
 
-Api gl;
+thread_local Api gl;
 
 namespace {
 

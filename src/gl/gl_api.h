@@ -97,13 +97,15 @@ struct Api {
 #undef SC_GL_MEMBER
 };
 
-// The entry points of the current context (one context per process in Surfcast).
-extern Api gl;
+// The entry points of this thread's current context: per thread, since each thread may have
+// another context current, and EGL's and OSMesa's entry points are not each other's
+// (platform::GlContext::makeCurrent installs its own).
+extern thread_local Api gl;
 
 using ProcAddress = void (*)();
 using GetProcAddress = ProcAddress (*)(const char* name);
 
-// Loads every entry point; returns the name of the first one missing, or "" on success.
+// Loads every entry point into this thread's gl; returns the name of the first one missing, or "" on success.
 std::string loadGl(GetProcAddress getProcAddress);
 
 // KHR_debug (GL 4.3, or the extension): every message of the driver goes to stderr, one line

@@ -6,6 +6,19 @@ Backend backendNamed(const std::string& name) {
   return name == "egl" ? Backend::Egl : name == "osmesa" ? Backend::OsMesa : Backend::Auto;
 }
 
+void GlContext::makeCurrent() {
+  if (!bind())
+    throw ContextError(backend() + ": the GL context cannot be made current on this thread (is it current in "
+                                   "another? use a renderer from one thread at a time)");
+  gl::gl = m_api;
+}
+
+std::string GlContext::loadEntryPoints(gl::GetProcAddress getProcAddress) {
+  std::string missing = gl::loadGl(getProcAddress);
+  if (missing.empty()) m_api = gl::gl;
+  return missing;
+}
+
 std::unique_ptr<GlContext> createHeadlessContext(Backend backend) {
   std::string tried;
   const auto attempt = [&](const char* name, auto create) -> std::unique_ptr<GlContext> {

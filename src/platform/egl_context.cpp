@@ -45,17 +45,24 @@ public:
     releaseDisplay(m_display);
   }
   std::string backend() const override { return m_backend; }
-  void makeCurrent() override {
-    if (eglGetCurrentContext() != m_context) eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, m_context);
-  }
+  std::string load() { return loadEntryPoints(eglProc); }
 
 private:
+  static gl::ProcAddress eglProc(const char* name) {
+    return reinterpret_cast<gl::ProcAddress>(eglGetProcAddress(name));
+  }
+  bool bind() override {
+    return eglGetCurrentContext() == m_context ||
+           eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, m_context) == EGL_TRUE;
+  }
+  void unbind() override {
+    if (eglGetCurrentContext() == m_context) eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  }
+
   EGLDisplay m_display;
   EGLContext m_context;
   std::string m_backend;
 };
-
-gl::ProcAddress eglProc(const char* name) { return reinterpret_cast<gl::ProcAddress>(eglGetProcAddress(name)); }
 
 bool hasExtension(const char* list, const char* ext) {
   if (!list) return false;
@@ -111,7 +118,7 @@ std::unique_ptr<GlContext> contextOn(EGLDisplay dpy, const std::string& backend,
     return nullptr;
   }
   auto result = std::make_unique<EglContext>(dpy, ctx, backend);
-  const std::string missing = gl::loadGl(eglProc);
+  const std::string missing = result->load();
   if (!missing.empty()) {
     why = "GL entry point " + missing + " missing";
     return nullptr;

@@ -26,7 +26,7 @@ GlfwWindow::GlfwWindow(int width, int height, const std::string& title) {
     throw ContextError("no OpenGL 3.3 core window: " + g_lastError);
   }
   glfwMakeContextCurrent(m_window);
-  const std::string missing = gl::loadGl(glfwProc);
+  const std::string missing = loadEntryPoints(glfwProc);
   if (!missing.empty()) {
     glfwDestroyWindow(m_window);
     glfwTerminate();
@@ -41,6 +41,13 @@ GlfwWindow::~GlfwWindow() {
 
 void GlfwWindow::swapBuffers() { glfwSwapBuffers(m_window); }
 
-void GlfwWindow::makeCurrent() { glfwMakeContextCurrent(m_window); }
+bool GlfwWindow::bind() {
+  glfwMakeContextCurrent(m_window);
+  return glfwGetCurrentContext() == m_window;
+}
+
+void GlfwWindow::unbind() {
+  if (glfwGetCurrentContext() == m_window) glfwMakeContextCurrent(nullptr);
+}
 
 } // namespace sc::platform

@@ -18,11 +18,12 @@ public:
   GlfwWindow& operator=(const GlfwWindow&) = delete;
 
   std::string backend() const override { return "GLFW window"; }
-  void makeCurrent() override;
   GLFWwindow* window() const { return m_window; }
   void swapBuffers();
 
 private:
+  bool bind() override;
+  void unbind() override;
   GLFWwindow* m_window = nullptr;
 };
 

@@ -44,10 +44,14 @@ public:
   OsMesaContext(const OsMesaApi& api, OSMesaContext ctx) : m_api(api), m_ctx(ctx) {}
   ~OsMesaContext() override { m_api.destroyContext(m_ctx); }
   std::string backend() const override { return "OSMesa"; }
-  void makeCurrent() override { m_api.makeCurrent(m_ctx, buffer(), GL_UNSIGNED_BYTE, 1, 1); }
   void* buffer() { return m_pixel.data(); }
+  std::string load();
 
 private:
+  bool bind() override { return m_api.makeCurrent(m_ctx, buffer(), GL_UNSIGNED_BYTE, 1, 1) == GL_TRUE; }
+  // OSMesaMakeCurrent(NULL, NULL, ...) leaves the thread with no current context.
+  void unbind() override { m_api.makeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0); }
+
   const OsMesaApi& m_api;
   OSMesaContext m_ctx;
   std::array<unsigned char, 4> m_pixel{};
@@ -57,6 +61,8 @@ gl::ProcAddress osmesaProc(const char* name) {
   std::string ignored;
   return reinterpret_cast<gl::ProcAddress>(osmesa(ignored)->getProcAddress(name));
 }
+
+std::string OsMesaContext::load() { return loadEntryPoints(osmesaProc); }
 
 } // namespace
 
@@ -84,7 +90,7 @@ std::unique_ptr<GlContext> createOsMesaContext(std::string& why) {
     why = "OSMesaMakeCurrent failed";
     return nullptr;
   }
-  const std::string missing = gl::loadGl(osmesaProc);
+  const std::string missing = ctx->load();
   if (!missing.empty()) {
     why = "GL entry point " + missing + " missing";
     return nullptr;

@@ -16,10 +16,12 @@
 #include <pybind11/stl.h>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -98,8 +100,12 @@ struct PyScene {
     if (!compiled || compiledFor != k) {
       // The first surface's formula error as the FormulaError itself (its column) for Python;
       // then all surfaces as app::compileScene does (a later surface's error: ValueError).
-      translated([&] { return expr::compileFormula(scene.formula, scene.parameterValues()); }, scene.formula);
-      compiled = std::make_shared<app::CompiledScene>(translated([&] { return app::compileScene(scene); }));
+      // The batch budget: no one types here, and a formula's exact degree may take a second.
+      translated(
+          [&] { return expr::compileFormula(scene.formula, scene.parameterValues(), expr::kBatchExpansionBudget); },
+          scene.formula);
+      compiled = std::make_shared<app::CompiledScene>(
+          translated([&] { return app::compileScene(scene, false, expr::kBatchExpansionBudget); }));
       compiledFor = k;
     }
     return *compiled;
@@ -148,7 +154,18 @@ py::dict parameters(const Scene& s) {
   return d;
 }
 
+// Only names the scene has (Scene::parameterNames): a typo is a ValueError naming the valid
+// ones, not a parameter saved into the scene and never used.
 void setParameters(PyScene& s, const std::map<std::string, double>& values) {
+  for (const auto& [name, value] : values) {
+    translated([&] {
+      app::checkParameterName(s.scene, name, "params[" + py::repr(py::str(name)).cast<std::string>() + "]");
+      return 0;
+    });
+    if (!std::isfinite(value))
+      throw py::value_error("params[" + py::repr(py::str(name)).cast<std::string>() + "] = " + std::to_string(value) +
+                            ": give a finite number");
+  }
   for (const auto& [name, value] : values) s.scene.setParameter(name, value);
 }
 
@@ -182,8 +199,11 @@ public:
 
   // (color, depth, position, normal): the last three None unless surface.
   py::tuple render(PyScene& s, int width, int height, int aa, bool surface) {
-    const app::CompiledScene& compiled = s.compile();
-    RenderRequest req = app::sceneRequest(s.scene, compiled, width, height);
+    // Its own reference: another thread may recompile the scene (a new parameter value) while
+    // this one renders without the GIL.
+    s.compile();
+    const std::shared_ptr<app::CompiledScene> compiled = s.compiled;
+    RenderRequest req = app::sceneRequest(s.scene, *compiled, width, height);
     req.supersampling = aa;
     req.surfaceBuffers = surface;
     RenderResult result;
@@ -191,6 +211,9 @@ public:
     {
       py::gil_scoped_release release; // other Python threads run while this one renders
       try {
+        // One render at a time on a renderer (its GL context, its buffers): a second thread's
+        // call waits here, without the GIL, and then draws its own image.
+        const std::lock_guard<std::mutex> lock(m_mutex);
         result = m_session->render(req);
       } catch (...) {
         error = std::current_exception(); // turned into a Python exception with the GIL held
@@ -207,6 +230,7 @@ public:
 
 private:
   std::unique_ptr<app::RenderSession> m_session;
+  std::mutex m_mutex;
 };
 
 // PNG (or any format the CLI writes) of an H x W x 4 uint8 array, with the scene's metadata.

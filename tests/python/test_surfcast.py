@@ -243,7 +243,7 @@ def test_turntable_and_animate_yield_frames(gpu):
 
 def test_write_png_records_the_scene_for_render_from(tmp_path, gpu):
     s = surfcast.Scene.gallery("kummer-quartic")
-    s.params["mu"] = 1.5 if "mu" in s.params else 0
+    s.params["a"] = 0.6  # not its default: --from must take it from the metadata
     image = gpu.render(s, size=SIZE)
     path = tmp_path / "k.png"
     surfcast.write_png(path, image, scene=s)
@@ -352,6 +352,86 @@ def test_two_renderers_in_one_thread_and_in_two(gpu):
     for t in threads:
         t.join()
     assert all(np.array_equal(results[k], a) for k in range(2))
+
+
+def test_one_renderer_from_other_threads_one_call_at_a_time(gpu):
+    # Issue 36: from a second thread the GPU renderer returned an all-zero image (its EGL
+    # context was current in the first thread).
+    import threading
+    s = surfcast.Scene.gallery("torus")
+    a = gpu.render(s, size=SIZE)
+    assert a[..., 3].max() == 255  # the torus is drawn
+    for renderer in (gpu, surfcast.Renderer(backend="cpu")):
+        want = renderer.render(s, size=SIZE)
+        got = []
+        for _ in range(3):
+            t = threading.Thread(target=lambda: got.append(renderer.render(s, size=SIZE)))
+            t.start()
+            t.join()
+        assert len(got) == 3 and all(np.array_equal(g, want) for g in got)
+        assert np.array_equal(renderer.render(s, size=SIZE), want)  # and back in this thread
+
+
+def test_one_renderer_from_two_threads_at_once_is_serialised(gpu):
+    # Issue 36: two threads on one renderer at once gave NoContextError and wrong frames (GPU),
+    # or 5 wrong frames of 30 (CPU). Each thread renders its own parameter value.
+    import threading
+    for renderer in (gpu, surfcast.Renderer(backend="cpu")):
+        scenes = [surfcast.Scene.gallery("torus") for _ in range(2)]
+        scenes[1].params["r"] = 0.25
+        want = [renderer.render(sc, size=SIZE) for sc in scenes]
+        assert not np.array_equal(want[0], want[1])
+        got, errors = {0: [], 1: []}, []
+
+        def work(k):
+            try:
+                for _ in range(8):
+                    got[k].append(renderer.render(scenes[k], size=SIZE))
+            except Exception as e:  # noqa: BLE001 -- any error fails the test below
+                errors.append(e)
+
+        threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        assert errors == []
+        for k in range(2):
+            assert len(got[k]) == 8 and all(np.array_equal(g, want[k]) for g in got[k])
+
+
+def test_osmesa_and_egl_renderers_side_by_side_die_in_any_order():
+    # Issue 36: creating and deleting an OSMesa renderer broke a live EGL renderer ("column-pass
+    # framebuffer is incomplete" at its next new size): the GL entry points were the last
+    # context's.
+    s = surfcast.Scene.gallery("barth-sextic")
+    egl = surfcast.Renderer(gl="egl")
+    a = egl.render(s, size=SIZE)
+    osm = surfcast.Renderer(gl="osmesa")
+    b = osm.render(s, size=SIZE)
+    assert np.array_equal(egl.render(s, size=(40, 24)), surfcast.Renderer(gl="egl").render(s, size=(40, 24)))
+    del osm
+    assert np.array_equal(egl.render(s, size=(48, 40)), egl.render(s, size=(48, 40)))
+    assert np.array_equal(egl.render(s, size=SIZE), a)
+    osm = surfcast.Renderer(gl="osmesa")
+    del egl
+    assert np.array_equal(osm.render(s, size=SIZE), b)
+    assert np.abs(a.astype(int) - b.astype(int)).max() <= 1  # the same picture through both
+
+
+def test_unknown_or_bad_parameter_names_are_value_errors():
+    s = surfcast.Scene.gallery("torus")
+    for name in ("zzz", "", "x", "RR"):
+        with pytest.raises(ValueError, match="has no parameter"):
+            s.params[name] = 1.0
+        with pytest.raises(ValueError, match="has no parameter"):
+            s.params = {name: 1.0}
+    with pytest.raises(ValueError, match="finite"):
+        s.params["r"] = float("nan")
+    assert sorted(s.params) == ["R", "r"]
+    assert surfcast.Scene(formula="x^2+y^2+z^2-a", params={"a": 2}).params["a"] == 2
+    with pytest.raises(ValueError, match="has no parameter"):
+        surfcast.Scene(formula="x^2+y^2+z^2-a", params={"b": 2})
 
 
 def test_memory_stays_flat_over_200_frames(gpu):

@@ -1,6 +1,7 @@
 #include "core/expr/expand.h"
 
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 namespace sc::expr {
@@ -14,20 +15,27 @@ public:
 
   Expansion constant(double v) {
     Expansion e;
-    if (v != 0.0) e[monomialKey(0, 0, 0)] = {v, std::fabs(v)};
+    if (v != 0.0) e[monomialKey(0, 0, 0)] = {v, std::fabs(v), true};
     return e;
   }
 
   Expansion variable(int which) {
     Expansion e;
-    e[monomialKey(which == 0, which == 1, which == 2)] = {1.0, 1.0};
+    e[monomialKey(which == 0, which == 1, which == 2)] = {1.0, 1.0, true};
     return e;
   }
 
-  static Expansion scaled(Expansion a, double s) {
+  static Expansion negated(Expansion a) {
+    for (auto& [k, m] : a) m.coefficient = -m.coefficient;
+    return a;
+  }
+
+  static Expansion divided(Expansion a, double d) {
     for (auto& [k, m] : a) {
-      m.coefficient *= s;
-      m.magnitude *= std::fabs(s);
+      const double q = m.coefficient / d;
+      m.exact = m.exact && std::fma(q, d, -m.coefficient) == 0.0;
+      m.coefficient = q;
+      m.magnitude /= std::fabs(d);
     }
     return a;
   }
@@ -35,9 +43,10 @@ public:
   static Expansion sum(Expansion a, const Expansion& b, double sign) {
     for (const auto& [k, m] : b) {
       Monomial& t = a[k];
-      t.coefficient += sign * m.coefficient;
+      add(t, sign * m.coefficient, m.exact);
       t.magnitude += m.magnitude;
     }
+    dropZeros(a);
     return a;
   }
 
@@ -50,9 +59,11 @@ public:
       for (const auto& [kb, mb] : b) {
         // Exponents per variable stay below 1024 (checked by the caller's degree bound).
         Monomial& t = r[ka + kb];
-        t.coefficient += ma.coefficient * mb.coefficient;
+        const double p = ma.coefficient * mb.coefficient;
+        add(t, p, ma.exact && mb.exact && std::fma(ma.coefficient, mb.coefficient, -p) == 0.0);
         t.magnitude += ma.magnitude * mb.magnitude;
       }
+    dropZeros(r);
     return r;
   }
 
@@ -69,6 +80,19 @@ public:
   }
 
 private:
+  // t.coefficient += v, exact where both were and the sum's rounding error (TwoSum) is 0.
+  static void add(Monomial& t, double v, bool exact) {
+    const double s = t.coefficient + v, vv = s - t.coefficient;
+    const double error = (t.coefficient - (s - vv)) + (v - vv);
+    t.exact = t.exact && exact && error == 0.0;
+    t.coefficient = s;
+  }
+  // True zeros (exact and 0) are no terms at all.
+  static void dropZeros(Expansion& e) {
+    for (auto it = e.begin(); it != e.end();)
+      it = it->second.exact && it->second.coefficient == 0.0 ? e.erase(it) : std::next(it);
+  }
+
   std::int64_t m_budget;
 };
 
@@ -98,12 +122,12 @@ std::vector<std::int64_t> degreeBounds(const Tree& t) {
 
 } // namespace
 
-ExpansionResult expandDegree(const Tree& t) {
+ExpansionResult expandDegree(const Tree& t, std::int64_t budget) {
   ExpansionResult result;
   const std::vector<std::int64_t> bounds = degreeBounds(t);
   if (t.root < 0 || bounds[static_cast<std::size_t>(t.root)] > 1023) return result;
 
-  Expander ex(kExpansionBudget);
+  Expander ex(budget);
   std::vector<Expansion> v(t.nodes.size());
   // Each node is an operand exactly once, so its expansion is moved into its parent.
   const auto take = [&](std::int32_t i) { return std::move(v[static_cast<std::size_t>(i)]); };
@@ -113,7 +137,7 @@ ExpansionResult expandDegree(const Tree& t) {
       switch (n.kind) {
       case NodeKind::Number: v[i] = ex.constant(n.value); break;
       case NodeKind::Variable: v[i] = ex.variable(n.variable); break;
-      case NodeKind::Negate: v[i] = Expander::scaled(take(n.lhs), -1.0); break;
+      case NodeKind::Negate: v[i] = Expander::negated(take(n.lhs)); break;
       case NodeKind::Add: v[i] = Expander::sum(take(n.lhs), take(n.rhs), 1.0); break;
       case NodeKind::Sub: v[i] = Expander::sum(take(n.lhs), take(n.rhs), -1.0); break;
       case NodeKind::Mul: {
@@ -123,7 +147,7 @@ ExpansionResult expandDegree(const Tree& t) {
       }
       case NodeKind::Div: {
         const double divisor = t.nodes[static_cast<std::size_t>(n.rhs)].value;
-        v[i] = Expander::scaled(take(n.lhs), 1.0 / divisor);
+        v[i] = Expander::divided(take(n.lhs), divisor);
         break;
       }
       case NodeKind::Pow: {
@@ -142,10 +166,11 @@ ExpansionResult expandDegree(const Tree& t) {
   double largest = 0.0;
   for (const auto& [k, m] : root) largest = std::max(largest, m.magnitude);
   for (const auto& [k, m] : root) {
-    // A coefficient is zero when it is within rounding of its own magnitude, or negligible
-    // next to the largest term (1e-15 relative can never change a rendered pixel).
+    // An exact coefficient is a term (the zeros were dropped). An inexact one is zero when it
+    // is within rounding of its own magnitude, or negligible next to the largest term (1e-15
+    // relative can never change a rendered pixel).
     const double tol = std::max(kCancelTolerance * m.magnitude, 1e-15 * largest);
-    if (std::fabs(m.coefficient) <= tol) continue;
+    if (!m.exact && std::fabs(m.coefficient) <= tol) continue;
     result.terms.emplace(k, m);
     result.degree = std::max(result.degree, monomialDegree(k));
   }

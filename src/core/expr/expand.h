@@ -4,7 +4,13 @@
 // expanded coefficients. Each coefficient c carries a magnitude m computed by the same
 // operations on |.| (no cancellation possible); the rounding error of c is at most a small
 // multiple of eps * m, so a coefficient with |c| <= kCancelTolerance * m is a cancellation
-// and counts as zero. The expansion is used for the degree (and tests) only: evaluation
+// and counts as zero. But first, exactness: a coefficient every operation of which was exact
+// (error-free transformations: the product's and the sum's rounding error is 0, as for the
+// integers of most formulas) is zero exactly when it is 0, and a true zero is dropped at once,
+// so that it adds no magnitude to the products it would enter. Why: in
+// ((x+y+z+1)^40-(x+y+z)^40)*((x+y)^40-(y+x)^40+1) the cancelled terms of the second factor kept
+// magnitudes ~1e11, which made the product's x^39 (coefficient 40) look like rounding: degree
+// 38 was taken for 39, and the picture was empty. The expansion is used for the degree (and tests) only: evaluation
 // always runs the formula as written (tape.h).
 #pragma once
 
@@ -21,10 +27,16 @@ inline constexpr double kCancelTolerance = 1e-11;
 // about 3 million. Each product is a hash-map update (~35 ns, ~10x that under AddressSanitizer),
 // so the budget keeps a hopeless expansion under 0.2 s while the user types.
 inline constexpr std::int64_t kExpansionBudget = 4'000'000;
+// The budget where no one is typing (a render, the Python package): 16x, under 2 s. Why: a
+// formula whose bound is 80 and whose degree is 40, such as ((x+y+z+1)^40-(x+y+z)^40)*
+// ((x+y)^40-(y+x)^40+1), needs ~5 million products; with the viewer's budget its bound was
+// its degree and it was refused.
+inline constexpr std::int64_t kBatchExpansionBudget = 64'000'000;
 
 struct Monomial {
   double coefficient = 0.0;
   double magnitude = 0.0;
+  bool exact = true; // every operation that made coefficient was exact
 };
 
 // Monomial x^i y^j z^k keyed as i | j << 10 | k << 20.
@@ -45,6 +57,6 @@ struct ExpansionResult {
 };
 
 // Expands a folded tree (Number Variable Negate Add Sub Mul Div Pow only).
-ExpansionResult expandDegree(const Tree& folded);
+ExpansionResult expandDegree(const Tree& folded, std::int64_t budget = kExpansionBudget);
 
 } // namespace sc::expr

@@ -50,7 +50,8 @@ FormulaError errorUnder(const Node& n, const std::string& what) {
 
 class Binder {
 public:
-  Binder(const Tree& in, const ParameterMap& params) : m_in(in), m_params(params), m_info(in.nodes.size()) {
+  Binder(const Tree& in, const ParameterMap& params, std::int64_t budget)
+      : m_in(in), m_params(params), m_budget(budget), m_info(in.nodes.size()) {
     m_out.source = in.source;
   }
 
@@ -212,7 +213,7 @@ private:
     // Cancellation that brings a degree above twice the limit back under it is a contrived
     // formula; expanding one is costly and no help, so its bound is the answer.
     const bool worthExpanding = bound.syntacticDegree <= 2 * kMaxDegree;
-    const ExpansionResult ex = worthExpanding ? expandDegree(bound.folded) : ExpansionResult{};
+    const ExpansionResult ex = worthExpanding ? expandDegree(bound.folded, m_budget) : ExpansionResult{};
     if (ex.complete) {
       if (ex.identicallyZero)
         throw errorUnder(rootNode, "formula is identically zero: every point would be on the surface");
@@ -225,21 +226,28 @@ private:
     // Too large to expand: fall back to the bound, which is exact for most formulas.
     bound.degree = bound.syntacticDegree;
     bound.degreeExact = false;
-    if (bound.degree > kMaxDegree) throw tooHigh("degree (upper bound) ", bound.degree);
+    if (bound.degree > kMaxDegree)
+      throw errorUnder(rootNode, "degree bound " + std::to_string(bound.degree) + " exceeds Surfcast's limit of " +
+                                     std::to_string(kMaxDegree) +
+                                     " (the formula is too large to expand for its exact degree): expand or "
+                                     "simplify it, e.g. with Singular's expand");
   }
 
   const Tree& m_in;
   const ParameterMap& m_params;
+  std::int64_t m_budget;
   std::vector<Info> m_info;
   Tree m_out;
 };
 
 } // namespace
 
-BoundFormula bindFormula(const Tree& tree, const ParameterMap& params) { return Binder(tree, params).run(); }
+BoundFormula bindFormula(const Tree& tree, const ParameterMap& params, std::int64_t expansionBudget) {
+  return Binder(tree, params, expansionBudget).run();
+}
 
-BoundFormula compileFormula(std::string_view source, const ParameterMap& params) {
-  return bindFormula(parse(source), params);
+BoundFormula compileFormula(std::string_view source, const ParameterMap& params, std::int64_t expansionBudget) {
+  return bindFormula(parse(source), params, expansionBudget);
 }
 
 double evaluateTree(const Tree& t, double x, double y, double z) {

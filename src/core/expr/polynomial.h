@@ -13,6 +13,7 @@
 
 #include "core/expr/ast.h"
 #include "core/expr/error.h"
+#include "core/expr/expand.h"
 
 #include <map>
 #include <string>
@@ -41,10 +42,12 @@ struct BoundFormula {
 
 // Throws FormulaError for unbound parameters (listing all of them), non-polynomial constructs,
 // non-finite values, a constant or identically zero formula, and degrees above kMaxDegree.
-BoundFormula bindFormula(const Tree& tree, const ParameterMap& params);
+// expansionBudget: what the exact degree may cost (expand.h: the viewer's, or the batch one).
+BoundFormula bindFormula(const Tree& tree, const ParameterMap& params, std::int64_t expansionBudget = kExpansionBudget);
 
 // Parse + bind in one step.
-BoundFormula compileFormula(std::string_view source, const ParameterMap& params);
+BoundFormula compileFormula(std::string_view source, const ParameterMap& params,
+                            std::int64_t expansionBudget = kExpansionBudget);
 
 // Evaluates a folded tree directly, node by node (no tape). The test oracle uses this so that
 // it shares no evaluation code with the frustum-form path.

@@ -275,8 +275,9 @@ class Renderer:
     "osmesa". precision: "auto", "float" or "double" (GPU only). NoContextError where no GL
     context can be made, listing what was tried.
 
-    A renderer may be used from one thread at a time. Renderers in two threads each have their
-    own context.
+    A renderer may be used from any thread; two calls at once on one renderer are serialised
+    (the second waits and then draws its own image). Renderers in two threads each have their
+    own context and draw side by side.
     """
 
     def __init__(self, backend="gpu", gl="auto", precision="auto"):
