@@ -26,9 +26,10 @@ public:
   explicit RenderCommand(CLI::App& parent) {
     m_sub = parent.add_subcommand("render", "Render a surface to an image file (headless)");
     m_scene.addTo(*m_sub);
-    m_sub->add_option("-o,--output", m_output, "Output image (.png, .exr, .tif or .jpg; - for standard output, as PNG); default NAME.png in the "
-                    "current folder, NAME the scene's name as a plain file name (separators, control characters "
-                    "and a leading dot replaced by _)");
+    m_sub->add_option("-o,--output", m_output,
+                      "Output image (.png, .exr, .tif or .jpg; - for standard output, as PNG); default NAME.png in "
+                      "the current folder, NAME the scene's name as a plain file name (separators, control "
+                      "characters and a leading dot replaced by _)");
     m_choice.renderer = defaultRenderer();
     m_sub
         ->add_option("--renderer", m_choice.renderer,
@@ -212,7 +213,7 @@ private:
     if (wants("depth")) names.push_back("Z");
     if (wants("position")) names.insert(names.end(), {"P.x", "P.y", "P.z"});
     if (wants("normal")) names.insert(names.end(), {"N.x", "N.y", "N.z"});
-    if (wants("roots"), expr::kBatchExpansionBudget) {
+    if (wants("roots")) {
       for (int k = 0; k < m_scene.layers; ++k) names.push_back("Z" + std::to_string(k));
       for (int k = 0; k < m_scene.layers; ++k) names.push_back("S" + std::to_string(k));
     }
@@ -237,7 +238,7 @@ private:
           for (int a = 0; a < 3; ++a) o[k++] = static_cast<float>(sb.position[3 * i + a]);
         if (wants("normal"))
           for (int a = 0; a < 3; ++a) o[k++] = static_cast<float>(sb.normal[3 * i + a]);
-        if (!wants("roots"), expr::kBatchExpansionBudget) continue;
+        if (!wants("roots")) continue;
         const std::size_t layers = static_cast<std::size_t>(sb.layers);
         for (std::size_t l = 0; l < layers; ++l) o[k++] = static_cast<float>(sb.layerDepth[i * layers + l]);
         for (std::size_t l = 0; l < layers; ++l) o[k++] = static_cast<float>(sb.layerSurface[i * layers + l]);

@@ -230,6 +230,30 @@ def test_aovs_equal_the_cli_exr(tmp_path, gpu, cpu, name, backend):
     np.testing.assert_array_equal(channels("N.x", "N.y", "N.z"), aov["normal"])
 
 
+@pytest.mark.parametrize("backend", ["gpu", "cpu"])
+def test_cli_roots_aov_holds_every_crossing(tmp_path, backend):
+    # Two concentric spheres, translucent: the centre ray crosses the outer (surface 0), the inner
+    # (1), the inner and the outer, in that order. (The roots channels were once written as zeros
+    # and no test looked at their values.)
+    oiio = __import__("OpenImageIO") if os.environ.get("SURFCAST_TEST_ALL") == "1" else pytest.importorskip(
+        "OpenImageIO")
+    exr = tmp_path / "two.exr"
+    subprocess.run([CLI, "render", "--formula", "x^2+y^2+z^2-1", "--formula", "x^2+y^2+z^2-0.25", "--opacity", "0.5",
+                    "--layers", "4", "--aov", "roots", "--renderer", backend, "--size", "33x33", "-o", str(exr)],
+                   check=True, capture_output=True)
+    buf = oiio.ImageBuf(str(exr))
+    pixels = buf.get_pixels(oiio.FLOAT)
+    names = list(buf.spec().channelnames)
+    z = pixels[16, 16, [names.index("Z%d" % k) for k in range(4)]]
+    surface = pixels[16, 16, [names.index("S%d" % k) for k in range(4)]]
+    assert list(surface) == [0, 1, 1, 0]
+    assert np.all(np.isfinite(z)) and np.all(np.diff(z) > 0.1)
+    # Radii 1 and 0.5 about the centre: the crossings are symmetric about the middle one.
+    assert abs((z[0] + z[3]) - (z[1] + z[2])) < 1e-3 and abs((z[3] - z[0]) - 2 * (z[2] - z[1])) < 1e-2
+    corner = pixels[0, 0, [names.index("Z%d" % k) for k in range(4)]]
+    assert np.all(np.isnan(corner))  # a miss: no crossing
+
+
 def test_turntable_and_animate_yield_frames(gpu):
     s = surfcast.Scene.gallery("barth-sextic")
     frames = list(gpu.turntable(s, 4, size=(32, 32)))
