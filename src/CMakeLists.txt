@@ -21,6 +21,7 @@ add_library(surfcast_core STATIC
   core/pick.cpp
   core/shading.cpp
   core/scene.cpp
+  core/scene_parameters.cpp
   core/image_compare.cpp
   core/jsurf.cpp
 )

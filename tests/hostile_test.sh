@@ -112,6 +112,13 @@ for option in "--frames 0-1" "--count 3" "--overwrite"; do
     "${s[@]}" -o seq.png
 done
 check "no image for any of them" test ! -e empty.png -a ! -e seq.png -a ! -e anim_0000.png
+# A scene file declaring a parameter its formula does not use: refused where it is declared.
+printf 'formula = "x^2+y^2+z^2-a"\n[parameters]\na = 1\nzz = 2\n' >unused.toml
+expect 2 "unused.toml:4: parameter zz is not in the formula (its parameters: a): remove it" render --scene unused.toml \
+  -o unused.png
+printf 'surface_equation=x^2+y^2+z^2-a\nsurface_parameter_a=1\nsurface_parameter_b=2\n' >unused.jsurf
+expect 2 "unused.jsurf:3: parameter b is not in the formula (its parameters: a)" render --scene unused.jsurf -o unused.png
+check "no image from either" test ! -e unused.png
 # --from: junk in the recorded settings is refused, not replaced by defaults.
 "$sc" render sphere "${s[@]}" -o recorded.png >/dev/null 2>&1
 retext() { # IN OUT KEY VALUE: the PNG with tEXt KEY's value replaced
@@ -152,7 +159,8 @@ check "no image from a bad .jsurf" test ! -e j2.png
 # Memory: a render over the limit is refused before it allocates, with its estimate; bad_alloc
 # past the estimate (a tight ulimit -v) is a clear exit 2, not "internal error".
 big=(kummer-translucent --size 8192x8192 --aov depth,position,normal,roots --layers 16 -o big.exr)
-expect 2 "this render needs about 55.1 GiB (8192x8192, --aa 1, --layers 16, 43 channels), over the limit of" \
+# (55.1 GiB where the GPU may draw it, 43.3 on the CPU alone: a build without GL.)
+expect 2 "(8192x8192, --aa 1, --layers 16, 43 channels), over the limit of 16.0 GiB (--memory-limit)" \
   render "${big[@]}" --memory-limit 16
 expect 2 "over the limit of 0.5 GiB (--memory-limit): choose a smaller --size" render sphere --size 4096x4096 \
   --memory-limit 0.5 -o big.png
@@ -222,7 +230,7 @@ cases=(
   "diff a.png b.exr"
   "diff a.png a.png -o b.exr"
   "list --nonsense"
-  "bench --surfaces nonsense"
+  "bench --stage cpu --surfaces nonsense"
 )
 for c in "${cases[@]}"; do
   # shellcheck disable=SC2086

@@ -100,6 +100,13 @@ public:
   }
 
   int run() override {
+    // Every name and degree checked before anything is measured (a typo is not found after a
+    // minute of sweeping the degrees).
+    std::vector<Scene> surfaces;
+    for (const std::string& name : m_surfaces) surfaces.push_back(loadGallerySurface(name));
+    const std::vector<int> degrees = parseList(m_degrees);
+    for (int d : degrees)
+      if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--degrees: each degree must be 1..40"};
     if (m_stage == "gpu") {
       GpuBenchOptions o;
       o.gl = m_gl;
@@ -126,14 +133,11 @@ public:
     std::printf("# surfcast bench --stage cpu: %u hardware threads; times in ms; F = %s, CPU stage median of %d\n",
                 std::max(1u, std::thread::hardware_concurrency()), "formula at (d+1)^3 nodes", m_repeat);
     header("degree");
-    for (int d : parseList(m_degrees)) {
-      if (d < 1 || d > expr::kMaxDegree) throw UserError{kExitBadInput, "--degrees: each degree must be 1..40"};
-      measure(std::to_string(d), compactTestScene(d));
-    }
-    if (!m_surfaces.empty()) {
+    for (int d : degrees) measure(std::to_string(d), compactTestScene(d));
+    if (!surfaces.empty()) {
       std::printf("\n");
       header("surface");
-      for (const std::string& name : m_surfaces) measure(name, loadGallerySurface(name));
+      for (std::size_t i = 0; i < surfaces.size(); ++i) measure(m_surfaces[i], surfaces[i]);
     }
     return kExitOk;
   }

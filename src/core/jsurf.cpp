@@ -314,6 +314,7 @@ Scene parseJsurf(const std::string& text, const std::string& fileName, std::vect
   readMaterial(r, "back", s.shading.back);
   readLights(r, s);
   if (r.has("background_color")) s.shading.background = glm::dvec4(r.colour("background_color"), 1.0);
+  checkDeclaredParameters(s, fileName, [&](const std::string& name) { return r.line("surface_parameter_" + name); });
   unsupported = r.unused();
   return s;
 }

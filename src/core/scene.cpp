@@ -1,13 +1,11 @@
 #include "core/scene.h"
 
-#include "core/expr/parser.h"
-#include "core/expr/polynomial.h"
-
 #include <toml++/toml.h>
 
 #include <algorithm>
 #include <fstream>
 #include <initializer_list>
+#include <map>
 #include <sstream>
 #include <string_view>
 
@@ -65,21 +63,6 @@ void setIn(std::vector<ParameterRange>& parameters, const std::string& parameter
 
 } // namespace
 
-std::vector<std::string> Scene::parameterNames() const {
-  std::vector<std::string> names;
-  for (int i = 0; i < surfaceCount(); ++i) {
-    for (const ParameterRange& p : parametersOf(i)) names.push_back(p.name);
-    try {
-      const std::vector<std::string> free = expr::parameterNames(expr::parse(surface(i).formula));
-      names.insert(names.end(), free.begin(), free.end());
-    } catch (const expr::FormulaError&) {
-    }
-  }
-  std::sort(names.begin(), names.end());
-  names.erase(std::unique(names.begin(), names.end()), names.end());
-  return names;
-}
-
 void Scene::setParameter(const std::string& parameter, double value) {
   setIn(parameters, parameter, value);
   for (SceneSurface& s : moreSurfaces) setIn(s.parameters, parameter, value);
@@ -93,6 +76,12 @@ public:
 
   int line(const toml::node& n) const { return static_cast<int>(n.source().begin.line); }
   std::string where(const toml::node& n) const { return m_file + ":" + std::to_string(line(n)); }
+  // Where each parameter was declared (the first time), for checkDeclaredParameters.
+  void declared(const std::string& name, int at) const { m_declared.emplace(name, at); }
+  int declaredLine(const std::string& name) const {
+    const auto it = m_declared.find(name);
+    return it == m_declared.end() ? 1 : it->second;
+  }
   [[noreturn]] void fail(const toml::node& n, const std::string& what) const {
     throw SceneError(m_file, line(n), what);
   }
@@ -141,12 +130,14 @@ public:
 
 private:
   std::string m_file;
+  mutable std::map<std::string, int> m_declared;
 };
 
 void readParameters(const Reader& r, const toml::table& t, std::vector<ParameterRange>& into) {
   for (auto&& [key, node] : t) {
     ParameterRange p;
     p.name = std::string(key.str());
+    r.declared(p.name, r.line(node));
     if (node.is_number()) {
       p.value = r.number(node, "parameter " + p.name);
       p.min = std::min(0.0, p.value);
@@ -323,6 +314,7 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
     if (!n->is_boolean()) r.fail(*n, "intersection_lines must be true or false");
     s.intersectionLines = n->as_boolean()->get();
   }
+  checkDeclaredParameters(s, fileName, [&](const std::string& name) { return r.declaredLine(name); });
   return s;
 }
 

@@ -6,6 +6,7 @@
 #include "core/expr/polynomial.h"
 #include "core/shading.h"
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -59,6 +60,8 @@ struct Scene {
   // its formulas (x, y, z, constants and functions aside), sorted, once each. A formula that does
   // not parse adds none (its error comes when it is compiled).
   std::vector<std::string> parameterNames() const;
+  // The free names of its formulas alone, sorted, once each (parameterNames without the declared).
+  std::vector<std::string> formulaParameterNames() const;
   // Sets (or adds) a parameter value, keeping its range, in every surface.
   void setParameter(const std::string& name, double value);
   Camera effectiveCamera() const { return camera ? *camera : defaultCamera(clip); }
@@ -91,6 +94,10 @@ public:
   SceneError(const std::string& file, int line, const std::string& what)
       : std::runtime_error(file + ":" + std::to_string(line) + ": " + what) {}
 };
+
+// Throws SceneError where scene declares a parameter none of its formulas uses (a typo, or a
+// value that would be saved and never drawn); line(name) gives the declaration's line.
+void checkDeclaredParameters(const Scene& scene, const std::string& file, const std::function<int(const std::string&)>& line);
 
 // Throws SceneError (syntax errors, unknown keys, wrong types: with file:line) or
 // std::ios_base::failure when the file cannot be read.

@@ -5,6 +5,7 @@
 // errors to the package's exceptions.
 #include "app/exit_codes.h"
 #include "app/gallery.h"
+#include "app/memory_limit.h"
 #include "app/render_session.h"
 #include "app/scene_options.h"
 #include "core/expr/error.h"
@@ -195,6 +196,7 @@ public:
     choice.gl = gl;
     choice.precision = precision;
     m_session = translated([&] { return std::make_unique<app::RenderSession>(choice); });
+    m_gpu = backend != "cpu";
   }
 
   // (color, depth, position, normal): the last three None unless surface.
@@ -206,6 +208,12 @@ public:
     RenderRequest req = app::sceneRequest(s.scene, *compiled, width, height);
     req.supersampling = aa;
     req.surfaceBuffers = surface;
+    try {
+      app::checkMemory(req, m_gpu, surface ? 11 : 4, 0.0); // RGBA, depth, position, normal
+    } catch (const app::UserError& e) {
+      PyErr_SetString(PyExc_MemoryError, e.message.c_str());
+      throw py::error_already_set();
+    }
     RenderResult result;
     std::exception_ptr error;
     {
@@ -230,6 +238,7 @@ public:
 
 private:
   std::unique_ptr<app::RenderSession> m_session;
+  bool m_gpu = true; // whether it may draw on the GPU (the larger targets: memory_estimate.h)
   std::mutex m_mutex;
 };
 

@@ -458,6 +458,13 @@ def test_unknown_or_bad_parameter_names_are_value_errors():
         surfcast.Scene(formula="x^2+y^2+z^2-a", params={"b": 2})
 
 
+def test_a_render_too_big_for_memory_is_refused_before_it_allocates(cpu):
+    # Issue 36: the estimate against 3/4 of physical memory (or ulimit -v, or the container's).
+    s = surfcast.Scene.gallery("sphere")
+    with pytest.raises(MemoryError, match="this render needs about .* over the limit"):
+        cpu.render(s, size=(16384, 16384), aa=8)
+
+
 def test_memory_stays_flat_over_200_frames(gpu):
     s = surfcast.Scene.gallery("barth-sextic")
 
