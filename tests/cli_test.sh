@@ -5,26 +5,9 @@ set -u
 sc=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-
-# expect CODE "stderr substring" ARGS... : runs surfcast ARGS, checks exit code and message.
-expect() {
-  local code=$1 says=$2; shift 2
-  "$sc" "$@" >"$tmp/out" 2>"$tmp/err"
-  local rc=$?
-  if [ "$rc" -eq "$code" ] && grep -qF -- "$says" "$tmp/err" "$tmp/out"; then
-    pass=$((pass + 1))
-  else
-    fail=$((fail + 1))
-    echo "FAIL: surfcast $* -> exit $rc (want $code), stderr: $(cat "$tmp/err")" >&2
-  fi
-}
-
-# check NAME CONDITION...: a plain assertion.
-check() {
-  local name=$1; shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name" >&2; fi
-}
+support=$(cd "$(dirname "$0")/support" && pwd)
+source "$support/check.sh"
+source "$support/expect.sh"
 
 # Success: the default surface and a typed formula, PNG and EXR.
 expect 0 "$tmp/barth.png" render barth-sextic --size 64x48 -o "$tmp/barth.png"
@@ -225,5 +208,4 @@ SURFCAST_PLUGIN_DIR=$(dirname "$sc_real") expect 0 "$tmp/alone.exr" render spher
 sc=$sc_real
 unset SURFCAST_ASSETS
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -7,28 +7,13 @@
 # Usage: hostile_test.sh PATH/TO/surfcast
 set -u
 sc=$1
+support=$(cd "$(dirname "$0")/support" && pwd)
+source "$support/check.sh"
+source "$support/expect.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 1
-pass=0 fail=0
 s=(--size 16x16)
-
-# expect CODE "message substring" ARGS...: exit code and message (stderr or stdout).
-expect() {
-  local code=$1 says=$2; shift 2
-  "$sc" "$@" >"$tmp/out" 2>"$tmp/err"
-  local rc=$?
-  if [ "$rc" -eq "$code" ] && grep -qF -- "$says" "$tmp/err" "$tmp/out"; then
-    pass=$((pass + 1))
-  else
-    fail=$((fail + 1))
-    echo "FAIL: surfcast $* -> exit $rc (want $code), stderr: $(head -c 400 "$tmp/err")" >&2
-  fi
-}
-check() {
-  local name=$1; shift
-  if "$@"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $name" >&2; fi
-}
 is_png() { [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]; }
 
 # 1. Output paths. A FIFO is written through (a reader gets the PNG), a character device too
@@ -252,5 +237,4 @@ for c in "${cases[@]}"; do
 done
 cd .. || exit 1
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -14,8 +14,9 @@ namespace sc::app {
 namespace {
 
 // A message as readable text: control characters (a NUL, an escape, a carriage return from a
-// formula or a file) are written as \xHH, all but the newline (a formula error's caret line), and an input echoed at length (a 10 MB formula) is cut
-// in its middle with "…" so that what is wrong (the start) and what to do (the end) both show.
+// formula or a file) are written as \xHH, all but the newline (a formula error's caret line);
+// an input echoed at length (a 10 MB formula) is cut in its middle with "…", so that what is
+// wrong (the start) and what to do (the end) both show.
 std::string printable(const std::string& message) {
   constexpr std::size_t kHead = 300, kTail = 200;
   const std::string text = message.size() > kHead + kTail + 100

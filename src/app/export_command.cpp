@@ -84,7 +84,8 @@ public:
     const Scene scene = m_scene.resolve();
     int width = 0, height = 0;
     m_scene.imageSize(width, height);
-    const CompiledScene compiled = compileScene(scene, false, expr::kBatchExpansionBudget); // refused in every format
+    // A bad formula is refused in every format.
+    const CompiledScene compiled = compileScene(scene, false, expr::kBatchExpansionBudget);
     // SURFER and jsurf draw one opaque surface; the surf and POV-Ray exports write one too.
     if (scene.layered())
       throw UserError{kExitBadInput, "export --format " + m_format + ": scene '" + scene.name + "' has " +

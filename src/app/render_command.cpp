@@ -96,8 +96,7 @@ public:
     if (!m_scene.from.empty() && !m_aaGiven) m_aa = m_scene.recordedAntialiasing(m_aa);
     if (!m_scene.from.empty()) m_scene.applyRecordedLayers();
     if (!m_sequence.active()) {
-      // A bad formula fails before GL.
-      const CompiledScene compiled = compileScene(scene, wants("roots"), expr::kBatchExpansionBudget);
+      const CompiledScene compiled = compile(scene); // a bad formula fails before GL
       checkMemoryFor(scene, compiled, width, height);
       RenderSession session(m_choice);
       renderOne(session, scene, compiled, width, height, output);
@@ -113,8 +112,7 @@ private:
   int renderSequence(const Scene& scene, int width, int height, const std::string& output) {
     const FrameSequence seq(m_sequence, output);
     if (!seq.parameter().empty()) checkParameterName(scene, seq.parameter(), "--animate '" + m_sequence.animate + "'");
-    std::optional<CompiledScene> first =
-        compileScene(seq.frameScene(scene, seq.first()), wants("roots"), expr::kBatchExpansionBudget); // before GL
+    std::optional<CompiledScene> first = compile(seq.frameScene(scene, seq.first())); // fails before GL
     checkMemoryFor(scene, *first, width, height);
     m_choice.frames = seq.last() - seq.first() + 1;
     RenderSession session(m_choice);
@@ -127,9 +125,7 @@ private:
         ++skipped;
       } else {
         const Scene frame = seq.frameScene(scene, f);
-        const CompiledScene compiled =
-            f == seq.first() && first ? std::move(*first)
-                                      : compileScene(frame, wants("roots"), expr::kBatchExpansionBudget);
+        const CompiledScene compiled = f == seq.first() && first ? std::move(*first) : compile(frame);
         renderOne(session, frame, compiled, width, height, path, seq.last() > seq.first());
         ++rendered;
       }
@@ -141,25 +137,33 @@ private:
     return kExitOk;
   }
 
-  // Before any GL context or buffer: the render's estimate against the memory limit.
-  void checkMemoryFor(const Scene& scene, const CompiledScene& compiled, int width, int height) const {
-    RenderRequest req = sceneRequest(scene, compiled, width, height);
-    req.supersampling = m_aa;
-    req.surfaceBuffers = !m_aov.empty();
-    req.layers = m_scene.layers;
-    req.rootLayers = wants("roots");
-    checkMemory(req, m_choice.renderer != "cpu", static_cast<int>(channelNames().size()), m_memoryLimit);
+  // The scene's formulas for this command: every crossing where the roots AOV is asked for, and
+  // the exact degree at the batch budget (no one is typing).
+  CompiledScene compile(const Scene& scene) const {
+    return compileScene(scene, wants("roots"), expr::kBatchExpansionBudget);
   }
 
-  void renderOne(RenderSession& session, const Scene& scene, const CompiledScene& compiled, int width, int height,
-                 const std::string& output, bool frameOfSequence = false) {
+  // What renderOne asks the renderer for (and what the memory estimate is taken of).
+  RenderRequest requestFor(const Scene& scene, const CompiledScene& compiled, int width, int height) const {
     RenderRequest req = sceneRequest(scene, compiled, width, height);
-    req.frameOfSequence = frameOfSequence;
     req.supersampling = m_aa;
     req.threads = m_threads;
     req.surfaceBuffers = !m_aov.empty();
     req.layers = m_scene.layers;
     req.rootLayers = wants("roots");
+    return req;
+  }
+
+  // Before any GL context or buffer: the render's estimate against the memory limit.
+  void checkMemoryFor(const Scene& scene, const CompiledScene& compiled, int width, int height) const {
+    checkMemory(requestFor(scene, compiled, width, height), m_choice.renderer != "cpu",
+                static_cast<int>(channelNames().size()), m_memoryLimit);
+  }
+
+  void renderOne(RenderSession& session, const Scene& scene, const CompiledScene& compiled, int width, int height,
+                 const std::string& output, bool frameOfSequence = false) {
+    RenderRequest req = requestFor(scene, compiled, width, height);
+    req.frameOfSequence = frameOfSequence;
     const RenderResult result = session.render(req);
     io::Metadata metadata = renderMetadata(scene, compiled.degree, width, height, m_aa, session.used(), m_scene.layers);
     if (!session.autoChoice().empty()) metadata.emplace_back("surfcast:renderer-choice", session.autoChoice());

@@ -268,7 +268,8 @@ expr::BoundFormula compileSurface(const Scene& scene, int i, std::int64_t budget
     return expr::compileFormula(s.formula, s.parameterValues(), budget);
   } catch (const expr::FormulaError& e) {
     const std::string origin = scene.formulaOrigin(i);
-    throw UserError{kExitBadInput, (origin.empty() ? "" : origin + ": ") + surfaceLabel(scene, i) + e.describe(s.formula)};
+    throw UserError{kExitBadInput,
+                    (origin.empty() ? "" : origin + ": ") + surfaceLabel(scene, i) + e.describe(s.formula)};
   }
 }
 

@@ -163,9 +163,11 @@ private:
   std::set<std::string> m_used;
 };
 
+// The upper end of an intensity's range: none.
+constexpr double kAny = std::numeric_limits<double>::infinity();
+
 void readMaterial(Reader& r, const std::string& side, Material& m) {
   const std::string p = side + "_material_";
-  constexpr double kAny = std::numeric_limits<double>::infinity();
   if (r.has(p + "color")) m.color = r.colour(p + "color");
   if (r.has(p + "ambient_intensity")) m.ambient = r.number(p + "ambient_intensity", 0.0, kAny);
   if (r.has(p + "diffuse_intensity")) m.diffuse = r.number(p + "diffuse_intensity", 0.0, kAny);
@@ -181,9 +183,7 @@ void readLights(Reader& r, Scene& s) {
     if (!r.has("light_position_" + n)) continue;
     const glm::dvec3 position = r.vec3("light_position_" + n);
     const glm::dvec3 color = r.has("light_color_" + n) ? r.colour("light_color_" + n) : glm::dvec3(1.0);
-    const double intensity =
-        r.has("light_intensity_" + n) ? r.number("light_intensity_" + n, 0.0, std::numeric_limits<double>::infinity())
-                                      : 1.0;
+    const double intensity = r.has("light_intensity_" + n) ? r.number("light_intensity_" + n, 0.0, kAny) : 1.0;
     const std::string status = r.has("light_status_" + n) ? r.text("light_status_" + n) : "ON";
     if (status != "ON" && status != "OFF")
       throw SceneError(r.file(), r.line("light_status_" + n),
@@ -233,13 +233,16 @@ void readView(Reader& r, Scene& s) {
     throw SceneError(r.file(), r.has("surface_transform_matrix") ? r.line("surface_transform_matrix") : 1,
                      "surface_transform_matrix must be a rotation, uniform scale and translation: Surfcast's clip "
                      "sphere cannot become an ellipsoid");
-  const glm::dmat4 transform = readMatrix(r, "transform_matrix") * readMatrix(r, "rotation_matrix");
   // A singular T collapses the view (its eye, direction or up would be 0): say which key.
-  for (const char* key : {"rotation_matrix", "transform_matrix"})
-    if (r.has(key) && !(std::fabs(glm::determinant(glm::dmat3(readMatrix(r, key)))) > 1e-12))
+  glm::dmat4 transform(1.0);
+  for (const char* key : {"transform_matrix", "rotation_matrix"}) {
+    const glm::dmat4 m = readMatrix(r, key);
+    if (!(std::fabs(glm::determinant(glm::dmat3(m))) > 1e-12))
       throw SceneError(r.file(), r.line(key),
                        std::string(key) + " is singular (its 3x3 part has determinant 0): SURFER writes a rotation "
                                           "here; fix or remove the key");
+    transform = transform * m;
+  }
   const glm::dmat4 camera = readMatrix(r, "camera_transform");
   if (std::fabs(glm::determinant(camera)) < 1e-300)
     throw SceneError(r.file(), r.line("camera_transform"), "camera_transform is not invertible");

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <fstream>
 #include <initializer_list>
-#include <map>
 #include <sstream>
 #include <string_view>
 
@@ -76,12 +75,6 @@ public:
 
   int line(const toml::node& n) const { return static_cast<int>(n.source().begin.line); }
   std::string where(const toml::node& n) const { return m_file + ":" + std::to_string(line(n)); }
-  // Where each parameter was declared (the first time), for checkDeclaredParameters.
-  void declared(const std::string& name, int at) const { m_declared.emplace(name, at); }
-  int declaredLine(const std::string& name) const {
-    const auto it = m_declared.find(name);
-    return it == m_declared.end() ? 1 : it->second;
-  }
   [[noreturn]] void fail(const toml::node& n, const std::string& what) const {
     throw SceneError(m_file, line(n), what);
   }
@@ -130,14 +123,12 @@ public:
 
 private:
   std::string m_file;
-  mutable std::map<std::string, int> m_declared;
 };
 
 void readParameters(const Reader& r, const toml::table& t, std::vector<ParameterRange>& into) {
   for (auto&& [key, node] : t) {
     ParameterRange p;
     p.name = std::string(key.str());
-    r.declared(p.name, r.line(node));
     if (node.is_number()) {
       p.value = r.number(node, "parameter " + p.name);
       p.min = std::min(0.0, p.value);
@@ -274,6 +265,24 @@ void readLights(const Reader& r, const toml::node& node, Scene& s) {
 
 } // namespace
 
+namespace {
+
+// The line of parameter name's declaration: in [parameters], else in a [[surface]]'s.
+int declarationLine(const toml::table& root, const std::string& name) {
+  const auto in = [&](const toml::node* parameters) -> const toml::node* {
+    const toml::table* t = parameters ? parameters->as_table() : nullptr;
+    return t ? t->get(name) : nullptr;
+  };
+  if (const toml::node* n = in(root.get("parameters"))) return static_cast<int>(n->source().begin.line);
+  if (const toml::array* surfaces = root.get_as<toml::array>("surface"))
+    for (const toml::node& surface : *surfaces)
+      if (const toml::table* t = surface.as_table())
+        if (const toml::node* n = in(t->get("parameters"))) return static_cast<int>(n->source().begin.line);
+  return 1;
+}
+
+} // namespace
+
 Scene parseScene(const std::string& text, const std::string& fileName) {
   toml::table root;
   try {
@@ -314,7 +323,7 @@ Scene parseScene(const std::string& text, const std::string& fileName) {
     if (!n->is_boolean()) r.fail(*n, "intersection_lines must be true or false");
     s.intersectionLines = n->as_boolean()->get();
   }
-  checkDeclaredParameters(s, fileName, [&](const std::string& name) { return r.declaredLine(name); });
+  checkDeclaredParameters(s, fileName, [&](const std::string& name) { return declarationLine(root, name); });
   return s;
 }
 

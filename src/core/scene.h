@@ -97,7 +97,8 @@ public:
 
 // Throws SceneError where scene declares a parameter none of its formulas uses (a typo, or a
 // value that would be saved and never drawn); line(name) gives the declaration's line.
-void checkDeclaredParameters(const Scene& scene, const std::string& file, const std::function<int(const std::string&)>& line);
+void checkDeclaredParameters(const Scene& scene, const std::string& file,
+                             const std::function<int(const std::string&)>& line);
 
 // Throws SceneError (syntax errors, unknown keys, wrong types: with file:line) or
 // std::ios_base::failure when the file cannot be read.

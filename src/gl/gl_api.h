@@ -105,7 +105,8 @@ extern thread_local Api gl;
 using ProcAddress = void (*)();
 using GetProcAddress = ProcAddress (*)(const char* name);
 
-// Loads every entry point into this thread's gl; returns the name of the first one missing, or "" on success.
+// Loads every entry point into this thread's gl; returns the name of the first one missing, or
+// "" on success.
 std::string loadGl(GetProcAddress getProcAddress);
 
 // KHR_debug (GL 4.3, or the extension): every message of the driver goes to stderr, one line

@@ -107,40 +107,46 @@ void writeThrough(const std::string& path, const std::function<std::string(const
   if (!why.empty()) throw IoError("cannot write " + shown + ": " + why);
 }
 
-} // namespace
+// What is at an output path, inspected once: how it is written, and the file a plain write
+// replaces (its links followed).
+struct Output {
+  OutputKind kind = OutputKind::File;
+  Resolved target;
+};
 
-OutputKind checkOutputPath(const std::string& path) {
-  if (path == kStandardOutput) return OutputKind::Stream;
+Output inspect(const std::string& path) {
+  if (path == kStandardOutput) return {OutputKind::Stream, {path}};
   if (path.empty()) throw IoError("output path is empty: name a file");
   const Resolved r = resolve(path);
-  if (r.exists && (S_ISCHR(r.status.st_mode) || S_ISFIFO(r.status.st_mode))) return OutputKind::Stream;
+  if (r.exists && (S_ISCHR(r.status.st_mode) || S_ISFIFO(r.status.st_mode))) return {OutputKind::Stream, r};
   if (r.exists && !S_ISREG(r.status.st_mode))
     throw IoError("output " + path + " is " + kindOf(r.status.st_mode) +
                   (S_ISDIR(r.status.st_mode) ? ": name a file in it" : ": surfcast does not replace it; name a file"));
   checkFolderWritable(r.path, path);
-  return OutputKind::File;
+  return {OutputKind::File, r};
 }
 
-std::string outputTarget(const std::string& path) { return path == kStandardOutput ? path : resolve(path).path; }
-
-std::string temporaryPathFor(const std::string& path) {
+// The temporary name for a plain file: its folder, hidden, with the extension ext (OpenImageIO
+// picks the format by it).
+std::string temporaryPathFor(const std::string& path, const std::string& ext) {
   const fs::path target(path);
-  return (target.parent_path() /
-          ("." + target.stem().string() + ".tmp" + std::to_string(getpid()) + target.extension().string()))
-      .string();
+  return (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(getpid()) + ext)).string();
 }
+
+} // namespace
+
+OutputKind checkOutputPath(const std::string& path) { return inspect(path).kind; }
 
 void writeAtomically(const std::string& path, const std::function<std::string(const std::string&)>& write,
                      const std::string& ext) {
-  if (checkOutputPath(path) == OutputKind::Stream) {
-    writeThrough(path, write, ext.empty() ? fs::path(path).extension().string() : ext);
+  const Output out = inspect(path);
+  // The format is chosen by the path given (a link's target may be named otherwise).
+  const std::string extension = ext.empty() ? fs::path(path).extension().string() : ext;
+  if (out.kind == OutputKind::Stream) {
+    writeThrough(path, write, extension);
     return;
   }
-  const Resolved target = resolve(path);
-  // Named after the target, with the extension of the path given (the format is chosen by it).
-  const fs::path t(temporaryPathFor(target.path));
-  const std::string temp =
-      (t.parent_path() / (t.stem().string() + (ext.empty() ? fs::path(path).extension().string() : ext))).string();
+  const std::string temp = temporaryPathFor(out.target.path, extension);
   const std::string why = write(temp);
   std::error_code ec;
   if (!why.empty()) {
@@ -148,8 +154,8 @@ void writeAtomically(const std::string& path, const std::function<std::string(co
     throw IoError("cannot write " + path + ": " + why);
   }
   // A replaced file keeps its permissions (a private 0600 file stays private).
-  if (target.exists) chmod(temp.c_str(), target.status.st_mode & 07777);
-  fs::rename(temp, target.path, ec);
+  if (out.target.exists) chmod(temp.c_str(), out.target.status.st_mode & 07777);
+  fs::rename(temp, out.target.path, ec);
   if (ec) {
     const std::string message = ec.message();
     fs::remove(temp, ec);

@@ -30,14 +30,6 @@ enum class OutputKind { File, Stream };
 // folder, saying what to do.
 OutputKind checkOutputPath(const std::string& path);
 
-// The file a write to path replaces: path with its symbolic links followed (path itself where
-// it is none; "-" stays "-").
-std::string outputTarget(const std::string& path);
-
-// The temporary name used for a plain file path: same folder, hidden, same extension
-// (OpenImageIO picks the format by it).
-std::string temporaryPathFor(const std::string& path);
-
 // Checks path (checkOutputPath), runs write(temporaryPath) (it returns an error text, empty on
 // success), and puts the result at path as above. On any failure the temporary file is removed
 // and IoError thrown; a plain file at path is untouched. ext is the temporary file's extension

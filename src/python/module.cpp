@@ -82,7 +82,7 @@ struct PyScene {
   PyScene() = default;
   explicit PyScene(Scene s) : scene(std::move(s)) {}
   Scene scene;
-  std::shared_ptr<app::CompiledScene> compiled;
+  std::shared_ptr<const app::CompiledScene> compiled;
   std::string compiledFor; // formula + parameters the compiled tape belongs to
 
   // Every surface's formula, parameters and visibility: what the compiled scene depends on.
@@ -96,20 +96,25 @@ struct PyScene {
     }
     return k;
   }
-  const app::CompiledScene& compile() {
+  // The compiled scene, shared: a render keeps its own reference while another thread may
+  // recompile (a new parameter value) without the GIL.
+  std::shared_ptr<const app::CompiledScene> compile() {
     const std::string k = key();
     if (!compiled || compiledFor != k) {
-      // The first surface's formula error as the FormulaError itself (its column) for Python;
-      // then all surfaces as app::compileScene does (a later surface's error: ValueError).
       // The batch budget: no one types here, and a formula's exact degree may take a second.
-      translated(
-          [&] { return expr::compileFormula(scene.formula, scene.parameterValues(), expr::kBatchExpansionBudget); },
-          scene.formula);
-      compiled = std::make_shared<app::CompiledScene>(
-          translated([&] { return app::compileScene(scene, false, expr::kBatchExpansionBudget); }));
+      try {
+        compiled = std::make_shared<app::CompiledScene>(app::compileScene(scene, false, expr::kBatchExpansionBudget));
+      } catch (const app::UserError& e) {
+        // The first surface's error as the FormulaError itself (its column) for Python, found
+        // again on this path only; a later surface's error: ValueError.
+        translated(
+            [&] { return expr::compileFormula(scene.formula, scene.parameterValues(), expr::kBatchExpansionBudget); },
+            scene.formula);
+        translated([&]() -> int { throw e; });
+      }
       compiledFor = k;
     }
-    return *compiled;
+    return compiled;
   }
   Camera& camera() {
     if (!scene.camera) scene.camera = scene.effectiveCamera();
@@ -144,7 +149,7 @@ std::vector<std::tuple<std::string, int, std::string>> gallery() {
   std::vector<std::tuple<std::string, int, std::string>> out;
   for (const std::string& file : app::galleryFiles()) {
     PyScene s = loadScene(file);
-    out.emplace_back(s.scene.name, s.compile().degree, s.scene.title);
+    out.emplace_back(s.scene.name, s.compile()->degree, s.scene.title);
   }
   return out;
 }
@@ -201,10 +206,7 @@ public:
 
   // (color, depth, position, normal): the last three None unless surface.
   py::tuple render(PyScene& s, int width, int height, int aa, bool surface) {
-    // Its own reference: another thread may recompile the scene (a new parameter value) while
-    // this one renders without the GIL.
-    s.compile();
-    const std::shared_ptr<app::CompiledScene> compiled = s.compiled;
+    const std::shared_ptr<const app::CompiledScene> compiled = s.compile();
     RenderRequest req = app::sceneRequest(s.scene, *compiled, width, height);
     req.supersampling = aa;
     req.surfaceBuffers = surface;
@@ -257,7 +259,7 @@ void writeImage(const std::string& path, py::array_t<std::uint8_t, py::array::c_
     image.pixels[i + 3] = alpha;
   }
   io::Metadata metadata;
-  if (scene) metadata = app::renderMetadata(scene->scene, scene->compile().degree, width, height, aa, renderer);
+  if (scene) metadata = app::renderMetadata(scene->scene, scene->compile()->degree, width, height, aa, renderer);
   translated([&] {
     io::writeImage(path, image, metadata, {"R", "G", "B", "A"});
     return 0;
@@ -388,7 +390,7 @@ void bindScene(py::module_& m) {
           [](PyScene& s, const std::array<double, 4>& v) {
             s.scene.shading.background = {v[0], v[1], v[2], v[3]};
           })
-      .def_property_readonly("degree", [](PyScene& s) { return s.compile().degree; })
+      .def_property_readonly("degree", [](PyScene& s) { return s.compile()->degree; })
       .def("to_toml", [](const PyScene& s) { return sceneToToml(s.scene); })
       .def("check", [](PyScene& s) { s.compile(); });
 }

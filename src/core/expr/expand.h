@@ -10,8 +10,8 @@
 // so that it adds no magnitude to the products it would enter. Why: in
 // ((x+y+z+1)^40-(x+y+z)^40)*((x+y)^40-(y+x)^40+1) the cancelled terms of the second factor kept
 // magnitudes ~1e11, which made the product's x^39 (coefficient 40) look like rounding: degree
-// 38 was taken for 39, and the picture was empty. The expansion is used for the degree (and tests) only: evaluation
-// always runs the formula as written (tape.h).
+// 38 was taken for 39, and the picture was empty. The expansion is used for the degree (and
+// tests) only: evaluation always runs the formula as written (tape.h).
 #pragma once
 
 #include "core/expr/ast.h"

@@ -1,7 +1,6 @@
 #include "core/expr/parser.h"
 
 #include <algorithm>
-
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -41,8 +40,7 @@ std::string FormulaError::describe(const std::string& source) const {
   }
   if (end < source.size()) out += " …";
   out += "\n" + std::string(caret, ' ');
-  const std::size_t shown = std::min(static_cast<std::size_t>(m_length), end > at ? end - at : 1);
-  out += std::string(std::max<std::size_t>(shown, 1), '^');
+  out += std::string(std::min(static_cast<std::size_t>(m_length), end > at ? end - at : 1), '^');
   return out;
 }
 
