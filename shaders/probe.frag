@@ -24,7 +24,8 @@ vec2 split(REAL v) {
 void main() {
   int row = int(gl_FragCoord.x);
   REAL c[MAX_COEFFS];
-  for (int k = 0; k < MAX_COEFFS; ++k) c[k] = k <= MAX_DEGREE ? rowValue(row, k) : REAL(0.0);
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) c[k] = k <= MAX_DEGREE ? rowValue(row, k) : REAL(0.0);
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) c[k] = k <= MAX_DEGREE ? rowValue(row, k) : REAL(0.0);
   REAL a = rowValue(row, MAX_DEGREE + 1), b = rowValue(row, MAX_DEGREE + 2), t = rowValue(row, MAX_DEGREE + 3);
   REAL w = firstRoot(c, a, b, REAL(uTolerance), REAL(0.0), uMaxSteps);
   outFirst = vec4(float(w), float(signChanges(c, REAL(0.0))), 0.0, 1.0);

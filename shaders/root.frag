@@ -57,7 +57,8 @@ layout(location = 0) out vec4 outRoot;
 // bound), so that the compiler keeps all of the contraction, and depth 1: no root, no shading.
 void contractionOnly(REAL c[MAX_COEFFS], REAL cv[MAX_COEFFS], float bound) {
   REAL sum = REAL(0.0);
-  for (int k = 0; k < MAX_COEFFS; ++k) sum += c[k] + cv[k];
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) sum += c[k] + cv[k];
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) sum += c[k] + cv[k];
   outRoot = vec4(-1.0, float(sum), bound, 0.0);
   gl_FragDepth = 1.0;
 }
@@ -65,7 +66,8 @@ void contractionOnly(REAL c[MAX_COEFFS], REAL cv[MAX_COEFFS], float bound) {
 #if CERTIFIED
 float sumOf(BOUND(e)) {
   float sum = 0.0;
-  for (int k = 0; k < MAX_COEFFS; ++k) sum += AT(e, k);
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) sum += AT(e, k);
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) sum += AT(e, k);
   return sum;
 }
 #endif
@@ -78,8 +80,11 @@ float sumOf(BOUND(e)) {
 // (3d + 8) u max|c|.
 vec3 gradientError(REAL c[MAX_COEFFS], BOUND(bound)) {
   float largestE = 0.0, largestC = 0.0;
-  for (int k = 0; k < MAX_COEFFS; ++k) {
-    if (k > MAX_DEGREE) break;
+  for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k) {
+    largestE = max(largestE, AT(bound, k));
+    largestC = max(largestC, abs(float(c[k])));
+  }
+  for (int k = UNROLL; k <= MAX_DEGREE; ++k) {
     largestE = max(largestE, AT(bound, k));
     largestC = max(largestC, abs(float(c[k])));
   }

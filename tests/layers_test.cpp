@@ -483,6 +483,52 @@ TEST(Layers, IntersectionLinesAreThinDarkAndAgree) {
   }
 }
 
+// Eight translucent degree-40 surfaces nested close together, x^40 + y^40 + z^40 + xyz = i/10
+// (i = 1..8), as `surfcast render --formula ...` draws them (a typed formula's view, 96²): every pixel's
+// crossings, their surfaces and depths, the same on the GPU as on the CPU, the certified oracle
+// (both report 0 undecided). With one loop over the 40 steps of root_finder.glsl's
+// firstPolygonZero, llvmpipe drew a lone crossing on the outermost surface on 5 pixels where
+// there is none (a rolled loop, computed wrong in some lanes: bernstein.glsl, UNROLLED_END).
+#ifdef SURFCAST_TEST_GPU
+TEST(Layers, HighDegreeNestedSurfacesAgree) {
+  std::vector<std::unique_ptr<Compiled>> compiled;
+  std::vector<const Compiled*> surfaces;
+  for (int i = 1; i <= 8; ++i) {
+    compiled.push_back(compile("x^40+y^40+z^40+x*y*z-0." + std::to_string(i)));
+    surfaces.push_back(compiled.back().get());
+  }
+  ClipVolume clip; // a typed --formula's (app/scene_options.cpp)
+  clip.radius = 2.0;
+  clip.halfExtent = glm::dvec3(2.0);
+  const int size = 96;
+  const RenderRequest req = layeredRequest(surfaces, 0.4, defaultCamera(clip), clip, size);
+  ASSERT_EQ(req.degree, 40);
+  std::vector<RenderResult> results;
+  renderers().each([&](const char* name, const auto& render, double) {
+    results.push_back(render(req));
+    EXPECT_EQ(results.back().stats.undecided, 0) << name;
+  });
+  ASSERT_EQ(results.size(), 2u);
+  const SurfaceBuffers &cpu = results[0].surface, &gpu = results[1].surface;
+  const std::size_t layers = static_cast<std::size_t>(req.layers);
+  int hit = 0, differing = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(size) * size; ++i) {
+    hit += !std::isnan(cpu.layerDepth[i * layers]);
+    std::vector<Crossing> expected;
+    for (std::size_t k = 0; k < layers && !std::isnan(cpu.layerDepth[i * layers + k]); ++k)
+      expected.push_back({cpu.layerDepth[i * layers + k], static_cast<int>(cpu.layerSurface[i * layers + k])});
+    const double err = crossingError(gpu, i, expected);
+    differing += !(err <= kGpuTolerance * clip.radius);
+    if (std::isfinite(err)) worst = std::max(worst, err);
+  }
+  std::printf("eight nested degree-40 surfaces: %d hit pixels, %d differ, largest depth difference %.2e\n", hit,
+              differing, worst);
+  EXPECT_GT(hit, size * size / 4);
+  EXPECT_EQ(differing, 0);
+}
+#endif
+
 // The first `limit` exact crossings of every pixel, on the renderers' rays, as depths.
 struct OracleImage {
   std::vector<test::ExactCrossings> crossings;

@@ -7,6 +7,13 @@
 // r(t) = Σ c_i B_i(t) by the Volk–Schumaker scheme: Horner in s = 1 - t, with t^k and C(d,k)
 // built up on the way. O(d) (de Casteljau is O(d^2)), no division by t or s, so it is stable on
 // all of [0,1]; with a fixed degree the binomials fold to constants.
+// Term k of the scheme, of degree d: power = t^k, binom = C(d, k), acc the sum so far times s.
+void volkSchumakerTerm(int d, int k, REAL ck, REAL t, REAL s, inout REAL power, inout REAL binom, inout REAL acc) {
+  power *= t;
+  binom = binom * REAL(d - k + 1) * kInverse[k];
+  acc = (acc + power * binom * ck) * s;
+}
+
 REAL evaluateBernstein(REAL c[MAX_COEFFS], REAL t) {
   const int d = MAX_DEGREE;
   if (d == 0) return c[0];
@@ -14,11 +21,8 @@ REAL evaluateBernstein(REAL c[MAX_COEFFS], REAL t) {
   REAL power = REAL(1.0); // t^k
   REAL binom = REAL(1.0); // C(d, k)
   REAL acc = c[0] * s;
-  for (int k = 1; k < d; ++k) {
-    power *= t;
-    binom = binom * REAL(d - k + 1) * kInverse[k];
-    acc = (acc + power * binom * c[k]) * s;
-  }
+  for (int k = 1; k < min(d, UNROLL); ++k) volkSchumakerTerm(d, k, c[k], t, s, power, binom, acc);
+  for (int k = UNROLL; k < d; ++k) volkSchumakerTerm(d, k, c[k], t, s, power, binom, acc);
   return acc + power * t * c[d];
 }
 
@@ -31,11 +35,8 @@ REAL evaluateBernsteinDerivative(REAL c[MAX_COEFFS], REAL t) {
   REAL power = REAL(1.0);
   REAL binom = REAL(1.0);
   REAL acc = (c[1] - c[0]) * s;
-  for (int k = 1; k < e; ++k) {
-    power *= t;
-    binom = binom * REAL(e - k + 1) * kInverse[k];
-    acc = (acc + power * binom * (c[k + 1] - c[k])) * s;
-  }
+  for (int k = 1; k < min(e, UNROLL); ++k) volkSchumakerTerm(e, k, c[k + 1] - c[k], t, s, power, binom, acc);
+  for (int k = UNROLL; k < e; ++k) volkSchumakerTerm(e, k, c[k + 1] - c[k], t, s, power, binom, acc);
   return e == 0 ? REAL(d) * (c[1] - c[0]) : REAL(d) * (acc + power * t * (c[d] - c[d - 1]));
 }
 
@@ -48,7 +49,8 @@ const int UNROLLED_END = MAX_DEGREE < 32 ? MAX_DEGREE : 32;
 // Splits c at t: left on [0,t], right on [t,1].
 void deCasteljauSplit(REAL c[MAX_COEFFS], REAL t, out REAL left[MAX_COEFFS], out REAL right[MAX_COEFFS]) {
   REAL s = 1.0 - t;
-  for (int i = 0; i < MAX_COEFFS; ++i) { left[i] = 0.0; right[i] = 0.0; }
+  for (int i = 0; i < min(MAX_COEFFS, UNROLL); ++i) { left[i] = 0.0; right[i] = 0.0; }
+  for (int i = UNROLL; i < MAX_COEFFS; ++i) { left[i] = 0.0; right[i] = 0.0; }
   // Only constant array indices, whether or not the compiler unrolls the level loop (Mesa's
   // NIR stops unrolling it from about degree 8, and a level-dependent index then puts the
   // arrays in memory: 3x slower). The triangle runs in place, so c ends as the right part

@@ -80,7 +80,8 @@ bool boundFinite(BOUND(e)) {
 #else
 float maxAbsOf(REAL c[MAX_COEFFS]) {
   float m = 0.0;
-  for (int k = 0; k <= MAX_DEGREE; ++k) m = max(m, abs(float(c[k])));
+  for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k) m = max(m, abs(float(c[k])));
+  for (int k = UNROLL; k <= MAX_DEGREE; ++k) m = max(m, abs(float(c[k])));
   return m;
 }
 
@@ -102,7 +103,8 @@ bool boundFinite(BOUND(e)) { return e < 1e37; }
 
 bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
   bool all = true;
-  for (int k = 0; k <= MAX_DEGREE; ++k) all = all && abs(c[k]) > REAL(AT(e, k));
+  for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k) all = all && abs(c[k]) > REAL(AT(e, k));
+  for (int k = UNROLL; k <= MAX_DEGREE; ++k) all = all && abs(c[k]) > REAL(AT(e, k));
   return all;
 }
 
@@ -199,7 +201,8 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
     REAL at = i == 0 ? b : a / b;
     splitBounds(base, baseBound, at, leftBound, rightBound);
     deCasteljauSplit(base, at, left, right);
-    for (int k = 0; k < MAX_COEFFS; ++k) base[k] = i == 0 ? left[k] : right[k];
+    for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) base[k] = i == 0 ? left[k] : right[k];
+    for (int k = UNROLL; k < MAX_COEFFS; ++k) base[k] = i == 0 ? left[k] : right[k];
     baseBound = i == 0 ? leftBound : rightBound;
   }
   REAL c[MAX_COEFFS] = base;
@@ -248,7 +251,8 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
     // One split per step, of base (restart on [hi, b]) or of c at its polygon's zero, and of
     // its bounds.
     REAL source[MAX_COEFFS];
-    for (int k = 0; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
+    for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) source[k] = restart ? base[k] : c[k];
+    for (int k = UNROLL; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
     BOUND(sourceBound) = restart ? baseBound : e;
     REAL split = restart ? (hi - a) / (b - a) : clamp(t, REAL(1.0 / 64.0), REAL(63.0 / 64.0));
     splitBounds(source, sourceBound, split, leftBound, rightBound);
@@ -257,12 +261,17 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
     // Excluded: every coefficient of one certain sign. The part kept is chosen by selects, not
     // by assignments in branches: llvmpipe blends every assignment under a branch's mask.
     bool allPositive = true, allNegative = true;
-    for (int k = 0; k <= d; ++k) {
+    for (int k = 0; k <= min(d, UNROLL - 1); ++k) {
+      allPositive = allPositive && left[k] > REAL(AT(leftBound, k));
+      allNegative = allNegative && left[k] < -REAL(AT(leftBound, k));
+    }
+    for (int k = UNROLL; k <= d; ++k) {
       allPositive = allPositive && left[k] > REAL(AT(leftBound, k));
       allNegative = allNegative && left[k] < -REAL(AT(leftBound, k));
     }
     bool keepLeft = !restart && !(allPositive || allNegative);
-    for (int k = 0; k < MAX_COEFFS; ++k) c[k] = keepLeft ? left[k] : right[k];
+    for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) c[k] = keepLeft ? left[k] : right[k];
+    for (int k = UNROLL; k < MAX_COEFFS; ++k) c[k] = keepLeft ? left[k] : right[k];
     e = keepLeft ? leftBound : rightBound;
     REAL newLo = restart ? hi : keepLeft ? lo : mid;
     hi = restart ? b : keepLeft ? mid : hi;
@@ -307,7 +316,8 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
   // "Benchmarks").
   REAL x0 = onC ? lo : a, x1 = onC ? hi : b;
   REAL poly[MAX_COEFFS];
-  for (int k = 0; k < MAX_COEFFS; ++k) poly[k] = onC ? c[k] : base[k];
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) poly[k] = onC ? c[k] : base[k];
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) poly[k] = onC ? c[k] : base[k];
   BOUND(polyBound) = onC ? e : baseBound;
   REAL width = onC ? isolatedDelta : delta;
   within = width;

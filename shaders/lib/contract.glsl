@@ -6,7 +6,8 @@ uniform TEXEL_BUFFER uN;  // texel q (d+1) + j = B_j(v_q), B_j'(v_q)
 
 // c_k = Σ_j N_qj X_pjk, X's texels from `offset` on (composite.frag: one surface's T of several).
 void contractFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out REAL c[MAX_COEFFS]) {
-  for (int k = 0; k < MAX_COEFFS; ++k) c[k] = REAL(0.0);
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) c[k] = REAL(0.0);
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) c[k] = REAL(0.0);
   const int n = MAX_DEGREE + 1;
   const int kp = KP; // texels per row of d + 1 coefficients (from the renderer: texelsPerRow)
   int row = offset + p * n * kp;
@@ -25,7 +26,8 @@ void contractFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out REAL 
 // (Sarti's dodecic at 512x512 on llvmpipe: 144 -> 107 ms).
 void contractBothFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out REAL c[MAX_COEFFS],
                       out REAL cv[MAX_COEFFS]) {
-  for (int k = 0; k < MAX_COEFFS; ++k) { c[k] = REAL(0.0); cv[k] = REAL(0.0); }
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) { c[k] = REAL(0.0); cv[k] = REAL(0.0); }
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) { c[k] = REAL(0.0); cv[k] = REAL(0.0); }
   const int n = MAX_DEGREE + 1;
   const int kp = KP; // texels per row of d + 1 coefficients (from the renderer: texelsPerRow)
   int row = offset + p * n * kp;
@@ -95,7 +97,8 @@ void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBu
                        int offsetB, int column, int q, vec2 unit, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS],
                        out BOUND(e)) {
   float a[MAX_COEFFS];
-  for (int k = 0; k < MAX_COEFFS; ++k) { c[k] = 0.0; cv[k] = 0.0; a[k] = 0.0; }
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) { c[k] = 0.0; cv[k] = 0.0; a[k] = 0.0; }
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) { c[k] = 0.0; cv[k] = 0.0; a[k] = 0.0; }
   const int n = MAX_DEGREE + 1;
   const int kp = KP;
   int row = offset + column * n * kp;
@@ -126,7 +129,8 @@ void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBu
   for (int k = 0; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
 #else
   float top = 0.0;
-  for (int k = 0; k <= MAX_DEGREE; ++k) top = max(top, a[k]);
+  for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k) top = max(top, a[k]);
+  for (int k = UNROLL; k <= MAX_DEGREE; ++k) top = max(top, a[k]);
   e = max(unit.x * top + unit.y * scale, 1e-30);
 #endif
 }

@@ -32,6 +32,15 @@ REAL basisValue(vec4 texel) { return texel.x; }
 REAL basisDerivative(vec4 texel) { return texel.z; }
 #endif
 
+// Loops over the coefficients: Mesa's NIR unrolls a loop of at most 32 steps, and a loop it
+// leaves rolled that indexes an array with its counter is computed wrong by Mesa 22.3's
+// llvmpipe, in some lanes of a group (tests/loop_unroll_test.cpp; tests/layers_test.cpp,
+// HighDegreeNestedSurfacesAgree). From degree 32 (up to 44 coefficients) such a loop over
+// [first, end) is written as two, [first, min(end, UNROLL)) and [UNROLL, end), each unrolled:
+// constant indices only. (A body of more than ~26 instructions a step is not unrolled even so,
+// and must not index by its counter.)
+#define UNROLL 32
+
 // The certified finder's bounds (lib/certified_root.glsl says why): one per coefficient
 // (LOCAL_BOUNDS 1, set by GpuRenderer::localBounds: in float up to degree 31; BOUND(e) an
 // array, AT(e, k) its entry k), else one for all (a scalar).

@@ -8,21 +8,35 @@ int signOf(REAL v, REAL zero) { return v > zero ? 1 : (v < -zero ? -1 : 0); }
 
 // Loops below run to a fixed end with no early exit or continue, so that with a fixed degree
 // they unroll and index the coefficient arrays with constants only (see bernstein.glsl).
+// One step of signChanges: s, the next coefficient's sign, against the last nonzero one.
+void signStep(int s, inout int last, inout int changes) {
+  changes += s != 0 && last != 0 && s != last ? 1 : 0;
+  last = s != 0 ? s : last;
+}
+
 int signChanges(REAL c[MAX_COEFFS], REAL zero) {
   const int d = MAX_DEGREE;
   int changes = 0;
   int last = signOf(c[0], zero);
-  for (int k = 1; k <= d; ++k) {
-    int s = signOf(c[k], zero);
-    if (s != 0) {
-      if (last != 0 && s != last) ++changes;
-      last = s;
-    }
-  }
+  for (int k = 1; k <= min(d, UNROLL - 1); ++k) signStep(signOf(c[k], zero), last, changes);
+  for (int k = UNROLL; k <= d; ++k) signStep(signOf(c[k], zero), last, changes);
   return changes;
 }
 
+// One step k of firstPolygonZero's walk: the first k where the polygon leaves c_0's sign s0
+// (s1: c_{k+1}'s), by selects.
+void polygonLeaves(int k, int s0, int s1, REAL ck, REAL ck1, inout int found, inout bool onZero, inout REAL here,
+                   inout REAL next) {
+  bool first = found < 0 && s1 != s0;
+  found = first ? k : found;
+  onZero = first ? s1 == 0 : onZero;
+  here = first ? ck : here;
+  next = first ? ck1 : next;
+}
+
 // Position in [0,1] of the control polygon's first zero, or -1.
+// (In one loop, rolled from degree 33, llvmpipe returned -1, no zero, for some rays whose
+// polygon has one: lib/precision.glsl, UNROLL.)
 REAL firstPolygonZero(REAL c[MAX_COEFFS], REAL zero) {
   const int d = MAX_DEGREE;
   int s0 = signOf(c[0], zero);
@@ -30,15 +44,10 @@ REAL firstPolygonZero(REAL c[MAX_COEFFS], REAL zero) {
   int found = -1; // first k where the polygon leaves the sign of c_0
   bool onZero = false;
   REAL here = REAL(0.0), next = REAL(0.0);
-  for (int k = 0; k < d; ++k) {
-    int s1 = signOf(c[k + 1], zero);
-    if (found < 0 && s1 != s0) {
-      found = k;
-      onZero = s1 == 0;
-      here = c[k];
-      next = c[k + 1];
-    }
-  }
+  for (int k = 0; k < min(d, UNROLL); ++k)
+    polygonLeaves(k, s0, signOf(c[k + 1], zero), c[k], c[k + 1], found, onZero, here, next);
+  for (int k = UNROLL; k < d; ++k)
+    polygonLeaves(k, s0, signOf(c[k + 1], zero), c[k], c[k + 1], found, onZero, here, next);
   if (found < 0) return REAL(-1.0);
   return onZero ? REAL(found + 1) / REAL(d) : (REAL(found) + here / (here - next)) / REAL(d);
 }
@@ -70,7 +79,8 @@ REAL firstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, REAL tolerance, REAL z
   const int d = MAX_DEGREE;
   if (!(a < b)) return REAL(-1.0);
   REAL scale = 0.0;
-  for (int k = 0; k <= d; ++k) scale = max(scale, abs(original[k]));
+  for (int k = 0; k <= min(d, UNROLL - 1); ++k) scale = max(scale, abs(original[k]));
+  for (int k = UNROLL; k <= d; ++k) scale = max(scale, abs(original[k]));
   if (scale == 0.0) return REAL(-1.0);
   REAL zero = zeroRelative * scale;
   // Convex hull on the whole ray first: one strict sign there means no root anywhere, without
@@ -102,14 +112,15 @@ REAL firstRoot(REAL original[MAX_COEFFS], REAL a, REAL b, REAL tolerance, REAL z
     // One split per step, of base (restart) or of c at its polygon's zero: on a SIMD rasterizer
     // a split in each branch was two per step, as every pixel of a group runs both branches.
     REAL source[MAX_COEFFS];
-    for (int k = 0; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
+    for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) source[k] = restart ? base[k] : c[k];
+    for (int k = UNROLL; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
     REAL split = restart ? (hi - a) / (b - a) : clamp(t, REAL(1.0 / 64.0), REAL(63.0 / 64.0));
     deCasteljauSplit(source, split, left, right);
     REAL mid = lo + split * width;
     int s0 = signOf(left[0], zero);
     bool leftMayHoldRoot = false;
-    for (int k = 1; k <= d; ++k)
-      if (signOf(left[k], zero) != s0) leftMayHoldRoot = true;
+    for (int k = 1; k <= min(d, UNROLL - 1); ++k) leftMayHoldRoot = leftMayHoldRoot || signOf(left[k], zero) != s0;
+    for (int k = UNROLL; k <= d; ++k) leftMayHoldRoot = leftMayHoldRoot || signOf(left[k], zero) != s0;
     if (restart) {
       c = right;
       lo = hi;
