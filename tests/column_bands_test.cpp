@@ -4,6 +4,7 @@
 // exact ones, and the windows hold every ray's clip interval (from the CPU, rounded to float).
 #include "core/bernstein.h"
 #include "core/column_bands.h"
+#include "core/deep_bands.h"
 #include "core/float_float.h"
 #include "core/frustum_form.h"
 #include "core/scene.h"
@@ -393,6 +394,45 @@ TEST(ColumnBands, TheBandsDescribeTheSamePolynomial) {
       }
     }
   EXPECT_GT(rays, kSize * kSize / 2);
+}
+
+
+// The deep search (firstRun) with its bound from deepSearchBound: T as the search gets it is
+// within e0 of the exact T, and a piece may be dropped only where no polynomial that near T̂
+// vanishes. The adversarial case: the exact T(v, w) = (w - 0.3)^2 - ε has two roots 2 sqrt(ε)
+// apart, and T̂ = T + 2ε (2ε = 0.9 e0, inside the bound: G's error ρ S with ρ = 1e-12) is
+// positive everywhere, by ε at the least. Every piece near 0.3 has coefficients of one sign, but
+// within e0 of zero, and must be kept: found, and the run holds the first root. With e0 too
+// small (ε > e0 + de depth: e.g. 100x smaller, or without ρ) the search drops them all and says
+// "no root, for certain". And a T̂ beyond the bound everywhere, 3 e0 above the same parabola, is
+// dropped whole (the search does drop).
+TEST(ColumnBands, DeepSearchKeepsEveryPieceTheExactRootMayBeIn) {
+  const double rho = 1e-12, piece = 0x1p-21; // the finest piece: ε > its (h/2)^2, the dip of a parabola's polygon
+  for (const int d : {2, 4, 12, 40}) {
+    const int n = d + 1;
+    const DeepSearchBound bound = deepSearchBound(d, rho, 1.0); // S = 1: every |T̂_jk| < 1
+    const double eps = 0.45 * bound.e0;
+    // Bernstein coefficients of a0 + a1 w + w^2 at degree d, the same for every lane j (v).
+    const auto parabola = [&](double a0) {
+      std::vector<double> x(static_cast<std::size_t>(n) * n);
+      for (int k = 0; k <= d; ++k) {
+        const double t = static_cast<double>(k) / d, square = d > 1 ? k * (k - 1.0) / (d * (d - 1.0)) : 0.0;
+        for (int j = 0; j < n; ++j) x[static_cast<std::size_t>(k) * n + j] = a0 - 0.6 * t + square;
+      }
+      return x;
+    };
+    std::vector<double> stack;
+    const std::vector<double> near = parabola(0.09 + eps); // T + 2ε
+    const FirstRun run = firstRun(near.data(), n, n, bound.e0, bound.perSplit, piece, stack);
+    const double firstRoot = 0.3 - std::sqrt(eps);
+    std::printf("degree %d: e0 %.3g, ε %.3g; run [%.9f, %.9f], the exact first root %.9f\n", d, bound.e0, eps,
+                run.a, run.b, firstRoot);
+    EXPECT_TRUE(run.found) << "degree " << d << ": a root within the bound dropped";
+    EXPECT_LE(run.a, firstRoot) << "degree " << d;
+    EXPECT_GE(run.b, firstRoot) << "degree " << d;
+    const std::vector<double> beyond = parabola(0.09 + 3.0 * bound.e0);
+    EXPECT_FALSE(firstRun(beyond.data(), n, n, bound.e0, bound.perSplit, piece, stack).found) << "degree " << d;
+  }
 }
 
 } // namespace

@@ -273,8 +273,8 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
           // T's error, and 3d 2^-53 S more a split of the search (S <= max_j m^b_j: N is convex).
           bandScale = *std::max_element(band.begin(), band.end());
           const double s = bandScale * (1.0 + 1e-12);
-          const double e0 = ((18.0 * job.degree + 3.0) * 0x1p-53 + job.search.stageError) * s;
-          const FirstRun run = firstRun(t.data(), n, lanes, e0, 3.0 * job.degree * 0x1p-53 * s, piece, stack);
+          const DeepSearchBound bound = deepSearchBound(job.degree, job.search.stageError, s);
+          const FirstRun run = firstRun(t.data(), n, lanes, bound.e0, bound.perSplit, piece, stack);
           rays = run.found; // else no ray of the band has a root in its window, for certain
           const float a = std::max(static_cast<float>(whole.lo), floatBelow(whole.lo + run.a * length));
           const float c = floatAbove(whole.lo + run.b * length);
@@ -426,6 +426,10 @@ void computeClipIntervals(const FrustumMap& map, int width, int height, std::vec
 }
 
 double ColumnBands::stageUnit(double stageError) const { return (15.0 * degree + 3.0) * 0x1p-53 + stageError; }
+
+DeepSearchBound deepSearchBound(int degree, double stageError, double scale) {
+  return {((18.0 * degree + 3.0) * 0x1p-53 + stageError) * scale, 3.0 * degree * 0x1p-53 * scale};
+}
 
 double extendedStageUnit(int degree, double stageError) { return (18.0 * degree + 3.0) * 0x1p-100 + stageError; }
 

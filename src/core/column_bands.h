@@ -134,6 +134,17 @@ struct BandDepthSearch {
   const std::vector<DoubleDouble>* extended = nullptr; // G in double-double, or none
 };
 
+// The deep search's bounds on a band's T in double (firstRun's e0 and de, S the band's scale
+// max_j m^b_j): e0 = ((18 d + 3) 2^-53 + ρ) S on T as the search gets it (G's error ρ S, the
+// contraction with M and two splits in v and two in w, with one split's 3 d 2^-53 S to spare), and
+// de = 3 d 2^-53 S more for each split of the search. A piece is dropped only where every
+// coefficient has one sign beyond e0 + de depth: then no polynomial within the bound of T, the
+// exact one among them, vanishes on it (tests/column_bands_test.cpp, DeepSearch*).
+struct DeepSearchBound {
+  double e0 = 0.0, perSplit = 0.0;
+};
+DeepSearchBound deepSearchBound(int degree, double stageError, double scale);
+
 // The factor of S in a deep band's E_k where its windows come from G in double-double (root.frag
 // takes the same stageUnit for every window, so their scales m^b_j come multiplied by this over it).
 double extendedStageUnit(int degree, double stageError);
