@@ -103,7 +103,29 @@ vec3 gradientError(REAL c[MAX_COEFFS], BOUND(bound)) {
 // (evaluationBound); ∂g/∂w's as in certified double's gradientError, over the window's span. The root is within `width` (w') of the true one, so
 // each bound also takes the derivative's change over it: |r'| <= 2d max|c| for ∂g/∂u and ∂g/∂v,
 // |r''| <= 4d(d - 1) max|c| for ∂g/∂w (c within its bounds). One bound per coefficient only
-// (LOCAL_BOUNDS): from degree 32 such a root is marked.
+// (LOCAL_BOUNDS): from degree 38 such a root is marked.
+#if LOCAL_BOUNDS
+// deepNormalCertain's largest terms over the coefficients k <= d, one k.
+void largestTerms(float ek, REAL ck, REAL cuk, REAL cvk, float euk, float evk, inout float largestE,
+                  inout float largestC, inout float largestU, inout float largestV, inout float largestEu,
+                  inout float largestEv) {
+  largestE = max(largestE, ek);
+  largestC = max(largestC, abs(ck));
+  largestU = max(largestU, abs(cuk) + euk);
+  largestV = max(largestV, abs(cvk) + evk);
+  largestEu = max(largestEu, euk);
+  largestEv = max(largestEv, evk);
+}
+
+// Entry k of r' degree-raised back to d: (k / d) D_{k-1} + (1 - k / d) D_k, D_k = d (c_{k+1} - c_k).
+REAL raisedSlope(REAL c[MAX_COEFFS], int k) {
+  float d = float(MAX_DEGREE);
+  float lower = k > 0 && k <= MAX_DEGREE ? d * float(c[k] - c[max(k - 1, 0)]) : 0.0;
+  float upper = k < MAX_DEGREE ? d * float(c[min(k + 1, MAX_COEFFS - 1)] - c[k]) : 0.0;
+  return k <= MAX_DEGREE ? (float(k) * lower + (d - float(k)) * upper) / d : 0.0;
+}
+#endif
+
 bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span, float width, REAL c[MAX_COEFFS],
                        BOUND(bound), float primeError, float vError, out vec3 g) {
   g = vec3(0.0);
@@ -113,7 +135,8 @@ bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span
   REAL cu[MAX_COEFFS];
   REAL cv[MAX_COEFFS];
   float au[MAX_COEFFS], av[MAX_COEFFS];
-  for (int k = 0; k < MAX_COEFFS; ++k) { cu[k] = 0.0; cv[k] = 0.0; au[k] = 0.0; av[k] = 0.0; }
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) { cu[k] = 0.0; cv[k] = 0.0; au[k] = 0.0; av[k] = 0.0; }
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) { cu[k] = 0.0; cv[k] = 0.0; au[k] = 0.0; av[k] = 0.0; }
   int row = column * n * kp;
   for (int j = 0; j < n; ++j) {
     float b = texelFetch(uBandN, q * n + j).x;
@@ -130,28 +153,26 @@ bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span
   }
   float eu[MAX_COEFFS], ev[MAX_COEFFS];
   float largestE = 0.0, largestC = 0.0, largestU = 0.0, largestV = 0.0, largestEu = 0.0, largestEv = 0.0;
-  for (int k = 0; k < MAX_COEFFS; ++k) {
-    bool used = k <= MAX_DEGREE;
-    if (!used) { cu[k] = 0.0; cv[k] = 0.0; }
-    eu[k] = used ? uBoundUnit.x * au[k] + primeError : 0.0;
-    ev[k] = used ? uBoundUnit.x * av[k] + vError : 0.0;
-    largestE = used ? max(largestE, bound[k]) : largestE;
-    largestC = used ? max(largestC, abs(c[k])) : largestC;
-    largestU = used ? max(largestU, abs(cu[k]) + eu[k]) : largestU;
-    largestV = used ? max(largestV, abs(cv[k]) + ev[k]) : largestV;
-    largestEu = max(largestEu, eu[k]);
-    largestEv = max(largestEv, ev[k]);
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) {
+    eu[k] = k <= MAX_DEGREE ? uBoundUnit.x * au[k] + primeError : 0.0;
+    ev[k] = k <= MAX_DEGREE ? uBoundUnit.x * av[k] + vError : 0.0;
   }
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) {
+    eu[k] = k <= MAX_DEGREE ? uBoundUnit.x * au[k] + primeError : 0.0;
+    ev[k] = k <= MAX_DEGREE ? uBoundUnit.x * av[k] + vError : 0.0;
+  }
+  for (int k = MAX_DEGREE + 1; k < MAX_COEFFS; ++k) { cu[k] = 0.0; cv[k] = 0.0; }
+  for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k)
+    largestTerms(bound[k], c[k], cu[k], cv[k], eu[k], ev[k], largestE, largestC, largestU, largestV, largestEu, largestEv);
+  for (int k = UNROLL; k <= MAX_DEGREE; ++k)
+    largestTerms(bound[k], c[k], cu[k], cv[k], eu[k], ev[k], largestE, largestC, largestU, largestV, largestEu, largestEv);
   float d = float(MAX_DEGREE);
   // ∂g/∂w over the width: r'' at the root, from r' degree-raised back to d (exact), to its float
   // error (2d max E through each derivative, and the evaluations'), plus the width times
   // |r'''| <= 8d(d - 1)(d - 2) max|c|.
   REAL slope[MAX_COEFFS];
-  for (int k = 0; k < MAX_COEFFS; ++k) {
-    float lower = k > 0 && k <= MAX_DEGREE ? d * float(c[k] - c[k - 1]) : 0.0;
-    float upper = k < MAX_DEGREE ? d * float(c[k + 1] - c[k]) : 0.0;
-    slope[k] = k <= MAX_DEGREE ? (float(k) * lower + (d - float(k)) * upper) / d : 0.0;
-  }
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) slope[k] = raisedSlope(c, k);
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) slope[k] = raisedSlope(c, k);
   float bend = abs(float(evaluateBernsteinDerivative(slope, root))) +
                4.0 * d * d * (largestE + (3.0 * d + 8.0) * kUnit * largestC);
   float errorW = (2.0 * d * (largestE + (3.0 * d + 8.0) * kUnit * largestC) +
@@ -210,10 +231,8 @@ void main() {
   // The band's windows (core/column_bands.h, kBandWindows): the whole, then, only where that
   // leaves the ray uncertain, its halves in order (a root of the left half is the first).
   // One loop, so that the contraction and the finder are in the program once. Not with one
-  // bound for all (LOCAL_BOUNDS 0, degree 32 and up): there the halves decided too little for
-  // what they cost (the compact formula at 512² without fp64, one frame: degree 32 59% of the
-  // rays to the CPU, 11.9 s, without them, 41%, 13.9 s, with; degree 36 61%, 16.6 s, and
-  // 53%, 21.4 s).
+  // bound for all (LOCAL_BOUNDS 0, in double and from degree 38): there the halves decided too
+  // little for what they cost (docs/benchmarks.md).
   // HALVES_FIRST (GpuRenderer::halvesFirst; below degree 13 chosen per frame, chooseHalvesFirst):
   // from degree 13 the halves alone, left then right,
   // without the whole: there the search on the whole window took so many more steps than on a

@@ -216,15 +216,17 @@ TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
               "again %s\n",
               barth.c_str(), endrass.c_str(), compact.c_str(), again.c_str());
   // Endraß's octic leaves more than 2% of its rays to the halves on the whole window: its later
-  // frames search the halves alone, in float (before, double took over); Barth's, and the
-  // compact formula at degree 32 (one bound for all: no halves), keep the whole first.
+  // frames search the halves alone, in float (before, double took over); Barth's keeps the whole
+  // first. The compact formula at degree 32 (from degree 13 the halves alone, always) stays in
+  // float once float has shown that it decides (6% of its rays to the CPU: a bound per
+  // coefficient, GpuRenderer::kLocalBoundsMaxDegree).
   if (barth[0] == 'd') { // fp64 as fast as float
     EXPECT_EQ(barth, "dff");
     EXPECT_EQ(endrass, "dfh");
-    EXPECT_EQ(compact, "dfd");
+    EXPECT_EQ(compact, "dhh");
     EXPECT_EQ(again, "dff");
   } else {
-    EXPECT_EQ(barth + endrass + compact + again, "ffffhhffffff");
+    EXPECT_EQ(barth + endrass + compact + again, "ffffhhhhhfff");
   }
   // A one-shot render searches the whole window first whatever came before it.
   for (const Scene& scene : test::loadGallery())

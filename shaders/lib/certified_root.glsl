@@ -14,14 +14,13 @@
 // Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, signChanges, firstPolygonZero,
 // newtonBisection).
 //
-// LOCAL_BOUNDS (GpuRenderer::localBounds): 1 in float up to degree 31, one bound per coefficient
+// LOCAL_BOUNDS (GpuRenderer::localBounds): 1 in float up to degree 37, one bound per coefficient
 // (BOUND(e) is an array, AT(e, k) its entry k); else one bound for all (a scalar), the CPU
 // renderer's UniformBound. Why not in double: almost no ray is uncertain there either way
 // (Sarti at 512²: 0.04%), and the second split per step would cost every ray. Why not from
-// degree 32: the arrays then hold 36 entries, Mesa's NIR leaves the loops over them rolled
-// (it unrolls up to 32 iterations), and llvmpipe's compile of a program with the bound arrays
-// took minutes (degree 32: 317 s in double, over 270 s in float, against ~7 s; degree 31:
-// 3.4 s).
+// degree 38: there the bounds' second split costs more than the rays they decide
+// (GpuRenderer::kLocalBoundsMaxDegree). Every loop over the arrays is in pieces of at most
+// UNROLL steps (lib/precision.glsl): rolled, llvmpipe took minutes to compile the program.
 
 // u: the working precision's unit roundoff. The bounds are floats in either precision (E is
 // far above float's smallest normal, 1.2e-38, wherever it decides anything; boundContract
@@ -53,7 +52,8 @@ const float kCarryEvalE = 1.0 + float(6 * MAX_DEGREE + 20) * kBoundUnit;
 const float kCarryEvalC = 6.0 * float(MAX_DEGREE) * kUnit * (1.0 + float(4 * MAX_DEGREE + 20) * kBoundUnit);
 
 void carried(REAL c[MAX_COEFFS], BOUND(e), float factorE, float factorC, out float f[MAX_COEFFS]) {
-  for (int k = 0; k < MAX_COEFFS; ++k) f[k] = e[k] * factorE + abs(float(c[k])) * factorC;
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) f[k] = e[k] * factorE + abs(float(c[k])) * factorC;
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) f[k] = e[k] * factorE + abs(float(c[k])) * factorC;
 }
 
 // The bounds of the parts of c split at t: E'_k = split((1 + 2du) E + 4du |c|)_k. (LOCAL_BOUNDS
@@ -74,7 +74,8 @@ float evaluationBound(REAL c[MAX_COEFFS], BOUND(e), REAL t) {
 
 bool boundFinite(BOUND(e)) {
   bool finite = true;
-  for (int k = 0; k <= MAX_DEGREE; ++k) finite = finite && e[k] < 1e37;
+  for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k) finite = finite && e[k] < 1e37;
+  for (int k = UNROLL; k <= MAX_DEGREE; ++k) finite = finite && e[k] < 1e37;
   return finite;
 }
 #else
@@ -124,19 +125,24 @@ bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
 // below, the root program of the compact formula at degree 12 (256², callgrind) ran 359.4 M ->
 // 355.7 M instructions, and Sarti's program shrank 40.6 -> 39.9 KB (still above the 32 KB
 // instruction cache: README, "Benchmarks").
+// One step of isolatedBySigns: v = c_k times c_0's sign, ek its bound.
+void isolationStep(REAL v, float ek, inout bool isolated, inout bool sawNotSame, inout bool sawOpposite,
+                   inout bool lastZero) {
+  bool same = v > REAL(ek), opposite = v < -REAL(ek);
+  bool zero = !same && !opposite;
+  isolated = isolated && !(sawNotSame && same) && !(sawOpposite && !opposite) && !(lastZero && zero);
+  sawNotSame = sawNotSame || !same;
+  sawOpposite = sawOpposite || opposite;
+  lastZero = zero;
+}
+
 bool isolatedBySigns(REAL c[MAX_COEFFS], BOUND(e)) {
   REAL flip = c[0] > REAL(0.0) ? REAL(1.0) : REAL(-1.0); // exact
   bool isolated = c[0] * flip > REAL(e[0]) && c[MAX_DEGREE] * flip < -REAL(e[MAX_DEGREE]);
   bool sawNotSame = false, sawOpposite = false, lastZero = false;
-  for (int k = 1; k <= MAX_DEGREE; ++k) {
-    REAL v = c[k] * flip;
-    bool same = v > REAL(e[k]), opposite = v < -REAL(e[k]);
-    bool zero = !same && !opposite;
-    isolated = isolated && !(sawNotSame && same) && !(sawOpposite && !opposite) && !(lastZero && zero);
-    sawNotSame = sawNotSame || !same;
-    sawOpposite = sawOpposite || opposite;
-    lastZero = zero;
-  }
+  for (int k = 1; k <= min(MAX_DEGREE, UNROLL - 1); ++k)
+    isolationStep(c[k] * flip, e[k], isolated, sawNotSame, sawOpposite, lastZero);
+  for (int k = UNROLL; k <= MAX_DEGREE; ++k) isolationStep(c[k] * flip, e[k], isolated, sawNotSame, sawOpposite, lastZero);
   return isolated;
 }
 
@@ -146,6 +152,16 @@ bool isolatedBySigns(REAL c[MAX_COEFFS], BOUND(e)) {
 // is c_0's, certain, 0 when c_0's is not.
 // Walked from the top with plain selects, so that the last write is the first k where the
 // polygon leaves c_0's certain sign, and in masks as isolatedBySigns.
+// One step k of certainPolygonZero's walk from the top (e1: c_{k+1}'s bound).
+void certainLeaves(int k, REAL flip, REAL ck, REAL ck1, float e1, inout int found, inout bool onZero, inout REAL here,
+                   inout REAL next) {
+  bool leaves = !(ck1 * flip > REAL(e1));
+  found = leaves ? k : found;
+  onZero = leaves ? !(abs(ck1) > REAL(e1)) : onZero;
+  here = leaves ? ck : here;
+  next = leaves ? ck1 : next;
+}
+
 REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) {
   const int d = MAX_DEGREE;
   if (!(abs(c[0]) > REAL(e[0]))) return REAL(0.0);
@@ -153,13 +169,9 @@ REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) {
   int found = -1;
   bool onZero = false;
   REAL here = REAL(0.0), next = REAL(0.0);
-  for (int k = d - 1; k >= 0; --k) {
-    bool leaves = !(c[k + 1] * flip > REAL(e[k + 1]));
-    found = leaves ? k : found;
-    onZero = leaves ? !(abs(c[k + 1]) > REAL(e[k + 1])) : onZero;
-    here = leaves ? c[k] : here;
-    next = leaves ? c[k + 1] : next;
-  }
+  for (int k = d - 1; k >= UNROLL; --k) certainLeaves(k, flip, c[k], c[k + 1], e[k + 1], found, onZero, here, next);
+  for (int k = min(d - 1, UNROLL - 1); k >= 0; --k)
+    certainLeaves(k, flip, c[k], c[k + 1], e[k + 1], found, onZero, here, next);
   if (found < 0) return REAL(-1.0);
   return onZero ? REAL(found + 1) / REAL(d) : (REAL(found) + here / (here - next)) / REAL(d);
 }

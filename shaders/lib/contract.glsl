@@ -60,7 +60,8 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
   const int kb = (n + 3) / 4;
 #if LOCAL_BOUNDS
   float a[MAX_COEFFS]; // MAX_COEFFS = 4 kb in float
-  for (int k = 0; k < MAX_COEFFS; ++k) a[k] = 0.0;
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) a[k] = 0.0;
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) a[k] = 0.0;
   for (int j = 0; j < n; ++j) {
     float b = float(basisValue(texelFetch(uN, q * n + j)));
     for (int m = 0; m < kb; ++m) {
@@ -69,8 +70,10 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
     }
   }
   float scale = 0.0;
-  for (int k = 0; k <= MAX_DEGREE; ++k) scale = max(scale, a[k]);
-  for (int k = 0; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
+  for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k) scale = max(scale, a[k]);
+  for (int k = UNROLL; k <= MAX_DEGREE; ++k) scale = max(scale, a[k]);
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
 #else
   float sum = 0.0;
   for (int m = 0; m < kb; ++m) {
@@ -126,7 +129,8 @@ void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBu
   cv[MAX_DEGREE + 1] = 0.0;
 #endif
 #if LOCAL_BOUNDS
-  for (int k = 0; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
 #else
   float top = 0.0;
   for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k) top = max(top, a[k]);

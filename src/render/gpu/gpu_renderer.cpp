@@ -148,7 +148,7 @@ void GpuRenderer::noteCertifiedFrame(const RenderRequest& req, const RenderStats
   if (redone > kFloatEnough) m_doubleFrames = kDoubleFrames;
 }
 
-// lib/certified_root.glsl says why not in double and not from degree 32.
+// lib/certified_root.glsl says why not in double; kLocalBoundsMaxDegree why not from degree 38.
 bool GpuRenderer::localBounds(int d) const { return !usesDouble(d) && d <= kLocalBoundsMaxDegree; }
 
 // root.frag says why from degree 13.

@@ -64,7 +64,10 @@ public:
   bool usesDouble(int d) const;
   // Whether the certified programs of degree d carry a bound per coefficient (LOCAL_BOUNDS).
   bool localBounds(int d) const;
-  static constexpr int kLocalBoundsMaxDegree = 31;
+  // Up to 37: above it the bounds' second split costs more than the rays it decides (the compact
+  // formula without fp64, 128²: degree 37 675 against 716 ms a frame, degree 38 1055 against 978;
+  // docs/benchmarks.md).
+  static constexpr int kLocalBoundsMaxDegree = 37;
   // Whether root.frag searches the band windows' halves without trying the whole (HALVES_FIRST):
   // from degree 13 always, below it in the frames chooseHalvesFirst picks.
   bool halvesFirst(int d) const;
