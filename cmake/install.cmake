@@ -1,12 +1,15 @@
 # cmake --install (DESTDIR works) and a Debian package (cpack -G DEB). The layout under the
 # prefix: bin/surfcast, lib/surfcast/libsurfcast_oiio.so, share/surfcast/{assets,screenshots},
-# share/doc/surfcast/{README.md,surfcast-help.txt}. Shaders are embedded in the executable.
+# share/doc/surfcast/{README.md,surfcast-help.txt,docs/{usage,errors,python}.md}. Shaders are embedded in the executable.
 install(TARGETS surfcast RUNTIME DESTINATION ${SURFCAST_INSTALL_BINDIR})
 install(TARGETS surfcast_oiio LIBRARY DESTINATION ${SURFCAST_INSTALL_PLUGINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets DESTINATION ${SURFCAST_INSTALL_SHAREDIR})
 # The viewer's gallery thumbnails.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/screenshots/gallery DESTINATION ${SURFCAST_INSTALL_SHAREDIR}/screenshots)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${SURFCAST_INSTALL_DOCDIR})
+# The user's documents the README links to, at the same relative paths.
+install(FILES ${PROJECT_SOURCE_DIR}/docs/usage.md ${PROJECT_SOURCE_DIR}/docs/errors.md ${PROJECT_SOURCE_DIR}/docs/python.md
+        DESTINATION ${SURFCAST_INSTALL_DOCDIR}/docs)
 
 # The --help of surfcast and of every command, as one text file (the manual).
 set(help_file ${PROJECT_BINARY_DIR}/surfcast-help.txt)

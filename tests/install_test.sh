@@ -18,6 +18,7 @@ check "bin/surfcast installed" logged test -x "$sc"
 check "the plugin in lib/surfcast" logged test -f "$tmp/moved/lib/surfcast/libsurfcast_oiio.so"
 check "the gallery in share/surfcast" logged test -f "$tmp/moved/share/surfcast/assets/surfaces/01-sphere.toml"
 check "the README and the help text" logged test -s "$tmp/moved/share/doc/surfcast/README.md" -a -s "$tmp/moved/share/doc/surfcast/surfcast-help.txt"
+check "the usage and errors documents beside it" logged test -s "$tmp/moved/share/doc/surfcast/docs/usage.md" -a -s "$tmp/moved/share/doc/surfcast/docs/errors.md"
 check "nothing in the binary names the source tree" logged bash -c "! grep -qF '$(cd "$(dirname "$0")/.." && pwd)' '$sc'"
 check "nothing in the binary names the build tree" logged bash -c "! grep -qF '$build' '$sc'"
 # Run from elsewhere, with the build and source trees out of reach of the environment.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bad input in the viewer (issue: every bad input answered): each row of the README's table
+# Bad input in the viewer (issue: every bad input answered): each row of docs/errors.md's table
 # that the viewer can receive is fed to it in a real window under Xvfb. Each must show its
 # message (the panel's message line, echoed on stdout as "viewer: ..."), keep the viewer
 # running and keep the last good surface on screen: a screenshot taken after all of them is

@@ -1,4 +1,4 @@
-// Process exit codes of the surfcast command (documented in README.md).
+// Process exit codes of the surfcast command (README.md, docs/errors.md).
 #pragma once
 
 #include <string>
