@@ -77,11 +77,9 @@ float lineWidthInW(float u, float v, float depth) {
 }
 
 // llvmpipe inlines every call (each call site is a copy of the finder to compile), and runs
-// code in a loop body far slower than outside loops: measured, Barth at 512 with one layer, 174
-// ms with all finder calls in one loop against 106 with each surface's first crossing found
-// before it. (Taking the first crossing outside the loop as well, through a function on the
-// merge state, was slower again: 143 ms.) The loop takes the nearest crossing, blends it and
-// searches on in its surface.
+// code in a loop body far slower than outside loops, so each surface's first crossing is found
+// before the loop. The loop takes the nearest crossing, blends it and searches on in its
+// surface.
 void main() {
   int p, q;
   float u, v;

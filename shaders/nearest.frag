@@ -6,9 +6,7 @@
 // render/cpu/cpu_layers.cpp, where every surface is opaque.
 // Why passes and not composite.frag's one: llvmpipe runs a fragment shader on 8 pixels at once
 // and executes every instruction any of them needs, so in one pass every pixel paid for the
-// shading; here the depth mask skips the pixels without a root, as on the first-root path
-// (Barth's sextic with the unit sphere at 512² on llvmpipe, wall per frame: 205 -> 139 ms,
-// against Barth alone 84 ms).
+// shading; here the depth mask skips the pixels without a root, as on the first-root path.
 // Ties: surface s wins only where it is nearer by more than CROSSING_TIE, so crossings closer
 // than that go to scene order, as in composite.frag. Depth: 0.25 where any pass was not
 // certain (marks.frag's query; the CPU's certified compositing redoes the pixel whole), else 0

@@ -236,10 +236,8 @@ void main() {
   // HALVES_FIRST (GpuRenderer::halvesFirst; below degree 13 chosen per frame, chooseHalvesFirst):
   // from degree 13 the halves alone, left then right,
   // without the whole: there the search on the whole window took so many more steps than on a
-  // half that two halves cost less than one whole (the compact formula at degree 20 without
-  // fp64: 327-353 -> 224-237 ms a frame at 512²), where at degree 6 most rays would pay for
-  // both (Barth: 44 -> 70-83 ms, 56% of its rays on the right); shaders/README.md, "The
-  // windows' halves", has the A/B.
+  // half that two halves cost less than one whole, where at degree 6 most rays would pay for
+  // both (shaders/README.md, "The windows' halves").
   float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
   float span = 1.0;
   REAL root = REAL(-1.0);
@@ -319,8 +317,8 @@ void main() {
   float gw = float(evaluateBernsteinDerivative(c, root)) / span, gv = float(evaluateBernstein(cv, root));
 #if CERTIFIED && REAL_IS_DOUBLE
   // In double only: in certified float the bound of shade.frag's ∂g/∂u, from T' over the whole
-  // depth (max |T'| of the column), left 28-47% of Endraß's and Sarti's default views to the CPU
-  // (256², against 0.04-0.1%): float's normals stay uncertified until T' is local too.
+  // depth (max |T'| of the column), left a third of the default views' rays to the CPU: float's
+  // normals stay uncertified until T' is local too.
   if (!normalCertainWithoutU(frustumJacobian(u, v, high), gv, gw, gradientError(c, bound))) {
     outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
     gl_FragDepth = 0.25;

@@ -28,7 +28,7 @@ void main() {
 #if CERTIFIED
   // An uncertain ray that the repair found to miss: the values the targets were cleared to.
   // Written, not discarded: llvmpipe tests depth after a shader that may discard, so a discard
-  // anywhere in it made every pixel of the image pay for shading (Endraß: 52 ms against 19).
+  // anywhere in it made every pixel of the image pay for shading.
   if (hit.x < 0.0) {
     outColor = uBackground;
 #if SURFACE_BUFFERS

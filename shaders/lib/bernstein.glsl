@@ -2,7 +2,7 @@
 // REAL is float, or double where the program is built with REAL_IS_DOUBLE (GLSL 4.00).
 // Arrays hold MAX_COEFFS >= MAX_DEGREE + 1 entries. The degree d is the program's MAX_DEGREE, a
 // constant (one program per degree), so the loops unroll and index the arrays with constants
-// only, and llvmpipe keeps them in registers (2.5-3x faster frames than a runtime degree).
+// only, and llvmpipe keeps them in registers (several times faster frames than a runtime degree).
 
 // r(t) = Σ c_i B_i(t) by the Volk–Schumaker scheme: Horner in s = 1 - t, with t^k and C(d,k)
 // built up on the way. O(d) (de Casteljau is O(d^2)), no division by t or s, so it is stable on
@@ -53,7 +53,7 @@ void deCasteljauSplit(REAL c[MAX_COEFFS], REAL t, out REAL left[MAX_COEFFS], out
   for (int i = UNROLL; i < MAX_COEFFS; ++i) { left[i] = 0.0; right[i] = 0.0; }
   // Only constant array indices, whether or not the compiler unrolls the level loop (Mesa's
   // NIR stops unrolling it from about degree 8, and a level-dependent index then puts the
-  // arrays in memory: 3x slower). The triangle runs in place, so c ends as the right part
+  // arrays in memory, several times slower). The triangle runs in place, so c ends as the right part
   // (entry i last written at level d - i); left fills as a shift register (entry `level` is
   // c_0 after `level` levels).
   left[MAX_DEGREE] = c[0];

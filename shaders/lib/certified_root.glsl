@@ -9,15 +9,14 @@
 // precision (GpuRenderer::repair).
 // Why one bound per coefficient: a ray's coefficients span decades (toward the frustum's far
 // end f grows like depth^d), and one bound for all, max|c|'s rounding, swamped the small
-// coefficients near the surface that decide the root (Barth at 512² without fp64: ~20% of
-// the rays uncertain; shaders/README.md has the figures).
+// coefficients near the surface that decide the root (shaders/README.md, "Certified float").
 // Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, signChanges, firstPolygonZero,
 // newtonBisection).
 //
 // LOCAL_BOUNDS (GpuRenderer::localBounds): 1 in float up to degree 37, one bound per coefficient
 // (BOUND(e) is an array, AT(e, k) its entry k); else one bound for all (a scalar), the CPU
-// renderer's UniformBound. Why not in double: almost no ray is uncertain there either way
-// (Sarti at 512²: 0.04%), and the second split per step would cost every ray. Why not from
+// renderer's UniformBound. Why not in double: almost no ray is uncertain there either way, and
+// the second split per step would cost every ray. Why not from
 // degree 38: there the bounds' second split costs more than the rays they decide
 // (GpuRenderer::kLocalBoundsMaxDegree). Every loop over the arrays is in pieces of at most
 // UNROLL steps (lib/precision.glsl): rolled, llvmpipe took minutes to compile the program.
@@ -42,8 +41,7 @@ const float kBoundRounding = 1.0 + 8.0 * kBoundUnit;
 // the rounding factors of the update (kBoundRounding) and of the split or evaluation that
 // follows folded in. Both are linear and positive in the carried array, so scaling it first
 // bounds as scaling their results does, for one multiply-add a coefficient and no pass over
-// both parts of a split (the root program of the compact formula at degree 12, 256², under
-// callgrind: 375.8 M -> 368.4 M instructions). Each factor is at least the product it stands
+// both parts of a split. Each factor is at least the product it stands
 // for (1 + (4d + 16) 2^-24 and 1 + (5d + 16) 2^-24, with terms in 2^-48 that the margin
 // covers); the compiler folds those of |c| in float, within 2^-25 of them, inside the margin.
 const float kCarrySplitE = 1.0 + float(4 * MAX_DEGREE + 20) * kBoundUnit;
@@ -116,15 +114,12 @@ bool allSignsCertain(REAL c[MAX_COEFFS], BOUND(e)) {
 // coefficients), also where the coefficient next to the change is within its bound of zero, as
 // it is near most roots. The pattern: t_k = s_k s_0 non-increasing with at most one 0 (s_k the
 // certain sign, 0 where uncertain). Written so rather than as the two-state walk over the
-// signs (mostSignChanges): the root program of the compact formula at degree 12 ran 2.5% fewer
-// instructions (callgrind, 256²).
+// signs (mostSignChanges), which runs more instructions.
 // In masks rather than integer signs: with c_0's sign flipped to +, "same" is t_k = 1, "opposite"
 // t_k = -1, neither t_k = 0; t non-increasing is no "same" after a "not same" and nothing but
 // "opposite" after one, and (the 0s being then contiguous) at most one 0 is no two in a row.
-// llvmpipe's code for the integer form multiplied and packed every sign. With the two rewrites
-// below, the root program of the compact formula at degree 12 (256², callgrind) ran 359.4 M ->
-// 355.7 M instructions, and Sarti's program shrank 40.6 -> 39.9 KB (still above the 32 KB
-// instruction cache: README, "Benchmarks").
+// llvmpipe's code for the integer form multiplied and packed every sign; the masks run fewer
+// instructions and make a smaller program (the instruction cache: shaders/README.md).
 // One step of isolatedBySigns: v = c_k times c_0's sign, ek its bound.
 void isolationStep(REAL v, float ek, inout bool isolated, inout bool sawNotSame, inout bool sawOpposite,
                    inout bool lastZero) {
@@ -199,10 +194,8 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
   if (certainPolygonZero(original, bound) < REAL(0.0)) return REAL(-1.0);
   // base: r on [a, b] and its bounds, by a split at b (the left part) then at a / b (the right
   // part), as core/certified_root.h does. One loop over the splits a ray needs, not one copy of
-  // the code per split: its trip count is the ray's, so Mesa does not unroll it. With the one
-  // check after the loop, llvmpipe's code for the program (degree 12) went from 42 to 38.5 KB,
-  // toward the 32 KB instruction cache it missed on every group of 8 pixels (README,
-  // "Benchmarks").
+  // the code per split: its trip count is the ray's, so Mesa does not unroll it, and the
+  // program stays smaller, toward the 32 KB instruction cache llvmpipe's code misses.
   REAL base[MAX_COEFFS] = original;
   BOUND(baseBound) = bound;
   REAL left[MAX_COEFFS];
@@ -224,7 +217,7 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
   // A root at w whose certainty rests on base's signs at w ± δ with [a, pinLo) excluded: the
   // check after the loop. Not in it: llvmpipe runs the body of an `if` for the whole group of 8
   // pixels, whatever the mask, so checks written in the loop cost every pixel four evaluations
-  // (and their bounds) a step; Sarti's dodecic at 512x512: 191-193 -> 161-174 ms.
+  // (and their bounds) a step.
   bool pin = false;
   REAL pinLo = a, pinW = a, pinNext = b;
   for (int step = 0; step < maxSteps; ++step) {
@@ -324,8 +317,7 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
   // end of its interval sits on the root and has no certain sign: this certifies those rays
   // (most hits). One evaluation of r and its bound at w - δ and at w + δ, of c or of base,
   // written once: llvmpipe runs every branch for the whole group of 8 pixels, and it paid for
-  // two such checks in code: the certified program outgrew the 32 KB instruction cache (README,
-  // "Benchmarks").
+  // two such checks in code, in a program that outgrew the 32 KB instruction cache.
   REAL x0 = onC ? lo : a, x1 = onC ? hi : b;
   REAL poly[MAX_COEFFS];
   for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) poly[k] = onC ? c[k] : base[k];

@@ -22,8 +22,7 @@ void contractFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out REAL 
 }
 
 // c with the weights N_qj and cv with N'_qj in one pass over the texels of X: in double (two
-// coefficients per texel) a second pass over T cost more than cv's multiply-adds on every ray
-// (Sarti's dodecic at 512x512 on llvmpipe: 144 -> 107 ms).
+// coefficients per texel) a second pass over T cost more than cv's multiply-adds on every ray.
 void contractBothFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out REAL c[MAX_COEFFS],
                       out REAL cv[MAX_COEFFS]) {
   for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) { c[k] = REAL(0.0); cv[k] = REAL(0.0); }

@@ -7,18 +7,11 @@
 namespace sc::app {
 namespace {
 
-// Nanoseconds per sample of each renderer, measured on the CI machine (2 cores, Mesa 22.3.6
-// llvmpipe, LLVM 15, 256 bits) on 2026-12-17, after the CPU renderer's SIMD lanes
-// (render/cpu/batch_root.h), both renderers within minutes: the compact test formula at 256x256
-// (`surfcast bench --stage cpu --degrees D --sizes 256 --repeat 1` and `surfcast bench --frames 3
-// --sweep D --gpu-sizes 256`, the steady "wall" of the certified default), degrees 32-40 at 64x64
-// (through GL with the CPU's repair of the 7-60% of rays the shaders mark). Degrees 4 and 6
-// measured 230 and 228 ns through GL, within the noise: both carry their mean. The CPU figures
-// carry kGalleryCpu: on the gallery the CPU renderer's rays cost more, relative to llvmpipe's,
-// than on the compact formula (its cpu/gpu frame ratio over the compact formula's at the same
-// degree, bench/peers 512 of the same hour: Barth 0.88, Endraß 1.12, Sarti 1.40, Kummer 1.58,
-// Chmutov's octic 1.07, Togliatti 1.42; their mean). Both renderers run on the same cores, so
-// their ratio carries over to other machines better than either figure.
+// Nanoseconds per sample of each renderer on the reference machine, the compact test formula
+// (docs/benchmarks.md, "Behind the code": the commands that give them). The CPU figures carry
+// kGalleryCpu: on the gallery the CPU renderer's rays cost more, relative to llvmpipe's, than
+// on the compact formula (the mean of that ratio over six gallery surfaces). Both renderers run
+// on the same cores, so their ratio carries over to other machines better than either figure.
 struct Cost {
   int degree;
   double cpuNs, gpuNs; // cpuNs: the compact formula's, before kGalleryCpu
@@ -40,12 +33,10 @@ constexpr std::array<Cost, 14> kCosts{{{2, 152, 135},
                                        {40, 144360, 211254}}};
 
 // The GL start-up on that machine: a 16x16 render through llvmpipe less the same on the CPU
-// (EGL display and context, the programs from Mesa's shader cache): 95 ms (5 runs each, 102-148
-// against 10-12 ms).
+// (EGL display and context, the programs from Mesa's shader cache).
 constexpr double kGlStartSeconds = 0.095;
-// The GPU renderer's first frame costs more than a steady one (first-touch of its targets;
-// measured at 512x512: Barth 2.0x, Endraß 2.0x, Sarti 1.4x): half a frame more, so that the
-// choice leans to the GPU where the two are close.
+// The GPU renderer's first frame costs more than a steady one (first-touch of its targets):
+// half a frame more, so that the choice leans to the GPU where the two are close.
 constexpr double kFirstFrameExtra = 0.5;
 
 Cost costAt(int degree) {

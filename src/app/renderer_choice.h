@@ -6,10 +6,9 @@
 // work per sample of each at the request's degree, and the GL start-up that only the GPU
 // renderer pays: the EGL display, the context, the programs from Mesa's shader cache, and a
 // first frame that costs 1.4-2 steady ones (the programs' first use, first-touch of its
-// targets). A one-shot render of Barth's sextic at 512x512 is so 0.08 s on the CPU against
-// 0.2 s through llvmpipe; a turntable's later frames cost only the steady frame, where the two
-// are within 1.3x of each other (bench/peers 512 on 2026-12-17: Barth 45 ms on the CPU against
-// 51 through llvmpipe, Kummer 61 against 41).
+// targets). So a one-shot render of a low degree is faster on the CPU, while a turntable's later
+// frames cost only the steady frame, where the two are close (docs/benchmarks.md, "Renderer
+// choice").
 #pragma once
 
 #include <string>

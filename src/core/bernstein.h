@@ -82,7 +82,7 @@ template <class Real> [[gnu::always_inline]] inline Real evaluateBernstein(const
 
 // r'(t) = d Σ (c_{i+1} - c_i) B^{d-1}_i(t): evaluateBernstein's scheme on the differences, taken
 // as it goes (the same operations as on an array of them; zeroing such an array of 65 cost
-// more than the sum: 3% of a 512² Barth render on the CPU, once per hit).
+// more than the sum, once per hit).
 template <class Real> Real evaluateBernsteinDerivative(const Real* c, int d, Real t) {
   if (d == 0) return Real(0);
   const int e = d - 1;

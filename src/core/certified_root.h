@@ -308,7 +308,7 @@ template <class Real, int N> struct LocalBound {
 
 // The finder itself, on arrays of capacity N > d. Always inlined, so that the wrappers below
 // with a constant d get loops of constant length over arrays that fit in registers (as the
-// GLSL twin's MAX_DEGREE does): the CPU renderer's rays ran 2-3x faster so.
+// GLSL twin's MAX_DEGREE does): the CPU renderer's rays run several times faster so.
 template <class Real, int N, class Bound>
 [[gnu::always_inline]] inline CertifiedRoot firstRoot(const Real* coefficients, int d, double a, double b,
                                                       const Bound& bound, const CertifiedOptions& opt) {

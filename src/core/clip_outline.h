@@ -15,7 +15,7 @@
 // GPU's clipper computes the cut vertices in float, off by about 2^-24 of their coordinates
 // (tens of pixels at 10^9 pixels). Either leaves a band of pixels that see the surface
 // uncovered: no ray, no mark, a picture wrong without a word (Cayley's cubic zoomed 10^6 onto
-// its node: 15% of the pixels). Clipped, every vertex lies within a pixel or two of the image.
+// its node: tests/deep_zoom_test.cpp). Clipped, every vertex lies within a pixel or two of the image.
 #pragma once
 
 #include "core/frustum.h"

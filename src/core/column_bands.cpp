@@ -13,9 +13,8 @@
 #include <thread>
 #include <utility>
 
-// The loops below over AVX2 where the CPU has it (x86-64-v3), chosen once at load time: the
-// clip intervals of 512² took ~5 ms a frame on 2 threads before they ran over lanes, ~1-2 ms
-// after. The file is built with -ffp-contract=off, so both clones give the same doubles.
+// The loops below over AVX2 where the CPU has it (x86-64-v3), chosen once at load time (the
+// clip intervals ran several times faster over lanes). The file is built with -ffp-contract=off, so both clones give the same doubles.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SC_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
@@ -27,9 +26,7 @@ namespace {
 
 // The lanes of the banded columns' w restrictions: index j, padded to a multiple of 4 with
 // zeros, so that every row update runs over whole AVX2 vectors (at degree 12, 13 lanes left a
-// scalar remainder a row). With the padded lanes, lerpRow and T not zero-filled first, the
-// banded columns of 512² at degree 12 ran 12% fewer instructions (callgrind, one thread: 59.7
-// -> 52.8 M a frame; kernels of a constant lane count took 0.4% more off, not worth their
+// scalar remainder a row; kernels of a constant lane count took little more off, not worth their
 // dispatch). The padding lanes stay 0 and are never read out.
 int laneStride(int n) { return (n + 3) & ~3; }
 
@@ -77,7 +74,7 @@ Band restrictInV(const std::vector<double>& g, const std::vector<DoubleDouble>* 
 // The union of the clip intervals of each column's rays in rows first..last, into
 // windows[0 .. width): empty where none meets the clip volume. Row by row, so that the clip
 // intervals are read in order: column by column, each row's read was a cache line of its own
-// (a stride of the image's width; the banded columns at degree 12, 512²: ~5.7 -> ~5.2 ms).
+// (a stride of the image's width).
 void bandWindows(const std::vector<float>& clip, int width, int first, int last, Interval* windows) {
   std::vector<double> lo(static_cast<std::size_t>(width), 2.0), hi(static_cast<std::size_t>(width), -1.0);
   for (int q = first; q <= last; ++q) {
@@ -459,7 +456,7 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   out.texelsPerRow = kp;
   const std::size_t columns = static_cast<std::size_t>(out.bands) * kBandWindows * width;
   // T is written where a window is used, its padding included, and read nowhere else (root.frag
-  // skips an empty window): not filled first, which was 5 MB of stores a frame at degree 12, 512².
+  // skips an empty window): not filled first, which was megabytes of stores a frame.
   out.t.resize(columns * n * kp * 4);
   out.scale.assign(columns * kp * 4, 0.0f);
   out.window.assign(columns * 4, 0.0f);

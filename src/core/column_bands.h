@@ -11,8 +11,8 @@
 // Why: float's rounding is relative to the coefficients it sums. Restricted, they are close to
 // the values of g over the band and the window, so Σ_j N|T| is close to |c| where g is small
 // (near the surface), and the GPU's own restriction of the ray to its clip interval, in float,
-// starts from [w0, w1] instead of [0, 1]. At 256² the rays float leaves uncertain went from 42%
-// to 6.8% at degree 20 (the compact formula), 1.1% to 0.03% at degree 12, 35% to 28% on Sarti.
+// starts from [w0, w1] instead of [0, 1] (shaders/README.md, "Certified float", has what it
+// decides).
 //
 // The bound on the double arithmetic here, beside the float contraction's (d + 4) u A_k: each
 // split is d levels of (1 − t) a + t b, within 3 2^-53 of the same convex combination of |a|,
@@ -37,9 +37,7 @@ namespace sc {
 // clip sphere f is large (Endraß's octic: |f| ~ 1e4 at the ends of a central ray, 0.1 near its
 // first root), and over the whole window the rounding of a split or an evaluation, ~4 d u
 // Σ_k B_k(t)|c_k|, exceeds |r(w ± δ)|. Restricted in double to a half, the coefficients near
-// the root are of the root's own size. The CPU twin (LocalBound<float>) at 256² on rays
-// restricted in long double: uncertain 35.6% -> 0.77% of Endraß's rays with two halves, Sarti's
-// 24.9% -> 0.33% (the start bound E itself barely matters: with E = 0, 38.0% and 28.5%).
+// the root are of the root's own size (the start bound E itself barely matters).
 // root.frag tries the halves only where the whole window leaves a ray uncertain, and from
 // degree 13 the halves alone (HALVES_FIRST: there the whole window's search took more steps
 // than both halves').
@@ -89,8 +87,8 @@ struct ColumnBands {
 };
 
 // Four bands from 128 rows on (at least 32 rows each; one band below 64 rows): with the windows'
-// halves the v restriction counts too (128² without fp64, one band of 128 rows -> four of 32:
-// Sarti 9.4% -> 0.012% of the rays uncertain, Endraß's real octic 13.2% -> 0.043%). The CPU's
+// halves the v restriction counts too (four bands of 32 rows left a hundredth of the uncertain
+// rays one band of 128 left). The CPU's
 // work is (2 bands + 2) W (d + 1)^3 multiply-adds, and 3 bands W (d + 1) d² for the windows.
 int defaultColumnBands(int height);
 // The rows of each of `bands` bands of an image `height` rows high (the last may have fewer).
@@ -109,7 +107,7 @@ void computeClipIntervals(const FrustumMap& map, int width, int height, std::vec
 
 // Row q's clip intervals in double, out[p] = map.clipInterval((p + 0.5) / width, (q + 0.5) / height)
 // bit for bit (empty where that is), over SIMD lanes for a clip sphere: the CPU renderer's rays
-// (one call per pixel was 6% of a 512² Barth render).
+// (one call per pixel was a visible share of a CPU render).
 void clipIntervalsOfRow(const FrustumMap& map, int width, int height, int q, Interval* out);
 
 // Deep bands (zoomed in: a band's window many times longer than the band is high). There f's

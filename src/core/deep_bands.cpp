@@ -13,8 +13,8 @@ namespace {
 // first roots of a band's rays are one cluster (a cone's two sheets at a node, with the pieces
 // between them that hold no root of any ray of the band); past it they are not, and the search
 // would cost more than the rays. With 32, at 10^7 the cluster outgrew the run (the first roots
-// just past it, in the right half at the far end's scale: 128², no fp64, Barth's sextic 24% of
-// the rays to the CPU, Togliatti's quintic 35%; with 128, 4.2% and 6.5%).
+// just past it, in the right half at the far end's scale), and a quarter of the rays went to the
+// CPU.
 constexpr int kRunPieces = 128;
 
 // Whether every coefficient of the bivariate x (index k at stride s, lanes j < n) has one sign

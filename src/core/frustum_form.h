@@ -30,7 +30,7 @@ struct Collocation {
 const Collocation& collocation(int degree);
 
 // From this degree on, F and G are computed in double-double (core/double_double.h): below it
-// plain double is accurate to ~1e-13 and ~10x faster.
+// plain double is accurate to ~1e-13 and far faster.
 inline constexpr int kExtendedPrecisionDegree = 20;
 
 struct FrustumFormTiming {

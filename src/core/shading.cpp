@@ -36,8 +36,8 @@ glm::dvec3 worldLightDirection(const Light& light, const CameraFrame& frame) {
 namespace {
 
 // x^s for the specular term: by repeated squaring where s is a whole number up to 1024 (the
-// materials of our gallery and of SURFER files are), else std::pow. pow was 4.4% of a CPU render
-// of Barth's sextic; six to ten multiplications are a tenth of that. Both round within a few
+// materials of our gallery and of SURFER files are), else std::pow, which was a visible share
+// of a CPU render; six to ten multiplications are a tenth of it. Both round within a few
 // ulps of x^s, far below the 1/255 of a colour step.
 double specularPower(double x, double s) {
   if (!(s >= 0.0 && s <= 1024.0 && s == std::floor(s))) return std::pow(x, s);

@@ -53,7 +53,7 @@ glm::dvec3 worldLightDirection(const Light& light, const CameraFrame& frame);
 glm::dvec3 shadeHit(const ShadingModel& model, const CameraFrame& frame, glm::dvec3 gradient, const glm::dvec3& toEye);
 
 // shadeHit for many hits of one view: the lights' world directions once, not per hit (their
-// normalisation per hit was 2% of a 512² CPU render). The same colours, bit for bit.
+// normalisation per hit was a visible share of a CPU render). The same colours, bit for bit.
 class HitShader {
 public:
   HitShader(const ShadingModel& model, const CameraFrame& frame);

@@ -116,8 +116,7 @@ BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const 
 // `bytes` from data into `to`, made with internalFormat where it has none yet. A store of that
 // size is written in place; else it is specified again, of the new size (the texture reads the
 // buffer's current store). Why in place: a new store is fresh memory that a CPU-only GL's copy
-// faults in page by page (certified float uploads ~8 MB a frame at degree 12, 512²; the gain
-// was within this machine's noise, ~0.5 ms on Barth's start).
+// faults in page by page (certified float uploads megabytes a frame).
 void uploadBufferTexture(BufferTexture& to, GLenum internalFormat, std::size_t bytes, const void* data);
 
 // Copies a color attachment (width x height texels) of the bound read framebuffer into the

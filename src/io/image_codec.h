@@ -1,8 +1,8 @@
 // The two image codecs behind app/image_io.h: PNG through libpng, in the executable, and every
 // other format (EXR, TIFF, JPEG) through OpenImageIO, in the plugin libsurfcast_oiio.so that is
 // loaded on first use. Why a plugin: Debian's OpenImageIO pulls in ~260 libraries whose loading
-// and relocation took ~0.2 s at every start of surfcast (`surfcast --version`: 0.25 s), more
-// than a 512x512 frame of Sarti's dodecic; PNG, the common case, needs only libpng.
+// and relocation took longer, at every start of surfcast, than a 512x512 frame of Sarti's
+// dodecic; PNG, the common case, needs only libpng.
 // The functions report failures as a message (empty: success), never by exceptions, as they
 // cross the dlopen boundary.
 #pragma once

@@ -119,8 +119,8 @@ namespace {
 std::uint8_t byteOf(float v) { return static_cast<std::uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); }
 
 // One loop per channel count, branch-free: colour over alpha where 0 < alpha != 1, over 1
-// (exact: x / 1 is x) elsewhere. Written so for a constant count it unrolls and vectorises: it
-// was 5 ms of a 512x512 render with a loop over the count and a branch per value.
+// (exact: x / 1 is x) elsewhere. Written so for a constant count it unrolls and vectorises (a
+// loop over the count and a branch per value was a visible share of a render).
 template <int kChannels> void quantizeRows(const float* in, std::uint8_t* out, std::size_t values) {
   for (std::size_t p = 0; p < values; p += kChannels) {
     const float alpha = kChannels == 4 ? in[p + 3] : 1.0f;

@@ -22,12 +22,10 @@
 namespace sc::io {
 namespace {
 
-// The "up" filter on every row (io/png_idat.h), and zlib's level by size: libpng's defaults (level 6, the filter
-// chosen per row) took 41-51 ms for a 512x512 render of Sarti's dodecic, a third of a whole
-// `surfcast render` process. Deflating the up-filtered rows of 512x512 renders (2026-12-17, best
-// of 5): Barth level 1 7.4 ms 122 KB, level 3 10.0 ms 112 KB; Sarti 12.7 ms 252 KB against 20.1
-// ms 231 KB (Z_RLE: no faster than level 1, 7-10% larger). From 512x512 up, where the deflate is
-// a tenth of the process, level 1; below, where it costs little, level 3's smaller files.
+// The "up" filter on every row (io/png_idat.h), and zlib's level by size: libpng's defaults (level
+// 6, the filter chosen per row) took a third of a whole `surfcast render` process at 512x512.
+// From 512x512 up, where the deflate is a tenth of the process, level 1 (level 3 is a third
+// slower for files a tenth smaller); below, where it costs little, level 3's smaller files.
 int compressionLevel(int width, int height) { return static_cast<long long>(width) * height >= 512 * 512 ? 1 : 3; }
 
 const char* pngKey(const std::string& key) { return key == "ImageDescription" ? "Description" : key.c_str(); }

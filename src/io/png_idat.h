@@ -1,8 +1,8 @@
 // The PNG image data (the zlib stream of the IDAT chunks) of 8-bit rows with the "up" filter,
 // deflated in parts on as many threads.
 //
-// Why: deflating a 512x512 render takes 7-13 ms at level 1, on one core, after both cores have
-// traced the rays: a tenth of a whole `surfcast render` process. Each part is deflated on its
+// Why: deflating a 512x512 render on one core, after both cores have traced the rays, is a
+// tenth of a whole `surfcast render` process. Each part is deflated on its
 // own (raw deflate, a sync flush at its end so the next starts on a byte); the parts
 // concatenate into one valid stream behind the zlib header, with the parts' Adler-32 sums
 // combined (zlib's adler32_combine). The cost: each part starts with an empty dictionary (a few

@@ -155,9 +155,8 @@ namespace {
 
 // Whether this machine has a device node a hardware EGL device needs: a DRM render node (Mesa's
 // hardware drivers) or NVIDIA's control device. Without one, asking EGL is skipped: its first
-// query loads the vendor libraries (Mesa's libEGL_mesa, gbm, drm, ...), 3-5 ms of a 85 ms
-// process on the CPU renderer (perf stat, Barth at 512x512: --renderer cpu 81-85 ms against
-// auto 86-91 ms).
+// query loads the vendor libraries (Mesa's libEGL_mesa, gbm, drm, ...), a few ms of every
+// process that renders on the CPU.
 bool mayHaveGpuDevice() {
   std::error_code ec;
   if (std::filesystem::exists("/dev/nvidiactl", ec)) return true;

@@ -48,10 +48,9 @@ struct RenderRequest {
   bool readBack = true;        // GPU: false leaves the image in the renderer's target (GpuRenderer::blit)
   // GPU: screen tiles of the hierarchical frustum form (core/tile_ranges.h) in pixels; 0 picks
   // by degree (defaultTileSize), -1 (the default) turns them off: every ray is searched on its
-  // whole clip interval. Off because they did not pay on llvmpipe (surfcast bench --tiles both,
-  // Barth at 512: GPU 84 ms with or without, plus 5 ms of CPU for the tiles): the gallery views
-  // fill their clip spheres (0-3% empty tiles) and a root range of ~0.8 of the clip interval
-  // saves a fraction of one subdivision step.
+  // whole clip interval. Off because they did not pay on llvmpipe (`surfcast bench --tiles
+  // both`): the gallery views fill their clip spheres (few empty tiles), and a tile's root range,
+  // most of the clip interval, saves a fraction of one subdivision step.
   int tileSize = -1;
   // Compositing: every crossing of each of these surfaces along the ray, in order, up to
   // `layers`, shaded with its own surface's material and blended front to back (core/ray_layers.h).

@@ -24,10 +24,10 @@ namespace sc::expr {
 inline constexpr double kCancelTolerance = 1e-11;
 // Upper bound on coefficient-pair products an expansion may do before it gives up. Every
 // gallery formula needs under 2,000; a dense degree-40 polynomial in three variables, (x+y+z+1)^40,
-// about 3 million. Each product is a hash-map update (~35 ns, ~10x that under AddressSanitizer),
-// so the budget keeps a hopeless expansion under 0.2 s while the user types.
+// about 3 million. Each product is a hash-map update (tens of ns, ten times that under
+// AddressSanitizer), so the budget keeps a hopeless expansion short while the user types.
 inline constexpr std::int64_t kExpansionBudget = 4'000'000;
-// The budget where no one is typing (a render, the Python package): 16x, under 2 s. Why: a
+// The budget where no one is typing (a render, the Python package): 16x. Why: a
 // formula whose bound is 80 and whose degree is 40, such as ((x+y+z+1)^40-(x+y+z)^40)*
 // ((x+y)^40-(y+x)^40+1), needs ~5 million products; with the viewer's budget its bound was
 // its degree and it was refused.

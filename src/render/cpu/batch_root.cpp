@@ -497,8 +497,7 @@ namespace sc::cpu {
 namespace {
 
 // The dispatch, by hand: Highway's own (HWY_DYNAMIC_DISPATCH) needs libhwy.so, whose static
-// initialiser calibrates a timer for 7 ms at every process start (measured: an empty program
-// linked with -lhwy takes 8.0 ms, 1.1 ms without), a tenth of a whole Barth render. The
+// initialiser calibrates a timer at every process start, a tenth of a whole Barth render. The
 // features each x86 target is compiled for are HWY_TARGET_STR_* (hwy/ops/set_macros-inl.h);
 // __builtin_cpu_supports also checks that the OS saves the AVX and AVX-512 registers.
 using Finder = void (*)(const RayBatch&, const CertifiedOptions&, CertifiedRoot*);

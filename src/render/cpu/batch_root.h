@@ -3,7 +3,7 @@
 // run time: AVX-512, AVX2, SSE4, SSSE3, or Highway's scalar emulation).
 //
 // Why: the scalar finder is a chain of data-dependent branches (a sign per coefficient, a
-// choice of part per split); on the CPU renderer's hot path it was 47-60% of a render. Rays of
+// choice of part per split), and on the CPU renderer's hot path it was half of a render. Rays of
 // neighbouring pixels take nearly the same steps, so running 8 of them in the lanes of one
 // AVX-512 vector wastes little: a lane whose ray is done idles until the chunk's last one is.
 //

@@ -57,9 +57,9 @@ struct RayCounts {
 
 // Certified root finding on the CPU: double, then double-double for the uncertain rays.
 // The tolerance: the bracket width in w at which subdivision and Newton stop, 1e-9 of the depth
-// range (~3e-9 R; the certificate is δ below, the agreement tests ask 1e-3 R). At 1e-12 Newton
-// took 9.0 steps a hit on Endraß's octic, most of them halvings below the noise of r in double;
-// at 1e-9 3.2, for the same image (surfcast diff: 0 pixels differ).
+// range (~3e-9 R; the certificate is δ below, the agreement tests ask 1e-3 R). Finer, Newton
+// takes three times the steps, most of them halvings below the noise of r in double, for the
+// same image.
 inline constexpr double kDoubleTolerance = 1e-9;
 inline constexpr double kDoublePositionWidth = 1e-6; // δ in w: 1e-6 of the clip depth range, ~3e-6 R
 // Zoomed in, each is capped to a fraction of a pixel (FrustumMap::pixelCapped says why): the

@@ -69,8 +69,8 @@ gl::Program& GpuRenderer::layeredProgram(gpu::Pass pass, int degree, int surface
 void GpuRenderer::ensureCompositeTarget() {
   if (m_compositeGeneration == m_targetGeneration) return;
   const int width = m_target.width, height = m_target.height;
-  // R8: read back every frame as bytes with no conversion (as R32F read into bytes: 8 ms of
-  // Barth's 10 ms readback at 512² on llvmpipe).
+  // R8: read back every frame as bytes with no conversion (R32F read into bytes was most of
+  // the readback on llvmpipe).
   m_mark = gl::makeWordTexture(GL_R8, width, height, nullptr);
   m_compositeFbo = gl::Framebuffer::create();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_compositeFbo.id());
@@ -212,7 +212,7 @@ void GpuRenderer::markFrom(GLenum attachment, int width, int height, std::vector
 }
 
 // The marked pixels, redone whole by the CPU's certified compositing, on every core: rows with
-// marks shared out, each row's contraction made once (without fp64, 20% of Barth's pixels).
+// marks shared out, each row's contraction made once (without fp64, a fifth of Barth's pixels).
 void GpuRenderer::repairComposite(const RenderRequest& req, const FrustumMap& map, int width, int height,
                                   const std::vector<char>& marked, Image* color, SurfaceBuffers* surface,
                                   RenderStats& stats) {

@@ -27,7 +27,7 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
     gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, rows.data());
     flipInto(color->pixels.data(), 4);
   } else if (color) {
-    // RGBA8: flipped and scaled in one pass, with no float copy (1920x1080 on llvmpipe: 30 -> 9 ms).
+    // RGBA8: flipped and scaled in one pass, with no float copy (a third of the time).
     std::vector<unsigned char> bytes(values);
     gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
     gl::gl.ReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());

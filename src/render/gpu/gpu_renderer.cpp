@@ -23,10 +23,8 @@ using gpu::throwIfError;
 
 // Every degree gets its own program, compiled with the degree as the constant MAX_DEGREE: loop
 // bounds become constants and, as the shaders are written, every array index too, so llvmpipe
-// keeps the coefficient arrays in registers. Measured on llvmpipe at 512x512 against programs
-// shared by degree buckets with the degree as a uniform (x^d+y^d+z^d+xyz-1): frames 2-3x faster
-// (d = 13 158 vs 398 ms, 20 273 vs 742 ms, 24 579 vs 1201 ms, 29 527 vs 1770 ms) and a fresh
-// compile 0.35-1.2 s instead of 5-11 s; the runtime-degree code was removed since.
+// keeps the coefficient arrays in registers: faster frames and compiles than with the degree
+// as a uniform (docs/benchmarks.md, "Behind the code").
 constexpr GLuint kGBlockBinding = 0; // uniform buffer binding point of column.frag's GBlock
 // root.frag's depth: 0 a certain root, 0.25 uncertain (shade.frag, drawn at 0.5 with
 // GL_GREATER, runs there too, on the repaired root), 1 no root for certain (the clear value).
@@ -45,9 +43,8 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
   gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
   m_doubleAvailable = major >= 4;
   // A software rasterizer runs double on the CPU's vector units at half float's lanes, and
-  // the passes are bound by memory and control flow more than by arithmetic: measured on
-  // llvmpipe at 512x512, plain double 78 ms against float 75 (Endraß), 142 against 112
-  // (Sarti). GPUs run fp64 at 1/16 to 1/64 of the float rate, so they keep float.
+  // the passes are bound by memory and control flow more than by arithmetic, so double costs
+  // little more there. GPUs run fp64 at 1/16 to 1/64 of the float rate, so they keep float.
   m_fastDouble = m_doubleAvailable && (llvmpipe || name.find("softpipe") != std::string::npos);
   if (precision == GpuPrecision::Double && !m_doubleAvailable)
     throw gl::GlError("double precision shaders need OpenGL 4.0; this context is older: use --precision float");
@@ -91,16 +88,12 @@ bool GpuRenderer::weighsPrecision(const RenderRequest& req) const {
 }
 
 // Auto with fast fp64 (llvmpipe): which precision certifies this frame. Double decides almost
-// every ray but its root pass costs 1.7x float's on llvmpipe (half the lanes); float is cheaper
-// where it decides nearly every ray, and far dearer where the CPU must redo a quarter of them
-// (2026-12-20, 512², turntable frames: Barth in float 45-52 ms at 1.9% redone against 54-61 in
-// double; Endraß 1.9-2.2x plain float in float at 19%, 1.7-2.0x in double; Sarti 3.0x at 25%
-// against 2.1-2.4x). So a scene's first frame (a one-shot render) is double, the next float,
-// and float stays while it redoes at most kFloatEnough of the rays (10%: since the banded
-// columns, core/column_bands.h, float redoes 6.9% of the compact formula's rays at degree 20,
-// and a turntable of it ran 261-300 ms a frame against 282-351 in double, 3 interleaved runs
-// of 8 frames; Endraß at 15.7% and Sarti at 20% stay double); above, double for
-// kDoubleFrames frames, then float is tried again (the view may have moved). Both are
+// every ray but its root pass costs more than float's (half the lanes); float is cheaper where
+// it decides nearly every ray, and far dearer where the CPU must redo a quarter of them. So a
+// scene's first frame (a one-shot render) is double, the next float, and float stays while it
+// redoes at most kFloatEnough of the rays (where the two cost the same: docs/benchmarks.md,
+// "Behind the code"); above, double for kDoubleFrames frames, then float is tried again (the
+// view may have moved). Both are
 // certified; a one-shot render (RenderRequest::frameOfSequence false) is always double, so the
 // same request gives the same image whatever came before it (a pinned root may shade a pixel
 // one 8-bit step apart in the two precisions).
@@ -108,10 +101,7 @@ void GpuRenderer::chooseCertifiedPrecision() { m_frameDouble = m_sceneFrames == 
 
 // Auto, zoomed in (a view whose bands are deep even on half the depth: core/column_bands.h):
 // certified float with the deep bands, whatever fp64 offers. The double path has no local form,
-// and there it redoes more rays than float does (surfcast bench --zoom, 256², with fp64 and its
-// auto: Endraß's octic at 1e5 36% of the rays in double frames against 6% in float ones,
-// Togliatti's quintic at 1e7 50% against 17%; the deep-zoom test's Cayley views at 1e6: 61-68%
-// in double, 0.1-0.3% in float).
+// and there it redoes more rays than float does (docs/benchmarks.md, "Deep zoom").
 bool GpuRenderer::prefersFloat(const RenderRequest& req, const FrustumMap& map, int height) const {
   if (m_precision != GpuPrecision::Auto || !certified() || req.degree > kLocalBoundsMaxDegree) return false;
   return bandLeafWidth(map, height, bandRowsOf(height, defaultColumnBands(height))) < 0.5 * kDeepPiece;
@@ -140,8 +130,8 @@ void GpuRenderer::noteCertifiedFrame(const RenderRequest& req, const RenderStats
     return;
   }
   // Redone: on the CPU, and, searching the whole window first, on the GPU over the halves of
-  // their band window (a second or third contraction and search each; so Sarti's float frames
-  // took 1.1-1.2x its double ones). Where the halves decide many rays the next frames search
+  // their band window (a second or third contraction and search each, which can make a float
+  // frame dearer than a double one). Where the halves decide many rays the next frames search
   // them alone instead (chooseHalvesFirst): those are not redone.
   const long long halves = adaptsHalves(req) ? 0 : stats.halves;
   const double redone = static_cast<double>(stats.repaired + halves) / (static_cast<double>(width) * height);
@@ -165,11 +155,8 @@ bool GpuRenderer::adaptsHalves(const RenderRequest& req) const {
 // halves where it leaves a ray uncertain (root.frag), as most rays are decided on the whole;
 // but after a frame where more than kHalvesFirstShare of the rays needed the halves, the next
 // kHalvesFirstFrames frames search the halves alone (then the whole is tried again: the view
-// may have moved). The root program under callgrind (256², 2 frames, fp64 hidden), whole first
-// -> halves alone: Sarti's dodecic (16.7% of its rays on the halves) 536 -> 378 M instructions,
-// Endraß's octic (13.6%) 363 -> 235 M; where almost no ray needs them the halves alone cost
-// more (the compact formula at degree 8 202 -> 219 M, at 12 356 -> 360 M; Barth's sextic,
-// 0.4%, 44 -> 70-83 ms a frame in 2026-12-20's A/B). A one-shot render searches the whole
+// may have moved): the halves alone pay where many rays need them and cost more where almost
+// none do (docs/benchmarks.md, "Behind the code"). A one-shot render searches the whole
 // first, so that the same request gives the same image whatever came before it.
 void GpuRenderer::chooseHalvesFirst(const RenderRequest& req) {
   m_frameHalvesFirst = adaptsHalves(req) && m_halvesFirstFrames > 0;
@@ -194,7 +181,7 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass p
   const bool halves = rootPass && halvesFirst(degree);
   // DEEP_BANDS only in frames that have deep bands (uploadColumnBands): llvmpipe runs a branch's
   // body for every group of 8 pixels whatever its mask, and the deep normal check in every
-  // program cost the default views (Barth's sextic at 512² without fp64 29 -> 38 ms a frame).
+  // program slowed every default view.
   const bool deep = rootPass && columnsOnCpu(degree) && m_frameDeepBands;
   const int key = 16 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0) + (halves ? 4 : 0) + (deep ? 8 : 0);
   auto it = cache.find(key);
@@ -345,8 +332,8 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
   gl::gl.Disable(GL_DEPTH_TEST);
   gl::gl.DepthMask(GL_TRUE);
-  // GL_TIME_ELAPSED queries return garbage on Mesa 22.3 llvmpipe (~1e15 ns for a 200 ms
-  // frame), so the GPU time is the wall time of the passes up to glFinish.
+  // GL_TIME_ELAPSED queries return garbage on Mesa 22.3 llvmpipe, so the GPU time is the wall
+  // time of the passes up to glFinish.
   gl::gl.Finish();
   passDone(stats.shadePassSeconds, true);
   stats.gpuSeconds += secondsSince(t0) - contraction;

@@ -15,8 +15,8 @@
 // position/depth and normal to three float targets.
 // Pass 2's depth, a mask of the pixels with a root, lets pass 3 skip the others (see
 // shaders/README.md for why the outline and the mask pay on llvmpipe).
-// One program per degree (cached): the degree is a compile-time constant (fast frames; a fresh
-// compile 0.35-1.2 s on llvmpipe). Formula and parameter changes only re-upload G.
+// One program per degree (cached): the degree is a compile-time constant (fast frames, and a
+// compile of about a second on llvmpipe). Formula and parameter changes only re-upload G.
 // Needs a current GL 3.3 core context with the entry points loaded (platform/context.h).
 #pragma once
 
@@ -64,9 +64,8 @@ public:
   bool usesDouble(int d) const;
   // Whether the certified programs of degree d carry a bound per coefficient (LOCAL_BOUNDS).
   bool localBounds(int d) const;
-  // Up to 37: above it the bounds' second split costs more than the rays it decides (the compact
-  // formula without fp64, 128²: degree 37 675 against 716 ms a frame, degree 38 1055 against 978;
-  // docs/benchmarks.md).
+  // Up to 37: above it the bounds' second split costs more than the rays it decides
+  // (docs/benchmarks.md, "High degrees").
   static constexpr int kLocalBoundsMaxDegree = 37;
   // Whether root.frag searches the band windows' halves without trying the whole (HALVES_FIRST):
   // from degree 13 always, below it in the frames chooseHalvesFirst picks.

@@ -16,9 +16,7 @@ namespace {
 // and nearest.frag: 1e-4 in w (~2-3e-4 R for a clip sphere of radius R, 1e-4 of the depth range
 // a ray spans). root.frag: 5e-4 R in world units, half the 1e-3 R the agreement tests allow (the
 // ray's δ in w is that over its length, ~2.5e-4 on the central ray); pinning the root within
-// 2.5x the width let float certify more of the rays near tangency, where r(w ± δ) is small
-// (CPU twin at 256², share uncertain with δ = 1e-4 -> 3e-4 in w: the compact formula at degree
-// 20 8.4% -> 0.9%, Sarti 28.1% -> 21.9%, Endraß 36.7% -> 34.5%).
+// 2.5x the width let float certify more of the rays near tangency, where r(w ± δ) is small.
 // Zoomed in, both are capped to a fraction of a pixel (FrustumMap::pixelCapped): δ at a quarter,
 // the finder's tolerance at a thousandth.
 constexpr float kPositionWidth = 1e-4f;

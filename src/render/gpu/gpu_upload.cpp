@@ -164,8 +164,7 @@ void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
   gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 
-// B_pjk = Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds
-// (Sarti at 512 wide: ~1 ms); with a bound per coefficient (localBounds) texel
+// B_pjk = Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds; with a bound per coefficient (localBounds) texel
 // (p (d+1) + j) KB + m holds k = 4m .. 4m+3, KB = ceil((d+1)/4), else texel p KB + m holds
 // max_k B_pjk for j = 4m .. 4m+3 (lib/contract.glsl's boundContract).
 // Certified float (columnsOnCpu): the banded columns instead (uploadColumnBands). Both: every
@@ -191,8 +190,8 @@ void GpuRenderer::uploadClipIntervals(const FrustumMap& map, int width, int heig
 // Certified float: T by column and band of rows into m_tRows, T' into m_tPrimeRows, the bands'
 // scales m^b into uBound (or T's padding), their windows and their rows' local basis into
 // uBandWindow and uBandN (core/column_bands.h).
-// (2 bands + 2) W (d+1)^3 multiply-adds: ~6-9 ms at degree 12 and 512², on threads from a
-// million (a thread's start costs ~50 µs).
+// (2 bands + 2) W (d+1)^3 multiply-adds, on threads from a million (a thread's start costs
+// about as much as 50 µs of them).
 void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height, int degree) {
   const int n = degree + 1, bands = defaultColumnBands(height);
   const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;

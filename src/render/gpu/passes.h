@@ -14,8 +14,8 @@ namespace sc::gpu {
 // w to 1e-6 (world error ~1e-6 of the depth range), 64 subdivision steps. Coefficients are
 // compared with exact zero only: in float the ray coefficients of a high-degree surface carry
 // noise of ~1e-6 of max|c|, and a zero band of that width turns every region where f merely
-// comes close to 0 into a hit (measured: 30% of Endraß's pixels), while exact signs keep the
-// hit/miss agreement with the double-precision CPU renderer at >= 99.4% on the gallery.
+// comes close to 0 into a hit, while exact signs keep the plain path's hit/miss agreement with
+// the CPU renderer (tests/gpu_agreement_test.cpp).
 inline constexpr float kRootTolerance = 1e-6f;
 inline constexpr int kRootMaxSteps = 64;
 // A root the CPU repaired is written as kRepairedOffset + w with the CPU's ∂g/∂u beside it
