@@ -1,8 +1,10 @@
 // The certified first root: the Mørken–Reimers root finder (core/root_finder.h) in a low
 // precision, where every decision is checked against a rounding-error bound, so the result is
 // either certain or marked as not (then a higher precision redoes the ray).
-// CPU twin of shaders/lib/certified_root.glsl (float) and shaders/lib/root_ff.glsl
-// (float-float): same steps, same bound updates. Used by the CPU renderer in double (with a
+// CPU twin of shaders/lib/certified_root.glsl (float, and double where the GL's fp64 is fast):
+// the same subdivision and bound updates, but not yet the same in every case: the shader
+// certifies a pinned root from r's signs at w ± δ where this returns Uncertain, and bounds an
+// evaluation by Volk–Schumaker's 6du where this takes de Casteljau's 4du. Used by the CPU renderer in double (with a
 // double-double redo) and by the tests as the oracle of the shaders' decisions.
 //
 // The bound (shaders/README.md, "Certified float", has the derivation), in one of two kinds:

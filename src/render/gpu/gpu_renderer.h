@@ -1,5 +1,8 @@
-// The GPU renderer: the frustum form in GLSL (docs/method.md §4-7), three fragment passes (the
-// table of passes, their files and defines: render/gpu/passes.h).
+// The GPU renderer: the frustum form in GLSL (docs/method.md §4-7). A frame of one opaque
+// surface is three fragment passes, column, root and shade, below; translucent or several
+// surfaces take composite.frag's or nearest.frag's passes (gpu_composite.cpp), the repair
+// marks.frag's, and the tests probe.frag (the table of passes, their files and defines:
+// render/gpu/passes.h).
 //
 // CPU: G from the formula (core/frustum_form.h; double-double on the certified paths), uploaded
 // every frame in a uniform block while it fits, else a buffer texture (coefficientsInUniformBlock);
