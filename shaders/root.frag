@@ -233,7 +233,7 @@ void main() {
   // One loop, so that the contraction and the finder are in the program once. Not with one
   // bound for all (LOCAL_BOUNDS 0, in double and from degree 38): there the halves decided too
   // little for what they cost (docs/benchmarks.md).
-  // HALVES_FIRST (GpuRenderer::halvesFirst; below degree 13 chosen per frame, chooseHalvesFirst):
+  // HALVES_FIRST (CertifiedFramePlan::halvesFirst; below degree 13 chosen per frame, CertifiedFramePlan::beginFrame):
   // from degree 13 the halves alone, left then right,
   // without the whole: there the search on the whole window took so many more steps than on a
   // half that two halves cost less than one whole, where at degree 6 most rays would pay for
@@ -284,7 +284,7 @@ void main() {
     // After the whole, such rays keep depths of their own, 0.125 with a root and 0.875 without
     // (shade.frag's test passes below 0.5), which GpuRenderer::countHalves counts: they cost the
     // GPU a second or third contraction and search, and where fp64 is as fast as float, auto
-    // weighs them as it weighs the CPU's repairs (noteCertifiedFrame). With HALVES_FIRST the
+    // weighs them as it weighs the CPU's repairs (CertifiedFramePlan::endFrame). With HALVES_FIRST the
     // right half is the ordinary cost, and no ray keeps those depths.
     if (HALVES_FIRST == 0) {
       rootDepth = 0.125;

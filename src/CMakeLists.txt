@@ -33,7 +33,7 @@ set_source_files_properties(core/column_bands.cpp core/deep_bands.cpp PROPERTIES
 target_link_libraries(surfcast_core PUBLIC glm::glm PRIVATE PkgConfig::TOMLPP)
 surfcast_warnings(surfcast_core)
 
-add_library(surfcast_render STATIC render/render_types.cpp render/memory_estimate.cpp)
+add_library(surfcast_render STATIC render/render_types.cpp render/memory_estimate.cpp render/certified_frame_plan.cpp)
 target_link_libraries(surfcast_render PUBLIC surfcast_core)
 surfcast_warnings(surfcast_render)
 

@@ -38,6 +38,7 @@ surfcast_gtest(surfcast_unit_tests
   jsurf_test.cpp
   renderer_choice_test.cpp
   batch_root_test.cpp
+  frame_plan_test.cpp
   ${PROJECT_SOURCE_DIR}/src/app/renderer_choice.cpp
 )
 target_link_libraries(surfcast_unit_tests PRIVATE surfcast_render_cpu)

@@ -161,7 +161,7 @@ TEST(DeepZoom, ExactAtEveryZoomBothRenderers) {
   ASSERT_NO_THROW(context = platform::createHeadlessContext()) << "no GL context: the GPU tests must run";
   GpuRenderer gpu;
   // Auto: certified double where fp64 is fast, but these views are zoomed in: certified float
-  // with the deep bands (GpuRenderer::prefersFloat).
+  // with the deep bands (CertifiedFramePlan::prefersFloat).
   std::printf("GL: %s; fp64 %s; the GPU certifies these views in float\n", platform::rendererString().c_str(),
               gpu.usesDouble(3) ? "fast" : "not offered");
 #endif

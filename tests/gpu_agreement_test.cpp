@@ -175,7 +175,7 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
   EXPECT_EQ(cases, 12);
 }
 
-// Auto's precision per frame (GpuRenderer::chooseCertifiedPrecision): where fp64 is as fast as
+// Auto's precision per frame (CertifiedFramePlan::beginFrame): where fp64 is as fast as
 // float (llvmpipe), a scene's first frame is certified in double and the next in float, which
 // stays where float redoes at most 10% of the rays, on the CPU or on the halves of their band
 // windows (Barth's sextic), and gives way to double where it redoes more (Endraß's octic: ~25%
@@ -197,7 +197,7 @@ TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
       req.frameOfSequence = true;
       const Agreement a = compare(gpu, cpu, req, scene.clip.radius, scene.name);
       // d: certified in double; f: in float, the band window whole first; h: in float, its halves
-      // alone (GpuRenderer::chooseHalvesFirst).
+      // alone (CertifiedFramePlan::beginFrame).
       precisions += gpu.usesDouble(bound.degree) ? 'd' : gpu.halvesFirst(bound.degree) ? 'h' : 'f';
       EXPECT_GE(a.hitMiss(), kMinHitAgreement) << scene.name << " frame " << f;
       EXPECT_GE(a.positions(), kMinPositionAgreement) << scene.name << " frame " << f;
@@ -219,7 +219,7 @@ TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
   // frames search the halves alone, in float (before, double took over); Barth's keeps the whole
   // first. The compact formula at degree 32 (from degree 13 the halves alone, always) stays in
   // float once float has shown that it decides (6% of its rays to the CPU: a bound per
-  // coefficient, GpuRenderer::kLocalBoundsMaxDegree).
+  // coefficient, CertifiedFramePlan::kLocalBoundsMaxDegree).
   if (barth[0] == 'd') { // fp64 as fast as float
     EXPECT_EQ(barth, "dff");
     EXPECT_EQ(endrass, "dfh");

@@ -1,5 +1,5 @@
 // The certified first root in the working precision (float, or double where the GL's fp64 is
-// as fast as float: GpuRenderer::usesDouble): GPU twin of src/core/certified_root.h with its
+// as fast as float: CertifiedFramePlan::usesDouble): GPU twin of src/core/certified_root.h with its
 // LocalBound (same steps, same bound updates; see that header and shaders/README.md
 // "Certified float" for the bound). Every decision is checked against E_k, a bound on
 // |ĉ_k − c_k| for each coefficient held: a sign is certain where |c_k| > E_k; a part is
@@ -13,7 +13,7 @@
 // Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, signChanges, firstPolygonZero,
 // newtonBisection).
 //
-// LOCAL_BOUNDS (GpuRenderer::localBounds): 1 in float up to degree 37, one bound per coefficient
+// LOCAL_BOUNDS (CertifiedFramePlan::localBounds): 1 in float up to degree 37, one bound per coefficient
 // (BOUND(e) is an array, AT(e, k) its entry k); else one bound for all (a scalar), the CPU
 // renderer's UniformBound. Why not in double: almost no ray is uncertain there either way, and
 // the second split per step would cost every ray. Why not from

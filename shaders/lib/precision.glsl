@@ -42,7 +42,7 @@ REAL basisDerivative(vec4 texel) { return texel.z; }
 #define UNROLL 32
 
 // The certified finder's bounds (lib/certified_root.glsl says why): one per coefficient
-// (LOCAL_BOUNDS 1, set by GpuRenderer::localBounds: in float up to degree 37; BOUND(e) an
+// (LOCAL_BOUNDS 1, set by CertifiedFramePlan::localBounds: in float up to degree 37; BOUND(e) an
 // array, AT(e, k) its entry k), else one for all (a scalar).
 #if LOCAL_BOUNDS
 #define BOUND(name) float name[MAX_COEFFS]

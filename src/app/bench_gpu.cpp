@@ -51,7 +51,7 @@ struct Totals {
   double first = 0, fg = 0, upload = 0, gpu = 0, readback = 0, repair = 0, wall = 0, tiles = 0, empty = 0;
   double column = 0, start = 0, root = 0, contraction = 0, shade = 0; // --passes
   int tileSize = 0;
-  int doubleFrames = 0; // certified in double (GpuRenderer::chooseCertifiedPrecision)
+  int doubleFrames = 0; // certified in double (CertifiedFramePlan::beginFrame)
   RenderStats certified;
 
   void add(const RenderStats& s, double seconds) {
@@ -136,7 +136,7 @@ Timing benchScene(GpuRenderer& renderer, const Scene& scene, const GpuBenchOptio
         RenderResult r = renderer.render(req);
         double seconds = secondsSince(t0);
         if (f > 0 && r.stats.gpuFirstUse) { // a later frame that built programs (auto's switch to
-          t.first += seconds;               // float, GpuRenderer::chooseCertifiedPrecision): again
+          t.first += seconds;               // float, CertifiedFramePlan::beginFrame): again
           t0 = Clock::now();
           r = renderer.render(req);
           seconds = secondsSince(t0);

@@ -65,7 +65,7 @@ struct RenderRequest {
   bool intersectionLines = false;
   // A frame of a sequence (a turntable, an animation, the viewer, the benchmark): on the GPU,
   // auto with fast fp64 may certify it in float where float decided the scene's earlier frames
-  // (GpuRenderer::chooseCertifiedPrecision). Else, as for every one-shot render, in double:
+  // (CertifiedFramePlan::beginFrame). Else, as for every one-shot render, in double:
   // both are certified, but a root pinned within δ may shade a pixel one 8-bit step apart, and
   // the same request must give the same image whatever was rendered before it.
   bool frameOfSequence = false;

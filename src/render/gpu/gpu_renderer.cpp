@@ -35,7 +35,7 @@ GpuPrecision parsePrecision(const std::string& name) {
   return name == "float" ? GpuPrecision::Float : name == "double" ? GpuPrecision::Double : GpuPrecision::Auto;
 }
 
-GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
+GpuRenderer::GpuRenderer(GpuPrecision precision) : m_plan(precision, false) {
   const GLubyte* renderer = gl::gl.GetString(GL_RENDERER);
   const std::string name = renderer ? reinterpret_cast<const char*>(renderer) : "";
   const bool llvmpipe = name.find("llvmpipe") != std::string::npos;
@@ -45,7 +45,7 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_precision(precision) {
   // A software rasterizer runs double on the CPU's vector units at half float's lanes, and
   // the passes are bound by memory and control flow more than by arithmetic, so double costs
   // little more there. GPUs run fp64 at 1/16 to 1/64 of the float rate, so they keep float.
-  m_fastDouble = m_doubleAvailable && (llvmpipe || name.find("softpipe") != std::string::npos);
+  m_plan = CertifiedFramePlan(precision, m_doubleAvailable && (llvmpipe || name.find("softpipe") != std::string::npos));
   if (precision == GpuPrecision::Double && !m_doubleAvailable)
     throw gl::GlError("double precision shaders need OpenGL 4.0; this context is older: use --precision float");
   m_vao = gl::VertexArray::create();
@@ -71,112 +71,27 @@ int GpuRenderer::coefficientArraySize(int d) const { return texelsPerRow(d) * pa
 
 int GpuRenderer::maxDegree() const { return expr::kMaxDegree; }
 
-bool GpuRenderer::usesDouble(int d) const {
-  switch (m_precision) {
-  case GpuPrecision::Float: return false;
-  case GpuPrecision::Double: return true;
-  case GpuPrecision::Auto: break;
-  }
-  (void)d;
-  return m_fastDouble && m_frameDouble; // certified in double where fp64 is fast and float needs it
+// The plan's view of a request: a scene, by what it draws (the formula's values at two points:
+// a pointer may be reused by the next formula; the degree and the sizes).
+FrameRequest GpuRenderer::frameOf(const RenderRequest& req) const {
+  FrameRequest f;
+  f.frameOfSequence = req.frameOfSequence;
+  f.compositing = req.compositing();
+  f.degree = req.degree;
+  if (certified() && req.frameOfSequence && !req.compositing())
+    f.scene = {req.formula->evaluate(0.1234, -0.5678, 0.9101), req.formula->evaluate(-0.7071, 0.3183, 0.4472),
+               req.degree, req.width, req.height, req.supersampling};
+  return f;
 }
 
-// Whether chooseCertifiedPrecision (below) applies to req; elsewhere a frame is in double where
-// the GL has fast fp64.
-bool GpuRenderer::weighsPrecision(const RenderRequest& req) const {
-  return certified() && m_fastDouble && req.frameOfSequence && !req.compositing();
-}
-
-// Auto with fast fp64 (llvmpipe): which precision certifies this frame. Double decides almost
-// every ray but its root pass costs more than float's (half the lanes); float is cheaper where
-// it decides nearly every ray, and far dearer where the CPU must redo a quarter of them. So a
-// scene's first frame (a one-shot render) is double, the next float, and float stays while it
-// redoes at most kFloatEnough of the rays (where the two cost the same: docs/benchmarks.md,
-// "Behind the code"); above, double for kDoubleFrames frames, then float is tried again (the
-// view may have moved). Both are
-// certified; a one-shot render (RenderRequest::frameOfSequence false) is always double, so the
-// same request gives the same image whatever came before it (a pinned root may shade a pixel
-// one 8-bit step apart in the two precisions).
-void GpuRenderer::chooseCertifiedPrecision() { m_frameDouble = m_sceneFrames == 0 || m_doubleFrames > 0; }
-
-// Auto, zoomed in (a view whose bands are deep even on half the depth: core/column_bands.h):
-// certified float with the deep bands, whatever fp64 offers. The double path has no local form,
-// and there it redoes more rays than float does (docs/benchmarks.md, "Deep zoom").
-bool GpuRenderer::prefersFloat(const RenderRequest& req, const FrustumMap& map, int height) const {
-  if (m_precision != GpuPrecision::Auto || !certified() || req.degree > kLocalBoundsMaxDegree) return false;
+// A view whose bands are deep even on half the depth (core/column_bands.h).
+bool GpuRenderer::deepView(const FrustumMap& map, int height) const {
   return bandLeafWidth(map, height, bandRowsOf(height, defaultColumnBands(height))) < 0.5 * kDeepPiece;
-}
-
-// A frame of a sequence of one surface: a new scene, by what it draws (the formula's values at
-// two points: a pointer may be reused by the next formula; the degree and the sizes), starts
-// the precision's and the halves' choices afresh.
-void GpuRenderer::enterScene(const RenderRequest& req) {
-  if (!certified() || !req.frameOfSequence || req.compositing()) return;
-  const SceneKey key{req.formula->evaluate(0.1234, -0.5678, 0.9101), req.formula->evaluate(-0.7071, 0.3183, 0.4472),
-                     req.degree, req.width, req.height, req.supersampling};
-  if (key == m_scene) return;
-  m_scene = key;
-  m_sceneFrames = 0;
-  m_doubleFrames = 0;
-  m_halvesFirstFrames = 0;
-}
-
-void GpuRenderer::noteCertifiedFrame(const RenderRequest& req, const RenderStats& stats, int width, int height) {
-  constexpr double kFloatEnough = 0.10;
-  constexpr int kDoubleFrames = 32;
-  ++m_sceneFrames;
-  if (m_frameDouble) {
-    if (m_doubleFrames > 0) --m_doubleFrames;
-    return;
-  }
-  // Redone: on the CPU, and, searching the whole window first, on the GPU over the halves of
-  // their band window (a second or third contraction and search each, which can make a float
-  // frame dearer than a double one). Where the halves decide many rays the next frames search
-  // them alone instead (chooseHalvesFirst): those are not redone.
-  const long long halves = adaptsHalves(req) ? 0 : stats.halves;
-  const double redone = static_cast<double>(stats.repaired + halves) / (static_cast<double>(width) * height);
-  if (redone > kFloatEnough) m_doubleFrames = kDoubleFrames;
-}
-
-// lib/certified_root.glsl says why not in double; kLocalBoundsMaxDegree why not from degree 38.
-bool GpuRenderer::localBounds(int d) const { return !usesDouble(d) && d <= kLocalBoundsMaxDegree; }
-
-// root.frag says why from degree 13.
-bool GpuRenderer::halvesFirst(int d) const {
-  return localBounds(d) && (d >= kHalvesFirstMinDegree || m_frameHalvesFirst);
-}
-
-bool GpuRenderer::adaptsHalves(const RenderRequest& req) const {
-  return certified() && req.frameOfSequence && !req.compositing() && localBounds(req.degree) &&
-         req.degree < kHalvesFirstMinDegree;
-}
-
-// Below degree 13, a frame of a sequence in certified float: the whole window first, then the
-// halves where it leaves a ray uncertain (root.frag), as most rays are decided on the whole;
-// but after a frame where more than kHalvesFirstShare of the rays needed the halves, the next
-// kHalvesFirstFrames frames search the halves alone (then the whole is tried again: the view
-// may have moved): the halves alone pay where many rays need them and cost more where almost
-// none do (docs/benchmarks.md, "Behind the code"). A one-shot render searches the whole
-// first, so that the same request gives the same image whatever came before it.
-void GpuRenderer::chooseHalvesFirst(const RenderRequest& req) {
-  m_frameHalvesFirst = adaptsHalves(req) && m_halvesFirstFrames > 0;
-}
-
-void GpuRenderer::noteHalvesFrame(const RenderRequest& req, const RenderStats& stats, int width, int height) {
-  constexpr double kHalvesFirstShare = 0.02;
-  constexpr int kHalvesFirstFrames = 32;
-  if (!adaptsHalves(req)) return;
-  if (m_frameHalvesFirst) {
-    --m_halvesFirstFrames;
-    return;
-  }
-  if (static_cast<double>(stats.halves) > kHalvesFirstShare * static_cast<double>(width) * height)
-    m_halvesFirstFrames = kHalvesFirstFrames;
 }
 
 gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers) {
   const bool useDouble = usesDouble(degree);
-  // HALVES_FIRST is the root pass's alone (chooseHalvesFirst may change it between frames).
+  // HALVES_FIRST is the root pass's alone (the plan may change it between frames).
   const bool rootPass = pass == gpu::Pass::Root || pass == gpu::Pass::Contraction;
   const bool halves = rootPass && halvesFirst(degree);
   // DEEP_BANDS only in frames that have deep bands (uploadColumnBands): llvmpipe runs a branch's
@@ -313,9 +228,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
     // Only where root.frag gives such rays depths of their own: after the whole window.
-    if ((weighsPrecision(req) || m_countHalves || adaptsHalves(req)) && localBounds(req.degree) &&
-        !halvesFirst(req.degree))
-      stats.halves = countHalves(req.degree); // noteCertifiedFrame and noteHalvesFrame weigh them
+    if (m_plan.countsHalves(frameOf(req))) stats.halves = countHalves(req.degree); // the plan's endFrame weighs them
   }
   lap = Clock::now(); // the repair times itself (repairSeconds)
 
@@ -343,10 +256,8 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 
 RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
-  enterScene(req);
-  if (!weighsPrecision(req)) m_frameDouble = true; // several surfaces, and one-shot renders: as before
-  else chooseCertifiedPrecision();
-  chooseHalvesFirst(req);
+  const FrameRequest frame = frameOf(req);
+  m_plan.beginFrame(frame);
   if (req.degree > maxDegree())
     throw GpuLimitError("degree " + std::to_string(req.degree) +
                         " exceeds what this GL driver renders correctly (up to " + std::to_string(maxDegree()) +
@@ -366,7 +277,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   m_builtProgram = false;
   // Certified: G from double-double, with the stage's error measured (FrustumForm::stageError).
   const FrustumMap map = runCpuStage(req, m_form, result.stats, certified());
-  if (prefersFloat(req, map, height)) m_frameDouble = false;
+  if (m_plan.prefersFloat(req.degree, deepView(map, height))) m_plan.preferFloat();
 
   const auto t0 = Clock::now();
   uploadBases(width, height, req.degree);
@@ -379,8 +290,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
 
   const auto t1 = Clock::now();
   drawPasses(req, map, width, height, result.stats);
-  if (weighsPrecision(req)) noteCertifiedFrame(req, result.stats, width, height); // what chooseCertifiedPrecision chose
-  noteHalvesFrame(req, result.stats, width, height);
+  m_plan.endFrame(frame, {result.stats.repaired, result.stats.halves, width, height});
   if (!req.readBack) {
     gl::gl.BindFramebuffer(GL_FRAMEBUFFER, 0); // leave the caller's default framebuffer bound
     result.stats.raySeconds = secondsSince(t1);

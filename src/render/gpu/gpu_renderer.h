@@ -28,6 +28,7 @@
 #include "gl/objects.h"
 #include "gl/program.h"
 #include "render/cpu/cpu_renderer.h"
+#include "render/certified_frame_plan.h"
 #include "render/gpu/passes.h"
 #include "render/render_types.h"
 
@@ -35,13 +36,6 @@
 #include <map>
 
 namespace sc {
-
-// The shaders' working precision (shaders/lib/precision.glsl). Auto: certified at every degree
-// (lib/certified_root.glsl; the rays it cannot decide are redone by the CPU's certified double
-// and double-double trace), in float, or in double where the GL has fp64 and it is as fast as
-// float (software rasterizers); Float: plain float, Double: plain double (GLSL 4.00), both
-// uncertified, for comparison and benchmarks.
-enum class GpuPrecision { Auto, Float, Double };
 
 // A degree this driver cannot render (see GpuRenderer::maxDegree).
 class GpuLimitError : public gl::GlError {
@@ -63,19 +57,13 @@ public:
   // the first render. The viewer draws it as an image in its window.
   GLuint colorTexture() const { return m_target.color.id(); }
 
-  // Whether degree d renders in double precision (Auto: this frame's choice, chooseCertifiedPrecision).
-  bool usesDouble(int d) const;
-  // Whether the certified programs of degree d carry a bound per coefficient (LOCAL_BOUNDS).
-  bool localBounds(int d) const;
-  // Up to 37: above it the bounds' second split costs more than the rays it decides
-  // (docs/benchmarks.md, "High degrees").
-  static constexpr int kLocalBoundsMaxDegree = 37;
-  // Whether root.frag searches the band windows' halves without trying the whole (HALVES_FIRST):
-  // from degree 13 always, below it in the frames chooseHalvesFirst picks.
-  bool halvesFirst(int d) const;
-  // Auto, zoomed in: this frame in certified float (with deep bands) even where fp64 is fast.
-  bool prefersFloat(const RenderRequest& req, const FrustumMap& map, int height) const;
-  static constexpr int kHalvesFirstMinDegree = 13;
+  // This frame's choices (render/certified_frame_plan.h): whether degree d renders in double,
+  // whether its certified programs carry a bound per coefficient (LOCAL_BOUNDS), whether
+  // root.frag searches the band windows' halves without the whole (HALVES_FIRST). (The plan's
+  // choices are per frame, one degree a frame; d only says which.)
+  bool usesDouble(int /*d*/) const { return m_plan.usesDouble(); }
+  bool localBounds(int d) const { return m_plan.localBounds(d); }
+  bool halvesFirst(int d) const { return m_plan.halvesFirst(d); }
   // Time each GL pass (RenderStats::columnPassSeconds, ..): glFinish after each, which keeps a
   // pass from overlapping the next (on llvmpipe they do not overlap anyway: surfcast bench
   // --passes).
@@ -83,9 +71,9 @@ public:
   // Count the rays certified float decided on the halves of their band window
   // (RenderStats::halves) in every frame, not only where auto weighs them: one more depth query
   // a frame (surfcast render -v, surfcast bench).
-  void setCountHalves(bool on) { m_countHalves = on; }
+  void setCountHalves(bool on) { m_plan.setCountHalves(on); }
   // Whether frames are certified (GpuPrecision::Auto).
-  bool certified() const { return m_precision == GpuPrecision::Auto; }
+  bool certified() const { return m_plan.certified(); }
   // The highest degree the renderer draws: the formula language's limit, 40 (Mesa 22.3's
   // llvmpipe drew wrong images from 33 on until lib/bernstein.glsl split its loops at 32
   // iterations: tests/loop_unroll_test.cpp). render() throws GpuLimitError above.
@@ -210,39 +198,16 @@ private:
   gl::Framebuffer m_columnFbo;
   int m_basisWidth = 0, m_basisHeight = 0, m_basisDegree = -1;
   bool m_basisDouble = false;
-  GpuPrecision m_precision;
   bool m_doubleAvailable = false;
-  bool m_fastDouble = false; // fp64 as fast as float (software rasterizers): Auto certifies in double
-  // Auto with fast fp64: a scene's first frame is certified in double, later frames in float while
-  // float decides all but kFloatEnough of the rays (chooseCertifiedPrecision).
-  // weighsPrecision: whether that choice applies (certified, fast fp64, one surface, a frame of a
-  // sequence); elsewhere a frame is in double where the GL has fast fp64.
-  bool weighsPrecision(const RenderRequest& req) const;
-  void chooseCertifiedPrecision();
-  void enterScene(const RenderRequest& req);
-  void noteCertifiedFrame(const RenderRequest& req, const RenderStats& stats, int width, int height);
-  bool m_frameDouble = true;
-  // Certified float below kHalvesFirstMinDegree, a frame of a sequence: whether this frame
-  // searches the halves alone (chooseHalvesFirst, noteHalvesFrame); adaptsHalves: whether that
-  // choice applies to req.
-  bool adaptsHalves(const RenderRequest& req) const;
-  void chooseHalvesFirst(const RenderRequest& req);
-  void noteHalvesFrame(const RenderRequest& req, const RenderStats& stats, int width, int height);
-  bool m_frameHalvesFirst = false;
-  int m_halvesFirstFrames = 0; // frames left on the halves alone before the whole is tried again
-  struct SceneKey {
-    double probe0 = 0.0, probe1 = 0.0;
-    int degree = -1, width = 0, height = 0, supersampling = 0;
-    bool operator==(const SceneKey&) const = default;
-  } m_scene;
-  int m_sceneFrames = 0;  // frames of m_scene so far
-  int m_doubleFrames = 0; // frames left in double before float is tried again
+  CertifiedFramePlan m_plan; // the per-frame choices; GpuRenderer draws what they say
+  // The plan's view of a request, and whether its view is deep (CertifiedFramePlan::prefersFloat).
+  FrameRequest frameOf(const RenderRequest& req) const;
+  bool deepView(const FrustumMap& map, int height) const;
   Target m_target;
   int m_maxTextureSize = 0;
   int m_maxBufferTexels = 0;   // GL_MAX_TEXTURE_BUFFER_SIZE
   bool m_builtProgram = false; // since the last render() began
   bool m_passTiming = false;
-  bool m_countHalves = false;
   int m_maxUniformBlockSize = 0;
 };
 

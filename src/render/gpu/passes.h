@@ -57,7 +57,7 @@ struct ProgramConfig {
   bool surfaceBuffers = false;
   bool inDouble = false; // REAL_IS_DOUBLE
   bool certified = false;
-  bool localBounds = false; // LOCAL_BOUNDS (certified: a bound per coefficient; GpuRenderer::localBounds)
+  bool localBounds = false; // LOCAL_BOUNDS (certified: a bound per coefficient; CertifiedFramePlan::localBounds)
   bool halvesFirst = false; // HALVES_FIRST (certified float: the band windows' halves without the whole)
   bool deepBands = false;   // DEEP_BANDS (certified float: the frame has deep bands, core/column_bands.h)
   bool gInBlock = false;    // G_IN_BLOCK
