@@ -39,16 +39,20 @@ surfcast_warnings(surfcast_render)
 
 # The lockstep finder (render/cpu/batch_root.h) over Highway's headers, every target it can
 # build (its scalar emulation among them, for the tests), dispatched by hand: not linked with
-# libhwy.so (7 ms of static initialisation a process, batch_root.cpp); no contraction into
+# libhwy.so (its static initialisation costs every process: batch_dispatch.cpp); no contraction into
 # fused multiply-adds, so that each target's lanes compute the scalar finder's answers bit for
 # bit.
 find_path(HWY_INCLUDE_DIR hwy/highway.h REQUIRED)
 add_library(surfcast_render_cpu STATIC render/cpu/cpu_renderer.cpp render/cpu/cpu_trace.cpp render/cpu/cpu_layers.cpp
-  render/cpu/batch_root.cpp)
+  render/cpu/batch_root.cpp render/cpu/batch_contract.cpp render/cpu/batch_dispatch.cpp)
 target_link_libraries(surfcast_render_cpu PUBLIC surfcast_render Threads::Threads)
 target_include_directories(surfcast_render_cpu PRIVATE ${HWY_INCLUDE_DIR})
 target_compile_options(surfcast_render_cpu PRIVATE -ffp-contract=off)
-set_source_files_properties(render/cpu/batch_root.cpp PROPERTIES COMPILE_DEFINITIONS HWY_COMPILE_ALL_ATTAINABLE)
+# The same targets in each of the three files: all that this compiler attains, but AVX3_DL, which
+# adds nothing for doubles (the hand-written dispatch knows AVX3, AVX2, SSE4, SSSE3 and the
+# fallback).
+set_source_files_properties(render/cpu/batch_root.cpp render/cpu/batch_contract.cpp render/cpu/batch_dispatch.cpp
+  PROPERTIES COMPILE_DEFINITIONS "HWY_COMPILE_ALL_ATTAINABLE;HWY_DISABLED_TARGETS=HWY_AVX3_DL")
 surfcast_warnings(surfcast_render_cpu)
 
 # io: PNG through libpng here; every other image format through OpenImageIO in the plugin
