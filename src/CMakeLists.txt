@@ -95,7 +95,7 @@ set(app_libraries surfcast_render_cpu surfcast_io CLI11::CLI11)
 if(SURFCAST_WITH_GL)
   # gl: GL entry points, RAII objects, programs from the embedded shader files.
   set(SURFCAST_SHADER_FILES
-    fullscreen.vert outline.vert column.frag root.frag marks.frag shade.frag probe.frag composite.frag nearest.frag
+    fullscreen.vert outline.vert column.frag root.frag marks.frag shade.frag probe.frag certified_probe.frag composite.frag nearest.frag
     lib/precision.glsl lib/contract.glsl
     lib/bernstein.glsl lib/root_finder.glsl lib/certified_root.glsl lib/frustum.glsl lib/normal_bound.glsl
     lib/shading.glsl)

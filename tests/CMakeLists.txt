@@ -108,6 +108,13 @@ surfcast_test(deep_zoom_against_exact_oracle gl surfcast_deep_zoom_tests)
 surfcast_test(deep_zoom_against_exact_oracle_without_fp64 gl surfcast_deep_zoom_tests)
 set_tests_properties(deep_zoom_against_exact_oracle_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 
+# The certified GLSL finder's decisions against the exact roots of what it is given (FLINT).
+surfcast_gtest(surfcast_certified_probe_tests certified_probe_test.cpp support/exact_oracle.cpp)
+target_include_directories(surfcast_certified_probe_tests PRIVATE ${FLINT_INCLUDE_DIR})
+target_link_libraries(surfcast_certified_probe_tests PRIVATE surfcast_render_gpu surfcast_platform ${FLINT_LIBRARY}
+                      ${GMP_LIBRARY})
+surfcast_test(certified_glsl_finder_against_exact_roots gl surfcast_certified_probe_tests)
+
 # GL: the GPU renderer through a real headless context (EGL/llvmpipe in CI).
 surfcast_gtest(surfcast_gpu_tests gpu_agreement_test.cpp gpu_shader_test.cpp gpu_twin_test.cpp analytic_test.cpp normal_test.cpp
   loop_unroll_test.cpp)

@@ -402,6 +402,42 @@ ExactCrossings ExactOracle::allRootsOf(const fmpz_poly_struct* p, double lo, dou
   return out;
 }
 
+std::vector<std::pair<double, bool>> ExactOracle::bernsteinRoots(const std::vector<double>& c, double lo, double hi) {
+  const slong d = static_cast<slong>(c.size()) - 1;
+  // p(t) = Σ c_k C(d, k) t^k (1 − t)^(d − k), exactly.
+  RationalPoly p, term, oneMinus, power;
+  fmpq_poly_zero(p.v);
+  fmpq_poly_set_coeff_si(oneMinus.v, 0, 1);
+  fmpq_poly_set_coeff_si(oneMinus.v, 1, -1);
+  Rational ck;
+  fmpz_t binomial;
+  fmpz_init(binomial);
+  for (slong k = 0; k <= d; ++k) {
+    fmpq_poly_pow(power.v, oneMinus.v, static_cast<ulong>(d - k));
+    fmpq_poly_shift_left(term.v, power.v, k);
+    setExact(ck.v, c[static_cast<std::size_t>(k)]);
+    fmpz_bin_uiui(binomial, static_cast<ulong>(d), static_cast<ulong>(k));
+    fmpq_mul_fmpz(ck.v, ck.v, binomial);
+    fmpq_poly_scalar_mul_fmpq(term.v, term.v, ck.v);
+    fmpq_poly_add(p.v, p.v, term.v);
+  }
+  fmpz_clear(binomial);
+  IntegerPoly numerator;
+  fmpq_poly_get_numerator(numerator.v, p.v);
+  if (fmpz_poly_is_zero(numerator.v)) return {{lo, true}};
+  std::vector<std::pair<double, bool>> roots;
+  if (fmpz_poly_degree(numerator.v) < 1) return roots;
+  double a = 0.0, b = 0.0;
+  IntegerPoly q;
+  toUnit(numerator.v, lo, hi, q.v, a, b);
+  fmpz_t index;
+  fmpz_init(index);
+  allInUnit(q.v, q.v, 0, index, static_cast<std::size_t>(d) + 1, roots);
+  fmpz_clear(index);
+  for (auto& [s, multiple] : roots) s = std::ldexp(a + (b - a) * s, -kUnitBits);
+  return roots;
+}
+
 ExactCrossings ExactOracle::allRootsOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi,
                                               std::size_t limit) {
   IntegerPoly p, factor;

@@ -66,6 +66,11 @@ public:
   // The crossings in [lo, hi] of Π (den_i w - num_i): the all-roots oracle's self-test.
   static ExactCrossings allRootsOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi,
                                           std::size_t limit);
+  // Every real root of the Bernstein polynomial Σ c_k B_k(t) (degree c.size() − 1, the doubles
+  // c_k exact) in [lo − kClipMargin, hi + kClipMargin], in order, each with whether it is a
+  // multiple root or a cluster narrower than 2^-40 of the interval (one entry then). An
+  // identically zero polynomial gives {lo, true}. For the certified finder's probe test.
+  static std::vector<std::pair<double, bool>> bernsteinRoots(const std::vector<double>& c, double lo, double hi);
   // The first root in [lo, hi] of Π (den_i w - num_i) over the given (num_i, den_i), by the
   // same isolation: the oracle's self-test.
   static ExactHit firstRootOfProduct(const std::vector<std::pair<long, long>>& roots, double lo, double hi);

@@ -42,6 +42,9 @@ const PassFiles& passFiles(Pass pass) {
                                 "lib/contract.glsl", "shade.frag"}};
   static const PassFiles probe{"fullscreen.vert",
                                {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl", "probe.frag"}};
+  static const PassFiles certifiedProbe{"fullscreen.vert",
+                                        {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
+                                         "lib/certified_root.glsl", "certified_probe.frag"}};
   static const PassFiles composite{"outline.vert",
                                    {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
                                     "lib/certified_root.glsl", "lib/frustum.glsl", "lib/shading.glsl",
@@ -50,6 +53,7 @@ const PassFiles& passFiles(Pass pass) {
   case Pass::Composite: return composite;
   case Pass::Nearest: return nearest;
   case Pass::Probe: return probe;
+  case Pass::CertifiedProbe: return certifiedProbe;
   case Pass::Column: return column;
   case Pass::Root:
   case Pass::Contraction: return root;

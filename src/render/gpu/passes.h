@@ -34,6 +34,7 @@ enum class Pass {
   Marks,     // marks.frag: whether root.frag marked any ray uncertain (an occlusion query)
   Shade,     // shade.frag: the normal and the shaded color where there is a root
   Probe,     // probe.frag, for the tests only: the root finder on rows of coefficients
+  CertifiedProbe, // certified_probe.frag, for the tests only: the certified finder on rows
   Composite, // composite.frag over the clip outline: all crossings of several surfaces, blended
   Nearest,   // nearest.frag, once per surface: the nearest root of several opaque surfaces
   // root.frag with CONTRACTION_ONLY 1: up to its first contraction, no finder (surfcast bench
