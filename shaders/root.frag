@@ -163,9 +163,11 @@ bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span
   }
   for (int k = MAX_DEGREE + 1; k < MAX_COEFFS; ++k) { cu[k] = 0.0; cv[k] = 0.0; }
   for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k)
-    largestTerms(bound[k], c[k], cu[k], cv[k], eu[k], ev[k], largestE, largestC, largestU, largestV, largestEu, largestEv);
+    largestTerms(bound[k], c[k], cu[k], cv[k], eu[k], ev[k], largestE, largestC, largestU, largestV, largestEu,
+                 largestEv);
   for (int k = UNROLL; k <= MAX_DEGREE; ++k)
-    largestTerms(bound[k], c[k], cu[k], cv[k], eu[k], ev[k], largestE, largestC, largestU, largestV, largestEu, largestEv);
+    largestTerms(bound[k], c[k], cu[k], cv[k], eu[k], ev[k], largestE, largestC, largestU, largestV, largestEu,
+                 largestEv);
   float d = float(MAX_DEGREE);
   // ∂g/∂w over the width: r'' at the root, from r' degree-raised back to d (exact), to its float
   // error (2d max E through each derivative, and the evaluations'), plus the width times

@@ -137,7 +137,8 @@ bool isolatedBySigns(REAL c[MAX_COEFFS], BOUND(e)) {
   bool sawNotSame = false, sawOpposite = false, lastZero = false;
   for (int k = 1; k <= min(MAX_DEGREE, UNROLL - 1); ++k)
     isolationStep(c[k] * flip, e[k], isolated, sawNotSame, sawOpposite, lastZero);
-  for (int k = UNROLL; k <= MAX_DEGREE; ++k) isolationStep(c[k] * flip, e[k], isolated, sawNotSame, sawOpposite, lastZero);
+  for (int k = UNROLL; k <= MAX_DEGREE; ++k)
+    isolationStep(c[k] * flip, e[k], isolated, sawNotSame, sawOpposite, lastZero);
   return isolated;
 }
 

@@ -44,6 +44,11 @@ void contractBothFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out R
   }
 }
 
+#if LOCAL_BOUNDS
+// E_k from A_k and the scale: unit.x A_k + unit.y S, at least 1e-30 (float's range).
+float boundOf(float ak, vec2 unit, float scale) { return max(unit.x * ak + unit.y * scale, 1e-30); }
+#endif
+
 // The certified finder's start bounds (root.frag, nearest.frag, composite.frag; the bound
 // kinds: lib/certified_root.glsl): E_k = unit.x a_k + unit.y max_k a_k with
 // a_k = Σ_j N_qj B_pjk, B_pjk = Σ_i M_pi |g_ijk|; unit.x: the contraction's rounding
@@ -71,8 +76,8 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
   float scale = 0.0;
   for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k) scale = max(scale, a[k]);
   for (int k = UNROLL; k <= MAX_DEGREE; ++k) scale = max(scale, a[k]);
-  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
-  for (int k = UNROLL; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) e[k] = k <= MAX_DEGREE ? boundOf(a[k], unit, scale) : 0.0;
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? boundOf(a[k], unit, scale) : 0.0;
 #else
   float sum = 0.0;
   for (int m = 0; m < kb; ++m) {
@@ -128,8 +133,8 @@ void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBu
   cv[MAX_DEGREE + 1] = 0.0;
 #endif
 #if LOCAL_BOUNDS
-  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
-  for (int k = UNROLL; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? max(unit.x * a[k] + unit.y * scale, 1e-30) : 0.0;
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) e[k] = k <= MAX_DEGREE ? boundOf(a[k], unit, scale) : 0.0;
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) e[k] = k <= MAX_DEGREE ? boundOf(a[k], unit, scale) : 0.0;
 #else
   float top = 0.0;
   for (int k = 0; k <= min(MAX_DEGREE, UNROLL - 1); ++k) top = max(top, a[k]);

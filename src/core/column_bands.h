@@ -1,5 +1,5 @@
 // Banded columns: the certified float path's start, computed on the CPU in double
-// (GpuRenderer::uploadBound, root.frag; shaders/README.md, "Certified float").
+// (GpuRenderer::uploadCertifiedStart, root.frag; shaders/README.md, "Certified float").
 //
 // Pixel column p at u_p and a band of image rows [v0, v1] describe a bivariate polynomial in
 // (v, w). Its Bernstein coefficients restricted to the band in v and, in w, to the window

@@ -23,7 +23,7 @@ int lanes() { return static_cast<int>(hn::Lanes(D())); }
 
 // Lanes over pixels: each lane sums its own pixel's terms in contractRay in cpu_trace.cpp's order.
 // Unaligned loads and stores: the rows are std::vectors.
-void ContractRays(const RowContraction& row) {
+void ContractRayLanes(const RowContraction& row) {
   const D d;
   const int step = lanes();
   const V grow = hn::Set(d, 1.0 + 1e-6), factor = hn::Set(d, row.factor);
@@ -42,8 +42,8 @@ void ContractRays(const RowContraction& row) {
 }
 
 // Coefficients k in the lanes, the last n mod lanes one by one (the rows are n long).
-void ContractGradient(int n, const double* mp, const double* dmp, const double* s, const double* ds, double* cu,
-                      double* cv) {
+void ContractGradientLanes(int n, const double* mp, const double* dmp, const double* s, const double* ds,
+                           double* cu, double* cv) {
   const D d;
   const int step = lanes();
   const int vectorEnd = n - n % step;

@@ -13,10 +13,10 @@
 // Each target's functions (batch_root.cpp, batch_contract.cpp).
 HWY_BEFORE_NAMESPACE();
 namespace sc::cpu::HWY_NAMESPACE {
-void FirstRoots(const RayBatch& rays, const CertifiedOptions& opt, CertifiedRoot* out);
-void ContractRays(const RowContraction& row);
-void ContractGradient(int n, const double* mp, const double* dmp, const double* s, const double* ds, double* cu,
-                      double* cv);
+void LockstepFirstRoots(const RayBatch& rays, const CertifiedOptions& opt, CertifiedRoot* out);
+void ContractRayLanes(const RowContraction& row);
+void ContractGradientLanes(int n, const double* mp, const double* dmp, const double* s, const double* ds,
+                           double* cu, double* cv);
 const char* TargetName();
 } // namespace sc::cpu::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -72,9 +72,9 @@ std::vector<Target> compiledTargets() {
   std::vector<Target> all;
   // One entry per target built (HWY_CHOOSE_X gives nullptr for one that was not).
 #define SC_TARGET(ID, CHOOSE, SUPPORTED)                                                                               \
-  if (CHOOSE(FirstRoots) != nullptr)                                                                                   \
-    all.push_back(                                                                                                     \
-        {ID, CHOOSE(FirstRoots), CHOOSE(ContractRays), CHOOSE(ContractGradient), CHOOSE(TargetName), SUPPORTED});
+  if (CHOOSE(LockstepFirstRoots) != nullptr)                                                                           \
+    all.push_back({ID, CHOOSE(LockstepFirstRoots), CHOOSE(ContractRayLanes), CHOOSE(ContractGradientLanes),            \
+                   CHOOSE(TargetName), SUPPORTED});
 #if HWY_ARCH_X86
   SC_TARGET(HWY_AVX3, HWY_CHOOSE_AVX3, hasAvx3())
   SC_TARGET(HWY_AVX2, HWY_CHOOSE_AVX2, hasAvx2())

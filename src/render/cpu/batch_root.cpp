@@ -429,7 +429,7 @@ void dispatch(std::integer_sequence<int, D...>, const RayBatch& rays, const Cert
 } // namespace
 
 // The degrees the scalar finder specialises (certified::kSpecialisedDegrees), then any degree.
-void FirstRoots(const RayBatch& rays, const CertifiedOptions& opt, CertifiedRoot* out) {
+void LockstepFirstRoots(const RayBatch& rays, const CertifiedOptions& opt, CertifiedRoot* out) {
   if (rays.degree >= 1 && rays.degree <= certified::kSpecialisedDegrees)
     dispatch(std::make_integer_sequence<int, certified::kSpecialisedDegrees>{}, rays, opt, out);
   else firstRootsOfDegree<0>(rays, opt, out);

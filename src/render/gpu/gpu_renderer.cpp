@@ -183,7 +183,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
   gl::gl.BindVertexArray(m_vao.id());
 
   // Pass 1: T and T' for every image column, into buffer textures, row p after row p, for
-  // the per-pixel passes. Certified float: none; uploadBound puts the CPU's banded T into m_tRows
+  // the per-pixel passes. Certified float: none; uploadCertifiedStart puts the CPU's banded T into m_tRows
   // and its T' into m_tPrimeRows (core/column_bands.h).
   const auto t0 = Clock::now();
   // The time since the last lap into `seconds`. A GL pass runs asynchronously, so it is timed
@@ -212,7 +212,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 
   // Pass 2: the first root per pixel whose ray can meet the clip volume; certified: the rays
   // it could not decide, redone on the CPU.
-  if (certified()) uploadBound(map, width, height, req.degree);
+  if (certified()) uploadCertifiedStart(map, width, height, req.degree);
   passDone(stats.boundSeconds, false);
   double contraction = 0.0; // the root pass up to its contraction, timed apart and left out of gpuSeconds
   if (m_passTiming) {

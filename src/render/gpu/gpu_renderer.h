@@ -113,7 +113,7 @@ private:
   void setCertifiedUniforms(gl::Program& root, const FrustumMap& map, int degree, int height);
   void setNormalBound(gl::Program& root, int degree);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);
-  void uploadBound(const FrustumMap& map, int width, int height, int degree);
+  void uploadCertifiedStart(const FrustumMap& map, int width, int height, int degree);
   void computeBound(const FrustumForm& form, int width, int degree, float* into);
   // Certified float: root.frag's T from the CPU in double, restricted to bands of rows in v and
   // to the bands' windows in w, rounded to float (core/column_bands.h), so that the bound holds

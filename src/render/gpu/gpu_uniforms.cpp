@@ -80,7 +80,7 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
   }
 }
 
-// root.frag's certified bounds: B (uploadBound) or, in float, the banded columns' scales,
+// root.frag's certified bounds: B (uploadCertifiedStart) or, in float, the banded columns' scales,
 // windows and local basis (uploadColumnBands); the units its contraction is scaled by and the
 // width a certain root is pinned to.
 void GpuRenderer::setCertifiedUniforms(gl::Program& root, const FrustumMap& map, int degree, int height) {

@@ -164,12 +164,14 @@ void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
   gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
 }
 
-// B_pjk = Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds; with a bound per coefficient (localBounds) texel
-// (p (d+1) + j) KB + m holds k = 4m .. 4m+3, KB = ceil((d+1)/4), else texel p KB + m holds
+// B_pjk = Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds; with a
+// bound per coefficient (localBounds) texel (p (d+1) + j) KB + m holds k = 4m .. 4m+3,
+// KB = ceil((d+1)/4), else texel p KB + m holds
 // max_k B_pjk for j = 4m .. 4m+3 (lib/contract.glsl's boundContract).
-// Certified float (columnsOnCpu): the banded columns instead (uploadColumnBands). Both: every
-// pixel's clip interval (uploadClipIntervals).
-void GpuRenderer::uploadBound(const FrustumMap& map, int width, int height, int degree) {
+// Certified float (columnsOnCpu): the banded columns instead (uploadColumnBands): T, T', their
+// scales, windows and bases. Both: every pixel's clip interval (uploadClipIntervals). So this is
+// everything the certified root pass starts from.
+void GpuRenderer::uploadCertifiedStart(const FrustumMap& map, int width, int height, int degree) {
   uploadClipIntervals(map, width, height);
   if (columnsOnCpu(degree)) {
     uploadColumnBands(map, width, height, degree);
