@@ -176,29 +176,14 @@ int certainSignChanges(REAL c[MAX_COEFFS], BOUND(e)) { return signChanges(c, REA
 REAL certainPolygonZero(REAL c[MAX_COEFFS], BOUND(e)) { return firstPolygonZero(c, REAL(e)); }
 #endif
 
-// Returns the root in w, or -1; `certain` says whether the answer (root or none) is certain.
-// next: where the search for the following root may start (composite.frag): the end of the
-// bracket or isolating interval that holds this root, or w + δ where the root was pinned by
-// certain signs at w ± δ (CPU twin: CertifiedRoot::next).
-// isolatedDelta: the width an isolated root (the only one of its interval, for certain) is
-// pinned to; a pinned root that is not isolated keeps δ, which says that no other sheet lies
-// nearer (CPU twin: CertifiedOptions::isolatedPositionWidth). within: how far the root returned
-// may be from the true one (its bracket's width, δ, or isolatedDelta).
-REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bound), REAL tolerance, REAL delta,
-                              REAL isolatedDelta, int maxSteps, out bool certain, out REAL next, out REAL within) {
-  next = b;
-  within = delta;
-  const int d = MAX_DEGREE;
-  certain = true;
-  if (!(a < b)) return REAL(-1.0);
-  if (!boundFinite(bound)) { certain = false; return REAL(-1.0); } // overflow or NaN
-  if (certainPolygonZero(original, bound) < REAL(0.0)) return REAL(-1.0);
-  // base: r on [a, b] and its bounds, by a split at b (the left part) then at a / b (the right
-  // part), as core/certified_root.h does. One loop over the splits a ray needs, not one copy of
-  // the code per split: its trip count is the ray's, so Mesa does not unroll it, and the
-  // program stays smaller, toward the 32 KB instruction cache llvmpipe's code misses.
-  REAL base[MAX_COEFFS] = original;
-  BOUND(baseBound) = bound;
+// base: r on [a, b] and its bounds, by a split at b (the left part) then at a / b (the right
+// part), as core/certified_root.h does. One loop over the splits a ray needs, not one copy of
+// the code per split: its trip count is the ray's, so Mesa does not unroll it, and the program
+// stays smaller, toward the 32 KB instruction cache llvmpipe's code misses.
+void restrictWithBound(REAL original[MAX_COEFFS], BOUND(bound), REAL a, REAL b, out REAL base[MAX_COEFFS],
+                       out BOUND(baseBound)) {
+  base = original;
+  baseBound = bound;
   REAL left[MAX_COEFFS];
   REAL right[MAX_COEFFS];
   BOUND(leftBound);
@@ -211,15 +196,106 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
     for (int k = UNROLL; k < MAX_COEFFS; ++k) base[k] = i == 0 ? left[k] : right[k];
     baseBound = i == 0 ? leftBound : rightBound;
   }
+}
+
+// One step of the subdivision: one split, of base (restart: on to [hi, b]) or of c at its
+// polygon's zero t, and of its bounds; c, e and [lo, hi] become the part kept. Excluded: a left
+// part whose coefficients all have one certain sign. The part kept is chosen by selects, not by
+// assignments in branches: llvmpipe blends every assignment under a branch's mask.
+void subdivisionStep(REAL base[MAX_COEFFS], BOUND(baseBound), REAL a, REAL b, bool restart, REAL t,
+                     inout REAL c[MAX_COEFFS], inout BOUND(e), inout REAL lo, inout REAL hi) {
+  const int d = MAX_DEGREE;
+  REAL source[MAX_COEFFS];
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) source[k] = restart ? base[k] : c[k];
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
+  BOUND(sourceBound) = restart ? baseBound : e;
+  REAL split = restart ? (hi - a) / (b - a) : clamp(t, REAL(1.0 / 64.0), REAL(63.0 / 64.0));
+  REAL left[MAX_COEFFS];
+  REAL right[MAX_COEFFS];
+  BOUND(leftBound);
+  BOUND(rightBound);
+  splitBounds(source, sourceBound, split, leftBound, rightBound);
+  deCasteljauSplit(source, split, left, right);
+  REAL mid = restart ? hi : lo + split * (hi - lo);
+  bool allPositive = true, allNegative = true;
+  for (int k = 0; k <= min(d, UNROLL - 1); ++k) {
+    allPositive = allPositive && left[k] > REAL(AT(leftBound, k));
+    allNegative = allNegative && left[k] < -REAL(AT(leftBound, k));
+  }
+  for (int k = UNROLL; k <= d; ++k) {
+    allPositive = allPositive && left[k] > REAL(AT(leftBound, k));
+    allNegative = allNegative && left[k] < -REAL(AT(leftBound, k));
+  }
+  bool keepLeft = !restart && !(allPositive || allNegative);
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) c[k] = keepLeft ? left[k] : right[k];
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) c[k] = keepLeft ? left[k] : right[k];
+  e = keepLeft ? leftBound : rightBound;
+  REAL newLo = restart ? hi : keepLeft ? lo : mid;
+  hi = restart ? b : keepLeft ? mid : hi;
+  lo = newLo;
+}
+
+// A pinned root's check: where every part before pinLo is excluded and w - δ <= pinLo,
+// [w - δ, pinLo) holds no root, and certain, opposite signs of r at w - δ and w + δ put one
+// between them (base's, on [a, b]). An isolated root (onC: the only one of c's [lo, hi]) needs
+// c's signs at w ± isolatedDelta, c_0's on the left and c_d's on the right. Where the
+// subdivision converges onto a root, one end of its interval sits on the root and has no certain
+// sign: this certifies those rays (most hits). One evaluation of r and its bound at each side,
+// of c or of base, written once: llvmpipe runs every branch for the whole group of 8 pixels, and
+// it paid for two such checks in code, in a program that outgrew the 32 KB instruction cache.
+bool pinCertain(REAL c[MAX_COEFFS], BOUND(e), REAL base[MAX_COEFFS], BOUND(baseBound), REAL a, REAL b, REAL lo,
+                REAL hi, bool onC, REAL pinW, REAL pinLo, REAL delta, REAL isolatedDelta, out REAL within) {
+  const int d = MAX_DEGREE;
+  REAL x0 = onC ? lo : a, x1 = onC ? hi : b;
+  REAL poly[MAX_COEFFS];
+  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) poly[k] = onC ? c[k] : base[k];
+  for (int k = UNROLL; k < MAX_COEFFS; ++k) poly[k] = onC ? c[k] : base[k];
+  BOUND(polyBound) = onC ? e : baseBound;
+  REAL width = onC ? isolatedDelta : delta;
+  within = width;
+  REAL l = (pinW - width - x0) / (x1 - x0), r = (pinW + width - x0) / (x1 - x0);
+  int sl = l <= REAL(0.0) ? signOf(poly[0], REAL(AT(polyBound, 0)))
+                          : signOf(evaluateBernstein(poly, l), REAL(evaluationBound(poly, polyBound, l)));
+  int sr = r >= REAL(1.0) ? signOf(poly[d], REAL(AT(polyBound, d)))
+                          : signOf(evaluateBernstein(poly, r), REAL(evaluationBound(poly, polyBound, r)));
+  int s0 = signOf(c[0], REAL(AT(e, 0)));
+  return onC ? sl == s0 && sr == -s0 : pinW - delta <= pinLo && sl * sr < 0;
+}
+
+// Returns the root in w, or -1; `certain` says whether the answer (root or none) is certain.
+// next: where the search for the following root may start (composite.frag): the end of the
+// bracket or isolating interval that holds this root, or w + δ where the root was pinned by
+// certain signs at w ± δ (CPU twin: CertifiedRoot::next).
+// isolatedDelta: the width an isolated root (the only one of its interval, for certain) is
+// pinned to; a pinned root that is not isolated keeps δ, which says that no other sheet lies
+// nearer (CPU twin: CertifiedOptions::isolatedPositionWidth). within: how far the root returned
+// may be from the true one (its bracket's width, δ, or isolatedDelta).
+// The steps: base = r on [a, b] (restrictWithBound); subdivision (subdivisionStep) until the
+// interval is excluded, narrower than the tolerance, isolated or pinned at an uncertain end; an
+// isolated root's Newton iterate, certain where its interval is narrower than 2 isolatedDelta.
+// Else the root's position is checked by signs (pinCertain), after the loop, not in it:
+// llvmpipe runs the body of an `if` for the whole group of 8 pixels, whatever the mask, so
+// checks written in the loop cost every pixel four evaluations (and their bounds) a step. The
+// only root of an isolated [lo, hi] (LOCAL_BOUNDS: at most one change for any exact c; else all
+// signs certain, one change) lies within δ of w if r has c_0's sign at w - δ and c_d's at
+// w + δ, for certain; without LOCAL_BOUNDS and with an uncertain sign, [lo, hi] may hold more
+// roots: then base's signs at w ± δ, with [a, lo) excluded, as for a pinned root.
+REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(bound), REAL tolerance, REAL delta,
+                              REAL isolatedDelta, int maxSteps, out bool certain, out REAL next, out REAL within) {
+  next = b;
+  within = delta;
+  const int d = MAX_DEGREE;
+  certain = true;
+  if (!(a < b)) return REAL(-1.0);
+  if (!boundFinite(bound)) { certain = false; return REAL(-1.0); } // overflow or NaN
+  if (certainPolygonZero(original, bound) < REAL(0.0)) return REAL(-1.0);
+  REAL base[MAX_COEFFS];
+  BOUND(baseBound);
+  restrictWithBound(original, bound, a, b, base, baseBound);
   REAL c[MAX_COEFFS] = base;
   BOUND(e) = baseBound;
   REAL lo = a, hi = b, t = REAL(-1.0);
-  bool isolated = false;
-  // A root at w whose certainty rests on base's signs at w ± δ with [a, pinLo) excluded: the
-  // check after the loop. Not in it: llvmpipe runs the body of an `if` for the whole group of 8
-  // pixels, whatever the mask, so checks written in the loop cost every pixel four evaluations
-  // (and their bounds) a step.
-  bool pin = false;
+  bool isolated = false, pin = false; // pin: a root whose certainty pinCertain checks after the loop
   REAL pinLo = a, pinW = a, pinNext = b;
   for (int step = 0; step < maxSteps; ++step) {
     t = certainPolygonZero(c, e);
@@ -254,55 +330,22 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
       if (bracket && certainSignChanges(c, e) == 1) { isolated = true; break; }
 #endif
     }
-    // One split per step, of base (restart on [hi, b]) or of c at its polygon's zero, and of
-    // its bounds.
-    REAL source[MAX_COEFFS];
-    for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) source[k] = restart ? base[k] : c[k];
-    for (int k = UNROLL; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
-    BOUND(sourceBound) = restart ? baseBound : e;
-    REAL split = restart ? (hi - a) / (b - a) : clamp(t, REAL(1.0 / 64.0), REAL(63.0 / 64.0));
-    splitBounds(source, sourceBound, split, leftBound, rightBound);
-    deCasteljauSplit(source, split, left, right);
-    REAL mid = restart ? hi : lo + split * width;
-    // Excluded: every coefficient of one certain sign. The part kept is chosen by selects, not
-    // by assignments in branches: llvmpipe blends every assignment under a branch's mask.
-    bool allPositive = true, allNegative = true;
-    for (int k = 0; k <= min(d, UNROLL - 1); ++k) {
-      allPositive = allPositive && left[k] > REAL(AT(leftBound, k));
-      allNegative = allNegative && left[k] < -REAL(AT(leftBound, k));
-    }
-    for (int k = UNROLL; k <= d; ++k) {
-      allPositive = allPositive && left[k] > REAL(AT(leftBound, k));
-      allNegative = allNegative && left[k] < -REAL(AT(leftBound, k));
-    }
-    bool keepLeft = !restart && !(allPositive || allNegative);
-    for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) c[k] = keepLeft ? left[k] : right[k];
-    for (int k = UNROLL; k < MAX_COEFFS; ++k) c[k] = keepLeft ? left[k] : right[k];
-    e = keepLeft ? leftBound : rightBound;
-    REAL newLo = restart ? hi : keepLeft ? lo : mid;
-    hi = restart ? b : keepLeft ? mid : hi;
-    lo = newLo;
+    subdivisionStep(base, baseBound, a, b, restart, t, c, e, lo, hi);
   }
-  bool onC = false; // the check below evaluates c on [lo, hi] (isolated), else base on [a, b]
+  if (!pin && !isolated) { // out of steps
+    next = hi;
+    certain = false;
+    t = certainPolygonZero(c, e);
+    return t >= REAL(0.0) ? lo + t * (hi - lo) : REAL(-1.0);
+  }
+  bool onC = false; // the check evaluates c on [lo, hi] (isolated), else base on [a, b]
   if (!pin) {
-    if (!isolated) { // out of steps
+    REAL w = lo + newtonBisection(c, t, tolerance / (hi - lo)) * (hi - lo);
+    if (hi - lo <= 2.0 * isolatedDelta) {
       next = hi;
-      certain = false;
-      t = certainPolygonZero(c, e);
-      return t >= REAL(0.0) ? lo + t * (hi - lo) : REAL(-1.0);
-    }
-    REAL width = hi - lo;
-    REAL local = newtonBisection(c, t, tolerance / width);
-    REAL w = lo + local * width;
-    if (width <= 2.0 * isolatedDelta) {
-      next = hi;
-      within = width;
+      within = hi - lo;
       return w;
     }
-    // The only root of [lo, hi] (LOCAL_BOUNDS: at most one change for any exact c; else all
-    // signs certain, one change) lies within δ of w if r has c_0's sign at w - δ and c_d's at
-    // w + δ, for certain. Without LOCAL_BOUNDS and with an uncertain sign, [lo, hi] may hold
-    // more roots: then base's signs at w ± δ, with [a, lo) excluded, as for a pinned root.
 #if LOCAL_BOUNDS
     onC = true;
 #else
@@ -312,27 +355,7 @@ REAL certifiedFirstRootWidths(REAL original[MAX_COEFFS], REAL a, REAL b, BOUND(b
     pinW = w;
     pinNext = onC ? hi : w + delta;
   }
-  // A pinned root (the loop's breaks, and the case above): where every part before pinLo is
-  // excluded and w - δ <= pinLo, [w - δ, pinLo) holds no root, and certain, opposite signs of r
-  // at w - δ and w + δ put one between them. Where the subdivision converges onto a root, one
-  // end of its interval sits on the root and has no certain sign: this certifies those rays
-  // (most hits). One evaluation of r and its bound at w - δ and at w + δ, of c or of base,
-  // written once: llvmpipe runs every branch for the whole group of 8 pixels, and it paid for
-  // two such checks in code, in a program that outgrew the 32 KB instruction cache.
-  REAL x0 = onC ? lo : a, x1 = onC ? hi : b;
-  REAL poly[MAX_COEFFS];
-  for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) poly[k] = onC ? c[k] : base[k];
-  for (int k = UNROLL; k < MAX_COEFFS; ++k) poly[k] = onC ? c[k] : base[k];
-  BOUND(polyBound) = onC ? e : baseBound;
-  REAL width = onC ? isolatedDelta : delta;
-  within = width;
-  REAL l = (pinW - width - x0) / (x1 - x0), r = (pinW + width - x0) / (x1 - x0);
-  int sl = l <= REAL(0.0) ? signOf(poly[0], REAL(AT(polyBound, 0)))
-                          : signOf(evaluateBernstein(poly, l), REAL(evaluationBound(poly, polyBound, l)));
-  int sr = r >= REAL(1.0) ? signOf(poly[d], REAL(AT(polyBound, d)))
-                          : signOf(evaluateBernstein(poly, r), REAL(evaluationBound(poly, polyBound, r)));
-  int s0 = signOf(c[0], REAL(AT(e, 0)));
-  certain = onC ? sl == s0 && sr == -s0 : pinW - delta <= pinLo && sl * sr < 0;
+  certain = pinCertain(c, e, base, baseBound, a, b, lo, hi, onC, pinW, pinLo, delta, isolatedDelta, within);
   next = pinNext;
   return pinW;
 }
