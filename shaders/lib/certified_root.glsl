@@ -18,7 +18,7 @@
 // renderer's UniformBound. Why not in double: almost no ray is uncertain there either way, and
 // the second split per step would cost every ray. Why not from
 // degree 38: there the bounds' second split costs more than the rays they decide
-// (GpuRenderer::kLocalBoundsMaxDegree). Every loop over the arrays is in pieces of at most
+// (CertifiedFramePlan::kLocalBoundsMaxDegree). Every loop over the arrays is in pieces of at most
 // UNROLL steps (lib/precision.glsl): rolled, llvmpipe took minutes to compile the program.
 
 // u: the working precision's unit roundoff. The bounds are floats in either precision (E is
