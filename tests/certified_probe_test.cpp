@@ -19,6 +19,7 @@
 #include "render/gpu/passes.h"
 #include "support/bernstein_cases.h"
 #include "support/exact_oracle.h"
+#include "support/probe_pass.h"
 
 #include <gtest/gtest.h>
 
@@ -103,16 +104,10 @@ struct GpuAnswer {
 
 std::vector<GpuAnswer> runProbe(int d, const std::vector<Row>& rows, bool inDouble, bool localBounds) {
   const int pack = inDouble ? 2 : 4, n = d + 1;
-  const int kr = (d + 4 + pack - 1) / pack;
-  gpu::Words words(rows.size() * static_cast<std::size_t>(kr) * 4, 0u);
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    std::vector<double> values = rows[r].c;
-    values.insert(values.end(), {rows[r].a, rows[r].b, rows[r].e});
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      std::uint32_t* texel = &words[(r * kr + i / pack) * 4];
-      if (inDouble) gpu::putDouble(texel + 2 * (i % 2), values[i]);
-      else gpu::putFloat(texel + i % 4, values[i]);
-    }
+  std::vector<std::vector<double>> values;
+  for (const Row& row : rows) {
+    values.push_back(row.c);
+    values.back().insert(values.back().end(), {row.a, row.b, row.e});
   }
   gpu::ProgramConfig config;
   config.degree = d;
@@ -122,29 +117,15 @@ std::vector<GpuAnswer> runProbe(int d, const std::vector<Row>& rows, bool inDoub
   config.certified = true;
   config.localBounds = localBounds;
   gl::Program program = gpu::buildPass(gpu::Pass::CertifiedProbe, config);
-  const gl::BufferTexture buffer =
-      gl::makeBufferTexture(inDouble ? GL_RGBA32UI : GL_RGBA32F, words.size() * sizeof(std::uint32_t), words.data());
   const int width = static_cast<int>(rows.size());
-  const gl::Texture target = gl::makeFloatTexture(GL_RGBA32F, width, 1, nullptr);
-  const gl::Framebuffer fbo = gl::Framebuffer::create();
-  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
-  gl::gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target.id(), 0);
-  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0};
-  gl::gl.DrawBuffers(1, buffers);
-  const gl::VertexArray vao = gl::VertexArray::create();
-  gl::gl.BindVertexArray(vao.id());
-  gl::gl.Viewport(0, 0, width, 1);
-  program.use();
-  gpu::bindTexture(0, buffer, program.uniform("uRows"));
-  gl::gl.Uniform1f(program.uniform("uTolerance"), kTolerance);
-  gl::gl.Uniform1f(program.uniform("uPositionWidth"), kDelta);
-  gl::gl.Uniform1i(program.uniform("uMaxSteps"), kMaxSteps);
-  gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
-  std::vector<float> v(static_cast<std::size_t>(width) * 4);
-  gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl::gl.ReadPixels(0, 0, width, 1, GL_RGBA, GL_FLOAT, v.data());
-  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
-  EXPECT_EQ(gl::checkError("the certified probe pass"), "");
+  const std::vector<float> v =
+      test::drawRows(program, test::packRows(values, static_cast<std::size_t>(d) + 4, inDouble), inDouble, width, 1,
+                     [](gl::Program& p) {
+                       gl::gl.Uniform1f(p.uniform("uTolerance"), kTolerance);
+                       gl::gl.Uniform1f(p.uniform("uPositionWidth"), kDelta);
+                       gl::gl.Uniform1i(p.uniform("uMaxSteps"), kMaxSteps);
+                     })
+          .front();
   std::vector<GpuAnswer> out;
   for (int i = 0; i < width; ++i) {
     const float* x = v.data() + 4 * static_cast<std::size_t>(i);

@@ -30,8 +30,8 @@ TEST(FramePlan, OneShotRendersAreDoubleWhereFp64IsFastElseFloat) {
     slow.beginFrame(oneShot);
     EXPECT_TRUE(fast.usesDouble());
     EXPECT_FALSE(slow.usesDouble());
-    fast.endFrame(oneShot, counts(0));
-    slow.endFrame(oneShot, counts(0));
+    fast.endFrame(counts(0));
+    slow.endFrame(counts(0));
   }
   EXPECT_TRUE(fast.certified());
   EXPECT_FALSE(fast.localBounds(6)) << "no bound per coefficient in double";
@@ -57,7 +57,7 @@ TEST(FramePlan, FloatStaysWhileItDecidesAndDoubleTakesOverForAWhile) {
   const auto run = [&](long long repaired) {
     plan.beginFrame(frame);
     precisions += plan.usesDouble() ? 'd' : 'f';
-    plan.endFrame(frame, counts(repaired));
+    plan.endFrame(counts(repaired));
   };
   run(0);
   run(kRays / 20); // 5%: float stays
@@ -70,7 +70,7 @@ TEST(FramePlan, FloatStaysWhileItDecidesAndDoubleTakesOverForAWhile) {
   const FrameRequest other = sequenceFrame(6, 7.0);
   plan.beginFrame(other);
   EXPECT_TRUE(plan.usesDouble());
-  plan.endFrame(other, counts(0));
+  plan.endFrame(counts(0));
   plan.beginFrame(other);
   EXPECT_FALSE(plan.usesDouble());
 }
@@ -82,13 +82,13 @@ TEST(FramePlan, FromDegree13TheHalvesAloneInFloatFrames) {
   const FrameRequest frame = sequenceFrame(20);
   plan.beginFrame(frame);
   EXPECT_TRUE(plan.usesDouble());
-  plan.endFrame(frame, counts(0));
+  plan.endFrame(counts(0));
   for (int i = 0; i < 3; ++i) {
     plan.beginFrame(frame);
     EXPECT_FALSE(plan.usesDouble());
     EXPECT_TRUE(plan.halvesFirst(20));
-    EXPECT_FALSE(plan.countsHalves(frame));
-    plan.endFrame(frame, counts(kRays / 20));
+    EXPECT_FALSE(plan.countsHalves());
+    plan.endFrame(counts(kRays / 20));
   }
 }
 
@@ -101,8 +101,8 @@ TEST(FramePlan, HalvesAloneAfterAFrameThatNeededThem) {
   const auto run = [&](long long halves) {
     plan.beginFrame(frame);
     choices += plan.halvesFirst(8) ? 'h' : 'w';
-    EXPECT_EQ(plan.countsHalves(frame), !plan.halvesFirst(8));
-    plan.endFrame(frame, counts(0, halves));
+    EXPECT_EQ(plan.countsHalves(), !plan.halvesFirst(8));
+    plan.endFrame(counts(0, halves));
   };
   run(kRays / 100); // 1%: the whole stays first
   run(kRays / 10);  // 10%: the halves alone from the next frame
@@ -136,8 +136,8 @@ TEST(FramePlan, SeveralSurfacesAreDoubleWithFastFp64AndNeverAdapt) {
   for (int i = 0; i < 3; ++i) {
     plan.beginFrame(frame);
     EXPECT_TRUE(plan.usesDouble());
-    EXPECT_FALSE(plan.countsHalves(frame));
-    plan.endFrame(frame, counts(kRays));
+    EXPECT_FALSE(plan.countsHalves());
+    plan.endFrame(counts(kRays));
   }
 }
 

@@ -1,21 +1,13 @@
 // Every pixel's clip interval in double, for the certified programs and the CPU renderer's rays
 // (core/column_bands.h, computeClipIntervals and clipIntervalsOfRow).
 #include "core/column_bands.h"
+#include "core/simd_clones.h"
 
 #include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <thread>
-
-// Over AVX2 where the CPU has it (x86-64-v3), chosen once at load time (the clip intervals ran
-// several times faster over lanes). Built with -ffp-contract=off, so both clones give the same
-// doubles, and the same as FrustumMap::clipInterval.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SC_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define SC_SIMD_CLONES
-#endif
 
 namespace sc {
 

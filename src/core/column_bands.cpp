@@ -3,6 +3,7 @@
 #include "core/bernstein.h"
 #include "core/deep_bands.h"
 #include "core/frustum_form.h"
+#include "core/simd_clones.h"
 
 #include <glm/geometric.hpp>
 
@@ -12,15 +13,6 @@
 #include <limits>
 #include <thread>
 #include <utility>
-
-// The loops below over AVX2 where the CPU has it (x86-64-v3), chosen once at load time (as
-// clip_intervals.cpp's). The file is built with -ffp-contract=off, so both clones give the same
-// doubles.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SC_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define SC_SIMD_CLONES
-#endif
 
 namespace sc {
 namespace {
@@ -163,8 +155,8 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
   std::vector<DoubleDouble> xWhole, xPart; // a deep band's T or T' in double-double
   // A deep band's windows take two splits more than the middle split's halves (18d for 15d), or
   // come from G in double-double: their scales carry the ratio of their bound to stageUnit's.
-  const double stage = (15.0 * job.degree + 3.0) * 0x1p-53 + job.search.stageError;
-  const double deepFactor = ((18.0 * job.degree + 3.0) * 0x1p-53 + job.search.stageError) / stage * (1.0 + 1e-12);
+  const double stage = out.stageUnit(job.search.stageError);
+  const double deepFactor = deepSearchBound(job.degree, job.search.stageError, 1.0).e0 / stage * (1.0 + 1e-12);
   const double extendedFactor = extendedStageUnit(job.degree, job.search.stageError) / stage * (1.0 + 1e-12);
   const bool searched = job.search.leafWidth > 0.0 && std::isfinite(job.search.stageError);
   int deepBands = 0;
@@ -280,7 +272,7 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
             bandPrime = topPrime;
             restrictBernstein(bandPrime.data(), n, 1, 1, rows.split, rows.v1);
             const double sPrime = *std::max_element(bandPrime.begin(), bandPrime.end());
-            double splits = (18.0 * job.degree + 3.0) * 0x1p-53;
+            double splits = deepSearchBound(job.degree, 0.0, 1.0).e0; // (18d + 3) 2^-53
             scaleFactor = deepFactor;
             if (extended) { // T and T' of the three windows from G in double-double, each from w in [0, 1]
               const auto windowsOf = [&](const DoubleDouble* basis, std::vector<double>& lower0,

@@ -32,10 +32,10 @@ bool CertifiedFramePlan::adaptsHalves(const FrameRequest& frame) const {
          frame.degree < kHalvesFirstMinDegree;
 }
 
-bool CertifiedFramePlan::countsHalves(const FrameRequest& frame) const {
+bool CertifiedFramePlan::countsHalves() const {
   // Only where root.frag gives such rays depths of their own: after the whole window.
-  return (weighsPrecision(frame) || m_countHalves || adaptsHalves(frame)) && localBounds(frame.degree) &&
-         !halvesFirst(frame.degree);
+  return (weighsPrecision(m_frame) || m_countHalves || adaptsHalves(m_frame)) && localBounds(m_frame.degree) &&
+         !halvesFirst(m_frame.degree);
 }
 
 void CertifiedFramePlan::enterScene(const FrameRequest& frame) {
@@ -61,6 +61,7 @@ void CertifiedFramePlan::enterScene(const FrameRequest& frame) {
 // the halves alone (then the whole is tried again): the halves alone pay where many rays need
 // them and cost more where almost none do. A one-shot render searches the whole first.
 void CertifiedFramePlan::beginFrame(const FrameRequest& frame) {
+  m_frame = frame;
   enterScene(frame);
   m_frameDouble = !weighsPrecision(frame) || m_sceneFrames == 0 || m_doubleFrames > 0;
   m_frameHalvesFirst = adaptsHalves(frame) && m_halvesFirstFrames > 0;
@@ -70,7 +71,8 @@ bool CertifiedFramePlan::prefersFloat(int degree, bool deepView) const {
   return certified() && degree <= kLocalBoundsMaxDegree && deepView;
 }
 
-void CertifiedFramePlan::endFrame(const FrameRequest& frame, const FrameCounts& counts) {
+void CertifiedFramePlan::endFrame(const FrameCounts& counts) {
+  const FrameRequest& frame = m_frame;
   const double rays = static_cast<double>(counts.width) * counts.height;
   if (weighsPrecision(frame)) {
     ++m_sceneFrames;

@@ -54,7 +54,7 @@ public:
   bool prefersFloat(int degree, bool deepView) const;
   void preferFloat() { m_frameDouble = false; }
   // The frame's counts (after its repair); counted only where countsHalves says.
-  void endFrame(const FrameRequest& frame, const FrameCounts& counts);
+  void endFrame(const FrameCounts& counts);
 
   bool certified() const { return m_precision == GpuPrecision::Auto; }
   // Whether degree d renders in double (Auto: this frame's choice).
@@ -66,7 +66,7 @@ public:
   bool halvesFirst(int d) const { return localBounds(d) && (d >= kHalvesFirstMinDegree || m_frameHalvesFirst); }
   // Whether this frame's rays decided on the halves are to be counted (FrameCounts::halves):
   // where the next frames weigh them, or always if setCountHalves.
-  bool countsHalves(const FrameRequest& frame) const;
+  bool countsHalves() const;
   void setCountHalves(bool on) { m_countHalves = on; }
 
 private:
@@ -80,6 +80,7 @@ private:
   GpuPrecision m_precision;
   bool m_fastDouble;
   bool m_countHalves = false;
+  FrameRequest m_frame; // the frame begun last
   FrameRequest::Key m_scene;
   int m_sceneFrames = 0;       // frames of m_scene so far
   bool m_frameDouble = true;   // this frame certified in double (with fast fp64)

@@ -228,7 +228,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
     stats.rays += static_cast<long long>(width) * height;
     if (anyMarked(req.degree)) repair(req, map, width, height, stats);
     // Only where root.frag gives such rays depths of their own: after the whole window.
-    if (m_plan.countsHalves(frameOf(req))) stats.halves = countHalves(req.degree); // the plan's endFrame weighs them
+    if (m_plan.countsHalves()) stats.halves = countHalves(req.degree); // the plan's endFrame weighs them
   }
   lap = Clock::now(); // the repair times itself (repairSeconds)
 
@@ -256,8 +256,7 @@ void GpuRenderer::drawPasses(const RenderRequest& req, const FrustumMap& map, in
 
 RenderResult GpuRenderer::render(const RenderRequest& req) {
   checkRenderRequest(req);
-  const FrameRequest frame = frameOf(req);
-  m_plan.beginFrame(frame);
+  m_plan.beginFrame(frameOf(req));
   if (req.degree > maxDegree())
     throw GpuLimitError("degree " + std::to_string(req.degree) +
                         " exceeds what this GL driver renders correctly (up to " + std::to_string(maxDegree()) +
@@ -290,7 +289,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
 
   const auto t1 = Clock::now();
   drawPasses(req, map, width, height, result.stats);
-  m_plan.endFrame(frame, {result.stats.repaired, result.stats.halves, width, height});
+  m_plan.endFrame({result.stats.repaired, result.stats.halves, width, height});
   if (!req.readBack) {
     gl::gl.BindFramebuffer(GL_FRAMEBUFFER, 0); // leave the caller's default framebuffer bound
     result.stats.raySeconds = secondsSince(t1);
