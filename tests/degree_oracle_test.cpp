@@ -2,8 +2,8 @@
 // exact rational rays, real roots isolated on exact integers). Surfaces: a plane, the unit sphere, the
 // compact formula x^d + y^d + z^d + xyz - 1 (d = 3..40, clip sphere 1.5, the default camera),
 // and Chmutov's T_d(x) + T_d(y) + T_d(z) + 1 for d = 12..40 in steps of 4 (clip sphere 1.3, eye
-// (1.54, 1.12, 3.49), fov 40°: "Exact pictures without doubles"). Criterion on every case: at
-// most 0.1% of the unambiguous pixels wrong (hit/miss differs, or the hit is more than 1e-3 of
+// (1.54, 1.12, 3.49), fov 40°: "Exact pictures without doubles"). Criterion on every case: no
+// unambiguous pixel wrong (hit/miss differs, or the hit is more than 1e-3 of
 // the clip radius from the oracle's). The GPU renderer draws every degree (llvmpipe too, since
 // lib/bernstein.glsl keeps its loops within NIR's unroll limit: tests/loop_unroll_test.cpp). ctest runs
 // it as is and with fp64 hidden (MESA_EXTENSION_OVERRIDE), so both the float and the double
@@ -33,8 +33,7 @@
 namespace sc {
 namespace {
 
-constexpr int kSize = 32;                   // 1024 rays: one wrong pixel is 0.1%
-constexpr double kMaxWrong = 0.001;         // of the unambiguous pixels
+constexpr int kSize = 32;                   // 1024 rays
 constexpr double kPositionTolerance = 1e-3; // of the clip radius
 // GPU normals against the CPU's: float normals (no fp64) reach 1.5e-2 rad on the gallery
 // (tests/normal_test.cpp), so 0.05 rad; at most 1% of the pixels both hit, a near-singular
@@ -158,7 +157,7 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
     const std::vector<test::ExactHit> truth = oracle.traceImage();
     const RenderResult cpuResult = cpu.render(req);
     const Score onCpu = score(cpuResult.surface, truth, map, c.clip.radius);
-    EXPECT_LE(onCpu.fraction(), kMaxWrong) << c.name << ": CPU renderer";
+    EXPECT_EQ(onCpu.wrong, 0) << c.name << ": CPU renderer";
     std::printf("%-12s %3d %6d %5d %8.3f%%", c.name.c_str(), bound.degree, onCpu.unambiguous, onCpu.hits,
                 100.0 * onCpu.fraction());
 #ifndef SURFCAST_TEST_GPU
@@ -166,7 +165,7 @@ TEST(DegreeOracle, EveryDegreeOneToFortyBothRenderers) {
 #else
     const RenderResult g = gpu.render(req);
     const Score onGpu = score(g.surface, truth, map, c.clip.radius);
-    EXPECT_LE(onGpu.fraction(), kMaxWrong) << c.name << ": GPU renderer";
+    EXPECT_EQ(onGpu.wrong, 0) << c.name << ": GPU renderer";
     const double turned = normalsTurned(g.surface, cpuResult.surface);
     EXPECT_LE(turned, kMaxTurned) << c.name << ": GPU normals against the CPU's";
     std::printf(" %8.3f%% %8.3f%% %8.3f%%\n", 100.0 * onGpu.fraction(), 100.0 * g.stats.repairedFraction(),

@@ -35,7 +35,6 @@ namespace {
 
 constexpr double kCpuTolerance = 1e-6; // of R, the clip radius
 constexpr double kGpuTolerance = 1e-3;
-constexpr double kMaxWrong = 1e-3;         // of the unambiguous pixels, against the oracle
 constexpr double kSilhouetteMargin = 0.02; // in world units, for the closed forms' "away from a silhouette"
 
 // A shaded colour against its closed form, for the renderer of depth tolerance `tolerance`:
@@ -580,7 +579,7 @@ TEST(Layers, AllCrossingsAgreeWithTheExactOracleOnTheGallery) {
       first = false;
       const double fraction = clear ? static_cast<double>(wrong) / clear : 0.0;
       std::printf(" %9.3f%%", 100.0 * fraction);
-      EXPECT_LE(fraction, kMaxWrong) << scene.name << " on the " << name << " renderer";
+      EXPECT_EQ(wrong, 0) << scene.name << " on the " << name << " renderer: " << 100.0 * fraction << "% wrong";
       EXPECT_GT(clear, size * size / 2) << scene.name;
     });
     std::printf("\n");
