@@ -108,6 +108,7 @@ TEST(BatchRoot, EveryTargetGivesTheScalarFindersAnswersBitForBit) {
         // Bit for bit (NaN never occurs: w and next are -1 where undefined).
         EXPECT_EQ(g.w, e.w) << where;
         EXPECT_EQ(g.next, e.next) << where;
+        EXPECT_EQ(g.within, e.within) << where;
       }
     }
   }

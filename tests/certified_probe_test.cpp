@@ -14,6 +14,7 @@
 #include "gl/gl_api.h"
 #include "gl/objects.h"
 #include "platform/context.h"
+#include "core/certified_root.h"
 #include "render/certified_frame_plan.h"
 #include "render/gpu/gpu_detail.h"
 #include "render/gpu/passes.h"
@@ -24,6 +25,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <utility>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -163,6 +166,193 @@ void judge(int d, const std::vector<Row>& rows, const std::vector<GpuAnswer>& gp
                     << gpu[r].within << ", exact first root "
                     << (inside.empty() ? -1.0 : inside.front()) << " (" << inside.size() << " in [a, b])";
     }
+  }
+}
+
+// The C++ twin (core/certified_root.h) on a row, with every comparison's bound scaled by m:
+// at(k) and evaluation() are the twin's, times m; the updates carry the unscaled bound. m = 1 is
+// the finder itself; m != 1 is the finder with every sign test, exclusion and evaluation bound
+// m times as large, which is what tells a decision that the twins' arithmetic decides (floats
+// rounded up here, doubles there) from one the bounds decide.
+template <class Real, class Inner> struct ScaledBound {
+  static constexpr bool kIsolatedBySigns = Inner::kIsolatedBySigns;
+  Inner inner{};
+  double m = 1.0;
+  double at(int k) const { return inner.at(k) * m; }
+  bool finite() const { return inner.finite(); }
+  void split(const Real* c, int d, double t, ScaledBound& left, ScaledBound& right) const {
+    inner.split(c, d, t, left.inner, right.inner);
+    left.m = right.m = m;
+  }
+  double evaluation(const Real* c, int d, double t) const { return inner.evaluation(c, d, t) * m; }
+};
+
+constexpr int kN = kMaxBernsteinDegree + 1;
+constexpr int kMaxDegree = 40; // the GPU renderer's (GpuRenderer::maxDegree)
+
+template <class Real, class Inner> CertifiedRoot twinOf(const Row& row, int d, Inner inner, double m) {
+  std::array<Real, kN> c{};
+  for (int k = 0; k <= d; ++k) c[static_cast<std::size_t>(k)] = static_cast<Real>(row.c[static_cast<std::size_t>(k)]);
+  CertifiedOptions opt;
+  opt.tolerance = kTolerance;
+  opt.positionWidth = kDelta;
+  opt.maxSteps = kMaxSteps;
+  return certified::firstRoot<Real, kN>(c.data(), d, row.a, row.b, ScaledBound<Real, Inner>{inner, m}, opt);
+}
+
+// The twin as the shader runs: float with a bound per coefficient (LOCAL_BOUNDS), float with
+// one bound, or double with one bound; the start bound e rounded to float, as the probe reads it.
+CertifiedRoot cppTwin(const Row& row, int d, bool inDouble, bool local, double m) {
+  const double e = static_cast<float>(row.e);
+  if (inDouble) return twinOf<double>(row, d, certified::UniformBound<double>{e}, m);
+  if (!local) return twinOf<float>(row, d, certified::UniformBound<float>{e}, m);
+  certified::LocalBound<float, kN> bound;
+  for (int k = 0; k <= d; ++k) bound.e[static_cast<std::size_t>(k)] = e;
+  return twinOf<float>(row, d, bound, m);
+}
+
+// A decision: no root (0), a root (1), uncertain (2).
+int decisionOf(bool certain, bool found) { return certain ? (found ? 1 : 0) : 2; }
+
+struct TwinTally {
+  int rows = 0, stable = 0, disagree = 0, certainRoots = 0;
+  double worstApart = 0.0; // |w_glsl − w_c++| / (within_glsl + within_c++), over certain roots both
+  double worstNext = 0.0;  // |next_glsl − next_c++| over the same
+};
+
+// How far the ends of the intervals the twins decide a root on may be apart: the GLSL keeps lo
+// and hi in float, the C++ in double, and each of up to kMaxSteps splits rounds mid = lo + t
+// (hi − lo) once in float; 64 roundings of a w in [0, 1] are within 64 2^-24 ~ 3.8e-6.
+constexpr double kNextApart = 4e-6;
+
+// The rows of one degree again, and rows whose decisions sit near a bound: (t − 0.4)² (rest) ± ε
+// for ε in small steps over eight decades, the start bound swept over the coefficients' own
+// rounding in steps of 1.2, and coefficients placed beside the start bound.
+std::vector<Row> twinCasesOfDegree(int d, bool inDouble) {
+  std::vector<Row> rows = casesOfDegree(d, inDouble);
+  std::mt19937 rng(2000 + d);
+  std::uniform_real_distribution<double> root(-0.5, 1.5);
+  const double u = inDouble ? 0x1p-53 : 0x1p-24;
+  const auto rounded = [&](std::vector<double> c) {
+    for (double& v : c) v = inDouble ? v : static_cast<double>(static_cast<float>(v));
+    return c;
+  };
+  const auto largest = [](const std::vector<double>& c) {
+    double m = 0.0;
+    for (double v : c) m = std::max(m, std::fabs(v));
+    return m;
+  };
+  if (d >= 2) {
+    std::vector<double> r(static_cast<std::size_t>(d - 2));
+    for (double& x : r) x = root(rng) < 0.5 ? -0.3 - 0.1 * root(rng) : 1.3 + 0.1 * root(rng);
+    r.insert(r.begin(), {0.4, 0.4});
+    const std::vector<double> tangent = test::fromRoots(r);
+    const double sign = tangent[0] > 0 ? 1.0 : -1.0, scale = largest(tangent);
+    for (double eps = scale * 1e-9; eps < scale * 1e-1; eps *= 1.25) {
+      std::vector<double> c = tangent;
+      for (double& v : c) v += sign * eps;
+      rows.push_back({rounded(c), 0.0, 1.0, 1e-30});
+      for (double& v : c) v -= 2.0 * sign * eps;
+      rows.push_back({rounded(c), 0.0, 1.0, 1e-30});
+    }
+  }
+  std::vector<double> r(static_cast<std::size_t>(d));
+  for (double& x : r) x = root(rng);
+  r[0] = 0.37;
+  const std::vector<double> base = rounded(test::fromRoots(r));
+  for (double e = u * largest(base); e < 1e4 * u * largest(base); e *= 1.2) rows.push_back({base, 0.0, 1.0, e});
+  // Signs on the edge of the start bound e: 1 .. 1 x e, −y e −100 .. −100 (the two coefficients
+  // beside a simple root, each certain or not as x, y pass 1: isolated at once, or on the left
+  // part of a split at the polygon's zero, which the root lies left of), and
+  // x e, − .. − (c_0 beside its bound: a root pinned at lo, or isolated).
+  constexpr double kEdge = 1e-6; // far below the coefficients beside it: a root pinned there is steep
+  const double ratios[] = {0.35, 0.55, 0.75, 0.9, 1.1, 1.3, 1.6, 2.2};
+  if (d >= 3)
+    for (const double x : ratios)
+      for (const double y : ratios) {
+        std::vector<double> c(static_cast<std::size_t>(d) + 1, -100.0); // the root left of the polygon's zero
+        const int m = (d - 1) / 2;
+        for (int k = 0; k < m; ++k) c[static_cast<std::size_t>(k)] = 1.0;
+        c[static_cast<std::size_t>(m)] = x * kEdge;
+        c[static_cast<std::size_t>(m) + 1] = -y * kEdge;
+        rows.push_back({rounded(c), 0.0, 1.0, kEdge});
+      }
+  for (const double x : ratios) {
+    std::vector<double> c(static_cast<std::size_t>(d) + 1, -1.0);
+    c[0] = x * kEdge;
+    rows.push_back({rounded(c), 0.0, 1.0, kEdge});
+  }
+  return rows;
+}
+
+void compareTwins(int d, const std::vector<Row>& rows, const std::vector<GpuAnswer>& gpu, bool inDouble, bool local,
+                  const char* what, TwinTally& tally) {
+  constexpr double kMargin = 1.25; // a decision the twins must share: the same at bounds 1/1.25 .. 1.25 times
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    ++tally.rows;
+    const CertifiedRoot cpp = cppTwin(rows[i], d, inDouble, local, 1.0);
+    const int decision = decisionOf(cpp.certain(), cpp.found);
+    const CertifiedRoot lower = cppTwin(rows[i], d, inDouble, local, 1.0 / kMargin);
+    const CertifiedRoot upper = cppTwin(rows[i], d, inDouble, local, kMargin);
+    // Stable: the same decision, and for a root the same interval it was decided on (`next`, its
+    // end: a bound moves it where it changes the step a root is isolated or pinned at).
+    const auto same = [&](const CertifiedRoot& r) {
+      return decisionOf(r.certain(), r.found) == decision && (decision != 1 || r.next == cpp.next);
+    };
+    if (!same(lower) || !same(upper)) continue;
+    ++tally.stable;
+    const GpuAnswer& g = gpu[i];
+    const int glsl = decisionOf(g.certain == 1.0f, g.w >= 0.0f);
+    if (glsl != decision) {
+      ++tally.disagree;
+      ADD_FAILURE() << what << " degree " << d << " row " << i << ": GLSL " << glsl << " (w " << g.w << ") but C++ "
+                    << decision << " (w " << cpp.w << "), a decision the C++ twin keeps at bounds 1/" << kMargin
+                    << " to " << kMargin << " times";
+      continue;
+    }
+    if (decision == 1) {
+      ++tally.certainRoots;
+      const double apart = std::fabs(static_cast<double>(g.w) - cpp.w);
+      tally.worstApart = std::max(tally.worstApart, apart / (static_cast<double>(g.within) + cpp.within));
+      EXPECT_LE(apart, static_cast<double>(g.within) + cpp.within + 4.0 * 0x1p-24)
+          << what << " degree " << d << " row " << i << ": the twins' roots " << g.w << " and " << cpp.w;
+      const double nextApart = std::fabs(static_cast<double>(g.next) - cpp.next);
+      tally.worstNext = std::max(tally.worstNext, nextApart);
+      EXPECT_LE(nextApart, kNextApart) << what << " degree " << d << " row " << i << ": the twins decided on intervals "
+                                       << "ending at " << g.next << " and " << cpp.next;
+    }
+  }
+}
+
+// The certified GLSL finder against its C++ twin, decision by decision, on every row of the
+// exactness test and on rows swept across the bounds. Where the C++ twin's decision stays the
+// same with every bound 1/1.25 to 1.25 times as large, the GLSL finder's must be the same, and
+// two certain roots must lie within their widths of each other. A bound made 2x too small (or
+// large) in one twin moves decisions that lie between 1.25 and 2 times, and the test fails.
+TEST(CertifiedProbe, GlslFinderDecidesAsItsCppTwin) {
+  std::unique_ptr<platform::GlContext> context;
+  ASSERT_NO_THROW(context = platform::createHeadlessContext()) << "no GL context: the GPU tests must run";
+  GLint major = 0;
+  gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
+  TwinTally inFloat, inDouble;
+  for (int d = 1; d <= kMaxDegree; ++d) {
+    const bool local = d <= CertifiedFramePlan::kLocalBoundsMaxDegree;
+    const std::vector<Row> rows = twinCasesOfDegree(d, false);
+    compareTwins(d, rows, runProbe(d, rows, false, local), false, local, "float", inFloat);
+    if (major >= 4) {
+      const std::vector<Row> doubles = twinCasesOfDegree(d, true);
+      compareTwins(d, doubles, runProbe(d, doubles, true, false), true, false, "double", inDouble);
+    }
+  }
+  for (const auto& [name, t] : {std::pair{"float", inFloat}, std::pair{"double", inDouble}})
+    std::printf("GLSL against C++ in %s: %d rows, %d stable, %d disagree; %d certain roots, at most %.3f of their "
+                "widths apart, their intervals' ends at most %.2g\n",
+                name, t.rows, t.stable, t.disagree, t.certainRoots, t.worstApart, t.worstNext);
+  // Most decisions are stable, and they cover roots: the comparison has something to compare.
+  EXPECT_GT(inFloat.stable, inFloat.rows * 9 / 10);
+  EXPECT_GT(inFloat.certainRoots, inFloat.rows / 5);
+  if (major >= 4) {
+    EXPECT_GT(inDouble.stable, inDouble.rows * 9 / 10);
   }
 }
 

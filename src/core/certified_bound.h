@@ -3,6 +3,7 @@
 // their updates through a de Casteljau split and an evaluation, and the split they follow.
 #pragma once
 
+#include "core/bernstein.h"
 #include "core/double_double.h"
 #include "core/float_float.h"
 
@@ -58,8 +59,19 @@ inline double splitBound(double e, int d, double unit, double maxAbsC) {
   return e * (1.0 + 2.0 * d * unit) + 4.0 * d * unit * maxAbsC;
 }
 
-// In place: c becomes the part on [t, 1], left the part on [0, t]. The GLSL twin's order.
-template <class Real> [[gnu::always_inline]] inline void split(Real* c, int d, double t, Real* left) {
+// The bound on r(t) computed by evaluateBernstein (Volk–Schumaker) from coefficients within e of
+// the exact ones: Σ B_k(t) E + the scheme's own rounding. Term k passes through at most 4d + 2
+// roundings (t^k, C(d, k) and its reciprocals, the product, d − k multiplications by s = 1 − t
+// with s's own rounding, and the additions), each of relative u, so 6 d u Σ|c_k| B_k(t) bounds it
+// with a margin; the (1 + 2du) E is the split's, kept so that the two updates are alike
+// (GLSL twin: evaluationBound).
+inline double evaluationBound(double e, int d, double unit, double maxAbsC) {
+  return e * (1.0 + 2.0 * d * unit) + 6.0 * d * unit * maxAbsC;
+}
+
+// In place: c becomes the part on [t, 1], left the part on [0, t]. The GLSL twin's order
+// (lib/bernstein.glsl's deCasteljauSplit, which writes both parts out).
+template <class Real> [[gnu::always_inline]] inline void deCasteljauSplit(Real* c, int d, double t, Real* left) {
   using P = WorkingPrecision<Real>;
   const Real tr = P::fromParam(t), s = P::oneMinus(t);
   left[0] = c[0];
@@ -71,7 +83,7 @@ template <class Real> [[gnu::always_inline]] inline void split(Real* c, int d, d
 
 // The bound the finder carries, in two kinds with one interface (`at(k)`: the bound on
 // coefficient k; `split`: the parts' bounds after a de Casteljau split of c at t, computed
-// before c is split; `evaluation`: the bound on r(t) computed by `evaluate`).
+// before c is split; `evaluation`: the bound on r(t) computed by evaluateBernstein).
 //
 // UniformBound: one E for all coefficients (the CPU renderer's double path, cheapest):
 //   E' = E (1 + 2 d u) + 4 d u max|c|.
@@ -93,7 +105,7 @@ template <class Real> struct UniformBound {
     left.e = right.e = splitBound(e, d, WorkingPrecision<Real>::unit, maxAbs(c, d));
   }
   double evaluation(const Real* c, int d, double) const {
-    return splitBound(e, d, WorkingPrecision<Real>::unit, maxAbs(c, d));
+    return evaluationBound(e, d, WorkingPrecision<Real>::unit, maxAbs(c, d));
   }
 };
 
@@ -106,25 +118,27 @@ template <class Real, int N> struct LocalBound {
       if (!std::isfinite(v)) return false;
     return true;
   }
-  // (1 + 2 d u) E + 4 d u |c|, with the bound's own rounding in double (relative (2d + 8) 2^-53).
-  std::array<double, N> carried(const Real* c, int d) const {
+  // (1 + 2 d u) E + r d u |c| (r = 4: a split, 6: an evaluation), with the bound's own rounding
+  // in double (relative (2d + 8) 2^-53).
+  std::array<double, N> carried(const Real* c, int d, double r) const {
     constexpr double u = WorkingPrecision<Real>::unit;
     const double margin = 1.0 + (2.0 * d + 8.0) * 0x1p-53;
     std::array<double, N> f{};
     for (int k = 0; k <= d; ++k)
       f[static_cast<std::size_t>(k)] = (e[static_cast<std::size_t>(k)] * (1.0 + 2.0 * d * u) +
-                                        4.0 * d * u * std::fabs(WorkingPrecision<Real>::value(c[k]))) *
+                                        r * d * u * std::fabs(WorkingPrecision<Real>::value(c[k]))) *
                                        margin;
     return f;
   }
   void split(const Real* c, int d, double t, LocalBound& left, LocalBound& right) const {
-    right.e = carried(c, d);
-    certified::split(right.e.data(), d, t, left.e.data()); // split<double>: the bounds are doubles
+    right.e = carried(c, d, 4.0);
+    certified::deCasteljauSplit(right.e.data(), d, t, left.e.data()); // in double: the bounds are doubles
   }
+  // Σ B_k(t) f_k by evaluateBernstein in double, its rounding ((4d + 2) 2^-53 of a non-negative
+  // sum) within the margin (6d + 8) 2^-53.
   double evaluation(const Real* c, int d, double t) const {
-    std::array<double, N> f = carried(c, d), unused{};
-    certified::split(f.data(), d, t, unused.data());
-    return f[0];
+    const std::array<double, N> f = carried(c, d, 6.0);
+    return evaluateBernstein(f.data(), d, t) * (1.0 + (6.0 * d + 8.0) * 0x1p-53);
   }
 };
 

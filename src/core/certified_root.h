@@ -2,11 +2,12 @@
 // precision, where every decision is checked against a rounding-error bound, so the result is
 // either certain or marked as not (then a higher precision redoes the ray).
 // CPU twin of shaders/lib/certified_root.glsl (float, and double where the GL's fp64 is fast):
-// the same subdivision and bound updates, but not yet the same in every case: the shader
-// certifies a pinned root from r's signs at w ± δ where this returns Uncertain, and bounds an
-// evaluation by Volk–Schumaker's 6du where this takes de Casteljau's 4du. Used by the CPU
-// renderer in double (with a double-double redo) and by the tests as the oracle of the
-// shaders' decisions.
+// the same steps under the same names (restrictWithBound, subdivisionStep, pinCertain), the same
+// bound updates and the same decisions; tests/certified_probe_test.cpp runs the two on the same
+// rows and compares them decision by decision. What differs is arithmetic, not algorithm: here
+// the bounds and the interval ends are doubles, there floats rounded up. Used by the CPU
+// renderer in double (with a double-double redo; render/cpu/batch_root.cpp runs it lane by lane)
+// and by the tests as the oracle of the shaders' decisions.
 //
 // The bound (shaders/README.md, "Certified float", has the derivation; core/certified_bound.h the
 // code), in one of two kinds:
@@ -26,11 +27,15 @@
 //   "no root in [lo, hi]": every c_k > E, or every c_k < −E (convex hull of the exact c);
 //   a root in [lo, hi]: c_0 and c_d certain and of opposite signs (r(lo) = c_0, r(hi) = c_d);
 //   that it is the first: every part before lo was excluded with certainty;
-//   its position within δ: the bracket is narrower than 2δ, or the root is the only one in it
-//   (UniformBound: all c_k certain, one sign change; LocalBound: at most one sign change for
-//   any exact c within the bounds, mostSignChanges) and r(w ± δ) have certain, opposite signs.
-// Anything else (a coefficient within E of 0 where it matters, a touching ray with no sign
-// change, steps exhausted) is uncertain.
+//   its position within δ: the bracket is narrower than the tolerance; or the root is the only
+//   one in [lo, hi] (UniformBound: all c_k certain, one sign change; LocalBound: at most one
+//   sign change for any exact c within the bounds, mostSignChanges) and [lo, hi] is narrower
+//   than 2δ or c has c_0's certain sign at w − δ and c_d's at w + δ; or (pinned: r(lo)'s sign
+//   uncertain, a bracket narrower than the tolerance without certain end signs, an isolated
+//   root with an uncertain sign beside it) w − δ <= lo and base has certain, opposite signs at
+//   w ∓ δ (evaluated by Volk–Schumaker, its rounding 6 d u Σ|c_k| B_k(w)).
+// Anything else (a touching ray, a coefficient within E of 0 where the pin's signs are taken,
+// steps exhausted) is uncertain.
 #pragma once
 
 #include "core/bernstein.h"
@@ -55,6 +60,9 @@ struct CertifiedRoot {
   // the bracket or isolating interval that holds this root, so that [w, next] holds no other
   // root farther than the tolerance from w. Meaningful where found.
   double next = -1.0;
+  // How far the true root may be from w, where certain and found: the bracket's width, or the
+  // width the root was pinned to by signs (δ, or isolatedPositionWidth for an isolated root).
+  double within = 0.0;
   // An uncertain answer from a bracket narrower than the tolerance without a certain sign
   // change: the ray touches zero there (a root of even multiplicity) or passes within the
   // bound of it.
@@ -77,7 +85,7 @@ namespace certified {
 // The control polygon's first zero in [0,1] with signs certain beyond `bound`; -1 when all
 // coefficients have c_0's certain sign; 0 when c_0's sign is uncertain.
 template <class Real, class Bound>
-[[gnu::always_inline]] inline double firstPolygonZero(const Real* c, int d, const Bound& bound) {
+[[gnu::always_inline]] inline double certainPolygonZero(const Real* c, int d, const Bound& bound) {
   using P = WorkingPrecision<Real>;
   const int s0 = sign(P::value(c[0]), bound.at(0));
   if (s0 == 0) return 0.0;
@@ -92,22 +100,25 @@ template <class Real, class Bound>
   return -1.0;
 }
 
-// One sign change, counted over certain signs only; `allCertain` says whether every sign was.
+// The sign changes over certain signs only.
 template <class Real, class Bound>
-[[gnu::always_inline]] inline int signChanges(const Real* c, int d, const Bound& bound, bool& allCertain) {
+[[gnu::always_inline]] inline int certainSignChanges(const Real* c, int d, const Bound& bound) {
   using P = WorkingPrecision<Real>;
   int changes = 0, last = sign(P::value(c[0]), bound.at(0));
-  allCertain = last != 0;
   for (int k = 1; k <= d; ++k) {
     const int s = sign(P::value(c[k]), bound.at(k));
-    if (s == 0) {
-      allCertain = false;
-      continue;
-    }
+    if (s == 0) continue;
     if (last != 0 && s != last) ++changes;
     last = s;
   }
   return changes;
+}
+
+template <class Real, class Bound>
+[[gnu::always_inline]] inline bool allSignsCertain(const Real* c, int d, const Bound& bound) {
+  for (int k = 0; k <= d; ++k)
+    if (sign(WorkingPrecision<Real>::value(c[k]), bound.at(k)) == 0) return false;
+  return true;
 }
 
 // The most sign changes that any exact coefficients within the bounds can have: each uncertain
@@ -155,14 +166,19 @@ template <class Real, class Bound>
   return isolated && zeros <= 1;
 }
 
-// r(t) by de Casteljau (convex, so its rounding stays within d levels of the split's).
-// N: the arrays' capacity, > d (the degree-specialised finders use d + 1).
-template <class Real, int N = kMaxBernsteinDegree + 1>
-[[gnu::always_inline]] inline double evaluate(const Real* c, int d, double t) {
-  std::array<Real, N> b{}, left{};
-  for (int k = 0; k <= d; ++k) b[static_cast<std::size_t>(k)] = c[k];
-  split(b.data(), d, t, left.data());
-  return WorkingPrecision<Real>::value(b[0]);
+// Whether the bracket c (a bracket: c_0, c_d of certain, opposite signs) holds exactly one root:
+// isolatedBySigns for a bound per coefficient; for one bound, one change over signs all
+// certain (in double a coefficient within E of zero is rare, and this test is cheaper).
+template <class Real, class Bound>
+[[gnu::always_inline]] inline bool isolatedBracket(const Real* c, int d, const Bound& bound, bool bracket) {
+  if constexpr (Bound::kIsolatedBySigns) return isolatedBySigns(c, d, bound);
+  else return bracket && certainSignChanges(c, d, bound) == 1;
+}
+
+// r(t) by Volk–Schumaker (Bound::evaluation bounds its rounding).
+template <class Real> [[gnu::always_inline]] inline double evaluate(const Real* c, int d, double t) {
+  using P = WorkingPrecision<Real>;
+  return P::value(evaluateBernstein(c, d, P::fromParam(t)));
 }
 
 // Newton's method bracketed in [0, 1] (c_0, c_d of opposite signs), on the values in double.
@@ -191,121 +207,180 @@ template <class Real, int N = kMaxBernsteinDegree + 1>
   return P::param(0.5 * (lo + hi));
 }
 
-// The finder itself, on arrays of capacity N > d. Always inlined, so that the wrappers below
-// with a constant d get loops of constant length over arrays that fit in registers (as the
-// GLSL twin's MAX_DEGREE does): the CPU renderer's rays run several times faster so.
+// The finder's state (GLSL twin: certifiedFirstRootWidths' locals): base, r on [a, b], and its
+// bound; c, r on [lo, hi] (the part the subdivision holds), and its bound e. Invariant: every
+// part of [a, lo) holds no root, for certain.
+template <class Real, int N, class Bound> struct Subdivision {
+  std::array<Real, N> base{}, c{};
+  Bound baseBound{}, e{};
+  double a = 0.0, b = 1.0, lo = 0.0, hi = 1.0;
+};
+
+// base = r on [a, b] and its bounds, by a split at b (the left part) then at a / b (the right).
+template <class Real, int N, class Bound>
+[[gnu::always_inline]] inline void restrictWithBound(const Real* original, int d, const Bound& bound,
+                                                     Subdivision<Real, N, Bound>& s) {
+  using P = WorkingPrecision<Real>;
+  for (int k = 0; k <= d; ++k) s.base[static_cast<std::size_t>(k)] = original[k];
+  s.baseBound = bound;
+  std::array<Real, N> left{};
+  Bound unused;
+  if (s.b < 1.0) {
+    s.baseBound.split(s.base.data(), d, P::param(s.b), s.baseBound, unused);
+    deCasteljauSplit(s.base.data(), d, P::param(s.b), left.data()); // left: r on [0, b]
+    s.base = left;
+  }
+  if (s.a > 0.0) {
+    s.baseBound.split(s.base.data(), d, P::param(s.a / s.b), unused, s.baseBound);
+    deCasteljauSplit(s.base.data(), d, P::param(s.a / s.b), left.data()); // base: r on [a, b]
+  }
+}
+
+// One step of the subdivision: one split, of base (restart: on to [hi, b]) or of c at its
+// polygon's zero t, and of its bound; c, e and [lo, hi] become the part kept. The left part is
+// left behind only when all its coefficients have one certain sign (no root in it, for certain).
+template <class Real, int N, class Bound>
+[[gnu::always_inline]] inline void subdivisionStep(Subdivision<Real, N, Bound>& s, int d, bool restart, double t) {
+  using P = WorkingPrecision<Real>;
+  std::array<Real, N> source = restart ? s.base : s.c, left{};
+  const double width = s.hi - s.lo;
+  const double at = restart ? P::param((s.hi - s.a) / (s.b - s.a)) : P::param(std::clamp(t, 1.0 / 64.0, 63.0 / 64.0));
+  Bound leftBound, rightBound;
+  (restart ? s.baseBound : s.e).split(source.data(), d, at, leftBound, rightBound);
+  deCasteljauSplit(source.data(), d, at, left.data()); // source: the right part
+  const double mid = restart ? s.hi : s.lo + at * width;
+  const int s0 = sign(P::value(left[0]), leftBound.at(0));
+  bool oneSign = s0 != 0;
+  for (int k = 1; k <= d && oneSign; ++k)
+    oneSign = sign(P::value(left[static_cast<std::size_t>(k)]), leftBound.at(k)) == s0;
+  const bool keepLeft = !restart && !oneSign;
+  s.c = keepLeft ? left : source;
+  s.e = keepLeft ? leftBound : rightBound;
+  const double lo = restart ? s.hi : keepLeft ? s.lo : mid;
+  s.hi = restart ? s.b : keepLeft ? mid : s.hi;
+  s.lo = lo;
+}
+
+// A root at pinW whose position the signs of r check. onC (isolated: pinW is the only root of
+// c's [lo, hi], for certain): c has c_0's certain sign at pinW − isolatedDelta and c_d's at
+// pinW + isolatedDelta. Else (every part of [a, pinLo) excluded): pinW − δ <= pinLo, and base
+// has certain, opposite signs at pinW ∓ δ, which puts the first root between them. within: the
+// width the root is pinned to.
+template <class Real, int N, class Bound>
+[[gnu::always_inline]] inline bool pinCertain(const Subdivision<Real, N, Bound>& s, int d, bool onC, double pinW,
+                                              double pinLo, double delta, double isolatedDelta, double& within) {
+  using P = WorkingPrecision<Real>;
+  const double x0 = onC ? s.lo : s.a, x1 = onC ? s.hi : s.b;
+  const Real* poly = onC ? s.c.data() : s.base.data();
+  const Bound& polyBound = onC ? s.e : s.baseBound;
+  const double width = onC ? isolatedDelta : delta;
+  within = width;
+  const double l = P::param((pinW - width - x0) / (x1 - x0)), r = P::param((pinW + width - x0) / (x1 - x0));
+  const int sl = l <= 0.0 ? sign(P::value(poly[0]), polyBound.at(0))
+                          : sign(evaluate(poly, d, l), polyBound.evaluation(poly, d, l));
+  const int sr = r >= 1.0 ? sign(P::value(poly[d]), polyBound.at(d))
+                          : sign(evaluate(poly, d, r), polyBound.evaluation(poly, d, r));
+  const int s0 = sign(P::value(s.c[0]), s.e.at(0));
+  return onC ? sl == s0 && sr == -s0 : pinW - delta <= pinLo && sl * sr < 0;
+}
+
+// The finder itself, on arrays of capacity N > d (GLSL twin: certifiedFirstRootWidths, the same
+// steps in the same order). Always inlined, so that the wrappers below with a constant d get
+// loops of constant length over arrays that fit in registers (as the GLSL twin's MAX_DEGREE
+// does): the CPU renderer's rays run several times faster so.
+// The steps: base = r on [a, b]; subdivision until the interval is excluded, narrower than the
+// tolerance, isolated, or pinned at an end whose sign is uncertain; an isolated root's Newton
+// iterate, certain where its interval is narrower than 2 isolatedDelta; else the root's
+// position checked by signs (pinCertain).
 template <class Real, int N, class Bound>
 [[gnu::always_inline]] inline CertifiedRoot firstRoot(const Real* coefficients, int d, double a, double b,
                                                       const Bound& bound, const CertifiedOptions& opt) {
   using P = WorkingPrecision<Real>;
   CertifiedRoot result;
   if (!(a < b)) return result;
-  double lo = a, hi = b;
-  const auto uncertain = [&](double w) {
+  Subdivision<Real, N, Bound> s;
+  s.a = s.lo = a;
+  s.b = s.hi = b;
+  const auto uncertain = [&](double w, bool touching) {
     result.certainty = Certainty::Uncertain;
     result.found = w >= 0.0;
     result.w = w;
-    result.next = w >= 0.0 ? w : hi; // no bracket to go past: the caller steps past w
+    result.next = w >= 0.0 ? w : s.hi; // no bracket to go past: the caller steps past w
+    result.touching = touching;
     return result;
   };
-  if (!bound.finite()) return uncertain(-1.0);
-  std::array<Real, N> base{}, c{}, left{};
-  for (int k = 0; k <= d; ++k) base[static_cast<std::size_t>(k)] = coefficients[k];
+  if (!bound.finite()) return uncertain(-1.0, false);
   // Convex hull on the whole ray: one certain sign, no root anywhere.
-  if (firstPolygonZero(base.data(), d, bound) < 0.0) return result;
-  // base: r on [a, b], and its bound.
-  Bound baseBound = bound, unused;
-  if (b < 1.0) {
-    baseBound.split(base.data(), d, P::param(b), baseBound, unused);
-    split(base.data(), d, P::param(b), left.data()); // left: r on [0, b]
-    base = left;
-  }
-  if (a > 0.0) {
-    baseBound.split(base.data(), d, P::param(a / b), unused, baseBound);
-    split(base.data(), d, P::param(a / b), left.data()); // base: r on [a, b]
-  }
-  c = base;
-  Bound e = baseBound, leftBound;
-  double t = -1.0;
-  bool isolated = false, allCertain = false;
+  if (certainPolygonZero(coefficients, d, bound) < 0.0) return result;
+  restrictWithBound(coefficients, d, bound, s);
+  s.c = s.base;
+  s.e = s.baseBound;
+  const double delta = opt.positionWidth;
+  const double isolatedDelta = opt.isolatedPositionWidth >= 0.0 ? opt.isolatedPositionWidth : delta;
+  double t = -1.0, pinLo = a, pinW = a, pinNext = b;
+  bool isolated = false, pin = false, narrow = false; // pin: a root whose position pinCertain checks
   for (; result.steps < opt.maxSteps; ++result.steps) {
-    t = firstPolygonZero(c.data(), d, e);
+    t = certainPolygonZero(s.c.data(), d, s.e);
     const bool restart = t < 0.0;
-    if (restart && hi >= b) return result; // every part of [a, b] excluded with certainty
-    const double width = hi - lo;
+    if (restart && s.hi >= b) return result; // every part of [a, b] excluded with certainty
+    const double width = s.hi - s.lo;
     if (!restart) {
-      if (t == 0.0) return uncertain(lo); // r(lo)'s sign is uncertain
-      const bool bracket = sign(P::value(c[0]), e.at(0)) * sign(P::value(c[static_cast<std::size_t>(d)]), e.at(d)) < 0;
-      if (width <= opt.tolerance) {
-        if (!bracket) { // a touching ray: no certain sign change
-          result.touching = true;
-          return uncertain(lo + t * width);
-        }
-        result.found = true;
-        result.w = lo + t * width;
-        result.next = hi;
-        return result;
+      if (t == 0.0) { // r(lo)'s sign is uncertain: a root at lo?
+        pin = true;
+        pinLo = pinW = s.lo;
+        pinNext = s.lo + delta;
+        break;
       }
-      if constexpr (Bound::kIsolatedBySigns) {
-        allCertain = true; // the bracket's one root is alone in it: all that the pinning needs
-        if (isolatedBySigns(c.data(), d, e)) { // bracket && mostSignChanges == 1
-          isolated = true;
-          break;
+      const bool bracket =
+          sign(P::value(s.c[0]), s.e.at(0)) * sign(P::value(s.c[static_cast<std::size_t>(d)]), s.e.at(d)) < 0;
+      if (width <= opt.tolerance) {
+        const double w = s.lo + t * width;
+        if (bracket) {
+          result.found = true;
+          result.w = w;
+          result.next = s.hi;
+          result.within = width;
+          return result;
         }
-      } else if (bracket && signChanges(c.data(), d, e, allCertain) == 1) {
+        pin = narrow = true; // a touching ray, or a crossing whose end signs are uncertain
+        pinLo = s.lo;
+        pinW = w;
+        pinNext = std::max(s.hi, w + delta);
+        break;
+      }
+      if (isolatedBracket(s.c.data(), d, s.e, bracket)) {
         isolated = true;
         break;
       }
     }
-    // One split per step: of base at hi (restart on [hi, b]) or of c at the polygon's zero.
-    std::array<Real, N> source = restart ? base : c;
-    const double at = restart ? P::param((hi - a) / (b - a)) : P::param(std::clamp(t, 1.0 / 64.0, 63.0 / 64.0));
-    Bound rightBound;
-    (restart ? baseBound : e).split(source.data(), d, at, leftBound, rightBound);
-    split(source.data(), d, at, left.data()); // source: the right part
-    const double mid = restart ? hi : lo + at * width;
-    // The left part is skipped only when it holds no root for certain.
-    const int s0 = sign(P::value(left[0]), leftBound.at(0));
-    bool leftExcluded = !restart && s0 != 0;
-    for (int k = 1; k <= d && leftExcluded; ++k)
-      leftExcluded = sign(P::value(left[static_cast<std::size_t>(k)]), leftBound.at(k)) == s0;
-    if (restart) {
-      c = source;
-      e = rightBound;
-      lo = hi;
-      hi = b;
-    } else if (!leftExcluded) {
-      c = left;
-      e = leftBound;
-      hi = mid;
-    } else {
-      c = source;
-      e = rightBound;
-      lo = mid;
+    subdivisionStep(s, d, restart, t);
+  }
+  if (!pin && !isolated) { // out of steps
+    t = certainPolygonZero(s.c.data(), d, s.e);
+    return uncertain(t >= 0.0 ? s.lo + t * (s.hi - s.lo) : -1.0, false);
+  }
+  bool onC = false; // the check evaluates c on [lo, hi] (isolated), else base on [a, b]
+  if (!pin) {
+    const double width = s.hi - s.lo;
+    const double w = s.lo + newtonBisection<Real, N>(s.c.data(), d, t, opt.tolerance / width) * width;
+    if (width <= 2.0 * isolatedDelta) {
+      result.found = true;
+      result.w = w;
+      result.next = s.hi; // the only root of [lo, hi]
+      result.within = width;
+      return result;
     }
+    onC = Bound::kIsolatedBySigns || allSignsCertain(s.c.data(), d, s.e);
+    pinLo = s.lo;
+    pinW = w;
+    pinNext = onC ? s.hi : w + delta;
   }
-  if (!isolated) {
-    t = firstPolygonZero(c.data(), d, e);
-    return uncertain(t >= 0.0 ? lo + t * (hi - lo) : -1.0); // out of steps
-  }
-  const double width = hi - lo;
-  const double local = newtonBisection<Real, N>(c.data(), d, t, opt.tolerance / width);
+  double within = 0.0;
+  if (!pinCertain(s, d, onC, pinW, pinLo, delta, isolatedDelta, within)) return uncertain(pinW, narrow);
+  result.within = within;
   result.found = true;
-  result.w = lo + local * width;
-  result.next = hi; // the only root of [lo, hi]
-  const double isolatedWidth = opt.isolatedPositionWidth >= 0.0 ? opt.isolatedPositionWidth : opt.positionWidth;
-  if (width <= 2.0 * isolatedWidth) return result;
-  if (!allCertain) return uncertain(result.w);
-  // The only root of [lo, hi] lies between w - δ and w + δ if r has c_0's sign at the left and
-  // c_d's at the right, for certain (evaluation by de Casteljau: the split's bound).
-  const double delta = isolatedWidth / width;
-  const int s0 = sign(P::value(c[0]), e.at(0));
-  const double left0 = P::param(local - delta), right0 = P::param(local + delta);
-  const bool leftOk =
-      left0 <= 0.0 || sign(evaluate<Real, N>(c.data(), d, left0), e.evaluation(c.data(), d, left0)) == s0;
-  const bool rightOk =
-      right0 >= 1.0 || sign(evaluate<Real, N>(c.data(), d, right0), e.evaluation(c.data(), d, right0)) == -s0;
-  if (!(leftOk && rightOk)) return uncertain(result.w);
+  result.w = pinW;
+  result.next = pinNext;
   return result;
 }
 

@@ -1,7 +1,7 @@
-// The lockstep certified finder (batch_root.h; the contractions around it: batch_contract.cpp,
-// the choice of target: batch_dispatch.cpp). Each finder
-// function here is the lane-wise form of the scalar one of the same name in
-// core/certified_root.h; read them side by side. A lane's
+// The lockstep certified finder (batch_root.h; its lane-wise helpers: batch_lanes-inl.h; the
+// contractions around it: batch_contract.cpp; the choice of target: batch_dispatch.cpp). Each
+// step here is the lane-wise form of the scalar one of the same name in core/certified_root.h;
+// read them side by side. A lane's
 // state lives in rows of kLanes doubles (coefficient k of all lanes in one row), so that a
 // vector is one aligned load; decisions are masks, and a lane that is done only stops
 // changing its answer. Built once per target by Highway's foreach_target.
@@ -23,186 +23,32 @@
 
 #include <hwy/highway.h>
 
+#include "render/cpu/batch_lanes-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace sc::cpu::HWY_NAMESPACE {
 namespace {
 
-namespace hn = hwy::HWY_NAMESPACE;
-using D = hn::ScalableTag<double>;
-using V = hn::Vec<D>;
-using M = hn::Mask<D>;
-
-// Row capacity: at least the lanes of any vector of this target (Lanes() may be fewer).
-constexpr int kLanes = HWY_MAX_BYTES / sizeof(double) > 0 ? HWY_MAX_BYTES / sizeof(double) : 1;
-int lanes() { return static_cast<int>(hn::Lanes(D())); }
-constexpr int kCapacity = kMaxBernsteinDegree + 1;
-constexpr double kUnit = WorkingPrecision<double>::unit;
-
-// Coefficients of kLanes rays: row k holds coefficient k of every lane; N rows.
-template <int N> struct Rows {
-  HWY_ALIGN double v[N][kLanes];
-  V at(int k) const { return hn::Load(D(), v[k]); }
-  void put(int k, V x) { hn::Store(x, D(), v[k]); }
-};
+using namespace lanes_detail; // NOLINT: the lane helpers of this target
 
 // What the scalar finder returns, per lane; written by finish() once a lane is done.
 struct Answers {
-  HWY_ALIGN double found[kLanes], w[kLanes], next[kLanes], uncertain[kLanes], touching[kLanes], steps[kLanes];
+  HWY_ALIGN double found[kLanes], w[kLanes], next[kLanes], within[kLanes], uncertain[kLanes], touching[kLanes],
+      steps[kLanes];
 };
-
-HWY_INLINE V select(M m, V yes, V no) { return hn::IfThenElse(m, yes, no); }
-
-// certified::sign: 1, -1 or 0 (uncertain).
-HWY_INLINE V signOf(V v, V e) {
-  const D d;
-  return select(hn::Gt(v, e), hn::Set(d, 1.0), hn::IfThenElseZero(hn::Lt(v, hn::Neg(e)), hn::Set(d, -1.0)));
-}
-
-template <class R> HWY_INLINE V maxAbs(const R& c, int deg) {
-  V m = hn::Zero(D());
-  for (int k = 0; k <= deg; ++k) m = hn::Max(m, hn::Abs(c.at(k)));
-  return m;
-}
-
-// certified::splitBound, the same operations in the same order.
-HWY_INLINE V splitBound(V e, int deg, V maxAbsC) {
-  const D d;
-  const V grow = hn::Set(d, 1.0 + 2.0 * deg * kUnit), add = hn::Set(d, 4.0 * deg * kUnit);
-  return hn::Add(hn::Mul(e, grow), hn::Mul(add, maxAbsC));
-}
-
-// certified::firstPolygonZero for every lane: -1 (one certain sign), 0 (c_0 uncertain), or
-// the control polygon's first zero.
-template <class R> HWY_INLINE V firstPolygonZero(const R& c, int deg, V e) {
-  const D d;
-  const V s0 = signOf(c.at(0), e);
-  M done = hn::Eq(s0, hn::Zero(d));
-  V t = select(done, hn::Zero(d), hn::Set(d, -1.0));
-  for (int k = 0; k < deg && !hn::AllTrue(d, done); ++k) {
-    const V s1 = signOf(c.at(k + 1), e);
-    const M unsure = hn::AndNot(done, hn::Eq(s1, hn::Zero(d)));
-    t = select(unsure, hn::Set(d, static_cast<double>(k + 1) / deg), t);
-    done = hn::Or(done, unsure);
-    const M change = hn::AndNot(done, hn::Ne(s1, s0));
-    if (!hn::AllFalse(d, change)) {
-      const V here = c.at(k), next = c.at(k + 1);
-      const V zero = hn::Div(hn::Add(hn::Set(d, static_cast<double>(k)), hn::Div(here, hn::Sub(here, next))),
-                             hn::Set(d, static_cast<double>(deg)));
-      t = select(change, zero, t);
-      done = hn::Or(done, change);
-    }
-  }
-  return t;
-}
-
-// certified::signChanges: one sign change over certain signs; allCertain where every sign was.
-template <class R> HWY_INLINE V signChanges(const R& c, int deg, V e, M& allCertain) {
-  const D d;
-  const V zero = hn::Zero(d);
-  V changes = zero, last = signOf(c.at(0), e);
-  allCertain = hn::Ne(last, zero);
-  for (int k = 1; k <= deg; ++k) {
-    const V s = signOf(c.at(k), e);
-    const M known = hn::Ne(s, zero);
-    allCertain = hn::And(allCertain, known);
-    changes = hn::Add(
-        changes, hn::IfThenElseZero(hn::And(known, hn::And(hn::Ne(last, zero), hn::Ne(s, last))), hn::Set(d, 1.0)));
-    last = select(known, s, last);
-  }
-  return changes;
-}
-
-// certified::split: c becomes the part on [t, 1], left the part on [0, t].
-template <class R> HWY_INLINE void split(R& c, int deg, V t, R& left) {
-  const V s = hn::Sub(hn::Set(D(), 1.0), t);
-  left.put(0, c.at(0));
-  for (int level = 1; level <= deg; ++level) {
-    V here = c.at(0);
-    for (int i = 0; i <= deg - level; ++i) {
-      const V next = c.at(i + 1);
-      c.put(i, hn::Add(hn::Mul(s, here), hn::Mul(t, next)));
-      here = next;
-    }
-    left.put(level, c.at(0));
-  }
-}
-
-// certified::evaluate: r(t) by de Casteljau. Only rows 0..deg of b are written and read (GCC
-// cannot see that on its scalar target and warns).
-#pragma GCC diagnostic push
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-template <class R> HWY_INLINE V evaluateSplit(const R& c, int deg, V t) {
-  R b, unused;
-  for (int k = 0; k <= deg; ++k) b.put(k, c.at(k));
-  split(b, deg, t, unused);
-  return b.at(0);
-}
-#pragma GCC diagnostic pop
-
-// evaluateBernstein (Volk–Schumaker).
-template <class R> HWY_INLINE V evaluateBernstein(const R& c, int deg, V t) {
-  const D d;
-  if (deg == 0) return c.at(0);
-  const V one = hn::Set(d, 1.0), s = hn::Sub(one, t);
-  V power = one, binom = one, acc = hn::Mul(c.at(0), s);
-  for (int k = 1; k < deg; ++k) {
-    power = hn::Mul(power, t);
-    binom =
-        hn::Mul(hn::Mul(binom, hn::Set(d, static_cast<double>(deg - k + 1))), hn::Set(d, 1.0 / static_cast<double>(k)));
-    acc = hn::Mul(hn::Add(acc, hn::Mul(hn::Mul(power, binom), c.at(k))), s);
-  }
-  return hn::Add(acc, hn::Mul(hn::Mul(power, t), c.at(deg)));
-}
-
-// certified::newtonBisection for the lanes in `active`; the others' results are meaningless.
-template <class R> HWY_INLINE V newtonBisection(const R& c, int deg, V t, V tol, M active) {
-  const D d;
-  const V zero = hn::Zero(d), one = hn::Set(d, 1.0), half = hn::Set(d, 0.5);
-  V lo = zero, hi = one, result = t;
-  const M increasing = hn::Gt(c.at(deg), c.at(0));
-  R diff;
-  for (int k = 0; k < deg; ++k) diff.put(k, hn::Sub(c.at(k + 1), c.at(k)));
-  HWY_ALIGN double tols[kLanes] = {}, limits[kLanes] = {};
-  hn::Store(tol, d, tols);
-  for (int l = 0; l < kLanes; ++l) limits[l] = newtonStepLimit(tols[l]);
-  const V limit = hn::Load(d, limits);
-  M running = active, returned = hn::FirstN(d, 0);
-  for (int it = 0;; ++it) {
-    running =
-        hn::And(running, hn::And(hn::Lt(hn::Set(d, static_cast<double>(it)), limit), hn::Gt(hn::Sub(hi, lo), tol)));
-    if (hn::AllFalse(d, running)) break;
-    const V f = evaluateBernstein(c, deg, t);
-    const M root = hn::And(running, hn::Eq(f, zero));
-    result = select(root, t, result);
-    returned = hn::Or(returned, root);
-    running = hn::AndNot(root, running);
-    // (f > 0) == increasing, compared as 0/1 values.
-    const M above = hn::Eq(hn::IfThenElseZero(hn::Gt(f, zero), one), hn::IfThenElseZero(increasing, one));
-    hi = select(hn::And(running, above), t, hi);
-    lo = select(hn::AndNot(above, running), t, lo);
-    const V df = hn::Mul(hn::Set(d, static_cast<double>(deg)), evaluateBernstein(diff, deg - 1, t));
-    V next = select(hn::Ne(df, zero), hn::Sub(t, hn::Div(f, df)), hn::Set(d, -1.0));
-    next = select(hn::And(hn::Gt(next, lo), hn::Lt(next, hi)), next, hn::Mul(half, hn::Add(lo, hi)));
-    const M converged = hn::And(running, hn::Lt(hn::Abs(hn::Sub(next, t)), tol));
-    result = select(converged, next, result);
-    returned = hn::Or(returned, converged);
-    running = hn::AndNot(converged, running);
-    t = select(running, next, t);
-  }
-  // Lanes that left the loop by its condition, not by a return: the bracket's middle.
-  return select(returned, result, hn::Mul(half, hn::Add(lo, hi)));
-}
 
 // kDegree > 0: the finder of that degree, with loops of constant length (unrolled, as the scalar
 // finder's specialisations are); 0: any degree (rays.degree).
+// The scalar finder's steps: start() (its restrictWithBound), subdivide() (the loop and its
+// subdivisionStep, step()), then confirm(): Newton for the isolated lanes, and pinCertain for
+// every lane that left the loop with a root whose position its signs must check.
 template <int kDegree> class Lockstep {
   using R = Rows<(kDegree > 0 ? kDegree + 1 : kCapacity)>;
 
 public:
   Lockstep(const RayBatch& rays, int first, const CertifiedOptions& opt)
-      : m_deg(kDegree > 0 ? kDegree : rays.degree), m_opt(opt) {
+      : m_deg(kDegree > 0 ? kDegree : rays.degree), m_opt(opt),
+        m_isolatedDelta(opt.isolatedPositionWidth >= 0.0 ? opt.isolatedPositionWidth : opt.positionWidth) {
     const D d;
     const int n = std::min(lanes(), rays.count - first);
     HWY_ALIGN double a[kLanes] = {}, b[kLanes] = {}, e[kLanes] = {};
@@ -218,15 +64,16 @@ public:
     m_b = hn::Load(d, b);
     m_e = hn::Load(d, e);
     const V zero = hn::Zero(d);
-    m_lo = m_hi = m_baseE = m_isoLo = m_isoHi = m_isoT = m_isoE = zero;
+    m_lo = m_hi = m_baseE = m_isoLo = m_isoHi = m_isoT = m_isoE = m_pinLo = m_pinW = m_pinNext = zero;
     hn::Store(zero, d, m_out.found);
     hn::Store(hn::Set(d, -1.0), d, m_out.w);
     hn::Store(hn::Set(d, -1.0), d, m_out.next);
+    hn::Store(zero, d, m_out.within);
     hn::Store(zero, d, m_out.uncertain);
     hn::Store(zero, d, m_out.touching);
     hn::Store(zero, d, m_out.steps);
     m_active = hn::Lt(m_a, m_b); // !(a < b): no root, certain
-    m_isolated = m_isoAllCertain = hn::FirstN(d, 0);
+    m_isolated = m_pinned = m_pinOnC = m_pinNarrow = hn::FirstN(d, 0);
   }
 
   void run() {
@@ -241,6 +88,7 @@ public:
       r.found = m_out.found[l] != 0.0;
       r.w = m_out.w[l];
       r.next = m_out.next[l];
+      r.within = m_out.within[l];
       r.certainty = m_out.uncertain[l] != 0.0 ? Certainty::Uncertain : Certainty::Certain;
       r.touching = m_out.touching[l] != 0.0;
       r.steps = static_cast<int>(m_out.steps[l]);
@@ -248,8 +96,9 @@ public:
   }
 
 private:
-  // Ends the lanes in m: their answer (found, w, next), certain or not.
-  void finish(M m, M found, V w, V next, bool uncertain, bool touching = false) {
+  // Ends the lanes in m: their answer (found, w, next, within), certain or not, touching where
+  // the mask says.
+  void finish(M m, M found, V w, V next, V within, bool uncertain, M touching) {
     const D d;
     if (hn::AllFalse(d, m)) return; // most steps end no lane; masked stores are slow
 
@@ -257,39 +106,46 @@ private:
     hn::BlendedStore(hn::IfThenElseZero(found, one), m, d, m_out.found);
     hn::BlendedStore(w, m, d, m_out.w);
     hn::BlendedStore(next, m, d, m_out.next);
+    hn::BlendedStore(within, m, d, m_out.within);
     if (uncertain) hn::BlendedStore(one, m, d, m_out.uncertain);
-    if (touching) hn::BlendedStore(one, m, d, m_out.touching);
+    hn::BlendedStore(hn::IfThenElseZero(touching, one), m, d, m_out.touching);
     hn::BlendedStore(hn::Set(d, static_cast<double>(m_step)), m, d, m_out.steps);
     m_active = hn::AndNot(m, m_active);
   }
-  // The scalar finder's uncertain(w): found where w >= 0, next = w there, else the bracket's end.
-  void finishUncertain(M m, V w, bool touching = false) {
-    const M found = hn::Ge(w, hn::Zero(D()));
-    finish(m, found, w, select(found, w, m_hi), true, touching);
+  void finishCertain(M m, V w, V next, V within) {
+    finish(m, m, w, next, within, false, hn::FirstN(D(), 0));
   }
-  void finishNoRoot(M m) { finish(m, hn::FirstN(D(), 0), hn::Set(D(), -1.0), hn::Set(D(), -1.0), false); }
+  // The scalar finder's uncertain(w): found where w >= 0, next = w there, else the bracket's end.
+  void finishUncertain(M m, V w, M touching) {
+    const M found = hn::Ge(w, hn::Zero(D()));
+    finish(m, found, w, select(found, w, m_hi), hn::Zero(D()), true, touching);
+  }
+  void finishNoRoot(M m) {
+    const D d;
+    finish(m, hn::FirstN(d, 0), hn::Set(d, -1.0), hn::Set(d, -1.0), hn::Zero(d), false, hn::FirstN(d, 0));
+  }
 
   // Before the loop: the bound's check, the whole-ray hull test, and base = r on [a, b].
   void start() {
     const D d;
     m_hi = m_b; // uncertain(-1) before the loop reports next = hi = b
     const M finite = hn::IsFinite(m_e);
-    finishUncertain(hn::AndNot(finite, m_active), hn::Set(d, -1.0));
-    finishNoRoot(hn::And(m_active, hn::Lt(firstPolygonZero(m_base, m_deg, m_e), hn::Zero(d))));
+    finishUncertain(hn::AndNot(finite, m_active), hn::Set(d, -1.0), hn::FirstN(d, 0));
+    finishNoRoot(hn::And(m_active, hn::Lt(certainPolygonZero(m_base, m_deg, m_e), hn::Zero(d))));
     m_baseE = m_e;
     const V one = hn::Set(d, 1.0), zero = hn::Zero(d);
     const M cutEnd = hn::And(m_active, hn::Lt(m_b, one));
     if (!hn::AllFalse(d, cutEnd)) {
       m_baseE = select(cutEnd, splitBound(m_baseE, m_deg, maxAbs(m_base, m_deg)), m_baseE);
       R right = m_base, left;
-      split(right, m_deg, m_b, left); // left: r on [0, b]
+      deCasteljauSplit(right, m_deg, m_b, left); // left: r on [0, b]
       blend(cutEnd, left, m_base);
     }
     const M cutStart = hn::And(m_active, hn::Gt(m_a, zero));
     if (!hn::AllFalse(d, cutStart)) {
       m_baseE = select(cutStart, splitBound(m_baseE, m_deg, maxAbs(m_base, m_deg)), m_baseE);
       R right = m_base, left;
-      split(right, m_deg, hn::Div(m_a, m_b), left); // right: r on [a, b]
+      deCasteljauSplit(right, m_deg, hn::Div(m_a, m_b), left); // right: r on [a, b]
       blend(cutStart, right, m_base);
     }
     m_c = m_base;
@@ -303,49 +159,63 @@ private:
     for (int k = 0; k <= m_deg; ++k) to.put(k, select(m, from.at(k), to.at(k)));
   }
 
-  // The loop of the scalar finder: one split per step, until every lane is done or isolated.
+  // The loop of the scalar finder: one split per step, until every lane is done, isolated or
+  // pinned.
   void subdivide() {
     const D d;
-    const V zero = hn::Zero(d), tol = hn::Set(d, m_opt.tolerance);
+    const V zero = hn::Zero(d), tol = hn::Set(d, m_opt.tolerance), delta = hn::Set(d, m_opt.positionWidth);
     for (m_step = 0; m_step < m_opt.maxSteps && !hn::AllFalse(d, m_active); ++m_step) {
-      const V t = firstPolygonZero(m_c, m_deg, m_e);
+      const V t = certainPolygonZero(m_c, m_deg, m_e);
       const M restart = hn::Lt(t, zero);
       finishNoRoot(hn::And(m_active, hn::And(restart, hn::Ge(m_hi, m_b))));
       const V width = hn::Sub(m_hi, m_lo);
       const M polygon = hn::AndNot(restart, m_active);
-      finishUncertain(hn::And(polygon, hn::Eq(t, zero)), m_lo); // r(lo)'s sign is uncertain
+      // r(lo)'s sign is uncertain: a root at lo?
+      pin(hn::And(polygon, hn::Eq(t, zero)), m_lo, m_lo, hn::Add(m_lo, delta), hn::FirstN(d, 0));
       const M open = hn::And(polygon, hn::Ne(t, zero));
       const M bracket = hn::Lt(hn::Mul(signOf(m_c.at(0), m_e), signOf(m_c.at(m_deg), m_e)), zero);
       const M narrow = hn::And(open, hn::Le(width, tol));
       const V w = hn::Add(m_lo, hn::Mul(t, width));
-      finishUncertain(hn::AndNot(bracket, narrow), w, true); // a touching ray
-      finish(hn::And(narrow, bracket), hn::And(narrow, bracket), w, m_hi, false);
+      finishCertain(hn::And(narrow, bracket), w, m_hi, width);
+      const M narrowPin = hn::AndNot(bracket, narrow); // a touching ray, or uncertain end signs
+      pin(narrowPin, m_lo, w, hn::Max(m_hi, hn::Add(w, delta)), narrowPin);
       const M candidate = hn::And(hn::AndNot(narrow, open), bracket);
-      if (!hn::AllFalse(d, candidate)) {
-        M allCertain;
-        const M isolated = hn::And(candidate, hn::Eq(signChanges(m_c, m_deg, m_e, allCertain), hn::Set(d, 1.0)));
-        if (!hn::AllFalse(d, isolated)) isolate(isolated, t, allCertain);
-      }
+      if (!hn::AllFalse(d, candidate))
+        isolate(hn::And(candidate, hn::Eq(certainSignChanges(m_c, m_deg, m_e), hn::Set(d, 1.0))), t);
       if (hn::AllFalse(d, m_active)) break;
       step(restart, t, width);
     }
     // Out of steps: uncertain, at the polygon's zero if there is one.
     if (!hn::AllFalse(d, m_active)) {
-      const V t = firstPolygonZero(m_c, m_deg, m_e);
+      const V t = certainPolygonZero(m_c, m_deg, m_e);
       finishUncertain(m_active,
-                      select(hn::Ge(t, zero), hn::Add(m_lo, hn::Mul(t, hn::Sub(m_hi, m_lo))), hn::Set(d, -1.0)));
+                      select(hn::Ge(t, zero), hn::Add(m_lo, hn::Mul(t, hn::Sub(m_hi, m_lo))), hn::Set(d, -1.0)),
+                      hn::FirstN(d, 0));
     }
   }
 
   // Lanes whose bracket holds exactly one root leave the loop for Newton (confirm()).
-  void isolate(M m, V t, M allCertain) {
+  void isolate(M m, V t) {
+    if (hn::AllFalse(D(), m)) return;
     blend(m, m_c, m_iso);
     m_isoE = select(m, m_e, m_isoE);
     m_isoLo = select(m, m_lo, m_isoLo);
     m_isoHi = select(m, m_hi, m_isoHi);
     m_isoT = select(m, t, m_isoT);
-    m_isoAllCertain = hn::Or(hn::AndNot(m, m_isoAllCertain), hn::And(m, allCertain));
     m_isolated = hn::Or(m_isolated, m);
+    hn::BlendedStore(hn::Set(D(), static_cast<double>(m_step)), m, D(), m_out.steps);
+    m_active = hn::AndNot(m, m_active);
+  }
+
+  // Lanes with a root at w whose position pinCertain checks (confirm()): every part of
+  // [a, lo) excluded, on to the check with base's signs (or c's, where m_pinOnC).
+  void pin(M m, V lo, V w, V next, M narrow) {
+    if (hn::AllFalse(D(), m)) return;
+    m_pinLo = select(m, lo, m_pinLo);
+    m_pinW = select(m, w, m_pinW);
+    m_pinNext = select(m, next, m_pinNext);
+    m_pinNarrow = hn::Or(hn::AndNot(m, m_pinNarrow), hn::And(m, narrow));
+    m_pinned = hn::Or(m_pinned, m);
     hn::BlendedStore(hn::Set(D(), static_cast<double>(m_step)), m, D(), m_out.steps);
     m_active = hn::AndNot(m, m_active);
   }
@@ -360,53 +230,77 @@ private:
     const V at = select(restart, hn::Div(hn::Sub(m_hi, m_a), hn::Sub(m_b, m_a)),
                         hn::Min(hn::Max(t, hn::Set(d, 1.0 / 64.0)), hn::Set(d, 63.0 / 64.0)));
     const V e = splitBound(select(restart, m_baseE, m_e), m_deg, maxAbs(source, m_deg));
-    split(source, m_deg, at, left); // source: the right part
+    deCasteljauSplit(source, m_deg, at, left); // source: the right part
     const V mid = select(restart, m_hi, hn::Add(m_lo, hn::Mul(at, width)));
-    // The left part is skipped only when it holds no root for certain.
+    // The left part is left behind only when it holds no root for certain.
     const V s0 = signOf(left.at(0), e);
-    M excluded = hn::AndNot(restart, hn::Ne(s0, hn::Zero(d)));
-    for (int k = 1; k <= m_deg && !hn::AllFalse(d, excluded); ++k)
-      excluded = hn::And(excluded, hn::Eq(signOf(left.at(k), e), s0));
-    const M takeLeft = hn::AndNot(excluded, hn::Not(restart));
-    if (!hn::AllFalse(d, takeLeft)) blend(takeLeft, left, m_c);
+    M oneSign = hn::AndNot(restart, hn::Ne(s0, hn::Zero(d)));
+    for (int k = 1; k <= m_deg && !hn::AllFalse(d, oneSign); ++k)
+      oneSign = hn::And(oneSign, hn::Eq(signOf(left.at(k), e), s0));
+    const M keepLeft = hn::AndNot(oneSign, hn::Not(restart));
+    if (!hn::AllFalse(d, keepLeft)) blend(keepLeft, left, m_c);
     m_e = e;
-    const V lo = select(restart, m_hi, select(takeLeft, m_lo, mid));
-    m_hi = select(restart, m_b, select(takeLeft, mid, m_hi));
+    const V lo = select(restart, m_hi, select(keepLeft, m_lo, mid));
+    m_hi = select(restart, m_b, select(keepLeft, mid, m_hi));
     m_lo = lo;
   }
 
-  // The isolated lanes: Newton to the root, then its position within δ, certified.
+  // After the loop: the isolated lanes' Newton iterate (certain where their interval is
+  // narrower than 2 isolatedDelta, else pinned), then every pinned lane's check.
   void confirm() {
     const D d;
-    if (hn::AllFalse(d, m_isolated)) return;
-    const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
-    const V width = hn::Sub(m_isoHi, m_isoLo);
-    const V local = newtonBisection(m_iso, m_deg, m_isoT, hn::Div(hn::Set(d, m_opt.tolerance), width), m_isolated);
-    const V w = hn::Add(m_isoLo, hn::Mul(local, width));
-    // finish() records m_step; these lanes keep the step they left the loop at (isolate()).
-    const V steps = hn::Load(d, m_out.steps);
-    m_hi = m_isoHi;
-    const M narrow = hn::Le(width, hn::Set(d, 2.0 * m_opt.positionWidth));
-    const V delta = hn::Div(hn::Set(d, m_opt.positionWidth), width);
+    const V steps = hn::Load(d, m_out.steps); // the steps the lanes left the loop at
+    const M left = hn::Or(m_isolated, m_pinned);
+    if (hn::AllFalse(d, left)) return;
+    if (!hn::AllFalse(d, m_isolated)) {
+      const V width = hn::Sub(m_isoHi, m_isoLo);
+      const V local = newtonBisection(m_iso, m_deg, m_isoT, hn::Div(hn::Set(d, m_opt.tolerance), width), m_isolated);
+      const V w = hn::Add(m_isoLo, hn::Mul(local, width));
+      const M narrow = hn::And(m_isolated, hn::Le(width, hn::Set(d, 2.0 * m_isolatedDelta)));
+      m_active = narrow;
+      finishCertain(narrow, w, m_isoHi, width);
+      const M rest = hn::AndNot(narrow, m_isolated);
+      m_pinOnC = hn::And(rest, allSignsCertain(m_iso, m_deg, m_isoE));
+      m_active = rest;
+      pin(rest, m_isoLo, w, select(m_pinOnC, m_isoHi, hn::Add(w, hn::Set(d, m_opt.positionWidth))), hn::FirstN(d, 0));
+    }
+    pinCertain();
+    hn::Store(select(left, steps, hn::Load(d, m_out.steps)), d, m_out.steps);
+  }
+
+  // certified::pinCertain on the pinned lanes, then their answers.
+  void pinCertain() {
+    const D d;
+    if (hn::AllFalse(d, m_pinned)) return;
+    const V zero = hn::Zero(d), one = hn::Set(d, 1.0), delta = hn::Set(d, m_opt.positionWidth);
+    const M onC = m_pinOnC;
+    R poly = m_base;
+    blend(onC, m_iso, poly);
+    const V polyE = select(onC, m_isoE, m_baseE);
+    const V x0 = select(onC, m_isoLo, m_a), x1 = select(onC, m_isoHi, m_b);
+    const V width = select(onC, hn::Set(d, m_isolatedDelta), delta);
+    const V l = hn::Div(hn::Sub(hn::Sub(m_pinW, width), x0), hn::Sub(x1, x0));
+    const V r = hn::Div(hn::Sub(hn::Add(m_pinW, width), x0), hn::Sub(x1, x0));
+    const V bound = evaluationBound(polyE, m_deg, maxAbs(poly, m_deg)); // UniformBound::evaluation
+    const V sl = select(hn::Le(l, zero), signOf(poly.at(0), polyE), signOf(evaluateBernstein(poly, m_deg, l), bound));
+    const V sr =
+        select(hn::Ge(r, one), signOf(poly.at(m_deg), polyE), signOf(evaluateBernstein(poly, m_deg, r), bound));
     const V s0 = signOf(m_iso.at(0), m_isoE);
-    const V left0 = hn::Sub(local, delta), right0 = hn::Add(local, delta);
-    const V bound = splitBound(m_isoE, m_deg, maxAbs(m_iso, m_deg)); // UniformBound::evaluation
-    const M leftOk = hn::Or(hn::Le(left0, zero), hn::Eq(signOf(evaluateSplit(m_iso, m_deg, left0), bound), s0));
-    const M rightOk =
-        hn::Or(hn::Ge(right0, one), hn::Eq(signOf(evaluateSplit(m_iso, m_deg, right0), bound), hn::Neg(s0)));
-    const M sure = hn::Or(narrow, hn::And(m_isoAllCertain, hn::And(leftOk, rightOk)));
-    m_active = m_isolated;
-    finish(hn::And(m_isolated, sure), m_isolated, w, m_isoHi, false);
-    finishUncertain(hn::AndNot(sure, m_isolated), w);
-    hn::Store(select(m_isolated, steps, hn::Load(d, m_out.steps)), d, m_out.steps);
+    const M isolatedOk = hn::And(hn::Eq(sl, s0), hn::Eq(sr, hn::Neg(s0)));
+    const M pinnedOk = hn::And(hn::Le(hn::Sub(m_pinW, delta), m_pinLo), hn::Lt(hn::Mul(sl, sr), zero));
+    const M sure = hn::And(m_pinned, hn::Or(hn::And(onC, isolatedOk), hn::AndNot(onC, pinnedOk)));
+    m_active = m_pinned;
+    finishCertain(sure, m_pinW, m_pinNext, width);
+    finishUncertain(hn::AndNot(sure, m_pinned), m_pinW, m_pinNarrow);
   }
 
   const int m_deg;
   const CertifiedOptions& m_opt;
+  const double m_isolatedDelta;
   int m_step = 0;
   R m_base, m_c, m_iso;
-  V m_a, m_b, m_e, m_lo, m_hi, m_baseE, m_isoLo, m_isoHi, m_isoT, m_isoE;
-  M m_active, m_isolated, m_isoAllCertain;
+  V m_a, m_b, m_e, m_lo, m_hi, m_baseE, m_isoLo, m_isoHi, m_isoT, m_isoE, m_pinLo, m_pinW, m_pinNext;
+  M m_active, m_isolated, m_pinned, m_pinOnC, m_pinNarrow;
   Answers m_out;
 };
 
