@@ -80,6 +80,54 @@ float lineWidthInW(float u, float v, float depth) {
 // code in a loop body far slower than outside loops, so each surface's first crossing is found
 // before the loop. The loop takes the nearest crossing, blends it and searches on in its
 // surface.
+// Each surface's first crossing, in a loop of constant length: unrolled, a copy of the finder
+// per surface, outside main's loop over the layers (see above).
+// Behind an opaque surface's first crossing nothing is drawn, so the later surfaces search only
+// up to it (the colour pass; the crossings pass wants them all). (Scenes whose surfaces are
+// all opaque, without lines, take nearest.frag's passes instead.)
+void firstCrossings(int p, int q, float u, float v, vec2 clip, inout bool certain, out float w[SURFACES],
+                    out float next[SURFACES]) {
+  float limit = clip.y;
+  for (int s = 0; s < SURFACES; ++s) {
+    w[s] = -1.0;
+    next[s] = clip.y;
+    if (clip.x < limit) w[s] = nextCrossing(s, p, q, clip.x, limit, certain, next[s]);
+#if !ROOT_LAYERS
+    // (With lines, a pixel further: a crossing just behind still draws the line in front.)
+    // (And 2δ further: each certain crossing is within δ of the true one, so one found up to 2δ
+    // behind may truly be in front; the tie test in nearestCrossing marks those.)
+    float margin = uLines == 1 && w[s] >= 0.0 ? 2.0 * lineWidthInW(u, v, length(worldFromFrustum(u, v, w[s]) - uEye)) : 0.0;
+    if (w[s] >= 0.0 && uOpacity[s] >= 1.0) limit = min(limit, w[s] + margin + 2.0 * uPositionWidth);
+#endif
+  }
+}
+
+// The surface whose crossing is nearest (-1: none left); ties within CROSSING_TIE go by scene
+// order. Which crossing is nearer, by more than the tie, is decided on certain crossings, each
+// within δ of the true one: a gap within 2δ of CROSSING_TIE could go either way (uncertain).
+int nearestCrossing(float w[SURFACES], inout bool certain) {
+  int nearest = -1;
+  for (int i = 0; i < SURFACES; ++i)
+    if (w[i] >= 0.0 && (nearest < 0 || w[i] < w[nearest] - CROSSING_TIE)) nearest = i; // ties: scene order
+  if (nearest < 0) return -1;
+  for (int i = 0; i < SURFACES; ++i)
+    if (i != nearest && w[i] >= 0.0 && abs(abs(w[i] - w[nearest]) - CROSSING_TIE) <= 2.0 * uPositionWidth)
+      certain = false;
+  return nearest;
+}
+
+// A point's depth (the distance from the eye, or along the view in orthographic), and the
+// direction to the eye.
+float depthFromEye(vec3 position, out vec3 toEye) {
+  if (uPerspective == 1) {
+    float depth = length(position - uEye);
+    toEye = (uEye - position) / depth;
+    return depth;
+  }
+  toEye = -uForward;
+  return dot(position - uEye, uForward);
+}
+
 void main() {
   int p, q;
   float u, v;
@@ -97,47 +145,16 @@ void main() {
   outPosition = vec4(0.0, 0.0, 0.0, -1.0);
   outNormal = vec4(0.0);
 #endif
-  // Each surface's first crossing, in a loop of constant length: unrolled, a copy of the finder
-  // per surface, outside the loop below (see above).
-  // Behind an opaque surface's first crossing nothing is drawn, so the later surfaces search only
-  // up to it (the colour pass; the crossings pass wants them all). (Scenes whose surfaces are
-  // all opaque, without lines, take nearest.frag's passes instead.)
-  float limit = clip.y;
-  for (int s = 0; s < SURFACES; ++s) {
-    w[s] = -1.0;
-    next[s] = clip.y;
-    if (clip.x < limit) w[s] = nextCrossing(s, p, q, clip.x, limit, certain, next[s]);
-#if !ROOT_LAYERS
-    // (With lines, a pixel further: a crossing just behind still draws the line in front.)
-    // (And 2δ further: each certain crossing is within δ of the true one, so one found up to 2δ
-    // behind may truly be in front; the tie test below marks those.)
-    float margin = uLines == 1 && w[s] >= 0.0 ? 2.0 * lineWidthInW(u, v, length(worldFromFrustum(u, v, w[s]) - uEye)) : 0.0;
-    if (w[s] >= 0.0 && uOpacity[s] >= 1.0) limit = min(limit, w[s] + margin + 2.0 * uPositionWidth);
-#endif
-  }
+  firstCrossings(p, q, u, v, clip, certain, w, next);
   int k = 0; // crossings taken
   for (int step = 0; step < MAX_LAYERS; ++step) {
     if (k >= uLayers) break;
-    int nearest = -1;
-    for (int i = 0; i < SURFACES; ++i)
-      if (w[i] >= 0.0 && (nearest < 0 || w[i] < w[nearest] - CROSSING_TIE)) nearest = i; // ties: scene order
+    int nearest = nearestCrossing(w, certain);
     if (nearest < 0) break;
-    // Which crossing is nearer, by more than the tie, is decided on certain crossings, each
-    // within δ of the true one: a gap within 2δ of CROSSING_TIE could go either way.
-    for (int i = 0; i < SURFACES; ++i)
-      if (i != nearest && w[i] >= 0.0 && abs(abs(w[i] - w[nearest]) - CROSSING_TIE) <= 2.0 * uPositionWidth)
-        certain = false;
     float hit = w[nearest];
     vec3 position = worldFromFrustum(u, v, hit);
-    float depth;
     vec3 toEye;
-    if (uPerspective == 1) {
-      depth = length(position - uEye);
-      toEye = (uEye - position) / depth;
-    } else {
-      depth = dot(position - uEye, uForward);
-      toEye = -uForward;
-    }
+    float depth = depthFromEye(position, toEye);
 #if ROOT_LAYERS
     int slot = k - 8 * uLayerGroup;
     if (slot >= 0 && slot < 8) {

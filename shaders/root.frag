@@ -198,62 +198,45 @@ bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span
 }
 #endif
 
-void main() {
-  int p, q;
-  float u, v;
-  pixelOf(p, q, u, v);
-  outRoot = vec4(-1.0, 0.0, 0.0, 0.0);
-  gl_FragDepth = 1.0;
-  vec2 range = texelFetch(uTileRange, (q / uTileSize) * uTileColumns + p / uTileSize).xy;
-  vec2 clip = pixelClipInterval(p, q, u, v);
-  clip = vec2(max(clip.x, range.x), min(clip.y, range.y));
-  if (!(clip.x < clip.y)) return;
+// Marks the ray uncertain: the repair's mask (depth 0.25) and y = 1.
+void markUncertain() {
+  outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
+  gl_FragDepth = 0.25;
+}
 
-  REAL c[MAX_COEFFS];
-  REAL cv[MAX_COEFFS];
-  float rootDepth = 0.0, missDepth = 1.0; // gl_FragDepth with and without a root
-  // The search runs on w' = (w - w0) / (w1 - w0) over a window [w0, w1]: [0, 1], or in
-  // certified float the window the ray's band of rows is restricted to.
-  vec2 window = vec2(0.0, 1.0);
-#if CERTIFIED
-  bool certain;
-  BOUND(bound);
-#if REAL_IS_DOUBLE
-  contractBoth(uT, p, q, c, cv);
-  boundContract(uBound, 0, p, q, uBoundUnit, bound);
-#if CONTRACTION_ONLY
-  contractionOnly(c, cv, sumOf(bound));
-  return;
-#endif
-  float span = 1.0; // a width in w is span times the width in w'
-  float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
-  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(delta), uMaxSteps,
-                                 certain);
-#else
-  // The band's windows (core/column_bands.h, kBandWindows): the whole, then, only where that
-  // leaves the ray uncertain, its halves in order (a root of the left half is the first).
-  // One loop, so that the contraction and the finder are in the program once. Not with one
-  // bound for all (LOCAL_BOUNDS 0, in double and from degree 38): there the halves decided too
-  // little for what they cost (docs/benchmarks.md).
-  // HALVES_FIRST (CertifiedFramePlan::halvesFirst; below degree 13 chosen per frame, CertifiedFramePlan::beginFrame):
-  // from degree 13 the halves alone, left then right,
-  // without the whole: there the search on the whole window took so many more steps than on a
-  // half that two halves cost less than one whole, where at degree 6 most rays would pay for
-  // both (shaders/README.md, "The windows' halves").
-  float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
-  float span = 1.0;
-  REAL root = REAL(-1.0);
+#if CERTIFIED && !REAL_IS_DOUBLE
+// Certified float's first root over the band's windows (core/column_bands.h, kBandWindows): the
+// whole, then, only where that leaves the ray uncertain, its halves in order (a root of the left
+// half is the first). One loop, so that the contraction and the finder are in the program once.
+// Not with one bound for all (LOCAL_BOUNDS 0, in double and from degree 38): there the halves
+// decided too little for what they cost (docs/benchmarks.md).
+// HALVES_FIRST (CertifiedFramePlan::halvesFirst; below degree 13 chosen per frame,
+// CertifiedFramePlan::beginFrame): from degree 13 the halves alone, left then right, without the
+// whole: there the search on the whole window took so many more steps than on a half that two
+// halves cost less than one whole, where at degree 6 most rays would pay for both
+// (shaders/README.md, "The windows' halves").
+// Returns false where main must stop: the ray misses the band's window (no root), or
+// CONTRACTION_ONLY wrote its sum. Else root (in w' on `window`, span = its width), certain, the
+// coefficients and bounds of the window that decided it (uBandWindow's texel `decided`, read as
+// decidedTexel), and isolatedDelta, how far its root may be from the true one, in w'.
+bool bandWindowsRoot(int p, int q, vec2 clip, float delta, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS],
+                     out BOUND(bound), out REAL root, out bool certain, out vec2 window, out float span,
+                     out int decided, out vec4 decidedTexel, out float isolatedDelta, inout float rootDepth,
+                     inout float missDepth) {
+  span = 1.0;
+  window = vec2(0.0, 1.0);
+  root = REAL(-1.0);
   certain = true;
   int band = (q / uBandRows) * BAND_WINDOWS;
   vec4 wholeTexel = texelFetch(uBandWindow, band * uImageSize.x + p);
   vec2 whole = wholeTexel.xy;
-  int decided = 0;        // the window that decided the ray (uBandWindow's texel)
-  vec4 decidedTexel = vec4(0.0);
-  float isolatedDelta = 0.0; // how far its root may be from the true one, in w'
+  decided = 0;
+  decidedTexel = vec4(0.0);
+  isolatedDelta = 0.0;
   // A deep band (core/column_bands.h): windows 1, 2, 0 in turn, the run that holds its surface
   // and the rest's halves, each searched where the ones before hold no root, for certain.
   bool deepBand = DEEP_BANDS == 1 && wholeTexel.w > 0.0;
-  if (!deepBand && !(whole.x < whole.y && clip.x < whole.y && whole.x < clip.y)) return; // the ray misses the band's window
+  if (!deepBand && !(whole.x < whole.y && clip.x < whole.y && whole.x < clip.y)) return false; // misses the window
   for (int step = deepBand ? 0 : HALVES_FIRST; step < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++step) {
     int i = deepBand ? (step == BAND_WINDOWS - 1 ? 0 : step + 1) : step;
     int column = (band + i) * uImageSize.x + p;
@@ -264,7 +247,7 @@ void main() {
     contractCertified(uT, uBound, uBandN, 0, 0, column, q, uBoundUnit, c, cv, bound);
 #if CONTRACTION_ONLY
     contractionOnly(c, cv, sumOf(bound));
-    return;
+    return false;
 #endif
     window = here;
     span = here.y - here.x;
@@ -293,10 +276,78 @@ void main() {
       missDepth = 0.875;
     }
   }
+  return true;
+}
+#endif
+
+#if CERTIFIED && !REAL_IS_DOUBLE && DEEP_BANDS
+// A deep band's root: its own ∇g (deepNormalCertain), certain or marked, written as a repaired
+// ray's is (REPAIRED_OFFSET + w, ∂g/∂u, ∂g/∂w, ∂g/∂v), so that shade.frag takes it as it stands.
+// ∂g/∂u is never 1.0 there: GpuRenderer::repair reads y = 1 as the mark.
+void writeDeepRoot(int decided, int q, vec3 at, REAL root, float span, float isolatedDelta, REAL c[MAX_COEFFS],
+                   BOUND(bound), vec4 decidedTexel, float rootDepth) {
+  vec3 g;
+  if (!deepNormalCertain(decided, q, at, root, span, isolatedDelta, c, bound, decidedTexel.z, decidedTexel.w, g)) {
+    markUncertain();
+    return;
+  }
+  outRoot = vec4(float(REPAIRED_OFFSET) + at.z, g.x == 1.0 ? 1.0000001 : g.x, g.z, g.y);
+  gl_FragDepth = rootDepth;
+}
+#endif
+
+// The pixel's clip interval, within its screen tile's root range (uTileRange).
+vec2 rayInterval(int p, int q, float u, float v) {
+  vec2 range = texelFetch(uTileRange, (q / uTileSize) * uTileColumns + p / uTileSize).xy;
+  vec2 clip = pixelClipInterval(p, q, u, v);
+  return vec2(max(clip.x, range.x), min(clip.y, range.y));
+}
+
+// The steps: the pixel's clip interval (within its tile's range); the ray's coefficients and
+// first root (certified double, certified float over the band's windows, or the plain finder);
+// an uncertain ray marked; a root's w and the derivatives for the normal, whose certainty
+// certified double and deep bands check.
+void main() {
+  int p, q;
+  float u, v;
+  pixelOf(p, q, u, v);
+  outRoot = vec4(-1.0, 0.0, 0.0, 0.0);
+  gl_FragDepth = 1.0;
+  vec2 clip = rayInterval(p, q, u, v);
+  if (!(clip.x < clip.y)) return;
+
+  REAL c[MAX_COEFFS];
+  REAL cv[MAX_COEFFS];
+  float rootDepth = 0.0, missDepth = 1.0; // gl_FragDepth with and without a root
+  // The search runs on w' = (w - w0) / (w1 - w0) over a window [w0, w1]: [0, 1], or in
+  // certified float the window the ray's band of rows is restricted to.
+  vec2 window = vec2(0.0, 1.0);
+#if CERTIFIED
+  bool certain;
+  BOUND(bound);
+  float delta = uPositionWorld / length(farPoint(u, v) - nearPoint(u, v));
+#if REAL_IS_DOUBLE
+  contractBoth(uT, p, q, c, cv);
+  boundContract(uBound, 0, p, q, uBoundUnit, bound);
+#if CONTRACTION_ONLY
+  contractionOnly(c, cv, sumOf(bound));
+  return;
+#endif
+  float span = 1.0; // a width in w is span times the width in w'
+  REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(delta), uMaxSteps,
+                                 certain);
+#else
+  float span;
+  REAL root;
+  int decided;        // the window that decided the ray (uBandWindow's texel)
+  vec4 decidedTexel;
+  float isolatedDelta;
+  if (!bandWindowsRoot(p, q, clip, delta, c, cv, bound, root, certain, window, span, decided, decidedTexel,
+                       isolatedDelta, rootDepth, missDepth))
+    return;
 #endif
   if (!certain) {
-    outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
-    gl_FragDepth = 0.25;
+    markUncertain();
     return;
   }
 #else
@@ -322,25 +373,13 @@ void main() {
   // depth (max |T'| of the column), left a third of the default views' rays to the CPU: float's
   // normals stay uncertified until T' is local too.
   if (!normalCertainWithoutU(frustumJacobian(u, v, high), gv, gw, gradientError(c, bound))) {
-    outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
-    gl_FragDepth = 0.25;
+    markUncertain();
     return;
   }
 #endif
 #if CERTIFIED && !REAL_IS_DOUBLE && DEEP_BANDS
   if (decidedTexel.w > 0.0) {
-    // A deep band's window: its own ∇g, certain or marked, written as a repaired ray's is
-    // (REPAIRED_OFFSET + w, ∂g/∂u, ∂g/∂w, ∂g/∂v), so that shade.frag takes it as it stands. ∂g/∂u
-    // is never 1.0 there: GpuRenderer::repair reads y = 1 as the mark.
-    vec3 g;
-    if (!deepNormalCertain(decided, q, vec3(u, v, high), root, span, isolatedDelta, c, bound, decidedTexel.z,
-                           decidedTexel.w, g)) {
-      outRoot = vec4(-1.0, 1.0, 0.0, 0.0);
-      gl_FragDepth = 0.25;
-      return;
-    }
-    outRoot = vec4(float(REPAIRED_OFFSET) + high, g.x == 1.0 ? 1.0000001 : g.x, g.z, g.y);
-    gl_FragDepth = rootDepth;
+    writeDeepRoot(decided, q, vec3(u, v, high), root, span, isolatedDelta, c, bound, decidedTexel, rootDepth);
     return;
   }
 #endif

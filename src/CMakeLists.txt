@@ -15,7 +15,7 @@ add_library(surfcast_core STATIC
   core/clip_outline.cpp
   core/frustum_form.cpp
   core/tile_ranges.cpp
-  core/column_bands.cpp
+  core/column_bands.cpp core/band_columns.cpp
   core/clip_intervals.cpp
   core/deep_bands.cpp
   core/ray_polynomial.cpp
@@ -27,10 +27,10 @@ add_library(surfcast_core STATIC
   core/jsurf.cpp
 )
 target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Its loops have an AVX2 clone beside the portable one (column_bands.cpp, clip_intervals.cpp): no contraction into
+# Its loops have an AVX2 clone beside the portable one (column_bands.cpp, band_columns.cpp, clip_intervals.cpp): no contraction into
 # FMA, so that both give the same doubles; sqrt without errno and branches of the clip intervals
 # as selects (no traps), so that those run over lanes too. None of it changes a result.
-set_source_files_properties(core/column_bands.cpp core/clip_intervals.cpp core/deep_bands.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(core/column_bands.cpp core/band_columns.cpp core/clip_intervals.cpp core/deep_bands.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
 target_link_libraries(surfcast_core PUBLIC glm::glm PRIVATE PkgConfig::TOMLPP)
 surfcast_warnings(surfcast_core)
 
