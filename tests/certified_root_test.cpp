@@ -62,9 +62,12 @@ RandomRay randomRay(int d, std::mt19937& rng) {
 }
 
 // ĉ_k = fl(Σ_j N_qj fl(Σ_i M_pi ĝ_ijk)) in float, as column.frag and contract.glsl compute it,
-// against c_k in double: |ĉ_k − c_k| <= E_k = (2d + 12) u (1 + 1e-5) a_k, with
-// a_k = fl(Σ_j N_qj B_pjk) summed in float as boundContract (lib/contract.glsl) sums it, and
-// B_pjk = Σ_i M_pi |g_ijk| rounded up to float (GpuRenderer::computeBound).
+// against c_k in double: |ĉ_k − c_k| <= E_k = x a_k + y max_k a_k, (x, y) = contractedBoundUnits
+// (the GPU's uBoundUnit), with a_k = fl(Σ_j N_qj B_pjk) summed in float as boundContract
+// (lib/contract.glsl) sums it, and B_pjk = Σ_i M_pi |g_ijk| rounded up to float
+// (GpuRenderer::computeBound). In every other trial ĝ carries an error of ρ = 1e-4 of each entry,
+// all of one sign (the stage's error at its worst, as FrustumForm::stageError bounds it, and
+// above float's rounding): then y's ρ is what covers it.
 TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
   std::mt19937 rng(3);
   double worst = 0.0;
@@ -73,6 +76,8 @@ TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
     for (int trial = 0; trial < 20; ++trial) {
       const RandomRay ray = randomRay(d, rng);
       const std::vector<double>& g = ray.g;
+      const double rho = trial % 2 == 1 ? 1e-4 : 0.0;
+      const BoundUnits units = contractedBoundUnits(d, kFloatUnit, rho);
       const std::vector<double>& m = ray.m;
       const std::vector<double>& nq = ray.nq;
       std::vector<float> a(static_cast<std::size_t>(n), 0.0f);
@@ -80,10 +85,11 @@ TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
         for (int k = 0; k < n; ++k) {
           double b = 0.0;
           for (int i = 0; i < n; ++i)
-            b += m[static_cast<std::size_t>(i)] * std::fabs(g[static_cast<std::size_t>((i * n + j) * n + k)]);
+            b += m[static_cast<std::size_t>(i)] * std::fabs(g[static_cast<std::size_t>((i * n + j) * n + k)]) * (1.0 + rho);
           a[static_cast<std::size_t>(k)] +=
               static_cast<float>(nq[static_cast<std::size_t>(j)]) * static_cast<float>(b * (1.0 + 0x1p-23));
         }
+      const double largestA = *std::max_element(a.begin(), a.end());
       for (int k = 0; k < n; ++k) {
         float cf = 0.0f;
         double c = 0.0;
@@ -92,14 +98,14 @@ TEST(CertifiedBound, FloatContractionStaysWithinTheBound) {
           double td = 0.0;
           for (int i = 0; i < n; ++i) {
             const double gv = g[static_cast<std::size_t>((i * n + j) * n + k)];
-            t += static_cast<float>(m[static_cast<std::size_t>(i)]) * static_cast<float>(gv);
+            t += static_cast<float>(m[static_cast<std::size_t>(i)]) * static_cast<float>(gv + rho * std::fabs(gv));
             td += m[static_cast<std::size_t>(i)] * gv;
           }
           cf += static_cast<float>(nq[static_cast<std::size_t>(j)]) * t;
           c += nq[static_cast<std::size_t>(j)] * td;
         }
         const double err = std::fabs(static_cast<double>(cf) - c);
-        const double bound = (2.0 * d + 12.0) * kFloatUnit * (1.0 + 1e-5) * a[static_cast<std::size_t>(k)];
+        const double bound = units.contraction * a[static_cast<std::size_t>(k)] + units.stage * largestA;
         worst = std::max(worst, err / bound);
         ASSERT_LE(err, bound) << "degree " << d << " k " << k;
       }

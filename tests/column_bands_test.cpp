@@ -85,13 +85,26 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
     std::vector<float> clips;
     computeClipIntervals(map, kSize, kSize, clips);
     ColumnBands bands;
+    // In trials 1 and 6 of every 8 (a cancelling form, and a deep band) G carries an error of up
+    // to ρ = 1e-9 of each entry, as the CPU stage's G does (FrustumForm::stageError): the bands
+    // are computed from that G and ρ, the exact rays below from the G without it, and only the
+    // bound's ρ S covers the difference (the double arithmetic's share is 1e-14 S).
+    const bool perturbed = trial % 8 == 1 || trial % 8 == 6;
+    const double rho = perturbed ? 1e-9 : 0.0;
+    std::vector<double> given = g;
+    double largest = 0.0;
+    for (double& v : given) {
+      largest = std::max(largest, std::fabs(v));
+      if (perturbed) v += rho * std::fabs(v) * (2.0 * unit(rng) - 1.0);
+    }
     // Every fourth trial as a deep band (BandDepthSearch): pieces of 2^-20 of the window, so
     // that the halves are the first run of the search's pieces, restricted by two more splits.
-    const BandDepthSearch search{0.0, trial % 4 >= 2 ? 0x1p-20 : 0.0, 0.0}; // ρ 0: G exact, max|G| unused
-    computeColumnBands(g, d, clips, kSize, kSize, kBands, 2, bands, search);
+    const BandDepthSearch search{rho, trial % 4 >= 2 ? 0x1p-20 : 0.0, largest};
+    computeColumnBands(given, d, clips, kSize, kSize, kBands, 2, bands, search);
     ASSERT_EQ(bands.bands, kBands);
     const PixelBasis m = makePixelBasis(kSize, d);
-    const double x = (d + 4.0) * kFloatUnit * (1.0 + 1e-5), y = bands.stageUnit(0.0) * (1.0 + 1e-5);
+    const BoundUnits units = bandBoundUnits(d, kFloatUnit, rho); // the GPU's uBoundUnit
+    const double x = units.contraction, y = units.stage;
     for (int q = 0; q < kSize; ++q)
       for (int p = 0; p < kSize; ++p) {
         const int b = q / bands.bandRows;

@@ -44,6 +44,24 @@ template <> struct WorkingPrecision<DoubleDouble> {
   static double param(double t) { return t; }
 };
 
+// The units of a ray's start bound on the GPU: E_k = contraction a_k + stage s, a_k the
+// contraction of the ray's |G| weights and s its scale. Two kinds: from the banded columns
+// (core/column_bands.h, bandBoundUnits) and from G itself (contractedBoundUnits).
+struct BoundUnits {
+  double contraction = 0.0, stage = 0.0;
+};
+
+// From G itself (lib/contract.glsl's boundContract: certified double, composite.frag,
+// nearest.frag): E_k = contraction a_k + stage max_k a_k, a_k = Σ_j N_qj B_pjk, B_pjk = Σ_i M_pi
+// |g_ijk| rounded up to float. contraction = (2d + 12) u (1 + 1e-5): the contraction's two sums
+// of d + 1 terms and the inputs' rounding (γ_{2d+5}, rounded up), 1e-5 for the float rounding of
+// B and of the sum over j ((d + 1) 2^-24 <= 2.5e-6); stage = ρ (1 + 1e-5), G's own error
+// relative to the ray's scale, which max_k a_k bounds. tests/certified_root_test.cpp checks both
+// on a float contraction of a G carrying an error of ρ.
+inline BoundUnits contractedBoundUnits(int degree, double unit, double stageError) {
+  return {(2.0 * degree + 12.0) * unit * (1.0 + 1e-5), stageError * (1.0 + 1e-5)};
+}
+
 namespace certified {
 
 inline int sign(double v, double bound) { return v > bound ? 1 : (v < -bound ? -1 : 0); }

@@ -126,6 +126,10 @@ std::vector<double> absoluteValues(const std::vector<double>& g) {
 
 double ColumnBands::stageUnit(double stageError) const { return (15.0 * degree + 3.0) * 0x1p-53 + stageError; }
 
+BoundUnits bandBoundUnits(int degree, double unit, double stageError) {
+  return {(degree + 4.0) * unit * (1.0 + 1e-5), ((15.0 * degree + 3.0) * 0x1p-53 + stageError) * (1.0 + 1e-5)};
+}
+
 DeepSearchBound deepSearchBound(int degree, double stageError, double scale) {
   return {((18.0 * degree + 3.0) * 0x1p-53 + stageError) * scale, 3.0 * degree * 0x1p-53 * scale};
 }

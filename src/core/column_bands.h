@@ -24,6 +24,7 @@
 // E_k = (d + 4) u A_k + ((15 d + 3) 2^-53 + ρ) S (a deep band's windows: stageUnit).
 #pragma once
 
+#include "core/certified_bound.h"
 #include "core/double_double.h"
 #include "core/frustum.h"
 
@@ -85,6 +86,15 @@ struct ColumnBands {
   // multiplied by the ratio of their factor to this one.
   double stageUnit(double stageError) const;
 };
+
+// The units of a ray's start bound from the banded columns, E_k = contraction A_k + stage S
+// (root.frag's uBoundUnit; shaders/README.md, "Certified float"): contraction = (d + 4) u
+// (1 + 1e-5), the float contraction of T with N, its rounding (d + 3) u, and the float sums of A_k
+// and S; stage = ((15 d + 3) 2^-53 + ρ)(1 + 1e-5), ColumnBands::stageUnit: T's double
+// arithmetic and G's own error ρ, relative to the ray's scale, which S bounds. u: the working
+// precision's unit roundoff. GpuRenderer uploads these; tests/column_bands_test.cpp checks them
+// against T's float contraction from a G carrying an error of ρ.
+BoundUnits bandBoundUnits(int degree, double unit, double stageError);
 
 // Four bands from 128 rows on (at least 32 rows each; one band below 64 rows): with the windows'
 // halves the v restriction counts too (four bands of 32 rows left a hundredth of the uncertain

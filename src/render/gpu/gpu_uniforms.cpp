@@ -111,28 +111,24 @@ void GpuRenderer::setNormalBound(gl::Program& root, int degree) {
   gl::gl.Uniform3f(root.uniform("uGradientError"), e, e, 0.0f);
 }
 
-// Certified float from the banded columns (root.frag; core/column_bands.h, lib/contract.glsl's
-// contractCertified): E_k = x A_k + y S, A_k = Σ_j N^b_qj |T_pbjk|, S = Σ_j N^b_qj m^b_j,
-// x = (d + 4) u (1 + 1e-5): T's, N's and the float sum's rounding, (d + 3) u, and the float sums
-// of A_k and S; y = ((15 d + 3) 2^-53 + ρ)(1 + 1e-5): the double restrictions and sums of T,
-// and ρ, the CPU stage's error relative to the ray's scale (FrustumForm::stageError), which S
-// bounds.
+// Certified float from the banded columns (root.frag; lib/contract.glsl's contractCertified):
+// E_k = x A_k + y S, A_k = Σ_j N^b_qj |T_pbjk|, S = Σ_j N^b_qj m^b_j, (x, y) = bandBoundUnits
+// (core/column_bands.h has the terms).
 // Else (double, and composite.frag, nearest.frag) E_k = x a_k + y max_k a_k,
-// a_k = Σ_j N_qj B_pjk (boundContract): x = (2d + 12) u (1 + 1e-5), 1e-5 for the float rounding
-// of B and of the sum over j ((d + 1) 2^-24 <= 2.5e-6); y = ρ (1 + 1e-5), which max_k a_k
-// bounds. shaders/README.md, "Certified float".
+// a_k = Σ_j N_qj B_pjk (boundContract), (x, y) = contractedBoundUnits (core/certified_bound.h).
+// shaders/README.md, "Certified float".
 void GpuRenderer::setBoundUnit(gl::Program& p, const char* name, const FrustumForm& form, int degree,
                                bool banded) const {
   const double u = usesDouble(degree) ? 0x1p-53 : 0x1p-24;
   if (banded) {
-    const double contraction = (degree + 4.0) * u * (1.0 + 1e-5);
-    const double stage = std::min(m_columnBands.stageUnit(form.stageError()) * (1.0 + 1e-5), 3e38);
-    gl::gl.Uniform2f(p.uniform(name), static_cast<float>(contraction), static_cast<float>(stage));
+    const BoundUnits units = bandBoundUnits(degree, u, form.stageError());
+    gl::gl.Uniform2f(p.uniform(name), static_cast<float>(units.contraction),
+                     static_cast<float>(std::min(units.stage, 3e38)));
     return;
   }
-  const double contraction = (2.0 * degree + 12.0) * u * (1.0 + 1e-5);
-  const double stage = std::min(form.stageError() * (1.0 + 1e-5), 3e38);
-  gl::gl.Uniform2f(p.uniform(name), static_cast<float>(contraction), static_cast<float>(stage));
+  const BoundUnits units = contractedBoundUnits(degree, u, form.stageError());
+  gl::gl.Uniform2f(p.uniform(name), static_cast<float>(units.contraction),
+                   static_cast<float>(std::min(units.stage, 3e38)));
 }
 
 // composite.frag's per-surface uniforms: opacities and materials, the bound's units; and the
