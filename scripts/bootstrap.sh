@@ -19,9 +19,14 @@ SURFCAST_PACKAGES=(
   libflint-dev libhwy-dev
 )
 
+# The tests' peers (SURFCAST_TEST_PEERS=1, as scripts/test and scripts/test-without-gl set it): surf
+# and Singular, which tests/surf_test.sh runs against `surfcast surf` and its compat surf.
+SURFCAST_TEST_PACKAGES=(surf-alggeo-nox singular)
+
 surfcast_install_packages() {
-  local missing=()
-  for p in "${SURFCAST_PACKAGES[@]}"; do
+  local missing=() wanted=("${SURFCAST_PACKAGES[@]}")
+  [ "${SURFCAST_TEST_PEERS:-0}" = 1 ] && wanted+=("${SURFCAST_TEST_PACKAGES[@]}")
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0

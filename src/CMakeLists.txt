@@ -25,6 +25,8 @@ add_library(surfcast_core STATIC
   core/scene_parameters.cpp
   core/image_compare.cpp
   core/jsurf.cpp
+  core/surf_script.cpp
+  core/surf_tokens.cpp
 )
 target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Its loops have an AVX2 clone beside the portable one (column_bands.cpp, band_columns.cpp, clip_intervals.cpp): no contraction into
@@ -83,6 +85,7 @@ set(app_sources
   app/bench_command.cpp
   app/list_command.cpp
   app/export_command.cpp
+  app/surf_command.cpp
   app/diff_command.cpp
   app/render_session.cpp
   app/renderer_choice.cpp

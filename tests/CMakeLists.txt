@@ -36,6 +36,7 @@ surfcast_gtest(surfcast_unit_tests
   scene_test.cpp
   image_compare_test.cpp
   jsurf_test.cpp
+  surf_script_test.cpp
   renderer_choice_test.cpp
   batch_root_test.cpp
   frame_plan_test.cpp
@@ -59,6 +60,10 @@ set_tests_properties(image_codecs PROPERTIES ENVIRONMENT "SURFCAST_PLUGIN_DIR=${
 surfcast_test(cli cli bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:surfcast>)
 # Hostile input: output paths, standard output, untrusted names, unknown names, messages.
 surfcast_test(hostile_input cli bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh $<TARGET_FILE:surfcast>)
+# surf scripts against surf-alggeo, and Singular's plot() through src/compat/surf (both peers
+# installed by scripts/test).
+surfcast_test(surf_scripts cli bash ${CMAKE_CURRENT_SOURCE_DIR}/surf_test.sh $<TARGET_FILE:surfcast>
+              ${PROJECT_SOURCE_DIR}/src/compat)
 
 # cmake --install into a prefix that is then moved; DESTDIR; the .deb (cpack).
 surfcast_test(install_and_move install bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})

@@ -28,6 +28,10 @@ check "surfcast list from the moved prefix" logged bash -c "'$sc' list | grep -q
 check "a PNG render from the moved prefix" logged "$sc" render barth-sextic --size 48x48 -o "$tmp/b.png"
 check "the PNG written" logged test -s "$tmp/b.png"
 check "an EXR render (plugin) from the moved prefix" logged "$sc" render sphere --size 16x16 -o "$tmp/s.exr"
+# surf's command for Singular's plot(), in lib/surfcast/compat, runs the surfcast beside it.
+printf 'width=24; height=24;\nsurface=x^2+y^2+z^2-25;\ndraw_surface;\nfilename="%s/surf.png";\nsave_color_image;\n' "$tmp" >"$tmp/s.pic"
+check "lib/surfcast/compat/surf draws a surf script" logged env PATH=/usr/bin:/bin "$tmp/moved/lib/surfcast/compat/surf" "$tmp/s.pic"
+check "its image written" logged test -s "$tmp/surf.png"
 check "the EXR written" logged test -s "$tmp/s.exr"
 cd - >/dev/null
 

@@ -106,7 +106,8 @@ int runCli(int argc, char** argv) {
   // The command table: one entry per subcommand.
   std::vector<std::unique_ptr<Command>> commands;
   for (auto make :
-       {makeRenderCommand, makeViewCommand, makeBenchCommand, makeListCommand, makeExportCommand, makeDiffCommand})
+       {makeRenderCommand, makeViewCommand, makeBenchCommand, makeListCommand, makeExportCommand, makeDiffCommand,
+        makeSurfCommand})
     commands.push_back(make(app));
   if (const std::string option = emptyValue(argc, argv); !option.empty())
     return fail(kExitBadInput, option + " has an empty value: give one (see surfcast --help)");

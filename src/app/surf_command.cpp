@@ -1,0 +1,94 @@
+// surfcast surf SCRIPT...: surf's scripts (core/surf_script.h), each image they save rendered by
+// Surfcast and written where the script says. What Singular's plot() runs as `surf FILE`
+// (lib/surfcast/compat/surf), so it draws with Surfcast where surf is not installed.
+#include "app/commands.h"
+#include "app/exit_codes.h"
+#include "app/render_session.h"
+#include "app/scene_options.h"
+#include "core/surf_script.h"
+#include "io/image_io.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace sc::app {
+namespace {
+
+std::string readScript(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UserError{kExitIo, path + ": cannot read the surf script (does it exist?)"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Where a script that saves nothing puts its picture: SCRIPT.png in the current folder (the
+// script's file name without its folder and extension).
+std::string unsavedName(const std::string& path) {
+  const std::filesystem::path stem = std::filesystem::path(path).stem();
+  return (stem.empty() ? std::string("surf") : stem.string()) + ".png";
+}
+
+class SurfCommand : public Command {
+public:
+  explicit SurfCommand(CLI::App& parent) {
+    m_sub = parent.add_subcommand("surf", "Run surf scripts (surf 1.0's language, as Singular's plot() writes them) "
+                                          "and render the images they save");
+    m_sub->add_option("scripts", m_scripts, "surf script files, run in order")->required();
+    m_choice.renderer = defaultRenderer();
+    m_sub->add_option("--renderer", m_choice.renderer, "Renderer: auto, gpu or cpu (as surfcast render)")
+        ->check(CLI::IsMember({"auto", "cpu", "gpu"}))
+        ->capture_default_str();
+    m_sub->add_flag("-v,--verbose", m_verbose, "Print each image written and how it was rendered");
+  }
+
+  int run() override {
+    // Every script is read and run first: a bad one stops the command before any image is drawn.
+    std::vector<SurfImage> images;
+    for (const std::string& path : m_scripts) {
+      try {
+        std::vector<SurfImage> more = runSurfScript(readScript(path), path, unsavedName(path));
+        for (SurfImage& image : more) images.push_back(std::move(image));
+      } catch (const SurfScriptError& e) {
+        throw UserError{kExitBadInput, std::string(e.what()) + " (surfcast surf: surf's language, docs/usage.md)"};
+      }
+    }
+    if (images.empty()) std::fprintf(stderr, "surfcast: warning: the scripts draw no surface (no draw_surface)\n");
+    m_choice.frames = static_cast<int>(images.size());
+    std::optional<RenderSession> session;
+    for (const SurfImage& image : images) {
+      const std::string where = image.scene.source + ":" + std::to_string(image.line) + ": ";
+      const CompiledScene compiled = [&] {
+        try {
+          return compileScene(image.scene, false, expr::kBatchExpansionBudget);
+        } catch (const UserError& e) {
+          throw UserError{e.code, where + e.message};
+        }
+      }();
+      if (!session) session.emplace(m_choice);
+      const RenderResult result = session->render(sceneRequest(image.scene, compiled, image.width, image.height));
+      io::writeImage(image.filename, result.color,
+                     renderMetadata(image.scene, compiled.degree, image.width, image.height, 1, session->used()));
+      std::cout << image.filename << "\n";
+      if (m_verbose)
+        std::fprintf(stderr, "surfcast: %s (line %d of %s): %dx%d, degree %d, %s\n", image.filename.c_str(), image.line,
+                     image.scene.source.c_str(), image.width, image.height, compiled.degree,
+                     session->description().c_str());
+    }
+    return kExitOk;
+  }
+
+private:
+  std::vector<std::string> m_scripts;
+  RendererChoice m_choice;
+  bool m_verbose = false;
+};
+
+} // namespace
+
+std::unique_ptr<Command> makeSurfCommand(CLI::App& parent) { return std::make_unique<SurfCommand>(parent); }
+
+} // namespace sc::app

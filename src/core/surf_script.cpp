@@ -1,0 +1,431 @@
+#include "core/surf_script.h"
+
+#include "core/number_text.h"
+#include "core/surf_tokens.h"
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <optional>
+
+namespace sc {
+namespace {
+
+// A value: a number, a string, a polynomial (formula text in Surfcast's syntax, x y z its
+// variables) or a symbol (a name surf gives a meaning to: yes, jpg, xAxis, d_chain_bisection).
+struct Value {
+  enum Kind { Number, String, Poly, Symbol } kind = Number;
+  double number = 0.0;
+  std::string text;
+};
+
+Value numberValue(double v) { return {Value::Number, v, ""}; }
+
+// Names that stand for numbers in surf (its tables of constants).
+std::optional<double> constantNamed(const std::string& n) {
+  static const std::map<std::string, double, std::less<>> kConstants{
+      {"yes", 1},           {"no", 0},          {"parallel", 0},       {"central", 1}, {"translate", 0},
+      {"rotate", 1},        {"scale", 2},       {"ball", 0},           {"cube", 4},    {"none", 5},
+      {"cylinder_xaxis", 1}, {"cylinder_yaxis", 2}, {"cylinder_zaxis", 3}, {"ambient_light", 1}, {"diffuse_light", 2},
+      {"reflected_light", 4}, {"transmitted_light", 8}};
+  const auto it = kConstants.find(n);
+  return it == kConstants.end() ? std::nullopt : std::optional<double>(it->second);
+}
+
+class Interpreter {
+public:
+  Interpreter(std::vector<Token> tokens, const std::string& origin) : m_t(std::move(tokens)), m_origin(origin) {
+    for (std::size_t i = 0; i + 1 < m_t.size(); ++i)
+      if (m_t[i].kind == Token::Name && isPunct(i + 1, ":") && (i == 0 || isPunct(i - 1, ";") || isPunct(i - 1, ":")))
+        m_labels[m_t[i].text] = i + 2;
+  }
+
+  std::vector<SurfImage> run(const std::string& unsavedFile) {
+    long long executed = 0;
+    while (m_t[m_pos].kind != Token::End) {
+      if (++executed > 1000000) fail("the script runs more than a million statements (a goto loop?)");
+      statement();
+    }
+    // A script that draws and saves nothing (surf showed it in its window): its last picture.
+    if (m_images.empty() && m_drawn && !unsavedFile.empty())
+      m_images.push_back({*m_drawn, m_size.first, m_size.second, unsavedFile, "png", m_drawnLine});
+    return std::move(m_images);
+  }
+
+private:
+  [[noreturn]] void fail(const std::string& what) const { throw SurfScriptError(m_origin, m_t[m_pos].line, what); }
+  bool isPunct(std::size_t i, const char* p) const { return m_t[i].kind == Token::Punct && m_t[i].text == p; }
+  bool accept(const char* p) {
+    if (!isPunct(m_pos, p)) return false;
+    ++m_pos;
+    return true;
+  }
+  void expect(const char* p) {
+    if (!accept(p)) fail(std::string("expected '") + p + "' before '" + m_t[m_pos].text + "'");
+  }
+  std::string name() {
+    if (m_t[m_pos].kind != Token::Name) fail("expected a name before '" + m_t[m_pos].text + "'");
+    return m_t[m_pos++].text;
+  }
+
+  void statement() {
+    if (accept(";")) return;
+    const std::string word = name();
+    if (accept(":")) return; // a label
+    if (word == "if") return conditional();
+    if (word == "int" || word == "double" || word == "poly" || word == "polyxyz" || word == "string") {
+      const std::string type = word == "polyxyz" ? "poly" : word;
+      const std::string var = name();
+      m_types[var] = type;
+      Value v = type == "poly" ? Value{Value::Poly, 0.0, "0"} : word == "string" ? Value{Value::String, 0.0, ""}
+                                                                                  : numberValue(0.0);
+      if (accept("=")) v = expression();
+      assign(var, v);
+      expect(";");
+      return;
+    }
+    if (accept("=")) {
+      assign(word, expression());
+      expect(";");
+      return;
+    }
+    if (!isPunct(m_pos, ";")) fail("expected '=' or ';' after '" + word + "'");
+    command(word); // at its ';', so that its errors name its line
+    ++m_pos;
+  }
+
+  void conditional() {
+    expect("(");
+    const Value c = expression();
+    expect(")");
+    if (name() != "goto") fail("surf's if takes 'goto LABEL' only");
+    const std::string label = name();
+    expect(";");
+    if (c.kind != Value::Number) fail("an if's condition must be a number");
+    if (c.number == 0.0) return;
+    const auto it = m_labels.find(label);
+    if (it == m_labels.end()) fail("no label '" + label + "'");
+    m_pos = it->second;
+  }
+
+  void assign(const std::string& var, Value v) {
+    const auto type = m_types.find(var);
+    if (type != m_types.end()) {
+      const std::string& t = type->second;
+      if (t == "poly" && v.kind == Value::Number) v = {Value::Poly, 0.0, numberText(v.number)};
+      if ((t == "int" || t == "double") && v.kind != Value::Number) fail("'" + var + "' is a number");
+      if (t == "poly" && v.kind != Value::Poly) fail("'" + var + "' is a polynomial");
+      if (t == "string" && v.kind != Value::String) fail("'" + var + "' is a string");
+      if (t == "int") v.number = std::trunc(v.number);
+    }
+    m_values[var] = v;
+  }
+
+  // Numbers print exactly (17 digits), in parentheses where negative.
+  static std::string numberText(double v) {
+    const std::string s = exactDecimal(v);
+    return v < 0 ? "(" + s + ")" : s;
+  }
+  static std::string polyText(const Value& v) { return v.kind == Value::Poly ? "(" + v.text + ")" : numberText(v.number); }
+
+  Value expression() { return orExpr(); }
+  Value orExpr() {
+    Value a = andExpr();
+    while (accept("||")) a = numberValue(truth(a) || truth(andExpr()));
+    return a;
+  }
+  Value andExpr() {
+    Value a = comparison();
+    while (accept("&&")) {
+      const Value b = comparison();
+      a = numberValue(truth(a) && truth(b));
+    }
+    return a;
+  }
+  bool truth(const Value& v) {
+    if (v.kind != Value::Number) fail("&&, || and ! take numbers");
+    return v.number != 0.0;
+  }
+  Value comparison() {
+    Value a = additive();
+    for (const char* op : {"==", "!=", "<=", ">=", "<", ">"})
+      if (accept(op)) {
+        const Value b = additive();
+        if (a.kind != Value::Number || b.kind != Value::Number) fail(std::string(op) + " compares numbers");
+        const std::string o = op;
+        const double x = a.number, y = b.number;
+        return numberValue(o == "==" ? x == y : o == "!=" ? x != y : o == "<=" ? x <= y : o == ">=" ? x >= y
+                                                                        : o == "<" ? x < y : x > y);
+      }
+    return a;
+  }
+  Value additive() {
+    Value a = multiplicative();
+    for (;;) {
+      const bool plus = accept("+");
+      if (!plus && !accept("-")) return a;
+      const Value b = multiplicative();
+      a = arithmetic(a, b, plus ? '+' : '-');
+    }
+  }
+  Value multiplicative() {
+    Value a = unary();
+    for (;;) {
+      const bool times = accept("*");
+      if (!times && !accept("/")) return a;
+      const Value b = unary();
+      a = arithmetic(a, b, times ? '*' : '/');
+    }
+  }
+  Value unary() {
+    if (accept("-")) return arithmetic(numberValue(0.0), unary(), '-');
+    if (accept("+")) return unary();
+    if (accept("!")) return numberValue(!truth(unary()));
+    return power();
+  }
+  Value power() {
+    const Value a = primary();
+    if (!accept("^")) return a;
+    const Value b = unary(); // right associative, binds tighter than * and unary minus before it
+    return arithmetic(a, b, '^');
+  }
+
+  Value arithmetic(const Value& a, const Value& b, char op) {
+    if (a.kind == Value::Number && b.kind == Value::Number) {
+      const double x = a.number, y = b.number;
+      if (op == '/' && y == 0.0) fail("division by zero");
+      return numberValue(op == '+' ? x + y : op == '-' ? x - y : op == '*' ? x * y : op == '/' ? x / y : std::pow(x, y));
+    }
+    if (op == '+' && a.kind == Value::String && b.kind == Value::String) return {Value::String, 0.0, a.text + b.text};
+    if (op == '+' && a.kind == Value::Symbol && b.kind == Value::Symbol) return {Value::Symbol, 0.0, a.text + "+" + b.text};
+    const bool polys = (a.kind == Value::Poly || a.kind == Value::Number) && (b.kind == Value::Poly || b.kind == Value::Number);
+    if (!polys) fail(std::string("'") + op + "' cannot combine these values");
+    if (op == '/' && b.kind != Value::Number) fail("a polynomial can be divided by a number only");
+    if (op == '^' && (b.kind != Value::Number || b.number < 0 || b.number != std::floor(b.number)))
+      fail("a polynomial's power must be a non-negative whole number");
+    return {Value::Poly, 0.0, polyText(a) + op + polyText(b)};
+  }
+
+  Value primary() {
+    const Token& t = m_t[m_pos];
+    if (accept("(")) {
+      const Value v = expression();
+      expect(")");
+      return v;
+    }
+    ++m_pos;
+    if (t.kind == Token::Number) return numberValue(t.number);
+    if (t.kind == Token::String) return {Value::String, 0.0, t.text};
+    if (t.kind != Token::Name) {
+      --m_pos;
+      fail("expected a value before '" + t.text + "'");
+    }
+    if (isPunct(m_pos, "(")) return call(t.text);
+    if (t.text == "x" || t.text == "y" || t.text == "z") return {Value::Poly, 0.0, t.text};
+    const auto it = m_values.find(t.text);
+    if (it != m_values.end()) return it->second;
+    if (const auto c = constantNamed(t.text)) return numberValue(*c);
+    return {Value::Symbol, 0.0, t.text};
+  }
+
+  Value call(const std::string& f) {
+    expect("(");
+    std::vector<Value> args;
+    if (!accept(")")) {
+      do args.push_back(expression());
+      while (accept(","));
+      expect(")");
+    }
+    static const std::map<std::string, double (*)(double), std::less<>> kFunctions{
+        {"sqrt", [](double v) { return std::sqrt(v); }},   {"sin", [](double v) { return std::sin(v); }},
+        {"cos", [](double v) { return std::cos(v); }},     {"tan", [](double v) { return std::tan(v); }},
+        {"arcsin", [](double v) { return std::asin(v); }}, {"arccos", [](double v) { return std::acos(v); }},
+        {"arctan", [](double v) { return std::atan(v); }}, {"exp", [](double v) { return std::exp(v); }},
+        {"log", [](double v) { return std::log(v); }},     {"abs", [](double v) { return std::fabs(v); }}};
+    const auto numbers = [&](std::size_t n) {
+      if (args.size() != n) fail(f + " takes " + std::to_string(n) + " argument" + (n == 1 ? "" : "s"));
+      for (const Value& a : args)
+        if (a.kind != Value::Number) fail(f + " takes numbers");
+    };
+    if (const auto it = kFunctions.find(f); it != kFunctions.end()) {
+      numbers(1);
+      const double r = it->second(args[0].number);
+      if (!std::isfinite(r)) fail(f + "(" + exactDecimal(args[0].number) + ") is not a finite number");
+      return numberValue(r);
+    }
+    if (f == "pow") {
+      numbers(2);
+      return numberValue(std::pow(args[0].number, args[1].number));
+    }
+    if (f == "itostr") {
+      numbers(1);
+      return {Value::String, 0.0, std::to_string(static_cast<long long>(std::trunc(args[0].number)))};
+    }
+    if (f == "rotate") return rotated(args);
+    fail("'" + f + "' is not a function surfcast knows (surf's: sqrt sin cos tan arcsin arccos arctan exp log pow "
+         "itostr rotate)");
+  }
+
+  // rotate(p, angle, axis): p rotated by the angle about the axis, p(R^-1 x).
+  Value rotated(const std::vector<Value>& args) {
+    if (args.size() != 3 || (args[0].kind != Value::Poly && args[0].kind != Value::Number) ||
+        args[1].kind != Value::Number || args[2].kind != Value::Symbol)
+      fail("rotate takes a polynomial, an angle and xAxis, yAxis or zAxis");
+    const std::string& axis = args[2].text;
+    const int a = axis == "xAxis" ? 0 : axis == "yAxis" ? 1 : axis == "zAxis" ? 2 : -1;
+    if (a < 0) fail("rotate's axis is xAxis, yAxis or zAxis, not '" + axis + "'");
+    if (args[0].kind == Value::Number) return {Value::Poly, 0.0, numberText(args[0].number)};
+    return {Value::Poly, 0.0, substitutedAffine(args[0].text, glm::transpose(surfRotation(a, args[1].number)), glm::dvec3(0.0))};
+  }
+
+private:
+  double number(const std::string& n, double fallback) const {
+    const auto it = m_values.find(n);
+    if (it == m_values.end()) return constantNamed(n).value_or(fallback);
+    if (it->second.kind == Value::Symbol) return constantNamed(it->second.text).value_or(fallback);
+    return it->second.kind == Value::Number ? it->second.number : fallback;
+  }
+  std::string symbol(const std::string& n) const {
+    const auto it = m_values.find(n);
+    return it == m_values.end() ? "" : it->second.text;
+  }
+
+  void command(const std::string& c) {
+    if (c == "set_size" || c == "clear_screen" || c == "clear_pixmap") return;
+    if (c == "draw_surface") {
+      m_size = {static_cast<int>(number("width", 450)), static_cast<int>(number("height", 450))};
+      m_drawn = scene();
+      m_drawnLine = m_t[m_pos - 1].line;
+      return;
+    }
+    if (c == "save_color_image") return save();
+    static const char* kNotYet[] = {"draw_curve", "cut_with_surface", "cut_with_plane", "dither_surface",
+                                    "dither_curve", "save_dithered_image", "save_three_d_image", "draw_plane"};
+    for (const char* n : kNotYet)
+      if (c == n) fail("'" + c + "' is not supported by surfcast surf yet (surfaces only: draw_surface, save_color_image)");
+    fail("'" + c + "' is not a command surfcast surf knows");
+  }
+
+  void save() {
+    if (!m_drawn) fail("save_color_image before draw_surface: nothing is drawn");
+    const auto it = m_values.find("filename");
+    if (it == m_values.end() || it->second.kind != Value::String || it->second.text.empty())
+      fail("save_color_image needs filename = \"FILE\";");
+    const std::string& file = it->second.text;
+    if (file.front() == '|') fail("filename pipes to a program ('" + file + "'): give a file name (.jpg, .png, .ppm, .tif)");
+    if (m_size.first < 1 || m_size.second < 1 || m_size.first > 16384 || m_size.second > 16384)
+      fail("width and height must be 1 to 16384");
+    m_images.push_back({*m_drawn, m_size.first, m_size.second, file, symbol("color_file_format"), m_t[m_pos - 1].line});
+  }
+
+  // The scene surf would draw now (the header comment's view).
+  Scene scene() const {
+    Scene s;
+    s.name = "surf";
+    s.title = "surf script " + m_origin;
+    s.source = m_origin;
+    const glm::dmat3 r = viewRotation();
+    // T^-1 for the surface: the inverse steps in reverse order, composed as x -> A x + b.
+    glm::dmat3 a(1.0);
+    glm::dvec3 b(0.0);
+    const glm::dvec3 origin(number("origin_x", 0), number("origin_y", 0), number("origin_z", 0));
+    const glm::dvec3 scale(number("scale_x", 1), number("scale_y", 1), number("scale_z", 1));
+    const int order[3] = {static_cast<int>(number("third", 2)), static_cast<int>(number("second", 1)),
+                          static_cast<int>(number("first", 0))};
+    for (int step : order) { // x -> step^-1 (current): the later steps' inverses first
+      glm::dmat3 m(1.0);
+      glm::dvec3 t(0.0);
+      if (step == 0) t = -origin;
+      else if (step == 1) m = glm::transpose(r);
+      else m = glm::dmat3(scale.x, 0, 0, 0, scale.y, 0, 0, 0, scale.z); // scale divides the surface
+      a = m * a;
+      b = m * b + t;
+    }
+    for (int i = 1; i <= 9; ++i) {
+      const std::string key = i == 1 ? "surface" : "surface" + std::to_string(i);
+      const auto it = m_values.find(key);
+      if (it == m_values.end() || it->second.kind != Value::Poly) continue;
+      SceneSurface surface;
+      surface.formula = substitutedAffine(it->second.text, a, b);
+      const std::string in = i == 1 ? "inside" : "inside" + std::to_string(i);
+      surface.front.color = glm::dvec3(number(key + "_red", 123), number(key + "_green", 104), number(key + "_blue", 238)) / 255.0;
+      surface.back.color = glm::dvec3(number(in + "_red", 230), number(in + "_green", 180), number(in + "_blue", 30)) / 255.0;
+      const double transparence = number(i == 1 ? "transparence" : "transparence" + std::to_string(i), 0);
+      surface.opacity = std::clamp(1.0 - transparence / 100.0, 0.0, 1.0);
+      if (s.formula.empty()) {
+        s.formula = surface.formula;
+        s.shading.front = surface.front;
+        s.shading.back = surface.back;
+        s.opacity = surface.opacity;
+      } else {
+        s.moreSurfaces.push_back(surface);
+      }
+    }
+    if (s.formula.empty()) fail("draw_surface without surface = POLYNOMIAL;");
+    s.shading.background = glm::dvec4(number("background_red", 0), number("background_green", 0),
+                                      number("background_blue", 0), 255.0) / 255.0;
+    const int clip = static_cast<int>(number("clip", 0));
+    if (clip >= 1 && clip <= 3) fail("surfcast surf clips by a ball, a cube or none, not a cylinder");
+    s.clip.shape = clip == 4 ? ClipShape::Box : clip == 5 ? ClipShape::None : ClipShape::Sphere;
+    s.clip.center = glm::dvec3(number("center_x", 0), number("center_y", 0), number("center_z", 0));
+    s.clip.radius = number("radius", 10);
+    s.clip.halfExtent = glm::dvec3(s.clip.radius);
+    if (!(s.clip.radius > 0)) fail("radius must be above 0");
+    s.camera = camera();
+    return s;
+  }
+
+  // surf's view of a width x height image: the shorter side spans [-10, 10] at the origin, seen
+  // along -z, parallel or from (0, 0, spec_z).
+  Camera camera() const {
+    Camera c;
+    const double w = std::max(1, m_size.first), h = std::max(1, m_size.second);
+    const double halfHeight = 10.0 * std::max(1.0, h / w);
+    const double specZ = number("spec_z", 25);
+    c.target = glm::dvec3(0.0);
+    c.up = glm::dvec3(0.0, 1.0, 0.0);
+    if (static_cast<int>(number("perspective", 0)) == 1) {
+      if (!(specZ > 0)) fail("spec_z must be above 0");
+      c.projection = Projection::Perspective;
+      c.eye = glm::dvec3(0.0, 0.0, specZ);
+      c.fovYDegrees = 2.0 * std::atan(halfHeight / specZ) * 180.0 / M_PI;
+    } else {
+      c.projection = Projection::Orthographic;
+      c.eye = glm::dvec3(0.0, 0.0, std::max(specZ, 3.0 * number("radius", 10)));
+      c.orthoHeight = 2.0 * halfHeight;
+    }
+    return c;
+  }
+
+  // surf's rotation of the surface: about y first (surf's rot_y turns the other way), then x,
+  // then z. (Each axis alone and this order matched surf-alggeo's pictures: tests/surf_test.sh.)
+  glm::dmat3 viewRotation() const {
+    return surfRotation(2, number("rot_z", 0)) * surfRotation(0, number("rot_x", 0)) *
+           surfRotation(1, -number("rot_y", 0));
+  }
+
+  std::vector<Token> m_t;
+  std::string m_origin;
+  std::size_t m_pos = 0;
+  std::map<std::string, std::size_t> m_labels;
+  std::map<std::string, std::string> m_types;
+  std::map<std::string, Value> m_values;
+  std::optional<Scene> m_drawn;
+  int m_drawnLine = 0;
+  std::pair<int, int> m_size{450, 450};
+  std::vector<SurfImage> m_images;
+};
+
+} // namespace
+
+std::vector<SurfImage> runSurfScript(std::string_view text, const std::string& origin, const std::string& unsavedFile) {
+  return Interpreter(tokenize(text, origin), origin).run(unsavedFile);
+}
+
+} // namespace sc

@@ -1,0 +1,57 @@
+// surf's script language (surf 1.0, the program Singular's plot() calls; surf's own examples),
+// run into the pictures its save_color_image statements save: each a Scene in surf's view, its
+// size and its file. GL-free: app/surf_command.cpp renders them.
+//
+// What runs: `int double poly polyxyz string` declarations and assignments; numbers, strings and
+// polynomials in x, y, z with + - * / ^ (a polynomial divided by a number only), comparisons,
+// && || !; sqrt sin cos tan arcsin arccos arctan exp log pow on numbers, itostr, and
+// rotate(p, angle, xAxis | yAxis | zAxis); `label:` and `if (condition) goto label;`; the
+// commands set_size, clear_screen, clear_pixmap, draw_surface and save_color_image; surf's globals for the
+// size, the view (rot_*, scale_*, origin_*, first/second/third, perspective, spec_z), the
+// colours of surfaces 1-9 (surfaceN_red.., insideN_red..), the background and the clip ball
+// (radius). Globals that only tune surf's own rasterizer (root_finder, epsilon, antialiasing,
+// lights, ...) are accepted and have no effect. Anything else (curves, dithering, plane cuts,
+// a `filename` that pipes to a program) is an error that names its line: a picture is drawn as
+// the script asks or not at all.
+//
+// surf's view: x right, y up, z toward the viewer; the shorter image side spans [-10, 10] at the
+// origin; parallel projection, or central from (0, 0, spec_z); the surface is translated by
+// origin_*, rotated by rot_x, rot_y, rot_z and scaled (divided) by scale_* in the order first,
+// second, third (translate, rotate, scale by default); clipped by a ball of `radius` (10).
+#pragma once
+
+#include "core/scene.h"
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sc {
+
+// "FILE:LINE: what" (FILE the script's origin).
+class SurfScriptError : public std::runtime_error {
+public:
+  SurfScriptError(const std::string& origin, int line, const std::string& what)
+      : std::runtime_error(origin + ":" + std::to_string(line) + ": " + what), m_line(line) {}
+  int line() const { return m_line; }
+
+private:
+  int m_line;
+};
+
+struct SurfImage {
+  Scene scene;
+  int width = 450, height = 450;
+  std::string filename;
+  std::string format; // color_file_format: "jpg", "ppm", "png", ...; the file is written as its name says
+  int line = 0;       // of the save_color_image
+};
+
+// Runs the script; throws SurfScriptError. origin names it in errors. A script that draws a
+// surface and saves no image (surf showed it in its window) saves its last drawing as
+// unsavedFile, where given (format "png").
+std::vector<SurfImage> runSurfScript(std::string_view text, const std::string& origin,
+                                     const std::string& unsavedFile = "");
+
+} // namespace sc

@@ -1,0 +1,117 @@
+#include "core/surf_tokens.h"
+
+#include "core/number_text.h"
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+
+namespace sc {
+namespace {
+
+// A number as formula text, in parentheses where negative.
+std::string termText(double v) {
+  const std::string s = exactDecimal(v);
+  return v < 0 ? "(" + s + ")" : s;
+}
+
+} // namespace
+
+// Tokens of the script: numbers, "strings", names, punctuation (two-character operators as
+// one); // and /* */ comments skipped.
+std::vector<Token> tokenize(std::string_view s, const std::string& origin) {
+  std::vector<Token> out;
+  int line = 1;
+  std::size_t i = 0;
+  const auto at = [&](std::size_t k) { return k < s.size() ? s[k] : '\0'; };
+  while (i < s.size()) {
+    const char c = s[i];
+    if (c == '\n') ++line;
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+    } else if (c == '/' && at(i + 1) == '/') {
+      while (i < s.size() && s[i] != '\n') ++i;
+    } else if (c == '/' && at(i + 1) == '*') {
+      const int start = line;
+      i += 2;
+      while (i < s.size() && !(s[i] == '*' && at(i + 1) == '/')) line += s[i++] == '\n';
+      if (i >= s.size()) throw SurfScriptError(origin, start, "a /* comment is not closed");
+      i += 2;
+    } else if (std::isdigit(static_cast<unsigned char>(c)) || (c == '.' && std::isdigit(static_cast<unsigned char>(at(i + 1))))) {
+      std::size_t j = i;
+      while (std::isdigit(static_cast<unsigned char>(at(j))) || at(j) == '.') ++j;
+      if ((at(j) == 'e' || at(j) == 'E') &&
+          (std::isdigit(static_cast<unsigned char>(at(j + 1))) ||
+           ((at(j + 1) == '-' || at(j + 1) == '+') && std::isdigit(static_cast<unsigned char>(at(j + 2)))))) {
+        j += 2;
+        while (std::isdigit(static_cast<unsigned char>(at(j)))) ++j;
+      }
+      const std::string text(s.substr(i, j - i));
+      Token t{Token::Number, text, 0.0, line};
+      char* end = nullptr;
+      t.number = std::strtod(text.c_str(), &end);
+      if (end != text.c_str() + text.size() || !std::isfinite(t.number))
+        throw SurfScriptError(origin, line, "'" + text + "' is not a number");
+      out.push_back(t);
+      i = j;
+    } else if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+      std::size_t j = i;
+      while (std::isalnum(static_cast<unsigned char>(at(j))) || at(j) == '_') ++j;
+      out.push_back({Token::Name, std::string(s.substr(i, j - i)), 0.0, line});
+      i = j;
+    } else if (c == '"') {
+      std::size_t j = i + 1;
+      while (j < s.size() && s[j] != '"' && s[j] != '\n') ++j;
+      if (at(j) != '"') throw SurfScriptError(origin, line, "a string is not closed on its line");
+      out.push_back({Token::String, std::string(s.substr(i + 1, j - i - 1)), 0.0, line});
+      i = j + 1;
+    } else {
+      const std::string two(s.substr(i, 2));
+      const bool pair = two == "==" || two == "!=" || two == "<=" || two == ">=" || two == "&&" || two == "||";
+      const std::string text = pair ? two : std::string(1, c);
+      if (!pair && std::string("=+-*/^(),;:<>!{}").find(c) == std::string::npos)
+        throw SurfScriptError(origin, line, std::string("unexpected character '") + c + "'");
+      out.push_back({Token::Punct, text, 0.0, line});
+      i += text.size();
+    }
+  }
+  out.push_back({Token::End, "", 0.0, line});
+  return out;
+}
+
+
+// The rotation by `angle` about axis a (0 x, 1 y, 2 z), right-handed.
+glm::dmat3 surfRotation(int a, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  glm::dmat3 r(1.0);
+  const int i = (a + 1) % 3, j = (a + 2) % 3;
+  r[i][i] = c; // glm: r[column][row]
+  r[j][j] = c;
+  r[i][j] = s;
+  r[j][i] = -s;
+  return r;
+}
+
+// f(A x + b) as formula text: x, y, z of f replaced at once.
+std::string substitutedAffine(const std::string& f, const glm::dmat3& a, const glm::dvec3& b) {
+  if (a == glm::dmat3(1.0) && b == glm::dvec3(0.0)) return f;
+  std::string row[3];
+  for (int r = 0; r < 3; ++r) {
+    row[r] = "(" + exactDecimal(b[r]);
+    for (int c = 0; c < 3; ++c)
+      if (a[c][r] != 0.0) row[r] += "+" + termText(a[c][r]) + "*" + std::string(1, "xyz"[c]);
+    row[r] += ")";
+  }
+  std::string out;
+  for (std::size_t i = 0; i < f.size();) {
+    const char ch = f[i];
+    const bool alone = (i == 0 || !(std::isalnum(static_cast<unsigned char>(f[i - 1])) || f[i - 1] == '_')) &&
+                       (i + 1 >= f.size() || !(std::isalnum(static_cast<unsigned char>(f[i + 1])) || f[i + 1] == '_'));
+    if ((ch == 'x' || ch == 'y' || ch == 'z') && alone) out += row[ch - 'x'];
+    else out += ch;
+    ++i;
+  }
+  return out;
+}
+
+} // namespace sc

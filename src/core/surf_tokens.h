@@ -1,0 +1,34 @@
+// The tokens of a surf script (core/surf_script.h): numbers, "strings", names and punctuation
+// (two-character operators as one), with their lines; // and /* */ comments skipped. And the
+// affine maps the interpreter applies to polynomials given as formula text.
+#pragma once
+
+#include "core/surf_script.h"
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sc {
+
+struct Token {
+  enum Kind { Number, String, Name, Punct, End } kind = End;
+  std::string text;
+  double number = 0.0;
+  int line = 1;
+};
+
+// Throws SurfScriptError (origin: the script's name) for a character, number, string or
+// comment that does not end well.
+std::vector<Token> tokenize(std::string_view text, const std::string& origin);
+
+// The rotation by `angle` about axis a (0 x, 1 y, 2 z), right-handed.
+glm::dmat3 surfRotation(int a, double angle);
+
+// f(A x + b) as formula text: the names x, y, z of f replaced at once by A's rows.
+std::string substitutedAffine(const std::string& f, const glm::dmat3& a, const glm::dvec3& b);
+
+} // namespace sc

@@ -1,0 +1,159 @@
+// surf's script language (core/surf_script.h): Singular's plot() script as it writes it, the
+// language's statements, surf's view, and errors that name their line. The pictures against
+// surf-alggeo's own: tests/surf_test.sh.
+#include "core/expr/polynomial.h"
+#include "core/surf_script.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace sc {
+namespace {
+
+// Singular 4.3.1's surf.lib plot() for x^2 y^2 + x^2 z^2 + y^2 z^2 − 17 x y z, verbatim.
+const char* kSingularScript = R"(root_finder=d_chain_bisection;epsilon=0.0000000001;iterations=20000;
+width=500; height=500; set_size; do_background=yes; background_red=255; background_green=255; background_blue=255;
+rot_x=0.14; rot_y=-0.3;
+surface=
+x^2*y^2+x^2*z^2+y^2*z^2-17*x*y*z
+;
+draw_surface;
+color_file_format = jpg;
+filename = "/tmp/surf.jpg";
+save_color_image;
+)";
+
+// The displayed polynomial at p: f(T^-1 p), evaluated from the scene's formula.
+double displayed(const Scene& s, double x, double y, double z) {
+  return expr::evaluateTree(expr::compileFormula(s.formula, {}).folded, x, y, z);
+}
+
+TEST(SurfScript, SingularsPlotScriptSavesOneImageInSurfsView) {
+  const std::vector<SurfImage> images = runSurfScript(kSingularScript, "/tmp/surf1234");
+  ASSERT_EQ(images.size(), 1u);
+  const SurfImage& image = images[0];
+  EXPECT_EQ(image.width, 500);
+  EXPECT_EQ(image.height, 500);
+  EXPECT_EQ(image.filename, "/tmp/surf.jpg");
+  EXPECT_EQ(image.format, "jpg");
+  EXPECT_EQ(image.line, 10);
+  const Scene& s = image.scene;
+  EXPECT_EQ(s.shading.background, glm::dvec4(1.0));
+  EXPECT_EQ(s.clip.shape, ClipShape::Sphere);
+  EXPECT_EQ(s.clip.radius, 10.0);
+  ASSERT_TRUE(s.camera);
+  EXPECT_EQ(s.camera->projection, Projection::Orthographic);
+  EXPECT_EQ(s.camera->orthoHeight, 20.0);
+  // surf's default colours: outside (123, 104, 238), inside (230, 180, 30).
+  EXPECT_NEAR(s.shading.front.color.r, 123.0 / 255.0, 1e-12);
+  EXPECT_NEAR(s.shading.back.color.g, 180.0 / 255.0, 1e-12);
+  // The surface is rotated about y by +0.3 (surf's rot_y turns the other way), then about x by
+  // 0.14: the displayed g(p) = f(R^-1 p), R = R_x(0.14) R_y(0.3).
+  const auto f = [](double x, double y, double z) { return x * x * y * y + x * x * z * z + y * y * z * z - 17 * x * y * z; };
+  const double cx = std::cos(0.14), sx = std::sin(0.14), cy = std::cos(0.3), sy = std::sin(0.3);
+  for (const auto& p : {glm::dvec3(1, 2, 3), glm::dvec3(-2, 0.5, 1), glm::dvec3(0.3, -4, 2)}) {
+    // R^-1 p = R_y(-0.3) R_x(-0.14) p.
+    const glm::dvec3 a(p.x, cx * p.y + sx * p.z, -sx * p.y + cx * p.z);
+    const glm::dvec3 b(cy * a.x - sy * a.z, a.y, sy * a.x + cy * a.z);
+    EXPECT_NEAR(displayed(s, p.x, p.y, p.z), f(b.x, b.y, b.z), 1e-9 * (1 + std::fabs(f(b.x, b.y, b.z))));
+  }
+}
+
+TEST(SurfScript, DeclarationsArithmeticRotateAndGotoRun) {
+  const char* script = R"(
+    // a loop that saves three images, as surf's animations do
+    int i = 0;
+    double Pi = 2*arccos(0);
+    poly p = x^2 + y^2 + z^2 - 9;
+    poly q = rotate(x - 1, Pi/2, zAxis);   /* x - 1 turned a quarter about z: y - 1 */
+    string base = "frame";
+    width = 64; height = 32;
+    loop:
+      surface = p;
+      surface2 = q;
+      surface2_red = 255;
+      draw_surface;
+      filename = base + itostr(i) + ".png";
+      save_color_image;
+      i = i + 1;
+    if (i < 3) goto loop;
+  )";
+  const std::vector<SurfImage> images = runSurfScript(script, "loop.pic");
+  ASSERT_EQ(images.size(), 3u);
+  EXPECT_EQ(images[2].filename, "frame2.png");
+  EXPECT_EQ(images[0].width, 64);
+  const Scene& s = images[0].scene;
+  ASSERT_EQ(s.moreSurfaces.size(), 1u);
+  EXPECT_NEAR(s.moreSurfaces[0].front.color.r, 1.0, 1e-12);
+  // The shorter side (the height here) spans [-10, 10].
+  EXPECT_EQ(s.camera->orthoHeight, 20.0);
+  // q(p) = (x - 1)(R^-1 p) with R the quarter turn about z: R^-1 (x, y) = (y, -x), so q = y - 1.
+  const double q = expr::evaluateTree(expr::compileFormula(s.moreSurfaces[0].formula, {}).folded, 0.25, 3.0, -2.0);
+  EXPECT_NEAR(q, 2.0, 1e-12);
+  EXPECT_NEAR(displayed(s, 1.0, 2.0, 2.0), 0.0, 1e-12);
+}
+
+TEST(SurfScript, ViewCentralPerspectiveScaleOriginAndOrder) {
+  const char* script = R"(
+    width = 200; height = 400;
+    perspective = central; spec_z = 40;
+    scale_y = 2; origin_x = 3;
+    surface = x^2 + y^2 + z^2 - 1;
+    draw_surface;
+    filename = "a.png"; save_color_image;
+    first = scale; second = rotate; third = translate;
+    draw_surface;
+    filename = "b.png"; save_color_image;
+  )";
+  const std::vector<SurfImage> images = runSurfScript(script, "view.pic");
+  ASSERT_EQ(images.size(), 2u);
+  const Camera& c = *images[0].scene.camera;
+  EXPECT_EQ(c.projection, Projection::Perspective);
+  EXPECT_EQ(c.eye, glm::dvec3(0, 0, 40));
+  // The width (the shorter side) spans [-10, 10] at the origin, so the height [-20, 20].
+  EXPECT_NEAR(std::tan(c.fovYDegrees * M_PI / 360.0) * 40.0, 20.0, 1e-9);
+  // Translate first, then scale (divide y by 2): the displayed sphere is centred at (3, 0, 0),
+  // with half its height: g(p) = f((p − o) S), S = diag(1, 2, 1).
+  EXPECT_NEAR(displayed(images[0].scene, 3.0, 0.5, 0.0), 0.0, 1e-12);
+  EXPECT_NEAR(displayed(images[0].scene, 4.0, 0.0, 0.0), 0.0, 1e-12);
+  // Scale first, then translate: the same here (no rotation), since the origin is translated
+  // after: g(p) = f((p − o) S) again.
+  EXPECT_NEAR(displayed(images[1].scene, 3.0, 0.5, 0.0), 0.0, 1e-12);
+}
+
+TEST(SurfScript, ErrorsNameTheLine) {
+  const auto lineOf = [](const char* script) {
+    try {
+      runSurfScript(script, "bad.pic");
+    } catch (const SurfScriptError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("bad.pic:", 0), 0u) << e.what();
+      return e.line();
+    }
+    ADD_FAILURE() << "no error for: " << script;
+    return -1;
+  };
+  EXPECT_EQ(lineOf("surface = x^2 + y^2 - 1;\ndraw_curve;\n"), 2);        // curves: not yet
+  EXPECT_EQ(lineOf("width = 100;\n\nsurface = x^2 + ;\n"), 3);            // a missing operand
+  EXPECT_EQ(lineOf("double a = 1\nsurface = x;\n"), 2);                   // a missing semicolon
+  EXPECT_EQ(lineOf("surface = x;\ndraw_surface;\nsave_color_image;\n"), 3); // no filename
+  EXPECT_EQ(lineOf("surface = x;\ndraw_surface;\nfilename=\"| rasttopnm\";\nsave_color_image;\n"), 4);
+  EXPECT_EQ(lineOf("poly p = x^0.5;\n"), 1);                              // not a polynomial
+  EXPECT_EQ(lineOf("double d = foo(2);\n"), 1);                           // no such function
+  EXPECT_EQ(lineOf("save_color_image;\n"), 1);                            // nothing drawn
+  EXPECT_EQ(lineOf("a:\nif (1) goto a;\n"), 2);                           // runs forever
+  EXPECT_EQ(lineOf("/* never closed\nsurface = x;\n"), 1);
+  EXPECT_EQ(lineOf("clip = cylinder_xaxis;\nsurface = x;\ndraw_surface;\n"), 3);
+}
+
+TEST(SurfScript, ADrawingNeverSavedGoesToTheGivenFile) {
+  const std::vector<SurfImage> images = runSurfScript("surface = x^2+y^2+z^2-25;\ndraw_surface;\n", "s.pic", "s.png");
+  ASSERT_EQ(images.size(), 1u);
+  EXPECT_EQ(images[0].filename, "s.png");
+  EXPECT_EQ(images[0].line, 2);
+  EXPECT_TRUE(runSurfScript("surface = x;\n", "t.pic", "t.png").empty()); // nothing drawn, nothing saved
+}
+
+} // namespace
+} // namespace sc

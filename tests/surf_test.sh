@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# surfcast surf (core/surf_script.h) against surf itself, and Singular's plot() through the
+# surf command Surfcast installs (src/compat/surf). Needs surf-alggeo-nox and singular, which
+# scripts/test installs; without them the test fails, it does not skip.
+# Usage: surf_test.sh PATH/TO/surfcast PATH/TO/src/compat
+set -u
+sc=$(realpath "$1")
+compat=$(realpath "$2")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+support=$(cd "$(dirname "$0")/support" && pwd)
+source "$support/check.sh"
+source "$support/expect.sh"
+for tool in surf-alggeo-nox Singular python3; do
+  command -v "$tool" >/dev/null || { echo "FAIL: $tool is not installed (scripts/test installs it)" >&2; exit 1; }
+done
+
+# The same view in surf and in Surfcast: an ellipsoid off the origin in every axis (a sign or an
+# order of the view's steps wrong moves it), white background, one view statement each.
+# Silhouettes agree to IoU >= 0.98: measured 0.987-0.995 at 300x300; the rest is the edge, which
+# surf samples at pixel corners without anti-aliasing. A wrong rotation order measured 0.68-0.93.
+view() { # NAME STATEMENTS
+  local name=$1 statements=$2
+  for who in surf surfcast; do
+    local file format
+    if [ $who = surf ]; then file="$tmp/$name.ppm"; format=ppm; else file="$tmp/$name.png"; format=png; fi
+    cat >"$tmp/$name-$who.pic" <<SCRIPT
+width=300; height=300; set_size;
+do_background=yes; background_red=255; background_green=255; background_blue=255;
+$statements
+surface=(x-3)^2/4+(y-1)^2+z^2/9-4;
+draw_surface;
+color_file_format=$format;
+filename="$file";
+save_color_image;
+SCRIPT
+  done
+  (cd "$tmp" && surf-alggeo-nox "$name-surf.pic" >/dev/null 2>&1)
+  expect 0 "$tmp/$name.png" surf "$tmp/$name-surfcast.pic"
+  local iou
+  iou=$(python3 "$support/silhouette.py" "$tmp/$name.ppm" "$tmp/$name.png")
+  check "$name: surf's silhouette and Surfcast's: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.98)"
+}
+view plain ""
+view rot_x "rot_x=0.5;"
+view rot_y "rot_y=0.5;"
+view rot_z "rot_z=0.5;"
+view rotations "rot_x=0.3; rot_y=0.7; rot_z=-0.4;"
+view scale "scale_x=0.5; scale_y=1.5;"
+view origin "origin_x=2; origin_y=-1; origin_z=1;"
+view order "origin_x=2; rot_z=0.6; first=rotate; second=translate;"
+view central "perspective=central; spec_z=30;"
+view wide "width=400; height=250;"
+view radius "radius=6;"
+
+# Singular's plot(): it writes a surf script to /tmp/surfPID and runs
+# `surf /tmp/surfPID >/dev/null 2>&1 && DISPLAY_PROGRAM /tmp/surf.jpg`. With Surfcast's surf on
+# PATH and a display program that keeps the picture, plot() returns without an error.
+mkdir -p "$tmp/bin"
+ln -s "$compat/surf" "$tmp/bin/surf"
+for viewer in mimeopen xdg-open display; do
+  printf '#!/bin/sh\ncp "$1" "%s/shown.jpg"\n' "$tmp" >"$tmp/bin/$viewer"
+  chmod +x "$tmp/bin/$viewer"
+done
+cat >"$tmp/plot.sing" <<'SING'
+LIB "surf.lib";
+ring r = 0, (x,y,z), dp;
+poly f = x^2*y^2+x^2*z^2+y^2*z^2-17*x*y*z;
+plot(f);
+quit;
+SING
+rm -f /tmp/surf.jpg
+(cd "$tmp" && PATH="$tmp/bin:$PATH" SURFCAST="$sc" timeout 120 Singular -q plot.sing >"$tmp/singular.out" 2>&1)
+check "Singular's plot() ran surf without an error: $(head -c 300 "$tmp/singular.out")" \
+  sh -c "! grep -q 'failed\|error' '$tmp/singular.out'"
+check "plot() showed a JPEG" sh -c "head -c 2 '$tmp/shown.jpg' | od -An -tx1 | grep -q 'ff d8'"
+rm -f /tmp/surf.jpg
+
+# Errors name the script's line; a missing script is an I/O error.
+printf 'surface = x^2+y^2-1;\ndraw_curve;\n' >"$tmp/curve.pic"
+expect 2 "curve.pic:2: 'draw_curve' is not supported" surf "$tmp/curve.pic"
+printf 'width = 64;\nsurface = x^2 + ;\n' >"$tmp/typo.pic"
+expect 2 "typo.pic:2: expected a value" surf "$tmp/typo.pic"
+expect 3 "cannot read the surf script" surf "$tmp/none.pic"
+# A script that draws and saves nothing (surf showed it in its window) saves SCRIPT.png here.
+printf 'surface = x^2+y^2+z^2-25;\ndraw_surface;\n' >"$tmp/shown.pic"
+(cd "$tmp" && "$sc" surf shown.pic >"$tmp/out" 2>&1)
+check "an unsaved drawing is written as shown.png" test -s "$tmp/shown.png"
+finish
