@@ -27,6 +27,7 @@ add_library(surfcast_core STATIC
   core/jsurf.cpp
   core/surf_script.cpp
   core/surf_tokens.cpp
+  core/plane_curve.cpp
 )
 target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Its loops have an AVX2 clone beside the portable one (column_bands.cpp, band_columns.cpp, clip_intervals.cpp): no contraction into

@@ -2,6 +2,7 @@
 // language's statements, surf's view, and errors that name their line. The pictures against
 // surf-alggeo's own: tests/surf_test.sh.
 #include "core/expr/polynomial.h"
+#include "core/plane_curve.h"
 #include "core/surf_script.h"
 
 #include <gtest/gtest.h>
@@ -134,7 +135,8 @@ TEST(SurfScript, ErrorsNameTheLine) {
     ADD_FAILURE() << "no error for: " << script;
     return -1;
   };
-  EXPECT_EQ(lineOf("surface = x^2 + y^2 - 1;\ndraw_curve;\n"), 2);        // curves: not yet
+  EXPECT_EQ(lineOf("surface = x^2 + y^2 - 1;\ndraw_curve;\n"), 2);        // no curve given
+  EXPECT_EQ(lineOf("surface = x;\ndraw_surface;\ncut_with_plane;\n"), 3); // not yet
   EXPECT_EQ(lineOf("width = 100;\n\nsurface = x^2 + ;\n"), 3);            // a missing operand
   EXPECT_EQ(lineOf("double a = 1\nsurface = x;\n"), 2);                   // a missing semicolon
   EXPECT_EQ(lineOf("surface = x;\ndraw_surface;\nsave_color_image;\n"), 3); // no filename
@@ -153,6 +155,85 @@ TEST(SurfScript, ADrawingNeverSavedGoesToTheGivenFile) {
   EXPECT_EQ(images[0].filename, "s.png");
   EXPECT_EQ(images[0].line, 2);
   EXPECT_TRUE(runSurfScript("surface = x;\n", "t.pic", "t.png").empty()); // nothing drawn, nothing saved
+}
+
+} // namespace
+} // namespace sc
+
+namespace sc {
+namespace {
+
+// Singular's plot() of a plane curve (a ring in x and y), verbatim.
+const char* kSingularCurve = R"(clip=none;
+width=500; height=500; set_size; do_background=yes;
+               background_red=255; background_green=255;
+               background_blue=255;
+root_finder=d_chain_bisection;epsilon=0.0000000001;iterations=20000;
+curve_green=0; curve_blue=0; curve_width=1.5;
+curve=
+1/2*x^3+x^2-y^2
+;
+draw_curve;
+color_file_format = jpg;
+filename = "/tmp/surf.jpg";
+save_color_image;
+)";
+
+TEST(SurfScript, SingularsCurvePlotIsARedLineOnWhite) {
+  const std::vector<SurfImage> images = runSurfScript(kSingularCurve, "/tmp/surf99");
+  ASSERT_EQ(images.size(), 1u);
+  const SurfImage& image = images[0];
+  EXPECT_EQ(image.curveWidth, 1.5);
+  EXPECT_EQ(image.curveColor, glm::dvec3(1.0, 0.0, 0.0));
+  EXPECT_EQ(image.scene.shading.background, glm::dvec4(1.0));
+  const expr::Tree f = expr::compileFormula(image.curveFormula, {}).folded;
+  EXPECT_EQ(expr::evaluateTree(f, -2.0, 0.0, 0.0), 0.0); // the loop's far end, (-2, 0)
+  EXPECT_EQ(expr::evaluateTree(f, 0.0, 0.0, 0.0), 0.0);  // the node
+  EXPECT_EQ(expr::evaluateTree(f, 2.0, 1.0, 0.0), 7.0);  // 4 + 4 - 1
+}
+
+// The circle of radius 5 at 100x100 (a pixel 0.2 wide): a pixel is ink exactly where the square
+// of side (π / 4) width pixels about its centre meets the circle, i.e. where the circle's radius lies
+// between the square's least and greatest distance from the origin. Every pixel decided, and
+// each as that says.
+TEST(PlaneCurve, EveryPixelOfACircleIsDecidedAsTheGeometrySays) {
+  const expr::Tree f = expr::compileFormula("x^2+y^2-25", {}).folded;
+  const PlaneView view{-10.0, 10.0, 0.2};
+  const double width = 1.5;
+  const CurveRaster raster = rasterizePlaneCurve(f, view, 100, 100, width);
+  EXPECT_EQ(raster.undecided, 0);
+  const double r = 0.5 * (M_PI / 4.0) * width * view.unit;
+  int ink = 0, wrong = 0, borderline = 0;
+  for (int q = 0; q < 100; ++q)
+    for (int p = 0; p < 100; ++p) {
+      const double cx = view.x0 + (p + 0.5) * view.unit, cy = view.y0 - (q + 0.5) * view.unit;
+      const double nx = std::max(0.0, std::fabs(cx) - r), ny = std::max(0.0, std::fabs(cy) - r);
+      const double near = std::hypot(nx, ny), far = std::hypot(std::fabs(cx) + r, std::fabs(cy) + r);
+      const bool meets = near <= 5.0 && 5.0 <= far;
+      // A square touching the circle within 1e-9 may go either way (the decision is certain
+      // only beyond the rounding).
+      if (std::fabs(near - 5.0) < 1e-9 || std::fabs(far - 5.0) < 1e-9) ++borderline;
+      else wrong += (raster.ink[static_cast<std::size_t>(q) * 100 + p] != 0) != meets;
+      ink += raster.ink[static_cast<std::size_t>(q) * 100 + p];
+    }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(ink, 200); // a ring ~1.5 pixels wide, 2 pi 25 pixels long
+}
+
+// x^2 + y^2 = 0 is one real point, the corner of four pixels: no sign change anywhere, so those
+// whose squares hold it (width 3: a square 2.4 pixels wide) are undecided (drawn, and counted),
+// and the rest background; z in a curve is refused.
+TEST(PlaneCurve, AnIsolatedPointIsUndecidedNotDroppedAndZIsRefused) {
+  const CurveRaster raster =
+      rasterizePlaneCurve(expr::compileFormula("x^2+y^2", {}).folded, PlaneView{-10.0, 10.0, 0.2}, 100, 100, 3.0);
+  EXPECT_GE(raster.undecided, 1);
+  EXPECT_LE(raster.undecided, 9);
+  long long ink = 0;
+  for (std::uint8_t v : raster.ink) ink += v;
+  EXPECT_EQ(ink, raster.undecided);
+  EXPECT_EQ(raster.ink[49 * 100 + 49] + raster.ink[50 * 100 + 50], 2);
+  EXPECT_THROW(rasterizePlaneCurve(expr::compileFormula("x+z", {}).folded, PlaneView{}, 8, 8, 1.0),
+               std::invalid_argument);
 }
 
 } // namespace

@@ -39,6 +39,7 @@ SCRIPT
   expect 0 "$tmp/$name.png" surf "$tmp/$name-surfcast.pic"
   local iou
   iou=$(python3 "$support/silhouette.py" "$tmp/$name.ppm" "$tmp/$name.png")
+  echo "$name: $iou"
   check "$name: surf's silhouette and Surfcast's: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.98)"
 }
 view plain ""
@@ -52,6 +53,41 @@ view order "origin_x=2; rot_z=0.6; first=rotate; second=translate;"
 view central "perspective=central; spec_z=30;"
 view wide "width=400; height=250;"
 view radius "radius=6;"
+
+# A plane curve (draw_curve, Singular's plot() of a curve): the nodal cubic 1/2 x^3 + x^2 - y^2,
+# red, curve_width 1.5. surf draws it on black whatever the background (the silhouette's
+# background is the corner pixel's, so both compare), anti-aliased: its pixels at half the red
+# and more against Surfcast's ink. Lines under two pixels thick move by half a pixel between
+# the two: at 500x500 (a line 2.7 pixels thick) IoU >= 0.8, measured 0.895-0.955 (0.80-0.90 at
+# 300x300); a view step the wrong way moves the curve off itself.
+curve() { # NAME STATEMENTS
+  local name=$1 statements=$2
+  for who in surf surfcast; do
+    local file format
+    if [ $who = surf ]; then file="$tmp/$name.ppm"; format=ppm; else file="$tmp/$name.png"; format=png; fi
+    cat >"$tmp/$name-$who.pic" <<SCRIPT
+clip=none;
+width=500; height=500; set_size;
+curve_green=0; curve_blue=0; curve_width=1.5;
+$statements
+curve=1/2*x^3+x^2-y^2;
+draw_curve;
+color_file_format=$format;
+filename="$file";
+save_color_image;
+SCRIPT
+  done
+  (cd "$tmp" && surf-alggeo-nox "$name-surf.pic" >/dev/null 2>&1)
+  expect 0 "$tmp/$name.png" surf "$tmp/$name-surfcast.pic"
+  local iou
+  iou=$(python3 "$support/silhouette.py" "$tmp/$name.ppm" "$tmp/$name.png" 0.5)
+  echo "$name: $iou"
+  check "$name: surf's curve and Surfcast's: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.8)"
+}
+curve curve ""
+curve curve_rot_z "rot_z=0.5;"
+curve curve_scale "scale_x=2;"
+curve curve_origin "origin_x=3;"
 
 # Singular's plot(): it writes a surf script to /tmp/surfPID and runs
 # `surf /tmp/surfPID >/dev/null 2>&1 && DISPLAY_PROGRAM /tmp/surf.jpg`. With Surfcast's surf on
@@ -74,11 +110,23 @@ rm -f /tmp/surf.jpg
 check "Singular's plot() ran surf without an error: $(head -c 300 "$tmp/singular.out")" \
   sh -c "! grep -q 'failed\|error' '$tmp/singular.out'"
 check "plot() showed a JPEG" sh -c "head -c 2 '$tmp/shown.jpg' | od -An -tx1 | grep -q 'ff d8'"
+rm -f /tmp/surf.jpg "$tmp/shown.jpg"
+cat >"$tmp/curve.sing" <<'SING'
+LIB "surf.lib";
+ring r = 0, (x,y), dp;
+poly f = y^2-x^3-x^2+1/2*x^3;
+plot(f);
+quit;
+SING
+(cd "$tmp" && PATH="$tmp/bin:$PATH" SURFCAST="$sc" timeout 120 Singular -q curve.sing >"$tmp/singular.out" 2>&1)
+check "Singular's plot() of a curve ran surf without an error: $(head -c 300 "$tmp/singular.out")" \
+  sh -c "! grep -q 'failed\|error' '$tmp/singular.out'"
+check "plot() of a curve showed a JPEG" sh -c "head -c 2 '$tmp/shown.jpg' | od -An -tx1 | grep -q 'ff d8'"
 rm -f /tmp/surf.jpg
 
 # Errors name the script's line; a missing script is an I/O error.
-printf 'surface = x^2+y^2-1;\ndraw_curve;\n' >"$tmp/curve.pic"
-expect 2 "curve.pic:2: 'draw_curve' is not supported" surf "$tmp/curve.pic"
+printf 'surface = x^2+y^2-1;\ndraw_surface;\ncut_with_plane;\n' >"$tmp/cut.pic"
+expect 2 "cut.pic:3: 'cut_with_plane' is not supported" surf "$tmp/cut.pic"
 printf 'width = 64;\nsurface = x^2 + ;\n' >"$tmp/typo.pic"
 expect 2 "typo.pic:2: expected a value" surf "$tmp/typo.pic"
 expect 3 "cannot read the surf script" surf "$tmp/none.pic"

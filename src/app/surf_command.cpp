@@ -5,9 +5,12 @@
 #include "app/exit_codes.h"
 #include "app/render_session.h"
 #include "app/scene_options.h"
+#include "core/expr/polynomial.h"
+#include "core/plane_curve.h"
 #include "core/surf_script.h"
 #include "io/image_io.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +33,13 @@ std::string readScript(const std::string& path) {
 std::string unsavedName(const std::string& path) {
   const std::filesystem::path stem = std::filesystem::path(path).stem();
   return (stem.empty() ? std::string("surf") : stem.string()) + ".png";
+}
+
+// surf's curve_width in pixels: surf draws a line curve_width min(width, height) / 273 pixels
+// thick (its red summed across a circle's line, curve_width 1 to 8 at 200 to 800 pixels: within
+// 2% of that), a width in the view rather than in pixels.
+double curveWidthInPixels(const SurfImage& image) {
+  return image.curveWidth * std::min(image.width, image.height) / 273.0;
 }
 
 class SurfCommand : public Command {
@@ -61,6 +71,11 @@ public:
     std::optional<RenderSession> session;
     for (const SurfImage& image : images) {
       const std::string where = image.scene.source + ":" + std::to_string(image.line) + ": ";
+      if (!image.curveFormula.empty()) {
+        writeCurve(image, where);
+        std::cout << image.filename << "\n";
+        continue;
+      }
       const CompiledScene compiled = [&] {
         try {
           return compileScene(image.scene, false, expr::kBatchExpansionBudget);
@@ -82,6 +97,44 @@ public:
   }
 
 private:
+  // A plane curve's picture (core/plane_curve.h): ink on the background, its undecided pixels
+  // counted on stderr.
+  void writeCurve(const SurfImage& image, const std::string& where) const {
+    expr::BoundFormula curve;
+    try {
+      curve = expr::compileFormula(image.curveFormula, {}, expr::kBatchExpansionBudget);
+    } catch (const expr::FormulaError& e) {
+      throw UserError{kExitBadInput, where + "the curve: " + e.what()};
+    }
+    const double unit = 20.0 / std::min(image.width, image.height);
+    const PlaneView view{-0.5 * image.width * unit, 0.5 * image.height * unit, unit};
+    CurveRaster raster;
+    try {
+      raster = rasterizePlaneCurve(curve.folded, view, image.width, image.height, curveWidthInPixels(image));
+    } catch (const std::invalid_argument& e) {
+      throw UserError{kExitBadInput, where + e.what()};
+    }
+    Image out(image.width, image.height);
+    const glm::dvec4 bg = image.scene.shading.background;
+    for (std::size_t i = 0; i < raster.ink.size(); ++i) {
+      const glm::dvec3 c = raster.ink[i] ? image.curveColor : glm::dvec3(bg);
+      float* px = out.pixels.data() + 4 * i;
+      px[0] = static_cast<float>(c.r);
+      px[1] = static_cast<float>(c.g);
+      px[2] = static_cast<float>(c.b);
+      px[3] = 1.0f;
+    }
+    io::writeImage(image.filename, out, {{"surfcast:curve", image.curveFormula}});
+    if (raster.undecided > 0)
+      std::fprintf(stderr,
+                   "surfcast: %s%lld pixels of the curve undecided (drawn as ink: the curve passes within its "
+                   "rounding there, e.g. a touching or isolated point)\n",
+                   where.c_str(), raster.undecided);
+    if (m_verbose)
+      std::fprintf(stderr, "surfcast: %s (line %d of %s): %dx%d, a curve of degree %d\n", image.filename.c_str(),
+                   image.line, image.scene.source.c_str(), image.width, image.height, curve.degree);
+  }
+
   std::vector<std::string> m_scripts;
   RendererChoice m_choice;
   bool m_verbose = false;

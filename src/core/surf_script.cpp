@@ -53,8 +53,11 @@ public:
       statement();
     }
     // A script that draws and saves nothing (surf showed it in its window): its last picture.
-    if (m_images.empty() && m_drawn && !unsavedFile.empty())
-      m_images.push_back({*m_drawn, m_size.first, m_size.second, unsavedFile, "png", m_drawnLine});
+    if (m_images.empty() && m_drawn && !unsavedFile.empty()) {
+      m_images.push_back(*m_drawn);
+      m_images.back().filename = unsavedFile;
+      m_images.back().format = "png";
+    }
     return std::move(m_images);
   }
 
@@ -298,30 +301,34 @@ private:
 
   void command(const std::string& c) {
     if (c == "set_size" || c == "clear_screen" || c == "clear_pixmap") return;
-    if (c == "draw_surface") {
+    if (c == "draw_surface" || c == "draw_curve") {
       m_size = {static_cast<int>(number("width", 450)), static_cast<int>(number("height", 450))};
-      m_drawn = scene();
-      m_drawnLine = m_t[m_pos - 1].line;
+      if (m_size.first < 1 || m_size.second < 1 || m_size.first > 16384 || m_size.second > 16384)
+        fail("width and height must be 1 to 16384");
+      m_drawn = c == "draw_curve" ? curve() : SurfImage{scene(), m_size.first, m_size.second, "", "", 0};
+      m_drawn->line = m_t[m_pos - 1].line;
       return;
     }
     if (c == "save_color_image") return save();
-    static const char* kNotYet[] = {"draw_curve", "cut_with_surface", "cut_with_plane", "dither_surface",
+    static const char* kNotYet[] = {"cut_with_surface", "cut_with_plane", "dither_surface",
                                     "dither_curve", "save_dithered_image", "save_three_d_image", "draw_plane"};
     for (const char* n : kNotYet)
-      if (c == n) fail("'" + c + "' is not supported by surfcast surf yet (surfaces only: draw_surface, save_color_image)");
+      if (c == n)
+        fail("'" + c + "' is not supported by surfcast surf yet (draw_surface, draw_curve and save_color_image are)");
     fail("'" + c + "' is not a command surfcast surf knows");
   }
 
   void save() {
-    if (!m_drawn) fail("save_color_image before draw_surface: nothing is drawn");
+    if (!m_drawn) fail("save_color_image before draw_surface or draw_curve: nothing is drawn");
     const auto it = m_values.find("filename");
     if (it == m_values.end() || it->second.kind != Value::String || it->second.text.empty())
       fail("save_color_image needs filename = \"FILE\";");
     const std::string& file = it->second.text;
     if (file.front() == '|') fail("filename pipes to a program ('" + file + "'): give a file name (.jpg, .png, .ppm, .tif)");
-    if (m_size.first < 1 || m_size.second < 1 || m_size.first > 16384 || m_size.second > 16384)
-      fail("width and height must be 1 to 16384");
-    m_images.push_back({*m_drawn, m_size.first, m_size.second, file, symbol("color_file_format"), m_t[m_pos - 1].line});
+    m_images.push_back(*m_drawn);
+    m_images.back().filename = file;
+    m_images.back().format = symbol("color_file_format");
+    m_images.back().line = m_t[m_pos - 1].line;
   }
 
   // The scene surf would draw now (the header comment's view).
@@ -330,23 +337,9 @@ private:
     s.name = "surf";
     s.title = "surf script " + m_origin;
     s.source = m_origin;
-    const glm::dmat3 r = viewRotation();
-    // T^-1 for the surface: the inverse steps in reverse order, composed as x -> A x + b.
     glm::dmat3 a(1.0);
     glm::dvec3 b(0.0);
-    const glm::dvec3 origin(number("origin_x", 0), number("origin_y", 0), number("origin_z", 0));
-    const glm::dvec3 scale(number("scale_x", 1), number("scale_y", 1), number("scale_z", 1));
-    const int order[3] = {static_cast<int>(number("third", 2)), static_cast<int>(number("second", 1)),
-                          static_cast<int>(number("first", 0))};
-    for (int step : order) { // x -> step^-1 (current): the later steps' inverses first
-      glm::dmat3 m(1.0);
-      glm::dvec3 t(0.0);
-      if (step == 0) t = -origin;
-      else if (step == 1) m = glm::transpose(r);
-      else m = glm::dmat3(scale.x, 0, 0, 0, scale.y, 0, 0, 0, scale.z); // scale divides the surface
-      a = m * a;
-      b = m * b + t;
-    }
+    inverseView(viewRotation(), a, b);
     for (int i = 1; i <= 9; ++i) {
       const std::string key = i == 1 ? "surface" : "surface" + std::to_string(i);
       const auto it = m_values.find(key);
@@ -379,6 +372,48 @@ private:
     if (!(s.clip.radius > 0)) fail("radius must be above 0");
     s.camera = camera();
     return s;
+  }
+
+  // T^-1, the surface's steps undone: the inverse steps in reverse order, composed as
+  // x -> A x + b, with the rotation r.
+  void inverseView(const glm::dmat3& r, glm::dmat3& a, glm::dvec3& b) const {
+    const glm::dvec3 origin(number("origin_x", 0), number("origin_y", 0), number("origin_z", 0));
+    const glm::dvec3 scale(number("scale_x", 1), number("scale_y", 1), number("scale_z", 1));
+    const int order[3] = {static_cast<int>(number("third", 2)), static_cast<int>(number("second", 1)),
+                          static_cast<int>(number("first", 0))};
+    for (int step : order) { // x -> step^-1 (current): the later steps' inverses first
+      glm::dmat3 m(1.0);
+      glm::dvec3 t(0.0);
+      if (step == 0) t = -origin;
+      else if (step == 1) m = glm::transpose(r);
+      else m = glm::dmat3(scale.x, 0, 0, 0, scale.y, 0, 0, 0, scale.z); // scale divides the surface
+      a = m * a;
+      b = m * b + t;
+    }
+  }
+
+  // A plane curve's drawing: `curve` in the plane of the screen, moved by the steps' plane part
+  // (rot_z, scale_x and _y, origin_x and _y; surf ignores rot_x and rot_y for curves), in
+  // curve_red.. (255, 255, 255) and curve_width pixels (1) on the background.
+  SurfImage curve() const {
+    const auto it = m_values.find("curve");
+    if (it == m_values.end() || it->second.kind != Value::Poly) fail("draw_curve without curve = POLYNOMIAL;");
+    SurfImage image;
+    image.width = m_size.first;
+    image.height = m_size.second;
+    glm::dmat3 a(1.0);
+    glm::dvec3 b(0.0);
+    inverseView(surfRotation(2, number("rot_z", 0)), a, b);
+    image.curveFormula = substitutedAffine(it->second.text, a, b);
+    image.curveColor =
+        glm::dvec3(number("curve_red", 255), number("curve_green", 255), number("curve_blue", 255)) / 255.0;
+    image.curveWidth = number("curve_width", 1);
+    if (!(image.curveWidth > 0 && image.curveWidth <= 100)) fail("curve_width must be above 0 and at most 100");
+    image.scene.name = "surf";
+    image.scene.source = m_origin;
+    image.scene.shading.background = glm::dvec4(number("background_red", 0), number("background_green", 0),
+                                                 number("background_blue", 0), 255.0) / 255.0;
+    return image;
   }
 
   // surf's view of a width x height image: the shorter side spans [-10, 10] at the origin, seen
@@ -416,8 +451,7 @@ private:
   std::map<std::string, std::size_t> m_labels;
   std::map<std::string, std::string> m_types;
   std::map<std::string, Value> m_values;
-  std::optional<Scene> m_drawn;
-  int m_drawnLine = 0;
+  std::optional<SurfImage> m_drawn; // the last drawing, its file not yet named
   std::pair<int, int> m_size{450, 450};
   std::vector<SurfImage> m_images;
 };

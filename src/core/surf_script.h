@@ -6,11 +6,12 @@
 // polynomials in x, y, z with + - * / ^ (a polynomial divided by a number only), comparisons,
 // && || !; sqrt sin cos tan arcsin arccos arctan exp log pow on numbers, itostr, and
 // rotate(p, angle, xAxis | yAxis | zAxis); `label:` and `if (condition) goto label;`; the
-// commands set_size, clear_screen, clear_pixmap, draw_surface and save_color_image; surf's globals for the
+// commands set_size, clear_screen, clear_pixmap, draw_surface, draw_curve (a plane curve in x and
+// y: core/plane_curve.h) and save_color_image; surf's globals for the
 // size, the view (rot_*, scale_*, origin_*, first/second/third, perspective, spec_z), the
 // colours of surfaces 1-9 (surfaceN_red.., insideN_red..), the background and the clip ball
 // (radius). Globals that only tune surf's own rasterizer (root_finder, epsilon, antialiasing,
-// lights, ...) are accepted and have no effect. Anything else (curves, dithering, plane cuts,
+// lights, ...) are accepted and have no effect. Anything else (dithering, plane and surface cuts,
 // a `filename` that pipes to a program) is an error that names its line: a picture is drawn as
 // the script asks or not at all.
 //
@@ -40,12 +41,17 @@ private:
   int m_line;
 };
 
+// A saved picture: a surface scene, or a plane curve (curveFormula not empty; the scene then
+// holds only its background and source).
 struct SurfImage {
   Scene scene;
   int width = 450, height = 450;
   std::string filename;
   std::string format; // color_file_format: "jpg", "ppm", "png", ...; the file is written as its name says
-  int line = 0;       // of the save_color_image
+  int line = 0;       // of the save_color_image (of the draw, for an unsaved drawing)
+  std::string curveFormula; // in x and y, in the screen's plane (core/plane_curve.h)
+  glm::dvec3 curveColor{1.0};
+  double curveWidth = 1.0; // pixels
 };
 
 // Runs the script; throws SurfScriptError. origin names it in errors. A script that draws a

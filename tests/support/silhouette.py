@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""silhouette.py A B: the intersection over union of two images' silhouettes, the pixels more
-than 0.1 from the background colour (the top-left pixel's) in some channel. PNG (8-bit RGB or
+"""silhouette.py A B [THRESHOLD]: the intersection over union of two images' silhouettes, the
+pixels more than THRESHOLD (0.1) from the background colour (the top-left pixel's) in some
+channel. PNG (8-bit RGB or
 RGBA, as Surfcast writes it) and binary PPM (P6, as surf writes it), read with the standard
 library alone. Prints "IoU X (A: N pixels, B: M pixels)"; exits 1 where the sizes differ."""
 import struct
@@ -64,6 +65,9 @@ def read_png(data):
     return width, height, channels, bytes(out)
 
 
+THRESHOLD = float(sys.argv[3]) if len(sys.argv) > 3 else 0.1
+
+
 def silhouette(path):
     data = open(path, "rb").read()
     width, height, channels, pixels = read_ppm(data) if data[:2] == b"P6" else read_png(data)
@@ -71,7 +75,7 @@ def silhouette(path):
     mask = []
     for i in range(width * height):
         p = pixels[i * channels:i * channels + 3]
-        mask.append(any(abs(p[c] - background[c]) > 25 for c in range(3)))
+        mask.append(any(abs(p[c] - background[c]) > 255 * THRESHOLD for c in range(3)))
     return width, height, mask
 
 
