@@ -19,28 +19,26 @@ done
 # order of the view's steps wrong moves it), white background, one view statement each.
 # Silhouettes agree to IoU >= 0.98: measured 0.987-0.995 at 300x300; the rest is the edge, which
 # surf samples at pixel corners without anti-aliasing. A wrong rotation order measured 0.68-0.93.
-view() { # NAME STATEMENTS
-  local name=$1 statements=$2
-  for who in surf surfcast; do
-    local file format
-    if [ $who = surf ]; then file="$tmp/$name.ppm"; format=ppm; else file="$tmp/$name.png"; format=png; fi
-    cat >"$tmp/$name-$who.pic" <<SCRIPT
-width=300; height=300; set_size;
-do_background=yes; background_red=255; background_green=255; background_blue=255;
-$statements
-surface=(x-3)^2/4+(y-1)^2+z^2/9-4;
-draw_surface;
-color_file_format=$format;
-filename="$file";
-save_color_image;
-SCRIPT
-  done
+# against NAME LEAST MASK SCRIPT: SCRIPT, with its save lines, run by surf (a PPM) and by surfcast
+# surf (a PNG); their silhouettes (silhouette.py, pixels MASK from the background) must overlap
+# by an IoU of LEAST at least.
+against() {
+  local name=$1 least=$2 mask=$3 script=$4
+  printf '%s\ncolor_file_format=ppm;\nfilename="%s";\nsave_color_image;\n' "$script" "$tmp/$name.ppm" >"$tmp/$name-surf.pic"
+  printf '%s\ncolor_file_format=png;\nfilename="%s";\nsave_color_image;\n' "$script" "$tmp/$name.png" >"$tmp/$name-surfcast.pic"
   (cd "$tmp" && surf-alggeo-nox "$name-surf.pic" >/dev/null 2>&1)
   expect 0 "$tmp/$name.png" surf "$tmp/$name-surfcast.pic"
   local iou
-  iou=$(python3 "$support/silhouette.py" "$tmp/$name.ppm" "$tmp/$name.png")
+  iou=$(python3 "$support/silhouette.py" "$tmp/$name.ppm" "$tmp/$name.png" "$mask")
   echo "$name: $iou"
-  check "$name: surf's silhouette and Surfcast's: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.98)"
+  check "$name: surf's picture and Surfcast's: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= $least)"
+}
+view() { # NAME STATEMENTS
+  against "$1" 0.98 0.1 "width=300; height=300; set_size;
+do_background=yes; background_red=255; background_green=255; background_blue=255;
+$2
+surface=(x-3)^2/4+(y-1)^2+z^2/9-4;
+draw_surface;"
 }
 view plain ""
 view rot_x "rot_x=0.5;"
@@ -61,28 +59,12 @@ view radius "radius=6;"
 # the two: at 500x500 (a line 2.7 pixels thick) IoU >= 0.8, measured 0.895-0.955 (0.80-0.90 at
 # 300x300); a view step the wrong way moves the curve off itself.
 curve() { # NAME STATEMENTS
-  local name=$1 statements=$2
-  for who in surf surfcast; do
-    local file format
-    if [ $who = surf ]; then file="$tmp/$name.ppm"; format=ppm; else file="$tmp/$name.png"; format=png; fi
-    cat >"$tmp/$name-$who.pic" <<SCRIPT
-clip=none;
+  against "$1" 0.8 0.5 "clip=none;
 width=500; height=500; set_size;
 curve_green=0; curve_blue=0; curve_width=1.5;
-$statements
+$2
 curve=1/2*x^3+x^2-y^2;
-draw_curve;
-color_file_format=$format;
-filename="$file";
-save_color_image;
-SCRIPT
-  done
-  (cd "$tmp" && surf-alggeo-nox "$name-surf.pic" >/dev/null 2>&1)
-  expect 0 "$tmp/$name.png" surf "$tmp/$name-surfcast.pic"
-  local iou
-  iou=$(python3 "$support/silhouette.py" "$tmp/$name.ppm" "$tmp/$name.png" 0.5)
-  echo "$name: $iou"
-  check "$name: surf's curve and Surfcast's: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.8)"
+draw_curve;"
 }
 curve curve ""
 curve curve_rot_z "rot_z=0.5;"
