@@ -305,7 +305,7 @@ private:
       m_size = {static_cast<int>(number("width", 450)), static_cast<int>(number("height", 450))};
       if (m_size.first < 1 || m_size.second < 1 || m_size.first > 16384 || m_size.second > 16384)
         fail("width and height must be 1 to 16384");
-      m_drawn = c == "draw_curve" ? curve() : SurfImage{scene(), m_size.first, m_size.second, "", "", 0};
+      m_drawn = c == "draw_curve" ? curve() : surfaceDrawing();
       m_drawn->line = m_t[m_pos - 1].line;
       return;
     }
@@ -390,6 +390,15 @@ private:
       a = m * a;
       b = m * b + t;
     }
+  }
+
+  // A surface's drawing: scene() at the size.
+  SurfImage surfaceDrawing() const {
+    SurfImage image;
+    image.scene = scene();
+    image.width = m_size.first;
+    image.height = m_size.second;
+    return image;
   }
 
   // A plane curve's drawing: `curve` in the plane of the screen, moved by the steps' plane part
