@@ -146,6 +146,7 @@ TEST(SurfScript, ErrorsNameTheLine) {
   EXPECT_EQ(lineOf("save_color_image;\n"), 1);                            // nothing drawn
   EXPECT_EQ(lineOf("a:\nif (1) goto a;\n"), 2);                           // runs forever
   EXPECT_EQ(lineOf("/* never closed\nsurface = x;\n"), 1);
+  EXPECT_EQ(lineOf("poly p = x;\nl:\np = p * p + 1;\nif (1) goto l;\n"), 3); // outgrows memory
   EXPECT_EQ(lineOf("clip = cylinder_xaxis;\nsurface = x;\ndraw_surface;\n"), 3);
 }
 

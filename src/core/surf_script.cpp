@@ -38,6 +38,8 @@ std::optional<double> constantNamed(const std::string& n) {
   return it == kConstants.end() ? std::nullopt : std::optional<double>(it->second);
 }
 
+constexpr std::size_t kLongestText = 1000000;
+
 class Interpreter {
 public:
   Interpreter(std::vector<Token> tokens, const std::string& origin) : m_t(std::move(tokens)), m_origin(origin) {
@@ -118,6 +120,8 @@ private:
   }
 
   void assign(const std::string& var, Value v) {
+    // A string or polynomial doubled in a loop outgrows memory in a few dozen steps.
+    if (v.text.size() > kLongestText) fail("'" + var + "' grows past a million characters");
     const auto type = m_types.find(var);
     if (type != m_types.end()) {
       const std::string& t = type->second;
