@@ -51,6 +51,12 @@ view order "origin_x=2; rot_z=0.6; first=rotate; second=translate;"
 view central "perspective=central; spec_z=30;"
 view wide "width=400; height=250;"
 view radius "radius=6;"
+# surf's own format, PPM (most of surf's scripts save it), written as surf writes it.
+sed 's|plain.png|plain-surfcast.ppm|; s|color_file_format=png|color_file_format=ppm|' "$tmp/plain-surfcast.pic" >"$tmp/ppm.pic"
+expect 0 "plain-surfcast.ppm" surf "$tmp/ppm.pic"
+check "a PPM like surf's" sh -c "head -c 2 '$tmp/plain-surfcast.ppm' | grep -q P6"
+iou=$(python3 "$support/silhouette.py" "$tmp/plain.ppm" "$tmp/plain-surfcast.ppm")
+check "the PPM's silhouette: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.98)"
 
 # A plane curve (draw_curve, Singular's plot() of a curve): the nodal cubic 1/2 x^3 + x^2 - y^2,
 # red, curve_width 1.5. surf draws it on black whatever the background (the silhouette's

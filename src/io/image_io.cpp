@@ -30,7 +30,8 @@ std::string outputExtension(const std::string& path) {
 
 std::string checkImageFormat(const std::string& path) {
   const std::string ext = outputExtension(path);
-  if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
+  if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg" &&
+      ext != ".ppm")
     throw IoError("output " + path + ": unknown image format '" + ext + "': use .png or .exr");
   return ext;
 }

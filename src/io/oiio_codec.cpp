@@ -15,13 +15,18 @@ std::string writeOiio(const std::string& path, const std::string& ext, const Ima
                       const std::vector<std::string>& channelNames) {
   auto out = OIIO::ImageOutput::create(path);
   if (!out) return "no image writer for '" + ext + "'";
-  OIIO::ImageSpec spec(image.width, image.height, image.channels,
+  // A format without alpha (PPM: surf's scripts save it) gets the colour alone, the pixels read
+  // with RGBA's stride.
+  const int channels = image.channels == 4 && !out->supports("alpha") ? 3 : image.channels;
+  OIIO::ImageSpec spec(image.width, image.height, channels,
                        isFloatFormat(ext) ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-  if (image.channels >= 4) spec.alpha_channel = 3;
-  if (static_cast<int>(channelNames.size()) == image.channels) spec.channelnames = channelNames;
+  if (channels >= 4) spec.alpha_channel = 3;
+  if (static_cast<int>(channelNames.size()) == channels) spec.channelnames = channelNames;
   spec.attribute("Software", "Surfcast");
   for (const auto& [key, value] : metadata) spec.attribute(key, value);
-  if (out->open(path, spec) && out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()) && out->close()) return {};
+  const OIIO::stride_t xstride = static_cast<OIIO::stride_t>(image.channels * sizeof(float));
+  if (out->open(path, spec) && out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data(), xstride) && out->close())
+    return {};
   const std::string why = out->geterror();
   return why.empty() ? "write failed" : why;
 }
