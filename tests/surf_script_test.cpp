@@ -147,6 +147,11 @@ TEST(SurfScript, ErrorsNameTheLine) {
   EXPECT_EQ(lineOf("a:\nif (1) goto a;\n"), 2);                           // runs forever
   EXPECT_EQ(lineOf("/* never closed\nsurface = x;\n"), 1);
   EXPECT_EQ(lineOf("poly p = x;\nl:\np = p * p + 1;\nif (1) goto l;\n"), 3); // outgrows memory
+  EXPECT_EQ(lineOf(("\ndouble d = " + std::string(100000, '(') + "1;\n").c_str()), 2); // the stack
+  EXPECT_EQ(lineOf(("\ndouble d = " + std::string(100000, '-') + "1;\n").c_str()), 2);
+  std::string calls = "\ndouble d = ";
+  for (int i = 0; i < 100000; ++i) calls += "sqrt(";
+  EXPECT_EQ(lineOf((calls + "1;\n").c_str()), 2);
   EXPECT_EQ(lineOf("clip = cylinder_xaxis;\nsurface = x;\ndraw_surface;\n"), 3);
 }
 

@@ -191,6 +191,11 @@ private:
     }
   }
   Value unary() {
+    if (++m_unary > 256) fail("more than 256 signs in a row");
+    struct Leave {
+      int& n;
+      ~Leave() { --n; }
+    } leave{m_unary};
     if (accept("-")) return arithmetic(numberValue(0.0), unary(), '-');
     if (accept("+")) return unary();
     if (accept("!")) return numberValue(!truth(unary()));
@@ -222,7 +227,10 @@ private:
   Value primary() {
     const Token& t = m_t[m_pos];
     if (accept("(")) {
+      // Deeper nesting than any script writes would overflow the stack of this descent.
+      if (++m_depth > 256) fail("parentheses nested more than 256 deep");
       const Value v = expression();
+      --m_depth;
       expect(")");
       return v;
     }
@@ -243,12 +251,14 @@ private:
 
   Value call(const std::string& f) {
     expect("(");
+    if (++m_depth > 256) fail("parentheses nested more than 256 deep");
     std::vector<Value> args;
     if (!accept(")")) {
       do args.push_back(expression());
       while (accept(","));
       expect(")");
     }
+    --m_depth;
     static const std::map<std::string, double (*)(double), std::less<>> kFunctions{
         {"sqrt", [](double v) { return std::sqrt(v); }},   {"sin", [](double v) { return std::sin(v); }},
         {"cos", [](double v) { return std::cos(v); }},     {"tan", [](double v) { return std::tan(v); }},
@@ -461,6 +471,8 @@ private:
   std::vector<Token> m_t;
   std::string m_origin;
   std::size_t m_pos = 0;
+  int m_depth = 0; // of parentheses, where primary() is
+  int m_unary = 0; // unary() calls open
   std::map<std::string, std::size_t> m_labels;
   std::map<std::string, std::string> m_types;
   std::map<std::string, Value> m_values;
