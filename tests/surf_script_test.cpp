@@ -153,6 +153,8 @@ TEST(SurfScript, ErrorsNameTheLine) {
   for (int i = 0; i < 100000; ++i) calls += "sqrt(";
   EXPECT_EQ(lineOf((calls + "1;\n").c_str()), 2);
   EXPECT_EQ(lineOf("clip = cylinder_xaxis;\nsurface = x;\ndraw_surface;\n"), 3);
+  EXPECT_EQ(lineOf("width = 1e300;\nsurface = x;\ndraw_surface;\n"), 3);
+  EXPECT_EQ(lineOf("string s = itostr(1e300);\n"), 1);
 }
 
 TEST(SurfScript, ADrawingNeverSavedGoesToTheGivenFile) {

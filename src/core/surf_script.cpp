@@ -40,6 +40,10 @@ std::optional<double> constantNamed(const std::string& n) {
 
 constexpr std::size_t kLongestText = 1000000;
 
+// A setting as an int, truncated, any double (1e300 or NaN from a script) held within int's
+// range: the checks after it refuse what is out of theirs.
+int whole(double v) { return std::isnan(v) ? -1 : static_cast<int>(std::clamp(std::trunc(v), -1e9, 1e9)); }
+
 class Interpreter {
 public:
   Interpreter(std::vector<Token> tokens, const std::string& origin) : m_t(std::move(tokens)), m_origin(origin) {
@@ -282,6 +286,7 @@ private:
     }
     if (f == "itostr") {
       numbers(1);
+      if (!(std::fabs(args[0].number) < 1e15)) fail("itostr takes a whole number below 1e15");
       return {Value::String, 0.0, std::to_string(static_cast<long long>(std::trunc(args[0].number)))};
     }
     if (f == "rotate") return rotated(args);
@@ -316,7 +321,7 @@ private:
   void command(const std::string& c) {
     if (c == "set_size" || c == "clear_screen" || c == "clear_pixmap") return;
     if (c == "draw_surface" || c == "draw_curve") {
-      m_size = {static_cast<int>(number("width", 450)), static_cast<int>(number("height", 450))};
+      m_size = {whole(number("width", 450)), whole(number("height", 450))};
       if (m_size.first < 1 || m_size.second < 1 || m_size.first > 16384 || m_size.second > 16384)
         fail("width and height must be 1 to 16384");
       m_drawn = c == "draw_curve" ? curve() : surfaceDrawing();
@@ -377,7 +382,7 @@ private:
     if (s.formula.empty()) fail("draw_surface without surface = POLYNOMIAL;");
     s.shading.background = glm::dvec4(number("background_red", 0), number("background_green", 0),
                                       number("background_blue", 0), 255.0) / 255.0;
-    const int clip = static_cast<int>(number("clip", 0));
+    const int clip = whole(number("clip", 0));
     if (clip >= 1 && clip <= 3) fail("surfcast surf clips by a ball, a cube or none, not a cylinder");
     s.clip.shape = clip == 4 ? ClipShape::Box : clip == 5 ? ClipShape::None : ClipShape::Sphere;
     s.clip.center = glm::dvec3(number("center_x", 0), number("center_y", 0), number("center_z", 0));
@@ -393,8 +398,7 @@ private:
   void inverseView(const glm::dmat3& r, glm::dmat3& a, glm::dvec3& b) const {
     const glm::dvec3 origin(number("origin_x", 0), number("origin_y", 0), number("origin_z", 0));
     const glm::dvec3 scale(number("scale_x", 1), number("scale_y", 1), number("scale_z", 1));
-    const int order[3] = {static_cast<int>(number("third", 2)), static_cast<int>(number("second", 1)),
-                          static_cast<int>(number("first", 0))};
+    const int order[3] = {whole(number("third", 2)), whole(number("second", 1)), whole(number("first", 0))};
     for (int step : order) { // x -> step^-1 (current): the later steps' inverses first
       glm::dmat3 m(1.0);
       glm::dvec3 t(0.0);
@@ -448,7 +452,7 @@ private:
     const double specZ = number("spec_z", 25);
     c.target = glm::dvec3(0.0);
     c.up = glm::dvec3(0.0, 1.0, 0.0);
-    if (static_cast<int>(number("perspective", 0)) == 1) {
+    if (whole(number("perspective", 0)) == 1) {
       if (!(specZ > 0)) fail("spec_z must be above 0");
       c.projection = Projection::Perspective;
       c.eye = glm::dvec3(0.0, 0.0, specZ);
