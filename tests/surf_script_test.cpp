@@ -145,6 +145,7 @@ TEST(SurfScript, ErrorsNameTheLine) {
   EXPECT_EQ(lineOf("double d = foo(2);\n"), 1);                           // no such function
   EXPECT_EQ(lineOf("save_color_image;\n"), 1);                            // nothing drawn
   EXPECT_EQ(lineOf("a:\nif (1) goto a;\n"), 2);                           // runs forever
+  EXPECT_EQ(lineOf("surface = x;\nfilename = \"a.png\";\na:\ndraw_surface;\nsave_color_image;\nif (1) goto a;\n"), 4);
   EXPECT_EQ(lineOf("/* never closed\nsurface = x;\n"), 1);
   EXPECT_EQ(lineOf("poly p = x;\nl:\np = p * p + 1;\nif (1) goto l;\n"), 3); // outgrows memory
   EXPECT_EQ(lineOf(("\ndouble d = " + std::string(100000, '(') + "1;\n").c_str()), 2); // the stack

@@ -39,6 +39,10 @@ std::optional<double> constantNamed(const std::string& n) {
 }
 
 constexpr std::size_t kLongestText = 1000000;
+// What a script may do, so that a loop without an end stops with an error, soon: statements
+// run (an animation of 100 frames runs a few thousand), and pictures drawn.
+constexpr long long kMostStatements = 200000;
+constexpr int kMostDrawings = 10000;
 
 // A setting as an int, truncated, any double (1e300 or NaN from a script) held within int's
 // range: the checks after it refuse what is out of theirs.
@@ -55,7 +59,7 @@ public:
   std::vector<SurfImage> run(const std::string& unsavedFile) {
     long long executed = 0;
     while (m_t[m_pos].kind != Token::End) {
-      if (++executed > 1000000) fail("the script runs more than a million statements (a goto loop?)");
+      if (++executed > kMostStatements) fail("the script runs more than 200000 statements (a goto loop?)");
       statement();
     }
     // A script that draws and saves nothing (surf showed it in its window): its last picture.
@@ -321,6 +325,7 @@ private:
   void command(const std::string& c) {
     if (c == "set_size" || c == "clear_screen" || c == "clear_pixmap") return;
     if (c == "draw_surface" || c == "draw_curve") {
+      if (++m_drawings > kMostDrawings) fail("the script draws more than 10000 pictures (a goto loop?)");
       m_size = {whole(number("width", 450)), whole(number("height", 450))};
       if (m_size.first < 1 || m_size.second < 1 || m_size.first > 16384 || m_size.second > 16384)
         fail("width and height must be 1 to 16384");
@@ -476,6 +481,7 @@ private:
   std::string m_origin;
   std::size_t m_pos = 0;
   int m_depth = 0; // of parentheses, where primary() is
+  int m_drawings = 0;
   int m_unary = 0; // unary() calls open
   std::map<std::string, std::size_t> m_labels;
   std::map<std::string, std::string> m_types;
