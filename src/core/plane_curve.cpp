@@ -1,8 +1,10 @@
 #include "core/plane_curve.h"
 
 #include "core/expr/expand.h"
+#include "core/expr/polynomial.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -19,12 +21,26 @@ struct Curve {
   int degree = 0;
 };
 
-// x^n by repeated multiplication (n + 1 roundings at most, in the evaluation's budget).
-double power(double x, int n) {
-  double p = 1.0;
-  for (int k = 0; k < n; ++k) p *= x;
-  return p;
-}
+// x^0 .. x^d, each by repeated multiplication (x^n rounds n + 1 times at most, in the evaluation's
+// budget), once per point rather than once per term.
+struct Powers {
+  std::array<double, expr::kMaxDegree + 1> p{};
+  Powers(double x, int d) {
+    p[0] = 1.0;
+    for (int k = 1; k <= d; ++k) p[static_cast<std::size_t>(k)] = p[static_cast<std::size_t>(k - 1)] * x;
+  }
+  double operator[](int n) const { return p[static_cast<std::size_t>(n)]; }
+};
+
+// A sum of terms a m with its magnitude Σ|a m| and the coefficients' own errors Σ e |m|.
+struct Sum {
+  double v = 0.0, magnitude = 0.0, own = 0.0;
+  void add(const Term& t, double m) {
+    v += t.a * m;
+    magnitude += std::fabs(t.a * m);
+    own += t.e * std::fabs(m);
+  }
+};
 
 // f(x, y) and a bound on its computed value's error: each term's product rounds at most
 // (degree + 2) times, the sum over the terms once per term; 1e-12 relative covers the
@@ -33,15 +49,11 @@ struct Value {
   double v = 0.0, error = 0.0;
 };
 Value evaluate(const Curve& f, double x, double y) {
-  double v = 0.0, magnitude = 0.0, own = 0.0;
-  for (const Term& t : f.terms) {
-    const double m = power(x, t.i) * power(y, t.j);
-    v += t.a * m;
-    magnitude += std::fabs(t.a * m);
-    own += t.e * std::fabs(m);
-  }
+  const Powers xs(x, f.degree), ys(y, f.degree);
+  Sum sum;
+  for (const Term& t : f.terms) sum.add(t, xs[t.i] * ys[t.j]);
   const double unit = 0x1p-53 * (f.degree + 2.0 + static_cast<double>(f.terms.size()));
-  return {v, (unit * magnitude + own) * (1.0 + 1e-12)};
+  return {sum.v, (unit * sum.magnitude + sum.own) * (1.0 + 1e-12)};
 }
 
 // The bound on |f(p) − f(c)| over the square of half side r about c, by Taylor's theorem:
@@ -50,28 +62,20 @@ Value evaluate(const Curve& f, double x, double y) {
 // |x| <= |c_x| + r, |y| <= |c_y| + r term by term. (A first-order bound over the box alone was
 // weak where the expanded coefficients cancel, as they do for a curve moved off the origin.)
 double change(const Curve& f, double cx, double cy, double r) {
-  const double mx = std::fabs(cx) + r, my = std::fabs(cy) + r;
-  double gx = 0.0, gy = 0.0, magnitude = 0.0, own = 0.0, h = 0.0;
+  const Powers xs(cx, f.degree), ys(cy, f.degree);
+  const Powers mx(std::fabs(cx) + r, f.degree), my(std::fabs(cy) + r, f.degree);
+  Sum gx, gy;
+  double h = 0.0;
   for (const Term& t : f.terms) {
     const double a = std::fabs(t.a) + t.e;
-    if (t.i > 0) {
-      const double m = t.i * power(cx, t.i - 1) * power(cy, t.j);
-      gx += t.a * m;
-      magnitude += std::fabs(t.a * m);
-      own += t.e * std::fabs(m);
-    }
-    if (t.j > 0) {
-      const double m = t.j * power(cx, t.i) * power(cy, t.j - 1);
-      gy += t.a * m;
-      magnitude += std::fabs(t.a * m);
-      own += t.e * std::fabs(m);
-    }
-    if (t.i > 1) h += a * t.i * (t.i - 1) * power(mx, t.i - 2) * power(my, t.j);
-    if (t.i > 0 && t.j > 0) h += 2.0 * a * t.i * t.j * power(mx, t.i - 1) * power(my, t.j - 1);
-    if (t.j > 1) h += a * t.j * (t.j - 1) * power(mx, t.i) * power(my, t.j - 2);
+    if (t.i > 0) gx.add(t, t.i * xs[t.i - 1] * ys[t.j]);
+    if (t.j > 0) gy.add(t, t.j * xs[t.i] * ys[t.j - 1]);
+    if (t.i > 1) h += a * t.i * (t.i - 1) * mx[t.i - 2] * my[t.j];
+    if (t.i > 0 && t.j > 0) h += 2.0 * a * t.i * t.j * mx[t.i - 1] * my[t.j - 1];
+    if (t.j > 1) h += a * t.j * (t.j - 1) * mx[t.i] * my[t.j - 2];
   }
   const double unit = 0x1p-53 * (f.degree + 3.0 + static_cast<double>(f.terms.size()));
-  const double gradient = std::fabs(gx) + std::fabs(gy) + unit * magnitude + own;
+  const double gradient = std::fabs(gx.v) + std::fabs(gy.v) + unit * (gx.magnitude + gy.magnitude) + gx.own + gy.own;
   return (gradient * r + 0.5 * h * r * r) * (1.0 + 1e-12);
 }
 

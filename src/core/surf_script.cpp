@@ -133,7 +133,7 @@ private:
     const auto type = m_types.find(var);
     if (type != m_types.end()) {
       const std::string& t = type->second;
-      if (t == "poly" && v.kind == Value::Number) v = {Value::Poly, 0.0, numberText(v.number)};
+      if (t == "poly" && v.kind == Value::Number) v = {Value::Poly, 0.0, termText(v.number)};
       if ((t == "int" || t == "double") && v.kind != Value::Number) fail("'" + var + "' is a number");
       if (t == "poly" && v.kind != Value::Poly) fail("'" + var + "' is a polynomial");
       if (t == "string" && v.kind != Value::String) fail("'" + var + "' is a string");
@@ -142,12 +142,7 @@ private:
     m_values[var] = v;
   }
 
-  // Numbers print exactly (17 digits), in parentheses where negative.
-  static std::string numberText(double v) {
-    const std::string s = exactDecimal(v);
-    return v < 0 ? "(" + s + ")" : s;
-  }
-  static std::string polyText(const Value& v) { return v.kind == Value::Poly ? "(" + v.text + ")" : numberText(v.number); }
+  static std::string polyText(const Value& v) { return v.kind == Value::Poly ? "(" + v.text + ")" : termText(v.number); }
 
   Value expression() { return orExpr(); }
   Value orExpr() {
@@ -180,24 +175,18 @@ private:
       }
     return a;
   }
-  Value additive() {
-    Value a = multiplicative();
+  // A left-associative level: next (op next)..., op `first` or `second` (one character each).
+  Value leftAssociative(Value (Interpreter::*next)(), const char* first, const char* second) {
+    Value a = (this->*next)();
     for (;;) {
-      const bool plus = accept("+");
-      if (!plus && !accept("-")) return a;
-      const Value b = multiplicative();
-      a = arithmetic(a, b, plus ? '+' : '-');
+      const bool isFirst = accept(first);
+      if (!isFirst && !accept(second)) return a;
+      const Value b = (this->*next)();
+      a = arithmetic(a, b, isFirst ? first[0] : second[0]);
     }
   }
-  Value multiplicative() {
-    Value a = unary();
-    for (;;) {
-      const bool times = accept("*");
-      if (!times && !accept("/")) return a;
-      const Value b = unary();
-      a = arithmetic(a, b, times ? '*' : '/');
-    }
-  }
+  Value additive() { return leftAssociative(&Interpreter::multiplicative, "+", "-"); }
+  Value multiplicative() { return leftAssociative(&Interpreter::unary, "*", "/"); }
   Value unary() {
     if (++m_unary > 256) fail("more than 256 signs in a row");
     struct Leave {
@@ -306,7 +295,7 @@ private:
     const std::string& axis = args[2].text;
     const int a = axis == "xAxis" ? 0 : axis == "yAxis" ? 1 : axis == "zAxis" ? 2 : -1;
     if (a < 0) fail("rotate's axis is xAxis, yAxis or zAxis, not '" + axis + "'");
-    if (args[0].kind == Value::Number) return {Value::Poly, 0.0, numberText(args[0].number)};
+    if (args[0].kind == Value::Number) return {Value::Poly, 0.0, termText(args[0].number)};
     return {Value::Poly, 0.0, substitutedAffine(args[0].text, glm::transpose(surfRotation(a, args[1].number)), glm::dvec3(0.0))};
   }
 
@@ -385,8 +374,7 @@ private:
       }
     }
     if (s.formula.empty()) fail("draw_surface without surface = POLYNOMIAL;");
-    s.shading.background = glm::dvec4(number("background_red", 0), number("background_green", 0),
-                                      number("background_blue", 0), 255.0) / 255.0;
+    s.shading.background = background();
     const int clip = whole(number("clip", 0));
     if (clip >= 1 && clip <= 3) fail("surfcast surf clips by a ball, a cube or none, not a cylinder");
     s.clip.shape = clip == 4 ? ClipShape::Box : clip == 5 ? ClipShape::None : ClipShape::Sphere;
@@ -413,6 +401,12 @@ private:
       a = m * a;
       b = m * b + t;
     }
+  }
+
+  // background_red.. (black by default), opaque.
+  glm::dvec4 background() const {
+    return glm::dvec4(number("background_red", 0), number("background_green", 0), number("background_blue", 0),
+                      255.0) / 255.0;
   }
 
   // A surface's drawing: scene() at the size.
@@ -443,8 +437,7 @@ private:
     if (!(image.curveWidth > 0 && image.curveWidth <= 100)) fail("curve_width must be above 0 and at most 100");
     image.scene.name = "surf";
     image.scene.source = m_origin;
-    image.scene.shading.background = glm::dvec4(number("background_red", 0), number("background_green", 0),
-                                                 number("background_blue", 0), 255.0) / 255.0;
+    image.scene.shading.background = background();
     return image;
   }
 

@@ -7,15 +7,11 @@
 #include <cstdlib>
 
 namespace sc {
-namespace {
 
-// A number as formula text, in parentheses where negative.
 std::string termText(double v) {
   const std::string s = exactDecimal(v);
   return v < 0 ? "(" + s + ")" : s;
 }
-
-} // namespace
 
 // Tokens of the script: numbers, "strings", names, punctuation (two-character operators as
 // one); // and /* */ comments skipped.

@@ -25,6 +25,10 @@ struct Token {
 // comment that does not end well.
 std::vector<Token> tokenize(std::string_view text, const std::string& origin);
 
+// A number as formula text that reads back to the same double (17 digits), in parentheses where
+// negative, so that it can stand as a term anywhere.
+std::string termText(double v);
+
 // The rotation by `angle` about axis a (0 x, 1 y, 2 z), right-handed.
 glm::dmat3 surfRotation(int a, double angle);
 
