@@ -41,10 +41,10 @@ expect 2 "see surfcast --help" render --no-such-flag
 expect 2 "see surfcast --help" frobnicate
 printf 'formula = "x^2+y^2+z^2-1"\ncolour = 3\n' >"$tmp/bad.toml"
 expect 2 "bad.toml:2: unknown key 'colour'" render --scene "$tmp/bad.toml" -o "$tmp/bad.png"
-# Several surfaces and opacity: 0 or more than 8 surfaces, an opacity outside 0..1, --layers 0
+# Several surfaces and opacity: 0 or more than 9 surfaces, an opacity outside 0..1, --layers 0
 # and a mismatched --opacity count, each one line and exit 2.
 f=(--formula "x^2+y^2+z^2-1")
-expect 2 "9 --formula options: a scene holds at most 8 surfaces" render "${f[@]}" "${f[@]}" "${f[@]}" "${f[@]}" \
+expect 2 "10 --formula options: a scene holds at most 9 surfaces" render "${f[@]}" "${f[@]}" "${f[@]}" "${f[@]}" "${f[@]}" \
   "${f[@]}" "${f[@]}" "${f[@]}" "${f[@]}" "${f[@]}" -o "$tmp/bad.png"
 expect 2 "--opacity 1.5: must be in 0..1" render "${f[@]}" --opacity 1.5 -o "$tmp/bad.png"
 expect 2 "--opacity -0.25: must be in 0..1" render "${f[@]}" --opacity -0.25 -o "$tmp/bad.png"

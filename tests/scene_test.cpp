@@ -158,9 +158,9 @@ visible = false
 
 TEST(Scene, SurfaceTableErrorsNameFileAndLine) {
   EXPECT_NE(errorOf("surface = []\n").find("test.toml:1: surface must be an array of tables"), std::string::npos);
-  std::string nine;
-  for (int i = 0; i < 9; ++i) nine += "[[surface]]\nformula = \"x\"\n";
-  EXPECT_NE(errorOf(nine).find("test.toml:17: at most 8 [[surface]] tables"), std::string::npos);
+  std::string ten;
+  for (int i = 0; i < 10; ++i) ten += "[[surface]]\nformula = \"x\"\n";
+  EXPECT_NE(errorOf(ten).find("test.toml:19: at most 9 [[surface]] tables"), std::string::npos);
   EXPECT_NE(errorOf("[[surface]]\nformula = \"x\"\nopacity = 1.5\n").find("test.toml:3: opacity must be in 0..1"),
             std::string::npos);
   EXPECT_NE(errorOf("formula = \"x\"\n[[surface]]\nformula = \"y\"\n").find("test.toml:1: 'formula' belongs in the"),

@@ -94,7 +94,7 @@ TEST_F(ViewerActions, SurfacesAreAddedEditedHiddenAndRemoved) {
   for (int i = 1; i < kMaxSurfaces; ++i) addSurface(s);
   EXPECT_EQ(s.scene.surfaceCount(), kMaxSurfaces);
   addSurface(s);
-  EXPECT_TRUE(contains(s.message, "at most 8 surfaces")) << s.message;
+  EXPECT_TRUE(contains(s.message, "at most 9 surfaces")) << s.message;
   EXPECT_EQ(s.scene.surfaceCount(), kMaxSurfaces);
   // The view's request composites what the scene shows.
   const RenderRequest req = viewRequest(s, 64, 48, 1);

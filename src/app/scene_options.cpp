@@ -149,7 +149,7 @@ void applyClip(const std::string& spec, Scene& s) {
 void SceneOptions::addTo(CLI::App& cmd) {
   cmd.add_option("surface", target, "Gallery surface name (surfcast list), scene file (.toml) or SURFER file (.jsurf)");
   formulaOption = cmd.add_option("--formula", formulas,
-                                 "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"; repeat for more surfaces (up to 8)")
+                                 "Formula in x, y, z, e.g. \"x^2+y^2+z^2-1\"; repeat for more surfaces (up to 9)")
                       ->expected(1)
                       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd.add_option("--opacity", opacities, "Surface opacity 0..1: once for all surfaces, or once per surface")

@@ -34,8 +34,9 @@ struct SceneSurface {
   expr::ParameterMap parameterValues() const;
 };
 
-// The most surfaces a scene holds (scene files' [[surface]] tables, --formula repeated).
-inline constexpr int kMaxSurfaces = 8;
+// The most surfaces a scene holds (scene files' [[surface]] tables, --formula repeated): nine, as
+// surf draws (surface .. surface9).
+inline constexpr int kMaxSurfaces = 9;
 
 struct Scene {
   std::string name;  // command-line name, e.g. barth-sextic

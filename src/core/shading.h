@@ -27,8 +27,8 @@ struct Light {
 };
 
 // The most lights a scene may have: the shaders' light arrays (MAX_LIGHTS, passed to
-// lib/shading.glsl as a define) and the scene files' [[light]] limit; SURFER has 8 too.
-inline constexpr int kMaxLights = 8;
+// lib/shading.glsl as a define) and the scene files' [[light]] limit: nine, as surf has (SURFER 8).
+inline constexpr int kMaxLights = 9;
 
 struct ShadingModel {
   Material front{{0.95, 0.62, 0.18}};

@@ -1,5 +1,7 @@
 #include "render/render_types.h"
 
+#include "core/scene.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -56,7 +58,8 @@ Image downsampleBox(const Image& big, int s) {
 
 void checkRenderRequest(const RenderRequest& r) {
   if (!r.formula) throw std::invalid_argument("no formula to render");
-  if (r.surfaces.size() > 8) throw std::invalid_argument("at most 8 surfaces in a scene");
+  if (r.surfaces.size() > static_cast<std::size_t>(kMaxSurfaces))
+    throw std::invalid_argument("at most " + std::to_string(kMaxSurfaces) + " surfaces in a scene");
   for (const RenderSurface& s : r.surfaces) {
     if (!s.formula) throw std::invalid_argument("a surface without a formula");
     if (!(s.opacity >= 0.0 && s.opacity <= 1.0)) throw std::invalid_argument("opacity must be in 0..1");

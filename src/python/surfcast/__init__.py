@@ -204,7 +204,7 @@ class Scene:
 
     @property
     def lights(self):
-        """The lights, a list of Light (a copy: assign a new list to change them; at most 8)."""
+        """The lights, a list of Light (a copy: assign a new list to change them; at most 9)."""
         return self._s.lights
 
     @lights.setter
