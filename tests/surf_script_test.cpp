@@ -4,6 +4,7 @@
 #include "core/expr/polynomial.h"
 #include "core/plane_curve.h"
 #include "core/surf_script.h"
+#include "core/surf_tokens.h"
 
 #include <gtest/gtest.h>
 
@@ -96,6 +97,51 @@ TEST(SurfScript, DeclarationsArithmeticRotateAndGotoRun) {
   EXPECT_NEAR(displayed(s, 1.0, 2.0, 2.0), 0.0, 1e-12);
 }
 
+// diff(p, x | y | z), as cubic_co.pic uses it: the partials of a product and a power, checked
+// at points against the closed forms; a constant's derivative is 0; Euler's identity for a
+// homogeneous cubic (3u = x u_x + y u_y + z u_z) holds exactly on integers.
+TEST(SurfScript, DiffGivesThePartialDerivatives) {
+  const char* script = R"(
+    poly p = (x - 2*y)^3 * (z + 1) + 1/2*x*y*z;
+    surface = diff(p, x);
+    surface2 = diff(p, z);
+    poly u = x^3 + 2*x*y*z - 5*y^2*z;
+    surface3 = 3*u - x*diff(u,x) - y*diff(u,y) - z*diff(u,z) + x - 1;
+    surface4 = diff(diff(p, y), y) + diff(7, x) + diff(z^2, x) + x;
+    draw_surface;
+  )";
+  const std::vector<SurfImage> images = runSurfScript(script, "diff.pic", "diff.png");
+  ASSERT_EQ(images.size(), 1u);
+  const Scene& s = images[0].scene;
+  ASSERT_EQ(s.moreSurfaces.size(), 3u);
+  const auto at = [](const std::string& f, double x, double y, double z) {
+    return expr::evaluateTree(expr::compileFormula(f, {}).folded, x, y, z);
+  };
+  for (const auto& q : {glm::dvec3(1, 2, 3), glm::dvec3(-0.5, 0.25, 2), glm::dvec3(3, -1, -2)}) {
+    const double x = q.x, y = q.y, z = q.z, a = x - 2 * y;
+    EXPECT_NEAR(at(s.formula, x, y, z), 3 * a * a * (z + 1) + 0.5 * y * z, 1e-12 * (1 + std::fabs(a * a * z)));
+    EXPECT_NEAR(at(s.moreSurfaces[0].formula, x, y, z), a * a * a + 0.5 * x * y, 1e-12 * (1 + std::fabs(a * a * a)));
+    EXPECT_EQ(at(s.moreSurfaces[1].formula, x, y, z), x - 1);
+    EXPECT_NEAR(at(s.moreSurfaces[2].formula, x, y, z), 24 * a * (z + 1) + x, 1e-12 * (1 + std::fabs(a * z)));
+  }
+}
+
+// A polynomial built up from others is rendered expanded where that is far shorter
+// (compactText): the same values, and short texts stay as written.
+TEST(SurfScript, ALongPolynomialIsRenderedExpanded) {
+  std::string script = "poly p = x - y + 1;\npoly q = p;\nint i = 0;\nl:\nq = q*p - q*p + q + z;\ni = i + 1;\n"
+                       "if (i < 7) goto l;\nsurface = q*q - 2;\ndraw_surface;\n";
+  const Scene s = runSurfScript(script, "long.pic", "long.png").at(0).scene;
+  EXPECT_LT(s.formula.size(), 400u) << s.formula.substr(0, 200);
+  // q = p + 7 z after the loop (a text of 4^7 copies of p): the surface is (x - y + 1 + 7 z)^2 - 2.
+  for (const auto& q : {glm::dvec3(1, 2, 3), glm::dvec3(-0.5, 0.25, 2)}) {
+    const double v = q.x - q.y + 1 + 7 * q.z;
+    EXPECT_NEAR(displayed(s, q.x, q.y, q.z), v * v - 2, 1e-12 * v * v);
+  }
+  const std::string shortText = "(x-y)*(x+y)";
+  EXPECT_EQ(compactText(shortText), shortText);
+}
+
 TEST(SurfScript, ViewCentralPerspectiveScaleOriginAndOrder) {
   const char* script = R"(
     width = 200; height = 400;
@@ -156,6 +202,7 @@ TEST(SurfScript, ErrorsNameTheLine) {
   EXPECT_EQ(lineOf("clip = cylinder_xaxis;\nsurface = x;\ndraw_surface;\n"), 3);
   EXPECT_EQ(lineOf("width = 1e300;\nsurface = x;\ndraw_surface;\n"), 3);
   EXPECT_EQ(lineOf("string s = itostr(1e300);\n"), 1);
+  EXPECT_EQ(lineOf("\npoly p = diff(x^2, w);\n"), 2); // not a variable
 }
 
 TEST(SurfScript, ADrawingNeverSavedGoesToTheGivenFile) {

@@ -283,8 +283,9 @@ private:
       return {Value::String, 0.0, std::to_string(static_cast<long long>(std::trunc(args[0].number)))};
     }
     if (f == "rotate") return rotated(args);
+    if (f == "diff") return derivative(args);
     fail("'" + f + "' is not a function surfcast knows (surf's: sqrt sin cos tan arcsin arccos arctan exp log pow "
-         "itostr rotate)");
+         "itostr rotate diff)");
   }
 
   // rotate(p, angle, axis): p rotated by the angle about the axis, p(R^-1 x).
@@ -297,6 +298,19 @@ private:
     if (a < 0) fail("rotate's axis is xAxis, yAxis or zAxis, not '" + axis + "'");
     if (args[0].kind == Value::Number) return {Value::Poly, 0.0, termText(args[0].number)};
     return {Value::Poly, 0.0, substitutedAffine(args[0].text, glm::transpose(surfRotation(a, args[1].number)), glm::dvec3(0.0))};
+  }
+
+  // diff(p, x | y | z): the partial derivative, expanded (surf_tokens.h).
+  Value derivative(const std::vector<Value>& args) {
+    if (args.size() != 2 || (args[0].kind != Value::Poly && args[0].kind != Value::Number) ||
+        args[1].kind != Value::Poly || (args[1].text != "x" && args[1].text != "y" && args[1].text != "z"))
+      fail("diff takes a polynomial and x, y or z");
+    if (args[0].kind == Value::Number) return {Value::Poly, 0.0, "0"};
+    try {
+      return {Value::Poly, 0.0, derivativeText(args[0].text, args[1].text[0] - 'x')};
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
   }
 
 private:
@@ -315,7 +329,7 @@ private:
     if (c == "set_size" || c == "clear_screen" || c == "clear_pixmap") return;
     if (c == "draw_surface" || c == "draw_curve") {
       if (++m_drawings > kMostDrawings) fail("the script draws more than 10000 pictures (a goto loop?)");
-      m_size = {whole(number("width", 450)), whole(number("height", 450))};
+      m_size = {whole(number("width", 200)), whole(number("height", 200))};
       if (m_size.first < 1 || m_size.second < 1 || m_size.first > 16384 || m_size.second > 16384)
         fail("width and height must be 1 to 16384");
       m_drawn = c == "draw_curve" ? curve() : surfaceDrawing();
@@ -358,7 +372,7 @@ private:
       const auto it = m_values.find(key);
       if (it == m_values.end() || it->second.kind != Value::Poly) continue;
       SceneSurface surface;
-      surface.formula = substitutedAffine(it->second.text, a, b);
+      surface.formula = substitutedAffine(compactText(it->second.text), a, b);
       const std::string in = i == 1 ? "inside" : "inside" + std::to_string(i);
       surface.front.color = glm::dvec3(number(key + "_red", 123), number(key + "_green", 104), number(key + "_blue", 238)) / 255.0;
       surface.back.color = glm::dvec3(number(in + "_red", 230), number(in + "_green", 180), number(in + "_blue", 30)) / 255.0;
@@ -480,7 +494,7 @@ private:
   std::map<std::string, std::string> m_types;
   std::map<std::string, Value> m_values;
   std::optional<SurfImage> m_drawn; // the last drawing, its file not yet named
-  std::pair<int, int> m_size{450, 450};
+  std::pair<int, int> m_size{200, 200};
   std::vector<SurfImage> m_images;
 };
 

@@ -4,8 +4,8 @@
 //
 // What runs: `int double poly polyxyz string` declarations and assignments; numbers, strings and
 // polynomials in x, y, z with + - * / ^ (a polynomial divided by a number only), comparisons,
-// && || !; sqrt sin cos tan arcsin arccos arctan exp log pow on numbers, itostr, and
-// rotate(p, angle, xAxis | yAxis | zAxis); `label:` and `if (condition) goto label;`; the
+// && || !; sqrt sin cos tan arcsin arccos arctan exp log pow on numbers, itostr,
+// rotate(p, angle, xAxis | yAxis | zAxis) and diff(p, x | y | z); `label:` and `if (condition) goto label;`; the
 // commands set_size, clear_screen, clear_pixmap, draw_surface, draw_curve (a plane curve in x and
 // y: core/plane_curve.h) and save_color_image; surf's globals for the
 // size, the view (rot_*, scale_*, origin_*, first/second/third, perspective, spec_z), the
@@ -45,7 +45,7 @@ private:
 // holds only its background and source).
 struct SurfImage {
   Scene scene;
-  int width = 450, height = 450;
+  int width = 200, height = 200; // surf's default size
   std::string filename;
   std::string format; // color_file_format: "jpg", "ppm", "png", ...; the file is written as its name says
   int line = 0;       // of the save_color_image (of the draw, for an unsaved drawing)

@@ -1,10 +1,14 @@
 #include "core/surf_tokens.h"
 
+#include "core/expr/expand.h"
+#include "core/expr/parser.h"
 #include "core/number_text.h"
 
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <stdexcept>
 
 namespace sc {
 
@@ -108,6 +112,64 @@ std::string substitutedAffine(const std::string& f, const glm::dmat3& a, const g
     ++i;
   }
   return out;
+}
+
+namespace {
+
+// f's monomials (core/expr/expand.h), in key order so that the same f always gives the same text.
+std::map<std::uint32_t, expr::Monomial> monomials(const std::string& f, const char* what) {
+  expr::ExpansionResult expansion;
+  try {
+    expansion = expr::expandDegree(expr::parse(f), expr::kBatchExpansionBudget);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string(what) + ": " + e.what());
+  }
+  if (!expansion.complete) throw std::invalid_argument(std::string(what) + ": the polynomial is too large to expand");
+  return {expansion.terms.begin(), expansion.terms.end()};
+}
+
+// c x^i y^j z^k summed as formula text; "0" for none.
+void appendMonomial(std::string& out, double c, const int e[3]) {
+  out += (out.empty() ? "" : "+") + termText(c);
+  for (int k = 0; k < 3; ++k)
+    if (e[k] > 0) out += "*" + std::string(1, "xyz"[k]) + (e[k] > 1 ? "^" + std::to_string(e[k]) : "");
+}
+
+void exponents(std::uint32_t key, int e[3]) {
+  e[0] = static_cast<int>(key & 1023u);
+  e[1] = static_cast<int>(key >> 10 & 1023u);
+  e[2] = static_cast<int>(key >> 20 & 1023u);
+}
+
+} // namespace
+
+// ∂f/∂v term by term over f's expansion: c x^i y^j z^k -> c e x^.. (e the exponent of v, one less).
+std::string derivativeText(const std::string& f, int variable) {
+  std::string out;
+  for (const auto& [key, term] : monomials(f, "diff")) {
+    int e[3];
+    exponents(key, e);
+    if (e[variable] == 0 || term.coefficient == 0.0) continue;
+    const double c = term.coefficient * e[variable];
+    --e[variable];
+    appendMonomial(out, c, e);
+  }
+  return out.empty() ? "0" : out;
+}
+
+std::string compactText(const std::string& f) {
+  if (f.size() < kCompactFrom) return f;
+  std::string out;
+  try {
+    for (const auto& [key, term] : monomials(f, "expand")) {
+      int e[3];
+      exponents(key, e);
+      appendMonomial(out, term.coefficient, e);
+    }
+  } catch (const std::invalid_argument&) {
+    return f; // as written, where it cannot be expanded
+  }
+  return out.empty() || 4 * out.size() > f.size() ? f : out;
 }
 
 } // namespace sc

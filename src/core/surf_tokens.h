@@ -35,4 +35,20 @@ glm::dmat3 surfRotation(int a, double angle);
 // f(A x + b) as formula text: the names x, y, z of f replaced at once by A's rows.
 std::string substitutedAffine(const std::string& f, const glm::dmat3& a, const glm::dvec3& b);
 
+// surf's diff(f, x | y | z): ∂f/∂(variable 0, 1, 2) as formula text, a sum of monomials (f
+// expanded as core/expr/expand.h does: in double, exact for the integer coefficients of most
+// scripts, each other one within an ulp of its coefficient's magnitude). "0" where f does
+// not depend on the variable. Throws std::invalid_argument where f is not a polynomial in
+// x, y, z or its expansion is over the batch budget.
+std::string derivativeText(const std::string& f, int variable);
+
+// f expanded into monomials (as derivativeText) where that text is under a quarter of f's, else
+// f. Why: a script's polynomial built from others (cubic_co.pic's degree-9 covariant, 274,000
+// characters written out, 220 monomials) runs as written on every ray's normal; expanded, its
+// picture takes a second instead of 40. The expansion drops only coefficients that cancel to
+// within kCancelTolerance of their magnitude, below what the written form's own rounding
+// decides. Texts under kCompactFrom characters are kept as written.
+inline constexpr std::size_t kCompactFrom = 20000;
+std::string compactText(const std::string& f);
+
 } // namespace sc
