@@ -176,7 +176,8 @@ void main() {
     }
     vec3 gradient = gradientAt(nearest, p, q, u, v, hit);
     float opacity = uOpacity[nearest];
-    color += (1.0 - alpha) * opacity * shadeHitWith(gradient, toEye, uFronts[nearest], uBacks[nearest]);
+    color += (1.0 - alpha) * opacity * shadeHitWith(gradient, toEye, position, dot(position - uEye, uForward),
+                                                         uFronts[nearest], uBacks[nearest]);
     alpha += (1.0 - alpha) * opacity;
 #if SURFACE_BUFFERS
     if (k == 0) {

@@ -78,10 +78,11 @@ void main() {
     depth = dot(position - uEye, uForward);
     toEye = -uForward;
   }
+  float axial = dot(position - uEye, uForward);
 #if NEAREST
-  outColor = vec4(shadeHitWith(gradient, toEye, uFronts[surface], uBacks[surface]), 1.0);
+  outColor = vec4(shadeHitWith(gradient, toEye, position, axial, uFronts[surface], uBacks[surface]), 1.0);
 #else
-  outColor = vec4(shadeHit(gradient, toEye), 1.0);
+  outColor = vec4(shadeHit(gradient, toEye, position, axial), 1.0);
 #endif
 #if SURFACE_BUFFERS
   bool back;

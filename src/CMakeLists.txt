@@ -25,6 +25,7 @@ add_library(surfcast_core STATIC
   core/scene_parameters.cpp
   core/image_compare.cpp
   core/jsurf.cpp
+  core/surf_look.cpp
   core/surf_script.cpp
   core/surf_tokens.cpp
   core/plane_curve.cpp

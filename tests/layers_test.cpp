@@ -314,7 +314,7 @@ TEST(Layers, TwoIdenticalTranslucentSurfacesBlendInClosedForm) {
   const RenderRequest two = layeredRequest({sphere.get(), sphere.get()}, a, camera, clip, size);
   const RenderRequest one = layeredRequest({sphere.get()}, combined, camera, clip, size);
   const FrustumMap map(camera, clip, 1.0);
-  const CameraFrame frame{map.right(), map.up(), map.forward()};
+  const CameraFrame frame{map.right(), map.up(), map.forward(), map.eye()};
   renderers().each([&](const char* name, const auto& render, double tolerance) {
     // Rounding only: CPU colours are doubles rounded to float once; GPU targets are 8-bit.
     const double colorTolerance = tolerance == kCpuTolerance ? 1e-6 : 1.0 / 255.0 + 1e-6;
@@ -336,8 +336,8 @@ TEST(Layers, TwoIdenticalTranslucentSurfacesBlendInClosedForm) {
         if (ray.closest * ray.closest > 0.9) continue; // near the silhouette or off the sphere
         const double h = std::sqrt(1.0 - ray.closest * ray.closest);
         const glm::dvec3 front = e + (-b - h) * d, back = e + (-b + h) * d;
-        const glm::dvec3 cf = shadeHit(two.shading, frame, 2.0 * front, -d);
-        const glm::dvec3 cb = shadeHit(two.shading, frame, 2.0 * back, -d);
+        const glm::dvec3 cf = shadeHit(two.shading, frame, 2.0 * front, -d, front);
+        const glm::dvec3 cb = shadeHit(two.shading, frame, 2.0 * back, -d, back);
         const glm::dvec3 bg(two.shading.background);
         const glm::dvec3 expected = combined * cf + (1.0 - combined) * combined * cb + std::pow(1.0 - combined, 2) * bg;
         for (int c = 0; c < 3; ++c) worstBlend = std::max(worstBlend, std::fabs(r2.color.at(p, q)[c] - expected[c]));
@@ -368,7 +368,7 @@ TEST(Layers, SeveralOpaqueSurfacesShowTheNearestInClosedForm) {
   blue.color = {0.2, 0.4, 0.9};
   req.surfaces[1].front = req.surfaces[1].back = blue;
   const FrustumMap map(camera, clip, 1.0);
-  const CameraFrame frame{map.right(), map.up(), map.forward()};
+  const CameraFrame frame{map.right(), map.up(), map.forward(), map.eye()};
   renderers().each([&](const char* name, const auto& render, double tolerance) {
     const RenderResult r = render(req);
     double worstDepth = 0.0, worstColor = 0.0;
@@ -392,7 +392,7 @@ TEST(Layers, SeveralOpaqueSurfacesShowTheNearestInClosedForm) {
         model.front = req.surfaces[static_cast<std::size_t>(s)].front;
         model.back = req.surfaces[static_cast<std::size_t>(s)].back;
         const glm::dvec3 expected =
-            shadeHit(model, frame, 2.0 * (at - glm::dvec3(s == 0 ? -0.4 : 0.4, 0.0, 0.0)), -ray.direction);
+            shadeHit(model, frame, 2.0 * (at - glm::dvec3(s == 0 ? -0.4 : 0.4, 0.0, 0.0)), -ray.direction, at);
         for (int c = 0; c < 3; ++c) worstColor = std::max(worstColor, std::fabs(r.color.at(p, q)[c] - expected[c]));
         ++pixels[s];
       }

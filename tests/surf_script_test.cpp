@@ -3,6 +3,7 @@
 // surf-alggeo's own: tests/surf_test.sh.
 #include "core/expr/polynomial.h"
 #include "core/plane_curve.h"
+#include "core/shading.h"
 #include "core/surf_script.h"
 #include "core/surf_tokens.h"
 
@@ -140,6 +141,54 @@ TEST(SurfScript, ALongPolynomialIsRenderedExpanded) {
   }
   const std::string shortText = "(x-y)*(x+y)";
   EXPECT_EQ(compactText(shortText), shortText);
+}
+
+// surf's look (core/surf_look.h): its defaults, a light and a material set by the script, and
+// the shading they give (core/shading.h) at a point against the closed form: a point light's
+// direction from the hit, highlights seen from the spectator, the depth cue's ramp.
+TEST(SurfScript, SurfsLightsMaterialsAndDepthCue) {
+  const char* script = "light5_vol=100; light5_red=255; light5_green=0; light5_blue=0; light3_vol=0;\n"
+                       "smoothness=40; illumination=ambient_light+diffuse_light+reflected_light;\n"
+                       "surface=x^2+y^2+z^2-81;\ndraw_surface;\n";
+  const Scene s = runSurfScript(script, "look.pic", "look.png").at(0).scene;
+  ASSERT_TRUE(s.camera);
+  const double eyeZ = s.camera->eye.z;
+  ASSERT_EQ(s.shading.lights.size(), 3u); // light 1 (50), light 5 (100, red), light 8 (30)
+  const Light& l5 = s.shading.lights[1];
+  EXPECT_TRUE(l5.point);
+  EXPECT_EQ(l5.position, glm::dvec3(0.0, 0.0, 100.0 - eyeZ)); // light 5: the grid's centre
+  EXPECT_EQ(l5.color, glm::dvec3(1.0, 0.0, 0.0));
+  EXPECT_EQ(s.shading.lights[0].color, glm::dvec3(0.5));
+  EXPECT_EQ(s.shading.lights[2].position, glm::dvec3(0.0, -100.0, 100.0 - eyeZ));
+  EXPECT_EQ(s.shading.front.ambient, 0.25);
+  EXPECT_EQ(s.shading.front.diffuse, 0.6);
+  EXPECT_EQ(s.shading.front.specular, 0.7);
+  EXPECT_EQ(s.shading.front.shininess, 40.0);
+  EXPECT_EQ(s.shading.back.shininess, 40.0);
+  EXPECT_NEAR(s.shading.back.color.r, 230.0 / 255.0, 1e-15);
+  EXPECT_TRUE(s.shading.highlightsFromPoint);
+  EXPECT_EQ(s.shading.highlightPoint, glm::dvec3(0.0, 0.0, 25.0 - eyeZ));
+  // The cue: whole at z = 1.3 and above, black at z = -14, linear between (axial = eyeZ - z).
+  EXPECT_EQ(depthCue(s.shading, eyeZ - 2.0), 1.0);
+  EXPECT_NEAR(depthCue(s.shading, eyeZ + 14.0), 0.0, 1e-15);
+  EXPECT_NEAR(depthCue(s.shading, eyeZ - (1.3 - 14.0) / 2.0), 0.5, 1e-12);
+  // The sphere's point p = (0, 0, 9) seen from the front: n = (0, 0, 1), each light's
+  // direction from p, highlights toward (0, 0, 25), times the cue (1 at z = 9).
+  const CameraFrame frame{{1, 0, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, eyeZ}};
+  const glm::dvec3 p(0.0, 0.0, 9.0), n(0.0, 0.0, 1.0), v(0.0, 0.0, 1.0);
+  glm::dvec3 expected = s.shading.front.ambient * s.shading.front.color;
+  for (const Light& light : s.shading.lights) {
+    const glm::dvec3 l = glm::normalize(worldPoint(light.position, frame) - p), h = glm::normalize(l + v);
+    expected += light.color * (0.6 * glm::dot(n, l) * s.shading.front.color + 0.7 * std::pow(glm::dot(n, h), 40.0));
+  }
+  const glm::dvec3 got = shadeHit(s.shading, frame, 2.0 * p, v, p);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], std::min(expected[c], 1.0), 1e-12) << c;
+  // Off the axis the spectator matters: at (3, 0, sqrt(72)) the highlight direction is toward
+  // (0, 0, 25), not along the ray (0, 0, 1).
+  const glm::dvec3 q(3.0, 0.0, std::sqrt(72.0));
+  ShadingModel alongRay = s.shading;
+  alongRay.highlightsFromPoint = false;
+  EXPECT_GT(glm::length(shadeHit(s.shading, frame, q, v, q) - shadeHit(alongRay, frame, q, v, q)), 1e-3);
 }
 
 TEST(SurfScript, ViewCentralPerspectiveScaleOriginAndOrder) {

@@ -51,6 +51,31 @@ view order "origin_x=2; rot_z=0.6; first=rotate; second=translate;"
 view central "perspective=central; spec_z=30;"
 view wide "width=400; height=250;"
 view radius "radius=6;"
+# surf's look (core/surf_look.h): its materials, point lights, spectator and depth cueing.
+# Colours where both silhouettes are, in 8-bit steps: rms <= 2 (measured 1.06 on the default
+# sphere, 0.9-1.4 on the others, on both renderers; the rest is surf's truncation to 8 bits and
+# the silhouette's edge). Mutations measured: Surfcast's own lights rms 22; highlights seen along
+# the ray instead of from the spectator, rms 12-20.
+look() { # NAME STATEMENTS
+  local name=$1 script="width=200; height=200;
+$2
+surface=x^2+y^2+z^2-81;
+draw_surface;"
+  against "$name" 0.98 0.1 "$script"
+  for renderer in cpu gpu; do
+    expect 0 "$tmp/$name.png" surf --renderer "$renderer" "$tmp/$name-surfcast.pic"
+    local rms
+    rms=$(python3 "$support/silhouette.py" --colours "$tmp/$name.ppm" "$tmp/$name.png")
+    echo "$name ($renderer) colours: $rms"
+    check "$name: surf's colours and Surfcast's ($renderer): $rms" python3 -c "import sys; sys.exit(not float('${rms#rms }'.split()[0]) <= 2.0)"
+  done
+}
+look look_default ""
+look look_flat "depth_cueing=no; illumination=ambient_light+diffuse_light;"
+look look_lights "light1_vol=0; light5_vol=100; light5_red=255; light5_green=60; light5_blue=0; light9_vol=80; smoothness=40;"
+look look_material "ambient=50; diffuse=30; reflected=90; smoothness=8; surface_red=200; surface_green=40;"
+look look_rotated "rot_x=0.9; rot_y=0.4; depth_cueing=yes;"
+
 # surf's own format, PPM (most of surf's scripts save it), written as surf writes it.
 sed 's|plain.png|plain-surfcast.ppm|; s|color_file_format=png|color_file_format=ppm|' "$tmp/plain-surfcast.pic" >"$tmp/ppm.pic"
 expect 0 "plain-surfcast.ppm" surf "$tmp/ppm.pic"

@@ -14,6 +14,9 @@ uniform Material uBack;
 uniform int uLightCount;
 uniform vec3 uLightDirection[MAX_LIGHTS]; // world space, unit, toward the light
 uniform vec3 uLightColor[MAX_LIGHTS];
+uniform vec4 uLightPoint[MAX_LIGHTS];     // w = 1: a point light at xyz (world), else directional
+uniform vec4 uHighlightPoint;             // w = 1: highlights seen from xyz (world), not along the ray
+uniform vec2 uDepthCue;                   // near, far distance along the view axis; far <= near: off
 
 // Unit normal facing the viewer; a zero or non-finite gradient (singular point) faces the eye.
 vec3 facingNormal(vec3 gradient, vec3 toEye, out bool backSide) {
@@ -25,21 +28,27 @@ vec3 facingNormal(vec3 gradient, vec3 toEye, out bool backSide) {
   return backSide ? -n : n;
 }
 
-// With the given materials (composite.frag: each surface its own).
-vec3 shadeHitWith(vec3 gradient, vec3 toEye, Material front, Material backMaterial) {
+// With the given materials (composite.frag: each surface its own). position: the hit (world);
+// axial: its distance from the eye along the view axis (for the depth cue).
+vec3 shadeHitWith(vec3 gradient, vec3 toEye, vec3 position, float axial, Material front, Material backMaterial) {
   bool back;
   vec3 n = facingNormal(gradient, toEye, back);
   Material m = back ? backMaterial : front;
+  vec3 viewer = uHighlightPoint.w > 0.5 ? normalize(uHighlightPoint.xyz - position) : toEye;
   vec3 color = m.ambient * m.color;
   for (int i = 0; i < uLightCount; ++i) {
-    vec3 l = uLightDirection[i];
+    vec3 l = uLightPoint[i].w > 0.5 ? normalize(uLightPoint[i].xyz - position) : uLightDirection[i];
     float diffuse = max(dot(n, l), 0.0);
     if (diffuse <= 0.0) continue;
-    vec3 h = normalize(l + toEye);
+    vec3 h = normalize(l + viewer);
     float specular = pow(max(dot(n, h), 0.0), m.shininess);
     color += uLightColor[i] * (m.diffuse * diffuse * m.color + m.specular * specular);
   }
-  return clamp(color, 0.0, 1.0);
+  color = clamp(color, 0.0, 1.0);
+  if (uDepthCue.y > uDepthCue.x) color *= clamp((uDepthCue.y - axial) / (uDepthCue.y - uDepthCue.x), 0.0, 1.0);
+  return color;
 }
 
-vec3 shadeHit(vec3 gradient, vec3 toEye) { return shadeHitWith(gradient, toEye, uFront, uBack); }
+vec3 shadeHit(vec3 gradient, vec3 toEye, vec3 position, float axial) {
+  return shadeHitWith(gradient, toEye, position, axial, uFront, uBack);
+}

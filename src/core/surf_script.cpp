@@ -1,6 +1,7 @@
 #include "core/surf_script.h"
 
 #include "core/number_text.h"
+#include "core/surf_look.h"
 #include "core/surf_tokens.h"
 
 #include <glm/geometric.hpp>
@@ -374,8 +375,11 @@ private:
       SceneSurface surface;
       surface.formula = substitutedAffine(compactText(it->second.text), a, b);
       const std::string in = i == 1 ? "inside" : "inside" + std::to_string(i);
-      surface.front.color = glm::dvec3(number(key + "_red", 123), number(key + "_green", 104), number(key + "_blue", 238)) / 255.0;
-      surface.back.color = glm::dvec3(number(in + "_red", 230), number(in + "_green", 180), number(in + "_blue", 30)) / 255.0;
+      const SurfNumber lookup = [this](const std::string& n, double fallback) { return number(n, fallback); };
+      surface.front = surfMaterial(lookup, i, glm::dvec3(number(key + "_red", 123), number(key + "_green", 104),
+                                                          number(key + "_blue", 238)) / 255.0);
+      surface.back = surfMaterial(lookup, i, glm::dvec3(number(in + "_red", 230), number(in + "_green", 180),
+                                                         number(in + "_blue", 30)) / 255.0);
       const double transparence = number(i == 1 ? "transparence" : "transparence" + std::to_string(i), 0);
       surface.opacity = std::clamp(1.0 - transparence / 100.0, 0.0, 1.0);
       if (s.formula.empty()) {
@@ -397,6 +401,8 @@ private:
     s.clip.halfExtent = glm::dvec3(s.clip.radius);
     if (!(s.clip.radius > 0)) fail("radius must be above 0");
     s.camera = camera();
+    setSurfLighting(s.shading, [this](const std::string& n, double fallback) { return number(n, fallback); },
+                    s.camera->eye.z);
     return s;
   }
 

@@ -9,11 +9,11 @@
 // commands set_size, clear_screen, clear_pixmap, draw_surface, draw_curve (a plane curve in x and
 // y: core/plane_curve.h) and save_color_image; surf's globals for the
 // size, the view (rot_*, scale_*, origin_*, first/second/third, perspective, spec_z), the
-// colours of surfaces 1-9 (surfaceN_red.., insideN_red..), the background and the clip ball
-// (radius). Globals that only tune surf's own rasterizer (root_finder, epsilon, antialiasing,
-// lights, ...) are accepted and have no effect. Anything else (dithering, plane and surface cuts,
-// a `filename` that pipes to a program) is an error that names its line: a picture is drawn as
-// the script asks or not at all.
+// colours of surfaces 1-9 (surfaceN_red.., insideN_red..), their materials, lights 1-9 and depth
+// cueing (core/surf_look.h), the background and the clip ball (radius). Globals that only tune
+// surf's own rasterizer (root_finder, epsilon, antialiasing, ...) are accepted and have no
+// effect. Anything else (dithering, a `filename` that pipes to a program) is an error that
+// names its line: a picture is drawn as the script asks or not at all.
 //
 // surf's view: x right, y up, z toward the viewer; the shorter image side spans [-10, 10] at the
 // origin; parallel projection, or central from (0, 0, spec_z); the surface is translated by

@@ -53,6 +53,7 @@ public:
   X(PFNGLUNIFORM4FPROC, Uniform4f)                                                                                     \
   X(PFNGLUNIFORM2FVPROC, Uniform2fv)                                                                                   \
   X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                                                                   \
+  X(PFNGLUNIFORM4FVPROC, Uniform4fv)                                                                                   \
   X(PFNGLGENTEXTURESPROC, GenTextures)                                                                                 \
   X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                                                           \
   X(PFNGLBINDTEXTUREPROC, BindTexture)                                                                                 \

@@ -41,7 +41,7 @@ LayerTracer::LayerTracer(const RenderRequest& req, const std::vector<FrustumForm
   }
   for (std::size_t s = 0; s < req.surfaces.size(); ++s) {
     m_contexts.push_back(TraceContext{forms[s], *req.surfaces[s].formula, map, columns, rows, m_shading[s], target});
-    m_shaders.emplace_back(m_shading[s], CameraFrame{map.right(), map.up(), map.forward()});
+    m_shaders.emplace_back(m_shading[s], CameraFrame{map.right(), map.up(), map.forward(), map.eye()});
   }
 }
 
@@ -96,7 +96,7 @@ LayeredPixel LayerTracer::trace(int p, int q, std::vector<RowScratch>& rows, Ray
     }
     if (alpha <= kOpaqueEnough) {
       const double opacity = m_req.surfaces[nearest].opacity;
-      const glm::dvec3 rgb = m_shaders[nearest](hit.gradient, hit.toEye);
+      const glm::dvec3 rgb = m_shaders[nearest](hit.gradient, hit.toEye, hit.position);
       color += (1.0 - alpha) * opacity * rgb;
       alpha += (1.0 - alpha) * opacity;
     }

@@ -30,7 +30,7 @@ void traceRow(const TraceContext& ctx, int q, RowScratch& rs, std::vector<RayAns
   contractRow(ctx, q, rs);
   answers.resize(static_cast<std::size_t>(ctx.target.width));
   traceRowRays(ctx, rs, q, answers.data(), counts);
-  const HitShader shade(ctx.shading, {ctx.map.right(), ctx.map.up(), ctx.map.forward()});
+  const HitShader shade(ctx.shading, {ctx.map.right(), ctx.map.up(), ctx.map.forward(), ctx.map.eye()});
   const glm::dvec4 bg = ctx.shading.background;
   for (int p = 0; p < ctx.target.width; ++p) {
     const bool found = answers[static_cast<std::size_t>(p)].found;
@@ -38,7 +38,7 @@ void traceRow(const TraceContext& ctx, int q, RowScratch& rs, std::vector<RayAns
     if (found) hit = worldHit(ctx, p, q, answers[static_cast<std::size_t>(p)]);
     if (ctx.target.color) {
       float* px = ctx.target.color->at(p, q);
-      const glm::dvec3 rgb = found ? shade(hit.gradient, hit.toEye) : glm::dvec3(bg);
+      const glm::dvec3 rgb = found ? shade(hit.gradient, hit.toEye, hit.position) : glm::dvec3(bg);
       px[0] = static_cast<float>(rgb.r);
       px[1] = static_cast<float>(rgb.g);
       px[2] = static_cast<float>(rgb.b);

@@ -65,19 +65,28 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
   setMaterial(p, "uBack", req.shading.back);
   const int lights = std::min<int>(kMaxLights, static_cast<int>(req.shading.lights.size()));
   gl::gl.Uniform1i(p.uniform("uLightCount"), lights);
-  std::vector<float> dirs, colors;
+  const CameraFrame frame{map.right(), map.up(), map.forward(), map.eye()};
+  std::vector<float> dirs, colors, points;
   for (int i = 0; i < lights; ++i) {
     const Light& l = req.shading.lights[static_cast<std::size_t>(i)];
-    const glm::dvec3 w = worldLightDirection(l, {map.right(), map.up(), map.forward()});
+    const glm::dvec3 w = worldLightDirection(l, frame), at = worldPoint(l.position, frame);
     for (int a = 0; a < 3; ++a) {
       dirs.push_back(static_cast<float>(w[a]));
       colors.push_back(static_cast<float>(l.color[a]));
+      points.push_back(static_cast<float>(at[a]));
     }
+    points.push_back(l.point ? 1.0f : 0.0f);
   }
   if (lights > 0) {
     gl::gl.Uniform3fv(p.uniform("uLightDirection[0]"), lights, dirs.data());
     gl::gl.Uniform3fv(p.uniform("uLightColor[0]"), lights, colors.data());
+    gl::gl.Uniform4fv(p.uniform("uLightPoint[0]"), lights, points.data());
   }
+  const glm::dvec3 h = worldPoint(req.shading.highlightPoint, frame);
+  gl::gl.Uniform4f(p.uniform("uHighlightPoint"), static_cast<float>(h.x), static_cast<float>(h.y),
+                   static_cast<float>(h.z), req.shading.highlightsFromPoint ? 1.0f : 0.0f);
+  gl::gl.Uniform2f(p.uniform("uDepthCue"), static_cast<float>(req.shading.cueNear),
+                   static_cast<float>(req.shading.cueFar));
 }
 
 // root.frag's certified bounds: B (uploadCertifiedStart) or, in float, the banded columns' scales,
