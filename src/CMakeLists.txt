@@ -88,6 +88,7 @@ set(app_sources
   app/list_command.cpp
   app/export_command.cpp
   app/surf_command.cpp
+  app/surf_cuts.cpp
   app/diff_command.cpp
   app/render_session.cpp
   app/renderer_choice.cpp

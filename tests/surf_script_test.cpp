@@ -231,7 +231,9 @@ TEST(SurfScript, ErrorsNameTheLine) {
     return -1;
   };
   EXPECT_EQ(lineOf("surface = x^2 + y^2 - 1;\ndraw_curve;\n"), 2);        // no curve given
-  EXPECT_EQ(lineOf("surface = x;\ndraw_surface;\ncut_with_plane;\n"), 3); // not yet
+  EXPECT_EQ(lineOf("surface = x;\ndraw_surface;\ncut_with_plane;\n"), 3); // no plane given
+  EXPECT_EQ(lineOf("plane = x;\ncut_with_plane;\n"), 2);                 // nothing drawn
+  EXPECT_EQ(lineOf("surface = x;\ndraw_surface;\nsave_dithered_image;\n"), 3); // not yet
   EXPECT_EQ(lineOf("width = 100;\n\nsurface = x^2 + ;\n"), 3);            // a missing operand
   EXPECT_EQ(lineOf("double a = 1\nsurface = x;\n"), 2);                   // a missing semicolon
   EXPECT_EQ(lineOf("surface = x;\ndraw_surface;\nsave_color_image;\n"), 3); // no filename

@@ -76,6 +76,30 @@ look look_lights "light1_vol=0; light5_vol=100; light5_red=255; light5_green=60;
 look look_material "ambient=50; diffuse=30; reflected=90; smoothness=8; surface_red=200; surface_green=40;"
 look look_rotated "rot_x=0.9; rot_y=0.4; depth_cueing=yes;"
 
+# Cuts (cut_with_plane, cut_with_surface: app/surf_cuts.h): the ink each adds to its picture
+# (silhouette.py --ink, the picture against itself without the cut) overlaps surf's by an IoU
+# of LEAST. Measured at 300x300: planes' bands 0.84 and 0.84, a surface's 0.73 (surf draws a
+# surface's line about 0.8 of Surfcast's width; a plane's widths agree). The width doubled
+# measured 0.54, 0.53 and 0.36.
+cuts() { # NAME LEAST VIEW CUTS
+  local name=$1 least=$2 view=$3 cut=$4
+  against "$name" 0.98 0.1 "width=300; height=300; $view
+surface=x^2+y^2+z^2-64;
+draw_surface;
+$cut"
+  against "$name-0" 0.98 0.1 "width=300; height=300; $view
+surface=x^2+y^2+z^2-64;
+draw_surface;"
+  local iou
+  iou=$(python3 "$support/silhouette.py" --ink "$tmp/$name.ppm" "$tmp/$name-0.ppm" "$tmp/$name.png" "$tmp/$name-0.png")
+  echo "$name ink: $iou"
+  check "$name: surf's cut and Surfcast's: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= $least)"
+}
+cuts cut_planes 0.75 "rot_x=0.5;" "curve_blue=0; curve_width=1; plane=z-3; cut_with_plane; curve_width=8; plane=y-2; cut_with_plane;"
+cuts cut_tilted 0.75 "rot_y=0.7; rot_x=0.3;" "curve_width=4; curve_blue=0; plane=x+y-1; cut_with_plane;"
+cuts cut_surface 0.5 "" "curve_green=0; curve_width=4; cutsurface1=(x-6)^2+y^2+z^2-30; cut_with_surface;"
+expect 0 "1 cut drawn" surf "$tmp/cut_tilted-surfcast.pic"
+
 # surf's own format, PPM (most of surf's scripts save it), written as surf writes it.
 sed 's|plain.png|plain-surfcast.ppm|; s|color_file_format=png|color_file_format=ppm|' "$tmp/plain-surfcast.pic" >"$tmp/ppm.pic"
 expect 0 "plain-surfcast.ppm" surf "$tmp/ppm.pic"
@@ -139,7 +163,9 @@ rm -f /tmp/surf.jpg
 
 # Errors name the script's line; a missing script is an I/O error.
 printf 'surface = x^2+y^2-1;\ndraw_surface;\ncut_with_plane;\n' >"$tmp/cut.pic"
-expect 2 "cut.pic:3: 'cut_with_plane' is not supported" surf "$tmp/cut.pic"
+expect 2 "cut.pic:3: a cut needs plane = POLYNOMIAL;" surf "$tmp/cut.pic"
+printf 'surface = x^2+y^2-1;\ndraw_surface;\nplane = x;\nsurf_nr = 2;\ncut_with_plane;\n' >"$tmp/cut.pic"
+expect 2 "cut.pic:5: surf_nr is 2: the picture has surfaces 1 to 1" surf "$tmp/cut.pic"
 printf 'width = 64;\nsurface = x^2 + ;\n' >"$tmp/typo.pic"
 expect 2 "typo.pic:2: expected a value" surf "$tmp/typo.pic"
 expect 3 "cannot read the surf script" surf "$tmp/none.pic"

@@ -5,6 +5,7 @@
 #include "app/exit_codes.h"
 #include "app/render_session.h"
 #include "app/scene_options.h"
+#include "app/surf_cuts.h"
 #include "core/expr/polynomial.h"
 #include "core/plane_curve.h"
 #include "core/surf_script.h"
@@ -84,7 +85,14 @@ public:
         }
       }();
       if (!session) session.emplace(m_choice);
-      const RenderResult result = session->render(sceneRequest(image.scene, compiled, image.width, image.height));
+      RenderResult result = session->render(sceneRequest(image.scene, compiled, image.width, image.height));
+      if (!image.cuts.empty()) {
+        drawSurfCuts(image, result.color, *session);
+        std::fprintf(stderr,
+                     "surfcast: %s%zu cut%s drawn from the surface's points a third of a pixel apart (not certified: a "
+                     "piece of a cut shorter than that may be missing)\n",
+                     where.c_str(), image.cuts.size(), image.cuts.size() == 1 ? "" : "s");
+      }
       io::writeImage(image.filename, result.color,
                      renderMetadata(image.scene, compiled.degree, image.width, image.height, 1, session->used()));
       std::cout << image.filename << "\n";

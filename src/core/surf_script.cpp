@@ -338,12 +338,34 @@ private:
       return;
     }
     if (c == "save_color_image") return save();
-    static const char* kNotYet[] = {"cut_with_surface", "cut_with_plane", "dither_surface",
-                                    "dither_curve", "save_dithered_image", "save_three_d_image", "draw_plane"};
+    if (c == "cut_with_plane" || c == "cut_with_surface") return cut(c == "cut_with_plane" ? "plane" : "cutsurface1");
+    static const char* kNotYet[] = {"dither_surface", "dither_curve", "save_dithered_image", "save_three_d_image",
+                                    "draw_plane"};
     for (const char* n : kNotYet)
       if (c == n)
         fail("'" + c + "' is not supported by surfcast surf yet (draw_surface, draw_curve and save_color_image are)");
     fail("'" + c + "' is not a command surfcast surf knows");
+  }
+
+  // A cut of the drawn surface picture by `var` (plane or cutsurface1), in the surface's view.
+  void cut(const std::string& var) {
+    if (!m_drawn || !m_drawn->curveFormula.empty()) fail("a cut needs a surface drawn first (draw_surface)");
+    const auto it = m_values.find(var);
+    if (it == m_values.end() || it->second.kind != Value::Poly) fail("a cut needs " + var + " = POLYNOMIAL;");
+    const int nr = whole(number("surf_nr", 1));
+    const int count = 1 + static_cast<int>(m_drawn->scene.moreSurfaces.size());
+    if (nr < 1 || nr > count) fail("surf_nr is " + std::to_string(nr) + ": the picture has surfaces 1 to " + std::to_string(count));
+    glm::dmat3 a(1.0);
+    glm::dvec3 b(0.0);
+    inverseView(viewRotation(), a, b);
+    SurfCut c;
+    c.formula = substitutedAffine(compactText(it->second.text), a, b);
+    c.surface = nr - 1;
+    c.color = glm::dvec3(number("curve_red", 255), number("curve_green", 255), number("curve_blue", 255)) / 255.0;
+    c.width = number("curve_width", 1);
+    if (!(c.width > 0 && c.width <= 100)) fail("curve_width must be above 0 and at most 100");
+    c.line = m_t[m_pos - 1].line;
+    m_drawn->cuts.push_back(c);
   }
 
   void save() {

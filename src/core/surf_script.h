@@ -10,7 +10,8 @@
 // y: core/plane_curve.h) and save_color_image; surf's globals for the
 // size, the view (rot_*, scale_*, origin_*, first/second/third, perspective, spec_z), the
 // colours of surfaces 1-9 (surfaceN_red.., insideN_red..), their materials, lights 1-9 and depth
-// cueing (core/surf_look.h), the background and the clip ball (radius). Globals that only tune
+// cueing (core/surf_look.h), the background and the clip ball (radius); cut_with_plane and
+// cut_with_surface (plane, cutsurface1, surf_nr, curve_red.., curve_width) as SurfCut. Globals that only tune
 // surf's own rasterizer (root_finder, epsilon, antialiasing, ...) are accepted and have no
 // effect. Anything else (dithering, a `filename` that pipes to a program) is an error that
 // names its line: a picture is drawn as the script asks or not at all.
@@ -41,6 +42,18 @@ private:
   int m_line;
 };
 
+// A cut drawn on a surface's picture (cut_with_plane, cut_with_surface): the curve where
+// surface `surface` (0-based, scene order: surf_nr - 1) meets formula = 0, in the view's
+// coordinates as the scene's formulas are, drawn in `color` (shaded as the surface is) and
+// `width` curve widths.
+struct SurfCut {
+  std::string formula;
+  int surface = 0;
+  glm::dvec3 color{1.0};
+  double width = 1.0; // curve_width
+  int line = 0;
+};
+
 // A saved picture: a surface scene, or a plane curve (curveFormula not empty; the scene then
 // holds only its background and source).
 struct SurfImage {
@@ -52,6 +65,7 @@ struct SurfImage {
   std::string curveFormula; // in x and y, in the screen's plane (core/plane_curve.h)
   glm::dvec3 curveColor{1.0};
   double curveWidth = 1.0; // pixels
+  std::vector<SurfCut> cuts; // on the surface picture, in the order drawn
 };
 
 // Runs the script; throws SurfScriptError. origin names it in errors. A script that draws a

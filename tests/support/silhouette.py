@@ -6,7 +6,10 @@ RGBA, as Surfcast writes it) and binary PPM (P6, as surf writes it), read with t
 library alone. Prints "IoU X (A: N pixels, B: M pixels)"; exits 1 where the sizes differ.
 
 silhouette.py --colours A B: how far the colours are apart where both silhouettes are, in
-8-bit steps over the channels: "rms X p99 Y (N pixels)"."""
+8-bit steps over the channels: "rms X p99 Y (N pixels)".
+
+silhouette.py --ink A A0 B B0: the IoU of the ink two pictures add, A over A0 and B over B0
+(the same scene without the ink): the pixels where a channel moved by more than 40 steps."""
 import struct
 import sys
 import zlib
@@ -67,6 +70,24 @@ def read_png(data):
         previous = line
     return width, height, channels, bytes(out)
 
+
+def pixels_of(path):
+    data = open(path, "rb").read()
+    width, height, channels, pixels = read_ppm(data) if data[:2] == b"P6" else read_png(data)
+    return width, height, [pixels[i * channels:i * channels + 3] for i in range(width * height)]
+
+
+if len(sys.argv) == 6 and sys.argv[1] == "--ink":
+    images = [pixels_of(path) for path in sys.argv[2:]]
+    if len({(w, h) for w, h, _ in images}) != 1:
+        print("sizes differ")
+        sys.exit(1)
+    ink = [[any(abs(p[c] - q[c]) > 40 for c in range(3)) for p, q in zip(images[2 * k][2], images[2 * k + 1][2])]
+           for k in (0, 1)]
+    both = sum(1 for x, y in zip(*ink) if x and y)
+    either = sum(1 for x, y in zip(*ink) if x or y)
+    print(f"IoU {both / max(1, either):.4f} (A: {sum(ink[0])} pixels, B: {sum(ink[1])} pixels)")
+    sys.exit(0)
 
 COLOURS = len(sys.argv) > 1 and sys.argv[1] == "--colours"
 ARGS = sys.argv[2:] if COLOURS else sys.argv[1:]

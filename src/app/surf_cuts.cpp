@@ -1,0 +1,152 @@
+#include "app/surf_cuts.h"
+
+#include "app/exit_codes.h"
+#include "app/scene_options.h"
+#include "core/expr/parser.h"
+#include "core/expr/polynomial.h"
+#include "core/shading.h"
+#include "core/surf_tokens.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace sc::app {
+namespace {
+
+// The scene's surface k alone and opaque (the cut is drawn on it).
+Scene surfaceAlone(const Scene& scene, int k) {
+  Scene s = scene;
+  if (k > 0) {
+    const SceneSurface& surface = scene.moreSurfaces[static_cast<std::size_t>(k - 1)];
+    s.formula = surface.formula;
+    s.shading.front = surface.front;
+    s.shading.back = surface.back;
+  }
+  s.moreSurfaces.clear();
+  s.opacity = 1.0;
+  s.visible = true;
+  return s;
+}
+
+// Hit buffers of scene at kCutSamples x the picture's size.
+SurfaceBuffers sampled(const Scene& scene, const SurfImage& image, RenderSession& session) {
+  const CompiledScene compiled = compileScene(scene, false, expr::kBatchExpansionBudget);
+  RenderRequest request = sceneRequest(scene, compiled, kCutSamples * image.width, kCutSamples * image.height);
+  request.surfaceBuffers = true;
+  return session.render(request).surface;
+}
+
+struct Frame {
+  CameraFrame camera;
+  bool perspective = false;
+};
+
+Frame frameOf(const Camera& c) {
+  Frame f;
+  const glm::dvec3 forward = glm::normalize(c.target - c.eye);
+  const glm::dvec3 right = glm::normalize(glm::cross(forward, c.up));
+  f.camera = {right, glm::cross(right, forward), forward, c.eye};
+  f.perspective = c.projection == Projection::Perspective;
+  return f;
+}
+
+// The cut g and its gradient, compiled.
+struct CutPolynomial {
+  expr::BoundFormula g;
+  expr::Tree dg[3]; // monomials (derivativeText): numbers, x, y, z, + * ^ only
+};
+
+// Half of a cut's width in the scene's units: surf's curve_width 20 / 273, a half of it.
+double halfWidth(const SurfCut& cut) { return 0.5 * cut.width * 20.0 / 273.0; }
+
+class CutInk {
+public:
+  CutInk(const SurfImage& image, const SurfCut& cut, Image& out)
+      : m_image(image), m_cut(cut), m_out(out), m_frame(frameOf(*image.scene.camera)),
+        m_coverage(static_cast<std::size_t>(out.width) * out.height, 0.0),
+        m_color(static_cast<std::size_t>(out.width) * out.height, glm::dvec3(0.0)) {
+    m_material = cut.surface == 0 ? image.scene.shading.front
+                                  : image.scene.moreSurfaces[static_cast<std::size_t>(cut.surface - 1)].front;
+    m_material.color = cut.color;
+  }
+
+  // Sample k of `on` (the cut surface alone): ink where its point is within half the width of
+  // the cut and it is the scene's first hit there (all: the whole scene, where it has more
+  // than one surface).
+  void sample(const SurfaceBuffers& on, const SurfaceBuffers* all, const CutPolynomial& cut, std::size_t k) {
+    if (std::isnan(on.depth[k])) return;
+    if (all && !(std::fabs(all->depth[k] - on.depth[k]) <= 1e-6 * (1.0 + std::fabs(on.depth[k])))) return; // hidden
+    const glm::dvec3 p(on.position[3 * k], on.position[3 * k + 1], on.position[3 * k + 2]);
+    const double g = expr::evaluateTree(cut.g.folded, p.x, p.y, p.z);
+    glm::dvec3 grad;
+    for (int a = 0; a < 3; ++a) grad[a] = expr::evaluateTree(cut.dg[a], p.x, p.y, p.z);
+    if (!(std::fabs(g) <= halfWidth(m_cut) * glm::length(grad))) return;
+    const glm::dvec3 n(on.normal[3 * k], on.normal[3 * k + 1], on.normal[3 * k + 2]);
+    const glm::dvec3 toEye = m_frame.perspective ? glm::normalize(m_frame.camera.eye - p) : -m_frame.camera.forward;
+    ShadingModel model = m_image.scene.shading;
+    model.front = model.back = m_material;
+    const std::size_t px = (k % static_cast<std::size_t>(on.width)) / kCutSamples;
+    const std::size_t py = (k / static_cast<std::size_t>(on.width)) / kCutSamples;
+    const std::size_t i = py * static_cast<std::size_t>(m_out.width) + px;
+    m_coverage[i] += 1.0 / (kCutSamples * kCutSamples);
+    m_color[i] += shadeHit(model, m_frame.camera, n, toEye, p) / double(kCutSamples * kCutSamples);
+  }
+
+  // Each pixel: its colour and the ink in the share of its samples that are ink.
+  long long finish() {
+    long long inked = 0;
+    for (std::size_t i = 0; i < m_coverage.size(); ++i) {
+      if (m_coverage[i] <= 0.0) continue;
+      float* px = m_out.pixels.data() + 4 * i;
+      for (int a = 0; a < 3; ++a)
+        px[a] = static_cast<float>((1.0 - m_coverage[i]) * px[a] + m_color[i][a]);
+      ++inked;
+    }
+    return inked;
+  }
+
+private:
+  const SurfImage& m_image;
+  const SurfCut& m_cut;
+  Image& m_out;
+  Frame m_frame;
+  Material m_material;
+  std::vector<double> m_coverage;    // a pixel's ink samples' share
+  std::vector<glm::dvec3> m_color;   // their shaded colours, summed in shares
+};
+
+CutPolynomial compiledCut(const SurfImage& image, const SurfCut& cut) {
+  CutPolynomial c;
+  try {
+    c.g = expr::compileFormula(cut.formula, {}, expr::kBatchExpansionBudget);
+    for (int a = 0; a < 3; ++a) {
+      const std::string d = derivativeText(cut.formula, a);
+      c.dg[a] = expr::parse(d);
+    }
+  } catch (const std::exception& e) {
+    throw UserError{kExitBadInput, image.scene.source + ":" + std::to_string(cut.line) + ": the cut: " + e.what()};
+  }
+  return c;
+}
+
+} // namespace
+
+long long drawSurfCuts(const SurfImage& image, Image& out, RenderSession& session) {
+  if (image.cuts.empty() || !image.scene.camera) return 0;
+  std::optional<SurfaceBuffers> all; // the whole scene's first hits, where it has more than one surface
+  if (!image.scene.moreSurfaces.empty()) all = sampled(image.scene, image, session);
+  long long inked = 0;
+  for (const SurfCut& cut : image.cuts) {
+    const CutPolynomial polynomial = compiledCut(image, cut);
+    const SurfaceBuffers on = sampled(surfaceAlone(image.scene, cut.surface), image, session);
+    CutInk ink(image, cut, out);
+    for (std::size_t k = 0; k < on.depth.size(); ++k) ink.sample(on, all ? &*all : nullptr, polynomial, k);
+    inked += ink.finish();
+  }
+  return inked;
+}
+
+} // namespace sc::app
