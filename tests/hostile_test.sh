@@ -101,9 +101,11 @@ check "no image for any of them" test ! -e empty.png -a ! -e seq.png -a ! -e ani
 printf 'formula = "x^2+y^2+z^2-a"\n[parameters]\na = 1\nzz = 2\n' >unused.toml
 expect 2 "unused.toml:4: parameter zz is not in the formula (its parameters: a): remove it" render --scene unused.toml \
   -o unused.png
+check "no image from it" test ! -e unused.png
+# A .jsurf may declare one (SURFER opens it; Singular's surfer() always writes surface_parameter_a):
+# dropped, and named with the ignored keys.
 printf 'surface_equation=x^2+y^2+z^2-a\nsurface_parameter_a=1\nsurface_parameter_b=2\n' >unused.jsurf
-expect 2 "unused.jsurf:3: parameter b is not in the formula (its parameters: a)" render --scene unused.jsurf -o unused.png
-check "no image from either" test ! -e unused.png
+expect 0 "ignored: surface_parameter_b (not in the formula)" render --scene unused.jsurf -o unused.png --size 32x32
 # --from: junk in the recorded settings is refused, not replaced by defaults.
 "$sc" render sphere "${s[@]}" -o recorded.png >/dev/null 2>&1
 retext() { # IN OUT KEY VALUE: the PNG with tEXt KEY's value replaced

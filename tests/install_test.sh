@@ -32,6 +32,11 @@ check "an EXR render (plugin) from the moved prefix" logged "$sc" render sphere 
 printf 'width=24; height=24;\nsurface=x^2+y^2+z^2-25;\ndraw_surface;\nfilename="%s/surf.png";\nsave_color_image;\n' "$tmp" >"$tmp/s.pic"
 check "lib/surfcast/compat/surf draws a surf script" logged env PATH=/usr/bin:/bin "$tmp/moved/lib/surfcast/compat/surf" "$tmp/s.pic"
 check "its image written" logged test -s "$tmp/surf.png"
+# surfer for Singular's surfer(): the viewer on a .jsurf without an extension; here, with no
+# display, it says so and exits non-zero (4).
+printf 'surface_equation=x^2+y^2+z^2-1\n' >"$tmp/surfer123"
+check "lib/surfcast/compat/surfer says there is no display" logged bash -c \
+  "env -u DISPLAY -u WAYLAND_DISPLAY PATH=/usr/bin:/bin '$tmp/moved/lib/surfcast/compat/surfer' '$tmp/surfer123' 2>&1 | grep -q 'no display'; test \${PIPESTATUS[0]} -eq 4"
 check "the EXR written" logged test -s "$tmp/s.exr"
 cd - >/dev/null
 

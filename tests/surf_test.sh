@@ -51,6 +51,9 @@ view order "origin_x=2; rot_z=0.6; first=rotate; second=translate;"
 view central "perspective=central; spec_z=30;"
 view wide "width=400; height=250;"
 view radius "radius=6;"
+# Both renderers where the build has GL (a GL-free build runs these with the CPU's alone).
+renderers=cpu
+if "$sc" --version -v | grep -q 'GL=ON'; then renderers="cpu gpu"; fi
 # surf's look (core/surf_look.h): its materials, point lights, spectator and depth cueing.
 # Colours where both silhouettes are, in 8-bit steps: rms <= 2 (measured 1.06 on the default
 # sphere, 0.9-1.4 on the others, on both renderers; the rest is surf's truncation to 8 bits and
@@ -62,7 +65,7 @@ $2
 surface=x^2+y^2+z^2-81;
 draw_surface;"
   against "$name" 0.98 0.1 "$script"
-  for renderer in cpu gpu; do
+  for renderer in $renderers; do
     expect 0 "$tmp/$name.png" surf --renderer "$renderer" "$tmp/$name-surfcast.pic"
     local rms
     rms=$(python3 "$support/silhouette.py" --colours "$tmp/$name.ppm" "$tmp/$name.png")
@@ -99,6 +102,31 @@ cuts cut_planes 0.75 "rot_x=0.5;" "curve_blue=0; curve_width=1; plane=z-3; cut_w
 cuts cut_tilted 0.75 "rot_y=0.7; rot_x=0.3;" "curve_width=4; curve_blue=0; plane=x+y-1; cut_with_plane;"
 cuts cut_surface 0.5 "" "curve_green=0; curve_width=4; cutsurface1=(x-6)^2+y^2+z^2-30; cut_with_surface;"
 expect 0 "1 cut drawn" surf "$tmp/cut_tilted-surfcast.pic"
+
+# A surf script as a scene: surfcast render SCRIPT.pic draws its last surface in surf's view,
+# also from a file without an extension (told by its content).
+expect 0 "$tmp/as-scene.png" render "$tmp/plain-surfcast.pic" --size 300x300 -o "$tmp/as-scene.png"
+iou=$(python3 "$support/silhouette.py" "$tmp/plain.ppm" "$tmp/as-scene.png")
+check "render SCRIPT.pic in surf's view: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.98)"
+cp "$tmp/plain-surfcast.pic" "$tmp/noextension"
+expect 0 "$tmp/noext.png" render "$tmp/noextension" --size 300x300 -o "$tmp/noext.png"
+check "a script without an extension is the same scene" "$sc" diff "$tmp/as-scene.png" "$tmp/noext.png" --fail 0 --failpercent 0
+# export --format surf round-trips: the scene's view, clip and colours as a surf script, which
+# surf-alggeo draws as Surfcast draws the scene (silhouettes: IoU >= 0.95, measured 0.958 on
+# Barth's thin cones, 0.982 and 0.985), and which Surfcast draws back (>= 0.98, measured
+# 0.983-0.9995). Before the view was exported: 0.35.
+for scene in barth-sextic cayley-cubic kummer-quartic; do
+  check "export $scene --format surf" "$sc" export "$scene" --format surf --size 200x200 --image "$tmp/$scene-surf.ppm" -o "$tmp/$scene.pic"
+  (cd "$tmp" && surf-alggeo-nox "$scene.pic" >/dev/null 2>&1)
+  expect 0 "$tmp/$scene-scene.png" render "$scene" --size 200x200 -o "$tmp/$scene-scene.png"
+  expect 0 "$tmp/$scene-back.png" render "$tmp/$scene.pic" --size 200x200 -o "$tmp/$scene-back.png"
+  iou=$(python3 "$support/silhouette.py" "$tmp/$scene-surf.ppm" "$tmp/$scene-scene.png")
+  echo "$scene exported, surf: $iou"
+  check "$scene: surf draws the exported view: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.95)"
+  iou=$(python3 "$support/silhouette.py" "$tmp/$scene-back.png" "$tmp/$scene-scene.png")
+  echo "$scene exported, back: $iou"
+  check "$scene: the exported script renders back: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.98)"
+done
 
 # surf's own format, PPM (most of surf's scripts save it), written as surf writes it.
 sed 's|plain.png|plain-surfcast.ppm|; s|color_file_format=png|color_file_format=ppm|' "$tmp/plain-surfcast.pic" >"$tmp/ppm.pic"

@@ -1,9 +1,10 @@
 // surfcast export: a scene for another program. jsurf: a SURFER/jsurf file with the same view,
 // parameters, colours and lights (core/jsurf.h), which SURFER opens as Surfcast shows it. surf
-// and povray: input for the peers Surfcast is measured against (bench/peers), a surf script
-// (surf-alggeo) or a POV-Ray scene with a `poly` object; both show the same surface, clip
-// sphere and image size, with each program's own orthographic-like camera looking down -z, so
-// those pictures agree in content, not in viewpoint.
+// and povray: input for the peers Surfcast is measured against (bench/peers). surf: a surf
+// script (surf-alggeo, and `surfcast surf`/`render SCRIPT.pic`) with the scene's view, clip
+// volume, colours and size, so that it round-trips (surf shades with its own lights). povray: a
+// POV-Ray scene with a `poly` object: the same surface, clip sphere and image size with an
+// orthographic camera looking down -z, agreeing in content, not in viewpoint.
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/gallery.h"
@@ -13,6 +14,10 @@
 #include "core/number_text.h"
 #include "io/atomic_file.h"
 
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -21,16 +26,55 @@
 namespace sc::app {
 namespace {
 
-// surf: `double NAME = VALUE;` per parameter, the formula as typed, its visible region is a
-// ball of radius 9 in screen units, scaled so that it shows the clip sphere.
+// surf: `double NAME = VALUE;` per parameter, the formula as typed, and the scene's view as
+// surf's (core/surf_script.h): the surface moved by -target (origin_*), turned so that the
+// camera's right, up and back are x, y and z (rot_x, rot_y, rot_z: surf turns by
+// R_z R_x R_y(-rot_y)), and shrunk (scale_*) so that the view's shorter side at the target is
+// surf's [-10, 10]; a perspective camera becomes surf's central one at spec_z, the clip volume
+// surf's ball, cube or none in those units. The colours are the scene's; surf shades with its
+// own lights.
 std::string surfScript(const Scene& s, int width, int height, const std::string& image) {
+  const Camera c = s.effectiveCamera();
+  const glm::dvec3 back = glm::normalize(c.eye - c.target);
+  const glm::dvec3 right = glm::normalize(glm::cross(c.up, back));
+  const glm::dvec3 up = glm::cross(back, right);
+  // R's rows are right, up, back; R = R_z(gamma) R_x(alpha) R_y(beta): its third row is
+  // (-cos(alpha) sin(beta), sin(alpha), cos(alpha) cos(beta)), and R[0][1] / R[1][1] =
+  // -sin(gamma) / cos(gamma).
+  const double alpha = std::asin(std::clamp(back.y, -1.0, 1.0));
+  const double beta = std::atan2(-back.x, back.z);
+  const double gamma = std::atan2(-right.y, up.y);
+  const double halfSurf = 10.0 * std::max(1.0, static_cast<double>(height) / width); // surf's half height
+  const double distance = glm::length(c.eye - c.target);
+  const bool central = c.projection == Projection::Perspective;
+  const double half = central ? distance * std::tan(0.5 * c.fovYDegrees * M_PI / 180.0) : 0.5 * c.orthoHeight;
+  const double scale = half / halfSurf; // surf divides by it
+  const glm::dvec3 d = s.clip.center - c.target;
+  const glm::dvec3 center = glm::dvec3(glm::dot(d, right), glm::dot(d, up), glm::dot(d, back)) / scale;
   std::ostringstream o;
   o << "width = " << width << ";\nheight = " << height << ";\n";
   for (const ParameterRange& p : s.parameters) o << "double " << p.name << " = " << exactDecimal(p.value) << ";\n";
-  const double scale = s.clip.boundingRadius() / 9.0;
-  o << "surface = " << s.formula << ";\n"
-    << "clip = sphere;\nradius = 9.0;\n"
-    << "scale_x = " << exactDecimal(scale) << ";\nscale_y = " << exactDecimal(scale) << ";\nscale_z = " << exactDecimal(scale) << ";\n"
+  const auto rgb = [&](const char* name, const glm::dvec3& v) {
+    for (int a = 0; a < 3; ++a)
+      o << name << "_" << (a == 0 ? "red" : a == 1 ? "green" : "blue") << " = "
+        << std::lround(255.0 * std::clamp(v[a], 0.0, 1.0)) << ";\n";
+  };
+  o << "surface = " << s.formula << ";\n";
+  rgb("surface", s.shading.front.color);
+  rgb("inside", s.shading.back.color);
+  rgb("background", glm::dvec3(s.shading.background));
+  o << "origin_x = " << exactDecimal(-c.target.x) << ";\norigin_y = " << exactDecimal(-c.target.y)
+    << ";\norigin_z = " << exactDecimal(-c.target.z) << ";\n"
+    << "rot_x = " << exactDecimal(alpha) << ";\nrot_y = " << exactDecimal(-beta) << ";\nrot_z = " << exactDecimal(gamma)
+    << ";\nscale_x = " << exactDecimal(scale) << ";\nscale_y = " << exactDecimal(scale) << ";\nscale_z = "
+    << exactDecimal(scale) << ";\n";
+  if (central) o << "perspective = central;\nspec_z = " << exactDecimal(distance / scale) << ";\n";
+  // surf-alggeo knows its ball as "sphere" (a script saying "ball" saves nothing).
+  const char* shape = s.clip.shape == ClipShape::Sphere ? "sphere" : s.clip.shape == ClipShape::Box ? "cube" : "none";
+  const double radius = (s.clip.shape == ClipShape::Box ? s.clip.halfExtent.x : s.clip.radius) / scale;
+  o << "clip = " << shape << ";\nradius = " << exactDecimal(radius) << ";\n"
+    << "center_x = " << exactDecimal(center.x) << ";\ncenter_y = " << exactDecimal(center.y)
+    << ";\ncenter_z = " << exactDecimal(center.z) << ";\n"
     << "clear_screen;\ndraw_surface;\n"
     << "filename = \"" << image << "\";\ncolor_file_format = ppm;\nsave_color_image;\n";
   return o.str();

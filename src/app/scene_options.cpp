@@ -5,6 +5,7 @@
 #include "core/expr/parser.h"
 #include "core/jsurf.h"
 #include "core/number_text.h"
+#include "core/surf_script.h"
 #include "io/image_io.h"
 #include "render/cpu/cpu_renderer.h"
 
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace sc::app {
@@ -78,9 +80,7 @@ Scene baseScene(const SceneOptions& o) {
   if (sources > 1)
     throw UserError{kExitBadInput, "give one of a gallery name, --formula, --scene or --from, not several"};
   if (!o.from.empty()) return sceneFromImage(o.from, o.recordedMetadata());
-  const std::string file = !o.sceneFile.empty()                                            ? o.sceneFile
-                           : (o.target.ends_with(".toml") || o.target.ends_with(".jsurf")) ? o.target
-                                                                                           : std::string();
+  const std::string file = !o.sceneFile.empty() || !isSceneFile(o.target) ? o.sceneFile : o.target;
   if (!file.empty()) {
     std::vector<std::string> unsupported;
     Scene s = loadSceneFile(file, unsupported);
@@ -358,9 +358,63 @@ std::string describeClip(const ClipVolume& clip) {
   return "";
 }
 
+namespace {
+
+// The first bytes of a file (empty where it cannot be read).
+std::string fileStart(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+  return head;
+}
+
+// The last picture a surf script draws, as a scene (core/surf_script.h).
+Scene surfScriptScene(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::ios_base::failure("unreadable");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::vector<SurfImage> images;
+  try {
+    images = runSurfScript(text.str(), file, "unsaved.png");
+  } catch (const SurfScriptError& e) {
+    throw UserError{kExitBadInput, std::string(e.what()) + " (a surf script: docs/usage.md)"};
+  }
+  for (auto it = images.rbegin(); it != images.rend(); ++it)
+    if (it->curveFormula.empty()) return it->scene;
+  throw UserError{kExitBadInput, file + ": the surf script draws no surface (draw_surface)"};
+}
+
+} // namespace
+
+SceneFileKind sceneFileKind(const std::string& file) {
+  if (file.ends_with(".jsurf")) return SceneFileKind::Jsurf;
+  if (file.ends_with(".toml")) return SceneFileKind::Toml;
+  if (file.ends_with(".pic")) return SceneFileKind::SurfScript;
+  // By content (Singular's surfer() writes a .jsurf without an extension): jsurf's properties,
+  // surf's statements, else TOML.
+  const std::string head = fileStart(file);
+  if (head.starts_with("#jSurfer") || head.find("surface_equation=") != std::string::npos) return SceneFileKind::Jsurf;
+  if (head.find("draw_surface") != std::string::npos || head.find("surface=") != std::string::npos ||
+      head.find("surface =") != std::string::npos)
+    return head.find("formula") != std::string::npos ? SceneFileKind::Toml : SceneFileKind::SurfScript;
+  return SceneFileKind::Toml;
+}
+
+bool isSceneFile(const std::string& target) {
+  if (target.ends_with(".toml") || target.ends_with(".jsurf") || target.ends_with(".pic")) return true;
+  std::error_code ec;
+  return !target.empty() && std::filesystem::is_regular_file(target, ec);
+}
+
 Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupported) {
   try {
-    if (file.ends_with(".jsurf")) return loadJsurf(file, unsupported);
+    switch (sceneFileKind(file)) {
+    case SceneFileKind::Jsurf: return loadJsurf(file, unsupported);
+    case SceneFileKind::SurfScript: return surfScriptScene(file);
+    case SceneFileKind::Toml: break;
+    }
     return loadScene(file);
   } catch (const SceneError& e) {
     throw UserError{kExitBadInput, e.what()};

@@ -66,8 +66,17 @@ struct CompiledScene {
   int degree = 1; // the highest of the surfaces rendered
 };
 
-// A scene file: TOML (.toml) or SURFER (.jsurf); the .jsurf keys Surfcast ignores are added to
-// unsupported. Throws UserError (2: FILE:LINE: what; 3: unreadable).
+// A scene file's kind: by its extension (.toml, .jsurf, .pic), else by its content (Singular's
+// surfer() writes a .jsurf without an extension): jsurf's properties, surf's statements, TOML.
+enum class SceneFileKind { Toml, Jsurf, SurfScript };
+SceneFileKind sceneFileKind(const std::string& file);
+// Whether a command's surface argument names a scene file (an extension above, or a file that
+// exists) rather than a gallery surface.
+bool isSceneFile(const std::string& target);
+
+// A scene file: TOML, SURFER's .jsurf, or a surf script (its last surface drawn, in surf's
+// view and look); the .jsurf keys Surfcast ignores are added to unsupported. Throws UserError
+// (2: FILE:LINE: what; 3: unreadable).
 Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupported);
 
 // Parses, binds and compiles the scene's formulas. Throws UserError with the formula error

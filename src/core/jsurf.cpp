@@ -317,8 +317,16 @@ Scene parseJsurf(const std::string& text, const std::string& fileName, std::vect
   readMaterial(r, "back", s.shading.back);
   readLights(r, s);
   if (r.has("background_color")) s.shading.background = glm::dvec4(r.colour("background_color"), 1.0);
-  checkDeclaredParameters(s, fileName, [&](const std::string& name) { return r.line("surface_parameter_" + name); });
   unsupported = r.unused();
+  // SURFER opens a file whose parameters its formula does not use (Singular's surfer() writes
+  // surface_parameter_a whatever the formula), so Surfcast does too: they are dropped and named
+  // with the ignored keys. (A TOML scene refuses them: checkDeclaredParameters.)
+  const std::vector<std::string> used = s.formulaParameterNames();
+  std::erase_if(s.parameters, [&](const ParameterRange& p) {
+    if (std::binary_search(used.begin(), used.end(), p.name)) return false;
+    unsupported.push_back("surface_parameter_" + p.name + " (not in the formula)");
+    return true;
+  });
   return s;
 }
 

@@ -32,7 +32,7 @@ Value numberValue(double v) { return {Value::Number, v, ""}; }
 std::optional<double> constantNamed(const std::string& n) {
   static const std::map<std::string, double, std::less<>> kConstants{
       {"yes", 1},           {"no", 0},          {"parallel", 0},       {"central", 1}, {"translate", 0},
-      {"rotate", 1},        {"scale", 2},       {"ball", 0},           {"cube", 4},    {"none", 5},
+      {"rotate", 1},        {"scale", 2},       {"ball", 0},  {"sphere", 0}, {"cube", 4},    {"none", 5},
       {"cylinder_xaxis", 1}, {"cylinder_yaxis", 2}, {"cylinder_zaxis", 3}, {"ambient_light", 1}, {"diffuse_light", 2},
       {"reflected_light", 4}, {"transmitted_light", 8}};
   const auto it = kConstants.find(n);
