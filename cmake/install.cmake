@@ -1,10 +1,12 @@
 # cmake --install (DESTDIR works) and a Debian package (cpack -G DEB). The layout under the
-# prefix: bin/surfcast, lib/surfcast/libsurfcast_oiio.so, lib/surfcast/compat/{surf,surfer} (the
-# commands Singular's plot() and surfer() run, src/compat), share/surfcast/{assets,screenshots},
+# prefix: bin/surfcast, lib/surfcast/libsurfcast_oiio.so, lib/surfcast/compat/{surf,surfer,
+# surf-alggeo,singularsurf_jupyter} (the commands Singular's plot(), surfer() and plot_jupyter()
+# run, src/compat), share/surfcast/{assets,screenshots},
 # share/doc/surfcast/{README.md,surfcast-help.txt,docs/{usage,errors,python}.md}. Shaders are embedded in the executable.
 install(TARGETS surfcast RUNTIME DESTINATION ${SURFCAST_INSTALL_BINDIR})
 install(TARGETS surfcast_oiio LIBRARY DESTINATION ${SURFCAST_INSTALL_PLUGINDIR})
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/src/compat/surf ${PROJECT_SOURCE_DIR}/src/compat/surfer
+                 ${PROJECT_SOURCE_DIR}/src/compat/surf-alggeo ${PROJECT_SOURCE_DIR}/src/compat/singularsurf_jupyter
         DESTINATION ${SURFCAST_INSTALL_PLUGINDIR}/compat)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets DESTINATION ${SURFCAST_INSTALL_SHAREDIR})
 # The viewer's gallery thumbnails.

@@ -32,6 +32,8 @@ check "an EXR render (plugin) from the moved prefix" logged "$sc" render sphere 
 printf 'width=24; height=24;\nsurface=x^2+y^2+z^2-25;\ndraw_surface;\nfilename="%s/surf.png";\nsave_color_image;\n' "$tmp" >"$tmp/s.pic"
 check "lib/surfcast/compat/surf draws a surf script" logged env PATH=/usr/bin:/bin "$tmp/moved/lib/surfcast/compat/surf" "$tmp/s.pic"
 check "its image written" logged test -s "$tmp/surf.png"
+check "compat holds surf-alggeo and singularsurf_jupyter for Singular's Jupyter kernel" \
+  test -x "$tmp/moved/lib/surfcast/compat/surf-alggeo" -a -x "$tmp/moved/lib/surfcast/compat/singularsurf_jupyter"
 # surfer for Singular's surfer(): the viewer on a .jsurf without an extension; here, with no
 # display, it says so and exits non-zero (4).
 printf 'surface_equation=x^2+y^2+z^2-1\n' >"$tmp/surfer123"

@@ -189,6 +189,59 @@ check "Singular's plot() of a curve ran surf without an error: $(head -c 300 "$t
 check "plot() of a curve showed a JPEG" sh -c "head -c 2 '$tmp/shown.jpg' | od -An -tx1 | grep -q 'ff d8'"
 rm -f /tmp/surf.jpg
 
+# Singular's own examples: `example plot;` (surf.lib) plots a plane curve and six surfaces,
+# each through `surf FILE && DISPLAY /tmp/surf.jpg`. A surf on PATH keeps each script and runs
+# compat/surf; the display program keeps each picture. Every picture appears, and each script
+# drawn by surf-alggeo and by Surfcast agrees: silhouettes IoU >= 0.9 (measured 0.995-0.996 on
+# the surfaces; the curve, surf's anti-aliased red on black against Surfcast's ink on white,
+# 0.96 counting surf's pixels of half the red and more).
+mkdir -p "$tmp/ex/bin"
+printf '#!/bin/sh\nn=$(ls "%s"/ex/script-* 2>/dev/null | wc -l)\ncp "$1" "%s/ex/script-$n.pic"\nexec "%s/surf" "$@"\n' \
+  "$tmp" "$tmp" "$compat" >"$tmp/ex/bin/surf"
+for viewer in mimeopen xdg-open display; do
+  printf '#!/bin/sh\nn=$(ls "%s"/ex/shown-* 2>/dev/null | wc -l)\ncp "$1" "%s/ex/shown-$n.jpg"\n' "$tmp" "$tmp" >"$tmp/ex/bin/$viewer"
+done
+chmod +x "$tmp"/ex/bin/*
+printf 'LIB "surf.lib";\nexample plot;\nquit;\n' >"$tmp/ex/example.sing"
+(cd "$tmp/ex" && PATH="$tmp/ex/bin:$PATH" SURFCAST="$sc" timeout 300 Singular -q example.sing >"$tmp/ex/singular.out" 2>&1)
+check "example plot; ran without an error: $(grep -m1 -i 'error\|failed' "$tmp/ex/singular.out")" \
+  sh -c "! grep -qi 'failed\|error' '$tmp/ex/singular.out'"
+shown=$(ls "$tmp"/ex/shown-*.jpg 2>/dev/null | wc -l)
+check "example plot; showed 7 pictures ($shown)" test "$shown" -eq 7
+for script in "$tmp"/ex/script-*.pic; do
+  n=$(basename "$script" .pic)
+  check "$n: a JPEG shown" sh -c "head -c 2 '$tmp/ex/shown-${n#script-}.jpg' | od -An -tx1 | grep -q 'ff d8'"
+  sed "s|^filename.*|filename = \"$tmp/ex/$n.ppm\";|; s|^color_file_format.*|color_file_format = ppm;|" "$script" >"$tmp/ex/$n-surf.pic"
+  sed "s|^filename.*|filename = \"$tmp/ex/$n.png\";|; s|^color_file_format.*|color_file_format = png;|" "$script" >"$tmp/ex/$n-surfcast.pic"
+  (cd "$tmp/ex" && timeout 120 surf-alggeo-nox "$n-surf.pic" >/dev/null 2>&1)
+  expect 0 "$tmp/ex/$n.png" surf "$tmp/ex/$n-surfcast.pic"
+  mask=0.1
+  grep -q '^curve=' "$script" && mask=0.5
+  iou=$(python3 "$support/silhouette.py" "$tmp/ex/$n.ppm" "$tmp/ex/$n.png" "$mask")
+  echo "example plot, $n: $iou"
+  check "example plot, $n: surf's picture and Surfcast's: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.9)"
+done
+
+# Singular's Jupyter paths: plot() runs `surf-alggeo FILE` there, plot_jupyter() runs
+# `singularsurf_jupyter FILE PID`; both are in compat beside surf.
+mkdir -p "$tmp/jupyter"
+for tool in surf surf-alggeo singularsurf_jupyter; do ln -s "$compat/$tool" "$tmp/jupyter/$tool"; done
+printf 'width=64; height=64;\nsurface=x^2+y^2+z^2-25;\ndraw_surface;\nfilename="%s/alggeo.png";\nsave_color_image;\n' "$tmp" >"$tmp/alggeo.pic"
+check "compat/surf-alggeo draws a script" env SURFCAST="$sc" "$tmp/jupyter/surf-alggeo" "$tmp/alggeo.pic"
+check "its picture written" test -s "$tmp/alggeo.png"
+cat >"$tmp/jupyter.sing" <<'SING'
+LIB "surf_jupyter.lib";
+ring r = 0, (x,y,z), dp;
+poly f = x^2+y^2+z^2-1/2;
+string s = plot_jupyter(f);
+s;
+quit;
+SING
+(cd "$tmp" && PATH="$tmp/jupyter:$PATH" SURFCAST="$sc" timeout 120 Singular -q jupyter.sing >"$tmp/jupyter.out" 2>&1)
+jpg=$(grep -o '/tmp/surf[0-9]*\.jpg' "$tmp/jupyter.out" | tail -1)
+check "plot_jupyter() returned its picture ($(head -c 200 "$tmp/jupyter.out"))" sh -c "test -n '$jpg' && head -c 2 '$jpg' | od -An -tx1 | grep -q 'ff d8'"
+[ -n "$jpg" ] && rm -f "$jpg"
+
 # Errors name the script's line; a missing script is an I/O error.
 printf 'surface = x^2+y^2-1;\ndraw_surface;\ncut_with_plane;\n' >"$tmp/cut.pic"
 expect 2 "cut.pic:3: a cut needs plane = POLYNOMIAL;" surf "$tmp/cut.pic"
