@@ -250,6 +250,20 @@ expect 2 "cut.pic:5: surf_nr is 2: the picture has surfaces 1 to 1" surf "$tmp/c
 printf 'width = 64;\nsurface = x^2 + ;\n' >"$tmp/typo.pic"
 expect 2 "typo.pic:2: expected a value" surf "$tmp/typo.pic"
 expect 3 "cannot read the surf script" surf "$tmp/none.pic"
+# A filename that pipes to a program ("| COMMAND", as surf's examples pipe to rasttopnm or
+# convert): refused, unless --allow-pipe; then COMMAND gets the image in color_file_format.
+printf 'width=40; height=30;\nsurface=x^2+y^2+z^2-25;\ndraw_surface;\ncolor_file_format=ppm;\nfilename="| cat >%s/piped.ppm";\nsave_color_image;\n' "$tmp" >"$tmp/pipe.pic"
+expect 2 "pipe.pic:6: filename pipes to a program ('| cat >$tmp/piped.ppm'): give a file name" surf "$tmp/pipe.pic"
+check "nothing ran without --allow-pipe" test ! -e "$tmp/piped.ppm"
+expect 0 "| cat" surf --allow-pipe "$tmp/pipe.pic"
+check "the command got a PPM of 40x30" sh -c "head -c 8 '$tmp/piped.ppm' | od -An -tx1 | tr -d ' \n' | grep -q '^50360a3430203330'"
+sed 's|cat >.*piped.ppm|exit 3|' "$tmp/pipe.pic" >"$tmp/pipefail.pic"
+expect 3 "pipefail.pic:6: ' exit 3' failed (exit 3) on the piped image" surf --allow-pipe "$tmp/pipefail.pic"
+# Sun raster, surf's default format (steiner.pic saves one): the header surf writes.
+printf 'width=40; height=30;\nsurface=x^2+y^2+z^2-25;\ndraw_surface;\ncolor_file_format=sun;\nfilename="%s/s.ras";\nsave_color_image;\n' "$tmp" >"$tmp/ras.pic"
+expect 0 "$tmp/s.ras" surf "$tmp/ras.pic"
+check "a Sun raster: magic, 40x30, 24 bits, 3600 bytes, standard" sh -c \
+  "head -c 24 '$tmp/s.ras' | od -An -tx1 | tr -d ' \n' | grep -q '^59a66a95000000280000001e0000001800000e1000000001'"
 # A script that draws and saves nothing (surf showed it in its window) saves SCRIPT.png here.
 printf 'surface = x^2+y^2+z^2-25;\ndraw_surface;\n' >"$tmp/shown.pic"
 (cd "$tmp" && "$sc" surf shown.pic >"$tmp/out" 2>&1)

@@ -22,6 +22,7 @@ Scene surfaceAlone(const Scene& scene, int k) {
   if (k > 0) {
     const SceneSurface& surface = scene.moreSurfaces[static_cast<std::size_t>(k - 1)];
     s.formula = surface.formula;
+    s.parameters = surface.parameters;
     s.shading.front = surface.front;
     s.shading.back = surface.back;
   }
@@ -53,6 +54,44 @@ Frame frameOf(const Camera& c) {
   return f;
 }
 
+// The world size of a sample at depth d.
+double footprint(const Camera& c, double depth, int samplesHigh) {
+  const double view = c.projection == Projection::Perspective
+                          ? 2.0 * depth * std::tan(0.5 * c.fovYDegrees * M_PI / 180.0)
+                          : c.orthoHeight;
+  return view / samplesHigh;
+}
+
+// What may hide a cut on surface k: the scene's surfaces that are not wholly transparent, and
+// k itself (surf draws the cuts on an invisible surface as lines in space, steiner.pic's double
+// lines). Empty where that is k alone (nothing else to hide it).
+std::optional<Scene> occluders(const Scene& scene, int k) {
+  Scene s = scene;
+  s.moreSurfaces.clear();
+  int count = 0;
+  for (int i = 0; i < scene.surfaceCount(); ++i) {
+    const bool first = i == 0;
+    const double opacity = first ? scene.opacity : scene.moreSurfaces[static_cast<std::size_t>(i - 1)].opacity;
+    if (i != k && !(opacity > 0.0)) continue;
+    if (count++ == 0) {
+      Scene alone = surfaceAlone(scene, i);
+      alone.opacity = opacity;
+      s.formula = alone.formula;
+      s.shading.front = alone.shading.front;
+      s.shading.back = alone.shading.back;
+      s.opacity = alone.opacity;
+      s.parameters = first ? scene.parameters : scene.moreSurfaces[static_cast<std::size_t>(i - 1)].parameters;
+    } else {
+      s.moreSurfaces.push_back(first ? SceneSurface{scene.formula, scene.parameters, scene.shading.front,
+                                                    scene.shading.back, scene.opacity, true}
+                                     : scene.moreSurfaces[static_cast<std::size_t>(i - 1)]);
+    }
+  }
+  if (count <= 1) return std::nullopt;
+  s.opacity = std::max(s.opacity, 1e-3); // drawn, so that its crossings count
+  return s;
+}
+
 // The cut g and its gradient, compiled.
 struct CutPolynomial {
   expr::BoundFormula g;
@@ -78,7 +117,9 @@ public:
   // than one surface).
   void sample(const SurfaceBuffers& on, const SurfaceBuffers* all, const CutPolynomial& cut, std::size_t k) {
     if (std::isnan(on.depth[k])) return;
-    if (all && !(std::fabs(all->depth[k] - on.depth[k]) <= 1e-6 * (1.0 + std::fabs(on.depth[k])))) return; // hidden
+    // Hidden where a surface that is not wholly transparent lies in front by more than the two
+    // renders' roots may differ (a hundredth of a sample, as the roots are pinned to 1e-3 px).
+    if (all && all->depth[k] < on.depth[k] - 0.01 * footprint(*m_image.scene.camera, on.depth[k], on.height)) return;
     const glm::dvec3 p(on.position[3 * k], on.position[3 * k + 1], on.position[3 * k + 2]);
     const double g = expr::evaluateTree(cut.g.folded, p.x, p.y, p.z);
     glm::dvec3 grad;
@@ -136,12 +177,12 @@ CutPolynomial compiledCut(const SurfImage& image, const SurfCut& cut) {
 
 long long drawSurfCuts(const SurfImage& image, Image& out, RenderSession& session) {
   if (image.cuts.empty() || !image.scene.camera) return 0;
-  std::optional<SurfaceBuffers> all; // the whole scene's first hits, where it has more than one surface
-  if (!image.scene.moreSurfaces.empty()) all = sampled(image.scene, image, session);
   long long inked = 0;
   for (const SurfCut& cut : image.cuts) {
     const CutPolynomial polynomial = compiledCut(image, cut);
     const SurfaceBuffers on = sampled(surfaceAlone(image.scene, cut.surface), image, session);
+    std::optional<SurfaceBuffers> all; // the first hits of what may hide the cut
+    if (const std::optional<Scene> front = occluders(image.scene, cut.surface)) all = sampled(*front, image, session);
     CutInk ink(image, cut, out);
     for (std::size_t k = 0; k < on.depth.size(); ++k) ink.sample(on, all ? &*all : nullptr, polynomial, k);
     inked += ink.finish();

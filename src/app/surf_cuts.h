@@ -7,8 +7,8 @@
 // lies within half the cut's width of the cut, W = curve_width * 20 / 273 in surf's units (a
 // line curve_width min(w, h) / 273 pixels wide where the surface faces the viewer, as a plane
 // curve's: core/plane_curve.h). The distance is |g| / |∇g|: exact for a plane, to first order
-// for a surface. The cut surface is rendered alone (and, where the scene has more than one
-// surface, the whole scene too, for what hides it) at kCutSamples^2 certified hit points a
+// for a surface. The cut surface is rendered alone (and, where other surfaces may hide it, with
+// those that are not wholly transparent) at kCutSamples^2 certified hit points a
 // pixel, and each pixel takes the cut's colour in the share of its samples that are ink and
 // seen, shaded as the surface is. Sampled: a line thinner than a sample spacing (a third of a
 // pixel) may break up, and the command says so.

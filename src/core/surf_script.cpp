@@ -8,6 +8,7 @@
 #include <glm/mat3x3.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstdlib>
 #include <cmath>
@@ -39,6 +40,28 @@ std::optional<double> constantNamed(const std::string& n) {
   return it == kConstants.end() ? std::nullopt : std::optional<double>(it->second);
 }
 
+// The defaults of surf's colour globals, which a script may read before it sets them
+// (steiner.pic: curve_red = surface_red): surfaceN_red.. (123, 104, 238), insideN_red..
+// (230, 180, 30), curve_red.. (255), background_red.. (0).
+std::optional<double> surfDefault(const std::string& n) {
+  static const char* kChannels[] = {"_red", "_green", "_blue"};
+  for (int c = 0; c < 3; ++c) {
+    const std::string channel = kChannels[c];
+    if (!n.ends_with(channel)) continue;
+    const std::string base = n.substr(0, n.size() - channel.size());
+    const auto numbered = [&](const std::string& stem) {
+      if (!base.starts_with(stem)) return false;
+      const std::string k = base.substr(stem.size());
+      return k.empty() || (k.size() == 1 && k[0] >= '2' && k[0] <= '9');
+    };
+    if (numbered("surface")) return std::array<double, 3>{123, 104, 238}[c];
+    if (numbered("inside")) return std::array<double, 3>{230, 180, 30}[c];
+    if (base == "curve") return 255.0;
+    if (base == "background") return 0.0;
+  }
+  return std::nullopt;
+}
+
 constexpr std::size_t kLongestText = 1000000;
 // What a script may do, so that a loop without an end stops with an error, soon: statements
 // run (an animation of 100 frames runs a few thousand), and pictures drawn.
@@ -51,7 +74,8 @@ int whole(double v) { return std::isnan(v) ? -1 : static_cast<int>(std::clamp(st
 
 class Interpreter {
 public:
-  Interpreter(std::vector<Token> tokens, const std::string& origin) : m_t(std::move(tokens)), m_origin(origin) {
+  Interpreter(std::vector<Token> tokens, const std::string& origin, bool allowPipe)
+      : m_t(std::move(tokens)), m_origin(origin), m_allowPipe(allowPipe) {
     for (std::size_t i = 0; i + 1 < m_t.size(); ++i)
       if (m_t[i].kind == Token::Name && isPunct(i + 1, ":") && (i == 0 || isPunct(i - 1, ";") || isPunct(i - 1, ":")))
         m_labels[m_t[i].text] = i + 2;
@@ -244,6 +268,7 @@ private:
     const auto it = m_values.find(t.text);
     if (it != m_values.end()) return it->second;
     if (const auto c = constantNamed(t.text)) return numberValue(*c);
+    if (const auto d = surfDefault(t.text)) return numberValue(*d); // an unset global reads as its default
     return {Value::Symbol, 0.0, t.text};
   }
 
@@ -352,7 +377,7 @@ private:
     if (!m_drawn || !m_drawn->curveFormula.empty()) fail("a cut needs a surface drawn first (draw_surface)");
     const auto it = m_values.find(var);
     if (it == m_values.end() || it->second.kind != Value::Poly) fail("a cut needs " + var + " = POLYNOMIAL;");
-    const int nr = whole(number("surf_nr", 1));
+    const int nr = whole(number("surf_nr", number("surface_n", 1))); // surf's examples spell it surface_n too
     const int count = 1 + static_cast<int>(m_drawn->scene.moreSurfaces.size());
     if (nr < 1 || nr > count) fail("surf_nr is " + std::to_string(nr) + ": the picture has surfaces 1 to " + std::to_string(count));
     glm::dmat3 a(1.0);
@@ -374,7 +399,9 @@ private:
     if (it == m_values.end() || it->second.kind != Value::String || it->second.text.empty())
       fail("save_color_image needs filename = \"FILE\";");
     const std::string& file = it->second.text;
-    if (file.front() == '|') fail("filename pipes to a program ('" + file + "'): give a file name (.jpg, .png, .ppm, .tif)");
+    if (file.front() == '|' && !m_allowPipe)
+      fail("filename pipes to a program ('" + file + "'): give a file name (.jpg, .png, .ppm, .tif), or run with "
+           "--allow-pipe to let the script run that command");
     m_images.push_back(*m_drawn);
     m_images.back().filename = file;
     m_images.back().format = symbol("color_file_format");
@@ -514,6 +541,7 @@ private:
 
   std::vector<Token> m_t;
   std::string m_origin;
+  bool m_allowPipe = false;
   std::size_t m_pos = 0;
   int m_depth = 0; // of parentheses, where primary() is
   int m_drawings = 0;
@@ -528,8 +556,9 @@ private:
 
 } // namespace
 
-std::vector<SurfImage> runSurfScript(std::string_view text, const std::string& origin, const std::string& unsavedFile) {
-  return Interpreter(tokenize(text, origin), origin).run(unsavedFile);
+std::vector<SurfImage> runSurfScript(std::string_view text, const std::string& origin, const std::string& unsavedFile,
+                                     bool allowPipe) {
+  return Interpreter(tokenize(text, origin), origin, allowPipe).run(unsavedFile);
 }
 
 } // namespace sc

@@ -13,8 +13,8 @@
 // cueing (core/surf_look.h), the background and the clip ball (radius); cut_with_plane and
 // cut_with_surface (plane, cutsurface1, surf_nr, curve_red.., curve_width) as SurfCut. Globals that only tune
 // surf's own rasterizer (root_finder, epsilon, antialiasing, ...) are accepted and have no
-// effect. Anything else (dithering, a `filename` that pipes to a program) is an error that
-// names its line: a picture is drawn as the script asks or not at all.
+// effect. Anything else (dithering; a `filename` that pipes to a program, unless allowed) is
+// an error that names its line: a picture is drawn as the script asks or not at all.
 //
 // surf's view: x right, y up, z toward the viewer; the shorter image side spans [-10, 10] at the
 // origin; parallel projection, or central from (0, 0, spec_z); the surface is translated by
@@ -70,8 +70,9 @@ struct SurfImage {
 
 // Runs the script; throws SurfScriptError. origin names it in errors. A script that draws a
 // surface and saves no image (surf showed it in its window) saves its last drawing as
-// unsavedFile, where given (format "png").
+// unsavedFile, where given (format "png"). A `filename` that pipes to a program ("| command")
+// is refused unless allowPipe (the image's filename then keeps it, '|' first).
 std::vector<SurfImage> runSurfScript(std::string_view text, const std::string& origin,
-                                     const std::string& unsavedFile = "");
+                                     const std::string& unsavedFile = "", bool allowPipe = false);
 
 } // namespace sc

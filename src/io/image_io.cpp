@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 namespace sc::io {
 namespace fs = std::filesystem;
@@ -31,7 +32,7 @@ std::string outputExtension(const std::string& path) {
 std::string checkImageFormat(const std::string& path) {
   const std::string ext = outputExtension(path);
   if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg" &&
-      ext != ".ppm")
+      ext != ".ppm" && ext != ".ras")
     throw IoError("output " + path + ": unknown image format '" + ext + "': use .png or .exr");
   return ext;
 }
@@ -86,14 +87,55 @@ const ImageCodec* oiioCodec(std::string& why) {
   return codec;
 }
 
+namespace {
+
+void putBigEndian(std::string& out, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<char>((v >> shift) & 0xffu));
+}
+
+// Sun raster (.ras), surf's own default format (color_file_format = sun), which no library on
+// the system writes: eight big-endian words (magic, width, height, depth 24, the data's length,
+// type 1 "standard", no colour map), then rows of blue, green, red bytes, each padded to an
+// even length. The colours as quantize8 gives them, over the background where translucent.
+std::string writeSunRaster(const std::string& path, const Image& image) {
+  const std::vector<std::uint8_t> bytes = quantize8(image);
+  const std::size_t row = 3 * static_cast<std::size_t>(image.width), padded = row + (row & 1);
+  std::string out;
+  putBigEndian(out, 0x59a66a95u);
+  putBigEndian(out, static_cast<std::uint32_t>(image.width));
+  putBigEndian(out, static_cast<std::uint32_t>(image.height));
+  putBigEndian(out, 24);
+  putBigEndian(out, static_cast<std::uint32_t>(padded * static_cast<std::size_t>(image.height)));
+  putBigEndian(out, 1);
+  putBigEndian(out, 0);
+  putBigEndian(out, 0);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = bytes.data() + (static_cast<std::size_t>(y) * image.width + x) * image.channels;
+      const int g = image.channels >= 3 ? 1 : 0, b = image.channels >= 3 ? 2 : 0;
+      out.push_back(static_cast<char>(p[b]));
+      out.push_back(static_cast<char>(p[g]));
+      out.push_back(static_cast<char>(p[0]));
+    }
+    if (padded != row) out.push_back('\0');
+  }
+  std::ofstream file(path, std::ios::binary);
+  file.write(out.data(), static_cast<std::streamsize>(out.size()));
+  return file ? std::string() : "cannot write the Sun raster file";
+}
+
+} // namespace
+
 void checkWritable(const std::string& path) {
   checkOutputPath(path);
-  codecFor(path, checkImageFormat(path)); // a missing plugin is found before any rendering work is spent
+  const std::string ext = checkImageFormat(path);
+  if (ext != ".ras") codecFor(path, ext); // a missing plugin is found before any rendering work is spent
 }
 
 void writeImage(const std::string& path, const Image& image, const Metadata& metadata,
                 const std::vector<std::string>& channelNames) {
   const std::string ext = checkImageFormat(path); // the folder is checked by writeAtomically
+  if (ext == ".ras") return writeAtomically(path, [&](const std::string& temp) { return writeSunRaster(temp, image); }, ext);
   const ImageCodec& codec = codecFor(path, ext);
   writeAtomically(
       path, [&](const std::string& temp) { return codec.write(temp, ext, image, metadata, channelNames); }, ext);
