@@ -25,6 +25,7 @@ add_library(surfcast_core STATIC
   core/scene_parameters.cpp
   core/image_compare.cpp
   core/jsurf.cpp
+  core/dither.cpp
   core/surf_look.cpp
   core/surf_script.cpp
   core/surf_tokens.cpp
@@ -64,7 +65,7 @@ surfcast_warnings(surfcast_render_cpu)
 # libsurfcast_oiio.so, loaded on first use (why: io/image_codec.h).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 # ZLIB (top level): png_idat.cpp deflates the image data itself, in parts on threads.
-add_library(surfcast_io STATIC io/atomic_file.cpp io/image_io.cpp io/png_codec.cpp io/png_idat.cpp)
+add_library(surfcast_io STATIC io/atomic_file.cpp io/bilevel_io.cpp io/image_io.cpp io/png_codec.cpp io/png_idat.cpp)
 target_link_libraries(surfcast_io PUBLIC surfcast_core PRIVATE PkgConfig::PNG ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(surfcast_io PRIVATE SURFCAST_PLUGIN_RELDIR="${SURFCAST_INSTALL_PLUGINDIR_FROM_BIN}")
 surfcast_warnings(surfcast_io)
@@ -89,6 +90,7 @@ set(app_sources
   app/export_command.cpp
   app/surf_command.cpp
   app/surf_cuts.cpp
+  app/surf_output.cpp
   app/diff_command.cpp
   app/render_session.cpp
   app/renderer_choice.cpp

@@ -1,6 +1,7 @@
 // surf's script language (core/surf_script.h): Singular's plot() script as it writes it, the
 // language's statements, surf's view, and errors that name their line. The pictures against
 // surf-alggeo's own: tests/surf_test.sh.
+#include "core/dither.h"
 #include "core/expr/polynomial.h"
 #include "core/plane_curve.h"
 #include "core/shading.h"
@@ -341,6 +342,53 @@ TEST(PlaneCurve, AnIsolatedPointIsUndecidedNotDroppedAndZIsRefused) {
   EXPECT_EQ(raster.ink[49 * 100 + 49] + raster.ink[50 * 100 + 50], 2);
   EXPECT_THROW(rasterizePlaneCurve(expr::compileFormula("x+z", {}).folded, PlaneView{}, 8, 8, 1.0),
                std::invalid_argument);
+}
+
+} // namespace
+} // namespace sc
+
+namespace sc {
+namespace {
+
+// surf's dithering (core/dither.h): a grey's share of white dots is the grey (error diffusion
+// to within its last row's error, the dispersed dot exactly on its 8x8 tiles), the background
+// becomes paper, and dot diffusion is refused.
+TEST(Dither, DotsKeepTheGreyAndTheBackgroundIsPaper) {
+  Image grey(64, 64, 4);
+  for (std::size_t i = 0; i < grey.pixels.size(); i += 4) {
+    grey.pixels[i] = grey.pixels[i + 1] = grey.pixels[i + 2] = 0.3f;
+    grey.pixels[i + 3] = 1.0f;
+  }
+  const auto whiteShare = [](const Bilevel& b) {
+    double n = 0;
+    for (std::uint8_t w : b.white) n += w;
+    return n / static_cast<double>(b.white.size());
+  };
+  for (int method : {0, 1, 2, 3, 4}) {
+    DitherOptions o;
+    o.method = method;
+    o.gamma = 1.0;
+    const Bilevel b = dither(grey, o);
+    ASSERT_EQ(b.width, 64);
+    EXPECT_NEAR(whiteShare(b), 0.3, method >= 3 ? 1.0 / 16 : 0.01) << method;
+  }
+  DitherOptions dispersed;
+  dispersed.method = 4;
+  dispersed.gamma = 1.0;
+  Image half = grey;
+  for (std::size_t i = 0; i < half.pixels.size(); i += 4) half.pixels[i] = half.pixels[i + 1] = half.pixels[i + 2] = 0.5f;
+  EXPECT_EQ(whiteShare(dither(half, dispersed)), 0.5);
+  // Each 2x2 block of the 0.5 grey holds two white dots on a diagonal (a dispersed pattern).
+  const Bilevel d = dither(half, dispersed);
+  EXPECT_EQ(d.white[0] + d.white[1] + d.white[64] + d.white[65], 2);
+  EXPECT_EQ(d.white[0], d.white[65]);
+  // The background colour becomes white paper.
+  DitherOptions paper;
+  for (float& c : paper.backgroundColor) c = 0.3f;
+  EXPECT_EQ(whiteShare(dither(grey, paper)), 1.0);
+  DitherOptions diffusion;
+  diffusion.method = 5;
+  EXPECT_THROW(dither(grey, diffusion), std::invalid_argument);
 }
 
 } // namespace

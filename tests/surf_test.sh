@@ -264,6 +264,18 @@ printf 'width=40; height=30;\nsurface=x^2+y^2+z^2-25;\ndraw_surface;\ncolor_file
 expect 0 "$tmp/s.ras" surf "$tmp/ras.pic"
 check "a Sun raster: magic, 40x30, 24 bits, 3600 bytes, standard" sh -c \
   "head -c 24 '$tmp/s.ras' | od -An -tx1 | tr -d ' \n' | grep -q '^59a66a95000000280000001e0000001800000e1000000001'"
+# Dithering (dither_surface, save_dithered_image: core/dither.h), as surf's clebsch.pic and
+# chmutov_pn_16.pic save it: PostScript, PBM, and PGM under a name without its extension
+# (dithered_file_format says it); the background becomes white paper.
+printf 'width=40; height=30;\nsurface=x^2+y^2+z^2-25;\ndraw_surface;\ndither_surface;\nfilename="%s/d.ps";\nsave_dithered_image;\nfilename="%s/d.pbm";\nsave_dithered_image;\ndither_file_format=pgm;\nfilename="%s/d.xxx";\nsave_dithered_image;\n' "$tmp" "$tmp" "$tmp" >"$tmp/dither.pic"
+expect 0 "$tmp/d.xxx" surf "$tmp/dither.pic"
+check "a PostScript image of 40x30" sh -c "head -1 '$tmp/d.ps' | grep -q '^%!PS' && grep -q '^40 30 1 \[40 0 0 -30 0 30\]' '$tmp/d.ps'"
+check "a PBM of 40x30" sh -c "head -c 8 '$tmp/d.pbm' | od -An -tx1 | tr -d ' \n' | grep -q '^50340a3430203330'"
+check "a PGM under .xxx, paper white at its corner" python3 -c "
+d = open('$tmp/d.xxx', 'rb').read(); assert d.startswith(b'P5\n40 30\n255\n'); px = d[len(b'P5\n40 30\n255\n'):]
+assert len(px) == 1200 and px[0] == 255 and 0 in px"
+printf 'surface=x;\ndraw_surface;\ndithering_method=dot_diffusion;\ndither_surface;\n' >"$tmp/dot.pic"
+expect 2 "dot.pic:4: dithering_method 5: surfcast dithers with" surf "$tmp/dot.pic"
 # A script that draws and saves nothing (surf showed it in its window) saves SCRIPT.png here.
 printf 'surface = x^2+y^2+z^2-25;\ndraw_surface;\n' >"$tmp/shown.pic"
 (cd "$tmp" && "$sc" surf shown.pic >"$tmp/out" 2>&1)

@@ -6,15 +6,13 @@
 #include "app/render_session.h"
 #include "app/scene_options.h"
 #include "app/surf_cuts.h"
+#include "app/surf_output.h"
 #include "core/expr/polynomial.h"
 #include "core/plane_curve.h"
 #include "core/surf_script.h"
 #include "io/image_io.h"
 
-#include <sys/wait.h>
-
 #include <algorithm>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -99,7 +97,7 @@ public:
                      "piece of a cut shorter than that may be missing)\n",
                      where.c_str(), image.cuts.size(), image.cuts.size() == 1 ? "" : "s");
       }
-      writePicture(image, result.color,
+      writeSurfPicture(image, result.color,
                      renderMetadata(image.scene, compiled.degree, image.width, image.height, 1, session->used()));
       std::cout << image.filename << "\n";
       if (m_verbose)
@@ -138,7 +136,7 @@ private:
       px[2] = static_cast<float>(c.b);
       px[3] = 1.0f;
     }
-    writePicture(image, out, {{"surfcast:curve", image.curveFormula}});
+    writeSurfPicture(image, out, {{"surfcast:curve", image.curveFormula}});
     if (raster.undecided > 0)
       std::fprintf(stderr,
                    "surfcast: %s%lld pixels of the curve undecided (drawn as ink: the curve passes within its "
@@ -147,45 +145,6 @@ private:
     if (m_verbose)
       std::fprintf(stderr, "surfcast: %s (line %d of %s): %dx%d, a curve of degree %d\n", image.filename.c_str(),
                    image.line, image.scene.source.c_str(), image.width, image.height, curve.degree);
-  }
-
-  // The picture where the script says: a file (its format by its name), or "| COMMAND" (with
-  // --allow-pipe): COMMAND run by sh with the image on its standard input, in
-  // color_file_format (ppm where none is given), as surf pipes to rasttopnm or convert.
-  static void writePicture(const SurfImage& image, const Image& picture, const io::Metadata& metadata) {
-    if (image.filename.empty() || image.filename.front() != '|') return io::writeImage(image.filename, picture, metadata);
-    const std::string& f = image.format;
-    const std::string ext = f == "jpg" || f == "jpeg" ? ".jpg" : f == "png" ? ".png" : f == "tiff" || f == "tif" ? ".tif"
-                            : f == "sun" ? ".ras" : ".ppm";
-    char folder[] = "/tmp/surfcast-pipe-XXXXXX";
-    if (!mkdtemp(folder)) throw UserError{kExitIo, "cannot make a temporary folder for the piped image"};
-    const std::filesystem::path file = std::filesystem::path(folder) / ("image" + ext);
-    struct Remove {
-      std::filesystem::path folder;
-      ~Remove() {
-        std::error_code ec;
-        std::filesystem::remove_all(folder, ec);
-      }
-    } remove{folder};
-    io::writeImage(file.string(), picture, metadata);
-    const std::string command = image.filename.substr(1);
-    std::ifstream in(file, std::ios::binary);
-    // A command that stops reading early must fail with its own status, not kill surfcast.
-    struct IgnorePipeSignal {
-      void (*previous)(int) = std::signal(SIGPIPE, SIG_IGN);
-      ~IgnorePipeSignal() { std::signal(SIGPIPE, previous); }
-    } ignore;
-    FILE* pipe = popen(command.c_str(), "w");
-    if (!pipe) throw UserError{kExitIo, image.scene.source + ":" + std::to_string(image.line) + ": cannot run '" + command + "'"};
-    char buffer[65536];
-    while (in.read(buffer, sizeof buffer) || in.gcount() > 0)
-      if (std::fwrite(buffer, 1, static_cast<std::size_t>(in.gcount()), pipe) != static_cast<std::size_t>(in.gcount()))
-        break;
-    const int status = pclose(pipe);
-    if (status != 0)
-      throw UserError{kExitIo, image.scene.source + ":" + std::to_string(image.line) + ": '" + command + "' failed (exit " +
-                                   std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : status) +
-                                   ") on the piped image"};
   }
 
   std::vector<std::string> m_scripts;

@@ -35,7 +35,10 @@ std::optional<double> constantNamed(const std::string& n) {
       {"yes", 1},           {"no", 0},          {"parallel", 0},       {"central", 1}, {"translate", 0},
       {"rotate", 1},        {"scale", 2},       {"ball", 0},  {"sphere", 0}, {"cube", 4},    {"none", 5},
       {"cylinder_xaxis", 1}, {"cylinder_yaxis", 2}, {"cylinder_zaxis", 3}, {"ambient_light", 1}, {"diffuse_light", 2},
-      {"reflected_light", 4}, {"transmitted_light", 8}};
+      {"reflected_light", 4}, {"transmitted_light", 8}, {"floyd_steinberg_filter", 0}, {"jarvis_judis_ninke_filter", 1},
+      {"stucki_filter", 2}, {"clustered_dot_ordered_dither", 3}, {"dispersed_dot_ordered_dither", 4}, {"dot_diffusion", 5},
+      {"smooth_dot_diffusion", 6}, {"pattern_4x4", 0}, {"pattern_8x8", 1}, {"pattern_16x16", 2}, {"res_75dpi", 0},
+      {"res_100dpi", 1}, {"res_150dpi", 2}, {"res_300dpi", 3}, {"res_600dpi", 4}, {"res_1200dpi", 5}};
   const auto it = kConstants.find(n);
   return it == kConstants.end() ? std::nullopt : std::optional<double>(it->second);
 }
@@ -364,8 +367,9 @@ private:
     }
     if (c == "save_color_image") return save();
     if (c == "cut_with_plane" || c == "cut_with_surface") return cut(c == "cut_with_plane" ? "plane" : "cutsurface1");
-    static const char* kNotYet[] = {"dither_surface", "dither_curve", "save_dithered_image", "save_three_d_image",
-                                    "draw_plane"};
+    if (c == "dither_surface" || c == "dither_curve") return ditherDrawing();
+    if (c == "save_dithered_image") return save(true);
+    static const char* kNotYet[] = {"save_three_d_image", "draw_plane"};
     for (const char* n : kNotYet)
       if (c == n)
         fail("'" + c + "' is not supported by surfcast surf yet (draw_surface, draw_curve and save_color_image are)");
@@ -393,8 +397,28 @@ private:
     m_drawn->cuts.push_back(c);
   }
 
-  void save() {
+  // dither_surface / dither_curve: the drawing's dithering, as the dither window's globals say.
+  void ditherDrawing() {
+    if (!m_drawn) fail("dithering before draw_surface or draw_curve: nothing is drawn");
+    DitherOptions& d = m_drawn->dither;
+    d.method = whole(number("dithering_method", 1));
+    if (d.method < 0 || d.method > 4)
+      fail("dithering_method " + std::to_string(d.method) + ": surfcast dithers with floyd_steinberg_filter, "
+           "jarvis_judis_ninke_filter, stucki_filter, clustered_dot_ordered_dither or dispersed_dot_ordered_dither");
+    d.serpentine = whole(number("serpentine_raster", 1)) != 0;
+    d.patternSize = whole(number("pattern_size", 1));
+    d.gamma = whole(number("tone_scale_adjustment", 1)) != 0 ? number("gamma", 1.3) : 1.0;
+    static const int kDpi[] = {75, 100, 150, 300, 600, 1200};
+    d.dotsPerInch = kDpi[std::clamp(whole(number("resolution", 3)), 0, 5)];
+    d.background = number("background", 1.0);
+    const glm::dvec4 bg = m_drawn->scene.shading.background;
+    for (int c = 0; c < 3; ++c) d.backgroundColor[c] = static_cast<float>(bg[c]);
+    m_drawn->dithered = true;
+  }
+
+  void save(bool dithered = false) {
     if (!m_drawn) fail("save_color_image before draw_surface or draw_curve: nothing is drawn");
+    if (dithered && !m_drawn->dithered) fail("save_dithered_image before dither_surface or dither_curve");
     const auto it = m_values.find("filename");
     if (it == m_values.end() || it->second.kind != Value::String || it->second.text.empty())
       fail("save_color_image needs filename = \"FILE\";");
@@ -405,6 +429,11 @@ private:
     m_images.push_back(*m_drawn);
     m_images.back().filename = file;
     m_images.back().format = symbol("color_file_format");
+    m_images.back().dithered = dithered;
+    if (dithered) {
+      const std::string a = symbol("dithered_file_format"), b = symbol("dither_file_format");
+      m_images.back().ditherFormat = !a.empty() ? a : !b.empty() ? b : "xbm"; // surf's default: xbm
+    }
     m_images.back().line = m_t[m_pos - 1].line;
   }
 

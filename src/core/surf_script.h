@@ -13,8 +13,8 @@
 // cueing (core/surf_look.h), the background and the clip ball (radius); cut_with_plane and
 // cut_with_surface (plane, cutsurface1, surf_nr, curve_red.., curve_width) as SurfCut. Globals that only tune
 // surf's own rasterizer (root_finder, epsilon, antialiasing, ...) are accepted and have no
-// effect. Anything else (dithering; a `filename` that pipes to a program, unless allowed) is
-// an error that names its line: a picture is drawn as the script asks or not at all.
+// effect; dither_surface, dither_curve and save_dithered_image (core/dither.h). Anything else
+// (a `filename` that pipes to a program, unless allowed) is an error that names its line: a picture is drawn as the script asks or not at all.
 //
 // surf's view: x right, y up, z toward the viewer; the shorter image side spans [-10, 10] at the
 // origin; parallel projection, or central from (0, 0, spec_z); the surface is translated by
@@ -22,6 +22,7 @@
 // second, third (translate, rotate, scale by default); clipped by a ball of `radius` (10).
 #pragma once
 
+#include "core/dither.h"
 #include "core/scene.h"
 
 #include <stdexcept>
@@ -66,6 +67,11 @@ struct SurfImage {
   glm::dvec3 curveColor{1.0};
   double curveWidth = 1.0; // pixels
   std::vector<SurfCut> cuts; // on the surface picture, in the order drawn
+  // save_dithered_image: the picture dithered to black and white (core/dither.h), written in
+  // ditherFormat (dithered_file_format) where the file's name does not say.
+  bool dithered = false;
+  DitherOptions dither;
+  std::string ditherFormat;
 };
 
 // Runs the script; throws SurfScriptError. origin names it in errors. A script that draws a
