@@ -89,7 +89,7 @@ expect 2 "no Surfcast metadata" render --from "$tmp/plain.png" -o "$tmp/j.png"
 check "no output for a bad --from" test ! -e "$tmp/j.png"
 
 # Export for the peers benchmark: a surf script and a POV-Ray poly with C(d+3,3) terms.
-expect 0 "surface = x^2+y^2+z^2-a^2;" export sphere --format surf
+expect 0 "surface = ((((x^2)+(y^2))+(z^2))-(a^2));" export sphere --format surf
 expect 0 "poly { 2, <1,0,0,0,1,0,0,1,0,-1> sturm" export sphere --format povray
 expect 2 "stops at degree 35" export --formula "x^36+y" --format povray
 

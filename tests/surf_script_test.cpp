@@ -192,6 +192,32 @@ TEST(SurfScript, SurfsLightsMaterialsAndDepthCue) {
   EXPECT_GT(glm::length(shadeHit(s.shading, frame, q, v, q) - shadeHit(alongRay, frame, q, v, q)), 1e-3);
 }
 
+// surf's quirks, which its scripts depend on (measured on surf-alggeo, tests/surf_test.sh):
+// the signs bind tighter than ^ (-x^2 is (-x)^2), ^ is left-associative (2^3^2 is 64), yes is
+// 0 and no is 1, and a yes/no global is on where it is yes (do_background = no: black).
+TEST(SurfScript, SurfsQuirksAreKept) {
+  const char* script = R"(
+    double a = 2^3^2;
+    double b = 10*yes + 100*no;
+    surface = -x^2 - y^2 + a*z;
+    background_red = 255; do_background = no;
+    draw_surface;
+  )";
+  const Scene s = runSurfScript(script, "quirks.pic", "quirks.png").at(0).scene;
+  // -x^2 - y^2 + 64 z: (-x)^2 - (y^2) + 64 z.
+  EXPECT_NEAR(displayed(s, 2.0, 1.0, 0.5), 4.0 - 1.0 + 32.0, 1e-12);
+  EXPECT_EQ(s.shading.background, glm::dvec4(0.0, 0.0, 0.0, 1.0));
+  const Scene t = runSurfScript("double b = 10*yes + 100*no;\nsurface = x - b;\ndraw_surface;\n", "q.pic", "q.png")
+                      .at(0)
+                      .scene;
+  EXPECT_NEAR(displayed(t, 100.0, 0.0, 0.0), 0.0, 1e-12);
+  const Scene u = runSurfScript("background_red = 255;\nsurface = x;\ndraw_surface;\n", "q.pic", "q.png").at(0).scene;
+  EXPECT_EQ(u.shading.background.r, 1.0); // do_background is yes by default
+  EXPECT_EQ(u.shading.cueFar > u.shading.cueNear, true);
+  const Scene v = runSurfScript("depth_cueing = no;\nsurface = x;\ndraw_surface;\n", "q.pic", "q.png").at(0).scene;
+  EXPECT_FALSE(v.shading.depthCued());
+}
+
 TEST(SurfScript, ViewCentralPerspectiveScaleOriginAndOrder) {
   const char* script = R"(
     width = 200; height = 400;

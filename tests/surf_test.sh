@@ -103,6 +103,19 @@ cuts cut_tilted 0.75 "rot_y=0.7; rot_x=0.3;" "curve_width=4; curve_blue=0; plane
 cuts cut_surface 0.5 "" "curve_green=0; curve_width=4; cutsurface1=(x-6)^2+y^2+z^2-30; cut_with_surface;"
 expect 0 "1 cut drawn" surf "$tmp/cut_tilted-surfcast.pic"
 
+# surf's quirks (core/surf_script.cpp), which its scripts depend on: -x^2 is (-x)^2, ^ is
+# left-associative, yes is 0 and no is 1. Each formula's silhouette against surf's, IoU >= 0.9
+# (measured 0.95-0.98 at 100x100; without the quirks 0.55, 0, 0.49).
+quirk() { # NAME FORMULA
+  against "$1" 0.9 0.1 "width=100; height=100;
+surface=$2;
+draw_surface;"
+}
+quirk quirk_sign "-x^2-y^2-z^2+25"
+quirk quirk_power "2^3^2-x^2-y^2-z^2-39"
+quirk quirk_yes "x^2+y^2+z^2-yes*25-25"
+quirk quirk_no "x^2+y^2+z^2-25-10*no"
+
 # A surf script as a scene: surfcast render SCRIPT.pic draws its last surface in surf's view,
 # also from a file without an extension (told by its content).
 expect 0 "$tmp/as-scene.png" render "$tmp/plain-surfcast.pic" --size 300x300 -o "$tmp/as-scene.png"

@@ -10,6 +10,8 @@
 #include "app/gallery.h"
 #include "app/scene_options.h"
 #include "core/expr/expand.h"
+#include "core/expr/parser.h"
+#include "core/expr/polynomial.h"
 #include "core/jsurf.h"
 #include "core/number_text.h"
 #include "io/atomic_file.h"
@@ -33,6 +35,19 @@ namespace {
 // surf's [-10, 10]; a perspective camera becomes surf's central one at spec_z, the clip volume
 // surf's ball, cube or none in those units. The colours are the scene's; surf shades with its
 // own lights.
+// The formula in surf's language, which reads -x^2 as (-x)^2 and a^b^c as (a^b)^c: every
+// operation in parentheses (printFormula's form), and pi and phi as their values (surf has no
+// names for them). Parameters keep their names (declared as doubles before).
+std::string surfFormula(const std::string& formula) {
+  expr::Tree t = expr::parse(formula);
+  for (expr::Node& n : t.nodes)
+    if (n.kind == expr::NodeKind::Constant) {
+      n.kind = expr::NodeKind::Number;
+      n.name.clear();
+    }
+  return expr::printFormula(t);
+}
+
 std::string surfScript(const Scene& s, int width, int height, const std::string& image) {
   const Camera c = s.effectiveCamera();
   const glm::dvec3 back = glm::normalize(c.eye - c.target);
@@ -59,7 +74,7 @@ std::string surfScript(const Scene& s, int width, int height, const std::string&
       o << name << "_" << (a == 0 ? "red" : a == 1 ? "green" : "blue") << " = "
         << std::lround(255.0 * std::clamp(v[a], 0.0, 1.0)) << ";\n";
   };
-  o << "surface = " << s.formula << ";\n";
+  o << "surface = " << surfFormula(s.formula) << ";\n";
   rgb("surface", s.shading.front.color);
   rgb("inside", s.shading.back.color);
   rgb("background", glm::dvec3(s.shading.background));

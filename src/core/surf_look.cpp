@@ -15,6 +15,10 @@ std::string numbered(const std::string& name, int k) { return k == 1 ? name : na
 
 } // namespace
 
+bool surfFlag(const SurfNumber& number, const std::string& name, bool defaultOn) {
+  return number(name, defaultOn ? 0.0 : 1.0) == 0.0;
+}
+
 Material surfMaterial(const SurfNumber& number, int k, const glm::dvec3& color) {
   const int illumination = static_cast<int>(number("illumination", 7));
   Material m;
@@ -48,7 +52,7 @@ void setSurfLighting(ShadingModel& shading, const SurfNumber& number, double eye
   shading.highlightsFromPoint = true;
   shading.highlightPoint = glm::dvec3(0.0, 0.0, number("spec_z", 25) - eyeZ);
   shading.cueNear = shading.cueFar = 0.0;
-  if (static_cast<int>(number("depth_cueing", 1)) != 0) {
+  if (surfFlag(number, "depth_cueing", true)) {
     const double mist = std::min(number("depth_value", -14), kCueFrontZ - 1.0);
     shading.cueNear = eyeZ - kCueFrontZ; // the axial distance of surf's z: eyeZ - z
     shading.cueFar = eyeZ - mist;

@@ -20,6 +20,10 @@ namespace sc {
 // A script's number by name, or the fallback where the script did not set it.
 using SurfNumber = std::function<double(const std::string& name, double fallback)>;
 
+// A yes/no global: on where it is surf's yes, which is 0 (no is 1: surf-alggeo draws
+// depth_cueing = 1 as depth_cueing = no); defaultOn where the script did not set it.
+bool surfFlag(const SurfNumber& number, const std::string& name, bool defaultOn);
+
 // Surface k's (1..9) material in colour c: ambientK, diffuseK, reflectedK, smoothnessK (no
 // suffix for surface 1), the terms `illumination` leaves out (ambient_light 1, diffuse_light 2,
 // reflected_light 4) set to 0.

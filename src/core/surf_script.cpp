@@ -32,7 +32,8 @@ Value numberValue(double v) { return {Value::Number, v, ""}; }
 // Names that stand for numbers in surf (its tables of constants).
 std::optional<double> constantNamed(const std::string& n) {
   static const std::map<std::string, double, std::less<>> kConstants{
-      {"yes", 1},           {"no", 0},          {"parallel", 0},       {"central", 1}, {"translate", 0},
+      // yes and no: surf's own values, measured (10 * yes is 0, 10 * no is 10; surfFlag).
+      {"yes", 0},           {"no", 1},          {"parallel", 0},       {"central", 1}, {"translate", 0},
       {"rotate", 1},        {"scale", 2},       {"ball", 0},  {"sphere", 0}, {"cube", 4},    {"none", 5},
       {"cylinder_xaxis", 1}, {"cylinder_yaxis", 2}, {"cylinder_zaxis", 3}, {"ambient_light", 1}, {"diffuse_light", 2},
       {"reflected_light", 4}, {"transmitted_light", 8}, {"floyd_steinberg_filter", 0}, {"jarvis_judis_ninke_filter", 1},
@@ -214,7 +215,10 @@ private:
     }
   }
   Value additive() { return leftAssociative(&Interpreter::multiplicative, "+", "-"); }
-  Value multiplicative() { return leftAssociative(&Interpreter::unary, "*", "/"); }
+  Value multiplicative() { return leftAssociative(&Interpreter::power, "*", "/"); }
+  // surf's ^ (measured on surf-alggeo): left-associative, and below the signs: -x^2 is (-x)^2
+  // and 2^3^2 is 64. A script written for surf depends on it.
+  Value power() { return leftAssociative(&Interpreter::unary, "^", "^"); }
   Value unary() {
     if (++m_unary > 256) fail("more than 256 signs in a row");
     struct Leave {
@@ -224,13 +228,7 @@ private:
     if (accept("-")) return arithmetic(numberValue(0.0), unary(), '-');
     if (accept("+")) return unary();
     if (accept("!")) return numberValue(!truth(unary()));
-    return power();
-  }
-  Value power() {
-    const Value a = primary();
-    if (!accept("^")) return a;
-    const Value b = unary(); // right associative, binds tighter than * and unary minus before it
-    return arithmetic(a, b, '^');
+    return primary();
   }
 
   Value arithmetic(const Value& a, const Value& b, char op) {
@@ -405,9 +403,10 @@ private:
     if (d.method < 0 || d.method > 4)
       fail("dithering_method " + std::to_string(d.method) + ": surfcast dithers with floyd_steinberg_filter, "
            "jarvis_judis_ninke_filter, stucki_filter, clustered_dot_ordered_dither or dispersed_dot_ordered_dither");
-    d.serpentine = whole(number("serpentine_raster", 1)) != 0;
+    const SurfNumber lookup = [this](const std::string& n, double f) { return number(n, f); };
+    d.serpentine = surfFlag(lookup, "serpentine_raster", true);
     d.patternSize = whole(number("pattern_size", 1));
-    d.gamma = whole(number("tone_scale_adjustment", 1)) != 0 ? number("gamma", 1.3) : 1.0;
+    d.gamma = surfFlag(lookup, "tone_scale_adjustment", true) ? number("gamma", 1.3) : 1.0;
     static const int kDpi[] = {75, 100, 150, 300, 600, 1200};
     d.dotsPerInch = kDpi[std::clamp(whole(number("resolution", 3)), 0, 5)];
     d.background = number("background", 1.0);
@@ -501,8 +500,11 @@ private:
     }
   }
 
-  // background_red.. (black by default), opaque.
+  // background_red.. (black by default) where do_background is yes (its default), else black;
+  // opaque.
   glm::dvec4 background() const {
+    if (!surfFlag([this](const std::string& n, double f) { return number(n, f); }, "do_background", true))
+      return glm::dvec4(0.0, 0.0, 0.0, 1.0);
     return glm::dvec4(number("background_red", 0), number("background_green", 0), number("background_blue", 0),
                       255.0) / 255.0;
   }
