@@ -216,6 +216,10 @@ TEST(SurfScript, SurfsQuirksAreKept) {
   EXPECT_EQ(u.shading.cueFar > u.shading.cueNear, true);
   const Scene v = runSurfScript("depth_cueing = no;\nsurface = x;\ndraw_surface;\n", "q.pic", "q.png").at(0).scene;
   EXPECT_FALSE(v.shading.depthCued());
+  // antialiasing N: N x N samples a pixel (1 by default, at most 8).
+  EXPECT_EQ(runSurfScript("surface = x;\ndraw_surface;\n", "q.pic", "q.png").at(0).antialiasing, 1);
+  EXPECT_EQ(runSurfScript("antialiasing = 4;\nsurface = x;\ndraw_surface;\n", "q.pic", "q.png").at(0).antialiasing, 4);
+  EXPECT_EQ(runSurfScript("antialiasing = 50;\nsurface = x;\ndraw_surface;\n", "q.pic", "q.png").at(0).antialiasing, 8);
 }
 
 TEST(SurfScript, ViewCentralPerspectiveScaleOriginAndOrder) {

@@ -89,7 +89,9 @@ public:
         }
       }();
       if (!session) session.emplace(m_choice);
-      RenderResult result = session->render(sceneRequest(image.scene, compiled, image.width, image.height));
+      RenderRequest request = sceneRequest(image.scene, compiled, image.width, image.height);
+      request.supersampling = image.antialiasing;
+      RenderResult result = session->render(request);
       if (!image.cuts.empty()) {
         drawSurfCuts(image, result.color, *session);
         std::fprintf(stderr,
@@ -98,7 +100,8 @@ public:
                      where.c_str(), image.cuts.size(), image.cuts.size() == 1 ? "" : "s");
       }
       writeSurfPicture(image, result.color,
-                     renderMetadata(image.scene, compiled.degree, image.width, image.height, 1, session->used()));
+                     renderMetadata(image.scene, compiled.degree, image.width, image.height, image.antialiasing,
+                                    session->used()));
       std::cout << image.filename << "\n";
       if (m_verbose)
         std::fprintf(stderr, "surfcast: %s (line %d of %s): %dx%d, degree %d, %s\n", image.filename.c_str(), image.line,

@@ -515,6 +515,7 @@ private:
     image.scene = scene();
     image.width = m_size.first;
     image.height = m_size.second;
+    image.antialiasing = std::clamp(whole(number("antialiasing", 1)), 1, 8);
     return image;
   }
 

@@ -10,11 +10,13 @@
 // y: core/plane_curve.h) and save_color_image; surf's globals for the
 // size, the view (rot_*, scale_*, origin_*, first/second/third, perspective, spec_z), the
 // colours of surfaces 1-9 (surfaceN_red.., insideN_red..), their materials, lights 1-9 and depth
-// cueing (core/surf_look.h), the background and the clip ball (radius); cut_with_plane and
-// cut_with_surface (plane, cutsurface1, surf_nr, curve_red.., curve_width) as SurfCut. Globals that only tune
-// surf's own rasterizer (root_finder, epsilon, antialiasing, ...) are accepted and have no
-// effect; dither_surface, dither_curve and save_dithered_image (core/dither.h). Anything else
-// (a `filename` that pipes to a program, unless allowed) is an error that names its line: a picture is drawn as the script asks or not at all.
+// cueing (core/surf_look.h), the background, the clip ball or cube (radius), antialiasing (a
+// box filter of N x N samples); cut_with_plane and cut_with_surface (plane, cutsurface1,
+// surf_nr, curve_red.., curve_width) as SurfCut; dither_surface, dither_curve and
+// save_dithered_image (core/dither.h). Globals that only tune surf's own rasterizer
+// (root_finder, epsilon, antialiasing_threshold, ...) are accepted and have no effect.
+// Anything else (a clip cylinder; a `filename` that pipes to a program, unless allowed) is an
+// error that names its line: a picture is drawn as the script asks or not at all.
 //
 // surf's view: x right, y up, z toward the viewer; the shorter image side spans [-10, 10] at the
 // origin; parallel projection, or central from (0, 0, spec_z); the surface is translated by
@@ -63,6 +65,7 @@ struct SurfImage {
   std::string filename;
   std::string format; // color_file_format: "jpg", "ppm", "png", ...; the file is written as its name says
   int line = 0;       // of the save_color_image (of the draw, for an unsaved drawing)
+  int antialiasing = 1; // surf's antialiasing: samples a pixel side (1-8), box-filtered
   std::string curveFormula; // in x and y, in the screen's plane (core/plane_curve.h)
   glm::dvec3 curveColor{1.0};
   double curveWidth = 1.0; // pixels
