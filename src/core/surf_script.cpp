@@ -471,6 +471,7 @@ private:
     if (s.formula.empty()) fail("draw_surface without surface = POLYNOMIAL;");
     s.shading.background = background();
     const int clip = whole(number("clip", 0));
+    // surf-alggeo 1.0.6 saves nothing for the cylinder names and draws no cylinder for 1..3.
     if (clip >= 1 && clip <= 3) fail("surfcast surf clips by a ball, a cube or none, not a cylinder");
     s.clip.shape = clip == 4 ? ClipShape::Box : clip == 5 ? ClipShape::None : ClipShape::Sphere;
     s.clip.center = glm::dvec3(number("center_x", 0), number("center_y", 0), number("center_z", 0));
