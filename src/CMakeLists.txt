@@ -30,6 +30,7 @@ add_library(surfcast_core STATIC
   core/surf_script.cpp
   core/surf_tokens.cpp
   core/plane_curve.cpp
+  core/singular_points.cpp
 )
 target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Its loops have an AVX2 clone beside the portable one (column_bands.cpp, band_columns.cpp, clip_intervals.cpp): no contraction into
@@ -88,6 +89,7 @@ set(app_sources
   app/bench_command.cpp
   app/list_command.cpp
   app/export_command.cpp
+  app/singular_command.cpp
   app/surf_command.cpp
   app/surf_cuts.cpp
   app/surf_output.cpp

@@ -37,6 +37,7 @@ surfcast_gtest(surfcast_unit_tests
   image_compare_test.cpp
   jsurf_test.cpp
   surf_script_test.cpp
+  singular_points_test.cpp
   renderer_choice_test.cpp
   batch_root_test.cpp
   frame_plan_test.cpp

@@ -208,4 +208,14 @@ SURFCAST_PLUGIN_DIR=$(dirname "$sc_real") expect 0 "$tmp/alone.exr" render spher
 sc=$sc_real
 unset SURFCAST_ASSETS
 
+# surfcast singular (core/singular_points.h): Cayley's cubic's four nodes, as text and as JSON.
+expect 0 "4 singular points: 4 nodes, 0 isolated; 0 curves; 0 undecided" singular cayley-cubic
+check "--json: four nodes at (+-1, +-1, +-1)" bash -c "'$sc' singular cayley-cubic --json | python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+assert len(d[\"points\"]) == 4 and d[\"curves\"] == [] and d[\"undecided\"] == 0
+for p in d[\"points\"]:
+    assert p[\"kind\"] == \"node\" and all(abs(abs(p[c]) - 1) < 1e-12 for c in \"xyz\") and p[\"f_bound\"] < 1e-9
+'"
+expect 2 "a surface of degree 1 has no singular points" singular --formula "x+y"
 finish

@@ -107,7 +107,7 @@ int runCli(int argc, char** argv) {
   std::vector<std::unique_ptr<Command>> commands;
   for (auto make :
        {makeRenderCommand, makeViewCommand, makeBenchCommand, makeListCommand, makeExportCommand, makeDiffCommand,
-        makeSurfCommand})
+        makeSurfCommand, makeSingularCommand})
     commands.push_back(make(app));
   if (const std::string option = emptyValue(argc, argv); !option.empty())
     return fail(kExitBadInput, option + " has an empty value: give one (see surfcast --help)");

@@ -25,6 +25,7 @@ std::unique_ptr<Command> makeExportCommand(CLI::App& parent);
 std::unique_ptr<Command> makeDiffCommand(CLI::App& parent);
 std::unique_ptr<Command> makeViewCommand(CLI::App& parent);
 std::unique_ptr<Command> makeSurfCommand(CLI::App& parent);
+std::unique_ptr<Command> makeSingularCommand(CLI::App& parent);
 
 // Parses argv and runs the chosen command; returns the process exit code.
 int runCli(int argc, char** argv);

@@ -124,7 +124,7 @@ def test_materials_lights_background_change_the_picture(gpu):
     assert centre[1] > centre[0] and centre[1] > centre[2]  # green now
     assert not np.array_equal(before, after)
     with pytest.raises(ValueError):
-        s.lights = [surfcast.Light((0, 0, 1))] * 9
+        s.lights = [surfcast.Light((0, 0, 1))] * 10  # at most 9 (surf has nine)
 
 
 def test_save_and_load_round_trip(tmp_path):

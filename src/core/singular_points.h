@@ -1,0 +1,70 @@
+// The real singular points of a surface f = 0 in a box: the common zeros of f, f_x, f_y, f_z,
+// found by a certified subdivision and proven one by one (issue 40; GL-free).
+//
+// The search: f and its gradient in tensor Bernstein form over the box (exact conversion of the
+// expanded polynomial, with an error bound that every step carries); a box is dropped only where
+// one of the four certainly has one sign on it (its coefficients beyond their error bound). A
+// box that is kept is tested by Krawczyk's operator for the gradient G = ∇f with the Hessian's
+// enclosure H(X) from the gradient's coefficients: K(X) = m - Y G(m) + (I - Y H(X))(X - m),
+// Y ~ H(m)^-1. K(X) inside X proves exactly one zero of G in X (and H regular on X, so the
+// point's Hessian has rank 3); K(X) disjoint from X proves none. Otherwise the box is halved in
+// each axis, down to a least width; the boxes left there are reported, never dropped: grouped
+// into connected sets, a long set is a curve of singular points (or of critical points the
+// search could not separate), a short one an undecided point (a cusp or worse has a singular
+// Hessian, which Krawczyk cannot prove).
+//
+// A proven point is refined by Newton's method and proven again in a box 1e-12 of the search
+// box wide where double allows it; |f| over the final box is bounded by interval arithmetic on
+// the monomials. The kind comes from the Hessian's signature there (constant over the box, as
+// H(X) is regular): a node (a real cone, signature (2,1)) or an isolated real point ((3,0)).
+#pragma once
+
+#include "core/expr/expand.h"
+
+#include <glm/vec3.hpp>
+
+#include <string>
+#include <vector>
+
+namespace sc {
+
+enum class SingularKind { Node, Isolated };
+const char* singularKindName(SingularKind kind); // "node", "isolated"
+
+struct SingularPoint {
+  glm::dvec3 position{0.0};
+  glm::dvec3 boxLow{0.0}, boxHigh{0.0}; // the box that proves it: one critical point of f in it
+  double fBound = 0.0;                   // |f| <= fBound on that box
+  SingularKind kind = SingularKind::Node;
+  bool onSurface = true; // false: f certainly is not 0 on the box (SingularSearch::nearSingular)
+};
+
+// Boxes of the least width that neither test settled, connected (sharing a face, edge or corner).
+struct UndecidedSet {
+  glm::dvec3 low{0.0}, high{0.0}; // their bounding box
+  int boxes = 0;
+  bool curve = false; // longer than 16 least widths: a curve of singular points, not a point
+};
+
+struct SingularSearch {
+  std::vector<SingularPoint> points;
+  // Proven critical points of f where f is not 0 but within 1e-6 of its terms' size: the
+  // singular points of a surface close by, e.g. a formula whose constants are rounded
+  // (realsurf's Kummer surface writes sqrt(3) as 1.7320508). Not singular points of this one.
+  std::vector<SingularPoint> nearSingular;
+  std::vector<UndecidedSet> undecided;
+  long long boxes = 0; // examined
+};
+
+struct SingularOptions {
+  int leastDepth = 12;        // halvings of the box, at most (the least width: its 1/4096)
+  long long maxBoxes = 20000000;
+  bool refineSets = true; // search the sets of least boxes again, each as one box (findSingularPoints)
+};
+
+// The singular points of the polynomial in the axis-aligned box [low, high]. Throws
+// std::invalid_argument for a polynomial of degree < 2 or over 40.
+SingularSearch findSingularPoints(const expr::Expansion& f, int degree, const glm::dvec3& low, const glm::dvec3& high,
+                                  const SingularOptions& options = {});
+
+} // namespace sc
