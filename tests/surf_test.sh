@@ -257,16 +257,19 @@ check "plot_jupyter() returned its picture ($(head -c 200 "$tmp/jupyter.out"))" 
 
 # Errors name the script's line; a missing script is an I/O error.
 printf 'surface = x^2+y^2-1;\ndraw_surface;\ncut_with_plane;\n' >"$tmp/cut.pic"
-expect 2 "cut.pic:3: a cut needs plane = POLYNOMIAL;" surf "$tmp/cut.pic"
+expect 2 "cut.pic:3:15: a cut needs plane = POLYNOMIAL;" surf "$tmp/cut.pic"
 printf 'surface = x^2+y^2-1;\ndraw_surface;\nplane = x;\nsurf_nr = 2;\ncut_with_plane;\n' >"$tmp/cut.pic"
-expect 2 "cut.pic:5: surf_nr is 2: the picture has surfaces 1 to 1" surf "$tmp/cut.pic"
+expect 2 "cut.pic:5:15: surf_nr is 2: the picture has surfaces 1 to 1" surf "$tmp/cut.pic"
 printf 'width = 64;\nsurface = x^2 + ;\n' >"$tmp/typo.pic"
-expect 2 "typo.pic:2: expected a value" surf "$tmp/typo.pic"
+expect 2 "typo.pic:2:17: expected a value" surf "$tmp/typo.pic"
+check "the error shows the line and a caret under column 17" python3 -c "
+import sys; e = open('$tmp/err').read().splitlines()
+assert e[1] == '  surface = x^2 + ;' and e[2] == '  ' + ' ' * 16 + '^', e"
 expect 3 "cannot read the surf script" surf "$tmp/none.pic"
 # A filename that pipes to a program ("| COMMAND", as surf's examples pipe to rasttopnm or
 # convert): refused, unless --allow-pipe; then COMMAND gets the image in color_file_format.
 printf 'width=40; height=30;\nsurface=x^2+y^2+z^2-25;\ndraw_surface;\ncolor_file_format=ppm;\nfilename="| cat >%s/piped.ppm";\nsave_color_image;\n' "$tmp" >"$tmp/pipe.pic"
-expect 2 "pipe.pic:6: filename pipes to a program ('| cat >$tmp/piped.ppm'): give a file name" surf "$tmp/pipe.pic"
+expect 2 "pipe.pic:6:17: filename pipes to a program ('| cat >$tmp/piped.ppm'): give a file name" surf "$tmp/pipe.pic"
 check "nothing ran without --allow-pipe" test ! -e "$tmp/piped.ppm"
 expect 0 "| cat" surf --allow-pipe "$tmp/pipe.pic"
 check "the command got a PPM of 40x30" sh -c "head -c 8 '$tmp/piped.ppm' | od -An -tx1 | tr -d ' \n' | grep -q '^50360a3430203330'"
@@ -288,7 +291,7 @@ check "a PGM under .xxx, paper white at its corner" python3 -c "
 d = open('$tmp/d.xxx', 'rb').read(); assert d.startswith(b'P5\n40 30\n255\n'); px = d[len(b'P5\n40 30\n255\n'):]
 assert len(px) == 1200 and px[0] == 255 and 0 in px"
 printf 'surface=x;\ndraw_surface;\ndithering_method=dot_diffusion;\ndither_surface;\n' >"$tmp/dot.pic"
-expect 2 "dot.pic:4: dithering_method 5: surfcast dithers with" surf "$tmp/dot.pic"
+expect 2 "dot.pic:4:15: dithering_method 5: surfcast dithers with" surf "$tmp/dot.pic"
 # A script that draws and saves nothing (surf showed it in its window) saves SCRIPT.png here.
 printf 'surface = x^2+y^2+z^2-25;\ndraw_surface;\n' >"$tmp/shown.pic"
 (cd "$tmp" && "$sc" surf shown.pic >"$tmp/out" 2>&1)

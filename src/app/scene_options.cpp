@@ -379,7 +379,7 @@ Scene surfScriptScene(const std::string& file) {
   try {
     images = runSurfScript(text.str(), file, "unsaved.png");
   } catch (const SurfScriptError& e) {
-    throw UserError{kExitBadInput, std::string(e.what()) + " (a surf script: docs/usage.md)"};
+    throw UserError{kExitBadInput, e.headline() + " (a surf script: docs/usage.md)" + e.caret()};
   }
   for (auto it = images.rbegin(); it != images.rend(); ++it)
     if (it->curveFormula.empty()) return it->scene;

@@ -68,7 +68,7 @@ public:
         std::vector<SurfImage> more = runSurfScript(readScript(path), path, unsavedName(path), m_allowPipe);
         for (SurfImage& image : more) images.push_back(std::move(image));
       } catch (const SurfScriptError& e) {
-        throw UserError{kExitBadInput, std::string(e.what()) + " (surfcast surf: surf's language, docs/usage.md)"};
+        throw UserError{kExitBadInput, e.headline() + " (surfcast surf: surf's language, docs/usage.md)" + e.caret()};
       }
     }
     if (images.empty()) std::fprintf(stderr, "surfcast: warning: the scripts draw no surface (no draw_surface)\n");

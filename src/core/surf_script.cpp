@@ -78,8 +78,8 @@ int whole(double v) { return std::isnan(v) ? -1 : static_cast<int>(std::clamp(st
 
 class Interpreter {
 public:
-  Interpreter(std::vector<Token> tokens, const std::string& origin, bool allowPipe)
-      : m_t(std::move(tokens)), m_origin(origin), m_allowPipe(allowPipe) {
+  Interpreter(std::string_view text, std::vector<Token> tokens, const std::string& origin, bool allowPipe)
+      : m_text(text), m_t(std::move(tokens)), m_origin(origin), m_allowPipe(allowPipe) {
     for (std::size_t i = 0; i + 1 < m_t.size(); ++i)
       if (m_t[i].kind == Token::Name && isPunct(i + 1, ":") && (i == 0 || isPunct(i - 1, ";") || isPunct(i - 1, ":")))
         m_labels[m_t[i].text] = i + 2;
@@ -101,7 +101,10 @@ public:
   }
 
 private:
-  [[noreturn]] void fail(const std::string& what) const { throw SurfScriptError(m_origin, m_t[m_pos].line, what); }
+  [[noreturn]] void fail(const std::string& what) const {
+    const Token& t = m_t[m_pos];
+    throw SurfScriptError(m_origin, t.line, t.column, what, lineOf(m_text, t.line));
+  }
   bool isPunct(std::size_t i, const char* p) const { return m_t[i].kind == Token::Punct && m_t[i].text == p; }
   bool accept(const char* p) {
     if (!isPunct(m_pos, p)) return false;
@@ -572,6 +575,7 @@ private:
            surfRotation(1, -number("rot_y", 0));
   }
 
+  std::string_view m_text; // the script, for the line an error shows
   std::vector<Token> m_t;
   std::string m_origin;
   bool m_allowPipe = false;
@@ -591,7 +595,7 @@ private:
 
 std::vector<SurfImage> runSurfScript(std::string_view text, const std::string& origin, const std::string& unsavedFile,
                                      bool allowPipe) {
-  return Interpreter(tokenize(text, origin), origin, allowPipe).run(unsavedFile);
+  return Interpreter(text, tokenize(text, origin), origin, allowPipe).run(unsavedFile);
 }
 
 } // namespace sc

@@ -34,14 +34,29 @@
 
 namespace sc {
 
-// "FILE:LINE: what" (FILE the script's origin).
+// "FILE:LINE:COLUMN: what" (FILE the script's origin), then the line and a caret under the
+// column where the script's text is known (as the formula language's errors show them).
 class SurfScriptError : public std::runtime_error {
 public:
-  SurfScriptError(const std::string& origin, int line, const std::string& what)
-      : std::runtime_error(origin + ":" + std::to_string(line) + ": " + what), m_line(line) {}
+  SurfScriptError(const std::string& origin, int line, int column, const std::string& what,
+                  const std::string& lineText = "")
+      : std::runtime_error(headlineOf(origin, line, column, what) + caretOf(lineText, column)),
+        m_headline(headlineOf(origin, line, column, what)), m_caret(caretOf(lineText, column)), m_line(line) {}
   int line() const { return m_line; }
+  const std::string& headline() const { return m_headline; } // the first line
+  const std::string& caret() const { return m_caret; }       // "\n  LINE\n  ^", or empty
 
 private:
+  static std::string headlineOf(const std::string& origin, int line, int column, const std::string& what) {
+    return origin + ":" + std::to_string(line) + (column > 0 ? ":" + std::to_string(column) : std::string()) + ": " + what;
+  }
+  static std::string caretOf(const std::string& text, int column) {
+    if (text.empty() || column < 1 || text.size() > 300) return "";
+    std::string pad;
+    for (int i = 0; i + 1 < column && i < static_cast<int>(text.size()); ++i) pad += text[static_cast<std::size_t>(i)] == '\t' ? '\t' : ' ';
+    return "\n  " + text + "\n  " + pad + "^";
+  }
+  std::string m_headline, m_caret;
   int m_line;
 };
 

@@ -19,23 +19,46 @@ std::string termText(double v) {
 
 // Tokens of the script: numbers, "strings", names, punctuation (two-character operators as
 // one); // and /* */ comments skipped.
+std::string lineOf(std::string_view text, int line) {
+  std::size_t start = 0;
+  for (int l = 1; l < line; ++l) {
+    start = text.find('\n', start);
+    if (start == std::string_view::npos) return "";
+    ++start;
+  }
+  const std::size_t end = text.find('\n', start);
+  return std::string(text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start));
+}
+
 std::vector<Token> tokenize(std::string_view s, const std::string& origin) {
   std::vector<Token> out;
   int line = 1;
-  std::size_t i = 0;
+  std::size_t i = 0, lineStart = 0;
   const auto at = [&](std::size_t k) { return k < s.size() ? s[k] : '\0'; };
+  const auto column = [&](std::size_t k) { return static_cast<int>(k - lineStart) + 1; };
+  const auto error = [&](int l, std::size_t k, const std::string& what) {
+    return SurfScriptError(origin, l, l == line ? column(k) : 0, what, lineOf(s, l));
+  };
   while (i < s.size()) {
     const char c = s[i];
-    if (c == '\n') ++line;
+    if (c == '\n') {
+      ++line;
+      lineStart = i + 1;
+    }
     if (std::isspace(static_cast<unsigned char>(c))) {
       ++i;
     } else if (c == '/' && at(i + 1) == '/') {
       while (i < s.size() && s[i] != '\n') ++i;
     } else if (c == '/' && at(i + 1) == '*') {
       const int start = line;
+      const int openedColumn = column(i);
       i += 2;
-      while (i < s.size() && !(s[i] == '*' && at(i + 1) == '/')) line += s[i++] == '\n';
-      if (i >= s.size()) throw SurfScriptError(origin, start, "a /* comment is not closed");
+      while (i < s.size() && !(s[i] == '*' && at(i + 1) == '/'))
+        if (s[i++] == '\n') {
+          ++line;
+          lineStart = i;
+        }
+      if (i >= s.size()) throw SurfScriptError(origin, start, openedColumn, "a /* comment is not closed", lineOf(s, start));
       i += 2;
     } else if (std::isdigit(static_cast<unsigned char>(c)) || (c == '.' && std::isdigit(static_cast<unsigned char>(at(i + 1))))) {
       std::size_t j = i;
@@ -47,35 +70,35 @@ std::vector<Token> tokenize(std::string_view s, const std::string& origin) {
         while (std::isdigit(static_cast<unsigned char>(at(j)))) ++j;
       }
       const std::string text(s.substr(i, j - i));
-      Token t{Token::Number, text, 0.0, line};
+      Token t{Token::Number, text, 0.0, line, column(i)};
       char* end = nullptr;
       t.number = std::strtod(text.c_str(), &end);
       if (end != text.c_str() + text.size() || !std::isfinite(t.number))
-        throw SurfScriptError(origin, line, "'" + text + "' is not a number");
+        throw error(line, i, "'" + text + "' is not a number");
       out.push_back(t);
       i = j;
     } else if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       std::size_t j = i;
       while (std::isalnum(static_cast<unsigned char>(at(j))) || at(j) == '_') ++j;
-      out.push_back({Token::Name, std::string(s.substr(i, j - i)), 0.0, line});
+      out.push_back({Token::Name, std::string(s.substr(i, j - i)), 0.0, line, column(i)});
       i = j;
     } else if (c == '"') {
       std::size_t j = i + 1;
       while (j < s.size() && s[j] != '"' && s[j] != '\n') ++j;
-      if (at(j) != '"') throw SurfScriptError(origin, line, "a string is not closed on its line");
-      out.push_back({Token::String, std::string(s.substr(i + 1, j - i - 1)), 0.0, line});
+      if (at(j) != '"') throw error(line, i, "a string is not closed on its line");
+      out.push_back({Token::String, std::string(s.substr(i + 1, j - i - 1)), 0.0, line, column(i)});
       i = j + 1;
     } else {
       const std::string two(s.substr(i, 2));
       const bool pair = two == "==" || two == "!=" || two == "<=" || two == ">=" || two == "&&" || two == "||";
       const std::string text = pair ? two : std::string(1, c);
       if (!pair && std::string("=+-*/^(),;:<>!{}").find(c) == std::string::npos)
-        throw SurfScriptError(origin, line, std::string("unexpected character '") + c + "'");
-      out.push_back({Token::Punct, text, 0.0, line});
+        throw error(line, i, std::string("unexpected character '") + c + "'");
+      out.push_back({Token::Punct, text, 0.0, line, column(i)});
       i += text.size();
     }
   }
-  out.push_back({Token::End, "", 0.0, line});
+  out.push_back({Token::End, "", 0.0, line, column(i)});
   return out;
 }
 

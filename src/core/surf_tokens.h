@@ -19,7 +19,11 @@ struct Token {
   std::string text;
   double number = 0.0;
   int line = 1;
+  int column = 1; // of its first character, 1-based
 };
+
+// Line `line` (1-based) of text, without its newline ("" past the end).
+std::string lineOf(std::string_view text, int line);
 
 // Throws SurfScriptError (origin: the script's name) for a character, number, string or
 // comment that does not end well.
