@@ -21,7 +21,7 @@ SURFCAST_PACKAGES=(
 
 # The tests' peers (SURFCAST_TEST_PEERS=1, as scripts/test and scripts/test-without-gl set it): surf
 # and Singular, which tests/surf_test.sh runs against `surfcast surf` and its compat surf.
-SURFCAST_TEST_PACKAGES=(surf-alggeo-nox singular)
+SURFCAST_TEST_PACKAGES=(surf-alggeo-nox surf-alggeo-doc singular)
 
 surfcast_install_packages() {
   local missing=() wanted=("${SURFCAST_PACKAGES[@]}")

@@ -255,6 +255,38 @@ jpg=$(grep -o '/tmp/surf[0-9]*\.jpg' "$tmp/jupyter.out" | tail -1)
 check "plot_jupyter() returned its picture ($(head -c 200 "$tmp/jupyter.out"))" sh -c "test -n '$jpg' && head -c 2 '$jpg' | od -An -tx1 | grep -q 'ff d8'"
 [ -n "$jpg" ] && rm -f "$jpg"
 
+# surf's own example scripts (surf-alggeo-doc): every one runs (-n: parsed and run, the
+# pictures it saves listed, none drawn), and the surface ones, each with a save of its last
+# picture added, draw like surf-alggeo's: silhouettes IoU >= 0.95 (measured 0.964-0.996). Not
+# compared: chmutov_pn_16 (809x809 at degree 16, minutes on the CPU renderer), sextic3d (a
+# stereo pair: Surfcast draws one eye and says so, 0.75), kummer (0.66: its two surfaces are
+# placed apart from surf's, not understood yet), background (0.79: surf's colours there) and
+# cut_with_plane (0.87); the curve ones are Singular's cases above.
+examples=/usr/share/doc/surf-alggeo/examples
+mkdir -p "$tmp/examples/bin"
+for tool in rasttopnm ppmtoxpm convert; do printf '#!/bin/sh\ncat >/dev/null\n' >"$tmp/examples/bin/$tool"; done
+chmod +x "$tmp"/examples/bin/*
+ran=0
+for f in $(find "$examples" -name '*.pic' -o -name '*.pic.gz' | sort); do
+  name=$(basename "${f%.gz}" .pic)
+  case $f in *.gz) zcat "$f" >"$tmp/examples/$name.pic" ;; *) cp "$f" "$tmp/examples/$name.pic" ;; esac
+  expect 0 "" surf -n --allow-pipe "$tmp/examples/$name.pic"
+  ran=$((ran + 1))
+done
+check "surf's examples found and run ($ran)" test "$ran" -ge 30
+for name in 2surface2curves 9surfaces clebsch clebsch27lines colored_light cubic_co decic ellipsoidcut quintic sextic \
+  sextic_planes sextic_transparent steiner; do
+  printf '\ncolor_file_format=ppm;\nfilename="%s/examples/%s-surf.ppm";\nsave_color_image;\n' "$tmp" "$name" |
+    cat "$tmp/examples/$name.pic" - >"$tmp/examples/$name-surf.pic"
+  printf '\ncolor_file_format=png;\nfilename="%s/examples/%s.png";\nsave_color_image;\n' "$tmp" "$name" |
+    cat "$tmp/examples/$name.pic" - >"$tmp/examples/$name-surfcast.pic"
+  (cd "$tmp/examples" && PATH="$tmp/examples/bin:$PATH" timeout 120 surf-alggeo-nox "$name-surf.pic" >/dev/null 2>&1)
+  (cd "$tmp/examples" && PATH="$tmp/examples/bin:$PATH" "$sc" surf --allow-pipe "$name-surfcast.pic" >/dev/null 2>&1)
+  iou=$(python3 "$support/silhouette.py" "$tmp/examples/$name-surf.ppm" "$tmp/examples/$name.png" 2>&1)
+  echo "example $name: $iou"
+  check "surf's example $name: $iou" python3 -c "import sys; sys.exit(not float('${iou#IoU }'.split()[0]) >= 0.95)"
+done
+
 # Errors name the script's line; a missing script is an I/O error.
 printf 'surface = x^2+y^2-1;\ndraw_surface;\ncut_with_plane;\n' >"$tmp/cut.pic"
 expect 2 "cut.pic:3:15: a cut needs plane = POLYNOMIAL;" surf "$tmp/cut.pic"

@@ -55,6 +55,8 @@ public:
         ->check(CLI::IsMember({"auto", "cpu", "gpu"}))
         ->capture_default_str();
     m_sub->add_flag("-v,--verbose", m_verbose, "Print each image written and how it was rendered");
+    m_sub->add_flag("-n,--dry-run", m_dryRun,
+                    "Run the scripts and list the pictures they would save (file, size, what), drawing none");
     m_sub->add_flag("--allow-pipe", m_allowPipe,
                     "Let a script's filename = \"| COMMAND\" run COMMAND (sh -c) with the image on its standard "
                     "input, as surf does; refused without it");
@@ -72,6 +74,13 @@ public:
       }
     }
     if (images.empty()) std::fprintf(stderr, "surfcast: warning: the scripts draw no surface (no draw_surface)\n");
+    if (m_dryRun) {
+      for (const SurfImage& image : images)
+        std::printf("%s %dx%d %s (line %d of %s)\n", image.filename.c_str(), image.width, image.height,
+                    !image.curveFormula.empty() ? "curve" : image.dithered ? "dithered surface" : "surface", image.line,
+                    image.scene.source.c_str());
+      return kExitOk;
+    }
     m_choice.frames = static_cast<int>(images.size());
     std::optional<RenderSession> session;
     for (const SurfImage& image : images) {
@@ -89,6 +98,9 @@ public:
         }
       }();
       if (!session) session.emplace(m_choice);
+      if (image.stereo)
+        std::fprintf(stderr, "surfcast: %sstereo_eye: drawn for one eye, not as surf's red-green stereo pair\n",
+                     where.c_str());
       RenderRequest request = sceneRequest(image.scene, compiled, image.width, image.height);
       request.supersampling = image.antialiasing;
       RenderResult result = session->render(request);
@@ -154,6 +166,7 @@ private:
   RendererChoice m_choice;
   bool m_verbose = false;
   bool m_allowPipe = false;
+  bool m_dryRun = false;
 };
 
 } // namespace

@@ -520,6 +520,7 @@ private:
     image.width = m_size.first;
     image.height = m_size.second;
     image.antialiasing = std::clamp(whole(number("antialiasing", 1)), 1, 8);
+    image.stereo = number("stereo_eye", 0) != 0.0;
     return image;
   }
 

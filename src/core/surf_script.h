@@ -81,6 +81,7 @@ struct SurfImage {
   std::string format; // color_file_format: "jpg", "ppm", "png", ...; the file is written as its name says
   int line = 0;       // of the save_color_image (of the draw, for an unsaved drawing)
   int antialiasing = 1; // surf's antialiasing: samples a pixel side (1-8), box-filtered
+  bool stereo = false;   // stereo_eye set: surf draws a red-green pair, Surfcast one eye's picture
   std::string curveFormula; // in x and y, in the screen's plane (core/plane_curve.h)
   glm::dvec3 curveColor{1.0};
   double curveWidth = 1.0; // pixels
