@@ -37,7 +37,7 @@ view() { # NAME STATEMENTS
   against "$1" 0.98 0.1 "width=300; height=300; set_size;
 do_background=yes; background_red=255; background_green=255; background_blue=255;
 $2
-surface=(x-3)^2/4+(y-1)^2+z^2/9-4;
+surface=(x-3)^2/4+(y-1)^2+(z-2)^2/9-4;
 draw_surface;"
 }
 view plain ""
@@ -51,6 +51,13 @@ view order "origin_x=2; rot_z=0.6; first=rotate; second=translate;"
 view central "perspective=central; spec_z=30;"
 view wide "width=400; height=250;"
 view radius "radius=6;"
+# rotate(p, angle, axis), about each axis (the ellipsoid is off the origin in z, so a turn the
+# wrong way about x or y moves its silhouette: rotate about y the wrong way measured 0.22).
+for axis in xAxis yAxis zAxis; do
+  against "rotate_$axis" 0.98 0.1 "width=300; height=300;
+surface=rotate((x-3)^2/4+(y-1)^2+(z-2)^2/9-4, 0.7, $axis);
+draw_surface;"
+done
 # Both renderers where the build has GL (a GL-free build runs these with the CPU's alone).
 renderers=cpu
 if "$sc" --version -v | grep -q 'GL=ON'; then renderers="cpu gpu"; fi
@@ -257,11 +264,11 @@ check "plot_jupyter() returned its picture ($(head -c 200 "$tmp/jupyter.out"))" 
 
 # surf's own example scripts (surf-alggeo-doc): every one runs (-n: parsed and run, the
 # pictures it saves listed, none drawn), and the surface ones, each with a save of its last
-# picture added, draw like surf-alggeo's: silhouettes IoU >= 0.95 (measured 0.964-0.996). Not
-# compared: chmutov_pn_16 (809x809 at degree 16, minutes on the CPU renderer), sextic3d (a
-# stereo pair: Surfcast draws one eye and says so, 0.75), kummer (0.66: its two surfaces are
-# placed apart from surf's, not understood yet), background (0.79: surf's colours there) and
-# cut_with_plane (0.87); the curve ones are Singular's cases above.
+# picture added, draw like surf-alggeo's: silhouettes IoU >= 0.95 (measured 0.964-0.997;
+# kummer was 0.66 until rotate() turned about y the other way, as surf does). Not compared:
+# chmutov_pn_16 (809x809 at degree 16, minutes on the CPU renderer), sextic3d (a stereo pair:
+# Surfcast draws one eye and says so, 0.75), background (0.79) and cut_with_plane (0.87), whose
+# differences are not understood yet; the curve ones are Singular's cases above.
 examples=/usr/share/doc/surf-alggeo/examples
 mkdir -p "$tmp/examples/bin"
 for tool in rasttopnm ppmtoxpm convert; do printf '#!/bin/sh\ncat >/dev/null\n' >"$tmp/examples/bin/$tool"; done
@@ -274,8 +281,8 @@ for f in $(find "$examples" -name '*.pic' -o -name '*.pic.gz' | sort); do
   ran=$((ran + 1))
 done
 check "surf's examples found and run ($ran)" test "$ran" -ge 30
-for name in 2surface2curves 9surfaces clebsch clebsch27lines colored_light cubic_co decic ellipsoidcut quintic sextic \
-  sextic_planes sextic_transparent steiner; do
+for name in 2surface2curves 9surfaces clebsch clebsch27lines colored_light cubic_co decic ellipsoidcut kummer quintic \
+  sextic sextic_planes sextic_transparent steiner; do
   printf '\ncolor_file_format=ppm;\nfilename="%s/examples/%s-surf.ppm";\nsave_color_image;\n' "$tmp" "$name" |
     cat "$tmp/examples/$name.pic" - >"$tmp/examples/$name-surf.pic"
   printf '\ncolor_file_format=png;\nfilename="%s/examples/%s.png";\nsave_color_image;\n' "$tmp" "$name" |

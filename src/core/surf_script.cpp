@@ -327,7 +327,10 @@ private:
     const int a = axis == "xAxis" ? 0 : axis == "yAxis" ? 1 : axis == "zAxis" ? 2 : -1;
     if (a < 0) fail("rotate's axis is xAxis, yAxis or zAxis, not '" + axis + "'");
     if (args[0].kind == Value::Number) return {Value::Poly, 0.0, termText(args[0].number)};
-    return {Value::Poly, 0.0, substitutedAffine(args[0].text, glm::transpose(surfRotation(a, args[1].number)), glm::dvec3(0.0))};
+    // surf turns about y the other way, in rotate() as in rot_y (measured: an ellipsoid off the
+    // origin in z, rotate(e, 0.7, yAxis) matches surf-alggeo's only so).
+    const double angle = a == 1 ? -args[1].number : args[1].number;
+    return {Value::Poly, 0.0, substitutedAffine(args[0].text, glm::transpose(surfRotation(a, angle)), glm::dvec3(0.0))};
   }
 
   // diff(p, x | y | z): the partial derivative, expanded (surf_tokens.h).
