@@ -3,6 +3,7 @@
 #include "app/exit_codes.h"
 #include "app/scene_options.h"
 #include "core/expr/parser.h"
+#include "core/frustum.h"
 #include "core/expr/polynomial.h"
 #include "core/shading.h"
 #include "core/surf_tokens.h"
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 
 namespace sc::app {
@@ -40,18 +42,15 @@ SurfaceBuffers sampled(const Scene& scene, const SurfImage& image, RenderSession
   return session.render(request).surface;
 }
 
+// The camera's frame as the renderers shade with it (FrustumMap's axes and eye).
 struct Frame {
   CameraFrame camera;
   bool perspective = false;
 };
 
-Frame frameOf(const Camera& c) {
-  Frame f;
-  const glm::dvec3 forward = glm::normalize(c.target - c.eye);
-  const glm::dvec3 right = glm::normalize(glm::cross(forward, c.up));
-  f.camera = {right, glm::cross(right, forward), forward, c.eye};
-  f.perspective = c.projection == Projection::Perspective;
-  return f;
+Frame frameOf(const SurfImage& image) {
+  const FrustumMap map(*image.scene.camera, image.scene.clip, static_cast<double>(image.width) / image.height);
+  return {{map.right(), map.up(), map.forward(), map.eye()}, image.scene.camera->projection == Projection::Perspective};
 }
 
 // The world size of a sample at depth d.
@@ -104,7 +103,7 @@ double halfWidth(const SurfCut& cut) { return 0.5 * cut.width * 20.0 / 273.0; }
 class CutInk {
 public:
   CutInk(const SurfImage& image, const SurfCut& cut, Image& out)
-      : m_image(image), m_cut(cut), m_out(out), m_frame(frameOf(*image.scene.camera)),
+      : m_image(image), m_cut(cut), m_out(out), m_frame(frameOf(image)),
         m_coverage(static_cast<std::size_t>(out.width) * out.height, 0.0),
         m_color(static_cast<std::size_t>(out.width) * out.height, glm::dvec3(0.0)) {
     m_material = cut.surface == 0 ? image.scene.shading.front
@@ -177,14 +176,22 @@ CutPolynomial compiledCut(const SurfImage& image, const SurfCut& cut) {
 
 long long drawSurfCuts(const SurfImage& image, Image& out, RenderSession& session) {
   if (image.cuts.empty() || !image.scene.camera) return 0;
+  // Each surface's buffers, and those of what may hide it, rendered once for all its cuts
+  // (sextic_planes.pic draws nine cuts on one surface).
+  std::map<int, SurfaceBuffers> on;
+  std::map<int, std::optional<SurfaceBuffers>> hiders;
   long long inked = 0;
   for (const SurfCut& cut : image.cuts) {
     const CutPolynomial polynomial = compiledCut(image, cut);
-    const SurfaceBuffers on = sampled(surfaceAlone(image.scene, cut.surface), image, session);
-    std::optional<SurfaceBuffers> all; // the first hits of what may hide the cut
-    if (const std::optional<Scene> front = occluders(image.scene, cut.surface)) all = sampled(*front, image, session);
+    if (!on.count(cut.surface)) {
+      on[cut.surface] = sampled(surfaceAlone(image.scene, cut.surface), image, session);
+      std::optional<SurfaceBuffers>& all = hiders[cut.surface];
+      if (const std::optional<Scene> front = occluders(image.scene, cut.surface)) all = sampled(*front, image, session);
+    }
+    const SurfaceBuffers& buffers = on[cut.surface];
+    const std::optional<SurfaceBuffers>& all = hiders[cut.surface];
     CutInk ink(image, cut, out);
-    for (std::size_t k = 0; k < on.depth.size(); ++k) ink.sample(on, all ? &*all : nullptr, polynomial, k);
+    for (std::size_t k = 0; k < buffers.depth.size(); ++k) ink.sample(buffers, all ? &*all : nullptr, polynomial, k);
     inked += ink.finish();
   }
   return inked;

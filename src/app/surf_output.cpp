@@ -24,10 +24,7 @@ std::string formatExtension(const std::string& f) {
 }
 
 bool knownExtension(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  for (const char* known : {".png", ".exr", ".tif", ".tiff", ".jpg", ".jpeg", ".ppm", ".ras"})
-    if (ext == known) return true;
-  return false;
+  return io::knownImageExtension(std::filesystem::path(path).extension().string());
 }
 
 // COMMAND run by sh with the file on its standard input.

@@ -353,6 +353,10 @@ private:
     if (it->second.kind == Value::Symbol) return constantNamed(it->second.text).value_or(fallback);
     return it->second.kind == Value::Number ? it->second.number : fallback;
   }
+  // number() as surf_look.h takes it.
+  SurfNumber lookup() const {
+    return [this](const std::string& n, double fallback) { return number(n, fallback); };
+  }
   std::string symbol(const std::string& n) const {
     const auto it = m_values.find(n);
     return it == m_values.end() ? "" : it->second.text;
@@ -409,10 +413,9 @@ private:
     if (d.method < 0 || d.method > 4)
       fail("dithering_method " + std::to_string(d.method) + ": surfcast dithers with floyd_steinberg_filter, "
            "jarvis_judis_ninke_filter, stucki_filter, clustered_dot_ordered_dither or dispersed_dot_ordered_dither");
-    const SurfNumber lookup = [this](const std::string& n, double f) { return number(n, f); };
-    d.serpentine = surfFlag(lookup, "serpentine_raster", true);
+    d.serpentine = surfFlag(lookup(), "serpentine_raster", true);
     d.patternSize = whole(number("pattern_size", 1));
-    d.gamma = surfFlag(lookup, "tone_scale_adjustment", true) ? number("gamma", 1.3) : 1.0;
+    d.gamma = surfFlag(lookup(), "tone_scale_adjustment", true) ? number("gamma", 1.3) : 1.0;
     static const int kDpi[] = {75, 100, 150, 300, 600, 1200};
     d.dotsPerInch = kDpi[std::clamp(whole(number("resolution", 3)), 0, 5)];
     d.background = number("background", 1.0);
@@ -458,10 +461,9 @@ private:
       SceneSurface surface;
       surface.formula = substitutedAffine(compactText(it->second.text), a, b);
       const std::string in = i == 1 ? "inside" : "inside" + std::to_string(i);
-      const SurfNumber lookup = [this](const std::string& n, double fallback) { return number(n, fallback); };
-      surface.front = surfMaterial(lookup, i, glm::dvec3(number(key + "_red", 123), number(key + "_green", 104),
+      surface.front = surfMaterial(lookup(), i, glm::dvec3(number(key + "_red", 123), number(key + "_green", 104),
                                                           number(key + "_blue", 238)) / 255.0);
-      surface.back = surfMaterial(lookup, i, glm::dvec3(number(in + "_red", 230), number(in + "_green", 180),
+      surface.back = surfMaterial(lookup(), i, glm::dvec3(number(in + "_red", 230), number(in + "_green", 180),
                                                          number(in + "_blue", 30)) / 255.0);
       const double transparence = number(i == 1 ? "transparence" : "transparence" + std::to_string(i), 0);
       surface.opacity = std::clamp(1.0 - transparence / 100.0, 0.0, 1.0);
@@ -485,7 +487,7 @@ private:
     s.clip.halfExtent = glm::dvec3(s.clip.radius);
     if (!(s.clip.radius > 0)) fail("radius must be above 0");
     s.camera = camera();
-    setSurfLighting(s.shading, [this](const std::string& n, double fallback) { return number(n, fallback); },
+    setSurfLighting(s.shading, lookup(),
                     s.camera->eye.z);
     return s;
   }
@@ -510,7 +512,7 @@ private:
   // background_red.. (black by default) where do_background is yes (its default), else black;
   // opaque.
   glm::dvec4 background() const {
-    if (!surfFlag([this](const std::string& n, double f) { return number(n, f); }, "do_background", true))
+    if (!surfFlag(lookup(), "do_background", true))
       return glm::dvec4(0.0, 0.0, 0.0, 1.0);
     return glm::dvec4(number("background_red", 0), number("background_green", 0), number("background_blue", 0),
                       255.0) / 255.0;

@@ -14,6 +14,13 @@
 namespace sc::io {
 namespace fs = std::filesystem;
 
+bool knownImageExtension(const std::string& ext) {
+  for (const char* known : {".png", ".exr", ".tif", ".tiff", ".jpg", ".jpeg", ".ppm", ".ras"})
+    if (ext == known) return true;
+  return false;
+}
+
+
 namespace {
 
 std::string lowerExtension(const std::string& path) {
@@ -31,8 +38,7 @@ std::string outputExtension(const std::string& path) {
 
 std::string checkImageFormat(const std::string& path) {
   const std::string ext = outputExtension(path);
-  if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg" &&
-      ext != ".ppm" && ext != ".ras")
+  if (!knownImageExtension(ext))
     throw IoError("output " + path + ": unknown image format '" + ext + "': use .png or .exr");
   return ext;
 }

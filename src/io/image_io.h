@@ -14,6 +14,9 @@ namespace sc::io {
 
 using Metadata = std::vector<std::pair<std::string, std::string>>;
 
+// Whether an extension (".png", lower case) names a format writeImage writes.
+bool knownImageExtension(const std::string& ext);
+
 // Throws IoError when the folder is missing or the format unknown, before any
 // rendering work is spent.
 void checkWritable(const std::string& path);
