@@ -65,6 +65,9 @@ surfcast_test(hostile_input cli bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.sh
 # installed by scripts/test).
 surfcast_test(surf_scripts cli bash ${CMAKE_CURRENT_SOURCE_DIR}/surf_test.sh $<TARGET_FILE:surfcast>
               ${PROJECT_SOURCE_DIR}/src/compat)
+# surfcast singular against Singular's exact solutions of the Jacobian ideal, and the record
+# surfaces' counts.
+surfcast_test(singular_points_against_Singular cli bash ${CMAKE_CURRENT_SOURCE_DIR}/singular_check.sh $<TARGET_FILE:surfcast>)
 
 # cmake --install into a prefix that is then moved; DESTDIR; the .deb (cpack).
 surfcast_test(install_and_move install bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})

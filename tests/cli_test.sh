@@ -209,13 +209,34 @@ sc=$sc_real
 unset SURFCAST_ASSETS
 
 # surfcast singular (core/singular_points.h): Cayley's cubic's four nodes, as text and as JSON.
-expect 0 "4 singular points: 4 nodes, 0 isolated; 0 curves; 0 undecided" singular cayley-cubic
+expect 0 "4 singular points: 4 nodes, 0 isolated, 0 cusps, 0 degenerate; 4 proven, 0 undecided; 0 curves" singular cayley-cubic
 check "--json: four nodes at (+-1, +-1, +-1)" bash -c "'$sc' singular cayley-cubic --json | python3 -c '
 import json, sys
 d = json.load(sys.stdin)
-assert len(d[\"points\"]) == 4 and d[\"curves\"] == [] and d[\"undecided\"] == 0
+assert len(d[\"points\"]) == 4 and d[\"curves\"] == [] and d[\"undecided\"] == 0 and d[\"complete\"]
 for p in d[\"points\"]:
     assert p[\"kind\"] == \"node\" and all(abs(abs(p[c]) - 1) < 1e-12 for c in \"xyz\") and p[\"f_bound\"] < 1e-9
+    assert p[\"proven\"]
 '"
+# Cusps and worse are classified by the Hessian's rank at the point, and not proven: the
+# 15-cusp quintic's 15 cusps, the nonic's 27 D4 points (rank 1) beside its 3 nodes.
+expect 0 "15 singular points: 0 nodes, 0 isolated, 15 cusps, 0 degenerate; 0 proven, 15 undecided" singular quintic-15-cusps
+expect 0 "30 singular points: 3 nodes, 0 isolated, 0 cusps, 27 degenerate; 3 proven, 27 undecided" singular nonic-27d4-3a1
+check "--json: zitrus's two cusps at y = +-1/2, not proven, |f| bounded on their boxes" bash -c "'$sc' singular zitrus --json | python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+assert len(d[\"points\"]) == 2 and d[\"undecided\"] == 2, d
+for p in d[\"points\"]:
+    assert p[\"kind\"] == \"cusp\" and not p[\"proven\"] and abs(abs(p[\"y\"]) - 0.5) < 1e-6 and p[\"f_bound\"] < 1e-4
+    lo, hi = p[\"box\"]
+    assert all(lo[i] <= p[c] <= hi[i] for i, c in enumerate(\"xyz\"))
+'"
+expect 0 "no real singular point inside the clip volume" singular torus
+expect 2 "formula is identically zero" singular --formula "x*y-y*x"
+expect 2 "it is a non-zero constant" singular --formula "3"
+# A search that runs too long is stopped cleanly: what it found, then exit 6 and why.
+expect 6 "stopped by --timeout after 1." singular --formula "(x^2+y^2+z^2-1)^20-x*y*z" \
+  --clip sphere:1.5 --timeout 1
+check "--timeout: progress on stderr" grep -q "singular points: [0-9]* boxes, 0 points so far" "$tmp/err"
 expect 2 "a surface of degree 1 has no singular points" singular --formula "x+y"
 finish

@@ -78,6 +78,16 @@ TEST(SingularPoints, ACuspAndACurveAreReportedNotDropped) {
   EXPECT_TRUE(cusp.points.empty());
   ASSERT_EQ(cusp.undecided.size(), 1u);
   EXPECT_FALSE(cusp.undecided[0].curve);
+  // Classified by the Hessian's rank at its point (2), and located to double's precision.
+  EXPECT_EQ(cusp.undecided[0].kind, SingularKind::Cusp);
+  EXPECT_LE(glm::length(cusp.undecided[0].point), 1e-12);
+  EXPECT_LE(cusp.undecided[0].fBound, 1e-9);
+  // x^2 y - y^3 + z^2: a D4 point at the origin (rank 1).
+  const SingularSearch d4 = searched("x^2*y-y^3+z^2", 1.0);
+  EXPECT_TRUE(d4.points.empty());
+  ASSERT_EQ(d4.undecided.size(), 1u);
+  EXPECT_EQ(d4.undecided[0].kind, SingularKind::Degenerate);
+  EXPECT_LE(glm::length(d4.undecided[0].point), 1e-12);
   EXPECT_TRUE(glm::all(glm::lessThanEqual(cusp.undecided[0].low, glm::dvec3(0.0))) &&
               glm::all(glm::greaterThanEqual(cusp.undecided[0].high, glm::dvec3(0.0))));
   // Steiner's Roman surface: its three double lines (the axes) as one curve of boxes through

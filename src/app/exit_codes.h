@@ -12,6 +12,7 @@ enum ExitCode : int {
   kExitIo = 3,         // a file could not be read or written
   kExitNoRenderer = 4, // no renderer can run (no GL context, a GL failure)
   kExitInternal = 5,   // an internal error (a bug)
+  kExitStopped = 6,    // stopped by --timeout: what was printed is incomplete
 };
 
 // An error for the user: one line (what, where, what to do) and an exit code.

@@ -9,12 +9,21 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <stdexcept>
 
 namespace sc {
 
-const char* singularKindName(SingularKind kind) { return kind == SingularKind::Node ? "node" : "isolated"; }
+const char* singularKindName(SingularKind kind) {
+  switch (kind) {
+  case SingularKind::Node: return "node";
+  case SingularKind::Isolated: return "isolated";
+  case SingularKind::Cusp: return "cusp";
+  case SingularKind::Degenerate: return "degenerate";
+  }
+  return "node";
+}
 
 namespace {
 
@@ -111,12 +120,15 @@ void hessianOfBox(const Problem& P, const Tensor g[3], double w, Interval H[3][3
     for (int c = 0; c < 3; ++c) {
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       const std::size_t s = L.stride(c);
-      for (std::size_t k = 0; k < g[a].b.size(); ++k) {
-        if ((k / s) % static_cast<std::size_t>(n) == static_cast<std::size_t>(n - 1)) continue;
-        const double diff = g[a].b[k + s] - g[a].b[k];
-        lo = std::min(lo, diff);
-        hi = std::max(hi, diff);
-      }
+      const double* b = g[a].b.data();
+      for (int i = 0; i < n - (c == 0); ++i)
+        for (int j = 0; j < n - (c == 1); ++j)
+          for (int k = 0; k < n - (c == 2); ++k) {
+            const std::size_t at = L.at(i, j, k);
+            const double diff = b[at + s] - b[at];
+            lo = std::min(lo, diff);
+            hi = std::max(hi, diff);
+          }
       const double scale = d / w;
       H[a][c] = widened({scale * (lo - 2.0 * g[a].error), scale * (hi + 2.0 * g[a].error)});
     }
@@ -127,31 +139,61 @@ void hessianOfPoint(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi
     for (int c = 0; c < 3; ++c) H[a][c] = evaluate(P.h[a][c], lo, hi, std::max(0, P.degree - 2));
 }
 
-// Newton's method for ∇f = 0 from p, in double.
-glm::dvec3 newton(const Problem& P, glm::dvec3 p) {
-  for (int step = 0; step < 12; ++step) {
+// p at a point in plain double, from the point's powers (for Newton's method and the
+// signature, which need no bound).
+double valueAt(const Poly& p, const std::array<std::array<double, 41>, 3>& powers) {
+  double v = 0.0;
+  for (const Term& t : p)
+    v += t.c * powers[0][static_cast<std::size_t>(t.e[0])] * powers[1][static_cast<std::size_t>(t.e[1])] *
+         powers[2][static_cast<std::size_t>(t.e[2])];
+  return v;
+}
+
+std::array<std::array<double, 41>, 3> powersOf(const glm::dvec3& p, int degree) {
+  std::array<std::array<double, 41>, 3> powers{};
+  for (int a = 0; a < 3; ++a) {
+    powers[static_cast<std::size_t>(a)][0] = 1.0;
+    for (int k = 1; k <= degree; ++k)
+      powers[static_cast<std::size_t>(a)][static_cast<std::size_t>(k)] = powers[static_cast<std::size_t>(a)][static_cast<std::size_t>(k) - 1] * p[a];
+  }
+  return powers;
+}
+
+// The gradient and the Hessian at p (glm: h[column][row]).
+void gradientAndHessian(const Problem& P, const glm::dvec3& p, glm::dvec3& g, glm::dmat3& h) {
+  const auto powers = powersOf(p, P.degree);
+  for (int i = 0; i < 3; ++i) {
+    g[i] = valueAt(P.g[i], powers);
+    for (int j = 0; j < 3; ++j) h[j][i] = valueAt(P.h[i][j], powers);
+  }
+}
+
+glm::dvec3 gradientAt(const Problem& P, const glm::dvec3& p) {
+  const auto powers = powersOf(p, P.degree);
+  return {valueAt(P.g[0], powers), valueAt(P.g[1], powers), valueAt(P.g[2], powers)};
+}
+
+// Newton's method for ∇f = 0 from p, in double; nothing where it leaves `reach` of p or does
+// not converge.
+std::optional<glm::dvec3> newton(const Problem& P, glm::dvec3 p, double reach = HUGE_VAL) {
+  const glm::dvec3 start = p;
+  for (int step = 0; step < 16; ++step) {
     glm::dmat3 h;
     glm::dvec3 g;
-    for (int i = 0; i < 3; ++i) {
-      g[i] = evaluate(P.g[i], p, p, P.degree - 1).mid();
-      for (int j = 0; j < 3; ++j) h[j][i] = evaluate(P.h[i][j], p, p, std::max(0, P.degree - 2)).mid();
-    }
-    if (!(std::fabs(glm::determinant(h)) > 0.0)) break;
+    gradientAndHessian(P, p, g, h);
+    if (!(std::fabs(glm::determinant(h)) > 0.0)) return std::nullopt;
     const glm::dvec3 delta = glm::inverse(h) * g;
     p -= delta;
-    if (!(glm::length(delta) > 1e-17 * (1.0 + glm::length(p)))) break;
+    if (!(glm::length(p - start) <= reach)) return std::nullopt;
+    if (!(glm::length(delta) > 1e-15 * (1.0 + glm::length(p)))) return p;
   }
   return p;
 }
 
-// The signature of the Hessian at p: how many of its eigenvalues are positive (Jacobi's
-// rotations of the symmetric 3x3 matrix).
-int positiveEigenvalues(const Problem& P, const glm::dvec3& p) {
-  double a[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      a[i][j] = 0.5 * (evaluate(P.h[i][j], p, p, std::max(0, P.degree - 2)).mid() +
-                       evaluate(P.h[j][i], p, p, std::max(0, P.degree - 2)).mid());
+// A symmetric 3x3 matrix's eigenvalues and eigenvectors (Jacobi's rotations; vectors[k] is
+// the k-th eigenvalue's).
+void symmetricEigen(double a[3][3], glm::dvec3& values, glm::dmat3& vectors) {
+  vectors = glm::dmat3(1.0);
   for (int sweep = 0; sweep < 50; ++sweep)
     for (int i = 0; i < 3; ++i)
       for (int j = i + 1; j < 3; ++j) {
@@ -168,8 +210,78 @@ int positiveEigenvalues(const Problem& P, const glm::dvec3& p) {
           a[i][k] = cs * x - sn * y;
           a[j][k] = sn * x + cs * y;
         }
+        for (int k = 0; k < 3; ++k) {
+          const double x = vectors[i][k], y = vectors[j][k];
+          vectors[i][k] = cs * x - sn * y;
+          vectors[j][k] = sn * x + cs * y;
+        }
       }
-  return (a[0][0] > 0) + (a[1][1] > 0) + (a[2][2] > 0);
+  values = {a[0][0], a[1][1], a[2][2]};
+}
+
+void hessianEigen(const Problem& P, const glm::dvec3& p, glm::dvec3& values, glm::dmat3& vectors) {
+  glm::dvec3 g;
+  glm::dmat3 h;
+  gradientAndHessian(P, p, g, h);
+  double a[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a[i][j] = 0.5 * (h[i][j] + h[j][i]);
+  symmetricEigen(a, values, vectors);
+}
+
+glm::dvec3 eigenvaluesAt(const Problem& P, const glm::dvec3& p) {
+  glm::dvec3 values;
+  glm::dmat3 vectors;
+  hessianEigen(P, p, values, vectors);
+  return values;
+}
+
+int positiveEigenvalues(const Problem& P, const glm::dvec3& p) {
+  const glm::dvec3 e = eigenvaluesAt(P, p);
+  return (e.x > 0) + (e.y > 0) + (e.z > 0);
+}
+
+// Levenberg-Marquardt on |∇f|^2 from p, kept in [lo, hi]: the critical point of an undecided
+// set, where Newton's step fails (a cusp's Hessian is singular; the step converges there only
+// linearly, so many steps).
+glm::dvec3 leastGradient(const Problem& P, glm::dvec3 p, const glm::dvec3& lo, const glm::dvec3& hi) {
+  glm::dvec3 g;
+  glm::dmat3 h;
+  gradientAndHessian(P, p, g, h);
+  double mu = 1e-3 * glm::length(h[0]) * glm::length(h[0]) + 1e-300;
+  for (int step = 0; step < 400; ++step) {
+    const glm::dmat3 ht = glm::transpose(h);
+    const glm::dmat3 a = ht * h + glm::dmat3(mu);
+    if (!(std::fabs(glm::determinant(a)) > 0.0)) break;
+    const glm::dvec3 q = glm::clamp(p - glm::inverse(a) * (ht * g), lo, hi);
+    glm::dvec3 gq;
+    glm::dmat3 hq;
+    gradientAndHessian(P, q, gq, hq);
+    if (glm::length(gq) < glm::length(g)) {
+      const bool still = glm::length(q - p) <= 1e-16 * (1.0 + glm::length(p));
+      p = q;
+      g = gq;
+      h = hq;
+      mu *= 0.3;
+      if (still) break;
+    } else {
+      mu *= 4.0;
+      if (!(mu < 1e300)) break;
+    }
+  }
+  return p;
+}
+
+// How many of the Hessian's eigenvalues at an undecided set's point are not 0: those over
+// 1e-4 of the largest. At a cusp found to a relative distance δ by leastGradient the kernel's
+// eigenvalue is about δ times the third derivatives; measured on the 15- and 30-cusp
+// surfaces and the nonic's 27 D4 points: the zero ones are below 5e-6 of the largest (most
+// below 1e-7) and the others above 0.1.
+int rankAt(const Problem& P, const glm::dvec3& p) {
+  const glm::dvec3 e = glm::abs(eigenvaluesAt(P, p));
+  const double largest = std::max({e.x, e.y, e.z});
+  if (!(largest > 0.0)) return 0;
+  return (e.x > 1e-4 * largest) + (e.y > 1e-4 * largest) + (e.z > 1e-4 * largest);
 }
 
 }  // namespace
@@ -183,26 +295,44 @@ struct Box {
   std::array<Tensor, 4> t; // f, f_x, f_y, f_z
 };
 
-// The eight children of b, each axis halved (de Casteljau, no copies of the parent's tensors).
-std::vector<Box> children(const Box& b, const Layout& L) {
-  std::vector<Box> out(8);
+// The children of b, each axis halved (de Casteljau, no copies of the parent's tensors), less
+// those where f certainly keeps one sign: f is split first, and the gradient's tensors only
+// along the halvings that lead to a child kept (most of the surface's neighbourhood is dropped
+// by f alone). `dropped` counts the children left out.
+std::vector<Box> children(const Box& b, const Layout& L, long long& dropped) {
+  std::array<Box, 8> all;
   for (int c = 0; c < 8; ++c) {
-    out[static_cast<std::size_t>(c)].w = 0.5 * b.w;
-    out[static_cast<std::size_t>(c)].depth = b.depth + 1;
-    out[static_cast<std::size_t>(c)].o = b.o + 0.5 * b.w * glm::dvec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+    all[static_cast<std::size_t>(c)].w = 0.5 * b.w;
+    all[static_cast<std::size_t>(c)].depth = b.depth + 1;
+    all[static_cast<std::size_t>(c)].o = b.o + 0.5 * b.w * glm::dvec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
   }
+  std::array<bool, 8> kept{};
   std::array<Tensor, 2> x, y;
   for (int k = 0; k < 4; ++k) {
+    const auto wanted = [&](int c, int mask) { // a kept child among those c reaches under mask
+      for (int d = 0; d < 8; ++d)
+        if ((d & mask) == c && (k == 0 || kept[static_cast<std::size_t>(d)])) return true;
+      return false;
+    };
+    if (!wanted(0, 0)) break;
     splitAxis(b.t[static_cast<std::size_t>(k)], L, 0, x[0], x[1]);
     for (int i = 0; i < 2; ++i) {
+      if (!wanted(i, 1)) continue;
       splitAxis(x[static_cast<std::size_t>(i)], L, 1, y[0], y[1]);
       for (int j = 0; j < 2; ++j) {
         const int c = i | (j << 1);
-        splitAxis(y[static_cast<std::size_t>(j)], L, 2, out[static_cast<std::size_t>(c)].t[static_cast<std::size_t>(k)],
-                  out[static_cast<std::size_t>(c | 4)].t[static_cast<std::size_t>(k)]);
+        if (!wanted(c, 3)) continue;
+        splitAxis(y[static_cast<std::size_t>(j)], L, 2, all[static_cast<std::size_t>(c)].t[static_cast<std::size_t>(k)],
+                  all[static_cast<std::size_t>(c | 4)].t[static_cast<std::size_t>(k)]);
       }
     }
+    if (k == 0)
+      for (int c = 0; c < 8; ++c) kept[static_cast<std::size_t>(c)] = !certainlyNonZero(all[static_cast<std::size_t>(c)].t[0]);
   }
+  std::vector<Box> out;
+  for (int c = 0; c < 8; ++c)
+    if (kept[static_cast<std::size_t>(c)]) out.push_back(std::move(all[static_cast<std::size_t>(c)]));
+  dropped += 8 - static_cast<long long>(out.size());
   return out;
 }
 
@@ -211,7 +341,7 @@ std::vector<Box> children(const Box& b, const Layout& L) {
 // the box's one critical point is off the surface, so it holds no singular point.
 std::optional<SingularPoint> proven(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, double rootWidth) {
   SingularPoint s;
-  s.position = newton(P, 0.5 * (lo + hi));
+  s.position = newton(P, 0.5 * (lo + hi)).value_or(0.5 * (lo + hi));
   s.boxLow = lo;
   s.boxHigh = hi;
   if (glm::all(glm::greaterThan(s.position, lo)) && glm::all(glm::lessThan(s.position, hi))) {
@@ -245,11 +375,136 @@ std::optional<SingularPoint> proven(const Problem& P, const glm::dvec3& lo, cons
   return s;
 }
 
-std::vector<UndecidedSet> grouped(const std::vector<Box>& leaves, const glm::dvec3& root) {
+// The tensors' error bound is inherited: each halving adds to the root box's, whose terms are
+// as large as f is at the box's far corners (|x|^d there). Deep in the box it can exceed the
+// coefficients themselves, and then no sign is certain. Where a tensor's error is over 1e-6
+// of its largest coefficient, all four are converted again from the monomials over this box,
+// with an error from the terms' sizes here.
+void rebase(const Problem& P, Box& b) {
+  const bool stale = std::any_of(b.t.begin(), b.t.end(), [](const Tensor& t) {
+    double m = 0.0;
+    for (double v : t.b) m = std::max(m, std::fabs(v));
+    return t.error > 1e-6 * m;
+  });
+  if (!stale) return;
+  b.t[0] = bernstein(P.f, P.L, b.o, b.w);
+  for (int a = 0; a < 3; ++a) b.t[static_cast<std::size_t>(a) + 1] = bernstein(P.g[a], P.L, b.o, b.w);
+}
+
+// A cusp or worse to double's precision. Where ∇f vanishes to second order along the
+// Hessian's kernel, |∇f| locates the point only to about the square root of its rounding
+// (measured: 1e-6 on the 15-cusp quintic and at the nonic's D4 points). But the kernel's
+// block of the Hessian vanishes there to first order. So Gauss-Newton on the residuals
+// (e . ∇f for the `rank` eigenvectors e of the largest eigenvalues, v_a^T H v_b for the kernel's
+// v_a, v_b), the vectors fixed at the start: their Jacobian has the rows e^T H and
+// sum_ij v_a,i v_b,j ∇h_ij, of full rank 3 for A2 (λ1 λ2 f_vvv is not 0) and for D4 (its cubic
+// form on the kernel is not degenerate). Nothing where it does not converge inside [lo, hi].
+std::optional<glm::dvec3> degenerateNewton(const Problem& P, glm::dvec3 p, int rank, const glm::dvec3& lo,
+                                           const glm::dvec3& hi) {
+  Poly third[3][3][3]; // ∂h_ij / ∂x_c
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int c = 0; c < 3; ++c) third[i][j][c] = derivative(P.h[i][j], c);
+  glm::dvec3 values;
+  glm::dmat3 vectors;
+  hessianEigen(P, p, values, vectors);
+  std::array<int, 3> order{0, 1, 2}; // by |eigenvalue|, largest first
+  std::sort(order.begin(), order.end(), [&](int i, int j) { return std::fabs(values[i]) > std::fabs(values[j]); });
+  std::vector<glm::dvec3> range, kernel;
+  for (int k = 0; k < 3; ++k) (k < rank ? range : kernel).push_back(vectors[order[static_cast<std::size_t>(k)]]);
+  for (int step = 0; step < 30; ++step) {
+    glm::dvec3 g;
+    glm::dmat3 h; // h[column][row]
+    gradientAndHessian(P, p, g, h);
+    const auto powers = powersOf(p, P.degree);
+    double dh[3][3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int c = 0; c < 3; ++c) dh[i][j][c] = valueAt(third[i][j][c], powers);
+    std::vector<double> F;
+    std::vector<glm::dvec3> J;
+    for (const glm::dvec3& e : range) {
+      F.push_back(glm::dot(e, g));
+      J.push_back(glm::transpose(h) * e);
+    }
+    for (std::size_t a = 0; a < kernel.size(); ++a)
+      for (std::size_t b = a; b < kernel.size(); ++b) {
+        F.push_back(glm::dot(kernel[a], h * kernel[b]));
+        glm::dvec3 row(0.0);
+        for (int c = 0; c < 3; ++c)
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) row[c] += kernel[a][i] * kernel[b][j] * dh[i][j][c];
+        J.push_back(row);
+      }
+    glm::dmat3 jtj(0.0);
+    glm::dvec3 jtf(0.0);
+    for (std::size_t r = 0; r < F.size(); ++r) {
+      jtj += glm::outerProduct(J[r], J[r]);
+      jtf += J[r] * F[r];
+    }
+    if (!(std::fabs(glm::determinant(jtj)) > 0.0)) return std::nullopt;
+    const glm::dvec3 delta = glm::inverse(jtj) * jtf;
+    p -= delta;
+    if (!glm::all(glm::greaterThanEqual(p, lo)) || !glm::all(glm::lessThanEqual(p, hi))) return std::nullopt;
+    if (!(glm::length(delta) > 1e-15 * (1.0 + glm::length(p)))) return p;
+  }
+  return p;
+}
+
+void classify(const Problem& P, UndecidedSet& u) {
+  u.point = leastGradient(P, 0.5 * (u.low + u.high), u.low, u.high);
+  const Interval f = evaluate(P.f, u.low, u.high, P.degree);
+  u.fBound = std::max(std::fabs(f.lo), std::fabs(f.hi));
+  const int rank = rankAt(P, u.point);
+  if (rank >= 3) {
+    const int positive = positiveEigenvalues(P, u.point);
+    u.kind = positive == 0 || positive == 3 ? SingularKind::Isolated : SingularKind::Node;
+  } else {
+    u.kind = rank == 2 ? SingularKind::Cusp : SingularKind::Degenerate;
+    if (const std::optional<glm::dvec3> q = degenerateNewton(P, u.point, rank, u.low, u.high)) u.point = *q;
+  }
+}
+
+struct Cube {
+  glm::dvec3 lo, hi;
+  bool holds(const glm::dvec3& a, const glm::dvec3& b) const {
+    return glm::all(glm::lessThanEqual(lo, a)) && glm::all(glm::lessThanEqual(b, hi));
+  }
+};
+
+// A cube about p (Newton's point from a box's centre) where Krawczyk proves exactly one
+// critical point of f, H(X) from the gradient's Bernstein coefficients over the cube: first the
+// cube about p that holds all of the box b (then b is settled), then smaller ones. Centred on
+// the point, Krawczyk's operator needs only ||I - Y H(X)|| < 1, which holds on far larger cubes
+// than the subdivision's own boxes, where the point sits anywhere.
+std::optional<Cube> provenCube(const Problem& P, const glm::dvec3& p, const Box& b) {
+  const glm::dvec3 hi = b.o + glm::dvec3(b.w);
+  double r = 0.0;
+  for (int a = 0; a < 3; ++a) r = std::max({r, p[a] - b.o[a], hi[a] - p[a]});
+  r *= 1.001;
+  for (int attempt = 0; attempt < 3; ++attempt, r *= 0.125) {
+    const glm::dvec3 lo = p - glm::dvec3(r);
+    Tensor g[3];
+    for (int a = 0; a < 3; ++a) g[a] = bernstein(P.g[a], P.L, lo, 2.0 * r);
+    Interval H[3][3];
+    hessianOfBox(P, g, 2.0 * r, H);
+    if (krawczyk(P, lo, p + glm::dvec3(r), H) == 1) return Cube{lo, p + glm::dvec3(r)};
+  }
+  return std::nullopt;
+}
+
+struct Leaf {
+  glm::dvec3 o;
+  double w;
+};
+
+std::vector<UndecidedSet> grouped(const std::vector<Leaf>& leaves, const glm::dvec3& root) {
   std::vector<std::array<long long, 3>> cell;
-  for (const Box& b : leaves) {
+  std::map<std::array<long long, 3>, int> at;
+  for (const Leaf& b : leaves) {
     std::array<long long, 3> c{};
     for (int a = 0; a < 3; ++a) c[static_cast<std::size_t>(a)] = std::llround((b.o[a] - root[a]) / b.w);
+    at.emplace(c, static_cast<int>(cell.size()));
     cell.push_back(c);
   }
   std::vector<int> parent(leaves.size());
@@ -258,11 +513,14 @@ std::vector<UndecidedSet> grouped(const std::vector<Box>& leaves, const glm::dve
     while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
     return i;
   };
-  for (std::size_t i = 0; i < leaves.size(); ++i) // few leaves: pairs suffice
-    for (std::size_t j = i + 1; j < leaves.size(); ++j) {
-      bool touch = true;
-      for (int a = 0; a < 3; ++a) touch = touch && std::llabs(cell[i][static_cast<std::size_t>(a)] - cell[j][static_cast<std::size_t>(a)]) <= 1;
-      if (touch) parent[static_cast<std::size_t>(find(static_cast<int>(i)))] = find(static_cast<int>(j));
+  for (std::size_t i = 0; i < leaves.size(); ++i) // each leaf and its 26 neighbours
+    for (int d = 0; d < 27; ++d) {
+      std::array<long long, 3> c = cell[i];
+      c[0] += d % 3 - 1;
+      c[1] += d / 3 % 3 - 1;
+      c[2] += d / 9 - 1;
+      const auto j = at.find(c);
+      if (j != at.end()) parent[static_cast<std::size_t>(find(static_cast<int>(i)))] = find(j->second);
     }
   std::vector<UndecidedSet> sets;
   std::vector<int> setOf(leaves.size(), -1);
@@ -299,32 +557,62 @@ SingularSearch findSingularPoints(const expr::Expansion& expansion, int degree, 
   root.t[0] = bernstein(P.f, P.L, low, w);
   for (int a = 0; a < 3; ++a) root.t[static_cast<std::size_t>(a) + 1] = bernstein(P.g[a], P.L, low, w);
   SingularSearch out;
-  std::vector<Box> stack{std::move(root)}, leaves;
+  std::vector<Box> stack{std::move(root)};
+  std::vector<Leaf> leaves;
+  std::vector<Cube> settled; // cubes proven to hold exactly one critical point, listed
+  const auto settle = [&](const Cube& c) {
+    settled.push_back(c);
+    out.proven.push_back({c.lo, c.hi});
+  };
+  const auto addPoint = [&](const std::optional<SingularPoint>& s) {
+    std::vector<SingularPoint>& list = s && !s->onSurface ? out.nearSingular : out.points;
+    if (s && std::none_of(list.begin(), list.end(),
+                          [&](const SingularPoint& q) { return glm::length(q.position - s->position) <= 1e-9 * w; }))
+      list.push_back(*s);
+  };
   while (!stack.empty()) {
     Box b = std::move(stack.back());
     stack.pop_back();
     if (++out.boxes > options.maxBoxes) throw std::invalid_argument("singular points: more boxes than the limit");
+    if (options.progress &&
+        !options.progress({options.boxesBefore + out.boxes, options.pointsBefore + out.points.size()}))
+      throw SingularSearchStopped{std::move(out)};
+    if (options.ballRadius > 0.0) { // the distance from the ball's centre to the box, bounded below
+      const glm::dvec3 gap = glm::max(glm::max(b.o - options.ballCenter, options.ballCenter - b.o - glm::dvec3(b.w)), glm::dvec3(0.0));
+      if (glm::length(gap) * (1.0 - 1e-12) > options.ballRadius) continue;
+    }
     if (std::any_of(b.t.begin(), b.t.end(), certainlyNonZero)) continue;
+    if (gradientCertainlyNonZero(&b.t[1], gradientAt(P, b.o + glm::dvec3(0.5 * b.w)))) continue;
+    if (std::any_of(settled.begin(), settled.end(), [&](const Cube& c) { return c.holds(b.o, b.o + glm::dvec3(b.w)); }))
+      continue; // its critical point, if it has one, is listed
     if (b.depth >= 2) {
       Interval H[3][3];
       hessianOfBox(P, &b.t[1], b.w, H);
       const int k = krawczyk(P, b.o, b.o + glm::dvec3(b.w), H);
       if (k < 0) continue;
       if (k > 0) {
-        const std::optional<SingularPoint> s = proven(P, b.o, b.o + glm::dvec3(b.w), w);
-        std::vector<SingularPoint>& list = s && !s->onSurface ? out.nearSingular : out.points;
-        if (s && std::none_of(list.begin(), list.end(), [&](const SingularPoint& q) {
-              return glm::length(q.position - s->position) <= 1e-9 * w;
-            }))
-          list.push_back(*s);
+        settle(Cube{b.o, b.o + glm::dvec3(b.w)});
+        addPoint(proven(P, b.o, b.o + glm::dvec3(b.w), w));
         continue;
       }
     }
+    if (b.depth >= 3) { // Newton's point from the box's centre, proven in a cube about it
+      const std::optional<glm::dvec3> found = newton(P, b.o + glm::dvec3(0.5 * b.w), 2.0 * b.w);
+      const glm::dvec3 p = found.value_or(glm::dvec3(0.0));
+      if (found && std::none_of(settled.begin(), settled.end(), [&](const Cube& c) { return c.holds(p, p); })) {
+        if (const std::optional<Cube> cube = provenCube(P, p, b)) {
+          settle(*cube);
+          addPoint(proven(P, cube->lo, cube->hi, w));
+          if (cube->holds(b.o, b.o + glm::dvec3(b.w))) continue;
+        }
+      }
+    }
     if (b.depth >= options.leastDepth) {
-      leaves.push_back(std::move(b));
+      leaves.push_back({b.o, b.w});
       continue;
     }
-    for (Box& c : children(b, P.L)) stack.push_back(std::move(c));
+    rebase(P, b);
+    for (Box& c : children(b, P.L, out.boxes)) stack.push_back(std::move(c));
   }
   if (!leaves.empty()) out.undecided = grouped(leaves, low);
   // A set of the least boxes that is not a curve is searched again as one box about it, a
@@ -343,7 +631,16 @@ SingularSearch findSingularPoints(const expr::Expansion& expansion, int degree, 
       SingularOptions again = options;
       again.leastDepth = 8;
       again.refineSets = false;
-      SingularSearch inner = findSingularPoints(expansion, degree, u.low - margin, u.high + margin, again);
+      again.boxesBefore = options.boxesBefore + out.boxes;
+      again.pointsBefore = options.pointsBefore + out.points.size();
+      SingularSearch inner;
+      try {
+        inner = findSingularPoints(expansion, degree, u.low - margin, u.high + margin, again);
+      } catch (SingularSearchStopped& stopped) {
+        out.boxes += stopped.found.boxes;
+        out.points.insert(out.points.end(), stopped.found.points.begin(), stopped.found.points.end());
+        throw SingularSearchStopped{std::move(out)};
+      }
       out.boxes += inner.boxes;
       for (const std::vector<SingularPoint>* from : {&inner.points, &inner.nearSingular}) {
         std::vector<SingularPoint>& to = from == &inner.points ? out.points : out.nearSingular;
@@ -353,6 +650,24 @@ SingularSearch findSingularPoints(const expr::Expansion& expansion, int degree, 
             to.push_back(q);
       }
       for (const UndecidedSet& v : inner.undecided) left.push_back(v);
+      out.proven.insert(out.proven.end(), inner.proven.begin(), inner.proven.end());
+    }
+    out.undecided = std::move(left);
+  }
+  if (options.refineSets) { // once, in the outer search
+    std::vector<UndecidedSet> left;
+    for (UndecidedSet& u : out.undecided) {
+      if (std::any_of(out.proven.begin(), out.proven.end(), [&](const std::array<glm::dvec3, 2>& c) {
+            return Cube{c[0], c[1]}.holds(u.low, u.high);
+          }))
+        continue; // settled by a box proven later
+      if (!u.curve) {
+        classify(P, u);
+        u.atProvenPoint = std::any_of(out.points.begin(), out.points.end(), [&](const SingularPoint& q) {
+          return glm::length(q.position - u.point) <= 1e-9 * w;
+        });
+      }
+      left.push_back(u);
     }
     out.undecided = std::move(left);
   }

@@ -18,25 +18,77 @@ double binomial(int n, int k) {
   return table[static_cast<std::size_t>(n)][static_cast<std::size_t>(k)];
 }
 
-// Along one axis of t (n^3): x = o + w s, then the power basis in s to Bernstein's.
+// The tensor's entries as n rows of n^2, the row the index along `axis`, the column the other
+// two: de Casteljau then works on whole rows (a loop the compiler vectorises), not on lines of
+// 13 entries strided across the tensor.
+void gather(const std::vector<double>& t, const Layout& L, int axis, std::vector<double>& rows) {
+  const int n = L.n;
+  const std::size_t nn = static_cast<std::size_t>(n) * n;
+  rows.resize(t.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const std::size_t src = L.at(i, j, k);
+        const std::size_t row = static_cast<std::size_t>(axis == 0 ? i : axis == 1 ? j : k);
+        const std::size_t col = axis == 0 ? static_cast<std::size_t>(j) * n + k
+                                : axis == 1 ? static_cast<std::size_t>(i) * n + k
+                                            : static_cast<std::size_t>(i) * n + j;
+        rows[row * nn + col] = t[src];
+      }
+}
+
+void scatter(const std::vector<double>& rows, const Layout& L, int axis, std::vector<double>& t) {
+  const int n = L.n;
+  const std::size_t nn = static_cast<std::size_t>(n) * n;
+  t.resize(rows.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const std::size_t row = static_cast<std::size_t>(axis == 0 ? i : axis == 1 ? j : k);
+        const std::size_t col = axis == 0 ? static_cast<std::size_t>(j) * n + k
+                                : axis == 1 ? static_cast<std::size_t>(i) * n + k
+                                            : static_cast<std::size_t>(i) * n + j;
+        t[L.at(i, j, k)] = rows[row * nn + col];
+      }
+}
+
+// Along one axis of t (n^3): x = o + w s, then the power basis in s to Bernstein's, as one
+// n x n matrix applied to the tensor's rows: b_i = sum_k M_ik a_k with
+// M_ik = sum_{j <= min(i, k)} C(i, j) / C(d, j) w^j C(k, j) o^(k - j)
+// (a_k x^k = a_k sum_j C(k, j) o^(k-j) w^j s^j, and s^j = sum_{i >= j} C(i, j) / C(d, j) B_i(s)).
+// With |o| for o every entry of M is at least |M|'s, so the magnitudes' tensor bounds the sums
+// of |M_ik a_k| that the rounding is relative to.
 void convertAxis(std::vector<double>& t, const Layout& L, int axis, double o, double w) {
   const int n = L.n, d = n - 1;
-  const std::size_t s = L.stride(axis);
-  std::vector<double> line(static_cast<std::size_t>(n)), out(static_cast<std::size_t>(n));
-  for (std::size_t base = 0; base < t.size(); ++base) {
-    if ((base / s) % static_cast<std::size_t>(n) != 0) continue; // the first of its line
-    for (int i = 0; i < n; ++i) line[static_cast<std::size_t>(i)] = t[base + static_cast<std::size_t>(i) * s];
-    for (int k = 0; k < n; ++k) { // the power coefficient of s^k: sum_i a_i C(i, k) o^(i - k) w^k
+  const std::size_t nn = static_cast<std::size_t>(n) * n;
+  std::vector<double> op(static_cast<std::size_t>(n)), wp(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    op[static_cast<std::size_t>(i)] = std::pow(o, i);
+    wp[static_cast<std::size_t>(i)] = std::pow(w, i);
+  }
+  std::vector<double> M(nn, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) {
       double v = 0.0;
-      for (int i = k; i < n; ++i) v += line[static_cast<std::size_t>(i)] * binomial(i, k) * std::pow(o, i - k);
-      out[static_cast<std::size_t>(k)] = v * std::pow(w, k);
+      for (int j = 0; j <= std::min(i, k); ++j)
+        v += binomial(i, j) / binomial(d, j) * wp[static_cast<std::size_t>(j)] * binomial(k, j) * op[static_cast<std::size_t>(k - j)];
+      M[static_cast<std::size_t>(i) * n + k] = v;
     }
-    for (int i = 0; i < n; ++i) { // b_i = sum_{j <= i} C(i, j) / C(d, j) a_j
-      double v = 0.0;
-      for (int j = 0; j <= i; ++j) v += binomial(i, j) / binomial(d, j) * out[static_cast<std::size_t>(j)];
-      t[base + static_cast<std::size_t>(i) * s] = v;
+  thread_local std::vector<double> rows, out;
+  if (axis == 0) rows = t;
+  else gather(t, L, axis, rows);
+  out.assign(rows.size(), 0.0);
+  for (int i = 0; i < n; ++i) {
+    double* o_row = out.data() + static_cast<std::size_t>(i) * nn;
+    for (int k = 0; k < n; ++k) {
+      const double m = M[static_cast<std::size_t>(i) * n + k];
+      if (m == 0.0) continue;
+      const double* a_row = rows.data() + static_cast<std::size_t>(k) * nn;
+      for (std::size_t q = 0; q < nn; ++q) o_row[q] += m * a_row[q];
     }
   }
+  if (axis == 0) t = out;
+  else scatter(out, L, axis, t);
 }
 
 } // namespace
@@ -75,33 +127,64 @@ Tensor bernstein(const Poly& p, const Layout& L, const glm::dvec3& o, double w) 
   }
   double m = 0.0;
   for (double v : a) m = std::max(m, std::fabs(v));
-  // Each coefficient: 2 n roundings an axis and a stage (12 n), and its own error (8 d u m).
+  // Each coefficient: an axis's product with M rounds n times and M's entries carry n + 3
+  // more (12 n over the three axes), and its own error (8 d u m).
   return {t, (12.0 * L.n + 8.0 * L.n) * kUnit * m};
 }
 
+
 void splitAxis(const Tensor& in, const Layout& L, int axis, Tensor& lo, Tensor& hi) {
   const int n = L.n;
-  const std::size_t s = L.stride(axis);
-  lo.b.assign(in.b.size(), 0.0);
-  hi.b.assign(in.b.size(), 0.0);
+  const std::size_t nn = static_cast<std::size_t>(n) * n;
   double m = 0.0;
   for (double v : in.b) m = std::max(m, std::fabs(v));
   lo.error = hi.error = in.error + n * kUnit * m;
-  std::vector<double> c(static_cast<std::size_t>(n));
-  for (std::size_t base = 0; base < in.b.size(); ++base) {
-    if ((base / s) % static_cast<std::size_t>(n) != 0) continue;
-    for (int i = 0; i < n; ++i) c[static_cast<std::size_t>(i)] = in.b[base + static_cast<std::size_t>(i) * s];
-    for (int r = 0; r < n; ++r) {
-      lo.b[base + static_cast<std::size_t>(r) * s] = c[0];
-      hi.b[base + static_cast<std::size_t>(n - 1 - r) * s] = c[static_cast<std::size_t>(n - 1 - r)];
-      for (int i = 0; i + 1 < n - r; ++i) c[static_cast<std::size_t>(i)] = 0.5 * (c[static_cast<std::size_t>(i)] + c[static_cast<std::size_t>(i) + 1]);
+  thread_local std::vector<double> c, a, b;
+  if (axis == 0) c = in.b; // already rows
+  else gather(in.b, L, axis, c);
+  a.resize(c.size());
+  b.resize(c.size());
+  for (int r = 0; r < n; ++r) {
+    const std::size_t first = 0, last = static_cast<std::size_t>(n - 1 - r) * nn;
+    std::copy_n(c.begin() + static_cast<std::ptrdiff_t>(first), nn, a.begin() + static_cast<std::ptrdiff_t>(r * nn));
+    std::copy_n(c.begin() + static_cast<std::ptrdiff_t>(last), nn, b.begin() + static_cast<std::ptrdiff_t>(last));
+    for (int i = 0; i + 1 < n - r; ++i) {
+      double* row = c.data() + static_cast<std::size_t>(i) * nn;
+      const double* next = row + nn;
+      for (std::size_t q = 0; q < nn; ++q) row[q] = 0.5 * (row[q] + next[q]);
     }
+  }
+  if (axis == 0) {
+    lo.b = a;
+    hi.b = b;
+  } else {
+    scatter(a, L, axis, lo.b);
+    scatter(b, L, axis, hi.b);
   }
 }
 
 bool certainlyNonZero(const Tensor& t) {
-  const auto [mn, mx] = std::minmax_element(t.b.begin(), t.b.end());
-  return *mn > t.error || *mx < -t.error;
+  // Stops at the first pair of coefficients beyond the error on both sides (most boxes kept).
+  bool above = false, below = false;
+  for (double v : t.b) {
+    above = above || v > -t.error;
+    below = below || v < t.error;
+    if (above && below) return false;
+  }
+  return true;
+}
+
+bool gradientCertainlyNonZero(const Tensor g[3], const glm::dvec3& n) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, size = 0.0;
+  for (std::size_t k = 0; k < g[0].b.size(); ++k) {
+    const double v = n.x * g[0].b[k] + n.y * g[1].b[k] + n.z * g[2].b[k];
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    size = std::max(size, std::fabs(n.x * g[0].b[k]) + std::fabs(n.y * g[1].b[k]) + std::fabs(n.z * g[2].b[k]));
+  }
+  const double error = std::fabs(n.x) * g[0].error + std::fabs(n.y) * g[1].error + std::fabs(n.z) * g[2].error +
+                       6.0 * kUnit * size;
+  return lo > error || hi < -error;
 }
 
 } // namespace sc::singular

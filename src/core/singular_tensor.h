@@ -44,5 +44,12 @@ Tensor bernstein(const Poly& p, const Layout& L, const glm::dvec3& o, double w);
 void splitAxis(const Tensor& in, const Layout& L, int axis, Tensor& lo, Tensor& hi);
 // Whether the polynomial certainly keeps one sign on the box (its coefficients beyond their error).
 bool certainlyNonZero(const Tensor& t);
+// Whether the gradient certainly is not 0 on the box: its component along the direction n,
+// n . (f_x, f_y, f_z), certainly keeps one sign. The combination's Bernstein coefficients are
+// the same combination of the three tensors' (the basis is linear), its error theirs weighted
+// by |n_a| and the three products' and two sums' roundings. With n the gradient at the box's
+// centre this drops every box where the gradient turns by less than about 90 degrees, long
+// before one of the three components keeps a sign (on the surface away from its singular points).
+bool gradientCertainlyNonZero(const Tensor g[3], const glm::dvec3& n);
 
 } // namespace sc::singular
