@@ -31,6 +31,7 @@ add_library(surfcast_core STATIC
   core/surf_tokens.cpp
   core/plane_curve.cpp
   core/singular_points.cpp
+  core/singular_numerics.cpp
   core/singular_tensor.cpp
 )
 target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
