@@ -31,6 +31,8 @@ add_library(surfcast_core STATIC
   core/surf_tokens.cpp
   core/plane_curve.cpp
   core/singular_points.cpp
+  core/singular_scene.cpp
+  core/singular_marks.cpp
   core/singular_numerics.cpp
   core/singular_tensor.cpp
 )
@@ -92,6 +94,7 @@ set(app_sources
   app/list_command.cpp
   app/export_command.cpp
   app/singular_command.cpp
+  app/singular_progress.cpp
   app/surf_command.cpp
   app/surf_cuts.cpp
   app/surf_output.cpp

@@ -78,6 +78,44 @@ compare nonic-27d4-3a1 \
   "x^9+y^9+z^9-2.25*x^7-2.25*y^7-2.25*z^7+1.6875*x^5+1.6875*y^5+1.6875*z^5-0.421875*x^3-0.421875*y^3-0.421875*z^3-0.015625" \
   1.9231
 
+# render --singular: Cayley's four nodes marked on the picture, three in front (red discs) and
+# one behind the surface (a ring: its centre keeps the surface's colour); the count in the
+# image's metadata.
+expect 0 "4 singular points: 4 nodes, 0 isolated, 0 cusps, 0 degenerate; 4 proven, 0 undecided; 0 curves (4 in the picture: 3 visible, 1 hidden)" \
+  render cayley-cubic --singular --size 200x200 -o "$tmp/marked.png"
+expect 0 "$tmp/plain.png" render cayley-cubic --size 200x200 -o "$tmp/plain.png"
+check "render --singular: the count in the metadata" grep -aq "surfcast:singular.4 singular points: 4 nodes" "$tmp/marked.png"
+check "render --singular: 3 red discs and 1 ring where the marks are" python3 - "$support" "$tmp/marked.png" "$tmp/plain.png" <<'EOF'
+import sys
+sys.path.insert(0, sys.argv[1])
+from pixels import pixels_of
+w, h, marked = pixels_of(sys.argv[2])
+_, _, plain = pixels_of(sys.argv[3])
+ink = {(i % w, i // w) for i, (p, q) in enumerate(zip(marked, plain)) if any(abs(p[c] - q[c]) > 40 for c in range(3))}
+marks = []
+while ink:  # connected sets of changed pixels, 8-neighbours
+    stack, group = [ink.pop()], []
+    while stack:
+        x, y = stack.pop()
+        group.append((x, y))
+        for n in [(x + dx, y + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)]:
+            if n in ink:
+                ink.remove(n)
+                stack.append(n)
+    marks.append(group)
+assert len(marks) == 4, "%d marks" % len(marks)
+discs = rings = 0
+for group in marks:
+    cx = round(sum(x for x, _ in group) / len(group))
+    cy = round(sum(y for _, y in group) / len(group))
+    r, g, b = marked[cy * w + cx]
+    if r > 200 and g < 80 and b < 80:
+        discs += 1
+    elif marked[cy * w + cx] == plain[cy * w + cx]:
+        rings += 1
+assert (discs, rings) == (3, 1), (discs, rings)
+EOF
+
 # The record surfaces inside their gallery clip volumes (docs/singular.md has why each count
 # is what it is): every point proven, none undecided.
 for want in "barth-sextic 50" "togliatti-quintic 31" "kummer-quartic 16" "labs-septic 99" "endrass-octic 128" \

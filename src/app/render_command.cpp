@@ -4,7 +4,9 @@
 #include "app/memory_limit.h"
 #include "app/render_session.h"
 #include "app/scene_options.h"
+#include "app/singular_progress.h"
 #include "core/frustum.h"
+#include "core/singular_marks.h"
 #include "core/timing.h"
 #include "io/image_io.h"
 
@@ -70,6 +72,10 @@ public:
         ->capture_default_str();
     m_sub->add_option("--frames", m_sequence.frames, "Render only frames A-B (0-based, inclusive) of the sequence");
     m_sub->add_flag("--overwrite", m_sequence.overwrite, "Re-render frames whose files exist (default: keep them)");
+    m_sub->add_flag("--singular", m_singular,
+                    "Mark the first surface's real singular points (surfcast singular): a disc per point in its "
+                    "kind's colour (node red, isolated yellow, cusp blue, degenerate magenta), a ring where the "
+                    "surface hides it, curves of singular points as green dots; the count goes into the metadata");
     m_sub->add_flag("-v,--verbose", m_verbose, "Print the degree, timings and GL renderer");
     m_sub->add_flag("--gl-debug", m_choice.glDebug, "Print the GL driver's debug messages (KHR_debug) on stderr");
   }
@@ -167,7 +173,9 @@ private:
     const RenderResult result = session.render(req);
     io::Metadata metadata = renderMetadata(scene, compiled.degree, width, height, m_aa, session.used(), m_scene.layers);
     if (!session.autoChoice().empty()) metadata.emplace_back("surfcast:renderer-choice", session.autoChoice());
-    io::writeImage(output, m_aov.empty() ? result.color : withAovs(result), metadata, channelNames());
+    Image color = result.color;
+    if (m_singular) markSingularPoints(compiled, req, color, metadata);
+    io::writeImage(output, m_aov.empty() ? color : withAovs(result, color), metadata, channelNames());
     if (result.stats.estimatedRelativeError > kAccuracyWarning)
       std::fprintf(stderr,
                    "surfcast: warning: at degree %d the frustum form is accurate only to ~%.0e relative here "
@@ -211,6 +219,29 @@ private:
                    result.stats.touching);
   }
 
+  // --singular: the first surface's singular points in the clip volume, drawn on the picture
+  // (core/singular_marks.h); the counts in the metadata (surfcast:singular) and on stderr.
+  void markSingularPoints(const CompiledScene& compiled, const RenderRequest& req, Image& color,
+                          io::Metadata& metadata) const {
+    if (compiled.bound.degree < 2) throw UserError{kExitBadInput, "--singular: a surface of degree 1 has no singular points"};
+    const expr::ExpansionResult ex = expr::expandDegree(compiled.bound.folded, expr::kBatchExpansionBudget);
+    if (!ex.complete) throw UserError{kExitBadInput, "--singular: the formula is too large to expand for the search"};
+    SingularOptions options;
+    options.progress = singularProgressOnStderr(0.0);
+    const SingularReport report = singularPointsIn(ex.terms, compiled.bound.degree, req.clip, options);
+    endSingularProgress();
+    const ImageView view = imageView(req.camera, req.width, req.height);
+    const FrustumMap map(view.camera, req.clip, view.aspect);
+    const std::vector<SingularMark> marks = singularMarks(report, compiled.tape, map, req.width, req.height);
+    drawSingularMarks(color, marks, singularMarkRadius(req.width, req.height));
+    metadata.emplace_back("surfcast:singular", report.summary());
+    std::size_t hidden = 0, shown = 0;
+    for (const SingularMark& m : marks)
+      if (!m.curve) (m.visible ? shown : hidden) += 1;
+    std::fprintf(stderr, "surfcast: %s (%zu in the picture: %zu visible, %zu hidden)\n", report.summary().c_str(),
+                 shown + hidden, shown, hidden);
+  }
+
   // RGBA followed by the requested AOVs, in the order depth, position, normal.
   std::vector<std::string> channelNames() const {
     std::vector<std::string> names{"R", "G", "B", "A"};
@@ -226,7 +257,7 @@ private:
 
   bool wants(const char* aov) const { return std::find(m_aov.begin(), m_aov.end(), aov) != m_aov.end(); }
 
-  Image withAovs(const RenderResult& r) const {
+  Image withAovs(const RenderResult& r, const Image& color) const {
     const int channels = static_cast<int>(channelNames().size());
     Image out(r.color.width, r.color.height, channels);
     const SurfaceBuffers& sb = r.surface;
@@ -234,7 +265,7 @@ private:
       for (int x = 0; x < out.width; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * out.width + x;
         float* o = out.at(x, y);
-        const float* c = r.color.at(x, y);
+        const float* c = color.at(x, y);
         int k = 0;
         for (; k < 4; ++k) o[k] = c[k];
         if (wants("depth")) o[k++] = static_cast<float>(sb.depth[i]);
@@ -260,6 +291,7 @@ private:
   int m_threads = 0;
   double m_memoryLimit = 0.0; // GiB; 0: memoryLimit()'s default
   bool m_verbose = false;
+  bool m_singular = false;
 };
 
 } // namespace

@@ -89,6 +89,15 @@ glm::dvec3 FrustumMap::worldFromFrustum(double u, double v, double w) const {
   return (1.0 - w) * nearPoint(u, v) + w * farPoint(u, v);
 }
 
+glm::dvec3 FrustumMap::frustumFromWorld(const glm::dvec3& p) const {
+  const glm::dvec3 d = p - m_eye;
+  const double z = glm::dot(d, m_forward);
+  const double scale = m_perspective ? m_near / z : 1.0; // onto the near rectangle
+  const double u = 0.5 * (glm::dot(d, m_right) * scale / m_nearHalfW + 1.0);
+  const double v = 0.5 * (1.0 - glm::dot(d, m_up) * scale / m_nearHalfH);
+  return {u, v, (z - m_near) / (m_far - m_near)};
+}
+
 glm::dmat3 FrustumMap::jacobian(double u, double v, double w) const {
   const double halfW = (1.0 - w) * m_nearHalfW + w * m_farHalfW;
   const double halfH = (1.0 - w) * m_nearHalfH + w * m_farHalfH;

@@ -39,6 +39,9 @@ public:
   FrustumMap(const Camera& camera, const ClipVolume& clip, double aspect);
 
   glm::dvec3 worldFromFrustum(double u, double v, double w) const;
+  // Its inverse: the (u, v, w) of a world point in front of the eye (depth z along F: the
+  // point's ray meets the near plane at z = n, and w = (z - n) / (f - n) as L is affine in w).
+  glm::dvec3 frustumFromWorld(const glm::dvec3& p) const;
   // Columns: ∂L/∂u, ∂L/∂v, ∂L/∂w at (u, v, w).
   glm::dmat3 jacobian(double u, double v, double w) const;
 

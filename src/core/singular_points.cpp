@@ -216,10 +216,12 @@ std::vector<UndecidedSet> grouped(const std::vector<Leaf>& leaves, const glm::dv
     s.low = glm::min(s.low, leaves[i].o);
     s.high = glm::max(s.high, leaves[i].o + glm::dvec3(leaves[i].w));
     ++s.boxes;
+    s.centres.push_back(leaves[i].o + glm::dvec3(0.5 * leaves[i].w));
   }
   for (UndecidedSet& s : sets) {
     const glm::dvec3 extent = s.high - s.low;
     s.curve = std::max({extent.x, extent.y, extent.z}) > 16.0 * leaves.front().w;
+    if (!s.curve) s.centres.clear();
   }
   return sets;
 }

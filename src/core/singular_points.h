@@ -57,6 +57,7 @@ struct UndecidedSet {
   glm::dvec3 low{0.0}, high{0.0}; // their bounding box
   int boxes = 0;
   bool curve = false; // longer than 16 least widths: a curve of singular points, not a point
+  std::vector<glm::dvec3> centres; // a curve's: its least boxes' centres (to draw it)
   // A set that is not a curve, classified: the point of least |∇f| in it, the Hessian's kind
   // there (a cusp has rank 2, which is why Krawczyk cannot prove it) and |f| <= fBound over
   // all of the set's box. Not proven: a singular Hessian admits no uniqueness test, and a
