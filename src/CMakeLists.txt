@@ -168,7 +168,7 @@ if(SURFCAST_WITH_VIEWER)
   # panel: a well-kept immediate-mode UI instead of hand-drawn widgets.
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   list(APPEND app_sources app/viewer/viewer.cpp app/viewer/viewer_actions.cpp app/viewer/viewer_panel.cpp
-    app/viewer/viewer_script.cpp)
+    app/viewer/viewer_script.cpp app/viewer/viewer_singular.cpp)
   list(APPEND app_libraries PkgConfig::IMGUI PkgConfig::GLFW ${CMAKE_DL_LIBS})
 else()
   list(APPEND app_sources app/without_viewer.cpp)

@@ -161,6 +161,9 @@ surfcast_test(viewer_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_t
 surfcast_test(viewer_zoom_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_zoom_test.sh $<TARGET_FILE:surfcast>)
 # Every bad input the viewer can receive: shown, survived, the last good surface kept.
 surfcast_test(viewer_bad_input_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_bad_input_test.sh $<TARGET_FILE:surfcast>)
+# The viewer's singular points: the toggle, the marks, the count following a parameter.
+surfcast_test(viewer_singular_points_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_singular_test.sh
+              $<TARGET_FILE:surfcast>)
 # Singular's surfer() through src/compat/surfer: the viewer on its .jsurf without an extension.
 surfcast_test(singular_surfer_under_xvfb viewer bash ${CMAKE_CURRENT_SOURCE_DIR}/surfer_test.sh $<TARGET_FILE:surfcast>
               ${PROJECT_SOURCE_DIR}/src/compat)

@@ -131,6 +131,7 @@ void drawView(const State& s) {
   // GL rows run bottom-up: flip v.
   const ImTextureID texture = reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(s.gpu->colorTexture()));
   ImGui::Image(texture, ImVec2(static_cast<float>(w), static_cast<float>(h)), ImVec2(0, 1), ImVec2(1, 0));
+  drawSingularOverlay(s, ImGui::GetWindowDrawList(), static_cast<float>(x), static_cast<float>(y));
   ImGui::End();
   ImGui::PopStyleVar(2);
 }
@@ -248,6 +249,7 @@ int runViewer(const ViewerOptions& options) {
     handleMouseAndKeys(s);
     animateParameter(s, dt);
     renderIfNeeded(s);
+    updateSingular(s);
     drawView(s);
     drawPanel(s);
     drawOverlay(s);

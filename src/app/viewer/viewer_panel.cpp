@@ -182,6 +182,29 @@ void lookSection(State& s) {
   if (changed) s.changed();
 }
 
+// The singular points' toggle, what the search has found (or how far it is), and the legend.
+void singularSection(State& s) {
+  if (s.showSingular) ImGui::SetNextItemOpen(true, ImGuiCond_Once); // turned on by a script
+  if (!ImGui::CollapsingHeader("Singular points")) return;
+  ImGui::Checkbox("show singular points", &s.showSingular);
+  if (!s.showSingular) return;
+  ImGui::TextWrapped("%s", s.singularStatus.c_str());
+  const auto legend = [](const char* name, SingularKind kind, bool curve) {
+    const glm::vec3 c = singularColor(kind, curve);
+    ImGui::TextColored(ImVec4(c.r, c.g, c.b, 1.0f), "%s", name);
+  };
+  legend("node", SingularKind::Node, false);
+  ImGui::SameLine();
+  legend("isolated", SingularKind::Isolated, false);
+  ImGui::SameLine();
+  legend("cusp", SingularKind::Cusp, false);
+  ImGui::SameLine();
+  legend("degenerate", SingularKind::Degenerate, false);
+  ImGui::SameLine();
+  legend("curve", SingularKind::Node, true);
+  ImGui::TextWrapped("A disc where the point is visible, a ring where the surface hides it.");
+}
+
 void viewSection(State& s) {
   if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
   Camera base = s.scene.effectiveCamera();
@@ -247,6 +270,7 @@ void drawPanel(State& s) {
   formulaSection(s);
   parameterSection(s);
   gallerySection(s);
+  singularSection(s);
   viewSection(s);
   lookSection(s);
   fileSection(s);
@@ -268,6 +292,7 @@ void drawOverlay(const State& s) {
     ImGui::Text("render %.1f ms at %dx%d%s", s.lastFrameMs, s.internalWidth, s.internalHeight,
                 s.refined ? " (refined)" : "");
     ImGui::Text("rays redone on the CPU %.2f%%", 100.0 * s.lastCpuShare);
+    if (s.showSingular) ImGui::Text("singular points: %s", s.singularStatus.c_str());
   }
   ImGui::End();
 }

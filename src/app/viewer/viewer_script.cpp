@@ -3,7 +3,7 @@
 //   | param NAME VALUE
 //   range NAME MIN MAX | key R|S|F|SPACE|PAGEUP|PAGEDOWN | size W H | screenshot PATH
 //   | windowshot PATH | load SCENE.toml|.jsurf | save SCENE.toml | gallery (opens the gallery
-//   section) | quit
+//   section) | singular on|off|wait | quit
 // '#' starts a comment. Each command runs on its own frame; the view refines between them only
 // when a wait gives it time, as it would for a person.
 #include "app/exit_codes.h"
@@ -42,7 +42,7 @@ std::vector<ScriptEvent> loadScript(const std::string& path) {
   if (!in) throw UserError{kExitIo, "cannot read script " + path};
   static const std::set<std::string> kCommands{"wait",  "drag",    "pan",  "wheel",      "formula",    "param",
                                                "range", "key",     "size", "screenshot", "windowshot", "load",
-                                               "save",  "gallery", "quit", "surface", "doubleclick"};
+                                               "save",  "gallery", "quit", "surface", "doubleclick", "singular"};
   std::vector<ScriptEvent> events;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
@@ -134,6 +134,18 @@ void runScript(State& s) {
     } else
       notify(s, "script line " + std::to_string(e.line) +
                     ": surface add|remove N|select N|hide N|show N|opacity N A|lines on|off");
+  } else if (e.command == "singular") { // singular on | off | wait (until the search is done)
+    const std::string what = e.args.empty() ? "" : e.args[0];
+    if (what == "on" || what == "off") {
+      s.showSingular = what == "on";
+      s.singularStatus.clear();
+    } else if (what == "wait") {
+      if (s.showSingular && s.singularStatus.find("singular points") == std::string::npos &&
+          s.singularStatus.find("no search") == std::string::npos)
+        --s.scriptNext; // again on the next frame
+    } else {
+      notify(s, "script line " + std::to_string(e.line) + ": singular on|off|wait");
+    }
   } else if (e.command == "quit") {
     s.quit = true;
   }

@@ -4,6 +4,7 @@
 
 #include "app/scene_options.h"
 #include "app/viewer/orbit_camera.h"
+#include "core/singular_marks.h"
 #include "core/scene.h"
 #include "gl/objects.h"
 #include "platform/glfw_context.h"
@@ -16,6 +17,8 @@
 #include <set>
 #include <string>
 #include <vector>
+
+struct ImDrawList;
 
 namespace sc::app::viewer {
 
@@ -34,6 +37,8 @@ struct Animation {
   bool bounce = true;  // else loop
   double direction = 1.0;
 };
+
+struct SingularJob; // viewer_singular.cpp
 
 struct State {
   std::unique_ptr<platform::GlfwWindow> window;
@@ -75,6 +80,14 @@ struct State {
   int pendingCompileDegree = -1; // a degree whose programs are built on the next frame
 
   std::string pendingWindowShot; // the whole window (panel included) is saved here after drawing
+
+  // The singular points (viewer_singular.cpp).
+  bool showSingular = false;
+  std::shared_ptr<SingularJob> singularJob;
+  std::vector<std::shared_ptr<SingularJob>> retiredSingularJobs; // stopped, not yet finished
+  std::vector<SingularMark> singularMarks; // placed for the render singularMarksFor
+  long long singularMarksFor = -1;
+  std::string singularStatus; // the panel's line: computing, or the counts
 
   // The script.
   std::vector<ScriptEvent> script;
@@ -129,6 +142,11 @@ void viewRect(const State& s, int& x, int& y, int& width, int& height);
 inline constexpr int kPanelWidth = 340;
 void drawPanel(State& s);
 void drawOverlay(const State& s);
+
+// viewer_singular.cpp: each frame, the search started, restarted or collected and the marks
+// placed; then drawn onto the view's draw list at its top-left corner (x0, y0).
+void updateSingular(State& s);
+void drawSingularOverlay(const State& s, ImDrawList* list, float x0, float y0);
 
 // viewer_script.cpp
 std::vector<ScriptEvent> loadScript(const std::string& path); // throws UserError
