@@ -10,6 +10,7 @@
 #include "app/scene_options.h"
 #include "core/expr/error.h"
 #include "core/frustum.h"
+#include "core/singular_scene.h"
 #include "io/image_io.h"
 
 #include <pybind11/numpy.h>
@@ -17,6 +18,7 @@
 #include <pybind11/stl.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -341,6 +343,50 @@ void bindValues(py::module_& m) {
           [](Light& l, const Vec3& v) { l.color = fromTuple(v); });
 }
 
+// The first surface's singular points in the clip volume (core/singular_scene.h) as plain
+// values; __init__.py makes the numpy array. The GIL is released while the search runs.
+py::dict singularPoints(PyScene& s, int depth, double timeout) {
+  const std::shared_ptr<const app::CompiledScene> compiled = s.compile();
+  if (compiled->bound.degree < 2) throw py::value_error("a surface of degree 1 has no singular points");
+  const expr::ExpansionResult ex = expr::expandDegree(compiled->bound.folded, expr::kBatchExpansionBudget);
+  if (!ex.complete) throw py::value_error("the formula is too large to expand for the singular points' search");
+  SingularOptions options;
+  options.leastDepth = depth;
+  SingularReport r;
+  {
+    py::gil_scoped_release release;
+    const auto start = std::chrono::steady_clock::now();
+    if (timeout > 0.0)
+      options.progress = [start, timeout](const SingularProgress&) {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < timeout;
+      };
+    r = singularPointsIn(ex.terms, compiled->bound.degree, s.scene.clip, options);
+  }
+  py::list points, curves;
+  for (const SingularPoint& p : r.points)
+    points.append(py::make_tuple(p.position.x, p.position.y, p.position.z, singularKindName(p.kind), p.fBound, true));
+  for (const UndecidedSet& u : r.undecided)
+    points.append(py::make_tuple(u.point.x, u.point.y, u.point.z, singularKindName(u.kind), u.fBound, false));
+  for (const UndecidedSet& c : r.curves) {
+    py::dict d;
+    d["boxes"] = c.boxes;
+    d["low"] = toTuple(c.low);
+    d["high"] = toTuple(c.high);
+    py::list centres;
+    for (const glm::dvec3& q : c.centres) centres.append(toTuple(q));
+    d["centres"] = centres;
+    curves.append(d);
+  }
+  py::dict out;
+  out["points"] = points;
+  out["curves"] = curves;
+  out["undecided"] = r.undecided.size() + r.around.size();
+  out["complete"] = r.complete;
+  out["summary"] = r.summary();
+  out["seconds"] = r.seconds;
+  return out;
+}
+
 void bindScene(py::module_& m) {
   py::class_<PyScene>(m, "_Scene")
       .def(py::init([](const std::string& formula) {
@@ -392,7 +438,8 @@ void bindScene(py::module_& m) {
           })
       .def_property_readonly("degree", [](PyScene& s) { return s.compile()->degree; })
       .def("to_toml", [](const PyScene& s) { return sceneToToml(s.scene); })
-      .def("check", [](PyScene& s) { s.compile(); });
+      .def("check", [](PyScene& s) { s.compile(); })
+      .def("singular_points", &singularPoints);
 }
 
 } // namespace

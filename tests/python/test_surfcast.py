@@ -513,3 +513,28 @@ def test_notebook_runs(tmp_path, monkeypatch):
     outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.outputs]
     assert any("image/png" in o.get("data", {}) for o in outputs)
     assert any("missing operand" in o.get("text", "") for o in outputs)
+
+
+def test_singular_points_as_a_structured_array_and_the_curves():
+    """Scene.singular_points(): the same search as `surfcast singular` (core/singular_scene.h)."""
+    cayley = surfcast.Scene.gallery("cayley-cubic").singular_points()
+    p = cayley.points
+    assert p.dtype.names == ("x", "y", "z", "kind", "f_bound", "proven")
+    assert len(p) == 4 and cayley.complete and cayley.undecided == 0 and cayley.curves == []
+    assert list(p["kind"]) == ["node"] * 4 and p["proven"].all() and (p["f_bound"] < 1e-9).all()
+    assert np.allclose(np.abs(np.stack([p["x"], p["y"], p["z"]], axis=1)), 1.0, atol=1e-12)
+    assert (p["x"] * p["y"] * p["z"] < 0).all()  # (1, 1, -1) and its sign changes of two coordinates
+    assert cayley.summary.startswith("4 singular points: 4 nodes")
+    # Cusps: classified, not proven; a curve: its boxes.
+    cusps = surfcast.Scene.gallery("zitrus").singular_points()
+    assert list(cusps.points["kind"]) == ["cusp", "cusp"] and not cusps.points["proven"].any()
+    assert np.allclose(np.abs(cusps.points["y"]), 0.5, atol=1e-9) and cusps.undecided == 2
+    roman = surfcast.Scene.gallery("steiner-roman").singular_points(depth=9)
+    assert len(roman.points) == 0 and len(roman.curves) == 1 and len(roman.curves[0]["centres"]) > 100
+    # The parameters' values count: a cone's node, then a hyperboloid's none.
+    s = surfcast.Scene("x^2+y^2-z^2+a", params={"a": 0.0})
+    assert len(s.singular_points().points) == 1
+    s.params["a"] = 0.5
+    assert len(s.singular_points().points) == 0
+    with pytest.raises(ValueError, match="depth"):
+        s.singular_points(depth=2)

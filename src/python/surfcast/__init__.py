@@ -33,9 +33,12 @@ Light = _core.Light
 
 __version__ = "0.1.0"
 __all__ = ["gallery", "Scene", "Renderer", "Image", "write_png", "read_metadata", "Camera", "Clip", "Material",
-           "Light", "FormulaError", "SceneError", "NoContextError", "GalleryEntry"]
+           "Light", "FormulaError", "SceneError", "NoContextError", "GalleryEntry", "SingularPoints"]
 
 GalleryEntry = _namedtuple("GalleryEntry", "name degree title")
+SingularPoints = _namedtuple("SingularPoints", "points curves undecided complete summary")
+_SINGULAR_DTYPE = _np.dtype([("x", "f8"), ("y", "f8"), ("z", "f8"), ("kind", "U10"), ("f_bound", "f8"),
+                             ("proven", "?")])
 
 _AOVS = ("depth", "position", "normal")
 _BACKENDS = ("gpu", "cpu")
@@ -229,6 +232,24 @@ class Scene:
     def degree(self):
         """The formula's degree (after expansion, with the parameters' values)."""
         return self._s.degree
+
+    def singular_points(self, depth=12, timeout=None):
+        """The first surface's real singular points inside the clip volume (``surfcast singular``).
+
+        Returns ``SingularPoints(points, curves, undecided, complete, summary)``: ``points`` a
+        structured numpy array with fields x, y, z (float64), kind ("node", "isolated", "cusp",
+        "degenerate"), f_bound (|f| <= f_bound on the box that settles the point) and proven
+        (a unique critical point of f proven in that box; False for cusps and worse, classified
+        by the Hessian's rank but not provable); ``curves`` a list of dicts (boxes, low, high,
+        centres) for non-isolated singular sets; ``undecided`` the count of points not proven;
+        ``complete`` False where ``timeout`` seconds stopped the search (the arrays hold what
+        was found). ``depth``: halvings of the search box at most (4..24).
+        """
+        if not 4 <= int(depth) <= 24:
+            raise ValueError("depth must be 4 to 24, not %r" % (depth,))
+        r = self._s.singular_points(int(depth), float(timeout or 0.0))
+        points = _np.array([tuple(p) for p in r["points"]], dtype=_SINGULAR_DTYPE)
+        return SingularPoints(points, r["curves"], r["undecided"], r["complete"], r["summary"])
 
     def save(self, path):
         """Writes the scene as a scene file (TOML) that ``Scene.load`` and ``surfcast render --scene`` read."""
