@@ -91,6 +91,7 @@ set(app_sources
   app/scene_options.cpp
   app/render_command.cpp
   app/bench_command.cpp
+  app/bench_singular.cpp
   app/list_command.cpp
   app/export_command.cpp
   app/singular_command.cpp

@@ -232,6 +232,9 @@ for p in d[\"points\"]:
     assert all(lo[i] <= p[c] <= hi[i] for i, c in enumerate(\"xyz\"))
 '"
 expect 0 "no real singular point inside the clip volume" singular torus
+expect 0 "min s  median s" bench --singular cayley-cubic,kummer-quartic --repeat 1
+check "bench --singular: a row a surface, with its counts" grep -Eq "^kummer-quartic +4 +16 +0 +0 +0 +16 +0 +0 " "$tmp/out"
+expect 2 "no gallery surface named 'nosuch'" bench --singular nosuch
 expect 2 "formula is identically zero" singular --formula "x*y-y*x"
 expect 2 "it is a non-zero constant" singular --formula "3"
 # A search that runs too long is stopped cleanly: what it found, then exit 6 and why.

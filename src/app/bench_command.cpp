@@ -1,3 +1,4 @@
+#include "app/bench_singular.h"
 #include "app/commands.h"
 #include "app/exit_codes.h"
 #include "app/gallery.h"
@@ -97,11 +98,16 @@ public:
                      "1e3,1e5,1e7, each beside its default view (the rays to the CPU and the frame's ratio)")
         ->delimiter(',')
         ->check(CLI::Range(1.0, 1e9));
+    m_sub->add_option("--singular", m_singular,
+                      "Time the singular points' search on these gallery surfaces instead (records: Barth, Endrass, "
+                      "Labs, Sarti, Togliatti, Kummer, Cayley); --repeat runs each (default 3)")
+        ->delimiter(',');
   }
 
   int run() override {
     // Every name and degree checked before anything is measured (a typo is not found after a
     // minute of sweeping the degrees).
+    if (!m_singular.empty()) return runSingularBench(m_singular, m_sub->count("--repeat") > 0 ? m_repeat : 3);
     std::vector<Scene> surfaces;
     for (const std::string& name : m_surfaces) surfaces.push_back(loadGallerySurface(name));
     const std::vector<int> degrees = parseList(m_degrees);
@@ -208,6 +214,7 @@ private:
   int m_threads = 0;
   bool m_compositing = false;
   std::vector<double> m_zooms;
+  std::vector<std::string> m_singular;
 };
 
 } // namespace

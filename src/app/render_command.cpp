@@ -74,7 +74,7 @@ public:
     m_sub->add_flag("--overwrite", m_sequence.overwrite, "Re-render frames whose files exist (default: keep them)");
     m_sub->add_flag("--singular", m_singular,
                     "Mark the first surface's real singular points (surfcast singular): a disc per point in its "
-                    "kind's colour (node red, isolated yellow, cusp blue, degenerate magenta), a ring where the "
+                    "kind's colour (node red, isolated yellow, cusp cyan, degenerate magenta), a ring where the "
                     "surface hides it, curves of singular points as green dots; the count goes into the metadata");
     m_sub->add_flag("-v,--verbose", m_verbose, "Print the degree, timings and GL renderer");
     m_sub->add_flag("--gl-debug", m_choice.glDebug, "Print the GL driver's debug messages (KHR_debug) on stderr");

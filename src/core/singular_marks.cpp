@@ -70,7 +70,7 @@ glm::vec3 singularColor(SingularKind kind, bool curve) {
   switch (kind) {
   case SingularKind::Node: return {0.95f, 0.1f, 0.1f};
   case SingularKind::Isolated: return {1.0f, 0.85f, 0.0f};
-  case SingularKind::Cusp: return {0.15f, 0.4f, 1.0f};
+  case SingularKind::Cusp: return {0.2f, 1.0f, 1.0f};
   case SingularKind::Degenerate: return {0.9f, 0.15f, 0.9f};
   }
   return {1.0f, 1.0f, 1.0f};

@@ -32,7 +32,7 @@ struct SingularMark {
 std::vector<SingularMark> singularMarks(const SingularReport& report, const expr::Tape& formula, const FrustumMap& map,
                                         int width, int height);
 
-// Each kind's colour, display-encoded RGB: node red, isolated yellow, cusp blue, degenerate
+// Each kind's colour, display-encoded RGB: node red, isolated yellow, cusp cyan, degenerate
 // magenta; curves green.
 glm::vec3 singularColor(SingularKind kind, bool curve = false);
 
