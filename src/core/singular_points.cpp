@@ -37,44 +37,26 @@ struct Box {
   std::array<Tensor, 4> t; // f, f_x, f_y, f_z
 };
 
-// The children of b, each axis halved (de Casteljau, no copies of the parent's tensors), less
-// those where f certainly keeps one sign: f is split first, and the gradient's tensors only
-// along the halvings that lead to a child kept (most of the surface's neighbourhood is dropped
-// by f alone). `dropped` counts the children left out.
-std::vector<Box> children(const Box& b, const Layout& L, long long& dropped) {
-  std::array<Box, 8> all;
+// The eight children of b, each axis halved (de Casteljau, no copies of the parent's tensors).
+std::vector<Box> children(const Box& b, const Layout& L) {
+  std::vector<Box> out(8);
   for (int c = 0; c < 8; ++c) {
-    all[static_cast<std::size_t>(c)].w = 0.5 * b.w;
-    all[static_cast<std::size_t>(c)].depth = b.depth + 1;
-    all[static_cast<std::size_t>(c)].o = b.o + 0.5 * b.w * glm::dvec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
+    out[static_cast<std::size_t>(c)].w = 0.5 * b.w;
+    out[static_cast<std::size_t>(c)].depth = b.depth + 1;
+    out[static_cast<std::size_t>(c)].o = b.o + 0.5 * b.w * glm::dvec3(c & 1, (c >> 1) & 1, (c >> 2) & 1);
   }
-  std::array<bool, 8> kept{};
   std::array<Tensor, 2> x, y;
   for (int k = 0; k < 4; ++k) {
-    const auto wanted = [&](int c, int mask) { // a kept child among those c reaches under mask
-      for (int d = 0; d < 8; ++d)
-        if ((d & mask) == c && (k == 0 || kept[static_cast<std::size_t>(d)])) return true;
-      return false;
-    };
-    if (!wanted(0, 0)) break;
     splitAxis(b.t[static_cast<std::size_t>(k)], L, 0, x[0], x[1]);
     for (int i = 0; i < 2; ++i) {
-      if (!wanted(i, 1)) continue;
       splitAxis(x[static_cast<std::size_t>(i)], L, 1, y[0], y[1]);
       for (int j = 0; j < 2; ++j) {
         const int c = i | (j << 1);
-        if (!wanted(c, 3)) continue;
-        splitAxis(y[static_cast<std::size_t>(j)], L, 2, all[static_cast<std::size_t>(c)].t[static_cast<std::size_t>(k)],
-                  all[static_cast<std::size_t>(c | 4)].t[static_cast<std::size_t>(k)]);
+        splitAxis(y[static_cast<std::size_t>(j)], L, 2, out[static_cast<std::size_t>(c)].t[static_cast<std::size_t>(k)],
+                  out[static_cast<std::size_t>(c | 4)].t[static_cast<std::size_t>(k)]);
       }
     }
-    if (k == 0)
-      for (int c = 0; c < 8; ++c) kept[static_cast<std::size_t>(c)] = !certainlyNonZero(all[static_cast<std::size_t>(c)].t[0]);
   }
-  std::vector<Box> out;
-  for (int c = 0; c < 8; ++c)
-    if (kept[static_cast<std::size_t>(c)]) out.push_back(std::move(all[static_cast<std::size_t>(c)]));
-  dropped += 8 - static_cast<long long>(out.size());
   return out;
 }
 
@@ -296,7 +278,7 @@ SingularSearch findSingularPoints(const expr::Expansion& expansion, int degree, 
       continue;
     }
     rebase(P, b);
-    for (Box& c : children(b, P.L, out.boxes)) stack.push_back(std::move(c));
+    for (Box& c : children(b, P.L)) stack.push_back(std::move(c));
   }
   if (!leaves.empty()) out.undecided = grouped(leaves, low);
   // A set of the least boxes that is not a curve is searched again as one box about it, a
