@@ -60,8 +60,9 @@ std::vector<Box> children(const Box& b, const Layout& L) {
   return out;
 }
 
-// A proven critical point in [lo, hi]: refined, proven again in a box 1e-12 of the search box
-// where it can be, its |f| bounded and its kind. None where f certainly is not 0 on that box:
+// A proven critical point in [lo, hi]: refined, proven again in a box 0.45e-12 of the search box
+// on each side (under 1e-12 of the clip radius: the search cube is 2.05 radii wide) where it
+// can be, its |f| bounded and its kind. None where f certainly is not 0 on that box:
 // the box's one critical point is off the surface, so it holds no singular point.
 std::optional<SingularPoint> proven(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, double rootWidth) {
   SingularPoint s;
@@ -69,7 +70,7 @@ std::optional<SingularPoint> proven(const Problem& P, const glm::dvec3& lo, cons
   s.boxLow = lo;
   s.boxHigh = hi;
   if (glm::all(glm::greaterThan(s.position, lo)) && glm::all(glm::lessThan(s.position, hi))) {
-    for (double delta : {1e-12 * rootWidth, 1e-10 * rootWidth, 1e-8 * rootWidth}) {
+    for (double delta : {0.45e-12 * rootWidth, 0.45e-10 * rootWidth, 0.45e-8 * rootWidth}) {
       const glm::dvec3 a = s.position - glm::dvec3(delta), b = s.position + glm::dvec3(delta);
       Interval H[3][3];
       hessianOfPoint(P, a, b, H);

@@ -22,10 +22,12 @@
 // as large as at its far corners), is renewed from the monomials where it outgrows 1e-6 of the
 // coefficients.
 //
-// A proven point is refined by Newton's method and proven again in a box 1e-12 of the search
-// box wide where double allows it; |f| over the final box is bounded by interval arithmetic on
-// the monomials. The kind comes from the Hessian's signature there (constant over the box, as
-// H(X) is regular): a node (a real cone, signature (2,1)) or an isolated real point ((3,0)).
+// A proven point is refined by Newton's method and proven again within 1e-12 of the clip radius
+// where the coefficients' rounding allows it (else 1e-10, 1e-8); |f| over the final box is
+// bounded by interval arithmetic on the monomials. The kind comes from the Hessian's signature
+// there (constant over the box, as H(X) is regular): a node (a real cone, signature (2,1)) or an
+// isolated real point ((3,0)). Undecided sets are classified by the Hessian's rank at their
+// point (cusps and worse: UndecidedSet).
 #pragma once
 
 #include "core/expr/expand.h"
