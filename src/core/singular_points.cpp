@@ -193,7 +193,10 @@ std::vector<UndecidedSet> grouped(const std::vector<Leaf>& leaves, const glm::dv
     const int r = find(static_cast<int>(i));
     if (setOf[static_cast<std::size_t>(r)] < 0) {
       setOf[static_cast<std::size_t>(r)] = static_cast<int>(sets.size());
-      sets.push_back({leaves[i].o, leaves[i].o + glm::dvec3(leaves[i].w), 0, false});
+      UndecidedSet set;
+      set.low = leaves[i].o;
+      set.high = leaves[i].o + glm::dvec3(leaves[i].w);
+      sets.push_back(set);
     }
     UndecidedSet& s = sets[static_cast<std::size_t>(setOf[static_cast<std::size_t>(r)])];
     s.low = glm::min(s.low, leaves[i].o);
