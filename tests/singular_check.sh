@@ -78,15 +78,21 @@ compare nonic-27d4-3a1 \
   "x^9+y^9+z^9-2.25*x^7-2.25*y^7-2.25*z^7+1.6875*x^5+1.6875*y^5+1.6875*z^5-0.421875*x^3-0.421875*y^3-0.421875*z^3-0.015625" \
   1.9231
 
-# Refined: every one of Barth's 50 nodes proven within 1e-12 of its clip radius (2.188).
-check "barth-sextic: each node's box reaches at most 1e-12 of the clip radius from it" bash -c "'$sc' singular barth-sextic --json | python3 -c '
+# Refined: every node proven within 1e-12 of the clip radius. Endrass's and Labs's need the
+# tape's certified double-double gradient (SingularOptions::tape): from the expansion alone,
+# 16 and 45 of them were proven only within 1e-10.
+for want in "barth-sextic 50 2.188" "endrass-octic 128 3.941" "labs-septic 99 9.55"; do
+  set -- $want
+  check "$1: each of its $2 nodes' boxes reaches at most 1e-12 of the clip radius ($3) from it" \
+    bash -c "'$sc' singular $1 --json | python3 -c '
 import json, sys
 d = json.load(sys.stdin)
-assert len(d[\"points\"]) == 50
+assert len(d[\"points\"]) == $2
 for p in d[\"points\"]:
     lo, hi = p[\"box\"]
-    assert all(max(p[c] - lo[i], hi[i] - p[c]) <= 1e-12 * 2.188 for i, c in enumerate(\"xyz\")), p
+    assert all(max(p[c] - lo[i], hi[i] - p[c]) <= 1e-12 * $3 for i, c in enumerate(\"xyz\")), p
 '"
+done
 
 # render --singular: Cayley's four nodes marked on the picture, three in front (red discs) and
 # one behind the surface (a ring: its centre keeps the surface's colour); the count in the

@@ -39,8 +39,10 @@ int runSingularBench(std::vector<std::string> names, int repeat) {
     }
     std::vector<double> seconds;
     SingularReport r;
+    SingularOptions options;
+    options.tape = &c.tape;
     for (int k = 0; k < repeat; ++k) {
-      r = singularPointsIn(ex.terms, c.bound.degree, scenes[i].clip);
+      r = singularPointsIn(ex.terms, c.bound.degree, scenes[i].clip, options);
       seconds.push_back(r.seconds);
     }
     std::sort(seconds.begin(), seconds.end());

@@ -228,6 +228,7 @@ private:
     if (!ex.complete) throw UserError{kExitBadInput, "--singular: the formula is too large to expand for the search"};
     SingularOptions options;
     options.progress = singularProgressOnStderr(0.0);
+    options.tape = &compiled.tape;
     const SingularReport report = singularPointsIn(ex.terms, compiled.bound.degree, req.clip, options);
     endSingularProgress();
     const ImageView view = imageView(req.camera, req.width, req.height);

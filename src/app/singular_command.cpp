@@ -48,6 +48,7 @@ public:
     if (!ex.complete) throw UserError{kExitBadInput, "the formula is too large to expand for the singular points' search"};
     if (compiled.bound.degree < 2) throw UserError{kExitBadInput, "a surface of degree 1 has no singular points"};
     m_search.progress = singularProgressOnStderr(m_timeout);
+    m_search.tape = &compiled.tape;
     SingularReport report;
     try {
       report = singularPointsIn(ex.terms, compiled.bound.degree, scene.clip, m_search);

@@ -53,7 +53,23 @@ Interval evaluate(const Poly& p, const glm::dvec3& lo, const glm::dvec3& hi, int
 
 // Krawczyk's test of G = ∇f on the box X = [lo, hi] with H(X) given: 1 a unique zero, -1 none,
 // 0 undecided.
-int krawczyk(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, const Interval H[3][3]) {
+void gradientAtPoint(const Problem& P, const glm::dvec3& m, Interval G[3]) {
+  if (!P.tape) {
+    for (int i = 0; i < 3; ++i) G[i] = evaluate(P.g[i], m, m, P.degree - 1);
+    return;
+  }
+  const double point[3] = {m.x, m.y, m.z};
+  DoubleDouble g[3];
+  double error[3];
+  P.tape->gradientWithBound(point, g, error);
+  for (int i = 0; i < 3; ++i) {
+    const double c = g[i].hi + g[i].lo; // hi + lo rounded: off by at most u |c| and |lo|'s part
+    const double r = error[i] + std::fabs((g[i].hi - c) + g[i].lo) + 2.0 * kUnit * std::fabs(c);
+    G[i] = widened({c - r, c + r});
+  }
+}
+
+int krawczyk(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, const Interval H[3][3], bool precise) {
   const glm::dvec3 m = 0.5 * (lo + hi), r = 0.5 * (hi - lo);
   glm::dmat3 c; // glm: c[column][row]
   for (int i = 0; i < 3; ++i)
@@ -61,7 +77,9 @@ int krawczyk(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, const
   if (!(std::fabs(glm::determinant(c)) > 0.0)) return 0;
   const glm::dmat3 y = glm::inverse(c);
   Interval G[3];
-  for (int i = 0; i < 3; ++i) G[i] = evaluate(P.g[i], m, m, P.degree - 1);
+  if (precise) gradientAtPoint(P, m, G);
+  else
+    for (int i = 0; i < 3; ++i) G[i] = evaluate(P.g[i], m, m, P.degree - 1);
   bool inside = true;
   for (int i = 0; i < 3; ++i) {
     double center = m[i], radius = 0.0, size = std::fabs(m[i]);

@@ -4,6 +4,7 @@
 // GL-free.
 #pragma once
 
+#include "core/expr/tape.h"
 #include "core/singular_tensor.h"
 
 #include <glm/mat3x3.hpp>
@@ -25,6 +26,7 @@ struct Problem {
   int degree;
   Layout L;
   Poly f, g[3], h[3][3];
+  const expr::Tape* tape = nullptr; // the formula as written, for gradientAtPoint (or none)
 };
 
 // p over the box [lo, hi] (a point where lo = hi), with the coefficients' own error.
@@ -32,7 +34,13 @@ Interval evaluate(const Poly& p, const glm::dvec3& lo, const glm::dvec3& hi, int
 
 // Krawczyk's test of G = ∇f on the box X = [lo, hi] with H(X) given: 1 a unique zero, -1 none,
 // 0 undecided.
-int krawczyk(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, const Interval H[3][3]);
+// G(m) from the expansion, or (precise) from the tape where there is one.
+int krawczyk(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, const Interval H[3][3],
+             bool precise = false);
+// ∇f at a point: an enclosure from the tape in certified double-double (the exact gradient of
+// the formula as written, core/expr/tape.h), else from the expansion (its coefficients' own
+// rounding, a few u of each term, is then in the width).
+void gradientAtPoint(const Problem& P, const glm::dvec3& m, Interval G[3]);
 // H(X) from the gradient's Bernstein coefficients on a box of width w: ∂g_a/∂x_c lies within
 // d/w times the coefficients' differences along c, each off by at most twice their error.
 void hessianOfBox(const Problem& P, const Tensor g[3], double w, Interval H[3][3]);

@@ -74,7 +74,7 @@ std::optional<SingularPoint> proven(const Problem& P, const glm::dvec3& lo, cons
       const glm::dvec3 a = s.position - glm::dvec3(delta), b = s.position + glm::dvec3(delta);
       Interval H[3][3];
       hessianOfPoint(P, a, b, H);
-      if (krawczyk(P, a, b, H) == 1) {
+      if (krawczyk(P, a, b, H, true) == 1) {
         s.boxLow = a;
         s.boxHigh = b;
         break;
@@ -217,7 +217,7 @@ std::vector<UndecidedSet> grouped(const std::vector<Leaf>& leaves, const glm::dv
 SingularSearch findSingularPoints(const expr::Expansion& expansion, int degree, const glm::dvec3& low,
                                   const glm::dvec3& high, const SingularOptions& options) {
   if (degree < 2 || degree > 40) throw std::invalid_argument("singular points: the degree must be 2 to 40");
-  Problem P{degree, Layout{degree + 1}, polyOf(expansion), {}, {}};
+  Problem P{degree, Layout{degree + 1}, polyOf(expansion), {}, {}, options.tape};
   for (int a = 0; a < 3; ++a) {
     P.g[a] = derivative(P.f, a);
     for (int c = 0; c < 3; ++c) P.h[a][c] = derivative(P.g[a], c);

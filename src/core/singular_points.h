@@ -31,6 +31,7 @@
 #pragma once
 
 #include "core/expr/expand.h"
+#include "core/expr/tape.h"
 
 #include <glm/vec3.hpp>
 
@@ -102,6 +103,10 @@ struct SingularOptions {
   // Called at every box; returning false stops the search: findSingularPoints then throws
   // SingularSearchStopped, with what it had found.
   std::function<bool(const SingularProgress&)> progress;
+  // The formula as written (or none): the final proofs take ∇f at their box's midpoint from it in
+  // certified double-double, narrower than the expanded polynomial's rounding (a point proven
+  // within 1e-12 of the clip radius where that rounding allowed only 1e-10).
+  const expr::Tape* tape = nullptr;
   long long boxesBefore = 0; // what the outer search had counted (for the inner ones' progress)
   std::size_t pointsBefore = 0;
 };

@@ -352,6 +352,7 @@ py::dict singularPoints(PyScene& s, int depth, double timeout) {
   if (!ex.complete) throw py::value_error("the formula is too large to expand for the singular points' search");
   SingularOptions options;
   options.leastDepth = depth;
+  options.tape = &compiled->tape;
   SingularReport r;
   {
     py::gil_scoped_release release;

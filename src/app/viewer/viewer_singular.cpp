@@ -48,14 +48,16 @@ void start(State& s, const std::string& key) {
   auto job = std::make_shared<SingularJob>();
   job->key = key;
   const expr::BoundFormula bound = s.compiled->bound;
+  const expr::Tape tape = s.compiled->tape;
   const ClipVolume clip = currentScene(s).clip;
   SingularJob* j = job.get();
-  job->thread = std::thread([j, bound, clip] {
+  job->thread = std::thread([j, bound, tape, clip] {
     try {
       if (bound.degree < 2) throw std::invalid_argument("a surface of degree 1 has no singular points");
       const expr::ExpansionResult ex = expr::expandDegree(bound.folded, expr::kBatchExpansionBudget);
       if (!ex.complete) throw std::invalid_argument("the formula is too large to expand for the search");
       SingularOptions options;
+      options.tape = &tape;
       options.progress = [j](const SingularProgress& at) {
         j->boxes = at.boxes;
         return !j->cancel.load();

@@ -1,5 +1,7 @@
 #include "core/expr/tape.h"
 
+#include <cmath>
+
 #include <bit>
 #include <limits>
 #include <map>
@@ -169,6 +171,68 @@ Dual operator/(const Dual& a, const Dual& b) {
   return r;
 }
 
+// A double-double value and a bound on its distance from the exact one (a running error
+// bound). The operations' own errors, relative to their operands' sizes |x| = |hi| + |lo|
+// (Joldes, Muller and Popescu 2017, for these algorithms: addition 3 u^2 of the exact sum,
+// which is at most |a| + |b|; multiplication 7 u^2; the division's three corrections well under
+// 16 u^2), taken as 4, 8 and 16 u^2; each bound's own rounding covered by a factor 1 + 8u.
+struct Bounded {
+  DoubleDouble v;
+  double e = 0.0;
+  Bounded() = default;
+  explicit Bounded(double c) : v(c) {}
+  Bounded(DoubleDouble value, double error) : v(value), e(error) {}
+};
+constexpr double kU = 0x1p-53, kU2 = kU * kU, kRound = 1.0 + 8.0 * kU;
+double size(DoubleDouble x) { return std::fabs(x.hi) + std::fabs(x.lo); }
+Bounded operator-(const Bounded& a) { return {-a.v, a.e}; }
+Bounded operator+(const Bounded& a, const Bounded& b) {
+  return {a.v + b.v, (a.e + b.e + 4.0 * kU2 * (size(a.v) + size(b.v))) * kRound};
+}
+Bounded operator-(const Bounded& a, const Bounded& b) { return a + (-b); }
+Bounded operator*(const Bounded& a, const Bounded& b) {
+  const double sa = size(a.v), sb = size(b.v);
+  return {a.v * b.v, (sa * b.e + sb * a.e + a.e * b.e + 8.0 * kU2 * sa * sb) * kRound};
+}
+Bounded operator/(const Bounded& a, const Bounded& b) {
+  const double sa = size(a.v), sb = size(b.v);
+  const DoubleDouble q = a.v / b.v;
+  if (!(sb > b.e)) return {q, HUGE_VAL}; // the divisor may be 0
+  return {q, ((a.e * sb + sa * b.e) / (sb * (sb - b.e)) + 16.0 * kU2 * size(q)) * kRound * kRound};
+}
+
+// A Bounded value with its three partial derivatives (forward mode).
+struct BoundedDual {
+  Bounded v, d[3];
+  BoundedDual() = default;
+  explicit BoundedDual(double c) : v(c) {}
+};
+BoundedDual operator-(const BoundedDual& a) {
+  BoundedDual r;
+  r.v = -a.v;
+  for (int i = 0; i < 3; ++i) r.d[i] = -a.d[i];
+  return r;
+}
+BoundedDual operator+(const BoundedDual& a, const BoundedDual& b) {
+  BoundedDual r;
+  r.v = a.v + b.v;
+  for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] + b.d[i];
+  return r;
+}
+BoundedDual operator-(const BoundedDual& a, const BoundedDual& b) { return a + (-b); }
+BoundedDual operator*(const BoundedDual& a, const BoundedDual& b) {
+  BoundedDual r;
+  r.v = a.v * b.v;
+  for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] * b.v + a.v * b.d[i];
+  return r;
+}
+BoundedDual operator/(const BoundedDual& a, const BoundedDual& b) {
+  BoundedDual r;
+  r.v = a.v / b.v;
+  for (int i = 0; i < 3; ++i) r.d[i] = (a.d[i] - r.v * b.d[i]) / b.v;
+  return r;
+}
+
 } // namespace
 
 void Tape::evaluateWithGradient(const DoubleDouble point[3], DoubleDouble& value, DoubleDouble gradient[3]) const {
@@ -181,6 +245,20 @@ void Tape::evaluateWithGradient(const DoubleDouble point[3], DoubleDouble& value
   run(&in[0], &in[1], &in[2], &out, 1);
   value = out.v;
   for (int a = 0; a < 3; ++a) gradient[a] = out.d[a];
+}
+
+void Tape::gradientWithBound(const double point[3], DoubleDouble gradient[3], double error[3]) const {
+  BoundedDual in[3];
+  for (int a = 0; a < 3; ++a) {
+    in[a].v = Bounded(point[a]);
+    in[a].d[a] = Bounded(1.0);
+  }
+  BoundedDual out;
+  run(&in[0], &in[1], &in[2], &out, 1);
+  for (int a = 0; a < 3; ++a) {
+    gradient[a] = out.d[a].v;
+    error[a] = out.d[a].e;
+  }
 }
 
 template <class Real> void Tape::run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t count) const {

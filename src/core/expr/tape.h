@@ -44,6 +44,11 @@ public:
   // f and ∇f at one point in double-double (forward-mode derivatives through the tape): the
   // normal at a hit found on a ray polynomial (core/ray_polynomial.h).
   void evaluateWithGradient(const DoubleDouble point[3], DoubleDouble& value, DoubleDouble gradient[3]) const;
+  // ∇f at a point in double-double with a rigorous bound on its rounding: the exact gradient of
+  // the formula as written (its constants the doubles it holds) lies within error[a] of
+  // gradient[a]. A running error bound through the tape (tape.cpp: Bounded), for the singular
+  // points' proofs, where the expanded polynomial's own rounding is too wide.
+  void gradientWithBound(const double point[3], DoubleDouble gradient[3], double error[3]) const;
 
   std::size_t size() const { return m_code.size(); }
   std::size_t slotCount() const { return m_slots; }
