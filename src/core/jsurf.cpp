@@ -1,6 +1,7 @@
 #include "core/jsurf.h"
 
 #include "core/number_text.h"
+#include "core/portable.h"
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -105,7 +106,7 @@ public:
     std::string word;
     while (in >> word) {
       double v = 0;
-      const auto r = std::from_chars(word.data(), word.data() + word.size(), v);
+      const auto r = parseDouble(word.data(), word.data() + word.size(), v);
       if (r.ec != std::errc() || r.ptr != word.data() + word.size() || !std::isfinite(v))
         throw SceneError(m_file, p.line, key + ": '" + word + "' is not a number");
       out.push_back(v);

@@ -1,5 +1,7 @@
 #include "core/expr/parser.h"
 
+#include "core/portable.h"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -128,7 +130,7 @@ private:
     }
     t.kind = TokenKind::Number;
     t.text = m_s.substr(m_pos, end - m_pos);
-    const auto res = std::from_chars(t.text.data(), t.text.data() + t.text.size(), t.number);
+    const auto res = parseDouble(t.text.data(), t.text.data() + t.text.size(), t.number);
     if (res.ec == std::errc::result_out_of_range || !std::isfinite(t.number))
       throw FormulaError("number out of range of double precision", t.column, static_cast<int>(t.text.size()));
     if (res.ec != std::errc()) throw FormulaError("malformed number", t.column, static_cast<int>(t.text.size()));

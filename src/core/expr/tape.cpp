@@ -1,8 +1,9 @@
 #include "core/expr/tape.h"
 
+#include "core/portable.h"
+
 #include <cmath>
 
-#include <bit>
 #include <limits>
 #include <map>
 #include <tuple>
@@ -23,7 +24,7 @@ public:
   std::uint32_t get(Op op, std::uint32_t a = 0, std::uint32_t b = 0, double value = 0.0) {
     // Commutative operations share regardless of operand order.
     if ((op == Op::Add || op == Op::Mul) && a > b) std::swap(a, b);
-    const auto key = std::make_tuple(op, a, b, std::bit_cast<std::uint64_t>(value));
+    const auto key = std::make_tuple(op, a, b, bitCast<std::uint64_t>(value));
     const auto it = m_index.find(key);
     if (it != m_index.end()) return it->second;
     m_code.push_back({op, a, b, value});

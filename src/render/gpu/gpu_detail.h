@@ -2,10 +2,10 @@
 // gpu_uniforms.cpp, gpu_readback.cpp); not part of its interface.
 #pragma once
 
+#include "core/portable.h"
 #include "gl/gl_api.h"
 #include "gl/objects.h"
 
-#include <bit>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,10 +17,10 @@ namespace sc::gpu {
 // shaders need no conversion: see shaders/lib/precision.glsl).
 using Words = std::vector<std::uint32_t>;
 
-inline void putFloat(std::uint32_t* word, double v) { word[0] = std::bit_cast<std::uint32_t>(static_cast<float>(v)); }
+inline void putFloat(std::uint32_t* word, double v) { word[0] = bitCast<std::uint32_t>(static_cast<float>(v)); }
 
 inline void putDouble(std::uint32_t* word, double v) {
-  const auto bits = std::bit_cast<std::uint64_t>(v);
+  const auto bits = bitCast<std::uint64_t>(v);
   word[0] = static_cast<std::uint32_t>(bits);
   word[1] = static_cast<std::uint32_t>(bits >> 32);
 }
