@@ -263,13 +263,16 @@ void Tape::gradientWithBound(const double point[3], DoubleDouble gradient[3], do
 }
 
 template <class Real> void Tape::run(const Real* x, const Real* y, const Real* z, Real* out, std::size_t count) const {
-  std::vector<Real> regs(m_slots * kBlock);
-  for (std::size_t start = 0; start < count; start += kBlock) {
-    const std::size_t len = std::min(kBlock, count - start);
+  // Registers for a block of points, or for fewer where fewer are asked for (one point: the
+  // normals' and the singular points' gradients, whose registers are 12 doubles a slot).
+  const std::size_t block = std::max<std::size_t>(1, std::min(kBlock, count));
+  std::vector<Real> regs(m_slots * block);
+  for (std::size_t start = 0; start < count; start += block) {
+    const std::size_t len = std::min(block, count - start);
     for (const Instruction& ins : m_code) {
-      Real* r = regs.data() + ins.out * kBlock;
-      const Real* a = regs.data() + ins.a * kBlock;
-      const Real* b = regs.data() + ins.b * kBlock;
+      Real* r = regs.data() + ins.out * block;
+      const Real* a = regs.data() + ins.a * block;
+      const Real* b = regs.data() + ins.b * block;
       switch (ins.op) {
       case Op::Const:
         for (std::size_t k = 0; k < len; ++k) r[k] = Real(ins.value);
@@ -300,7 +303,7 @@ template <class Real> void Tape::run(const Real* x, const Real* y, const Real* z
         break;
       }
     }
-    const Real* res = regs.data() + m_result * kBlock;
+    const Real* res = regs.data() + m_result * block;
     for (std::size_t k = 0; k < len; ++k) out[start + k] = res[k];
   }
 }
