@@ -148,6 +148,8 @@ TEST(Expr, ErrorsNameTheColumn) {
       {"x-x", 1, "identically zero"},
       {"(x^2+1)^2-x^4-2*x^2-1", 1, "identically zero"},
       {"3", 1, "non-zero constant"},
+      // P^0 of a P too large to expand (found by fuzz_formula): degree 0 is a constant.
+      {"4*((x^3+y^27+z^2+z-1)^13^2+z-2-1)^0", 1, "simplifies to a constant (its degree is 0)"},
       {"2x", 2, "expected an operator"},
       {"x $ y", 3, "unexpected character"},
       {"x^2 /* open", 5, "unterminated comment"},

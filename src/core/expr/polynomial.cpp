@@ -223,7 +223,10 @@ private:
       if (bound.degree > kMaxDegree) throw tooHigh("degree ", bound.degree);
       return;
     }
-    // Too large to expand: fall back to the bound, which is exact for most formulas.
+    // Too large to expand: fall back to the bound, which is exact for most formulas. A bound of 0
+    // is a constant whatever the expansion would have found (P^0 of a P too large to expand).
+    if (bound.syntacticDegree == 0)
+      throw errorUnder(rootNode, "formula simplifies to a constant (its degree is 0): the surface is empty");
     bound.degree = bound.syntacticDegree;
     bound.degreeExact = false;
     if (bound.degree > kMaxDegree)
