@@ -101,36 +101,7 @@ expect 0 "4 singular points: 4 nodes, 0 isolated, 0 cusps, 0 degenerate; 4 prove
   render cayley-cubic --singular --size 200x200 -o "$tmp/marked.png"
 expect 0 "$tmp/plain.png" render cayley-cubic --size 200x200 -o "$tmp/plain.png"
 check "render --singular: the count in the metadata" grep -aq "surfcast:singular.4 singular points: 4 nodes" "$tmp/marked.png"
-check "render --singular: 3 red discs and 1 ring where the marks are" python3 - "$support" "$tmp/marked.png" "$tmp/plain.png" <<'EOF'
-import sys
-sys.path.insert(0, sys.argv[1])
-from pixels import pixels_of
-w, h, marked = pixels_of(sys.argv[2])
-_, _, plain = pixels_of(sys.argv[3])
-ink = {(i % w, i // w) for i, (p, q) in enumerate(zip(marked, plain)) if any(abs(p[c] - q[c]) > 40 for c in range(3))}
-marks = []
-while ink:  # connected sets of changed pixels, 8-neighbours
-    stack, group = [ink.pop()], []
-    while stack:
-        x, y = stack.pop()
-        group.append((x, y))
-        for n in [(x + dx, y + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)]:
-            if n in ink:
-                ink.remove(n)
-                stack.append(n)
-    marks.append(group)
-assert len(marks) == 4, "%d marks" % len(marks)
-discs = rings = 0
-for group in marks:
-    cx = round(sum(x for x, _ in group) / len(group))
-    cy = round(sum(y for _, y in group) / len(group))
-    r, g, b = marked[cy * w + cx]
-    if r > 200 and g < 80 and b < 80:
-        discs += 1
-    elif marked[cy * w + cx] == plain[cy * w + cx]:
-        rings += 1
-assert (discs, rings) == (3, 1), (discs, rings)
-EOF
+check "render --singular: 3 red discs and 1 ring where the marks are" bash -c "python3 '$support/marks.py' '$tmp/marked.png' '$tmp/plain.png' | grep -qx 'marks 4 discs 3 rings 1'"
 
 # The record surfaces inside their gallery clip volumes (docs/singular.md has why each count
 # is what it is): every point proven, none undecided.

@@ -39,36 +39,7 @@ check "the count follows the parameter: a cone's node at a = 0" grep -q "1 singu
 check "then none at a = 0.5 (a hyperboloid)" grep -q "0 singular points: 0 nodes" <<<"$out"
 check "windowshots saved" test -s marked.png -a -s plain.png
 # The marks: 4 sets of changed pixels right of the panel (340 pixels), 3 with a red centre and
-# 1 ring whose centre keeps the surface's colour.
-check "3 discs and 1 ring on the view" python3 - "$support" marked.png plain.png <<'PY'
-import sys
-sys.path.insert(0, sys.argv[1])
-from pixels import pixels_of
-w, h, marked = pixels_of(sys.argv[2])
-_, _, plain = pixels_of(sys.argv[3])
-ink = {(i % w, i // w) for i, (p, q) in enumerate(zip(marked, plain))
-       if i % w >= 340 and any(abs(p[c] - q[c]) > 40 for c in range(3))}
-marks = []
-while ink:
-    stack, group = [ink.pop()], []
-    while stack:
-        x, y = stack.pop()
-        group.append((x, y))
-        for n in [(x + dx, y + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)]:
-            if n in ink:
-                ink.remove(n)
-                stack.append(n)
-    marks.append(group)
-assert len(marks) == 4, "%d marks" % len(marks)
-discs = rings = 0
-for group in marks:
-    cx = round(sum(x for x, _ in group) / len(group))
-    cy = round(sum(y for _, y in group) / len(group))
-    r, g, b = marked[cy * w + cx]
-    if r > 200 and g < 80 and b < 80:
-        discs += 1
-    elif all(abs(marked[cy * w + cx][c] - plain[cy * w + cx][c]) <= 8 for c in range(3)):
-        rings += 1
-assert (discs, rings) == (3, 1), (discs, rings)
-PY
+# 1 ring whose centre keeps the surface's colour (within 8 steps: the window's picture passes
+# through ImGui's textured quad).
+check "3 discs and 1 ring on the view" bash -c "python3 '$support/marks.py' marked.png plain.png 340 8 | grep -qx 'marks 4 discs 3 rings 1'"
 finish

@@ -21,35 +21,28 @@ double binomial(int n, int k) {
 // The tensor's entries as n rows of n^2, the row the index along `axis`, the column the other
 // two: de Casteljau then works on whole rows (a loop the compiler vectorises), not on lines of
 // 13 entries strided across the tensor.
+// Where entry (i, j, k) goes among the rows for `axis`.
+std::size_t rowIndex(const Layout& L, int axis, int i, int j, int k) {
+  const std::size_t n = static_cast<std::size_t>(L.n);
+  const std::size_t row = static_cast<std::size_t>(axis == 0 ? i : axis == 1 ? j : k);
+  const std::size_t col = axis == 0   ? static_cast<std::size_t>(j) * n + static_cast<std::size_t>(k)
+                          : axis == 1 ? static_cast<std::size_t>(i) * n + static_cast<std::size_t>(k)
+                                      : static_cast<std::size_t>(i) * n + static_cast<std::size_t>(j);
+  return row * n * n + col;
+}
+
 void gather(const std::vector<double>& t, const Layout& L, int axis, std::vector<double>& rows) {
-  const int n = L.n;
-  const std::size_t nn = static_cast<std::size_t>(n) * n;
   rows.resize(t.size());
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        const std::size_t src = L.at(i, j, k);
-        const std::size_t row = static_cast<std::size_t>(axis == 0 ? i : axis == 1 ? j : k);
-        const std::size_t col = axis == 0 ? static_cast<std::size_t>(j) * n + k
-                                : axis == 1 ? static_cast<std::size_t>(i) * n + k
-                                            : static_cast<std::size_t>(i) * n + j;
-        rows[row * nn + col] = t[src];
-      }
+  for (int i = 0; i < L.n; ++i)
+    for (int j = 0; j < L.n; ++j)
+      for (int k = 0; k < L.n; ++k) rows[rowIndex(L, axis, i, j, k)] = t[L.at(i, j, k)];
 }
 
 void scatter(const std::vector<double>& rows, const Layout& L, int axis, std::vector<double>& t) {
-  const int n = L.n;
-  const std::size_t nn = static_cast<std::size_t>(n) * n;
   t.resize(rows.size());
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        const std::size_t row = static_cast<std::size_t>(axis == 0 ? i : axis == 1 ? j : k);
-        const std::size_t col = axis == 0 ? static_cast<std::size_t>(j) * n + k
-                                : axis == 1 ? static_cast<std::size_t>(i) * n + k
-                                            : static_cast<std::size_t>(i) * n + j;
-        t[L.at(i, j, k)] = rows[row * nn + col];
-      }
+  for (int i = 0; i < L.n; ++i)
+    for (int j = 0; j < L.n; ++j)
+      for (int k = 0; k < L.n; ++k) t[L.at(i, j, k)] = rows[rowIndex(L, axis, i, j, k)];
 }
 
 // Along one axis of t (n^3): x = o + w s, then the power basis in s to Bernstein's, as one

@@ -140,38 +140,6 @@ void Tape::evaluateBatch(const DoubleDouble* x, const DoubleDouble* y, const Dou
 
 namespace {
 
-// A value with its three partial derivatives (forward mode), in double-double.
-struct Dual {
-  DoubleDouble v, d[3];
-  Dual() = default;
-  explicit Dual(double c) : v(c) {}
-};
-Dual operator-(const Dual& a) {
-  Dual r;
-  r.v = -a.v;
-  for (int i = 0; i < 3; ++i) r.d[i] = -a.d[i];
-  return r;
-}
-Dual operator+(const Dual& a, const Dual& b) {
-  Dual r;
-  r.v = a.v + b.v;
-  for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] + b.d[i];
-  return r;
-}
-Dual operator-(const Dual& a, const Dual& b) { return a + (-b); }
-Dual operator*(const Dual& a, const Dual& b) {
-  Dual r;
-  r.v = a.v * b.v;
-  for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] * b.v + a.v * b.d[i];
-  return r;
-}
-Dual operator/(const Dual& a, const Dual& b) {
-  Dual r;
-  r.v = a.v / b.v;
-  for (int i = 0; i < 3; ++i) r.d[i] = (a.d[i] - r.v * b.d[i]) / b.v;
-  return r;
-}
-
 // A double-double value and a bound on its distance from the exact one (a running error
 // bound). The operations' own errors, relative to their operands' sizes |x| = |hi| + |lo|
 // (Joldes, Muller and Popescu 2017, for these algorithms: addition 3 u^2 of the exact sum,
@@ -202,37 +170,40 @@ Bounded operator/(const Bounded& a, const Bounded& b) {
   return {q, ((a.e * sb + sa * b.e) / (sb * (sb - b.e)) + 16.0 * kU2 * size(q)) * kRound * kRound};
 }
 
-// A Bounded value with its three partial derivatives (forward mode).
-struct BoundedDual {
-  Bounded v, d[3];
-  BoundedDual() = default;
-  explicit BoundedDual(double c) : v(c) {}
+// A value with its three partial derivatives (forward mode): in double-double (Dual, the
+// normals) or with its running error bound (BoundedDual, the singular points' proofs).
+template <class Real> struct DualOf {
+  Real v, d[3];
+  DualOf() = default;
+  explicit DualOf(double c) : v(c) {}
 };
-BoundedDual operator-(const BoundedDual& a) {
-  BoundedDual r;
+template <class Real> DualOf<Real> operator-(const DualOf<Real>& a) {
+  DualOf<Real> r;
   r.v = -a.v;
   for (int i = 0; i < 3; ++i) r.d[i] = -a.d[i];
   return r;
 }
-BoundedDual operator+(const BoundedDual& a, const BoundedDual& b) {
-  BoundedDual r;
+template <class Real> DualOf<Real> operator+(const DualOf<Real>& a, const DualOf<Real>& b) {
+  DualOf<Real> r;
   r.v = a.v + b.v;
   for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] + b.d[i];
   return r;
 }
-BoundedDual operator-(const BoundedDual& a, const BoundedDual& b) { return a + (-b); }
-BoundedDual operator*(const BoundedDual& a, const BoundedDual& b) {
-  BoundedDual r;
+template <class Real> DualOf<Real> operator-(const DualOf<Real>& a, const DualOf<Real>& b) { return a + (-b); }
+template <class Real> DualOf<Real> operator*(const DualOf<Real>& a, const DualOf<Real>& b) {
+  DualOf<Real> r;
   r.v = a.v * b.v;
   for (int i = 0; i < 3; ++i) r.d[i] = a.d[i] * b.v + a.v * b.d[i];
   return r;
 }
-BoundedDual operator/(const BoundedDual& a, const BoundedDual& b) {
-  BoundedDual r;
+template <class Real> DualOf<Real> operator/(const DualOf<Real>& a, const DualOf<Real>& b) {
+  DualOf<Real> r;
   r.v = a.v / b.v;
   for (int i = 0; i < 3; ++i) r.d[i] = (a.d[i] - r.v * b.d[i]) / b.v;
   return r;
 }
+using Dual = DualOf<DoubleDouble>;
+using BoundedDual = DualOf<Bounded>;
 
 } // namespace
 
