@@ -39,12 +39,18 @@ if(SURFCAST_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-find_package(Threads REQUIRED)
-find_package(ZLIB REQUIRED)
-find_package(glm REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+if(EMSCRIPTEN)
+  # The web build (scripts/web): core, the renderers and src/web compiled to WebAssembly by
+  # Debian's emscripten, with the header-only libraries from their Debian packages.
+  include(cmake/web.cmake)
+else()
+  find_package(Threads REQUIRED)
+  find_package(ZLIB REQUIRED)
+  find_package(glm REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+endif()
 
 # The warnings of every target of ours (src, tests, fuzz targets): one interface target.
 add_library(surfcast_warnings INTERFACE)
@@ -69,6 +75,9 @@ file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/share/surfcast SYMB
 set(SURFCAST_BUILD_OPTIONS "GL=${SURFCAST_WITH_GL} VIEWER=${SURFCAST_WITH_VIEWER} OSMESA=${SURFCAST_WITH_OSMESA} ${CMAKE_BUILD_TYPE}")
 
 add_subdirectory(src)
+if(EMSCRIPTEN)
+  return()
+endif()
 
 if(SURFCAST_BUILD_TESTS)
   enable_testing()

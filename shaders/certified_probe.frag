@@ -13,7 +13,7 @@ layout(location = 0) out vec4 outRoot; // (w or -1, 1 where certain, next, withi
 
 REAL rowValue(int row, int i) {
   const int kr = (MAX_DEGREE + 4 + PACK - 1) / PACK;
-  return unpack(texelFetch(uRows, row * kr + i / PACK), i - (i / PACK) * PACK);
+  return unpack(FETCH(uRows, row * kr + i / PACK), i - (i / PACK) * PACK);
 }
 
 void main() {

@@ -10,7 +10,7 @@ layout(std140) uniform GBlock { TEXEL uGBlock[G_TEXELS]; };
 TEXEL gTexel(int m, int row, int kp) { return uGBlock[row * kp + m]; }
 #else
 uniform TEXEL_BUFFER uG;  // buffer texture: texel (i (d+1) + j) KP + m = g_ij(PACK m ..), packed
-TEXEL gTexel(int m, int row, int kp) { return texelFetch(uG, row * kp + m); }
+TEXEL gTexel(int m, int row, int kp) { return FETCH(uG, row * kp + m); }
 #endif
 uniform TEXEL_BUFFER uM;  // buffer texture: texel p (d+1) + i = B_i(u_p), B_i'(u_p)
 
@@ -28,7 +28,7 @@ void main() {
   REAL tPrime[PACK];
   for (int s = 0; s < PACK; ++s) { t[s] = REAL(0.0); tPrime[s] = REAL(0.0); }
   for (int i = 0; i < n; ++i) {
-    TEXEL basis = texelFetch(uM, p * n + i);
+    TEXEL basis = FETCH(uM, p * n + i);
     REAL value = basisValue(basis), derivative = basisDerivative(basis);
     TEXEL g = gTexel(m, i * n + j, kp);
     for (int s = 0; s < PACK; ++s) {

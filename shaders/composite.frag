@@ -24,7 +24,7 @@ uniform vec4 uBackground;
 uniform int uLines; // 1: intersection lines (ink where another surface's crossing is within a pixel)
 // The certified bounds (root.frag): B_pjk of surface s from texel s uBoundTexels on, and the
 // units of its ray's start bounds.
-uniform samplerBuffer uBound;
+uniform FLOAT_BUFFER uBound;
 uniform int uBoundTexels; // texels of one surface's B (GpuRenderer::boundFloats / 4)
 uniform vec2 uBoundUnit[SURFACES];
 #if ROOT_LAYERS

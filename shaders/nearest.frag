@@ -19,7 +19,7 @@ uniform sampler2D uPreviousWho; // the previous pass's outWho
 uniform float uTolerance;
 uniform float uPositionWidth; // δ in w
 uniform int uMaxSteps;
-uniform samplerBuffer uBound; // surface s's B from texel s uBoundTexels on (root.frag's uBound)
+uniform FLOAT_BUFFER uBound; // surface s's B from texel s uBoundTexels on (root.frag's uBound)
 uniform int uBoundTexels;     // texels of one surface's B (GpuRenderer::boundFloats / 4)
 uniform vec2 uBoundUnit;      // surface s's units of the start bounds (root.frag's)
 

@@ -13,7 +13,7 @@ layout(location = 1) out vec4 outValues; // B(t) and B'(t), each as float hi + l
 
 REAL rowValue(int row, int i) {
   const int kr = (MAX_DEGREE + 4 + PACK - 1) / PACK;
-  return unpack(texelFetch(uRows, row * kr + i / PACK), i - (i / PACK) * PACK);
+  return unpack(FETCH(uRows, row * kr + i / PACK), i - (i / PACK) * PACK);
 }
 
 vec2 split(REAL v) {

@@ -14,7 +14,7 @@ uniform int uMaxSteps;
 // The hierarchical frustum form (core/tile_ranges.h): per screen tile of uTileSize pixels,
 // texel (q / uTileSize) uTileColumns + p / uTileSize holds a w-interval that contains every
 // root of every ray of the tile ((2, -1) where there is none), so the search starts there.
-uniform samplerBuffer uTileRange;
+uniform FLOAT_BUFFER uTileRange;
 uniform int uTileSize;
 uniform int uTileColumns;
 #if CERTIFIED
@@ -23,7 +23,7 @@ uniform int uTileColumns;
 // in double, uBound holds B for boundContract. uBoundUnit: the units of the ray's start bounds
 // E_k (x: the contraction's rounding, y: the CPU stages' error; shaders/README.md, "Certified
 // float").
-uniform samplerBuffer uBound;
+uniform FLOAT_BUFFER uBound;
 uniform vec2 uBoundUnit;
 uniform float uPositionWorld; // δ in world units: the ray's δ in w is this over its length
 // Certified double: bounds on the errors of ∂g/∂u (shade.frag's, from T') and ∂g/∂v at a root
@@ -36,13 +36,13 @@ uniform vec3 uGradientError;
 // window in w its T is restricted to ((2, -1) where no ray of the band meets the clip volume;
 // a window too narrow to halve at a float is its own left half, with an empty right one); row
 // q's local basis is uBandN's texel q (d+1) + j.
-uniform samplerBuffer uBandN;
-uniform samplerBuffer uBandWindow;
+uniform FLOAT_BUFFER uBandN;
+uniform FLOAT_BUFFER uBandWindow;
 uniform int uBandRows;
 // A deep band's windows (z, w of uBandWindow: e' and e^v, both > 0) have T' and T^v of their
 // own, in uT's layout.
-uniform samplerBuffer uBandTPrime;
-uniform samplerBuffer uBandTV;
+uniform FLOAT_BUFFER uBandTPrime;
+uniform FLOAT_BUFFER uBandTV;
 #endif
 #endif
 
@@ -139,10 +139,10 @@ bool deepNormalCertain(int column, int q, vec3 jacobianOf, REAL root, float span
   for (int k = UNROLL; k < MAX_COEFFS; ++k) { cu[k] = 0.0; cv[k] = 0.0; au[k] = 0.0; av[k] = 0.0; }
   int row = column * n * kp;
   for (int j = 0; j < n; ++j) {
-    float b = texelFetch(uBandN, q * n + j).x;
+    float b = FETCH(uBandN, q * n + j).x;
     for (int m = 0; m < kp; ++m) {
-      vec4 tp = texelFetch(uBandTPrime, row + j * kp + m);
-      vec4 tv = texelFetch(uBandTV, row + j * kp + m);
+      vec4 tp = FETCH(uBandTPrime, row + j * kp + m);
+      vec4 tv = FETCH(uBandTV, row + j * kp + m);
       for (int s = 0; s < 4; ++s) {
         cu[4 * m + s] += b * tp[s];
         au[4 * m + s] += b * abs(tp[s]);
@@ -228,7 +228,7 @@ bool bandWindowsRoot(int p, int q, vec2 clip, float delta, out REAL c[MAX_COEFFS
   root = REAL(-1.0);
   certain = true;
   int band = (q / uBandRows) * BAND_WINDOWS;
-  vec4 wholeTexel = texelFetch(uBandWindow, band * uImageSize.x + p);
+  vec4 wholeTexel = FETCH(uBandWindow, band * uImageSize.x + p);
   vec2 whole = wholeTexel.xy;
   decided = 0;
   decidedTexel = vec4(0.0);
@@ -240,7 +240,7 @@ bool bandWindowsRoot(int p, int q, vec2 clip, float delta, out REAL c[MAX_COEFFS
   for (int step = deepBand ? 0 : HALVES_FIRST; step < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++step) {
     int i = deepBand ? (step == BAND_WINDOWS - 1 ? 0 : step + 1) : step;
     int column = (band + i) * uImageSize.x + p;
-    vec4 texel = texelFetch(uBandWindow, column);
+    vec4 texel = FETCH(uBandWindow, column);
     vec2 here = texel.xy;
     vec2 local = clamp((clip - here.x) / (here.y - here.x), 0.0, 1.0);
     if (!(here.x < here.y && local.x < local.y)) continue; // not in this half: the other decides
@@ -298,7 +298,7 @@ void writeDeepRoot(int decided, int q, vec3 at, REAL root, float span, float iso
 
 // The pixel's clip interval, within its screen tile's root range (uTileRange).
 vec2 rayInterval(int p, int q, float u, float v) {
-  vec2 range = texelFetch(uTileRange, (q / uTileSize) * uTileColumns + p / uTileSize).xy;
+  vec2 range = FETCH(uTileRange, (q / uTileSize) * uTileColumns + p / uTileSize).xy;
   vec2 clip = pixelClipInterval(p, q, u, v);
   return vec2(max(clip.x, range.x), min(clip.y, range.y));
 }

@@ -66,53 +66,11 @@ set_source_files_properties(render/cpu/batch_root.cpp render/cpu/batch_contract.
   PROPERTIES COMPILE_DEFINITIONS "HWY_COMPILE_ALL_ATTAINABLE;HWY_DISABLED_TARGETS=HWY_AVX3_DL")
 surfcast_warnings(surfcast_render_cpu)
 
-# io: PNG through libpng here; every other image format through OpenImageIO in the plugin
-# libsurfcast_oiio.so, loaded on first use (why: io/image_codec.h).
-pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
-# ZLIB (top level): png_idat.cpp deflates the image data itself, in parts on threads.
-add_library(surfcast_io STATIC io/atomic_file.cpp io/bilevel_io.cpp io/image_io.cpp io/png_codec.cpp io/png_idat.cpp)
-target_link_libraries(surfcast_io PUBLIC surfcast_core PRIVATE PkgConfig::PNG ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS})
-target_compile_definitions(surfcast_io PRIVATE SURFCAST_PLUGIN_RELDIR="${SURFCAST_INSTALL_PLUGINDIR_FROM_BIN}")
-surfcast_warnings(surfcast_io)
-# Debian 12's OpenImageIOConfig.cmake points at OpenCV and PyImath files that its -dev
-# package does not pull in; its pkg-config file is self-contained.
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-add_library(surfcast_oiio MODULE io/oiio_codec.cpp)
-target_include_directories(surfcast_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(surfcast_oiio PRIVATE PkgConfig::OIIO)
-set_target_properties(surfcast_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-surfcast_warnings(surfcast_oiio)
-add_dependencies(surfcast_io surfcast_oiio) # whatever writes images may write EXR
-
-set(app_sources
-  app/cli.cpp
-  app/memory_limit.cpp
-  app/gallery.cpp
-  app/scene_options.cpp
-  app/render_command.cpp
-  app/bench_command.cpp
-  app/bench_singular.cpp
-  app/list_command.cpp
-  app/export_command.cpp
-  app/singular_command.cpp
-  app/singular_progress.cpp
-  app/surf_command.cpp
-  app/surf_cuts.cpp
-  app/surf_output.cpp
-  app/diff_command.cpp
-  app/render_session.cpp
-  app/renderer_choice.cpp
-  app/frame_sequence.cpp
-  app/view_command.cpp
-  app/viewer/orbit_camera.cpp
-)
-set(app_libraries surfcast_render_cpu surfcast_io CLI11::CLI11)
-
 if(SURFCAST_WITH_GL)
   # gl: GL entry points, RAII objects, programs from the embedded shader files.
   set(SURFCAST_SHADER_FILES
     fullscreen.vert outline.vert column.frag root.frag marks.frag shade.frag probe.frag certified_probe.frag composite.frag nearest.frag
-    lib/precision.glsl lib/contract.glsl
+    target/core.glsl target/es.glsl lib/precision.glsl lib/contract.glsl
     lib/bernstein.glsl lib/root_finder.glsl lib/certified_root.glsl lib/frustum.glsl lib/normal_bound.glsl
     lib/shading.glsl)
   set(shader_paths "")
@@ -139,6 +97,58 @@ if(SURFCAST_WITH_GL)
   target_link_libraries(surfcast_render_gpu PUBLIC surfcast_render surfcast_render_cpu surfcast_gl)
   surfcast_warnings(surfcast_render_gpu)
 
+endif()
+
+if(EMSCRIPTEN)
+  # The web build: the page's module on the libraries above (src/web/CMakeLists.txt).
+  add_subdirectory(web)
+  return()
+endif()
+
+# io: PNG through libpng here; every other image format through OpenImageIO in the plugin
+# libsurfcast_oiio.so, loaded on first use (why: io/image_codec.h).
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# ZLIB (top level): png_idat.cpp deflates the image data itself, in parts on threads.
+add_library(surfcast_io STATIC io/atomic_file.cpp io/bilevel_io.cpp io/image_io.cpp io/png_codec.cpp io/png_idat.cpp)
+target_link_libraries(surfcast_io PUBLIC surfcast_core PRIVATE PkgConfig::PNG ZLIB::ZLIB Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(surfcast_io PRIVATE SURFCAST_PLUGIN_RELDIR="${SURFCAST_INSTALL_PLUGINDIR_FROM_BIN}")
+surfcast_warnings(surfcast_io)
+# Debian 12's OpenImageIOConfig.cmake points at OpenCV and PyImath files that its -dev
+# package does not pull in; its pkg-config file is self-contained.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+add_library(surfcast_oiio MODULE io/oiio_codec.cpp)
+target_include_directories(surfcast_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(surfcast_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(surfcast_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+surfcast_warnings(surfcast_oiio)
+add_dependencies(surfcast_io surfcast_oiio) # whatever writes images may write EXR
+
+set(app_sources
+  app/cli.cpp
+  app/memory_limit.cpp
+  app/gallery.cpp
+  app/scene_options.cpp
+  app/scene_compile.cpp
+  app/render_command.cpp
+  app/bench_command.cpp
+  app/bench_singular.cpp
+  app/list_command.cpp
+  app/export_command.cpp
+  app/singular_command.cpp
+  app/singular_progress.cpp
+  app/surf_command.cpp
+  app/surf_cuts.cpp
+  app/surf_output.cpp
+  app/diff_command.cpp
+  app/render_session.cpp
+  app/renderer_choice.cpp
+  app/frame_sequence.cpp
+  app/view_command.cpp
+  app/viewer/orbit_camera.cpp
+)
+set(app_libraries surfcast_render_cpu surfcast_io CLI11::CLI11)
+
+if(SURFCAST_WITH_GL)
   # platform: headless EGL, OSMesa (and GLFW for the viewer). Used by app and tests only.
   pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
   add_library(surfcast_platform STATIC platform/context.cpp platform/egl_context.cpp)

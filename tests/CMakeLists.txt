@@ -116,6 +116,12 @@ target_compile_definitions(surfcast_deep_zoom_tests PRIVATE SURFCAST_TEST_GPU=1)
 surfcast_test(deep_zoom_against_exact_oracle gl surfcast_deep_zoom_tests)
 surfcast_test(deep_zoom_against_exact_oracle_without_fp64 gl surfcast_deep_zoom_tests)
 set_tests_properties(deep_zoom_against_exact_oracle_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
+# The same on OpenGL ES 3.0 (SURFCAST_GL=egl-es), WebGL2's API: the web page's GLSL ES programs
+# and its texel arrays in 2D textures (shaders/target/es.glsl), natively on llvmpipe.
+surfcast_test(deep_zoom_against_exact_oracle_on_gles gl surfcast_deep_zoom_tests)
+set_tests_properties(deep_zoom_against_exact_oracle_on_gles PROPERTIES ENVIRONMENT "SURFCAST_GL=egl-es")
+surfcast_test(layers_on_gles gl surfcast_layers_tests --gtest_filter=Layers.*:-Layers.AllCrossings*)
+set_tests_properties(layers_on_gles PROPERTIES ENVIRONMENT "SURFCAST_GL=egl-es")
 
 # The certified GLSL finder's decisions against the exact roots of what it is given (FLINT).
 surfcast_gtest(surfcast_certified_probe_tests certified_probe_test.cpp support/exact_oracle.cpp)
@@ -133,6 +139,9 @@ gtest_discover_tests(surfcast_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS g
 surfcast_test(GpuAgreement.GalleryWithoutFp64 gl surfcast_gpu_tests
               --gtest_filter=GpuAgreement.GpuMatchesCpuOnTheGallery:GpuAgreement.AutoCertifiesInFloatWhereFloatDecidesTheRays)
 set_tests_properties(GpuAgreement.GalleryWithoutFp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
+surfcast_test(GpuAgreement.GalleryOnGles gl surfcast_gpu_tests
+              --gtest_filter=GpuAgreement.GpuMatchesCpuOnTheGallery:GpuAgreement.AutoCertifiesInFloatWhereFloatDecidesTheRays)
+set_tests_properties(GpuAgreement.GalleryOnGles PROPERTIES ENVIRONMENT "SURFCAST_GL=egl-es")
 surfcast_test(Normals.GalleryWithoutFp64 gl surfcast_gpu_tests --gtest_filter=Normals.*)
 set_tests_properties(Normals.GalleryWithoutFp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace sc {
@@ -108,6 +109,10 @@ TEST(GpuAgreement, GpuMatchesCpuOnTheGallery) {
   gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
   std::printf("GL: %s via %s, GL major version %d\n", platform::rendererString().c_str(), context->backend().c_str(),
               major);
+  // GpuAgreement.GalleryOnGles: the web build's programs, on an ES context for certain.
+  if (const char* env = std::getenv("SURFCAST_GL"); env && std::string(env) == "egl-es") {
+    ASSERT_TRUE(gl::gl.es);
+  }
   GpuRenderer gpu;
   ASSERT_TRUE(gpu.certified());
   CpuRenderer cpu;

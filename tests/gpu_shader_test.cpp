@@ -80,7 +80,7 @@ TEST(GpuShaders, CompileErrorsNameFileLineAndDefines) {
   }
 }
 
-TEST(GpuShaders, LogParsingHandlesMesaAndNvidiaFormats) {
+TEST(GpuShaders, LogParsingHandlesMesaNvidiaAndAngleFormats) {
   const gl::ShaderFile a{"shaders/a.glsl", "line one\nline two\nline three\n"};
   const gl::ShaderFile b{"shaders/b.glsl", "first\nsecond\n"};
   const std::string mesa = gl::describeShaderLog("2:2(5): error: `x' undeclared", {&a, &b}, {{"K", "1"}}, "fragment");
@@ -89,6 +89,12 @@ TEST(GpuShaders, LogParsingHandlesMesaAndNvidiaFormats) {
   const std::string nv = gl::describeShaderLog("1(3) : error C1008: undefined variable", {&a, &b}, {}, "fragment");
   EXPECT_NE(nv.find("shaders/a.glsl:3: error C1008: undefined variable"), std::string::npos) << nv;
   EXPECT_NE(nv.find("  > 3 | line three"), std::string::npos) << nv;
+  // ANGLE, the browsers' shader compiler (the web page).
+  const std::string angle =
+      gl::describeShaderLog("ERROR: 2:1: '?:' : ternary operator is not allowed for arrays", {&a, &b}, {}, "fragment");
+  EXPECT_NE(angle.find("shaders/b.glsl:1: '?:' : ternary operator is not allowed for arrays"), std::string::npos)
+      << angle;
+  EXPECT_NE(angle.find("  > 1 | first"), std::string::npos) << angle;
 }
 
 // Mesa 22.3 reports some errors found after parsing in source string 0 (the preamble), at the

@@ -194,7 +194,7 @@ void restrictWithBound(REAL original[MAX_COEFFS], BOUND(bound), REAL a, REAL b, 
     deCasteljauSplit(base, at, left, right);
     for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) base[k] = i == 0 ? left[k] : right[k];
     for (int k = UNROLL; k < MAX_COEFFS; ++k) base[k] = i == 0 ? left[k] : right[k];
-    baseBound = i == 0 ? leftBound : rightBound;
+    CHOOSE_BOUND(baseBound, i == 0, leftBound, rightBound);
   }
 }
 
@@ -208,7 +208,8 @@ void subdivisionStep(REAL base[MAX_COEFFS], BOUND(baseBound), REAL a, REAL b, bo
   REAL source[MAX_COEFFS];
   for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) source[k] = restart ? base[k] : c[k];
   for (int k = UNROLL; k < MAX_COEFFS; ++k) source[k] = restart ? base[k] : c[k];
-  BOUND(sourceBound) = restart ? baseBound : e;
+  BOUND(sourceBound);
+  CHOOSE_BOUND(sourceBound, restart, baseBound, e);
   REAL split = restart ? (hi - a) / (b - a) : clamp(t, REAL(1.0 / 64.0), REAL(63.0 / 64.0));
   REAL left[MAX_COEFFS];
   REAL right[MAX_COEFFS];
@@ -229,7 +230,7 @@ void subdivisionStep(REAL base[MAX_COEFFS], BOUND(baseBound), REAL a, REAL b, bo
   bool keepLeft = !restart && !(allPositive || allNegative);
   for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) c[k] = keepLeft ? left[k] : right[k];
   for (int k = UNROLL; k < MAX_COEFFS; ++k) c[k] = keepLeft ? left[k] : right[k];
-  e = keepLeft ? leftBound : rightBound;
+  CHOOSE_BOUND(e, keepLeft, leftBound, rightBound);
   REAL newLo = restart ? hi : keepLeft ? lo : mid;
   hi = restart ? b : keepLeft ? mid : hi;
   lo = newLo;
@@ -250,7 +251,8 @@ bool pinCertain(REAL c[MAX_COEFFS], BOUND(e), REAL base[MAX_COEFFS], BOUND(baseB
   REAL poly[MAX_COEFFS];
   for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) poly[k] = onC ? c[k] : base[k];
   for (int k = UNROLL; k < MAX_COEFFS; ++k) poly[k] = onC ? c[k] : base[k];
-  BOUND(polyBound) = onC ? e : baseBound;
+  BOUND(polyBound);
+  CHOOSE_BOUND(polyBound, onC, e, baseBound);
   REAL width = onC ? isolatedDelta : delta;
   within = width;
   REAL l = (pinW - width - x0) / (x1 - x0), r = (pinW + width - x0) / (x1 - x0);

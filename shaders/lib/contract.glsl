@@ -12,10 +12,10 @@ void contractFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out REAL 
   const int kp = KP; // texels per row of d + 1 coefficients (from the renderer: texelsPerRow)
   int row = offset + p * n * kp;
   for (int j = 0; j < n; ++j) {
-    TEXEL basis = texelFetch(uN, q * n + j);
+    TEXEL basis = FETCH(uN, q * n + j);
     REAL b = basisValue(basis);
     for (int m = 0; m < kp; ++m) {
-      TEXEL t = texelFetch(coefficients, row + j * kp + m);
+      TEXEL t = FETCH(coefficients, row + j * kp + m);
       for (int s = 0; s < PACK; ++s) c[PACK * m + s] += b * unpack(t, s);
     }
   }
@@ -31,10 +31,10 @@ void contractBothFrom(TEXEL_BUFFER coefficients, int offset, int p, int q, out R
   const int kp = KP; // texels per row of d + 1 coefficients (from the renderer: texelsPerRow)
   int row = offset + p * n * kp;
   for (int j = 0; j < n; ++j) {
-    TEXEL basis = texelFetch(uN, q * n + j);
+    TEXEL basis = FETCH(uN, q * n + j);
     REAL b = basisValue(basis), bv = basisDerivative(basis);
     for (int m = 0; m < kp; ++m) {
-      TEXEL t = texelFetch(coefficients, row + j * kp + m);
+      TEXEL t = FETCH(coefficients, row + j * kp + m);
       for (int s = 0; s < PACK; ++s) {
         REAL x = unpack(t, s);
         c[PACK * m + s] += b * x;
@@ -59,7 +59,7 @@ float boundOf(float ak, vec2 unit, float scale) { return max(unit.x * ak + unit.
 // offset + (p (d+1) + j) KB + m holds B_pjk for k = 4m .. 4m+3, KB = ceil((d+1)/4); else one
 // bound for all, (unit.x + unit.y) Σ_j N_qj max_k B_pjk (at least max_k E_k), texel
 // offset + p KB + m holds max_k B_pjk for j = 4m .. 4m+3.
-void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out BOUND(e)) {
+void boundContract(FLOAT_BUFFER bound, int offset, int p, int q, vec2 unit, out BOUND(e)) {
   const int n = MAX_DEGREE + 1;
   const int kb = (n + 3) / 4;
 #if LOCAL_BOUNDS
@@ -67,9 +67,9 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
   for (int k = 0; k < min(MAX_COEFFS, UNROLL); ++k) a[k] = 0.0;
   for (int k = UNROLL; k < MAX_COEFFS; ++k) a[k] = 0.0;
   for (int j = 0; j < n; ++j) {
-    float b = float(basisValue(texelFetch(uN, q * n + j)));
+    float b = float(basisValue(FETCH(uN, q * n + j)));
     for (int m = 0; m < kb; ++m) {
-      vec4 t = texelFetch(bound, offset + (p * n + j) * kb + m);
+      vec4 t = FETCH(bound, offset + (p * n + j) * kb + m);
       for (int s = 0; s < 4; ++s) a[4 * m + s] += b * t[s];
     }
   }
@@ -81,9 +81,9 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
 #else
   float sum = 0.0;
   for (int m = 0; m < kb; ++m) {
-    vec4 b = texelFetch(bound, offset + p * kb + m);
+    vec4 b = FETCH(bound, offset + p * kb + m);
     for (int s = 0; s < 4; ++s)
-      if (4 * m + s < n) sum += float(basisValue(texelFetch(uN, q * n + 4 * m + s))) * b[s];
+      if (4 * m + s < n) sum += float(basisValue(FETCH(uN, q * n + 4 * m + s))) * b[s];
   }
   e = max((unit.x + unit.y) * sum, 1e-30);
 #endif
@@ -100,7 +100,7 @@ void boundContract(samplerBuffer bound, int offset, int p, int q, vec2 unit, out
 // padding in T (core/column_bands.h, scaleInPadding), so S comes with c as its entry d + 1
 // instead of from a fetch a row (13 of the 78 fetches a ray at degree 12).
 #define SCALE_IN_T ((MAX_DEGREE + 1) % 4 != 0)
-void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBuffer basisTexture, int offset,
+void contractCertified(TEXEL_BUFFER coefficients, FLOAT_BUFFER bound, FLOAT_BUFFER basisTexture, int offset,
                        int offsetB, int column, int q, vec2 unit, out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS],
                        out BOUND(e)) {
   float a[MAX_COEFFS];
@@ -111,13 +111,13 @@ void contractCertified(TEXEL_BUFFER coefficients, samplerBuffer bound, samplerBu
   int row = offset + column * n * kp;
   float scale = 0.0;
   for (int j = 0; j < n; ++j) {
-    vec4 basis = texelFetch(basisTexture, q * n + j);
+    vec4 basis = FETCH(basisTexture, q * n + j);
     float b = basis.x, bv = basis.z;
 #if !SCALE_IN_T
-    scale += b * texelFetch(bound, offsetB + column * kp + j / 4)[j & 3];
+    scale += b * FETCH(bound, offsetB + column * kp + j / 4)[j & 3];
 #endif
     for (int m = 0; m < kp; ++m) {
-      vec4 t = texelFetch(coefficients, row + j * kp + m);
+      vec4 t = FETCH(coefficients, row + j * kp + m);
       for (int s = 0; s < 4; ++s) {
         float x = t[s];
         c[4 * m + s] += b * x;

@@ -67,8 +67,8 @@ vec2 clipInterval(float u, float v) {
 // The certified passes take every pixel's clip interval from the CPU in double, rounded to
 // float (texel q W + p of uClip; core/column_bands.h's computeClipIntervals): float's own
 // quadratic errs by 1e-6 and more, and a certain answer on the wrong interval is wrong.
-uniform samplerBuffer uClip;
-vec2 pixelClipInterval(int p, int q, float u, float v) { return texelFetch(uClip, q * uImageSize.x + p).xy; }
+uniform FLOAT_BUFFER uClip;
+vec2 pixelClipInterval(int p, int q, float u, float v) { return FETCH(uClip, q * uImageSize.x + p).xy; }
 #else
 vec2 pixelClipInterval(int p, int q, float u, float v) { return clipInterval(u, v); }
 #endif

@@ -4,7 +4,8 @@
 //     RGBA32UI texel, each as its two 32-bit halves (PACK 2), read with packDouble2x32: all 53
 //     bits (float pairs hi + lo kept ~48) and no conversion (no faster on llvmpipe, though).
 // TEXEL, TEXEL_SAMPLER and TEXEL_BUFFER: the texel type, and the sampler types of those
-// textures and of buffer textures of the same format.
+// textures and of texel arrays of the same format (FLOAT_BUFFER, UINT_BUFFER: the target's
+// prelude, shaders/target/).
 // Why double: a high-degree f grows toward the corners of the frustum box far faster than it
 // varies near the surface (x^28 at a clip radius of 1.5: corners ~1e12 times the values at the
 // surface), so in float the ray coefficients drown in rounding noise.
@@ -13,7 +14,7 @@
 #define PACK 2
 #define TEXEL uvec4
 #define TEXEL_SAMPLER usampler2D
-#define TEXEL_BUFFER usamplerBuffer
+#define TEXEL_BUFFER UINT_BUFFER
 // Coefficient number `slot` (0 .. PACK-1) of a packed texel.
 REAL unpack(uvec4 texel, int slot) { return packDouble2x32(slot == 0 ? texel.xy : texel.zw); }
 uvec4 pack(REAL a, REAL b) { return uvec4(unpackDouble2x32(a), unpackDouble2x32(b)); }
@@ -25,7 +26,7 @@ REAL basisDerivative(uvec4 texel) { return packDouble2x32(texel.zw); }
 #define PACK 4
 #define TEXEL vec4
 #define TEXEL_SAMPLER sampler2D
-#define TEXEL_BUFFER samplerBuffer
+#define TEXEL_BUFFER FLOAT_BUFFER
 REAL unpack(vec4 texel, int slot) { return texel[slot]; }
 // M, N texels: (value, 0, derivative, 0).
 REAL basisValue(vec4 texel) { return texel.x; }
@@ -44,12 +45,18 @@ REAL basisDerivative(vec4 texel) { return texel.z; }
 // The certified finder's bounds (lib/certified_root.glsl says why): one per coefficient
 // (LOCAL_BOUNDS 1, set by CertifiedFramePlan::localBounds: in float up to degree 37; BOUND(e) an
 // array, AT(e, k) its entry k), else one for all (a scalar).
+// CHOOSE_BOUND(to, c, a, b): to = c ? a : b, entry by entry where they are arrays (GLSL ES, as
+// WebGL's compiler enforces, has no ?: on arrays; the two loops as UNROLL says).
 #if LOCAL_BOUNDS
 #define BOUND(name) float name[MAX_COEFFS]
 #define AT(e, k) e[k]
+#define CHOOSE_BOUND(to, c, a, b)                                                                  \
+  for (int kc_ = 0; kc_ < min(MAX_COEFFS, UNROLL); ++kc_) to[kc_] = (c) ? a[kc_] : b[kc_];         \
+  for (int kc_ = UNROLL; kc_ < MAX_COEFFS; ++kc_) to[kc_] = (c) ? a[kc_] : b[kc_]
 #else
 #define BOUND(name) float name
 #define AT(e, k) e
+#define CHOOSE_BOUND(to, c, a, b) to = (c) ? a : b
 #endif
 
 // 1/k for k = 0..40 (entry 0 unused), folded by the compiler in the working precision: the

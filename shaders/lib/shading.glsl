@@ -33,7 +33,8 @@ vec3 facingNormal(vec3 gradient, vec3 toEye, out bool backSide) {
 vec3 shadeHitWith(vec3 gradient, vec3 toEye, vec3 position, float axial, Material front, Material backMaterial) {
   bool back;
   vec3 n = facingNormal(gradient, toEye, back);
-  Material m = back ? backMaterial : front;
+  Material m = front; // no ?: on structures in WebGL
+  if (back) m = backMaterial;
   vec3 viewer = uHighlightPoint.w > 0.5 ? normalize(uHighlightPoint.xyz - position) : toEye;
   vec3 color = m.ambient * m.color;
   for (int i = 0; i < uLightCount; ++i) {

@@ -73,8 +73,8 @@ public:
                      "GPU: screen tiles of the hierarchical frustum form, on, off, or both (A/B: a row each)")
         ->check(CLI::IsMember({"on", "off", "both"}))
         ->capture_default_str();
-    m_sub->add_option("--gl", m_gl, "GPU: GL context, auto, egl or osmesa")
-        ->check(CLI::IsMember({"auto", "egl", "osmesa"}))
+    m_sub->add_option("--gl", m_gl, "GPU: GL context, auto, egl, osmesa or egl-es (OpenGL ES 3.0, as WebGL2)")
+        ->check(CLI::IsMember({"auto", "egl", "osmesa", "egl-es"}))
         ->capture_default_str();
     m_sub->add_flag("--gl-debug", m_glDebug, "GPU: print the GL driver's debug messages (KHR_debug) on stderr");
     m_sub->add_option("--degrees", m_degrees, "Degrees of the compact test formula, e.g. 2-40")->capture_default_str();

@@ -45,8 +45,9 @@ public:
                      "(plain, uncertified)")
         ->check(CLI::IsMember({"auto", "float", "double"}))
         ->capture_default_str();
-    m_sub->add_option("--gl", m_choice.gl, "GL context for the gpu renderer: auto (EGL, then OSMesa), egl or osmesa")
-        ->check(CLI::IsMember({"auto", "egl", "osmesa"}))
+    m_sub->add_option("--gl", m_choice.gl, "GL context for the gpu renderer: auto (EGL, then OSMesa), egl, osmesa, or "
+                                      "egl-es (OpenGL ES 3.0: the web page's shaders and textures, natively)")
+        ->check(CLI::IsMember({"auto", "egl", "osmesa", "egl-es"}))
         ->capture_default_str();
     m_sub->add_option("--aa", m_aa, "Anti-aliasing: N x N samples per pixel (1..8)")
         ->check(CLI::Range(1, 8))

@@ -3,6 +3,7 @@
 
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
+#include "app/scene_compile.h"
 #include "core/scene.h"
 #include "io/image_io.h"
 #include "render/render_types.h"
@@ -49,23 +50,6 @@ struct SceneOptions {
   void imageSize(int& width, int& height) const;
 };
 
-// One visible surface of a compositing scene, compiled.
-struct CompiledSurface {
-  expr::BoundFormula bound;
-  expr::Tape tape;
-  int index = 0; // in scene order
-};
-
-struct CompiledScene {
-  expr::BoundFormula bound; // the first surface
-  expr::Tape tape;
-  // The visible surfaces, where the scene is layered (Scene::layered) or all crossings are
-  // asked for (--aov roots): the compositing renderers' (RenderRequest::surfaces). Empty: the
-  // first surface alone, opaque, first root.
-  std::vector<CompiledSurface> surfaces;
-  int degree = 1; // the highest of the surfaces rendered
-};
-
 // A scene file's kind: by its extension (.toml, .jsurf, .pic), else by its content (Singular's
 // surfer() writes a .jsurf without an extension): jsurf's properties, surf's statements, TOML.
 enum class SceneFileKind { Toml, Jsurf, SurfScript };
@@ -78,17 +62,6 @@ bool isSceneFile(const std::string& target);
 // view and look); the .jsurf keys Surfcast ignores are added to unsupported. Throws UserError
 // (2: FILE:LINE: what; 3: unreadable).
 Scene loadSceneFile(const std::string& file, std::vector<std::string>& unsupported);
-
-// Parses, binds and compiles the scene's formulas. Throws UserError with the formula error
-// and a caret under its column (and the surface's number where the scene has several).
-// allCrossings: compile for compositing even where the scene is one opaque surface.
-// expansionBudget: what the exact degree may cost (expr::kBatchExpansionBudget where no one types).
-CompiledScene compileScene(const Scene& scene, bool allCrossings = false,
-                           std::int64_t expansionBudget = expr::kExpansionBudget);
-
-// The request that renders scene as it is (its camera, clip and shading) at width x height,
-// with compiled's formula: the command, the benchmarks and the Python package start from it.
-RenderRequest sceneRequest(const Scene& scene, const CompiledScene& compiled, int width, int height);
 
 // What an image records of its render (PNG text chunks, EXR attributes): the scene as a scene
 // file, so that `surfcast render --from IMAGE` reproduces it, its size and anti-aliasing, and

@@ -1,6 +1,8 @@
 #include "gl/gl_api.h"
 
 #include <cstdio>
+#include <string_view>
+#include <type_traits>
 
 namespace sc::gl {
 
@@ -44,6 +46,13 @@ std::string loadGl(GetProcAddress getProcAddress) {
   if (!api.name) return "gl" #name;
   SC_GL_FUNCTIONS(SC_GL_LOAD)
 #undef SC_GL_LOAD
+  const auto* version = reinterpret_cast<const char*>(api.GetString(GL_VERSION));
+  api.es = version && std::string_view(version).starts_with("OpenGL ES");
+#define SC_GL_LOAD_DESKTOP(type, name)                                                                                 \
+  api.name = reinterpret_cast<type>(getProcAddress("gl" #name));                                                       \
+  if (!api.name && !api.es) return "gl" #name;
+  SC_GL_DESKTOP_FUNCTIONS(SC_GL_LOAD_DESKTOP)
+#undef SC_GL_LOAD_DESKTOP
   gl = api;
   return "";
 }
@@ -62,5 +71,24 @@ std::string checkError(const char* step) {
   while (gl.GetError() != GL_NO_ERROR) {}
   return buf;
 }
+
+#ifdef __EMSCRIPTEN__
+// WebGL2 through emscripten: its GL functions are JavaScript imports that exist only where the
+// module names them (emscripten_webgl_get_proc_address finds none that nothing references), so
+// every entry point of SC_GL_FUNCTIONS is taken by its address here. The declarations are
+// those of glcorearb.h's pointer types, as functions; emscripten defines each under that name.
+#define SC_GL_DECLARE(type, name) extern "C" std::remove_pointer_t<type> gl##name;
+SC_GL_FUNCTIONS(SC_GL_DECLARE)
+#undef SC_GL_DECLARE
+
+ProcAddress webglProcAddress(const char* name) {
+  const std::string_view wanted(name);
+#define SC_GL_FIND(type, name)                                                                                         \
+  if (wanted == "gl" #name) return reinterpret_cast<ProcAddress>(&gl##name);
+  SC_GL_FUNCTIONS(SC_GL_FIND)
+#undef SC_GL_FIND
+  return nullptr;
+}
+#endif
 
 } // namespace sc::gl

@@ -82,7 +82,6 @@ public:
   X(PFNGLBUFFERDATAPROC, BufferData)                                                                                   \
   X(PFNGLBUFFERSUBDATAPROC, BufferSubData)                                                                             \
   X(PFNGLBINDBUFFERBASEPROC, BindBufferBase)                                                                           \
-  X(PFNGLTEXBUFFERPROC, TexBuffer)                                                                                     \
   X(PFNGLGETUNIFORMBLOCKINDEXPROC, GetUniformBlockIndex)                                                               \
   X(PFNGLUNIFORMBLOCKBINDINGPROC, UniformBlockBinding)                                                                 \
   X(PFNGLGENQUERIESPROC, GenQueries)                                                                                   \
@@ -92,10 +91,18 @@ public:
   X(PFNGLGETQUERYOBJECTUIVPROC, GetQueryObjectuiv)                                                                     \
   X(PFNGLCOLORMASKPROC, ColorMask)
 
+// Desktop GL only: OpenGL ES 3.0 and WebGL2 have no buffer textures (gl::BufferTexture is a 2D
+// texture there), and a context of theirs may leave these null.
+#define SC_GL_DESKTOP_FUNCTIONS(X) X(PFNGLTEXBUFFERPROC, TexBuffer)
+
 struct Api {
 #define SC_GL_MEMBER(type, name) type name = nullptr;
   SC_GL_FUNCTIONS(SC_GL_MEMBER)
+  SC_GL_DESKTOP_FUNCTIONS(SC_GL_MEMBER)
 #undef SC_GL_MEMBER
+  // An OpenGL ES 3.x or WebGL2 context (GL_VERSION "OpenGL ES ..."): GLSL ES 3.00 programs
+  // (shaders/target/es.glsl), texel arrays in 2D textures, no fp64, no sample counts.
+  bool es = false;
 };
 
 // The entry points of this thread's current context: per thread, since each thread may have
@@ -105,6 +112,11 @@ extern thread_local Api gl;
 
 using ProcAddress = void (*)();
 using GetProcAddress = ProcAddress (*)(const char* name);
+
+#ifdef __EMSCRIPTEN__
+// The web build's get-proc-address: WebGL2's functions as emscripten links them.
+ProcAddress webglProcAddress(const char* name);
+#endif
 
 // Loads every entry point into this thread's gl; returns the name of the first one missing, or
 // "" on success.

@@ -103,25 +103,43 @@ Texture makeColorTexture(int width, int height);
 // data holds floats or unsigned ints accordingly, or is null.
 Texture makeWordTexture(GLenum internalFormat, int width, int height, const void* data);
 
-// A buffer texture (GL_TEXTURE_BUFFER): a buffer of `bytes` (initialised from data unless null)
-// read in the shader with texelFetch(samplerBuffer or usamplerBuffer, index). Why: on
-// llvmpipe a 2D texelFetch treats the mip level as varying per pixel (8 scalar lookups of
-// level size, stride and offset per fetch); a buffer fetch is one bounds-checked gather.
+// A texel array: a buffer texture (GL_TEXTURE_BUFFER) on desktop GL, a buffer of `bytes`
+// (initialised from data unless null) read in the shader with FETCH(b, i) (shaders/target/),
+// texelFetch(samplerBuffer or usamplerBuffer, i). Why: on llvmpipe a 2D texelFetch treats the
+// mip level as varying per pixel (8 scalar lookups of level size, stride and offset per
+// fetch); a buffer fetch is one bounds-checked gather. OpenGL ES 3.0 and WebGL2 have no buffer
+// textures: there it is a 2D texture (GL_NEAREST) of rows of kEsRowTexels texels, texel i at
+// (i mod kEsRowTexels, i / kEsRowTexels), and `buffer` is only the staging of copyAttachment.
+inline constexpr int kEsRowTexels = 4096; // shaders/target/es.glsl's FETCH: & 4095, >> 12
 struct BufferTexture {
   Buffer buffer;
   Texture texture;
-  std::size_t bytes = 0; // the buffer's store
+  std::size_t bytes = 0;     // the buffer's store (desktop), the array's size (ES)
+  std::size_t esTexels = 0;  // ES: texels the 2D texture holds (a whole number of rows)
+  std::size_t esStaging = 0; // ES: bytes of the staging buffer
 };
+// The texture target a texel array is bound to: GL_TEXTURE_BUFFER, or GL_TEXTURE_2D on ES.
+inline GLenum bufferTextureTarget() { return gl.es ? GL_TEXTURE_2D : GL_TEXTURE_BUFFER; }
 BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const void* data);
 // `bytes` from data into `to`, made with internalFormat where it has none yet. A store of that
 // size is written in place; else it is specified again, of the new size (the texture reads the
 // buffer's current store). Why in place: a new store is fresh memory that a CPU-only GL's copy
-// faults in page by page (certified float uploads megabytes a frame).
+// faults in page by page (certified float uploads megabytes a frame). On ES the texture is kept
+// while it holds `bytes`.
 void uploadBufferTexture(BufferTexture& to, GLenum internalFormat, std::size_t bytes, const void* data);
 
-// Copies a color attachment (width x height texels) of the bound read framebuffer into the
-// buffer of a buffer texture of the same format, row after row, on the GPU (a pixel-pack copy).
-void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, const BufferTexture& to,
+// Copies a color attachment (width x height texels) of the bound read framebuffer into a texel
+// array of the same format from byte offsetBytes on, row after row, on the GPU (a pixel-pack
+// copy; on ES through its staging buffer into the texture).
+void copyAttachment(GLenum attachment, int width, int height, GLenum internalFormat, BufferTexture& to,
                     std::size_t offsetBytes = 0);
+
+// Channels [first, first + channels) of every pixel of the bound read buffer, a float target,
+// into out (channels floats a pixel, rows bottom-up): one glReadPixels of those channels on
+// desktop GL; OpenGL ES reads a float target as RGBA only (a copy from whole texels there).
+void readFloatChannels(int width, int height, int first, int channels, float* out);
+// The first channel of the bound read buffer, an 8-bit normalized target, a byte a pixel (ES
+// reads those as RGBA bytes only).
+void readByteChannel(int width, int height, unsigned char* out);
 
 } // namespace sc::gl

@@ -73,8 +73,9 @@ std::pair<int, int> lineNaming(const std::string& message, int lineNo, const std
 
 std::string describeShaderLog(const std::string& log, const std::vector<const ShaderFile*>& files,
                               const Defines& defines, const char* stage, const char* version) {
-  // Mesa: "3:41(7): error: ..."; NVIDIA: "3(41) : error C1008: ...".
-  static const std::regex kLocation(R"(^\s*(\d+)[:(](\d+)\)?(?:\(\d+\))?\s*:?\s*(.*)$)");
+  // Mesa: "3:41(7): error: ..."; NVIDIA: "3(41) : error C1008: ..."; ANGLE (browsers):
+  // "ERROR: 3:41: ...".
+  static const std::regex kLocation(R"(^\s*(?:ERROR:\s*|WARNING:\s*)?(\d+)[:(](\d+)\)?(?:\(\d+\))?\s*:?\s*(.*)$)");
   std::ostringstream out;
   std::istringstream in(log);
   std::string line;
@@ -106,6 +107,7 @@ std::string describeShaderLog(const std::string& log, const std::vector<const Sh
 }
 
 Program Program::build(const std::vector<StageSource>& stages, const Defines& defines, const char* version) {
+  if (gl.es) version = kGlslVersionEs; // no fp64 there: the caller asked for float
   Program p;
   p.m_handle = ProgramHandle::create();
   std::vector<GLuint> shaders;
@@ -113,8 +115,10 @@ Program Program::build(const std::vector<StageSource>& stages, const Defines& de
     std::vector<const ShaderFile*> files;
     std::vector<std::string> strings{std::string("#version ") + version + "\n"};
     for (const auto& [k, v] : defines) strings.back() += "#define " + k + " " + v + "\n";
-    for (std::size_t i = 0; i < stage.files.size(); ++i) {
-      files.push_back(&shaderFile(stage.files[i]));
+    std::vector<std::string> names{gl.es ? "target/es.glsl" : "target/core.glsl"};
+    names.insert(names.end(), stage.files.begin(), stage.files.end());
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      files.push_back(&shaderFile(names[i]));
       strings.push_back("#line 1 " + std::to_string(i + 1) + "\n" + files.back()->text + "\n");
     }
     std::vector<const GLchar*> ptrs;

@@ -1,7 +1,8 @@
 // Shader programs assembled from shader files, with glslViewer-grade error reports.
 //
 // Each stage's source is a list of strings: first "#version", then one "#define NAME VALUE"
-// per define, then each file preceded by "#line 1 N" (N = the file's index + 1). A driver
+// per define, then the target's prelude (shaders/target/core.glsl, or es.glsl in an ES
+// context) and each file, each preceded by "#line 1 N" (N = the file's index + 1, the prelude 1). A driver
 // message "N:LINE(COL): error" or "N(LINE) : error" therefore names the file and line; the
 // report prints file:line, the message, the offending line with two lines of context, the
 // GLSL version and the active defines.
@@ -20,6 +21,7 @@ namespace sc::gl {
 
 inline constexpr const char* kGlslVersion = "330 core";
 inline constexpr const char* kGlslVersionDouble = "400 core"; // double precision arithmetic
+inline constexpr const char* kGlslVersionEs = "300 es";       // OpenGL ES 3.0, WebGL2 (Api::es)
 
 class ShaderError : public GlError {
 public:

@@ -1,9 +1,11 @@
 #include "platform/context.h"
 
+#include <cstdlib>
+
 namespace sc::platform {
 
 Backend backendNamed(const std::string& name) {
-  return name == "egl" ? Backend::Egl : name == "osmesa" ? Backend::OsMesa : Backend::Auto;
+  return name == "egl" ? Backend::Egl : name == "osmesa" ? Backend::OsMesa : name == "egl-es" ? Backend::EglEs : Backend::Auto;
 }
 
 void GlContext::makeCurrent() {
@@ -20,6 +22,8 @@ std::string GlContext::loadEntryPoints(gl::GetProcAddress getProcAddress) {
 }
 
 std::unique_ptr<GlContext> createHeadlessContext(Backend backend) {
+  // SURFCAST_GL picks what auto means (the test suite runs the GPU tests on OpenGL ES 3.0 so).
+  if (const char* env = std::getenv("SURFCAST_GL"); backend == Backend::Auto && env) backend = backendNamed(env);
   std::string tried;
   const auto attempt = [&](const char* name, auto create) -> std::unique_ptr<GlContext> {
     std::string why;
@@ -27,8 +31,14 @@ std::unique_ptr<GlContext> createHeadlessContext(Backend backend) {
     if (!ctx) tried += std::string(tried.empty() ? "" : "; ") + name + ": " + why;
     return ctx;
   };
+  if (backend == Backend::EglEs) {
+    if (auto ctx = attempt("EGL (OpenGL ES 3.0)", [](std::string& why) { return detail::createEglContext(why, true); }))
+      return ctx;
+    throw ContextError("no OpenGL ES 3.0 context could be created (" + tried +
+                       "); install Mesa (libegl-mesa0, libgles2) or leave out --gl egl-es");
+  }
   if (backend != Backend::OsMesa)
-    if (auto ctx = attempt("EGL", detail::createEglContext)) return ctx;
+    if (auto ctx = attempt("EGL", [](std::string& why) { return detail::createEglContext(why); })) return ctx;
   if (backend != Backend::Egl)
     if (auto ctx = attempt("OSMesa", detail::createOsMesaContext)) return ctx;
   throw ContextError("no OpenGL 3.3 context could be created (" + tried +

@@ -53,13 +53,16 @@ private:
   GlContext& m_context;
 };
 
-enum class Backend { Auto, Egl, OsMesa };
+// EglEs: an OpenGL ES 3.0 context through EGL, the API WebGL2 gives a page: the same GLSL ES
+// programs and texel arrays in 2D textures as the web build (shaders/target/es.glsl), natively.
+enum class Backend { Auto, Egl, OsMesa, EglEs };
 
-// "egl", "osmesa", anything else (the CLI's "auto"): Auto.
+// "egl", "osmesa", "egl-es", anything else (the CLI's "auto"): Auto.
 Backend backendNamed(const std::string& name);
 
 // Creates a headless OpenGL 3.3+ core context, makes it current and loads the GL entry
-// points. Auto tries EGL (device, then surfaceless, then the default display), then OSMesa.
+// points. Auto tries EGL (device, then surfaceless, then the default display), then OSMesa;
+// where the environment sets SURFCAST_GL (egl, osmesa, egl-es), Auto means that one.
 std::unique_ptr<GlContext> createHeadlessContext(Backend backend = Backend::Auto);
 
 // Whether EGL lists a device that is not Mesa's software rasterizer (EGL_MESA_device_software):
@@ -70,7 +73,7 @@ bool hasHardwareEglDevice();
 std::string rendererString();
 
 namespace detail {
-std::unique_ptr<GlContext> createEglContext(std::string& why);
+std::unique_ptr<GlContext> createEglContext(std::string& why, bool es = false);
 std::unique_ptr<GlContext> createOsMesaContext(std::string& why);
 } // namespace detail
 

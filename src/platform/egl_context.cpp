@@ -72,8 +72,9 @@ bool hasExtension(const char* list, const char* ext) {
   return false;
 }
 
-// A core 3.3 context on an initialized display, current without a surface; or why not.
-std::unique_ptr<GlContext> contextOn(EGLDisplay dpy, const std::string& backend, std::string& why) {
+// A core 3.3 context (es: OpenGL ES 3.0, WebGL2's API) on an initialized display, current
+// without a surface; or why not.
+std::unique_ptr<GlContext> contextOn(EGLDisplay dpy, const std::string& backend, bool es, std::string& why) {
   EGLint major = 0, minor = 0;
   if (!eglInitialize(dpy, &major, &minor)) {
     why = "eglInitialize failed (0x" + std::to_string(eglGetError()) + ")";
@@ -85,29 +86,32 @@ std::unique_ptr<GlContext> contextOn(EGLDisplay dpy, const std::string& backend,
     releaseDisplay(dpy);
     return nullptr;
   }
-  const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, 0, EGL_NONE};
+  const EGLint renderable = es ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_BIT;
+  const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, renderable, EGL_SURFACE_TYPE, 0, EGL_NONE};
   EGLConfig config = nullptr;
   EGLint count = 0;
   if (!eglChooseConfig(dpy, configAttribs, &config, 1, &count) || count == 0) {
     // Some drivers want a pbuffer-capable config even for surfaceless use.
-    const EGLint pbufferAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_NONE};
+    const EGLint pbufferAttribs[] = {EGL_RENDERABLE_TYPE, renderable, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_NONE};
     if (!eglChooseConfig(dpy, pbufferAttribs, &config, 1, &count) || count == 0) {
-      why = "no EGL config with desktop OpenGL";
+      why = es ? "no EGL config with OpenGL ES 3" : "no EGL config with desktop OpenGL";
       releaseDisplay(dpy);
       return nullptr;
     }
   }
-  if (!eglBindAPI(EGL_OPENGL_API)) {
-    why = "eglBindAPI(EGL_OPENGL_API) failed";
+  if (!eglBindAPI(es ? EGL_OPENGL_ES_API : EGL_OPENGL_API)) {
+    why = es ? "eglBindAPI(EGL_OPENGL_ES_API) failed" : "eglBindAPI(EGL_OPENGL_API) failed";
     releaseDisplay(dpy);
     return nullptr;
   }
   const EGLint ctxAttribs[] = {
       EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
       EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-  const EGLContext ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, ctxAttribs);
+  const EGLint esAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
+  const EGLContext ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, es ? esAttribs : ctxAttribs);
   if (ctx == EGL_NO_CONTEXT) {
-    why = "no OpenGL 3.3 core context (0x" + std::to_string(eglGetError()) + ")";
+    why = std::string(es ? "no OpenGL ES 3.0 context" : "no OpenGL 3.3 core context") + " (0x" +
+          std::to_string(eglGetError()) + ")";
     releaseDisplay(dpy);
     return nullptr;
   }
@@ -171,7 +175,7 @@ bool hasHardwareEglDevice() { return mayHaveGpuDevice() && !devices().empty(); }
 
 namespace detail {
 
-std::unique_ptr<GlContext> createEglContext(std::string& why) {
+std::unique_ptr<GlContext> createEglContext(std::string& why, bool es) {
   auto getPlatformDisplay =
       reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
   std::string reasons;
@@ -184,13 +188,14 @@ std::unique_ptr<GlContext> createEglContext(std::string& why) {
       std::string r;
       const EGLDisplay dpy = getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, dev, nullptr);
       if (dpy != EGL_NO_DISPLAY)
-        if (auto ctx = contextOn(dpy, "EGL device " + std::to_string(index), r)) return ctx;
+        if (auto ctx = contextOn(dpy, "EGL device " + std::to_string(index) + (es ? " (ES 3.0)" : ""), es, r))
+          return ctx;
       note("device " + std::to_string(index++), dpy == EGL_NO_DISPLAY ? "no display" : r);
     }
     std::string r;
     const EGLDisplay dpy = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (dpy != EGL_NO_DISPLAY)
-      if (auto ctx = contextOn(dpy, "EGL surfaceless", r)) return ctx;
+      if (auto ctx = contextOn(dpy, es ? "EGL surfaceless (ES 3.0)" : "EGL surfaceless", es, r)) return ctx;
     note("surfaceless platform", dpy == EGL_NO_DISPLAY ? "not available" : r);
   } else {
     note("platform displays", "eglGetPlatformDisplayEXT missing");

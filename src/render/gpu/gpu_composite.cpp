@@ -28,11 +28,10 @@ std::size_t imageIndex(std::size_t glIndex, int width, int height) {
   return (static_cast<std::size_t>(height) - 1 - y) * static_cast<std::size_t>(width) + x;
 }
 
-std::vector<float> readAttachment(GLenum attachment, GLenum format, int channels, int width, int height) {
+std::vector<float> readAttachment(GLenum attachment, int channels, int width, int height) {
   std::vector<float> values(static_cast<std::size_t>(width) * height * static_cast<std::size_t>(channels));
   gl::gl.ReadBuffer(attachment);
-  gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
-  gl::gl.ReadPixels(0, 0, width, height, format, GL_FLOAT, values.data());
+  gl::readFloatChannels(width, height, 0, channels, values.data());
   return values;
 }
 
@@ -184,7 +183,7 @@ void GpuRenderer::readRootLayers(const RenderRequest& req, const FrustumMap& map
     gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_rootLayersFbo.id());
     for (int t = 0; t < 4; ++t) {
       const std::vector<float> v =
-          readAttachment(static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + t), GL_RGBA, 4, width, height);
+          readAttachment(static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + t), 4, width, height);
       for (std::size_t i = 0; i < pixels; ++i)
         for (int half = 0; half < 2; ++half) {
           const std::size_t layer = static_cast<std::size_t>(8 * group + 2 * t + half);
@@ -205,8 +204,7 @@ void GpuRenderer::readRootLayers(const RenderRequest& req, const FrustumMap& map
 void GpuRenderer::markFrom(GLenum attachment, int width, int height, std::vector<char>& marked) {
   std::vector<unsigned char> marks(static_cast<std::size_t>(width) * height);
   gl::gl.ReadBuffer(attachment);
-  gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl::gl.ReadPixels(0, 0, width, height, GL_RED, GL_UNSIGNED_BYTE, marks.data());
+  gl::readByteChannel(width, height, marks.data());
   for (std::size_t i = 0; i < marks.size(); ++i)
     if (marks[i] != 0) marked[imageIndex(i, width, height)] = 1;
 }

@@ -32,7 +32,7 @@ inline void bindTexture(int unit, const gl::Texture& t, GLint location, GLenum t
 }
 
 inline void bindTexture(int unit, const gl::BufferTexture& t, GLint location) {
-  bindTexture(unit, t.texture, location, GL_TEXTURE_BUFFER);
+  bindTexture(unit, t.texture, location, gl::bufferTextureTarget());
 }
 
 inline void throwIfError(const char* step) {

@@ -82,8 +82,7 @@ bool GpuRenderer::drawNearestPasses(const RenderRequest& req, const FrustumMap& 
     std::vector<float> who(static_cast<std::size_t>(width) * height * 2);
     gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_nearest[last].fbo.id());
     gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
-    gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
-    gl::gl.ReadPixels(0, 0, width, height, GL_RG, GL_FLOAT, who.data());
+    gl::readFloatChannels(width, height, 0, 2, who.data());
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x)
         if (who[2 * (static_cast<std::size_t>(y) * width + x) + 1] > 0.0f)

@@ -3,6 +3,8 @@
 // reads nothing back) and their repair on the CPU.
 #include "render/gpu/gpu_renderer.h"
 
+#include <algorithm>
+
 #include "core/timing.h"
 #include "render/gpu/gpu_detail.h"
 
@@ -82,15 +84,50 @@ GLuint GpuRenderer::samplesAtDepths(int degree, GLenum target, std::initializer_
   return result;
 }
 
-// Whether root.frag marked any ray uncertain (window depth 0.25).
+// Whether root.frag marked any ray uncertain (window depth 0.25). On OpenGL ES and WebGL2:
+// true, and the marks are read back every certified frame. Why: WebGL hands a query's result
+// over only after the page's task has returned to the browser (GL_QUERY_RESULT never blocks
+// there, it reads 0 before), so a frame cannot wait for it; asked anyway, the repair was
+// skipped and uncertain rays drawn as float left them. One path for both: `--gl egl-es` runs it.
 bool GpuRenderer::anyMarked(int degree) {
+  if (gl::gl.es) return true;
   return samplesAtDepths(degree, GL_ANY_SAMPLES_PASSED, {-0.5f}, m_marksQuery) != 0;
 }
 
 // The rays root.frag decided on the halves of their band window (window depths 0.125 with a
-// root, 0.875 without).
+// root, 0.875 without). OpenGL ES and WebGL2 count no samples (only whether any passed): there
+// marks.frag writes 1 into the cleared shade target where the depth test passes (before pass 3
+// clears it again), and the pixels are read back and counted, so that the plan's halves-first
+// frames follow the same counts on the web as here.
 long long GpuRenderer::countHalves(int degree) {
-  return samplesAtDepths(degree, GL_SAMPLES_PASSED, {-0.75f, 0.75f}, m_halvesQuery);
+  if (!gl::gl.es) return samplesAtDepths(degree, GL_SAMPLES_PASSED, {-0.75f, 0.75f}, m_halvesQuery);
+  gl::Program& marks = program(m_markPrograms, gpu::Pass::Marks, degree, false);
+  marks.use();
+  gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id()); // its draw buffers as they are: pass 3 clears all
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  gl::gl.ClearBufferfv(GL_COLOR, 0, zero);
+  gl::gl.DepthFunc(GL_EQUAL);
+  for (const float ndc : {-0.75f, 0.75f}) {
+    gl::gl.Uniform1f(marks.uniform("uNdcDepth"), ndc);
+    gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  gl::gl.DepthFunc(GL_GREATER);
+  const int width = m_target.width, height = m_target.height;
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_target.fbo.id());
+  gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  long long count = 0;
+  if (m_target.surfaceBuffers) { // a float colour target
+    std::vector<float> values(pixels);
+    gl::readFloatChannels(width, height, 0, 1, values.data());
+    count = std::count_if(values.begin(), values.end(), [](float v) { return v > 0.5f; });
+  } else {
+    std::vector<unsigned char> values(pixels);
+    gl::readByteChannel(width, height, values.data());
+    count = std::count_if(values.begin(), values.end(), [](unsigned char v) { return v > 127; });
+  }
+  gpu::throwIfError("counting the rays decided on the halves");
+  return count;
 }
 
 // The rays root.frag marked uncertain (roots.y = 1): read back, traced by the CPU's certified
@@ -108,8 +145,7 @@ void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int wi
   m_rootValues.resize(pixels);
   gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_target.rootFbo.id());
   gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl::gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
-  gl::gl.ReadPixels(0, 0, width, height, GL_GREEN, GL_FLOAT, m_rootValues.data());
+  gl::readFloatChannels(width, height, 1, 1, m_rootValues.data());
   std::vector<RayAnswer> rays;
   for (std::size_t i = 0; i < pixels; ++i)
     if (m_rootValues[i] == 1.0f) {

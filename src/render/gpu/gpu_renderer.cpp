@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,7 +52,9 @@ GpuRenderer::GpuRenderer(GpuPrecision precision) : m_plan(precision, false) {
   m_vao = gl::VertexArray::create();
   m_columnFbo = gl::Framebuffer::create();
   gl::gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &m_maxTextureSize);
-  gl::gl.GetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &m_maxBufferTexels);
+  if (gl::gl.es) // texel arrays are 2D textures of rows of kEsRowTexels there (gl/objects.h)
+    m_maxBufferTexels = static_cast<int>(std::min<long long>(INT32_MAX, 1LL * gl::kEsRowTexels * m_maxTextureSize));
+  else gl::gl.GetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &m_maxBufferTexels);
   gl::gl.GetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &m_maxUniformBlockSize);
   m_gBlock = gl::Buffer::create();
   throwIfError("creating the GPU renderer");

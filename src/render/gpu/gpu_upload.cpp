@@ -158,10 +158,7 @@ void GpuRenderer::uploadCoefficients(const FrustumForm& form, int degree) {
     gl::gl.BindBuffer(GL_UNIFORM_BUFFER, 0);
     return;
   }
-  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, m_g.buffer.id());
-  gl::gl.BufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(g.size() * sizeof(std::uint32_t)), g.data(),
-                    GL_STREAM_DRAW);
-  gl::gl.BindBuffer(GL_TEXTURE_BUFFER, 0);
+  gl::uploadBufferTexture(m_g, texelFormat(degree), g.size() * sizeof(std::uint32_t), g.data());
 }
 
 // B_pjk = Σ_i M_pi |g_ijk| for every image column p, in double: W (d+1)^3 multiply-adds; with a

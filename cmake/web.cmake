@@ -1,0 +1,27 @@
+# The web build's dependencies (scripts/web runs emcmake cmake): GLM, toml++ and Highway are
+# header-only, so their Debian packages serve here too, but not through /usr/include, whose
+# glibc headers break emscripten's own: each gets a folder of its own in the build, holding a
+# link to its headers alone (../shared/WEB.md). Khronos' glcorearb.h likewise, for gl/gl_api.h's
+# prototypes and enums (WebGL2 takes the same entry points). Threads: none, the page runs on one
+# (std::thread::hardware_concurrency() is 1 there, so no pool is started).
+set(SURFCAST_WEB_INCLUDE ${PROJECT_BINARY_DIR}/web-include)
+file(MAKE_DIRECTORY ${SURFCAST_WEB_INCLUDE}/GL)
+foreach(link glm toml++ hwy GL/glcorearb.h)
+  if(NOT EXISTS /usr/include/${link})
+    message(FATAL_ERROR "/usr/include/${link} is missing: scripts/web installs libglm-dev, libtomlplusplus-dev, "
+                        "libhwy-dev and libgl-dev")
+  endif()
+  file(CREATE_LINK /usr/include/${link} ${SURFCAST_WEB_INCLUDE}/${link} SYMBOLIC)
+endforeach()
+
+add_library(glm::glm INTERFACE IMPORTED)
+target_include_directories(glm::glm SYSTEM INTERFACE ${SURFCAST_WEB_INCLUDE})
+add_library(PkgConfig::TOMLPP INTERFACE IMPORTED)
+target_include_directories(PkgConfig::TOMLPP SYSTEM INTERFACE ${SURFCAST_WEB_INCLUDE})
+target_compile_definitions(PkgConfig::TOMLPP INTERFACE TOML_HEADER_ONLY=1)
+add_library(Threads::Threads INTERFACE IMPORTED)
+set(HWY_INCLUDE_DIR ${SURFCAST_WEB_INCLUDE})
+include_directories(SYSTEM ${SURFCAST_WEB_INCLUDE}) # GL/glcorearb.h for gl/
+# libc++ 13 throws nothing unless asked (a throw aborts): every error of the core is an exception.
+add_compile_options(-fexceptions)
+add_link_options(-fexceptions)

@@ -1,0 +1,257 @@
+// The page's module: what src/web/page/page.js calls (ccall), one scene at a time. The GPU
+// renderer runs on a WebGL2 context of the page's hidden canvas (#surfcast-gl), with the same
+// passes, certified float and CPU repair as the command (`--gl egl-es` is the same programs on
+// a native OpenGL ES 3.0 context); the image comes back as RGBA8 bytes that the page puts on its
+// visible canvas. Every answer is a JSON object ({"ok": true, ...} or {"ok": false, "error"}),
+// and a failed step keeps the last good scene (a typo in the formula field never blanks it).
+#include "app/scene_compile.h"
+#include "app/viewer/orbit_camera.h"
+#include "core/jsurf.h"
+#include "core/number_text.h"
+#include "core/pick.h"
+#include "core/scene.h"
+#include "gl/gl_api.h"
+#include "render/gpu/gpu_renderer.h"
+#include "web/web_gallery.h"
+#include "web/web_json.h"
+
+#include <emscripten/emscripten.h>
+#include <emscripten/html5.h>
+#include <emscripten/html5_webgl.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sc::web {
+namespace {
+
+struct Page {
+  EMSCRIPTEN_WEBGL_CONTEXT_HANDLE context = 0;
+  std::unique_ptr<GpuRenderer> gpu;
+  std::string renderer; // GL_RENDERER / GL_VERSION
+  Scene scene;
+  std::unique_ptr<app::CompiledScene> compiled;
+  app::OrbitCamera orbit;
+  std::vector<unsigned char> pixels; // the last frame, RGBA8, rows from the top
+  int width = 0, height = 0;
+  std::string answer; // the last JSON answer (its c_str() is what JS reads)
+};
+
+Page& page() {
+  static Page p;
+  return p;
+}
+
+const char* answer(const std::string& json) {
+  page().answer = json;
+  return page().answer.c_str();
+}
+
+const char* failure(const std::string& what) { return answer(Json().put("ok", false).put("error", what).str()); }
+
+// What the page shows of a scene: its name, degree, first formula and parameters.
+std::string describeScene(const Page& p) {
+  Json params = Json::array();
+  for (const ParameterRange& r : p.scene.parameters)
+    params.push(Json().put("name", r.name).put("value", r.value).put("min", r.min).put("max", r.max));
+  return Json()
+      .put("ok", true)
+      .put("name", p.scene.name)
+      .put("title", p.scene.title)
+      .put("formula", p.scene.formula)
+      .put("degree", p.compiled->degree)
+      .put("surfaces", p.scene.surfaceCount())
+      .put("parameters", params)
+      .str();
+}
+
+// Compiles `scene`; on success it becomes the page's scene (the view reset where asked).
+const char* adopt(Scene scene, bool resetView) {
+  Page& p = page();
+  try {
+    auto compiled = std::make_unique<app::CompiledScene>(app::compileScene(scene));
+    p.scene = std::move(scene);
+    p.compiled = std::move(compiled);
+    if (resetView) p.orbit.reset(p.scene.effectiveCamera(), p.scene.clip.radius, p.scene.clip.center);
+    return answer(describeScene(p));
+  } catch (const app::UserError& e) {
+    return failure(e.message);
+  } catch (const std::exception& e) {
+    return failure(e.what());
+  }
+}
+
+// The scene as the page's view shows it: its camera and clip ball from the orbit.
+Scene viewedScene(const Page& p) {
+  Scene s = p.scene;
+  s.camera = p.orbit.camera();
+  s.clip.radius = p.orbit.clipRadius();
+  s.clip.center = p.orbit.clipCenter();
+  return s;
+}
+
+} // namespace
+} // namespace sc::web
+
+using namespace sc;
+using namespace sc::web;
+
+extern "C" {
+
+// Creates the WebGL2 context on the canvas `selector` names and the GPU renderer on it.
+EMSCRIPTEN_KEEPALIVE const char* sc_start(const char* selector) {
+  Page& p = page();
+  EmscriptenWebGLContextAttributes attrs;
+  emscripten_webgl_init_context_attributes(&attrs);
+  attrs.majorVersion = 2;
+  attrs.minorVersion = 0;
+  attrs.depth = false; // the passes draw into their own framebuffers
+  attrs.antialias = false;
+  p.context = emscripten_webgl_create_context(selector, &attrs);
+  if (p.context <= 0) return failure("this browser gives no WebGL2 context: Surfcast's page needs WebGL2");
+  emscripten_webgl_make_context_current(p.context);
+  for (const char* ext : {"EXT_color_buffer_float"})
+    if (!emscripten_webgl_enable_extension(p.context, ext))
+      return failure(std::string("this browser's WebGL2 lacks ") + ext + " (float render targets)");
+  const std::string missing = gl::loadGl(gl::webglProcAddress);
+  if (!missing.empty()) return failure("WebGL2 lacks " + missing);
+  const auto str = [](GLenum e) {
+    const GLubyte* s = gl::gl.GetString(e);
+    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+  };
+  p.renderer = str(GL_RENDERER) + " / " + str(GL_VERSION);
+  try {
+    p.gpu = std::make_unique<GpuRenderer>(GpuPrecision::Auto);
+  } catch (const std::exception& e) {
+    return failure(e.what());
+  }
+  return answer(Json().put("ok", true).put("renderer", p.renderer).put("es", gl::gl.es).str());
+}
+
+// The gallery: [{"name", "title", "degree"}...] from the scene files in the module.
+EMSCRIPTEN_KEEPALIVE const char* sc_gallery() { return answer(galleryJson()); }
+
+// A gallery scene by name, its view reset.
+EMSCRIPTEN_KEEPALIVE const char* sc_open_gallery(const char* name) {
+  try {
+    return adopt(loadGalleryScene(name), true);
+  } catch (const std::exception& e) {
+    return failure(e.what());
+  }
+}
+
+// A scene file's text (TOML, or a SURFER .jsurf by its name or content), as dropped on the
+// page or carried by a share link; its view reset.
+EMSCRIPTEN_KEEPALIVE const char* sc_open_scene(const char* text, const char* fileName) {
+  try {
+    const std::string name = fileName;
+    const std::string body = text;
+    const bool jsurf = name.ends_with(".jsurf") || body.find("surface_equation") != std::string::npos;
+    std::vector<std::string> unsupported;
+    return adopt(jsurf ? parseJsurf(body, name, unsupported) : parseScene(body, name), true);
+  } catch (const std::exception& e) {
+    return failure(e.what());
+  }
+}
+
+// The first surface's formula replaced; an error keeps the last good scene and names its
+// column ({"ok": false, "error", "column", "length"}).
+EMSCRIPTEN_KEEPALIVE const char* sc_set_formula(const char* formula) {
+  Page& p = page();
+  if (!p.compiled) return failure("no scene is open yet");
+  Scene s = p.scene;
+  s.formula = formula;
+  try {
+    (void)expr::compileFormula(s.formula, s.surface(0).parameterValues());
+  } catch (const expr::FormulaError& e) {
+    return answer(Json()
+                      .put("ok", false)
+                      .put("error", e.what())
+                      .put("column", e.column())
+                      .put("length", e.length())
+                      .str());
+  } catch (const std::exception& e) {
+    return failure(e.what());
+  }
+  return adopt(std::move(s), false);
+}
+
+// Parameter `name` of the first surface set to value (the sliders).
+EMSCRIPTEN_KEEPALIVE const char* sc_set_parameter(const char* name, double value) {
+  Page& p = page();
+  if (!p.compiled) return failure("no scene is open yet");
+  Scene s = p.scene;
+  for (ParameterRange& r : s.parameters)
+    if (r.name == name) {
+      r.value = value;
+      return adopt(std::move(s), false);
+    }
+  return failure(std::string("the scene has no parameter ") + name);
+}
+
+// Drag: rotate by pixels of a view `height` tall. Wheel/pinch: zoom by steps (positive zooms in)
+// toward the surface point under (u, v) in [0,1]^2 (v from the top), or about the centre where
+// none is there.
+EMSCRIPTEN_KEEPALIVE void sc_rotate(double dx, double dy, int height) { page().orbit.rotate(dx, dy, height); }
+EMSCRIPTEN_KEEPALIVE void sc_zoom(double steps, double u, double v) {
+  Page& p = page();
+  if (!p.compiled) return;
+  const Scene s = viewedScene(p);
+  std::optional<glm::dvec3> point;
+  try {
+    const FrustumMap map(s.effectiveCamera(), s.clip, static_cast<double>(std::max(1, p.width)) / std::max(1, p.height));
+    point = surfacePointAt(p.compiled->tape, map, u, v);
+  } catch (const std::exception&) {
+  }
+  if (point) p.orbit.zoomAbout(*point, steps);
+  else p.orbit.zoom(steps);
+}
+EMSCRIPTEN_KEEPALIVE void sc_reset_view() {
+  Page& p = page();
+  p.orbit.reset(p.scene.effectiveCamera(), p.scene.clip.radius, p.scene.clip.center);
+}
+
+// Renders the scene at width x height: {"ok", "ms", "rays", "repaired", "undecided", "exact"};
+// the image is sc_pixels()'s RGBA8 (rows from the top).
+EMSCRIPTEN_KEEPALIVE const char* sc_render(int width, int height) {
+  Page& p = page();
+  if (!p.gpu) return failure("the page has no WebGL2 renderer (sc_start failed)");
+  if (!p.compiled) return failure("no scene is open yet");
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Scene s = viewedScene(p);
+    RenderRequest req = app::sceneRequest(s, *p.compiled, width, height);
+    const RenderResult r = p.gpu->render(req);
+    p.width = width;
+    p.height = height;
+    p.pixels.resize(static_cast<std::size_t>(width) * height * 4);
+    for (std::size_t i = 0; i < p.pixels.size(); ++i)
+      p.pixels[i] = static_cast<unsigned char>(std::clamp(r.color.pixels[i], 0.0f, 1.0f) * 255.0f + 0.5f);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return answer(Json()
+                      .put("ok", true)
+                      .put("ms", ms)
+                      .put("rays", r.stats.rays)
+                      .put("repaired", r.stats.repaired)
+                      .put("undecided", r.stats.undecided)
+                      .put("exact", r.stats.undecided == 0)
+                      .str());
+  } catch (const std::exception& e) {
+    return failure(e.what());
+  }
+}
+
+EMSCRIPTEN_KEEPALIVE unsigned char* sc_pixels() { return page().pixels.data(); }
+
+// The scene as shown (its view included) as a scene file: the share link and the saved PNG's
+// metadata carry it, so that `surfcast render --from` and the page reproduce the view.
+EMSCRIPTEN_KEEPALIVE const char* sc_scene_toml() {
+  Page& p = page();
+  if (!p.compiled) return failure("no scene is open yet");
+  return answer(Json().put("ok", true).put("toml", sceneToToml(viewedScene(p))).str());
+}
+
+} // extern "C"

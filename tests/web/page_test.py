@@ -1,0 +1,200 @@
+"""The web page in a real browser: headless Chromium on SwiftShader (WebGL2 on the CPU) loads
+build-web/ from a local server and is driven as a user would (tests/web/README.md).
+
+  page_test.py BUILD_WEB SURFCAST OUT_DIR
+
+Checks, each against something the page did not compute itself:
+- gallery surfaces at 96x96 (one surface, several, translucent): the canvas against the native
+  CPU renderer's image of the same scene (`surfcast render NAME --renderer cpu`): at least
+  99.5% of the pixels within 2/255 a channel, the GPU agreement test's float tolerance
+  (tests/gpu_agreement_test.cpp: float shading against double), and the page says the picture
+  is exact; the rays the page repaired in WebAssembly against those the same programs repair
+  natively on OpenGL ES (`--gl egl-es`);
+- a bad formula: the error names its column under the field, and the picture stays the last
+  good surface's, pixel for pixel;
+- a share link, after a turn of the view: a fresh page opened on it shows the same scene and
+  the same pixels;
+- the saved PNG: `surfcast render --from` it reproduces the turned view (the same tolerance).
+Prints the figures: load to first picture, a 512x512 frame, the share of rays repaired.
+"""
+import base64
+import functools
+import http.server
+import os
+import re
+import subprocess
+import sys
+import threading
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "support"))
+from pixels import pixels_of  # noqa: E402
+
+from selenium import webdriver  # noqa: E402
+from selenium.webdriver.chrome.service import Service  # noqa: E402
+
+SIZE = 96
+GALLERY = ["barth-sextic", "cayley-cubic", "kummer-quartic", "togliatti-quintic", "endrass-octic", "sarti-dodecic",
+           "kreisel", "togliatti-family", "barth-unit-sphere"]
+# tests/gpu_agreement_test.cpp's kColorTolerance and kMinColorAgreementFloat: the page shades in
+# float (WebGL2 has no doubles), the CPU renderer in double.
+CHANNEL_TOLERANCE = 2
+MIN_AGREEMENT = 0.995
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what, flush=True)
+    if not ok:
+        failures.append(what)
+
+
+class Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+def serve(root):
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=root))
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    return httpd
+
+
+def browser():
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = "/usr/lib/chromium/chromium"
+    # WebGL2 on SwiftShader without a GPU (../shared/WEB.md); --no-sandbox as CI runs as root.
+    for flag in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--use-angle=swiftshader",
+                 "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist", "--window-size=1100,800"):
+        opts.add_argument(flag)
+    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
+
+
+def open_page(driver, url, timeout=180):
+    driver.get("about:blank")
+    driver.get(url)
+    start = time.time()
+    while time.time() - start < timeout:
+        if driver.execute_script("return window.surfcastReady === true"):
+            return driver.execute_script("return window.surfcastFirstPictureMs")
+        status = driver.execute_script("var s = document.getElementById('status'); return s && s.textContent")
+        if status and status.startswith(("this browser", "WebGL2 lacks", "render failed")):
+            raise SystemExit("page_test: the page failed to start: " + status)
+        time.sleep(0.1)
+    raise SystemExit(f"page_test: the page was not ready after {timeout} s")
+
+
+def canvas_rgb(driver):
+    rgba = driver.execute_script("return window.surfcastPage.pixels()")
+    return [bytes(rgba[i:i + 3]) for i in range(0, len(rgba), 4)], rgba[3::4]
+
+
+def agreement(a, b):
+    close = sum(1 for p, q in zip(a, b) if max(abs(x - y) for x, y in zip(p, q)) <= CHANNEL_TOLERANCE)
+    return close / len(a)
+
+
+def native(surfcast, out, *args):
+    subprocess.run([surfcast, "render", *args, "--renderer", "cpu", "-o", out], check=True,
+                   stdout=subprocess.DEVNULL)
+    return pixels_of(out)
+
+
+def page_calls(driver, script):
+    return driver.execute_script("return " + script)
+
+
+def main():
+    root, surfcast, out = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
+    os.makedirs(out, exist_ok=True)
+    httpd = serve(root)
+    url = f"http://127.0.0.1:{httpd.server_address[1]}/index.html"
+    driver = browser()
+    try:
+        first_ms = open_page(driver, url)
+        renderer = page_calls(driver, "window.surfcastPage.renderer()")
+        print(f"renderer: {renderer}; load to first picture (512x512, shaders built): {first_ms:.0f} ms")
+        check("barth-sextic" in page_calls(driver, "window.surfcastPage.sceneToml()"), "the page opens on Barth's sextic")
+        check(page_calls(driver, "document.getElementById('status').textContent").startswith("exact:"),
+              "the first picture says it is exact")
+        driver.save_screenshot(os.path.join(out, "page.png"))
+
+        # The gallery against the native CPU renderer.
+        for name in GALLERY:
+            scene = page_calls(driver, f"window.surfcastPage.openGallery('{name}', {SIZE})")
+            frame = page_calls(driver, f"window.surfcastPage.render({SIZE})")
+            rgb, alpha = canvas_rgb(driver)
+            w, h, ref = native(surfcast, os.path.join(out, f"{name}-cpu.png"), name, "--size", f"{SIZE}x{SIZE}")
+            share = agreement(rgb, ref)
+            es_png = os.path.join(out, f"{name}-gles.png")
+            es_log = subprocess.run([surfcast, "render", name, "--size", f"{SIZE}x{SIZE}", "--renderer", "gpu", "--gl",
+                                     "egl-es", "-v", "-o", es_png], check=True, capture_output=True, text=True).stderr
+            es_repaired = round(float(re.search(r"([0-9.]+)% repaired", es_log).group(1)) / 100 * SIZE * SIZE)
+            same = sum(1 for p, q in zip(rgb, pixels_of(es_png)[2]) if p == q) / len(rgb)
+            # The same programs on SwiftShader and on llvmpipe: float rounding may differ in a
+            # few rays, not the repair (a WebGL query read before its result: none repaired).
+            check(abs(frame["repaired"] - es_repaired) <= 0.2 * es_repaired + 2,
+                  f"{name}: {frame['repaired']} rays repaired in the page, {es_repaired} natively on OpenGL ES "
+                  f"(--gl egl-es); {100 * same:.2f}% of the pixels identical to it")
+            repaired = 100.0 * frame["repaired"] / max(1, frame["rays"])
+            check(scene["ok"] and frame["ok"] and frame["exact"] and (w, h) == (SIZE, SIZE) and share >= MIN_AGREEMENT
+                  and min(alpha) == 255,
+                  f"{name}: {100 * share:.2f}% of the pixels within {CHANNEL_TOLERANCE}/255 of the CPU renderer's, "
+                  f"{repaired:.3f}% of the rays repaired, exact: {frame['exact']}, {frame['ms']:.0f} ms")
+
+        # A typo keeps the last good surface.
+        page_calls(driver, f"window.surfcastPage.openGallery('cayley-cubic', {SIZE})")
+        before, _ = canvas_rgb(driver)
+        toml_before = page_calls(driver, "window.surfcastPage.sceneToml()")
+        bad = page_calls(driver, "window.surfcastPage.setFormula('x^2 + y^2 + * z')")
+        shown = page_calls(driver, "document.getElementById('formula-error').textContent")
+        invalid = page_calls(driver, "document.getElementById('formula').getAttribute('aria-invalid')")
+        page_calls(driver, f"window.surfcastPage.render({SIZE})")
+        after, _ = canvas_rgb(driver)
+        check(not bad["ok"] and bad.get("column") == 13 and "^" in shown and invalid == "true",
+              f"a bad formula is refused at its column (column {bad.get('column')}: {bad.get('error')})")
+        check(after == before and page_calls(driver, "window.surfcastPage.sceneToml()") == toml_before,
+              "the last good surface stays on the canvas and in the scene")
+
+        # A share link of a turned view reproduces it in a fresh page.
+        page_calls(driver, f"window.surfcastPage.openGallery('kummer-quartic', {SIZE})")
+        page_calls(driver, "window.surfcastPage.rotate(40, 15)")
+        page_calls(driver, f"window.surfcastPage.render({SIZE})")
+        turned, _ = canvas_rgb(driver)
+        turned_toml = page_calls(driver, "window.surfcastPage.sceneToml()")
+        link = page_calls(driver, "window.surfcastPage.shareLink()")
+        png = base64.b64decode(driver.execute_async_script(
+            "const done = arguments[0]; window.surfcastPage.savedPngBase64().then(done)"))
+        saved = os.path.join(out, "saved.png")
+        open(saved, "wb").write(png)
+        open_page(driver, link)
+        page_calls(driver, f"window.surfcastPage.render({SIZE})")
+        shared, _ = canvas_rgb(driver)
+        check(page_calls(driver, "window.surfcastPage.sceneToml()") == turned_toml and shared == turned,
+              f"a share link ({len(link)} characters) opens the same scene and pixels")
+        w, h, from_png = native(surfcast, os.path.join(out, "from-saved.png"), "--from", saved)
+        share = agreement(turned, from_png)
+        check((w, h) == (SIZE, SIZE) and share >= MIN_AGREEMENT,
+              f"surfcast render --from the saved PNG reproduces the turned view ({100 * share:.2f}% within "
+              f"{CHANNEL_TOLERANCE}/255)")
+
+        # The figure at 512x512 (the page's full resolution).
+        page_calls(driver, f"window.surfcastPage.openGallery('barth-sextic', {SIZE})")
+        frames = [page_calls(driver, "window.surfcastPage.render(512)") for _ in range(3)]
+        best = min(f["ms"] for f in frames)
+        repaired = 100.0 * frames[-1]["repaired"] / max(1, frames[-1]["rays"])
+        print(f"figures: barth-sextic 512x512 frame {best:.0f} ms (best of 3), {repaired:.4f}% of the rays repaired "
+              f"in WebAssembly, load to first picture {first_ms:.0f} ms")
+    finally:
+        driver.quit()
+        httpd.shutdown()
+    if failures:
+        print(f"page_test: {len(failures)} check(s) failed")
+        return 1
+    print("page_test: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
