@@ -17,3 +17,6 @@ set_target_properties(surfcast_web PROPERTIES OUTPUT_NAME surfcast RUNTIME_OUTPU
 foreach(f index.html page.js page.css)
   configure_file(${PROJECT_SOURCE_DIR}/src/web/page/${f} ${PROJECT_BINARY_DIR}/${f} COPYONLY)
 endforeach()
+# The gallery's thumbnails: the viewer's (screenshots/gallery, scripts/screenshots makes them).
+add_custom_command(TARGET surfcast_web POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/screenshots/gallery ${PROJECT_BINARY_DIR}/thumbnails)

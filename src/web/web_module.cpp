@@ -19,7 +19,9 @@
 #include <emscripten/html5.h>
 #include <emscripten/html5_webgl.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,21 +54,51 @@ const char* answer(const std::string& json) {
 
 const char* failure(const std::string& what) { return answer(Json().put("ok", false).put("error", what).str()); }
 
-// What the page shows of a scene: its name, degree, first formula and parameters.
+// "#rrggbb" of a colour in [0,1]^3, and back (the page's colour inputs); false where text is none.
+std::string hexColor(const glm::dvec3& c) {
+  char buf[8];
+  const auto byte = [](double v) { return static_cast<unsigned>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5); };
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", byte(c.x), byte(c.y), byte(c.z));
+  return buf;
+}
+bool parseHexColor(const std::string& text, glm::dvec3& out) {
+  unsigned r = 0, g = 0, b = 0;
+  if (text.size() != 7 || std::sscanf(text.c_str(), "#%2x%2x%2x", &r, &g, &b) != 3) return false;
+  out = glm::dvec3(r, g, b) / 255.0;
+  return true;
+}
+
+// What the page shows of a scene: its name, degree, every surface (formula, colours, opacity)
+// and the parameters of all of them, once each.
 std::string describeScene(const Page& p) {
-  Json params = Json::array();
-  for (const ParameterRange& r : p.scene.parameters)
-    params.push(Json().put("name", r.name).put("value", r.value).put("min", r.min).put("max", r.max));
+  Json params = Json::array(), surfaces = Json::array();
+  std::vector<std::string> seen;
+  for (int i = 0; i < p.scene.surfaceCount(); ++i) {
+    const SceneSurface f = p.scene.surface(i);
+    surfaces.push(Json()
+                      .put("formula", f.formula)
+                      .put("front", hexColor(f.front.color))
+                      .put("back", hexColor(f.back.color))
+                      .put("opacity", f.opacity));
+    for (const ParameterRange& r : f.parameters) {
+      if (std::find(seen.begin(), seen.end(), r.name) != seen.end()) continue;
+      seen.push_back(r.name);
+      params.push(Json().put("name", r.name).put("value", r.value).put("min", r.min).put("max", r.max));
+    }
+  }
   return Json()
       .put("ok", true)
       .put("name", p.scene.name)
       .put("title", p.scene.title)
       .put("formula", p.scene.formula)
       .put("degree", p.compiled->degree)
-      .put("surfaces", p.scene.surfaceCount())
+      .put("surfaces", surfaces)
       .put("parameters", params)
       .str();
 }
+
+// Surface i of the page's scene, or null where there is none.
+bool hasSurface(const Page& p, int i) { return p.compiled && i >= 0 && i < p.scene.surfaceCount(); }
 
 // Compiles `scene`; on success it becomes the page's scene (the view reset where asked).
 const char* adopt(Scene scene, bool resetView) {
@@ -157,15 +189,16 @@ EMSCRIPTEN_KEEPALIVE const char* sc_open_scene(const char* text, const char* fil
   }
 }
 
-// The first surface's formula replaced; an error keeps the last good scene and names its
-// column ({"ok": false, "error", "column", "length"}).
-EMSCRIPTEN_KEEPALIVE const char* sc_set_formula(const char* formula) {
+// Surface i's formula replaced; an error keeps the last good scene and names its column
+// ({"ok": false, "error", "column", "length"}).
+EMSCRIPTEN_KEEPALIVE const char* sc_set_formula(int surface, const char* formula) {
   Page& p = page();
-  if (!p.compiled) return failure("no scene is open yet");
+  if (!hasSurface(p, surface)) return failure("no such surface");
   Scene s = p.scene;
-  s.formula = formula;
+  SceneSurface f = s.surface(surface);
+  f.formula = formula;
   try {
-    (void)expr::compileFormula(s.formula, s.surface(0).parameterValues());
+    (void)expr::compileFormula(f.formula, f.parameterValues());
   } catch (const expr::FormulaError& e) {
     return answer(Json()
                       .put("ok", false)
@@ -176,20 +209,65 @@ EMSCRIPTEN_KEEPALIVE const char* sc_set_formula(const char* formula) {
   } catch (const std::exception& e) {
     return failure(e.what());
   }
+  s.setSurface(surface, f);
+  if (surface < static_cast<int>(s.formulaOrigins.size())) s.formulaOrigins[surface].clear(); // typed here
   return adopt(std::move(s), false);
 }
 
-// Parameter `name` of the first surface set to value (the sliders).
+// Parameter `name` set to value in every surface that has it (the sliders).
 EMSCRIPTEN_KEEPALIVE const char* sc_set_parameter(const char* name, double value) {
   Page& p = page();
   if (!p.compiled) return failure("no scene is open yet");
+  const std::vector<std::string> names = p.scene.parameterNames();
+  if (std::find(names.begin(), names.end(), std::string(name)) == names.end())
+    return failure(std::string("the scene has no parameter ") + name);
   Scene s = p.scene;
-  for (ParameterRange& r : s.parameters)
-    if (r.name == name) {
-      r.value = value;
-      return adopt(std::move(s), false);
-    }
-  return failure(std::string("the scene has no parameter ") + name);
+  s.setParameter(name, value);
+  return adopt(std::move(s), false);
+}
+
+// Surface i's front and back colours ("#rrggbb") and opacity (0..1).
+EMSCRIPTEN_KEEPALIVE const char* sc_set_look(int surface, const char* front, const char* back, double opacity) {
+  Page& p = page();
+  if (!hasSurface(p, surface)) return failure("no such surface");
+  Scene s = p.scene;
+  SceneSurface f = s.surface(surface);
+  if (!parseHexColor(front, f.front.color) || !parseHexColor(back, f.back.color))
+    return failure("a colour is #rrggbb");
+  if (!(opacity >= 0.0 && opacity <= 1.0)) return failure("opacity is between 0 and 1");
+  f.opacity = opacity;
+  s.setSurface(surface, f);
+  return adopt(std::move(s), false);
+}
+
+// Another surface (up to kMaxSurfaces), drawn with the scene's: its materials those of the last
+// surface with the colours turned, so that it is told apart.
+EMSCRIPTEN_KEEPALIVE const char* sc_add_surface(const char* formula) {
+  Page& p = page();
+  if (!p.compiled) return failure("no scene is open yet");
+  if (p.scene.surfaceCount() >= kMaxSurfaces)
+    return failure("a scene holds at most " + std::to_string(kMaxSurfaces) + " surfaces");
+  Scene s = p.scene;
+  SceneSurface f = s.surface(s.surfaceCount() - 1);
+  f.formula = formula;
+  f.front.color = glm::dvec3(f.front.color.z, f.front.color.x, f.front.color.y);
+  f.back.color = glm::dvec3(f.back.color.z, f.back.color.x, f.back.color.y);
+  f.opacity = 1.0;
+  s.moreSurfaces.push_back(f);
+  try {
+    (void)expr::compileFormula(f.formula, f.parameterValues());
+  } catch (const expr::FormulaError& e) {
+    return answer(Json().put("ok", false).put("error", e.what()).put("column", e.column()).str());
+  }
+  return adopt(std::move(s), false);
+}
+
+EMSCRIPTEN_KEEPALIVE const char* sc_remove_surface(int surface) {
+  Page& p = page();
+  if (!hasSurface(p, surface) || p.scene.surfaceCount() < 2) return failure("the last surface stays");
+  Scene s = p.scene;
+  s.removeSurface(surface);
+  return adopt(std::move(s), false);
 }
 
 // Drag: rotate by pixels of a view `height` tall. Wheel/pinch: zoom by steps (positive zooms in)

@@ -179,6 +179,21 @@ def main():
               f"surfcast render --from the saved PNG reproduces the turned view ({100 * share:.2f}% within "
               f"{CHANNEL_TOLERANCE}/255)")
 
+        # Several surfaces, colours and opacity set on the page, against the CPU renderer's
+        # image of the scene file the page describes.
+        page_calls(driver, f"window.surfcastPage.openGallery('cayley-cubic', {SIZE})")
+        added = page_calls(driver, "window.surfcastPage.addSurface('x^2 + y^2 + z^2 - 1.2')")
+        look = page_calls(driver, "window.surfcastPage.setLook(0, '#ff8000', '#0080ff', 0.5)")
+        frame = page_calls(driver, f"window.surfcastPage.render({SIZE})")
+        layered, _ = canvas_rgb(driver)
+        scene_file = os.path.join(out, "layered.toml")
+        open(scene_file, "w").write(page_calls(driver, "window.surfcastPage.sceneToml()"))
+        w, h, ref = native(surfcast, os.path.join(out, "layered-cpu.png"), scene_file, "--size", f"{SIZE}x{SIZE}")
+        share = agreement(layered, ref)
+        check(added["ok"] and len(added["surfaces"]) == 2 and look["ok"] and frame["exact"] and share >= MIN_AGREEMENT,
+              f"two surfaces, one at opacity 0.5 in new colours: {100 * share:.2f}% of the pixels within "
+              f"{CHANNEL_TOLERANCE}/255 of the CPU renderer's image of the page's scene")
+
         # The figure at 512x512 (the page's full resolution).
         page_calls(driver, f"window.surfcastPage.openGallery('barth-sextic', {SIZE})")
         frames = [page_calls(driver, "window.surfcastPage.render(512)") for _ in range(3)]

@@ -70,12 +70,86 @@ function schedule() {
   });
 }
 
+// The id suffix of surface i's controls: "" for the first (#formula, #formula-error), "-i" after.
+const suffix = (i) => (i === 0 ? "" : "-" + i);
+
 function showScene(scene) {
-  document.getElementById("formula").value = scene.formula;
-  showFormulaError(null);
+  showSurfaces(scene.surfaces);
+  showParameters(scene.parameters);
+  for (const b of document.querySelectorAll("#gallery button"))
+    b.setAttribute("aria-pressed", b.dataset.name === scene.name ? "true" : "false");
+}
+
+// One fieldset a surface: its formula (its error under it), front and back colours, opacity.
+function showSurfaces(surfaces) {
+  const box = document.getElementById("surfaces");
+  box.textContent = "";
+  surfaces.forEach((surface, i) => {
+    const set = document.createElement("fieldset");
+    set.className = "surface";
+    const legend = document.createElement("legend");
+    legend.textContent = surfaces.length > 1 ? `surface ${i + 1}: f(x, y, z) = 0` : "f(x, y, z) = 0";
+    const field = document.createElement("textarea");
+    field.id = "formula" + suffix(i);
+    field.rows = 3;
+    field.spellcheck = false;
+    field.value = surface.formula;
+    field.setAttribute("aria-label", legend.textContent);
+    const error = document.createElement("p");
+    error.id = "formula-error" + suffix(i);
+    error.className = "formula-error";
+    error.setAttribute("role", "alert");
+    let typing = 0;
+    field.addEventListener("input", () => {
+      clearTimeout(typing);
+      typing = setTimeout(() => setFormula(field.value.trim(), i), 250);
+    });
+    const look = document.createElement("div");
+    look.className = "look";
+    const front = colourInput("front", surface.front, i), back = colourInput("back", surface.back, i);
+    const opacity = document.createElement("input");
+    opacity.type = "range";
+    opacity.min = 0;
+    opacity.max = 1;
+    opacity.step = 0.01;
+    opacity.value = surface.opacity;
+    opacity.id = "opacity" + suffix(i);
+    opacity.setAttribute("aria-label", "opacity");
+    const lookChanged = () => {
+      const r = callJson("sc_set_look", ["number", "string", "string", "number"],
+        [i, front.input.value, back.input.value, Number(opacity.value)]);
+      if (r.ok) moved(); else status(r.error, true);
+    };
+    for (const el of [front.input, back.input, opacity]) el.addEventListener("input", lookChanged);
+    const opacityLabel = document.createElement("label");
+    opacityLabel.append("opacity ", opacity);
+    look.append(front.label, back.label, opacityLabel);
+    set.append(legend, field, error, look);
+    if (surfaces.length > 1) {
+      const remove = document.createElement("button");
+      remove.type = "button";
+      remove.textContent = "Remove";
+      remove.addEventListener("click", () => afterChange(callJson("sc_remove_surface", ["number"], [i])));
+      set.append(remove);
+    }
+    box.append(set);
+  });
+}
+
+function colourInput(side, value, i) {
+  const input = document.createElement("input");
+  input.type = "color";
+  input.value = value;
+  input.id = side + suffix(i);
+  const label = document.createElement("label");
+  label.append(side + " ", input);
+  return { input, label };
+}
+
+function showParameters(parameters) {
   const box = document.getElementById("parameters");
   box.textContent = "";
-  for (const p of scene.parameters) {
+  for (const p of parameters) {
     const row = document.createElement("div");
     row.className = "parameter";
     const label = document.createElement("label");
@@ -86,7 +160,6 @@ function showScene(scene) {
     slider.max = p.max;
     slider.step = (p.max - p.min) / 1000 || 0.001;
     slider.value = p.value;
-    slider.setAttribute("aria-label", "parameter " + p.name);
     const value = document.createElement("output");
     value.textContent = Number(p.value).toPrecision(4);
     slider.addEventListener("input", () => {
@@ -100,14 +173,21 @@ function showScene(scene) {
     row.append(label, slider, value);
     box.append(row);
   }
-  const select = document.getElementById("gallery");
-  if ([...select.options].some((o) => o.value === scene.name)) select.value = scene.name;
 }
 
-// The error under the formula, with a caret at its column; null clears it.
-function showFormulaError(answer) {
-  const field = document.getElementById("formula");
-  const el = document.getElementById("formula-error");
+// A scene change that redraws the controls (a surface added or removed).
+function afterChange(r) {
+  if (r.ok) {
+    showScene(r);
+    moved();
+  } else status(r.error, true);
+  return r;
+}
+
+// The error under surface i's formula, with a caret at its column; null clears it.
+function showFormulaError(answer, i = 0) {
+  const field = document.getElementById("formula" + suffix(i));
+  const el = document.getElementById("formula-error" + suffix(i));
   if (!answer) {
     el.textContent = "";
     field.classList.remove("bad");
@@ -121,13 +201,16 @@ function showFormulaError(answer) {
   el.textContent = text;
 }
 
-function setFormula(text) {
-  const r = callJson("sc_set_formula", ["string"], [text]);
+// Surface i's formula from the field (the test gives it directly: the field shows it too).
+function setFormula(text, i = 0) {
+  const field = document.getElementById("formula" + suffix(i));
+  if (field.value.trim() !== text) field.value = text;
+  const r = callJson("sc_set_formula", ["number", "string"], [i, text]);
   if (!r.ok) {
-    showFormulaError(r); // the last good surface stays on screen
+    showFormulaError(r, i); // the last good surface stays on screen
     return r;
   }
-  showFormulaError(null);
+  showFormulaError(null, i);
   moved();
   return r;
 }
@@ -271,12 +354,8 @@ function wireControls() {
     if (file) openSceneText(await file.text(), file.name);
   });
 
-  let typing = 0;
-  document.getElementById("formula").addEventListener("input", (e) => {
-    clearTimeout(typing);
-    typing = setTimeout(() => setFormula(e.target.value.trim()), 250);
-  });
-  document.getElementById("gallery").addEventListener("change", (e) => openGallery(e.target.value));
+  document.getElementById("add-surface").addEventListener("click", () =>
+    afterChange(callJson("sc_add_surface", ["string"], ["x^2 + y^2 + z^2 - 1"])));
   document.getElementById("reset").addEventListener("click", () => {
     page.module.ccall("sc_reset_view", null, [], []);
     render(FULL);
@@ -304,12 +383,20 @@ async function main() {
     return;
   }
   page.renderer = started.renderer;
-  const select = document.getElementById("gallery");
+  // The gallery with the viewer's thumbnails (screenshots/gallery, copied beside the page).
+  const gallery = document.getElementById("gallery");
   for (const s of callJson("sc_gallery", [], [])) {
-    const o = document.createElement("option");
-    o.value = s.name;
-    o.textContent = s.title || s.name;
-    select.append(o);
+    const button = document.createElement("button");
+    button.type = "button";
+    button.dataset.name = s.name;
+    button.setAttribute("role", "listitem");
+    const img = document.createElement("img");
+    img.src = "thumbnails/" + s.name + ".png";
+    img.alt = "";
+    img.loading = "lazy";
+    button.append(img, s.title || s.name);
+    button.addEventListener("click", () => openGallery(s.name));
+    gallery.append(button);
   }
   wireControls();
   const hash = new URLSearchParams(location.hash.slice(1));
@@ -334,7 +421,13 @@ async function savedPngBase64() {
   for (const b of bytes) s += String.fromCharCode(b);
   return btoa(s);
 }
+function addSurface(formula) {
+  return afterChange(callJson("sc_add_surface", ["string"], [formula]));
+}
+function setLook(i, front, back, opacity) {
+  return callJson("sc_set_look", ["number", "string", "string", "number"], [i, front, back, opacity]);
+}
 window.surfcastPage = { render, setFormula, openGallery, openSceneText, sceneToml, shareLink, pixels, rotate,
-  savedPngBase64, renderer: () => page.renderer };
+  savedPngBase64, addSurface, setLook, renderer: () => page.renderer };
 
 main();
