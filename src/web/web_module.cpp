@@ -316,6 +316,14 @@ EMSCRIPTEN_KEEPALIVE const char* sc_render(int width, int height) {
                       .put("repaired", r.stats.repaired)
                       .put("undecided", r.stats.undecided)
                       .put("exact", r.stats.undecided == 0)
+                      // Where the frame's time went (docs/benchmarks.md, "The web page"): the
+                      // CPU stage (F, G), the certified start in WebAssembly (the bands' T in
+                      // double), the GL passes, the repair and the readback.
+                      .put("stageMs", 1e3 * (r.stats.sampleSeconds + r.stats.coefficientSeconds))
+                      .put("startMs", 1e3 * r.stats.boundSeconds)
+                      .put("gpuMs", 1e3 * r.stats.gpuSeconds)
+                      .put("repairMs", 1e3 * r.stats.repairSeconds)
+                      .put("readbackMs", 1e3 * r.stats.readbackSeconds)
                       .str());
   } catch (const std::exception& e) {
     return failure(e.what());

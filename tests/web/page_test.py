@@ -1,5 +1,5 @@
 """The web page in a real browser: headless Chromium on SwiftShader (WebGL2 on the CPU) loads
-build-web/ from a local server and is driven as a user would (tests/web/README.md).
+build-web/ from a local server and is driven as a user would (docs/web.md).
 
   page_test.py BUILD_WEB SURFCAST OUT_DIR
 
@@ -14,24 +14,21 @@ Checks, each against something the page did not compute itself:
   good surface's, pixel for pixel;
 - a share link, after a turn of the view: a fresh page opened on it shows the same scene and
   the same pixels;
-- the saved PNG: `surfcast render --from` it reproduces the turned view (the same tolerance).
+- the saved PNG: `surfcast render --from` it reproduces the turned view (the same tolerance);
+- a dropped .jsurf and two surfaces with colours and opacity set on the page, against the CPU
+  renderer's images of the same files.
 Prints the figures: load to first picture, a 512x512 frame, the share of rays repaired.
 """
 import base64
-import functools
-import http.server
 import os
 import re
 import subprocess
 import sys
-import threading
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "support"))
+sys.path.insert(0, os.path.dirname(__file__))
+from browser import browser, open_page, serve  # noqa: E402
 from pixels import pixels_of  # noqa: E402
-
-from selenium import webdriver  # noqa: E402
-from selenium.webdriver.chrome.service import Service  # noqa: E402
 
 SIZE = 96
 GALLERY = ["barth-sextic", "cayley-cubic", "kummer-quartic", "togliatti-quintic", "endrass-octic", "sarti-dodecic",
@@ -48,41 +45,6 @@ def check(ok, what):
     print(("ok   " if ok else "FAIL ") + what, flush=True)
     if not ok:
         failures.append(what)
-
-
-class Quiet(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):
-        pass
-
-
-def serve(root):
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=root))
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    return httpd
-
-
-def browser():
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = "/usr/lib/chromium/chromium"
-    # WebGL2 on SwiftShader without a GPU (../shared/WEB.md); --no-sandbox as CI runs as root.
-    for flag in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--use-angle=swiftshader",
-                 "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist", "--window-size=1100,800"):
-        opts.add_argument(flag)
-    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
-
-
-def open_page(driver, url, timeout=180):
-    driver.get("about:blank")
-    driver.get(url)
-    start = time.time()
-    while time.time() - start < timeout:
-        if driver.execute_script("return window.surfcastReady === true"):
-            return driver.execute_script("return window.surfcastFirstPictureMs")
-        status = driver.execute_script("var s = document.getElementById('status'); return s && s.textContent")
-        if status and status.startswith(("this browser", "WebGL2 lacks", "render failed")):
-            raise SystemExit("page_test: the page failed to start: " + status)
-        time.sleep(0.1)
-    raise SystemExit(f"page_test: the page was not ready after {timeout} s")
 
 
 def canvas_rgb(driver):
@@ -178,6 +140,18 @@ def main():
         check((w, h) == (SIZE, SIZE) and share >= MIN_AGREEMENT,
               f"surfcast render --from the saved PNG reproduces the turned view ({100 * share:.2f}% within "
               f"{CHANNEL_TOLERANCE}/255)")
+
+        # A SURFER file as a drop on the picture gives it (openSceneText is the drop's handler).
+        jsurf = os.path.join(os.path.dirname(__file__), "..", "data", "rotated.jsurf")
+        text = open(jsurf, encoding="utf-8").read()
+        opened = driver.execute_script(f"return window.surfcastPage.openSceneText(arguments[0], 'rotated.jsurf', {SIZE})",
+                                       text)
+        dropped, _ = canvas_rgb(driver)
+        w, h, ref = native(surfcast, os.path.join(out, "rotated-cpu.png"), jsurf, "--size", f"{SIZE}x{SIZE}")
+        share = agreement(dropped, ref)
+        check(opened["ok"] and share >= MIN_AGREEMENT,
+              f"a dropped .jsurf (SURFER's rotated view): {100 * share:.2f}% of the pixels within {CHANNEL_TOLERANCE}/255 "
+              f"of `surfcast render rotated.jsurf --renderer cpu`")
 
         # Several surfaces, colours and opacity set on the page, against the CPU renderer's
         # image of the scene file the page describes.
