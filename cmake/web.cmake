@@ -25,3 +25,15 @@ include_directories(SYSTEM ${SURFCAST_WEB_INCLUDE}) # GL/glcorearb.h for gl/
 # libc++ 13 throws nothing unless asked (a throw aborts): every error of the core is an exception.
 add_compile_options(-fexceptions)
 add_link_options(-fexceptions)
+
+# SURFCAST_WEB_THREADS: the module for pages a server isolates (Cross-Origin-Opener-Policy and
+# -Embedder-Policy, so that the browser grants SharedArrayBuffer): every library built with
+# -pthread, the certified start and the repair on the cores (navigator.hardwareConcurrency
+# workers, started with the module: a worker started later needs the event loop, which a join
+# on the page's thread would never give back). scripts/web builds it apart (build-web-threads)
+# and puts it beside the one-thread module; the page picks by crossOriginIsolated.
+option(SURFCAST_WEB_THREADS "The web module on threads (needs a cross-origin isolated page)" OFF)
+if(SURFCAST_WEB_THREADS)
+  add_compile_options(-pthread)
+  add_link_options(-pthread -sPTHREAD_POOL_SIZE=navigator.hardwareConcurrency)
+endif()

@@ -25,6 +25,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace sc::web {
@@ -160,7 +161,9 @@ EMSCRIPTEN_KEEPALIVE const char* sc_start(const char* selector) {
   } catch (const std::exception& e) {
     return failure(e.what());
   }
-  return answer(Json().put("ok", true).put("renderer", p.renderer).put("es", gl::gl.es).str());
+  // The CPU's threads: navigator.hardwareConcurrency in the threads module, 1 in the other.
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return answer(Json().put("ok", true).put("renderer", p.renderer).put("es", gl::gl.es).put("threads", threads).str());
 }
 
 // The gallery: [{"name", "title", "degree"}...] from the scene files in the module.

@@ -10,12 +10,26 @@ from selenium.webdriver.chrome.service import Service
 
 
 class Quiet(http.server.SimpleHTTPRequestHandler):
+    isolate = False
+
     def log_message(self, *args):
         pass
 
+    def end_headers(self):
+        if self.isolate:  # what a server sends for the page's threads (SharedArrayBuffer)
+            self.send_header("Cross-Origin-Opener-Policy", "same-origin")
+            self.send_header("Cross-Origin-Embedder-Policy", "require-corp")
+        super().end_headers()
 
-def serve(root):
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(Quiet, directory=root))
+
+class Isolating(Quiet):
+    isolate = True
+
+
+def serve(root, isolate=False):
+    """A local server of root; isolate: with the cross-origin isolation headers."""
+    handler = Isolating if isolate else Quiet
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(handler, directory=root))
     threading.Thread(target=httpd.serve_forever, daemon=True).start()
     return httpd
 

@@ -17,6 +17,8 @@ Checks, each against something the page did not compute itself:
 - the saved PNG: `surfcast render --from` it reproduces the turned view (the same tolerance);
 - a dropped .jsurf and two surfaces with colours and opacity set on the page, against the CPU
   renderer's images of the same files.
+- the one-thread module on a plain server, the threads module (the same pixels) on one that
+  sends the cross-origin isolation headers.
 Prints the figures: load to first picture, a 512x512 frame, the share of rays repaired.
 """
 import base64
@@ -76,6 +78,7 @@ def main():
     try:
         first_ms = open_page(driver, url)
         renderer = page_calls(driver, "window.surfcastPage.renderer()")
+        check(page_calls(driver, "window.surfcastPage.threads()") == 1, "a plain static server gets the one-thread module")
         print(f"renderer: {renderer}; load to first picture (512x512, shaders built): {first_ms:.0f} ms")
         check("barth-sextic" in page_calls(driver, "window.surfcastPage.sceneToml()"), "the page opens on Barth's sextic")
         check(page_calls(driver, "document.getElementById('status').textContent").startswith("exact:"),
@@ -83,10 +86,12 @@ def main():
         driver.save_screenshot(os.path.join(out, "page.png"))
 
         # The gallery against the native CPU renderer.
+        single_thread = {}
         for name in GALLERY:
             scene = page_calls(driver, f"window.surfcastPage.openGallery('{name}', {SIZE})")
             frame = page_calls(driver, f"window.surfcastPage.render({SIZE})")
             rgb, alpha = canvas_rgb(driver)
+            single_thread[name] = rgb
             w, h, ref = native(surfcast, os.path.join(out, f"{name}-cpu.png"), name, "--size", f"{SIZE}x{SIZE}")
             share = agreement(rgb, ref)
             es_png = os.path.join(out, f"{name}-gles.png")
@@ -167,6 +172,22 @@ def main():
         check(added["ok"] and len(added["surfaces"]) == 2 and look["ok"] and frame["exact"] and share >= MIN_AGREEMENT,
               f"two surfaces, one at opacity 0.5 in new colours: {100 * share:.2f}% of the pixels within "
               f"{CHANNEL_TOLERANCE}/255 of the CPU renderer's image of the page's scene")
+
+        # Threads, where the server isolates the page: the same pictures (the repair's answers
+        # do not depend on how the rays are shared out).
+        isolated = serve(root, isolate=True)
+        open_page(driver, f"http://127.0.0.1:{isolated.server_address[1]}/index.html")
+        threads = page_calls(driver, "window.surfcastPage.threads()")
+        same = True
+        for name in ("endrass-octic", "togliatti-family"):
+            page_calls(driver, f"window.surfcastPage.openGallery('{name}', {SIZE})")
+            frame = page_calls(driver, f"window.surfcastPage.render({SIZE})")
+            rgb, _ = canvas_rgb(driver)
+            same = same and rgb == single_thread[name] and frame["repaired"] > 0
+        isolated.shutdown()
+        check(threads > 1 and same, f"on {threads} threads (a cross-origin isolated page) the same pixels as on one, "
+              "with rays repaired")
+        open_page(driver, url)
 
         # The figure at 512x512 (the page's full resolution).
         page_calls(driver, f"window.surfcastPage.openGallery('barth-sextic', {SIZE})")

@@ -44,7 +44,8 @@ function render(size) {
   page.lastFrame = frame;
   const share = frame.rays ? (100 * frame.repaired / frame.rays).toFixed(3) : "0";
   if (frame.exact)
-    status(`exact: ${frame.rays} rays, ${share}% redone on the CPU, ${frame.ms.toFixed(0)} ms (${size}²)`, false);
+    status(`exact: ${frame.rays} rays, ${share}% redone on the CPU (${page.threads} thread${page.threads > 1 ? "s" : ""}), ` +
+      `${frame.ms.toFixed(0)} ms (${size}²)`, false);
   else
     status(`NOT exact: ${frame.undecided} of ${frame.rays} rays undecided (drawn as the best guess)`, true);
   return frame;
@@ -375,14 +376,29 @@ function wireControls() {
   });
 }
 
+// The module the server allows: on threads where the page is cross-origin isolated (its
+// server sends Cross-Origin-Opener-Policy: same-origin and Cross-Origin-Embedder-Policy:
+// require-corp, so that SharedArrayBuffer exists), else on one.
+function loadModule() {
+  const threads = self.crossOriginIsolated === true && typeof SharedArrayBuffer !== "undefined";
+  const script = document.createElement("script");
+  script.src = threads ? "surfcast-threads.js" : "surfcast.js";
+  return new Promise((resolve, reject) => {
+    script.onload = () => resolve(createSurfcast());
+    script.onerror = () => reject(new Error("cannot load " + script.src));
+    document.head.append(script);
+  });
+}
+
 async function main() {
-  page.module = await createSurfcast();
+  page.module = await loadModule();
   const started = callJson("sc_start", ["string"], ["#surfcast-gl"]);
   if (!started.ok) {
     status(started.error, true);
     return;
   }
   page.renderer = started.renderer;
+  page.threads = started.threads;
   // The gallery with the viewer's thumbnails (screenshots/gallery, copied beside the page).
   const gallery = document.getElementById("gallery");
   for (const s of callJson("sc_gallery", [], [])) {
@@ -428,6 +444,6 @@ function setLook(i, front, back, opacity) {
   return callJson("sc_set_look", ["number", "string", "string", "number"], [i, front, back, opacity]);
 }
 window.surfcastPage = { render, setFormula, openGallery, openSceneText, sceneToml, shareLink, pixels, rotate,
-  savedPngBase64, addSurface, setLook, renderer: () => page.renderer };
+  savedPngBase64, addSurface, setLook, renderer: () => page.renderer, threads: () => page.threads };
 
 main();
