@@ -29,36 +29,47 @@ def native(surfcast, name, frames, gl):
     return float(columns["wall"]), columns["repaired"], renderer.split(": ", 1)[1].split(";")[0]
 
 
+def page_frames(driver, url, frames):
+    """{name: (best ms, repaired %, the best frame)} and the load figure, for one page URL."""
+    first = open_page(driver, url)
+    out = {}
+    for name in SURFACES:
+        driver.execute_script(f"window.surfcastPage.openGallery('{name}', 64)")
+        times = [driver.execute_script(f"return window.surfcastPage.render({SIZE})") for _ in range(frames)]
+        fast = min(times, key=lambda t: t["ms"])
+        out[name] = (fast["ms"], 100.0 * times[-1]["repaired"] / max(1, times[-1]["rays"]), fast)
+    return first, driver.execute_script("return window.surfcastPage.threads()"), out
+
+
 def main():
     root, surfcast = sys.argv[1], os.path.abspath(sys.argv[2])
     frames = int(sys.argv[3]) if len(sys.argv) > 3 else 5
-    httpd = serve(root)
+    plain, isolated = serve(root), serve(root, isolate=True)
     driver = browser()
     try:
-        first = open_page(driver, f"http://127.0.0.1:{httpd.server_address[1]}/index.html")
+        runs = [page_frames(driver, f"http://127.0.0.1:{h.server_address[1]}/index.html", frames)
+                for h in (plain, isolated)]
         print(f"page: {driver.execute_script('return window.surfcastPage.renderer()')}")
-        print(f"load to first picture (Barth's sextic at 512x512, shaders built): {first:.0f} ms")
-        rows = []
-        for name in SURFACES:
-            driver.execute_script(f"window.surfcastPage.openGallery('{name}', 64)")
-            times = [driver.execute_script(f"return window.surfcastPage.render({SIZE})") for _ in range(frames)]
-            best = min(t["ms"] for t in times)
-            fast = min(times, key=lambda t: t["ms"])
-            print(f"{name}: page frame {fast['ms']:.0f} ms = CPU stage {fast['stageMs']:.0f} + certified start "
-                  f"{fast['startMs']:.0f} + GL passes {fast['gpuMs']:.0f} + repair {fast['repairMs']:.0f} + readback "
-                  f"{fast['readbackMs']:.0f} (ms)")
-            repaired = 100.0 * times[-1]["repaired"] / max(1, times[-1]["rays"])
-            es = native(surfcast, name, frames, "egl-es")
-            desktop = native(surfcast, name, frames, "egl")
-            rows.append((name, best, repaired, es, desktop))
     finally:
         driver.quit()
-        httpd.shutdown()
-    print(f"native ES: {rows[0][3][2]}\nnative desktop: {rows[0][4][2]}")
-    print(f"{'surface':16} {'page ms':>8} {'page repaired':>14} {'ES ms':>7} {'ES repaired':>12} {'GL ms':>7} "
-          f"{'GL repaired':>12}")
-    for name, best, repaired, es, desktop in rows:
-        print(f"{name:16} {best:8.0f} {repaired:13.4f}% {es[0]:7.1f} {es[1]:>12} {desktop[0]:7.1f} {desktop[1]:>12}")
+        plain.shutdown()
+        isolated.shutdown()
+    for first, threads, _ in runs:
+        print(f"load to first picture on {threads} thread(s) (Barth's sextic at 512x512, shaders built): {first:.0f} ms")
+    for name in SURFACES:
+        ms, _, fast = runs[0][2][name]
+        print(f"{name}: page frame {ms:.0f} ms = CPU stage {fast['stageMs']:.0f} + certified start "
+              f"{fast['startMs']:.0f} + GL passes and repair {fast['gpuMs']:.0f} (of which the repair, its marks' "
+              f"readback waiting for the passes, {fast['repairMs']:.0f}) + readback {fast['readbackMs']:.0f} (ms)")
+    rows = [(name, native(surfcast, name, frames, "egl-es"), native(surfcast, name, frames, "egl")) for name in SURFACES]
+    print(f"native ES: {rows[0][1][2]}\nnative desktop: {rows[0][2][2]}")
+    t1, tn = runs[0][1], runs[1][1]
+    print(f"{'surface':16} {'page ' + str(t1) + ' thr ms':>14} {'page ' + str(tn) + ' thr ms':>14} {'repaired':>10} "
+          f"{'ES ms':>7} {'ES repaired':>12} {'GL ms':>7} {'GL repaired':>12}")
+    for name, es, desktop in rows:
+        one, many = runs[0][2][name], runs[1][2][name]
+        print(f"{name:16} {one[0]:14.0f} {many[0]:14.0f} {one[1]:9.4f}% {es[0]:7.1f} {es[1]:>12} {desktop[0]:7.1f} "
+              f"{desktop[1]:>12}")
     print(f"(page: best of {frames} frames of a still view; native: best wall of {frames} frames of a turning "
           f"camera, surfcast bench)")
 

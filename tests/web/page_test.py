@@ -26,6 +26,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "support"))
 sys.path.insert(0, os.path.dirname(__file__))
@@ -145,6 +146,34 @@ def main():
         check((w, h) == (SIZE, SIZE) and share >= MIN_AGREEMENT,
               f"surfcast render --from the saved PNG reproduces the turned view ({100 * share:.2f}% within "
               f"{CHANNEL_TOLERANCE}/255)")
+
+        # A drag and two wheel steps on the canvas, as a mouse gives them: the view turns and
+        # zooms toward the point under the cursor, and the CPU renderer draws the page's scene
+        # file of it alike.
+        page_calls(driver, f"window.surfcastPage.openGallery('barth-sextic', {SIZE})")
+        toml_before = page_calls(driver, "window.surfcastPage.sceneToml()")
+        driver.execute_script("""
+            const c = document.getElementById('picture'), r = c.getBoundingClientRect();
+            const at = (x, y) => ({clientX: r.left + x * r.width, clientY: r.top + y * r.height, pointerId: 1,
+                                   bubbles: true});
+            c.dispatchEvent(new PointerEvent('pointerdown', at(0.5, 0.5)));
+            c.dispatchEvent(new PointerEvent('pointermove', at(0.6, 0.55)));
+            c.dispatchEvent(new PointerEvent('pointerup', at(0.6, 0.55)));
+            for (let i = 0; i < 2; i++)
+              c.dispatchEvent(new WheelEvent('wheel', Object.assign(at(0.55, 0.45), {deltaY: -100, cancelable: true})));
+        """)
+        time.sleep(0.6)  # the view rests: the full-resolution frame
+        rested = page_calls(driver, "document.getElementById('picture').width")
+        page_calls(driver, f"window.surfcastPage.render({SIZE})")
+        moved, _ = canvas_rgb(driver)
+        toml_after = page_calls(driver, "window.surfcastPage.sceneToml()")
+        scene_file = os.path.join(out, "moved.toml")
+        open(scene_file, "w").write(toml_after)
+        w, h, ref = native(surfcast, os.path.join(out, "moved-cpu.png"), scene_file, "--size", f"{SIZE}x{SIZE}")
+        share = agreement(moved, ref)
+        check(toml_after != toml_before and rested == 512 and share >= MIN_AGREEMENT,
+              f"a drag and two wheel steps turn and zoom the view (at rest 512x512 again); the CPU renderer's "
+              f"image of the page's scene: {100 * share:.2f}% within {CHANNEL_TOLERANCE}/255")
 
         # A SURFER file as a drop on the picture gives it (openSceneText is the drop's handler).
         jsurf = os.path.join(os.path.dirname(__file__), "..", "data", "rotated.jsurf")
