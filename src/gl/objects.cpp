@@ -86,10 +86,10 @@ private:
   GLint m_id = 0;
 };
 
-// ES: texels [first, first + count) of the bound 2D texel array from `source` (client memory,
-// or an offset into the bound GL_PIXEL_UNPACK_BUFFER), which points at texel `first`: a partial
-// row, whole rows, a partial row.
-void writeEsTexels(GLenum internalFormat, std::size_t first, std::size_t count, const char* source) {
+// ES: texels [first, first + count) of the bound 2D texel array, texel `first` at byte `offset`
+// of data (client memory), or, where data is null, of the bound GL_PIXEL_UNPACK_BUFFER: a
+// partial row, whole rows, a partial row.
+void writeEsTexels(GLenum internalFormat, std::size_t first, std::size_t count, const void* data, std::size_t offset) {
   const std::size_t size = texelBytes(internalFormat);
   const std::size_t row = kEsRowTexels;
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -97,11 +97,13 @@ void writeEsTexels(GLenum internalFormat, std::size_t first, std::size_t count, 
     const std::size_t x = first % row, y = first / row;
     const std::size_t width = x != 0 || count < row ? std::min(count, row - x) : row;
     const std::size_t rows = width == row ? count / row : 1;
+    const void* source = data ? static_cast<const void*>(static_cast<const char*>(data) + offset)
+                              : reinterpret_cast<const void*>(offset); // NOLINT: an offset into the unpack buffer
     gl.TexSubImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(x), static_cast<GLint>(y), static_cast<GLsizei>(width),
                      static_cast<GLsizei>(rows), formatOf(internalFormat), typeOf(internalFormat), source);
     first += width * rows;
     count -= width * rows;
-    source += width * rows * size;
+    offset += width * rows * size;
   }
 }
 
@@ -131,7 +133,7 @@ BufferTexture makeBufferTexture(GLenum internalFormat, std::size_t bytes, const 
   if (gl.es) {
     const KeepTexture2D keep;
     BufferTexture t = makeEsTexelArray(internalFormat, bytes);
-    if (data) writeEsTexels(internalFormat, 0, bytes / texelBytes(internalFormat), static_cast<const char*>(data));
+    if (data) writeEsTexels(internalFormat, 0, bytes / texelBytes(internalFormat), data, 0);
     const std::string err = checkError("allocating a texel array");
     if (!err.empty()) throw GlError(err + " (" + std::to_string(bytes) + " bytes): lower --size");
     return t;
@@ -156,7 +158,7 @@ void uploadBufferTexture(BufferTexture& to, GLenum internalFormat, std::size_t b
     const KeepTexture2D keep;
     to.bytes = bytes;
     gl.BindTexture(GL_TEXTURE_2D, to.texture.id());
-    if (data) writeEsTexels(internalFormat, 0, bytes / texelBytes(internalFormat), static_cast<const char*>(data));
+    if (data) writeEsTexels(internalFormat, 0, bytes / texelBytes(internalFormat), data, 0);
     return;
   }
   gl.BindBuffer(GL_TEXTURE_BUFFER, to.buffer.id());
@@ -189,8 +191,7 @@ void copyAttachment(GLenum attachment, int width, int height, GLenum internalFor
   gl.BindBuffer(GL_PIXEL_UNPACK_BUFFER, to.buffer.id());
   gl.BindTexture(GL_TEXTURE_2D, to.texture.id());
   writeEsTexels(internalFormat, offsetBytes / texelBytes(internalFormat),
-                static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
-                reinterpret_cast<const char*>(offsetBytes)); // NOLINT: an offset into the unpack buffer
+                static_cast<std::size_t>(width) * static_cast<std::size_t>(height), nullptr, offsetBytes);
   gl.BindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
 }
 
