@@ -50,9 +50,13 @@ def check(ok, what):
         failures.append(what)
 
 
-def canvas_rgb(driver):
-    rgba = driver.execute_script("return window.surfcastPage.pixels()")
-    return [bytes(rgba[i:i + 3]) for i in range(0, len(rgba), 4)], rgba[3::4]
+def rendered(driver, size=SIZE):
+    """A frame at size x size and the canvas's pixels after it, in one script: the page's own
+    frames (a scheduled low-resolution one after a change, the full one when the view rests)
+    cannot come between. Returns (the frame's answer, [RGB bytes a pixel], [alpha a pixel])."""
+    frame, rgba = driver.execute_script(
+        f"const f = window.surfcastPage.render({size}); return [f, window.surfcastPage.pixels()]")
+    return frame, [bytes(rgba[i:i + 3]) for i in range(0, len(rgba), 4)], rgba[3::4]
 
 
 def agreement(a, b):
@@ -90,8 +94,7 @@ def main():
         single_thread = {}
         for name in GALLERY:
             scene = page_calls(driver, f"window.surfcastPage.openGallery('{name}', {SIZE})")
-            frame = page_calls(driver, f"window.surfcastPage.render({SIZE})")
-            rgb, alpha = canvas_rgb(driver)
+            frame, rgb, alpha = rendered(driver)
             single_thread[name] = rgb
             w, h, ref = native(surfcast, os.path.join(out, f"{name}-cpu.png"), name, "--size", f"{SIZE}x{SIZE}")
             share = agreement(rgb, ref)
@@ -113,23 +116,23 @@ def main():
 
         # A typo keeps the last good surface.
         page_calls(driver, f"window.surfcastPage.openGallery('cayley-cubic', {SIZE})")
-        before, _ = canvas_rgb(driver)
+        _, before, _ = rendered(driver)
         toml_before = page_calls(driver, "window.surfcastPage.sceneToml()")
         bad = page_calls(driver, "window.surfcastPage.setFormula('x^2 + y^2 + * z')")
         shown = page_calls(driver, "document.getElementById('formula-error').textContent")
         invalid = page_calls(driver, "document.getElementById('formula').getAttribute('aria-invalid')")
-        page_calls(driver, f"window.surfcastPage.render({SIZE})")
-        after, _ = canvas_rgb(driver)
+        rgba = page_calls(driver, "window.surfcastPage.pixels()")  # as the user sees it, no frame asked for
+        kept = [bytes(rgba[i:i + 3]) for i in range(0, len(rgba), 4)]
+        _, after, _ = rendered(driver)
         check(not bad["ok"] and bad.get("column") == 13 and "^" in shown and invalid == "true",
               f"a bad formula is refused at its column (column {bad.get('column')}: {bad.get('error')})")
-        check(after == before and page_calls(driver, "window.surfcastPage.sceneToml()") == toml_before,
+        check(kept == before and after == before and page_calls(driver, "window.surfcastPage.sceneToml()") == toml_before,
               "the last good surface stays on the canvas and in the scene")
 
         # A share link of a turned view reproduces it in a fresh page.
         page_calls(driver, f"window.surfcastPage.openGallery('kummer-quartic', {SIZE})")
         page_calls(driver, "window.surfcastPage.rotate(40, 15)")
-        page_calls(driver, f"window.surfcastPage.render({SIZE})")
-        turned, _ = canvas_rgb(driver)
+        _, turned, _ = rendered(driver)
         turned_toml = page_calls(driver, "window.surfcastPage.sceneToml()")
         link = page_calls(driver, "window.surfcastPage.shareLink()")
         png = base64.b64decode(driver.execute_async_script(
@@ -137,8 +140,7 @@ def main():
         saved = os.path.join(out, "saved.png")
         open(saved, "wb").write(png)
         open_page(driver, link)
-        page_calls(driver, f"window.surfcastPage.render({SIZE})")
-        shared, _ = canvas_rgb(driver)
+        _, shared, _ = rendered(driver)
         check(page_calls(driver, "window.surfcastPage.sceneToml()") == turned_toml and shared == turned,
               f"a share link ({len(link)} characters) opens the same scene and pixels")
         w, h, from_png = native(surfcast, os.path.join(out, "from-saved.png"), "--from", saved)
@@ -164,8 +166,7 @@ def main():
         """)
         time.sleep(0.6)  # the view rests: the full-resolution frame
         rested = page_calls(driver, "document.getElementById('picture').width")
-        page_calls(driver, f"window.surfcastPage.render({SIZE})")
-        moved, _ = canvas_rgb(driver)
+        _, moved, _ = rendered(driver)
         toml_after = page_calls(driver, "window.surfcastPage.sceneToml()")
         scene_file = os.path.join(out, "moved.toml")
         open(scene_file, "w").write(toml_after)
@@ -180,7 +181,7 @@ def main():
         text = open(jsurf, encoding="utf-8").read()
         opened = driver.execute_script(f"return window.surfcastPage.openSceneText(arguments[0], 'rotated.jsurf', {SIZE})",
                                        text)
-        dropped, _ = canvas_rgb(driver)
+        _, dropped, _ = rendered(driver)
         w, h, ref = native(surfcast, os.path.join(out, "rotated-cpu.png"), jsurf, "--size", f"{SIZE}x{SIZE}")
         share = agreement(dropped, ref)
         check(opened["ok"] and share >= MIN_AGREEMENT,
@@ -192,8 +193,7 @@ def main():
         page_calls(driver, f"window.surfcastPage.openGallery('cayley-cubic', {SIZE})")
         added = page_calls(driver, "window.surfcastPage.addSurface('x^2 + y^2 + z^2 - 1.2')")
         look = page_calls(driver, "window.surfcastPage.setLook(0, '#ff8000', '#0080ff', 0.5)")
-        frame = page_calls(driver, f"window.surfcastPage.render({SIZE})")
-        layered, _ = canvas_rgb(driver)
+        frame, layered, _ = rendered(driver)
         scene_file = os.path.join(out, "layered.toml")
         open(scene_file, "w").write(page_calls(driver, "window.surfcastPage.sceneToml()"))
         w, h, ref = native(surfcast, os.path.join(out, "layered-cpu.png"), scene_file, "--size", f"{SIZE}x{SIZE}")
@@ -210,8 +210,7 @@ def main():
         same = True
         for name in ("endrass-octic", "togliatti-family"):
             page_calls(driver, f"window.surfcastPage.openGallery('{name}', {SIZE})")
-            frame = page_calls(driver, f"window.surfcastPage.render({SIZE})")
-            rgb, _ = canvas_rgb(driver)
+            frame, rgb, _ = rendered(driver)
             same = same and rgb == single_thread[name] and frame["repaired"] > 0
         isolated.shutdown()
         check(threads > 1 and same, f"on {threads} threads (a cross-origin isolated page) the same pixels as on one, "
