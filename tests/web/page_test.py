@@ -4,7 +4,7 @@ build-web/ from a local server and is driven as a user would (docs/web.md).
   page_test.py BUILD_WEB SURFCAST OUT_DIR
 
 Checks, each against something the page did not compute itself:
-- gallery surfaces at 96x96 (one surface, several, translucent): the canvas against the native
+- every gallery scene at 96x96 (one surface, several, translucent): the canvas against the native
   CPU renderer's image of the same scene (`surfcast render NAME --renderer cpu`): at least
   99.5% of the pixels within 2/255 a channel, the GPU agreement test's float tolerance
   (tests/gpu_agreement_test.cpp: float shading against double), and the page says the picture
@@ -34,8 +34,6 @@ from browser import browser, open_page, serve  # noqa: E402
 from pixels import pixels_of  # noqa: E402
 
 SIZE = 96
-GALLERY = ["barth-sextic", "cayley-cubic", "kummer-quartic", "togliatti-quintic", "endrass-octic", "sarti-dodecic",
-           "kreisel", "togliatti-family", "barth-unit-sphere"]
 # tests/gpu_agreement_test.cpp's kColorTolerance and kMinColorAgreementFloat: the page shades in
 # float (WebGL2 has no doubles), the CPU renderer in double.
 CHANNEL_TOLERANCE = 2
@@ -92,7 +90,13 @@ def main():
 
         # The gallery against the native CPU renderer.
         single_thread = {}
-        for name in GALLERY:
+        # Every scene of the page's gallery (its buttons), as the user picks them.
+        gallery = driver.execute_script(
+            "return Array.from(document.querySelectorAll('#gallery button')).map(b => b.dataset.name)")
+        files = [f for f in os.listdir(os.path.join(os.path.dirname(__file__), "..", "..", "assets", "surfaces"))
+                 if f.endswith(".toml")]
+        check(len(gallery) == len(files), f"the page's gallery holds the {len(gallery)} scenes of assets/surfaces")
+        for name in gallery:
             scene = page_calls(driver, f"window.surfcastPage.openGallery('{name}', {SIZE})")
             frame, rgb, alpha = rendered(driver)
             single_thread[name] = rgb

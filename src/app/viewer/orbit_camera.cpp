@@ -17,9 +17,19 @@ void OrbitCamera::reset(const Camera& camera, double clipRadius, const glm::dvec
   const double distance = std::max(glm::length(offset), 1e-9);
   m_distancePerRadius = distance / clipRadius;
   m_orthoPerRadius = camera.orthoHeight / clipRadius;
-  // Angles in the frame where the camera's up is +y.
-  m_yaw = std::atan2(offset.x, offset.z);
-  m_pitch = std::asin(std::clamp(offset.y / distance, -1.0, 1.0));
+  // The orbit's frame: the scene camera's up (a scene may look with z up, as SURFER's files and
+  // the Villarceau scene do; +y where none is usable), and the eye's direction across it, so
+  // that yaw 0 and the pitch give back the scene's own eye and up. Before, up was always +y and a
+  // z-up scene opened turned on its side in the viewer and the web page.
+  const double upLength = glm::length(camera.up);
+  m_up = upLength > 0.0 ? camera.up / upLength : glm::dvec3(0.0, 1.0, 0.0);
+  glm::dvec3 across = offset - glm::dot(offset, m_up) * m_up;
+  if (glm::length(across) < 1e-12 * distance) // looking along up: any direction across it
+    across = std::abs(m_up.x) < 0.9 ? glm::cross(m_up, glm::dvec3(1.0, 0.0, 0.0)) : glm::cross(m_up, glm::dvec3(0.0, 0.0, 1.0));
+  m_back = glm::normalize(across);
+  m_side = glm::cross(m_up, m_back);
+  m_yaw = 0.0;
+  m_pitch = std::asin(std::clamp(glm::dot(offset, m_up) / distance, -1.0, 1.0));
 }
 
 void OrbitCamera::rotate(double dx, double dy, int viewHeight) {
@@ -53,10 +63,11 @@ void OrbitCamera::recentre(const glm::dvec3& point) {
 
 Camera OrbitCamera::camera() const {
   Camera c = m_base;
-  const glm::dvec3 dir(std::cos(m_pitch) * std::sin(m_yaw), std::sin(m_pitch), std::cos(m_pitch) * std::cos(m_yaw));
+  const glm::dvec3 dir = std::cos(m_pitch) * std::sin(m_yaw) * m_side + std::sin(m_pitch) * m_up +
+                         std::cos(m_pitch) * std::cos(m_yaw) * m_back;
   c.target = m_target;
   c.eye = m_target + m_distancePerRadius * m_radius * dir;
-  c.up = {0.0, 1.0, 0.0};
+  c.up = m_up;
   c.orthoHeight = m_orthoPerRadius * m_radius;
   return c;
 }

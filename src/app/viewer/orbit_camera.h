@@ -33,6 +33,9 @@ private:
   Camera m_base; // projection, field of view, up
   glm::dvec3 m_target{0.0};
   glm::dvec3 m_clipCenter{0.0};
+  // The orbit's frame (reset): the scene camera's up, and the eye's side and back across it;
+  // yaw turns about m_up from m_back toward m_side, pitch lifts toward m_up.
+  glm::dvec3 m_up{0.0, 1.0, 0.0}, m_back{0.0, 0.0, 1.0}, m_side{1.0, 0.0, 0.0};
   double m_yaw = 0, m_pitch = 0;
   double m_distancePerRadius = 3.0;
   double m_radius = 1.0;
