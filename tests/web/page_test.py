@@ -17,6 +17,7 @@ Checks, each against something the page did not compute itself:
 - the saved PNG: `surfcast render --from` it reproduces the turned view (the same tolerance);
 - a dropped .jsurf and two surfaces with colours and opacity set on the page, against the CPU
   renderer's images of the same files.
+- a drag turns the view, two wheel steps and a two-finger pinch zoom it;
 - the one-thread module on a plain server, the threads module (the same pixels) on one that
   sends the cross-origin isolation headers.
 Prints the figures: load to first picture, a 512x512 frame, the share of rays repaired.
@@ -165,6 +166,11 @@ def main():
             c.dispatchEvent(new PointerEvent('pointerdown', at(0.5, 0.5)));
             c.dispatchEvent(new PointerEvent('pointermove', at(0.6, 0.55)));
             c.dispatchEvent(new PointerEvent('pointerup', at(0.6, 0.55)));
+        """)
+        toml_dragged = page_calls(driver, "window.surfcastPage.sceneToml()")
+        driver.execute_script("""
+            const c = document.getElementById('picture'), r = c.getBoundingClientRect();
+            const at = (x, y) => ({clientX: r.left + x * r.width, clientY: r.top + y * r.height, bubbles: true});
             for (let i = 0; i < 2; i++)
               c.dispatchEvent(new WheelEvent('wheel', Object.assign(at(0.55, 0.45), {deltaY: -100, cancelable: true})));
         """)
@@ -176,9 +182,32 @@ def main():
         open(scene_file, "w").write(toml_after)
         w, h, ref = native(surfcast, os.path.join(out, "moved-cpu.png"), scene_file, "--size", f"{SIZE}x{SIZE}")
         share = agreement(moved, ref)
-        check(toml_after != toml_before and rested == 512 and share >= MIN_AGREEMENT,
+        check(toml_dragged != toml_before and toml_after != toml_dragged and rested == 512 and share >= MIN_AGREEMENT,
               f"a drag and two wheel steps turn and zoom the view (at rest 512x512 again); the CPU renderer's "
               f"image of the page's scene: {100 * share:.2f}% within {CHANNEL_TOLERANCE}/255")
+
+        # A pinch, as a touch screen gives it (two pointers moving apart): the view zooms in,
+        # SURFER's way (the clip ball shrinks about the point between the fingers).
+        def radius(toml):  # [clip]'s radius in the page's scene file
+            return float(re.search(r"^\[clip\]\n(?:.*\n)*?radius = (\S+)", toml, re.M).group(1))
+        page_calls(driver, f"window.surfcastPage.openGallery('kummer-quartic', {SIZE})")
+        radius_before = radius(page_calls(driver, "window.surfcastPage.sceneToml()"))
+        driver.execute_script("""
+            const c = document.getElementById('picture'), r = c.getBoundingClientRect();
+            const at = (id, x, y) => ({clientX: r.left + x * r.width, clientY: r.top + y * r.height, pointerId: id,
+                                       pointerType: 'touch', isPrimary: id === 1, bubbles: true});
+            c.dispatchEvent(new PointerEvent('pointerdown', at(1, 0.45, 0.5)));
+            c.dispatchEvent(new PointerEvent('pointerdown', at(2, 0.55, 0.5)));
+            for (let i = 1; i <= 4; i++) {
+              c.dispatchEvent(new PointerEvent('pointermove', at(1, 0.45 - 0.05 * i, 0.5)));
+              c.dispatchEvent(new PointerEvent('pointermove', at(2, 0.55 + 0.05 * i, 0.5)));
+            }
+            c.dispatchEvent(new PointerEvent('pointerup', at(1, 0.25, 0.5)));
+            c.dispatchEvent(new PointerEvent('pointerup', at(2, 0.75, 0.5)));
+        """)
+        radius_after = radius(page_calls(driver, "window.surfcastPage.sceneToml()"))
+        check(radius_after < 0.6 * radius_before,
+              f"a pinch spreading two fingers fivefold zooms in: clip radius {radius_before:.4g} -> {radius_after:.4g}")
 
         # A SURFER file as a drop on the picture gives it (openSceneText is the drop's handler).
         jsurf = os.path.join(os.path.dirname(__file__), "..", "data", "rotated.jsurf")

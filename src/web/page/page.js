@@ -310,8 +310,12 @@ function wireControls() {
   const pointers = new Map();
   let pinch = 0;
   canvas.addEventListener("pointerdown", (e) => {
-    canvas.setPointerCapture(e.pointerId);
     pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
+    try {
+      canvas.setPointerCapture(e.pointerId); // the drag goes on outside the canvas
+    } catch (_) {
+      // a pointer the browser no longer tracks (or a synthetic one): the drag works without
+    }
   });
   const forget = (e) => {
     pointers.delete(e.pointerId);
