@@ -221,6 +221,16 @@ def main():
               f"a dropped .jsurf (SURFER's rotated view): {100 * share:.2f}% of the pixels within {CHANNEL_TOLERANCE}/255 "
               f"of `surfcast render rotated.jsurf --renderer cpu`")
 
+        # A malformed file dropped: its error in the status line, the scene kept.
+        kept_toml = page_calls(driver, "window.surfcastPage.sceneToml()")
+        bad_file = open(os.path.join(os.path.dirname(__file__), "..", "data", "malformed.jsurf"), encoding="utf-8").read()
+        refused = driver.execute_script("return window.surfcastPage.openSceneText(arguments[0], 'malformed.jsurf', 96)",
+                                        bad_file)
+        shown = page_calls(driver, "document.getElementById('status').textContent")
+        check(not refused["ok"] and shown.startswith("malformed.jsurf: ")
+              and page_calls(driver, "window.surfcastPage.sceneToml()") == kept_toml,
+              f"a malformed .jsurf is refused in the status line ({shown[:80]}), the scene kept")
+
         # Several surfaces, colours and opacity set on the page, against the CPU renderer's
         # image of the scene file the page describes.
         page_calls(driver, f"window.surfcastPage.openGallery('cayley-cubic', {SIZE})")

@@ -75,6 +75,7 @@ function schedule() {
 const suffix = (i) => (i === 0 ? "" : "-" + i);
 
 function showScene(scene) {
+  page.sceneName = scene.name;
   showSurfaces(scene.surfaces);
   showParameters(scene.parameters);
   for (const b of document.querySelectorAll("#gallery button"))
@@ -375,7 +376,7 @@ function wireControls() {
     const bytes = await pngWithScene();
     const a = document.createElement("a");
     a.href = URL.createObjectURL(new Blob([bytes], { type: "image/png" }));
-    a.download = (callJson("sc_scene_toml", [], []).ok ? "surface" : "surface") + ".png";
+    a.download = (page.sceneName || "surface") + ".png";
     a.click();
   });
 }
