@@ -227,7 +227,7 @@ def main():
         refused = driver.execute_script("return window.surfcastPage.openSceneText(arguments[0], 'malformed.jsurf', 96)",
                                         bad_file)
         shown = page_calls(driver, "document.getElementById('status').textContent")
-        check(not refused["ok"] and shown.startswith("malformed.jsurf: ")
+        check(not refused["ok"] and shown.startswith("malformed.jsurf:3: ")
               and page_calls(driver, "window.surfcastPage.sceneToml()") == kept_toml,
               f"a malformed .jsurf is refused in the status line ({shown[:80]}), the scene kept")
 

@@ -231,7 +231,7 @@ function openSceneText(text, fileName, size = FULL) {
   if (r.ok) {
     showScene(r);
     render(size);
-  } else status(fileName + ": " + r.error, true);
+  } else status(r.error.startsWith(fileName) ? r.error : fileName + ": " + r.error, true); // FILE:LINE: what
   return r;
 }
 
