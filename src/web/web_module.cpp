@@ -117,12 +117,16 @@ const char* adopt(Scene scene, bool resetView) {
   }
 }
 
-// The scene as the page's view shows it: its camera and clip ball from the orbit.
+// The scene as the page's view shows it: its camera from the orbit, and its clip volume scaled
+// about the orbit's centre as the zoom scaled the ball (a box's half extents with its radius,
+// so that a box-clipped scene opens as `surfcast render` draws it and zooms as a ball does).
 Scene viewedScene(const Page& p) {
   Scene s = p.scene;
   s.camera = p.orbit.camera();
+  const double scale = p.orbit.clipRadius() / p.scene.clip.radius;
   s.clip.radius = p.orbit.clipRadius();
   s.clip.center = p.orbit.clipCenter();
+  s.clip.halfExtent = p.scene.clip.halfExtent * scale;
   return s;
 }
 
