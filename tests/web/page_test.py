@@ -10,8 +10,10 @@ Checks, each against something the page did not compute itself:
   (tests/gpu_agreement_test.cpp: float shading against double), and the page says the picture
   is exact; the rays the page repaired in WebAssembly against those the same programs repair
   natively on OpenGL ES (`--gl egl-es`);
+- deep zoom onto nodes (10^6, 10^5 off the centre), decided in float, against the CPU
+  renderer's PNG of the same scene;
 - a bad formula: the error names its column under the field, and the picture stays the last
-  good surface's, pixel for pixel;
+  good surface's, pixel for pixel; a malformed .jsurf is refused, the scene kept;
 - a share link, after a turn of the view: a fresh page opened on it shows the same scene and
   the same pixels;
 - the saved PNG: `surfcast render --from` it reproduces the turned view (the same tolerance);
@@ -25,6 +27,7 @@ Prints the figures: load to first picture, a 512x512 frame, the share of rays re
 import base64
 import os
 import re
+import struct
 import subprocess
 import sys
 import time
@@ -67,6 +70,19 @@ def native(surfcast, out, *args):
     subprocess.run([surfcast, "render", *args, "--renderer", "cpu", "-o", out], check=True,
                    stdout=subprocess.DEVNULL)
     return pixels_of(out)
+
+
+def png_text(path, key):
+    """The text chunk `key` of a PNG (tEXt, or iTXt uncompressed, as Surfcast writes them)."""
+    data, pos = open(path, "rb").read(), 8
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        if kind in (b"tEXt", b"iTXt") and body.split(b"\0", 1)[0] == key.encode():
+            rest = body.split(b"\0", 1)[1]
+            return rest.decode("latin-1") if kind == b"tEXt" else rest[2:].split(b"\0", 2)[2].decode("utf-8")
+        pos += 12 + length
+    raise SystemExit(f"page_test: {path} has no {key}")
 
 
 def page_calls(driver, script):
@@ -118,6 +134,25 @@ def main():
                   and min(alpha) == 255,
                   f"{name}: {100 * share:.2f}% of the pixels within {CHANNEL_TOLERANCE}/255 of the CPU renderer's, "
                   f"{repaired:.3f}% of the rays repaired, exact: {frame['exact']}, {frame['ms']:.0f} ms")
+
+        # Deep zoom, decided in float on WebGL2 (no doubles there): Cayley's node at a zoom of
+        # about 10^6 (the view issue 35 found drawn wrong on every GPU path), and a quartic's
+        # node at 10^5 seen off the centre of the picture (tests/deep_zoom_test.cpp's), each
+        # scene read from the CPU renderer's PNG, against its pixels.
+        for what, args in (("Cayley's node at 10^6", ["cayley-cubic", "--clip", "sphere:3.479", "--target", "1,1,-1",
+                                                       "--eye", "3.4,3.8,0.6", "--fov", "0.000005"]),
+                           ("a quartic's node at 10^5, off the centre", [
+                               "--formula", "(x^2+y^2+z^2)^2-(x^2+0.5*y^2-z^2)", "--clip", "sphere:1.4", "--target",
+                               "0.000001,0.0000015,0", "--eye", "1.9,1.3,2.6", "--fov", "0.0003"])):
+            png = os.path.join(out, f"deep-{len(what)}-cpu.png")
+            w, h, ref = native(surfcast, png, *args, "--size", f"{SIZE}x{SIZE}")
+            opened = driver.execute_script(
+                f"return window.surfcastPage.openSceneText(arguments[0], 'deep.toml', {SIZE})", png_text(png, "surfcast:scene"))
+            frame, deep, _ = rendered(driver)
+            share = agreement(deep, ref)
+            check(opened["ok"] and frame["exact"] and share >= MIN_AGREEMENT,
+                  f"{what}: {100 * share:.2f}% of the pixels within {CHANNEL_TOLERANCE}/255 of the CPU renderer's, "
+                  f"{100 * frame['repaired'] / frame['rays']:.2f}% of the rays repaired in WebAssembly")
 
         # A typo keeps the last good surface.
         page_calls(driver, f"window.surfcastPage.openGallery('cayley-cubic', {SIZE})")
