@@ -2,8 +2,9 @@
 # header-only, so their Debian packages serve here too, but not through /usr/include, whose
 # glibc headers break emscripten's own: each gets a folder of its own in the build, holding a
 # link to its headers alone (../shared/WEB.md). Khronos' glcorearb.h likewise, for gl/gl_api.h's
-# prototypes and enums (WebGL2 takes the same entry points). Threads: none, the page runs on one
-# (std::thread::hardware_concurrency() is 1 there, so no pool is started).
+# prototypes and enums (WebGL2 takes the same entry points). Threads::Threads is empty: the
+# one-thread module starts no pool (std::thread::hardware_concurrency() is 1 there), and the
+# threads module (SURFCAST_WEB_THREADS, below) is built with -pthread throughout.
 set(SURFCAST_WEB_INCLUDE ${PROJECT_BINARY_DIR}/web-include)
 file(MAKE_DIRECTORY ${SURFCAST_WEB_INCLUDE}/GL)
 foreach(link glm toml++ hwy GL/glcorearb.h)
@@ -30,8 +31,8 @@ add_link_options(-fexceptions)
 # -Embedder-Policy, so that the browser grants SharedArrayBuffer): every library built with
 # -pthread, the certified start and the repair on the cores (navigator.hardwareConcurrency
 # workers, started with the module: a worker started later needs the event loop, which a join
-# on the page's thread would never give back). scripts/web builds it apart (build-web-threads)
-# and puts it beside the one-thread module; the page picks by crossOriginIsolated.
+# on the page's thread would never give back). scripts/web builds it apart
+# (build-web-objects/threads) into the same site; the page picks by crossOriginIsolated.
 option(SURFCAST_WEB_THREADS "The web module on threads (needs a cross-origin isolated page)" OFF)
 if(SURFCAST_WEB_THREADS)
   add_compile_options(-pthread)

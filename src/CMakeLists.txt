@@ -96,7 +96,6 @@ if(SURFCAST_WITH_GL)
   # render_cpu: the certified path redoes the rays the shaders cannot decide on the CPU.
   target_link_libraries(surfcast_render_gpu PUBLIC surfcast_render surfcast_render_cpu surfcast_gl)
   surfcast_warnings(surfcast_render_gpu)
-
 endif()
 
 if(EMSCRIPTEN)

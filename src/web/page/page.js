@@ -10,10 +10,11 @@ const REST_MS = 180; // the view rests this long after the last move
 
 const page = {
   module: null,
-  call: null,
-  size: FULL,
+  size: FULL,     // the next scheduled frame's
   restTimer: 0,
-  pending: false,
+  pending: false, // a frame is scheduled
+  threads: 1,     // the module's (sc_start)
+  sceneName: "",
   lastFrame: null,
 };
 
