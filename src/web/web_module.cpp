@@ -6,6 +6,8 @@
 // and a failed step keeps the last good scene (a typo in the formula field never blanks it).
 #include "app/scene_compile.h"
 #include "app/viewer/orbit_camera.h"
+#include "core/expr/parser.h"
+#include "core/expr/polynomial.h"
 #include "core/jsurf.h"
 #include "core/number_text.h"
 #include "core/pick.h"
@@ -41,7 +43,20 @@ struct Page {
   std::vector<unsigned char> pixels; // the last frame, RGBA8, rows from the top
   int width = 0, height = 0;
   std::string answer; // the last JSON answer (its c_str() is what JS reads)
+  // Every parameter the page has shown, with its last value and range: a formula edit keeps
+  // them across a typo and across surfaces, as the viewer does (knownParameters there).
+  std::vector<ParameterRange> knownParameters;
 };
+
+void rememberParameters(Page& p) {
+  for (int i = 0; i < p.scene.surfaceCount(); ++i)
+    for (const ParameterRange& r : p.scene.parametersOf(i)) {
+      auto known = std::find_if(p.knownParameters.begin(), p.knownParameters.end(),
+                                [&](const ParameterRange& k) { return k.name == r.name; });
+      if (known != p.knownParameters.end()) *known = r;
+      else p.knownParameters.push_back(r);
+    }
+}
 
 Page& page() {
   static Page p;
@@ -98,6 +113,21 @@ std::string describeScene(const Page& p) {
       .str();
 }
 
+// One slider per identifier of `formula`, as in the viewer: known ones keep their value and
+// range, new ones start at 1 in [0, 2], and those it no longer names go (a scene file that
+// declares an unused parameter is refused: the share link and the saved PNG must load). Throws
+// expr::FormulaError where the formula does not parse.
+std::vector<ParameterRange> parametersOf(const Page& p, const std::string& formula) {
+  std::vector<ParameterRange> out;
+  for (const std::string& name : expr::parameterNames(expr::parse(formula))) {
+    ParameterRange range{name, 1.0, 0.0, 2.0};
+    for (const ParameterRange& known : p.knownParameters)
+      if (known.name == name) range = known;
+    out.push_back(range);
+  }
+  return out;
+}
+
 // Surface i of the page's scene, or null where there is none.
 bool hasSurface(const Page& p, int i) { return p.compiled && i >= 0 && i < p.scene.surfaceCount(); }
 
@@ -108,6 +138,7 @@ const char* adopt(Scene scene, bool resetView) {
     auto compiled = std::make_unique<app::CompiledScene>(app::compileScene(scene));
     p.scene = std::move(scene);
     p.compiled = std::move(compiled);
+    rememberParameters(p);
     if (resetView) p.orbit.reset(p.scene.effectiveCamera(), p.scene.clip.radius, p.scene.clip.center);
     return answer(describeScene(p));
   } catch (const app::UserError& e) {
@@ -205,6 +236,7 @@ EMSCRIPTEN_KEEPALIVE const char* sc_set_formula(int surface, const char* formula
   SceneSurface f = s.surface(surface);
   f.formula = formula;
   try {
+    f.parameters = parametersOf(p, f.formula);
     (void)expr::compileFormula(f.formula, f.parameterValues());
   } catch (const expr::FormulaError& e) {
     return answer(Json()
@@ -260,8 +292,9 @@ EMSCRIPTEN_KEEPALIVE const char* sc_add_surface(const char* formula) {
   f.front.color = glm::dvec3(f.front.color.z, f.front.color.x, f.front.color.y);
   f.back.color = glm::dvec3(f.back.color.z, f.back.color.x, f.back.color.y);
   f.opacity = 1.0;
-  s.moreSurfaces.push_back(f);
   try {
+    f.parameters = parametersOf(p, f.formula);
+    s.moreSurfaces.push_back(f);
     (void)expr::compileFormula(f.formula, f.parameterValues());
   } catch (const expr::FormulaError& e) {
     return answer(Json().put("ok", false).put("error", e.what()).put("column", e.column()).str());

@@ -12,6 +12,8 @@ Checks, each against something the page did not compute itself:
   natively on OpenGL ES (`--gl egl-es`);
 - deep zoom onto nodes (10^6, 10^5 off the centre), decided in float, against the CPU
   renderer's PNG of the same scene;
+- a picture that is not exact says so (the squared sphere: the undecided count native ES gives);
+- a typed formula's identifiers become its sliders, and its scene file loads natively;
 - a bad formula: the error names its column under the field, and the picture stays the last
   good surface's, pixel for pixel; a malformed .jsurf is refused, the scene kept;
 - a share link, after a turn of the view: a fresh page opened on it shows the same scene and
@@ -50,6 +52,16 @@ def check(ok, what):
     print(("ok   " if ok else "FAIL ") + what, flush=True)
     if not ok:
         failures.append(what)
+
+
+def settle(driver, timeout=60):
+    """Waits until the page has drawn the full frame after its last move (its own frames would
+    otherwise land between a test's frame and its reading)."""
+    start = time.time()
+    while not driver.execute_script("return window.surfcastPage.resting()"):
+        if time.time() - start > timeout:
+            raise SystemExit("page_test: the page did not come to rest")
+        time.sleep(0.05)
 
 
 def rendered(driver, size=SIZE):
@@ -154,6 +166,45 @@ def main():
                   f"{what}: {100 * share:.2f}% of the pixels within {CHANNEL_TOLERANCE}/255 of the CPU renderer's, "
                   f"{100 * frame['repaired'] / frame['rays']:.2f}% of the rays repaired in WebAssembly")
 
+        # A picture that is not exact says so: the squared sphere has a double root on every ray
+        # that meets it (no sign change to certify), and the CPU's paths leave those rays
+        # undecided natively as in the page.
+        squared = "(x^2+y^2+z^2-1)^2"
+        page_calls(driver, f"window.surfcastPage.openGallery('sphere', {SIZE})")
+        page_calls(driver, f"window.surfcastPage.setFormula('{squared}')")
+        settle(driver)
+        frame, _, _ = rendered(driver)
+        shown = page_calls(driver, "document.getElementById('status').textContent")
+        flagged = page_calls(driver, "document.getElementById('status').classList.contains('inexact')")
+        squared_file = os.path.join(out, "squared.toml")
+        open(squared_file, "w").write(page_calls(driver, "window.surfcastPage.sceneToml()"))
+        es_log = subprocess.run([surfcast, "render", squared_file, "--size", f"{SIZE}x{SIZE}", "--renderer", "gpu",
+                                 "--gl", "egl-es", "-v", "-o", os.path.join(out, "squared-gles.png")], check=True,
+                                capture_output=True, text=True).stderr
+        es_undecided = round(float(re.search(r"([0-9.]+)% undecided", es_log).group(1)) / 100 * SIZE * SIZE)
+        check(not frame["exact"] and frame["undecided"] > 0 and shown.startswith("NOT exact:") and flagged
+              and abs(frame["undecided"] - es_undecided) <= 0.02 * es_undecided + 2,
+              f"a picture that is not exact says so: '{shown}' ({es_undecided} undecided natively on ES)")
+
+        # A typed formula's identifiers become its sliders, as in the viewer (a known one keeps
+        # its value and range, a new one starts at 1 in [0, 2]), and the ones it no longer names
+        # go: the page's scene file loads natively.
+        typed = page_calls(driver, "window.surfcastPage.setFormula('x^2 + y^2 + z^2 - r')")
+        settle(driver)
+        frame, rgb, _ = rendered(driver)
+        typed_file = os.path.join(out, "typed.toml")
+        open(typed_file, "w").write(page_calls(driver, "window.surfcastPage.sceneToml()"))
+        w, h, ref = native(surfcast, os.path.join(out, "typed-cpu.png"), typed_file, "--size", f"{SIZE}x{SIZE}")
+        share = agreement(rgb, ref)
+        sliders = page_calls(driver, "Array.from(document.querySelectorAll('#parameters input')).map(i => i.id)")
+        r = typed["parameters"][0] if typed["ok"] and len(typed["parameters"]) == 1 else {}
+        check(r.get("name") == "r" and r["min"] <= r["value"] <= r["max"] and sliders == ["param-r"]
+              and share >= MIN_AGREEMENT,
+              f"a typed formula's parameter r gets the only slider (the range an earlier scene gave r, else 1 in "
+              f"[0, 2]); its scene file renders natively alike "
+              f"({100 * share:.2f}% within {CHANNEL_TOLERANCE}/255; parameters {typed.get('parameters')}, sliders "
+              f"{sliders})")
+
         # A typo keeps the last good surface.
         page_calls(driver, f"window.surfcastPage.openGallery('cayley-cubic', {SIZE})")
         _, before, _ = rendered(driver)
@@ -209,7 +260,7 @@ def main():
             for (let i = 0; i < 2; i++)
               c.dispatchEvent(new WheelEvent('wheel', Object.assign(at(0.55, 0.45), {deltaY: -100, cancelable: true})));
         """)
-        time.sleep(0.6)  # the view rests: the full-resolution frame
+        settle(driver)  # the view rests: the full-resolution frame
         rested = page_calls(driver, "document.getElementById('picture').width")
         _, moved, _ = rendered(driver)
         toml_after = page_calls(driver, "window.surfcastPage.sceneToml()")
@@ -240,6 +291,7 @@ def main():
             c.dispatchEvent(new PointerEvent('pointerup', at(1, 0.25, 0.5)));
             c.dispatchEvent(new PointerEvent('pointerup', at(2, 0.75, 0.5)));
         """)
+        settle(driver)
         radius_after = radius(page_calls(driver, "window.surfcastPage.sceneToml()"))
         check(radius_after < 0.6 * radius_before,
               f"a pinch spreading two fingers fivefold zooms in: clip radius {radius_before:.4g} -> {radius_after:.4g}")
@@ -270,6 +322,7 @@ def main():
         # image of the scene file the page describes.
         page_calls(driver, f"window.surfcastPage.openGallery('cayley-cubic', {SIZE})")
         added = page_calls(driver, "window.surfcastPage.addSurface('x^2 + y^2 + z^2 - 1.2')")
+        settle(driver)
         look = page_calls(driver, "window.surfcastPage.setLook(0, '#ff8000', '#0080ff', 0.5)")
         frame, layered, _ = rendered(driver)
         scene_file = os.path.join(out, "layered.toml")

@@ -14,6 +14,7 @@ const page = {
   restTimer: 0,
   pending: false, // a frame is scheduled
   threads: 1,     // the module's (sc_start)
+  resting: true,  // no frame is due: the full one after the last move is drawn
   sceneName: "",
   lastFrame: null,
 };
@@ -54,6 +55,7 @@ function render(size) {
 
 // A low-resolution frame now, the full one when the view has rested.
 function moved() {
+  page.resting = false;
   page.size = MOVING;
   schedule();
   clearTimeout(page.restTimer);
@@ -68,7 +70,9 @@ function schedule() {
   page.pending = true;
   requestAnimationFrame(() => {
     page.pending = false;
-    render(page.size);
+    const size = page.size;
+    render(size);
+    if (size === FULL && !page.pending) page.resting = true; // the full frame after the last move
   });
 }
 
@@ -214,6 +218,7 @@ function setFormula(text, i = 0) {
     return r;
   }
   showFormulaError(null, i);
+  showParameters(r.parameters); // its identifiers are its sliders now (the field keeps its text)
   moved();
   return r;
 }
@@ -450,6 +455,7 @@ function setLook(i, front, back, opacity) {
   return callJson("sc_set_look", ["number", "string", "string", "number"], [i, front, back, opacity]);
 }
 window.surfcastPage = { render, setFormula, openGallery, openSceneText, sceneToml, shareLink, pixels, rotate,
-  savedPngBase64, addSurface, setLook, renderer: () => page.renderer, threads: () => page.threads };
+  savedPngBase64, addSurface, setLook, renderer: () => page.renderer, threads: () => page.threads,
+  resting: () => page.resting };
 
 main();
