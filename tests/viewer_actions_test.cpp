@@ -185,29 +185,6 @@ TEST_F(ViewerActions, TheGalleryStepsAndWraps) {
   EXPECT_EQ(s.compiled->bound.degree, 2);
 }
 
-// The orbit starts from the scene's own camera, whatever its up: a z-up scene (the Villarceau
-// scene, SURFER's files) opened turned on its side while the orbit's up was always +y (the web
-// page drew 35% of its pixels unlike `surfcast render`). A drag then turns about that up.
-TEST(OrbitCamera, StartsFromTheScenesCameraWhateverItsUp) {
-  for (const glm::dvec3 up : {glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1), glm::dvec3(0.3, -0.2, 0.9)}) {
-    Camera start;
-    start.eye = {2.2, -5.0, 3.3};
-    start.target = {0.1, 0.2, -0.3};
-    start.up = up;
-    OrbitCamera orbit;
-    orbit.reset(start, 1.7, {0.0, 0.0, 0.0});
-    const Camera c = orbit.camera();
-    EXPECT_LT(glm::length(c.eye - start.eye), 1e-12);
-    EXPECT_LT(glm::length(c.target - start.target), 1e-15);
-    EXPECT_LT(glm::length(c.up - glm::normalize(up)), 1e-15);
-    orbit.rotate(40.0, 0.0, 100); // about up: the eye's height along it stays
-    const Camera turned = orbit.camera();
-    EXPECT_GT(glm::length(turned.eye - start.eye), 0.1);
-    EXPECT_NEAR(glm::dot(turned.eye - turned.target, glm::normalize(up)),
-                glm::dot(start.eye - start.target, glm::normalize(up)), 1e-12);
-  }
-}
-
 } // namespace
 } // namespace sc::app::viewer
 

@@ -50,9 +50,6 @@ Interval evaluate(const Poly& p, const glm::dvec3& lo, const glm::dvec3& hi, int
   return {slo - e, shi + e};
 }
 
-
-// Krawczyk's test of G = ∇f on the box X = [lo, hi] with H(X) given: 1 a unique zero, -1 none,
-// 0 undecided.
 void gradientAtPoint(const Problem& P, const glm::dvec3& m, Interval G[3]) {
   if (!P.tape) {
     for (int i = 0; i < 3; ++i) G[i] = evaluate(P.g[i], m, m, P.degree - 1);
@@ -69,6 +66,8 @@ void gradientAtPoint(const Problem& P, const glm::dvec3& m, Interval G[3]) {
   }
 }
 
+// Krawczyk's test of G = ∇f on the box X = [lo, hi] with H(X) given: 1 a unique zero, -1 none,
+// 0 undecided.
 int krawczyk(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, const Interval H[3][3], bool precise) {
   const glm::dvec3 m = 0.5 * (lo + hi), r = 0.5 * (hi - lo);
   glm::dmat3 c; // glm: c[column][row]
@@ -77,7 +76,7 @@ int krawczyk(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, const
   if (!(std::fabs(glm::determinant(c)) > 0.0)) return 0;
   const glm::dmat3 y = glm::inverse(c);
   Interval G[3];
-  if (precise) gradientAtPoint(P, m, G);
+  if (precise) gradientAtPoint(P, m, G); // from the tape where there is one
   else
     for (int i = 0; i < 3; ++i) G[i] = evaluate(P.g[i], m, m, P.degree - 1);
   bool inside = true;

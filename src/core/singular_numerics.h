@@ -33,8 +33,7 @@ struct Problem {
 Interval evaluate(const Poly& p, const glm::dvec3& lo, const glm::dvec3& hi, int degree);
 
 // Krawczyk's test of G = ∇f on the box X = [lo, hi] with H(X) given: 1 a unique zero, -1 none,
-// 0 undecided.
-// G(m) from the expansion, or (precise) from the tape where there is one.
+// 0 undecided. G(m) from the expansion, or (precise) by gradientAtPoint.
 int krawczyk(const Problem& P, const glm::dvec3& lo, const glm::dvec3& hi, const Interval H[3][3],
              bool precise = false);
 // ∇f at a point: an enclosure from the tape in certified double-double (the exact gradient of

@@ -18,10 +18,7 @@ double binomial(int n, int k) {
   return table[static_cast<std::size_t>(n)][static_cast<std::size_t>(k)];
 }
 
-// The tensor's entries as n rows of n^2, the row the index along `axis`, the column the other
-// two: de Casteljau then works on whole rows (a loop the compiler vectorises), not on lines of
-// 13 entries strided across the tensor.
-// Where entry (i, j, k) goes among the rows for `axis`.
+// Where entry (i, j, k) goes among the rows for `axis` (gather, scatter).
 std::size_t rowIndex(const Layout& L, int axis, int i, int j, int k) {
   const std::size_t n = static_cast<std::size_t>(L.n);
   const std::size_t row = static_cast<std::size_t>(axis == 0 ? i : axis == 1 ? j : k);
@@ -31,6 +28,9 @@ std::size_t rowIndex(const Layout& L, int axis, int i, int j, int k) {
   return row * n * n + col;
 }
 
+// The tensor's entries as n rows of n^2, the row the index along `axis`, the column the other
+// two: de Casteljau then works on whole rows (a loop the compiler vectorises), not on lines of
+// 13 entries strided across the tensor.
 void gather(const std::vector<double>& t, const Layout& L, int axis, std::vector<double>& rows) {
   rows.resize(t.size());
   for (int i = 0; i < L.n; ++i)

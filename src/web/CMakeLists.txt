@@ -1,8 +1,10 @@
 # The page's WebAssembly module (scripts/web builds it with emcmake): the same
 # core, CPU stage, certified float and CPU repair as the command, the GPU renderer on WebGL2
 # (GLSL ES 3.00: shaders/target/es.glsl), and the gallery's scene files in its file system.
-add_executable(surfcast_web web_module.cpp web_gallery.cpp ${PROJECT_SOURCE_DIR}/src/app/scene_compile.cpp
-  ${PROJECT_SOURCE_DIR}/src/app/viewer/orbit_camera.cpp)
+add_executable(surfcast_web web_module.cpp ${PROJECT_SOURCE_DIR}/src/app/scene_compile.cpp
+  ${PROJECT_SOURCE_DIR}/src/app/gallery.cpp ${PROJECT_SOURCE_DIR}/src/app/viewer/orbit_camera.cpp)
+# app/gallery.cpp's install layout (unused here: SURFCAST_ASSETS points it at the embedded files).
+target_compile_definitions(surfcast_web PRIVATE SURFCAST_SHAREDIR_FROM_BIN="${SURFCAST_INSTALL_SHAREDIR_FROM_BIN}")
 target_link_libraries(surfcast_web PRIVATE surfcast_render_gpu)
 # The site: the folder a static host serves (scripts/web: build-web/), apart from the build's
 # own files.
@@ -14,7 +16,7 @@ surfcast_warnings(surfcast_web)
 target_link_options(surfcast_web PRIVATE
   -sMIN_WEBGL_VERSION=2 -sMAX_WEBGL_VERSION=2 -sALLOW_MEMORY_GROWTH=1 -sMODULARIZE=1 -sEXPORT_NAME=createSurfcast
   -sEXPORTED_RUNTIME_METHODS=ccall,cwrap,UTF8ToString,HEAPU8 $<$<NOT:$<BOOL:${SURFCAST_WEB_THREADS}>>:-sENVIRONMENT=web>
-  "--embed-file=${PROJECT_SOURCE_DIR}/assets/surfaces@/gallery")
+  "--embed-file=${PROJECT_SOURCE_DIR}/assets/surfaces@/assets/surfaces")
 if(SURFCAST_WEB_THREADS)
   # The workers load the module too (emscripten's surfcast-threads.worker.js).
   target_link_options(surfcast_web PRIVATE -sENVIRONMENT=web,worker)

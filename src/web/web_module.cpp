@@ -4,6 +4,7 @@
 // a native OpenGL ES 3.0 context); the image comes back as RGBA8 bytes that the page puts on its
 // visible canvas. Every answer is a JSON object ({"ok": true, ...} or {"ok": false, "error"}),
 // and a failed step keeps the last good scene (a typo in the formula field never blanks it).
+#include "app/gallery.h"
 #include "app/scene_compile.h"
 #include "app/viewer/orbit_camera.h"
 #include "core/expr/parser.h"
@@ -14,7 +15,6 @@
 #include "core/scene.h"
 #include "gl/gl_api.h"
 #include "render/gpu/gpu_renderer.h"
-#include "web/web_gallery.h"
 #include "web/web_json.h"
 
 #include <emscripten/emscripten.h>
@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <string>
@@ -69,6 +70,11 @@ const char* answer(const std::string& json) {
 }
 
 const char* failure(const std::string& what) { return answer(Json().put("ok", false).put("error", what).str()); }
+
+// A formula's error with where it is, for the caret under the field.
+const char* formulaFailure(const expr::FormulaError& e) {
+  return answer(Json().put("ok", false).put("error", e.what()).put("column", e.column()).put("length", e.length()).str());
+}
 
 // "#rrggbb" of a colour in [0,1]^3, and back (the page's colour inputs); false where text is none.
 std::string hexColor(const glm::dvec3& c) {
@@ -171,6 +177,9 @@ extern "C" {
 
 // Creates the WebGL2 context on the canvas `selector` names and the GPU renderer on it.
 EMSCRIPTEN_KEEPALIVE const char* sc_start(const char* selector) {
+  // The gallery's scene files are embedded at /assets/surfaces (src/web/CMakeLists.txt): the
+  // command's gallery code finds them there through SURFCAST_ASSETS.
+  setenv("SURFCAST_ASSETS", "/assets", 0);
   Page& p = page();
   EmscriptenWebGLContextAttributes attrs;
   emscripten_webgl_init_context_attributes(&attrs);
@@ -201,13 +210,23 @@ EMSCRIPTEN_KEEPALIVE const char* sc_start(const char* selector) {
   return answer(Json().put("ok", true).put("renderer", p.renderer).put("es", gl::gl.es).put("threads", threads).str());
 }
 
-// The gallery: [{"name", "title", "degree"}...] from the scene files in the module.
-EMSCRIPTEN_KEEPALIVE const char* sc_gallery() { return answer(galleryJson()); }
+// The gallery: [{"name", "title"}...], the command's (app/gallery.h) from the scene files
+// embedded in the module.
+EMSCRIPTEN_KEEPALIVE const char* sc_gallery() {
+  Json list = Json::array();
+  for (const std::string& file : app::galleryFiles()) {
+    const Scene s = loadScene(file);
+    list.push(Json().put("name", s.name).put("title", s.title));
+  }
+  return answer(list.str());
+}
 
 // A gallery scene by name, its view reset.
 EMSCRIPTEN_KEEPALIVE const char* sc_open_gallery(const char* name) {
   try {
-    return adopt(loadGalleryScene(name), true);
+    return adopt(app::loadGallerySurface(name), true);
+  } catch (const app::UserError& e) {
+    return failure(e.message);
   } catch (const std::exception& e) {
     return failure(e.what());
   }
@@ -239,12 +258,7 @@ EMSCRIPTEN_KEEPALIVE const char* sc_set_formula(int surface, const char* formula
     f.parameters = parametersOf(p, f.formula);
     (void)expr::compileFormula(f.formula, f.parameterValues());
   } catch (const expr::FormulaError& e) {
-    return answer(Json()
-                      .put("ok", false)
-                      .put("error", e.what())
-                      .put("column", e.column())
-                      .put("length", e.length())
-                      .str());
+    return formulaFailure(e);
   } catch (const std::exception& e) {
     return failure(e.what());
   }
@@ -297,7 +311,7 @@ EMSCRIPTEN_KEEPALIVE const char* sc_add_surface(const char* formula) {
     s.moreSurfaces.push_back(f);
     (void)expr::compileFormula(f.formula, f.parameterValues());
   } catch (const expr::FormulaError& e) {
-    return answer(Json().put("ok", false).put("error", e.what()).put("column", e.column()).str());
+    return formulaFailure(e);
   }
   return adopt(std::move(s), false);
 }

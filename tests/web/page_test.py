@@ -84,6 +84,16 @@ def native(surfcast, out, *args):
     return pixels_of(out)
 
 
+def native_es(surfcast, out, *args):
+    """The same programs natively on OpenGL ES 3.0 (--gl egl-es, -v): (its pixels, the rays it
+    repaired, the rays it left undecided), the counts from -v's shares of SIZE x SIZE rays."""
+    log = subprocess.run([surfcast, "render", *args, "--size", f"{SIZE}x{SIZE}", "--renderer", "gpu", "--gl", "egl-es",
+                          "-v", "-o", out], check=True, capture_output=True, text=True).stderr
+    rays = [round(float(re.search(rf"([0-9.]+)% {what}", log).group(1)) / 100 * SIZE * SIZE)
+            for what in ("repaired", "undecided")]
+    return pixels_of(out)[2], rays[0], rays[1]
+
+
 def png_text(path, key):
     """The text chunk `key` of a PNG (tEXt, or iTXt uncompressed, as Surfcast writes them)."""
     data, pos = open(path, "rb").read(), 8
@@ -95,6 +105,12 @@ def png_text(path, key):
             return rest.decode("latin-1") if kind == b"tEXt" else rest[2:].split(b"\0", 2)[2].decode("utf-8")
         pos += 12 + length
     raise SystemExit(f"page_test: {path} has no {key}")
+
+
+def save_scene(driver, path):
+    """The page's scene as a scene file (what its share link and saved PNG carry)."""
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(driver.execute_script("return window.surfcastPage.sceneToml()"))
 
 
 def page_calls(driver, script):
@@ -131,11 +147,8 @@ def main():
             single_thread[name] = rgb
             w, h, ref = native(surfcast, os.path.join(out, f"{name}-cpu.png"), name, "--size", f"{SIZE}x{SIZE}")
             share = agreement(rgb, ref)
-            es_png = os.path.join(out, f"{name}-gles.png")
-            es_log = subprocess.run([surfcast, "render", name, "--size", f"{SIZE}x{SIZE}", "--renderer", "gpu", "--gl",
-                                     "egl-es", "-v", "-o", es_png], check=True, capture_output=True, text=True).stderr
-            es_repaired = round(float(re.search(r"([0-9.]+)% repaired", es_log).group(1)) / 100 * SIZE * SIZE)
-            same = sum(1 for p, q in zip(rgb, pixels_of(es_png)[2]) if p == q) / len(rgb)
+            es, es_repaired, _ = native_es(surfcast, os.path.join(out, f"{name}-gles.png"), name)
+            same = sum(1 for p, q in zip(rgb, es) if p == q) / len(rgb)
             # The same programs on SwiftShader and on llvmpipe: float rounding may differ in a
             # few rays, not the repair (a WebGL query read before its result: none repaired).
             check(abs(frame["repaired"] - es_repaired) <= 0.2 * es_repaired + 2,
@@ -177,11 +190,8 @@ def main():
         shown = page_calls(driver, "document.getElementById('status').textContent")
         flagged = page_calls(driver, "document.getElementById('status').classList.contains('inexact')")
         squared_file = os.path.join(out, "squared.toml")
-        open(squared_file, "w").write(page_calls(driver, "window.surfcastPage.sceneToml()"))
-        es_log = subprocess.run([surfcast, "render", squared_file, "--size", f"{SIZE}x{SIZE}", "--renderer", "gpu",
-                                 "--gl", "egl-es", "-v", "-o", os.path.join(out, "squared-gles.png")], check=True,
-                                capture_output=True, text=True).stderr
-        es_undecided = round(float(re.search(r"([0-9.]+)% undecided", es_log).group(1)) / 100 * SIZE * SIZE)
+        save_scene(driver, squared_file)
+        _, _, es_undecided = native_es(surfcast, os.path.join(out, "squared-gles.png"), squared_file)
         check(not frame["exact"] and frame["undecided"] > 0 and shown.startswith("NOT exact:") and flagged
               and abs(frame["undecided"] - es_undecided) <= 0.02 * es_undecided + 2,
               f"a picture that is not exact says so: '{shown}' ({es_undecided} undecided natively on ES)")
@@ -193,7 +203,7 @@ def main():
         settle(driver)
         frame, rgb, _ = rendered(driver)
         typed_file = os.path.join(out, "typed.toml")
-        open(typed_file, "w").write(page_calls(driver, "window.surfcastPage.sceneToml()"))
+        save_scene(driver, typed_file)
         w, h, ref = native(surfcast, os.path.join(out, "typed-cpu.png"), typed_file, "--size", f"{SIZE}x{SIZE}")
         share = agreement(rgb, ref)
         sliders = page_calls(driver, "Array.from(document.querySelectorAll('#parameters input')).map(i => i.id)")
@@ -326,7 +336,7 @@ def main():
         look = page_calls(driver, "window.surfcastPage.setLook(0, '#ff8000', '#0080ff', 0.5)")
         frame, layered, _ = rendered(driver)
         scene_file = os.path.join(out, "layered.toml")
-        open(scene_file, "w").write(page_calls(driver, "window.surfcastPage.sceneToml()"))
+        save_scene(driver, scene_file)
         w, h, ref = native(surfcast, os.path.join(out, "layered-cpu.png"), scene_file, "--size", f"{SIZE}x{SIZE}")
         share = agreement(layered, ref)
         check(added["ok"] and len(added["surfaces"]) == 2 and look["ok"] and frame["exact"] and share >= MIN_AGREEMENT,

@@ -47,11 +47,9 @@ std::string singularKey(const State& s) {
 void start(State& s, const std::string& key) {
   auto job = std::make_shared<SingularJob>();
   job->key = key;
-  const expr::BoundFormula bound = s.compiled->bound;
-  const expr::Tape tape = s.compiled->tape;
-  const ClipVolume clip = currentScene(s).clip;
   SingularJob* j = job.get();
-  job->thread = std::thread([j, bound, tape, clip] {
+  // The thread's own copies of the formula and the clip (the viewer may change both meanwhile).
+  job->thread = std::thread([j, bound = s.compiled->bound, tape = s.compiled->tape, clip = currentScene(s).clip] {
     try {
       if (bound.degree < 2) throw std::invalid_argument("a surface of degree 1 has no singular points");
       const expr::ExpansionResult ex = expr::expandDegree(bound.folded, expr::kBatchExpansionBudget);

@@ -61,24 +61,30 @@ void GpuRenderer::readBack(int width, int height, Image* color, SurfaceBuffers* 
   gpu::throwIfError("reading back the image");
 }
 
-// Samples of the root pass's depth at the given window depths (ndc: 2 depth − 1): marks.frag's
-// constant-depth triangle drawn at each with GL_EQUAL and no colour writes, inside one query of
-// `target`. Leaves the root pass's depth state.
-GLuint GpuRenderer::samplesAtDepths(int degree, GLenum target, std::initializer_list<float> ndcDepths,
-                                    gl::Query& query) {
+// marks.frag's constant-depth triangle drawn at each of the given window depths (ndc: 2 depth
+// − 1) with GL_EQUAL: it passes exactly where the root pass left that depth. Leaves the root
+// pass's depth state.
+void GpuRenderer::drawMarksAtDepths(int degree, std::initializer_list<float> ndcDepths) {
   gl::Program& marks = program(m_markPrograms, gpu::Pass::Marks, degree, false);
   marks.use();
   gl::gl.DepthFunc(GL_EQUAL);
-  gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  if (query.id() == 0) query = gl::Query::create();
-  gl::gl.BeginQuery(target, query.id());
   for (const float ndc : ndcDepths) {
     gl::gl.Uniform1f(marks.uniform("uNdcDepth"), ndc);
     gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
   }
+  gl::gl.DepthFunc(GL_GREATER);
+}
+
+// Samples of the root pass's depth at the given window depths: drawMarksAtDepths with no
+// colour writes, inside one query of `target`.
+GLuint GpuRenderer::samplesAtDepths(int degree, GLenum target, std::initializer_list<float> ndcDepths,
+                                    gl::Query& query) {
+  gl::gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  if (query.id() == 0) query = gl::Query::create();
+  gl::gl.BeginQuery(target, query.id());
+  drawMarksAtDepths(degree, ndcDepths);
   gl::gl.EndQuery(target);
   gl::gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  gl::gl.DepthFunc(GL_GREATER);
   GLuint result = 0;
   gl::gl.GetQueryObjectuiv(query.id(), GL_QUERY_RESULT, &result);
   return result;
@@ -101,17 +107,10 @@ bool GpuRenderer::anyMarked(int degree) {
 // frames follow the same counts on the web as here.
 long long GpuRenderer::countHalves(int degree) {
   if (!gl::gl.es) return samplesAtDepths(degree, GL_SAMPLES_PASSED, {-0.75f, 0.75f}, m_halvesQuery);
-  gl::Program& marks = program(m_markPrograms, gpu::Pass::Marks, degree, false);
-  marks.use();
   gl::gl.BindFramebuffer(GL_FRAMEBUFFER, m_target.fbo.id()); // its draw buffers as they are: pass 3 clears all
   const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   gl::gl.ClearBufferfv(GL_COLOR, 0, zero);
-  gl::gl.DepthFunc(GL_EQUAL);
-  for (const float ndc : {-0.75f, 0.75f}) {
-    gl::gl.Uniform1f(marks.uniform("uNdcDepth"), ndc);
-    gl::gl.DrawArrays(GL_TRIANGLES, 0, 3);
-  }
-  gl::gl.DepthFunc(GL_GREATER);
+  drawMarksAtDepths(degree, {-0.75f, 0.75f});
   const int width = m_target.width, height = m_target.height;
   const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
   gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_target.fbo.id());

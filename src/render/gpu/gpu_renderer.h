@@ -153,6 +153,7 @@ private:
   void drawNearestShade(const RenderRequest& req, const FrustumMap& map, int width, int height, int last);
   void uploadTileRanges(const RenderRequest& req, int width, int height, RenderStats& stats);
   void uploadTileValues();
+  void drawMarksAtDepths(int degree, std::initializer_list<float> ndcDepths);
   GLuint samplesAtDepths(int degree, GLenum target, std::initializer_list<float> ndcDepths, gl::Query& query);
   bool anyMarked(int degree);
   long long countHalves(int degree);

@@ -123,8 +123,7 @@ function showSurfaces(surfaces) {
     opacity.id = "opacity" + suffix(i);
     opacity.setAttribute("aria-label", "opacity");
     const lookChanged = () => {
-      const r = callJson("sc_set_look", ["number", "string", "string", "number"],
-        [i, front.input.value, back.input.value, Number(opacity.value)]);
+      const r = setLook(i, front.input.value, back.input.value, Number(opacity.value));
       if (r.ok) moved(); else status(r.error, true);
     };
     for (const el of [front.input, back.input, opacity]) el.addEventListener("input", lookChanged);
@@ -180,6 +179,20 @@ function showParameters(parameters) {
     row.append(label, slider, value);
     box.append(row);
   }
+}
+
+// Drag: a turn of the view by pixels of a view `height` tall.
+function rotate(dx, dy, height = document.getElementById("picture").height) {
+  page.module.ccall("sc_rotate", null, ["number", "number", "number"], [dx, dy, height]);
+}
+
+// Surface i's colours ("#rrggbb") and opacity.
+function setLook(i, front, back, opacity) {
+  return callJson("sc_set_look", ["number", "string", "string", "number"], [i, front, back, opacity]);
+}
+
+function addSurface(formula) {
+  return afterChange(callJson("sc_add_surface", ["string"], [formula]));
 }
 
 // A scene change that redraws the controls (a surface added or removed).
@@ -247,11 +260,13 @@ function sceneToml() {
 }
 
 // base64url of UTF-8 text, and back: the share link's #scene=.
-function toBase64Url(text) {
-  const bytes = new TextEncoder().encode(text);
+function binaryString(bytes) { // what btoa takes: a character a byte
   let s = "";
   for (const b of bytes) s += String.fromCharCode(b);
-  return btoa(s).replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, "");
+  return s;
+}
+function toBase64Url(text) {
+  return btoa(binaryString(new TextEncoder().encode(text))).replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, "");
 }
 function fromBase64Url(text) {
   const s = atob(text.replace(/-/g, "+").replace(/_/g, "/"));
@@ -335,8 +350,7 @@ function wireControls() {
     if (!last) return;
     const rect = canvas.getBoundingClientRect();
     if (pointers.size === 1) {
-      page.module.ccall("sc_rotate", null, ["number", "number", "number"],
-        [e.clientX - last.x, e.clientY - last.y, rect.height]);
+      rotate(e.clientX - last.x, e.clientY - last.y, rect.height);
       moved();
     }
     pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
@@ -367,7 +381,7 @@ function wireControls() {
   });
 
   document.getElementById("add-surface").addEventListener("click", () =>
-    afterChange(callJson("sc_add_surface", ["string"], ["x^2 + y^2 + z^2 - 1"])));
+    addSurface("x^2 + y^2 + z^2 - 1"));
   document.getElementById("reset").addEventListener("click", () => {
     page.module.ccall("sc_reset_view", null, [], []);
     render(FULL);
@@ -439,20 +453,8 @@ function pixels() {
   const c = document.getElementById("picture");
   return Array.from(c.getContext("2d").getImageData(0, 0, c.width, c.height).data);
 }
-function rotate(dx, dy) {
-  page.module.ccall("sc_rotate", null, ["number", "number", "number"], [dx, dy, document.getElementById("picture").height]);
-}
 async function savedPngBase64() {
-  const bytes = await pngWithScene();
-  let s = "";
-  for (const b of bytes) s += String.fromCharCode(b);
-  return btoa(s);
-}
-function addSurface(formula) {
-  return afterChange(callJson("sc_add_surface", ["string"], [formula]));
-}
-function setLook(i, front, back, opacity) {
-  return callJson("sc_set_look", ["number", "string", "string", "number"], [i, front, back, opacity]);
+  return btoa(binaryString(await pngWithScene()));
 }
 window.surfcastPage = { render, setFormula, openGallery, openSceneText, sceneToml, shareLink, pixels, rotate,
   savedPngBase64, addSurface, setLook, renderer: () => page.renderer, threads: () => page.threads,
