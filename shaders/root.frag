@@ -233,11 +233,13 @@ bool bandWindowsRoot(int p, int q, vec2 clip, float delta, out REAL c[MAX_COEFFS
   decided = 0;
   decidedTexel = vec4(0.0);
   isolatedDelta = 0.0;
-  // A deep band (core/column_bands.h): windows 1, 2, 0 in turn, the run that holds its surface
-  // and the rest's halves, each searched where the ones before hold no root, for certain.
+  // A deep band (core/column_bands.h): windows 1, 2, .., 0 in turn, the run that holds its
+  // surface and the windows past it, each searched where the ones before hold no root, for certain.
   bool deepBand = DEEP_BANDS == 1 && wholeTexel.w > 0.0;
   if (!deepBand && !(whole.x < whole.y && clip.x < whole.y && whole.x < clip.y)) return false; // misses the window
-  for (int step = deepBand ? 0 : HALVES_FIRST; step < (LOCAL_BOUNDS == 1 ? BAND_WINDOWS : 1); ++step) {
+  // The whole and its halves: the first three windows (the others are a deep band's).
+  int windows = deepBand ? BAND_WINDOWS : (LOCAL_BOUNDS == 1 ? 3 : 1);
+  for (int step = deepBand ? 0 : HALVES_FIRST; step < windows; ++step) {
     int i = deepBand ? (step == BAND_WINDOWS - 1 ? 0 : step + 1) : step;
     int column = (band + i) * uImageSize.x + p;
     vec4 texel = FETCH(uBandWindow, column);

@@ -99,7 +99,12 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
     }
     // Every fourth trial as a deep band (BandDepthSearch): pieces of 2^-20 of the window, so
     // that the halves are the first run of the search's pieces, restricted by two more splits.
-    const BandDepthSearch search{rho, trial % 4 >= 2 ? 0x1p-20 : 0.0, largest};
+    // Every other deep trial from G in double-double too (FrustumForm::extendedCoefficients): the
+    // run searched again in double-double where the double one is full, the windows' T and T'
+    // by the chain of splits in double-double (band_columns.cpp, deepPartsExtended).
+    const std::vector<DoubleDouble> extended(given.begin(), given.end());
+    const BandDepthSearch search{rho, trial % 4 >= 2 ? 0x1p-20 : 0.0, largest,
+                                 trial % 8 >= 6 ? &extended : nullptr};
     computeColumnBands(given, d, clips, kSize, kSize, kBands, 2, bands, search);
     ASSERT_EQ(bands.bands, kBands);
     const PixelBasis m = makePixelBasis(kSize, d);
@@ -117,29 +122,36 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
           lo = std::min(lo, cr[0]);
           hi = std::max(hi, cr[1]);
         }
-        const std::size_t whole = static_cast<std::size_t>(b * kBandWindows) * kSize + p;
-        // A deep band: window 1 the run from A >= w0, 2 from its end, 0 from the middle of the
-        // rest to w1 (or empty, 2 then ending at w1); its texels' w > 0.
-        const bool deepBand = bands.window[4 * whole + 3] > 0.0f;
-        for (int i = 0; i < kBandWindows; ++i) { // the band's whole window, then its halves
-          const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * kSize + p;
+        const int windows = bands.windowsPerBand;
+        const auto texel = [&](int i) { return bands.window.data() + 4 * ((static_cast<std::size_t>(b) * windows + i) * kSize + p); };
+        // A deep band: windows 1, 2, .., 0 in that order (the run from A >= w0, then the windows
+        // past it) tile [A, w1], each starting where the one before it ends (empty ones left
+        // out); its texels' w > 0.
+        const bool deepBand = texel(0)[3] > 0.0f;
+        std::vector<float> expectedStart(static_cast<std::size_t>(windows), 0.0f);
+        if (deepBand) {
+          float end = texel(1)[0];
+          for (int step = 1; step <= windows; ++step) {
+            const int i = step == windows ? 0 : step;
+            expectedStart[static_cast<std::size_t>(i)] = end;
+            if (texel(i)[0] < texel(i)[1]) end = texel(i)[1];
+          }
+          ASSERT_EQ(end, hi);
+        }
+        for (int i = 0; i < windows; ++i) { // the band's whole window, then its halves
+          const std::size_t c = (static_cast<std::size_t>(b) * windows + i) * kSize + p;
           const float w0 = bands.window[4 * c], w1 = bands.window[4 * c + 1];
-          const float middle = bands.window[4 * (whole + 2 * static_cast<std::size_t>(kSize))];
+          const float middle = texel(2)[0];
           ASSERT_EQ(bands.window[4 * c + 3] > 0.0f, deepBand);
           if (deepBand) {
-            const float end1 = bands.window[4 * (whole + kSize) + 1], start0 = bands.window[4 * whole];
-            const bool far = start0 < bands.window[4 * whole + 1];
-            if (i == 1) {
+            if (!(w0 < w1)) continue; // a window past the run too short for a float
+            if (i == 1)
               ASSERT_GE(w0, lo);
-            } else if (i == 2) {
-              ASSERT_EQ(w0, end1);
-              ASSERT_EQ(w1, far ? start0 : hi);
-            } else if (far) {
-              ASSERT_EQ(w1, hi);
-            }
-            if (!(w0 < w1)) continue; // window 0, the rest too narrow to halve
+            else
+              ASSERT_EQ(w0, expectedStart[static_cast<std::size_t>(i)]);
           } else if (i > 0) {
-            if (!(w0 < w1)) continue; // an empty half
+            if (!(w0 < w1)) continue; // an empty half, or a deep layout's window past the halves
+            ASSERT_LT(i, kBandWindows);
             // Too narrow to halve: window 1 is the whole (AWindowTooNarrowToHalveIsItsOwnLeftHalf).
             if (!bandHalves({lo, hi}).split) continue;
             ASSERT_EQ(i == 1 ? w0 : w1, i == 1 ? lo : hi);
@@ -410,42 +422,54 @@ TEST(ColumnBands, TheBandsDescribeTheSamePolynomial) {
 }
 
 
-// The deep search (firstRun) with its bound from deepSearchBound: T as the search gets it is
-// within e0 of the exact T, and a piece may be dropped only where no polynomial that near T̂
-// vanishes. The adversarial case: the exact T(v, w) = (w - 0.3)^2 - ε has two roots 2 sqrt(ε)
-// apart, and T̂ = T + 2ε (2ε = 0.9 e0, inside the bound: G's error ρ S with ρ = 1e-12) is
-// positive everywhere, by ε at the least. Every piece near 0.3 has coefficients of one sign, but
-// within e0 of zero, and must be kept: found, and the run holds the first root. With e0 too
-// small (ε > e0 + de depth: e.g. 100x smaller, or without ρ) the search drops them all and says
-// "no root, for certain". And a T̂ beyond the bound everywhere, 3 e0 above the same parabola, is
-// dropped whole (the search does drop).
-TEST(ColumnBands, DeepSearchKeepsEveryPieceTheExactRootMayBeIn) {
-  const double rho = 1e-12, piece = 0x1p-21; // the finest piece: ε > its (h/2)^2, the dip of a parabola's polygon
+// The deep search (firstRun) with its bound from deepSearchBound, and the search again in
+// double-double with extendedSearchBound: T as the search gets it is within e0 of the exact T,
+// and a piece may be dropped only where no polynomial that near T̂ vanishes. The adversarial
+// case: the exact T(v, w) = (w - 0.3)^2 - ε has two roots 2 sqrt(ε) apart, and T̂ = T + 2ε
+// (2ε = 0.9 e0, inside the bound: G's error ρ S) is positive everywhere, by ε at the least.
+// Every piece near 0.3 has coefficients of one sign, but within e0 of zero, and must be kept:
+// found, and the run holds the first root. With e0 too small (ε > e0 + de depth: e.g. 100x
+// smaller, or without ρ) the search drops them all and says "no root, for certain". And a T̂
+// beyond the bound everywhere, 3 e0 above the same parabola, is dropped whole (the search does
+// drop). In double-double (ρ = 1e-26, as on the gallery) ε is below double's resolution of T.
+template <typename Real>
+void searchKeepsTheExactRoot(const char* precision, double rho, double piece,
+                             DeepSearchBound (*boundOf)(int, double, double)) {
   for (const int d : {2, 4, 12, 40}) {
     const int n = d + 1;
-    const DeepSearchBound bound = deepSearchBound(d, rho, 1.0); // S = 1: every |T̂_jk| < 1
+    const DeepSearchBound bound = boundOf(d, rho, 1.0); // S = 1: every |T̂_jk| < 1
     const double eps = 0.45 * bound.e0;
-    // Bernstein coefficients of a0 + a1 w + w^2 at degree d, the same for every lane j (v).
-    const auto parabola = [&](double a0) {
-      std::vector<double> x(static_cast<std::size_t>(n) * n);
+    // Bernstein coefficients of (w - r)^2 + lift at degree d, r = 0.3 (as a double), the same for
+    // every lane j (v), in Real's arithmetic.
+    const auto parabola = [&](double lift) {
+      std::vector<Real> x(static_cast<std::size_t>(n) * n);
+      const Real r(0.3);
       for (int k = 0; k <= d; ++k) {
-        const double t = static_cast<double>(k) / d, square = d > 1 ? k * (k - 1.0) / (d * (d - 1.0)) : 0.0;
-        for (int j = 0; j < n; ++j) x[static_cast<std::size_t>(k) * n + j] = a0 - 0.6 * t + square;
+        const Real t = Real(k) / Real(d), square = Real(k * (k - 1.0)) / Real(d * (d - 1.0));
+        const Real value = r * r - Real(2.0) * r * t + square + Real(lift);
+        for (int j = 0; j < n; ++j) x[static_cast<std::size_t>(k) * n + j] = value;
       }
       return x;
     };
-    std::vector<double> stack;
-    const std::vector<double> near = parabola(0.09 + eps); // T + 2ε
+    std::vector<Real> stack;
+    const std::vector<Real> near = parabola(eps); // T + 2ε
     const FirstRun run = firstRun(near.data(), n, n, bound.e0, bound.perSplit, piece, stack);
     const double firstRoot = 0.3 - std::sqrt(eps);
-    std::printf("degree %d: e0 %.3g, ε %.3g; run [%.9f, %.9f], the exact first root %.9f\n", d, bound.e0, eps,
-                run.a, run.b, firstRoot);
-    EXPECT_TRUE(run.found) << "degree " << d << ": a root within the bound dropped";
-    EXPECT_LE(run.a, firstRoot) << "degree " << d;
-    EXPECT_GE(run.b, firstRoot) << "degree " << d;
-    const std::vector<double> beyond = parabola(0.09 + 3.0 * bound.e0);
-    EXPECT_FALSE(firstRun(beyond.data(), n, n, bound.e0, bound.perSplit, piece, stack).found) << "degree " << d;
+    std::printf("%s, degree %d: e0 %.3g, ε %.3g; run [%.17f, %.17f], the exact first root %.17f\n", precision, d,
+                bound.e0, eps, run.a, run.b, firstRoot);
+    EXPECT_TRUE(run.found) << precision << ", degree " << d << ": a root within the bound dropped";
+    EXPECT_LE(run.a, firstRoot) << precision << ", degree " << d;
+    EXPECT_GE(run.b, firstRoot) << precision << ", degree " << d;
+    const std::vector<Real> beyond = parabola(3.0 * bound.e0);
+    EXPECT_FALSE(firstRun(beyond.data(), n, n, bound.e0, bound.perSplit, piece, stack).found)
+        << precision << ", degree " << d;
   }
+}
+
+TEST(ColumnBands, DeepSearchKeepsEveryPieceTheExactRootMayBeIn) {
+  // The finest piece: ε > its (h/2)^2, the dip of a parabola's polygon.
+  searchKeepsTheExactRoot<double>("double", 1e-12, 0x1p-21, deepSearchBound);
+  searchKeepsTheExactRoot<DoubleDouble>("double-double", 1e-26, 0x1p-45, extendedSearchBound);
 }
 
 } // namespace

@@ -9,6 +9,7 @@
 #include "core/simd_clones.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <utility>
 
@@ -18,14 +19,19 @@ namespace {
 // One thread's scratch, reused column after column.
 struct Scratch {
   Scratch(int n, std::size_t nl)
-      : t(nl), left(nl), right(nl), far(nl), prime(nl), primeLeft(nl), primeRight(nl), primeFar(nl),
-        top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n)), topPrime(static_cast<std::size_t>(n)),
-        bandPrime(static_cast<std::size_t>(n)), mExtended(static_cast<std::size_t>(n)),
-        slopeExtended(static_cast<std::size_t>(n)) {}
-  std::vector<double> t, left, right, far, stack, prime, primeLeft, primeRight, primeFar;
+      : t(nl), prime(nl), top(static_cast<std::size_t>(n)), band(static_cast<std::size_t>(n)),
+        topPrime(static_cast<std::size_t>(n)), bandPrime(static_cast<std::size_t>(n)),
+        mExtended(static_cast<std::size_t>(n)), slopeExtended(static_cast<std::size_t>(n)) {
+    for (std::vector<double>& x : part) x.resize(nl);
+    for (std::vector<double>& x : partPrime) x.resize(nl);
+  }
+  std::vector<double> t, stack, prime;
+  // Window i's T and T' (a deep band's, or the halves' T as parts 1 and 2; the whole's is t).
+  std::array<std::vector<double>, kDeepBandWindows> part, partPrime;
   std::vector<double> top, band, topPrime, bandPrime;
   std::vector<DoubleDouble> mExtended, slopeExtended;
-  std::vector<DoubleDouble> xWhole, xPart; // a deep band's T or T' in double-double
+  std::vector<DoubleDouble> xWhole, xPart, xLeft; // a deep band's T or T' in double-double
+  std::vector<DoubleDouble> stackExtended;  // the refined search's
   bool primeTop = false; // topPrime and the double-double M_p, M'_p hold this column's (at its first deep band)
 };
 
@@ -44,12 +50,13 @@ DeepFactors deepFactorsOf(const Columns& job) {
           job.search.leafWidth > 0.0 && std::isfinite(job.search.stageError)};
 }
 
-// One band of one column: its windows (0 the whole, or a deep band's far rest; 1 and 2 the
-// halves, or the run and the rest's nearer half) and a deep band's bounds.
+// One band of one column: its windows (0 the whole, or a deep band's farthest; 1 and 2 the
+// halves, or the run and the first past it; from 3 on a deep band's others, nearer than 0's) and
+// a deep band's bounds.
 struct BandWindows {
-  Interval whole, lower, upper, beyond; // beyond: a deep band's window 0
+  Interval whole;                        // the union of the band's clip intervals
+  Interval window[kDeepBandWindows];     // root.frag's windows; empty: unused
   bool rays = false;         // some ray of the band meets the clip volume (and, deep, may have a root)
-  bool split = false;        // windows 1 and 2 are parts of the whole
   float primeError = -1.0f;  // a deep band's e' (else no T' of its own)
   double tUnit = 0.0;        // and the factor of S in its T's bound (T^v's from it)
   double bandScale = 0.0;    // max_j m^b_j (a deep band's)
@@ -120,58 +127,103 @@ struct BandWindows {
   s.primeTop = true;
 }
 
-// A deep band's T and T' on its three windows (parts [at, until], [until, middle] and
-// [middle, 1] of the whole), from T and T' in double.
+// A deep band's T and T' on its windows (bw.window), from T and T' in double (restricted to
+// the whole, in its parameter).
 [[gnu::always_inline]] inline void deepPartsInDouble(const Columns& job, int p, const Band& rows,
-                                                     const Interval& whole, double at, double until, double middle,
-                                                     Scratch& s) {
+                                                     const BandWindows& bw, Scratch& s) {
   const int n = job.degree + 1, lanes = laneStride(n);
   const std::size_t nl = static_cast<std::size_t>(n) * lanes;
-  const auto restrictTo = [&](const std::vector<double>& source, std::vector<double>& part, double x0, double x1) {
-    part = source;
-    restrictBernstein(part.data(), n, lanes, lanes, x0, x1);
-  };
-  restrictTo(s.t, s.left, at, until);
-  restrictTo(s.t, s.right, until, middle);
-  restrictTo(s.t, s.far, middle, 1.0);
   const double* slope = job.m.derivativeRow(p);
   std::fill(s.prime.begin(), s.prime.end(), 0.0);
   for (int l = 0; l < n; ++l) {
     const double* gl = rows.g.data() + l * nl;
     for (std::size_t kj = 0; kj < nl; ++kj) s.prime[kj] += slope[l] * gl[kj];
   }
+  const Interval& whole = bw.whole;
   restrictBernstein(s.prime.data(), n, lanes, lanes, whole.lo, whole.hi);
-  restrictTo(s.prime, s.primeLeft, at, until);
-  restrictTo(s.prime, s.primeRight, until, middle);
-  restrictTo(s.prime, s.primeFar, middle, 1.0);
+  const double length = whole.hi - whole.lo;
+  for (int i = 0; i < kDeepBandWindows; ++i) {
+    const Interval& w = bw.window[i];
+    if (w.empty()) continue;
+    const double x0 = (w.lo - whole.lo) / length, x1 = w.hi < whole.hi ? (w.hi - whole.lo) / length : 1.0;
+    s.part[static_cast<std::size_t>(i)] = s.t;
+    restrictBernstein(s.part[static_cast<std::size_t>(i)].data(), n, lanes, lanes, x0, x1);
+    s.partPrime[static_cast<std::size_t>(i)] = s.prime;
+    restrictBernstein(s.partPrime[static_cast<std::size_t>(i)].data(), n, lanes, lanes, x0, x1);
+  }
 }
 
-// The same from G in double-double, each window from w in [0, 1].
+// The same from G in double-double: T (and T') restricted to [the run's start, w1], then split
+// at each window's end in search order (1, 2, .., 0), the left part the window's: one split a
+// window, and consecutive windows meet where one split parts them. Each window takes at most
+// kDeepBandWindows − 1 splits after the restriction, within extendedStageUnit's 18d + 3 levels
+// (2d in v, d + 3 for M, 2d + (kDeepBandWindows − 1) d in w). xWholeIsT: s.xWhole holds T from
+// G already (refinedRun).
 [[gnu::always_inline]] inline void deepPartsExtended(const Columns& job, const Band& rows, const BandWindows& bw,
-                                                     double m, bool threeWindows, Scratch& s) {
+                                                     bool xWholeIsT, Scratch& s) {
+  static_assert(2 + 1 + 2 + (kDeepBandWindows - 1) <= 18, "a deep window's levels within extendedStageUnit");
   const int n = job.degree + 1, lanes = laneStride(n);
   const std::size_t nl = static_cast<std::size_t>(n) * lanes;
-  const auto windowsOf = [&](const DoubleDouble* basis, std::vector<double>& lower0, std::vector<double>& upper0,
-                             std::vector<double>& far0) {
-    contractExtended(rows.gExtended, basis, n, nl, s.xWhole);
-    const std::pair<double, double> parts[] = {{bw.lower.lo, bw.lower.hi}, {bw.upper.lo, bw.upper.hi}, {m, bw.whole.hi}};
-    std::vector<double>* into[] = {&lower0, &upper0, &far0};
-    for (int w = 0; w < (threeWindows ? 3 : 2); ++w) {
-      s.xPart = s.xWhole;
-      restrictExtended(s.xPart.data(), n, lanes, lanes, parts[w].first, parts[w].second);
-      for (std::size_t kj = 0; kj < nl; ++kj) (*into[w])[kj] = static_cast<double>(s.xPart[kj]);
+  const auto windowsOf = [&](const DoubleDouble* basis, bool contracted,
+                             std::array<std::vector<double>, kDeepBandWindows>& into) {
+    if (!contracted) contractExtended(rows.gExtended, basis, n, nl, s.xWhole);
+    s.xPart = s.xWhole; // the rest: [at, w1]
+    double at = bw.window[1].lo;
+    const double end = bw.whole.hi;
+    restrictExtended(s.xPart.data(), n, lanes, lanes, at, end);
+    s.xLeft.resize(nl);
+    for (int step = 1; step <= kDeepBandWindows; ++step) {
+      const int i = step == kDeepBandWindows ? 0 : step;
+      const Interval& w = bw.window[i];
+      if (w.empty()) continue;
+      const DoubleDouble* x = s.xPart.data();
+      if (w.hi < end) {
+        splitExtended(s.xPart.data(), s.xLeft.data(), n, lanes, lanes, (w.hi - at) / (end - at));
+        x = s.xLeft.data();
+        at = w.hi;
+      }
+      std::vector<double>& out = into[static_cast<std::size_t>(i)];
+      for (std::size_t kj = 0; kj < nl; ++kj) out[kj] = static_cast<double>(x[kj]);
     }
   };
-  windowsOf(s.mExtended.data(), s.left, s.right, s.far);
-  windowsOf(s.slopeExtended.data(), s.primeLeft, s.primeRight, s.primeFar);
+  windowsOf(s.mExtended.data(), xWholeIsT, s.part);
+  windowsOf(s.slopeExtended.data(), false, s.partPrime);
+}
+
+// The double search's run searched again in double-double: T from G in double-double (into
+// s.xWhole, w in [0, 1]), restricted to [A, w1] (A the run's start: [w0, A) holds no root for
+// certain), with extendedSearchBound. Why: zoomed in 10^7 onto a node, f near it
+// is below the double search's e0 for ~1e-6 of the depth either side, and the double run of
+// kRunPieces pieces ended there, before the surface (Endraß's octic: 37% of the rays to the
+// CPU, their roots just past the run). The run it returns is in the whole window's parameter.
+FirstRun refinedRun(const Columns& job, const Band& rows, const Interval& whole, const FirstRun& run, double piece,
+                    double scale, Scratch& s) {
+  const int n = job.degree + 1, lanes = laneStride(n);
+  const std::size_t nl = static_cast<std::size_t>(n) * lanes;
+  const double length = whole.hi - whole.lo, start = whole.lo + run.a * length;
+  contractExtended(rows.gExtended, s.mExtended.data(), n, nl, s.xWhole);
+  s.xPart = s.xWhole;
+  restrictExtended(s.xPart.data(), n, lanes, lanes, start, whole.hi);
+  const double part = whole.hi - start;
+  const DeepSearchBound bound = extendedSearchBound(job.degree, job.search.stageError, scale * (1.0 + 1e-12));
+  const FirstRun local =
+      firstRun(s.xPart.data(), n, lanes, bound.e0, bound.perSplit, piece * length / part, s.stackExtended);
+  FirstRun out;
+  out.found = local.found;
+  out.a = (start + local.a * part - whole.lo) / length;
+  out.b = (start + local.b * part - whole.lo) / length;
+  return out;
 }
 
 // The deep search of a band whose pieces are under kDeepPiece of its window: the first run of
-// pieces that may hold a root, then the rest in two at its middle (a far sheet behind the node is
-// rarely decided in float on one window of most of the depth): windows 1, 2 and 0, searched in
-// that order (root.frag), [w0, a) holding no root. Their T and T', and the bounds e' and tUnit.
-// Returns whether the band is deep; clears bw.rays where no ray of the band has a root in its
-// window, for certain.
+// pieces that may hold a root (window 1), then the rest in windows whose lengths grow
+// geometrically from the run's (windowsPast: 2, 3, .., and 0 the farthest), searched in that
+// order (root.frag), [w0, a) holding no root. Why geometric: a ray that passes by the node has
+// f there of the node's tiny scale, and a window much longer than its distance from the node
+// holds values up to d decades larger, which float's rounding of them drowns (with the rest in
+// two halves at 10^7, Endraß's octic left 37% of such views' rays to the CPU). Their T and T',
+// and the bounds e' and tUnit. Returns whether the band is deep; clears bw.rays where no ray of
+// the band has a root in its window, for certain.
 [[gnu::always_inline]] inline bool deepWindows(const Columns& job, int p, const Band& rows, const DeepFactors& factors,
                                                double piece, BandWindows& bw, Scratch& s) {
   const Interval whole = bw.whole;
@@ -179,32 +231,34 @@ struct BandWindows {
   // T's error, and 3d 2^-53 S more a split of the search (S <= max_j m^b_j: N is convex).
   bw.bandScale = *std::max_element(s.band.begin(), s.band.end());
   const DeepSearchBound bound = deepSearchBound(job.degree, job.search.stageError, bw.bandScale * (1.0 + 1e-12));
-  const FirstRun run = firstRun(s.t.data(), job.degree + 1, laneStride(job.degree + 1), bound.e0, bound.perSplit,
-                                piece, s.stack);
+  FirstRun run = firstRun(s.t.data(), job.degree + 1, laneStride(job.degree + 1), bound.e0, bound.perSplit, piece,
+                          s.stack);
+  const bool extended = !rows.gExtended.empty(); // from G in double-double where there is one
+  const bool refined = run.full && extended; // s.xWhole holds T from G in double-double
+  if (refined) {
+    columnPrimeTop(job, p, s);
+    run = refinedRun(job, rows, whole, run, piece, bw.bandScale, s);
+  }
   bw.rays = run.found;
   const float a = std::max(static_cast<float>(whole.lo), floatBelow(whole.lo + run.a * length));
   const float c = floatAbove(whole.lo + run.b * length);
   if (!(run.found && a < c && c < whole.hi)) return false;
-  const BandHalves rest = bandHalves({c, whole.hi});
-  const double m = rest.split ? rest.middle : whole.hi;
-  bw.lower = {a, c};
-  bw.upper = {c, m};
-  bw.beyond = rest.split ? Interval{m, whole.hi} : Interval{};
-  bw.split = true;
-  const double at = (bw.lower.lo - whole.lo) / length, until = (bw.lower.hi - whole.lo) / length;
-  const double middle = rest.split ? (m - whole.lo) / length : 1.0;
-  const bool extended = !rows.gExtended.empty(); // from G in double-double where there is one
+  bw.window[1] = {a, c};
+  Interval past[kDeepBandWindows - 1];
+  windowsPast(c, c - a, static_cast<float>(whole.hi), kDeepBandWindows - 1, past);
+  for (int i = 0; i + 1 < kDeepBandWindows; ++i) bw.window[i + 2 < kDeepBandWindows ? i + 2 : 0] = past[i];
   columnPrimeTop(job, p, s);
-  if (!extended) deepPartsInDouble(job, p, rows, whole, at, until, middle, s);
   s.bandPrime = s.topPrime;
   restrictBernstein(s.bandPrime.data(), job.degree + 1, 1, 1, rows.split, rows.v1);
   const double sPrime = *std::max_element(s.bandPrime.begin(), s.bandPrime.end());
   double splits = deepSearchBound(job.degree, 0.0, 1.0).e0; // (18d + 3) 2^-53
   bw.scaleFactor = factors.deep;
   if (extended) {
-    deepPartsExtended(job, rows, bw, m, rest.split, s);
+    deepPartsExtended(job, rows, bw, refined, s);
     bw.scaleFactor = factors.extended;
     splits = (18.0 * job.degree + 3.0) * 0x1p-100;
+  } else {
+    deepPartsInDouble(job, p, rows, bw, s);
   }
   bw.primeError = static_cast<float>(
       (splits * sPrime + 2.0 * job.degree * job.search.stageError * job.search.largestCoefficient) * (1.0 + 1e-5) *
@@ -213,40 +267,41 @@ struct BandWindows {
   return true;
 }
 
-// The band's three windows of column p into out: each window's interval and a deep band's e'
+// The band's windows of column p into out: each window's interval and a deep band's e'
 // and e^v (uBandWindow), its T (and a deep band's T' and T^v) as floats and its scales m^b_j.
 // A window too narrow to halve at a float is its own left half, with no right half: root.frag
 // searches the halves alone from degree 13, and an empty left half would drop its rays.
-// A deep band: windows 1, 2, 0 are the run, the rest's halves; its window 0's texel says so
-// (w > 0) even where that window is empty.
+// A deep band: windows 1, 2, .., 0 are the run and the windows past it; its window 0's texel
+// says so (w > 0) even where that window is empty.
 [[gnu::always_inline]] inline void writeWindows(const Columns& job, int p, int b, const Band& rows,
-                                                const BandWindows& bw, const Scratch& s) {
+                                                const BandWindows& bw, bool split, const Scratch& s) {
   const int n = job.degree + 1, kp = (n + 3) / 4, lanes = laneStride(n);
   ColumnBands& out = job.out;
   const bool deepBand = bw.deep();
-  const Interval windows[kBandWindows] = {deepBand ? bw.beyond : bw.whole, bw.split ? bw.lower : bw.whole, bw.upper};
-  const std::vector<double>* parts[kBandWindows] = {deepBand ? &s.far : &s.t, bw.split ? &s.left : &s.t, &s.right};
-  for (int i = 0; i < kBandWindows; ++i) {
-    const std::size_t c = static_cast<std::size_t>(b * kBandWindows + i) * job.width + p;
+  const int windows = out.windowsPerBand;
+  for (int i = 0; i < windows; ++i) {
+    const std::size_t c = static_cast<std::size_t>(b * windows + i) * job.width + p;
     float* window = out.window.data() + c * 4;
-    const bool used = bw.rays && (deepBand ? !windows[i].empty() : i < 2 || bw.split);
-    window[0] = used ? static_cast<float>(windows[i].lo) : 2.0f;
-    window[1] = used ? static_cast<float>(windows[i].hi) : -1.0f;
+    const bool used = bw.rays && !bw.window[i].empty();
+    window[0] = used ? static_cast<float>(bw.window[i].lo) : 2.0f;
+    window[1] = used ? static_cast<float>(bw.window[i].hi) : -1.0f;
     window[2] = deepBand ? bw.primeError : 0.0f;
     window[3] = deepBand ? 1e-37f : 0.0f;
     if (!used) continue;
     if (deepBand) {
-      const std::vector<double>& x = i == 0 ? s.primeFar : i == 1 ? s.primeLeft : s.primeRight;
+      const std::vector<double>& x = s.partPrime[static_cast<std::size_t>(i)];
       float* tc = out.tPrimeBands.data() + c * n * kp * 4;
       for (int j = 0; j < n; ++j) {
         float* row = tc + static_cast<std::size_t>(j) * kp * 4;
         for (int k = 0; k < n; ++k) row[k] = static_cast<float>(x[static_cast<std::size_t>(k) * lanes + j]);
         std::fill(row + n, row + kp * 4, 0.0f);
       }
-      window[3] = derivativeInV(*parts[i], n, lanes, rows.v1 - rows.v0, bw.tUnit * bw.bandScale,
+      window[3] = derivativeInV(s.part[static_cast<std::size_t>(i)], n, lanes, rows.v1 - rows.v0, bw.tUnit * bw.bandScale,
                                 out.tVBands.data() + c * n * kp * 4, kp);
     }
-    const std::vector<double>& x = *parts[i];
+    // The whole window's T is s.t, also where it is its own left half (too narrow to halve).
+    const bool whole = !deepBand && (i == 0 || !split);
+    const std::vector<double>& x = whole ? s.t : s.part[static_cast<std::size_t>(i)];
     float* tc = out.t.data() + c * n * kp * 4;
     float* sc = out.scale.data() + c * kp * 4;
     for (int j = 0; j < n; ++j) {
@@ -276,22 +331,23 @@ SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
       // The whole window by two splits in w; its halves by one more, of that, at the float wm
       // (bandHalves), both parts of one de Casteljau triangle; or, in a deep band, at the run
       // that holds its surface (BandDepthSearch), by two more.
+      // A window too narrow to halve at a float is its own left half, with no right half.
       const BandHalves halves = bandHalves(bw.whole);
       bw.rays = bw.whole.lo < bw.whole.hi;
-      bw.split = halves.split;
-      bw.lower = {bw.whole.lo, halves.middle};
-      bw.upper = {halves.middle, bw.whole.hi};
+      bw.window[0] = bw.whole;
+      bw.window[1] = halves.split ? Interval{bw.whole.lo, halves.middle} : bw.whole;
+      bw.window[2] = halves.split ? Interval{halves.middle, bw.whole.hi} : Interval{};
       if (bw.rays) {
         bandT(job, p, rows, bw.whole, s);
         const double piece = job.search.leafWidth / (bw.whole.hi - bw.whole.lo);
         const bool deep = factors.searched && piece < kDeepPiece && deepWindows(job, p, rows, factors, piece, bw, s);
         deepBands += deep ? 1 : 0;
         if (!deep && halves.split) {
-          s.right = s.t;
-          splitBernstein(s.right.data(), s.left.data(), n, lanes, lanes, halves.at);
+          s.part[2] = s.t;
+          splitBernstein(s.part[2].data(), s.part[1].data(), n, lanes, lanes, halves.at);
         }
       }
-      writeWindows(job, p, b, rows, bw, s);
+      writeWindows(job, p, b, rows, bw, halves.split, s);
     }
   }
   job.deepBands.fetch_add(deepBands);

@@ -136,6 +136,10 @@ DeepSearchBound deepSearchBound(int degree, double stageError, double scale) {
 
 double extendedStageUnit(int degree, double stageError) { return (18.0 * degree + 3.0) * 0x1p-100 + stageError; }
 
+DeepSearchBound extendedSearchBound(int degree, double stageError, double scale) {
+  return {extendedStageUnit(degree, stageError) * scale, 3.0 * degree * 0x1p-100 * scale};
+}
+
 double bandLeafWidth(const FrustumMap& map, int height, int bandRows) {
   const double pixel = (map.nearHalfHeight() + map.farHalfHeight()) / height; // at the middle depth
   return 0.25 * bandRows * pixel / (map.farDistance() - map.nearDistance());
@@ -160,12 +164,6 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   out.bandRows = bandRowsOf(height, bands);
   out.bands = (height + out.bandRows - 1) / out.bandRows;
   out.texelsPerRow = kp;
-  const std::size_t columns = static_cast<std::size_t>(out.bands) * kBandWindows * width;
-  // T is written where a window is used, its padding included, and read nowhere else (root.frag
-  // skips an empty window): not filled first, which was megabytes of stores a frame.
-  out.t.resize(columns * n * kp * 4);
-  out.scale.assign(columns * kp * 4, 0.0f);
-  out.window.assign(columns * 4, 0.0f);
   out.tPrime.assign(static_cast<std::size_t>(width) * n * kp * 4, 0.0f);
   out.basis.assign(static_cast<std::size_t>(height) * n * 4, 0.0f);
 
@@ -193,7 +191,20 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
     const Band& rows = rowBands[static_cast<std::size_t>(b)];
     bandWindows(clip, width, rows.first, rows.last, windows.data() + static_cast<std::size_t>(b) * width);
   }
-  if (search.leafWidth > 0.0) {
+  // The deep layout where some band's pieces are under kDeepPiece of its window (bandsOfColumns
+  // searches those), so that the default views upload no more than their three windows.
+  const bool mayBeDeep = search.leafWidth > 0.0 && std::isfinite(search.stageError) &&
+                         std::any_of(windows.begin(), windows.end(), [&](const Interval& w) {
+                           return w.lo < w.hi && search.leafWidth / (w.hi - w.lo) < kDeepPiece;
+                         });
+  out.windowsPerBand = mayBeDeep ? kDeepBandWindows : kBandWindows;
+  const std::size_t columns = static_cast<std::size_t>(out.bands) * out.windowsPerBand * width;
+  // T is written where a window is used, its padding included, and read nowhere else (root.frag
+  // skips an empty window): not filled first, which was megabytes of stores a frame.
+  out.t.resize(columns * n * kp * 4);
+  out.scale.assign(columns * kp * 4, 0.0f);
+  out.window.assign(columns * 4, 0.0f);
+  if (mayBeDeep) {
     out.tPrimeBands.resize(out.t.size());
     out.tVBands.resize(out.t.size());
   }

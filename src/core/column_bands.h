@@ -43,12 +43,20 @@ namespace sc {
 // degree 13 the halves alone (HALVES_FIRST: there the whole window's search took more steps
 // than both halves').
 inline constexpr int kBandWindows = 3;
+// Zoomed in (deep bands, below), windows per column and band: the run that holds the band's
+// surface, and the rest past it in four whose lengths grow geometrically (windowsPast). The
+// frame's layout has these where any band may be deep (ColumnBands::windowsPerBand), else
+// kBandWindows.
+inline constexpr int kDeepBandWindows = 8;
 
 struct ColumnBands {
   int width = 0, height = 0, degree = 0;
   int bands = 0, bandRows = 0; // band b holds the image rows b bandRows .. (b + 1) bandRows − 1
   int texelsPerRow = 0;        // KP = ceil((d + 1) / 4): texels of four floats per row of T
-  // T_pbjk rounded to float: float ((c (d + 1) + j) KP) 4 + k, c = (b kBandWindows + i) width + p
+  // Windows per band: kBandWindows, or kDeepBandWindows where some band's pieces are under
+  // kDeepPiece of its window (root.frag's BAND_WINDOWS and DEEP_BANDS).
+  int windowsPerBand = kBandWindows;
+  // T_pbjk rounded to float: float ((c (d + 1) + j) KP) 4 + k, c = (b windowsPerBand + i) width + p
   // for window i (texel layout of root.frag's uT), its padding 0; where the window is empty,
   // whatever an earlier call left there (root.frag does not read it). Where
   // scaleInPadding(d), float ((c (d + 1) + j) KP) 4 + d + 1, the row's first padding, is m^b_j
@@ -152,6 +160,10 @@ struct DeepSearchBound {
   double e0 = 0.0, perSplit = 0.0;
 };
 DeepSearchBound deepSearchBound(int degree, double stageError, double scale);
+// The same for the search again in double-double (where the double search's run is full): e0 =
+// ((18 d + 3) 2^-100 + ρ) S (extendedStageUnit: G's error ρ S and the splits in v and w, each
+// level within 2^-100 S) and 3 d 2^-100 S a split of the search.
+DeepSearchBound extendedSearchBound(int degree, double stageError, double scale);
 
 // The factor of S in a deep band's E_k where its windows come from G in double-double (root.frag
 // takes the same stageUnit for every window, so their scales m^b_j come multiplied by this over it).

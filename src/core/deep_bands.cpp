@@ -1,6 +1,7 @@
 #include "core/deep_bands.h"
 
 #include "core/column_bands.h"
+#include "core/simd_clones.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,21 +19,49 @@ namespace {
 constexpr int kRunPieces = 128;
 
 // Whether every coefficient of the bivariate x (index k at stride s, lanes j < n) has one sign
-// beyond e: then neither x nor any polynomial within e of it has a zero on its box.
-bool oneSign(const double* x, int n, int s, double e) {
+// beyond e: then neither x nor any polynomial within e of it has a zero on its box. A
+// double-double's value is compared as its double, less 2^-51 of it (more than its rounding).
+inline double valueBelow(double v) { return v; }
+inline double valueBelow(const DoubleDouble& v) {
+  const double x = static_cast<double>(v);
+  return x - 0x1p-51 * std::fabs(x);
+}
+inline double valueAbove(double v) { return v; }
+inline double valueAbove(const DoubleDouble& v) {
+  const double x = static_cast<double>(v);
+  return x + 0x1p-51 * std::fabs(x);
+}
+template <typename Real> bool oneSign(const Real* x, int n, int s, double e) {
   bool positive = true, negative = true;
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j) {
-      const double v = x[static_cast<std::ptrdiff_t>(k) * s + j];
-      positive = positive && v > e;
-      negative = negative && v < -e;
+      const Real& v = x[static_cast<std::ptrdiff_t>(k) * s + j];
+      positive = positive && valueBelow(v) > e;
+      negative = negative && valueAbove(v) < -e;
     }
   return positive || negative;
 }
 
-} // namespace
+// x becomes its part on [1/2, 1], `left` the part on [0, 1/2] (splitBernstein's layout at t =
+// 1/2): in double-double each level is a sum halved (exact), within 2^-104 of |a| + |b| over 2.
+void splitInHalf(double* x, double* left, int n, int lanes) { splitBernstein(x, left, n, lanes, lanes, 0.5); }
+void splitInHalf(DoubleDouble* x, DoubleDouble* left, int n, int lanes) {
+  const int d = n - 1;
+  std::copy_n(x, lanes, left);
+  for (int r = 1; r <= d; ++r) {
+    for (int k = 0; k <= d - r; ++k) {
+      DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * lanes;
+      for (int l = 0; l < lanes; ++l) {
+        const DoubleDouble sum = to[l] + to[l + lanes];
+        to[l] = {0.5 * sum.hi, 0.5 * sum.lo};
+      }
+    }
+    std::copy_n(x, lanes, left + static_cast<std::ptrdiff_t>(r) * lanes);
+  }
+}
 
-FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, double piece, std::vector<double>& stack) {
+template <typename Real>
+FirstRun firstRunOf(const Real* x, int n, int lanes, double e0, double de, double piece, std::vector<Real>& stack) {
   const std::size_t nl = static_cast<std::size_t>(n) * lanes;
   const int maxDepth = std::clamp(static_cast<int>(std::ceil(-std::log2(piece))), 1, 60);
   stack.resize(nl * (maxDepth + 2));
@@ -46,8 +75,11 @@ FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, doubl
   double limit = 2.0; // a + kRunPieces pieces, once a is found
   while (!nodes.empty()) {
     const Node node = nodes.back();
-    if (node.lo >= limit) return run;
-    double* here = stack.data() + (nodes.size() - 1) * nl;
+    if (node.lo >= limit) {
+      run.full = run.b >= limit;
+      return run;
+    }
+    Real* here = stack.data() + (nodes.size() - 1) * nl;
     if (oneSign(here, n, lanes, e0 + de * node.depth)) {
       nodes.pop_back();
       continue;
@@ -64,11 +96,77 @@ FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, doubl
     }
     // here becomes the right half, the left goes on top: the next popped.
     const double middle = 0.5 * (node.lo + node.hi);
-    splitBernstein(here, here + nl, n, lanes, lanes, 0.5);
+    splitInHalf(here, here + nl, n, lanes);
     nodes.back() = {middle, node.hi, node.depth + 1};
     nodes.push_back({node.lo, middle, node.depth + 1});
   }
   return run;
+}
+
+} // namespace
+
+FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, double piece, std::vector<double>& stack) {
+  return firstRunOf(x, n, lanes, e0, de, piece, stack);
+}
+
+FirstRun firstRun(const DoubleDouble* x, int n, int lanes, double e0, double de, double piece,
+                  std::vector<DoubleDouble>& stack) {
+  return firstRunOf(x, n, lanes, e0, de, piece, stack);
+}
+
+namespace {
+
+// The growth of the windows past a run, at most: from 32 on a Togliatti view at 10^7 left
+// roots whose normal float could not certify in a window of 25 (docs/benchmarks.md).
+constexpr double kWindowGrowth = 16.0;
+
+// `count` windows from `from` to `to` whose lengths grow by one factor from `first`, the last
+// ending at `to` (equal lengths where count of `first` would reach past it), into out.
+void geometricWindows(float from, double first, float to, int count, Interval* out) {
+  const double rest = static_cast<double>(to) - from;
+  double g = 1.0, length = rest / count;
+  if (count > 1 && first > 0.0 && rest > count * first) {
+    // (g^count − 1) / (g − 1) = rest / first: the sum of the lengths first g^i, i < count, is rest.
+    const double target = rest / first;
+    double lo = 1.0, hi = target;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (!(lo < mid && mid < hi)) break;
+      ((std::pow(mid, count) - 1.0) / (mid - 1.0) < target ? lo : hi) = mid;
+    }
+    g = hi;
+    length = first;
+  }
+  double at = from;
+  float lo = from;
+  for (int i = 0; i < count; ++i) {
+    at += length;
+    length *= g;
+    const float hi = i + 1 == count ? to : std::min(static_cast<float>(at), to);
+    out[i] = lo < hi ? Interval{lo, hi} : Interval{};
+    lo = std::max(lo, hi);
+  }
+}
+
+} // namespace
+
+void windowsPast(float from, double first, float to, int count, Interval* out) {
+  if (count < 3) {
+    geometricWindows(from, first, to, count, out);
+    return;
+  }
+  const float middle = static_cast<float>(0.5 * (static_cast<double>(from) + to));
+  if (!(from < middle && middle < to)) {
+    geometricWindows(from, first, to, count, out);
+    return;
+  }
+  // As few as keep each window's growth g within kWindowGrowth: the rest empty (skipped).
+  const double ratio = (static_cast<double>(middle) - from) / std::max(first, 1e-300);
+  const int geometric =
+      std::clamp(static_cast<int>(std::ceil(std::log(std::max(ratio, 1.0)) / std::log(kWindowGrowth))), 1, count - 2);
+  geometricWindows(from, first, middle, geometric, out);
+  std::fill(out + geometric, out + count - 2, Interval{});
+  geometricWindows(middle, 0.0, to, 2, out + count - 2);
 }
 
 // A deep band's T^v (∂g/∂v over the band, the global v, degree-raised back to d so that it takes
@@ -112,23 +210,58 @@ float floatAbove(double x) {
   return std::nextafter(f, std::numeric_limits<float>::infinity());
 }
 
+namespace {
+
+// a b for a double b: the product of the high part exactly, the low part's in double.
+// The product's error by an FMA, as std::fma: an instruction in lerpRow's AVX2 clone, libm's
+// exact fma in the portable one (the same doubles as twoProd's Dekker product, both exact).
+inline DoubleDouble scaled(const DoubleDouble& a, double b) {
+  const double p = a.hi * b;
+  return dd::quickTwoSum(p, std::fma(a.hi, b, -p) + a.lo * b);
+}
+
+// to_l <- (1 − w) to_l + w from_l over a row of lanes, w in [0, 1] a double: as to + w (from − to)
+// or, for w > 1/2, from + (1 − w)(to − from) (1 − w exact there), a DD product by a double and
+// two sums instead of two DD products and a sum. Its rounding, with ε ~ 2^-104 and v the smaller
+// weight, ε (2 |to| + 2 |from|) v + ε |the result|, is within 3ε of (1 − w) |to| + w |from|
+// (1 + v <= 3 (1 − v) for v <= 1/2): a level stays within 2^-100 of the convex combination of |·|.
+SC_SIMD_CLONES void lerpRow(DoubleDouble* __restrict to, const DoubleDouble* __restrict from, int count, double w) {
+  if (w <= 0.5)
+    for (int l = 0; l < count; ++l) to[l] = to[l] + scaled(from[l] - to[l], w);
+  else
+    for (int l = 0; l < count; ++l) to[l] = from[l] + scaled(to[l] - from[l], 1.0 - w);
+}
+
+} // namespace
+
 void restrictExtended(DoubleDouble* x, int n, int s, int count, double a, double b) {
   const int d = n - 1;
   if (b < 1.0) {
-    const DoubleDouble t(b), o = DoubleDouble(1.0) - t;
     for (int r = 1; r <= d; ++r)
       for (int k = d; k >= r; --k) {
         DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
-        for (int l = 0; l < count; ++l) to[l] = t * to[l] + o * to[l - s];
+        lerpRow(to, to - s, count, 1.0 - b);
       }
   }
   if (!(a > 0.0)) return;
-  const DoubleDouble t(a / b), o = DoubleDouble(1.0) - t;
+  const double t = a / b;
   for (int r = 1; r <= d; ++r)
     for (int k = 0; k <= d - r; ++k) {
       DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
-      for (int l = 0; l < count; ++l) to[l] = o * to[l] + t * to[l + s];
+      lerpRow(to, to + s, count, t);
     }
+}
+
+void splitExtended(DoubleDouble* x, DoubleDouble* left, int n, int s, int count, double t) {
+  const int d = n - 1;
+  std::copy_n(x, count, left);
+  for (int r = 1; r <= d; ++r) {
+    for (int k = 0; k <= d - r; ++k) {
+      DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
+      lerpRow(to, to + s, count, t);
+    }
+    std::copy_n(x, count, left + static_cast<std::ptrdiff_t>(r) * s);
+  }
 }
 
 // Σ_l m_l x_l over the bands' layout (l-major blocks of nl), in double-double.

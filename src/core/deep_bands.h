@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/double_double.h"
+#include "core/frustum.h"
 
 #include <cstddef>
 #include <vector>
@@ -24,13 +25,33 @@ inline constexpr double kDeepPiece = 1.0 / 128.0;
 struct FirstRun {
   bool found = false;
   double a = 0.0, b = 0.0;
+  bool full = false; // the run's last piece is its kRunPieces-th: the cluster may go on past b
 };
 FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, double piece, std::vector<double>& stack);
+// The same on T in double-double (a deep band's T from G in double-double): zoomed in 10^7 onto a
+// node, f near it is below the double search's e0 for a micrometre of depth either side, and
+// the run of kRunPieces ended before the surface (shaders/README.md, "Deep bands").
+FirstRun firstRun(const DoubleDouble* x, int n, int lanes, double e0, double de, double piece,
+                  std::vector<DoubleDouble>& stack);
+
+// The windows past a deep band's run, from `from` (its end) to `to` (the band's w1), floats:
+// `count` windows in order, each ending where the next begins. The first count − 2 cover the
+// nearer half, their lengths growing by one factor g from `first` (the run's length); the last
+// two are the farther half's halves. A window whose ends round to one float is empty
+// (Interval{}), and the others close the gap. Why geometric near the run: over a window near
+// the node, f grows from the node's scale by up to (its length / its distance from the node)^d,
+// and a window about as long as its distance keeps that within float's reach. Why halves far
+// from it: there the surface's own sheets decide, as in the default views, where a window of
+// most of the depth left 14% of Endraß's rays undecided and its halves 0.07%.
+void windowsPast(float from, double first, float to, int count, Interval* out);
 
 // restrictBernstein (core/column_bands.h) in double-double, the same splits (the left part at b,
 // then the right part of that at fl(a / b)), each level's weights (1 − t, t) an exact pair: a
 // level is within 2^-100 of the convex combination of |·| (3 2^-53 in double).
 void restrictExtended(DoubleDouble* x, int n, int s, int count, double a, double b);
+// splitBernstein (core/column_bands.h) in double-double, each level as restrictExtended's: x
+// becomes the part on [t, 1], `left` (the same layout) the part on [0, t].
+void splitExtended(DoubleDouble* x, DoubleDouble* left, int n, int s, int count, double t);
 
 // out = Σ_l m_l x_l over the bands' layout (l-major blocks of nl), in double-double.
 void contractExtended(const std::vector<DoubleDouble>& x, const DoubleDouble* m, int n, std::size_t nl,

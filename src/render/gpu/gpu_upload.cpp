@@ -205,8 +205,9 @@ void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height
   uploadFloats(m_tRows, GL_RGBA32F, m_columnBands.t);
   uploadFloats(m_tPrimeRows, GL_RGBA32F, m_columnBands.tPrime);
   uploadFloats(m_bandWindow, GL_RGBA32F, m_columnBands.window);
-  // The deep bands' T' only where there are some (else it would be T's megabytes again a frame).
-  m_frameDeepBands = m_columnBands.deepBands > 0;
+  // The deep bands' T' only where there may be some (else it would be T's megabytes again a
+  // frame); their layout has kDeepBandWindows windows a band.
+  m_frameDeepBands = m_columnBands.windowsPerBand > kBandWindows;
   if (m_frameDeepBands) {
     uploadFloats(m_bandTPrime, GL_RGBA32F, m_columnBands.tPrimeBands);
     uploadFloats(m_bandTV, GL_RGBA32F, m_columnBands.tVBands);

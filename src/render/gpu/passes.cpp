@@ -79,7 +79,7 @@ gl::Defines passDefines(const ProgramConfig& c) {
           // sin(kCertainNormalAngle) for lib/normal_bound.glsl, rounded down (a bound's side).
           {"CERTAIN_NORMAL_SINE", floatLiteral(std::sin(kCertainNormalAngle) * (1.0 - 1e-6))},
           {"MAX_LIGHTS", std::to_string(kMaxLights)},
-          {"BAND_WINDOWS", std::to_string(kBandWindows)},
+          {"BAND_WINDOWS", std::to_string(c.deepBands ? kDeepBandWindows : kBandWindows)},
           {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)},
           {"ISOLATED_SHARE", floatLiteral(kIsolatedShare)},
           {"SURFACES", std::to_string(c.surfaces)},

@@ -60,7 +60,8 @@ struct ProgramConfig {
   bool certified = false;
   bool localBounds = false; // LOCAL_BOUNDS (certified: a bound per coefficient; CertifiedFramePlan::localBounds)
   bool halvesFirst = false; // HALVES_FIRST (certified float: the band windows' halves without the whole)
-  bool deepBands = false;   // DEEP_BANDS (certified float: the frame has deep bands, core/column_bands.h)
+  bool deepBands = false;   // DEEP_BANDS (certified float: the frame may have deep bands, core/column_bands.h;
+                            // BAND_WINDOWS kDeepBandWindows, else kBandWindows)
   bool gInBlock = false;    // G_IN_BLOCK
   int surfaces = 1;         // SURFACES (composite.frag)
   bool rootLayers = false;  // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
