@@ -472,5 +472,53 @@ TEST(ColumnBands, DeepSearchKeepsEveryPieceTheExactRootMayBeIn) {
   searchKeepsTheExactRoot<DoubleDouble>("double-double", 1e-26, 0x1p-45, extendedSearchBound);
 }
 
+// The windows past a deep band's run tile [from, to] in order, each starting where the one before
+// it ends (empty ones left out), with floats for ends; over the nearer half their lengths grow
+// from the run's by one factor, at most 16 (to float's rounding of the ends) with as few windows
+// as that takes, or all five where five at 16 fall short; the farther half is in two halves.
+// Zoomed in 10^7 the run is ~1e-7 of the rest.
+TEST(ColumnBands, TheWindowsPastARunGrowGeometricallyThenHalveTheFarHalf) {
+  constexpr int kCount = kDeepBandWindows - 1;
+  for (const double first : {1e-7, 1e-5, 1e-3, 0.05, 0.4}) {
+    const float from = 0.25f, to = 0.75f;
+    Interval out[kCount];
+    windowsPast(from, first, to, kCount, out);
+    float end = from;
+    int used = 0;
+    double previous = first;
+    std::vector<double> growth, lengths{first};
+    const float middle = static_cast<float>(0.5 * (static_cast<double>(from) + to));
+    for (int i = 0; i < kCount; ++i) {
+      if (out[i].empty()) continue;
+      ++used;
+      EXPECT_EQ(static_cast<float>(out[i].lo), end) << first << " window " << i;
+      EXPECT_LT(out[i].lo, out[i].hi) << first << " window " << i;
+      EXPECT_EQ(static_cast<double>(static_cast<float>(out[i].hi)), out[i].hi) << "a float end";
+      const double length = out[i].hi - out[i].lo;
+      if (i < kCount - 2) {
+        EXPECT_LE(out[i].hi, middle) << first << " window " << i;
+        growth.push_back(length / previous);
+        lengths.push_back(length);
+        previous = length;
+      }
+      end = static_cast<float>(out[i].hi);
+    }
+    EXPECT_EQ(end, to) << first;
+    EXPECT_EQ(out[kCount - 2].lo, middle) << first;
+    EXPECT_EQ(out[kCount - 1].lo, static_cast<float>(0.5 * (static_cast<double>(middle) + to))) << first;
+    // One factor (the first window is the run's length, to the floats' ulp of 3e-8 here), at most
+    // 16 unless all five are used.
+    const float ulp = std::nextafter(to, 1.0f) - to;
+    for (std::size_t i = 1; i < growth.size(); ++i) {
+      const double rounding = 2.0 * ulp / lengths[i + 1] + 2.0 * ulp / lengths[i] + 2.0 * ulp / lengths.back();
+      EXPECT_NEAR(growth[i], growth.back(), rounding * growth.back() + 1e-6) << first << " window " << i;
+      if (used < kCount) EXPECT_LE(growth[i], 16.0 * (1.0 + 1e-5)) << first << " window " << i;
+    }
+    // As few as the growth takes: for a run of 1e-7 of the rest all five, for 0.4 one.
+    if (first == 1e-7) EXPECT_EQ(used, kCount) << first;
+    if (first == 0.4) EXPECT_EQ(used, 3) << first;
+  }
+}
+
 } // namespace
 } // namespace sc

@@ -160,10 +160,11 @@ void windowsPast(float from, double first, float to, int count, Interval* out) {
     geometricWindows(from, first, to, count, out);
     return;
   }
-  // As few as keep each window's growth g within kWindowGrowth: the rest empty (skipped).
+  // As few as keep each window's growth g within kWindowGrowth, (g^m − 1) / (g − 1) = ratio for
+  // m windows: the rest empty (skipped).
   const double ratio = (static_cast<double>(middle) - from) / std::max(first, 1e-300);
-  const int geometric =
-      std::clamp(static_cast<int>(std::ceil(std::log(std::max(ratio, 1.0)) / std::log(kWindowGrowth))), 1, count - 2);
+  const double windows = std::log((kWindowGrowth - 1.0) * std::max(ratio, 1.0) + 1.0) / std::log(kWindowGrowth);
+  const int geometric = std::clamp(static_cast<int>(std::ceil(windows - 1e-9)), 1, count - 2);
   geometricWindows(from, first, middle, geometric, out);
   std::fill(out + geometric, out + count - 2, Interval{});
   geometricWindows(middle, 0.0, to, 2, out + count - 2);

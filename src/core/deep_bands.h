@@ -36,8 +36,9 @@ FirstRun firstRun(const DoubleDouble* x, int n, int lanes, double e0, double de,
 
 // The windows past a deep band's run, from `from` (its end) to `to` (the band's w1), floats:
 // `count` windows in order, each ending where the next begins. The first count − 2 cover the
-// nearer half, their lengths growing by one factor g from `first` (the run's length); the last
-// two are the farther half's halves. A window whose ends round to one float is empty
+// nearer half, their lengths growing by one factor g from `first` (the run's length), g at most
+// 16 with as few of them as that takes (the rest empty), or all of them where those fall short;
+// the last two are the farther half's halves. A window whose ends round to one float is empty
 // (Interval{}), and the others close the gap. Why geometric near the run: over a window near
 // the node, f grows from the node's scale by up to (its length / its distance from the node)^d,
 // and a window about as long as its distance keeps that within float's reach. Why halves far
