@@ -42,8 +42,17 @@ template <typename Real> bool oneSign(const Real* x, int n, int s, double e) {
   return positive || negative;
 }
 
+// a + b with the low parts summed in double (Dekker's sum, QD's "sloppy" add): within
+// 2^-104 (|a| + |b|) rather than of |a + b|, which is all a convex combination's bound asks, in
+// half the operations of operator+.
+inline DoubleDouble sumOf(const DoubleDouble& a, const DoubleDouble& b) {
+  const DoubleDouble s = dd::twoSum(a.hi, b.hi);
+  return dd::quickTwoSum(s.hi, s.lo + (a.lo + b.lo));
+}
+
 // x becomes its part on [1/2, 1], `left` the part on [0, 1/2] (splitBernstein's layout at t =
-// 1/2): in double-double each level is a sum halved (exact), within 2^-104 of |a| + |b| over 2.
+// 1/2): in double-double each level is a sum (sumOf) halved (exact), within 2^-104 of |a| + |b|
+// over 2.
 void splitInHalf(double* x, double* left, int n, int lanes) { splitBernstein(x, left, n, lanes, lanes, 0.5); }
 void splitInHalf(DoubleDouble* x, DoubleDouble* left, int n, int lanes) {
   const int d = n - 1;
@@ -52,7 +61,7 @@ void splitInHalf(DoubleDouble* x, DoubleDouble* left, int n, int lanes) {
     for (int k = 0; k <= d - r; ++k) {
       DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * lanes;
       for (int l = 0; l < lanes; ++l) {
-        const DoubleDouble sum = to[l] + to[l + lanes];
+        const DoubleDouble sum = sumOf(to[l], to[l + lanes]);
         to[l] = {0.5 * sum.hi, 0.5 * sum.lo};
       }
     }
@@ -223,14 +232,15 @@ inline DoubleDouble scaled(const DoubleDouble& a, double b) {
 
 // to_l <- (1 − w) to_l + w from_l over a row of lanes, w in [0, 1] a double: as to + w (from − to)
 // or, for w > 1/2, from + (1 − w)(to − from) (1 − w exact there), a DD product by a double and
-// two sums instead of two DD products and a sum. Its rounding, with ε ~ 2^-104 and v the smaller
-// weight, ε (2 |to| + 2 |from|) v + ε |the result|, is within 3ε of (1 − w) |to| + w |from|
-// (1 + v <= 3 (1 − v) for v <= 1/2): a level stays within 2^-100 of the convex combination of |·|.
+// two sums instead of two DD products and a sum. Its rounding, with ε = 2^-104 and v the smaller
+// weight (a the nearer end, b the other): the difference ε (|a| + |b|) v, the product ε v |b − a|,
+// the sum ε (|a| + v |b − a|), together ε ((1 + 3v) |a| + 3v |b|) <= 5ε ((1 − v) |a| + v |b|)
+// (1 + 3v <= 5 (1 − v) for v <= 1/2): a level stays within 2^-100 of the convex combination of |·|.
 SC_SIMD_CLONES void lerpRow(DoubleDouble* __restrict to, const DoubleDouble* __restrict from, int count, double w) {
   if (w <= 0.5)
-    for (int l = 0; l < count; ++l) to[l] = to[l] + scaled(from[l] - to[l], w);
+    for (int l = 0; l < count; ++l) to[l] = sumOf(to[l], scaled(sumOf(from[l], -to[l]), w));
   else
-    for (int l = 0; l < count; ++l) to[l] = from[l] + scaled(to[l] - from[l], 1.0 - w);
+    for (int l = 0; l < count; ++l) to[l] = sumOf(from[l], scaled(sumOf(to[l], -from[l]), 1.0 - w));
 }
 
 } // namespace
