@@ -512,11 +512,17 @@ TEST(ColumnBands, TheWindowsPastARunGrowGeometricallyThenHalveTheFarHalf) {
     for (std::size_t i = 1; i < growth.size(); ++i) {
       const double rounding = 2.0 * ulp / lengths[i + 1] + 2.0 * ulp / lengths[i] + 2.0 * ulp / lengths.back();
       EXPECT_NEAR(growth[i], growth.back(), rounding * growth.back() + 1e-6) << first << " window " << i;
-      if (used < kCount) EXPECT_LE(growth[i], 16.0 * (1.0 + 1e-5)) << first << " window " << i;
+      if (used < kCount) {
+        EXPECT_LE(growth[i], 16.0 * (1.0 + 1e-5)) << first << " window " << i;
+      }
     }
     // As few as the growth takes: for a run of 1e-7 of the rest all five, for 0.4 one.
-    if (first == 1e-7) EXPECT_EQ(used, kCount) << first;
-    if (first == 0.4) EXPECT_EQ(used, 3) << first;
+    if (first == 1e-7) {
+      EXPECT_EQ(used, kCount) << first;
+    }
+    if (first == 0.4) {
+      EXPECT_EQ(used, 3) << first;
+    }
   }
 }
 

@@ -125,8 +125,8 @@ FirstRun firstRun(const DoubleDouble* x, int n, int lanes, double e0, double de,
 
 namespace {
 
-// The growth of the windows past a run, at most: from 32 on a Togliatti view at 10^7 left
-// roots whose normal float could not certify in a window of 25 (docs/benchmarks.md).
+// The growth of the windows past a run, at most: at 63 float left 1310 of a Togliatti view's
+// rays at 10^5 uncertain in such windows, at 16 585 (docs/benchmarks.md, "Behind the code").
 constexpr double kWindowGrowth = 16.0;
 
 // `count` windows from `from` to `to` whose lengths grow by one factor from `first`, the last
@@ -222,25 +222,29 @@ float floatAbove(double x) {
 
 namespace {
 
-// a b for a double b: the product of the high part exactly, the low part's in double.
-// The product's error by an FMA, as std::fma: an instruction in lerpRow's AVX2 clone, libm's
-// exact fma in the portable one (the same doubles as twoProd's Dekker product, both exact).
+// a b for a double b: the high part's product exactly (its error by std::fma: an instruction in
+// lerpRow's AVX2 clone, libm's exact fma in the portable one; the same doubles as twoProd's
+// Dekker product), the low part's in double.
 inline DoubleDouble scaled(const DoubleDouble& a, double b) {
   const double p = a.hi * b;
   return dd::quickTwoSum(p, std::fma(a.hi, b, -p) + a.lo * b);
 }
 
-// to_l <- (1 − w) to_l + w from_l over a row of lanes, w in [0, 1] a double: as to + w (from − to)
-// or, for w > 1/2, from + (1 − w)(to − from) (1 − w exact there), a DD product by a double and
-// two sums instead of two DD products and a sum. Its rounding, with ε = 2^-104 and v the smaller
+// to_l <- (1 − w) to_l + w from_l over a row of lanes, w in [0, 1] a double (from's weight,
+// `keep` false) or 1 − w (to's, `keep` true): as a + v (b − a) with v the smaller weight, exact
+// (the other is 1 − v, exact where it is at least 1/2), a DD product by a double and two sums
+// instead of two DD products and a sum. Its rounding, with ε = 2^-104 and v the smaller
 // weight (a the nearer end, b the other): the difference ε (|a| + |b|) v, the product ε v |b − a|,
 // the sum ε (|a| + v |b − a|), together ε ((1 + 3v) |a| + 3v |b|) <= 5ε ((1 − v) |a| + v |b|)
 // (1 + 3v <= 5 (1 − v) for v <= 1/2): a level stays within 2^-100 of the convex combination of |·|.
-SC_SIMD_CLONES void lerpRow(DoubleDouble* __restrict to, const DoubleDouble* __restrict from, int count, double w) {
-  if (w <= 0.5)
-    for (int l = 0; l < count; ++l) to[l] = sumOf(to[l], scaled(sumOf(from[l], -to[l]), w));
+SC_SIMD_CLONES void lerpRow(DoubleDouble* __restrict to, const DoubleDouble* __restrict from, int count, double w,
+                            bool keep) {
+  const bool towardFrom = keep ? w >= 0.5 : w <= 0.5; // from's weight is the smaller
+  const double v = keep ? (towardFrom ? 1.0 - w : w) : (towardFrom ? w : 1.0 - w);
+  if (towardFrom)
+    for (int l = 0; l < count; ++l) to[l] = sumOf(to[l], scaled(sumOf(from[l], -to[l]), v));
   else
-    for (int l = 0; l < count; ++l) to[l] = sumOf(from[l], scaled(sumOf(to[l], -from[l]), 1.0 - w));
+    for (int l = 0; l < count; ++l) to[l] = sumOf(from[l], scaled(sumOf(to[l], -from[l]), v));
 }
 
 } // namespace
@@ -251,7 +255,7 @@ void restrictExtended(DoubleDouble* x, int n, int s, int count, double a, double
     for (int r = 1; r <= d; ++r)
       for (int k = d; k >= r; --k) {
         DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
-        lerpRow(to, to - s, count, 1.0 - b);
+        lerpRow(to, to - s, count, b, true); // x_k <- (1 − b) x_{k−1} + b x_k
       }
   }
   if (!(a > 0.0)) return;
@@ -259,7 +263,7 @@ void restrictExtended(DoubleDouble* x, int n, int s, int count, double a, double
   for (int r = 1; r <= d; ++r)
     for (int k = 0; k <= d - r; ++k) {
       DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
-      lerpRow(to, to + s, count, t);
+      lerpRow(to, to + s, count, t, false);
     }
 }
 
@@ -269,7 +273,7 @@ void splitExtended(DoubleDouble* x, DoubleDouble* left, int n, int s, int count,
   for (int r = 1; r <= d; ++r) {
     for (int k = 0; k <= d - r; ++k) {
       DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
-      lerpRow(to, to + s, count, t);
+      lerpRow(to, to + s, count, t, false);
     }
     std::copy_n(x, count, left + static_cast<std::ptrdiff_t>(r) * s);
   }

@@ -47,8 +47,9 @@ FirstRun firstRun(const DoubleDouble* x, int n, int lanes, double e0, double de,
 void windowsPast(float from, double first, float to, int count, Interval* out);
 
 // restrictBernstein (core/column_bands.h) in double-double, the same splits (the left part at b,
-// then the right part of that at fl(a / b)), each level's weights (1 − t, t) an exact pair: a
-// level is within 2^-100 of the convex combination of |·| (3 2^-53 in double).
+// then the right part of that at fl(a / b)), each level (1 − t) x + t y as x + t (y − x) or
+// y + (1 − t)(x − y), whichever weight is the smaller, with that weight exact: a level is within
+// 2^-100 of the convex combination of |·| (3 2^-53 in double).
 void restrictExtended(DoubleDouble* x, int n, int s, int count, double a, double b);
 // splitBernstein (core/column_bands.h) in double-double, each level as restrictExtended's: x
 // becomes the part on [t, 1], `left` (the same layout) the part on [0, t].
