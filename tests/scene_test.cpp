@@ -170,5 +170,28 @@ TEST(Scene, SurfaceTableErrorsNameFileAndLine) {
             std::string::npos);
 }
 
+// A typed formula's parameters (the viewer's and the page's sliders): one per identifier in the
+// formula's order, known ones with their value and range, new ones 1 in [0, 2]; what the formula
+// no longer names is gone. rememberParameter keeps the last of each name.
+TEST(Scene, AFormulasParametersKeepWhatIsKnown) {
+  std::vector<ParameterRange> known{{"a", 0.3, -1.0, 1.0}, {"gone", 5.0, 0.0, 9.0}};
+  rememberParameter(known, {"a", 0.4, -1.0, 1.0});
+  rememberParameter(known, {"c", 2.5, 2.0, 3.0});
+  ASSERT_EQ(known.size(), 3u);
+  EXPECT_EQ(known[0].value, 0.4);
+  const std::vector<ParameterRange> p = formulaParameters("x^2 + b*y^2 + a*z^2 - c", known);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[0].name, "b");
+  EXPECT_EQ(p[0].value, 1.0);
+  EXPECT_EQ(p[0].min, 0.0);
+  EXPECT_EQ(p[0].max, 2.0);
+  EXPECT_EQ(p[1].name, "a");
+  EXPECT_EQ(p[1].value, 0.4);
+  EXPECT_EQ(p[1].min, -1.0);
+  EXPECT_EQ(p[2].name, "c");
+  EXPECT_EQ(p[2].value, 2.5);
+  EXPECT_THROW(formulaParameters("x^2 +", known), expr::FormulaError);
+}
+
 } // namespace
 } // namespace sc

@@ -253,5 +253,26 @@ TEST(OrbitCamera, StartsFromTheScenesCameraWhateverItsUp) {
   }
 }
 
+// The scene as the orbit shows it (the viewer's and the web page's): a box clip keeps its shape
+// and scales about the orbit's centre with the ball (the viewer made every box a cube of the
+// ball's radius before).
+TEST(OrbitCamera, TheViewedSceneScalesABoxClipWithTheBall) {
+  Scene scene;
+  scene.clip.shape = ClipShape::Box;
+  scene.clip.radius = 2.0;
+  scene.clip.halfExtent = {2.0, 1.0, 0.5};
+  OrbitCamera orbit;
+  orbit.reset(scene.effectiveCamera(), scene.clip.radius, scene.clip.center);
+  EXPECT_EQ(viewedScene(scene, orbit).clip.halfExtent, scene.clip.halfExtent);
+  orbit.zoomAbout({0.5, 0.0, 0.0}, 5.0);
+  const Scene viewed = viewedScene(scene, orbit);
+  const double scale = orbit.clipRadius() / scene.clip.radius;
+  EXPECT_LT(scale, 0.7);
+  EXPECT_DOUBLE_EQ(viewed.clip.radius, orbit.clipRadius());
+  EXPECT_LT(glm::length(viewed.clip.halfExtent - scene.clip.halfExtent * scale), 1e-15);
+  EXPECT_LT(glm::length(viewed.clip.center - orbit.clipCenter()), 1e-15);
+  EXPECT_LT(glm::length(viewed.effectiveCamera().eye - orbit.camera().eye), 1e-15);
+}
+
 } // namespace
 } // namespace sc::app

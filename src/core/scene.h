@@ -89,6 +89,17 @@ struct Scene {
   bool layered() const { return !moreSurfaces.empty() || opacity < 1.0; }
 };
 
+// One parameter per identifier of `formula` other than x, y, z, in the order the formula names
+// them: those in `known` keep their value and range, new ones start at 1 in [0, 2]. The viewer
+// and the web page rebuild a typed formula's sliders so, and drop those it no longer names (a
+// scene file that declares an unused parameter is refused). Throws expr::FormulaError where
+// the formula does not parse.
+std::vector<ParameterRange> formulaParameters(const std::string& formula, const std::vector<ParameterRange>& known);
+
+// Puts p into `known` (replacing the one of its name): the last value and range of every
+// parameter seen, for formulaParameters.
+void rememberParameter(std::vector<ParameterRange>& known, const ParameterRange& p);
+
 // An error in a scene file, with file and line.
 class SceneError : public std::runtime_error {
 public:

@@ -16,6 +16,26 @@ void sortedOnce(std::vector<std::string>& names) {
 
 } // namespace
 
+std::vector<ParameterRange> formulaParameters(const std::string& formula, const std::vector<ParameterRange>& known) {
+  std::vector<ParameterRange> out;
+  for (const std::string& name : expr::parameterNames(expr::parse(formula))) {
+    ParameterRange range{name, 1.0, 0.0, 2.0};
+    for (const ParameterRange& k : known)
+      if (k.name == name) range = k;
+    out.push_back(range);
+  }
+  return out;
+}
+
+void rememberParameter(std::vector<ParameterRange>& known, const ParameterRange& p) {
+  for (ParameterRange& k : known)
+    if (k.name == p.name) {
+      k = p;
+      return;
+    }
+  known.push_back(p);
+}
+
 std::vector<std::string> Scene::formulaParameterNames() const {
   std::vector<std::string> names;
   for (int i = 0; i < surfaceCount(); ++i) {

@@ -51,12 +51,7 @@ struct Page {
 
 void rememberParameters(Page& p) {
   for (int i = 0; i < p.scene.surfaceCount(); ++i)
-    for (const ParameterRange& r : p.scene.parametersOf(i)) {
-      auto known = std::find_if(p.knownParameters.begin(), p.knownParameters.end(),
-                                [&](const ParameterRange& k) { return k.name == r.name; });
-      if (known != p.knownParameters.end()) *known = r;
-      else p.knownParameters.push_back(r);
-    }
+    for (const ParameterRange& r : p.scene.parametersOf(i)) rememberParameter(p.knownParameters, r);
 }
 
 Page& page() {
@@ -119,21 +114,6 @@ std::string describeScene(const Page& p) {
       .str();
 }
 
-// One slider per identifier of `formula`, as in the viewer: known ones keep their value and
-// range, new ones start at 1 in [0, 2], and those it no longer names go (a scene file that
-// declares an unused parameter is refused: the share link and the saved PNG must load). Throws
-// expr::FormulaError where the formula does not parse.
-std::vector<ParameterRange> parametersOf(const Page& p, const std::string& formula) {
-  std::vector<ParameterRange> out;
-  for (const std::string& name : expr::parameterNames(expr::parse(formula))) {
-    ParameterRange range{name, 1.0, 0.0, 2.0};
-    for (const ParameterRange& known : p.knownParameters)
-      if (known.name == name) range = known;
-    out.push_back(range);
-  }
-  return out;
-}
-
 // Surface i of the page's scene, or null where there is none.
 bool hasSurface(const Page& p, int i) { return p.compiled && i >= 0 && i < p.scene.surfaceCount(); }
 
@@ -152,19 +132,6 @@ const char* adopt(Scene scene, bool resetView) {
   } catch (const std::exception& e) {
     return failure(e.what());
   }
-}
-
-// The scene as the page's view shows it: its camera from the orbit, and its clip volume scaled
-// about the orbit's centre as the zoom scaled the ball (a box's half extents with its radius,
-// so that a box-clipped scene opens as `surfcast render` draws it and zooms as a ball does).
-Scene viewedScene(const Page& p) {
-  Scene s = p.scene;
-  s.camera = p.orbit.camera();
-  const double scale = p.orbit.clipRadius() / p.scene.clip.radius;
-  s.clip.radius = p.orbit.clipRadius();
-  s.clip.center = p.orbit.clipCenter();
-  s.clip.halfExtent = p.scene.clip.halfExtent * scale;
-  return s;
 }
 
 } // namespace
@@ -255,7 +222,7 @@ EMSCRIPTEN_KEEPALIVE const char* sc_set_formula(int surface, const char* formula
   SceneSurface f = s.surface(surface);
   f.formula = formula;
   try {
-    f.parameters = parametersOf(p, f.formula);
+    f.parameters = formulaParameters(f.formula, p.knownParameters);
     (void)expr::compileFormula(f.formula, f.parameterValues());
   } catch (const expr::FormulaError& e) {
     return formulaFailure(e);
@@ -307,7 +274,7 @@ EMSCRIPTEN_KEEPALIVE const char* sc_add_surface(const char* formula) {
   f.back.color = glm::dvec3(f.back.color.z, f.back.color.x, f.back.color.y);
   f.opacity = 1.0;
   try {
-    f.parameters = parametersOf(p, f.formula);
+    f.parameters = formulaParameters(f.formula, p.knownParameters);
     s.moreSurfaces.push_back(f);
     (void)expr::compileFormula(f.formula, f.parameterValues());
   } catch (const expr::FormulaError& e) {
@@ -331,7 +298,7 @@ EMSCRIPTEN_KEEPALIVE void sc_rotate(double dx, double dy, int height) { page().o
 EMSCRIPTEN_KEEPALIVE void sc_zoom(double steps, double u, double v) {
   Page& p = page();
   if (!p.compiled) return;
-  const Scene s = viewedScene(p);
+  const Scene s = viewedScene(p.scene, p.orbit);
   std::optional<glm::dvec3> point;
   try {
     const FrustumMap map(s.effectiveCamera(), s.clip, static_cast<double>(std::max(1, p.width)) / std::max(1, p.height));
@@ -354,7 +321,7 @@ EMSCRIPTEN_KEEPALIVE const char* sc_render(int width, int height) {
   if (!p.compiled) return failure("no scene is open yet");
   try {
     const auto t0 = std::chrono::steady_clock::now();
-    const Scene s = viewedScene(p);
+    const Scene s = viewedScene(p.scene, p.orbit);
     RenderRequest req = app::sceneRequest(s, *p.compiled, width, height);
     const RenderResult r = p.gpu->render(req);
     p.width = width;
@@ -391,7 +358,7 @@ EMSCRIPTEN_KEEPALIVE unsigned char* sc_pixels() { return page().pixels.data(); }
 EMSCRIPTEN_KEEPALIVE const char* sc_scene_toml() {
   Page& p = page();
   if (!p.compiled) return failure("no scene is open yet");
-  return answer(Json().put("ok", true).put("toml", sceneToToml(viewedScene(p))).str());
+  return answer(Json().put("ok", true).put("toml", sceneToToml(viewedScene(p.scene, p.orbit))).str());
 }
 
 } // extern "C"

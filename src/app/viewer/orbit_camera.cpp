@@ -72,4 +72,14 @@ Camera OrbitCamera::camera() const {
   return c;
 }
 
+Scene viewedScene(const Scene& scene, const OrbitCamera& orbit) {
+  Scene s = scene;
+  s.camera = orbit.camera();
+  const double scale = orbit.clipRadius() / scene.clip.radius;
+  s.clip.radius = orbit.clipRadius();
+  s.clip.center = orbit.clipCenter();
+  s.clip.halfExtent = scene.clip.halfExtent * scale;
+  return s;
+}
+
 } // namespace sc::app

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "core/camera.h"
+#include "core/scene.h"
 
 namespace sc::app {
 
@@ -41,5 +42,11 @@ private:
   double m_radius = 1.0;
   double m_orthoPerRadius = 2.0;
 };
+
+// `scene` as the orbit shows it (the viewer and the web page): its camera from the orbit, and
+// its clip volume scaled about the orbit's centre as the zoom scaled the ball (a box's half
+// extents with its radius, so that a box-clipped scene opens as `surfcast render` draws it and
+// zooms as a ball does).
+Scene viewedScene(const Scene& scene, const OrbitCamera& orbit);
 
 } // namespace sc::app

@@ -17,15 +17,6 @@
 
 namespace sc::app::viewer {
 
-void rememberParameter(State& s, const ParameterRange& p) {
-  for (ParameterRange& known : s.knownParameters)
-    if (known.name == p.name) {
-      known = p;
-      return;
-    }
-  s.knownParameters.push_back(p);
-}
-
 void notify(State& s, const std::string& message) {
   s.message = message;
   std::printf("viewer: %s\n", message.c_str());
@@ -48,7 +39,7 @@ bool commitScene(State& s, const Scene& candidate, std::string& error) {
     }
     s.scene = candidate;
     s.selected = std::clamp(s.selected, 0, candidate.surfaceCount() - 1);
-    for (const ParameterRange& p : candidate.parametersOf(s.selected)) rememberParameter(s, p);
+    for (const ParameterRange& p : candidate.parametersOf(s.selected)) rememberParameter(s.knownParameters, p);
     s.compiled = std::move(compiled);
     if (!s.compiledDegrees.count(degree)) s.pendingCompileDegree = degree;
     s.changed();
@@ -92,13 +83,7 @@ bool applyFormula(State& s, const std::string& text) {
     // One slider per identifier of the formula: known ones keep their value and range (also
     // across an edit that passed through a typo), new ones start at 1 in [0, 2].
     std::vector<ParameterRange>& parameters = candidate.parametersOf(s.selected);
-    parameters.clear();
-    for (const std::string& name : expr::parameterNames(expr::parse(text))) {
-      ParameterRange range{name, 1.0, 0.0, 2.0};
-      for (const ParameterRange& p : s.knownParameters)
-        if (p.name == name) range = p;
-      parameters.push_back(range);
-    }
+    parameters = formulaParameters(text, s.knownParameters);
     if (commitScene(s, candidate, error)) {
       s.formulaError.clear();
       return true;
@@ -144,7 +129,7 @@ void setParameterRange(State& s, const std::string& name, double min, double max
   }
   p->min = min;
   p->max = max;
-  rememberParameter(s, *p);
+  rememberParameter(s.knownParameters, *p);
   if (p->value < min || p->value > max) setParameter(s, name, std::clamp(p->value, min, max));
 }
 
@@ -191,14 +176,7 @@ void stepGallery(State& s, int step) {
   }
 }
 
-Scene currentScene(const State& s) {
-  Scene out = s.scene;
-  out.camera = s.orbit.camera();
-  out.clip.radius = s.orbit.clipRadius();
-  out.clip.center = s.orbit.clipCenter();
-  out.clip.halfExtent = glm::dvec3(out.clip.radius);
-  return out;
-}
+Scene currentScene(const State& s) { return viewedScene(s.scene, s.orbit); }
 
 void animateParameter(State& s, double dt) {
   Animation& a = s.animation;
@@ -236,7 +214,7 @@ void selectSurface(State& s, int surface) {
   s.formulaText = s.scene.formulaOf(surface);
   s.formulaError.clear();
   s.animation = Animation{};
-  for (const ParameterRange& p : s.scene.parametersOf(surface)) rememberParameter(s, p);
+  for (const ParameterRange& p : s.scene.parametersOf(surface)) rememberParameter(s.knownParameters, p);
 }
 
 namespace {
