@@ -193,9 +193,9 @@ struct BandWindows {
 // The double search's run searched again in double-double: T from G in double-double (into
 // s.xWhole, w in [0, 1]), restricted to [A, w1] (A the run's start: [w0, A) holds no root for
 // certain), with extendedSearchBound. Why: zoomed in 10^7 onto a node, f near it
-// is below the double search's e0 for ~1e-6 of the depth either side, and the double run of
-// kRunPieces pieces ended there, before the surface (Endraß's octic: 37% of the rays to the
-// CPU, their roots just past the run). The run it returns is in the whole window's parameter.
+// is below the double search's e0 for ~1e-6 of the depth either side (e0 ~ 1e-14 S against f ~
+// r^2 near a node), and the double run of kRunPieces pieces ends there, before the surface.
+// The run it returns is in the whole window's parameter.
 FirstRun refinedRun(const Columns& job, const Band& rows, const Interval& whole, const FirstRun& run, double piece,
                     double scale, Scratch& s) {
   const int n = job.degree + 1, lanes = laneStride(n);
@@ -220,8 +220,8 @@ FirstRun refinedRun(const Columns& job, const Band& rows, const Interval& whole,
 // geometrically from the run's (windowsPast: 2, 3, .., and 0 the farthest), searched in that
 // order (root.frag), [w0, a) holding no root. Why geometric: a ray that passes by the node has
 // f there of the node's tiny scale, and a window much longer than its distance from the node
-// holds values up to d decades larger, which float's rounding of them drowns (with the rest in
-// two halves at 10^7, Endraß's octic left 37% of such views' rays to the CPU). Their T and T',
+// holds values up to (length / distance)^d larger, which float's rounding of them drowns
+// (docs/benchmarks.md, "Deep zoom: the search again in double-double"). Their T and T',
 // and the bounds e' and tUnit. Returns whether the band is deep; clears bw.rays where no ray of
 // the band has a root in its window, for certain.
 [[gnu::always_inline]] inline bool deepWindows(const Columns& job, int p, const Band& rows, const DeepFactors& factors,

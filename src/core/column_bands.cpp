@@ -167,11 +167,28 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   out.tPrime.assign(static_cast<std::size_t>(width) * n * kp * 4, 0.0f);
   out.basis.assign(static_cast<std::size_t>(height) * n * 4, 0.0f);
 
+  const auto rowsOf = [&](int b) {
+    const int first = b * out.bandRows;
+    return std::pair{first, std::min(height, first + out.bandRows) - 1};
+  };
+  std::vector<Interval> windows(static_cast<std::size_t>(out.bands) * width);
+  for (int b = 0; b < out.bands; ++b) {
+    const auto [first, last] = rowsOf(b);
+    bandWindows(clip, width, first, last, windows.data() + static_cast<std::size_t>(b) * width);
+  }
+  // The deep layout where some band's pieces are under kDeepPiece of its window (bandsOfColumns
+  // searches those), so that the default views upload no more than their three windows; and
+  // only then G restricted in v in double-double (the deep bands' windows take it).
+  const bool mayBeDeep = search.leafWidth > 0.0 && std::isfinite(search.stageError) &&
+                         std::any_of(windows.begin(), windows.end(), [&](const Interval& w) {
+                           return w.lo < w.hi && search.leafWidth / (w.hi - w.lo) < kDeepPiece;
+                         });
+
   std::vector<Band> rowBands;
   std::vector<double> value(static_cast<std::size_t>(n)), slope(static_cast<std::size_t>(n));
   for (int b = 0; b < out.bands; ++b) {
-    const int first = b * out.bandRows, last = std::min(height, first + out.bandRows) - 1;
-    rowBands.push_back(restrictInV(g, search.leafWidth > 0.0 ? search.extended : nullptr, n, first, last, height));
+    const auto [first, last] = rowsOf(b);
+    rowBands.push_back(restrictInV(g, mayBeDeep ? search.extended : nullptr, n, first, last, height));
     const Band& band = rowBands.back();
     const double length = band.v1 - band.v0;
     for (int q = first; q <= last; ++q) {
@@ -185,18 +202,6 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
       }
     }
   }
-
-  std::vector<Interval> windows(static_cast<std::size_t>(out.bands) * width);
-  for (int b = 0; b < out.bands; ++b) {
-    const Band& rows = rowBands[static_cast<std::size_t>(b)];
-    bandWindows(clip, width, rows.first, rows.last, windows.data() + static_cast<std::size_t>(b) * width);
-  }
-  // The deep layout where some band's pieces are under kDeepPiece of its window (bandsOfColumns
-  // searches those), so that the default views upload no more than their three windows.
-  const bool mayBeDeep = search.leafWidth > 0.0 && std::isfinite(search.stageError) &&
-                         std::any_of(windows.begin(), windows.end(), [&](const Interval& w) {
-                           return w.lo < w.hi && search.leafWidth / (w.hi - w.lo) < kDeepPiece;
-                         });
   out.windowsPerBand = mayBeDeep ? kDeepBandWindows : kBandWindows;
   const std::size_t columns = static_cast<std::size_t>(out.bands) * out.windowsPerBand * width;
   // T is written where a window is used, its padding included, and read nowhere else (root.frag

@@ -125,8 +125,9 @@ FirstRun firstRun(const DoubleDouble* x, int n, int lanes, double e0, double de,
 
 namespace {
 
-// The growth of the windows past a run, at most: at 63 float left 1310 of a Togliatti view's
-// rays at 10^5 uncertain in such windows, at 16 585 (docs/benchmarks.md, "Behind the code").
+// The growth of the windows past a run, at most: over a window g times longer than its
+// distance from the node, f near a node grows by ~g^2 and a sheet's values by more; 16 keeps
+// that within float's reach (docs/benchmarks.md, "Behind the code", has what was measured).
 constexpr double kWindowGrowth = 16.0;
 
 // `count` windows from `from` to `to` whose lengths grow by one factor from `first`, the last

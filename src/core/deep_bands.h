@@ -43,7 +43,7 @@ FirstRun firstRun(const DoubleDouble* x, int n, int lanes, double e0, double de,
 // the node, f grows from the node's scale by up to (its length / its distance from the node)^d,
 // and a window about as long as its distance keeps that within float's reach. Why halves far
 // from it: there the surface's own sheets decide, as in the default views, where a window of
-// most of the depth left 14% of Endraß's rays undecided and its halves 0.07%.
+// most of the depth leaves near-tangent rays undecided that its halves decide.
 void windowsPast(float from, double first, float to, int count, Interval* out);
 
 // restrictBernstein (core/column_bands.h) in double-double, the same splits (the left part at b,
