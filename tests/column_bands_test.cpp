@@ -34,6 +34,13 @@ void restrictExactly(std::vector<Long>& c, double a, double b) {
     for (int k = 0; k <= d - r; ++k) c[static_cast<std::size_t>(k)] = (1 - t) * c[k] + t * c[k + 1];
 }
 
+// The Bernstein polynomial c on [0, 1] at t (long double de Casteljau).
+Long valueAt(std::vector<Long> c, double t) {
+  for (std::size_t r = 1; r < c.size(); ++r)
+    for (std::size_t k = 0; k + r < c.size(); ++k) c[k] = (1 - Long(t)) * c[k] + Long(t) * c[k + 1];
+  return c[0];
+}
+
 // Whether the Bernstein polynomial c on [0, 1] changes sign at 257 points of [a, b] (long
 // double de Casteljau): the deep bands' dropped pieces must show none.
 bool changesSign(const std::vector<Long>& c, double a, double b) {
@@ -57,7 +64,7 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
   const Scene scene = compactTestScene(4);
   const FrustumMap map(scene.effectiveCamera(), scene.clip, 1.0);
   double worst = 0.0, worstNormal = 0.0;
-  long long checked = 0, dropped = 0, skipped = 0, checkedNormal = 0;
+  long long checked = 0, dropped = 0, skipped = 0, checkedNormal = 0, crossing = 0, endless = 0;
   for (int trial = 0; trial < 2 * 22; ++trial) {
     const int d = std::min(40, trial / 2 < 12 ? trial / 2 + 1 : 12 + 3 * (trial / 2 - 11));
     const int n = d + 1;
@@ -130,17 +137,31 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
         const auto texel = [&](int i) { return bands.window.data() + 4 * ((static_cast<std::size_t>(b) * windows + i) * kSize + p); };
         // A deep band: windows 1, 2, .., 0 in that order (the run from A >= w0, then the windows
         // past it) tile [A, w1], each starting where the one before it ends (empty ones left
-        // out); its texels' w > 0.
+        // out); its texels' w > 0. Or they end early, at a window where every ray of the band
+        // crosses for certain (crossesInTheWindow) or past which none has a root (checked on the
+        // exact ray below).
         const bool deepBand = texel(0)[3] > 0.0f;
         std::vector<float> expectedStart(static_cast<std::size_t>(windows), 0.0f);
+        int endsIn = -1; // the window the band's windows end at, short of w1
+        float endsAt = hi;
         if (deepBand) {
           float end = texel(1)[0];
+          int lastUsed = -1;
           for (int step = 1; step <= windows; ++step) {
             const int i = step == windows ? 0 : step;
             expectedStart[static_cast<std::size_t>(i)] = end;
-            if (texel(i)[0] < texel(i)[1]) end = texel(i)[1];
+            if (texel(i)[0] < texel(i)[1]) {
+              end = texel(i)[1];
+              lastUsed = i;
+            }
           }
-          ASSERT_EQ(end, hi);
+          if (end != hi && texel(1)[0] < texel(1)[1]) {
+            ASSERT_LT(end, hi);
+            endsIn = lastUsed;
+            endsAt = end;
+          } else {
+            ASSERT_EQ(end, hi);
+          }
         }
         for (int i = 0; i < windows; ++i) { // the band's whole window, then its halves
           const std::size_t c = (static_cast<std::size_t>(b) * windows + i) * kSize + p;
@@ -183,6 +204,16 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
               for (int k = 0; k < n; ++k)
                 exact[static_cast<std::size_t>(k)] += Long(m.row(p)[l]) * nv[static_cast<std::size_t>(j)] *
                                                       g[static_cast<std::size_t>((l * n + j) * n + k)];
+          // The window the band's windows end at, short of w1: the ray's clip interval holds it
+          // and the exact ray has opposite signs at its ends (a root in it, whatever float says),
+          // or the exact ray has no root past it.
+          if (i == endsIn) {
+            const Long at0 = valueAt(exact, w0), at1 = valueAt(exact, w1);
+            const bool crosses = clipF[0] <= w0 && w1 <= clipF[1] && ((at0 > 0 && at1 < 0) || (at0 < 0 && at1 > 0));
+            const bool nonePast = endsAt >= clipF[1] || !changesSign(exact, endsAt, clipF[1]);
+            ASSERT_TRUE(crosses || nonePast) << "p " << p << " q " << q << " window " << i;
+            ++(crosses ? crossing : endless);
+          }
           // A deep band's normals: ∂g/∂u (M') and ∂g/∂v (the global v's basis' derivative at v*).
           const bool deep = bands.window[4 * c + 3] > 0.0f;
           std::vector<Long> exactU(static_cast<std::size_t>(n), 0), exactV(exactU), dv(exactU);
@@ -269,11 +300,14 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
       }
   }
   std::printf("%lld coefficients, worst error %.3f of the bound; deep bands: %lld rays dropped, %lld started past "
-              "their clip interval's start, %lld coefficients of T' and T^v, worst %.3f of their bounds\n",
-              checked, worst, dropped, skipped, checkedNormal, worstNormal);
+              "their clip interval's start, %lld crossing in the window their band's windows end at and %lld "
+              "with no root past it, %lld coefficients of T' and T^v, worst %.3f of their bounds\n",
+              checked, worst, dropped, skipped, crossing, endless, checkedNormal, worstNormal);
   EXPECT_GT(checked, 1000);
   EXPECT_GT(checkedNormal, 1000);
   EXPECT_GT(dropped + skipped, 10); // the deep bands' search ran
+  EXPECT_GT(crossing, 0);            // and some band's windows ended where its rays cross
+  EXPECT_GT(endless, 0);             // or with none past them
 }
 
 // The CPU renderer's rays take their clip intervals a row at a time (clipIntervalsOfRow, over
@@ -426,6 +460,19 @@ TEST(ColumnBands, TheBandsDescribeTheSamePolynomial) {
 }
 
 
+// firstRun on x (n x n, stride n) in its own precision: double-double as DoubleDoubles.
+FirstRun searchOf(const std::vector<double>& x, int n, const DeepSearchBound& bound, double piece,
+                  std::vector<double>& stack) {
+  return firstRun(x.data(), n, n, bound.e0, bound.perSplit, piece, stack);
+}
+FirstRun searchOf(const std::vector<DoubleDouble>& x, int n, const DeepSearchBound& bound, double piece,
+                  std::vector<double>& stack) {
+  DoubleDoubles parts;
+  parts.assign(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) parts.set(i, x[i]);
+  return firstRun(parts, n, n, bound.e0, bound.perSplit, piece, stack);
+}
+
 // The deep search (firstRun) with its bound from deepSearchBound, and the search again in
 // double-double with extendedSearchBound: T as the search gets it is within e0 of the exact T,
 // and a piece may be dropped only where no polynomial that near T̂ vanishes. The adversarial
@@ -455,9 +502,9 @@ void searchKeepsTheExactRoot(const char* precision, double rho, double piece,
       }
       return x;
     };
-    std::vector<Real> stack;
+    std::vector<double> stack;
     const std::vector<Real> near = parabola(eps); // T + 2ε
-    const FirstRun run = firstRun(near.data(), n, n, bound.e0, bound.perSplit, piece, stack);
+    const FirstRun run = searchOf(near, n, bound, piece, stack);
     const double firstRoot = 0.3 - std::sqrt(eps);
     std::printf("%s, degree %d: e0 %.3g, ε %.3g; run [%.17f, %.17f], the exact first root %.17f\n", precision, d,
                 bound.e0, eps, run.a, run.b, firstRoot);
@@ -465,7 +512,7 @@ void searchKeepsTheExactRoot(const char* precision, double rho, double piece,
     EXPECT_LE(run.a, firstRoot) << precision << ", degree " << d;
     EXPECT_GE(run.b, firstRoot) << precision << ", degree " << d;
     const std::vector<Real> beyond = parabola(3.0 * bound.e0);
-    EXPECT_FALSE(firstRun(beyond.data(), n, n, bound.e0, bound.perSplit, piece, stack).found)
+    EXPECT_FALSE(searchOf(beyond, n, bound, piece, stack).found)
         << precision << ", degree " << d;
   }
 }

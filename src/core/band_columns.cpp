@@ -30,8 +30,10 @@ struct Scratch {
   std::array<std::vector<double>, kDeepBandWindows> part, partPrime;
   std::vector<double> top, band, topPrime, bandPrime;
   std::vector<DoubleDouble> mExtended, slopeExtended;
-  std::vector<DoubleDouble> xWhole, xPart, xLeft; // a deep band's T or T' in double-double
-  std::vector<DoubleDouble> stackExtended;  // the refined search's
+  DoubleDoubles xWhole, xPart, xLeft; // a deep band's T and T' in double-double, side by side
+  std::vector<double> near, before; // the hinted search's T on its pieces, and on [w0, h]
+  std::vector<double> hint;         // each band's run start in w in the column before, or NaN
+  std::vector<double> stackExtended;  // the refined search's scratch
   bool primeTop = false; // topPrime and the double-double M_p, M'_p hold this column's (at its first deep band)
 };
 
@@ -153,65 +155,124 @@ struct BandWindows {
   }
 }
 
-// The same from G in double-double: T (and T') restricted to [the run's start, w1], then split
-// at each window's end in search order (1, 2, .., 0), the left part the window's: one split a
-// window, and consecutive windows meet where one split parts them. Each window takes at most
-// kDeepBandWindows − 1 splits after the restriction, within extendedStageUnit's 18d + 3 levels
-// (2d in v, d + 3 for M, 2d + (kDeepBandWindows − 1) d in w). xWholeIsT: s.xWhole holds T from
-// G already (refinedRun).
-[[gnu::always_inline]] inline void deepPartsExtended(const Columns& job, const Band& rows, const BandWindows& bw,
-                                                     bool xWholeIsT, Scratch& s) {
+// Whether every ray of the band crosses the surface inside a window for certain, so that
+// root.frag never reads the windows past it: T's first and last coefficients on the window
+// (T_0j, T_dj of x, its values at the window's ends in each lane j) of opposite signs beyond e
+// (T's bound on it), and every row's clip interval that meets the clip volume holding the
+// window. Then each ray's polynomial, Σ_j N_qj T_kj with N convex, changes sign over the
+// window, and its search there cannot end with "no root, for certain".
+bool crossesInTheWindow(const Columns& job, int p, const Band& rows, const DoubleDoubles& x, int both,
+                        const Interval& window, double e) {
+  const int n = job.degree + 1;
+  const std::size_t last = static_cast<std::size_t>(job.degree) * both;
+  if (certainSign(x.hi.data(), x.lo.data(), n, e) * certainSign(x.hi.data() + last, x.lo.data() + last, n, e) >= 0)
+    return false;
+  for (int q = rows.first; q <= rows.last; ++q) {
+    const float* clip = job.clip.data() + 2 * (static_cast<std::size_t>(q) * job.width + p);
+    if (clip[0] < clip[1] && !(clip[0] <= window.lo && window.hi <= clip[1])) return false;
+  }
+  return true;
+}
+
+// The same from G in double-double: T and T' side by side (contractBothExtended) restricted to
+// [the run's start, w1], then split at each window's end in search order (1, 2, .., 0), the left
+// part the window's: one split a window, and consecutive windows meet where one split parts
+// them. Each window takes at most kDeepBandWindows − 1 splits after the restriction, within
+// extendedStageUnit's 18d + 3 levels (2d in v, d + 3 for M, 2d + (kDeepBandWindows − 1) d in w).
+// Where every ray of the band crosses in a window (crossesInTheWindow), or T past a window has
+// one sign beyond its bound (no root there for any ray), the windows past it are left empty,
+// and their splits are not made. contracted: s.xWhole holds T and T' already (refinedRun).
+[[gnu::always_inline]] inline void deepPartsExtended(const Columns& job, int p, const Band& rows, BandWindows& bw,
+                                                     bool contracted, Scratch& s) {
   static_assert(2 + 1 + 2 + (kDeepBandWindows - 1) <= 18, "a deep window's levels within extendedStageUnit");
-  const int n = job.degree + 1, lanes = laneStride(n);
-  const std::size_t nl = static_cast<std::size_t>(n) * lanes;
-  const auto windowsOf = [&](const DoubleDouble* basis, bool contracted,
-                             std::array<std::vector<double>, kDeepBandWindows>& into) {
-    if (!contracted) contractExtended(rows.gExtended, basis, n, nl, s.xWhole);
-    s.xPart = s.xWhole; // the rest: [at, w1]
-    double at = bw.window[1].lo;
-    const double end = bw.whole.hi;
-    restrictExtended(s.xPart.data(), n, lanes, lanes, at, end);
-    s.xLeft.resize(nl);
-    for (int step = 1; step <= kDeepBandWindows; ++step) {
-      const int i = step == kDeepBandWindows ? 0 : step;
-      const Interval& w = bw.window[i];
-      if (w.empty()) continue;
-      const DoubleDouble* x = s.xPart.data();
-      if (w.hi < end) {
-        splitExtended(s.xPart.data(), s.xLeft.data(), n, lanes, lanes, (w.hi - at) / (end - at));
-        x = s.xLeft.data();
-        at = w.hi;
-      }
-      std::vector<double>& out = into[static_cast<std::size_t>(i)];
-      for (std::size_t kj = 0; kj < nl; ++kj) out[kj] = static_cast<double>(x[kj]);
+  const int n = job.degree + 1, lanes = laneStride(n), both = 2 * n;
+  if (!contracted) contractBothExtended(rows.gExtended, s.mExtended.data(), s.slopeExtended.data(), n, lanes, s.xWhole);
+  s.xPart = s.xWhole; // the rest: [at, w1]
+  double at = bw.window[1].lo;
+  const double end = bw.whole.hi;
+  restrictExtended(s.xPart, n, both, both, at, end);
+  s.xLeft.assign(s.xPart.size());
+  const double e = extendedStageUnit(job.degree, job.search.stageError) * bw.bandScale * (1.0 + 1e-12);
+  for (int step = 1; step <= kDeepBandWindows; ++step) {
+    const int i = step == kDeepBandWindows ? 0 : step;
+    const Interval& w = bw.window[i];
+    if (w.empty()) continue;
+    const DoubleDoubles* x = &s.xPart;
+    if (w.hi < end) {
+      splitExtended(s.xPart, s.xLeft, n, both, both, (w.hi - at) / (end - at));
+      x = &s.xLeft;
+      at = w.hi;
     }
-  };
-  windowsOf(s.mExtended.data(), xWholeIsT, s.part);
-  windowsOf(s.slopeExtended.data(), false, s.partPrime);
+    double* t = s.part[static_cast<std::size_t>(i)].data();
+    double* tPrime = s.partPrime[static_cast<std::size_t>(i)].data();
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j) {
+        t[k * lanes + j] = x->hi[k * both + j] + x->lo[k * both + j];
+        tPrime[k * lanes + j] = x->hi[k * both + n + j] + x->lo[k * both + n + j];
+      }
+    if (step < kDeepBandWindows &&
+        (crossesInTheWindow(job, p, rows, *x, both, w, e) ||
+         (x != &s.xPart && hasOneSign(s.xPart.hi.data(), s.xPart.lo.data(), n, both, e)))) {
+      for (int past = step + 1; past <= kDeepBandWindows; ++past) bw.window[past == kDeepBandWindows ? 0 : past] = {};
+      return;
+    }
+  }
 }
 
 // The double search's run searched again in double-double: T from G in double-double (into
-// s.xWhole, w in [0, 1]), restricted to [A, w1] (A the run's start: [w0, A) holds no root for
-// certain), with extendedSearchBound. Why: zoomed in 10^7 onto a node, f near it
-// is below the double search's e0 for ~1e-6 of the depth either side (e0 ~ 1e-14 S against f ~
-// r^2 near a node), and the double run of kRunPieces pieces ends there, before the surface.
-// The run it returns is in the whole window's parameter.
+// s.xWhole, w in [0, 1], with T' beside it for the windows), T restricted to [A, w1] (A the
+// run's start: [w0, A) holds no root for certain), with extendedSearchBound. Why: zoomed in
+// 10^7 onto a node, f near it is below the double search's e0 for ~1e-6 of the depth either side
+// (e0 ~ 1e-14 S against f ~ r^2 near a node), and the double run of kDoubleRunPieces pieces ends
+// there, before the surface. The run it returns is in the whole window's parameter.
 FirstRun refinedRun(const Columns& job, const Band& rows, const Interval& whole, const FirstRun& run, double piece,
                     double scale, Scratch& s) {
-  const int n = job.degree + 1, lanes = laneStride(n);
-  const std::size_t nl = static_cast<std::size_t>(n) * lanes;
+  const int n = job.degree + 1, both = 2 * n;
   const double length = whole.hi - whole.lo, start = whole.lo + run.a * length;
-  contractExtended(rows.gExtended, s.mExtended.data(), n, nl, s.xWhole);
+  contractBothExtended(rows.gExtended, s.mExtended.data(), s.slopeExtended.data(), n, laneStride(n), s.xWhole);
   s.xPart = s.xWhole;
-  restrictExtended(s.xPart.data(), n, lanes, lanes, start, whole.hi);
+  restrictExtended(s.xPart, n, both, n, start, whole.hi); // T alone
   const double part = whole.hi - start;
   const DeepSearchBound bound = extendedSearchBound(job.degree, job.search.stageError, scale * (1.0 + 1e-12));
   const FirstRun local =
-      firstRun(s.xPart.data(), n, lanes, bound.e0, bound.perSplit, piece * length / part, s.stackExtended);
+      firstRun(s.xPart, n, both, bound.e0, bound.perSplit, piece * length / part, s.stackExtended);
   FirstRun out;
   out.found = local.found;
   out.a = (start + local.a * part - whole.lo) / length;
   out.b = (start + local.b * part - whole.lo) / length;
+  return out;
+}
+
+// The double search of T (s.t, on the whole window) from the column before's run start, `at`
+// (in w): [w0, h) holds no root for certain where T's left part at h, kHintMargin pieces before
+// it, has one sign beyond the bound with one split more; then the search runs on the
+// kHintPieces pieces from h, restricted to them by one more split. Its bound there is the whole
+// window's search's at the same piece width (as many splits as that search's, at least the two
+// these took): a tighter one drops more pieces, fewer runs are full, fewer are searched again in
+// double-double, and more rays went to the CPU (docs/benchmarks.md, "Behind the code").
+// Its run, in the whole window's parameter, where it closes within them; else found false, and
+// the caller searches the whole window. Why: the search of the whole window descends ~20 levels
+// to the run's first piece, a split each, where neighbouring columns' runs start within a few
+// pieces of each other.
+FirstRun hintedRun(const Columns& job, const Interval& whole, double at, double piece, const DeepSearchBound& bound,
+                   int runPieces, Scratch& s) {
+  constexpr int kHintMargin = 8, kHintLevels = 8, kHintPieces = 1 << kHintLevels;
+  const int n = job.degree + 1, lanes = laneStride(n);
+  const double length = whole.hi - whole.lo, h = (at - whole.lo) / length - kHintMargin * piece,
+               span = kHintPieces * piece;
+  if (!(h > 0.0 && h + span < 1.0)) return {};
+  s.near = s.t;
+  s.before.resize(s.near.size());
+  splitBernstein(s.near.data(), s.before.data(), n, lanes, lanes, h); // near: [h, 1], before: [0, h]
+  if (!hasOneSign(s.before.data(), nullptr, n, lanes, bound.e0 + bound.perSplit)) return {};
+  restrictBernstein(s.near.data(), n, lanes, lanes, 0.0, span / (1.0 - h)); // [h, h + span]
+  const int levels = std::max(2, static_cast<int>(std::ceil(-std::log2(piece))) - kHintLevels);
+  const FirstRun local = firstRun(s.near.data(), n, lanes, bound.e0 + levels * bound.perSplit, bound.perSplit,
+                                  1.0 / kHintPieces, s.stack, runPieces);
+  if (!local.closed) return {};
+  FirstRun out = local;
+  out.a = h + local.a * span;
+  out.b = h + local.b * span;
   return out;
 }
 
@@ -224,17 +285,23 @@ FirstRun refinedRun(const Columns& job, const Band& rows, const Interval& whole,
 // (docs/benchmarks.md, "Deep zoom: the search again in double-double"). Their T and T',
 // and the bounds e' and tUnit. Returns whether the band is deep; clears bw.rays where no ray of
 // the band has a root in its window, for certain.
-[[gnu::always_inline]] inline bool deepWindows(const Columns& job, int p, const Band& rows, const DeepFactors& factors,
-                                               double piece, BandWindows& bw, Scratch& s) {
+[[gnu::always_inline]] inline bool deepWindows(const Columns& job, int p, int b, const Band& rows,
+                                               const DeepFactors& factors, double piece, BandWindows& bw, Scratch& s) {
   const Interval whole = bw.whole;
   const double length = whole.hi - whole.lo;
   // T's error, and 3d 2^-53 S more a split of the search (S <= max_j m^b_j: N is convex).
   bw.bandScale = *std::max_element(s.band.begin(), s.band.end());
   const DeepSearchBound bound = deepSearchBound(job.degree, job.search.stageError, bw.bandScale * (1.0 + 1e-12));
-  FirstRun run = firstRun(s.t.data(), job.degree + 1, laneStride(job.degree + 1), bound.e0, bound.perSplit, piece,
-                          s.stack);
   const bool extended = !rows.gExtended.empty(); // from G in double-double where there is one
-  const bool refined = run.full && extended; // s.xWhole holds T from G in double-double
+  const int runPieces = extended ? kDoubleRunPieces : kRunPieces;
+  double& hint = s.hint[static_cast<std::size_t>(b)];
+  FirstRun run;
+  if (!std::isnan(hint)) run = hintedRun(job, whole, hint, piece, bound, runPieces, s);
+  if (!run.found)
+    run = firstRun(s.t.data(), job.degree + 1, laneStride(job.degree + 1), bound.e0, bound.perSplit, piece, s.stack,
+                   runPieces);
+  hint = run.found ? whole.lo + run.a * length : std::nan("");
+  const bool refined = run.full && extended; // s.xWhole holds T and T' from G in double-double
   if (refined) {
     columnPrimeTop(job, p, s);
     run = refinedRun(job, rows, whole, run, piece, bw.bandScale, s);
@@ -254,7 +321,7 @@ FirstRun refinedRun(const Columns& job, const Band& rows, const Interval& whole,
   double splits = deepSearchBound(job.degree, 0.0, 1.0).e0; // (18d + 3) 2^-53
   bw.scaleFactor = factors.deep;
   if (extended) {
-    deepPartsExtended(job, rows, bw, refined, s);
+    deepPartsExtended(job, p, rows, bw, refined, s);
     bw.scaleFactor = factors.extended;
     splits = (18.0 * job.degree + 3.0) * 0x1p-100;
   } else {
@@ -314,41 +381,53 @@ FirstRun refinedRun(const Columns& job, const Band& rows, const Interval& whole,
   }
 }
 
+// Every band of column p into job.out; returns its deep bands.
+[[gnu::always_inline]] inline int bandsOfColumn(const Columns& job, int p, const DeepFactors& factors, Scratch& s) {
+  const int n = job.degree + 1, lanes = laneStride(n);
+  int deepBands = 0;
+  columnTop(job, p, s);
+  s.primeTop = false;
+  for (int b = 0; b < job.out.bands; ++b) {
+    const Band& rows = job.bands[static_cast<std::size_t>(b)];
+    BandWindows bw;
+    bw.whole = job.windows[static_cast<std::size_t>(b) * job.width + p];
+    // The whole window by two splits in w; its halves by one more, of that, at the float wm
+    // (bandHalves), both parts of one de Casteljau triangle; or, in a deep band, at the run
+    // that holds its surface (BandDepthSearch), by two more.
+    // A window too narrow to halve at a float is its own left half, with no right half.
+    const BandHalves halves = bandHalves(bw.whole);
+    bw.rays = bw.whole.lo < bw.whole.hi;
+    bw.window[0] = bw.whole;
+    bw.window[1] = halves.split ? Interval{bw.whole.lo, halves.middle} : bw.whole;
+    bw.window[2] = halves.split ? Interval{halves.middle, bw.whole.hi} : Interval{};
+    if (bw.rays) {
+      bandT(job, p, rows, bw.whole, s);
+      const double piece = job.search.leafWidth / (bw.whole.hi - bw.whole.lo);
+      const bool deep = factors.searched && piece < kDeepPiece && deepWindows(job, p, b, rows, factors, piece, bw, s);
+      deepBands += deep ? 1 : 0;
+      if (!deep && halves.split) {
+        s.part[2] = s.t;
+        splitBernstein(s.part[2].data(), s.part[1].data(), n, lanes, lanes, halves.at);
+      }
+    }
+    writeWindows(job, p, b, rows, bw, halves.split, s);
+  }
+  return deepBands;
+}
+
 } // namespace
 
-SC_SIMD_CLONES void bandsOfColumns(const Columns& job, int from, int to) {
-  const int n = job.degree + 1, lanes = laneStride(n);
-  Scratch s(n, static_cast<std::size_t>(n) * lanes);
+SC_SIMD_CLONES void bandsOfColumns(const Columns& job, std::atomic<int>& next) {
+  const int n = job.degree + 1;
+  Scratch s(n, static_cast<std::size_t>(n) * laneStride(n));
   const DeepFactors factors = deepFactorsOf(job);
   int deepBands = 0;
-  for (int p = from; p < to; ++p) {
-    columnTop(job, p, s);
-    s.primeTop = false;
-    for (int b = 0; b < job.out.bands; ++b) {
-      const Band& rows = job.bands[static_cast<std::size_t>(b)];
-      BandWindows bw;
-      bw.whole = job.windows[static_cast<std::size_t>(b) * job.width + p];
-      // The whole window by two splits in w; its halves by one more, of that, at the float wm
-      // (bandHalves), both parts of one de Casteljau triangle; or, in a deep band, at the run
-      // that holds its surface (BandDepthSearch), by two more.
-      // A window too narrow to halve at a float is its own left half, with no right half.
-      const BandHalves halves = bandHalves(bw.whole);
-      bw.rays = bw.whole.lo < bw.whole.hi;
-      bw.window[0] = bw.whole;
-      bw.window[1] = halves.split ? Interval{bw.whole.lo, halves.middle} : bw.whole;
-      bw.window[2] = halves.split ? Interval{halves.middle, bw.whole.hi} : Interval{};
-      if (bw.rays) {
-        bandT(job, p, rows, bw.whole, s);
-        const double piece = job.search.leafWidth / (bw.whole.hi - bw.whole.lo);
-        const bool deep = factors.searched && piece < kDeepPiece && deepWindows(job, p, rows, factors, piece, bw, s);
-        deepBands += deep ? 1 : 0;
-        if (!deep && halves.split) {
-          s.part[2] = s.t;
-          splitBernstein(s.part[2].data(), s.part[1].data(), n, lanes, lanes, halves.at);
-        }
-      }
-      writeWindows(job, p, b, rows, bw, halves.split, s);
-    }
+  for (int from = next.fetch_add(kColumnsPerTake); from < job.width; from = next.fetch_add(kColumnsPerTake)) {
+    // Hints only from the columns of one take: which thread takes which columns is the
+    // scheduler's, the windows must not be.
+    s.hint.assign(static_cast<std::size_t>(job.out.bands), std::nan(""));
+    for (int p = from; p < std::min(from + kColumnsPerTake, job.width); ++p)
+      deepBands += bandsOfColumn(job, p, factors, s);
   }
   job.deepBands.fetch_add(deepBands);
 }

@@ -43,14 +43,15 @@ Band restrictInV(const std::vector<double>& g, const std::vector<DoubleDouble>* 
   }
   band.v1 = v1;
   if (!extended) return band;
-  std::vector<DoubleDouble> ge(static_cast<std::size_t>(n) * n);
-  band.gExtended.assign(static_cast<std::size_t>(n) * n * lanes, DoubleDouble(0.0));
+  DoubleDoubles ge;
+  ge.assign(static_cast<std::size_t>(n) * n);
+  band.gExtended.assign(static_cast<std::size_t>(n) * n * lanes);
   for (int i = 0; i < n; ++i) {
-    std::copy_n(extended->begin() + static_cast<std::ptrdiff_t>(i) * n * n, n * n, ge.begin());
-    restrictExtended(ge.data(), n, n, n, v0, v1);
+    for (std::size_t jk = 0; jk < ge.size(); ++jk) ge.set(jk, (*extended)[static_cast<std::size_t>(i) * n * n + jk]);
+    restrictExtended(ge, n, n, n, v0, v1);
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k)
-        band.gExtended[(static_cast<std::size_t>(i) * n + k) * lanes + j] = ge[static_cast<std::size_t>(j) * n + k];
+        band.gExtended.set((static_cast<std::size_t>(i) * n + k) * lanes + j, ge[static_cast<std::size_t>(j) * n + k]);
   }
   return band;
 }
@@ -215,12 +216,13 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   }
   std::atomic<int> deepBands{0};
   const column_detail::Columns job{d,        width,           search, g,  absoluteValues(g), rowBands,
-                                   makePixelBasis(width, d), std::move(windows), out, deepBands};
-  const auto run = [&job](int from, int to) { column_detail::bandsOfColumns(job, from, to); };
+                                   makePixelBasis(width, d), std::move(windows), clip, out, deepBands};
+  std::atomic<int> next{0};
+  const auto run = [&job, &next] { column_detail::bandsOfColumns(job, next); };
   std::vector<std::thread> pool;
-  threads = std::clamp(threads, 1, width);
-  for (int i = 1; i < threads; ++i) pool.emplace_back(run, width * i / threads, width * (i + 1) / threads);
-  run(0, width / threads);
+  threads = std::clamp(threads, 1, (width + column_detail::kColumnsPerTake - 1) / column_detail::kColumnsPerTake);
+  for (int i = 1; i < threads; ++i) pool.emplace_back(run);
+  run();
   for (std::thread& th : pool) th.join();
   out.deepBands = deepBands.load();
 }

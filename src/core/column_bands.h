@@ -44,9 +44,9 @@ namespace sc {
 // than both halves').
 inline constexpr int kBandWindows = 3;
 // Zoomed in (deep bands, below), windows per column and band: the run that holds the band's
-// surface, and the rest past it in four whose lengths grow geometrically (windowsPast). The
-// frame's layout has these where any band may be deep (ColumnBands::windowsPerBand), else
-// kBandWindows.
+// surface, up to five past it whose lengths grow geometrically, and the farther half's two
+// halves (windowsPast). The frame's layout has these where any band may be deep
+// (ColumnBands::windowsPerBand), else kBandWindows.
 inline constexpr int kDeepBandWindows = 8;
 
 struct ColumnBands {

@@ -22,7 +22,7 @@ struct Band {
   double v0 = 0.0, v1 = 1.0; // the exact interval of the restriction
   double split = 0.0;        // the v0 restrictBernstein was given (its a)
   std::vector<double> g;     // G restricted in v, laid out (i (d+1) + k) L + j, L = laneStride
-  std::vector<DoubleDouble> gExtended; // the same from G in double-double (deep bands), or empty
+  DoubleDoubles gExtended;   // the same from G in double-double (deep bands), or empty
 };
 
 struct Columns {
@@ -33,12 +33,16 @@ struct Columns {
   const std::vector<Band>& bands;
   PixelBasis m;
   std::vector<Interval> windows; // band b's window of column p at b width + p (bandWindows)
+  const std::vector<float>& clip; // every pixel's clip interval (computeClipIntervals)
   ColumnBands& out;
   std::atomic<int>& deepBands;
 };
 
-// Columns from..to − 1 of every band: 2 (d+1)^3 multiply-adds a column and band, 2 (d+1)^3
-// more a column, and each window's restriction in w, (d+1) d² lerps.
-void bandsOfColumns(const Columns& job, int from, int to);
+// Every band of the columns this thread takes from `next`, kColumnsPerTake at a time, until
+// none are left: 2 (d+1)^3 multiply-adds a column and band, 2 (d+1)^3 more a column, and each
+// window's restriction in w, (d+1) d² lerps. Why taken, not shared out in halves: zoomed in, a
+// column's deep bands cost ~10x a default band's, and where they lie is the view's.
+inline constexpr int kColumnsPerTake = 4;
+void bandsOfColumns(const Columns& job, std::atomic<int>& next);
 
 } // namespace sc::column_detail

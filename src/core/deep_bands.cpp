@@ -10,38 +10,10 @@
 namespace sc {
 namespace {
 
-// The run spans at most this many pieces from its first (the left half's end): within it the
-// first roots of a band's rays are one cluster (a cone's two sheets at a node, with the pieces
-// between them that hold no root of any ray of the band); past it they are not, and the search
-// would cost more than the rays. With 32, at 10^7 the cluster outgrew the run (the first roots
-// just past it, in the right half at the far end's scale), and a quarter of the rays went to the
-// CPU.
-constexpr int kRunPieces = 128;
-
-// Whether every coefficient of the bivariate x (index k at stride s, lanes j < n) has one sign
-// beyond e: then neither x nor any polynomial within e of it has a zero on its box. A
-// double-double's value is compared as its double, less 2^-51 of it (more than its rounding).
-inline double valueBelow(double v) { return v; }
-inline double valueBelow(const DoubleDouble& v) {
-  const double x = static_cast<double>(v);
-  return x - 0x1p-51 * std::fabs(x);
-}
-inline double valueAbove(double v) { return v; }
-inline double valueAbove(const DoubleDouble& v) {
-  const double x = static_cast<double>(v);
-  return x + 0x1p-51 * std::fabs(x);
-}
-template <typename Real> bool oneSign(const Real* x, int n, int s, double e) {
-  bool positive = true, negative = true;
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j) {
-      const Real& v = x[static_cast<std::ptrdiff_t>(k) * s + j];
-      positive = positive && valueBelow(v) > e;
-      negative = negative && valueAbove(v) < -e;
-    }
-  return positive || negative;
-}
-
+// Past the run's first piece, pieces up to 2^kWholeLevels leaf pieces wide are kept whole
+// (firstRunOf): wider ones leave the run longer than its roots, and its window's float
+// decides fewer rays (docs/benchmarks.md, "Behind the code", has what each width cost).
+constexpr int kWholeLevels = 2;
 // a + b with the low parts summed in double (Dekker's sum, QD's "sloppy" add): within
 // 2^-104 (|a| + |b|) rather than of |a + b|, which is all a convex combination's bound asks, in
 // half the operations of operator+.
@@ -50,53 +22,84 @@ inline DoubleDouble sumOf(const DoubleDouble& a, const DoubleDouble& b) {
   return dd::quickTwoSum(s.hi, s.lo + (a.lo + b.lo));
 }
 
-// x becomes its part on [1/2, 1], `left` the part on [0, 1/2] (splitBernstein's layout at t =
-// 1/2): in double-double each level is a sum (sumOf) halved (exact), within 2^-104 of |a| + |b|
-// over 2.
-void splitInHalf(double* x, double* left, int n, int lanes) { splitBernstein(x, left, n, lanes, lanes, 0.5); }
-void splitInHalf(DoubleDouble* x, DoubleDouble* left, int n, int lanes) {
-  const int d = n - 1;
-  std::copy_n(x, lanes, left);
-  for (int r = 1; r <= d; ++r) {
-    for (int k = 0; k <= d - r; ++k) {
-      DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * lanes;
-      for (int l = 0; l < lanes; ++l) {
-        const DoubleDouble sum = sumOf(to[l], to[l + lanes]);
-        to[l] = {0.5 * sum.hi, 0.5 * sum.lo};
-      }
-    }
-    std::copy_n(x, lanes, left + static_cast<std::ptrdiff_t>(r) * lanes);
+// The search's stack of pieces in double: a piece's coefficients are nl doubles (index k at
+// stride `lanes`, lanes j < n).
+struct InDouble {
+  static constexpr std::size_t kParts = 1;
+  static const double* lowOf(const double*, std::size_t) { return nullptr; }
+  // here becomes its part on [1/2, 1], `left` (the next piece of the stack) its part on
+  // [0, 1/2], over whole rows of lanes (AVX2 vectors).
+  static void split(double* here, double* left, int n, int lanes, std::size_t) {
+    splitBernstein(here, left, n, lanes, lanes, 0.5);
+  }
+};
+
+// here_l <- (here_l + next_l) / 2 in double-double over a row (high parts, low parts): the sum
+// Dekker's (sumOf), the halving exact, within 2^-104 of |a| + |b| over 2.
+SC_SIMD_CLONES void halveRow(double* __restrict hi, double* __restrict lo, const double* __restrict nextHi,
+                             const double* __restrict nextLo, int count) {
+  for (int l = 0; l < count; ++l) {
+    const DoubleDouble sum = sumOf(DoubleDouble{hi[l], lo[l]}, DoubleDouble{nextHi[l], nextLo[l]});
+    hi[l] = 0.5 * sum.hi;
+    lo[l] = 0.5 * sum.lo;
   }
 }
 
-template <typename Real>
-FirstRun firstRunOf(const Real* x, int n, int lanes, double e0, double de, double piece, std::vector<Real>& stack) {
-  const std::size_t nl = static_cast<std::size_t>(n) * lanes;
-  const int maxDepth = std::clamp(static_cast<int>(std::ceil(-std::log2(piece))), 1, 60);
-  stack.resize(nl * (maxDepth + 2));
-  std::copy_n(x, nl, stack.begin());
+// The same in double-double: a piece is 2 nl doubles, its high parts then its low parts (as
+// DoubleDoubles: the splits run over whole vectors of each). The splits run over the n lanes
+// that hold coefficients; the others are never read.
+struct InDoubleDouble {
+  static constexpr std::size_t kParts = 2;
+  static const double* lowOf(const double* x, std::size_t nl) { return x + nl; }
+  static void split(double* here, double* left, int n, int lanes, std::size_t nl) {
+    const int d = n - 1;
+    const auto keepLeft = [&](int r) {
+      std::copy_n(here, n, left + static_cast<std::ptrdiff_t>(r) * lanes);
+      std::copy_n(here + nl, n, left + nl + static_cast<std::ptrdiff_t>(r) * lanes);
+    };
+    keepLeft(0);
+    for (int r = 1; r <= d; ++r) {
+      for (int k = 0; k <= d - r; ++k) {
+        double* row = here + static_cast<std::ptrdiff_t>(k) * lanes;
+        halveRow(row, row + nl, row + lanes, row + nl + lanes, n);
+      }
+      keepLeft(r);
+    }
+  }
+};
+
+// firstRun's search, its first piece's coefficients already at stack[0] (Store's layout).
+template <class Store>
+FirstRun firstRunOf(int n, int lanes, double e0, double de, int maxDepth, int runPieces, std::vector<double>& stack) {
+  const std::size_t nl = static_cast<std::size_t>(n) * lanes, size = Store::kParts * nl;
   struct Node {
     double lo, hi;
     int depth;
   };
-  std::vector<Node> nodes{{0.0, 1.0, 0}}; // nodes[i]'s coefficients at stack[i nl]
+  std::vector<Node> nodes{{0.0, 1.0, 0}}; // nodes[i]'s coefficients at stack[i size]
   FirstRun run;
-  double limit = 2.0; // a + kRunPieces pieces, once a is found
+  double limit = 2.0; // a + runPieces pieces, once a is found
   while (!nodes.empty()) {
     const Node node = nodes.back();
     if (node.lo >= limit) {
       run.full = run.b >= limit;
+      run.closed = true;
       return run;
     }
-    Real* here = stack.data() + (nodes.size() - 1) * nl;
-    if (oneSign(here, n, lanes, e0 + de * node.depth)) {
+    double* here = stack.data() + (nodes.size() - 1) * size;
+    if (hasOneSign(here, Store::lowOf(here, nl), n, lanes, e0 + de * node.depth)) {
       nodes.pop_back();
       continue;
     }
-    if (node.depth >= maxDepth) {
+    // Past a, a small piece that ends before the run's end is kept whole: what it holds
+    // decides b only, and b may be anything from a on (the windows past the run tile [b, w1]),
+    // so halving it down to `piece` would cost splits and only tighten the run. The pieces
+    // that reach the run's end are halved, so `full` says whether its last piece may hold a
+    // root.
+    if (node.depth >= maxDepth || (run.found && node.hi < limit && node.depth >= maxDepth - kWholeLevels)) {
       if (!run.found) {
         run.a = node.lo;
-        limit = node.lo + kRunPieces * (node.hi - node.lo);
+        limit = node.lo + runPieces * (node.hi - node.lo);
       }
       run.found = true;
       run.b = node.hi;
@@ -105,22 +108,66 @@ FirstRun firstRunOf(const Real* x, int n, int lanes, double e0, double de, doubl
     }
     // here becomes the right half, the left goes on top: the next popped.
     const double middle = 0.5 * (node.lo + node.hi);
-    splitInHalf(here, here + nl, n, lanes);
+    Store::split(here, here + size, n, lanes, nl);
     nodes.back() = {middle, node.hi, node.depth + 1};
     nodes.push_back({node.lo, middle, node.depth + 1});
   }
+  run.closed = run.found && limit <= 1.0;
   return run;
 }
 
+// The search's depth: pieces `piece` wide.
+int depthOf(double piece) { return std::clamp(static_cast<int>(std::ceil(-std::log2(piece))), 1, 60); }
+
 } // namespace
 
-FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, double piece, std::vector<double>& stack) {
-  return firstRunOf(x, n, lanes, e0, de, piece, stack);
+int certainSign(const double* hi, const double* lo, int count, double e) {
+  bool notPositive = false, notNegative = false; // no branch a value: the row runs over lanes
+  if (lo)
+    for (int j = 0; j < count; ++j) {
+      const double v = hi[j] + lo[j], margin = 0x1p-51 * std::fabs(v);
+      notPositive |= !(v - margin > e);
+      notNegative |= !(v + margin < -e);
+    }
+  else
+    for (int j = 0; j < count; ++j) {
+      notPositive |= !(hi[j] > e);
+      notNegative |= !(hi[j] < -e);
+    }
+  return !notPositive ? 1 : !notNegative ? -1 : 0;
 }
 
-FirstRun firstRun(const DoubleDouble* x, int n, int lanes, double e0, double de, double piece,
-                  std::vector<DoubleDouble>& stack) {
-  return firstRunOf(x, n, lanes, e0, de, piece, stack);
+bool hasOneSign(const double* hi, const double* lo, int n, int s, double e) {
+  // Row by row, done at the first row whose sign differs (most of the search's boxes that hold
+  // the surface show both signs early).
+  const int first = certainSign(hi, lo, n, e);
+  for (int k = 1; k < n && first != 0; ++k) {
+    const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(k) * s;
+    if (certainSign(hi + at, lo ? lo + at : nullptr, n, e) != first) return false;
+  }
+  return first != 0;
+}
+
+FirstRun firstRun(const double* x, int n, int lanes, double e0, double de, double piece, std::vector<double>& stack,
+                  int runPieces) {
+  const std::size_t nl = static_cast<std::size_t>(n) * lanes;
+  const int maxDepth = depthOf(piece);
+  stack.resize(nl * (maxDepth + 2));
+  std::copy_n(x, nl, stack.begin());
+  return firstRunOf<InDouble>(n, lanes, e0, de, maxDepth, runPieces, stack);
+}
+
+FirstRun firstRun(const DoubleDoubles& x, int n, int stride, double e0, double de, double piece,
+                  std::vector<double>& stack) {
+  const std::size_t nl = static_cast<std::size_t>(n) * n; // the stack's rows: n lanes
+  const int maxDepth = depthOf(piece);
+  stack.resize(2 * nl * (maxDepth + 2));
+  for (int k = 0; k < n; ++k) {
+    const std::size_t from = static_cast<std::size_t>(k) * stride, to = static_cast<std::size_t>(k) * n;
+    std::copy_n(x.hi.begin() + from, n, stack.begin() + to);
+    std::copy_n(x.lo.begin() + from, n, stack.begin() + nl + to);
+  }
+  return firstRunOf<InDoubleDouble>(n, n, e0, de, maxDepth, kRunPieces, stack);
 }
 
 namespace {
@@ -136,13 +183,20 @@ void geometricWindows(float from, double first, float to, int count, Interval* o
   const double rest = static_cast<double>(to) - from;
   double g = 1.0, length = rest / count;
   if (count > 1 && first > 0.0 && rest > count * first) {
-    // (g^count − 1) / (g − 1) = rest / first: the sum of the lengths first g^i, i < count, is rest.
+    // Σ_{i < count} g^i = rest / first: the sum of the lengths first g^i is rest (by Horner's
+    // rule: count is at most kDeepBandWindows − 1, and std::pow in the bisection cost more than
+    // the rest of the windows).
     const double target = rest / first;
+    const auto sumOfPowers = [count](double factor) {
+      double sum = 1.0;
+      for (int i = 1; i < count; ++i) sum = 1.0 + factor * sum;
+      return sum;
+    };
     double lo = 1.0, hi = target;
     for (int i = 0; i < 60; ++i) {
       const double mid = 0.5 * (lo + hi);
       if (!(lo < mid && mid < hi)) break;
-      ((std::pow(mid, count) - 1.0) / (mid - 1.0) < target ? lo : hi) = mid;
+      (sumOfPowers(mid) < target ? lo : hi) = mid;
     }
     g = hi;
     length = first;
@@ -231,63 +285,110 @@ inline DoubleDouble scaled(const DoubleDouble& a, double b) {
   return dd::quickTwoSum(p, std::fma(a.hi, b, -p) + a.lo * b);
 }
 
-// to_l <- (1 − w) to_l + w from_l over a row of lanes, w in [0, 1] a double (from's weight,
-// `keep` false) or 1 − w (to's, `keep` true): as a + v (b − a) with v the smaller weight, exact
-// (the other is 1 − v, exact where it is at least 1/2), a DD product by a double and two sums
-// instead of two DD products and a sum. Its rounding, with ε = 2^-104 and v the smaller
-// weight (a the nearer end, b the other): the difference ε (|a| + |b|) v, the product ε v |b − a|,
-// the sum ε (|a| + v |b − a|), together ε ((1 + 3v) |a| + 3v |b|) <= 5ε ((1 − v) |a| + v |b|)
-// (1 + 3v <= 5 (1 − v) for v <= 1/2): a level stays within 2^-100 of the convex combination of |·|.
-SC_SIMD_CLONES void lerpRow(DoubleDouble* __restrict to, const DoubleDouble* __restrict from, int count, double w,
-                            bool keep) {
+// to_l <- (1 − w) to_l + w from_l over a row of lanes (high parts hi, low parts lo), w in
+// [0, 1] a double (from's weight, `keep` false) or 1 − w (to's, `keep` true): as a + v (b − a)
+// with v the smaller weight, exact (the other is 1 − v, exact where it is at least 1/2), a DD
+// product by a double and two sums instead of two DD products and a sum. Its rounding, with
+// ε = 2^-104 and v the smaller weight (a the nearer end, b the other): the difference
+// ε (|a| + |b|) v, the product ε v |b − a|, the sum ε (|a| + v |b − a|), together
+// ε ((1 + 3v) |a| + 3v |b|) <= 5ε ((1 − v) |a| + v |b|) (1 + 3v <= 5 (1 − v) for v <= 1/2): a
+// level stays within 2^-100 of the convex combination of |·|.
+SC_SIMD_CLONES void lerpRow(double* __restrict toHi, double* __restrict toLo, const double* __restrict fromHi,
+                            const double* __restrict fromLo, int count, double w, bool keep) {
   const bool towardFrom = keep ? w >= 0.5 : w <= 0.5; // from's weight is the smaller
   const double v = keep ? (towardFrom ? 1.0 - w : w) : (towardFrom ? w : 1.0 - w);
+  // Two loops, a the nearer end: each runs over whole vectors with no choice per lane.
   if (towardFrom)
-    for (int l = 0; l < count; ++l) to[l] = sumOf(to[l], scaled(sumOf(from[l], -to[l]), v));
+    for (int l = 0; l < count; ++l) {
+      const DoubleDouble a{toHi[l], toLo[l]}, b{fromHi[l], fromLo[l]};
+      const DoubleDouble r = sumOf(a, scaled(sumOf(b, -a), v));
+      toHi[l] = r.hi;
+      toLo[l] = r.lo;
+    }
   else
-    for (int l = 0; l < count; ++l) to[l] = sumOf(from[l], scaled(sumOf(to[l], -from[l]), v));
+    for (int l = 0; l < count; ++l) {
+      const DoubleDouble a{fromHi[l], fromLo[l]}, b{toHi[l], toLo[l]};
+      const DoubleDouble r = sumOf(a, scaled(sumOf(b, -a), v));
+      toHi[l] = r.hi;
+      toLo[l] = r.lo;
+    }
+}
+
+// Row k of a DoubleDoubles at stride s.
+struct Rows {
+  double* hi;
+  double* lo;
+  int s;
+  double* hiOf(int k) const { return hi + static_cast<std::ptrdiff_t>(k) * s; }
+  double* loOf(int k) const { return lo + static_cast<std::ptrdiff_t>(k) * s; }
+};
+
+void lerpRows(const Rows& x, int to, int from, int count, double w, bool keep) {
+  lerpRow(x.hiOf(to), x.loOf(to), x.hiOf(from), x.loOf(from), count, w, keep);
 }
 
 } // namespace
 
-void restrictExtended(DoubleDouble* x, int n, int s, int count, double a, double b) {
+void restrictExtended(DoubleDoubles& x, int n, int s, int count, double a, double b) {
   const int d = n - 1;
+  const Rows rows{x.hi.data(), x.lo.data(), s};
   if (b < 1.0) {
     for (int r = 1; r <= d; ++r)
-      for (int k = d; k >= r; --k) {
-        DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
-        lerpRow(to, to - s, count, b, true); // x_k <- (1 − b) x_{k−1} + b x_k
-      }
+      for (int k = d; k >= r; --k) lerpRows(rows, k, k - 1, count, b, true); // x_k <- (1 − b) x_{k−1} + b x_k
   }
   if (!(a > 0.0)) return;
   const double t = a / b;
   for (int r = 1; r <= d; ++r)
-    for (int k = 0; k <= d - r; ++k) {
-      DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
-      lerpRow(to, to + s, count, t, false);
-    }
+    for (int k = 0; k <= d - r; ++k) lerpRows(rows, k, k + 1, count, t, false);
 }
 
-void splitExtended(DoubleDouble* x, DoubleDouble* left, int n, int s, int count, double t) {
+void splitExtended(DoubleDoubles& x, DoubleDoubles& left, int n, int s, int count, double t) {
   const int d = n - 1;
-  std::copy_n(x, count, left);
+  const Rows rows{x.hi.data(), x.lo.data(), s}, into{left.hi.data(), left.lo.data(), s};
+  const auto keepLeft = [&](int r) {
+    std::copy_n(rows.hiOf(0), count, into.hiOf(r));
+    std::copy_n(rows.loOf(0), count, into.loOf(r));
+  };
+  keepLeft(0);
   for (int r = 1; r <= d; ++r) {
-    for (int k = 0; k <= d - r; ++k) {
-      DoubleDouble* to = x + static_cast<std::ptrdiff_t>(k) * s;
-      lerpRow(to, to + s, count, t, false);
-    }
-    std::copy_n(x, count, left + static_cast<std::ptrdiff_t>(r) * s);
+    for (int k = 0; k <= d - r; ++k) lerpRows(rows, k, k + 1, count, t, false);
+    keepLeft(r); // the left part's coefficient r
   }
 }
 
-// Σ_l m_l x_l over the bands' layout (l-major blocks of nl), in double-double.
-void contractExtended(const std::vector<DoubleDouble>& x, const DoubleDouble* m, int n, std::size_t nl,
-                      std::vector<DoubleDouble>& out) {
-  out.assign(nl, DoubleDouble(0.0));
-  for (int l = 0; l < n; ++l) {
-    const DoubleDouble* xl = x.data() + static_cast<std::size_t>(l) * nl;
-    for (std::size_t kj = 0; kj < nl; ++kj) out[kj] += m[l] * xl[kj];
+namespace {
+
+// a b as operator* has it, the high product's error by std::fma (an instruction in the AVX2
+// clone) instead of Dekker's product: both are exact, so these are the same doubles.
+inline DoubleDouble productOf(const DoubleDouble& a, const DoubleDouble& b) {
+  const double p = a.hi * b.hi;
+  return dd::quickTwoSum(p, std::fma(a.hi, b.hi, -p) + (a.hi * b.lo + a.lo * b.hi));
+}
+
+// out_j += m x_j over a row of count lanes, in double-double.
+SC_SIMD_CLONES void addProductRow(double* __restrict outHi, double* __restrict outLo, const double* __restrict xHi,
+                                  const double* __restrict xLo, int count, DoubleDouble m) {
+  for (int j = 0; j < count; ++j) {
+    const DoubleDouble r = DoubleDouble{outHi[j], outLo[j]} + productOf(m, DoubleDouble{xHi[j], xLo[j]});
+    outHi[j] = r.hi;
+    outLo[j] = r.lo;
   }
+}
+
+} // namespace
+
+// T and T' side by side (deep_bands.h), in double-double.
+void contractBothExtended(const DoubleDoubles& x, const DoubleDouble* m, const DoubleDouble* slope, int n, int lanes,
+                          DoubleDoubles& out) {
+  const std::size_t nl = static_cast<std::size_t>(n) * lanes, row = 2 * static_cast<std::size_t>(n);
+  out.assign(row * n);
+  for (int l = 0; l < n; ++l)
+    for (int k = 0; k < n; ++k) {
+      const std::size_t from = l * nl + static_cast<std::size_t>(k) * lanes, to = k * row;
+      addProductRow(out.hi.data() + to, out.lo.data() + to, x.hi.data() + from, x.lo.data() + from, n, m[l]);
+      addProductRow(out.hi.data() + to + n, out.lo.data() + to + n, x.hi.data() + from, x.lo.data() + from, n,
+                    slope[l]);
+    }
 }
 
 } // namespace sc

@@ -10,6 +10,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 namespace sc {
 
@@ -87,5 +89,23 @@ inline DoubleDouble operator/(DoubleDouble a, DoubleDouble b) {
 
 inline DoubleDouble& operator+=(DoubleDouble& a, DoubleDouble b) { return a = a + b; }
 inline DoubleDouble& operator*=(DoubleDouble& a, DoubleDouble b) { return a = a * b; }
+
+// Double-doubles as two arrays of one length, the high parts and the low parts: the chain of
+// splits and the contraction then run over whole AVX2 vectors of each, where an array of
+// {hi, lo} pairs took shuffles to part them.
+struct DoubleDoubles {
+  std::vector<double> hi, lo;
+  void assign(std::size_t size) { // zeros
+    hi.assign(size, 0.0);
+    lo.assign(size, 0.0);
+  }
+  std::size_t size() const { return hi.size(); }
+  bool empty() const { return hi.empty(); }
+  DoubleDouble operator[](std::size_t i) const { return {hi[i], lo[i]}; }
+  void set(std::size_t i, const DoubleDouble& v) {
+    hi[i] = v.hi;
+    lo[i] = v.lo;
+  }
+};
 
 } // namespace sc
