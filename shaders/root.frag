@@ -103,7 +103,7 @@ vec3 gradientError(REAL c[MAX_COEFFS], BOUND(bound)) {
 // (evaluationBound); ∂g/∂w's as in certified double's gradientError, over the window's span. The root is within `width` (w') of the true one, so
 // each bound also takes the derivative's change over it: |r'| <= 2d max|c| for ∂g/∂u and ∂g/∂v,
 // |r''| <= 4d(d - 1) max|c| for ∂g/∂w (c within its bounds). One bound per coefficient only
-// (LOCAL_BOUNDS): from degree 38 such a root is marked.
+// (LOCAL_BOUNDS, certified float at every degree): in double such a root is marked.
 #if LOCAL_BOUNDS
 // deepNormalCertain's largest terms over the coefficients k <= d, one k.
 void largestTerms(float ek, REAL ck, REAL cuk, REAL cvk, float euk, float evk, inout float largestE,
@@ -208,8 +208,8 @@ void markUncertain() {
 // Certified float's first root over the band's windows (core/column_bands.h, kBandWindows): the
 // whole, then, only where that leaves the ray uncertain, its halves in order (a root of the left
 // half is the first). One loop, so that the contraction and the finder are in the program once.
-// Not with one bound for all (LOCAL_BOUNDS 0, in double and from degree 38): there the halves
-// decided too little for what they cost (docs/benchmarks.md).
+// Not with one bound for all (LOCAL_BOUNDS 0, in double): there the halves decided too little for
+// what they cost (docs/benchmarks.md).
 // HALVES_FIRST (CertifiedFramePlan::halvesFirst; below degree 13 chosen per frame,
 // CertifiedFramePlan::beginFrame): from degree 13 the halves alone, left then right, without the
 // whole: there the search on the whole window took so many more steps than on a half that two

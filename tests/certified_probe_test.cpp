@@ -1,6 +1,6 @@
 // The certified GLSL finder (shaders/lib/certified_root.glsl) against the exact roots of what it
-// is given, decision by decision, at degrees 1 to 40, in float (with a bound per coefficient to
-// degree 37 and one for all above, as the renderer runs it) and, where the GL has fp64, in double.
+// is given, decision by decision, at degrees 1 to 40, in float (with a bound per coefficient, as
+// the renderer runs it) and, where the GL has fp64, in double (one bound for all).
 // Each row, a Bernstein polynomial with exact (float or double) coefficients c_k, an interval
 // [a, b] and a start bound e, goes to certified_probe.frag (gpu::Pass::CertifiedProbe), which
 // runs certifiedFirstRootWidths as the root pass does. Where it says "certain":
@@ -361,8 +361,8 @@ TEST(CertifiedProbe, EveryCertainDecisionOfTheGlslFinderIsExact) {
   ASSERT_NO_THROW(context = platform::createHeadlessContext()) << "no GL context: the GPU tests must run";
   GLint major = 0;
   gl::gl.GetIntegerv(GL_MAJOR_VERSION, &major);
-  // Degrees where the programs change: the bound per coefficient's end (37, 38), the loops'
-  // splits at 32 steps (31-33), and a spread between.
+  // Degrees where the programs change: the loops' splits at 32 steps (31-33), where the bound
+  // per coefficient ended before (37, 38), and a spread between.
   const int degrees[] = {1, 2, 3, 4, 5, 6, 8, 10, 12, 13, 16, 20, 24, 28, 31, 32, 33, 36, 37, 38, 40};
   Tally inFloat, inDouble;
   for (const int d : degrees) {

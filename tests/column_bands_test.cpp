@@ -112,10 +112,13 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
     // that the halves are the first run of the search's pieces, restricted by two more splits.
     // Every other deep trial from G in double-double too (FrustumForm::extendedCoefficients): the
     // run searched again in double-double where the double one is full, the windows' T and T'
-    // by the chain of splits in double-double (band_columns.cpp, deepPartsExtended).
+    // by the chain of splits in double-double (band_columns.cpp, deepPartsExtended). The other
+    // trials have it too: there from kHalvesInDoubleDoubleFrom the halves come from it
+    // (halvesExtended), below it it is not read.
     const std::vector<DoubleDouble> extended(given.begin(), given.end());
-    const BandDepthSearch search{rho, trial % 4 >= 2 ? 0x1p-20 : 0.0, largest,
-                                 trial % 8 >= 6 ? &extended : nullptr};
+    const bool deepTrial = trial % 4 >= 2;
+    const BandDepthSearch search{rho, deepTrial ? 0x1p-20 : 0.0, largest,
+                                 !deepTrial || trial % 8 >= 6 ? &extended : nullptr};
     computeColumnBands(given, d, clips, kSize, kSize, kBands, 2, bands, search);
     ASSERT_EQ(bands.bands, kBands);
     const PixelBasis m = makePixelBasis(kSize, d);

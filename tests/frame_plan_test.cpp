@@ -116,17 +116,16 @@ TEST(FramePlan, HalvesAloneAfterAFrameThatNeededThem) {
   EXPECT_FALSE(plan.halvesFirst(8)) << "a one-shot render searches the whole first";
 }
 
-TEST(FramePlan, BoundsPerCoefficientToDegree37AndDeepViewsInFloat) {
+TEST(FramePlan, BoundsPerCoefficientAtEveryDegreeAndDeepViewsInFloat) {
   CertifiedFramePlan plan(GpuPrecision::Auto, true);
   plan.beginFrame(FrameRequest{}); // a one-shot frame: double
   ASSERT_TRUE(plan.usesDouble());
   EXPECT_TRUE(plan.prefersFloat(12, true));
   EXPECT_FALSE(plan.prefersFloat(12, false));
-  EXPECT_FALSE(plan.prefersFloat(38, true)) << "no deep bands with one bound for all";
+  EXPECT_TRUE(plan.prefersFloat(40, true)) << "deep bands at every degree: a bound per coefficient in float";
   plan.preferFloat();
   EXPECT_FALSE(plan.usesDouble());
-  EXPECT_TRUE(plan.localBounds(37));
-  EXPECT_FALSE(plan.localBounds(38));
+  EXPECT_TRUE(plan.localBounds(40));
 }
 
 TEST(FramePlan, SeveralSurfacesAreDoubleWithFastFp64AndNeverAdapt) {

@@ -223,8 +223,8 @@ TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
   // Endraß's octic leaves more than 2% of its rays to the halves on the whole window: its later
   // frames search the halves alone, in float (before, double took over); Barth's keeps the whole
   // first. The compact formula at degree 32 (from degree 13 the halves alone, always) stays in
-  // float once float has shown that it decides (6% of its rays to the CPU: a bound per
-  // coefficient, CertifiedFramePlan::kLocalBoundsMaxDegree).
+  // float once float has shown that it decides (0.01% of its rays to the CPU: a bound per
+  // coefficient, and the halves from G in double-double, kHalvesInDoubleDoubleFrom).
   if (barth[0] == 'd') { // fp64 as fast as float
     EXPECT_EQ(barth, "dff");
     EXPECT_EQ(endrass, "dfh");

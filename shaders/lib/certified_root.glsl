@@ -13,12 +13,12 @@
 // Needs lib/bernstein.glsl and lib/root_finder.glsl (signOf, signChanges, firstPolygonZero,
 // newtonBisection).
 //
-// LOCAL_BOUNDS (CertifiedFramePlan::localBounds): 1 in float up to degree 37, one bound per coefficient
+// LOCAL_BOUNDS (CertifiedFramePlan::localBounds): 1 in float (every degree), one bound per coefficient
 // (BOUND(e) is an array, AT(e, k) its entry k); else one bound for all (a scalar), the CPU
 // renderer's UniformBound. Why not in double: almost no ray is uncertain there either way, and
-// the second split per step would cost every ray. Why not from
-// degree 38: there the bounds' second split costs more than the rays they decide
-// (CertifiedFramePlan::kLocalBoundsMaxDegree). Every loop over the arrays is in pieces of at most
+// the second split per step would cost every ray. (Float at degrees 38-40 had one for all too,
+// until the bands' halves came from G in double-double: CertifiedFramePlan::kLocalBoundsMaxDegree.)
+// Every loop over the arrays is in pieces of at most
 // UNROLL steps (lib/precision.glsl): rolled, llvmpipe took minutes to compile the program.
 
 // u: the working precision's unit roundoff. The bounds are floats in either precision (E is

@@ -43,7 +43,7 @@ REAL basisDerivative(vec4 texel) { return texel.z; }
 #define UNROLL 32
 
 // The certified finder's bounds (lib/certified_root.glsl says why): one per coefficient
-// (LOCAL_BOUNDS 1, set by CertifiedFramePlan::localBounds: in float up to degree 37; BOUND(e) an
+// (LOCAL_BOUNDS 1, set by CertifiedFramePlan::localBounds: in float; BOUND(e) an
 // array, AT(e, k) its entry k), else one for all (a scalar).
 // CHOOSE_BOUND(to, c, a, b): to = c ? a : b, entry by entry where they are arrays (GLSL ES, as
 // WebGL's compiler enforces, has no ?: on arrays; the two loops as UNROLL says).

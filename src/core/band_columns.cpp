@@ -1,7 +1,8 @@
 // Each column's bands of core/column_bands.h: T for the band's rows, restricted in w to its
 // window, the window's halves or (zoomed in) a deep band's windows, and what root.frag reads of
 // them. The steps of bandsOfColumns, in order: columnTop (the column's scales and T'), bandT,
-// then deepWindows or the middle split, then writeWindows.
+// then deepWindows or the middle split (from kHalvesInDoubleDoubleFrom in double-double,
+// halvesExtended), then writeWindows.
 #include "core/column_bands_detail.h"
 
 #include "core/bernstein.h"
@@ -34,7 +35,8 @@ struct Scratch {
   std::vector<double> near, before; // the hinted search's T on its pieces, and on [w0, h]
   std::vector<double> hint;         // each band's run start in w in the column before, or NaN
   std::vector<double> stackExtended;  // the refined search's scratch
-  bool primeTop = false; // topPrime and the double-double M_p, M'_p hold this column's (at its first deep band)
+  bool primeTop = false;      // topPrime holds this column's (at its first deep band)
+  bool basisExtended = false; // mExtended, slopeExtended hold this column's M_p, M'_p in double-double
 };
 
 // The factors a job's deep bands share.
@@ -109,6 +111,15 @@ struct BandWindows {
   restrictBernstein(s.t.data(), n, lanes, lanes, whole.lo, whole.hi);
 }
 
+// The column's M_p, M'_p in double-double, once a column.
+[[gnu::always_inline]] inline void columnExtendedBasis(const Columns& job, int p, Scratch& s) {
+  if (s.basisExtended) return;
+  const DoubleDouble u((p + 0.5) / job.width);
+  bernsteinBasis<DoubleDouble>(job.degree, u, s.mExtended.data());
+  bernsteinDerivativeBasis<DoubleDouble>(job.degree, u, s.slopeExtended.data());
+  s.basisExtended = true;
+}
+
 // The column's max_k Σ_i |M'_pi| |g_ijk| (s.topPrime) and its M_p, M'_p in double-double, once
 // a column (at its first deep band).
 [[gnu::always_inline]] inline void columnPrimeTop(const Columns& job, int p, Scratch& s) {
@@ -123,10 +134,30 @@ struct BandWindows {
   }
   for (int j = 0; j < n; ++j)
     s.topPrime[static_cast<std::size_t>(j)] = *std::max_element(s.prime.begin() + j * n, s.prime.begin() + (j + 1) * n);
-  const DoubleDouble u((p + 0.5) / job.width);
-  bernsteinBasis<DoubleDouble>(job.degree, u, s.mExtended.data());
-  bernsteinDerivativeBasis<DoubleDouble>(job.degree, u, s.slopeExtended.data());
+  columnExtendedBasis(job, p, s);
   s.primeTop = true;
+}
+
+// The halves of a band that is not deep from G in double-double (halvesInDoubleDouble): T from
+// it, restricted to the whole window, into s.t, and split at the float middle into s.part[1]
+// and s.part[2], all rounded to double. Within extendedStageUnit's levels: 2d in v, d + 3 for M,
+// 2d + d in w.
+[[gnu::always_inline]] inline void halvesExtended(const Columns& job, int p, const Band& rows, const BandWindows& bw,
+                                                  const BandHalves& halves, Scratch& s) {
+  const int n = job.degree + 1, lanes = laneStride(n);
+  columnExtendedBasis(job, p, s);
+  contractExtended(rows.gExtended, s.mExtended.data(), n, lanes, s.xWhole);
+  restrictExtended(s.xWhole, n, n, n, bw.whole.lo, bw.whole.hi);
+  const auto round = [&](const DoubleDoubles& x, std::vector<double>& to) {
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j) to[static_cast<std::size_t>(k * lanes + j)] = x.hi[k * n + j] + x.lo[k * n + j];
+  };
+  round(s.xWhole, s.t);
+  if (!halves.split) return;
+  s.xLeft.assign(s.xWhole.size());
+  splitExtended(s.xWhole, s.xLeft, n, n, n, halves.at); // xWhole: the right half
+  round(s.xLeft, s.part[1]);
+  round(s.xWhole, s.part[2]);
 }
 
 // A deep band's T and T' on its windows (bw.window), from T and T' in double (restricted to
@@ -387,6 +418,8 @@ FirstRun hintedRun(const Columns& job, const Interval& whole, double at, double 
   int deepBands = 0;
   columnTop(job, p, s);
   s.primeTop = false;
+  s.basisExtended = false;
+  const bool halvesExtendedToo = halvesInDoubleDouble(job.degree);
   for (int b = 0; b < job.out.bands; ++b) {
     const Band& rows = job.bands[static_cast<std::size_t>(b)];
     BandWindows bw;
@@ -405,7 +438,10 @@ FirstRun hintedRun(const Columns& job, const Interval& whole, double at, double 
       const double piece = job.search.leafWidth / (bw.whole.hi - bw.whole.lo);
       const bool deep = factors.searched && piece < kDeepPiece && deepWindows(job, p, b, rows, factors, piece, bw, s);
       deepBands += deep ? 1 : 0;
-      if (!deep && halves.split) {
+      if (!deep && halvesExtendedToo && !rows.gExtended.empty()) {
+        halvesExtended(job, p, rows, bw, halves, s);
+        bw.scaleFactor = factors.extended;
+      } else if (!deep && halves.split) {
         s.part[2] = s.t;
         splitBernstein(s.part[2].data(), s.part[1].data(), n, lanes, lanes, halves.at);
       }

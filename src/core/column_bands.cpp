@@ -154,6 +154,8 @@ BandHalves bandHalves(const Interval& whole) {
   return h;
 }
 
+bool halvesInDoubleDouble(int degree) { return degree >= kHalvesInDoubleDoubleFrom; }
+
 int defaultColumnBands(int height) { return std::clamp(height / 32, 1, 4); }
 
 void computeColumnBands(const std::vector<double>& g, int degree, const std::vector<float>& clip, int width, int height,
@@ -179,7 +181,8 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   }
   // The deep layout where some band's pieces are under kDeepPiece of its window (bandsOfColumns
   // searches those), so that the default views upload no more than their three windows; and
-  // only then G restricted in v in double-double (the deep bands' windows take it).
+  // only then, or from kHalvesInDoubleDoubleFrom, G restricted in v in double-double (the deep
+  // bands' windows take it, and there every band's).
   const bool mayBeDeep = search.leafWidth > 0.0 && std::isfinite(search.stageError) &&
                          std::any_of(windows.begin(), windows.end(), [&](const Interval& w) {
                            return w.lo < w.hi && search.leafWidth / (w.hi - w.lo) < kDeepPiece;
@@ -189,7 +192,8 @@ void computeColumnBands(const std::vector<double>& g, int degree, const std::vec
   std::vector<double> value(static_cast<std::size_t>(n)), slope(static_cast<std::size_t>(n));
   for (int b = 0; b < out.bands; ++b) {
     const auto [first, last] = rowsOf(b);
-    rowBands.push_back(restrictInV(g, mayBeDeep ? search.extended : nullptr, n, first, last, height));
+    rowBands.push_back(
+        restrictInV(g, mayBeDeep || halvesInDoubleDouble(d) ? search.extended : nullptr, n, first, last, height));
     const Band& band = rowBands.back();
     const double length = band.v1 - band.v0;
     for (int q = first; q <= last; ++q) {

@@ -139,7 +139,7 @@ void clipIntervalsOfRow(const FrustumMap& map, int width, int height, int q, Int
 // Each half is T restricted in w in double, as the middle split's are, so they carry the same
 // kind of bound (with one split more: stageUnit). leafWidth 0: never (the middle split only).
 // Where G comes in double-double too (`extended`, FrustumForm::extendedCoefficients), a deep
-// band's windows restrict it in double-double: G rounded to double and the double splits put
+// band's windows restrict it in double-double (and from kHalvesInDoubleDoubleFrom every band's): G rounded to double and the double splits put
 // 3 2^-53 S a level into T, and zoomed in 10^6 that is the size of the values near a node
 // (Cayley's cubic: ~1e-13 against ~1e-12); in double-double the level is within 2^-100 S, and
 // G's own error ρ S (~1e-26 S on the gallery) is the floor. The search still runs in double.
@@ -197,6 +197,19 @@ double restrictBernstein(double* x, int n, int s, int count, double a, double b)
 // Splits x as restrictBernstein lays it out at t: x becomes the part on [t, 1], `left` (same
 // layout) the part on [0, t]. One triangle for both.
 void splitBernstein(double* x, double* left, int n, int s, int count, double t);
+
+// From this degree the windows of a band that is not deep come from G in double-double too
+// (where the caller gives it: BandDepthSearch::extended), as a deep band's do: T by M_p in
+// double-double, restricted to the whole window and split at the middle, so the S term of E_k is
+// extendedStageUnit's ((18 d + 3) 2^-100 + ρ) S, not stageUnit's ((15 d + 3) 2^-53 + ρ) S. Why:
+// S, the column's max_k Σ_i M_pi |g_ijk| over the band, is the frustum's far corners' scale
+// (5e11 at degree 36 in the compact formula's default view, |f| ~ 1 at the surface), and in
+// double that term was 0.03, above |r(w ± δ)| at a face's first root: 40% of the rays went to
+// the CPU. ρ S (1e-17 S at degree 36) is then the floor. Below 32 double leaves at most ~1% of
+// those rays to the CPU, and the double-double contraction cost 40-50% more a frame at 128²
+// (docs/benchmarks.md, "High degrees: the halves in double-double").
+inline constexpr int kHalvesInDoubleDoubleFrom = 32;
+bool halvesInDoubleDouble(int degree);
 
 // A band window's halves: [lo, middle] and [middle, hi], middle a float (root.frag's windows are
 // floats), split from the whole window's T at `at` = (middle − lo) / (hi − lo) in double (so they

@@ -391,4 +391,15 @@ void contractBothExtended(const DoubleDoubles& x, const DoubleDouble* m, const D
     }
 }
 
+// T alone (deep_bands.h), in double-double.
+void contractExtended(const DoubleDoubles& x, const DoubleDouble* m, int n, int lanes, DoubleDoubles& out) {
+  const std::size_t nl = static_cast<std::size_t>(n) * lanes, row = static_cast<std::size_t>(n);
+  out.assign(row * n);
+  for (int l = 0; l < n; ++l)
+    for (int k = 0; k < n; ++k) {
+      const std::size_t from = l * nl + static_cast<std::size_t>(k) * lanes, to = k * row;
+      addProductRow(out.hi.data() + to, out.lo.data() + to, x.hi.data() + from, x.lo.data() + from, n, m[l]);
+    }
+}
+
 } // namespace sc

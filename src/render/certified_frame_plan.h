@@ -37,9 +37,10 @@ struct FrameCounts {
 
 class CertifiedFramePlan {
 public:
-  // Up to 37: above it the bounds' second split costs more than the rays it decides
-  // (docs/benchmarks.md, "High degrees").
-  static constexpr int kLocalBoundsMaxDegree = 37;
+  // Every degree (40): with the halves in double-double from degree 32 (column_bands.h,
+  // kHalvesInDoubleDoubleFrom) the bound per coefficient decides more rays than one for all at
+  // 38-40 too, in less time (docs/benchmarks.md, "High degrees: the halves in double-double").
+  static constexpr int kLocalBoundsMaxDegree = 40;
   // root.frag says why the halves alone from degree 13.
   static constexpr int kHalvesFirstMinDegree = 13;
 

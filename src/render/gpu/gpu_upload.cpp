@@ -196,7 +196,7 @@ void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height
   const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;
   const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
   const int bandRows = bandRowsOf(height, bands);
-  // Deep bands only with a bound per coefficient (to degree 37): with one bound for all, root.frag
+  // Deep bands only with a bound per coefficient (in float, every degree): with one bound for all, root.frag
   // searches the whole window alone and cannot certify a deep band's normals (it would mark them all).
   const std::vector<DoubleDouble>& extended = m_form.extendedCoefficients();
   const BandDepthSearch search{m_form.stageError(), localBounds(degree) ? bandLeafWidth(map, height, bandRows) : 0.0,
