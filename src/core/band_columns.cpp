@@ -94,15 +94,16 @@ struct BandWindows {
 }
 
 // m^b = R_v(max_k B_pjk) into s.band (the double restriction's own rounding, 6d 2^-53, in the
-// 1e-12); T_kj = Σ_i M_pi g^b_ikj (index k, lanes j) into s.t, restricted in w to the whole
-// window.
+// 1e-12); and, where `inDouble`, T_kj = Σ_i M_pi g^b_ikj (index k, lanes j) into s.t, restricted
+// in w to the whole window (not where the band's halves come from G in double-double alone).
 [[gnu::always_inline]] inline void bandT(const Columns& job, int p, const Band& rows, const Interval& whole,
-                                         Scratch& s) {
+                                         bool inDouble, Scratch& s) {
   const int n = job.degree + 1, lanes = laneStride(n);
   const std::size_t nl = static_cast<std::size_t>(n) * lanes;
   const double* mp = job.m.row(p);
   s.band = s.top;
   restrictBernstein(s.band.data(), n, 1, 1, rows.split, rows.v1);
+  if (!inDouble) return;
   std::fill(s.t.begin(), s.t.end(), 0.0);
   for (int l = 0; l < n; ++l) {
     const double* gl = rows.g.data() + l * nl;
@@ -434,11 +435,13 @@ FirstRun hintedRun(const Columns& job, const Interval& whole, double at, double 
     bw.window[1] = halves.split ? Interval{bw.whole.lo, halves.middle} : bw.whole;
     bw.window[2] = halves.split ? Interval{halves.middle, bw.whole.hi} : Interval{};
     if (bw.rays) {
-      bandT(job, p, rows, bw.whole, s);
       const double piece = job.search.leafWidth / (bw.whole.hi - bw.whole.lo);
-      const bool deep = factors.searched && piece < kDeepPiece && deepWindows(job, p, b, rows, factors, piece, bw, s);
+      const bool searched = factors.searched && piece < kDeepPiece;
+      const bool extendedHalves = halvesExtendedToo && !rows.gExtended.empty();
+      bandT(job, p, rows, bw.whole, searched || !extendedHalves, s);
+      const bool deep = searched && deepWindows(job, p, b, rows, factors, piece, bw, s);
       deepBands += deep ? 1 : 0;
-      if (!deep && halvesExtendedToo && !rows.gExtended.empty()) {
+      if (!deep && extendedHalves) {
         halvesExtended(job, p, rows, bw, halves, s);
         bw.scaleFactor = factors.extended;
       } else if (!deep && halves.split) {
