@@ -140,9 +140,10 @@ void clipIntervalsOfRow(const FrustumMap& map, int width, int height, int q, Int
 // kind of bound (with one split more: stageUnit). leafWidth 0: never (the middle split only).
 // Where G comes in double-double too (`extended`, FrustumForm::extendedCoefficients), a deep
 // band's windows restrict it in double-double (and from kHalvesInDoubleDoubleFrom every band's):
-// G rounded to double and the double splits put 3 2^-53 S a level into T, and zoomed in 10^6 that is the size of the values near a node
-// (Cayley's cubic: ~1e-13 against ~1e-12); in double-double the level is within 2^-100 S, and
-// G's own error ρ S (~1e-26 S on the gallery) is the floor. The search still runs in double.
+// G rounded to double and the double splits put 3 2^-53 S a level into T, and zoomed in 10^6
+// that is the size of the values near a node (Cayley's cubic: ~1e-13 against ~1e-12); in
+// double-double the level is within 2^-100 S, and G's own error ρ S (~1e-26 S on the gallery) is
+// the floor. The search still runs in double.
 struct BandDepthSearch {
   double stageError = 0.0; // ρ (FrustumForm::stageError): the bound on G's own error, relative to S
   double leafWidth = 0.0;  // the pieces' width in w (bandLeafWidth)
