@@ -39,19 +39,31 @@ struct Scratch {
   bool basisExtended = false; // mExtended, slopeExtended hold this column's M_p, M'_p in double-double
 };
 
-// The factors a job's deep bands share.
+// The factors a job's bands share.
 struct DeepFactors {
   // A deep band's windows take two splits more than the middle split's halves (18d for 15d), or
-  // come from G in double-double: their scales carry the ratio of their bound to stageUnit's.
+  // come from G in double-double (as every band's do from kHalvesInDoubleDoubleFrom): their
+  // scales carry the ratio of their bound to stageUnit's.
   double deep = 1.0, extended = 1.0;
-  bool searched = false; // the deep search runs at all
+  bool searched = false;      // the deep search runs at all
+  bool halvesExtended = false; // the halves come from G in double-double (halvesInDoubleDouble)
 };
 
 DeepFactors deepFactorsOf(const Columns& job) {
   const double stage = job.out.stageUnit(job.search.stageError);
   return {deepSearchBound(job.degree, job.search.stageError, 1.0).e0 / stage * (1.0 + 1e-12),
           extendedStageUnit(job.degree, job.search.stageError) / stage * (1.0 + 1e-12),
-          job.search.leafWidth > 0.0 && std::isfinite(job.search.stageError)};
+          job.search.leafWidth > 0.0 && std::isfinite(job.search.stageError), halvesInDoubleDouble(job.degree)};
+}
+
+// Rows k < n of x (lanes j < n at stride `stride`, from lane `offset`) rounded to double into
+// `to` (index k at stride `lanes`).
+void roundRows(const DoubleDoubles& x, int n, int stride, int offset, double* to, int lanes) {
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j) {
+      const std::size_t at = static_cast<std::size_t>(k) * stride + offset + j;
+      to[static_cast<std::size_t>(k) * lanes + j] = x.hi[at] + x.lo[at];
+    }
 }
 
 // One band of one column: its windows (0 the whole, or a deep band's farthest; 1 and 2 the
@@ -147,18 +159,14 @@ struct BandWindows {
                                                   const BandHalves& halves, Scratch& s) {
   const int n = job.degree + 1, lanes = laneStride(n);
   columnExtendedBasis(job, p, s);
-  contractExtended(rows.gExtended, s.mExtended.data(), n, lanes, s.xWhole);
+  contractExtended(rows.gExtended, s.mExtended.data(), nullptr, n, lanes, s.xWhole);
   restrictExtended(s.xWhole, n, n, n, bw.whole.lo, bw.whole.hi);
-  const auto round = [&](const DoubleDoubles& x, std::vector<double>& to) {
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < n; ++j) to[static_cast<std::size_t>(k * lanes + j)] = x.hi[k * n + j] + x.lo[k * n + j];
-  };
-  round(s.xWhole, s.t);
+  roundRows(s.xWhole, n, n, 0, s.t.data(), lanes);
   if (!halves.split) return;
   s.xLeft.assign(s.xWhole.size());
   splitExtended(s.xWhole, s.xLeft, n, n, n, halves.at); // xWhole: the right half
-  round(s.xLeft, s.part[1]);
-  round(s.xWhole, s.part[2]);
+  roundRows(s.xLeft, n, n, 0, s.part[1].data(), lanes);
+  roundRows(s.xWhole, n, n, 0, s.part[2].data(), lanes);
 }
 
 // A deep band's T and T' on its windows (bw.window), from T and T' in double (restricted to
@@ -206,7 +214,7 @@ bool crossesInTheWindow(const Columns& job, int p, const Band& rows, const Doubl
   return true;
 }
 
-// The same from G in double-double: T and T' side by side (contractBothExtended) restricted to
+// The same from G in double-double: T and T' side by side (contractExtended) restricted to
 // [the run's start, w1], then split at each window's end in search order (1, 2, .., 0), the left
 // part the window's: one split a window, and consecutive windows meet where one split parts
 // them. Each window takes at most kDeepBandWindows − 1 splits after the restriction, within
@@ -218,7 +226,7 @@ bool crossesInTheWindow(const Columns& job, int p, const Band& rows, const Doubl
                                                      bool contracted, Scratch& s) {
   static_assert(2 + 1 + 2 + (kDeepBandWindows - 1) <= 18, "a deep window's levels within extendedStageUnit");
   const int n = job.degree + 1, lanes = laneStride(n), both = 2 * n;
-  if (!contracted) contractBothExtended(rows.gExtended, s.mExtended.data(), s.slopeExtended.data(), n, lanes, s.xWhole);
+  if (!contracted) contractExtended(rows.gExtended, s.mExtended.data(), s.slopeExtended.data(), n, lanes, s.xWhole);
   s.xPart = s.xWhole; // the rest: [at, w1]
   double at = bw.window[1].lo;
   const double end = bw.whole.hi;
@@ -235,13 +243,8 @@ bool crossesInTheWindow(const Columns& job, int p, const Band& rows, const Doubl
       x = &s.xLeft;
       at = w.hi;
     }
-    double* t = s.part[static_cast<std::size_t>(i)].data();
-    double* tPrime = s.partPrime[static_cast<std::size_t>(i)].data();
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < n; ++j) {
-        t[k * lanes + j] = x->hi[k * both + j] + x->lo[k * both + j];
-        tPrime[k * lanes + j] = x->hi[k * both + n + j] + x->lo[k * both + n + j];
-      }
+    roundRows(*x, n, both, 0, s.part[static_cast<std::size_t>(i)].data(), lanes);
+    roundRows(*x, n, both, n, s.partPrime[static_cast<std::size_t>(i)].data(), lanes);
     if (step < kDeepBandWindows &&
         (crossesInTheWindow(job, p, rows, *x, both, w, e) ||
          (x != &s.xPart && hasOneSign(s.xPart.hi.data(), s.xPart.lo.data(), n, both, e)))) {
@@ -261,7 +264,7 @@ FirstRun refinedRun(const Columns& job, const Band& rows, const Interval& whole,
                     double scale, Scratch& s) {
   const int n = job.degree + 1, both = 2 * n;
   const double length = whole.hi - whole.lo, start = whole.lo + run.a * length;
-  contractBothExtended(rows.gExtended, s.mExtended.data(), s.slopeExtended.data(), n, laneStride(n), s.xWhole);
+  contractExtended(rows.gExtended, s.mExtended.data(), s.slopeExtended.data(), n, laneStride(n), s.xWhole);
   s.xPart = s.xWhole;
   restrictExtended(s.xPart, n, both, n, start, whole.hi); // T alone
   const double part = whole.hi - start;
@@ -420,7 +423,6 @@ FirstRun hintedRun(const Columns& job, const Interval& whole, double at, double 
   columnTop(job, p, s);
   s.primeTop = false;
   s.basisExtended = false;
-  const bool halvesExtendedToo = halvesInDoubleDouble(job.degree);
   for (int b = 0; b < job.out.bands; ++b) {
     const Band& rows = job.bands[static_cast<std::size_t>(b)];
     BandWindows bw;
@@ -437,7 +439,7 @@ FirstRun hintedRun(const Columns& job, const Interval& whole, double at, double 
     if (bw.rays) {
       const double piece = job.search.leafWidth / (bw.whole.hi - bw.whole.lo);
       const bool searched = factors.searched && piece < kDeepPiece;
-      const bool extendedHalves = halvesExtendedToo && !rows.gExtended.empty();
+      const bool extendedHalves = factors.halvesExtended && !rows.gExtended.empty();
       bandT(job, p, rows, bw.whole, searched || !extendedHalves, s);
       const bool deep = searched && deepWindows(job, p, b, rows, factors, piece, bw, s);
       deepBands += deep ? 1 : 0;

@@ -377,28 +377,18 @@ SC_SIMD_CLONES void addProductRow(double* __restrict outHi, double* __restrict o
 
 } // namespace
 
-// T and T' side by side (deep_bands.h), in double-double.
-void contractBothExtended(const DoubleDoubles& x, const DoubleDouble* m, const DoubleDouble* slope, int n, int lanes,
-                          DoubleDoubles& out) {
-  const std::size_t nl = static_cast<std::size_t>(n) * lanes, row = 2 * static_cast<std::size_t>(n);
+// T, and T' beside it where there is a slope (deep_bands.h), in double-double.
+void contractExtended(const DoubleDoubles& x, const DoubleDouble* m, const DoubleDouble* slope, int n, int lanes,
+                      DoubleDoubles& out) {
+  const std::size_t nl = static_cast<std::size_t>(n) * lanes, row = (slope ? 2 : 1) * static_cast<std::size_t>(n);
   out.assign(row * n);
   for (int l = 0; l < n; ++l)
     for (int k = 0; k < n; ++k) {
       const std::size_t from = l * nl + static_cast<std::size_t>(k) * lanes, to = k * row;
       addProductRow(out.hi.data() + to, out.lo.data() + to, x.hi.data() + from, x.lo.data() + from, n, m[l]);
-      addProductRow(out.hi.data() + to + n, out.lo.data() + to + n, x.hi.data() + from, x.lo.data() + from, n,
-                    slope[l]);
-    }
-}
-
-// T alone (deep_bands.h), in double-double.
-void contractExtended(const DoubleDoubles& x, const DoubleDouble* m, int n, int lanes, DoubleDoubles& out) {
-  const std::size_t nl = static_cast<std::size_t>(n) * lanes, row = static_cast<std::size_t>(n);
-  out.assign(row * n);
-  for (int l = 0; l < n; ++l)
-    for (int k = 0; k < n; ++k) {
-      const std::size_t from = l * nl + static_cast<std::size_t>(k) * lanes, to = k * row;
-      addProductRow(out.hi.data() + to, out.lo.data() + to, x.hi.data() + from, x.lo.data() + from, n, m[l]);
+      if (slope)
+        addProductRow(out.hi.data() + to + n, out.lo.data() + to + n, x.hi.data() + from, x.lo.data() + from, n,
+                      slope[l]);
     }
 }
 

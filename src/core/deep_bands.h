@@ -83,12 +83,10 @@ void splitExtended(DoubleDoubles& x, DoubleDoubles& left, int n, int s, int coun
 // of n `lanes`, index k at stride lanes, lanes j < n), in double-double, side by side: row k of
 // out is T_k0 .. T_k(n−1), T'_k0 .. T'_k(n−1), a stride of 2n. Why together: the chain of
 // splits that makes a deep band's windows splits both at the same parameters, and one call over
-// rows of 2n costs less than two over rows of n.
-void contractBothExtended(const DoubleDoubles& x, const DoubleDouble* m, const DoubleDouble* slope, int n, int lanes,
-                          DoubleDoubles& out);
-// T alone, row k of out T_k0 .. T_k(n−1) (a stride of n): a band's halves in double-double
-// (halvesInDoubleDouble, column_bands.h).
-void contractExtended(const DoubleDoubles& x, const DoubleDouble* m, int n, int lanes, DoubleDoubles& out);
+// rows of 2n costs less than two over rows of n. slope null: T alone, a stride of n (a band's
+// halves in double-double, halvesInDoubleDouble in column_bands.h).
+void contractExtended(const DoubleDoubles& x, const DoubleDouble* m, const DoubleDouble* slope, int n, int lanes,
+                      DoubleDoubles& out);
 
 // A deep band's T^v (∂g/∂v over the band, the global v, degree-raised back to d so that it takes
 // the band's N as T does) from its window's T in double (index k at stride s, lanes j), into `to`
