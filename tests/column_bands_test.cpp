@@ -96,17 +96,19 @@ TEST(ColumnBands, FloatContractionOfTheBandsStaysWithinTheBound) {
     // to ρ (1e-9, or 1e-4 below) of each entry, as the CPU stage's G does (FrustumForm::stageError): the bands
     // are computed from that G and ρ, the exact rays below from the G without it, and only the
     // bound's ρ S covers the difference (the double arithmetic's share is 1e-14 S).
-    const bool perturbed = trial % 8 == 1 || trial % 8 == 6;
-    // Trial 6 (a deep band, from G in double-double too) with ρ = 1e-4, above float's rounding,
-    // so that the ρ S term is what the check meets.
-    const double rho = perturbed ? (trial % 8 == 6 ? 1e-4 : 1e-9) : 0.0;
+    // Trials 5 and 6 (a cancelling form whose halves come from G in double-double from
+    // kHalvesInDoubleDoubleFrom, and a deep band from G in double-double) with ρ = 1e-4 of one
+    // sign, above float's rounding, so that the ρ S term is what the check meets.
+    const bool worstRho = trial % 8 == 5 || trial % 8 == 6;
+    const bool perturbed = trial % 8 == 1 || worstRho;
+    const double rho = perturbed ? (worstRho ? 1e-4 : 1e-9) : 0.0;
     std::vector<double> given = g;
     double largest = 0.0;
     for (double& v : given) {
       largest = std::max(largest, std::fabs(v));
-      // Trial 6 of 8 (a deep band from G in double-double) with the worst error, ρ |g| of one sign
-      // everywhere: there the ρ S term alone must cover it, and half of it does not.
-      if (perturbed) v += rho * std::fabs(v) * (trial % 8 == 6 ? 1.0 : 2.0 * unit(rng) - 1.0);
+      // Trials 5 and 6 of 8 with the worst error, ρ |g| of one sign everywhere: there the ρ S
+      // term alone must cover it, and half of it does not.
+      if (perturbed) v += rho * std::fabs(v) * (worstRho ? 1.0 : 2.0 * unit(rng) - 1.0);
     }
     // Every fourth trial as a deep band (BandDepthSearch): pieces of 2^-20 of the window, so
     // that the halves are the first run of the search's pieces, restricted by two more splits.
