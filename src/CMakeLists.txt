@@ -14,6 +14,7 @@ add_library(surfcast_core STATIC
   core/normal_bound.cpp
   core/clip_outline.cpp
   core/frustum_form.cpp
+  core/triple_products.cpp
   core/tile_ranges.cpp
   core/column_bands.cpp core/band_columns.cpp
   core/clip_intervals.cpp
@@ -37,10 +38,12 @@ add_library(surfcast_core STATIC
   core/singular_tensor.cpp
 )
 target_include_directories(surfcast_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Its loops have an AVX2 clone beside the portable one (column_bands.cpp, band_columns.cpp, clip_intervals.cpp): no contraction into
+# Its loops have an AVX2 clone beside the portable one (column_bands.cpp, band_columns.cpp, clip_intervals.cpp,
+# triple_products.cpp): no contraction into
 # FMA, so that both give the same doubles; sqrt without errno and branches of the clip intervals
 # as selects (no traps), so that those run over lanes too. None of it changes a result.
-set_source_files_properties(core/column_bands.cpp core/band_columns.cpp core/clip_intervals.cpp core/deep_bands.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(core/column_bands.cpp core/band_columns.cpp core/clip_intervals.cpp core/deep_bands.cpp
+  core/triple_products.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
 target_link_libraries(surfcast_core PUBLIC glm::glm PRIVATE PkgConfig::TOMLPP)
 surfcast_warnings(surfcast_core)
 

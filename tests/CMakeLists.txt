@@ -78,7 +78,8 @@ surfcast_test(install_and_move install bash ${CMAKE_CURRENT_SOURCE_DIR}/install_
 find_path(FLINT_INCLUDE_DIR flint/fmpz_poly.h REQUIRED)
 find_library(FLINT_LIBRARY flint REQUIRED)
 find_library(GMP_LIBRARY gmp REQUIRED)
-surfcast_gtest(surfcast_degree_tests degree_oracle_test.cpp ray_polynomial_test.cpp support/exact_oracle.cpp)
+surfcast_gtest(surfcast_degree_tests degree_oracle_test.cpp ray_polynomial_test.cpp triple_double_test.cpp
+  support/exact_oracle.cpp)
 target_include_directories(surfcast_degree_tests PRIVATE ${FLINT_INCLUDE_DIR})
 target_link_libraries(surfcast_degree_tests PRIVATE surfcast_render_cpu ${FLINT_LIBRARY} ${GMP_LIBRARY})
 

@@ -7,12 +7,14 @@
 // is stored in double that noise no longer cancels when G is evaluated. In plain double this
 // gave (same seed) <= 2e-15 to d = 12, 1e-13 at d = 18, 5e-11 at d = 30, 3e-2 at d = 40. From
 // kExtendedPrecisionDegree (20) on, F, L and the mode products run in double-double with
-// Ω^-1 from binary128, and the error stays ~1e-15 up to d = 40. "spread" = max|G| / max|F|
+// Ω^-1 from binary128 (from kTripleDoubleDegree, 34, all in triple-double), and the error stays
+// ~1e-15 up to d = 40. "spread" = max|G| / max|F|
 // stays O(1) when G is clean: a large spread is the signature of amplified noise.
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "core/frustum.h"
 #include "core/frustum_form.h"
+#include "core/scene.h"
 
 #include <gtest/gtest.h>
 
@@ -84,6 +86,25 @@ TEST(FrustumForm, ExactForLowerDegreesToo) {
   form.compute(tape, map, 5);
   const glm::dvec3 p = map.worldFromFrustum(0.3, 0.4, 0.5);
   EXPECT_NEAR(form.evaluate(0.3, 0.4, 0.5), tape.evaluate(p.x, p.y, p.z), 1e-13);
+}
+
+// The view of the compact formula at degree 40 a third of a turn round (bench --sweep 40,
+// --frames 3): the frustum's far corners lie along an axis, x^40 there is ~1e18, and G in
+// double-double carried ρ = 4.5e-13 of the rays' scale, 41.6% of its rays left to the CPU (with
+// kTripleDoubleDegree above 40 this test fails so). In triple-double ρ is ~2.5e-27: the stage's
+// error then lies far below f near the surface for every ray (1e-20 leaves a factor 10^6 to the
+// degree-36 views, 2.8e-21 at most in FrustumForm.MeasuredStageErrorBoundsEveryRay).
+TEST(FrustumForm, HighDegreesKeepGsErrorFarBelowTheSurfaceWhereTheFarCornersAreHuge) {
+  const Scene scene = compactTestScene(40);
+  const FrustumMap map(turnedAboutUp(scene.effectiveCamera(), 1.0 / 3.0), scene.clip, 1.0);
+  const expr::BoundFormula b = expr::compileFormula(scene.formula, {});
+  const expr::Tape tape(b.folded);
+  FrustumForm form;
+  form.compute(tape, map, b.degree, true);
+  std::printf("degree 40, far corners along an axis: max|G| %.3g, stage error %.3g\n", form.largestCoefficient(),
+              form.stageError());
+  EXPECT_GE(form.largestCoefficient(), 1e18); // the hard view, as in the bench
+  EXPECT_LE(form.stageError(), 1e-20);
 }
 
 TEST(PixelBasis, RowsAreBernsteinAtPixelCenters) {

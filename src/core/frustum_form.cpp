@@ -4,6 +4,7 @@
 #include "core/expr/polynomial.h"
 #include "core/ray_polynomial.h"
 #include "core/timing.h"
+#include "core/triple_products.h"
 
 #include <array>
 #include <chrono>
@@ -11,21 +12,26 @@
 #include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace sc {
 namespace {
 
 using Quad = __float128;
 
-// Pn(u,v) = E + n F + (2u-1) wn R + (1-2v) hn U (Pf likewise, far) in double-double, one
-// axis, from su = 2u - 1 and sv = 1 - 2v: L = Pn + w (Pf - Pn) as the extended stage samples it.
-DoubleDouble rectangleDD(const FrustumMap& map, bool far, DoubleDouble su, DoubleDouble sv, int axis) {
-  using DD = DoubleDouble;
+// Pn(u,v) = E + n F + (2u-1) wn R + (1-2v) hn U (Pf likewise, far) in double-double (or
+// triple-double), one axis, from su = 2u - 1 and sv = 1 - 2v: L = Pn + w (Pf - Pn) as the
+// extended stage samples it.
+template <class Real> Real rectangleOf(const FrustumMap& map, bool far, Real su, Real sv, int axis) {
   const double depth = far ? map.farDistance() : map.nearDistance();
   const double halfW = far ? map.farHalfWidth() : map.nearHalfWidth();
   const double halfH = far ? map.farHalfHeight() : map.nearHalfHeight();
-  return DD(map.eye()[axis]) + DD(depth) * DD(map.forward()[axis]) + su * DD(halfW) * DD(map.right()[axis]) +
-         sv * DD(halfH) * DD(map.up()[axis]);
+  return Real(map.eye()[axis]) + Real(depth) * Real(map.forward()[axis]) + su * Real(halfW) * Real(map.right()[axis]) +
+         sv * Real(halfH) * Real(map.up()[axis]);
+}
+
+DoubleDouble rectangleDD(const FrustumMap& map, bool far, DoubleDouble su, DoubleDouble sv, int axis) {
+  return rectangleOf(map, far, su, sv, axis);
 }
 
 PointDD rectanglePointDD(const FrustumMap& map, bool far, double u, double v) {
@@ -43,49 +49,60 @@ PointDD extendedFrustumPoint(const FrustumMap& map, double u, double v, double w
 }
 
 namespace {
-Quad absQ(Quad v) { return v < 0 ? -v : v; }
+Quad magnitude(Quad v) { return v < 0 ? -v : v; }
+double magnitude(const TripleDouble& v) { return std::fabs(v.x0); }
 
-// Ω^-1 by Gauss-Jordan elimination with partial pivoting in binary128: with cond(Ω) ~ 1e12 at
-// d = 40 the inverse is still good to ~1e-22, far below the double-double CPU stage's noise.
-Collocation buildCollocation(int d) {
+// Ω^-1 by Gauss-Jordan elimination with partial pivoting in `Real`: binary128 for the
+// double-double stage, triple-double from kTripleDoubleDegree. With cond(Ω) ~ 1e12 at d = 40
+// binary128 leaves ~1e-22, which alone kept ρ above 1e-16 there (docs/method.md §8); triple-double
+// ~1e-36. The nodes are the doubles the sampler uses: Ω is exact for the points sampled.
+template <class Real> std::vector<Real> collocationInverse(int d) {
   const int n = d + 1;
   const auto idx = [n](int r, int c) { return static_cast<std::size_t>(r * n + c); };
-  std::vector<Quad> a(static_cast<std::size_t>(n * n)), inv(static_cast<std::size_t>(n * n), Quad(0));
-  std::vector<Quad> basis(static_cast<std::size_t>(n));
-  double normOmega = 0.0;
+  std::vector<Real> a(static_cast<std::size_t>(n * n)), inv(static_cast<std::size_t>(n * n), Real(0.0));
+  std::vector<Real> basis(static_cast<std::size_t>(n));
   for (int p = 0; p < n; ++p) {
-    // The node as the double the sampler uses: Ω is exact for the points actually sampled.
-    bernsteinBasis<Quad>(d, static_cast<Quad>(chebyshevNode(d, p)), basis.data());
-    double rowSum = 0.0;
-    for (int i = 0; i < n; ++i) {
-      a[idx(p, i)] = basis[static_cast<std::size_t>(i)];
-      rowSum += static_cast<double>(absQ(basis[static_cast<std::size_t>(i)]));
-    }
-    normOmega = std::max(normOmega, rowSum);
-    inv[idx(p, p)] = Quad(1);
+    bernsteinBasis<Real>(d, static_cast<Real>(chebyshevNode(d, p)), basis.data());
+    for (int i = 0; i < n; ++i) a[idx(p, i)] = basis[static_cast<std::size_t>(i)];
+    inv[idx(p, p)] = Real(1.0);
   }
   for (int col = 0; col < n; ++col) {
     int pivot = col;
     for (int r = col + 1; r < n; ++r)
-      if (absQ(a[idx(r, col)]) > absQ(a[idx(pivot, col)])) pivot = r;
+      if (magnitude(a[idx(r, col)]) > magnitude(a[idx(pivot, col)])) pivot = r;
     for (int c = 0; c < n; ++c) {
       std::swap(a[idx(col, c)], a[idx(pivot, c)]);
       std::swap(inv[idx(col, c)], inv[idx(pivot, c)]);
     }
-    const Quad diag = a[idx(col, col)];
+    const Real diag = a[idx(col, col)];
     for (int c = 0; c < n; ++c) {
-      a[idx(col, c)] /= diag;
-      inv[idx(col, c)] /= diag;
+      a[idx(col, c)] = a[idx(col, c)] / diag;
+      inv[idx(col, c)] = inv[idx(col, c)] / diag;
     }
     for (int r = 0; r < n; ++r) {
-      const Quad factor = a[idx(r, col)];
-      if (r == col || factor == Quad(0)) continue;
+      const Real factor = a[idx(r, col)];
+      if (r == col || magnitude(factor) == 0.0) continue;
       for (int c = 0; c < n; ++c) {
-        a[idx(r, c)] -= factor * a[idx(col, c)];
-        inv[idx(r, c)] -= factor * inv[idx(col, c)];
+        a[idx(r, c)] = a[idx(r, c)] - factor * a[idx(col, c)];
+        inv[idx(r, c)] = inv[idx(r, c)] - factor * inv[idx(col, c)];
       }
     }
   }
+  return inv;
+}
+
+Collocation buildCollocation(int d) {
+  const int n = d + 1;
+  const auto idx = [n](int r, int c) { return static_cast<std::size_t>(r * n + c); };
+  double normOmega = 0.0;
+  std::vector<double> basis(static_cast<std::size_t>(n));
+  for (int p = 0; p < n; ++p) {
+    bernsteinBasis(d, chebyshevNode(d, p), basis.data());
+    double rowSum = 0.0;
+    for (double b : basis) rowSum += std::fabs(b);
+    normOmega = std::max(normOmega, rowSum);
+  }
+  const std::vector<Quad> inv = collocationInverse<Quad>(d);
   Collocation result;
   result.degree = d;
   result.inverse.resize(static_cast<std::size_t>(n * n));
@@ -103,6 +120,7 @@ Collocation buildCollocation(int d) {
     normInverse = std::max(normInverse, rowSum);
   }
   result.condition = normOmega * normInverse;
+  if (d >= kTripleDoubleDegree) result.inverseTriple = collocationInverse<TripleDouble>(d);
   return result;
 }
 
@@ -166,13 +184,16 @@ void FrustumForm::compute(const expr::Tape& formula, const FrustumMap& map, int 
   const Collocation& omega = collocation(degree);
   m_degree = degree;
   const bool extended = extendedRequested || degree >= kExtendedPrecisionDegree;
+  const bool triple = degree >= kTripleDoubleDegree;
   if (!extended) m_gExtended.clear();
   const auto t0 = Clock::now();
-  if (extended) sampleExtended(formula, map);
+  if (triple) sampleTriple(formula, map);
+  else if (extended) sampleExtended(formula, map);
   else sampleDouble(formula, map);
   m_timing.sampleSeconds = secondsSince(t0);
   const auto t1 = Clock::now();
-  if (extended) coefficientsExtended(omega);
+  if (triple) coefficientsTriple(omega);
+  else if (extended) coefficientsExtended(omega);
   else coefficientsDouble(omega);
   m_timing.coefficientSeconds = secondsSince(t1);
   m_largest = 0.0;
@@ -262,36 +283,58 @@ void FrustumForm::sampleDouble(const expr::Tape& formula, const FrustumMap& map)
   for (double s : m_samples) m_sampleScale = std::max(m_sampleScale, std::fabs(s));
 }
 
-// The same in double-double: the node coordinates, L and the formula all carry ~106 bits, so
-// the samples are those of the exact nodes (the doubles chebyshevNode returns).
-void FrustumForm::sampleExtended(const expr::Tape& formula, const FrustumMap& map) {
-  using DD = DoubleDouble;
-  const int n = size();
+namespace {
+
+// The nodes L(x_p, x_q, x_r) in `Real` (double-double or triple-double): the node coordinates,
+// L and the formula all carry the extended precision, so the samples are those of the exact
+// nodes (the doubles chebyshevNode returns).
+template <class Real>
+void frustumNodes(const FrustumMap& map, int d, std::vector<Real>& x, std::vector<Real>& y, std::vector<Real>& z) {
+  const int n = d + 1;
   const std::size_t total = static_cast<std::size_t>(n) * n * n;
-  m_xDD.resize(total);
-  m_yDD.resize(total);
-  m_zDD.resize(total);
-  m_samplesDD.resize(total);
+  x.resize(total);
+  y.resize(total);
+  z.resize(total);
   std::size_t idx = 0;
   for (int p = 0; p < n; ++p)
     for (int q = 0; q < n; ++q) {
-      const DD su = DD(2.0) * DD(chebyshevNode(m_degree, p)) - DD(1.0);
-      const DD sv = DD(1.0) - DD(2.0) * DD(chebyshevNode(m_degree, q));
-      DD nearP[3], dir[3];
+      const Real su = Real(2.0) * Real(chebyshevNode(d, p)) - Real(1.0);
+      const Real sv = Real(1.0) - Real(2.0) * Real(chebyshevNode(d, q));
+      Real nearP[3], dir[3];
       for (int a = 0; a < 3; ++a) {
-        nearP[a] = rectangleDD(map, false, su, sv, a);
-        dir[a] = rectangleDD(map, true, su, sv, a) - nearP[a];
+        nearP[a] = rectangleOf(map, false, su, sv, a);
+        dir[a] = rectangleOf(map, true, su, sv, a) - nearP[a];
       }
       for (int r = 0; r < n; ++r, ++idx) {
-        const DD w(chebyshevNode(m_degree, r));
-        m_xDD[idx] = nearP[0] + w * dir[0];
-        m_yDD[idx] = nearP[1] + w * dir[1];
-        m_zDD[idx] = nearP[2] + w * dir[2];
+        const Real w(chebyshevNode(d, r));
+        x[idx] = nearP[0] + w * dir[0];
+        y[idx] = nearP[1] + w * dir[1];
+        z[idx] = nearP[2] + w * dir[2];
       }
     }
-  formula.evaluateBatch(m_xDD.data(), m_yDD.data(), m_zDD.data(), m_samplesDD.data(), total);
+}
+
+} // namespace
+
+void FrustumForm::sampleExtended(const expr::Tape& formula, const FrustumMap& map) {
+  frustumNodes(map, m_degree, m_xDD, m_yDD, m_zDD);
+  m_samplesDD.resize(m_xDD.size());
+  formula.evaluateBatch(m_xDD.data(), m_yDD.data(), m_zDD.data(), m_samplesDD.data(), m_xDD.size());
   m_sampleScale = 0.0;
-  for (const DD& s : m_samplesDD) m_sampleScale = std::max(m_sampleScale, std::fabs(s.hi));
+  for (const DoubleDouble& s : m_samplesDD) m_sampleScale = std::max(m_sampleScale, std::fabs(s.hi));
+}
+
+void FrustumForm::sampleTriple(const expr::Tape& formula, const FrustumMap& map) {
+  frustumNodes(map, m_degree, m_xTD, m_yTD, m_zTD);
+  const std::size_t total = m_xTD.size();
+  m_fTD.resize(total);
+  formula.evaluateBatch(m_xTD.data(), m_yTD.data(), m_zTD.data(), m_fTD.data(), total);
+  m_samplesTD.resize(total);
+  m_sampleScale = 0.0;
+  for (std::size_t i = 0; i < total; ++i) {
+    m_samplesTD.set(i, m_fTD[i]);
+    m_sampleScale = std::max(m_sampleScale, std::fabs(m_fTD[i].x0));
+  }
 }
 
 // G = F ×3 Ω^-1 ×2 Ω^-1 ×1 Ω^-1 (the order does not change the result, only the rounding).
@@ -321,6 +364,22 @@ void FrustumForm::coefficientsExtended(const Collocation& omega) {
   m_g.resize(total);
   for (std::size_t i = 0; i < total; ++i) m_g[i] = static_cast<double>(m_scratchDD[i]);
   m_gExtended.swap(m_scratchDD);
+}
+
+// The same in triple-double (core/triple_products.cpp), G then rounded to double-double and
+// to double. On both cores where there are two: it is most of the stage's time from degree 37.
+void FrustumForm::coefficientsTriple(const Collocation& omega) {
+  const int n = size();
+  const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  tripleModeProducts(omega.inverseTriple, n, m_samplesTD, m_scratchTD, threads);
+  const std::size_t total = m_samplesTD.size();
+  m_g.resize(total);
+  m_gExtended.resize(total);
+  for (std::size_t i = 0; i < total; ++i) {
+    const TripleDouble g = m_samplesTD[i];
+    m_gExtended[i] = static_cast<DoubleDouble>(g);
+    m_g[i] = static_cast<double>(g);
+  }
 }
 
 void FrustumForm::extendedRay(double u, double v, DoubleDouble* c) const {

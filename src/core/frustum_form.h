@@ -12,6 +12,7 @@
 #include "core/expr/tape.h"
 #include "core/frustum.h"
 #include "core/ray_polynomial.h"
+#include "core/triple_double.h"
 
 #include <algorithm>
 #include <vector>
@@ -23,6 +24,9 @@ struct Collocation {
   std::vector<double> inverse;   // (d+1) x (d+1), row-major: inverse[i (d+1) + p]
   std::vector<double> inverseLo; // low parts: inverse + inverseLo is Ω^-1 in double-double
   double condition = 0.0;        // ||Ω||_inf ||Ω^-1||_inf
+  // From kTripleDoubleDegree: Ω^-1 in triple-double (Gauss-Jordan in triple-double; binary128's
+  // 113 bits are too few there, below), else empty.
+  std::vector<TripleDouble> inverseTriple;
 };
 
 // Cached per degree (thread-safe); computed in binary128 (__float128) by Gauss-Jordan with
@@ -32,6 +36,16 @@ const Collocation& collocation(int degree);
 // From this degree on, F and G are computed in double-double (core/double_double.h): below it
 // plain double is accurate to ~1e-13 and far faster.
 inline constexpr int kExtendedPrecisionDegree = 20;
+// From this degree on, F and G are computed in triple-double (core/triple_double.h) and G kept
+// in double-double. Why: there G's own error ρ from double-double (the samples', Ω^-1's and the
+// mode products' rounding, each alone enough) exceeds f near the surface wherever the frustum's
+// far corners see f ~ 1e18, and the float finder leaves the ray to the CPU (the compact formula
+// at 40, 128²: ρ up to 4.5e-13 and 41.6% of the rays; in triple-double 2.5e-27 and 0.2%).
+// Why 34: from there it decides more rays (34: 0.051% -> 0.024% to the CPU, 36: 2.8% -> 0.06%)
+// at the same cost (the products over vectors and both cores); below it double-double's ρ
+// already decides as many, and triple-double costs up to half more (degree 20: 5.1 against 3.3
+// ms; docs/benchmarks.md, "High degrees in triple-double").
+inline constexpr int kTripleDoubleDegree = 34;
 
 struct FrustumFormTiming {
   double sampleSeconds = 0.0;      // F at the (d+1)^3 nodes
@@ -41,8 +55,9 @@ struct FrustumFormTiming {
 class FrustumForm {
 public:
   // Samples f (the compiled formula) through L and computes G for degree d. With `extended`
-  // (or from kExtendedPrecisionDegree on) F and G are computed in double-double and G is also
-  // kept in double-double (extendedCoefficients): the CPU renderer's redo of uncertain rays.
+  // (or from kExtendedPrecisionDegree on) F and G are computed in double-double (from
+  // kTripleDoubleDegree in triple-double) and G is also kept in double-double
+  // (extendedCoefficients): the CPU renderer's redo of uncertain rays.
   void compute(const expr::Tape& formula, const FrustumMap& map, int degree, bool extended = false);
 
   int degree() const { return m_degree; }
@@ -83,6 +98,8 @@ private:
   void sampleExtended(const expr::Tape& formula, const FrustumMap& map);
   void coefficientsDouble(const Collocation& omega);
   void coefficientsExtended(const Collocation& omega);
+  void sampleTriple(const expr::Tape& formula, const FrustumMap& map);
+  void coefficientsTriple(const Collocation& omega);
   double measuredStageError(const expr::Tape& formula, const FrustumMap& map) const;
 
   // Rays per image axis. Below kExtendedPrecisionDegree the measured ρ stays under 1e-25 (the
@@ -100,6 +117,8 @@ private:
   double m_stageError = 0.0;
   std::vector<double> m_samples, m_scratch, m_x, m_y, m_z;
   std::vector<DoubleDouble> m_samplesDD, m_scratchDD, m_gDD, m_xDD, m_yDD, m_zDD, m_gExtended;
+  std::vector<TripleDouble> m_xTD, m_yTD, m_zTD, m_fTD;
+  TripleDoubles m_samplesTD, m_scratchTD; // F, then G: the mode products work in place
   FrustumFormTiming m_timing;
 };
 

@@ -138,6 +138,11 @@ void Tape::evaluateBatch(const DoubleDouble* x, const DoubleDouble* y, const Dou
   run(x, y, z, out, count);
 }
 
+void Tape::evaluateBatch(const TripleDouble* x, const TripleDouble* y, const TripleDouble* z, TripleDouble* out,
+                         std::size_t count) const {
+  run(x, y, z, out, count);
+}
+
 namespace {
 
 // A double-double value and a bound on its distance from the exact one (a running error

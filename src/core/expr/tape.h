@@ -9,6 +9,7 @@
 #pragma once
 
 #include "core/double_double.h"
+#include "core/triple_double.h"
 #include "core/expr/ast.h"
 
 #include <cstddef>
@@ -39,6 +40,9 @@ public:
   void evaluateBatch(const double* x, const double* y, const double* z, double* out, std::size_t n) const;
   // The same in double-double (core/double_double.h), for the high-degree CPU stage.
   void evaluateBatch(const DoubleDouble* x, const DoubleDouble* y, const DoubleDouble* z, DoubleDouble* out,
+                     std::size_t n) const;
+  // And in triple-double (core/triple_double.h), for the CPU stage from kTripleDoubleDegree.
+  void evaluateBatch(const TripleDouble* x, const TripleDouble* y, const TripleDouble* z, TripleDouble* out,
                      std::size_t n) const;
 
   // f and ∇f at one point in double-double (forward-mode derivatives through the tape): the
