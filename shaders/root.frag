@@ -204,6 +204,14 @@ void markUncertain() {
   gl_FragDepth = 0.25;
 }
 
+// Marks a certain root at w whose normal is not certain: the repair's mask and y = 2; the CPU
+// takes the normal from the formula's gradient at w (GpuRenderer::repair), as the CPU renderer
+// takes those it cannot certify.
+void markNormalWanted(float w) {
+  outRoot = vec4(w, 2.0, 0.0, 0.0);
+  gl_FragDepth = 0.25;
+}
+
 #if CERTIFIED && !REAL_IS_DOUBLE
 // Certified float's first root over the band's windows (core/column_bands.h, kBandWindows): the
 // whole, then, only where that leaves the ray uncertain, its halves in order (a root of the left
@@ -261,7 +269,7 @@ bool bandWindowsRoot(int p, int q, vec2 clip, float delta, out REAL c[MAX_COEFFS
     // normal's bound over the width the root is known to (within).
     // Its tolerance at most a quarter of that, so that the root the finder stops at is within it.
     REAL next, within;
-    bool deep = DEEP_BANDS == 1 && texel.w > 0.0;
+    bool deep = DEEP_BANDS == 1 && texel.w > 0.0 && wholeTexel.z >= 0.0; // not a band of halves alone
     float tolerance = deep ? min(uTolerance / span, 0.25 * ISOLATED_SHARE) : uTolerance / span;
     root = certifiedFirstRootWidths(c, REAL(local.x), REAL(local.y), bound, REAL(tolerance), REAL(delta / span),
                                     REAL(deep ? ISOLATED_SHARE : delta / span), uMaxSteps, certain, next, within);
@@ -284,16 +292,20 @@ bool bandWindowsRoot(int p, int q, vec2 clip, float delta, out REAL c[MAX_COEFFS
 
 #if CERTIFIED && !REAL_IS_DOUBLE && DEEP_BANDS
 // A deep band's root: its own ∇g (deepNormalCertain), certain or marked, written as a repaired
-// ray's is (REPAIRED_OFFSET + w, ∂g/∂u, ∂g/∂w, ∂g/∂v), so that shade.frag takes it as it stands.
-// ∂g/∂u is never 1.0 there: GpuRenderer::repair reads y = 1 as the mark.
+// ray's is (REPAIRED_OFFSET + w, ∂g/∂u, ∂g/∂w, ∂g/∂v), so that shade.frag takes it as it stands
+// (GpuRenderer::repair reads y = 1 and y = 2 as marks only where x < REPAIRED_OFFSET).
 void writeDeepRoot(int decided, int q, vec3 at, REAL root, float span, float isolatedDelta, REAL c[MAX_COEFFS],
                    BOUND(bound), vec4 decidedTexel, float rootDepth) {
   vec3 g;
+  // Not certain: the whole ray to the CPU (its root in double-double, then the normal there).
+  // Why not the normal alone at this root: it is pinned to ISOLATED_SHARE of its window, which
+  // zoomed in can be more than δ, and near a node the formula's normal turns within that (Cayley's
+  // cubic at 10^8: 32 normals turned, tests/deep_zoom_test.cpp).
   if (!deepNormalCertain(decided, q, at, root, span, isolatedDelta, c, bound, decidedTexel.z, decidedTexel.w, g)) {
     markUncertain();
     return;
   }
-  outRoot = vec4(float(REPAIRED_OFFSET) + at.z, g.x == 1.0 ? 1.0000001 : g.x, g.z, g.y);
+  outRoot = vec4(float(REPAIRED_OFFSET) + at.z, g.x, g.z, g.y);
   gl_FragDepth = rootDepth;
 }
 #endif
@@ -373,7 +385,8 @@ void main() {
 #if CERTIFIED && REAL_IS_DOUBLE
   // In double only: in certified float the bound of shade.frag's ∂g/∂u, from T' over the whole
   // depth (max |T'| of the column), left a third of the default views' rays to the CPU: float's
-  // normals stay uncertified until T' is local too.
+  // normals stay uncertified below kFormulaNormalsFrom (within 6e-3 rad there,
+  // tests/normal_test.cpp), and from it come from the formula (NORMALS_FROM_FORMULA, below).
   if (!normalCertainWithoutU(frustumJacobian(u, v, high), gv, gw, gradientError(c, bound))) {
     markUncertain();
     return;
@@ -384,6 +397,13 @@ void main() {
     writeDeepRoot(decided, q, vec3(u, v, high), root, span, isolatedDelta, c, bound, decidedTexel, rootDepth);
     return;
   }
+#endif
+#if CERTIFIED && !REAL_IS_DOUBLE && NORMALS_FROM_FORMULA
+  // High degrees (GpuRenderer, kFormulaNormalsFrom): shade.frag's ∂g/∂u from the column's T' in
+  // float is not certain, and there it turned visibly (the compact formula at degree 40: up to
+  // 52/255 on 5.6% of the pixels); the root is, so the CPU takes the normal from the formula.
+  markNormalWanted(high);
+  return;
 #endif
   outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(w - REAL(high)) : 0.0, gw, gv);
   gl_FragDepth = rootDepth;

@@ -12,9 +12,11 @@
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "core/frustum.h"
+#include "core/scene.h"
 #include "platform/context.h"
 #include "render/cpu/cpu_renderer.h"
 #include "render/gpu/gpu_renderer.h"
+#include "render/gpu/passes.h"
 #include "support/gallery.h"
 
 #include <glm/geometric.hpp>
@@ -120,6 +122,44 @@ TEST(Normals, BothRenderersMatchTheGradientOnTheGallery) {
     ++surfaces;
   }
   EXPECT_EQ(surfaces, 55); // the first surface of each scene
+}
+
+// High degrees: the compact formula x^d + y^d + z^d + xyz - 1 (clip sphere 1.5, the default
+// camera). In float (fp64 hidden: Normals.GalleryWithoutFp64) from gpu::kFormulaNormalsFrom the
+// GPU's normals come from the formula on the CPU, at its certain root (kFormulaTolerance); below
+// it float's own, within kGpuFloatTolerance. Measured worst angles of float's own
+// normals here (64²), with kFormulaNormalsFrom above 40: degree 20 9.9e-5 rad, 24 7.0e-4, 28
+// 6.0e-3, 32 2.6e-2, 36 0.14 and 40 0.97 (this test then fails at 36 and 40); at 40 5.6% of a 256²
+// image's pixels were off by up to 52/255.
+// The formula's normals: measured 1.1e-5 rad at degrees 28-40 (the GPU in double 1.5e-5 at 40),
+// the central differences' own error there (h^2 |f'''| / 6 against |grad f| for x^40, h = 1e-5 R)
+// with the normals and positions in float; a tenfold margin.
+constexpr double kFormulaTolerance = 1e-4;
+
+TEST(Normals, HighDegreesMatchTheGradient) {
+  std::unique_ptr<platform::GlContext> context;
+  ASSERT_NO_THROW(context = platform::createHeadlessContext()) << "no GL context: the GPU tests must run";
+  GpuRenderer gpu;
+  for (const int d : {20, 24, 28, 32, 36, 40}) {
+    const Scene scene = compactTestScene(d);
+    const expr::BoundFormula bound = expr::compileFormula(scene.formula, {});
+    const expr::Tape tape(bound.folded);
+    const RenderRequest req = test::galleryRequest(scene, tape, bound.degree, kSize);
+    const RenderResult r = gpu.render(req);
+    const bool fromFormula = !gpu.usesDouble(d) && d >= gpu::kFormulaNormalsFrom;
+    const double tolerance =
+        fromFormula ? kFormulaTolerance : gpu.usesDouble(d) ? kGpuDoubleTolerance : kGpuFloatTolerance;
+    const NormalScore g = scoreNormals(r, tape, req, tolerance);
+    std::printf("degree %2d: gpu %5d/%5d compared, worst %.2e rad (tolerance %.0e), %lld normals from the formula\n", d,
+                g.compared, g.hits, g.worst, tolerance, r.stats.formulaNormals);
+    EXPECT_EQ(g.wrong, 0) << "degree " << d << ": worst " << g.worst;
+    EXPECT_GE(g.compared, kMinCompared * g.hits) << "degree " << d;
+    EXPECT_GT(g.hits, 0) << "degree " << d;
+    if (fromFormula) {
+      // Every hit's normal from the formula, or from the CPU's trace of a ray float left to it.
+      EXPECT_GE(r.stats.formulaNormals + r.stats.repaired, g.hits) << "degree " << d;
+    }
+  }
 }
 
 } // namespace

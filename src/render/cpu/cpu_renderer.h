@@ -36,6 +36,12 @@ struct RayAnswer {
 void traceRays(const FrustumForm& form, const expr::Tape& formula, const FrustumMap& map, int width, int height,
                std::vector<RayAnswer>& rays, RenderStats& stats);
 
+// The normals of certain roots that the GPU's certified float could not certify (root.frag's
+// normal mark): ∇g at each ray's w from the formula, as the CPU's own are taken where G cannot
+// certify them (cpu::gradientsFromFormula), on the CPU's threads. Counts stats.formulaNormals.
+void normalsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height,
+                        std::vector<RayAnswer>& rays, RenderStats& stats);
+
 class CpuRenderer {
 public:
   // Throws CameraError for a degenerate camera, std::invalid_argument for bad sizes.

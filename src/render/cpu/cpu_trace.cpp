@@ -94,12 +94,13 @@ CertifiedRoot redoExtended(const TraceContext& ctx, RowScratch& rs, int p, const
 // ∇g = J^T ∇f at the hit x = L(u, v, w), ∇f from the formula (forward derivatives on the tape,
 // double-double), not from G: for the rays G cannot certify (traceExact) and the normals it cannot
 // (core/normal_bound.h: near a singular point zoomed in).
-void gradientFromFormula(const TraceContext& ctx, const PointDD& x, double u, double v, double w, RayAnswer& answer) {
+void gradientFromFormula(const expr::Tape& formula, const FrustumMap& map, const PointDD& x, double u, double v,
+                         double w, RayAnswer& answer) {
   const DoubleDouble at[3] = {x.x, x.y, x.z};
   DoubleDouble value, grad[3];
-  ctx.formula.evaluateWithGradient(at, value, grad);
+  formula.evaluateWithGradient(at, value, grad);
   const glm::dvec3 gradient(static_cast<double>(grad[0]), static_cast<double>(grad[1]), static_cast<double>(grad[2]));
-  const glm::dmat3 jac = ctx.map.jacobian(u, v, w);
+  const glm::dmat3 jac = map.jacobian(u, v, w);
   answer.gu = glm::dot(jac[0], gradient);
   answer.gv = glm::dot(jac[1], gradient);
   answer.gw = glm::dot(jac[2], gradient);
@@ -124,7 +125,7 @@ CertifiedRoot traceExact(const TraceContext& ctx, RowScratch& rs, double u, doub
   const PointDD at{a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.z + s * (b.z - a.z)};
   root.w = clip.lo + root.w * length;
   root.next = clip.lo + root.next * length;
-  gradientFromFormula(ctx, at, u, v, root.w, answer);
+  gradientFromFormula(ctx.formula, ctx.map, at, u, v, root.w, answer);
   return root;
 }
 
@@ -215,7 +216,7 @@ bool resolveRay(const TraceContext& ctx, RowScratch& rs, int p, int q, const Int
   answer.gw = evaluateBernsteinDerivative(c, d, w);
   if (!normalCertain(ctx.map.jacobian(u, v, w), {answer.gu, answer.gv, answer.gw}, gradientError(ctx, rs, p))) {
     ++counts.normals;
-    gradientFromFormula(ctx, extendedFrustumPoint(ctx.map, u, v, w), u, v, w, answer);
+    gradientFromFormula(ctx.formula, ctx.map, extendedFrustumPoint(ctx.map, u, v, w), u, v, w, answer);
   }
   return true;
 }
@@ -246,6 +247,15 @@ void resolveBatch(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* ans
 }
 
 } // namespace
+
+void gradientsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height, RayAnswer* rays,
+                          std::size_t count) {
+  for (std::size_t r = 0; r < count; ++r) {
+    RayAnswer& a = rays[r];
+    const double u = (a.p + 0.5) / width, v = (a.q + 0.5) / height;
+    gradientFromFormula(formula, map, extendedFrustumPoint(map, u, v, a.w), u, v, a.w, a);
+  }
+}
 
 bool traceRay(const TraceContext& ctx, RowScratch& rs, int p, int q, RayAnswer& answer, RayCounts& counts,
               double from) {

@@ -132,4 +132,10 @@ int threadsFor(std::size_t work);
 // The world hit of a traced ray: position, ∇f, the unit vector to the eye and the depth.
 PixelHit worldHit(const TraceContext& ctx, int p, int q, const RayAnswer& answer);
 
+// ∇g = J^T ∇f at each ray's hit L(u, v, w) (w = rays[r].w, pixel (p, q) of a width x height
+// image) with ∇f from the formula (forward derivatives on the tape, double-double): as the CPU
+// takes the normals the frustum form cannot certify.
+void gradientsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height, RayAnswer* rays,
+                          std::size_t count);
+
 } // namespace sc::cpu

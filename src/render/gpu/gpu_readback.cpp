@@ -131,7 +131,9 @@ long long GpuRenderer::countHalves(int degree) {
 
 // The rays root.frag marked uncertain (roots.y = 1): read back, traced by the CPU's certified
 // path (double, double-double, then the ray polynomial; render/cpu/cpu_renderer.h, traceRays)
-// and written back, so that shade.frag (which runs where the depth is 0.25) shades the repaired
+// and written back; those with a certain root whose normal was not certain (roots.y = 2, x = w)
+// get the formula's gradient at w alone (normalsFromFormula, ~1 us a ray against ~30 for a
+// trace at degree 40), so that shade.frag (which runs where the depth is 0.25) shades the repaired
 // roots. A repaired hit is written as (kRepairedOffset + w, ∂g/∂u, ∂g/∂w, ∂g/∂v): the whole
 // gradient from the CPU, since shade.frag's own ∂g/∂u comes from G, which cannot be trusted
 // where its rays could not be (at degree 40 it drew noise for normals); w + 2 keeps w to ~2e-7,
@@ -140,25 +142,36 @@ long long GpuRenderer::countHalves(int degree) {
 void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats) {
   const auto t0 = Clock::now();
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  // The marks only (roots.y): a quarter of the texture's bytes.
-  m_rootValues.resize(pixels);
+  // The marks and the roots (roots.xy): half of the texture's bytes.
+  m_rootValues.resize(2 * pixels);
   gl::gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m_target.rootFbo.id());
   gl::gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl::readFloatChannels(width, height, 1, 1, m_rootValues.data());
-  std::vector<RayAnswer> rays;
-  for (std::size_t i = 0; i < pixels; ++i)
-    if (m_rootValues[i] == 1.0f) {
-      RayAnswer a;
-      a.p = static_cast<int>(i % static_cast<std::size_t>(width));
-      a.q = height - 1 - static_cast<int>(i / static_cast<std::size_t>(width)); // rows bottom-up in GL
-      rays.push_back(a);
-    }
+  gl::readFloatChannels(width, height, 0, 2, m_rootValues.data());
+  std::vector<RayAnswer> rays, normals;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const float x = m_rootValues[2 * i], y = m_rootValues[2 * i + 1];
+    // y = 1: uncertain; y = 2 with x = w below kRepairedOffset: a certain root whose normal
+    // was not (root.frag, markNormalWanted). A repaired or deep root's y (∂g/∂u) is neither.
+    const bool below = x < static_cast<float>(gpu::kRepairedOffset);
+    const bool uncertain = y == 1.0f && below, normalWanted = y == 2.0f && below;
+    if (!uncertain && !normalWanted) continue;
+    RayAnswer a;
+    a.p = static_cast<int>(i % static_cast<std::size_t>(width));
+    a.q = height - 1 - static_cast<int>(i / static_cast<std::size_t>(width)); // rows bottom-up in GL
+    a.found = normalWanted;
+    a.w = x;
+    (uncertain ? rays : normals).push_back(a);
+  }
   stats.repaired += static_cast<long long>(rays.size());
   if (!rays.empty()) {
     RenderStats cpu;
     traceRays(m_form, *req.formula, map, width, height, rays, cpu);
     stats.undecided += cpu.undecided;
     writeRepairedRoots(rays, height);
+  }
+  if (!normals.empty()) {
+    normalsFromFormula(*req.formula, map, width, height, normals, stats);
+    writeRepairedRoots(normals, height);
   }
   stats.repairSeconds += secondsSince(t0);
 }

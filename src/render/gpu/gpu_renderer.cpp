@@ -101,7 +101,9 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass p
   // body for every group of 8 pixels whatever its mask, and the deep normal check in every
   // program slowed every default view.
   const bool deep = rootPass && columnsOnCpu(degree) && m_frameDeepBands;
-  const int key = 16 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0) + (halves ? 4 : 0) + (deep ? 8 : 0);
+  const bool formulaNormals = rootPass && columnsOnCpu(degree) && !useDouble && degree >= gpu::kFormulaNormalsFrom;
+  const int key = 32 * degree + (surfaceBuffers ? 1 : 0) + (useDouble ? 2 : 0) + (halves ? 4 : 0) + (deep ? 8 : 0) +
+                  (formulaNormals ? 16 : 0);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   gpu::ProgramConfig config;
@@ -115,6 +117,7 @@ gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass p
   config.localBounds = localBounds(degree);
   config.halvesFirst = halves;
   config.deepBands = deep;
+  config.normalsFromFormula = formulaNormals;
   config.gInBlock = coefficientsInUniformBlock(degree);
   m_builtProgram = true;
   gl::Program p = gpu::buildPass(pass, config);

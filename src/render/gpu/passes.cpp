@@ -73,6 +73,7 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"LOCAL_BOUNDS", c.localBounds ? "1" : "0"},
           {"HALVES_FIRST", c.halvesFirst ? "1" : "0"},
           {"DEEP_BANDS", c.deepBands ? "1" : "0"},
+          {"NORMALS_FROM_FORMULA", c.normalsFromFormula ? "1" : "0"},
           {"G_IN_BLOCK", c.gInBlock ? "1" : "0"},
           {"G_TEXELS", std::to_string(c.blockTexels)},
           {"MAX_OUTLINE", std::to_string(kMaxOutline)},

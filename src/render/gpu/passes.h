@@ -27,6 +27,13 @@ inline constexpr double kRepairedOffset = 2.0;
 // a pixel is 7e-9 of it, was isolated at once and then left uncertain by the pin at w ± δ); 1e-5
 // leaves r's float noise a hundredfold margin.
 inline constexpr double kIsolatedShare = 1e-5;
+// Certified float from this degree: every certain root's normal from the formula's gradient on
+// the CPU (root.frag's NORMALS_FROM_FORMULA; GpuRenderer::repair), ~1 us a hit. Why: shade.frag's
+// ∂g/∂u in float from the column's T' carries float's rounding of the frustum's far values, which
+// grows with the degree (the compact formula, 256², against the CPU renderer's normals: 2/255 at
+// degree 30, 16/255 at 36, 52/255 on 5.6% of the pixels at 40; tests/normal_test.cpp measures the
+// angles), and no bound of it decided enough normals to pay (docs/benchmarks.md).
+inline constexpr int kFormulaNormalsFrom = 28;
 
 enum class Pass {
   Column,    // column.frag: T_pjk = Σ_i M_pi g_ijk (and T') per image column
@@ -62,6 +69,7 @@ struct ProgramConfig {
   bool halvesFirst = false; // HALVES_FIRST (certified float: the band windows' halves without the whole)
   bool deepBands = false;   // DEEP_BANDS (certified float: the frame may have deep bands, core/column_bands.h;
                             // BAND_WINDOWS kDeepBandWindows, else kBandWindows)
+  bool normalsFromFormula = false; // NORMALS_FROM_FORMULA (certified float: every root's normal from the CPU)
   bool gInBlock = false;    // G_IN_BLOCK
   int surfaces = 1;         // SURFACES (composite.frag)
   bool rootLayers = false;  // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
