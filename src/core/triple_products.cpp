@@ -43,8 +43,10 @@ struct Slice {
 // (their errors, and m0 x2 + m1 x1 + m2 x0, in `third`; m1 x2, m2 x1 and m2 x2, below 2^-150
 // |m x|, dropped). p goes into s0 by a two-sum, its error and e, a, b into s1 by two-sums, and
 // every error of those, with `third`, into s2 in plain double: s0 + s1 + s2 then differs from
-// the exact sum only by s2's roundings, each within 2^-53 |s2| <= ~6 2^-159 Σ|m x|, and the
-// dropped terms; n terms: within ~6 n 2^-159 Σ |m| |x| (n = 41: 2^-151).
+// the exact sum only by the roundings in s2 and `third` and the dropped terms. The worst case:
+// |s1| <= (n + 3) 2^-53 Σ|m x|, so each of s1's two-sum errors is within (n + 3) 2^-106 Σ|m x|,
+// |s2| within 4 n (n + 4) 2^-106 Σ|m x|, and its n roundings within 4 n^2 (n + 4) 2^-159 Σ|m x|
+// (n = 41: 2^-141); measured ~2^-155 (tests/triple_double_test.cpp, which asserts the worst case).
 SC_SIMD_CLONES void accumulate(double* __restrict s0, double* __restrict s1, double* __restrict s2, Coefficient m,
                                Slice x, int count) {
   for (int c = 0; c < count; ++c) {
