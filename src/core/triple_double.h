@@ -1,15 +1,15 @@
 // Triple-double arithmetic: a value as an unevaluated sum x0 + x1 + x2 of three doubles, each
 // below half an ulp of the one before it after renormalization: ~159 bits.
 //
-// Why: from degree 37 the frustum form's G in double-double is no longer accurate enough.
-// G = F ×1 Ω^-1 ×2 Ω^-1 ×3 Ω^-1 cancels numbers of the size of f at the frustum's far corners
-// (x^40 at a corner 3 from the clip ball's centre: 1e19) down to f's size at the surface
-// (~1); double-double's 2^-106 on those leaves G's error ρ S above |f| near the surface, and the
-// float finder cannot decide (docs/benchmarks.md, "High degrees"). 53 bits more put ρ back
-// below 1e-25 at degree 40.
+// Why: at high degrees (kTripleDoubleDegree, core/frustum_form.h) the frustum form's G in
+// double-double is not accurate enough. G = F ×1 Ω^-1 ×2 Ω^-1 ×3 Ω^-1 cancels numbers of the
+// size of f at the frustum's far corners (x^40 at a corner 3 from the clip ball's centre: 1e19)
+// down to f's size at the surface (~1); double-double's 2^-106 on those leaves G's error ρ S
+// above |f| near the surface, and the float finder cannot decide (docs/benchmarks.md, "High
+// degrees in triple-double"). 53 bits more put ρ at 2.5e-27 at degree 40.
 // Algorithms: two-sum and two-product (core/double_double.h), the level-three terms summed in
 // plain double (their rounding is ~2^-159 of the result), then a renormalization by two-sums
-// (Shewchuk's, not the quick two-sum: the parts may cancel in any order).
+// (not the quick two-sum: the parts may cancel in any order).
 #pragma once
 
 #include "core/double_double.h"
