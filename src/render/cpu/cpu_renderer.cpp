@@ -77,14 +77,15 @@ void traceImage(const TraceContext& ctx, int threads, RenderStats& stats) {
 
 } // namespace
 
-void normalsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height,
+void normalsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height, double within,
                         std::vector<RayAnswer>& rays, RenderStats& stats) {
   stats.formulaNormals += static_cast<long long>(rays.size());
   constexpr std::size_t kChunk = 256; // rays a work item: ~1-2 us each at degree 40
   std::atomic<std::size_t> next{0};
   const auto worker = [&] {
     for (std::size_t from; (from = next.fetch_add(kChunk)) < rays.size();)
-      cpu::gradientsFromFormula(formula, map, width, height, rays.data() + from, std::min(kChunk, rays.size() - from));
+      cpu::gradientsFromFormula(formula, map, width, height, within, rays.data() + from,
+                                std::min(kChunk, rays.size() - from));
   };
   cpu::runOnThreads(cpu::threadsFor(rays.size() / kChunk + 1), worker);
 }

@@ -38,8 +38,9 @@ void traceRays(const FrustumForm& form, const expr::Tape& formula, const Frustum
 
 // The normals of certain roots that the GPU's certified float could not certify (root.frag's
 // normal mark): ∇g at each ray's w from the formula, as the CPU's own are taken where G cannot
-// certify them (cpu::gradientsFromFormula), on the CPU's threads. Counts stats.formulaNormals.
-void normalsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height,
+// certify them (cpu::gradientsFromFormula; `within`: the width in the world the roots are certain
+// to), on the CPU's threads. Counts stats.formulaNormals.
+void normalsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height, double within,
                         std::vector<RayAnswer>& rays, RenderStats& stats);
 
 class CpuRenderer {

@@ -248,12 +248,34 @@ void resolveBatch(const TraceContext& ctx, RowScratch& rs, int q, RayAnswer* ans
 
 } // namespace
 
-void gradientsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height, RayAnswer* rays,
-                          std::size_t count) {
+void gradientsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height, double within,
+                          RayAnswer* rays, std::size_t count) {
   for (std::size_t r = 0; r < count; ++r) {
     RayAnswer& a = rays[r];
     const double u = (a.p + 0.5) / width, v = (a.q + 0.5) / height;
-    gradientFromFormula(formula, map, extendedFrustumPoint(map, u, v, a.w), u, v, a.w, a);
+    // The root to double-double first, by Newton's steps on f along the ray, kept only while
+    // they stay within the width the root was certain to (`within` in the world over the ray's
+    // length, in w): there the root is isolated, so they tend to it and no other. Why: at a
+    // bump of a degree-40 surface the normal turns by ~0.1 rad within that width, and the CPU
+    // renderer's normals, at its own roots, differed on a few pixels by up to 38/255
+    // (Chmutov's T_40, 192²).
+    const double length = glm::length(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
+    const double width0 = length > 0.0 ? within / length : 0.0, start = a.w;
+    double w = start;
+    for (int step = 0; step < 4; ++step) {
+      const PointDD x = extendedFrustumPoint(map, u, v, w);
+      const DoubleDouble at[3] = {x.x, x.y, x.z};
+      DoubleDouble value, grad[3];
+      formula.evaluateWithGradient(at, value, grad);
+      const glm::dvec3 along = map.jacobian(u, v, w)[2];
+      const double slope = static_cast<double>(grad[0]) * along.x + static_cast<double>(grad[1]) * along.y +
+                           static_cast<double>(grad[2]) * along.z;
+      const double next = w - static_cast<double>(value) / slope;
+      if (!(std::fabs(next - start) <= width0) || next == w) break;
+      w = next;
+    }
+    a.w = w;
+    gradientFromFormula(formula, map, extendedFrustumPoint(map, u, v, w), u, v, w, a);
   }
 }
 

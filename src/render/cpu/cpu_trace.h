@@ -133,9 +133,10 @@ int threadsFor(std::size_t work);
 PixelHit worldHit(const TraceContext& ctx, int p, int q, const RayAnswer& answer);
 
 // ∇g = J^T ∇f at each ray's hit L(u, v, w) (w = rays[r].w, pixel (p, q) of a width x height
-// image) with ∇f from the formula (forward derivatives on the tape, double-double): as the CPU
-// takes the normals the frustum form cannot certify.
-void gradientsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height, RayAnswer* rays,
-                          std::size_t count);
+// image, a root certain within `within` in the world) with ∇f from the formula (forward
+// derivatives on the tape, double-double), w first refined by Newton's steps that stay within
+// that width: as the CPU takes the normals the frustum form cannot certify, at its own roots.
+void gradientsFromFormula(const expr::Tape& formula, const FrustumMap& map, int width, int height, double within,
+                          RayAnswer* rays, std::size_t count);
 
 } // namespace sc::cpu

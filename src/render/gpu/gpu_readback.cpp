@@ -170,7 +170,7 @@ void GpuRenderer::repair(const RenderRequest& req, const FrustumMap& map, int wi
     writeRepairedRoots(rays, height);
   }
   if (!normals.empty()) {
-    normalsFromFormula(*req.formula, map, width, height, normals, stats);
+    normalsFromFormula(*req.formula, map, width, height, positionWorld(map, height), normals, stats);
     writeRepairedRoots(normals, height);
   }
   stats.repairSeconds += secondsSince(t0);

@@ -110,6 +110,8 @@ private:
   glm::vec4 bindClearedShadeTarget(const RenderRequest& req); // returns the background
   void drawPasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats);
   void setSurfaceUniforms(gl::Program& p, const RenderRequest& req, const FrustumMap& map, int width, int height);
+  // δ: the width in the world a certain root is pinned to (root.frag's uPositionWorld).
+  static double positionWorld(const FrustumMap& map, int height);
   void setCertifiedUniforms(gl::Program& root, const FrustumMap& map, int degree, int height);
   void setNormalBound(gl::Program& root, int degree);
   void readBack(int width, int height, Image* color, SurfaceBuffers* surface);

@@ -89,6 +89,10 @@ void GpuRenderer::setSurfaceUniforms(gl::Program& p, const RenderRequest& req, c
                    static_cast<float>(req.shading.cueFar));
 }
 
+double GpuRenderer::positionWorld(const FrustumMap& map, int height) {
+  return map.pixelCapped(kPositionWorld * map.clip().boundingRadius(), height, kPositionPixels);
+}
+
 // root.frag's certified bounds: B (uploadCertifiedStart) or, in float, the banded columns' scales,
 // windows and local basis (uploadColumnBands); the units its contraction is scaled by and the
 // width a certain root is pinned to.
@@ -97,8 +101,7 @@ void GpuRenderer::setCertifiedUniforms(gl::Program& root, const FrustumMap& map,
   gpu::bindTexture(6, m_clip, root.uniform("uClip"));
   const bool banded = columnsOnCpu(degree);
   setBoundUnit(root, "uBoundUnit", m_form, degree, banded);
-  const double position = map.pixelCapped(kPositionWorld * map.clip().boundingRadius(), height, kPositionPixels);
-  gl::gl.Uniform1f(root.uniform("uPositionWorld"), static_cast<float>(position));
+  gl::gl.Uniform1f(root.uniform("uPositionWorld"), static_cast<float>(positionWorld(map, height)));
   if (usesDouble(degree)) setNormalBound(root, degree);
   if (!banded) return;
   gpu::bindTexture(4, m_bandBasis, root.uniform("uBandN"));
