@@ -269,7 +269,7 @@ bool bandWindowsRoot(int p, int q, vec2 clip, float delta, out REAL c[MAX_COEFFS
     // normal's bound over the width the root is known to (within).
     // Its tolerance at most a quarter of that, so that the root the finder stops at is within it.
     REAL next, within;
-    bool deep = DEEP_BANDS == 1 && texel.w > 0.0 && wholeTexel.z >= 0.0; // not a band of halves alone
+    bool deep = DEEP_BANDS == 1 && texel.w > 0.0;
     float tolerance = deep ? min(uTolerance / span, 0.25 * ISOLATED_SHARE) : uTolerance / span;
     root = certifiedFirstRootWidths(c, REAL(local.x), REAL(local.y), bound, REAL(tolerance), REAL(delta / span),
                                     REAL(deep ? ISOLATED_SHARE : delta / span), uMaxSteps, certain, next, within);
@@ -299,8 +299,8 @@ void writeDeepRoot(int decided, int q, vec3 at, REAL root, float span, float iso
   vec3 g;
   // Not certain: the whole ray to the CPU (its root in double-double, then the normal there).
   // Why not the normal alone at this root: it is pinned to ISOLATED_SHARE of its window, which
-  // zoomed in can be more than δ, and near a node the formula's normal turns within that (Cayley's
-  // cubic at 10^8: 32 normals turned, tests/deep_zoom_test.cpp).
+  // zoomed in can be more than δ, and near a node the formula's normal turns within that
+  // (tests/deep_zoom_test.cpp counts such normals).
   if (!deepNormalCertain(decided, q, at, root, span, isolatedDelta, c, bound, decidedTexel.z, decidedTexel.w, g)) {
     markUncertain();
     return;
@@ -385,8 +385,8 @@ void main() {
 #if CERTIFIED && REAL_IS_DOUBLE
   // In double only: in certified float the bound of shade.frag's ∂g/∂u, from T' over the whole
   // depth (max |T'| of the column), left a third of the default views' rays to the CPU: float's
-  // normals stay uncertified below kFormulaNormalsFrom (within 6e-3 rad there,
-  // tests/normal_test.cpp), and from it come from the formula (NORMALS_FROM_FORMULA, below).
+  // normals stay uncertified below kFormulaNormalsFrom (tests/normal_test.cpp bounds their
+  // angle), and from it come from the formula (NORMALS_FROM_FORMULA, below).
   if (!normalCertainWithoutU(frustumJacobian(u, v, high), gv, gw, gradientError(c, bound))) {
     markUncertain();
     return;
@@ -400,8 +400,8 @@ void main() {
 #endif
 #if CERTIFIED && !REAL_IS_DOUBLE && NORMALS_FROM_FORMULA
   // High degrees (GpuRenderer, kFormulaNormalsFrom): shade.frag's ∂g/∂u from the column's T' in
-  // float is not certain, and there it turned visibly (the compact formula at degree 40: up to
-  // 52/255 on 5.6% of the pixels); the root is, so the CPU takes the normal from the formula.
+  // float is not certain, and its rounding grows with the degree (its T' carries the frustum's
+  // far values); the root is certain, so the CPU takes the normal from the formula.
   markNormalWanted(high);
   return;
 #endif

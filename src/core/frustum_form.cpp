@@ -30,14 +30,10 @@ template <class Real> Real rectangleOf(const FrustumMap& map, bool far, Real su,
          sv * Real(halfH) * Real(map.up()[axis]);
 }
 
-DoubleDouble rectangleDD(const FrustumMap& map, bool far, DoubleDouble su, DoubleDouble sv, int axis) {
-  return rectangleOf(map, far, su, sv, axis);
-}
-
 PointDD rectanglePointDD(const FrustumMap& map, bool far, double u, double v) {
   const DoubleDouble su = DoubleDouble(2.0) * DoubleDouble(u) - DoubleDouble(1.0);
   const DoubleDouble sv = DoubleDouble(1.0) - DoubleDouble(2.0) * DoubleDouble(v);
-  return {rectangleDD(map, far, su, sv, 0), rectangleDD(map, far, su, sv, 1), rectangleDD(map, far, su, sv, 2)};
+  return {rectangleOf(map, far, su, sv, 0), rectangleOf(map, far, su, sv, 1), rectangleOf(map, far, su, sv, 2)};
 }
 
 } // namespace

@@ -39,12 +39,10 @@ inline constexpr int kExtendedPrecisionDegree = 20;
 // From this degree on, F and G are computed in triple-double (core/triple_double.h) and G kept
 // in double-double. Why: there G's own error ρ from double-double (the samples', Ω^-1's and the
 // mode products' rounding, each alone enough) exceeds f near the surface wherever the frustum's
-// far corners see f ~ 1e18, and the float finder leaves the ray to the CPU (the compact formula
-// at 40, 128²: ρ up to 4.5e-13 and 41.6% of the rays; in triple-double 2.5e-27 and 0.2%).
-// Why 34: from there it decides more rays (34: 0.051% -> 0.024% to the CPU, 36: 2.8% -> 0.06%)
-// at the same cost (the products over vectors and both cores); below it double-double's ρ
-// already decides as many, and triple-double costs up to half more (degree 20: 5.1 against 3.3
-// ms; docs/benchmarks.md, "High degrees in triple-double").
+// far corners see f ~ 1e18 (ρ S above |f|), and the float finder leaves the ray to the CPU.
+// Why 34: from there it decides more rays at the same cost (the products over vectors and both
+// cores); below it double-double's ρ already decides as many, and triple-double costs more
+// (docs/benchmarks.md, "High degrees in triple-double, and their normals from the formula").
 inline constexpr int kTripleDoubleDegree = 34;
 
 struct FrustumFormTiming {

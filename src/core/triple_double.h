@@ -6,7 +6,7 @@
 // size of f at the frustum's far corners (x^40 at a corner 3 from the clip ball's centre: 1e19)
 // down to f's size at the surface (~1); double-double's 2^-106 on those leaves G's error ρ S
 // above |f| near the surface, and the float finder cannot decide (docs/benchmarks.md, "High
-// degrees in triple-double"). 53 bits more put ρ at 2.5e-27 at degree 40.
+// degrees in triple-double, and their normals from the formula"). 53 bits more put ρ far below it.
 // Algorithms: two-sum and two-product (core/double_double.h), the level-three terms summed in
 // plain double (their rounding is ~2^-159 of the result), then a renormalization by two-sums
 // (not the quick two-sum: the parts may cancel in any order).

@@ -139,9 +139,8 @@ void lastFirst(const std::vector<double>& src, std::vector<double>& dst, int n) 
 // Why w first: a ray's coefficients c_k = Σ_ij B_i(u) B_j(v) g_ijk evaluate G in u and v, which
 // does not amplify the errors the u and v products made (their interpolants are bounded by the
 // Lebesgue constant), but Ω^-1 along w amplifies whatever error it is given. Taken first, the w
-// product sees F itself; taken last (u, v, w), it amplified the earlier products' rounding, and
-// the degree-40 view of FrustumForm.HighDegreesKeepGsErrorFarBelowTheSurface... had ρ = 5.9e-19
-// instead of 2.5e-27.
+// product sees F itself; taken last (u, v, w), it amplified the earlier products' rounding
+// (docs/benchmarks.md has ρ both ways).
 void tripleModeProducts(const std::vector<TripleDouble>& inverse, int n, TripleDoubles& tensor,
                         TripleDoubles& scratch, int threads) {
   std::vector<double> halves;

@@ -93,9 +93,9 @@ CertifiedRoot redoExtended(const TraceContext& ctx, RowScratch& rs, int p, const
 
 // ∇g = J^T ∇f at the hit x = L(u, v, w), ∇f from the formula (forward derivatives on the tape,
 // double-double), not from G: for the rays G cannot certify (traceExact) and the normals it cannot
-// (core/normal_bound.h: near a singular point zoomed in).
-void gradientFromFormula(const expr::Tape& formula, const FrustumMap& map, const PointDD& x, double u, double v,
-                         double w, RayAnswer& answer) {
+// (core/normal_bound.h: near a singular point zoomed in). Returns f(x).
+double gradientFromFormula(const expr::Tape& formula, const FrustumMap& map, const PointDD& x, double u, double v,
+                           double w, RayAnswer& answer) {
   const DoubleDouble at[3] = {x.x, x.y, x.z};
   DoubleDouble value, grad[3];
   formula.evaluateWithGradient(at, value, grad);
@@ -104,6 +104,7 @@ void gradientFromFormula(const expr::Tape& formula, const FrustumMap& map, const
   answer.gu = glm::dot(jac[0], gradient);
   answer.gv = glm::dot(jac[1], gradient);
   answer.gw = glm::dot(jac[2], gradient);
+  return static_cast<double>(value);
 }
 
 // The ray the frustum form could not certify, without it: its polynomial on the clip interval by
@@ -253,29 +254,23 @@ void gradientsFromFormula(const expr::Tape& formula, const FrustumMap& map, int 
   for (std::size_t r = 0; r < count; ++r) {
     RayAnswer& a = rays[r];
     const double u = (a.p + 0.5) / width, v = (a.q + 0.5) / height;
-    // The root to double-double first, by Newton's steps on f along the ray, kept only while
-    // they stay within the width the root was certain to (`within` in the world over the ray's
-    // length, in w): there the root is isolated, so they tend to it and no other. Why: at a
-    // bump of a degree-40 surface the normal turns by ~0.1 rad within that width, and the CPU
-    // renderer's normals, at its own roots, differed on a few pixels by up to 38/255
-    // (Chmutov's T_40, 192²).
+    // The root to double-double first, by Newton's steps on f along the ray (∂g/∂w is f's
+    // derivative in w), kept only while they stay within the width the root was certain to
+    // (`within` in the world over the ray's length, in w): there the root is isolated, so they
+    // tend to it and no other. Why: at high degree the normal turns fast along the ray near the
+    // surface, and the CPU renderer takes its normals at its own double-double roots
+    // (docs/benchmarks.md, "High degrees in triple-double, and their normals from the formula").
     const double length = glm::length(map.worldFromFrustum(u, v, 1.0) - map.worldFromFrustum(u, v, 0.0));
     const double width0 = length > 0.0 ? within / length : 0.0, start = a.w;
     double w = start;
+    double value = gradientFromFormula(formula, map, extendedFrustumPoint(map, u, v, w), u, v, w, a);
     for (int step = 0; step < 4; ++step) {
-      const PointDD x = extendedFrustumPoint(map, u, v, w);
-      const DoubleDouble at[3] = {x.x, x.y, x.z};
-      DoubleDouble value, grad[3];
-      formula.evaluateWithGradient(at, value, grad);
-      const glm::dvec3 along = map.jacobian(u, v, w)[2];
-      const double slope = static_cast<double>(grad[0]) * along.x + static_cast<double>(grad[1]) * along.y +
-                           static_cast<double>(grad[2]) * along.z;
-      const double next = w - static_cast<double>(value) / slope;
+      const double next = w - value / a.gw;
       if (!(std::fabs(next - start) <= width0) || next == w) break;
       w = next;
+      value = gradientFromFormula(formula, map, extendedFrustumPoint(map, u, v, w), u, v, w, a);
     }
     a.w = w;
-    gradientFromFormula(formula, map, extendedFrustumPoint(map, u, v, w), u, v, w, a);
   }
 }
 

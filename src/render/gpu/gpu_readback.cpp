@@ -132,8 +132,8 @@ long long GpuRenderer::countHalves(int degree) {
 // The rays root.frag marked uncertain (roots.y = 1): read back, traced by the CPU's certified
 // path (double, double-double, then the ray polynomial; render/cpu/cpu_renderer.h, traceRays)
 // and written back; those with a certain root whose normal was not certain (roots.y = 2, x = w)
-// get the formula's gradient at w alone (normalsFromFormula, ~1 us a ray against ~30 for a
-// trace at degree 40), so that shade.frag (which runs where the depth is 0.25) shades the repaired
+// get the formula's gradient at w alone (normalsFromFormula: a few tape evaluations, where a
+// trace builds the ray's polynomial), so that shade.frag (which runs where the depth is 0.25) shades the repaired
 // roots. A repaired hit is written as (kRepairedOffset + w, ∂g/∂u, ∂g/∂w, ∂g/∂v): the whole
 // gradient from the CPU, since shade.frag's own ∂g/∂u comes from G, which cannot be trusted
 // where its rays could not be (at degree 40 it drew noise for normals); w + 2 keeps w to ~2e-7,

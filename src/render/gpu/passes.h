@@ -28,11 +28,11 @@ inline constexpr double kRepairedOffset = 2.0;
 // leaves r's float noise a hundredfold margin.
 inline constexpr double kIsolatedShare = 1e-5;
 // Certified float from this degree: every certain root's normal from the formula's gradient on
-// the CPU (root.frag's NORMALS_FROM_FORMULA; GpuRenderer::repair), ~1 us a hit. Why: shade.frag's
-// ∂g/∂u in float from the column's T' carries float's rounding of the frustum's far values, which
-// grows with the degree (the compact formula, 256², against the CPU renderer's normals: 2/255 at
-// degree 30, 16/255 at 36, 52/255 on 5.6% of the pixels at 40; tests/normal_test.cpp measures the
-// angles), and no bound of it decided enough normals to pay (docs/benchmarks.md).
+// the CPU (root.frag's NORMALS_FROM_FORMULA; GpuRenderer::repair). Why: shade.frag's ∂g/∂u in
+// float from the column's T' carries float's rounding of the frustum's far values, which grows
+// with the degree, and no bound of it decided enough normals to pay; below 28 its angle stays
+// within the gallery's float tolerance (tests/normal_test.cpp; the figures in docs/benchmarks.md,
+// "High degrees in triple-double, and their normals from the formula").
 inline constexpr int kFormulaNormalsFrom = 28;
 
 enum class Pass {
