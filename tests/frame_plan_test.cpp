@@ -123,6 +123,10 @@ TEST(FramePlan, BoundsPerCoefficientAtEveryDegreeAndDeepViewsInFloat) {
   EXPECT_TRUE(plan.prefersFloat(12, true));
   EXPECT_FALSE(plan.prefersFloat(12, false));
   EXPECT_TRUE(plan.prefersFloat(40, true)) << "deep bands at every degree: a bound per coefficient in float";
+  // High degrees, not zoomed: float from 26, where one bound for all in double stops deciding.
+  EXPECT_FALSE(plan.prefersFloat(CertifiedFramePlan::kFloatFromDegree - 1, false));
+  EXPECT_TRUE(plan.prefersFloat(CertifiedFramePlan::kFloatFromDegree, false));
+  EXPECT_TRUE(plan.prefersFloat(40, false));
   plan.preferFloat();
   EXPECT_FALSE(plan.usesDouble());
   EXPECT_TRUE(plan.localBounds(40));

@@ -183,11 +183,11 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
 // Auto's precision per frame (CertifiedFramePlan::beginFrame): where fp64 is as fast as
 // float (llvmpipe), a scene's first frame is certified in double and the next in float, which
 // stays where float redoes at most 10% of the rays, on the CPU or on the halves of their band
-// windows (Barth's sextic), and gives way to double where it redoes more (Endraß's octic: ~25%
-// on the halves, nearly none on the CPU; the compact formula at degree 32, one bound for all
-// coefficients and no halves: ~60% on the CPU); a new formula starts in double again. Every
-// frame, in either precision, agrees with the CPU renderer as the gallery test asks. Elsewhere
-// (no fp64, or a GPU's slow fp64) every frame is float.
+// windows (Barth's sextic), and gives way to double where it redoes more (Endraß's octic, ~25%
+// on the halves of its first float frame, searches the halves alone instead, below); a new
+// formula starts in double again. From degree 26 every frame is
+// float (kFloatFromDegree). Every frame, in either precision, agrees with the CPU renderer as the
+// gallery test asks. Elsewhere (no fp64, or a GPU's slow fp64) every frame is float.
 TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
   const auto context = platform::createHeadlessContext();
   GpuRenderer gpu;
@@ -222,16 +222,28 @@ TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
               barth.c_str(), endrass.c_str(), compact.c_str(), again.c_str());
   // Endraß's octic leaves more than 2% of its rays to the halves on the whole window: its later
   // frames search the halves alone, in float (before, double took over); Barth's keeps the whole
-  // first. The compact formula at degree 32 (from degree 13 the halves alone, always) stays in
-  // float once float has shown that it decides (0.01% of its rays to the CPU: a bound per
-  // coefficient, and the halves from G in double-double, kHalvesInDoubleDoubleFrom).
+  // first. The compact formula at degree 32 (from degree 13 the halves alone, always) is float
+  // from its first frame (CertifiedFramePlan::kFloatFromDegree): 0.01% of its rays to the CPU (a
+  // bound per coefficient, the halves from G in double-double), where double's one bound for all
+  // left ~57% of a first frame to it.
   if (barth[0] == 'd') { // fp64 as fast as float
     EXPECT_EQ(barth, "dff");
     EXPECT_EQ(endrass, "dfh");
-    EXPECT_EQ(compact, "dhh");
+    EXPECT_EQ(compact, "hhh");
     EXPECT_EQ(again, "dff");
   } else {
     EXPECT_EQ(barth + endrass + compact + again, "ffffhhhhhfff");
+  }
+  // A one-shot render at degree 32, with fp64 or without: certified in float, which leaves the
+  // CPU at most 1% of the rays (0.01% measured at 128²; double left 57%).
+  {
+    const Scene scene = compactTestScene(32);
+    const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+    const expr::Tape tape(bound.folded);
+    const RenderRequest req = test::galleryRequest(scene, tape, bound.degree, 128);
+    const RenderResult r = gpu.render(req);
+    EXPECT_FALSE(gpu.usesDouble(bound.degree));
+    EXPECT_LE(static_cast<double>(r.stats.repaired), 0.01 * 128 * 128) << r.stats.repaired << " rays to the CPU";
   }
   // A one-shot render searches the whole window first whatever came before it.
   for (const Scene& scene : test::loadGallery())

@@ -54,7 +54,7 @@ void CertifiedFramePlan::enterScene(const FrameRequest& frame) {
 // double for kDoubleFrames frames, then float is tried again (the view may have moved). A
 // one-shot render (and a frame of several surfaces) is always double, so the same request gives
 // the same image whatever came before it (a pinned root may shade a pixel one 8-bit step apart
-// in the two precisions).
+// in the two precisions); where prefersFloat says (a deep view, a high degree), always float.
 // The halves, below degree 13 in certified float: the whole window first, then the halves where
 // it leaves a ray uncertain, as most rays are decided on the whole; but after a frame where more
 // than kHalvesFirstShare of the rays needed the halves, the next kHalvesFirstFrames frames search
@@ -68,7 +68,7 @@ void CertifiedFramePlan::beginFrame(const FrameRequest& frame) {
 }
 
 bool CertifiedFramePlan::prefersFloat(int degree, bool deepView) const {
-  return certified() && degree <= kLocalBoundsMaxDegree && deepView;
+  return certified() && degree <= kLocalBoundsMaxDegree && (deepView || degree >= kFloatFromDegree);
 }
 
 void CertifiedFramePlan::endFrame(const FrameCounts& counts) {

@@ -49,9 +49,16 @@ public:
 
   // A frame begins: its precision and whether it searches the halves alone.
   void beginFrame(const FrameRequest& frame);
-  // Auto, zoomed in (a view whose bands are deep even on half the depth): this frame in certified
-  // float with the deep bands, whatever fp64 offers; the double path has no local form, and there
-  // it redoes more rays than float does (docs/benchmarks.md, "Deep zoom").
+  // From this degree a certified frame is float whatever fp64 offers: the double path takes one
+  // bound for all coefficients (localBounds is float's), and from here on it leaves the CPU a
+  // share of the rays that grows with the degree where float leaves almost none
+  // (docs/benchmarks.md, "Behind the code").
+  static constexpr int kFloatFromDegree = 26;
+
+  // Auto, zoomed in (a view whose bands are deep even on half the depth) or from
+  // kFloatFromDegree: this frame in certified float, whatever fp64 offers; the double path has
+  // no local form, and there it redoes more rays than float does (docs/benchmarks.md, "Deep
+  // zoom").
   bool prefersFloat(int degree, bool deepView) const;
   void preferFloat() { m_frameDouble = false; }
   // The frame's counts (after its repair); counted only where countsHalves says.
