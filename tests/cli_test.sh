@@ -103,17 +103,16 @@ if "$sc" --version -v | grep -q 'GL=ON'; then
   check "OSMesa context used" grep -q "gpu: OSMesa" "$tmp/err"
   same_a="$tmp/egl.png" same_b="$tmp/osm.png"
   # --renderer auto (the default) on llvmpipe, a software rasterizer: a one-shot Barth at 64x48
-  # goes to the CPU renderer, a 40-frame turntable of it at 256x256 through GL (its steady
-  # frames are faster there, by enough to pay the start-up from ~40 frames of 256x256 on);
-  # -v and the metadata say which and why. A GL option means the GPU.
+  # goes to the CPU renderer, a degree-36 surface at 256x256 through GL (0.5 s there, 1.3-1.7 s
+  # on the CPU); -v and the metadata say which and why. A GL option means the GPU.
   expect 0 "renderer cpu (auto: software GL only; estimated" render barth-sextic --size 64x48 -v -o "$tmp/auto.png"
   check "auto drew on the CPU" grep -q "(cpu)" "$tmp/err"
   check "auto's metadata: the renderer used" grep -aq "surfcast:renderer.cpu" "$tmp/auto.png"
   check "auto's metadata: why" grep -aq "surfcast:renderer-choice.cpu (auto: software GL only" "$tmp/auto.png"
-  expect 0 "renderer gpu (auto: software GL only; estimated" render barth-sextic --turntable 40 --size 256x256 -v \
-    -o "$tmp/auto_##.png"
-  check "auto drew the turntable through GL" grep -q "gpu: EGL" "$tmp/err"
-  check "auto's turntable metadata" grep -aq "surfcast:renderer.gpu" "$tmp/auto_00.png"
+  expect 0 "renderer gpu (auto: software GL only; estimated" render --formula "x^36+y^36+z^36+x*y*z-1" \
+    --clip sphere:1.5 --size 256x256 -v -o "$tmp/auto-36.png"
+  check "auto drew degree 36 through GL" grep -q "gpu: EGL" "$tmp/err"
+  check "auto's degree-36 metadata" grep -aq "surfcast:renderer.gpu" "$tmp/auto-36.png"
   expect 0 "gpu: EGL" render barth-sextic --size 64x48 --precision auto -v -o "$tmp/auto-gl.png"
   # An A/B in one run: each scene on each precision in turn, a row each, then min and median.
   expect 0 "# sphere, wall ms min / median of 2 rounds: float" bench --precision float,auto --rounds 2 --frames 1 \

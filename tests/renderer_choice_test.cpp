@@ -10,26 +10,29 @@ namespace {
 
 constexpr double kPixels512 = 512.0 * 512.0;
 
-TEST(RendererChoice, OneShotRendersOfTheGalleryDegreesGoToTheCpu) {
+TEST(RendererChoice, TheGalleryDegreesGoToTheCpuOneShotOrTurning) {
   // Barth's sextic, Endraß's octic, Sarti's dodecic at 512x512: the CPU renderer draws them
-  // before llvmpipe has its context and programs (bench/peers 512, 2026-12-17: processes of 82,
-  // 116, 194 ms on the CPU; 0.20, 0.25, 0.31-0.33 s through llvmpipe).
-  for (int d = 1; d <= 24; ++d) EXPECT_TRUE(estimateOnSoftwareGl(d, kPixels512, 1).cpuFaster()) << d;
+  // before llvmpipe has its context and programs, and, from 2026-12-25's figures, turning too
+  // (40 frames of Barth at 256x256: 0.35-0.50 s on the CPU, 0.61-0.68 s through llvmpipe; 36 of
+  // Sarti at 512x512: 2.31 s against 2.97 s).
+  for (int d = 1; d <= 24; ++d) {
+    EXPECT_TRUE(estimateOnSoftwareGl(d, kPixels512, 1).cpuFaster()) << d;
+    EXPECT_TRUE(estimateOnSoftwareGl(d, kPixels512, 36).cpuFaster()) << d;
+  }
   // Small images at any degree: GL's start-up is most of their time.
   for (int d = 1; d <= 40; ++d) EXPECT_TRUE(estimateOnSoftwareGl(d, 16.0 * 16.0, 1).cpuFaster()) << d;
 }
 
-TEST(RendererChoice, TurntablesAndDegree28GoToGl) {
-  // Around degree 28 the CPU renderer's rays need the formula's ray polynomial more and more
-  // (5400 ns a sample against 1560 at 24); from 32 the shaders mark so many that GL is slower.
-  EXPECT_FALSE(estimateOnSoftwareGl(28, kPixels512, 1).cpuFaster());
-  EXPECT_TRUE(estimateOnSoftwareGl(36, kPixels512, 1).cpuFaster());
-  // A turntable's steady frames up to degree 12 are ~1.1-1.3x faster through llvmpipe on the
-  // gallery (kGalleryCpu); from 14 the CPU renderer's are faster.
-  EXPECT_FALSE(estimateOnSoftwareGl(6, kPixels512, 36).cpuFaster());
-  EXPECT_FALSE(estimateOnSoftwareGl(12, kPixels512, 36).cpuFaster());
-  EXPECT_TRUE(estimateOnSoftwareGl(16, kPixels512, 36).cpuFaster());
-  EXPECT_FALSE(estimateOnSoftwareGl(2, 256.0 * 256.0, 100).cpuFaster());
+TEST(RendererChoice, HighDegreesGoToGl) {
+  // From degree 32 the CPU renderer's rays need double-double and the formula's ray polynomial
+  // (9.6 us a sample at 32, 21 at 40), where certified float through llvmpipe decides all but
+  // 0.2% of them (3-5 us); at 28 the two are close and the one-shot goes to the CPU (512x512,
+  // compact formula: 0.56 s on the CPU, 0.75-0.89 s through llvmpipe).
+  EXPECT_TRUE(estimateOnSoftwareGl(28, kPixels512, 1).cpuFaster());
+  for (int d : {32, 36, 40}) {
+    EXPECT_FALSE(estimateOnSoftwareGl(d, kPixels512, 1).cpuFaster()) << d;
+    EXPECT_FALSE(estimateOnSoftwareGl(d, 256.0 * 256.0, 1).cpuFaster()) << d;
+  }
 }
 
 TEST(RendererChoice, EstimatesGrowWithSizeFramesAndDegree) {
@@ -50,7 +53,7 @@ TEST(RendererChoice, TheDescriptionNamesTheChoiceAndBothEstimates) {
   const std::string text = describeAutoChoice(estimateOnSoftwareGl(6, kPixels512, 1));
   EXPECT_EQ(text.rfind("cpu (auto: software GL only; estimated ", 0), 0u) << text;
   EXPECT_NE(text.find(" s on the CPU, "), std::string::npos) << text;
-  EXPECT_EQ(describeAutoChoice(estimateOnSoftwareGl(28, kPixels512, 1)).rfind("gpu (auto:", 0), 0u);
+  EXPECT_EQ(describeAutoChoice(estimateOnSoftwareGl(36, kPixels512, 1)).rfind("gpu (auto:", 0), 0u);
 }
 
 } // namespace

@@ -9,32 +9,32 @@ namespace {
 
 // Nanoseconds per sample of each renderer on the reference machine, the compact test formula
 // (docs/benchmarks.md, "Behind the code": the commands that give them). The CPU figures carry
-// kGalleryCpu: on the gallery the CPU renderer's rays cost more, relative to llvmpipe's, than
+// kGalleryCpu: on the gallery the CPU renderer's rays cost less, relative to llvmpipe's, than
 // on the compact formula (the mean of that ratio over six gallery surfaces). Both renderers run
 // on the same cores, so their ratio carries over to other machines better than either figure.
 struct Cost {
   int degree;
   double cpuNs, gpuNs; // cpuNs: the compact formula's, before kGalleryCpu
 };
-constexpr double kGalleryCpu = 1.24;
-constexpr std::array<Cost, 14> kCosts{{{2, 152, 135},
-                                       {4, 215, 229},
-                                       {6, 233, 229},
-                                       {8, 335, 338},
-                                       {10, 382, 398},
-                                       {12, 424, 488},
-                                       {14, 526, 785},
-                                       {16, 595, 1284},
-                                       {20, 1066, 1664},
-                                       {24, 1560, 2490},
-                                       {28, 5400, 4162},
-                                       {32, 40014, 54101},
-                                       {36, 67968, 106250},
-                                       {40, 144360, 211254}}};
+constexpr double kGalleryCpu = 0.79;
+constexpr std::array<Cost, 14> kCosts{{{2, 78, 63},
+                                       {4, 99, 90},
+                                       {6, 107, 104},
+                                       {8, 159, 131},
+                                       {10, 159, 159},
+                                       {12, 214, 204},
+                                       {14, 235, 377},
+                                       {16, 249, 385},
+                                       {20, 412, 630},
+                                       {24, 575, 891},
+                                       {28, 2426, 2058},
+                                       {32, 9637, 2963},
+                                       {36, 15948, 3804},
+                                       {40, 20940, 5035}}};
 
 // The GL start-up on that machine: a 16x16 render through llvmpipe less the same on the CPU
 // (EGL display and context, the programs from Mesa's shader cache).
-constexpr double kGlStartSeconds = 0.095;
+constexpr double kGlStartSeconds = 0.078;
 // The GPU renderer's first frame costs more than a steady one (first-touch of its targets):
 // half a frame more, so that the choice leans to the GPU where the two are close.
 constexpr double kFirstFrameExtra = 0.5;
