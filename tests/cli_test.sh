@@ -114,6 +114,15 @@ if "$sc" --version -v | grep -q 'GL=ON'; then
   check "auto drew degree 36 through GL" grep -q "gpu: EGL" "$tmp/err"
   check "auto's degree-36 metadata" grep -aq "surfcast:renderer.gpu" "$tmp/auto-36.png"
   expect 0 "gpu: EGL" render barth-sextic --size 64x48 --precision auto -v -o "$tmp/auto-gl.png"
+  # -v names the precision a certified frame ran in, translucent (the compositing pass) as opaque:
+  # a one-shot of either is double where llvmpipe has fp64, float where it is hidden.
+  for fp64 in "" -GL_ARB_gpu_shader_fp64; do
+    MESA_EXTENSION_OVERRIDE=$fp64 expect 0 "certified in" render sphere --renderer gpu --size 24x24 -v -o "$tmp/p1.png"
+    opaque=$(grep -o "certified in [a-z]*" "$tmp/err")
+    MESA_EXTENSION_OVERRIDE=$fp64 expect 0 "certified in" render sphere --renderer gpu --opacity 0.5 --size 24x24 -v \
+      -o "$tmp/p2.png"
+    check "translucent, fp64 '$fp64': the precision -v names ($opaque)" grep -q "$opaque" "$tmp/err"
+  done
   # An A/B in one run: each scene on each precision in turn, a row each, then min and median.
   expect 0 "# sphere, wall ms min / median of 2 rounds: float" bench --precision float,auto --rounds 2 --frames 1 \
     --surfaces sphere --gpu-sizes 32

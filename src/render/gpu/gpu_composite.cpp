@@ -303,6 +303,7 @@ void GpuRenderer::drawCompositePasses(const RenderRequest& req, const FrustumMap
   const auto t1 = Clock::now();
   if (certified()) {
     stats.certified = true;
+    stats.certifiedInDouble = usesDouble(req.degree);
     stats.rays += static_cast<long long>(width) * height;
   }
   if (certified() && !nearest) {
