@@ -185,9 +185,9 @@ TEST(GpuAgreement, EveryClipShapeAndProjection) {
 // stays where float redoes at most 10% of the rays, on the CPU or on the halves of their band
 // windows (Barth's sextic), and gives way to double where it redoes more (Endraß's octic, ~25%
 // on the halves of its first float frame, searches the halves alone instead, below); a new
-// formula starts in double again. From degree 26 every frame is
-// float (kFloatFromDegree). Every frame, in either precision, agrees with the CPU renderer as the
-// gallery test asks. Elsewhere (no fp64, or a GPU's slow fp64) every frame is float.
+// formula starts in double again. From degree 26 every frame is float (kFloatFromDegree). Every
+// frame, in either precision, agrees with the CPU renderer as the gallery test asks. Elsewhere
+// (no fp64, or a GPU's slow fp64) every frame is float.
 TEST(GpuAgreement, AutoCertifiesInFloatWhereFloatDecidesTheRays) {
   const auto context = platform::createHeadlessContext();
   GpuRenderer gpu;
