@@ -103,7 +103,9 @@ endif()
 target_link_libraries(surfcast_layers_tests PRIVATE surfcast_render_gpu surfcast_platform)
 target_compile_definitions(surfcast_layers_tests PRIVATE SURFCAST_TEST_GPU=1)
 surfcast_test(layers_against_closed_forms_and_oracle gl surfcast_layers_tests)
-surfcast_test(layers_without_fp64 gl surfcast_layers_tests --gtest_filter=Layers.*:-Layers.AllCrossings*)
+# Without fp64 the compositing is certified in float (composite.frag's banded columns): the
+# exact oracle's crossings too.
+surfcast_test(layers_without_fp64 gl surfcast_layers_tests --gtest_filter=Layers.*)
 set_tests_properties(layers_without_fp64 PROPERTIES ENVIRONMENT "MESA_EXTENSION_OVERRIDE=-GL_ARB_gpu_shader_fp64")
 
 target_link_libraries(surfcast_degree_tests PRIVATE surfcast_render_gpu surfcast_platform)

@@ -3,11 +3,13 @@
 //   whose distances along the ray are known in closed form: every Zk within 1e-6 R on the CPU and
 //   1e-3 R on the GPU, on every pixel away from a silhouette;
 // - the count and the positions of all crossings against the exact all-roots oracle
-//   (support/exact_oracle.h) on 10 gallery surfaces at 128², on >= 99.9% of unambiguous pixels;
+//   (support/exact_oracle.h) on 10 gallery surfaces at 128², on every unambiguous pixel;
 // - compositing: an opaque scene drawn by the compositing path is bit for bit the first-root
 //   image (but for 8-bit rounding at the repaired pixels where the GPU certifies in float), and two identical surfaces
 //   at opacity a are one at 1 - (1 - a)^2 (the closed form of the blend: a c + (1 - a) a c), the pixel values checked
-//   against that blend too.
+//   against that blend too;
+// - translucent gallery surfaces: the GPU's certified compositing leaves the CPU at most 2% of
+//   the rays, with fp64 and without.
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "core/frustum.h"
@@ -349,6 +351,35 @@ TEST(Layers, TwoIdenticalTranslucentSurfacesBlendInClosedForm) {
     EXPECT_LE(worstBlend, shadedTolerance(tolerance)) << name;
   });
 }
+
+#ifdef SURFCAST_TEST_GPU
+// Translucent gallery surfaces on the GPU: its certified compositing decides almost every ray
+// itself, in double where fp64 is fast and in float without it (composite.frag's
+// BANDED_LAYERS: each surface's banded columns and the band window's halves). From the column
+// pass's T, float had left the CPU 7-41% of these rays at 256² (Barth 6.8%, Endraß 32.9%,
+// Sarti 40.6%); from the banded columns 0.01-0.42%. Measured here at 128²; at most 2% each.
+TEST(Layers, TranslucentGallerySurfacesAreDecidedOnTheGpu) {
+  const int size = 128;
+  int tested = 0;
+  for (const Scene& scene : test::loadGallery()) {
+    if (scene.name != "barth-sextic" && scene.name != "endrass-octic" && scene.name != "sarti-dodecic") continue;
+    ++tested;
+    const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+    const expr::Tape tape(bound.folded);
+    RenderRequest req = test::galleryRequest(scene, tape, bound.degree, size);
+    req.surfaces.push_back(RenderSurface{&tape, 0, scene.shading.front, scene.shading.back, 0.5});
+    renderers().context->makeCurrent();
+    const RenderResult r = renderers().gpu.render(req);
+    const double share = static_cast<double>(r.stats.repaired) / (size * size);
+    std::printf("%s at opacity 0.5, %dx%d, in %s: %.3f%% of the rays to the CPU\n", scene.name.c_str(), size, size,
+                r.stats.certifiedInDouble ? "double" : "float", 100.0 * share);
+    EXPECT_TRUE(r.stats.certified);
+    EXPECT_EQ(r.stats.undecided, 0) << scene.name;
+    EXPECT_LE(share, 0.02) << scene.name;
+  }
+  EXPECT_EQ(tested, 3);
+}
+#endif
 
 // Several opaque surfaces (on the GPU the nearest-root passes, nearest.frag): two overlapping
 // spheres of different colours, opaque. Where a pixel's two front crossings are apart, it

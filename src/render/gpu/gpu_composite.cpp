@@ -40,10 +40,13 @@ std::vector<float> readAttachment(GLenum attachment, int channels, int width, in
 gl::Program& GpuRenderer::layeredProgram(gpu::Pass pass, int degree, int surfaces, bool surfaceBuffers,
                                          bool rootLayers) {
   const bool useDouble = usesDouble(degree);
-  const int key = ((((static_cast<int>(pass) * 64 + degree) * 16 + surfaces) * 2 + (surfaceBuffers ? 1 : 0)) * 2 +
-                   (rootLayers ? 1 : 0)) *
+  const bool banded = pass == gpu::Pass::Composite && columnsOnCpu(degree);
+  const int key = (((((static_cast<int>(pass) * 64 + degree) * 16 + surfaces) * 2 + (surfaceBuffers ? 1 : 0)) * 2 +
+                    (rootLayers ? 1 : 0)) *
+                       2 +
+                   (useDouble ? 1 : 0)) *
                       2 +
-                  (useDouble ? 1 : 0);
+                  (banded ? 1 : 0);
   auto it = m_compositePrograms.find(key);
   if (it != m_compositePrograms.end()) return it->second;
   gpu::ProgramConfig config;
@@ -57,6 +60,7 @@ gl::Program& GpuRenderer::layeredProgram(gpu::Pass pass, int degree, int surface
   config.localBounds = localBounds(degree);
   config.surfaces = surfaces;
   config.rootLayers = rootLayers;
+  config.bandedLayers = banded;
   config.nearest = pass == gpu::Pass::Shade;
   m_builtProgram = true;
   return m_compositePrograms.emplace(key, gpu::buildPass(pass, config)).first->second;
@@ -156,14 +160,25 @@ void GpuRenderer::drawComposite(const RenderRequest& req, const FrustumMap& map,
   const int surfaces = static_cast<int>(req.surfaces.size());
   gl::Program& p = layeredProgram(gpu::Pass::Composite, req.degree, surfaces, surfaceBuffers, rootLayers);
   p.use();
-  bindTexture(0, m_tLayers, p.uniform("uT"));
+  const bool banded = columnsOnCpu(req.degree);
+  bindTexture(0, banded ? m_layerBandT : m_tLayers, p.uniform("uT"));
   bindTexture(1, m_n, p.uniform("uN"));
-  bindTexture(2, m_bound, p.uniform("uBound"));
-  bindTexture(3, m_tPrimeLayers, p.uniform("uTPrime"));
+  bindTexture(2, banded ? m_layerBandScale : m_bound, p.uniform("uBound"));
+  bindTexture(3, banded ? m_layerBandTPrime : m_tPrimeLayers, p.uniform("uTPrime"));
   if (certified()) bindTexture(6, m_clip, p.uniform("uClip"));
   const int n = req.degree + 1;
-  gl::gl.Uniform1i(p.uniform("uSurfaceTexels"), width * n * texelsPerRow(req.degree));
-  gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
+  gl::gl.Uniform1i(p.uniform("uSurfaceTexels"), width * n * texelsPerRow(req.degree)); // T' (and T unbanded)
+  if (banded) {
+    const ColumnBands& b = m_layerBands.front(); // every surface's of the same layout
+    bindTexture(4, m_bandBasis, p.uniform("uBandN"));
+    bindTexture(5, m_layerBandWindow, p.uniform("uBandWindow"));
+    gl::gl.Uniform1i(p.uniform("uBandRows"), b.bandRows);
+    gl::gl.Uniform1i(p.uniform("uBandTexels"), static_cast<int>(b.t.size() / 4));
+    gl::gl.Uniform1i(p.uniform("uWindowTexels"), static_cast<int>(b.window.size() / 4));
+    gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(b.scale.size() / 4));
+  } else {
+    gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
+  }
   if (rootLayers) gl::gl.Uniform1i(p.uniform("uLayerGroup"), layerGroup);
   setSurfaceUniforms(p, req, map, width, height);
   setCompositeUniforms(p, req);
@@ -289,10 +304,11 @@ void GpuRenderer::drawCompositePasses(const RenderRequest& req, const FrustumMap
                                       RenderStats& stats, Image* color, SurfaceBuffers* surface) {
   gl::gl.BindVertexArray(m_vao.id());
   const auto t0 = Clock::now();
-  uploadCompositeColumns(req, width);
-  if (certified()) uploadClipIntervals(map, width, height);
-  std::vector<char> marked(static_cast<std::size_t>(width) * height, 0);
   const bool nearest = nearestOnly(req);
+  if (certified()) uploadClipIntervals(map, width, height);
+  if (columnsOnCpu(req.degree)) uploadCompositeBands(req, width, height); // composite.frag's
+  if (!columnsOnCpu(req.degree) || nearest) uploadCompositeColumns(req, width);
+  std::vector<char> marked(static_cast<std::size_t>(width) * height, 0);
   bool anyMarked = false;
   if (nearest) anyMarked = drawNearestPasses(req, map, width, height, marked);
   else drawComposite(req, map, width, height, -1);

@@ -134,6 +134,9 @@ private:
   void drawCompositePasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats,
                            Image* color, SurfaceBuffers* surface);
   void uploadCompositeColumns(const RenderRequest& req, int width);
+  // Certified float compositing (composite.frag's BANDED_LAYERS): every surface's banded columns
+  // (nearest.frag keeps the column pass's T).
+  void uploadCompositeBands(const RenderRequest& req, int width, int height);
   void drawComposite(const RenderRequest& req, const FrustumMap& map, int width, int height, int layerGroup);
   void ensureCompositeTarget(); // after ensureTarget: follows m_target
   void readRootLayers(const RenderRequest& req, const FrustumMap& map, int width, int height, SurfaceBuffers& surface,
@@ -167,6 +170,9 @@ private:
   std::map<int, gl::Program> m_compositePrograms;
   gl::BufferTexture m_tLayers, m_tPrimeLayers; // compositing: T, T' of every surface, one after another
   std::size_t m_layerBytes = 0;
+  std::vector<ColumnBands> m_layerBands; // certified float compositing: each surface's banded columns
+  // Their T, windows, scales (where T has no padding for them) and T', surface after surface.
+  gl::BufferTexture m_layerBandT, m_layerBandWindow, m_layerBandScale, m_layerBandTPrime;
   gl::Framebuffer m_compositeFbo;  // color [, position, normal], mark: composite.frag
   gl::Framebuffer m_rootLayersFbo; // four crossing targets and the mark (ROOT_LAYERS)
   gl::Texture m_mark, m_rootLayerTargets[4];

@@ -151,7 +151,8 @@ void GpuRenderer::setCompositeUniforms(gl::Program& p, const RenderRequest& req)
     const RenderSurface& surface = req.surfaces[static_cast<std::size_t>(s)];
     const std::string index = "[" + std::to_string(s) + "]";
     gl::gl.Uniform1f(p.uniform(("uOpacity" + index).c_str()), static_cast<float>(surface.opacity));
-    setBoundUnit(p, ("uBoundUnit" + index).c_str(), m_layerForms[static_cast<std::size_t>(s)], req.degree, false);
+    setBoundUnit(p, ("uBoundUnit" + index).c_str(), m_layerForms[static_cast<std::size_t>(s)], req.degree,
+                 columnsOnCpu(req.degree)); // composite.frag's BANDED_LAYERS
     setMaterial(p, "uFronts" + index, surface.front);
     setMaterial(p, "uBacks" + index, surface.back);
   }

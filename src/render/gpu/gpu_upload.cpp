@@ -220,6 +220,37 @@ void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height
   if (!scaleInPadding(degree)) uploadFloats(m_bound, GL_RGBA32F, m_columnBands.scale);
 }
 
+// Certified float compositing (composite.frag's BANDED_LAYERS): each surface's banded columns
+// as uploadColumnBands makes them for one surface, without deep bands (composite.frag searches
+// every crossing over the band window's halves); their T, windows, scales and T' surface after
+// surface. Why: from the column pass's T, over all rows and the whole depth, float left the CPU
+// a third of the rays of a translucent Endraß or Sarti (docs/benchmarks.md). The rows' local
+// basis is the same for every surface.
+void GpuRenderer::uploadCompositeBands(const RenderRequest& req, int width, int height) {
+  const int degree = req.degree, n = degree + 1, bands = defaultColumnBands(height);
+  const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;
+  const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  m_layerBands.resize(req.surfaces.size());
+  std::vector<float> t, window, scale, tPrime;
+  for (std::size_t s = 0; s < req.surfaces.size(); ++s) {
+    const FrustumForm& form = m_layerForms[s];
+    const std::vector<DoubleDouble>& extended = form.extendedCoefficients();
+    const BandDepthSearch search{form.stageError(), 0.0, form.largestCoefficient(),
+                                 extended.empty() ? nullptr : &extended};
+    ColumnBands& b = m_layerBands[s];
+    computeColumnBands(form.coefficients(), degree, m_clipValues, width, height, bands, threads, b, search);
+    t.insert(t.end(), b.t.begin(), b.t.end());
+    window.insert(window.end(), b.window.begin(), b.window.end());
+    scale.insert(scale.end(), b.scale.begin(), b.scale.end());
+    tPrime.insert(tPrime.end(), b.tPrime.begin(), b.tPrime.end());
+  }
+  uploadFloats(m_layerBandT, GL_RGBA32F, t);
+  uploadFloats(m_layerBandWindow, GL_RGBA32F, window);
+  uploadFloats(m_layerBandTPrime, GL_RGBA32F, tPrime);
+  uploadFloats(m_layerBandScale, GL_RGBA32F, scaleInPadding(degree) ? std::vector<float>(4, 0.0f) : scale);
+  uploadFloats(m_bandBasis, GL_RGBA32F, m_layerBands.front().basis);
+}
+
 std::size_t GpuRenderer::boundFloats(int width, int degree) const {
   const int n = degree + 1, kb = (n + 3) / 4;
   return static_cast<std::size_t>(width) * (localBounds(degree) ? n : 1) * kb * 4;

@@ -84,6 +84,7 @@ gl::Defines passDefines(const ProgramConfig& c) {
           {"REPAIRED_OFFSET", std::to_string(kRepairedOffset)},
           {"ISOLATED_SHARE", floatLiteral(kIsolatedShare)},
           {"SURFACES", std::to_string(c.surfaces)},
+          {"BANDED_LAYERS", c.bandedLayers ? "1" : "0"},
           {"ROOT_LAYERS", c.rootLayers ? "1" : "0"},
           {"NEAREST", c.nearest ? "1" : "0"},
           {"CONTRACTION_ONLY", c.contractionOnly ? "1" : "0"},
