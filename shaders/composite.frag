@@ -43,49 +43,14 @@ layout(location = 1) out vec4 outMark;
 #endif
 
 #if BANDED_LAYERS
-// Certified float (GpuRenderer::uploadCompositeBands): each surface's T by column and band of
-// rows, restricted in v to the band and in w to the halves of the band's window, from the CPU
-// in double (core/column_bands.h; root.frag's start). Surface s's T from texel s uBandTexels,
-// its windows from s uWindowTexels, its scales from s uBoundTexels; T' is the column's, from s
-// uSurfaceTexels (the unbanded T' of every surface).
-uniform FLOAT_BUFFER uBandN;
-uniform FLOAT_BUFFER uBandWindow;
-uniform int uBandRows;
-uniform int uBandTexels;
-uniform int uWindowTexels;
-
-// Window i (1: the band window's left half, 2: its right half) of pixel column p, band of row q.
-int bandColumn(int p, int q, int i) { return ((q / uBandRows) * BAND_WINDOWS + i) * uImageSize.x + p; }
-
-// Surface s's first crossing in [from, hi]: w (or -1) and where its next search starts. The
-// halves in turn: the left half's part of [from, hi], then, where it holds no crossing for
-// certain, the right half's; each search on w' = (w - w0) / (w1 - w0) of its half (a window too
-// narrow to halve is window 1 whole, and window 2 empty).
+// Certified float: surface s's first crossing in [from, hi] over its band window's halves
+// (lib/band_halves.glsl); T' is the column's, unbanded, from texel s uSurfaceTexels.
 float nextCrossing(int s, int p, int q, float from, float hi, inout bool certain, out float next) {
-  next = hi;
-  for (int i = 1; i <= 2; ++i) {
-    int column = bandColumn(p, q, i);
-    vec2 here = FETCH(uBandWindow, s * uWindowTexels + column).xy;
-    float lo = max(from, here.x), top = min(hi, here.y);
-    if (!(here.x < here.y && lo < top)) continue;
-    float span = here.y - here.x;
-    REAL c[MAX_COEFFS];
-    REAL cv[MAX_COEFFS];
-    BOUND(bound);
-    contractCertified(uT, uBound, uBandN, s * uBandTexels, s * uBoundTexels, column, q, uBoundUnit[s], c, cv, bound);
-    bool sure;
-    REAL nextLocal;
-    REAL w = certifiedFirstRootNext(c, REAL((lo - here.x) / span), REAL((top - here.x) / span), bound,
-                                    REAL(uTolerance / span), REAL(uPositionWidth / span), uMaxSteps, sure, nextLocal);
-    certain = certain && sure;
-    if (!sure) return -1.0; // the pixel is marked: the CPU redoes it whole
-    if (w >= REAL(0.0)) {
-      float hit = here.x + float(w) * span;
-      next = max(here.x + float(nextLocal) * span, hit + uTolerance);
-      return hit;
-    }
-  }
-  return -1.0;
+  REAL c[MAX_COEFFS];
+  REAL cv[MAX_COEFFS];
+  vec2 here;
+  return halvesCrossing(uT, uBound, s, s * uBoundTexels, p, q, uBoundUnit[s], from, hi, uTolerance, uPositionWidth,
+                        uMaxSteps, certain, next, c, cv, here);
 }
 
 // ∇f at surface s's crossing w (world space): ∂g/∂w and ∂g/∂v from the half that holds w, ∂g/∂u

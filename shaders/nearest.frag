@@ -12,6 +12,7 @@
 // certain (marks.frag's query; the CPU's certified compositing redoes the pixel whole), else 0
 // where there is a root (shade.frag's mask), 1 elsewhere (the clear value).
 uniform TEXEL_BUFFER uT;        // column.frag's T of every surface, surface s from texel s uSurfaceTexels
+                                // (BANDED_LAYERS: the banded columns', lib/band_halves.glsl)
 uniform int uSurfaceTexels;     // W (d+1) KP
 uniform int uSurface;           // s
 uniform sampler2D uPrevious;    // the previous pass's outRoot (before pass 0: no root)
@@ -42,12 +43,25 @@ void main() {
   if (clip.x < clip.y) {
     REAL c[MAX_COEFFS];
     REAL cv[MAX_COEFFS];
+    bool certain = true;
+#if BANDED_LAYERS
+    // Certified float: over the band window's halves of the surface's banded columns
+    // (lib/band_halves.glsl); the derivatives from the half that holds the root.
+    float next;
+    vec2 window;
+    REAL root = REAL(halvesCrossing(uT, uBound, uSurface, uSurface * uBoundTexels, p, q, uBoundUnit, clip.x, clip.y,
+                                    uTolerance, uPositionWidth, uMaxSteps, certain, next, c, cv, window));
+    float span = window.y - window.x;
+    REAL local = (root - REAL(window.x)) / REAL(span);
+#else
     contractBothFrom(uT, uSurface * uSurfaceTexels, p, q, c, cv);
-    bool certain;
     BOUND(bound);
     boundContract(uBound, uSurface * uBoundTexels, p, q, uBoundUnit, bound);
     REAL root = certifiedFirstRoot(c, REAL(clip.x), REAL(clip.y), bound, REAL(uTolerance), REAL(uPositionWidth),
                                    uMaxSteps, certain);
+    const float span = 1.0;
+    REAL local = root;
+#endif
     if (!certain) outWho.y = 1.0;
     // The tie rule on certain crossings, each within δ of the true one: a gap within 2δ of
     // CROSSING_TIE could go either way.
@@ -56,7 +70,7 @@ void main() {
     if (root >= REAL(0.0) && (!before || float(root) < previous.x - CROSSING_TIE)) {
       float high = float(root);
       outRoot = vec4(high, REAL_IS_DOUBLE == 1 ? float(root - REAL(high)) : 0.0,
-                     float(evaluateBernsteinDerivative(c, root)), float(evaluateBernstein(cv, root)));
+                     float(evaluateBernsteinDerivative(c, local)) / span, float(evaluateBernstein(cv, local)));
       outWho.x = float(uSurface);
     }
   }

@@ -75,7 +75,7 @@ if(SURFCAST_WITH_GL)
     fullscreen.vert outline.vert column.frag root.frag marks.frag shade.frag probe.frag certified_probe.frag composite.frag nearest.frag
     target/core.glsl target/es.glsl lib/precision.glsl lib/contract.glsl
     lib/bernstein.glsl lib/root_finder.glsl lib/certified_root.glsl lib/frustum.glsl lib/normal_bound.glsl
-    lib/shading.glsl)
+    lib/shading.glsl lib/band_halves.glsl)
   set(shader_paths "")
   foreach(f IN LISTS SURFCAST_SHADER_FILES)
     list(APPEND shader_paths "${PROJECT_SOURCE_DIR}/shaders/${f}")

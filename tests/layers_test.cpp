@@ -8,8 +8,9 @@
 //   image (but for 8-bit rounding at the repaired pixels where the GPU certifies in float), and two identical surfaces
 //   at opacity a are one at 1 - (1 - a)^2 (the closed form of the blend: a c + (1 - a) a c), the pixel values checked
 //   against that blend too;
-// - translucent gallery surfaces: the GPU's certified compositing leaves the CPU at most 2% of
-//   the rays, with fp64 and without.
+// - translucent gallery surfaces, and gallery surfaces with an opaque sphere: the GPU's certified
+//   compositing (and nearest-root passes) leave the CPU at most 2% of the rays, with fp64 and
+//   without.
 #include "core/expr/polynomial.h"
 #include "core/expr/tape.h"
 #include "core/frustum.h"
@@ -277,13 +278,14 @@ TEST(Layers, OpaqueSceneIsTheFirstRootImage) {
       const RenderResult a = render(plain), b = render(layered);
       // Bit for bit, but where the GPU certifies in float: the rays its pass cannot decide are
       // shaded by the GPU in float on the first-root path and by the CPU in double on the
-      // compositing path (which redoes such pixels whole), so those pixels, and only as many as
-      // were repaired, may differ; and the first-root path pins a certain root within 5e-4 R,
-      // the compositing path within 1e-4 in w (~2.5e-4 R), so near tangency their roots may
-      // differ by ~7.5e-4 R. Near Barth's nodes, where the normal turns fast, that moved the
-      // shade by up to 9/255 at 13 of its 9216 pixels, Kummer's by 5/255 at 6 (measured
-      // 2026-12-20, once the first-root path certified in float the rays its band windows'
-      // halves decide, core/column_bands.h; 2/255 at 4 before): the bound below.
+      // compositing path (which redoes such pixels whole); and the first-root path pins a
+      // certain root within 5e-4 R, the compositing path within 1e-4 in w (~2.5e-4 R), so near
+      // tangency their roots may differ by ~7.5e-4 R, and each takes ∂g/∂w from its own window
+      // (root.frag's band window, nearest.frag's half of it). Near Barth's nodes, where the
+      // normal turns fast, that moved the shade by up to 9/255 at 13 of its 9216 pixels (2 of
+      // them repaired), Kummer's by 5/255 at 5 (none repaired) (measured 2026-12-25, once
+      // nearest.frag searched the banded columns' halves, lib/band_halves.glsl; before, it
+      // repaired more pixels than differed): the bounds below, 20 pixels and 9/255.
       long long differing = 0;
       double worst = 0.0;
       for (std::size_t i = 0; i < a.color.pixels.size(); i += 4) {
@@ -299,7 +301,7 @@ TEST(Layers, OpaqueSceneIsTheFirstRootImage) {
       if (std::string(name) == "cpu" || usesDoubleOnGpu()) {
         EXPECT_EQ(differing, 0) << scene.name << " on the " << name << " renderer";
       } else {
-        EXPECT_LE(differing, b.stats.repaired) << scene.name;
+        EXPECT_LE(differing, 20) << scene.name;
         EXPECT_LE(worst, 9.0 / 255.0 + 1e-6) << scene.name;
       }
     });
@@ -378,6 +380,33 @@ TEST(Layers, TranslucentGallerySurfacesAreDecidedOnTheGpu) {
     EXPECT_LE(share, 0.02) << scene.name;
   }
   EXPECT_EQ(tested, 3);
+}
+
+// Several opaque surfaces (nearest.frag, certified float from the banded columns' halves too):
+// gallery surfaces with the unit sphere, both opaque. From the column pass's T float had left
+// the CPU 4.3% of Barth's with the sphere at 512² (bench --compositing); measured here at 128²,
+// at most 2% each.
+TEST(Layers, SeveralOpaqueSurfacesAreDecidedOnTheGpu) {
+  const int size = 128;
+  const auto sphere = compile("x^2+y^2+z^2-1");
+  int tested = 0;
+  for (const Scene& scene : test::loadGallery()) {
+    if (scene.name != "barth-sextic" && scene.name != "endrass-octic") continue;
+    ++tested;
+    const expr::BoundFormula bound = expr::compileFormula(scene.formula, scene.parameterValues());
+    const expr::Tape tape(bound.folded);
+    RenderRequest req = test::galleryRequest(scene, tape, bound.degree, size);
+    req.surfaces.push_back(RenderSurface{&tape, 0, scene.shading.front, scene.shading.back, 1.0});
+    req.surfaces.push_back(RenderSurface{&sphere->tape, 1, scene.shading.back, scene.shading.front, 1.0});
+    renderers().context->makeCurrent();
+    const RenderResult r = renderers().gpu.render(req);
+    const double share = static_cast<double>(r.stats.repaired) / (size * size);
+    std::printf("%s with the unit sphere, opaque, %dx%d, in %s: %.3f%% of the rays to the CPU\n", scene.name.c_str(),
+                size, size, r.stats.certifiedInDouble ? "double" : "float", 100.0 * share);
+    EXPECT_EQ(r.stats.undecided, 0) << scene.name;
+    EXPECT_LE(share, 0.02) << scene.name;
+  }
+  EXPECT_EQ(tested, 2);
 }
 #endif
 

@@ -40,7 +40,7 @@ std::vector<float> readAttachment(GLenum attachment, int channels, int width, in
 gl::Program& GpuRenderer::layeredProgram(gpu::Pass pass, int degree, int surfaces, bool surfaceBuffers,
                                          bool rootLayers) {
   const bool useDouble = usesDouble(degree);
-  const bool banded = pass == gpu::Pass::Composite && columnsOnCpu(degree);
+  const bool banded = (pass == gpu::Pass::Composite || pass == gpu::Pass::Nearest) && columnsOnCpu(degree);
   const int key = (((((static_cast<int>(pass) * 64 + degree) * 16 + surfaces) * 2 + (surfaceBuffers ? 1 : 0)) * 2 +
                     (rootLayers ? 1 : 0)) *
                        2 +
@@ -135,6 +135,18 @@ void GpuRenderer::uploadCompositeColumns(const RenderRequest& req, int width) {
   uploadBoundValues();
 }
 
+// lib/band_halves.glsl's textures (on units basisUnit, windowUnit) and offsets, and the scales'
+// offset uBoundTexels, for composite.frag and nearest.frag with BANDED_LAYERS.
+void GpuRenderer::setBandedLayerUniforms(gl::Program& p, int basisUnit, int windowUnit) {
+  const ColumnBands& b = m_layerBands.front(); // every surface's of the same layout
+  bindTexture(basisUnit, m_bandBasis, p.uniform("uBandN"));
+  bindTexture(windowUnit, m_layerBandWindow, p.uniform("uBandWindow"));
+  gl::gl.Uniform1i(p.uniform("uBandRows"), b.bandRows);
+  gl::gl.Uniform1i(p.uniform("uBandTexels"), static_cast<int>(b.t.size() / 4));
+  gl::gl.Uniform1i(p.uniform("uWindowTexels"), static_cast<int>(b.window.size() / 4));
+  gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(b.scale.size() / 4));
+}
+
 // composite.frag over the clip outline: colour (layerGroup < 0) or crossings 8 g .. 8 g + 7.
 void GpuRenderer::drawComposite(const RenderRequest& req, const FrustumMap& map, int width, int height,
                                 int layerGroup) {
@@ -168,17 +180,8 @@ void GpuRenderer::drawComposite(const RenderRequest& req, const FrustumMap& map,
   if (certified()) bindTexture(6, m_clip, p.uniform("uClip"));
   const int n = req.degree + 1;
   gl::gl.Uniform1i(p.uniform("uSurfaceTexels"), width * n * texelsPerRow(req.degree)); // T' (and T unbanded)
-  if (banded) {
-    const ColumnBands& b = m_layerBands.front(); // every surface's of the same layout
-    bindTexture(4, m_bandBasis, p.uniform("uBandN"));
-    bindTexture(5, m_layerBandWindow, p.uniform("uBandWindow"));
-    gl::gl.Uniform1i(p.uniform("uBandRows"), b.bandRows);
-    gl::gl.Uniform1i(p.uniform("uBandTexels"), static_cast<int>(b.t.size() / 4));
-    gl::gl.Uniform1i(p.uniform("uWindowTexels"), static_cast<int>(b.window.size() / 4));
-    gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(b.scale.size() / 4));
-  } else {
-    gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
-  }
+  if (banded) setBandedLayerUniforms(p, 4, 5);
+  else gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
   if (rootLayers) gl::gl.Uniform1i(p.uniform("uLayerGroup"), layerGroup);
   setSurfaceUniforms(p, req, map, width, height);
   setCompositeUniforms(p, req);
@@ -306,8 +309,8 @@ void GpuRenderer::drawCompositePasses(const RenderRequest& req, const FrustumMap
   const auto t0 = Clock::now();
   const bool nearest = nearestOnly(req);
   if (certified()) uploadClipIntervals(map, width, height);
-  if (columnsOnCpu(req.degree)) uploadCompositeBands(req, width, height); // composite.frag's
-  if (!columnsOnCpu(req.degree) || nearest) uploadCompositeColumns(req, width);
+  if (columnsOnCpu(req.degree)) uploadCompositeBands(req, width, height); // BANDED_LAYERS
+  else uploadCompositeColumns(req, width);
   std::vector<char> marked(static_cast<std::size_t>(width) * height, 0);
   bool anyMarked = false;
   if (nearest) anyMarked = drawNearestPasses(req, map, width, height, marked);

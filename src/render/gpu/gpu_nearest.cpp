@@ -57,12 +57,14 @@ bool GpuRenderer::drawNearestPasses(const RenderRequest& req, const FrustumMap& 
   const int surfaces = static_cast<int>(req.surfaces.size()), n = req.degree + 1;
   gl::Program& p = layeredProgram(gpu::Pass::Nearest, req.degree, surfaces, false, false);
   p.use();
-  bindTexture(0, m_tLayers, p.uniform("uT"));
+  const bool banded = columnsOnCpu(req.degree);
+  bindTexture(0, banded ? m_layerBandT : m_tLayers, p.uniform("uT"));
   bindTexture(1, m_n, p.uniform("uN"));
-  bindTexture(2, m_bound, p.uniform("uBound"));
+  bindTexture(2, banded ? m_layerBandScale : m_bound, p.uniform("uBound"));
   if (certified()) bindTexture(6, m_clip, p.uniform("uClip"));
   gl::gl.Uniform1i(p.uniform("uSurfaceTexels"), width * n * texelsPerRow(req.degree));
-  gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
+  if (banded) setBandedLayerUniforms(p, 5, 7);
+  else gl::gl.Uniform1i(p.uniform("uBoundTexels"), static_cast<int>(boundFloats(width, req.degree) / 4));
   setSurfaceUniforms(p, req, map, width, height);
   setCompositeUniforms(p, req);
   for (int s = 0; s < surfaces; ++s) {
@@ -72,7 +74,7 @@ bool GpuRenderer::drawNearestPasses(const RenderRequest& req, const FrustumMap& 
     bindTexture(3, from.roots, p.uniform("uPrevious"));
     bindTexture(4, from.who, p.uniform("uPreviousWho"));
     gl::gl.Uniform1i(p.uniform("uSurface"), s);
-    setBoundUnit(p, "uBoundUnit", m_layerForms[static_cast<std::size_t>(s)], req.degree, false);
+    setBoundUnit(p, "uBoundUnit", m_layerForms[static_cast<std::size_t>(s)], req.degree, banded);
     drawClipOutline(p, map);
   }
   const int last = (surfaces - 1) % 2;
@@ -104,7 +106,7 @@ void GpuRenderer::drawNearestShade(const RenderRequest& req, const FrustumMap& m
   shade.use();
   bindTexture(0, m_nearest[last].roots, shade.uniform("uRoot"));
   bindTexture(1, m_n, shade.uniform("uN"));
-  bindTexture(2, m_tPrimeLayers, shade.uniform("uTPrime"));
+  bindTexture(2, columnsOnCpu(req.degree) ? m_layerBandTPrime : m_tPrimeLayers, shade.uniform("uTPrime"));
   bindTexture(3, m_nearest[last].who, shade.uniform("uWho"));
   gl::gl.Uniform1i(shade.uniform("uSurfaceTexels"), width * n * texelsPerRow(req.degree));
   setSurfaceUniforms(shade, req, map, width, height);

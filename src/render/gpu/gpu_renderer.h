@@ -134,9 +134,10 @@ private:
   void drawCompositePasses(const RenderRequest& req, const FrustumMap& map, int width, int height, RenderStats& stats,
                            Image* color, SurfaceBuffers* surface);
   void uploadCompositeColumns(const RenderRequest& req, int width);
-  // Certified float compositing (composite.frag's BANDED_LAYERS): every surface's banded columns
-  // (nearest.frag keeps the column pass's T).
+  // Certified float over several surfaces (composite.frag's and nearest.frag's BANDED_LAYERS):
+  // every surface's banded columns, and the uniforms of lib/band_halves.glsl.
   void uploadCompositeBands(const RenderRequest& req, int width, int height);
+  void setBandedLayerUniforms(gl::Program& p, int basisUnit, int windowUnit);
   void drawComposite(const RenderRequest& req, const FrustumMap& map, int width, int height, int layerGroup);
   void ensureCompositeTarget(); // after ensureTarget: follows m_target
   void readRootLayers(const RenderRequest& req, const FrustumMap& map, int width, int height, SurfaceBuffers& surface,

@@ -35,7 +35,8 @@ const PassFiles& passFiles(Pass pass) {
                                "lib/normal_bound.glsl", "root.frag"}};
   static const PassFiles nearest{"outline.vert",
                                  {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
-                                  "lib/certified_root.glsl", "lib/frustum.glsl", "lib/contract.glsl", "nearest.frag"}};
+                                  "lib/certified_root.glsl", "lib/frustum.glsl", "lib/contract.glsl",
+                                  "lib/band_halves.glsl", "nearest.frag"}};
   static const PassFiles marks{"fullscreen.vert", {"lib/precision.glsl", "marks.frag"}};
   static const PassFiles shade{"fullscreen.vert",
                                {"lib/precision.glsl", "lib/bernstein.glsl", "lib/frustum.glsl", "lib/shading.glsl",
@@ -48,7 +49,7 @@ const PassFiles& passFiles(Pass pass) {
   static const PassFiles composite{"outline.vert",
                                    {"lib/precision.glsl", "lib/bernstein.glsl", "lib/root_finder.glsl",
                                     "lib/certified_root.glsl", "lib/frustum.glsl", "lib/shading.glsl",
-                                    "lib/contract.glsl", "composite.frag"}};
+                                    "lib/contract.glsl", "lib/band_halves.glsl", "composite.frag"}};
   switch (pass) {
   case Pass::Composite: return composite;
   case Pass::Nearest: return nearest;
