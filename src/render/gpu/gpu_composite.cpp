@@ -138,7 +138,7 @@ void GpuRenderer::uploadCompositeColumns(const RenderRequest& req, int width) {
 // lib/band_halves.glsl's textures (on units basisUnit, windowUnit) and offsets, and the scales'
 // offset uBoundTexels, for composite.frag and nearest.frag with BANDED_LAYERS.
 void GpuRenderer::setBandedLayerUniforms(gl::Program& p, int basisUnit, int windowUnit) {
-  const ColumnBands& b = m_layerBands.front(); // every surface's of the same layout
+  const ColumnBands& b = m_layerBands; // every surface's of the same layout
   bindTexture(basisUnit, m_bandBasis, p.uniform("uBandN"));
   bindTexture(windowUnit, m_layerBandWindow, p.uniform("uBandWindow"));
   gl::gl.Uniform1i(p.uniform("uBandRows"), b.bandRows);

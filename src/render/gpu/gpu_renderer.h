@@ -171,7 +171,9 @@ private:
   std::map<int, gl::Program> m_compositePrograms;
   gl::BufferTexture m_tLayers, m_tPrimeLayers; // compositing: T, T' of every surface, one after another
   std::size_t m_layerBytes = 0;
-  std::vector<ColumnBands> m_layerBands; // certified float compositing: each surface's banded columns
+  // Certified float over several surfaces: the last surface's banded columns (every surface's
+  // have its layout: setBandedLayerUniforms), the others' only in the textures below.
+  ColumnBands m_layerBands;
   // Their T, windows, scales (where T has no padding for them) and T', surface after surface.
   gl::BufferTexture m_layerBandT, m_layerBandWindow, m_layerBandScale, m_layerBandTPrime;
   gl::Framebuffer m_compositeFbo;  // color [, position, normal], mark: composite.frag

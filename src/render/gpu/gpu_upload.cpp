@@ -230,14 +230,13 @@ void GpuRenderer::uploadCompositeBands(const RenderRequest& req, int width, int 
   const int degree = req.degree, n = degree + 1, bands = defaultColumnBands(height);
   const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;
   const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
-  m_layerBands.resize(req.surfaces.size());
   std::vector<float> t, window, scale, tPrime;
   for (std::size_t s = 0; s < req.surfaces.size(); ++s) {
     const FrustumForm& form = m_layerForms[s];
     const std::vector<DoubleDouble>& extended = form.extendedCoefficients();
     const BandDepthSearch search{form.stageError(), 0.0, form.largestCoefficient(),
                                  extended.empty() ? nullptr : &extended};
-    ColumnBands& b = m_layerBands[s];
+    ColumnBands& b = m_layerBands;
     computeColumnBands(form.coefficients(), degree, m_clipValues, width, height, bands, threads, b, search);
     t.insert(t.end(), b.t.begin(), b.t.end());
     window.insert(window.end(), b.window.begin(), b.window.end());
@@ -248,7 +247,7 @@ void GpuRenderer::uploadCompositeBands(const RenderRequest& req, int width, int 
   uploadFloats(m_layerBandWindow, GL_RGBA32F, window);
   uploadFloats(m_layerBandTPrime, GL_RGBA32F, tPrime);
   uploadFloats(m_layerBandScale, GL_RGBA32F, scaleInPadding(degree) ? std::vector<float>(4, 0.0f) : scale);
-  uploadFloats(m_bandBasis, GL_RGBA32F, m_layerBands.front().basis);
+  uploadFloats(m_bandBasis, GL_RGBA32F, m_layerBands.basis);
 }
 
 std::size_t GpuRenderer::boundFloats(int width, int degree) const {
