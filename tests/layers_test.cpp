@@ -282,10 +282,11 @@ TEST(Layers, OpaqueSceneIsTheFirstRootImage) {
       // certain root within 5e-4 R, the compositing path within 1e-4 in w (~2.5e-4 R), so near
       // tangency their roots may differ by ~7.5e-4 R, and each takes ∂g/∂w from its own window
       // (root.frag's band window, nearest.frag's half of it). Near Barth's nodes, where the
-      // normal turns fast, that moved the shade by up to 9/255 at 13 of its 9216 pixels (2 of
-      // them repaired), Kummer's by 5/255 at 5 (none repaired) (measured 2026-12-25, once
-      // nearest.frag searched the banded columns' halves, lib/band_halves.glsl; before, it
-      // repaired more pixels than differed): the bounds below, 20 pixels and 9/255.
+      // normal turns fast, that moved the shade by up to 9/255 at 8 of its 9216 pixels (2 of
+      // them repaired), Kummer's by 5/255 at 3 (none repaired) (measured 2026-12-25, once
+      // nearest.frag searched the banded columns, lib/band_halves.glsl; 13 and 5 with the halves
+      // alone; before, it repaired more pixels than differed): the bounds below, 20 pixels and
+      // 9/255.
       long long differing = 0;
       double worst = 0.0;
       for (std::size_t i = 0; i < a.color.pixels.size(); i += 4) {

@@ -10,21 +10,24 @@ uniform int uBandRows;
 uniform int uBandTexels;
 uniform int uWindowTexels;
 
-// Window i (1: the band window's left half, 2: its right half) of pixel column p, band of row q.
+// Window i (0: the band window whole, 1: its left half, 2: its right half) of pixel column p,
+// band of row q.
 int bandColumn(int p, int q, int i) { return ((q / uBandRows) * BAND_WINDOWS + i) * uImageSize.x + p; }
 
-// Surface s's first crossing in [from, hi] (-1: none), and where its next search starts: the
-// left half's part of [from, hi], then, where it holds no crossing for certain, the right
-// half's, each on w' = (w - w0) / (w1 - w0) of its half (a window too narrow to halve is
-// window 1 whole, and window 2 empty). c and cv: the ray's coefficients on the half that holds
-// the crossing (`here`, its (w0, w1)), for its derivatives. An uncertain search returns -1 with
-// certain false: the pixel goes to the CPU whole.
+// Surface s's first crossing in [from, hi] (-1: none), and where its next search starts: on the
+// whole window first, and where that is not certain, on the left half's part of [from, hi],
+// then, where it holds no crossing for certain, the right half's; each on w' = (w - w0) / (w1 -
+// w0) of its window (a window too narrow to halve is window 1 whole, and window 2 empty).
+// HALVES_FIRST (from degree 13, as root.frag): the halves alone. c and cv: the ray's
+// coefficients on the window that holds the crossing (`here`, its (w0, w1)), for its
+// derivatives. An uncertain search of a half returns -1 with certain false: the pixel goes to
+// the CPU whole.
 float halvesCrossing(TEXEL_BUFFER t, FLOAT_BUFFER bound, int s, int scaleOffset, int p, int q, vec2 unit, float from,
                      float hi, float tolerance, float delta, int steps, inout bool certain, out float next,
                      out REAL c[MAX_COEFFS], out REAL cv[MAX_COEFFS], out vec2 here) {
   next = hi;
   here = vec2(0.0, 1.0);
-  for (int i = 1; i <= 2; ++i) {
+  for (int i = HALVES_FIRST; i <= 2; ++i) {
     int column = bandColumn(p, q, i);
     vec2 window = FETCH(uBandWindow, s * uWindowTexels + column).xy;
     float lo = max(from, window.x), top = min(hi, window.y);
@@ -36,8 +39,10 @@ float halvesCrossing(TEXEL_BUFFER t, FLOAT_BUFFER bound, int s, int scaleOffset,
     REAL nextLocal;
     REAL w = certifiedFirstRootNext(c, REAL((lo - window.x) / span), REAL((top - window.x) / span), e,
                                     REAL(tolerance / span), REAL(delta / span), steps, sure, nextLocal);
+    if (i == 0 && !sure) continue; // the whole could not decide: its halves do
     certain = certain && sure;
     if (!sure) return -1.0;
+    if (i == 0 && w < REAL(0.0)) return -1.0; // none in [from, hi], for certain
     if (w >= REAL(0.0)) {
       here = window;
       float hit = window.x + float(w) * span;

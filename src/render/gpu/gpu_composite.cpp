@@ -61,6 +61,7 @@ gl::Program& GpuRenderer::layeredProgram(gpu::Pass pass, int degree, int surface
   config.surfaces = surfaces;
   config.rootLayers = rootLayers;
   config.bandedLayers = banded;
+  config.halvesFirst = banded && degree >= CertifiedFramePlan::kHalvesFirstMinDegree; // lib/band_halves.glsl
   config.nearest = pass == gpu::Pass::Shade;
   m_builtProgram = true;
   return m_compositePrograms.emplace(key, gpu::buildPass(pass, config)).first->second;
