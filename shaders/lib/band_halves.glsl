@@ -1,6 +1,6 @@
 // Certified float over several surfaces (BANDED_LAYERS: composite.frag, nearest.frag): each
 // surface's T by column and band of rows from the CPU in double, restricted to the band in v
-// and to the halves of the band's window in w (GpuRenderer::uploadCompositeBands,
+// and in w to the band's window and its halves (GpuRenderer::uploadCompositeBands,
 // core/column_bands.h; root.frag's start without deep bands). Surface s's T from texel
 // s uBandTexels, its windows from s uWindowTexels (its scales: the caller's offset).
 #if BANDED_LAYERS

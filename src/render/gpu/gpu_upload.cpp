@@ -220,10 +220,10 @@ void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height
   if (!scaleInPadding(degree)) uploadFloats(m_bound, GL_RGBA32F, m_columnBands.scale);
 }
 
-// Certified float compositing (composite.frag's BANDED_LAYERS): each surface's banded columns
-// as uploadColumnBands makes them for one surface, without deep bands (composite.frag searches
-// every crossing over the band window's halves); their T, windows, scales and T' surface after
-// surface. Why: from the column pass's T, over all rows and the whole depth, float left the CPU
+// Certified float over several surfaces (composite.frag's and nearest.frag's BANDED_LAYERS):
+// each surface's banded columns as uploadColumnBands makes them for one surface, without deep
+// bands (lib/band_halves.glsl searches a crossing over the band window and its halves); their
+// T, windows, scales and T' surface after surface. Why: from the column pass's T, over all rows and the whole depth, float left the CPU
 // a third of the rays of a translucent Endraß or Sarti (docs/benchmarks.md). The rows' local
 // basis is the same for every surface.
 void GpuRenderer::uploadCompositeBands(const RenderRequest& req, int width, int height) {

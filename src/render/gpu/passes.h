@@ -72,8 +72,8 @@ struct ProgramConfig {
   bool normalsFromFormula = false; // NORMALS_FROM_FORMULA (certified float: every root's normal from the CPU)
   bool gInBlock = false;    // G_IN_BLOCK
   int surfaces = 1;         // SURFACES (composite.frag)
-  bool bandedLayers = false; // BANDED_LAYERS (composite.frag in certified float: each surface's banded
-                             // columns, its crossings over the band window's halves)
+  bool bandedLayers = false; // BANDED_LAYERS (composite.frag, nearest.frag in certified float: each
+                             // surface's banded columns, lib/band_halves.glsl)
   bool rootLayers = false;  // ROOT_LAYERS (composite.frag: the crossings for --aov roots, not colour)
   bool nearest = false;     // NEAREST (shade.frag: the surface and material of nearest.frag's root)
   bool contractionOnly = false; // CONTRACTION_ONLY (root.frag; buildPass sets it for Pass::Contraction)
