@@ -383,6 +383,39 @@ TEST(Layers, TranslucentGallerySurfacesAreDecidedOnTheGpu) {
   EXPECT_EQ(tested, 3);
 }
 
+// Zoomed 10^6 onto Cayley's node at opacity 0.5: the GPU's picture is the CPU renderer's but for
+// 8-bit rounding. Certified double's compositing pinned each crossing to 1e-4 of the depth and
+// took its normal from the column pass's whole-depth coefficients: with fp64 30% of a 96²
+// picture was up to 42/255 off, and said nothing. A deep view is certified in float
+// (CertifiedFramePlan::prefersFloat), which marks what it cannot decide; the CPU redoes those.
+TEST(Layers, DeepZoomTranslucentPictureIsTheCpuRenderers) {
+  const auto cayley = compile("x^2+y^2+z^2+2*x*y*z-1");
+  ClipVolume clip;
+  clip.radius = 3.479;
+  clip.halfExtent = glm::dvec3(3.479);
+  Camera camera;
+  camera.eye = {3.4, 3.8, 0.6};
+  camera.target = {1.0, 1.0, -1.0};
+  camera.fovYDegrees = 3e-5;
+  const int size = 48;
+  RenderRequest req = layeredRequest({cayley.get()}, 0.5, camera, clip, size);
+  req.surfaceBuffers = false;
+  req.rootLayers = false;
+  const RenderResult cpu = renderers().cpu.render(req);
+  renderers().context->makeCurrent();
+  const RenderResult gpu = renderers().gpu.render(req);
+  double worst = 0.0;
+  long long differing = 0;
+  for (std::size_t i = 0; i < cpu.color.pixels.size(); ++i) {
+    const double d = std::fabs(cpu.color.pixels[i] - gpu.color.pixels[i]);
+    worst = std::max(worst, d);
+    differing += d > 1.0 / 255.0 + 1e-6;
+  }
+  std::printf("Cayley at 0.5 zoomed 10^6, %dx%d, in %s: %lld rays to the CPU, %lld channels beyond 1/255 (worst %.4f)\n",
+              size, size, gpu.stats.certifiedInDouble ? "double" : "float", gpu.stats.repaired, differing, worst);
+  EXPECT_EQ(differing, 0);
+}
+
 // Several opaque surfaces (nearest.frag, certified float from the banded columns' halves too):
 // gallery surfaces with the unit sphere, both opaque. From the column pass's T float had left
 // the CPU 4.3% of Barth's with the sphere at 512² (bench --compositing); measured here at 128²,
