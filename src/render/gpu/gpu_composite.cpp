@@ -352,12 +352,10 @@ RenderResult GpuRenderer::renderComposite(const RenderRequest& req) {
   const FrustumMap map = runCpuStages(req, m_layerForms, result.stats, true);
   const int s = req.supersampling;
   const int width = req.width * s, height = req.height * s;
-  // Zoomed in (or from kFloatFromDegree), certified float as on the first-root path: the double
-  // programs pin a crossing to 1e-4 of the depth and take its normal from the column pass's
-  // coefficients over the whole depth, which zoomed in is many pixels and a turned normal
-  // (Cayley's cubic at 0.5 opacity, 10^6 onto its node: 30% of the pixels up to 42/255 off the
-  // CPU renderer's); float marks what it cannot decide there and the CPU redoes it.
-  if (m_plan.prefersFloat(req.degree, deepView(map, height))) m_plan.preferFloat();
+  // As on the first-root path; here too the double programs pin a crossing to 1e-4 of the depth
+  // and take its normal from the column pass's coefficients over the whole depth, which zoomed
+  // in is many pixels and a turned normal; float marks what it cannot decide and the CPU redoes it.
+  preferFloatWhereDue(req.degree, map, height);
   const bool surfaceHere = req.surfaceBuffers && s == 1;
   const auto t0 = Clock::now();
   uploadBases(width, height, req.degree);

@@ -92,6 +92,10 @@ bool GpuRenderer::deepView(const FrustumMap& map, int height) const {
   return bandLeafWidth(map, height, bandRowsOf(height, defaultColumnBands(height))) < 0.5 * kDeepPiece;
 }
 
+void GpuRenderer::preferFloatWhereDue(int degree, const FrustumMap& map, int height) {
+  if (m_plan.prefersFloat(degree, deepView(map, height))) m_plan.preferFloat();
+}
+
 gl::Program& GpuRenderer::program(std::map<int, gl::Program>& cache, gpu::Pass pass, int degree, bool surfaceBuffers) {
   const bool useDouble = usesDouble(degree);
   // HALVES_FIRST is the root pass's alone (the plan may change it between frames).
@@ -282,7 +286,7 @@ RenderResult GpuRenderer::render(const RenderRequest& req) {
   m_builtProgram = false;
   // Certified: G from double-double, with the stage's error measured (FrustumForm::stageError).
   const FrustumMap map = runCpuStage(req, m_form, result.stats, certified());
-  if (m_plan.prefersFloat(req.degree, deepView(map, height))) m_plan.preferFloat();
+  preferFloatWhereDue(req.degree, map, height);
 
   const auto t0 = Clock::now();
   uploadBases(width, height, req.degree);

@@ -215,6 +215,9 @@ private:
   // The plan's view of a request, and whether its view is deep (CertifiedFramePlan::prefersFloat).
   FrameRequest frameOf(const RenderRequest& req) const;
   bool deepView(const FrustumMap& map, int height) const;
+  // After the CPU stage, both paths (one surface, several): this frame in certified float where
+  // the plan prefers it (a deep view, a high degree), whatever fp64 offers.
+  void preferFloatWhereDue(int degree, const FrustumMap& map, int height);
   Target m_target;
   int m_maxTextureSize = 0;
   int m_maxBufferTexels = 0;   // GL_MAX_TEXTURE_BUFFER_SIZE

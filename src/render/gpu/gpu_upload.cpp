@@ -70,6 +70,13 @@ void storeBoundColumn(const double* b, int n, int p, bool perCoefficient, float*
   }
 }
 
+// Threads for computeColumnBands: (2 bands + 2) W (d+1)^3 multiply-adds, on threads from a
+// million (a thread's start costs about as much as 50 µs of them).
+int columnBandThreads(int width, int degree, int bands) {
+  const double n = degree + 1.0, work = (2.0 * bands + 2.0) * width * n * n * n;
+  return work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+}
+
 void uploadFloats(gl::BufferTexture& to, GLenum format, const std::vector<float>& values) {
   gl::uploadBufferTexture(to, format, values.size() * sizeof(float), values.data());
 }
@@ -189,12 +196,8 @@ void GpuRenderer::uploadClipIntervals(const FrustumMap& map, int width, int heig
 // Certified float: T by column and band of rows into m_tRows, T' into m_tPrimeRows, the bands'
 // scales m^b into uBound (or T's padding), their windows and their rows' local basis into
 // uBandWindow and uBandN (core/column_bands.h).
-// (2 bands + 2) W (d+1)^3 multiply-adds, on threads from a million (a thread's start costs
-// about as much as 50 µs of them).
 void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height, int degree) {
-  const int n = degree + 1, bands = defaultColumnBands(height);
-  const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;
-  const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  const int bands = defaultColumnBands(height), threads = columnBandThreads(width, degree, bands);
   const int bandRows = bandRowsOf(height, bands);
   // Deep bands only with a bound per coefficient (in float, every degree): with one bound for all, root.frag
   // searches the whole window alone and cannot certify a deep band's normals (it would mark them all).
@@ -227,9 +230,7 @@ void GpuRenderer::uploadColumnBands(const FrustumMap& map, int width, int height
 // a third of the rays of a translucent Endraß or Sarti (docs/benchmarks.md). The rows' local
 // basis is the same for every surface.
 void GpuRenderer::uploadCompositeBands(const RenderRequest& req, int width, int height) {
-  const int degree = req.degree, n = degree + 1, bands = defaultColumnBands(height);
-  const double work = (2.0 * bands + 2.0) * width * static_cast<double>(n) * n * n;
-  const int threads = work < 1e6 ? 1 : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  const int degree = req.degree, bands = defaultColumnBands(height), threads = columnBandThreads(width, degree, bands);
   std::vector<float> t, window, scale, tPrime;
   for (std::size_t s = 0; s < req.surfaces.size(); ++s) {
     const FrustumForm& form = m_layerForms[s];
